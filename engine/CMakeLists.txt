@@ -1,0 +1,17 @@
+# The engine library, in layers (docs/ARCHITECTURE.md):
+#   frame/   what runs each frame, in order; headless capture
+#   passes/  probe, shading and tone-mapping passes; the scene's GPU buffers
+#   vk/ scene/ io/   Vulkan helpers, scene description, image files
+add_library(prism_engine
+  vk/check.cpp vk/context.cpp vk/resources.cpp vk/shader.cpp vk/pipeline.cpp vk/commands.cpp vk/transfer.cpp
+  scene/scene.cpp scene/mesh.cpp
+  io/image_io.cpp
+  passes/scene_gpu.cpp passes/probe_pass.cpp passes/shade_pass.cpp passes/tonemap_pass.cpp
+  frame/renderer.cpp frame/capture.cpp)
+add_library(prism::engine ALIAS prism_engine)
+target_include_directories(prism_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/shaders)
+target_compile_definitions(prism_engine
+  PUBLIC GLM_FORCE_DEPTH_ZERO_TO_ONE GLM_FORCE_RADIANS GLM_ENABLE_EXPERIMENTAL
+  PRIVATE PRISM_SHADER_DIR="${PRISM_SHADER_DIR}" PRISM_ASSET_DIR="${PRISM_ASSET_DIR}")
+target_link_libraries(prism_engine PUBLIC Vulkan::Vulkan glm::glm PRIVATE OpenImageIO::OpenImageIO nlohmann_json::nlohmann_json)
+add_dependencies(prism_engine prism_shaders)

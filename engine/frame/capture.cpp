@@ -1,0 +1,101 @@
+#include "frame/capture.h"
+
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <sstream>
+
+#include "vk/check.h"
+
+#ifndef PRISM_ASSET_DIR
+#error "PRISM_ASSET_DIR must be defined by the build"
+#endif
+
+namespace prism {
+
+std::filesystem::path assetDirectory() {
+  if (const char* env = std::getenv("PRISM_ASSET_DIR"); env && *env) return env;
+  return PRISM_ASSET_DIR;
+}
+
+std::filesystem::path defaultScenePath() { return assetDirectory() / "scenes" / "default.json"; }
+
+namespace {
+double median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+}  // namespace
+
+CaptureReport runCapture(const CaptureOptions& options) {
+  if (options.frames == 0) throw Error("--frames must be at least 1");
+  ImageFormat format = outputFormat(options.out);  // fail before any work
+  std::error_code ec;
+  std::filesystem::path outDir = options.out.parent_path().empty() ? "." : options.out.parent_path();
+  if (!std::filesystem::is_directory(outDir, ec))
+    throw Error(options.out.string() + ": directory " + outDir.string() + " does not exist");
+  Scene scene = loadScene(options.scene);
+
+  ContextOptions co;
+  co.validation = options.validate;
+  co.syncValidation = options.validate;
+  co.device = options.device;
+  Context ctx(co);
+
+  CaptureReport report;
+  report.device = ctx.deviceName();
+  report.clock = options.clock.value_or(defaultClock(ctx));
+  report.frames = options.frames;
+  std::vector<FrameTiming> frames;
+  {
+    Renderer renderer(ctx, scene, options.render);
+    for (uint32_t i = 0; i < options.frames; ++i) frames.push_back(renderer.renderFrame(i * options.timeStep, report.clock));
+    ImageData image = format == ImageFormat::Png ? renderer.readDisplay() : renderer.readHdr();
+    ctx.checkValidation("prism capture");  // never write the output of a run with validation errors
+    writeImage(options.out, image);
+  }
+  ctx.checkValidation("prism capture");
+
+  // The first frame pays pipeline JIT and first-touch costs: leave it out when there are more.
+  size_t first = frames.size() > 1 ? 1 : 0;
+  report.timedFrames = uint32_t(frames.size() - first);
+  for (size_t p = 0; p < frames[0].passes.size(); ++p) {
+    std::vector<double> ms, gpu;
+    for (size_t f = first; f < frames.size(); ++f) {
+      ms.push_back(frames[f].passes[p].ms);
+      gpu.push_back(frames[f].passes[p].gpuMs);
+    }
+    report.medianPasses.push_back({frames[0].passes[p].name, median(ms), median(gpu)});
+  }
+  std::vector<double> cpu;
+  for (size_t f = first; f < frames.size(); ++f) cpu.push_back(frames[f].cpuFrameMs);
+  report.medianCpuFrameMs = median(cpu);
+  report.validationErrors = ctx.validationErrors();
+  return report;
+}
+
+std::string formatReport(const CaptureReport& r) {
+  std::ostringstream s;
+  char line[160];
+  s << "device: " << r.device << "\n";
+  s << "frames: " << r.frames << " (medians over " << r.timedFrames << (r.timedFrames == r.frames ? "" : ", first frame is warm-up")
+    << ")\n";
+  s << "clock: " << clockName(r.clock) << "\n";
+  std::snprintf(line, sizeof line, "  %-14s %10s %14s\n", "pass", "ms", "ms(timestamps)");
+  s << line;
+  double total = 0.0;
+  for (const auto& p : r.medianPasses) {
+    std::snprintf(line, sizeof line, "  %-14s %10.3f %14.3f\n", p.name.c_str(), p.ms, p.gpuMs);
+    s << line;
+    total += p.ms;
+  }
+  std::snprintf(line, sizeof line, "  %-14s %10.3f\n", "passes total", total);
+  s << line;
+  std::snprintf(line, sizeof line, "  %-14s %10.3f\n", "cpu frame", r.medianCpuFrameMs);
+  s << line;
+  return s.str();
+}
+
+}  // namespace prism

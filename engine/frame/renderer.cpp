@@ -1,0 +1,96 @@
+#include "frame/renderer.h"
+
+#include <chrono>
+
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "vk/transfer.h"
+
+namespace prism {
+
+const char* clockName(TimingClock clock) {
+  return clock == TimingClock::Fenced ? "fenced host clock (one submit-and-wait per pass)" : "GPU timestamps";
+}
+
+TimingClock defaultClock(const Context& ctx) { return ctx.isCpuDevice() ? TimingClock::Fenced : TimingClock::Timestamps; }
+
+const Renderer::Step Renderer::kSteps[4] = {
+    {"probe render", VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, &Renderer::recordProbe},
+    {"probe mips", VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, &Renderer::recordMips},
+    {"shade", VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, &Renderer::recordShade},
+    {"tonemap", VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, &Renderer::recordTonemap},
+};
+
+Renderer::Renderer(const Context& ctx, const Scene& scene, const RenderSettings& settings)
+    : ctx_(ctx),
+      scene_(scene),
+      settings_(settings),
+      runner_(ctx),
+      sceneGpu_(ctx, runner_, scene),
+      probe_(ctx, scene.probe.size, mipCount(scene.probe.size)),
+      shade_(ctx, runner_, settings.width, settings.height),
+      tonemap_(ctx, settings.width, settings.height),
+      queries_(ctx, 2 * std::size(kSteps)) {}
+
+void Renderer::recordProbe(VkCommandBuffer cmd) { probe_.recordRender(cmd, sceneGpu_.binds()); }
+void Renderer::recordMips(VkCommandBuffer cmd) { probe_.recordMips(cmd); }
+void Renderer::recordShade(VkCommandBuffer cmd) {
+  shade_.record(cmd, scene_, time_, sceneGpu_.binds(), probe_.cube().view, probe_.sampler());
+}
+void Renderer::recordTonemap(VkCommandBuffer cmd) { tonemap_.record(cmd, shade_.hdr().view, scene_.camera.exposure); }
+
+FrameTiming Renderer::renderFrame(double time, TimingClock clock) {
+  using Clock = std::chrono::steady_clock;
+  auto ms = [](Clock::duration d) { return std::chrono::duration<double, std::milli>(d).count(); };
+  auto frameStart = Clock::now();
+  time_ = time;
+
+  const Camera& cam = scene_.camera;
+  float aspect = float(settings_.width) / float(settings_.height);
+  glm::mat4 view = glm::lookAt(cam.position, cam.target, cam.up);
+  // Reversed-Z (near -> 1, far -> 0) and Vulkan's downward y.
+  glm::mat4 proj = glm::perspectiveRH_ZO(glm::radians(cam.fovY), aspect, 1000.0f, 0.05f);
+  proj[1][1] *= -1.0f;
+  sceneGpu_.update(scene_, time, proj * view, cam.position, probe_.faceSize(), probe_.levels());
+
+  FrameTiming timing;
+  timing.clock = clock;
+  queries_.reset();
+  const uint32_t n = uint32_t(std::size(kSteps));
+  std::vector<double> wall(n, 0.0);
+  if (clock == TimingClock::Timestamps) {
+    VkCommandBuffer cmd = runner_.begin();
+    for (uint32_t i = 0; i < n; ++i) {
+      queries_.write(cmd, VK_PIPELINE_STAGE_2_TOP_OF_PIPE_BIT, 2 * i);
+      (this->*kSteps[i].record)(cmd);
+      queries_.write(cmd, kSteps[i].stage, 2 * i + 1);
+    }
+    runner_.submitAndWait();
+  } else {
+    for (uint32_t i = 0; i < n; ++i) {
+      VkCommandBuffer cmd = runner_.begin();
+      queries_.write(cmd, VK_PIPELINE_STAGE_2_TOP_OF_PIPE_BIT, 2 * i);
+      (this->*kSteps[i].record)(cmd);
+      queries_.write(cmd, kSteps[i].stage, 2 * i + 1);
+      auto t0 = Clock::now();
+      runner_.submitAndWait();
+      wall[i] = ms(Clock::now() - t0);
+    }
+  }
+  std::vector<uint64_t> ticks = queries_.read(2 * n);
+  for (uint32_t i = 0; i < n; ++i) {
+    PassTiming p;
+    p.name = kSteps[i].name;
+    p.gpuMs = queries_.ticksToMs(ticks[2 * i + 1] - ticks[2 * i]);
+    p.ms = clock == TimingClock::Fenced ? wall[i] : p.gpuMs;
+    timing.passes.push_back(p);
+  }
+  timing.cpuFrameMs = ms(Clock::now() - frameStart);
+  return timing;
+}
+
+ImageData Renderer::readDisplay() { return readbackImage(ctx_, runner_, tonemap_.ldr(), TonemapPass::kLdrReadyState); }
+
+ImageData Renderer::readHdr() { return readbackImage(ctx_, runner_, shade_.hdr(), ShadePass::kHdrReadyState); }
+
+}  // namespace prism

@@ -1,0 +1,79 @@
+// What runs each frame, in order: scene upload -> probe render (compute) -> probe mip chain
+// (compute) -> shading (graphics) -> tone mapping (compute). Owns the passes and times them.
+#pragma once
+#include <string>
+#include <vector>
+
+#include "io/image_io.h"
+#include "passes/probe_pass.h"
+#include "passes/scene_gpu.h"
+#include "passes/shade_pass.h"
+#include "passes/tonemap_pass.h"
+#include "vk/commands.h"
+
+namespace prism {
+
+// Which clock per-pass times come from.
+enum class TimingClock {
+  // GPU timestamp queries around each pass, one submission per frame.
+  Timestamps,
+  // Each pass submitted alone and waited for; the host's steady clock around submit-and-wait
+  // (includes one submit, about 60-70 us on lavapipe). Right on lavapipe, whose compute timestamps
+  // stop measuring work once any render pass has run on the queue.
+  Fenced,
+};
+const char* clockName(TimingClock clock);
+// Fenced on CPU devices (lavapipe), timestamps elsewhere.
+TimingClock defaultClock(const Context& ctx);
+
+struct PassTiming {
+  std::string name;
+  double ms = 0.0;       // from the frame's clock
+  double gpuMs = 0.0;    // from timestamps (also recorded under the fenced clock, for comparison)
+};
+
+struct FrameTiming {
+  TimingClock clock = TimingClock::Timestamps;
+  std::vector<PassTiming> passes;
+  double cpuFrameMs = 0.0;  // host time for the whole frame: update, record, submit, wait
+};
+
+struct RenderSettings {
+  uint32_t width = 1280, height = 720;
+};
+
+class Renderer {
+ public:
+  Renderer(const Context& ctx, const Scene& scene, const RenderSettings& settings);
+
+  FrameTiming renderFrame(double time, TimingClock clock);
+
+  ImageData readDisplay();  // tone-mapped, sRGB-encoded RGBA8 as float
+  ImageData readHdr();      // linear radiance
+  const ProbePass& probe() const { return probe_; }
+
+ private:
+  struct Step {
+    const char* name;
+    VkPipelineStageFlags2 stage;  // where the pass's work ends (for its end timestamp)
+    void (Renderer::*record)(VkCommandBuffer);
+  };
+  void recordProbe(VkCommandBuffer cmd);
+  void recordMips(VkCommandBuffer cmd);
+  void recordShade(VkCommandBuffer cmd);
+  void recordTonemap(VkCommandBuffer cmd);
+  static const Step kSteps[4];
+
+  const Context& ctx_;
+  const Scene& scene_;
+  RenderSettings settings_;
+  CommandRunner runner_;
+  SceneGpu sceneGpu_;
+  ProbePass probe_;
+  ShadePass shade_;
+  TonemapPass tonemap_;
+  TimestampQueries queries_;
+  double time_ = 0.0;
+};
+
+}  // namespace prism

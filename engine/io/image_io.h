@@ -1,0 +1,33 @@
+// Image files through OpenImageIO: read any format it knows as float RGBA, write PNG (8-bit,
+// display-encoded) or OpenEXR (half, linear). Writes are atomic: a temporary file in the same
+// directory is renamed over the target only after a complete, successful write.
+#pragma once
+#include <cstdint>
+#include <filesystem>
+#include <vector>
+
+namespace prism {
+
+struct ImageData {
+  uint32_t width = 0, height = 0;
+  uint32_t channels = 4;
+  std::vector<float> pixels;  // row-major, top row first, `channels` floats per pixel
+  float& at(uint32_t x, uint32_t y, uint32_t c) { return pixels[(size_t(y) * width + x) * channels + c]; }
+  float at(uint32_t x, uint32_t y, uint32_t c) const { return pixels[(size_t(y) * width + x) * channels + c]; }
+};
+
+enum class ImageFormat { Png, Exr };
+
+// The format implied by the extension (.png / .exr, case-insensitive); throws prism::Error naming
+// the path for anything else.
+ImageFormat outputFormat(const std::filesystem::path& path);
+
+// Reads an image as RGBA float (grey and RGB are expanded, alpha defaults to 1). Throws
+// prism::Error naming the file when it is missing, unreadable or empty.
+ImageData readImage(const std::filesystem::path& path);
+
+// PNG: values are clamped to [0, 1] and quantized to 8 bits as they are (no transfer function is
+// applied here). EXR: half float. Throws prism::Error naming the file; never leaves a partial file.
+void writeImage(const std::filesystem::path& path, const ImageData& image);
+
+}  // namespace prism

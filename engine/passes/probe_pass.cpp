@@ -1,0 +1,59 @@
+#include "passes/probe_pass.h"
+
+#include "shared.h"
+#include "vk/barriers.h"
+#include "vk/check.h"
+
+namespace prism {
+
+ProbePass::ProbePass(const Context& ctx, uint32_t faceSize, uint32_t levels)
+    : ctx_(ctx),
+      render_(createComputeProgram(ctx, loadShader(ctx, "probe_render.comp"), sizeof(gpu::ProbePush),
+                                   {PRISM_PROBE_GROUP, PRISM_PROBE_GROUP, 1})),
+      downsample_(createComputeProgram(ctx, loadShader(ctx, "mip_downsample.comp"), sizeof(gpu::MipPush),
+                                       {PRISM_MIP_GROUP, PRISM_MIP_GROUP, 1})) {
+  if (faceSize > ctx.limits().maxImageDimensionCube)
+    throw Error("probe size " + std::to_string(faceSize) + " exceeds the device's maxImageDimensionCube (" +
+                std::to_string(ctx.limits().maxImageDimensionCube) + ")");
+  if (levels == 0 || levels > mipCount(faceSize))
+    throw Error("probe level count " + std::to_string(levels) + " is out of range 1.." + std::to_string(mipCount(faceSize)));
+  ImageDesc desc;
+  desc.format = VK_FORMAT_R16G16B16A16_SFLOAT;
+  desc.width = desc.height = faceSize;
+  desc.mipLevels = levels;
+  desc.cube = true;
+  desc.usage = VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
+  cube_ = createImage(ctx, desc);
+  sampler_ = createSampler(ctx, {});
+}
+
+void ProbePass::recordRender(VkCommandBuffer cmd, std::span<const Bind> scene) {
+  // The previous frame's fragment reads must finish before the rewrite; the old contents are
+  // discarded (UNDEFINED), all levels are rewritten this frame.
+  ImageState previous{VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT, VK_ACCESS_2_NONE, VK_IMAGE_LAYOUT_UNDEFINED};
+  pipelineBarrier(cmd, {}, {imageBarrier(cube_.image, previous, state::computeWrite)});
+  bindProgram(ctx_, cmd, render_, {Bind::storage(PRISM_BIND_TARGET, cube_.mipViews[0])}, scene);
+  uint32_t n = faceSize();
+  pushConstants(cmd, render_, gpu::ProbePush{glm::uvec4(n, 0u, 6u, 0u)});
+  vkCmdDispatch(cmd, groupCount(n, PRISM_PROBE_GROUP), groupCount(n, PRISM_PROBE_GROUP), 6);
+}
+
+void ProbePass::recordMips(VkCommandBuffer cmd) {
+  constexpr ImageState storageRead{VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_READ_BIT,
+                                   VK_IMAGE_LAYOUT_GENERAL};
+  for (uint32_t mip = 1; mip < levels(); ++mip) {
+    pipelineBarrier(cmd, {}, {imageBarrier(cube_.image, state::computeWrite, storageRead, {mip - 1, 1})});
+    bindProgram(ctx_, cmd, downsample_,
+                {Bind::storage(PRISM_BIND_SOURCE, cube_.mipViews[mip - 1]),
+                 Bind::storage(PRISM_BIND_TARGET, cube_.mipViews[mip])});
+    uint32_t n = std::max(1u, faceSize() >> mip);
+    pushConstants(cmd, downsample_, gpu::MipPush{glm::uvec4(n, mip, 0u, 0u)});
+    vkCmdDispatch(cmd, groupCount(n, PRISM_MIP_GROUP), groupCount(n, PRISM_MIP_GROUP), 6);
+  }
+  // Every level was last written (and some also read) by compute.
+  ImageState written{VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                     VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT | VK_ACCESS_2_SHADER_STORAGE_READ_BIT, VK_IMAGE_LAYOUT_GENERAL};
+  pipelineBarrier(cmd, {}, {imageBarrier(cube_.image, written, kReadyState)});
+}
+
+}  // namespace prism

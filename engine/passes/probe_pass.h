@@ -1,0 +1,34 @@
+// The dynamic probe: a compute pass renders the six faces of the cube's level 0 from the probe
+// position, a second pass builds the mip chain one level at a time (all faces per dispatch).
+// After recordMips() the cube is ready to sample in fragment shaders.
+#pragma once
+#include "vk/barriers.h"
+#include "vk/pipeline.h"
+#include "vk/resources.h"
+
+namespace prism {
+
+class ProbePass {
+ public:
+  ProbePass(const Context& ctx, uint32_t faceSize, uint32_t levels);
+
+  void recordRender(VkCommandBuffer cmd, std::span<const Bind> scene);
+  void recordMips(VkCommandBuffer cmd);
+
+  const Image& cube() const { return cube_; }
+  VkSampler sampler() const { return sampler_; }
+  uint32_t faceSize() const { return cube_.desc.width; }
+  uint32_t levels() const { return cube_.desc.mipLevels; }
+  // The state the cube is left in after recordMips().
+  static constexpr ImageState kReadyState{VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT, VK_ACCESS_2_SHADER_SAMPLED_READ_BIT,
+                                         VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
+
+ private:
+  const Context& ctx_;
+  Image cube_;
+  UniqueSampler sampler_;
+  Program render_;
+  Program downsample_;
+};
+
+}  // namespace prism

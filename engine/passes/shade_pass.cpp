@@ -1,0 +1,111 @@
+#include "passes/shade_pass.h"
+
+#include <cstring>
+
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "scene/mesh.h"
+#include "shared.h"
+#include "vk/barriers.h"
+#include "vk/check.h"
+#include "vk/commands.h"
+
+namespace prism {
+namespace {
+
+Buffer uploadBuffer(const Context& ctx, CommandRunner& runner, const void* data, VkDeviceSize size,
+                    VkBufferUsageFlags usage, VkPipelineStageFlags2 dstStage, VkAccessFlags2 dstAccess) {
+  Buffer staging = createBuffer(ctx, size, VK_BUFFER_USAGE_TRANSFER_SRC_BIT, MemoryUse::Upload);
+  std::memcpy(staging.mapped, data, size);
+  Buffer b = createBuffer(ctx, size, usage | VK_BUFFER_USAGE_TRANSFER_DST_BIT, MemoryUse::Device);
+  VkCommandBuffer cmd = runner.begin();
+  VkBufferCopy region{0, 0, size};
+  vkCmdCopyBuffer(cmd, staging.buffer, b.buffer, 1, &region);
+  pipelineBarrier(cmd, {bufferBarrier(b.buffer, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT, dstStage, dstAccess)}, {});
+  runner.submitAndWait();
+  return b;
+}
+
+}  // namespace
+
+ShadePass::ShadePass(const Context& ctx, CommandRunner& runner, uint32_t width, uint32_t height)
+    : ctx_(ctx),
+      sky_(createGraphicsProgram(ctx, loadShader(ctx, "sky.vert"), loadShader(ctx, "sky.frag"),
+                                 {{kHdrFormat}, kDepthFormat, false, false, VK_COMPARE_OP_ALWAYS, VK_CULL_MODE_NONE}, 0)),
+      objects_(createGraphicsProgram(ctx, loadShader(ctx, "shade.vert"), loadShader(ctx, "shade.frag"),
+                                     {{kHdrFormat}, kDepthFormat, true, true, VK_COMPARE_OP_GREATER, VK_CULL_MODE_BACK_BIT},
+                                     sizeof(gpu::DrawPush))) {
+  ImageDesc hd;
+  hd.format = kHdrFormat;
+  hd.width = width;
+  hd.height = height;
+  hd.usage = VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
+  hdr_ = createImage(ctx, hd);
+  ImageDesc dd;
+  dd.format = kDepthFormat;
+  dd.width = width;
+  dd.height = height;
+  dd.usage = VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT;
+  dd.aspect = VK_IMAGE_ASPECT_DEPTH_BIT;
+  depth_ = createImage(ctx, dd);
+
+  Mesh sphere = makeUvSphere(96, 48);
+  indexCount_ = uint32_t(sphere.indices.size());
+  vertices_ = uploadBuffer(ctx, runner, sphere.vertices.data(), sphere.vertices.size() * sizeof(gpu::GpuVertex),
+                           VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, VK_PIPELINE_STAGE_2_VERTEX_SHADER_BIT,
+                           VK_ACCESS_2_SHADER_STORAGE_READ_BIT);
+  indices_ = uploadBuffer(ctx, runner, sphere.indices.data(), sphere.indices.size() * sizeof(uint32_t),
+                          VK_BUFFER_USAGE_INDEX_BUFFER_BIT, VK_PIPELINE_STAGE_2_INDEX_INPUT_BIT,
+                          VK_ACCESS_2_INDEX_READ_BIT);
+}
+
+void ShadePass::record(VkCommandBuffer cmd, const Scene& scene, double time, std::span<const Bind> sceneBinds,
+                       VkImageView probeView, VkSampler probeSampler) {
+  // Last frame the tone mapper read the HDR target and the depth was written: both are cleared now.
+  ImageState hdrBefore{kHdrReadyState.stage, VK_ACCESS_2_NONE, VK_IMAGE_LAYOUT_UNDEFINED};
+  ImageState depthBefore{state::depthAttachment.stage, state::depthAttachment.access, VK_IMAGE_LAYOUT_UNDEFINED};
+  pipelineBarrier(cmd, {},
+                  {imageBarrier(hdr_.image, hdrBefore, state::colorAttachment),
+                   imageBarrier(depth_.image, depthBefore, state::depthAttachment, {}, VK_IMAGE_ASPECT_DEPTH_BIT)});
+
+  const uint32_t w = hdr_.desc.width, h = hdr_.desc.height;
+  VkRenderingAttachmentInfo color{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
+  color.imageView = hdr_.view;
+  color.imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
+  color.loadOp = VK_ATTACHMENT_LOAD_OP_DONT_CARE;  // the sky covers every pixel
+  color.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
+  VkRenderingAttachmentInfo depth{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
+  depth.imageView = depth_.view;
+  depth.imageLayout = VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL;
+  depth.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
+  depth.storeOp = VK_ATTACHMENT_STORE_OP_DONT_CARE;
+  depth.clearValue.depthStencil = {0.0f, 0};  // reversed-Z: 0 is far
+  VkRenderingInfo ri{VK_STRUCTURE_TYPE_RENDERING_INFO};
+  ri.renderArea = {{0, 0}, {w, h}};
+  ri.layerCount = 1;
+  ri.colorAttachmentCount = 1;
+  ri.pColorAttachments = &color;
+  ri.pDepthAttachment = &depth;
+  vkCmdBeginRendering(cmd, &ri);
+  VkViewport viewport{0.0f, 0.0f, float(w), float(h), 0.0f, 1.0f};
+  VkRect2D scissor{{0, 0}, {w, h}};
+  vkCmdSetViewport(cmd, 0, 1, &viewport);
+  vkCmdSetScissor(cmd, 0, 1, &scissor);
+
+  bindProgram(ctx_, cmd, sky_, {}, sceneBinds);
+  vkCmdDraw(cmd, 3, 1, 0, 0);
+
+  bindProgram(ctx_, cmd, objects_,
+              {Bind::buf(PRISM_BIND_VERTICES, vertices_.buffer), Bind::sampled(PRISM_BIND_PROBE, probeView, probeSampler)},
+              sceneBinds);
+  vkCmdBindIndexBuffer(cmd, indices_.buffer, 0, VK_INDEX_TYPE_UINT32);
+  for (const Object& o : scene.objects) {
+    glm::mat4 model = glm::translate(glm::mat4(1.0f), objectCenter(o, time)) * glm::scale(glm::mat4(1.0f), glm::vec3(o.radius));
+    pushConstants(cmd, objects_, gpu::DrawPush{model, glm::uvec4(o.material, o.hero ? 1u : 0u, 0u, 0u)});
+    vkCmdDrawIndexed(cmd, indexCount_, 1, 0, 0, 0);
+  }
+  vkCmdEndRendering(cmd);
+  pipelineBarrier(cmd, {}, {imageBarrier(hdr_.image, state::colorAttachment, kHdrReadyState)});
+}
+
+}  // namespace prism

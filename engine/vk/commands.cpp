@@ -1,0 +1,84 @@
+#include "vk/commands.h"
+
+#include "vk/check.h"
+
+namespace prism {
+
+CommandRunner::CommandRunner(const Context& ctx) : ctx_(ctx) {
+  VkCommandPoolCreateInfo cpci{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
+  cpci.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;
+  cpci.queueFamilyIndex = ctx.queueFamily();
+  VkCommandPool pool;
+  VK_CHECK(vkCreateCommandPool(ctx.device(), &cpci, nullptr, &pool));
+  pool_ = UniqueCommandPool(ctx.device(), pool);
+  VkCommandBufferAllocateInfo cbai{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
+  cbai.commandPool = pool;
+  cbai.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
+  cbai.commandBufferCount = 1;
+  VK_CHECK(vkAllocateCommandBuffers(ctx.device(), &cbai, &cmd_));  // freed with the pool
+  VkFenceCreateInfo fci{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
+  VkFence fence;
+  VK_CHECK(vkCreateFence(ctx.device(), &fci, nullptr, &fence));
+  fence_ = UniqueFence(ctx.device(), fence);
+}
+
+VkCommandBuffer CommandRunner::begin() {
+  if (recording_) throw Error("CommandRunner::begin called twice");
+  VK_CHECK(vkResetCommandBuffer(cmd_, 0));
+  VkCommandBufferBeginInfo bi{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
+  bi.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
+  VK_CHECK(vkBeginCommandBuffer(cmd_, &bi));
+  recording_ = true;
+  return cmd_;
+}
+
+void CommandRunner::submitAndWait() {
+  if (!recording_) throw Error("CommandRunner::submitAndWait without begin");
+  recording_ = false;
+  VK_CHECK(vkEndCommandBuffer(cmd_));
+  VkCommandBufferSubmitInfo cbsi{VK_STRUCTURE_TYPE_COMMAND_BUFFER_SUBMIT_INFO};
+  cbsi.commandBuffer = cmd_;
+  VkSubmitInfo2 si{VK_STRUCTURE_TYPE_SUBMIT_INFO_2};
+  si.commandBufferInfoCount = 1;
+  si.pCommandBufferInfos = &cbsi;
+  VkFence fence = fence_;
+  VK_CHECK(vkResetFences(ctx_.device(), 1, &fence));
+  VK_CHECK(vkQueueSubmit2(ctx_.queue(), 1, &si, fence));
+  VK_CHECK(vkWaitForFences(ctx_.device(), 1, &fence, VK_TRUE, UINT64_MAX));
+}
+
+TimestampQueries::TimestampQueries(const Context& ctx, uint32_t count)
+    : ctx_(ctx), count_(count), periodNs_(ctx.limits().timestampPeriod) {
+  uint32_t bits = 64;
+  uint32_t n = 0;
+  vkGetPhysicalDeviceQueueFamilyProperties(ctx.physicalDevice(), &n, nullptr);
+  std::vector<VkQueueFamilyProperties> families(n);
+  vkGetPhysicalDeviceQueueFamilyProperties(ctx.physicalDevice(), &n, families.data());
+  bits = families.at(ctx.queueFamily()).timestampValidBits;
+  mask_ = bits >= 64 ? ~0ull : ((1ull << bits) - 1);
+  VkQueryPoolCreateInfo qpci{VK_STRUCTURE_TYPE_QUERY_POOL_CREATE_INFO};
+  qpci.queryType = VK_QUERY_TYPE_TIMESTAMP;
+  qpci.queryCount = count;
+  VkQueryPool pool;
+  VK_CHECK(vkCreateQueryPool(ctx.device(), &qpci, nullptr, &pool));
+  pool_ = UniqueQueryPool(ctx.device(), pool);
+  reset();
+}
+
+void TimestampQueries::reset() { vkResetQueryPool(ctx_.device(), pool_, 0, count_); }
+
+void TimestampQueries::write(VkCommandBuffer cmd, VkPipelineStageFlags2 stage, uint32_t index) {
+  if (index >= count_) throw Error("timestamp query index out of range");
+  vkCmdWriteTimestamp2(cmd, stage, pool_, index);
+}
+
+std::vector<uint64_t> TimestampQueries::read(uint32_t count) {
+  std::vector<uint64_t> values(count);
+  if (count == 0) return values;
+  VK_CHECK(vkGetQueryPoolResults(ctx_.device(), pool_, 0, count, count * sizeof(uint64_t), values.data(),
+                                 sizeof(uint64_t), VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT));
+  for (auto& v : values) v &= mask_;
+  return values;
+}
+
+}  // namespace prism

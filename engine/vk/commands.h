@@ -1,0 +1,45 @@
+// Command recording and submission, and GPU timestamp queries.
+#pragma once
+#include <vector>
+
+#include "vk/context.h"
+#include "vk/handle.h"
+
+namespace prism {
+
+// A command pool with one reusable primary command buffer and a fence: begin(), record,
+// submitAndWait(). Used for uploads, read-backs and (in fenced timing) for one pass at a time.
+class CommandRunner {
+ public:
+  explicit CommandRunner(const Context& ctx);
+  VkCommandBuffer begin();
+  void submitAndWait();
+
+ private:
+  const Context& ctx_;
+  UniqueCommandPool pool_;
+  VkCommandBuffer cmd_ = VK_NULL_HANDLE;
+  UniqueFence fence_;
+  bool recording_ = false;
+};
+
+// A pool of timestamp queries, reset from the host before each use.
+class TimestampQueries {
+ public:
+  TimestampQueries(const Context& ctx, uint32_t count);
+  void reset();  // host reset of all queries (call when the GPU no longer uses them)
+  void write(VkCommandBuffer cmd, VkPipelineStageFlags2 stage, uint32_t index);
+  // Milliseconds between two written queries; waits for availability.
+  std::vector<uint64_t> read(uint32_t count);
+  double ticksToMs(uint64_t ticks) const { return double(ticks) * periodNs_ * 1e-6; }
+  uint32_t capacity() const { return count_; }
+
+ private:
+  const Context& ctx_;
+  UniqueQueryPool pool_;
+  uint32_t count_;
+  double periodNs_;
+  uint64_t mask_;
+};
+
+}  // namespace prism

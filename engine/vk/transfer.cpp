@@ -1,0 +1,75 @@
+#include "vk/transfer.h"
+
+#include <cstring>
+
+#include <glm/gtc/packing.hpp>
+
+#include "vk/check.h"
+
+namespace prism {
+
+uint32_t bytesPerTexel(VkFormat format) {
+  switch (format) {
+    case VK_FORMAT_R8G8B8A8_UNORM: return 4;
+    case VK_FORMAT_R16G16B16A16_SFLOAT: return 8;
+    case VK_FORMAT_R32G32B32A32_SFLOAT: return 16;
+    case VK_FORMAT_R32_UINT: return 4;
+    default: throw Error("bytesPerTexel: unsupported format " + std::to_string(int(format)));
+  }
+}
+
+void uploadImage(const Context& ctx, CommandRunner& runner, const Image& image, std::span<const std::byte> texels,
+                 ImageState after) {
+  const ImageDesc& d = image.desc;
+  VkDeviceSize size = VkDeviceSize(d.width) * d.height * image.layers() * bytesPerTexel(d.format);
+  if (texels.size() != size) throw Error("uploadImage: texel data size does not match the image");
+  Buffer staging = createBuffer(ctx, size, VK_BUFFER_USAGE_TRANSFER_SRC_BIT, MemoryUse::Upload);
+  std::memcpy(staging.mapped, texels.data(), size);
+  VkCommandBuffer cmd = runner.begin();
+  pipelineBarrier(cmd, {}, {imageBarrier(image.image, state::undefined, state::transferDst)});
+  VkBufferImageCopy region{};
+  region.imageSubresource = {d.aspect, 0, 0, image.layers()};
+  region.imageExtent = {d.width, d.height, 1};
+  vkCmdCopyBufferToImage(cmd, staging.buffer, image.image, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &region);
+  pipelineBarrier(cmd, {}, {imageBarrier(image.image, state::transferDst, after)});
+  runner.submitAndWait();
+}
+
+ImageData readbackImage(const Context& ctx, CommandRunner& runner, const Image& image, ImageState current,
+                        uint32_t mip, uint32_t layer) {
+  const ImageDesc& d = image.desc;
+  uint32_t w = std::max(1u, d.width >> mip), h = std::max(1u, d.height >> mip);
+  uint32_t bpt = bytesPerTexel(d.format);
+  Buffer staging = createBuffer(ctx, VkDeviceSize(w) * h * bpt, VK_BUFFER_USAGE_TRANSFER_DST_BIT, MemoryUse::Readback);
+  MipRange range{mip, 1, layer, 1};
+  VkCommandBuffer cmd = runner.begin();
+  pipelineBarrier(cmd, {}, {imageBarrier(image.image, current, state::transferSrc, range)});
+  VkBufferImageCopy region{};
+  region.imageSubresource = {d.aspect, mip, layer, 1};
+  region.imageExtent = {w, h, 1};
+  vkCmdCopyImageToBuffer(cmd, image.image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, staging.buffer, 1, &region);
+  pipelineBarrier(cmd,
+                  {bufferBarrier(staging.buffer, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                                 VK_PIPELINE_STAGE_2_HOST_BIT, VK_ACCESS_2_HOST_READ_BIT)},
+                  {imageBarrier(image.image, state::transferSrc, current, range)});
+  runner.submitAndWait();
+
+  ImageData out;
+  out.width = w;
+  out.height = h;
+  out.channels = 4;
+  out.pixels.resize(size_t(w) * h * 4);
+  const auto* bytes = static_cast<const unsigned char*>(staging.mapped);
+  for (size_t i = 0; i < out.pixels.size(); ++i) {
+    if (d.format == VK_FORMAT_R8G8B8A8_UNORM) out.pixels[i] = bytes[i] / 255.0f;
+    else if (d.format == VK_FORMAT_R16G16B16A16_SFLOAT) {
+      uint16_t hv;
+      std::memcpy(&hv, bytes + i * 2, 2);
+      out.pixels[i] = glm::unpackHalf1x16(hv);
+    } else if (d.format == VK_FORMAT_R32G32B32A32_SFLOAT) std::memcpy(&out.pixels[i], bytes + i * 4, 4);
+    else throw Error("readbackImage: unsupported format");
+  }
+  return out;
+}
+
+}  // namespace prism

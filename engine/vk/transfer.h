@@ -1,0 +1,24 @@
+// Uploads to and read-backs from device images through staging buffers.
+#pragma once
+#include <span>
+
+#include "io/image_io.h"
+#include "vk/barriers.h"
+#include "vk/commands.h"
+#include "vk/resources.h"
+
+namespace prism {
+
+// Copies tightly packed texels of mip 0 (all layers, layer-major) into `image`, then leaves it
+// in `after` (usually a shader-read state).
+void uploadImage(const Context& ctx, CommandRunner& runner, const Image& image, std::span<const std::byte> texels,
+                 ImageState after);
+
+// Reads mip `mip`, layer `layer` of an RGBA8_UNORM, RGBA16_SFLOAT or RGBA32_SFLOAT image as float
+// RGBA. `current` is the image's state; the image is returned to it afterwards.
+ImageData readbackImage(const Context& ctx, CommandRunner& runner, const Image& image, ImageState current,
+                        uint32_t mip = 0, uint32_t layer = 0);
+
+uint32_t bytesPerTexel(VkFormat format);
+
+}  // namespace prism

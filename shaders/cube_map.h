@@ -1,0 +1,74 @@
+// Direction <-> cube face/texel and direction <-> lat-long, shared by C++ (glm) and GLSL so the CPU
+// reference, the tests and the shaders use the same code. Conventions: docs/CONVENTIONS.md.
+// Faces are numbered as Vulkan cube layers: 0 +X, 1 -X, 2 +Y, 3 -Y, 4 +Z, 5 -Z.
+#ifndef PRISM_CUBE_MAP_H
+#define PRISM_CUBE_MAP_H
+
+#ifdef __cplusplus
+#include <glm/glm.hpp>
+#include <cstdint>
+namespace prism::gpu {
+using namespace glm;
+using uint = std::uint32_t;
+#define PRISM_FN inline
+#else
+#define PRISM_FN
+#endif
+
+#define PRISM_PI 3.14159265358979323846
+
+// The face the Vulkan sampler picks for direction d (spec table "Cube map face selection"): the
+// major axis, ties broken z > y > x (what lavapipe does). The zero vector gives +Z. A NaN component
+// makes every comparison false; such a d gives face 1 (-X) here, callers sanitize first.
+PRISM_FN uint cubeFace(vec3 d) {
+  vec3 a = abs(d);
+  if (a.z >= a.y && a.z >= a.x) return d.z >= 0.0 ? 4u : 5u;
+  if (a.y >= a.x) return d.y >= 0.0 ? 2u : 3u;
+  return d.x >= 0.0 ? 0u : 1u;
+}
+
+// (s, t) in [0, 1] on face `face` for direction d, as the spec: s = (sc / |ma| + 1) / 2, t likewise;
+// t grows downwards on the face image (row 0 is the top row of the layer).
+PRISM_FN vec2 cubeFaceST(vec3 d, uint face) {
+  float sc, tc, ma;
+  if (face == 0u)      { sc = -d.z; tc = -d.y; ma = d.x; }
+  else if (face == 1u) { sc = d.z;  tc = -d.y; ma = -d.x; }
+  else if (face == 2u) { sc = d.x;  tc = d.z;  ma = d.y; }
+  else if (face == 3u) { sc = d.x;  tc = -d.z; ma = -d.y; }
+  else if (face == 4u) { sc = d.x;  tc = -d.y; ma = d.z; }
+  else                 { sc = -d.x; tc = -d.y; ma = -d.z; }
+  return vec2(0.5 * (sc / ma + 1.0), 0.5 * (tc / ma + 1.0));
+}
+
+// The (unnormalized) direction through point (s, t) in [0, 1] of face `face`: the inverse of
+// cubeFaceST. For texel (i, j) of an N x N face use st = (vec2(i, j) + 0.5) / N.
+PRISM_FN vec3 cubeDirection(uint face, vec2 st) {
+  float sc = 2.0 * st.x - 1.0;
+  float tc = 2.0 * st.y - 1.0;
+  if (face == 0u) return vec3(1.0, -tc, -sc);
+  if (face == 1u) return vec3(-1.0, -tc, sc);
+  if (face == 2u) return vec3(sc, 1.0, tc);
+  if (face == 3u) return vec3(sc, -1.0, -tc);
+  if (face == 4u) return vec3(sc, -tc, 1.0);
+  return vec3(-sc, -tc, -1.0);
+}
+
+// Lat-long (equirectangular) as OpenEXR's ImfEnvmap.h: u = 0 is longitude +pi, u = 1 is -pi,
+// longitude 0 is +Z and +pi/2 is +X; v = 0 (top row) is +Y. d need not be normalized.
+PRISM_FN vec2 latLongUV(vec3 d) {
+  float r = length(d);
+  float lon = atan(d.x, d.z);
+  float lat = asin(clamp(d.y / r, -1.0f, 1.0f));
+  return vec2(0.5 - lon / float(2.0 * PRISM_PI), 0.5 - lat / float(PRISM_PI));
+}
+
+PRISM_FN vec3 latLongDirection(vec2 uv) {
+  float lon = float(PRISM_PI) * (1.0 - 2.0 * uv.x);
+  float lat = float(PRISM_PI) * (0.5 - uv.y);
+  return vec3(sin(lon) * cos(lat), sin(lat), cos(lon) * cos(lat));
+}
+
+#ifdef __cplusplus
+}  // namespace prism::gpu
+#endif
+#endif

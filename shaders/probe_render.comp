@@ -1,0 +1,34 @@
+#version 460
+#extension GL_GOOGLE_include_directive : require
+// Renders the probe: one invocation per texel of the cube's level 0, all six faces in one
+// dispatch (z = face). Rays start at the probe position; the hero is left out of its own probe.
+#include "scene.glsl"
+
+layout(local_size_x = PRISM_PROBE_GROUP, local_size_y = PRISM_PROBE_GROUP, local_size_z = 1) in;
+layout(binding = PRISM_BIND_TARGET, rgba16f) uniform writeonly image2DArray probeOut;
+layout(push_constant) uniform PushBlock { ProbePush pc; };
+
+void main() {
+  uint n = pc.face.x;
+  uvec2 texel = gl_GlobalInvocationID.xy;
+  uint face = pc.face.y + gl_GlobalInvocationID.z;
+  if (texel.x >= n || texel.y >= n || gl_GlobalInvocationID.z >= pc.face.z) return;
+
+  vec3 dir = normalize(cubeDirection(face, (vec2(texel) + 0.5) / float(n)));
+  vec3 origin = frame.probe.xyz;
+  uint index;
+  float t = traceSpheres(origin, dir, true, index);
+  vec3 radiance;
+  float distance;
+  if (t < kNoHit) {
+    vec3 p = origin + t * dir;
+    vec3 N = normalize(p - spheres[index].centerRadius.xyz);
+    radiance = shadeProbeHit(materials[spheres[index].info.x], p, N, -dir);
+    distance = t;
+  } else {
+    radiance = environment(dir);
+    distance = PRISM_HALF_MAX;
+  }
+  // alpha carries the hit distance (for local correction); misses store the largest half.
+  imageStore(probeOut, ivec3(texel, face), vec4(toHalfRange(radiance), min(distance, PRISM_HALF_MAX)));
+}

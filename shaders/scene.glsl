@@ -1,0 +1,126 @@
+// The scene as shaders see it: frame uniforms, analytic objects, materials, lights, the distant
+// environment; ray intersection and surface shading shared by the probe render (compute) and the
+// shading pass (fragment), so both light a surface the same way.
+#ifndef PRISM_SCENE_GLSL
+#define PRISM_SCENE_GLSL
+
+#include "shared.h"
+#include "cube_map.h"
+
+layout(std140, binding = PRISM_BIND_FRAME) uniform FrameBlock { FrameUniforms frame; };
+layout(std430, binding = PRISM_BIND_SPHERES) readonly buffer SphereBlock { GpuSphere spheres[]; };
+layout(std430, binding = PRISM_BIND_MATERIALS) readonly buffer MaterialBlock { GpuMaterial materials[]; };
+layout(std430, binding = PRISM_BIND_LIGHTS) readonly buffer LightBlock { GpuLight lights[]; };
+layout(binding = PRISM_BIND_ENV) uniform sampler2D envMap;
+
+const float kNoHit = 3.0e38;
+
+// Radiance of the distant environment seen along d (world space).
+vec3 environment(vec3 d) {
+  return frame.env.x * textureLod(envMap, latLongUV(d), 0.0).rgb;
+}
+
+// Nearest sphere hit along origin + t * dir (dir normalized), t > tMin; skipHero leaves out the
+// probe's owner. Returns t (kNoHit when nothing is hit) and the sphere index.
+float traceSpheres(vec3 origin, vec3 dir, bool skipHero, out uint hitIndex) {
+  float best = kNoHit;
+  hitIndex = 0u;
+  for (uint i = 0u; i < frame.counts.x; ++i) {
+    if (skipHero && spheres[i].info.y != 0u) continue;
+    vec3 c = spheres[i].centerRadius.xyz;
+    float r = spheres[i].centerRadius.w;
+    vec3 oc = origin - c;
+    float b = dot(oc, dir);
+    float q = dot(oc, oc) - r * r;
+    float disc = b * b - q;
+    if (disc < 0.0) continue;
+    float s = sqrt(disc);
+    // Numerically stable near root: avoid cancellation when b and s are close.
+    float t0 = -b - s;
+    float t1 = -b + s;
+    float t = t0 > 1e-4 ? t0 : t1;
+    if (t > 1e-4 && t < best) {
+      best = t;
+      hitIndex = i;
+    }
+  }
+  return best;
+}
+
+float saturate(float x) { return clamp(x, 0.0, 1.0); }
+
+// GGX normal distribution and Smith height-correlated visibility (Karis 2013 notation).
+float ggxD(float NdotH, float a) {
+  float a2 = a * a;
+  float d = NdotH * NdotH * (a2 - 1.0) + 1.0;
+  return a2 / (float(PRISM_PI) * d * d);
+}
+float smithVisibility(float NdotV, float NdotL, float a) {
+  float a2 = a * a;
+  float gv = NdotL * sqrt(NdotV * NdotV * (1.0 - a2) + a2);
+  float gl = NdotV * sqrt(NdotL * NdotL * (1.0 - a2) + a2);
+  return 0.5 / max(gv + gl, 1e-7);
+}
+vec3 fresnelSchlick(vec3 f0, float cosTheta) {
+  float m = 1.0 - saturate(cosTheta);
+  float m2 = m * m;
+  return f0 + (1.0 - f0) * (m2 * m2 * m);
+}
+vec3 specularF0(GpuMaterial m) {
+  float ior = m.params.z;
+  float f = (ior - 1.0) / (ior + 1.0);
+  return mix(vec3(f * f), m.baseColor.rgb, m.params.x);
+}
+
+// Direct lighting from the scene's lights at point p with normal N seen from V (all world space).
+vec3 directLighting(GpuMaterial m, vec3 p, vec3 N, vec3 V) {
+  vec3 sum = vec3(0.0);
+  float a = max(m.params.y * m.params.y, 1e-3);
+  vec3 f0 = specularF0(m);
+  vec3 diffuseColor = m.baseColor.rgb * (1.0 - m.params.x) * (1.0 - m.params.w);
+  float NdotV = max(dot(N, V), 1e-4);
+  for (uint i = 0u; i < frame.counts.y; ++i) {
+    GpuLight light = lights[i];
+    vec3 L;
+    vec3 radiance = light.color.rgb;
+    if (uint(light.position.w) == PRISM_LIGHT_DIRECTIONAL) {
+      L = -normalize(light.position.xyz);
+    } else {
+      vec3 d = light.position.xyz - p;
+      float d2 = max(dot(d, d), 1e-8);
+      L = d * inversesqrt(d2);
+      radiance /= d2;
+    }
+    float NdotL = dot(N, L);
+    if (NdotL <= 0.0) continue;
+    vec3 H = normalize(L + V);
+    float NdotH = saturate(dot(N, H));
+    vec3 F = fresnelSchlick(f0, dot(V, H));
+    vec3 spec = F * ggxD(NdotH, a) * smithVisibility(NdotV, NdotL, a);
+    vec3 diff = (1.0 - F) * diffuseColor / float(PRISM_PI);
+    sum += (diff + spec) * radiance * NdotL;
+  }
+  return sum;
+}
+
+// Radiance leaving a surface hit by a probe ray: direct light, diffuse ambient from the
+// environment's mean, a one-bounce environment reflection for the specular part, and emission.
+vec3 shadeProbeHit(GpuMaterial m, vec3 p, vec3 N, vec3 V) {
+  vec3 f0 = specularF0(m);
+  float NdotV = max(dot(N, V), 1e-4);
+  vec3 F = fresnelSchlick(f0, NdotV);
+  vec3 diffuseColor = m.baseColor.rgb * (1.0 - m.params.x) * (1.0 - m.params.w);
+  vec3 reflected = environment(reflect(-V, N));
+  vec3 ambient = frame.ambient.rgb;
+  // Rough surfaces see the mean rather than the mirror direction.
+  vec3 spec = mix(reflected, ambient, saturate(m.params.y));
+  return directLighting(m, p, N, V) + (1.0 - F) * diffuseColor * ambient + F * spec + m.emissive.rgb;
+}
+
+// fp16 storage: no NaN, no Inf, nothing above the largest half.
+vec3 toHalfRange(vec3 c) {
+  c = mix(c, vec3(0.0), isnan(c));
+  return clamp(c, vec3(0.0), vec3(PRISM_HALF_MAX));
+}
+
+#endif

@@ -1,0 +1,107 @@
+// Structs and constants shared by C++ and GLSL. Every struct is made of 16-byte members
+// (vec4 / uvec4 / mat4) so std140, std430 and C++ agree; the C++ half checks sizes and offsets.
+#ifndef PRISM_SHARED_H
+#define PRISM_SHARED_H
+
+#ifdef __cplusplus
+#include <cstddef>
+#include <cstdint>
+#include <glm/glm.hpp>
+namespace prism::gpu {
+using vec4 = glm::vec4;
+using uvec4 = glm::uvec4;
+using mat4 = glm::mat4;
+using uint = std::uint32_t;
+#endif
+
+// Workgroup sizes (compute shaders use them in layout(local_size_x = ...); the C++ side checks them
+// against the SPIR-V it loads and divides dispatches by them).
+#define PRISM_PROBE_GROUP 8
+#define PRISM_MIP_GROUP 8
+#define PRISM_TONEMAP_GROUP 8
+#define PRISM_TEST_GROUP 64
+
+// Descriptor bindings (set 0, push descriptors).
+#define PRISM_BIND_FRAME 0       // FrameUniforms (uniform buffer)
+#define PRISM_BIND_SPHERES 1     // GpuSphere[] (storage buffer)
+#define PRISM_BIND_MATERIALS 2   // GpuMaterial[] (storage buffer)
+#define PRISM_BIND_LIGHTS 3      // GpuLight[] (storage buffer)
+#define PRISM_BIND_ENV 4         // distant environment, lat-long (combined image sampler)
+#define PRISM_BIND_PROBE 5       // the probe cube (combined image sampler)
+#define PRISM_BIND_TARGET 6      // a storage image written by a compute pass
+#define PRISM_BIND_SOURCE 7      // an image read by a compute pass
+#define PRISM_BIND_VERTICES 8    // GpuVertex[] pulled by vertex shaders (storage buffer)
+
+#define PRISM_LIGHT_DIRECTIONAL 0u
+#define PRISM_LIGHT_POINT 1u
+
+// Largest finite fp16 value: radiance is clamped to it before an RGBA16F store.
+#define PRISM_HALF_MAX 65504.0
+
+struct GpuMaterial {
+  vec4 baseColor;  // rgb linear, a unused
+  vec4 params;     // x metallic, y roughness, z ior, w transmission
+  vec4 emissive;   // rgb linear radiance, a unused
+};
+
+struct GpuSphere {
+  vec4 centerRadius;  // xyz world center, w radius
+  uvec4 info;         // x material index, y 1 if excluded from the probe (the hero), zw unused
+};
+
+struct GpuLight {
+  vec4 position;  // xyz direction the light travels (directional) or position (point); w type
+  vec4 color;     // rgb linear radiance (directional: irradiance at normal incidence), a unused
+};
+
+struct FrameUniforms {
+  mat4 viewProj;
+  mat4 invViewProj;
+  vec4 eye;        // xyz world camera position
+  vec4 probe;      // xyz world probe position, w probe face size
+  uvec4 counts;    // x spheres, y lights, z probe mip levels, w unused
+  vec4 env;        // x environment intensity, y time (s), zw unused
+  vec4 ambient;    // rgb mean radiance of the distant environment (intensity applied), a unused
+};
+
+struct GpuVertex {
+  vec4 position;  // xyz object space, w 1
+  vec4 normal;    // xyz object space, w 0
+};
+
+// Push constants.
+struct ProbePush {
+  uvec4 face;  // x face size in texels, y first face, z face count, w unused
+};
+
+struct MipPush {
+  uvec4 size;  // x destination face size, y destination mip, zw unused
+};
+
+struct DrawPush {
+  mat4 model;   // object to world
+  uvec4 info;   // x material index, y 1 = sample the probe (hero), zw unused
+};
+
+struct TonemapPush {
+  uvec4 size;  // xy image size, zw unused
+  vec4 exposure;  // x exposure multiplier, yzw unused
+};
+
+#ifdef __cplusplus
+static_assert(sizeof(GpuMaterial) == 48 && offsetof(GpuMaterial, params) == 16 &&
+              offsetof(GpuMaterial, emissive) == 32);
+static_assert(sizeof(GpuSphere) == 32 && offsetof(GpuSphere, info) == 16);
+static_assert(sizeof(GpuLight) == 32 && offsetof(GpuLight, color) == 16);
+static_assert(sizeof(GpuVertex) == 32 && offsetof(GpuVertex, normal) == 16);
+static_assert(sizeof(FrameUniforms) == 208 && offsetof(FrameUniforms, ambient) == 192 && offsetof(FrameUniforms, invViewProj) == 64 &&
+              offsetof(FrameUniforms, eye) == 128 && offsetof(FrameUniforms, probe) == 144 &&
+              offsetof(FrameUniforms, counts) == 160 && offsetof(FrameUniforms, env) == 176);
+static_assert(sizeof(ProbePush) == 16);
+static_assert(sizeof(MipPush) == 16);
+static_assert(sizeof(DrawPush) == 80 && offsetof(DrawPush, info) == 64);
+static_assert(sizeof(TonemapPush) == 32 && offsetof(TonemapPush, exposure) == 16);
+}  // namespace prism::gpu
+#endif
+
+#endif

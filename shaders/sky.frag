@@ -1,0 +1,14 @@
+#version 460
+#extension GL_GOOGLE_include_directive : require
+// The distant environment behind everything, looked up along the world-space view ray.
+#include "scene.glsl"
+
+layout(location = 0) in vec2 ndc;
+layout(location = 0) out vec4 color;
+
+void main() {
+  vec4 far = frame.invViewProj * vec4(ndc, 0.0, 1.0);   // reversed-Z: depth 0 is the far plane
+  vec4 near = frame.invViewProj * vec4(ndc, 1.0, 1.0);
+  vec3 dir = normalize(far.xyz / far.w - near.xyz / near.w);
+  color = vec4(toHalfRange(environment(dir)), 1.0);
+}
