@@ -1,1 +1,26 @@
+include(GoogleTest)
 
+# CPU unit tests: no Vulkan device needed.
+add_executable(prism_unit_tests
+  unit/test_cube_map.cpp unit/test_scene.cpp unit/test_image_io.cpp unit/test_spirv_reflect.cpp unit/test_mesh.cpp)
+target_link_libraries(prism_unit_tests PRIVATE prism::engine GTest::gtest_main)
+target_compile_definitions(prism_unit_tests PRIVATE PRISM_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+                                                    PRISM_SHADER_DIR="${PRISM_SHADER_DIR}")
+add_dependencies(prism_unit_tests prism_shaders)
+gtest_discover_tests(prism_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+
+# Tests on the Vulkan device (lavapipe), with validation and synchronization validation.
+add_executable(prism_gpu_tests
+  gpu/gpu_test.cpp gpu/test_context.cpp gpu/test_compute.cpp gpu/test_graphics.cpp gpu/test_cube_sampling.cpp)
+target_link_libraries(prism_gpu_tests PRIVATE prism::engine GTest::gtest)
+target_include_directories(prism_gpu_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(prism_gpu_tests PRIVATE PRISM_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+gtest_discover_tests(prism_gpu_tests PROPERTIES LABELS gpu DISCOVERY_TIMEOUT 60)
+
+# The CLI end to end, as a user runs it.
+set(PRISM_CLI_TEST ${CMAKE_CURRENT_SOURCE_DIR}/cli/run_cli_test.sh)
+foreach(case capture_png capture_exr capture_deterministic bad_scene missing_scene bad_extension no_partial_output help)
+  add_test(NAME cli.${case} COMMAND bash ${PRISM_CLI_TEST} ${case} $<TARGET_FILE:prism> ${CMAKE_CURRENT_BINARY_DIR}/cli_out
+                                         ${CMAKE_CURRENT_SOURCE_DIR}/data)
+  set_tests_properties(cli.${case} PROPERTIES LABELS "gpu;cli")
+endforeach()

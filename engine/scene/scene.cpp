@@ -138,10 +138,15 @@ Scene parseScene(std::string_view text, const std::string& name, const std::file
   try {
     j = json::parse(text.begin(), text.end());
   } catch (const json::parse_error& e) {
-    // nlohmann's message already says "at line L, column C".
+    size_t line = 1, column = 1;
+    for (size_t i = 0; i + 1 < e.byte && i < text.size(); ++i) {
+      if (text[i] == '\n') ++line, column = 1;
+      else ++column;
+    }
     std::string what = e.what();
     auto pos = what.find("syntax error");
-    throw Error(name + ": invalid JSON: " + (pos == std::string::npos ? what : what.substr(pos)));
+    throw Error(name + ": invalid JSON at line " + std::to_string(line) + ", column " + std::to_string(column) + ": " +
+                (pos == std::string::npos ? what : what.substr(pos)));
   }
   Scene s;
   Reader root(j, "", name);

@@ -1,0 +1,73 @@
+#!/usr/bin/env bash
+# End-to-end tests of the prism CLI, as a user runs it.
+# usage: run_cli_test.sh CASE PRISM_BINARY WORK_DIR DATA_DIR
+set -euo pipefail
+case_name=$1 prism=$2 work=$3/$1 data=$4
+rm -rf "$work" && mkdir -p "$work"
+small=(--width 160 --height 90)
+fail() { echo "FAIL: $*" >&2; exit 1; }
+expect_error() {  # expect_error "message fragment" args...
+  local fragment=$1; shift
+  set +e; "$prism" "$@" >"$work/stdout" 2>"$work/stderr"; local rc=$?; set -e
+  [ $rc -ne 0 ] || fail "expected a non-zero exit for: $*"
+  [ $rc -lt 128 ] || fail "crashed (exit $rc) for: $*"
+  grep -qF -- "$fragment" "$work/stderr" || { cat "$work/stderr" >&2; fail "stderr lacks '$fragment'"; }
+  [ "$(grep -c . "$work/stderr")" -le 2 ] || { cat "$work/stderr" >&2; fail "more than one clear message"; }
+}
+
+case $case_name in
+  capture_png)
+    "$prism" capture --validate --frames 3 "${small[@]}" --out "$work/frame.png" | tee "$work/log"
+    oiiotool --info "$work/frame.png" | grep -q '160 x   90, 3 channel\|160 x   90, 4 channel' || fail "not a 160x90 PNG"
+    grep -q 'probe render' "$work/log" && grep -q 'shade' "$work/log" && grep -q 'cpu frame' "$work/log" || fail "no timings printed"
+    ;;
+  capture_exr)
+    "$prism" capture --validate --frames 2 "${small[@]}" --out "$work/frame.exr" >/dev/null
+    oiiotool --info -v "$work/frame.exr" | grep -q 'half' || fail "EXR is not half float"
+    # HDR: the sun-lit scene has radiance above 1 somewhere
+    max=$(oiiotool "$work/frame.exr" --printstats | awk '/Max:/ {print $2; exit}')
+    awk -v m="$max" 'BEGIN { exit !(m > 1.0) }' || fail "EXR max $max is not HDR"
+    ;;
+  capture_deterministic)
+    "$prism" capture --frames 4 "${small[@]}" --out "$work/a.png" >/dev/null
+    "$prism" capture --frames 4 "${small[@]}" --out "$work/b.png" >/dev/null
+    idiff -fail 0 -failpercent 0 "$work/a.png" "$work/b.png" >/dev/null || fail "two identical runs differ"
+    "$prism" capture --frames 60 "${small[@]}" --out "$work/c.png" >/dev/null
+    if idiff "$work/a.png" "$work/c.png" >/dev/null; then fail "frame 60 equals frame 4: nothing animated"; fi
+    ;;
+  bad_scene)
+    printf '{"environment": {"color": [0,0,0]}, "materials": {"m": {"roughness": 2}}}' >"$work/bad.json"
+    expect_error "materials.m.roughness" capture --scene "$work/bad.json" --out "$work/x.png"
+    printf '{"environment": {"color": [0,0,0]}, "probe": {"size": 100000}}' >"$work/big.json"
+    expect_error "probe.size" capture --scene "$work/big.json" --out "$work/x.png"
+    printf '{"environment": {"color": [0,0,0]}, "probe": {"size": 40000}}' >"$work/device.json"
+    expect_error "maxImageDimensionCube" capture --scene "$work/device.json" --out "$work/x.png"
+    [ ! -e "$work/x.png" ] || fail "an output was written for a bad scene"
+    ;;
+  missing_scene)
+    expect_error "no_such_scene.json" capture --scene "$work/no_such_scene.json" --out "$work/x.png"
+    printf '{"environment": {"file": "gone.hdr"}}' >"$work/s.json"
+    expect_error "gone.hdr" capture --scene "$work/s.json" --out "$work/x.png"
+    printf 'not an image' >"$work/corrupt.hdr"
+    printf '{"environment": {"file": "corrupt.hdr"}}' >"$work/c.json"
+    expect_error "corrupt.hdr" capture --scene "$work/c.json" --out "$work/x.png"
+    [ ! -e "$work/x.png" ] || fail "an output was written"
+    ;;
+  bad_extension)
+    expect_error "unsupported output format" capture "${small[@]}" --out "$work/frame.bmpx"
+    expect_error "does not exist" capture "${small[@]}" --out "$work/no/dir/frame.png"
+    ;;
+  no_partial_output)
+    mkdir "$work/frame.png"  # the target is a directory: the write must fail cleanly
+    expect_error "cannot write image" capture "${small[@]}" --out "$work/frame.png"
+    [ "$(ls -A "$work" | grep -v -e '^frame.png$' -e '^stdout$' -e '^stderr$' | wc -l)" -eq 0 ] || fail "temporary file left: $(ls -A "$work")"
+    ;;
+  help)
+    "$prism" --help | grep -q capture || fail "--help does not list capture"
+    "$prism" capture --help | grep -q -- '--frames' || fail "capture --help lacks --frames"
+    set +e; "$prism" >/dev/null 2>&1; rc=$?; set -e
+    [ $rc -ne 0 ] || fail "no subcommand should be an error"
+    ;;
+  *) fail "unknown case $case_name" ;;
+esac
+echo "PASS: $case_name"

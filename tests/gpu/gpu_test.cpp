@@ -1,0 +1,30 @@
+#include "gpu/gpu_test.h"
+
+namespace prism::test {
+
+void GpuTest::SetUp() {
+  ContextOptions options;
+  options.validation = true;
+  options.syncValidation = true;
+  ctx = std::make_unique<Context>(options);
+  runner = std::make_unique<CommandRunner>(*ctx);
+}
+
+void GpuTest::TearDown() {
+  if (!ctx) return;
+  runner.reset();
+  vkDeviceWaitIdle(ctx->device());
+  EXPECT_EQ(ctx->validationErrors(), 0u) << "validation errors:\n"
+                                         << [&] {
+                                              std::string all;
+                                              for (const auto& m : ctx->validationMessages()) all += m + "\n";
+                                              return all;
+                                            }();
+}
+
+}  // namespace prism::test
+
+int main(int argc, char** argv) {
+  ::testing::InitGoogleTest(&argc, argv);
+  return RUN_ALL_TESTS();
+}

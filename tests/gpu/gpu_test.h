@@ -1,0 +1,22 @@
+// Shared fixture for tests on the Vulkan device: one context per test with validation and
+// synchronization validation on; any validation error fails the test that caused it.
+#pragma once
+#include <gtest/gtest.h>
+
+#include <memory>
+
+#include "vk/commands.h"
+#include "vk/context.h"
+
+namespace prism::test {
+
+class GpuTest : public ::testing::Test {
+ protected:
+  void SetUp() override;
+  void TearDown() override;
+
+  std::unique_ptr<Context> ctx;
+  std::unique_ptr<CommandRunner> runner;
+};
+
+}  // namespace prism::test

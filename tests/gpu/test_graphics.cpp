@@ -1,0 +1,113 @@
+// The frame on lavapipe with analytic expectations: a graphics pass rendered offscreen and read
+// back, the probe rendered in compute, and its mip chain.
+#include <cmath>
+
+#include "frame/renderer.h"
+#include "vk/transfer.h"
+#include "gpu/gpu_test.h"
+#include "scene/scene.h"
+
+using prism::test::GpuTest;
+
+namespace {
+
+const glm::vec3 kSky(0.25f, 0.5f, 1.0f);  // exactly representable in fp16
+
+prism::Scene sceneFrom(const std::string& objects, const std::string& extra = "") {
+  return prism::parseScene(R"({"camera": {"position": [0, 0, 4], "target": [0, 0, 0], "fovY": 40},
+      "environment": {"color": [0.25, 0.5, 1.0]},
+      "materials": {"mirror": {"baseColor": [1, 1, 1], "metallic": 1, "roughness": 0},
+                    "plastic": {"baseColor": [0.5, 0.5, 0.5], "metallic": 0, "roughness": 0.5, "ior": 1.5},
+                    "lamp": {"baseColor": [0, 0, 0], "emissive": [3, 2, 1]}},
+      "objects": [)" + objects + "]" + extra + "}",
+                           "test", ".");
+}
+
+}  // namespace
+
+TEST_F(GpuTest, SkyOnlyFrameIsTheEnvironmentEverywhere) {
+  prism::Scene scene = sceneFrom("");
+  prism::Renderer renderer(*ctx, scene, {64, 36});
+  renderer.renderFrame(0.0, prism::TimingClock::Timestamps);
+  prism::ImageData hdr = renderer.readHdr();
+  ASSERT_EQ(hdr.width, 64u);
+  for (uint32_t y = 0; y < hdr.height; ++y)
+    for (uint32_t x = 0; x < hdr.width; ++x)
+      for (int c = 0; c < 3; ++c) ASSERT_EQ(hdr.at(x, y, c), kSky[c]) << x << "," << y;
+}
+
+TEST_F(GpuTest, MirrorSphereInConstantEnvironmentVanishesIncludingRims) {
+  // A perfect mirror (F = 1 at every angle for f0 = 1) in a constant environment reflects the
+  // constant: the sphere is invisible, grazing rims and silhouettes included (no black rim, no NaN).
+  prism::Scene scene = sceneFrom(R"({"type": "sphere", "radius": 1.2, "material": "mirror", "hero": true})");
+  prism::Renderer renderer(*ctx, scene, {96, 64});
+  renderer.renderFrame(0.0, prism::TimingClock::Fenced);
+  prism::ImageData hdr = renderer.readHdr();
+  for (uint32_t y = 0; y < hdr.height; ++y)
+    for (uint32_t x = 0; x < hdr.width; ++x)
+      for (int c = 0; c < 3; ++c) ASSERT_NEAR(hdr.at(x, y, c), kSky[c], 2e-3f * kSky[c]) << x << "," << y;
+}
+
+TEST_F(GpuTest, DielectricSphereCenterMatchesFresnelAtNormalIncidence) {
+  // At the center pixel N = V: F = f0 = ((1.5-1)/(1.5+1))^2 = 0.04, and the pixel is
+  // sky * (F + (1 - F) * albedo) with no lights.
+  prism::Scene scene = sceneFrom(R"({"type": "sphere", "radius": 1.0, "material": "plastic", "hero": true})");
+  prism::Renderer renderer(*ctx, scene, {65, 65});
+  renderer.renderFrame(0.0, prism::TimingClock::Timestamps);
+  prism::ImageData hdr = renderer.readHdr();
+  const float f0 = 0.04f, expected = f0 + (1.0f - f0) * 0.5f;
+  for (int c = 0; c < 3; ++c) EXPECT_NEAR(hdr.at(32, 32, c), kSky[c] * expected, 5e-3f * kSky[c]) << c;
+}
+
+TEST_F(GpuTest, ProbeOfConstantEnvironmentIsConstantInEveryLevel) {
+  prism::Scene scene = sceneFrom("", R"(, "probe": {"size": 16})");
+  prism::Renderer renderer(*ctx, scene, {16, 16});
+  renderer.renderFrame(0.0, prism::TimingClock::Timestamps);
+  const prism::Image& cube = renderer.probe().cube();
+  ASSERT_EQ(renderer.probe().levels(), 5u);
+  for (uint32_t mip = 0; mip < 5; ++mip)
+    for (uint32_t face = 0; face < 6; ++face) {
+      prism::ImageData img = prism::readbackImage(*ctx, *runner, cube, prism::ProbePass::kReadyState, mip, face);
+      for (uint32_t i = 0; i < img.width * img.height; ++i) {
+        for (int c = 0; c < 3; ++c) ASSERT_EQ(img.pixels[i * 4 + c], kSky[c]) << "mip " << mip << " face " << face;
+        ASSERT_EQ(img.pixels[i * 4 + 3], 65504.0f) << "a miss stores the largest half as distance";
+      }
+    }
+}
+
+TEST_F(GpuTest, ProbeSeesAnObjectOnItsFaceAtItsDistance) {
+  // An emissive sphere on +X seen from the origin lands in the centre of layer 0 (+X), at hit
+  // distance 3 - 0.5; the opposite face sees only the environment.
+  prism::Scene scene = sceneFrom(R"({"type": "sphere", "center": [3, 0, 0], "radius": 0.5, "material": "lamp"})",
+                                 R"(, "probe": {"size": 16, "position": [0, 0, 0]})");
+  prism::Renderer renderer(*ctx, scene, {16, 16});
+  renderer.renderFrame(0.0, prism::TimingClock::Timestamps);
+  const prism::Image& cube = renderer.probe().cube();
+  prism::ImageData px = prism::readbackImage(*ctx, *runner, cube, prism::ProbePass::kReadyState, 0, 0);
+  prism::ImageData nx = prism::readbackImage(*ctx, *runner, cube, prism::ProbePass::kReadyState, 0, 1);
+  // Texel (7,7) looks along (1, 1/16, 1/16)-ish: inside the sphere's disc (half-angle 9.6 deg).
+  // Its radiance is the emission plus the near-normal Fresnel reflection of the sky (F ~ f0 = 0.04
+  // for a black dielectric of ior 1.5; Schlick at the hit's cos ~0.99 adds < 1e-6).
+  const glm::vec3 emission(3, 2, 1);
+  for (int c = 0; c < 3; ++c) EXPECT_NEAR(px.at(7, 7, c), emission[c] + 0.04f * kSky[c], 2e-3f) << c;
+  glm::vec3 d = glm::normalize(glm::vec3(1.0f, -(7.5f / 8.0f - 1.0f), -(7.5f / 8.0f - 1.0f)));
+  // Ray-sphere distance along d for center (3,0,0), r = 0.5.
+  float b = glm::dot(d, glm::vec3(3, 0, 0));
+  float t = b - std::sqrt(b * b - (9.0f - 0.25f));
+  EXPECT_NEAR(px.at(7, 7, 3), t, 2e-3f * t);
+  EXPECT_EQ(px.at(0, 0, 0), kSky[0]);  // the corner of +X misses the small sphere
+  EXPECT_EQ(nx.at(7, 7, 0), kSky[0]);
+}
+
+TEST_F(GpuTest, FramesAreDeterministic) {
+  prism::Scene scene = sceneFrom(R"({"type": "sphere", "radius": 1.0, "material": "plastic", "hero": true},
+      {"type": "sphere", "center": [2, 0, 0], "radius": 0.3, "material": "lamp",
+       "animation": {"orbit": {"period": 3}}})");
+  auto render = [&] {
+    prism::Renderer renderer(*ctx, scene, {48, 32});
+    for (int i = 0; i < 3; ++i) renderer.renderFrame(i / 60.0, prism::TimingClock::Timestamps);
+    return renderer.readDisplay();
+  };
+  prism::ImageData a = render(), b = render();
+  EXPECT_EQ(a.pixels, b.pixels);
+}

@@ -1,0 +1,71 @@
+// Reflection of the compiled shaders: workgroup sizes and push-constant sizes agree with the
+// shared header, and descriptor bindings come out with the right types.
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "shared.h"
+#include "vk/check.h"
+#include "vk/shader.h"
+
+namespace {
+
+prism::ShaderInfo reflectFile(const std::string& name) {
+  std::ifstream f(std::filesystem::path(PRISM_SHADER_DIR) / (name + ".spv"), std::ios::binary | std::ios::ate);
+  EXPECT_TRUE(f.good()) << name;
+  std::vector<uint32_t> words(size_t(f.tellg()) / 4);
+  f.seekg(0);
+  f.read(reinterpret_cast<char*>(words.data()), std::streamsize(words.size() * 4));
+  return prism::reflectSpirv(words, name);
+}
+
+VkDescriptorType typeOf(const prism::ShaderInfo& info, uint32_t binding) {
+  for (const auto& b : info.bindings)
+    if (b.binding == binding) return b.type;
+  return VK_DESCRIPTOR_TYPE_MAX_ENUM;
+}
+
+}  // namespace
+
+TEST(SpirvReflect, ProbeRender) {
+  prism::ShaderInfo info = reflectFile("probe_render.comp");
+  EXPECT_EQ(info.stage, VK_SHADER_STAGE_COMPUTE_BIT);
+  EXPECT_EQ(info.localSize[0], uint32_t(PRISM_PROBE_GROUP));
+  EXPECT_EQ(info.localSize[1], uint32_t(PRISM_PROBE_GROUP));
+  EXPECT_EQ(info.localSize[2], 1u);
+  EXPECT_EQ(info.pushConstantSize, sizeof(prism::gpu::ProbePush));
+  EXPECT_EQ(typeOf(info, PRISM_BIND_FRAME), VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER);
+  EXPECT_EQ(typeOf(info, PRISM_BIND_SPHERES), VK_DESCRIPTOR_TYPE_STORAGE_BUFFER);
+  EXPECT_EQ(typeOf(info, PRISM_BIND_ENV), VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER);
+  EXPECT_EQ(typeOf(info, PRISM_BIND_TARGET), VK_DESCRIPTOR_TYPE_STORAGE_IMAGE);
+}
+
+TEST(SpirvReflect, GraphicsStages) {
+  prism::ShaderInfo vs = reflectFile("shade.vert"), fs = reflectFile("shade.frag");
+  EXPECT_EQ(vs.stage, VK_SHADER_STAGE_VERTEX_BIT);
+  EXPECT_EQ(fs.stage, VK_SHADER_STAGE_FRAGMENT_BIT);
+  EXPECT_EQ(vs.pushConstantSize, sizeof(prism::gpu::DrawPush));
+  EXPECT_EQ(fs.pushConstantSize, sizeof(prism::gpu::DrawPush));
+  EXPECT_EQ(typeOf(vs, PRISM_BIND_VERTICES), VK_DESCRIPTOR_TYPE_STORAGE_BUFFER);
+  EXPECT_EQ(typeOf(fs, PRISM_BIND_PROBE), VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER);
+}
+
+TEST(SpirvReflect, EveryComputeShaderHasItsHeaderSize) {
+  struct Case {
+    const char* name;
+    uint32_t group, push;
+  } cases[] = {{"mip_downsample.comp", PRISM_MIP_GROUP, sizeof(prism::gpu::MipPush)},
+               {"tonemap.comp", PRISM_TONEMAP_GROUP, sizeof(prism::gpu::TonemapPush)}};
+  for (const Case& c : cases) {
+    prism::ShaderInfo info = reflectFile(c.name);
+    EXPECT_EQ(info.localSize[0], c.group) << c.name;
+    EXPECT_EQ(info.pushConstantSize, c.push) << c.name;
+  }
+}
+
+TEST(SpirvReflect, RejectsGarbage) {
+  std::vector<uint32_t> junk = {1, 2, 3, 4, 5, 6};
+  EXPECT_THROW(prism::reflectSpirv(junk, "junk"), prism::Error);
+  std::vector<uint32_t> truncated = {0x07230203u, 0x10000, 0, 10, 0, (9u << 16) | 15u};
+  EXPECT_THROW(prism::reflectSpirv(truncated, "truncated"), prism::Error);
+}
