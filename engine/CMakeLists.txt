@@ -1,11 +1,12 @@
 # The engine library, in layers (docs/ARCHITECTURE.md):
 #   frame/   what runs each frame, in order; headless capture
 #   passes/  probe, shading and tone-mapping passes; the scene's GPU buffers
-#   vk/ scene/ io/   Vulkan helpers, scene description, image files
+#   vk/ scene/ io/ reference/   Vulkan helpers, scene description, image files, CPU reference integrators
 add_library(prism_engine
   vk/check.cpp vk/context.cpp vk/resources.cpp vk/shader.cpp vk/pipeline.cpp vk/commands.cpp vk/transfer.cpp
   scene/scene.cpp scene/mesh.cpp
-  io/image_io.cpp
+  io/image_io.cpp io/cube_image.cpp io/cube_exr.cpp
+  reference/prefilter_reference.cpp
   passes/scene_gpu.cpp passes/probe_pass.cpp passes/shade_pass.cpp passes/tonemap_pass.cpp
   frame/renderer.cpp frame/capture.cpp)
 add_library(prism::engine ALIAS prism_engine)
@@ -13,5 +14,5 @@ target_include_directories(prism_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PRO
 target_compile_definitions(prism_engine
   PUBLIC GLM_FORCE_DEPTH_ZERO_TO_ONE GLM_FORCE_RADIANS GLM_ENABLE_EXPERIMENTAL
   PRIVATE PRISM_SHADER_DIR="${PRISM_SHADER_DIR}" PRISM_ASSET_DIR="${PRISM_ASSET_DIR}")
-target_link_libraries(prism_engine PUBLIC Vulkan::Vulkan glm::glm PRIVATE OpenImageIO::OpenImageIO nlohmann_json::nlohmann_json)
+target_link_libraries(prism_engine PUBLIC Vulkan::Vulkan glm::glm PRIVATE OpenImageIO::OpenImageIO OpenEXR::OpenEXR nlohmann_json::nlohmann_json tinyobjloader::tinyobjloader)
 add_dependencies(prism_engine prism_shaders)

@@ -52,7 +52,7 @@ CaptureReport runCapture(const CaptureOptions& options) {
   {
     Renderer renderer(ctx, scene, options.render);
     for (uint32_t i = 0; i < options.frames; ++i) frames.push_back(renderer.renderFrame(i * options.timeStep, report.clock));
-    ImageData image = format == ImageFormat::Png ? renderer.readDisplay() : renderer.readHdr();
+    ImageData image = dropAlpha(format == ImageFormat::Png ? renderer.readDisplay() : renderer.readHdr());
     ctx.checkValidation("prism capture");  // never write the output of a run with validation errors
     writeImage(options.out, image);
   }

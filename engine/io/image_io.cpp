@@ -12,6 +12,18 @@
 
 namespace prism {
 
+ImageData dropAlpha(const ImageData& in) {
+  if (in.channels != 4) throw Error("dropAlpha needs an RGBA image");
+  ImageData out;
+  out.width = in.width;
+  out.height = in.height;
+  out.channels = 3;
+  out.pixels.resize(size_t(in.width) * in.height * 3);
+  for (size_t i = 0, n = size_t(in.width) * in.height; i < n; ++i)
+    for (int c = 0; c < 3; ++c) out.pixels[i * 3 + c] = in.pixels[i * 4 + c];
+  return out;
+}
+
 ImageFormat outputFormat(const std::filesystem::path& path) {
   std::string ext = path.extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });

@@ -16,6 +16,9 @@ struct ImageData {
   float at(uint32_t x, uint32_t y, uint32_t c) const { return pixels[(size_t(y) * width + x) * channels + c]; }
 };
 
+// The same image without its alpha channel (RGBA -> RGB).
+ImageData dropAlpha(const ImageData& rgba);
+
 enum class ImageFormat { Png, Exr };
 
 // The format implied by the extension (.png / .exr, case-insensitive); throws prism::Error naming

@@ -18,7 +18,7 @@ expect_error() {  # expect_error "message fragment" args...
 case $case_name in
   capture_png)
     "$prism" capture --validate --frames 3 "${small[@]}" --out "$work/frame.png" | tee "$work/log"
-    oiiotool --info "$work/frame.png" | grep -q '160 x   90, 3 channel\|160 x   90, 4 channel' || fail "not a 160x90 PNG"
+    oiiotool --info "$work/frame.png" | grep -q '160 x   90, 3 channel, uint8 png' || fail "not a 160x90 PNG"
     grep -q 'probe render' "$work/log" && grep -q 'shade' "$work/log" && grep -q 'cpu frame' "$work/log" || fail "no timings printed"
     ;;
   capture_exr)
