@@ -7,7 +7,7 @@ add_library(prism_engine
   scene/scene.cpp scene/mesh.cpp
   io/image_io.cpp io/cube_image.cpp io/cube_exr.cpp
   reference/prefilter_reference.cpp
-  passes/scene_gpu.cpp passes/probe_pass.cpp passes/shade_pass.cpp passes/tonemap_pass.cpp
+  passes/scene_gpu.cpp passes/probe_pass.cpp passes/prefilter_pass.cpp passes/shade_pass.cpp passes/tonemap_pass.cpp
   frame/renderer.cpp frame/capture.cpp)
 add_library(prism::engine ALIAS prism_engine)
 target_include_directories(prism_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/shaders)

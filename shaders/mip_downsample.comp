@@ -5,8 +5,8 @@
 #include "shared.h"
 
 layout(local_size_x = PRISM_MIP_GROUP, local_size_y = PRISM_MIP_GROUP, local_size_z = 1) in;
-layout(binding = PRISM_BIND_SOURCE, rgba16f) uniform readonly image2DArray src;
-layout(binding = PRISM_BIND_TARGET, rgba16f) uniform writeonly image2DArray dst;
+layout(binding = PRISM_BIND_SOURCE, rgba32f) uniform readonly image2DArray src;
+layout(binding = PRISM_BIND_TARGET, rgba32f) uniform writeonly image2DArray dst;
 layout(push_constant) uniform PushBlock { MipPush pc; };
 
 void main() {

@@ -2,10 +2,11 @@
 #extension GL_GOOGLE_include_directive : require
 // Renders the probe: one invocation per texel of the cube's level 0, all six faces in one
 // dispatch (z = face). Rays start at the probe position; the hero is left out of its own probe.
+// RGBA32F: a 69 000 sun survives unclamped (fp16 stops at 65 504), and so does the distance.
 #include "scene.glsl"
 
 layout(local_size_x = PRISM_PROBE_GROUP, local_size_y = PRISM_PROBE_GROUP, local_size_z = 1) in;
-layout(binding = PRISM_BIND_TARGET, rgba16f) uniform writeonly image2DArray probeOut;
+layout(binding = PRISM_BIND_TARGET, rgba32f) uniform writeonly image2DArray probeOut;
 layout(push_constant) uniform PushBlock { ProbePush pc; };
 
 void main() {
@@ -27,8 +28,8 @@ void main() {
     distance = t;
   } else {
     radiance = environment(dir);
-    distance = PRISM_HALF_MAX;
+    distance = PRISM_MISS_DISTANCE;
   }
-  // alpha carries the hit distance (for local correction); misses store the largest half.
-  imageStore(probeOut, ivec3(texel, face), vec4(toHalfRange(radiance), min(distance, PRISM_HALF_MAX)));
+  // alpha carries the hit distance (for local correction); misses store PRISM_MISS_DISTANCE.
+  imageStore(probeOut, ivec3(texel, face), vec4(finiteRadiance(radiance), min(distance, PRISM_MISS_DISTANCE)));
 }

@@ -117,6 +117,12 @@ vec3 shadeProbeHit(GpuMaterial m, vec3 p, vec3 N, vec3 V) {
   return directLighting(m, p, N, V) + (1.0 - F) * diffuseColor * ambient + F * spec + m.emissive.rgb;
 }
 
+// fp32 storage of radiance: no NaN (becomes 0), no Inf (clamped), never negative.
+vec3 finiteRadiance(vec3 c) {
+  c = mix(c, vec3(0.0), isnan(c));
+  return clamp(c, vec3(0.0), vec3(PRISM_RADIANCE_MAX));
+}
+
 // fp16 storage: no NaN, no Inf, nothing above the largest half.
 vec3 toHalfRange(vec3 c) {
   c = mix(c, vec3(0.0), isnan(c));

@@ -1,15 +1,27 @@
 #version 460
 #extension GL_GOOGLE_include_directive : require
-// Shades objects with the frame's probe: reflection R = reflect(I, N) and refraction
-// T = refract(I, N, 1/ior) in world space, mixed by Fresnel, plus direct lights and diffuse ambient.
+// Shades objects with the frame's probe, in world space: reflection R = reflect(I, N) and
+// refraction T = refract(I, N, 1/ior) read the prefiltered cube at the level of the material's
+// roughness; split-sum specular (Karis 2013) with the BRDF table; diffuse from the irradiance SH;
+// direct lights.
 #include "scene.glsl"
 
-layout(binding = PRISM_BIND_PROBE) uniform samplerCube probe;
+layout(binding = PRISM_BIND_PROBE) uniform samplerCube probe;  // prefiltered: level l = roughness l/(levels-1)
+layout(std430, binding = PRISM_BIND_SH) readonly buffer ShBlock { GpuSH sh; };
+layout(binding = PRISM_BIND_BRDF_LUT) uniform sampler2D brdfLut;
 layout(push_constant) uniform PushBlock { DrawPush pc; };
 
 layout(location = 0) in vec3 worldPos;
 layout(location = 1) in vec3 worldNormal;
 layout(location = 0) out vec4 color;
+
+// Irradiance E(n) from the SH coefficients (world axes are the SH axes).
+vec3 irradianceSH(vec3 n) {
+  return sh.coeffs[0].rgb * 0.282095 + sh.coeffs[1].rgb * (0.488603 * n.y) + sh.coeffs[2].rgb * (0.488603 * n.z) +
+         sh.coeffs[3].rgb * (0.488603 * n.x) + sh.coeffs[4].rgb * (1.092548 * n.x * n.y) +
+         sh.coeffs[5].rgb * (1.092548 * n.y * n.z) + sh.coeffs[6].rgb * (0.315392 * (3.0 * n.z * n.z - 1.0)) +
+         sh.coeffs[7].rgb * (1.092548 * n.x * n.z) + sh.coeffs[8].rgb * (0.546274 * (n.x * n.x - n.y * n.y));
+}
 
 void main() {
   GpuMaterial m = materials[pc.info.x];
@@ -19,23 +31,26 @@ void main() {
   // N.V >= 0 (no black rims, no reflection into the surface).
   float NdotV = dot(N, V);
   if (NdotV < 1e-4) N = normalize(N + (1e-4 - NdotV) * V);
-  NdotV = max(dot(N, V), 1e-4);
+  NdotV = clamp(dot(N, V), 1e-4, 1.0);
 
-  float maxLod = float(frame.counts.z - 1u);
-  float lod = m.params.y * maxLod;
+  float roughness = m.params.y;
+  float lod = roughness * float(frame.counts.z - 1u);
   vec3 I = -V;
-  vec3 R = reflect(I, N);
-  vec3 reflected = textureLod(probe, R, lod).rgb;
+  vec3 reflected = textureLod(probe, reflect(I, N), lod).rgb;
+  vec2 ab = textureLod(brdfLut, vec2(NdotV, roughness), 0.0).rg;
+  vec3 f0 = specularF0(m);
+  vec3 specularWeight = f0 * ab.x + ab.y;  // split-sum: directional albedo of the specular lobe
 
-  vec3 F = fresnelSchlick(specularF0(m), NdotV);
   vec3 transmitted = vec3(0.0);
-  if (m.params.w > 0.0) {
+  float transmission = m.params.w;
+  if (transmission > 0.0) {
     vec3 T = refract(I, N, 1.0 / m.params.z);
-    if (dot(T, T) == 0.0) F = vec3(1.0);  // total internal reflection: everything is reflected
+    if (dot(T, T) == 0.0) specularWeight = vec3(1.0);  // total internal reflection: all reflected
     else transmitted = m.baseColor.rgb * textureLod(probe, T, lod).rgb;
   }
-  vec3 diffuseColor = m.baseColor.rgb * (1.0 - m.params.x) * (1.0 - m.params.w);
-  vec3 c = directLighting(m, worldPos, N, V) + F * reflected +
-           (1.0 - F) * (diffuseColor * frame.ambient.rgb + m.params.w * transmitted) + m.emissive.rgb;
+  vec3 diffuseColor = m.baseColor.rgb * (1.0 - m.params.x) * (1.0 - transmission);
+  vec3 diffuse = diffuseColor * max(irradianceSH(N), vec3(0.0)) / float(PRISM_PI);
+  vec3 c = directLighting(m, worldPos, N, V) + specularWeight * reflected +
+           (1.0 - specularWeight) * (diffuse + transmission * transmitted) + m.emissive.rgb;
   color = vec4(toHalfRange(c), 1.0);
 }

@@ -20,6 +20,9 @@ using uint = std::uint32_t;
 #define PRISM_MIP_GROUP 8
 #define PRISM_TONEMAP_GROUP 8
 #define PRISM_TEST_GROUP 64
+#define PRISM_PREFILTER_GROUP 8
+#define PRISM_SH_GROUP 256
+#define PRISM_LUT_GROUP 8
 
 // Descriptor bindings (set 0, push descriptors).
 #define PRISM_BIND_FRAME 0       // FrameUniforms (uniform buffer)
@@ -32,11 +35,25 @@ using uint = std::uint32_t;
 #define PRISM_BIND_SOURCE 7      // an image read by a compute pass
 #define PRISM_BIND_VERTICES 8    // GpuVertex[] pulled by vertex shaders (storage buffer)
 
+// Prefilter bindings (their own programs, so they may reuse numbers freely).
+#define PRISM_BIND_KERNEL 20     // GpuTap[] fixed-kernel taps (storage buffer)
+#define PRISM_BIND_SH 21         // GpuSH irradiance coefficients (storage buffer)
+#define PRISM_BIND_BRDF_LUT 22   // split-sum BRDF table (combined image sampler)
+
+// Prefilter methods (PrefilterPush.mode.y).
+#define PRISM_PREFILTER_MIRROR 0u      // level 0: one fetch per texel, no filtering
+#define PRISM_PREFILTER_IMPORTANCE 1u  // GGX importance sampling with per-sample LOD (Krivanek & Colbert)
+#define PRISM_PREFILTER_KERNEL 2u      // fixed taps per level, fitted offline (after Manson & Sloan 2016)
+
 #define PRISM_LIGHT_DIRECTIONAL 0u
 #define PRISM_LIGHT_POINT 1u
 
 // Largest finite fp16 value: radiance is clamped to it before an RGBA16F store.
 #define PRISM_HALF_MAX 65504.0
+// Radiance stored in fp32 is clamped here (finite, far above any real sky: a 1e6 sun passes).
+#define PRISM_RADIANCE_MAX 1.0e30
+// Hit distance stored for a probe ray that hits nothing.
+#define PRISM_MISS_DISTANCE 1.0e30
 
 struct GpuMaterial {
   vec4 baseColor;  // rgb linear, a unused
@@ -88,7 +105,37 @@ struct TonemapPush {
   vec4 exposure;  // x exposure multiplier, yzw unused
 };
 
+struct PrefilterPush {
+  uvec4 mode;    // x destination face size, y method, z sample or tap count, w first tap
+  vec4 params;   // x roughness (perceptual), y source face size, z source level count, w unused
+};
+
+// One fixed-kernel tap in the frame of R (z = R): direction, LOD relative to the source's
+// resolution (lod = lodOffset + log2(source face size)), weight (a level's weights sum to 1).
+struct GpuTap {
+  vec4 dirLod;   // xyz unit direction, w lodOffset
+  vec4 weight;   // x weight, yzw unused
+};
+
+// Irradiance as 9 RGB spherical-harmonic coefficients (real SH, l = 0..2, m = -l..l, the clamped
+// cosine already convolved in): E(n) = sum_k coeffs[k].rgb * Y_k(n). World axes are the SH axes.
+struct GpuSH {
+  vec4 coeffs[9];
+};
+
+struct ShPush {
+  uvec4 size;  // x source face size (of the mip read), y source mip, zw unused
+};
+
+struct LutPush {
+  uvec4 size;  // x table size, y samples, zw unused
+};
+
 #ifdef __cplusplus
+static_assert(sizeof(PrefilterPush) == 32 && offsetof(PrefilterPush, params) == 16);
+static_assert(sizeof(GpuTap) == 32 && offsetof(GpuTap, weight) == 16);
+static_assert(sizeof(GpuSH) == 144);
+static_assert(sizeof(ShPush) == 16 && sizeof(LutPush) == 16);
 static_assert(sizeof(GpuMaterial) == 48 && offsetof(GpuMaterial, params) == 16 &&
               offsetof(GpuMaterial, emissive) == 32);
 static_assert(sizeof(GpuSphere) == 32 && offsetof(GpuSphere, info) == 16);

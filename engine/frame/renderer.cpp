@@ -14,13 +14,6 @@ const char* clockName(TimingClock clock) {
 
 TimingClock defaultClock(const Context& ctx) { return ctx.isCpuDevice() ? TimingClock::Fenced : TimingClock::Timestamps; }
 
-const Renderer::Step Renderer::kSteps[4] = {
-    {"probe render", VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, &Renderer::recordProbe},
-    {"probe mips", VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, &Renderer::recordMips},
-    {"shade", VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, &Renderer::recordShade},
-    {"tonemap", VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, &Renderer::recordTonemap},
-};
-
 Renderer::Renderer(const Context& ctx, const Scene& scene, const RenderSettings& settings)
     : ctx_(ctx),
       scene_(scene),
@@ -28,16 +21,36 @@ Renderer::Renderer(const Context& ctx, const Scene& scene, const RenderSettings&
       runner_(ctx),
       sceneGpu_(ctx, runner_, scene),
       probe_(ctx, scene.probe.size, mipCount(scene.probe.size)),
+      prefilter_(ctx, runner_, {scene.probe.size, settings.levels, settings.method, settings.samples}),
       shade_(ctx, runner_, settings.width, settings.height),
       tonemap_(ctx, settings.width, settings.height),
-      queries_(ctx, 2 * std::size(kSteps)) {}
+      steps_(makeSteps()),
+      queries_(ctx, uint32_t(2 * steps_.size())) {}
 
-void Renderer::recordProbe(VkCommandBuffer cmd) { probe_.recordRender(cmd, sceneGpu_.binds()); }
-void Renderer::recordMips(VkCommandBuffer cmd) { probe_.recordMips(cmd); }
-void Renderer::recordShade(VkCommandBuffer cmd) {
-  shade_.record(cmd, scene_, time_, sceneGpu_.binds(), probe_.cube().view, probe_.sampler());
+std::vector<Renderer::Step> Renderer::makeSteps() {
+  constexpr VkPipelineStageFlags2 compute = VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT;
+  std::vector<Step> steps;
+  steps.push_back({"probe render", compute, [this](VkCommandBuffer cmd) { probe_.recordRender(cmd, sceneGpu_.binds()); }});
+  steps.push_back({"probe mips", compute, [this](VkCommandBuffer cmd) { probe_.recordMips(cmd); }});
+  for (uint32_t level = 0; level < prefilter_.levels(); ++level)
+    steps.push_back({"prefilter " + std::to_string(level), compute, [this, level](VkCommandBuffer cmd) {
+                       prefilter_.recordLevels(cmd, probe_.cube().view, probe_.sampler(), probe_.faceSize(),
+                                               probe_.levels(), level, 1);
+                     }});
+  steps.push_back({"irradiance SH", compute, [this](VkCommandBuffer cmd) {
+                     prefilter_.recordIrradiance(cmd, probe_.cube().view, probe_.sampler(), probe_.faceSize(),
+                                                 probe_.levels());
+                     prefilter_.recordFinish(cmd);
+                   }});
+  steps.push_back({"shade", VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, [this](VkCommandBuffer cmd) {
+                     ProbeLighting lighting{prefilter_.cube().view, prefilter_.sampler(), prefilter_.levels(),
+                                            prefilter_.shBuffer(), prefilter_.brdfLut().view, prefilter_.lutSampler()};
+                     shade_.record(cmd, scene_, time_, sceneGpu_.binds(), lighting);
+                   }});
+  steps.push_back({"tonemap", compute,
+                   [this](VkCommandBuffer cmd) { tonemap_.record(cmd, shade_.hdr().view, scene_.camera.exposure); }});
+  return steps;
 }
-void Renderer::recordTonemap(VkCommandBuffer cmd) { tonemap_.record(cmd, shade_.hdr().view, scene_.camera.exposure); }
 
 FrameTiming Renderer::renderFrame(double time, TimingClock clock) {
   using Clock = std::chrono::steady_clock;
@@ -51,27 +64,27 @@ FrameTiming Renderer::renderFrame(double time, TimingClock clock) {
   // Reversed-Z (near -> 1, far -> 0) and Vulkan's downward y.
   glm::mat4 proj = glm::perspectiveRH_ZO(glm::radians(cam.fovY), aspect, 1000.0f, 0.05f);
   proj[1][1] *= -1.0f;
-  sceneGpu_.update(scene_, time, proj * view, cam.position, probe_.faceSize(), probe_.levels());
+  sceneGpu_.update(scene_, time, proj * view, cam.position, probe_.faceSize(), prefilter_.levels());
 
   FrameTiming timing;
   timing.clock = clock;
   queries_.reset();
-  const uint32_t n = uint32_t(std::size(kSteps));
+  const uint32_t n = uint32_t(steps_.size());
   std::vector<double> wall(n, 0.0);
   if (clock == TimingClock::Timestamps) {
     VkCommandBuffer cmd = runner_.begin();
     for (uint32_t i = 0; i < n; ++i) {
       queries_.write(cmd, VK_PIPELINE_STAGE_2_TOP_OF_PIPE_BIT, 2 * i);
-      (this->*kSteps[i].record)(cmd);
-      queries_.write(cmd, kSteps[i].stage, 2 * i + 1);
+      steps_[i].record(cmd);
+      queries_.write(cmd, steps_[i].stage, 2 * i + 1);
     }
     runner_.submitAndWait();
   } else {
     for (uint32_t i = 0; i < n; ++i) {
       VkCommandBuffer cmd = runner_.begin();
       queries_.write(cmd, VK_PIPELINE_STAGE_2_TOP_OF_PIPE_BIT, 2 * i);
-      (this->*kSteps[i].record)(cmd);
-      queries_.write(cmd, kSteps[i].stage, 2 * i + 1);
+      steps_[i].record(cmd);
+      queries_.write(cmd, steps_[i].stage, 2 * i + 1);
       auto t0 = Clock::now();
       runner_.submitAndWait();
       wall[i] = ms(Clock::now() - t0);
@@ -80,7 +93,7 @@ FrameTiming Renderer::renderFrame(double time, TimingClock clock) {
   std::vector<uint64_t> ticks = queries_.read(2 * n);
   for (uint32_t i = 0; i < n; ++i) {
     PassTiming p;
-    p.name = kSteps[i].name;
+    p.name = steps_[i].name;
     p.gpuMs = queries_.ticksToMs(ticks[2 * i + 1] - ticks[2 * i]);
     p.ms = clock == TimingClock::Fenced ? wall[i] : p.gpuMs;
     timing.passes.push_back(p);

@@ -1,10 +1,13 @@
 // What runs each frame, in order: scene upload -> probe render (compute) -> probe mip chain
-// (compute) -> shading (graphics) -> tone mapping (compute). Owns the passes and times them.
+// (compute) -> prefilter, one dispatch per level (compute) -> irradiance SH (compute) -> shading
+// (graphics) -> tone mapping (compute). Owns the passes and times them.
 #pragma once
+#include <functional>
 #include <string>
 #include <vector>
 
 #include "io/image_io.h"
+#include "passes/prefilter_pass.h"
 #include "passes/probe_pass.h"
 #include "passes/scene_gpu.h"
 #include "passes/shade_pass.h"
@@ -40,6 +43,9 @@ struct FrameTiming {
 
 struct RenderSettings {
   uint32_t width = 1280, height = 720;
+  PrefilterMethod method = PrefilterMethod::Importance;
+  uint32_t samples = 64;  // importance samples per texel
+  uint32_t levels = 0;    // prefiltered levels; 0: the whole chain of the probe size
 };
 
 class Renderer {
@@ -51,18 +57,15 @@ class Renderer {
   ImageData readDisplay();  // tone-mapped, sRGB-encoded RGBA8 as float
   ImageData readHdr();      // linear radiance
   const ProbePass& probe() const { return probe_; }
+  const PrefilterPass& prefilter() const { return prefilter_; }
 
  private:
   struct Step {
-    const char* name;
+    std::string name;
     VkPipelineStageFlags2 stage;  // where the pass's work ends (for its end timestamp)
-    void (Renderer::*record)(VkCommandBuffer);
+    std::function<void(VkCommandBuffer)> record;
   };
-  void recordProbe(VkCommandBuffer cmd);
-  void recordMips(VkCommandBuffer cmd);
-  void recordShade(VkCommandBuffer cmd);
-  void recordTonemap(VkCommandBuffer cmd);
-  static const Step kSteps[4];
+  std::vector<Step> makeSteps();
 
   const Context& ctx_;
   const Scene& scene_;
@@ -70,8 +73,10 @@ class Renderer {
   CommandRunner runner_;
   SceneGpu sceneGpu_;
   ProbePass probe_;
+  PrefilterPass prefilter_;
   ShadePass shade_;
   TonemapPass tonemap_;
+  std::vector<Step> steps_;
   TimestampQueries queries_;
   double time_ = 0.0;
 };

@@ -18,7 +18,7 @@ ProbePass::ProbePass(const Context& ctx, uint32_t faceSize, uint32_t levels)
   if (levels == 0 || levels > mipCount(faceSize))
     throw Error("probe level count " + std::to_string(levels) + " is out of range 1.." + std::to_string(mipCount(faceSize)));
   ImageDesc desc;
-  desc.format = VK_FORMAT_R16G16B16A16_SFLOAT;
+  desc.format = VK_FORMAT_R32G32B32A32_SFLOAT;  // see probe_render.comp
   desc.width = desc.height = faceSize;
   desc.mipLevels = levels;
   desc.cube = true;
@@ -30,7 +30,7 @@ ProbePass::ProbePass(const Context& ctx, uint32_t faceSize, uint32_t levels)
 void ProbePass::recordRender(VkCommandBuffer cmd, std::span<const Bind> scene) {
   // The previous frame's fragment reads must finish before the rewrite; the old contents are
   // discarded (UNDEFINED), all levels are rewritten this frame.
-  ImageState previous{VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT, VK_ACCESS_2_NONE, VK_IMAGE_LAYOUT_UNDEFINED};
+  ImageState previous{kReadyState.stage, VK_ACCESS_2_NONE, VK_IMAGE_LAYOUT_UNDEFINED};
   pipelineBarrier(cmd, {}, {imageBarrier(cube_.image, previous, state::computeWrite)});
   bindProgram(ctx_, cmd, render_, {Bind::storage(PRISM_BIND_TARGET, cube_.mipViews[0])}, scene);
   uint32_t n = faceSize();

@@ -60,7 +60,7 @@ ShadePass::ShadePass(const Context& ctx, CommandRunner& runner, uint32_t width, 
 }
 
 void ShadePass::record(VkCommandBuffer cmd, const Scene& scene, double time, std::span<const Bind> sceneBinds,
-                       VkImageView probeView, VkSampler probeSampler) {
+                       const ProbeLighting& probe) {
   // Last frame the tone mapper read the HDR target and the depth was written: both are cleared now.
   ImageState hdrBefore{kHdrReadyState.stage, VK_ACCESS_2_NONE, VK_IMAGE_LAYOUT_UNDEFINED};
   ImageState depthBefore{state::depthAttachment.stage, state::depthAttachment.access, VK_IMAGE_LAYOUT_UNDEFINED};
@@ -96,7 +96,8 @@ void ShadePass::record(VkCommandBuffer cmd, const Scene& scene, double time, std
   vkCmdDraw(cmd, 3, 1, 0, 0);
 
   bindProgram(ctx_, cmd, objects_,
-              {Bind::buf(PRISM_BIND_VERTICES, vertices_.buffer), Bind::sampled(PRISM_BIND_PROBE, probeView, probeSampler)},
+              {Bind::buf(PRISM_BIND_VERTICES, vertices_.buffer), Bind::sampled(PRISM_BIND_PROBE, probe.prefiltered, probe.sampler),
+               Bind::buf(PRISM_BIND_SH, probe.irradianceSH), Bind::sampled(PRISM_BIND_BRDF_LUT, probe.brdfLut, probe.lutSampler)},
               sceneBinds);
   vkCmdBindIndexBuffer(cmd, indices_.buffer, 0, VK_INDEX_TYPE_UINT32);
   for (const Object& o : scene.objects) {

@@ -10,13 +10,23 @@ namespace prism {
 
 class CommandRunner;
 
+// What the shading pass reads of the frame's probe.
+struct ProbeLighting {
+  VkImageView prefiltered;  // cube, all levels, shader-read-only
+  VkSampler sampler;
+  uint32_t levels;
+  VkBuffer irradianceSH;  // GpuSH
+  VkImageView brdfLut;
+  VkSampler lutSampler;
+};
+
 class ShadePass {
  public:
   ShadePass(const Context& ctx, CommandRunner& runner, uint32_t width, uint32_t height);
 
   // Leaves the HDR target in `kHdrReadyState` for the tone mapper.
   void record(VkCommandBuffer cmd, const Scene& scene, double time, std::span<const Bind> sceneBinds,
-              VkImageView probeView, VkSampler probeSampler);
+              const ProbeLighting& probe);
 
   const Image& hdr() const { return hdr_; }
   static constexpr ImageState kHdrReadyState{VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_READ_BIT,

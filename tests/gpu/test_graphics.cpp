@@ -70,7 +70,7 @@ TEST_F(GpuTest, ProbeOfConstantEnvironmentIsConstantInEveryLevel) {
       prism::ImageData img = prism::readbackImage(*ctx, *runner, cube, prism::ProbePass::kReadyState, mip, face);
       for (uint32_t i = 0; i < img.width * img.height; ++i) {
         for (int c = 0; c < 3; ++c) ASSERT_EQ(img.pixels[i * 4 + c], kSky[c]) << "mip " << mip << " face " << face;
-        ASSERT_EQ(img.pixels[i * 4 + 3], 65504.0f) << "a miss stores the largest half as distance";
+        ASSERT_EQ(img.pixels[i * 4 + 3], float(PRISM_MISS_DISTANCE)) << "a miss stores PRISM_MISS_DISTANCE";
       }
     }
 }

@@ -1,0 +1,134 @@
+#include "passes/prefilter_pass.h"
+
+#include <cstring>
+
+#include "vk/check.h"
+
+namespace prism {
+
+const char* methodName(PrefilterMethod m) { return m == PrefilterMethod::Kernel ? "kernel" : "importance"; }
+
+PrefilterMethod parseMethod(const std::string& name) {
+  if (name == "importance") return PrefilterMethod::Importance;
+  if (name == "kernel") return PrefilterMethod::Kernel;
+  throw Error("unknown prefilter method '" + name + "' (known: importance, kernel)");
+}
+
+float levelRoughness(uint32_t level, uint32_t levels) { return levels <= 1 ? 0.0f : float(level) / float(levels - 1); }
+
+namespace {
+
+constexpr ImageState kShaderWrite = state::computeWrite;
+
+Program makeLutProgram(const Context& ctx) {
+  return createComputeProgram(ctx, loadShader(ctx, "brdf_lut.comp"), sizeof(gpu::LutPush),
+                              {PRISM_LUT_GROUP, PRISM_LUT_GROUP, 1});
+}
+
+}  // namespace
+
+PrefilterPass::PrefilterPass(const Context& ctx, CommandRunner& runner, const PrefilterSettings& settings)
+    : ctx_(ctx),
+      settings_(settings),
+      sh_(createBuffer(ctx, sizeof(gpu::GpuSH), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, MemoryUse::Readback)),
+      prefilter_(createComputeProgram(ctx, loadShader(ctx, "prefilter.comp"), sizeof(gpu::PrefilterPush),
+                                      {PRISM_PREFILTER_GROUP, PRISM_PREFILTER_GROUP, 1})),
+      project_(createComputeProgram(ctx, loadShader(ctx, "sh_project.comp"), sizeof(gpu::ShPush), {PRISM_SH_GROUP, 1, 1})) {
+  if (settings_.levels == 0) settings_.levels = mipCount(settings_.size);
+  if (settings_.levels > mipCount(settings_.size))
+    throw Error("prefilter level count " + std::to_string(settings_.levels) + " is out of range 1.." +
+                std::to_string(mipCount(settings_.size)) + " for size " + std::to_string(settings_.size));
+  if (settings_.method == PrefilterMethod::Importance && (settings_.samples == 0 || settings_.samples > 65536))
+    throw Error("prefilter sample count must be in 1..65536");
+  ImageDesc d;
+  d.format = VK_FORMAT_R16G16B16A16_SFLOAT;
+  d.width = d.height = settings_.size;
+  d.mipLevels = settings_.levels;
+  d.cube = true;
+  d.usage = VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
+  cube_ = createImage(ctx, d);
+  sampler_ = createSampler(ctx, {});
+
+  // Fixed-kernel taps: filled by the kernel table when that method is chosen; one dummy tap
+  // otherwise (storage buffers are never empty).
+  std::vector<gpu::GpuTap> taps(1, gpu::GpuTap{glm::vec4(0, 0, 1, 0), glm::vec4(1, 0, 0, 0)});
+  levelTaps_.assign(settings_.levels, {0u, 1u});
+  if (settings_.method == PrefilterMethod::Kernel)
+    throw Error("the fixed-kernel prefilter is not built yet");  // replaced when the kernel table lands
+  taps_ = createBuffer(ctx, taps.size() * sizeof(gpu::GpuTap), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, MemoryUse::Upload);
+  std::memcpy(taps_.mapped, taps.data(), taps.size() * sizeof(gpu::GpuTap));
+
+  // The BRDF table, once.
+  ImageDesc ld;
+  ld.format = VK_FORMAT_R32G32_SFLOAT;
+  ld.width = ld.height = kLutSize;
+  ld.usage = VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
+  lut_ = createImage(ctx, ld);
+  lutSampler_ = createSampler(ctx, {VK_FILTER_LINEAR, VK_SAMPLER_MIPMAP_MODE_NEAREST});
+  Program lutProgram = makeLutProgram(ctx);
+  VkCommandBuffer cmd = runner.begin();
+  pipelineBarrier(cmd, {}, {imageBarrier(lut_.image, state::undefined, kShaderWrite)});
+  bindProgram(ctx, cmd, lutProgram, {Bind::storage(PRISM_BIND_TARGET, lut_.view)});
+  pushConstants(cmd, lutProgram, gpu::LutPush{glm::uvec4(kLutSize, 1024u, 0u, 0u)});
+  vkCmdDispatch(cmd, groupCount(kLutSize, PRISM_LUT_GROUP), groupCount(kLutSize, PRISM_LUT_GROUP), 1);
+  pipelineBarrier(cmd, {}, {imageBarrier(lut_.image, kShaderWrite, kReadyState)});
+  runner.submitAndWait();
+}
+
+std::vector<float> PrefilterPass::roughnessPerLevel() const {
+  std::vector<float> r;
+  for (uint32_t l = 0; l < levels(); ++l) r.push_back(levelRoughness(l, levels()));
+  return r;
+}
+
+void PrefilterPass::recordLevels(VkCommandBuffer cmd, VkImageView source, VkSampler sampler, uint32_t sourceSize,
+                                 uint32_t sourceLevels, uint32_t firstLevel, uint32_t levelCount) {
+  // Last frame's fragment reads of these levels finish first; their old contents are discarded.
+  ImageState previous{kReadyState.stage, VK_ACCESS_2_NONE, VK_IMAGE_LAYOUT_UNDEFINED};
+  pipelineBarrier(cmd, {}, {imageBarrier(cube_.image, previous, kShaderWrite, {firstLevel, levelCount})});
+  for (uint32_t level = firstLevel; level < firstLevel + levelCount; ++level) {
+    bindProgram(ctx_, cmd, prefilter_,
+                {Bind::sampled(PRISM_BIND_SOURCE, source, sampler), Bind::buf(PRISM_BIND_KERNEL, taps_.buffer),
+                 Bind::storage(PRISM_BIND_TARGET, cube_.mipViews[level])});
+    uint32_t n = std::max(1u, settings_.size >> level);
+    uint32_t method = level == 0 ? PRISM_PREFILTER_MIRROR
+                      : settings_.method == PrefilterMethod::Kernel ? PRISM_PREFILTER_KERNEL
+                                                                    : PRISM_PREFILTER_IMPORTANCE;
+    uint32_t count = settings_.method == PrefilterMethod::Kernel ? levelTaps_[level].second : settings_.samples;
+    gpu::PrefilterPush push{glm::uvec4(n, method, count, levelTaps_[level].first),
+                            glm::vec4(levelRoughness(level, levels()), float(sourceSize), float(sourceLevels), 0.0f)};
+    pushConstants(cmd, prefilter_, push);
+    vkCmdDispatch(cmd, groupCount(n, PRISM_PREFILTER_GROUP), groupCount(n, PRISM_PREFILTER_GROUP), 6);
+  }
+}
+
+void PrefilterPass::recordIrradiance(VkCommandBuffer cmd, VkImageView source, VkSampler sampler, uint32_t sourceSize,
+                                     uint32_t sourceLevels) {
+  // Band-2 SH needs little resolution: project the first mip of at most 32 x 32 texels per face.
+  uint32_t mip = 0;
+  while ((sourceSize >> mip) > 32 && mip + 1 < sourceLevels) ++mip;
+  pipelineBarrier(cmd,
+                  {bufferBarrier(sh_.buffer, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT | VK_PIPELINE_STAGE_2_HOST_BIT,
+                                 VK_ACCESS_2_NONE, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                                 VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT)},
+                  {});
+  bindProgram(ctx_, cmd, project_, {Bind::sampled(PRISM_BIND_SOURCE, source, sampler), Bind::buf(PRISM_BIND_SH, sh_.buffer)});
+  pushConstants(cmd, project_, gpu::ShPush{glm::uvec4(std::max(1u, sourceSize >> mip), mip, 0u, 0u)});
+  vkCmdDispatch(cmd, 1, 1, 1);
+}
+
+void PrefilterPass::recordFinish(VkCommandBuffer cmd) {
+  pipelineBarrier(cmd,
+                  {bufferBarrier(sh_.buffer, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
+                                 VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT | VK_PIPELINE_STAGE_2_HOST_BIT,
+                                 VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_HOST_READ_BIT)},
+                  {imageBarrier(cube_.image, kShaderWrite, kReadyState)});
+}
+
+gpu::GpuSH PrefilterPass::readIrradianceSH() const {
+  gpu::GpuSH sh;
+  std::memcpy(&sh, sh_.mapped, sizeof sh);
+  return sh;
+}
+
+}  // namespace prism

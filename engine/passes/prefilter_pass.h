@@ -1,0 +1,73 @@
+// Prefiltering of a radiance cube (with its box mip chain) for image-based lighting:
+//  - the prefiltered cube: level l holds the GGX lobe of roughness levelRoughness(l) around R
+//    (N = V = R), level 0 is the mirror level (one fetch per texel, no filtering);
+//  - irradiance as 9 RGB SH coefficients;
+//  - the split-sum BRDF table, computed once at construction.
+// One pass over (face, level): one dispatch per level, z = face.
+#pragma once
+#include <string>
+#include <vector>
+
+#include "shared.h"
+#include "vk/barriers.h"
+#include "vk/commands.h"
+#include "vk/pipeline.h"
+#include "vk/resources.h"
+
+namespace prism {
+
+enum class PrefilterMethod { Importance, Kernel };
+const char* methodName(PrefilterMethod m);
+PrefilterMethod parseMethod(const std::string& name);  // "importance" | "kernel"; throws naming the value
+
+struct PrefilterSettings {
+  uint32_t size = 128;    // face size of the prefiltered cube (and its level 0)
+  uint32_t levels = 0;    // 0: the whole chain, mipCount(size)
+  PrefilterMethod method = PrefilterMethod::Importance;
+  uint32_t samples = 64;  // importance samples per texel
+};
+
+// Perceptual roughness of level `level` out of `levels`: level / (levels - 1) (0 for one level).
+float levelRoughness(uint32_t level, uint32_t levels);
+
+class PrefilterPass {
+ public:
+  PrefilterPass(const Context& ctx, CommandRunner& runner, const PrefilterSettings& settings);
+
+  // `source` is a cube view (all mips) in a shader-read state visible to compute; `sourceSize`
+  // its level-0 face size and `sourceLevels` its level count.
+  void recordLevels(VkCommandBuffer cmd, VkImageView source, VkSampler sampler, uint32_t sourceSize,
+                    uint32_t sourceLevels, uint32_t firstLevel, uint32_t levelCount);
+  void recordIrradiance(VkCommandBuffer cmd, VkImageView source, VkSampler sampler, uint32_t sourceSize,
+                        uint32_t sourceLevels);
+  // Moves the prefiltered cube and SH buffer to the fragment-read state (after all levels).
+  void recordFinish(VkCommandBuffer cmd);
+
+  const Image& cube() const { return cube_; }
+  VkSampler sampler() const { return sampler_; }
+  uint32_t levels() const { return cube_.desc.mipLevels; }
+  const PrefilterSettings& settings() const { return settings_; }
+  std::vector<float> roughnessPerLevel() const;
+  VkBuffer shBuffer() const { return sh_.buffer; }
+  gpu::GpuSH readIrradianceSH() const;  // host copy of the last computed coefficients (after a wait)
+  const Image& brdfLut() const { return lut_; }
+  VkSampler lutSampler() const { return lutSampler_; }
+
+  static constexpr ImageState kReadyState{VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT | VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                                         VK_ACCESS_2_SHADER_SAMPLED_READ_BIT, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
+  static constexpr uint32_t kLutSize = 64;
+
+ private:
+  const Context& ctx_;
+  PrefilterSettings settings_;
+  Image cube_;
+  UniqueSampler sampler_;
+  Buffer sh_;
+  Buffer taps_;
+  std::vector<std::pair<uint32_t, uint32_t>> levelTaps_;  // (first tap, count) per level
+  Image lut_;
+  UniqueSampler lutSampler_;
+  Program prefilter_, project_;
+};
+
+}  // namespace prism

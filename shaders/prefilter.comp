@@ -1,0 +1,63 @@
+#version 460
+#extension GL_GOOGLE_include_directive : require
+// One level of the prefiltered probe, all six faces (z = face): the GGX lobe of the level's
+// roughness around R, with N = V = R (split sum, Karis 2013), read from the source radiance cube
+// and its box mip chain. Method (push constant): mirror (level 0), importance sampling with
+// per-sample LOD, or a fixed kernel of precomputed taps.
+#include "cube_map.h"
+#include "ggx.h"
+#include "shared.h"
+
+layout(local_size_x = PRISM_PREFILTER_GROUP, local_size_y = PRISM_PREFILTER_GROUP, local_size_z = 1) in;
+layout(binding = PRISM_BIND_SOURCE) uniform samplerCube source;
+layout(binding = PRISM_BIND_TARGET, rgba16f) uniform writeonly image2DArray target;
+layout(std430, binding = PRISM_BIND_KERNEL) readonly buffer KernelBlock { GpuTap taps[]; };
+layout(push_constant) uniform PushBlock { PrefilterPush pc; };
+
+vec3 finiteHalf(vec3 c) {
+  c = mix(c, vec3(0.0), isnan(c));
+  return clamp(c, vec3(0.0), vec3(PRISM_HALF_MAX));
+}
+
+void main() {
+  uint n = pc.mode.x;
+  uvec2 texel = gl_GlobalInvocationID.xy;
+  uint face = gl_GlobalInvocationID.z;
+  if (texel.x >= n || texel.y >= n) return;
+  vec3 R = normalize(cubeDirection(face, (vec2(texel) + 0.5) / float(n)));
+  float sourceSize = pc.params.y;
+  float maxLod = pc.params.z - 1.0;
+  vec3 sum = vec3(0.0);
+  float weight = 0.0;
+
+  if (pc.mode.y == PRISM_PREFILTER_MIRROR) {
+    sum = textureLod(source, R, 0.0).rgb;
+    weight = 1.0;
+  } else if (pc.mode.y == PRISM_PREFILTER_IMPORTANCE) {
+    float a = max(pc.params.x * pc.params.x, 1e-4);
+    mat3 frame = basisAround(R);
+    uint count = pc.mode.z;
+    for (uint i = 0u; i < count; ++i) {
+      vec3 h = sampleGgxHalfVector(hammersley(i, count), a);
+      // With N = V = R in the local frame (z), l = reflect(-z, h) = 2 (z.h) h - z.
+      vec3 l = 2.0 * h.z * h - vec3(0.0, 0.0, 1.0);
+      float NdotL = l.z;
+      if (NdotL <= 0.0) continue;
+      // pdf(l) = D(h) (n.h) / (4 (v.h)) = D(h) / 4 for n = v.
+      float pdf = ggxD(h.z, a) * 0.25;
+      float lod = min(sampleLod(pdf, count, sourceSize), maxLod);
+      sum += textureLod(source, frame * l, lod).rgb * NdotL;
+      weight += NdotL;
+    }
+  } else {
+    mat3 frame = basisAround(R);
+    float baseLod = log2(sourceSize);
+    for (uint k = 0u; k < pc.mode.z; ++k) {
+      GpuTap tap = taps[pc.mode.w + k];
+      float lod = clamp(tap.dirLod.w + baseLod, 0.0, maxLod);
+      sum += tap.weight.x * textureLod(source, frame * tap.dirLod.xyz, lod).rgb;
+    }
+    weight = 1.0;
+  }
+  imageStore(target, ivec3(texel, face), vec4(finiteHalf(sum / max(weight, 1e-20)), 1.0));
+}

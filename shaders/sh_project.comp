@@ -1,0 +1,57 @@
+#version 460
+#extension GL_GOOGLE_include_directive : require
+// Diffuse irradiance as 9 RGB SH coefficients, from one mip of the source radiance cube: each
+// texel's radiance times its exact solid angle projected on the real SH basis, reduced in one
+// workgroup (deterministic order), then convolved with the clamped cosine (Ramamoorthi & Hanrahan
+// 2001: A0 = pi, A1 = 2 pi / 3, A2 = pi / 4).
+#include "cube_map.h"
+#include "shared.h"
+
+layout(local_size_x = PRISM_SH_GROUP) in;
+layout(binding = PRISM_BIND_SOURCE) uniform samplerCube source;
+layout(std430, binding = PRISM_BIND_SH) writeonly buffer ShBlock { GpuSH sh; };
+layout(push_constant) uniform PushBlock { ShPush pc; };
+
+shared vec3 partial[PRISM_SH_GROUP][9];
+
+float cornerArea(float x, float y) { return atan(x * y, sqrt(x * x + y * y + 1.0)); }
+
+// Exact solid angle of texel (i, j) of an n x n face.
+float texelSolidAngle(uint i, uint j, uint n) {
+  float x0 = 2.0 * float(i) / float(n) - 1.0, x1 = 2.0 * float(i + 1u) / float(n) - 1.0;
+  float y0 = 2.0 * float(j) / float(n) - 1.0, y1 = 2.0 * float(j + 1u) / float(n) - 1.0;
+  return cornerArea(x0, y0) - cornerArea(x0, y1) - cornerArea(x1, y0) + cornerArea(x1, y1);
+}
+
+void main() {
+  uint n = pc.size.x;
+  uint lane = gl_LocalInvocationID.x;
+  vec3 c[9];
+  for (int k = 0; k < 9; ++k) c[k] = vec3(0.0);
+  uint total = 6u * n * n;
+  for (uint id = lane; id < total; id += PRISM_SH_GROUP) {
+    uint face = id / (n * n), j = (id / n) % n, i = id % n;
+    vec3 d = normalize(cubeDirection(face, (vec2(i, j) + 0.5) / float(n)));
+    vec3 L = textureLod(source, d, float(pc.size.y)).rgb * texelSolidAngle(i, j, n);
+    c[0] += L * 0.282095;
+    c[1] += L * 0.488603 * d.y;
+    c[2] += L * 0.488603 * d.z;
+    c[3] += L * 0.488603 * d.x;
+    c[4] += L * 1.092548 * d.x * d.y;
+    c[5] += L * 1.092548 * d.y * d.z;
+    c[6] += L * 0.315392 * (3.0 * d.z * d.z - 1.0);
+    c[7] += L * 1.092548 * d.x * d.z;
+    c[8] += L * 0.546274 * (d.x * d.x - d.y * d.y);
+  }
+  for (int k = 0; k < 9; ++k) partial[lane][k] = c[k];
+  barrier();
+  for (uint stride = PRISM_SH_GROUP / 2u; stride > 0u; stride /= 2u) {
+    if (lane < stride)
+      for (int k = 0; k < 9; ++k) partial[lane][k] += partial[lane + stride][k];
+    barrier();
+  }
+  if (lane < 9u) {
+    float band = lane == 0u ? float(PRISM_PI) : lane < 4u ? float(2.0 * PRISM_PI / 3.0) : float(PRISM_PI / 4.0);
+    sh.coeffs[lane] = vec4(partial[0][lane] * band, 0.0);
+  }
+}
