@@ -4,11 +4,11 @@
 #   vk/ scene/ io/ reference/   Vulkan helpers, scene description, image files, CPU reference integrators
 add_library(prism_engine
   vk/check.cpp vk/context.cpp vk/resources.cpp vk/shader.cpp vk/pipeline.cpp vk/commands.cpp vk/transfer.cpp
-  scene/scene.cpp scene/mesh.cpp
-  io/image_io.cpp io/cube_image.cpp io/cube_exr.cpp
-  reference/prefilter_reference.cpp
-  passes/scene_gpu.cpp passes/probe_pass.cpp passes/prefilter_pass.cpp passes/shade_pass.cpp passes/tonemap_pass.cpp
-  frame/renderer.cpp frame/capture.cpp)
+  scene/scene.cpp scene/mesh.cpp scene/bvh.cpp
+  io/image_io.cpp io/paths.cpp io/cube_image.cpp io/cube_exr.cpp io/environment_io.cpp
+  reference/prefilter_reference.cpp reference/kernel_fit.cpp
+  passes/scene_gpu.cpp passes/environment.cpp passes/mip_chain.cpp passes/probe_pass.cpp passes/prefilter_pass.cpp passes/shade_pass.cpp passes/tonemap_pass.cpp
+  frame/renderer.cpp frame/capture.cpp frame/bake.cpp)
 add_library(prism::engine ALIAS prism_engine)
 target_include_directories(prism_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/shaders)
 target_compile_definitions(prism_engine

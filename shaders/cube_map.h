@@ -53,6 +53,16 @@ PRISM_FN vec3 cubeDirection(uint face, vec2 st) {
   return vec3(-sc, -tc, -1.0);
 }
 
+// Exact solid angle of texel (i, j) of an n x n face: with the texel's corners (x0, y0), (x1, y1)
+// on the face plane at distance 1 and f(x, y) = atan(x y, sqrt(x^2 + y^2 + 1)),
+// omega = f(x0, y0) - f(x0, y1) - f(x1, y0) + f(x1, y1). The six faces sum to 4 pi.
+PRISM_FN float cubeCornerArea(float x, float y) { return atan(x * y, sqrt(x * x + y * y + 1.0f)); }
+PRISM_FN float cubeTexelSolidAngle(uint i, uint j, uint n) {
+  float x0 = 2.0f * float(i) / float(n) - 1.0f, x1 = 2.0f * float(i + 1u) / float(n) - 1.0f;
+  float y0 = 2.0f * float(j) / float(n) - 1.0f, y1 = 2.0f * float(j + 1u) / float(n) - 1.0f;
+  return cubeCornerArea(x0, y0) - cubeCornerArea(x0, y1) - cubeCornerArea(x1, y0) + cubeCornerArea(x1, y1);
+}
+
 // Lat-long (equirectangular) as OpenEXR's ImfEnvmap.h: u = 0 is longitude +pi, u = 1 is -pi,
 // longitude 0 is +Z and +pi/2 is +X; v = 0 (top row) is +Y. d need not be normalized.
 PRISM_FN vec2 latLongUV(vec3 d) {

@@ -31,7 +31,8 @@ void main() {
   float weight = 0.0;
 
   if (pc.mode.y == PRISM_PREFILTER_MIRROR) {
-    sum = textureLod(source, R, 0.0).rgb;
+    // The source level whose texels match the output's (exact for equal or power-of-two sizes).
+    sum = textureLod(source, R, max(0.0, log2(sourceSize / float(n)))).rgb;
     weight = 1.0;
   } else if (pc.mode.y == PRISM_PREFILTER_IMPORTANCE) {
     float a = max(pc.params.x * pc.params.x, 1e-4);

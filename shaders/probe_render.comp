@@ -17,17 +17,15 @@ void main() {
 
   vec3 dir = normalize(cubeDirection(face, (vec2(texel) + 0.5) / float(n)));
   vec3 origin = frame.probe.xyz;
-  uint index;
-  float t = traceSpheres(origin, dir, true, index);
+  SurfaceHit hit;
+  float t = traceScene(origin, dir, true, hit);
   vec3 radiance;
   float distance;
   if (t < kNoHit) {
-    vec3 p = origin + t * dir;
-    vec3 N = normalize(p - spheres[index].centerRadius.xyz);
-    radiance = shadeProbeHit(materials[spheres[index].info.x], p, N, -dir);
+    radiance = shadeProbeHit(materials[hit.material], hit.position, hit.normal, -dir);
     distance = t;
   } else {
-    radiance = environment(dir);
+    radiance = environment(dir, environmentLod(float(n)));
     distance = PRISM_MISS_DISTANCE;
   }
   // alpha carries the hit distance (for local correction); misses store PRISM_MISS_DISTANCE.

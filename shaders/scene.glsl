@@ -1,5 +1,5 @@
-// The scene as shaders see it: frame uniforms, analytic objects, materials, lights, the distant
-// environment; ray intersection and surface shading shared by the probe render (compute) and the
+// The scene as shaders see it: frame uniforms, objects (trace.glsl: buffers and ray intersection),
+// materials, lights, the distant environment; surface shading shared by the probe render (compute) and the
 // shading pass (fragment), so both light a surface the same way.
 #ifndef PRISM_SCENE_GLSL
 #define PRISM_SCENE_GLSL
@@ -8,43 +8,21 @@
 #include "cube_map.h"
 
 layout(std140, binding = PRISM_BIND_FRAME) uniform FrameBlock { FrameUniforms frame; };
-layout(std430, binding = PRISM_BIND_SPHERES) readonly buffer SphereBlock { GpuSphere spheres[]; };
+#include "trace.glsl"  // the objects and ray intersection (uses `frame`)
 layout(std430, binding = PRISM_BIND_MATERIALS) readonly buffer MaterialBlock { GpuMaterial materials[]; };
 layout(std430, binding = PRISM_BIND_LIGHTS) readonly buffer LightBlock { GpuLight lights[]; };
-layout(binding = PRISM_BIND_ENV) uniform sampler2D envMap;
+layout(binding = PRISM_BIND_ENV) uniform samplerCube envMap;  // RGBA32F with box mips
 
-const float kNoHit = 3.0e38;
-
-// Radiance of the distant environment seen along d (world space).
-vec3 environment(vec3 d) {
-  return frame.env.x * textureLod(envMap, latLongUV(d), 0.0).rgb;
+// Radiance of the distant environment seen along d (world space), averaged over a footprint of
+// `lod` levels of its mip chain (0: its finest texels).
+vec3 environment(vec3 d, float lod) {
+  return frame.env.x * textureLod(envMap, d, lod).rgb;
 }
 
-// Nearest sphere hit along origin + t * dir (dir normalized), t > tMin; skipHero leaves out the
-// probe's owner. Returns t (kNoHit when nothing is hit) and the sphere index.
-float traceSpheres(vec3 origin, vec3 dir, bool skipHero, out uint hitIndex) {
-  float best = kNoHit;
-  hitIndex = 0u;
-  for (uint i = 0u; i < frame.counts.x; ++i) {
-    if (skipHero && spheres[i].info.y != 0u) continue;
-    vec3 c = spheres[i].centerRadius.xyz;
-    float r = spheres[i].centerRadius.w;
-    vec3 oc = origin - c;
-    float b = dot(oc, dir);
-    float q = dot(oc, oc) - r * r;
-    float disc = b * b - q;
-    if (disc < 0.0) continue;
-    float s = sqrt(disc);
-    // Numerically stable near root: avoid cancellation when b and s are close.
-    float t0 = -b - s;
-    float t1 = -b + s;
-    float t = t0 > 1e-4 ? t0 : t1;
-    if (t > 1e-4 && t < best) {
-      best = t;
-      hitIndex = i;
-    }
-  }
-  return best;
+// The LOD at which one environment texel covers one texel of a cube of face size n (area filter:
+// a probe texel then averages the sun instead of point-sampling it).
+float environmentLod(float n) {
+  return max(0.0, log2(float(textureSize(envMap, 0).x) / n));
 }
 
 float saturate(float x) { return clamp(x, 0.0, 1.0); }
@@ -110,7 +88,7 @@ vec3 shadeProbeHit(GpuMaterial m, vec3 p, vec3 N, vec3 V) {
   float NdotV = max(dot(N, V), 1e-4);
   vec3 F = fresnelSchlick(f0, NdotV);
   vec3 diffuseColor = m.baseColor.rgb * (1.0 - m.params.x) * (1.0 - m.params.w);
-  vec3 reflected = environment(reflect(-V, N));
+  vec3 reflected = environment(reflect(-V, N), environmentLod(frame.probe.w));
   vec3 ambient = frame.ambient.rgb;
   // Rough surfaces see the mean rather than the mirror direction.
   vec3 spec = mix(reflected, ambient, saturate(m.params.y));

@@ -14,15 +14,6 @@ layout(push_constant) uniform PushBlock { ShPush pc; };
 
 shared vec3 partial[PRISM_SH_GROUP][9];
 
-float cornerArea(float x, float y) { return atan(x * y, sqrt(x * x + y * y + 1.0)); }
-
-// Exact solid angle of texel (i, j) of an n x n face.
-float texelSolidAngle(uint i, uint j, uint n) {
-  float x0 = 2.0 * float(i) / float(n) - 1.0, x1 = 2.0 * float(i + 1u) / float(n) - 1.0;
-  float y0 = 2.0 * float(j) / float(n) - 1.0, y1 = 2.0 * float(j + 1u) / float(n) - 1.0;
-  return cornerArea(x0, y0) - cornerArea(x0, y1) - cornerArea(x1, y0) + cornerArea(x1, y1);
-}
-
 void main() {
   uint n = pc.size.x;
   uint lane = gl_LocalInvocationID.x;
@@ -32,7 +23,7 @@ void main() {
   for (uint id = lane; id < total; id += PRISM_SH_GROUP) {
     uint face = id / (n * n), j = (id / n) % n, i = id % n;
     vec3 d = normalize(cubeDirection(face, (vec2(i, j) + 0.5) / float(n)));
-    vec3 L = textureLod(source, d, float(pc.size.y)).rgb * texelSolidAngle(i, j, n);
+    vec3 L = textureLod(source, d, float(pc.size.y)).rgb * cubeTexelSolidAngle(i, j, n);
     c[0] += L * 0.282095;
     c[1] += L * 0.488603 * d.y;
     c[2] += L * 0.488603 * d.z;

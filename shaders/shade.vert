@@ -1,17 +1,20 @@
 #version 460
 #extension GL_GOOGLE_include_directive : require
-// Objects: vertices pulled from a storage buffer, transformed to world and clip space.
+// Objects: a non-indexed draw over the shape's triangles (3 vertices each, from 3 x its first
+// triangle), indices and vertices pulled from the scene's buffers, transformed to world and clip space.
 #include "shared.h"
 
 layout(std140, binding = PRISM_BIND_FRAME) uniform FrameBlock { FrameUniforms frame; };
 layout(std430, binding = PRISM_BIND_VERTICES) readonly buffer VertexBlock { GpuVertex vertices[]; };
+layout(std430, binding = PRISM_BIND_TRIANGLES) readonly buffer TriangleBlock { GpuTriangle triangles[]; };
 layout(push_constant) uniform PushBlock { DrawPush pc; };
 
 layout(location = 0) out vec3 worldPos;
 layout(location = 1) out vec3 worldNormal;
 
 void main() {
-  GpuVertex v = vertices[gl_VertexIndex];
+  uint index = triangles[gl_VertexIndex / 3].v[gl_VertexIndex % 3];
+  GpuVertex v = vertices[pc.info.z + index];
   vec4 world = pc.model * vec4(v.position.xyz, 1.0);
   worldPos = world.xyz;
   // Normal matrix: inverse transpose of the model's upper 3x3 (non-uniform scale safe).

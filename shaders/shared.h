@@ -26,14 +26,17 @@ using uint = std::uint32_t;
 
 // Descriptor bindings (set 0, push descriptors).
 #define PRISM_BIND_FRAME 0       // FrameUniforms (uniform buffer)
-#define PRISM_BIND_SPHERES 1     // GpuSphere[] (storage buffer)
+// 1 is retired (it was GpuSphere[]; every object is a GpuObject at PRISM_BIND_OBJECTS now).
 #define PRISM_BIND_MATERIALS 2   // GpuMaterial[] (storage buffer)
 #define PRISM_BIND_LIGHTS 3      // GpuLight[] (storage buffer)
 #define PRISM_BIND_ENV 4         // distant environment, lat-long (combined image sampler)
 #define PRISM_BIND_PROBE 5       // the probe cube (combined image sampler)
 #define PRISM_BIND_TARGET 6      // a storage image written by a compute pass
 #define PRISM_BIND_SOURCE 7      // an image read by a compute pass
-#define PRISM_BIND_VERTICES 8    // GpuVertex[] pulled by vertex shaders (storage buffer)
+#define PRISM_BIND_VERTICES 8    // GpuVertex[] of every shape, object space (storage buffer)
+#define PRISM_BIND_OBJECTS 9     // GpuObject[] (storage buffer, rewritten each frame)
+#define PRISM_BIND_BVH 10        // GpuBvhNode[] of every mesh (storage buffer)
+#define PRISM_BIND_TRIANGLES 11  // GpuTriangle[] of every shape (storage buffer)
 
 // Prefilter bindings (their own programs, so they may reuse numbers freely).
 #define PRISM_BIND_KERNEL 20     // GpuTap[] fixed-kernel taps (storage buffer)
@@ -44,6 +47,18 @@ using uint = std::uint32_t;
 #define PRISM_PREFILTER_MIRROR 0u      // level 0: one fetch per texel, no filtering
 #define PRISM_PREFILTER_IMPORTANCE 1u  // GGX importance sampling with per-sample LOD (Krivanek & Colbert)
 #define PRISM_PREFILTER_KERNEL 2u      // fixed taps per level, fitted offline (after Manson & Sloan 2016)
+
+// GpuObject.info.x: the shape, in object space (docs/SCENE.md gives the object transform).
+#define PRISM_OBJECT_SPHERE 0u  // analytic unit sphere at the origin
+#define PRISM_OBJECT_BOX 1u     // analytic cube [-1, 1]^3
+#define PRISM_OBJECT_PLANE 2u   // analytic square [-1, 1]^2 in y = 0, two-sided
+#define PRISM_OBJECT_MESH 3u    // triangles through the mesh's BVH
+
+// Deepest BVH the shaders' traversal stack holds (the builder never goes deeper).
+#define PRISM_BVH_STACK 64
+
+// Rays start this far (world units) from their origin: no self-hits at t = 0.
+#define PRISM_RAY_TMIN 1e-4
 
 #define PRISM_LIGHT_DIRECTIONAL 0u
 #define PRISM_LIGHT_POINT 1u
@@ -61,9 +76,29 @@ struct GpuMaterial {
   vec4 emissive;   // rgb linear radiance, a unused
 };
 
-struct GpuSphere {
-  vec4 centerRadius;  // xyz world center, w radius
-  uvec4 info;         // x material index, y 1 if excluded from the probe (the hero), zw unused
+// One scene object at the frame's time. Ray tracing transforms rays into object space with
+// objectFromWorld and does not normalize the direction there, so hit distances stay world units.
+struct GpuObject {
+  mat4 worldFromObject;  // the model matrix (animation and shape size included)
+  mat4 objectFromWorld;  // its inverse
+  uvec4 info;            // x PRISM_OBJECT_*, y material index, z 1 = the hero (left out of its probe), w unused
+  uvec4 geometry;        // x first BVH node, y first triangle, z first vertex, w triangle count
+  vec4 params;           // sphere: xyz world center, w world radius; others unused
+};
+
+// Geometry of every shape (generated spheres, boxes and planes for the raster, and meshes) is
+// packed into three arrays: vertices, triangles and BVH nodes. Indices stored in a shape's own
+// entries are relative to the shape's first vertex / triangle / node (GpuObject.geometry).
+struct GpuTriangle {
+  uvec4 v;  // xyz vertex indices (relative to the shape's first vertex), counter-clockwise seen from outside; w unused
+};
+
+// Binary BVH flattened depth-first; the two children of an inner node are adjacent. Bounds are
+// object space.
+struct GpuBvhNode {
+  vec4 boundsMin;  // xyz, w unused
+  vec4 boundsMax;  // xyz, w unused
+  uvec4 info;      // x inner: first child (relative node index); leaf: first triangle (relative); y leaf triangle count (0 = inner); zw unused
 };
 
 struct GpuLight {
@@ -76,7 +111,7 @@ struct FrameUniforms {
   mat4 invViewProj;
   vec4 eye;        // xyz world camera position
   vec4 probe;      // xyz world probe position, w probe face size
-  uvec4 counts;    // x spheres, y lights, z probe mip levels, w unused
+  uvec4 counts;    // x objects, y lights, z probe mip levels, w unused
   vec4 env;        // x environment intensity, y time (s), zw unused
   vec4 ambient;    // rgb mean radiance of the distant environment (intensity applied), a unused
 };
@@ -97,7 +132,7 @@ struct MipPush {
 
 struct DrawPush {
   mat4 model;   // object to world
-  uvec4 info;   // x material index, y 1 = sample the probe (hero), zw unused
+  uvec4 info;   // x material index, y 1 = sample the probe (hero), z the shape's first vertex, w unused
 };
 
 struct TonemapPush {
@@ -138,7 +173,10 @@ static_assert(sizeof(GpuSH) == 144);
 static_assert(sizeof(ShPush) == 16 && sizeof(LutPush) == 16);
 static_assert(sizeof(GpuMaterial) == 48 && offsetof(GpuMaterial, params) == 16 &&
               offsetof(GpuMaterial, emissive) == 32);
-static_assert(sizeof(GpuSphere) == 32 && offsetof(GpuSphere, info) == 16);
+static_assert(sizeof(GpuObject) == 176 && offsetof(GpuObject, objectFromWorld) == 64 && offsetof(GpuObject, info) == 128 &&
+              offsetof(GpuObject, geometry) == 144 && offsetof(GpuObject, params) == 160);
+static_assert(sizeof(GpuTriangle) == 16);
+static_assert(sizeof(GpuBvhNode) == 48 && offsetof(GpuBvhNode, boundsMax) == 16 && offsetof(GpuBvhNode, info) == 32);
 static_assert(sizeof(GpuLight) == 32 && offsetof(GpuLight, color) == 16);
 static_assert(sizeof(GpuVertex) == 32 && offsetof(GpuVertex, normal) == 16);
 static_assert(sizeof(FrameUniforms) == 208 && offsetof(FrameUniforms, ambient) == 192 && offsetof(FrameUniforms, invViewProj) == 64 &&

@@ -10,5 +10,9 @@ void main() {
   vec4 far = frame.invViewProj * vec4(ndc, 0.0, 1.0);   // reversed-Z: depth 0 is the far plane
   vec4 near = frame.invViewProj * vec4(ndc, 1.0, 1.0);
   vec3 dir = normalize(far.xyz / far.w - near.xyz / near.w);
-  color = vec4(toHalfRange(environment(dir)), 1.0);
+  // One pixel's footprint: the angle between neighbouring pixels' rays, in environment levels.
+  float pixelAngle = length(fwidth(dir));
+  float texelAngle = float(PRISM_PI) / (2.0 * float(textureSize(envMap, 0).x));
+  float lod = max(0.0, log2(pixelAngle / texelAngle));
+  color = vec4(toHalfRange(environment(dir, lod)), 1.0);
 }

@@ -3,7 +3,7 @@ include(GoogleTest)
 # CPU unit tests: no Vulkan device needed.
 add_executable(prism_unit_tests
   unit/test_cube_map.cpp unit/test_scene.cpp unit/test_image_io.cpp unit/test_spirv_reflect.cpp unit/test_mesh.cpp
-  unit/test_cube_image.cpp unit/test_cube_exr.cpp unit/test_reference.cpp)
+  unit/test_cube_image.cpp unit/test_cube_exr.cpp unit/test_reference.cpp unit/test_scene_geometry.cpp)
 target_link_libraries(prism_unit_tests PRIVATE prism::engine GTest::gtest_main)
 target_compile_definitions(prism_unit_tests PRIVATE PRISM_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
                                                     PRISM_SHADER_DIR="${PRISM_SHADER_DIR}")
@@ -12,7 +12,8 @@ gtest_discover_tests(prism_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 6
 
 # Tests on the Vulkan device (lavapipe), with validation and synchronization validation.
 add_executable(prism_gpu_tests
-  gpu/gpu_test.cpp gpu/test_context.cpp gpu/test_compute.cpp gpu/test_graphics.cpp gpu/test_cube_sampling.cpp)
+  gpu/gpu_test.cpp gpu/test_context.cpp gpu/test_compute.cpp gpu/test_graphics.cpp gpu/test_cube_sampling.cpp gpu/test_geometry.cpp
+  gpu/test_prefilter.cpp)
 target_link_libraries(prism_gpu_tests PRIVATE prism::engine GTest::gtest)
 target_include_directories(prism_gpu_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(prism_gpu_tests PRIVATE PRISM_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")

@@ -2,7 +2,11 @@
 #include <CLI/CLI.hpp>
 #include <cstdio>
 
+#include "frame/bake.h"
 #include "frame/capture.h"
+#include "io/environment_io.h"
+#include "io/paths.h"
+#include "reference/kernel_fit.h"
 #include "vk/check.h"
 
 int main(int argc, char** argv) {
@@ -27,6 +31,41 @@ int main(int argc, char** argv) {
   cap->add_option("--clock", clock, "timing clock: fenced or timestamps (default: fenced on CPU devices)")
       ->check(CLI::IsMember({"fenced", "timestamps"}));
 
+  std::string captureMethod = "importance";
+  cap->add_option("--dump-probe", capture.dumpProbe, "also write the last frame's prefiltered probe (OpenEXR cube, .exr)");
+  cap->add_option("--method", captureMethod, "prefilter method: importance or kernel (default importance)")
+      ->check(CLI::IsMember({"importance", "kernel"}));
+  cap->add_option("--samples", capture.render.samples, "importance samples per texel (default 64)")
+      ->check(CLI::Range(1u, 65536u));
+  cap->add_option("--levels", capture.render.levels, "prefiltered levels (default: the whole chain)")
+      ->check(CLI::Range(1u, 16u));
+
+  prism::BakeOptions bake;
+  std::string bakeMethod = "importance";
+  auto* bk = app.add_subcommand("bake", "prefilter a distant environment offline into a mip-mapped OpenEXR cube map");
+  bk->add_option("--env", bake.env, "environment: lat-long .hdr/.exr or an OpenEXR cube map")->required()->check(CLI::ExistingFile);
+  bk->add_option("--size", bake.size, "face size of the output (a power of two)")->required()->check(CLI::Range(1u, 16384u));
+  bk->add_option("--levels", bake.levels, "prefiltered levels (default: the whole chain)")->check(CLI::Range(1u, 16u));
+  bk->add_option("--method", bakeMethod, "prefilter method: importance or kernel")->check(CLI::IsMember({"importance", "kernel"}));
+  bk->add_option("--samples", bake.samples, "importance samples per texel (default 64)")->check(CLI::Range(1u, 65536u));
+  bk->add_option("--out", bake.out, "output OpenEXR cube map (.exr)")->required();
+  bk->add_flag("--validate", bake.validate, "enable Vulkan validation and synchronization validation");
+  bk->add_option("--device", bake.device, "Vulkan device (see capture --help)");
+
+  struct {
+    std::filesystem::path env, out;
+    uint32_t taps = 32, trainSize = 64, directions = 256, minLevels = 2, maxLevels = 11;
+  } fit;
+  auto* fk = app.add_subcommand("fit-kernel", "fit the fixed-kernel prefilter's taps offline (writes the table the kernel method reads)");
+  fk->add_option("--env", fit.env, "training environment (lat-long or OpenEXR cube)")->required()->check(CLI::ExistingFile);
+  fk->add_option("--taps", fit.taps, "taps per level (default 32)")->check(CLI::Range(1u, 1024u));
+  fk->add_option("--train-size", fit.trainSize, "face size the training environment is reduced to (default 64)")
+      ->check(CLI::Range(4u, 1024u));
+  fk->add_option("--directions", fit.directions, "output directions fitted per level (default 256)")->check(CLI::Range(16u, 100000u));
+  fk->add_option("--min-levels", fit.minLevels, "smallest chain length (default 2)")->check(CLI::Range(2u, 16u));
+  fk->add_option("--max-levels", fit.maxLevels, "largest chain length (default 11, a 1024 probe)")->check(CLI::Range(2u, 16u));
+  fk->add_option("--out", fit.out, "output table (default: assets/kernels/ggx_kernel.json)");
+
   CLI11_PARSE(app, argc, argv);
 
   try {
@@ -34,9 +73,38 @@ int main(int argc, char** argv) {
       if (capture.scene.empty()) capture.scene = prism::defaultScenePath();
       if (clock == "fenced") capture.clock = prism::TimingClock::Fenced;
       if (clock == "timestamps") capture.clock = prism::TimingClock::Timestamps;
+      capture.render.method = prism::parseMethod(captureMethod);
       prism::CaptureReport report = prism::runCapture(capture);
       std::printf("wrote %s (%ux%u)\n%s", capture.out.c_str(), capture.render.width, capture.render.height,
                   prism::formatReport(report).c_str());
+    }
+    if (fk->parsed()) {
+      prism::CubeImage training = prism::loadEnvironmentFile(fit.env).cube;
+      if (training.size < fit.trainSize)
+        throw prism::Error(fit.env.string() + ": its cube (" + std::to_string(training.size) + ") is smaller than --train-size");
+      // Train on the environment at --train-size and at half of it.
+      std::vector<prism::CubeImage> sizes;
+      for (const auto& level : prism::reference::boxMips(training).levels)
+        if (level.size == fit.trainSize || 2 * level.size == fit.trainSize) sizes.push_back(level);
+      if (fit.out.empty()) fit.out = prism::defaultKernelTablePath();
+      prism::reference::KernelTable table = prism::reference::fitKernelTable(
+          sizes, fit.env.filename().string() + " at " + std::to_string(fit.trainSize) + " and " +
+                     std::to_string(fit.trainSize / 2) + " per face",
+          fit.taps, fit.minLevels, fit.maxLevels, fit.directions);
+      prism::reference::writeKernelTable(fit.out, table);
+      std::printf("wrote %s (%u taps, chains of %u..%u levels)\n", fit.out.c_str(), fit.taps, fit.minLevels, fit.maxLevels);
+      std::printf("relative RMSE on the training set, importance weights -> fitted weights:\n");
+      for (const auto& [levels, kernels] : table.levels) {
+        std::printf("  %2u levels:", levels);
+        for (const auto& k : kernels) std::printf(" %.3f->%.3f", k.trainingErrorBefore, k.trainingErrorAfter);
+        std::printf("\n");
+      }
+    }
+    if (bk->parsed()) {
+      bake.method = prism::parseMethod(bakeMethod);
+      prism::BakeReport report = prism::runBake(bake);
+      std::printf("wrote %s (%u per face, %zu levels)\n%s", bake.out.c_str(), bake.size, report.roughness.size(),
+                  prism::formatBakeReport(report).c_str());
     }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "prism: error: %s\n", e.what());

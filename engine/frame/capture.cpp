@@ -5,18 +5,11 @@
 #include <cstdlib>
 #include <sstream>
 
+#include "frame/bake.h"
+#include "io/paths.h"
 #include "vk/check.h"
 
-#ifndef PRISM_ASSET_DIR
-#error "PRISM_ASSET_DIR must be defined by the build"
-#endif
-
 namespace prism {
-
-std::filesystem::path assetDirectory() {
-  if (const char* env = std::getenv("PRISM_ASSET_DIR"); env && *env) return env;
-  return PRISM_ASSET_DIR;
-}
 
 std::filesystem::path defaultScenePath() { return assetDirectory() / "scenes" / "default.json"; }
 
@@ -36,6 +29,13 @@ CaptureReport runCapture(const CaptureOptions& options) {
   std::filesystem::path outDir = options.out.parent_path().empty() ? "." : options.out.parent_path();
   if (!std::filesystem::is_directory(outDir, ec))
     throw Error(options.out.string() + ": directory " + outDir.string() + " does not exist");
+  if (!options.dumpProbe.empty()) {
+    if (outputFormat(options.dumpProbe) != ImageFormat::Exr)
+      throw Error(options.dumpProbe.string() + ": --dump-probe writes an OpenEXR cube map (.exr)");
+    std::filesystem::path dumpDir = options.dumpProbe.parent_path().empty() ? "." : options.dumpProbe.parent_path();
+    if (!std::filesystem::is_directory(dumpDir, ec))
+      throw Error(options.dumpProbe.string() + ": directory " + dumpDir.string() + " does not exist");
+  }
   Scene scene = loadScene(options.scene);
 
   ContextOptions co;
@@ -53,8 +53,16 @@ CaptureReport runCapture(const CaptureOptions& options) {
     Renderer renderer(ctx, scene, options.render);
     for (uint32_t i = 0; i < options.frames; ++i) frames.push_back(renderer.renderFrame(i * options.timeStep, report.clock));
     ImageData image = dropAlpha(format == ImageFormat::Png ? renderer.readDisplay() : renderer.readHdr());
+    CubeMips probe;
+    CubeExrMeta probeMeta;
+    if (!options.dumpProbe.empty()) {
+      CommandRunner runner(ctx);
+      probe = readPrefiltered(ctx, runner, renderer.prefilter());
+      probeMeta = prefilterMeta(renderer.prefilter());
+    }
     ctx.checkValidation("prism capture");  // never write the output of a run with validation errors
     writeImage(options.out, image);
+    if (!options.dumpProbe.empty()) writeCubeExr(options.dumpProbe, probe, probeMeta, true);
   }
   ctx.checkValidation("prism capture");
 

@@ -11,6 +11,7 @@ namespace prism {
 struct CaptureOptions {
   std::filesystem::path scene;
   std::filesystem::path out;  // .png (tone-mapped) or .exr (linear HDR)
+  std::filesystem::path dumpProbe;  // optional: the last frame's prefiltered probe as an OpenEXR cube
   uint32_t frames = 1;
   double timeStep = 1.0 / 60.0;  // frame i is rendered at time i * timeStep
   RenderSettings render;
@@ -33,7 +34,6 @@ CaptureReport runCapture(const CaptureOptions& options);
 std::string formatReport(const CaptureReport& report);
 
 // The default demo scene shipped in assets/ (absolute; PRISM_ASSET_DIR overrides the root).
-std::filesystem::path assetDirectory();
 std::filesystem::path defaultScenePath();
 
 }  // namespace prism

@@ -1,7 +1,11 @@
 #include "passes/prefilter_pass.h"
 
+#include <algorithm>
+#include <cmath>
 #include <cstring>
 
+#include "io/paths.h"
+#include "reference/kernel_fit.h"
 #include "vk/check.h"
 
 namespace prism {
@@ -53,8 +57,21 @@ PrefilterPass::PrefilterPass(const Context& ctx, CommandRunner& runner, const Pr
   // otherwise (storage buffers are never empty).
   std::vector<gpu::GpuTap> taps(1, gpu::GpuTap{glm::vec4(0, 0, 1, 0), glm::vec4(1, 0, 0, 0)});
   levelTaps_.assign(settings_.levels, {0u, 1u});
-  if (settings_.method == PrefilterMethod::Kernel)
-    throw Error("the fixed-kernel prefilter is not built yet");  // replaced when the kernel table lands
+  if (settings_.method == PrefilterMethod::Kernel) {
+    std::filesystem::path file = settings_.kernelTable.empty() ? defaultKernelTablePath() : settings_.kernelTable;
+    reference::KernelTable table = reference::readKernelTable(file);
+    auto it = table.levels.find(settings_.levels);
+    if (it == table.levels.end() || it->second.size() + 1 != settings_.levels)
+      throw Error(file.string() + ": no kernels for a chain of " + std::to_string(settings_.levels) +
+                  " levels (rerun prism fit-kernel with that level count)");
+    for (uint32_t level = 1; level < settings_.levels; ++level) {
+      const reference::KernelLevel& k = it->second[level - 1];
+      if (std::abs(k.roughness - levelRoughness(level, settings_.levels)) > 1e-5f)
+        throw Error(file.string() + ": kernel roughness does not match level " + std::to_string(level));
+      levelTaps_[level] = {uint32_t(taps.size()), uint32_t(k.taps.size())};
+      for (const auto& t : k.taps) taps.push_back({glm::vec4(t.dir, t.lodOffset), glm::vec4(t.weight, 0, 0, 0)});
+    }
+  }
   taps_ = createBuffer(ctx, taps.size() * sizeof(gpu::GpuTap), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, MemoryUse::Upload);
   std::memcpy(taps_.mapped, taps.data(), taps.size() * sizeof(gpu::GpuTap));
 
@@ -73,6 +90,12 @@ PrefilterPass::PrefilterPass(const Context& ctx, CommandRunner& runner, const Pr
   vkCmdDispatch(cmd, groupCount(kLutSize, PRISM_LUT_GROUP), groupCount(kLutSize, PRISM_LUT_GROUP), 1);
   pipelineBarrier(cmd, {}, {imageBarrier(lut_.image, kShaderWrite, kReadyState)});
   runner.submitAndWait();
+}
+
+uint32_t PrefilterPass::samplesAtLevel(uint32_t level) const {
+  if (level == 0) return 1;
+  double n = double(settings_.samples) * std::pow(double(settings_.sampleGrowth), double(level - 1));
+  return uint32_t(std::clamp(n, 1.0, 65536.0));
 }
 
 std::vector<float> PrefilterPass::roughnessPerLevel() const {
@@ -94,7 +117,7 @@ void PrefilterPass::recordLevels(VkCommandBuffer cmd, VkImageView source, VkSamp
     uint32_t method = level == 0 ? PRISM_PREFILTER_MIRROR
                       : settings_.method == PrefilterMethod::Kernel ? PRISM_PREFILTER_KERNEL
                                                                     : PRISM_PREFILTER_IMPORTANCE;
-    uint32_t count = settings_.method == PrefilterMethod::Kernel ? levelTaps_[level].second : settings_.samples;
+    uint32_t count = settings_.method == PrefilterMethod::Kernel ? levelTaps_[level].second : samplesAtLevel(level);
     gpu::PrefilterPush push{glm::uvec4(n, method, count, levelTaps_[level].first),
                             glm::vec4(levelRoughness(level, levels()), float(sourceSize), float(sourceLevels), 0.0f)};
     pushConstants(cmd, prefilter_, push);

@@ -5,6 +5,7 @@
 //  - the split-sum BRDF table, computed once at construction.
 // One pass over (face, level): one dispatch per level, z = face.
 #pragma once
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -24,7 +25,12 @@ struct PrefilterSettings {
   uint32_t size = 128;    // face size of the prefiltered cube (and its level 0)
   uint32_t levels = 0;    // 0: the whole chain, mipCount(size)
   PrefilterMethod method = PrefilterMethod::Importance;
-  uint32_t samples = 64;  // importance samples per texel
+  uint32_t samples = 64;  // importance samples per texel at level 1
+  // Level l uses samples * growth^(l-1) (at most 65536): each level has a quarter of the texels of
+  // the one above, so growth 4 keeps the cost per level constant and 1 gives every level the same
+  // count. Rough levels need more: their lobes pick up small bright sources through few samples.
+  float sampleGrowth = 2.0f;
+  std::filesystem::path kernelTable;  // fixed-kernel taps; empty: io/paths.h's default
 };
 
 // Perceptual roughness of level `level` out of `levels`: level / (levels - 1) (0 for one level).
@@ -48,6 +54,7 @@ class PrefilterPass {
   uint32_t levels() const { return cube_.desc.mipLevels; }
   const PrefilterSettings& settings() const { return settings_; }
   std::vector<float> roughnessPerLevel() const;
+  uint32_t samplesAtLevel(uint32_t level) const;  // importance samples per texel at `level`
   VkBuffer shBuffer() const { return sh_.buffer; }
   gpu::GpuSH readIrradianceSH() const;  // host copy of the last computed coefficients (after a wait)
   const Image& brdfLut() const { return lut_; }

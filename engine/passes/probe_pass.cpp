@@ -10,8 +10,7 @@ ProbePass::ProbePass(const Context& ctx, uint32_t faceSize, uint32_t levels)
     : ctx_(ctx),
       render_(createComputeProgram(ctx, loadShader(ctx, "probe_render.comp"), sizeof(gpu::ProbePush),
                                    {PRISM_PROBE_GROUP, PRISM_PROBE_GROUP, 1})),
-      downsample_(createComputeProgram(ctx, loadShader(ctx, "mip_downsample.comp"), sizeof(gpu::MipPush),
-                                       {PRISM_MIP_GROUP, PRISM_MIP_GROUP, 1})) {
+      mips_(ctx) {
   if (faceSize > ctx.limits().maxImageDimensionCube)
     throw Error("probe size " + std::to_string(faceSize) + " exceeds the device's maxImageDimensionCube (" +
                 std::to_string(ctx.limits().maxImageDimensionCube) + ")");
@@ -38,22 +37,6 @@ void ProbePass::recordRender(VkCommandBuffer cmd, std::span<const Bind> scene) {
   vkCmdDispatch(cmd, groupCount(n, PRISM_PROBE_GROUP), groupCount(n, PRISM_PROBE_GROUP), 6);
 }
 
-void ProbePass::recordMips(VkCommandBuffer cmd) {
-  constexpr ImageState storageRead{VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_READ_BIT,
-                                   VK_IMAGE_LAYOUT_GENERAL};
-  for (uint32_t mip = 1; mip < levels(); ++mip) {
-    pipelineBarrier(cmd, {}, {imageBarrier(cube_.image, state::computeWrite, storageRead, {mip - 1, 1})});
-    bindProgram(ctx_, cmd, downsample_,
-                {Bind::storage(PRISM_BIND_SOURCE, cube_.mipViews[mip - 1]),
-                 Bind::storage(PRISM_BIND_TARGET, cube_.mipViews[mip])});
-    uint32_t n = std::max(1u, faceSize() >> mip);
-    pushConstants(cmd, downsample_, gpu::MipPush{glm::uvec4(n, mip, 0u, 0u)});
-    vkCmdDispatch(cmd, groupCount(n, PRISM_MIP_GROUP), groupCount(n, PRISM_MIP_GROUP), 6);
-  }
-  // Every level was last written (and some also read) by compute.
-  ImageState written{VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
-                     VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT | VK_ACCESS_2_SHADER_STORAGE_READ_BIT, VK_IMAGE_LAYOUT_GENERAL};
-  pipelineBarrier(cmd, {}, {imageBarrier(cube_.image, written, kReadyState)});
-}
+void ProbePass::recordMips(VkCommandBuffer cmd) { mips_.record(cmd, cube_, kReadyState); }
 
 }  // namespace prism

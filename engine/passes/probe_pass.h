@@ -2,6 +2,7 @@
 // position, a second pass builds the mip chain one level at a time (all faces per dispatch).
 // After recordMips() the cube is ready to sample in fragment shaders.
 #pragma once
+#include "passes/mip_chain.h"
 #include "vk/barriers.h"
 #include "vk/pipeline.h"
 #include "vk/resources.h"
@@ -28,7 +29,7 @@ class ProbePass {
   Image cube_;
   UniqueSampler sampler_;
   Program render_;
-  Program downsample_;
+  MipChain mips_;
 };
 
 }  // namespace prism

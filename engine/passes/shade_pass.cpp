@@ -1,34 +1,13 @@
 #include "passes/shade_pass.h"
 
-#include <cstring>
-
-#include <glm/gtc/matrix_transform.hpp>
-
-#include "scene/mesh.h"
 #include "shared.h"
 #include "vk/barriers.h"
 #include "vk/check.h"
 #include "vk/commands.h"
 
 namespace prism {
-namespace {
-
-Buffer uploadBuffer(const Context& ctx, CommandRunner& runner, const void* data, VkDeviceSize size,
-                    VkBufferUsageFlags usage, VkPipelineStageFlags2 dstStage, VkAccessFlags2 dstAccess) {
-  Buffer staging = createBuffer(ctx, size, VK_BUFFER_USAGE_TRANSFER_SRC_BIT, MemoryUse::Upload);
-  std::memcpy(staging.mapped, data, size);
-  Buffer b = createBuffer(ctx, size, usage | VK_BUFFER_USAGE_TRANSFER_DST_BIT, MemoryUse::Device);
-  VkCommandBuffer cmd = runner.begin();
-  VkBufferCopy region{0, 0, size};
-  vkCmdCopyBuffer(cmd, staging.buffer, b.buffer, 1, &region);
-  pipelineBarrier(cmd, {bufferBarrier(b.buffer, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT, dstStage, dstAccess)}, {});
-  runner.submitAndWait();
-  return b;
-}
-
-}  // namespace
-
-ShadePass::ShadePass(const Context& ctx, CommandRunner& runner, uint32_t width, uint32_t height)
+// The objects' triangles are the scene's (SceneGpu uploads them): nothing to upload here.
+ShadePass::ShadePass(const Context& ctx, CommandRunner& /*runner*/, uint32_t width, uint32_t height)
     : ctx_(ctx),
       sky_(createGraphicsProgram(ctx, loadShader(ctx, "sky.vert"), loadShader(ctx, "sky.frag"),
                                  {{kHdrFormat}, kDepthFormat, false, false, VK_COMPARE_OP_ALWAYS, VK_CULL_MODE_NONE}, 0)),
@@ -48,15 +27,6 @@ ShadePass::ShadePass(const Context& ctx, CommandRunner& runner, uint32_t width, 
   dd.usage = VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT;
   dd.aspect = VK_IMAGE_ASPECT_DEPTH_BIT;
   depth_ = createImage(ctx, dd);
-
-  Mesh sphere = makeUvSphere(96, 48);
-  indexCount_ = uint32_t(sphere.indices.size());
-  vertices_ = uploadBuffer(ctx, runner, sphere.vertices.data(), sphere.vertices.size() * sizeof(gpu::GpuVertex),
-                           VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, VK_PIPELINE_STAGE_2_VERTEX_SHADER_BIT,
-                           VK_ACCESS_2_SHADER_STORAGE_READ_BIT);
-  indices_ = uploadBuffer(ctx, runner, sphere.indices.data(), sphere.indices.size() * sizeof(uint32_t),
-                          VK_BUFFER_USAGE_INDEX_BUFFER_BIT, VK_PIPELINE_STAGE_2_INDEX_INPUT_BIT,
-                          VK_ACCESS_2_INDEX_READ_BIT);
 }
 
 void ShadePass::record(VkCommandBuffer cmd, const Scene& scene, double time, std::span<const Bind> sceneBinds,
@@ -96,14 +66,16 @@ void ShadePass::record(VkCommandBuffer cmd, const Scene& scene, double time, std
   vkCmdDraw(cmd, 3, 1, 0, 0);
 
   bindProgram(ctx_, cmd, objects_,
-              {Bind::buf(PRISM_BIND_VERTICES, vertices_.buffer), Bind::sampled(PRISM_BIND_PROBE, probe.prefiltered, probe.sampler),
+              {Bind::sampled(PRISM_BIND_PROBE, probe.prefiltered, probe.sampler),
                Bind::buf(PRISM_BIND_SH, probe.irradianceSH), Bind::sampled(PRISM_BIND_BRDF_LUT, probe.brdfLut, probe.lutSampler)},
               sceneBinds);
-  vkCmdBindIndexBuffer(cmd, indices_.buffer, 0, VK_INDEX_TYPE_UINT32);
+  // Each object draws its shape's triangle range (shade.vert pulls the indices): the same
+  // triangles and the same objectTransform the probe's ray tracing uses.
   for (const Object& o : scene.objects) {
-    glm::mat4 model = glm::translate(glm::mat4(1.0f), objectCenter(o, time)) * glm::scale(glm::mat4(1.0f), glm::vec3(o.radius));
-    pushConstants(cmd, objects_, gpu::DrawPush{model, glm::uvec4(o.material, o.hero ? 1u : 0u, 0u, 0u)});
-    vkCmdDrawIndexed(cmd, indexCount_, 1, 0, 0, 0);
+    const GeometryRange& g = o.geometry;
+    pushConstants(cmd, objects_,
+                  gpu::DrawPush{objectTransform(o, time), glm::uvec4(o.material, o.hero ? 1u : 0u, g.firstVertex, 0u)});
+    vkCmdDraw(cmd, 3 * g.triangleCount, 1, 3 * g.firstTriangle, 0);
   }
   vkCmdEndRendering(cmd);
   pipelineBarrier(cmd, {}, {imageBarrier(hdr_.image, state::colorAttachment, kHdrReadyState)});

@@ -38,8 +38,6 @@ class ShadePass {
   const Context& ctx_;
   Image hdr_, depth_;
   Program sky_, objects_;
-  Buffer vertices_, indices_;
-  uint32_t indexCount_ = 0;
 };
 
 }  // namespace prism

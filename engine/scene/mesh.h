@@ -1,6 +1,9 @@
-// Triangle meshes generated for analytic shapes (the rasterized stand-ins of spheres).
+// Triangle meshes: the generated stand-ins of the analytic shapes (rasterized), meshes loaded from
+// OBJ files, and the packed geometry of a scene (what the GPU's vertex, triangle and BVH buffers hold).
 #pragma once
 #include <cstdint>
+#include <filesystem>
+#include <span>
 #include <vector>
 
 #include "shared.h"
@@ -10,9 +13,41 @@ namespace prism {
 struct Mesh {
   std::vector<gpu::GpuVertex> vertices;
   std::vector<uint32_t> indices;  // counter-clockwise triangles seen from outside
+  uint32_t triangleCount() const { return uint32_t(indices.size() / 3); }
 };
 
 // A unit sphere at the origin: `rings` latitude bands, `segments` longitude segments.
 Mesh makeUvSphere(uint32_t segments, uint32_t rings);
+// The cube [-1, 1]^3 with one normal per face (24 vertices, 12 triangles).
+Mesh makeBox();
+// The square [-1, 1]^2 in y = 0, both sides: normal +Y seen from above, -Y from below.
+Mesh makeQuad();
+
+struct ObjStats {
+  uint32_t degenerateDropped = 0;  // zero-area triangles left out
+  bool normalsComputed = false;    // the file had no (usable) normals: smooth ones were computed
+};
+
+// Loads a Wavefront OBJ: polygons fanned into triangles, zero-area triangles dropped (one warning
+// on stderr saying how many), smooth area-weighted normals over welded positions when the file
+// has none. Throws prism::Error "<file>: [line N: ]<what>" for a missing or unreadable file,
+// malformed or non-finite numbers, out-of-range indices, or no triangles.
+Mesh loadObj(const std::filesystem::path& file, ObjStats* stats = nullptr);
+
+// Where one shape's entries start in SceneGeometry (GpuObject.geometry).
+struct GeometryRange {
+  uint32_t firstNode = 0, firstTriangle = 0, firstVertex = 0, triangleCount = 0;
+};
+
+// Every shape's vertices, triangles and BVH nodes, concatenated; each shape's own indices stay
+// relative to its range (shaders/shared.h).
+struct SceneGeometry {
+  std::vector<gpu::GpuVertex> vertices;
+  std::vector<gpu::GpuTriangle> triangles;
+  std::vector<gpu::GpuBvhNode> nodes;
+
+  // `bvh` is the mesh's (buildBvh); the analytic shapes are traced without one.
+  GeometryRange append(const Mesh& mesh, std::span<const gpu::GpuBvhNode> bvh = {});
+};
 
 }  // namespace prism

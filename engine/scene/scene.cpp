@@ -1,5 +1,7 @@
 #include "scene/scene.h"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <fstream>
 #include <map>
@@ -7,8 +9,11 @@
 #include <set>
 #include <sstream>
 
+#include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/quaternion.hpp>
+#include <glm/gtx/quaternion.hpp>
 
+#include "scene/bvh.h"
 #include "vk/check.h"
 
 namespace prism {
@@ -72,13 +77,21 @@ class Reader {
     return j_.at(key).get<std::string>();
   }
 
-  glm::vec3 vec3(const std::string& key, glm::vec3 def, float lo = -1e6f, float hi = 1e6f) {
+  void require(const std::string& key) {
+    if (!has(key)) fail("is required", key);
+  }
+
+  // `shape` overrides the wrong-type message.
+  template <int N>
+  glm::vec<N, float> vec(const std::string& key, glm::vec<N, float> def, float lo = -1e6f, float hi = 1e6f,
+                         const std::string& shape = "") {
     if (!has(key)) return def;
     const json& v = j_.at(key);
-    if (!v.is_array() || v.size() != 3) fail("must be an array of 3 numbers", key);
-    glm::vec3 r;
-    for (int i = 0; i < 3; ++i) {
-      if (!v[i].is_number()) fail("must be an array of 3 numbers", key);
+    const std::string what = shape.empty() ? "must be an array of " + std::to_string(N) + " numbers" : shape;
+    if (!v.is_array() || v.size() != N) fail(what, key);
+    glm::vec<N, float> r;
+    for (int i = 0; i < N; ++i) {
+      if (!v[i].is_number()) fail(what, key);
       double d = v[i].get<double>();
       if (!std::isfinite(d) || d < lo || d > hi) {
         std::ostringstream s;
@@ -89,10 +102,21 @@ class Reader {
     }
     return r;
   }
+  glm::vec3 vec3(const std::string& key, glm::vec3 def, float lo = -1e6f, float hi = 1e6f) { return vec<3>(key, def, lo, hi); }
+  // One number for all three components, or three.
+  glm::vec3 vec3OrNumber(const std::string& key, glm::vec3 def, float lo, float hi) {
+    if (has(key) && j_.at(key).is_number()) return glm::vec3(number(key, 0.0f, lo, hi));
+    return vec<3>(key, def, lo, hi, "must be a number or an array of 3 numbers");
+  }
 
   Reader object(const std::string& key) {
     has(key);
     return Reader(j_.at(key), join(key), file_);
+  }
+  // Element i of the array at `key` (the caller checked that it is one).
+  Reader element(const std::string& key, size_t i) {
+    has(key);
+    return Reader(j_.at(key)[i], join(key) + "[" + std::to_string(i) + "]", file_);
   }
   const json& raw(const std::string& key) {
     has(key);
@@ -118,6 +142,16 @@ glm::vec3 nonZero(Reader& r, const std::string& key, glm::vec3 def) {
   return v;
 }
 
+// A path resolved against the scene's directory that must name an existing file.
+std::filesystem::path existingFile(Reader& r, const std::string& key, const std::filesystem::path& baseDir) {
+  std::filesystem::path f = r.string(key, "", true);
+  if (f.empty()) r.fail("must not be empty", key);
+  f = f.is_absolute() ? f : baseDir / f;
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(f, ec)) r.fail("file '" + f.string() + "' does not exist", key);
+  return f;
+}
+
 Material parseMaterial(Reader r, const std::string& name) {
   Material m;
   m.name = name;
@@ -129,6 +163,170 @@ Material parseMaterial(Reader r, const std::string& name) {
   m.emissive = r.vec3("emissive", m.emissive, 0.0f, 1e6f);
   r.finish();
   return m;
+}
+
+// A turn about `axis` every `period` seconds (orbit and spin).
+void parseTurn(Reader& r, glm::vec3& axis, float& period) {
+  axis = nonZero(r, "axis", axis);
+  period = r.number("period", period, -1e6f, 1e6f);
+  if (std::abs(period) < 1e-3f) r.fail("must not be zero", "period");
+}
+
+std::vector<Keyframe> parseKeyframes(Reader& a) {
+  const json& list = a.raw("keyframes");
+  if (!list.is_array() || list.empty()) a.fail("must be a non-empty array of {\"time\", \"position\"}", "keyframes");
+  std::vector<Keyframe> keys;
+  for (size_t k = 0; k < list.size(); ++k) {
+    Reader r = a.element("keyframes", k);
+    r.require("time");
+    r.require("position");
+    Keyframe key{r.number("time", 0.0f, -1e6f, 1e6f), r.vec3("position", glm::vec3(0.0f))};
+    if (k > 0 && !(key.time > keys.back().time)) {
+      std::ostringstream msg;
+      msg << "must be greater than the previous keyframe's time (" << keys.back().time << ")";
+      r.fail(msg.str(), "time");
+    }
+    r.finish();
+    keys.push_back(key);
+  }
+  return keys;
+}
+
+void parseAnimation(Reader a, Object& obj) {
+  if (a.has("orbit")) {
+    Reader r = a.object("orbit");
+    Orbit orbit;
+    orbit.center = r.vec3("center", orbit.center);
+    parseTurn(r, orbit.axis, orbit.period);
+    r.finish();
+    obj.orbit = orbit;
+  }
+  if (a.has("spin")) {
+    Reader r = a.object("spin");
+    Spin spin;
+    parseTurn(r, spin.axis, spin.period);
+    r.finish();
+    obj.spin = spin;
+  }
+  if (a.has("keyframes")) obj.keyframes = parseKeyframes(a);
+  a.finish();
+}
+
+// Each shape's triangles enter the scene's geometry once: the generated sphere, box and square on
+// first use, each mesh file (with its BVH) the first time an object names it.
+class Shapes {
+ public:
+  explicit Shapes(SceneGeometry& g) : g_(g) {}
+
+  GeometryRange analytic(Object::Type type) {
+    std::optional<GeometryRange>& slot = analytic_[size_t(type)];
+    if (!slot) {
+      static constexpr uint32_t kSphereSegments = 96, kSphereRings = 48;
+      slot = g_.append(type == Object::Type::Sphere ? makeUvSphere(kSphereSegments, kSphereRings)
+                       : type == Object::Type::Box  ? makeBox()
+                                                    : makeQuad());
+    }
+    return *slot;
+  }
+
+  GeometryRange mesh(const std::filesystem::path& file) {
+    auto key = file.lexically_normal();
+    auto it = meshes_.find(key);
+    if (it != meshes_.end()) return it->second;
+    Mesh m = loadObj(file);
+    std::vector<gpu::GpuBvhNode> bvh = buildBvh(m);
+    return meshes_[key] = g_.append(m, bvh);
+  }
+
+ private:
+  SceneGeometry& g_;
+  std::array<std::optional<GeometryRange>, 3> analytic_;
+  std::map<std::filesystem::path, GeometryRange> meshes_;
+};
+
+const std::map<std::string, Object::Type> kObjectTypes = {
+    {"box", Object::Type::Box}, {"mesh", Object::Type::Mesh}, {"plane", Object::Type::Plane}, {"sphere", Object::Type::Sphere}};
+
+// The shape's own fields; everything else is common to all objects.
+void parseShape(Reader& o, Object& obj, const std::filesystem::path& baseDir, Shapes& shapes) {
+  switch (obj.type) {
+    case Object::Type::Sphere:
+      obj.radius = o.number("radius", obj.radius, 1e-4f, 1e5f);
+      if (obj.scale.x != obj.scale.y || obj.scale.y != obj.scale.z)
+        o.fail("a sphere's scale must be uniform (one number or three equal ones)", "scale");
+      break;
+    case Object::Type::Box:
+      obj.halfExtents = o.vec3("halfExtents", obj.halfExtents, 1e-4f, 1e5f);
+      break;
+    case Object::Type::Plane:
+      obj.normal = glm::normalize(nonZero(o, "normal", obj.normal));
+      obj.size = o.vec<2>("size", obj.size, 1e-4f, 1e5f);
+      break;
+    case Object::Type::Mesh:
+      obj.file = existingFile(o, "file", baseDir);
+      try {
+        obj.geometry = shapes.mesh(obj.file);
+      } catch (const Error& e) {
+        o.fail(e.what(), "file");
+      }
+      return;
+  }
+  obj.geometry = shapes.analytic(obj.type);
+}
+
+Object parseObject(Reader o, const std::map<std::string, uint32_t>& materialIndex, const std::filesystem::path& baseDir,
+                   Shapes& shapes) {
+  Object obj;
+  std::string type = o.string("type", "", true);
+  auto t = kObjectTypes.find(type);
+  if (t == kObjectTypes.end()) o.fail("unknown object type '" + type + "' (known: box, mesh, plane, sphere)", "type");
+  obj.type = t->second;
+  const bool hasCenter = o.has("center"), hasPosition = o.has("position");
+  if (hasCenter && hasPosition) o.fail("give 'center' or 'position', not both");
+  const std::string positionKey = hasPosition ? "position" : "center";
+  obj.center = o.vec3(positionKey, obj.center);
+  obj.rotation = o.vec3("rotation", obj.rotation);
+  obj.scale = o.vec3OrNumber("scale", obj.scale, 1e-4f, 1e4f);
+  std::string mat = o.string("material", "", true);
+  auto m = materialIndex.find(mat);
+  if (m == materialIndex.end()) o.fail("unknown material '" + mat + "'", "material");
+  obj.material = m->second;
+  obj.hero = o.boolean("hero", false);
+  if (o.has("animation")) parseAnimation(o.object("animation"), obj);
+  if (!obj.keyframes.empty() && (hasCenter || hasPosition))
+    o.fail("must not be given with animation.keyframes (the keyframes give the position)", positionKey);
+  parseShape(o, obj, baseDir, shapes);
+  o.finish();
+  return obj;
+}
+
+// 2 pi (time / period), as a rotation about `axis`.
+glm::quat turn(glm::vec3 axis, float period, double time) {
+  double angle = 2.0 * M_PI * std::fmod(time / period, 1.0);
+  return glm::angleAxis(float(angle), glm::normalize(axis));
+}
+
+glm::vec3 keyframePosition(const std::vector<Keyframe>& keys, double time) {
+  if (time <= keys.front().time) return keys.front().position;
+  if (time >= keys.back().time) return keys.back().position;
+  auto next = std::upper_bound(keys.begin(), keys.end(), time, [](double t, const Keyframe& k) { return t < k.time; });
+  auto prev = next - 1;
+  double s = (time - prev->time) / (double(next->time) - prev->time);
+  return glm::vec3(glm::mix(glm::dvec3(prev->position), glm::dvec3(next->position), s));
+}
+
+// The canonical shape (unit sphere, cube [-1, 1]^3, square [-1, 1]^2 in y = 0) at its size.
+glm::mat4 shapeMatrix(const Object& o) {
+  const glm::mat4 id(1.0f);
+  switch (o.type) {
+    case Object::Type::Sphere: return glm::scale(id, glm::vec3(o.radius));
+    case Object::Type::Box: return glm::scale(id, o.halfExtents);
+    case Object::Type::Plane:
+      return glm::mat4_cast(glm::rotation(glm::vec3(0.0f, 1.0f, 0.0f), o.normal)) *
+             glm::scale(id, glm::vec3(0.5f * o.size.x, 1.0f, 0.5f * o.size.y));
+    case Object::Type::Mesh: break;
+  }
+  return id;
 }
 
 }  // namespace
@@ -168,12 +366,7 @@ Scene parseScene(std::string_view text, const std::string& name, const std::file
     bool hasFile = e.has("file"), hasColor = e.has("color");
     if (hasFile == hasColor) e.fail("needs exactly one of 'file' or 'color'");
     if (hasFile) {
-      std::filesystem::path f = e.string("file", "");
-      if (f.empty()) e.fail("must not be empty", "file");
-      s.environment.file = f.is_absolute() ? f : baseDir / f;
-      std::error_code ec;
-      if (!std::filesystem::is_regular_file(s.environment.file, ec))
-        e.fail("file '" + s.environment.file.string() + "' does not exist", "file");
+      s.environment.file = existingFile(e, "file", baseDir);
     } else {
       s.environment.color = e.vec3("color", s.environment.color, 0.0f, 1e6f);
     }
@@ -194,35 +387,9 @@ Scene parseScene(std::string_view text, const std::string& name, const std::file
   if (root.has("objects")) {
     const json& objs = root.raw("objects");
     if (!objs.is_array()) root.fail("must be an array", "objects");
-    for (size_t i = 0; i < objs.size(); ++i) {
-      Reader o(objs[i], "objects[" + std::to_string(i) + "]", name);
-      Object obj;
-      std::string type = o.string("type", "", true);
-      if (type != "sphere") o.fail("unknown object type '" + type + "' (known: sphere)", "type");
-      obj.center = o.vec3("center", obj.center);
-      obj.radius = o.number("radius", obj.radius, 1e-4f, 1e5f);
-      std::string mat = o.string("material", "", true);
-      auto m = materialIndex.find(mat);
-      if (m == materialIndex.end()) o.fail("unknown material '" + mat + "'", "material");
-      obj.material = m->second;
-      obj.hero = o.boolean("hero", false);
-      if (o.has("animation")) {
-        Reader a = o.object("animation");
-        if (a.has("orbit")) {
-          Reader ob = a.object("orbit");
-          Orbit orbit;
-          orbit.center = ob.vec3("center", orbit.center);
-          orbit.axis = nonZero(ob, "axis", orbit.axis);
-          orbit.period = ob.number("period", orbit.period, -1e6f, 1e6f);
-          if (std::abs(orbit.period) < 1e-3f) ob.fail("must not be zero", "period");
-          ob.finish();
-          obj.orbit = orbit;
-        }
-        a.finish();
-      }
-      o.finish();
-      s.objects.push_back(obj);
-    }
+    Shapes shapes(s.geometry);
+    for (size_t i = 0; i < objs.size(); ++i)
+      s.objects.push_back(parseObject(root.element("objects", i), materialIndex, baseDir, shapes));
   }
   int heroes = 0;
   for (const auto& o : s.objects) heroes += o.hero;
@@ -277,11 +444,19 @@ Scene loadScene(const std::filesystem::path& file) {
 }
 
 glm::vec3 objectCenter(const Object& object, double time) {
-  if (!object.orbit) return object.center;
+  glm::vec3 p = object.keyframes.empty() ? object.center : keyframePosition(object.keyframes, time);
+  if (!object.orbit) return p;
   const Orbit& o = *object.orbit;
-  double angle = 2.0 * M_PI * std::fmod(time / o.period, 1.0);
-  glm::quat q = glm::angleAxis(float(angle), glm::normalize(o.axis));
-  return o.center + q * (object.center - o.center);
+  return o.center + turn(o.axis, o.period, time) * (p - o.center);
+}
+
+glm::mat4 objectTransform(const Object& object, double time) {
+  const glm::vec3 r = glm::radians(object.rotation);
+  glm::quat q = glm::angleAxis(r.z, glm::vec3(0, 0, 1)) * glm::angleAxis(r.y, glm::vec3(0, 1, 0)) *
+                glm::angleAxis(r.x, glm::vec3(1, 0, 0));
+  if (object.spin) q = turn(object.spin->axis, object.spin->period, time) * q;
+  return glm::translate(glm::mat4(1.0f), objectCenter(object, time)) * glm::mat4_cast(q) *
+         glm::scale(glm::mat4(1.0f), object.scale) * shapeMatrix(object);
 }
 
 glm::vec3 probePosition(const Scene& scene, double time) {

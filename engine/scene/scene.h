@@ -10,6 +10,8 @@
 
 #include <glm/glm.hpp>
 
+#include "scene/mesh.h"
+
 namespace prism {
 
 struct Material {
@@ -29,14 +31,34 @@ struct Orbit {
   float period = 4.0f;  // seconds per revolution (negative: clockwise about axis)
 };
 
+// Rotation of an object about its own center (the axis is in world space).
+struct Spin {
+  glm::vec3 axis{0.0f, 1.0f, 0.0f};
+  float period = 4.0f;  // seconds per revolution (negative: clockwise about axis)
+};
+
+struct Keyframe {
+  float time = 0.0f;  // seconds, strictly increasing along the list
+  glm::vec3 position{0.0f};
+};
+
 struct Object {
-  enum class Type { Sphere };
+  enum class Type { Sphere, Box, Plane, Mesh };
   Type type = Type::Sphere;
-  glm::vec3 center{0.0f};
-  float radius = 1.0f;
+  glm::vec3 center{0.0f};     // the position ("center" or "position"), unless keyframes give it
+  glm::vec3 rotation{0.0f};   // Euler angles in degrees, applied about X, then Y, then Z
+  glm::vec3 scale{1.0f};      // in the object's frame; uniform for spheres
+  float radius = 1.0f;        // sphere
+  glm::vec3 halfExtents{0.5f};  // box
+  glm::vec3 normal{0.0f, 1.0f, 0.0f};  // plane: its +Y turns to this
+  glm::vec2 size{1.0f};       // plane: extent along its own X and Z
+  std::filesystem::path file;  // mesh: the OBJ
+  GeometryRange geometry;     // its triangles (and BVH) in Scene::geometry
   uint32_t material = 0;
   bool hero = false;  // owns the probe: left out of it
   std::optional<Orbit> orbit;
+  std::optional<Spin> spin;
+  std::vector<Keyframe> keyframes;  // linear, clamped outside [first, last]
 };
 
 struct Light {
@@ -75,6 +97,7 @@ struct Scene {
   std::vector<Object> objects;
   std::vector<Light> lights;
   ProbeSettings probe;
+  SceneGeometry geometry;  // every object's shape as triangles (meshes with their BVHs), built on load
 };
 
 // Throws prism::Error "<file>: <field path>: <what is wrong>".
@@ -82,8 +105,12 @@ Scene loadScene(const std::filesystem::path& file);
 // `name` is used in messages and `baseDir` resolves relative paths.
 Scene parseScene(std::string_view json, const std::string& name, const std::filesystem::path& baseDir);
 
-// Where an object's center is at `time` seconds.
+// Where an object's center is at `time` seconds: keyframes (or the fixed center), then the orbit.
 glm::vec3 objectCenter(const Object& object, double time);
+// World from the shape's own space (the unit sphere, the cube [-1, 1]^3, the square [-1, 1]^2 in
+// y = 0, or the mesh's coordinates) at `time`: translate(center) * spin * rotation * scale * shape
+// size. The probe's ray tracing and the rasterizer both place objects with it.
+glm::mat4 objectTransform(const Object& object, double time);
 glm::vec3 probePosition(const Scene& scene, double time);
 
 }  // namespace prism

@@ -72,4 +72,12 @@ ImageData readbackImage(const Context& ctx, CommandRunner& runner, const Image& 
   return out;
 }
 
+CubeImage readbackCube(const Context& ctx, CommandRunner& runner, const Image& cube, ImageState current, uint32_t mip) {
+  if (!cube.desc.cube) throw Error("readbackCube: not a cube image");
+  CubeImage out;
+  out.size = std::max(1u, cube.desc.width >> mip);
+  for (uint32_t face = 0; face < 6; ++face) out.faces[face] = readbackImage(ctx, runner, cube, current, mip, face);
+  return out;
+}
+
 }  // namespace prism

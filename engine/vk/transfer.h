@@ -2,6 +2,7 @@
 #pragma once
 #include <span>
 
+#include "io/cube_image.h"
 #include "io/image_io.h"
 #include "vk/barriers.h"
 #include "vk/commands.h"
@@ -18,6 +19,9 @@ void uploadImage(const Context& ctx, CommandRunner& runner, const Image& image, 
 // RGBA. `current` is the image's state; the image is returned to it afterwards.
 ImageData readbackImage(const Context& ctx, CommandRunner& runner, const Image& image, ImageState current,
                         uint32_t mip = 0, uint32_t layer = 0);
+
+// All six faces of one mip of a cube image, as a host cube (see readbackImage).
+CubeImage readbackCube(const Context& ctx, CommandRunner& runner, const Image& cube, ImageState current, uint32_t mip);
 
 uint32_t bytesPerTexel(VkFormat format);
 

@@ -33,7 +33,8 @@ TEST_F(GpuTest, SkyOnlyFrameIsTheEnvironmentEverywhere) {
   ASSERT_EQ(hdr.width, 64u);
   for (uint32_t y = 0; y < hdr.height; ++y)
     for (uint32_t x = 0; x < hdr.width; ++x)
-      for (int c = 0; c < 3; ++c) ASSERT_EQ(hdr.at(x, y, c), kSky[c]) << x << "," << y;
+      // fp16 target: lavapipe's conversion may land one half-ulp (2^-11 relative) below.
+      for (int c = 0; c < 3; ++c) ASSERT_NEAR(hdr.at(x, y, c), kSky[c], 1e-3f * kSky[c]) << x << "," << y;
 }
 
 TEST_F(GpuTest, MirrorSphereInConstantEnvironmentVanishesIncludingRims) {
@@ -69,8 +70,10 @@ TEST_F(GpuTest, ProbeOfConstantEnvironmentIsConstantInEveryLevel) {
     for (uint32_t face = 0; face < 6; ++face) {
       prism::ImageData img = prism::readbackImage(*ctx, *runner, cube, prism::ProbePass::kReadyState, mip, face);
       for (uint32_t i = 0; i < img.width * img.height; ++i) {
-        for (int c = 0; c < 3; ++c) ASSERT_EQ(img.pixels[i * 4 + c], kSky[c]) << "mip " << mip << " face " << face;
-        ASSERT_EQ(img.pixels[i * 4 + 3], float(PRISM_MISS_DISTANCE)) << "a miss stores PRISM_MISS_DISTANCE";
+        // Trilinear environment lookups of a constant and solid-angle weighted means of equal values
+        // leave a few float ulps.
+        for (int c = 0; c < 3; ++c) ASSERT_NEAR(img.pixels[i * 4 + c], kSky[c], 1e-6f) << "mip " << mip << " face " << face;
+        ASSERT_FLOAT_EQ(img.pixels[i * 4 + 3], float(PRISM_MISS_DISTANCE)) << "a miss stores PRISM_MISS_DISTANCE";
       }
     }
 }

@@ -83,8 +83,8 @@ TEST(Scene, UnknownFieldsAreErrors) {
   expectError(R"({"environment": {"color": [0, 0, 0]}, "materials": {"m": {"roughnes": 0.2}}})",
               {"materials.m.roughnes: unknown field"});
   expectError(R"({"environment": {"color": [0, 0, 0]}, "materials": {"m": {}},
-                  "objects": [{"type": "sphere", "material": "m", "animation": {"spin": {}}}]})",
-              {"objects[0].animation.spin: unknown field"});
+                  "objects": [{"type": "sphere", "material": "m", "animation": {"wobble": {}}}]})",
+              {"objects[0].animation.wobble: unknown field"});
 }
 
 TEST(Scene, WrongTypesAreErrors) {

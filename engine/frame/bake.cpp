@@ -1,0 +1,101 @@
+#include "frame/bake.h"
+
+#include <chrono>
+#include <cstdio>
+#include <sstream>
+
+#include "io/environment_io.h"
+#include "vk/check.h"
+#include "vk/transfer.h"
+
+namespace prism {
+
+CubeMips readPrefiltered(const Context& ctx, CommandRunner& runner, const PrefilterPass& prefilter) {
+  CubeMips mips;
+  for (uint32_t level = 0; level < prefilter.levels(); ++level)
+    mips.levels.push_back(readbackCube(ctx, runner, prefilter.cube(), PrefilterPass::kReadyState, level));
+  return mips;
+}
+
+CubeExrMeta prefilterMeta(const PrefilterPass& prefilter) {
+  CubeExrMeta meta;
+  meta.roughness = prefilter.roughnessPerLevel();
+  gpu::GpuSH sh = prefilter.readIrradianceSH();
+  for (const auto& c : sh.coeffs) meta.irradianceSH.insert(meta.irradianceSH.end(), {c.r, c.g, c.b});
+  return meta;
+}
+
+BakeReport runBake(const BakeOptions& options) {
+  if (outputFormat(options.out) != ImageFormat::Exr) throw Error(options.out.string() + ": bake writes an OpenEXR cube map (.exr)");
+  std::error_code ec;
+  std::filesystem::path outDir = options.out.parent_path().empty() ? "." : options.out.parent_path();
+  if (!std::filesystem::is_directory(outDir, ec))
+    throw Error(options.out.string() + ": directory " + outDir.string() + " does not exist");
+  if (options.size == 0 || (options.size & (options.size - 1)) != 0)
+    throw Error("--size " + std::to_string(options.size) + " must be a power of two");
+
+  ContextOptions co;
+  co.validation = co.syncValidation = options.validate;
+  co.device = options.device;
+  Context ctx(co);
+  CommandRunner runner(ctx);
+
+  // The source radiance cube is the environment's own cube (at its native resolution, with its box
+  // mips): the prefilter reads it at per-sample LODs, the output has `size` texels per face.
+  Environment env;
+  env.file = options.env;
+  EnvironmentMap source = loadEnvironment(ctx, runner, env);
+  PrefilterPass prefilter(ctx, runner, {options.size, options.levels, options.method, options.samples});
+
+  BakeReport report;
+  report.device = ctx.deviceName();
+  report.sourceSize = source.cube.desc.width;
+  report.roughness = prefilter.roughnessPerLevel();
+  report.nonFiniteTexels = source.nonFinite;
+  const uint32_t srcSize = source.cube.desc.width, srcLevels = source.cube.desc.mipLevels;
+  using Clock = std::chrono::steady_clock;
+  for (int run = 0; run < 2; ++run) {  // run 0 warms up pipelines; run 1 is timed and kept
+    report.passes.clear();
+    auto timed = [&](const std::string& name, auto&& record) {
+      VkCommandBuffer cmd = runner.begin();
+      record(cmd);
+      auto t0 = Clock::now();
+      runner.submitAndWait();
+      report.passes.push_back({name, std::chrono::duration<double, std::milli>(Clock::now() - t0).count(), 0.0});
+    };
+    for (uint32_t level = 0; level < prefilter.levels(); ++level)
+      timed("prefilter " + std::to_string(level), [&](VkCommandBuffer cmd) {
+        prefilter.recordLevels(cmd, source.cube.view, source.sampler, srcSize, srcLevels, level, 1);
+      });
+    timed("irradiance SH", [&](VkCommandBuffer cmd) {
+      prefilter.recordIrradiance(cmd, source.cube.view, source.sampler, srcSize, srcLevels);
+      prefilter.recordFinish(cmd);
+    });
+  }
+  CubeMips mips = readPrefiltered(ctx, runner, prefilter);
+  CubeExrMeta meta = prefilterMeta(prefilter);
+  ctx.checkValidation("prism bake");  // never write the output of a run with validation errors
+  writeCubeExr(options.out, mips, meta, true);
+  return report;
+}
+
+std::string formatBakeReport(const BakeReport& r) {
+  std::ostringstream s;
+  char line[160];
+  s << "device: " << r.device << "\n";
+  s << "source cube: " << r.sourceSize << " texels per face";
+  if (r.nonFiniteTexels) s << " (" << r.nonFiniteTexels << " non-finite texels set to 0)";
+  s << "\nclock: fenced host clock (one submit-and-wait per pass), after one warm-up run\n";
+  std::snprintf(line, sizeof line, "  %-14s %10s %10s\n", "pass", "roughness", "ms");
+  s << line;
+  for (size_t i = 0; i < r.passes.size(); ++i) {
+    if (i < r.roughness.size())
+      std::snprintf(line, sizeof line, "  %-14s %10.4f %10.3f\n", r.passes[i].name.c_str(), r.roughness[i], r.passes[i].ms);
+    else
+      std::snprintf(line, sizeof line, "  %-14s %10s %10.3f\n", r.passes[i].name.c_str(), "", r.passes[i].ms);
+    s << line;
+  }
+  return s.str();
+}
+
+}  // namespace prism

@@ -1,0 +1,39 @@
+// Offline prefiltering of a distant environment with the engine's compute passes, and the export
+// of a prefiltered probe as one mip-mapped OpenEXR cube map (docs/CONVENTIONS.md, README).
+#pragma once
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "frame/renderer.h"
+#include "io/cube_exr.h"
+
+namespace prism {
+
+struct BakeOptions {
+  std::filesystem::path env;  // lat-long .hdr/.exr, or an OpenEXR cube map
+  std::filesystem::path out;  // .exr
+  uint32_t size = 128;        // face size of the prefiltered cube
+  uint32_t levels = 0;        // 0: the whole chain
+  PrefilterMethod method = PrefilterMethod::Importance;
+  uint32_t samples = 64;
+  bool validate = false;
+  std::string device;
+};
+
+struct BakeReport {
+  std::string device;
+  uint32_t sourceSize = 0;  // face size of the source radiance cube the levels were filtered from
+  std::vector<PassTiming> passes;  // fenced host clock, one run after a warm-up
+  std::vector<float> roughness;
+  size_t nonFiniteTexels = 0;
+};
+
+BakeReport runBake(const BakeOptions& options);
+std::string formatBakeReport(const BakeReport& report);
+
+// The prefiltered cube (all levels) and its metadata, read back from the device.
+CubeMips readPrefiltered(const Context& ctx, CommandRunner& runner, const PrefilterPass& prefilter);
+CubeExrMeta prefilterMeta(const PrefilterPass& prefilter);
+
+}  // namespace prism

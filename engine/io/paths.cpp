@@ -1,0 +1,18 @@
+#include "io/paths.h"
+
+#include <cstdlib>
+
+#ifndef PRISM_ASSET_DIR
+#error "PRISM_ASSET_DIR must be defined by the build"
+#endif
+
+namespace prism {
+
+std::filesystem::path assetDirectory() {
+  if (const char* env = std::getenv("PRISM_ASSET_DIR"); env && *env) return env;
+  return PRISM_ASSET_DIR;
+}
+
+std::filesystem::path defaultKernelTablePath() { return assetDirectory() / "kernels" / "ggx_kernel.json"; }
+
+}  // namespace prism

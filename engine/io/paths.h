@@ -1,0 +1,13 @@
+// Where the engine's own files are: absolute paths compiled in by the build, overridable with
+// environment variables; never relative to the current directory.
+#pragma once
+#include <filesystem>
+
+namespace prism {
+
+// assets/ of the source tree, or $PRISM_ASSET_DIR.
+std::filesystem::path assetDirectory();
+// The fixed-kernel prefilter's fitted taps (written by `prism fit-kernel`).
+std::filesystem::path defaultKernelTablePath();
+
+}  // namespace prism

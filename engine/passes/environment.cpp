@@ -1,0 +1,60 @@
+#include "passes/environment.h"
+
+#include <cstdio>
+
+#include "io/environment_io.h"
+#include "passes/mip_chain.h"
+#include "reference/prefilter_reference.h"
+#include "vk/barriers.h"
+#include "vk/check.h"
+#include "vk/transfer.h"
+
+namespace prism {
+
+EnvironmentMap loadEnvironment(const Context& ctx, CommandRunner& runner, const Environment& env) {
+  EnvironmentCube source;
+  if (!env.file.empty()) {
+    source = loadEnvironmentFile(env.file);
+  } else {
+    source.cube = makeCube(1);
+    for (ImageData& face : source.cube.faces) face.pixels = {env.color.r, env.color.g, env.color.b, 1.0f};
+  }
+  if (source.nonFinite || source.negative)
+    std::fprintf(stderr, "prism: warning: %s: %zu non-finite and %zu negative texels were set to 0\n",
+                 env.file.string().c_str(), source.nonFinite, source.negative);
+
+  if (source.cube.size > ctx.limits().maxImageDimensionCube)
+    throw Error(env.file.string() + ": environment face size " + std::to_string(source.cube.size) +
+                " exceeds the device's maxImageDimensionCube");
+  EnvironmentMap e = uploadEnvironment(ctx, runner, source.cube);
+  e.nonFinite = source.nonFinite;
+  return e;
+}
+
+EnvironmentMap uploadEnvironment(const Context& ctx, CommandRunner& runner, const CubeImage& cube) {
+  EnvironmentMap e;
+  e.mean = glm::vec3(reference::meanRadiance(cube));
+  const uint32_t n = cube.size;
+  ImageDesc desc;
+  desc.format = VK_FORMAT_R32G32B32A32_SFLOAT;
+  desc.width = desc.height = n;
+  desc.mipLevels = mipCount(n);
+  desc.cube = true;
+  desc.usage = VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT;
+  e.cube = createImage(ctx, desc);
+  std::vector<float> texels;
+  texels.reserve(size_t(n) * n * 24);
+  for (const ImageData& face : cube.faces) texels.insert(texels.end(), face.pixels.begin(), face.pixels.end());
+  uploadImage(ctx, runner, e.cube, std::as_bytes(std::span(texels)), state::computeWrite);
+
+  constexpr ImageState ready{VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
+                             VK_ACCESS_2_SHADER_SAMPLED_READ_BIT, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
+  MipChain mips(ctx);
+  VkCommandBuffer cmd = runner.begin();
+  mips.record(cmd, e.cube, ready);
+  runner.submitAndWait();
+  e.sampler = createSampler(ctx, {});
+  return e;
+}
+
+}  // namespace prism

@@ -1,0 +1,25 @@
+// The distant environment on the GPU: an RGBA32F cube with its box mip chain, sampled along a
+// direction at the LOD of the reader's footprint (so that a small, bright sun is averaged, not
+// point-sampled).
+#pragma once
+#include "io/cube_image.h"
+#include "scene/scene.h"
+#include "vk/commands.h"
+#include "vk/resources.h"
+
+namespace prism {
+
+struct EnvironmentMap {
+  Image cube;
+  UniqueSampler sampler;
+  glm::vec3 mean{0.0f};  // solid-angle weighted mean radiance (before intensity)
+  size_t nonFinite = 0;
+};
+
+// Loads the scene's environment (a file, six faces, or a constant colour), uploads it and builds
+// its mips. Reports sanitized texels once on stderr.
+EnvironmentMap loadEnvironment(const Context& ctx, CommandRunner& runner, const Environment& env);
+// Uploads a host cube (sanitized already) and builds its mips.
+EnvironmentMap uploadEnvironment(const Context& ctx, CommandRunner& runner, const CubeImage& cube);
+
+}  // namespace prism

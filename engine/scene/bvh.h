@@ -1,0 +1,38 @@
+// A binary BVH over a mesh's triangles (binned SAH), flattened into GpuBvhNode for the shaders'
+// stack traversal (shaders/trace.glsl), and the CPU traversal that mirrors it (tests, tools).
+#pragma once
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <vector>
+
+#include "scene/mesh.h"
+
+namespace prism {
+
+// Builds the BVH of `mesh` in object space, reordering mesh.indices so that each leaf's triangles
+// are contiguous. Node 0 is the root; indices in the nodes are relative (shaders/shared.h). The
+// depth stays below PRISM_BVH_STACK.
+std::vector<gpu::GpuBvhNode> buildBvh(Mesh& mesh);
+
+struct BvhStats {
+  uint32_t nodes = 0, leaves = 0, depth = 0, maxLeafSize = 0;
+};
+BvhStats bvhStats(std::span<const gpu::GpuBvhNode> nodes);
+
+struct TriangleHit {
+  float t = 0.0f;        // in units of the ray direction's length
+  uint32_t triangle = 0;  // index into mesh.indices / 3
+  float u = 0.0f, v = 0.0f;  // barycentrics of the second and third vertex
+};
+
+// Möller–Trumbore: the hit of origin + t dir (dir need not be unit) with PRISM_RAY_TMIN < t < tMax.
+std::optional<TriangleHit> intersectTriangle(glm::vec3 origin, glm::vec3 dir, glm::vec3 a, glm::vec3 b, glm::vec3 c,
+                                             float tMax);
+
+// The nearest hit through the BVH, as trace.glsl traverses it; and by testing every triangle.
+std::optional<TriangleHit> traceBvh(std::span<const gpu::GpuBvhNode> nodes, const Mesh& mesh, glm::vec3 origin,
+                                    glm::vec3 dir);
+std::optional<TriangleHit> traceTriangles(const Mesh& mesh, glm::vec3 origin, glm::vec3 dir);
+
+}  // namespace prism

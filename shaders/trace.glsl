@@ -1,0 +1,197 @@
+// Ray intersection with the scene's objects (layouts in shared.h): analytic spheres (world space),
+// boxes and planes (object space), and triangle meshes through their BVHs (object space,
+// Möller–Trumbore). Rays are taken into object space by GpuObject.objectFromWorld without
+// renormalizing the direction, so every t is a world distance along the unit world ray.
+// Needs `frame` (FrameUniforms) declared before it is included, as scene.glsl does.
+#ifndef PRISM_TRACE_GLSL
+#define PRISM_TRACE_GLSL
+
+#include "shared.h"
+
+layout(std430, binding = PRISM_BIND_OBJECTS) readonly buffer ObjectBlock { GpuObject objects[]; };
+layout(std430, binding = PRISM_BIND_VERTICES) readonly buffer VertexBlock { GpuVertex vertices[]; };
+layout(std430, binding = PRISM_BIND_TRIANGLES) readonly buffer TriangleBlock { GpuTriangle triangles[]; };
+layout(std430, binding = PRISM_BIND_BVH) readonly buffer BvhBlock { GpuBvhNode bvhNodes[]; };
+
+const float kNoHit = 3.0e38;
+const float kRayTMin = PRISM_RAY_TMIN;
+
+struct SurfaceHit {
+  vec3 position;   // world
+  vec3 normal;     // world, unit; turned to the side the ray came from
+  uint material;
+  uint object;
+  bool frontFace;  // the ray hit the outside (the normal was not turned)
+};
+
+// A hit candidate: distance, normal (shading and geometric) in the space it was found in.
+struct Candidate {
+  float t;
+  vec3 normal;
+  vec3 geometric;
+};
+
+const Candidate kMiss = Candidate(kNoHit, vec3(0.0, 1.0, 0.0), vec3(0.0, 1.0, 0.0));
+
+// World-space sphere (xyz center, w radius); dir is unit. The near root unless it is behind.
+Candidate hitSphere(vec3 origin, vec3 dir, vec4 sphere, float tMax) {
+  vec3 oc = origin - sphere.xyz;
+  float b = dot(oc, dir);
+  float disc = b * b - (dot(oc, oc) - sphere.w * sphere.w);
+  if (disc < 0.0) return kMiss;
+  float s = sqrt(disc);
+  float t = -b - s > kRayTMin ? -b - s : -b + s;
+  if (t <= kRayTMin || t >= tMax) return kMiss;
+  vec3 n = oc + t * dir;
+  return Candidate(t, n, n);
+}
+
+// The cube [-1, 1]^3 by slabs; from inside, the exit face.
+Candidate hitBox(vec3 o, vec3 d, float tMax) {
+  vec3 inv = 1.0 / d;
+  vec3 t0 = (-1.0 - o) * inv, t1 = (1.0 - o) * inv;
+  vec3 lo = min(t0, t1), hi = max(t0, t1);
+  float tNear = max(max(lo.x, lo.y), lo.z), tFar = min(min(hi.x, hi.y), hi.z);
+  if (tNear > tFar) return kMiss;
+  float t = tNear > kRayTMin ? tNear : tFar;
+  if (t <= kRayTMin || t >= tMax) return kMiss;
+  // The face is the axis on which the hit point is farthest out.
+  vec3 p = o + t * d, a = abs(p);
+  vec3 n = a.x >= a.y && a.x >= a.z ? vec3(sign(p.x), 0.0, 0.0)
+         : a.y >= a.z               ? vec3(0.0, sign(p.y), 0.0)
+                                    : vec3(0.0, 0.0, sign(p.z));
+  return Candidate(t, n, n);
+}
+
+// The square [-1, 1]^2 in y = 0.
+Candidate hitPlane(vec3 o, vec3 d, float tMax) {
+  if (d.y == 0.0) return kMiss;
+  float t = -o.y / d.y;
+  vec3 p = o + t * d;
+  if (t <= kRayTMin || t >= tMax || abs(p.x) > 1.0 || abs(p.z) > 1.0) return kMiss;
+  return Candidate(t, vec3(0.0, 1.0, 0.0), vec3(0.0, 1.0, 0.0));
+}
+
+// Entry distance into a BVH node's box within (kRayTMin, tMax), else kNoHit (as bvh.cpp).
+float nodeEntry(GpuBvhNode n, vec3 o, vec3 inv, float tMax) {
+  vec3 t0 = (n.boundsMin.xyz - o) * inv, t1 = (n.boundsMax.xyz - o) * inv;
+  vec3 lo = min(t0, t1), hi = max(t0, t1);
+  float tNear = max(max(lo.x, lo.y), max(lo.z, kRayTMin));
+  float tFar = min(min(hi.x, hi.y), min(hi.z, tMax));
+  return tNear <= tFar ? tNear : kNoHit;
+}
+
+vec3 meshVertex(uint firstVertex, uint index) { return vertices[firstVertex + index].position.xyz; }
+
+// Möller–Trumbore (as bvh.cpp's intersectTriangle); keeps the hit in t / uv when nearer than t.
+bool hitTriangle(vec3 o, vec3 d, uvec4 geometry, uint triangle, inout float t, inout vec2 uv) {
+  uvec4 v = triangles[geometry.y + triangle].v;
+  vec3 a = meshVertex(geometry.z, v.x);
+  vec3 e1 = meshVertex(geometry.z, v.y) - a, e2 = meshVertex(geometry.z, v.z) - a;
+  vec3 p = cross(d, e2);
+  float det = dot(e1, p);
+  if (det == 0.0) return false;
+  float inv = 1.0 / det;
+  vec3 s = o - a;
+  float u = dot(s, p) * inv;
+  if (u < 0.0 || u > 1.0) return false;
+  vec3 q = cross(s, e1);
+  float w = dot(d, q) * inv;
+  if (w < 0.0 || u + w > 1.0) return false;
+  float th = dot(e2, q) * inv;
+  if (!(th > kRayTMin && th < t)) return false;
+  t = th;
+  uv = vec2(u, w);
+  return true;
+}
+
+// The mesh's interpolated vertex normal and face normal at barycentrics uv.
+Candidate meshCandidate(uvec4 geometry, uint triangle, float t, vec2 uv) {
+  uvec4 v = triangles[geometry.y + triangle].v;
+  GpuVertex a = vertices[geometry.z + v.x], b = vertices[geometry.z + v.y], c = vertices[geometry.z + v.z];
+  vec3 n = (1.0 - uv.x - uv.y) * a.normal.xyz + uv.x * b.normal.xyz + uv.y * c.normal.xyz;
+  vec3 g = cross(b.position.xyz - a.position.xyz, c.position.xyz - a.position.xyz);
+  return Candidate(t, n, g);
+}
+
+// Stack traversal, nearer child first; the farther one is pushed with its entry distance and
+// skipped when popped behind the best hit. Node and triangle indices are relative to the mesh's.
+Candidate hitMesh(vec3 o, vec3 d, uvec4 geometry, float tMax) {
+  vec3 inv = 1.0 / d;
+  float best = tMax;
+  if (nodeEntry(bvhNodes[geometry.x], o, inv, best) >= kNoHit) return kMiss;
+  uint stack[PRISM_BVH_STACK];
+  float stackT[PRISM_BVH_STACK];
+  uint sp = 0u, node = 0u, bestTriangle = 0xffffffffu;
+  vec2 bestUV = vec2(0.0);
+  while (true) {
+    GpuBvhNode n = bvhNodes[geometry.x + node];
+    if (n.info.y != 0u) {
+      for (uint k = 0u; k < n.info.y; ++k)
+        if (hitTriangle(o, d, geometry, n.info.x + k, best, bestUV)) bestTriangle = n.info.x + k;
+    } else {
+      uint left = n.info.x;
+      float tl = nodeEntry(bvhNodes[geometry.x + left], o, inv, best);
+      float tr = nodeEntry(bvhNodes[geometry.x + left + 1u], o, inv, best);
+      bool leftFirst = tl <= tr;
+      float tFar = leftFirst ? tr : tl;
+      if (tFar < kNoHit) {
+        stack[sp] = leftFirst ? left + 1u : left;
+        stackT[sp] = tFar;
+        ++sp;
+      }
+      if (min(tl, tr) < kNoHit) {
+        node = leftFirst ? left : left + 1u;
+        continue;
+      }
+    }
+    while (sp > 0u && stackT[sp - 1u] >= best) --sp;
+    if (sp == 0u) break;
+    node = stack[--sp];
+  }
+  return bestTriangle == 0xffffffffu ? kMiss : meshCandidate(geometry, bestTriangle, best, bestUV);
+}
+
+// The nearest hit along origin + t * dir (dir unit), t > kRayTMin; skipHero leaves out the probe's
+// owner. Returns t (kNoHit when nothing is hit) and, on a hit, the surface in `hit`.
+float traceScene(vec3 origin, vec3 dir, bool skipHero, out SurfaceHit hit) {
+  hit = SurfaceHit(vec3(0.0), vec3(0.0, 1.0, 0.0), 0u, 0u, true);
+  Candidate best = kMiss;
+  uint bestObject = 0u;
+  bool bestFront = true;
+  for (uint i = 0u; i < frame.counts.x; ++i) {
+    uvec4 info = objects[i].info;
+    if (skipHero && info.z != 0u) continue;
+    Candidate c;
+    vec3 d = dir;
+    if (info.x == PRISM_OBJECT_SPHERE) {
+      c = hitSphere(origin, dir, objects[i].params, best.t);
+    } else {
+      mat4 toObject = objects[i].objectFromWorld;
+      vec3 o = (toObject * vec4(origin, 1.0)).xyz;
+      d = mat3(toObject) * dir;
+      if (info.x == PRISM_OBJECT_BOX) c = hitBox(o, d, best.t);
+      else if (info.x == PRISM_OBJECT_PLANE) c = hitPlane(o, d, best.t);
+      else c = hitMesh(o, d, objects[i].geometry, best.t);
+    }
+    if (c.t < best.t) {
+      best = c;
+      bestObject = i;
+      // dot(geometric, d) has the same sign in object and world space (normals go by the inverse transpose).
+      bestFront = dot(c.geometric, d) <= 0.0;
+    }
+  }
+  if (best.t < kNoHit) {
+    GpuObject o = objects[bestObject];
+    vec3 n = o.info.x == PRISM_OBJECT_SPHERE ? best.normal : transpose(mat3(o.objectFromWorld)) * best.normal;
+    n = normalize(n);
+    hit.position = origin + best.t * dir;
+    hit.normal = bestFront ? n : -n;
+    hit.material = o.info.y;
+    hit.object = bestObject;
+    hit.frontFace = bestFront;
+  }
+  return best.t;
+}
+
+#endif

@@ -1,0 +1,186 @@
+// The GPU prefilter against the CPU double-precision reference (engine/reference), per level and
+// per method, on real environments reduced to test size; energy, SH irradiance, seams, hard cases.
+#include <cmath>
+
+#include "cube_map.h"
+#include "frame/bake.h"
+#include "gpu/gpu_test.h"
+#include "io/environment_io.h"
+#include "io/paths.h"
+#include "passes/environment.h"
+#include "passes/prefilter_pass.h"
+#include "reference/kernel_fit.h"
+#include "reference/prefilter_reference.h"
+
+using prism::test::GpuTest;
+namespace ref = prism::reference;
+
+namespace {
+
+// A shipped environment reduced to `size` texels per face by the same box filter the GPU uses.
+prism::CubeImage reducedEnvironment(const char* name, uint32_t size) {
+  prism::CubeMips mips = ref::boxMips(prism::loadEnvironmentFile(prism::assetDirectory() / "env" / name).cube);
+  for (const auto& level : mips.levels)
+    if (level.size == size) return level;
+  throw std::runtime_error("no such level");
+}
+
+struct Result {
+  prism::CubeMips levels;
+  prism::gpu::GpuSH sh;
+};
+
+Result prefilter(prism::Context& ctx, prism::CommandRunner& runner, const prism::CubeImage& source, uint32_t size,
+                 prism::PrefilterMethod method, uint32_t samples, float growth = 2.0f) {
+  prism::EnvironmentMap env = prism::uploadEnvironment(ctx, runner, source);
+  prism::PrefilterPass pass(ctx, runner, {size, 0, method, samples, growth, {}});
+  VkCommandBuffer cmd = runner.begin();
+  pass.recordLevels(cmd, env.cube.view, env.sampler, source.size, env.cube.desc.mipLevels, 0, pass.levels());
+  pass.recordIrradiance(cmd, env.cube.view, env.sampler, source.size, env.cube.desc.mipLevels);
+  pass.recordFinish(cmd);
+  runner.submitAndWait();
+  return {prism::readPrefiltered(ctx, runner, pass), pass.readIrradianceSH()};
+}
+
+// Largest step between texels adjacent across any face edge, and between neighbours inside faces.
+std::pair<double, double> seamAndInteriorSteps(const prism::CubeImage& c) {
+  using namespace prism::gpu;
+  const uint32_t n = c.size;
+  double seam = 0.0, interior = 0.0;
+  auto lum = [](glm::vec4 v) { return double(v.r + v.g + v.b); };
+  for (uint32_t f = 0; f < 6; ++f)
+    for (uint32_t j = 0; j < n; ++j)
+      for (uint32_t i = 0; i < n; ++i) {
+        glm::vec4 here(c.faces[f].at(i, j, 0), c.faces[f].at(i, j, 1), c.faces[f].at(i, j, 2), 0);
+        if (i + 1 < n) {
+          glm::vec4 right(c.faces[f].at(i + 1, j, 0), c.faces[f].at(i + 1, j, 1), c.faces[f].at(i + 1, j, 2), 0);
+          interior = std::max(interior, std::abs(lum(right) - lum(here)));
+        }
+        if (i == n - 1) {  // the texel across the right edge: step one texel further along s
+          glm::vec3 d = cubeDirection(f, vec2((float(i) + 1.5f) / float(n), (float(j) + 0.5f) / float(n)));
+          uint32_t g = cubeFace(d);
+          vec2 st = cubeFaceST(d, g) * float(n);
+          uint32_t x = std::min(n - 1, uint32_t(st.x)), y = std::min(n - 1, uint32_t(st.y));
+          glm::vec4 across(c.faces[g].at(x, y, 0), c.faces[g].at(x, y, 1), c.faces[g].at(x, y, 2), 0);
+          seam = std::max(seam, std::abs(lum(across) - lum(here)));
+        }
+      }
+  return {seam, interior};
+}
+
+}  // namespace
+
+TEST_F(GpuTest, ConstantEnvironmentStaysConstantInEveryLevel) {
+  prism::CubeImage source = prism::makeCube(16);
+  for (auto& face : source.faces)
+    for (size_t i = 0; i < face.pixels.size(); i += 4) face.pixels[i] = 0.5f, face.pixels[i + 1] = 2.0f, face.pixels[i + 2] = 8.0f;
+  for (auto method : {prism::PrefilterMethod::Importance, prism::PrefilterMethod::Kernel}) {
+    Result r = prefilter(*ctx, *runner, source, 16, method, 32);
+    for (const auto& level : r.levels.levels)
+      for (const auto& face : level.faces)
+        for (size_t i = 0; i < face.pixels.size(); i += 4) {
+          // fp16 storage: 0.5, 2 and 8 are exact; the weighted mean of equal values may round by
+          // one float ulp before the fp16 store, which the store absorbs.
+          ASSERT_NEAR(face.pixels[i], 0.5f, 1e-3f);
+          ASSERT_NEAR(face.pixels[i + 1], 2.0f, 2e-3f);
+          ASSERT_NEAR(face.pixels[i + 2], 8.0f, 8e-3f);
+        }
+    // SH of a constant: only l = 0, E = pi L.
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(r.sh.coeffs[0][c] * 0.282095f, float(M_PI) * source.faces[0].pixels[c], 2e-3f * 8);
+  }
+}
+
+TEST_F(GpuTest, PrefilterMatchesTheReferencePerLevel) {
+  // Studio environment at 32 per face (reduced from its 256 cube); output 16 per face, 5 levels
+  // (roughness 0, .25, .5, .75, 1). Tolerances: the relative RMSE and the energy error (mean
+  // radiance against the source's) each setting meets on every level, measured on lavapipe with
+  // about 1.5x margin (measured maxima: 64/x2 0.12 and 6.6 %, 256/x4 0.021 and 2.7 %, kernel 0.22
+  // and 10 %); level 0 is the mirror level: fp16 rounding only.
+  prism::CubeImage source = reducedEnvironment("studio_small_03_1k.hdr", 32);
+  ref::Environment env = ref::fromCube(source);
+  struct Case {
+    prism::PrefilterMethod method;
+    uint32_t samples;
+    float growth;
+    double tolerance, energyTolerance;
+  } cases[] = {{prism::PrefilterMethod::Importance, 64, 2.0f, 0.18, 0.10},
+               {prism::PrefilterMethod::Importance, 256, 4.0f, 0.035, 0.04},
+               {prism::PrefilterMethod::Kernel, 0, 1.0f, 0.33, 0.15}};
+  glm::dvec3 sourceMean = ref::meanRadiance(env);
+  for (const Case& c : cases) {
+    Result r = prefilter(*ctx, *runner, source, 16, c.method, c.samples, c.growth);
+    ASSERT_EQ(r.levels.levels.size(), 5u);
+    for (uint32_t l = 0; l < 5; ++l) {
+      double roughness = ref::levelRoughness(l, 5);
+      prism::CubeImage expected = ref::prefilterCube(env, 16 >> l, roughness);
+      if (l == 0) expected = ref::boxMips(source).levels[1];  // the mirror level of a 16 output from a 32 source
+      double err = ref::relativeRMSE(r.levels.levels[l], expected);
+      glm::dvec3 mean = ref::meanRadiance(r.levels.levels[l]);
+      double energy = (mean.r + mean.g + mean.b) / (sourceMean.r + sourceMean.g + sourceMean.b) - 1.0;
+      std::printf("  %-10s samples %4u growth %.0f level %u roughness %.2f: relative RMSE %.4f, energy %+.4f\n",
+                  prism::methodName(c.method), c.samples, c.growth, l, roughness, err, energy);
+      EXPECT_LT(err, l == 0 ? 1e-3 : c.tolerance) << prism::methodName(c.method) << " level " << l;
+      EXPECT_LT(std::abs(energy), l == 0 ? 1e-3 : c.energyTolerance) << prism::methodName(c.method) << " level " << l;
+    }
+  }
+}
+
+TEST_F(GpuTest, IrradianceShMatchesTheReference) {
+  // The GPU projects the source's 32-per-face level (here the source itself) with exact texel solid
+  // angles in fp32; the reference does the same sum in double. Tolerance 1e-3 of the largest
+  // coefficient: fp32 accumulation over 6144 texels.
+  prism::CubeImage source = reducedEnvironment("studio_small_03_1k.hdr", 32);
+  Result r = prefilter(*ctx, *runner, source, 16, prism::PrefilterMethod::Importance, 16);
+  ref::SH9 expected = ref::irradianceSH9(ref::projectRadianceSH9(ref::fromCube(source)));
+  double largest = 0.0;
+  for (const auto& c : expected) largest = std::max({largest, std::abs(c.r), std::abs(c.g), std::abs(c.b)});
+  for (int k = 0; k < 9; ++k)
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(r.sh.coeffs[k][c], expected[k][c], 1e-3 * largest) << "coefficient " << k;
+}
+
+TEST_F(GpuTest, SunOf69000HasNoFireflyAndNoOverflow) {
+  // rooitou_park: a sun of ~69 000 over a few texels. Every level is finite, within the fp16 range,
+  // and no texel exceeds the reference's maximum for its level by more than 50 % (a firefly is a
+  // lone texel many times too bright); the error stays bounded.
+  prism::CubeImage source = reducedEnvironment("rooitou_park_1k.hdr", 32);
+  ref::Environment env = ref::fromCube(source);
+  Result r = prefilter(*ctx, *runner, source, 16, prism::PrefilterMethod::Importance, 64);
+  for (uint32_t l = 1; l < r.levels.levels.size(); ++l) {
+    prism::CubeImage expected = ref::prefilterCube(env, 16 >> l, ref::levelRoughness(l, 5));
+    float refMax = 0.0f, gotMax = 0.0f;
+    for (int f = 0; f < 6; ++f)
+      for (size_t i = 0; i < expected.faces[f].pixels.size(); ++i) {
+        if (i % 4 == 3) continue;
+        float v = r.levels.levels[l].faces[f].pixels[i];
+        ASSERT_TRUE(std::isfinite(v));
+        ASSERT_LE(v, 65504.0f);
+        refMax = std::max(refMax, expected.faces[f].pixels[i]);
+        gotMax = std::max(gotMax, v);
+      }
+    double err = ref::relativeRMSE(r.levels.levels[l], expected);
+    std::printf("  sun level %u: max %.1f (reference %.1f), relative RMSE %.4f\n", l, gotMax, refMax, err);
+    EXPECT_LT(gotMax, 1.5f * refMax) << "level " << l;
+    EXPECT_LT(err, 0.35) << "level " << l;
+  }
+}
+
+TEST_F(GpuTest, LevelsAreContinuousAcrossFaceEdges) {
+  // A smooth environment with a bright lobe aimed at a cube corner (where three faces meet): in
+  // every level the step between texels on either side of a face edge is no larger than the largest
+  // step between neighbouring texels inside a face (plus 2 % for the edge's own curvature).
+  prism::CubeImage source = prism::makeCube(32);
+  const glm::vec3 corner = glm::normalize(glm::vec3(1, 1, 1));
+  for (uint32_t f = 0; f < 6; ++f)
+    for (uint32_t j = 0; j < 32; ++j)
+      for (uint32_t i = 0; i < 32; ++i) {
+        glm::vec3 d = glm::normalize(prism::gpu::cubeDirection(f, (glm::vec2(i, j) + 0.5f) / 32.0f));
+        float v = 1.0f + 0.5f * d.y + 20.0f * std::exp(8.0f * (glm::dot(d, corner) - 1.0f));
+        for (int c = 0; c < 3; ++c) source.faces[f].at(i, j, c) = v;
+        source.faces[f].at(i, j, 3) = 1.0f;
+      }
+  Result r = prefilter(*ctx, *runner, source, 32, prism::PrefilterMethod::Importance, 256, 4.0f);
+  for (uint32_t l = 0; l + 1 < r.levels.levels.size(); ++l) {
+    auto [seam, interior] = seamAndInteriorSteps(r.levels.levels[l]);
+    EXPECT_LE(seam, 1.02 * interior + 1e-6) << "level " << l << ": seam step " << seam << ", interior step " << interior;
+  }
+}
