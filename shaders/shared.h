@@ -98,7 +98,8 @@ struct GpuTriangle {
 struct GpuBvhNode {
   vec4 boundsMin;  // xyz, w unused
   vec4 boundsMax;  // xyz, w unused
-  uvec4 info;      // x inner: first child (relative node index); leaf: first triangle (relative); y leaf triangle count (0 = inner); zw unused
+  uvec4 info;      // x inner: first child (relative node index), leaf: first triangle (relative);
+                   // y leaf: triangle count (0: inner node); zw unused
 };
 
 struct GpuLight {
@@ -173,8 +174,9 @@ static_assert(sizeof(GpuSH) == 144);
 static_assert(sizeof(ShPush) == 16 && sizeof(LutPush) == 16);
 static_assert(sizeof(GpuMaterial) == 48 && offsetof(GpuMaterial, params) == 16 &&
               offsetof(GpuMaterial, emissive) == 32);
-static_assert(sizeof(GpuObject) == 176 && offsetof(GpuObject, objectFromWorld) == 64 && offsetof(GpuObject, info) == 128 &&
-              offsetof(GpuObject, geometry) == 144 && offsetof(GpuObject, params) == 160);
+static_assert(sizeof(GpuObject) == 176 && offsetof(GpuObject, objectFromWorld) == 64 &&
+              offsetof(GpuObject, info) == 128 && offsetof(GpuObject, geometry) == 144 &&
+              offsetof(GpuObject, params) == 160);
 static_assert(sizeof(GpuTriangle) == 16);
 static_assert(sizeof(GpuBvhNode) == 48 && offsetof(GpuBvhNode, boundsMax) == 16 && offsetof(GpuBvhNode, info) == 32);
 static_assert(sizeof(GpuLight) == 32 && offsetof(GpuLight, color) == 16);

@@ -13,15 +13,16 @@ gtest_discover_tests(prism_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 6
 # Tests on the Vulkan device (lavapipe), with validation and synchronization validation.
 add_executable(prism_gpu_tests
   gpu/gpu_test.cpp gpu/test_context.cpp gpu/test_compute.cpp gpu/test_graphics.cpp gpu/test_cube_sampling.cpp gpu/test_geometry.cpp
-  gpu/test_prefilter.cpp)
-target_link_libraries(prism_gpu_tests PRIVATE prism::engine GTest::gtest)
+  gpu/test_prefilter.cpp gpu/test_bake.cpp)
+target_link_libraries(prism_gpu_tests PRIVATE prism::engine GTest::gtest OpenEXR::OpenEXR)
 target_include_directories(prism_gpu_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(prism_gpu_tests PRIVATE PRISM_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 gtest_discover_tests(prism_gpu_tests PROPERTIES LABELS gpu DISCOVERY_TIMEOUT 60)
 
 # The CLI end to end, as a user runs it.
 set(PRISM_CLI_TEST ${CMAKE_CURRENT_SOURCE_DIR}/cli/run_cli_test.sh)
-foreach(case capture_png capture_exr capture_deterministic bad_scene missing_scene bad_extension no_partial_output help)
+foreach(case capture_png capture_exr capture_deterministic bad_scene missing_scene bad_extension no_partial_output help
+             bake bake_errors dump_probe)
   add_test(NAME cli.${case} COMMAND bash ${PRISM_CLI_TEST} ${case} $<TARGET_FILE:prism> ${CMAKE_CURRENT_BINARY_DIR}/cli_out
                                          ${CMAKE_CURRENT_SOURCE_DIR}/data)
   set_tests_properties(cli.${case} PROPERTIES LABELS "gpu;cli")

@@ -45,7 +45,8 @@ gpu::GpuObject gpuObject(const Object& o, double time) {
   g.worldFromObject = model;
   g.objectFromWorld = glm::mat4(glm::inverse(glm::dmat4(model)));
   g.info = glm::uvec4(kTypes[size_t(o.type)], o.material, o.hero ? 1u : 0u, 0u);
-  g.geometry = glm::uvec4(o.geometry.firstNode, o.geometry.firstTriangle, o.geometry.firstVertex, o.geometry.triangleCount);
+  const GeometryRange& r = o.geometry;
+  g.geometry = glm::uvec4(r.firstNode, r.firstTriangle, r.firstVertex, r.triangleCount);
   // Spheres are traced analytically in world space (their scale is uniform).
   g.params = glm::vec4(glm::vec3(model[3]), glm::length(glm::vec3(model[0])));
   return g;
@@ -76,8 +77,9 @@ SceneGpu::SceneGpu(const Context& ctx, CommandRunner& runner, const Scene& scene
   }
   binds_ = {Bind::buf(PRISM_BIND_FRAME, frame_.buffer), Bind::buf(PRISM_BIND_OBJECTS, objects_.buffer),
             Bind::buf(PRISM_BIND_MATERIALS, materials_.buffer), Bind::buf(PRISM_BIND_LIGHTS, lights_.buffer),
-            Bind::sampled(PRISM_BIND_ENV, env_.cube.view, env_.sampler), Bind::buf(PRISM_BIND_VERTICES, vertices_.buffer),
-            Bind::buf(PRISM_BIND_TRIANGLES, triangles_.buffer), Bind::buf(PRISM_BIND_BVH, nodes_.buffer)};
+            Bind::sampled(PRISM_BIND_ENV, env_.cube.view, env_.sampler),
+            Bind::buf(PRISM_BIND_VERTICES, vertices_.buffer), Bind::buf(PRISM_BIND_TRIANGLES, triangles_.buffer),
+            Bind::buf(PRISM_BIND_BVH, nodes_.buffer)};
 }
 
 void SceneGpu::update(const Scene& scene, double time, const glm::mat4& viewProj, const glm::vec3& eye,

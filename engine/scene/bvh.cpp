@@ -24,7 +24,7 @@ struct Aabb {
 };
 
 struct Split {
-  int axis = -1;  // -1: no useful split (centroids coincide)
+  int axis = -1;     // -1: no useful split (centroids coincide)
   uint32_t bin = 0;  // triangles in bins < bin go left
   float cost = std::numeric_limits<float>::infinity();
 };
@@ -154,7 +154,8 @@ glm::vec3 corner(const Mesh& mesh, uint32_t triangle, int k) {
 // Tests `triangle` and keeps it in `hit` when nearer.
 void testTriangle(const Mesh& mesh, uint32_t triangle, glm::vec3 o, glm::vec3 d, std::optional<TriangleHit>& hit) {
   float tMax = hit ? hit->t : kNoHit;
-  if (auto h = intersectTriangle(o, d, corner(mesh, triangle, 0), corner(mesh, triangle, 1), corner(mesh, triangle, 2), tMax)) {
+  if (auto h = intersectTriangle(o, d, corner(mesh, triangle, 0), corner(mesh, triangle, 1), corner(mesh, triangle, 2),
+                                 tMax)) {
     hit = h;
     hit->triangle = triangle;
   }
@@ -172,7 +173,8 @@ std::vector<gpu::GpuBvhNode> buildBvh(Mesh& mesh) {
   std::vector<gpu::GpuBvhNode> nodes = builder.build();
   std::vector<uint32_t> indices;
   indices.reserve(mesh.indices.size());
-  for (uint32_t t : builder.order()) indices.insert(indices.end(), mesh.indices.begin() + 3 * t, mesh.indices.begin() + 3 * t + 3);
+  for (uint32_t t : builder.order())
+    indices.insert(indices.end(), mesh.indices.begin() + 3 * t, mesh.indices.begin() + 3 * t + 3);
   mesh.indices = std::move(indices);
   return nodes;
 }
@@ -186,7 +188,8 @@ BvhStats bvhStats(std::span<const gpu::GpuBvhNode> nodes) {
   return s;
 }
 
-std::optional<TriangleHit> intersectTriangle(glm::vec3 o, glm::vec3 d, glm::vec3 a, glm::vec3 b, glm::vec3 c, float tMax) {
+std::optional<TriangleHit> intersectTriangle(glm::vec3 o, glm::vec3 d, glm::vec3 a, glm::vec3 b, glm::vec3 c,
+                                             float tMax) {
   glm::vec3 e1 = b - a, e2 = c - a, p = glm::cross(d, e2);
   float det = glm::dot(e1, p);
   if (det == 0.0f) return {};
@@ -202,7 +205,8 @@ std::optional<TriangleHit> intersectTriangle(glm::vec3 o, glm::vec3 d, glm::vec3
   return TriangleHit{t, 0, u, v};
 }
 
-std::optional<TriangleHit> traceBvh(std::span<const gpu::GpuBvhNode> nodes, const Mesh& mesh, glm::vec3 o, glm::vec3 d) {
+std::optional<TriangleHit> traceBvh(std::span<const gpu::GpuBvhNode> nodes, const Mesh& mesh, glm::vec3 o,
+                                    glm::vec3 d) {
   std::optional<TriangleHit> hit;
   if (nodes.empty()) return hit;
   const glm::vec3 inv = 1.0f / d;

@@ -21,8 +21,8 @@ struct BvhStats {
 BvhStats bvhStats(std::span<const gpu::GpuBvhNode> nodes);
 
 struct TriangleHit {
-  float t = 0.0f;        // in units of the ray direction's length
-  uint32_t triangle = 0;  // index into mesh.indices / 3
+  float t = 0.0f;            // in units of the ray direction's length
+  uint32_t triangle = 0;     // index into mesh.indices / 3
   float u = 0.0f, v = 0.0f;  // barycentrics of the second and third vertex
 };
 

@@ -21,7 +21,8 @@ Mesh makeUvSphere(uint32_t segments, uint32_t rings) {
     double theta = M_PI * double(r) / rings;  // 0 at +Y
     for (uint32_t s = 0; s <= segments; ++s) {
       double phi = 2.0 * M_PI * double(s) / segments;
-      glm::vec3 n(float(std::sin(theta) * std::sin(phi)), float(std::cos(theta)), float(std::sin(theta) * std::cos(phi)));
+      glm::vec3 n(float(std::sin(theta) * std::sin(phi)), float(std::cos(theta)),
+                  float(std::sin(theta) * std::cos(phi)));
       m.vertices.push_back({glm::vec4(n, 1.0f), glm::vec4(n, 0.0f)});
     }
   }
@@ -140,17 +141,17 @@ std::vector<std::array<Corner, 3>> objTriangles(const ObjData& d, const std::str
   for (const auto& shape : d.shapes) {
     size_t first = 0;
     for (unsigned char count : shape.mesh.num_face_vertices) {
-      std::string where = name + ": line " +
-                          std::to_string(face < d.lines.face.size() ? d.lines.face[face] : 0) + ": ";
+      auto outOfRange = [&](const char* what, int index, int size, const char* plural) {
+        size_t line = face < d.lines.face.size() ? d.lines.face[face] : 0;
+        return Error(name + ": line " + std::to_string(line) + ": " + what + " index " + std::to_string(index + 1) +
+                     " is out of range (the file has " + std::to_string(size) + " " + plural + ")");
+      };
       std::vector<Corner> poly;
       for (size_t k = 0; k < count; ++k) {
         const tinyobj::index_t& ix = shape.mesh.indices[first + k];
         if (ix.vertex_index < 0 || ix.vertex_index >= positions)
-          throw Error(where + "vertex index " + std::to_string(ix.vertex_index + 1) + " is out of range (the file has " +
-                      std::to_string(positions) + " vertices)");
-        if (ix.normal_index >= normals)
-          throw Error(where + "normal index " + std::to_string(ix.normal_index + 1) + " is out of range (the file has " +
-                      std::to_string(normals) + " normals)");
+          throw outOfRange("vertex", ix.vertex_index, positions, "vertices");
+        if (ix.normal_index >= normals) throw outOfRange("normal", ix.normal_index, normals, "normals");
         poly.push_back({ix.vertex_index, ix.normal_index});
       }
       for (size_t k = 2; k < poly.size(); ++k) tris.push_back({poly[0], poly[k - 1], poly[k]});  // a fan
@@ -173,7 +174,9 @@ bool degenerate(glm::vec3 a, glm::vec3 b, glm::vec3 c) {
 // Identical positions share one vertex, so normals are smoothed across unwelded patch seams.
 struct Welder {
   std::map<std::array<float, 3>, uint32_t> index;
-  uint32_t operator()(glm::vec3 p) { return index.emplace(std::array{p.x, p.y, p.z}, uint32_t(index.size())).first->second; }
+  uint32_t operator()(glm::vec3 p) {
+    return index.emplace(std::array{p.x, p.y, p.z}, uint32_t(index.size())).first->second;
+  }
 };
 
 }  // namespace

@@ -244,8 +244,10 @@ class Shapes {
   std::map<std::filesystem::path, GeometryRange> meshes_;
 };
 
-const std::map<std::string, Object::Type> kObjectTypes = {
-    {"box", Object::Type::Box}, {"mesh", Object::Type::Mesh}, {"plane", Object::Type::Plane}, {"sphere", Object::Type::Sphere}};
+const std::map<std::string, Object::Type> kObjectTypes = {{"box", Object::Type::Box},
+                                                          {"mesh", Object::Type::Mesh},
+                                                          {"plane", Object::Type::Plane},
+                                                          {"sphere", Object::Type::Sphere}};
 
 // The shape's own fields; everything else is common to all objects.
 void parseShape(Reader& o, Object& obj, const std::filesystem::path& baseDir, Shapes& shapes) {
@@ -279,7 +281,11 @@ Object parseObject(Reader o, const std::map<std::string, uint32_t>& materialInde
   Object obj;
   std::string type = o.string("type", "", true);
   auto t = kObjectTypes.find(type);
-  if (t == kObjectTypes.end()) o.fail("unknown object type '" + type + "' (known: box, mesh, plane, sphere)", "type");
+  if (t == kObjectTypes.end()) {
+    std::string known;
+    for (const auto& [name, _] : kObjectTypes) known += (known.empty() ? "" : ", ") + name;
+    o.fail("unknown object type '" + type + "' (known: " + known + ")", "type");
+  }
   obj.type = t->second;
   const bool hasCenter = o.has("center"), hasPosition = o.has("position");
   if (hasCenter && hasPosition) o.fail("give 'center' or 'position', not both");

@@ -62,6 +62,29 @@ case $case_name in
     expect_error "cannot write image" capture "${small[@]}" --out "$work/frame.png"
     [ "$(ls -A "$work" | grep -v -e '^frame.png$' -e '^stdout$' -e '^stderr$' | wc -l)" -eq 0 ] || fail "temporary file left: $(ls -A "$work")"
     ;;
+  bake)
+    "$prism" bake --validate --env "$data/tiny_latlong.exr" --size 8 --out "$work/baked.exr" | tee "$work/log"
+    oiiotool --info -v "$work/baked.exr" >"$work/info"
+    grep -q 'tile' "$work/info" || fail "not tiled"
+    grep -q 'MIP-map' "$work/info" || fail "not mip-mapped"
+    grep -q 'textureformat: "CubeFace Environment"' "$work/info" || fail "envmap is not cube"
+    grep -q 'roughness: 0, 0.333333, 0.666667, 1' "$work/info" || { cat "$work/info"; fail "roughness attribute"; }
+    grep -q 'irradianceSH:' "$work/info" || fail "no irradianceSH attribute"
+    grep -q 'prefilter 3' "$work/log" || fail "no per-level timings"
+    ;;
+  bake_errors)
+    expect_error "must be a power of two" bake --env "$data/tiny_latlong.exr" --size 12 --out "$work/x.exr"
+    expect_error "OpenEXR cube map (.exr)" bake --env "$data/tiny_latlong.exr" --size 8 --out "$work/x.png"
+    printf 'junk' >"$work/junk.hdr"
+    expect_error "junk.hdr" bake --env "$work/junk.hdr" --size 8 --out "$work/x.exr"
+    expect_error "no kernels for a chain of 13 levels" bake --env "$data/tiny_latlong.exr" --size 4096 --method kernel --out "$work/x.exr"
+    [ ! -e "$work/x.exr" ] || fail "an output was written"
+    ;;
+  dump_probe)
+    "$prism" capture --validate --frames 2 "${small[@]}" --out "$work/frame.png" --dump-probe "$work/probe.exr" >/dev/null
+    oiiotool --info -v "$work/probe.exr" | grep -q 'textureformat: "CubeFace Environment"' || fail "probe dump is not a cube map"
+    oiiotool --info -v "$work/probe.exr" | grep -q '128 x  768' || fail "probe dump is not 128 x 768"
+    ;;
   help)
     "$prism" --help | grep -q capture || fail "--help does not list capture"
     "$prism" capture --help | grep -q -- '--frames' || fail "capture --help lacks --frames"

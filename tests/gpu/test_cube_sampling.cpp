@@ -48,3 +48,70 @@ TEST_F(GpuTest, SamplerAgreesWithTheCubeTableAtEveryTexel) {
     for (uint32_t k = 0; k < ids.size(); ++k) ASSERT_EQ(got[k], k) << "texel id " << k;
   }
 }
+
+TEST_F(GpuTest, SamplerAgreesWithTheCubeTableAtEdgesCornersAndTies) {
+  // Directions on exact ties (|x| = |y|, |x| = |y| = |z|), face edges and corners, with tiny and
+  // huge components: lavapipe's face choice follows z > y > x like cubeFace, and the texel it
+  // returns is the one cubeFaceST points into. Points exactly on a texel boundary inside a face are
+  // avoided (nearest filtering may round either way there); on face edges the texel is the edge
+  // row or column of the chosen face.
+  const uint32_t n = 8;
+  prism::ImageDesc d;
+  d.format = VK_FORMAT_R32_UINT;
+  d.width = d.height = n;
+  d.cube = true;
+  d.usage = VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT;
+  prism::Image cube = prism::createImage(*ctx, d);
+  std::vector<uint32_t> ids(6 * n * n);
+  std::iota(ids.begin(), ids.end(), 0u);
+  prism::uploadImage(*ctx, *runner, cube, std::as_bytes(std::span(ids)),
+                     {VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_SAMPLED_READ_BIT,
+                      VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL});
+  prism::UniqueSampler sampler = prism::createSampler(*ctx, {VK_FILTER_NEAREST, VK_SAMPLER_MIPMAP_MODE_NEAREST});
+
+  std::vector<glm::vec4> dirs;
+  const float s = 0.3f, big = 1e20f, tiny = 1e-20f;
+  for (float sx : {-1.0f, 1.0f})
+    for (float sy : {-1.0f, 1.0f})
+      for (float sz : {-1.0f, 1.0f}) {
+        dirs.push_back({sx, sy, sz, 0});              // corners: all three tie
+        dirs.push_back({sx, sy, sz * s, 0});          // x-y edges
+        dirs.push_back({sx * s, sy, sz, 0});          // y-z edges
+        dirs.push_back({sx, sy * s, sz, 0});          // x-z edges
+        dirs.push_back({sx * big, sy * big, sz * s, 0});
+        dirs.push_back({sx * tiny, sy * s * tiny, sz * tiny, 0});
+      }
+  dirs.push_back({-4, 3, -1, 0});  // the lecture's example: -X, (s, t) = (0.375, 0.125)
+  std::vector<uint32_t> expected;
+  for (const glm::vec4& v : dirs) {
+    glm::vec3 dir(v);
+    uint32_t f = prism::gpu::cubeFace(dir);
+    glm::vec2 st = prism::gpu::cubeFaceST(dir, f) * float(n);
+    uint32_t i = std::min(n - 1, uint32_t(st.x)), j = std::min(n - 1, uint32_t(st.y));
+    expected.push_back(f * n * n + j * n + i);
+  }
+  EXPECT_EQ(expected.back(), 1 * n * n + 1 * n + 3) << "lecture example: face -X, texel (3, 1)";
+
+  prism::Buffer in = prism::createBuffer(*ctx, dirs.size() * sizeof(glm::vec4), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
+                                         prism::MemoryUse::Upload);
+  std::memcpy(in.mapped, dirs.data(), dirs.size() * sizeof(glm::vec4));
+  prism::Buffer out = prism::createBuffer(*ctx, dirs.size() * 4, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, prism::MemoryUse::Readback);
+  prism::Program program = prism::createComputeProgram(*ctx, prism::loadShader(*ctx, "test_cube_dirs.comp"),
+                                                       sizeof(glm::uvec4), {PRISM_TEST_GROUP, 1, 1});
+  VkCommandBuffer cmd = runner->begin();
+  prism::bindProgram(*ctx, cmd, program,
+                     {prism::Bind::sampled(PRISM_BIND_PROBE, cube.view, sampler), prism::Bind::buf(PRISM_BIND_SOURCE, in.buffer),
+                      prism::Bind::buf(PRISM_BIND_TARGET, out.buffer)});
+  prism::pushConstants(cmd, program, glm::uvec4(uint32_t(dirs.size()), 0u, 0u, 0u));
+  vkCmdDispatch(cmd, prism::groupCount(uint32_t(dirs.size()), PRISM_TEST_GROUP), 1, 1);
+  prism::pipelineBarrier(cmd,
+                         {prism::bufferBarrier(out.buffer, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                                               VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, VK_PIPELINE_STAGE_2_HOST_BIT,
+                                               VK_ACCESS_2_HOST_READ_BIT)},
+                         {});
+  runner->submitAndWait();
+  const auto* got = static_cast<const uint32_t*>(out.mapped);
+  for (size_t k = 0; k < dirs.size(); ++k)
+    EXPECT_EQ(got[k], expected[k]) << "direction (" << dirs[k].x << ", " << dirs[k].y << ", " << dirs[k].z
+                                   << "): GPU face " << got[k] / (n * n) << ", CPU face " << expected[k] / (n * n);
+}

@@ -1,9 +1,12 @@
 // Boxes, planes and meshes on the device: the probe's ray tracing sees each at its analytic
 // distance (or where a CPU traversal of the same BVH does), a mirror box rasterized in a constant
 // environment vanishes, and an animated object changes only the probe texels that see it.
+#include <unistd.h>
+
 #include <array>
 #include <cmath>
 #include <fstream>
+#include <functional>
 #include <iostream>
 
 #include <glm/gtc/matrix_transform.hpp>
@@ -23,13 +26,15 @@ const glm::vec3 kSky(0.25f, 0.5f, 1.0f);  // exactly representable in fp16
 const glm::vec3 kEmission(3, 2, 1);
 const std::filesystem::path kMeshes = std::filesystem::path(PRISM_TEST_DATA) / ".." / ".." / "assets" / "meshes";
 
-prism::Scene sceneWith(const std::string& objects, const std::string& extra = R"(, "probe": {"size": 16, "position": [0, 0, 0]})") {
+prism::Scene sceneWith(const std::string& objects,
+                       const std::string& extra = R"(, "probe": {"size": 16, "position": [0, 0, 0]})") {
   return prism::parseScene(R"({"camera": {"position": [0, 0, 4], "target": [0, 0, 0], "fovY": 40},
       "environment": {"color": [0.25, 0.5, 1.0]},
       "materials": {"mirror": {"baseColor": [1, 1, 1], "metallic": 1, "roughness": 0},
                     "plastic": {"baseColor": [0.5, 0.5, 0.5], "metallic": 0, "roughness": 0.5},
                     "lamp": {"baseColor": [0, 0, 0], "emissive": [3, 2, 1]}},
-      "objects": [)" + objects + "]" + extra + "}",
+      "objects": [)" + objects +
+                               "]" + extra + "}",
                            "test", std::filesystem::temp_directory_path());
 }
 
@@ -63,7 +68,7 @@ struct Expected {
   float t = 0.0f;
 };
 
-using Shape = Expected (*)(glm::vec3 d, float margin);
+using Shape = std::function<Expected(glm::vec3 d, float margin)>;
 
 // Every texel of every face: where the shape is hit, the emitter at the expected distance; where
 // it is clear, the sky and a miss. Returns how many texels hit (so that a test can insist on some).
@@ -81,10 +86,12 @@ int expectProbeSees(const Faces& faces, Shape shape) {
           EXPECT_NEAR(img.at(i, j, 3), e.t, 2e-3f * e.t) << "face " << f << " texel " << i << "," << j;
           // Emission plus a Fresnel-weighted reflection of the sky (F <= 0.2 here).
           for (int c = 0; c < 3; ++c)
-            EXPECT_NEAR(img.at(i, j, c), kEmission[c] + 0.1f * kSky[c], 0.1f * kSky[c] + 2e-3f) << "face " << f << " texel " << i << "," << j;
+            EXPECT_NEAR(img.at(i, j, c), kEmission[c] + 0.1f * kSky[c], 0.1f * kSky[c] + 2e-3f)
+                << "face " << f << " texel " << i << "," << j;
         } else if (e.clear) {
           EXPECT_EQ(img.at(i, j, 3), float(PRISM_MISS_DISTANCE)) << "face " << f << " texel " << i << "," << j;
-          for (int c = 0; c < 3; ++c) EXPECT_NEAR(img.at(i, j, c), kSky[c], 1e-3f * kSky[c]) << "face " << f << " texel " << i << "," << j;
+          for (int c = 0; c < 3; ++c)
+            EXPECT_NEAR(img.at(i, j, c), kSky[c], 1e-3f * kSky[c]) << "face " << f << " texel " << i << "," << j;
         }
       }
   }
@@ -92,17 +99,15 @@ int expectProbeSees(const Faces& faces, Shape shape) {
 }
 
 // An axis-aligned world box [lo, hi] seen from the origin.
-template <int LoX, int LoY, int LoZ, int HiX, int HiY, int HiZ>
-Expected boxShape(glm::vec3 d, float margin) {
-  glm::vec3 lo(LoX, LoY, LoZ), hi(HiX, HiY, HiZ);
-  lo *= 0.5f, hi *= 0.5f;  // the template arguments are in half metres
-  glm::vec3 c = 0.5f * (lo + hi), h = 0.5f * (hi - lo);
-  Expected e;
-  e.t = rayBox(glm::vec3(0), d, c - h * (1.0f - margin), c + h * (1.0f - margin));
-  e.hit = e.t > 0.0f;
-  if (e.hit) e.t = rayBox(glm::vec3(0), d, lo, hi);
-  e.clear = rayBox(glm::vec3(0), d, c - h * (1.0f + margin), c + h * (1.0f + margin)) < 0.0f;
-  return e;
+Shape worldBox(glm::vec3 lo, glm::vec3 hi) {
+  return [=](glm::vec3 d, float margin) {
+    glm::vec3 c = 0.5f * (lo + hi), h = 0.5f * (hi - lo);
+    Expected e;
+    e.hit = rayBox(glm::vec3(0), d, c - h * (1.0f - margin), c + h * (1.0f - margin)) > 0.0f;
+    e.clear = rayBox(glm::vec3(0), d, c - h * (1.0f + margin), c + h * (1.0f + margin)) < 0.0f;
+    e.t = rayBox(glm::vec3(0), d, lo, hi);
+    return e;
+  };
 }
 
 }  // namespace
@@ -114,15 +119,16 @@ TEST_F(GpuTest, ProbeSeesARotatedScaledBoxAtItsDistance) {
                                      "rotation": [0, 0, 90], "scale": 2, "material": "lamp"})");
   prism::Renderer renderer(*ctx, scene, {16, 16});
   renderer.renderFrame(0.0, prism::TimingClock::Timestamps);
-  EXPECT_GT(expectProbeSees(probeFaces(*ctx, *runner, renderer), boxShape<5, -2, -2, 7, 2, 2>), 20);
+  EXPECT_GT(expectProbeSees(probeFaces(*ctx, *runner, renderer), worldBox(glm::vec3(2.5f, -1, -1), glm::vec3(3.5f, 1, 1))), 20);
 }
 
 TEST_F(GpuTest, ProbeSeesAPlaneFromEitherSideAtItsDistance) {
   // A 6 x 4 square 2 m below the probe; its normal faces away from the probe (planes are two-sided).
   for (const char* normal : {"[0, 1, 0]", "[0, -1, 0]"}) {
     SCOPED_TRACE(normal);
-    prism::Scene scene = sceneWith(std::string(R"({"type": "plane", "center": [0, -2, 0], "size": [6, 4], "normal": )") +
-                                   normal + R"(, "material": "lamp"})");
+    prism::Scene scene =
+        sceneWith(std::string(R"({"type": "plane", "center": [0, -2, 0], "size": [6, 4], "normal": )") + normal +
+                  R"(, "material": "lamp"})");
     prism::Renderer renderer(*ctx, scene, {16, 16});
     renderer.renderFrame(0.0, prism::TimingClock::Timestamps);
     auto plane = [](glm::vec3 d, float margin) {
@@ -142,7 +148,7 @@ TEST_F(GpuTest, ProbeSeesAPlaneFromEitherSideAtItsDistance) {
 TEST_F(GpuTest, ProbeSeesAScaledObjMeshAtItsDistance) {
   // A cube written as an OBJ (with face normals), scaled to x in [-0.5, 0.5], y in [-1, 1],
   // z in [2.5, 3.5]: traced through its BVH, distances in world units despite the scale.
-  std::filesystem::path obj = std::filesystem::temp_directory_path() / "prism_test_cube.obj";
+  std::filesystem::path obj = std::filesystem::temp_directory_path() / ("prism_cube_" + std::to_string(::getpid()) + ".obj");
   std::ofstream(obj) << "v -1 -1 -1\nv 1 -1 -1\nv 1 1 -1\nv -1 1 -1\nv -1 -1 1\nv 1 -1 1\nv 1 1 1\nv -1 1 1\n"
                         "vn 0 0 -1\nvn 0 0 1\nvn -1 0 0\nvn 1 0 0\nvn 0 -1 0\nvn 0 1 0\n"
                         "f 1//1 4//1 3//1 2//1\nf 5//2 6//2 7//2 8//2\nf 1//3 5//3 8//3 4//3\n"
@@ -152,16 +158,17 @@ TEST_F(GpuTest, ProbeSeesAScaledObjMeshAtItsDistance) {
   std::filesystem::remove(obj);
   prism::Renderer renderer(*ctx, scene, {16, 16});
   renderer.renderFrame(0.0, prism::TimingClock::Timestamps);
-  EXPECT_GT(expectProbeSees(probeFaces(*ctx, *runner, renderer), boxShape<-1, -2, 5, 1, 2, 7>), 20);
+  EXPECT_GT(expectProbeSees(probeFaces(*ctx, *runner, renderer), worldBox(glm::vec3(-0.5f, -1, 2.5f), glm::vec3(0.5f, 1, 3.5f))), 20);
 }
 
 TEST_F(GpuTest, ProbeOfSpotMatchesTheCpuTraversalOfItsBvh) {
   // Spot turned, scaled and moved in front of the probe: every texel's hit distance is the CPU
   // traversal's of the same BVH (the ray taken into object space by the same transform), but for
   // a few grazing rays at the outline.
-  prism::Scene scene = sceneWith(R"({"type": "mesh", "file": ")" + (kMeshes / "spot" / "spot_triangulated.obj").string() +
-                                     R"(", "position": [0.3, -0.2, 2.2], "rotation": [10, 150, 0], "scale": 1.3, "material": "lamp"})",
-                                 R"(, "probe": {"size": 48, "position": [0, 0, 0]})");
+  prism::Scene scene =
+      sceneWith(R"({"type": "mesh", "file": ")" + (kMeshes / "spot" / "spot_triangulated.obj").string() +
+                    R"(", "position": [0.3, -0.2, 2.2], "rotation": [10, 150, 0], "scale": 1.3, "material": "lamp"})",
+                R"(, "probe": {"size": 48, "position": [0, 0, 0]})");
   prism::Renderer renderer(*ctx, scene, {16, 16});
   renderer.renderFrame(0.0, prism::TimingClock::Timestamps);
   Faces faces = probeFaces(*ctx, *runner, renderer);
@@ -214,7 +221,8 @@ TEST_F(GpuTest, MirrorShapesInConstantEnvironmentVanish) {
     for (uint32_t x = 0; x < mirrors.width; ++x)
       for (int c = 0; c < 3; ++c) ASSERT_NEAR(mirrors.at(x, y, c), kSky[c], 2e-3f * kSky[c]) << x << "," << y;
   for (int k = 0; k < 3; ++k) {
-    prism::ImageData shown = render(sceneWith(objects("plastic", k), R"(, "probe": {"size": 32, "position": [0, 0, 0]})"));
+    prism::ImageData shown =
+        render(sceneWith(objects("plastic", k), R"(, "probe": {"size": 32, "position": [0, 0, 0]})"));
     int differ = 0;
     for (uint32_t i = 0; i < shown.width * shown.height; ++i) differ += std::abs(shown.pixels[4 * i] - kSky.r) > 0.02f;
     EXPECT_GT(differ, 100) << "object " << k << " drew almost nothing";
@@ -226,11 +234,13 @@ TEST_F(GpuTest, RasterAndRayCastAgreeOnEveryPixel) {
   // (the same objectTransform, Spot through its BVH) hits something exactly where the raster drew
   // an object, but for a few pixels on outlines.
   const auto spotFile = kMeshes / "spot" / "spot_triangulated.obj";
-  prism::Scene scene = sceneWith(R"({"type": "box", "center": [-0.9, 0.3, 0], "halfExtents": [0.5, 0.4, 0.3],
+  prism::Scene scene =
+      sceneWith(R"({"type": "box", "center": [-0.9, 0.3, 0], "halfExtents": [0.5, 0.4, 0.3],
                                      "rotation": [20, 40, 10], "material": "lamp"},
                                     {"type": "plane", "center": [0, -1, 0], "normal": [0, 1, 0.2], "size": [3, 2], "material": "lamp"},
-                                    {"type": "mesh", "file": ")" + spotFile.string() +
-                                 R"(", "position": [0.9, 0, 0.3], "rotation": [0, -60, 0], "scale": 0.8, "material": "lamp"})");
+                                    {"type": "mesh", "file": ")" +
+                spotFile.string() +
+                R"(", "position": [0.9, 0, 0.3], "rotation": [0, -60, 0], "scale": 0.8, "material": "lamp"})");
   const uint32_t w = 96, h = 64;
   prism::Renderer renderer(*ctx, scene, {w, h});
   renderer.renderFrame(0.0, prism::TimingClock::Fenced);
@@ -319,22 +329,25 @@ void expectOnlyTheMoverChanges(const prism::Context& ctx, prism::CommandRunner& 
 std::string withStaticObjects(const std::string& mover) {
   return mover + R"(, {"type": "sphere", "center": [-3, 0.5, 0], "radius": 0.7, "material": "plastic"},
                     {"type": "plane", "center": [0, -2, 0], "size": [3, 3], "material": "plastic"},
-                    {"type": "mesh", "file": ")" + (kMeshes / "spot" / "spot_triangulated.obj").string() +
+                    {"type": "mesh", "file": ")" +
+         (kMeshes / "spot" / "spot_triangulated.obj").string() +
          R"(", "position": [0, 0.5, -3], "material": "plastic"})";
 }
 
 }  // namespace
 
 TEST_F(GpuTest, KeyframedBoxChangesOnlyTheTexelsThatSeeIt) {
-  prism::Scene scene = sceneWith(withStaticObjects(R"({"type": "box", "halfExtents": [0.4, 0.5, 0.3], "material": "lamp",
+  prism::Scene scene =
+      sceneWith(withStaticObjects(R"({"type": "box", "halfExtents": [0.4, 0.5, 0.3], "material": "lamp",
       "animation": {"keyframes": [{"time": 0, "position": [3, 0, 1]}, {"time": 2, "position": [3, 0, -1]}]}})"),
-                                 R"(, "probe": {"size": 24, "position": [0, 0, 0]})");
+                R"(, "probe": {"size": 24, "position": [0, 0, 0]})");
   expectOnlyTheMoverChanges(*ctx, *runner, scene, 0.25, 1.5);
 }
 
 TEST_F(GpuTest, SpinningBoxChangesOnlyTheTexelsThatSeeIt) {
-  prism::Scene scene = sceneWith(withStaticObjects(R"({"type": "box", "center": [3, 0, 0], "halfExtents": [0.2, 0.6, 1.0],
+  prism::Scene scene =
+      sceneWith(withStaticObjects(R"({"type": "box", "center": [3, 0, 0], "halfExtents": [0.2, 0.6, 1.0],
       "material": "lamp", "animation": {"spin": {"axis": [0, 1, 0], "period": 4}}})"),
-                                 R"(, "probe": {"size": 24, "position": [0, 0, 0]})");
+                R"(, "probe": {"size": 24, "position": [0, 0, 0]})");
   expectOnlyTheMoverChanges(*ctx, *runner, scene, 0.0, 1.0);
 }

@@ -89,3 +89,29 @@ TEST(LatLong, DirectionRoundTrips) {
       EXPECT_NEAR(uv.y, v, 1e-5f);
     }
 }
+
+TEST(CubeMap, TheLecturesWorkedExample) {
+  // R = (-4, 3, -1): the major axis is x (|-4|), negative, so face -X; the lecture's (u, v) with v
+  // up is (0.375, 0.875), Vulkan's (s, t) with t down is (0.375, 0.125) = (u, 1 - v).
+  vec3 R(-4, 3, -1);
+  ASSERT_EQ(cubeFace(R), 1u);
+  vec2 st = cubeFaceST(R, 1u);
+  EXPECT_FLOAT_EQ(st.x, 0.375f);
+  EXPECT_FLOAT_EQ(st.y, 0.125f);
+  EXPECT_FLOAT_EQ(1.0f - st.y, 0.875f);  // the lecture's v
+}
+
+TEST(CubeMap, EdgesAndCornersStayInRange) {
+  // Directions exactly on face edges and corners, and huge and tiny components, give (s, t) in
+  // [0, 1] on the face the tie rule picks.
+  const float big = 1e30f, tiny = 1e-30f;
+  for (vec3 d : {vec3(1, 1, 0), vec3(1, -1, 0), vec3(0, 1, 1), vec3(-1, 0, -1), vec3(1, 1, 1), vec3(-1, 1, -1),
+                 vec3(big, big, tiny), vec3(tiny, tiny, -tiny), vec3(big, 1, 1), vec3(1e-38f, 0, 0)}) {
+    uint f = cubeFace(d);
+    vec2 st = cubeFaceST(d, f);
+    EXPECT_GE(st.x, 0.0f);
+    EXPECT_LE(st.x, 1.0f);
+    EXPECT_GE(st.y, 0.0f);
+    EXPECT_LE(st.y, 1.0f);
+  }
+}

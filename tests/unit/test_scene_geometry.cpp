@@ -4,10 +4,12 @@
 
 #include <chrono>
 #include <fstream>
-#include <random>
 #include <iostream>
+#include <random>
 #include <set>
 #include <sstream>
+
+#include <unistd.h>
 
 #include "scene/bvh.h"
 #include "scene/scene.h"
@@ -21,9 +23,9 @@ const std::filesystem::path kMeshes = std::filesystem::path(PRISM_TEST_DATA) / "
 class GeometryTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = std::filesystem::temp_directory_path() /
-           ("prism_geometry_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    // Unique per process and test: other build trees may run these tests at the same time.
+    dir_ = std::filesystem::temp_directory_path() / ("prism_geometry_" + std::to_string(::getpid()) + "_" +
+                                                     ::testing::UnitTest::GetInstance()->current_test_info()->name());
     std::filesystem::create_directories(dir_);
   }
   void TearDown() override { std::filesystem::remove_all(dir_); }
@@ -33,8 +35,9 @@ class GeometryTest : public ::testing::Test {
     return dir_ / name;
   }
   prism::Scene parse(const std::string& objects) const {
-    return prism::parseScene(R"({"environment": {"color": [0, 0, 0]}, "materials": {"m": {}}, "objects": [)" + objects + "]}",
-                             "test.json", dir_);
+    return prism::parseScene(
+        R"({"environment": {"color": [0, 0, 0]}, "materials": {"m": {}}, "objects": [)" + objects + "]}", "test.json",
+        dir_);
   }
   // Parsing must fail with a message naming the file and containing every fragment.
   void expectError(const std::string& objects, std::initializer_list<const char*> fragments) const {
@@ -66,7 +69,8 @@ const char* kTriangleObj = "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
 glm::vec3 apply(const glm::mat4& m, glm::vec3 p) { return glm::vec3(m * glm::vec4(p, 1.0f)); }
 
 void expectNear(glm::vec3 a, glm::vec3 b, float tol = 1e-5f) {
-  for (int i = 0; i < 3; ++i) EXPECT_NEAR(a[i], b[i], tol) << "component " << i << " of (" << a.x << ", " << a.y << ", " << a.z << ")";
+  for (int i = 0; i < 3; ++i)
+    EXPECT_NEAR(a[i], b[i], tol) << "component " << i << " of (" << a.x << ", " << a.y << ", " << a.z << ")";
 }
 
 }  // namespace
@@ -109,24 +113,32 @@ TEST_F(GeometryTest, EveryObjectTypeParses) {
 }
 
 TEST_F(GeometryTest, NewFieldErrorsNameTheField) {
-  expectError(R"({"type": "box", "halfExtents": [1, 0, 1], "material": "m"})", {"objects[0].halfExtents", "out of range"});
-  expectError(R"({"type": "box", "halfExtents": 1, "material": "m"})", {"objects[0].halfExtents: must be an array of 3 numbers"});
-  expectError(R"({"type": "plane", "size": [1, 2, 3], "material": "m"})", {"objects[0].size: must be an array of 2 numbers"});
+  expectError(R"({"type": "box", "halfExtents": [1, 0, 1], "material": "m"})",
+              {"objects[0].halfExtents", "out of range"});
+  expectError(R"({"type": "box", "halfExtents": 1, "material": "m"})",
+              {"objects[0].halfExtents: must be an array of 3 numbers"});
+  expectError(R"({"type": "plane", "size": [1, 2, 3], "material": "m"})",
+              {"objects[0].size: must be an array of 2 numbers"});
   expectError(R"({"type": "plane", "size": [1, -2], "material": "m"})", {"objects[0].size", "out of range"});
   expectError(R"({"type": "plane", "normal": [0, 0, 0], "material": "m"})", {"objects[0].normal", "zero vector"});
-  expectError(R"({"type": "box", "scale": "big", "material": "m"})", {"objects[0].scale: must be a number or an array of 3 numbers"});
+  expectError(R"({"type": "box", "scale": "big", "material": "m"})",
+              {"objects[0].scale: must be a number or an array of 3 numbers"});
   expectError(R"({"type": "box", "scale": 0, "material": "m"})", {"objects[0].scale", "out of range"});
-  expectError(R"({"type": "box", "rotation": [0, 90], "material": "m"})", {"objects[0].rotation: must be an array of 3 numbers"});
+  expectError(R"({"type": "box", "rotation": [0, 90], "material": "m"})",
+              {"objects[0].rotation: must be an array of 3 numbers"});
   expectError(R"({"type": "sphere", "scale": [1, 2, 1], "material": "m"})", {"objects[0].scale", "must be uniform"});
   expectError(R"({"type": "box", "center": [0, 0, 0], "position": [0, 0, 0], "material": "m"})",
               {"objects[0]", "'center' or 'position', not both"});
   expectError(R"({"type": "box", "radius": 1, "material": "m"})", {"objects[0].radius: unknown field"});
-  expectError(R"({"type": "sphere", "halfExtents": [1, 1, 1], "material": "m"})", {"objects[0].halfExtents: unknown field"});
+  expectError(R"({"type": "sphere", "halfExtents": [1, 1, 1], "material": "m"})",
+              {"objects[0].halfExtents: unknown field"});
   expectError(R"({"type": "plane", "file": "x.obj", "material": "m"})", {"objects[0].file: unknown field"});
   expectError(R"({"type": "mesh", "material": "m"})", {"objects[0].file: is required"});
   expectError(R"({"type": "mesh", "file": 3, "material": "m"})", {"objects[0].file: must be a string"});
-  expectError(R"({"type": "mesh", "file": "missing.obj", "material": "m"})", {"objects[0].file", "missing.obj", "does not exist"});
-  expectError(R"({"type": "torus", "material": "m"})", {"objects[0].type: unknown object type 'torus' (known: box, mesh, plane, sphere)"});
+  expectError(R"({"type": "mesh", "file": "missing.obj", "material": "m"})",
+              {"objects[0].file", "missing.obj", "does not exist"});
+  expectError(R"({"type": "torus", "material": "m"})",
+              {"objects[0].type: unknown object type 'torus' (known: box, mesh, plane, sphere)"});
 }
 
 TEST_F(GeometryTest, AnimationErrorsNameTheField) {
@@ -139,7 +151,8 @@ TEST_F(GeometryTest, AnimationErrorsNameTheField) {
   expectError(box(R"({"keyframes": []})"), {"objects[0].animation.keyframes: must be a non-empty array"});
   expectError(box(R"({"keyframes": {"time": 0}})"), {"objects[0].animation.keyframes: must be a non-empty array"});
   expectError(box(R"({"keyframes": [3]})"), {"objects[0].animation.keyframes[0]: must be an object"});
-  expectError(box(R"({"keyframes": [{"position": [0, 0, 0]}]})"), {"objects[0].animation.keyframes[0].time: is required"});
+  expectError(box(R"({"keyframes": [{"position": [0, 0, 0]}]})"),
+              {"objects[0].animation.keyframes[0].time: is required"});
   expectError(box(R"({"keyframes": [{"time": 0}]})"), {"objects[0].animation.keyframes[0].position: is required"});
   expectError(box(R"({"keyframes": [{"time": "0", "position": [0, 0, 0]}]})"),
               {"objects[0].animation.keyframes[0].time: must be a number"});
@@ -165,7 +178,8 @@ TEST_F(GeometryTest, KeyframesInterpolateLinearlyAndClamp) {
   expectNear(prism::objectCenter(o, 100.0), glm::vec3(4, 2, -8));  // clamped after the last
   expectNear(apply(prism::objectTransform(o, 1.5), glm::vec3(0)), glm::vec3(1, 0.5f, 0));
   // A single keyframe holds still.
-  prism::Scene one = parse(R"({"type": "box", "material": "m", "animation": {"keyframes": [{"time": 2, "position": [1, 2, 3]}]}})");
+  prism::Scene one =
+      parse(R"({"type": "box", "material": "m", "animation": {"keyframes": [{"time": 2, "position": [1, 2, 3]}]}})");
   expectNear(prism::objectCenter(one.objects[0], 0.0), glm::vec3(1, 2, 3));
   expectNear(prism::objectCenter(one.objects[0], 9.0), glm::vec3(1, 2, 3));
 }
@@ -176,7 +190,8 @@ TEST_F(GeometryTest, SpinTurnsAboutTheObjectsOwnCenter) {
   const prism::Object& o = s.objects[0];
   for (double t : {0.0, 1.0, 2.5}) expectNear(apply(prism::objectTransform(o, t), glm::vec3(0)), glm::vec3(5, 1, 0));
   expectNear(apply(prism::objectTransform(o, 0.0), glm::vec3(1, 0, 0)), glm::vec3(6, 1, 0));
-  expectNear(apply(prism::objectTransform(o, 1.0), glm::vec3(1, 0, 0)), glm::vec3(5, 1, -1));  // +X to -Z in a quarter turn
+  expectNear(apply(prism::objectTransform(o, 1.0), glm::vec3(1, 0, 0)),
+             glm::vec3(5, 1, -1));  // +X to -Z in a quarter turn
   expectNear(apply(prism::objectTransform(o, 2.0), glm::vec3(1, 0, 0)), glm::vec3(4, 1, 0));
   expectNear(apply(prism::objectTransform(o, 4.0), glm::vec3(1, 0, 0)), glm::vec3(6, 1, 0));
   // Negative periods turn the other way.
@@ -209,21 +224,25 @@ TEST_F(GeometryTest, TransformIsTranslateRotateScaleShape) {
 
 TEST_F(GeometryTest, BadObjFilesNameTheFileAndLine) {
   expectObjError(dir_ / "missing.obj", {"no such mesh file"});
-  expectObjError(write("garbage.obj", std::string("\x7f" "ELF\x01\x02\x03 binary\n\xff\xfe junk\nhello world\n", 34)),
+  expectObjError(write("garbage.obj", std::string("\x7f"
+                                                  "ELF\x01\x02\x03 binary\n\xff\xfe junk\nhello world\n",
+                                                  34)),
                  {"no triangles"});
   expectObjError(write("empty.obj", ""), {"no triangles"});
   expectObjError(write("nan.obj", "v 0 0 0\nv nan 0 0\nv 0 1 0\nf 1 2 3\n"), {"line 2", "'nan' is not finite"});
   expectObjError(write("inf.obj", "v 0 0 0\nv 1 0 0\nv 0 1e999 0\nf 1 2 3\n"), {"line 3", "not finite"});
   expectObjError(write("word.obj", "v 0 0 0\nv 1 zero 0\nv 0 1 0\nf 1 2 3\n"), {"line 2", "'zero' is not a number"});
   expectObjError(write("short.obj", "v 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n"), {"line 1", "needs 3 numbers"});
-  expectObjError(write("badnormal.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 inf 1\nf 1//1 2//1 3//1\n"), {"line 4", "not finite"});
+  expectObjError(write("badnormal.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 inf 1\nf 1//1 2//1 3//1\n"),
+                 {"line 4", "not finite"});
   expectObjError(write("range.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\n# a comment\nf 1 2 3\n\nf 1 2 7\n"),
                  {"line 7", "vertex index 7 is out of range (the file has 3 vertices)"});
   expectObjError(write("negative.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf -1 -2 -9\n"), {"line 4", "out of range"});
   expectObjError(write("nrange.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1\nf 1//1 2//1 3//2\n"),
                  {"line 5", "normal index 2 is out of range"});
   expectObjError(write("zero.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 0 1 2\n"), {"line 4"});  // tinyobjloader's own message
-  expectObjError(write("flat.obj", "v 0 0 0\nv 1 0 0\nv 2 0 0\nf 1 2 3\nf 1 1 2\n"), {"no triangles", "all 2 are degenerate"});
+  expectObjError(write("flat.obj", "v 0 0 0\nv 1 0 0\nv 2 0 0\nf 1 2 3\nf 1 1 2\n"),
+                 {"no triangles", "all 2 are degenerate"});
 }
 
 TEST_F(GeometryTest, ObjErrorsInASceneNameTheSceneFieldAndFile) {
@@ -234,10 +253,11 @@ TEST_F(GeometryTest, ObjErrorsInASceneNameTheSceneFieldAndFile) {
 
 TEST_F(GeometryTest, DegenerateTrianglesAreDroppedAndPolygonsFanned) {
   prism::ObjStats stats;
-  prism::Mesh m = prism::loadObj(write("mixed.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 2 0 0\n"
-                                                    "f 1 2 3 4\n"     // a quad: two triangles
-                                                    "f 1 2 5\n"       // collinear
-                                                    "f 3 3 4\n"),     // a repeated corner
+  prism::Mesh m = prism::loadObj(write("mixed.obj",
+                                       "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 2 0 0\n"
+                                       "f 1 2 3 4\n"  // a quad: two triangles
+                                       "f 1 2 5\n"    // collinear
+                                       "f 3 3 4\n"),  // a repeated corner
                                  &stats);
   EXPECT_EQ(stats.degenerateDropped, 2u);
   EXPECT_EQ(m.triangleCount(), 2u);
@@ -247,7 +267,8 @@ TEST_F(GeometryTest, DegenerateTrianglesAreDroppedAndPolygonsFanned) {
 
 TEST_F(GeometryTest, FileNormalsAreKept) {
   prism::ObjStats stats;
-  prism::Mesh m = prism::loadObj(write("n.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 2\nvn 1 0 0\nf 1//1 2//1 3//2\n"), &stats);
+  prism::Mesh m =
+      prism::loadObj(write("n.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 2\nvn 1 0 0\nf 1//1 2//1 3//2\n"), &stats);
   EXPECT_FALSE(stats.normalsComputed);
   ASSERT_EQ(m.vertices.size(), 3u);
   expectNear(glm::vec3(m.vertices[0].normal), glm::vec3(0, 0, 1));  // normalized
@@ -262,8 +283,10 @@ TEST_F(GeometryTest, SmoothNormalsWeldUnweldedPositions) {
   obj << std::fixed;
   obj.precision(6);  // the seam and pole copies print identically
   for (uint32_t i : sphere.indices)
-    obj << "v " << sphere.vertices[i].position.x << " " << sphere.vertices[i].position.y << " " << sphere.vertices[i].position.z << "\n";
-  for (uint32_t t = 0; t < sphere.triangleCount(); ++t) obj << "f " << 3 * t + 1 << " " << 3 * t + 2 << " " << 3 * t + 3 << "\n";
+    obj << "v " << sphere.vertices[i].position.x << " " << sphere.vertices[i].position.y << " "
+        << sphere.vertices[i].position.z << "\n";
+  for (uint32_t t = 0; t < sphere.triangleCount(); ++t)
+    obj << "f " << 3 * t + 1 << " " << 3 * t + 2 << " " << 3 * t + 3 << "\n";
   prism::ObjStats stats;
   prism::Mesh m = prism::loadObj(write("sphere.obj", obj.str()), &stats);
   EXPECT_TRUE(stats.normalsComputed);
@@ -299,7 +322,8 @@ struct Bounds {
 };
 Bounds meshBounds(const prism::Mesh& m) {
   Bounds b;
-  for (const auto& v : m.vertices) b.lo = glm::min(b.lo, glm::vec3(v.position)), b.hi = glm::max(b.hi, glm::vec3(v.position));
+  for (const auto& v : m.vertices)
+    b.lo = glm::min(b.lo, glm::vec3(v.position)), b.hi = glm::max(b.hi, glm::vec3(v.position));
   return b;
 }
 
@@ -352,9 +376,15 @@ void checkAgainstBruteForce(const std::vector<prism::gpu::GpuBvhNode>& nodes, co
   for (int i = 0; i < rays; ++i) {
     glm::vec3 o, d;
     switch (i % 3) {
-      case 0: o = center + radius * direction(), d = glm::normalize(inBox() - o); break;
-      case 1: o = inBox(), d = direction(); break;
-      default: o = center + radius * direction(), d = direction(); break;
+      case 0:
+        o = center + radius * direction(), d = glm::normalize(inBox() - o);
+        break;
+      case 1:
+        o = inBox(), d = direction();
+        break;
+      default:
+        o = center + radius * direction(), d = direction();
+        break;
     }
     if (i % 7 == 0) d *= 3.5f;  // scaled object-space rays: t in units of |d|
     auto fast = prism::traceBvh(nodes, mesh, o, d);
@@ -376,8 +406,9 @@ void checkMeshBvh(const std::filesystem::path& file, int rays) {
   std::vector<prism::gpu::GpuBvhNode> nodes = prism::buildBvh(mesh);
   double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   prism::BvhStats st = prism::bvhStats(nodes);
-  std::cout << file.filename().string() << ": " << triangles << " triangles, BVH " << st.nodes << " nodes, " << st.leaves
-            << " leaves, depth " << st.depth << ", largest leaf " << st.maxLeafSize << ", built in " << ms << " ms\n";
+  std::cout << file.filename().string() << ": " << triangles << " triangles, BVH " << st.nodes << " nodes, "
+            << st.leaves << " leaves, depth " << st.depth << ", largest leaf " << st.maxLeafSize << ", built in " << ms
+            << " ms\n";
   EXPECT_EQ(mesh.triangleCount(), triangles);
   EXPECT_LT(st.depth, uint32_t(PRISM_BVH_STACK));
   EXPECT_EQ(st.nodes, 2 * st.leaves - 1);
@@ -394,7 +425,8 @@ TEST(Bvh, TeapotMatchesBruteForce) { checkMeshBvh(kMeshes / "teapot.obj", 3000);
 TEST(Bvh, SingleTriangleAndDuplicates) {
   // One triangle: a single leaf. Many identical triangles (coincident centroids): split by count.
   prism::Mesh one;
-  one.vertices = {{glm::vec4(0, 0, 0, 1), glm::vec4(0, 0, 1, 0)}, {glm::vec4(1, 0, 0, 1), glm::vec4(0, 0, 1, 0)},
+  one.vertices = {{glm::vec4(0, 0, 0, 1), glm::vec4(0, 0, 1, 0)},
+                  {glm::vec4(1, 0, 0, 1), glm::vec4(0, 0, 1, 0)},
                   {glm::vec4(0, 1, 0, 1), glm::vec4(0, 0, 1, 0)}};
   one.indices = {0, 1, 2};
   prism::Mesh many = one;
