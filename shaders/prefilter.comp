@@ -19,10 +19,48 @@ vec3 finiteHalf(vec3 c) {
   return clamp(c, vec3(0.0), vec3(PRISM_HALF_MAX));
 }
 
+const uint kLanes = PRISM_PREFILTER_GROUP * PRISM_PREFILTER_GROUP;
+shared vec4 partial[kLanes];
+
+// Importance samples first, first + stride, ... of `count` around R: (sum of L n.l, sum of n.l).
+vec4 importanceSum(vec3 R, uint first, uint stride, uint count) {
+  float a = max(pc.params.x * pc.params.x, 1e-4);
+  float maxLod = pc.params.z - 1.0;
+  mat3 frame = basisAround(R);
+  vec4 sum = vec4(0.0);
+  for (uint i = first; i < count; i += stride) {
+    vec3 h = sampleGgxHalfVector(hammersley(i, count), a);
+    // With N = V = R in the local frame (z), l = reflect(-z, h) = 2 (z.h) h - z.
+    vec3 l = 2.0 * h.z * h - vec3(0.0, 0.0, 1.0);
+    float NdotL = l.z;
+    if (NdotL <= 0.0) continue;
+    // pdf(l) = D(h) (n.h) / (4 (v.h)) = D(h) / 4 for n = v.
+    float pdf = ggxD(h.z, a) * 0.25;
+    float lod = min(sampleLod(pdf, count, pc.params.y), maxLod);
+    sum += vec4(textureLod(source, frame * l, lod).rgb * NdotL, NdotL);
+  }
+  return sum;
+}
+
 void main() {
   uint n = pc.mode.x;
-  uvec2 texel = gl_GlobalInvocationID.xy;
+  bool perGroup = pc.params.w != 0.0;
+  uvec2 texel = perGroup ? gl_WorkGroupID.xy : gl_GlobalInvocationID.xy;
   uint face = gl_GlobalInvocationID.z;
+  if (perGroup && pc.mode.y == PRISM_PREFILTER_IMPORTANCE) {
+    // Small levels: few texels, many samples each. One group per texel, the samples split over
+    // its lanes and summed in a fixed tree (deterministic), so the level is not latency-bound.
+    vec3 R = normalize(cubeDirection(face, (vec2(texel) + 0.5) / float(n)));
+    uint lane = gl_LocalInvocationIndex;
+    partial[lane] = importanceSum(R, lane, kLanes, pc.mode.z);
+    barrier();
+    for (uint stride = kLanes / 2u; stride > 0u; stride /= 2u) {
+      if (lane < stride) partial[lane] += partial[lane + stride];
+      barrier();
+    }
+    if (lane == 0u) imageStore(target, ivec3(texel, face), vec4(finiteHalf(partial[0].rgb / max(partial[0].a, 1e-20)), 1.0));
+    return;
+  }
   if (texel.x >= n || texel.y >= n) return;
   vec3 R = normalize(cubeDirection(face, (vec2(texel) + 0.5) / float(n)));
   float sourceSize = pc.params.y;
@@ -35,21 +73,9 @@ void main() {
     sum = textureLod(source, R, max(0.0, log2(sourceSize / float(n)))).rgb;
     weight = 1.0;
   } else if (pc.mode.y == PRISM_PREFILTER_IMPORTANCE) {
-    float a = max(pc.params.x * pc.params.x, 1e-4);
-    mat3 frame = basisAround(R);
-    uint count = pc.mode.z;
-    for (uint i = 0u; i < count; ++i) {
-      vec3 h = sampleGgxHalfVector(hammersley(i, count), a);
-      // With N = V = R in the local frame (z), l = reflect(-z, h) = 2 (z.h) h - z.
-      vec3 l = 2.0 * h.z * h - vec3(0.0, 0.0, 1.0);
-      float NdotL = l.z;
-      if (NdotL <= 0.0) continue;
-      // pdf(l) = D(h) (n.h) / (4 (v.h)) = D(h) / 4 for n = v.
-      float pdf = ggxD(h.z, a) * 0.25;
-      float lod = min(sampleLod(pdf, count, sourceSize), maxLod);
-      sum += textureLod(source, frame * l, lod).rgb * NdotL;
-      weight += NdotL;
-    }
+    vec4 s = importanceSum(R, 0u, 1u, pc.mode.z);
+    sum = s.rgb;
+    weight = s.a;
   } else {
     mat3 frame = basisAround(R);
     float baseLod = log2(sourceSize);

@@ -143,7 +143,8 @@ struct TonemapPush {
 
 struct PrefilterPush {
   uvec4 mode;    // x destination face size, y method, z sample or tap count, w first tap
-  vec4 params;   // x roughness (perceptual), y source face size, z source level count, w unused
+  vec4 params;   // x roughness (perceptual), y source face size, z source level count,
+                 // w 1 = one workgroup per texel (its samples split over the group's lanes), 0 = one lane per texel
 };
 
 // One fixed-kernel tap in the frame of R (z = R): direction, LOD relative to the source's

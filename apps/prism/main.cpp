@@ -3,6 +3,7 @@
 #include <cstdio>
 
 #include "frame/bake.h"
+#include "frame/bench.h"
 #include "frame/capture.h"
 #include "io/environment_io.h"
 #include "io/paths.h"
@@ -37,6 +38,8 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"importance", "kernel"}));
   cap->add_option("--samples", capture.render.samples, "importance samples per texel (default 64)")
       ->check(CLI::Range(1u, 65536u));
+  cap->add_option("--growth", capture.render.sampleGrowth, "importance samples grow by this factor per level (default 2)")
+      ->check(CLI::Range(1.0f, 4.0f));
   cap->add_option("--levels", capture.render.levels, "prefiltered levels (default: the whole chain)")
       ->check(CLI::Range(1u, 16u));
 
@@ -47,7 +50,9 @@ int main(int argc, char** argv) {
   bk->add_option("--size", bake.size, "face size of the output (a power of two)")->required()->check(CLI::Range(1u, 16384u));
   bk->add_option("--levels", bake.levels, "prefiltered levels (default: the whole chain)")->check(CLI::Range(1u, 16u));
   bk->add_option("--method", bakeMethod, "prefilter method: importance or kernel")->check(CLI::IsMember({"importance", "kernel"}));
-  bk->add_option("--samples", bake.samples, "importance samples per texel (default 64)")->check(CLI::Range(1u, 65536u));
+  bk->add_option("--samples", bake.samples, "importance samples per texel at level 1 (default 256)")->check(CLI::Range(1u, 65536u));
+  bk->add_option("--growth", bake.sampleGrowth, "importance samples grow by this factor per level (default 4)")
+      ->check(CLI::Range(1.0f, 4.0f));
   bk->add_option("--out", bake.out, "output OpenEXR cube map (.exr)")->required();
   bk->add_flag("--validate", bake.validate, "enable Vulkan validation and synchronization validation");
   bk->add_option("--device", bake.device, "Vulkan device (see capture --help)");
@@ -65,6 +70,13 @@ int main(int argc, char** argv) {
   fk->add_option("--min-levels", fit.minLevels, "smallest chain length (default 2)")->check(CLI::Range(2u, 16u));
   fk->add_option("--max-levels", fit.maxLevels, "largest chain length (default 11, a 1024 probe)")->check(CLI::Range(2u, 16u));
   fk->add_option("--out", fit.out, "output table (default: assets/kernels/ggx_kernel.json)");
+
+  prism::BenchOptions bench;
+  auto* bn = app.add_subcommand("bench", "speed against error: the prefilter sweep (time per level next to its error against the CPU reference)");
+  bn->add_flag("--quick", bench.quick, "fewer settings and smaller sizes (under a minute)");
+  bn->add_option("--out-dir", bench.outDir, "write prefilter_bench.csv and .json here");
+  bn->add_option("--runs", bench.runs, "timed runs per setting, median reported (default 5)")->check(CLI::Range(1u, 1000u));
+  bn->add_option("--device", bench.device, "Vulkan device (see capture --help)");
 
   CLI11_PARSE(app, argc, argv);
 
@@ -99,6 +111,11 @@ int main(int argc, char** argv) {
         for (const auto& k : kernels) std::printf(" %.3f->%.3f", k.trainingErrorBefore, k.trainingErrorAfter);
         std::printf("\n");
       }
+    }
+    if (bn->parsed()) {
+      auto rows = prism::runPrefilterBench(bench);
+      std::printf("%s", prism::formatPrefilterBench(rows).c_str());
+      if (!bench.outDir.empty()) prism::writePrefilterBench(bench.outDir, rows);
     }
     if (bk->parsed()) {
       bake.method = prism::parseMethod(bakeMethod);

@@ -45,7 +45,7 @@ BakeReport runBake(const BakeOptions& options) {
   Environment env;
   env.file = options.env;
   EnvironmentMap source = loadEnvironment(ctx, runner, env);
-  PrefilterPass prefilter(ctx, runner, {options.size, options.levels, options.method, options.samples});
+  PrefilterPass prefilter(ctx, runner, {options.size, options.levels, options.method, options.samples, options.sampleGrowth, {}});
 
   BakeReport report;
   report.device = ctx.deviceName();

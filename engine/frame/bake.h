@@ -16,7 +16,8 @@ struct BakeOptions {
   uint32_t size = 128;        // face size of the prefiltered cube
   uint32_t levels = 0;        // 0: the whole chain
   PrefilterMethod method = PrefilterMethod::Importance;
-  uint32_t samples = 64;
+  uint32_t samples = 256;     // offline: the accurate setting (docs/BENCHMARKS.md)
+  float sampleGrowth = 4.0f;
   bool validate = false;
   std::string device;
 };

@@ -21,7 +21,7 @@ Renderer::Renderer(const Context& ctx, const Scene& scene, const RenderSettings&
       runner_(ctx),
       sceneGpu_(ctx, runner_, scene),
       probe_(ctx, scene.probe.size, mipCount(scene.probe.size)),
-      prefilter_(ctx, runner_, {scene.probe.size, settings.levels, settings.method, settings.samples}),
+      prefilter_(ctx, runner_, {scene.probe.size, settings.levels, settings.method, settings.samples, settings.sampleGrowth, {}}),
       shade_(ctx, runner_, settings.width, settings.height),
       tonemap_(ctx, settings.width, settings.height),
       steps_(makeSteps()),

@@ -44,7 +44,8 @@ struct FrameTiming {
 struct RenderSettings {
   uint32_t width = 1280, height = 720;
   PrefilterMethod method = PrefilterMethod::Importance;
-  uint32_t samples = 64;  // importance samples per texel
+  uint32_t samples = 64;  // importance samples per texel at level 1
+  float sampleGrowth = 2.0f;  // per level (PrefilterSettings)
   uint32_t levels = 0;    // prefiltered levels; 0: the whole chain of the probe size
 };
 

@@ -118,10 +118,16 @@ void PrefilterPass::recordLevels(VkCommandBuffer cmd, VkImageView source, VkSamp
                       : settings_.method == PrefilterMethod::Kernel ? PRISM_PREFILTER_KERNEL
                                                                     : PRISM_PREFILTER_IMPORTANCE;
     uint32_t count = settings_.method == PrefilterMethod::Kernel ? levelTaps_[level].second : samplesAtLevel(level);
+    // A group per texel when a lane per texel would leave the device idle: fewer texels than
+    // lanes x 64 and enough samples to split (the same sums, in another order).
+    constexpr uint32_t lanes = PRISM_PREFILTER_GROUP * PRISM_PREFILTER_GROUP;
+    bool perGroup = method == PRISM_PREFILTER_IMPORTANCE && 6 * n * n < 64 * lanes && count >= 4 * lanes;
     gpu::PrefilterPush push{glm::uvec4(n, method, count, levelTaps_[level].first),
-                            glm::vec4(levelRoughness(level, levels()), float(sourceSize), float(sourceLevels), 0.0f)};
+                            glm::vec4(levelRoughness(level, levels()), float(sourceSize), float(sourceLevels),
+                                      perGroup ? 1.0f : 0.0f)};
     pushConstants(cmd, prefilter_, push);
-    vkCmdDispatch(cmd, groupCount(n, PRISM_PREFILTER_GROUP), groupCount(n, PRISM_PREFILTER_GROUP), 6);
+    if (perGroup) vkCmdDispatch(cmd, n, n, 6);
+    else vkCmdDispatch(cmd, groupCount(n, PRISM_PREFILTER_GROUP), groupCount(n, PRISM_PREFILTER_GROUP), 6);
   }
 }
 

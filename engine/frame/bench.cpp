@@ -1,0 +1,146 @@
+#include "frame/bench.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "io/environment_io.h"
+#include "io/paths.h"
+#include "passes/environment.h"
+#include "passes/prefilter_pass.h"
+#include "reference/kernel_fit.h"
+#include "reference/prefilter_reference.h"
+#include "vk/check.h"
+#include "vk/transfer.h"
+
+namespace prism {
+namespace {
+
+struct Setting {
+  PrefilterMethod method;
+  uint32_t samples;
+  float growth;
+};
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? 0.0 : v[v.size() / 2];
+}
+
+}  // namespace
+
+std::vector<PrefilterBenchRow> runPrefilterBench(const BenchOptions& options) {
+  ContextOptions co;
+  co.device = options.device;
+  Context ctx(co);
+  CommandRunner runner(ctx);
+  const uint32_t sourceSize = options.quick ? 32 : 64, outputSize = options.quick ? 16 : 32;
+  std::vector<Setting> settings = {
+      {PrefilterMethod::Importance, 1024, 1.0f},  // the baseline: 1024 samples on every level
+      {PrefilterMethod::Importance, 16, 1.0f},    {PrefilterMethod::Importance, 64, 1.0f},
+      {PrefilterMethod::Importance, 64, 2.0f},    {PrefilterMethod::Importance, 64, 4.0f},
+      {PrefilterMethod::Importance, 256, 4.0f},   {PrefilterMethod::Kernel, 0, 1.0f}};
+  if (options.quick) settings = {settings[0], settings[3], settings[5], settings[6]};
+  std::vector<PrefilterBenchRow> rows;
+  for (const char* name : {"rooitou_park_1k.hdr", "studio_small_03_1k.hdr"}) {
+    CubeMips chain = reference::boxMips(loadEnvironmentFile(assetDirectory() / "env" / name).cube);
+    CubeImage source;
+    for (const CubeImage& level : chain.levels)
+      if (level.size == sourceSize) source = level;
+    reference::Environment env = reference::fromCube(source);
+    glm::dvec3 sourceMean = reference::meanRadiance(env);
+    EnvironmentMap gpuSource = uploadEnvironment(ctx, runner, source);
+    const uint32_t levels = mipCount(outputSize);
+    std::vector<CubeImage> expected;
+    for (uint32_t l = 0; l < levels; ++l)
+      expected.push_back(l == 0 ? chain.levels.at(size_t(std::log2(double(chain.levels[0].size) / outputSize)))
+                                : reference::prefilterCube(env, outputSize >> l, reference::levelRoughness(l, levels)));
+    for (const Setting& s : settings) {
+      PrefilterPass pass(ctx, runner, {outputSize, 0, s.method, std::max(1u, s.samples), s.growth, {}});
+      std::vector<std::vector<double>> times(levels);
+      for (uint32_t run = 0; run <= options.runs; ++run)  // run 0 is the warm-up
+        for (uint32_t l = 0; l < levels; ++l) {
+          VkCommandBuffer cmd = runner.begin();
+          pass.recordLevels(cmd, gpuSource.cube.view, gpuSource.sampler, sourceSize, gpuSource.cube.desc.mipLevels, l, 1);
+          if (l + 1 == levels) pass.recordFinish(cmd);
+          auto t0 = std::chrono::steady_clock::now();
+          runner.submitAndWait();
+          if (run > 0) times[l].push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+        }
+      for (uint32_t l = 0; l < levels; ++l) {
+        CubeImage got = readbackCube(ctx, runner, pass.cube(), PrefilterPass::kReadyState, l);
+        glm::dvec3 mean = reference::meanRadiance(got);
+        PrefilterBenchRow row;
+        row.env = name;
+        row.method = methodName(s.method);
+        row.samples = s.method == PrefilterMethod::Kernel ? 32 : s.samples;
+        row.growth = s.growth;
+        row.sourceSize = sourceSize;
+        row.outputSize = outputSize >> l;
+        row.level = l;
+        row.roughness = levelRoughness(l, levels);
+        row.ms = median(times[l]);
+        row.relativeRMSE = reference::relativeRMSE(got, expected[l]);
+        row.energyError = (mean.r + mean.g + mean.b) / (sourceMean.r + sourceMean.g + sourceMean.b) - 1.0;
+        rows.push_back(row);
+      }
+    }
+  }
+  return rows;
+}
+
+std::string formatPrefilterBench(const std::vector<PrefilterBenchRow>& rows) {
+  // One line per (environment, setting): total time, worst level error, worst energy error,
+  // then the per-level errors.
+  std::ostringstream s;
+  char line[256];
+  std::snprintf(line, sizeof line, "%-24s %-10s %7s %6s %9s %10s %9s  %s\n", "environment", "method", "samples", "growth",
+                "total ms", "worst RMSE", "worst E", "relative RMSE per level (level 0 = mirror)");
+  s << line;
+  for (size_t i = 0; i < rows.size();) {
+    size_t j = i;
+    double total = 0.0, worst = 0.0, worstE = 0.0;
+    std::string levels;
+    for (; j < rows.size() && rows[j].env == rows[i].env && rows[j].method == rows[i].method &&
+           rows[j].samples == rows[i].samples && rows[j].growth == rows[i].growth;
+         ++j) {
+      total += rows[j].ms;
+      if (rows[j].level > 0) {
+        worst = std::max(worst, rows[j].relativeRMSE);
+        worstE = std::max(worstE, std::abs(rows[j].energyError));
+      }
+      char e[16];
+      std::snprintf(e, sizeof e, " %.3f", rows[j].relativeRMSE);
+      levels += e;
+    }
+    std::snprintf(line, sizeof line, "%-24s %-10s %7u %6.0f %9.2f %10.4f %9.4f %s\n", rows[i].env.c_str(),
+                  rows[i].method.c_str(), rows[i].samples, rows[i].growth, total, worst, worstE, levels.c_str());
+    s << line;
+    i = j;
+  }
+  return s.str();
+}
+
+void writePrefilterBench(const std::filesystem::path& dir, const std::vector<PrefilterBenchRow>& rows) {
+  std::error_code ec;
+  if (!std::filesystem::is_directory(dir, ec)) throw Error(dir.string() + ": no such directory");
+  std::ofstream csv(dir / "prefilter_bench.csv");
+  csv << "env,method,samples,growth,source_size,output_size,level,roughness,ms,relative_rmse,energy_error\n";
+  nlohmann::json j = nlohmann::json::array();
+  for (const auto& r : rows) {
+    csv << r.env << "," << r.method << "," << r.samples << "," << r.growth << "," << r.sourceSize << "," << r.outputSize
+        << "," << r.level << "," << r.roughness << "," << r.ms << "," << r.relativeRMSE << "," << r.energyError << "\n";
+    j.push_back({{"env", r.env}, {"method", r.method}, {"samples", r.samples}, {"growth", r.growth},
+                 {"sourceSize", r.sourceSize}, {"outputSize", r.outputSize}, {"level", r.level},
+                 {"roughness", r.roughness}, {"ms", r.ms}, {"relativeRMSE", r.relativeRMSE},
+                 {"energyError", r.energyError}});
+  }
+  std::ofstream(dir / "prefilter_bench.json") << j.dump(1) << "\n";
+  if (!csv) throw Error((dir / "prefilter_bench.csv").string() + ": cannot write");
+}
+
+}  // namespace prism

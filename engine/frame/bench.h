@@ -1,0 +1,34 @@
+// prism bench: speed against error. This part sweeps the prefilter (method, sample count, growth)
+// on the shipped environments and reports, per setting and level, the time (fenced host clock,
+// median of several runs after a warm-up) next to the relative RMSE and energy error against the
+// CPU double-precision reference (engine/reference).
+#pragma once
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace prism {
+
+struct BenchOptions {
+  bool quick = false;             // fewer settings, smaller sizes: under a minute
+  std::filesystem::path outDir;   // bench.csv and bench.json are written here (empty: not written)
+  std::string device;
+  uint32_t runs = 5;              // timed runs per setting (median reported)
+};
+
+struct PrefilterBenchRow {
+  std::string env, method;
+  uint32_t samples = 0;  // importance samples at level 1 (kernel: taps)
+  float growth = 1.0f;
+  uint32_t sourceSize = 0, outputSize = 0, level = 0;
+  float roughness = 0.0f;
+  double ms = 0.0;             // median time of this level
+  double relativeRMSE = 0.0;   // against the reference
+  double energyError = 0.0;    // mean radiance relative to the source's, minus 1
+};
+
+std::vector<PrefilterBenchRow> runPrefilterBench(const BenchOptions& options);
+std::string formatPrefilterBench(const std::vector<PrefilterBenchRow>& rows);
+void writePrefilterBench(const std::filesystem::path& dir, const std::vector<PrefilterBenchRow>& rows);
+
+}  // namespace prism
