@@ -29,7 +29,7 @@ using uint = std::uint32_t;
 // 1 is retired (it was GpuSphere[]; every object is a GpuObject at PRISM_BIND_OBJECTS now).
 #define PRISM_BIND_MATERIALS 2   // GpuMaterial[] (storage buffer)
 #define PRISM_BIND_LIGHTS 3      // GpuLight[] (storage buffer)
-#define PRISM_BIND_ENV 4         // distant environment, lat-long (combined image sampler)
+#define PRISM_BIND_ENV 4         // distant environment, a cube with mips (combined image sampler)
 #define PRISM_BIND_PROBE 5       // the probe cube (combined image sampler)
 #define PRISM_BIND_TARGET 6      // a storage image written by a compute pass
 #define PRISM_BIND_SOURCE 7      // an image read by a compute pass
@@ -74,6 +74,8 @@ struct GpuMaterial {
   vec4 baseColor;  // rgb linear, a unused
   vec4 params;     // x metallic, y roughness, z ior, w transmission
   vec4 emissive;   // rgb linear radiance, a unused
+  vec4 volume;     // x thickness, y attenuation distance (3e38: none), z dispersion (20 / Abbe), w unused
+  vec4 attenuation;  // rgb attenuation colour, a unused
 };
 
 // One scene object at the frame's time. Ray tracing transforms rays into object space with
@@ -173,8 +175,9 @@ static_assert(sizeof(PrefilterPush) == 32 && offsetof(PrefilterPush, params) == 
 static_assert(sizeof(GpuTap) == 32 && offsetof(GpuTap, weight) == 16);
 static_assert(sizeof(GpuSH) == 144);
 static_assert(sizeof(ShPush) == 16 && sizeof(LutPush) == 16);
-static_assert(sizeof(GpuMaterial) == 48 && offsetof(GpuMaterial, params) == 16 &&
-              offsetof(GpuMaterial, emissive) == 32);
+static_assert(sizeof(GpuMaterial) == 80 && offsetof(GpuMaterial, params) == 16 &&
+              offsetof(GpuMaterial, emissive) == 32 && offsetof(GpuMaterial, volume) == 48 &&
+              offsetof(GpuMaterial, attenuation) == 64);
 static_assert(sizeof(GpuObject) == 176 && offsetof(GpuObject, objectFromWorld) == 64 &&
               offsetof(GpuObject, info) == 128 && offsetof(GpuObject, geometry) == 144 &&
               offsetof(GpuObject, params) == 160);

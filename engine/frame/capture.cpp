@@ -72,10 +72,13 @@ CaptureReport runCapture(const CaptureOptions& options) {
   for (size_t p = 0; p < frames[0].passes.size(); ++p) {
     std::vector<double> ms, gpu;
     for (size_t f = first; f < frames.size(); ++f) {
+      if (frames[f].passes[p].skipped) continue;  // medians over the frames the pass ran in
       ms.push_back(frames[f].passes[p].ms);
       gpu.push_back(frames[f].passes[p].gpuMs);
     }
-    report.medianPasses.push_back({frames[0].passes[p].name, median(ms), median(gpu)});
+    PassTiming t{frames[0].passes[p].name, median(ms), median(gpu)};
+    t.runs = uint32_t(ms.size());
+    report.medianPasses.push_back(t);
   }
   std::vector<double> cpu;
   for (size_t f = first; f < frames.size(); ++f) cpu.push_back(frames[f].cpuFrameMs);
@@ -95,11 +98,15 @@ std::string formatReport(const CaptureReport& r) {
   s << line;
   double total = 0.0;
   for (const auto& p : r.medianPasses) {
-    std::snprintf(line, sizeof line, "  %-14s %10.3f %14.3f\n", p.name.c_str(), p.ms, p.gpuMs);
+    if (p.runs == r.timedFrames)
+      std::snprintf(line, sizeof line, "  %-14s %10.3f %14.3f\n", p.name.c_str(), p.ms, p.gpuMs);
+    else
+      std::snprintf(line, sizeof line, "  %-14s %10.3f %14.3f  (ran in %u of %u frames)\n", p.name.c_str(), p.ms, p.gpuMs,
+                    p.runs, r.timedFrames);
     s << line;
-    total += p.ms;
+    total += p.ms * p.runs / std::max(1u, r.timedFrames);
   }
-  std::snprintf(line, sizeof line, "  %-14s %10.3f\n", "passes total", total);
+  std::snprintf(line, sizeof line, "  %-14s %10.3f  (per frame, skipped passes counted as 0)\n", "passes total", total);
   s << line;
   std::snprintf(line, sizeof line, "  %-14s %10.3f\n", "cpu frame", r.medianCpuFrameMs);
   s << line;

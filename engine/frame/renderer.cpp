@@ -21,8 +21,10 @@ Renderer::Renderer(const Context& ctx, const Scene& scene, const RenderSettings&
       runner_(ctx),
       sceneGpu_(ctx, runner_, scene),
       probe_(ctx, scene.probe.size, mipCount(scene.probe.size)),
-      prefilter_(ctx, runner_, {scene.probe.size, settings.levels, settings.method, settings.samples, settings.sampleGrowth, {}}),
-      shade_(ctx, runner_, settings.width, settings.height),
+      prefilter_(ctx, runner_,
+                 {scene.probe.size, settings.levels ? settings.levels : scene.probe.levels, settings.method,
+                  settings.samples, settings.sampleGrowth, {}}),
+      shade_(ctx, settings.width, settings.height),
       tonemap_(ctx, settings.width, settings.height),
       steps_(makeSteps()),
       queries_(ctx, uint32_t(2 * steps_.size())) {}
@@ -30,18 +32,18 @@ Renderer::Renderer(const Context& ctx, const Scene& scene, const RenderSettings&
 std::vector<Renderer::Step> Renderer::makeSteps() {
   constexpr VkPipelineStageFlags2 compute = VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT;
   std::vector<Step> steps;
-  steps.push_back({"probe render", compute, [this](VkCommandBuffer cmd) { probe_.recordRender(cmd, sceneGpu_.binds()); }});
-  steps.push_back({"probe mips", compute, [this](VkCommandBuffer cmd) { probe_.recordMips(cmd); }});
+  steps.push_back({"probe render", compute, [this](VkCommandBuffer cmd) { probe_.recordRender(cmd, sceneGpu_.binds()); }, true});
+  steps.push_back({"probe mips", compute, [this](VkCommandBuffer cmd) { probe_.recordMips(cmd); }, true});
   for (uint32_t level = 0; level < prefilter_.levels(); ++level)
     steps.push_back({"prefilter " + std::to_string(level), compute, [this, level](VkCommandBuffer cmd) {
                        prefilter_.recordLevels(cmd, probe_.cube().view, probe_.sampler(), probe_.faceSize(),
                                                probe_.levels(), level, 1);
-                     }});
+                     }, true});
   steps.push_back({"irradiance SH", compute, [this](VkCommandBuffer cmd) {
                      prefilter_.recordIrradiance(cmd, probe_.cube().view, probe_.sampler(), probe_.faceSize(),
                                                  probe_.levels());
                      prefilter_.recordFinish(cmd);
-                   }});
+                   }, true});
   steps.push_back({"shade", VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, [this](VkCommandBuffer cmd) {
                      ProbeLighting lighting{prefilter_.cube().view, prefilter_.sampler(), prefilter_.levels(),
                                             prefilter_.shBuffer(), prefilter_.brdfLut().view, prefilter_.lutSampler()};
@@ -66,6 +68,12 @@ FrameTiming Renderer::renderFrame(double time, TimingClock clock) {
   proj[1][1] *= -1.0f;
   sceneGpu_.update(scene_, time, proj * view, cam.position, probe_.faceSize(), prefilter_.levels());
 
+  // OnChange: the probe is rendered only when what it sees moved since its last update.
+  std::vector<float> inputs = probeInputs(time);
+  bool updateProbe = scene_.probe.update == ProbeSettings::Update::EveryFrame || !probeValid_ || inputs != lastProbeInputs_;
+  lastProbeInputs_ = std::move(inputs);
+  probeValid_ = true;
+
   FrameTiming timing;
   timing.clock = clock;
   queries_.reset();
@@ -75,7 +83,7 @@ FrameTiming Renderer::renderFrame(double time, TimingClock clock) {
     VkCommandBuffer cmd = runner_.begin();
     for (uint32_t i = 0; i < n; ++i) {
       queries_.write(cmd, VK_PIPELINE_STAGE_2_TOP_OF_PIPE_BIT, 2 * i);
-      steps_[i].record(cmd);
+      if (updateProbe || !steps_[i].updatesProbe) steps_[i].record(cmd);
       queries_.write(cmd, steps_[i].stage, 2 * i + 1);
     }
     runner_.submitAndWait();
@@ -83,7 +91,7 @@ FrameTiming Renderer::renderFrame(double time, TimingClock clock) {
     for (uint32_t i = 0; i < n; ++i) {
       VkCommandBuffer cmd = runner_.begin();
       queries_.write(cmd, VK_PIPELINE_STAGE_2_TOP_OF_PIPE_BIT, 2 * i);
-      steps_[i].record(cmd);
+      if (updateProbe || !steps_[i].updatesProbe) steps_[i].record(cmd);
       queries_.write(cmd, steps_[i].stage, 2 * i + 1);
       auto t0 = Clock::now();
       runner_.submitAndWait();
@@ -94,12 +102,24 @@ FrameTiming Renderer::renderFrame(double time, TimingClock clock) {
   for (uint32_t i = 0; i < n; ++i) {
     PassTiming p;
     p.name = steps_[i].name;
+    p.skipped = !updateProbe && steps_[i].updatesProbe;
     p.gpuMs = queries_.ticksToMs(ticks[2 * i + 1] - ticks[2 * i]);
     p.ms = clock == TimingClock::Fenced ? wall[i] : p.gpuMs;
     timing.passes.push_back(p);
   }
   timing.cpuFrameMs = ms(Clock::now() - frameStart);
   return timing;
+}
+
+std::vector<float> Renderer::probeInputs(double time) const {
+  glm::vec3 p = probePosition(scene_, time);
+  std::vector<float> v = {p.x, p.y, p.z};
+  for (const Object& o : scene_.objects) {
+    if (o.hero) continue;
+    glm::mat4 m = objectTransform(o, time);
+    v.insert(v.end(), &m[0][0], &m[0][0] + 16);
+  }
+  return v;
 }
 
 ImageData Renderer::readDisplay() { return readbackImage(ctx_, runner_, tonemap_.ldr(), TonemapPass::kLdrReadyState); }

@@ -33,6 +33,8 @@ struct PassTiming {
   std::string name;
   double ms = 0.0;       // from the frame's clock
   double gpuMs = 0.0;    // from timestamps (also recorded under the fenced clock, for comparison)
+  bool skipped = false;  // not run this frame (the probe was still valid)
+  uint32_t runs = 1;     // in a capture report: on how many of the timed frames it ran
 };
 
 struct FrameTiming {
@@ -46,7 +48,7 @@ struct RenderSettings {
   PrefilterMethod method = PrefilterMethod::Importance;
   uint32_t samples = 64;  // importance samples per texel at level 1
   float sampleGrowth = 2.0f;  // per level (PrefilterSettings)
-  uint32_t levels = 0;    // prefiltered levels; 0: the whole chain of the probe size
+  uint32_t levels = 0;    // prefiltered levels; 0: the scene's probe.levels (whose 0 is the whole chain)
 };
 
 class Renderer {
@@ -65,7 +67,11 @@ class Renderer {
     std::string name;
     VkPipelineStageFlags2 stage;  // where the pass's work ends (for its end timestamp)
     std::function<void(VkCommandBuffer)> record;
+    bool updatesProbe = false;    // skipped on frames whose probe is still valid
   };
+  // What the probe sees at `time` (the probe position and every object but the hero), to tell
+  // whether an OnChange probe must be updated.
+  std::vector<float> probeInputs(double time) const;
   std::vector<Step> makeSteps();
 
   const Context& ctx_;
@@ -80,6 +86,8 @@ class Renderer {
   std::vector<Step> steps_;
   TimestampQueries queries_;
   double time_ = 0.0;
+  std::vector<float> lastProbeInputs_;
+  bool probeValid_ = false;
 };
 
 }  // namespace prism

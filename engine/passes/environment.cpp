@@ -15,6 +15,8 @@ EnvironmentMap loadEnvironment(const Context& ctx, CommandRunner& runner, const 
   EnvironmentCube source;
   if (!env.file.empty()) {
     source = loadEnvironmentFile(env.file);
+  } else if (!env.faces[0].empty()) {
+    source = loadEnvironmentFaces(env.faces);
   } else {
     source.cube = makeCube(1);
     for (ImageData& face : source.cube.faces) face.pixels = {env.color.r, env.color.g, env.color.b, 1.0f};

@@ -66,7 +66,9 @@ SceneGpu::SceneGpu(const Context& ctx, CommandRunner& runner, const Scene& scene
   for (size_t i = 0; i < scene.materials.size(); ++i) {
     const Material& m = scene.materials[i];
     mats[i] = {glm::vec4(m.baseColor, 1.0f), glm::vec4(m.metallic, m.roughness, m.ior, m.transmission),
-               glm::vec4(m.emissive, 0.0f)};
+               glm::vec4(m.emissive, 0.0f),
+               glm::vec4(m.thickness, std::min(m.attenuationDistance, 3e38f), m.dispersion, 0.0f),
+               glm::vec4(m.attenuationColor, 0.0f)};
   }
   auto* lights = static_cast<gpu::GpuLight*>(lights_.mapped);
   for (size_t i = 0; i < scene.lights.size(); ++i) {

@@ -7,7 +7,7 @@
 
 namespace prism {
 // The objects' triangles are the scene's (SceneGpu uploads them): nothing to upload here.
-ShadePass::ShadePass(const Context& ctx, CommandRunner& /*runner*/, uint32_t width, uint32_t height)
+ShadePass::ShadePass(const Context& ctx, uint32_t width, uint32_t height)
     : ctx_(ctx),
       sky_(createGraphicsProgram(ctx, loadShader(ctx, "sky.vert"), loadShader(ctx, "sky.frag"),
                                  {{kHdrFormat}, kDepthFormat, false, false, VK_COMPARE_OP_ALWAYS, VK_CULL_MODE_NONE}, 0)),

@@ -8,7 +8,6 @@
 
 namespace prism {
 
-class CommandRunner;
 
 // What the shading pass reads of the frame's probe.
 struct ProbeLighting {
@@ -22,7 +21,7 @@ struct ProbeLighting {
 
 class ShadePass {
  public:
-  ShadePass(const Context& ctx, CommandRunner& runner, uint32_t width, uint32_t height);
+  ShadePass(const Context& ctx, uint32_t width, uint32_t height);
 
   // Leaves the HDR target in `kHdrReadyState` for the tone mapper.
   void record(VkCommandBuffer cmd, const Scene& scene, double time, std::span<const Bind> sceneBinds,

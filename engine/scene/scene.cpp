@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
 #include <fstream>
 #include <map>
@@ -161,6 +162,10 @@ Material parseMaterial(Reader r, const std::string& name) {
   m.ior = r.number("ior", m.ior, 1.0f, 5.0f);
   m.transmission = r.number("transmission", m.transmission, 0.0f, 1.0f);
   m.emissive = r.vec3("emissive", m.emissive, 0.0f, 1e6f);
+  m.thickness = r.number("thickness", m.thickness, 0.0f, 1e6f);
+  m.attenuationColor = r.vec3("attenuationColor", m.attenuationColor, 0.0f, 1.0f);
+  if (r.has("attenuationDistance")) m.attenuationDistance = r.number("attenuationDistance", 1.0f, 1e-6f, 1e9f);
+  m.dispersion = r.number("dispersion", m.dispersion, 0.0f, 10.0f);
   r.finish();
   return m;
 }
@@ -369,10 +374,23 @@ Scene parseScene(std::string_view text, const std::string& name, const std::file
   if (!root.has("environment")) root.fail("is required", "environment");
   {
     Reader e = root.object("environment");
-    bool hasFile = e.has("file"), hasColor = e.has("color");
-    if (hasFile == hasColor) e.fail("needs exactly one of 'file' or 'color'");
+    bool hasFile = e.has("file"), hasColor = e.has("color"), hasFaces = e.has("faces");
+    if (int(hasFile) + int(hasColor) + int(hasFaces) != 1) e.fail("needs exactly one of 'file', 'faces' or 'color'");
     if (hasFile) {
       s.environment.file = existingFile(e, "file", baseDir);
+    } else if (hasFaces) {
+      const json& faces = e.raw("faces");
+      if (!faces.is_array() || faces.size() != 6)
+        e.fail("must be an array of six image files (+X, -X, +Y, -Y, +Z, -Z)", "faces");
+      for (size_t f = 0; f < 6; ++f) {
+        if (!faces[f].is_string()) e.fail("must be an array of six image files", "faces");
+        std::filesystem::path p = faces[f].get<std::string>();
+        p = p.is_absolute() ? p : baseDir / p;
+        std::error_code ec;
+        if (!std::filesystem::is_regular_file(p, ec))
+          e.fail("file '" + p.string() + "' does not exist", "faces[" + std::to_string(f) + "]");
+        s.environment.faces[f] = p;
+      }
     } else {
       s.environment.color = e.vec3("color", s.environment.color, 0.0f, 1e6f);
     }
@@ -430,6 +448,12 @@ Scene parseScene(std::string_view text, const std::string& name, const std::file
     // The upper bound here is the format's; the device limit (maxImageDimensionCube) is checked
     // when the probe is created.
     s.probe.size = p.integer("size", s.probe.size, 1, 65536);
+    uint32_t chain = uint32_t(std::bit_width(s.probe.size));
+    s.probe.levels = p.integer("levels", 0, 1, chain);  // the message gives the range for this size
+    std::string update = p.string("update", "everyFrame");
+    if (update == "everyFrame") s.probe.update = ProbeSettings::Update::EveryFrame;
+    else if (update == "onChange") s.probe.update = ProbeSettings::Update::OnChange;
+    else p.fail("unknown update policy '" + update + "' (known: everyFrame, onChange)", "update");
     p.finish();
   }
   root.finish();

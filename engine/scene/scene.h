@@ -2,7 +2,9 @@
 // the scene file's own directory, every error naming the file and the field.
 #pragma once
 #include <cstdint>
+#include <array>
 #include <filesystem>
+#include <limits>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -22,6 +24,13 @@ struct Material {
   float ior = 1.5f;
   float transmission = 0.0f;
   glm::vec3 emissive{0.0f};
+  // KHR_materials_volume: thickness (object-space metres) and Beer-Lambert attenuation: light that
+  // travels attenuationDistance metres keeps attenuationColor of its radiance (infinite: none).
+  float thickness = 0.0f;
+  glm::vec3 attenuationColor{1.0f};
+  float attenuationDistance = std::numeric_limits<float>::infinity();
+  // KHR_materials_dispersion: 20 / Abbe number (0: none).
+  float dispersion = 0.0f;
 };
 
 // Circular motion of an object's center around `center` in the plane orthogonal to `axis`.
@@ -79,7 +88,8 @@ struct Camera {
 };
 
 struct Environment {
-  std::filesystem::path file;  // lat-long HDR/EXR; empty: constant `color`
+  std::filesystem::path file;  // lat-long HDR/EXR or an OpenEXR cube; empty: `faces`, else constant `color`
+  std::array<std::filesystem::path, 6> faces;  // six face images (+X, -X, +Y, -Y, +Z, -Z), or empty
   glm::vec3 color{0.0f};
   float intensity = 1.0f;
 };
@@ -87,6 +97,11 @@ struct Environment {
 struct ProbeSettings {
   std::optional<glm::vec3> position;  // default: the hero's center, else the origin
   uint32_t size = 128;                // face size in texels
+  uint32_t levels = 0;                // prefiltered levels; 0: the whole chain (log2 size + 1)
+  enum class Update { EveryFrame, OnChange };
+  // EveryFrame: render and prefilter the probe every frame. OnChange: only when something it sees
+  // moved (an object other than the hero, or the probe itself) since its last update.
+  Update update = Update::EveryFrame;
 };
 
 struct Scene {

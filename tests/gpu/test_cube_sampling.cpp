@@ -115,3 +115,64 @@ TEST_F(GpuTest, SamplerAgreesWithTheCubeTableAtEdgesCornersAndTies) {
     EXPECT_EQ(got[k], expected[k]) << "direction (" << dirs[k].x << ", " << dirs[k].y << ", " << dirs[k].z
                                    << "): GPU face " << got[k] / (n * n) << ", CPU face " << expected[k] / (n * n);
 }
+
+TEST_F(GpuTest, WhatComputeWritesAtATexelIsWhatTheSamplerReturnsForItsDirection) {
+  // The other way round: compute stores each texel's own centre direction at (face, i, j) of a
+  // storage cube (as the probe render does); the sampler, asked along random directions with
+  // nearest filtering, must return the centre of the texel the CPU table puts each direction in.
+  const uint32_t n = 16;
+  prism::ImageDesc d;
+  d.format = VK_FORMAT_R32G32B32A32_SFLOAT;
+  d.width = d.height = n;
+  d.cube = true;
+  d.usage = VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_STORAGE_BIT;
+  prism::Image cube = prism::createImage(*ctx, d);
+  prism::UniqueSampler sampler = prism::createSampler(*ctx, {VK_FILTER_NEAREST, VK_SAMPLER_MIPMAP_MODE_NEAREST});
+  std::vector<glm::vec4> dirs;
+  uint32_t seed = 12345;
+  auto rnd = [&] { return (seed = seed * 1664525u + 1013904223u) / 4294967296.0f * 2.0f - 1.0f; };
+  while (dirs.size() < 4000) {
+    glm::vec3 v(rnd(), rnd(), rnd());
+    if (glm::length(v) < 0.1f) continue;
+    // Keep away from texel boundaries inside faces, where nearest filtering may round either way.
+    uint32_t f = prism::gpu::cubeFace(v);
+    glm::vec2 st = prism::gpu::cubeFaceST(v, f) * float(n);
+    glm::vec2 frac = st - glm::floor(st);
+    if (glm::any(glm::lessThan(frac, glm::vec2(0.02f))) || glm::any(glm::greaterThan(frac, glm::vec2(0.98f)))) continue;
+    dirs.push_back(glm::vec4(v, 0.0f));
+  }
+  prism::Program write = prism::createComputeProgram(*ctx, prism::loadShader(*ctx, "test_cube_write.comp"),
+                                                     sizeof(glm::uvec4), {PRISM_TEST_GROUP, 1, 1});
+  prism::Program sample = prism::createComputeProgram(*ctx, prism::loadShader(*ctx, "test_cube_sample.comp"),
+                                                      sizeof(glm::uvec4), {PRISM_TEST_GROUP, 1, 1});
+  prism::Buffer in = prism::createBuffer(*ctx, dirs.size() * 16, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, prism::MemoryUse::Upload);
+  std::memcpy(in.mapped, dirs.data(), dirs.size() * 16);
+  prism::Buffer out = prism::createBuffer(*ctx, dirs.size() * 16, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, prism::MemoryUse::Readback);
+  constexpr prism::ImageState sampled{VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_SAMPLED_READ_BIT,
+                                      VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
+  VkCommandBuffer cmd = runner->begin();
+  prism::pipelineBarrier(cmd, {}, {prism::imageBarrier(cube.image, prism::state::undefined, prism::state::computeWrite)});
+  prism::bindProgram(*ctx, cmd, write, {prism::Bind::storage(PRISM_BIND_TARGET, cube.mipViews[0])});
+  prism::pushConstants(cmd, write, glm::uvec4(n, 0u, 0u, 0u));
+  vkCmdDispatch(cmd, prism::groupCount(6 * n * n, PRISM_TEST_GROUP), 1, 1);
+  prism::pipelineBarrier(cmd, {}, {prism::imageBarrier(cube.image, prism::state::computeWrite, sampled)});
+  prism::bindProgram(*ctx, cmd, sample,
+                     {prism::Bind::sampled(PRISM_BIND_PROBE, cube.view, sampler), prism::Bind::buf(PRISM_BIND_SOURCE, in.buffer),
+                      prism::Bind::buf(PRISM_BIND_TARGET, out.buffer)});
+  prism::pushConstants(cmd, sample, glm::uvec4(uint32_t(dirs.size()), 0u, 0u, 0u));
+  vkCmdDispatch(cmd, prism::groupCount(uint32_t(dirs.size()), PRISM_TEST_GROUP), 1, 1);
+  prism::pipelineBarrier(cmd,
+                         {prism::bufferBarrier(out.buffer, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                                               VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, VK_PIPELINE_STAGE_2_HOST_BIT,
+                                               VK_ACCESS_2_HOST_READ_BIT)},
+                         {});
+  runner->submitAndWait();
+  const auto* got = static_cast<const glm::vec4*>(out.mapped);
+  for (size_t k = 0; k < dirs.size(); ++k) {
+    glm::vec3 v(dirs[k]);
+    uint32_t f = prism::gpu::cubeFace(v);
+    glm::vec2 st = glm::floor(prism::gpu::cubeFaceST(v, f) * float(n));
+    glm::vec3 centre = glm::normalize(prism::gpu::cubeDirection(f, (st + 0.5f) / float(n)));
+    ASSERT_LT(glm::length(glm::vec3(got[k]) - centre), 1e-5f) << "direction " << k;
+  }
+}

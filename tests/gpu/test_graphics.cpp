@@ -114,3 +114,69 @@ TEST_F(GpuTest, FramesAreDeterministic) {
   prism::ImageData a = render(), b = render();
   EXPECT_EQ(a.pixels, b.pixels);
 }
+
+TEST_F(GpuTest, OnChangeProbeIsUpdatedOnlyWhenWhatItSeesMoves) {
+  // A static scene: after the first frame the probe passes are skipped, and the image is the one
+  // the every-frame policy gives. A moving object (not the hero) brings the updates back.
+  const std::string objects = R"({"type": "sphere", "radius": 1.0, "material": "mirror", "hero": true},
+      {"type": "sphere", "center": [2, 0, 0], "radius": 0.3, "material": "lamp"})";
+  auto run = [&](const std::string& objs, const char* update, std::vector<bool>* probeRan) {
+    prism::Scene scene = sceneFrom(objs, std::string(R"(, "probe": {"size": 16, "update": ")") + update + "\"}");
+    prism::Renderer renderer(*ctx, scene, {48, 32});
+    for (int i = 0; i < 3; ++i) {
+      prism::FrameTiming t = renderer.renderFrame(i / 60.0, prism::TimingClock::Timestamps);
+      for (const auto& p : t.passes)
+        if (p.name == "probe render") probeRan->push_back(!p.skipped);
+    }
+    return renderer.readHdr();
+  };
+  std::vector<bool> ranOnChange, ranEvery, ranMoving;
+  prism::ImageData onChange = run(objects, "onChange", &ranOnChange);
+  prism::ImageData every = run(objects, "everyFrame", &ranEvery);
+  EXPECT_EQ(ranOnChange, (std::vector<bool>{true, false, false}));
+  EXPECT_EQ(ranEvery, (std::vector<bool>{true, true, true}));
+  EXPECT_EQ(onChange.pixels, every.pixels);
+  const std::string moving = R"({"type": "sphere", "radius": 1.0, "material": "mirror", "hero": true},
+      {"type": "sphere", "center": [2, 0, 0], "radius": 0.3, "material": "lamp", "animation": {"orbit": {"period": 3}}})";
+  run(moving, "onChange", &ranMoving);
+  EXPECT_EQ(ranMoving, (std::vector<bool>{true, true, true}));
+}
+
+TEST_F(GpuTest, SixFaceEnvironmentKeepsFaceOrderAndOrientation) {
+  // Six face images in layer order (+X, -X, +Y, -Y, +Z, -Z), each oriented as a Vulkan layer: a
+  // probe of the same size renders each environment texel back at its own texel.
+  namespace fs = std::filesystem;
+  fs::path dir = fs::temp_directory_path() / ("prism_faces_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const uint32_t n = 8;
+  std::string faces;
+  for (uint32_t f = 0; f < 6; ++f) {
+    prism::ImageData img;
+    img.width = img.height = n;
+    img.pixels.resize(n * n * 4);
+    for (uint32_t j = 0; j < n; ++j)
+      for (uint32_t i = 0; i < n; ++i) {
+        img.at(i, j, 0) = float(f + 1);        // which face
+        img.at(i, j, 1) = float(i + 1) / 8.0f;  // column (fp32 probe: exact)
+        img.at(i, j, 2) = float(j + 1) / 8.0f;  // row
+        img.at(i, j, 3) = 1.0f;
+      }
+    fs::path file = dir / ("face" + std::to_string(f) + ".exr");
+    prism::writeImage(file, img);
+    faces += (f ? ", \"" : "\"") + file.string() + "\"";
+  }
+  prism::Scene scene = prism::parseScene(R"({"environment": {"faces": [)" + faces + R"(]}, "probe": {"size": 8}})",
+                                         "faces", dir);
+  prism::Renderer renderer(*ctx, scene, {8, 8});
+  renderer.renderFrame(0.0, prism::TimingClock::Timestamps);
+  for (uint32_t f = 0; f < 6; ++f) {
+    prism::ImageData got = prism::readbackImage(*ctx, *runner, renderer.probe().cube(), prism::ProbePass::kReadyState, 0, f);
+    for (uint32_t j = 0; j < n; ++j)
+      for (uint32_t i = 0; i < n; ++i) {
+        ASSERT_NEAR(got.at(i, j, 0), float(f + 1), 1e-5f) << "face " << f;
+        ASSERT_NEAR(got.at(i, j, 1), float(i + 1) / 8.0f, 1e-5f) << "face " << f << " texel " << i << "," << j;
+        ASSERT_NEAR(got.at(i, j, 2), float(j + 1) / 8.0f, 1e-5f) << "face " << f << " texel " << i << "," << j;
+      }
+  }
+  fs::remove_all(dir);
+}

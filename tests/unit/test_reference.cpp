@@ -5,7 +5,6 @@
 // Runtime: ~0.15 s for the whole suite (cubes of 2..32 per face).
 #include <gtest/gtest.h>
 
-#include <chrono>
 #include <cstdio>
 #include <cmath>
 #include <functional>
@@ -460,15 +459,4 @@ TEST(ReferenceMetrics, RelativeRMSEAndMeanRadiance) {
     for (auto [i, j] : {std::pair{0u, 0u}, {3u, 0u}, {0u, 3u}, {3u, 3u}})
       for (int c = 0; c < 3; ++c) f.at(i, j, c) = 1.0f;
   EXPECT_LT(meanRadiance(corners).x, 4.0 / 16.0 * 0.8);
-}
-
-TEST(ReferencePrefilterCube, Runtime) {
-  // Not a check: records the cost of one reference level (16² output from a 32² source, 2 threads).
-  Environment env = envOf(32, [](glm::dvec3 d) { return glm::dvec3(1.0 + 0.5 * d.x, 1.0, 2.0); });
-  auto t0 = std::chrono::steady_clock::now();
-  CubeImage out = prefilterCube(env, 16, 0.5);
-  double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-  RecordProperty("prefilterCube_16_from_32_ms", std::to_string(ms));
-  std::printf("prefilterCube 16^2 from 32^2 at roughness 0.5: %.1f ms\n", ms);
-  EXPECT_EQ(out.size, 16u);
 }

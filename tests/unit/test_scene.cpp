@@ -136,3 +136,23 @@ TEST(Scene, ShippedScenesParse) {
     EXPECT_NO_THROW(prism::loadScene(entry.path()));
   }
 }
+
+TEST(Scene, VolumeDispersionProbeLevelsAndUpdatePolicy) {
+  prism::Scene s = parse(R"({"environment": {"color": [0, 0, 0]},
+    "materials": {"g": {"ior": 1.52, "transmission": 1, "thickness": 0.2, "attenuationColor": [0.9, 0.5, 0.4],
+                        "attenuationDistance": 0.5, "dispersion": 0.33}, "plain": {}},
+    "probe": {"size": 64, "levels": 5, "update": "onChange"}})");
+  EXPECT_FLOAT_EQ(s.materials[0].thickness, 0.2f);
+  EXPECT_FLOAT_EQ(s.materials[0].attenuationDistance, 0.5f);
+  EXPECT_FLOAT_EQ(s.materials[0].dispersion, 0.33f);
+  EXPECT_EQ(s.materials[0].attenuationColor, glm::vec3(0.9f, 0.5f, 0.4f));
+  EXPECT_TRUE(std::isinf(s.materials[1].attenuationDistance));  // absent: no attenuation
+  EXPECT_EQ(s.probe.levels, 5u);
+  EXPECT_EQ(s.probe.update, prism::ProbeSettings::Update::OnChange);
+  expectError(R"({"environment": {"color": [0, 0, 0]}, "probe": {"size": 64, "levels": 8}})", {"probe.levels", "out of range [1, 7]"});
+  expectError(R"({"environment": {"color": [0, 0, 0]}, "probe": {"update": "sometimes"}})", {"probe.update", "sometimes"});
+  expectError(R"({"environment": {"color": [0, 0, 0]}, "materials": {"m": {"attenuationDistance": 0}}})",
+              {"materials.m.attenuationDistance", "out of range"});
+  expectError(R"({"environment": {"faces": ["a.png"]}})", {"environment.faces", "six image files"});
+  expectError(R"({"environment": {"faces": ["a", "b", "c", "d", "e", "f"]}})", {"environment.faces[0]", "does not exist"});
+}
