@@ -13,6 +13,7 @@ uint32_t bytesPerTexel(VkFormat format) {
     case VK_FORMAT_R8G8B8A8_UNORM: return 4;
     case VK_FORMAT_R16G16B16A16_SFLOAT: return 8;
     case VK_FORMAT_R32G32B32A32_SFLOAT: return 16;
+    case VK_FORMAT_R32G32_SFLOAT: return 8;
     case VK_FORMAT_R32_UINT: return 4;
     default: throw Error("bytesPerTexel: unsupported format " + std::to_string(int(format)));
   }
@@ -58,16 +59,26 @@ ImageData readbackImage(const Context& ctx, CommandRunner& runner, const Image& 
   out.width = w;
   out.height = h;
   out.channels = 4;
-  out.pixels.resize(size_t(w) * h * 4);
+  out.pixels.assign(size_t(w) * h * 4, 0.0f);
   const auto* bytes = static_cast<const unsigned char*>(staging.mapped);
-  for (size_t i = 0; i < out.pixels.size(); ++i) {
-    if (d.format == VK_FORMAT_R8G8B8A8_UNORM) out.pixels[i] = bytes[i] / 255.0f;
-    else if (d.format == VK_FORMAT_R16G16B16A16_SFLOAT) {
-      uint16_t hv;
-      std::memcpy(&hv, bytes + i * 2, 2);
-      out.pixels[i] = glm::unpackHalf1x16(hv);
-    } else if (d.format == VK_FORMAT_R32G32B32A32_SFLOAT) std::memcpy(&out.pixels[i], bytes + i * 4, 4);
-    else throw Error("readbackImage: unsupported format");
+  const uint32_t components = d.format == VK_FORMAT_R32G32_SFLOAT ? 2 : 4;  // RG: b = 0, a = 1
+  for (size_t t = 0; t < size_t(w) * h; ++t) {
+    if (components == 2) out.pixels[t * 4 + 3] = 1.0f;
+    for (uint32_t c = 0; c < components; ++c) {
+      size_t i = t * components + c;
+      float& v = out.pixels[t * 4 + c];
+      if (d.format == VK_FORMAT_R8G8B8A8_UNORM) {
+        v = bytes[i] / 255.0f;
+      } else if (d.format == VK_FORMAT_R16G16B16A16_SFLOAT) {
+        uint16_t hv;
+        std::memcpy(&hv, bytes + i * 2, 2);
+        v = glm::unpackHalf1x16(hv);
+      } else if (d.format == VK_FORMAT_R32G32B32A32_SFLOAT || d.format == VK_FORMAT_R32G32_SFLOAT) {
+        std::memcpy(&v, bytes + i * 4, 4);
+      } else {
+        throw Error("readbackImage: unsupported format");
+      }
+    }
   }
   return out;
 }

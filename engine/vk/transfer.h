@@ -15,8 +15,8 @@ namespace prism {
 void uploadImage(const Context& ctx, CommandRunner& runner, const Image& image, std::span<const std::byte> texels,
                  ImageState after);
 
-// Reads mip `mip`, layer `layer` of an RGBA8_UNORM, RGBA16_SFLOAT or RGBA32_SFLOAT image as float
-// RGBA. `current` is the image's state; the image is returned to it afterwards.
+// Reads mip `mip`, layer `layer` of an RGBA8_UNORM, RGBA16_SFLOAT, RGBA32_SFLOAT or RG32_SFLOAT
+// image as float RGBA (RG: b = 0, a = 1). `current` is the image's state; the image is returned to it afterwards.
 ImageData readbackImage(const Context& ctx, CommandRunner& runner, const Image& image, ImageState current,
                         uint32_t mip = 0, uint32_t layer = 0);
 

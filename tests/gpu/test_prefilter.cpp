@@ -11,6 +11,7 @@
 #include "passes/prefilter_pass.h"
 #include "reference/kernel_fit.h"
 #include "reference/prefilter_reference.h"
+#include "vk/transfer.h"
 
 using prism::test::GpuTest;
 namespace ref = prism::reference;
@@ -91,37 +92,52 @@ TEST_F(GpuTest, ConstantEnvironmentStaysConstantInEveryLevel) {
 }
 
 TEST_F(GpuTest, PrefilterMatchesTheReferencePerLevel) {
-  // Studio environment at 32 per face (reduced from its 256 cube); output 16 per face, 5 levels
-  // (roughness 0, .25, .5, .75, 1). Tolerances: the relative RMSE and the energy error (mean
-  // radiance against the source's) each setting meets on every level, measured on lavapipe with
-  // about 1.5x margin (measured maxima: 64/x2 0.12 and 6.6 %, 256/x4 0.021 and 2.7 %, kernel 0.22
-  // and 10 %); level 0 is the mirror level: fp16 rounding only.
-  prism::CubeImage source = reducedEnvironment("studio_small_03_1k.hdr", 32);
-  ref::Environment env = ref::fromCube(source);
+  // Both shipped environments at 32 per face (reduced from their cubes); output 16 per face, 5
+  // levels (roughness 0, .25, .5, .75, 1). Tolerances: the worst relative RMSE and energy error
+  // (level mean radiance against the source's) each setting shows over levels 1-4 on this machine,
+  // with about 1.5x margin; measured values are printed. Level 0 is the mirror level: fp16 only.
   struct Case {
+    const char* env;
     prism::PrefilterMethod method;
     uint32_t samples;
     float growth;
     double tolerance, energyTolerance;
-  } cases[] = {{prism::PrefilterMethod::Importance, 64, 2.0f, 0.18, 0.10},
-               {prism::PrefilterMethod::Importance, 256, 4.0f, 0.035, 0.04},
-               {prism::PrefilterMethod::Kernel, 0, 1.0f, 0.33, 0.15}};
-  glm::dvec3 sourceMean = ref::meanRadiance(env);
+  } cases[] = {
+      // The dynamic default (64 samples, x2 per level) and the bake default (256, x4).
+      {"studio_small_03_1k.hdr", prism::PrefilterMethod::Importance, 64, 2.0f, 0.18, 0.10},
+      {"studio_small_03_1k.hdr", prism::PrefilterMethod::Importance, 256, 4.0f, 0.035, 0.04},
+      {"studio_small_03_1k.hdr", prism::PrefilterMethod::Kernel, 0, 1.0f, 0.33, 0.15},
+      {"rooitou_park_1k.hdr", prism::PrefilterMethod::Importance, 64, 2.0f, 0.33, 0.12},
+      {"rooitou_park_1k.hdr", prism::PrefilterMethod::Importance, 256, 4.0f, 0.10, 0.05},
+      {"rooitou_park_1k.hdr", prism::PrefilterMethod::Kernel, 0, 1.0f, 1.2, 0.25},
+  };
+  std::string loaded;
+  prism::CubeImage source;
+  ref::Environment env;
+  std::vector<prism::CubeImage> expected;
   for (const Case& c : cases) {
+    if (loaded != c.env) {
+      loaded = c.env;
+      source = reducedEnvironment(c.env, 32);
+      env = ref::fromCube(source);
+      expected.clear();
+      expected.push_back(ref::boxMips(source).levels[1]);  // the mirror level of a 16 output from a 32 source
+      for (uint32_t l = 1; l < 5; ++l) expected.push_back(ref::prefilterCube(env, 16 >> l, ref::levelRoughness(l, 5)));
+    }
+    glm::dvec3 sourceMean = ref::meanRadiance(env);
     Result r = prefilter(*ctx, *runner, source, 16, c.method, c.samples, c.growth);
     ASSERT_EQ(r.levels.levels.size(), 5u);
+    double worst = 0.0, worstEnergy = 0.0;
     for (uint32_t l = 0; l < 5; ++l) {
-      double roughness = ref::levelRoughness(l, 5);
-      prism::CubeImage expected = ref::prefilterCube(env, 16 >> l, roughness);
-      if (l == 0) expected = ref::boxMips(source).levels[1];  // the mirror level of a 16 output from a 32 source
-      double err = ref::relativeRMSE(r.levels.levels[l], expected);
+      double err = ref::relativeRMSE(r.levels.levels[l], expected[l]);
       glm::dvec3 mean = ref::meanRadiance(r.levels.levels[l]);
       double energy = (mean.r + mean.g + mean.b) / (sourceMean.r + sourceMean.g + sourceMean.b) - 1.0;
-      std::printf("  %-10s samples %4u growth %.0f level %u roughness %.2f: relative RMSE %.4f, energy %+.4f\n",
-                  prism::methodName(c.method), c.samples, c.growth, l, roughness, err, energy);
-      EXPECT_LT(err, l == 0 ? 1e-3 : c.tolerance) << prism::methodName(c.method) << " level " << l;
-      EXPECT_LT(std::abs(energy), l == 0 ? 1e-3 : c.energyTolerance) << prism::methodName(c.method) << " level " << l;
+      EXPECT_LT(err, l == 0 ? 1e-3 : c.tolerance) << c.env << " " << prism::methodName(c.method) << " level " << l;
+      EXPECT_LT(std::abs(energy), l == 0 ? 1e-3 : c.energyTolerance) << c.env << " " << prism::methodName(c.method) << " level " << l;
+      if (l > 0) worst = std::max(worst, err), worstEnergy = std::max(worstEnergy, std::abs(energy));
     }
+    std::printf("  %-24s %-10s samples %4u x%.0f: worst relative RMSE %.4f, worst energy error %.4f\n", c.env,
+                prism::methodName(c.method), c.samples, c.growth, worst, worstEnergy);
   }
 }
 
@@ -183,4 +199,57 @@ TEST_F(GpuTest, LevelsAreContinuousAcrossFaceEdges) {
     auto [seam, interior] = seamAndInteriorSteps(r.levels.levels[l]);
     EXPECT_LE(seam, 1.02 * interior + 1e-6) << "level " << l << ": seam step " << seam << ", interior step " << interior;
   }
+}
+
+TEST_F(GpuTest, BrdfLutMatchesQuadrature) {
+  // The split-sum table (1024 importance samples per texel) against a deterministic quadrature of
+  // the same integrals over the hemisphere (400 x 800 midpoint cells in (theta, phi)):
+  //   scale = Int D Vis (1 - Fc) n.l dl,  bias = Int D Vis Fc n.l dl,  Fc = (1 - v.h)^5,
+  // Vis the height-correlated Smith visibility. Tolerance 0.012 absolute (measured 0.007: the
+  // importance estimate's noise); scale + bias <= 1 everywhere (energy). The quadrature cannot
+  // resolve a lobe this narrow at grazing (roughness 0.13 at N.V 0.04), so that corner is skipped.
+  prism::PrefilterPass pass(*ctx, *runner, {4, 0, prism::PrefilterMethod::Importance, 16, 2.0f, {}});
+  prism::ImageData lut = prism::readbackImage(*ctx, *runner, pass.brdfLut(), prism::PrefilterPass::kReadyState);
+  const uint32_t n = prism::PrefilterPass::kLutSize;
+  for (uint32_t y = 0; y < n; ++y)
+    for (uint32_t x = 0; x < n; ++x) {
+      ASSERT_GE(lut.at(x, y, 0), 0.0f);
+      ASSERT_GE(lut.at(x, y, 1), 0.0f);
+      ASSERT_LE(lut.at(x, y, 0) + lut.at(x, y, 1), 1.0f + 1e-3f) << x << "," << y;
+    }
+  auto quadrature = [](double NdotV, double roughness) {
+    double a = roughness * roughness, a2 = a * a;
+    glm::dvec3 V(std::sqrt(1.0 - NdotV * NdotV), 0.0, NdotV);
+    double scale = 0.0, bias = 0.0;
+    const int nt = 400, np = 800;
+    for (int i = 0; i < nt; ++i) {
+      double theta = (i + 0.5) / nt * M_PI / 2, st = std::sin(theta), ct = std::cos(theta);
+      for (int j = 0; j < np; ++j) {
+        double phi = (j + 0.5) / np * 2 * M_PI;
+        glm::dvec3 L(st * std::cos(phi), st * std::sin(phi), ct);
+        glm::dvec3 H = glm::normalize(L + V);
+        double NdotH = H.z, VdotH = glm::dot(V, H), NdotL = L.z;
+        double d = NdotH * NdotH * (a2 - 1.0) + 1.0;
+        double D = a2 / (M_PI * d * d);
+        double gv = NdotL * std::sqrt(NdotV * NdotV * (1.0 - a2) + a2);
+        double gl = NdotV * std::sqrt(NdotL * NdotL * (1.0 - a2) + a2);
+        double vis = 0.5 / (gv + gl);
+        double fc = std::pow(1.0 - VdotH, 5.0);
+        double dw = st * (M_PI / 2 / nt) * (2 * M_PI / np);
+        scale += D * vis * (1.0 - fc) * NdotL * dw;
+        bias += D * vis * fc * NdotL * dw;
+      }
+    }
+    return std::pair{scale, bias};
+  };
+  double worst = 0.0;
+  for (uint32_t y : {8u, 24u, 40u, 63u})
+    for (uint32_t x : {2u, 16u, 40u, 63u}) {
+      if (x == 2u && y == 8u) continue;
+      auto [scale, bias] = quadrature((x + 0.5) / n, (y + 0.5) / n);
+      worst = std::max({worst, std::abs(lut.at(x, y, 0) - scale), std::abs(lut.at(x, y, 1) - bias)});
+      EXPECT_NEAR(lut.at(x, y, 0), scale, 0.012) << "N.V " << (x + 0.5) / n << " roughness " << (y + 0.5) / n;
+      EXPECT_NEAR(lut.at(x, y, 1), bias, 0.012) << "N.V " << (x + 0.5) / n << " roughness " << (y + 0.5) / n;
+    }
+  std::printf("  BRDF table against quadrature: largest difference %.5f\n", worst);
 }
