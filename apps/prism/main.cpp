@@ -5,9 +5,7 @@
 #include "frame/bake.h"
 #include "frame/bench.h"
 #include "frame/capture.h"
-#include "io/environment_io.h"
-#include "io/paths.h"
-#include "reference/kernel_fit.h"
+#include "frame/fit_kernel.h"
 #include "vk/check.h"
 
 int main(int argc, char** argv) {
@@ -57,16 +55,13 @@ int main(int argc, char** argv) {
   bk->add_flag("--validate", bake.validate, "enable Vulkan validation and synchronization validation");
   bk->add_option("--device", bake.device, "Vulkan device (see capture --help)");
 
-  struct {
-    std::filesystem::path env, out;
-    uint32_t taps = 32, trainSize = 64, directions = 256, minLevels = 2, maxLevels = 11;
-  } fit;
+  prism::FitKernelOptions fit;
   auto* fk = app.add_subcommand("fit-kernel", "fit the fixed-kernel prefilter's taps offline (writes the table the kernel method reads)");
   fk->add_option("--env", fit.env, "training environment (lat-long or OpenEXR cube)")->required()->check(CLI::ExistingFile);
   fk->add_option("--taps", fit.taps, "taps per level (default 32)")->check(CLI::Range(1u, 1024u));
   fk->add_option("--train-size", fit.trainSize, "face size the training environment is reduced to (default 64)")
       ->check(CLI::Range(4u, 1024u));
-  fk->add_option("--directions", fit.directions, "output directions fitted per level (default 256)")->check(CLI::Range(16u, 100000u));
+  fk->add_option("--directions", fit.directions, "output directions fitted per level and training size (default 512)")->check(CLI::Range(16u, 100000u));
   fk->add_option("--min-levels", fit.minLevels, "smallest chain length (default 2)")->check(CLI::Range(2u, 16u));
   fk->add_option("--max-levels", fit.maxLevels, "largest chain length (default 11, a 1024 probe)")->check(CLI::Range(2u, 16u));
   fk->add_option("--out", fit.out, "output table (default: assets/kernels/ggx_kernel.json)");
@@ -91,26 +86,9 @@ int main(int argc, char** argv) {
                   prism::formatReport(report).c_str());
     }
     if (fk->parsed()) {
-      prism::CubeImage training = prism::loadEnvironmentFile(fit.env).cube;
-      if (training.size < fit.trainSize)
-        throw prism::Error(fit.env.string() + ": its cube (" + std::to_string(training.size) + ") is smaller than --train-size");
-      // Train on the environment at --train-size and at half of it.
-      std::vector<prism::CubeImage> sizes;
-      for (const auto& level : prism::reference::boxMips(training).levels)
-        if (level.size == fit.trainSize || 2 * level.size == fit.trainSize) sizes.push_back(level);
-      if (fit.out.empty()) fit.out = prism::defaultKernelTablePath();
-      prism::reference::KernelTable table = prism::reference::fitKernelTable(
-          sizes, fit.env.filename().string() + " at " + std::to_string(fit.trainSize) + " and " +
-                     std::to_string(fit.trainSize / 2) + " per face",
-          fit.taps, fit.minLevels, fit.maxLevels, fit.directions);
-      prism::reference::writeKernelTable(fit.out, table);
-      std::printf("wrote %s (%u taps, chains of %u..%u levels)\n", fit.out.c_str(), fit.taps, fit.minLevels, fit.maxLevels);
-      std::printf("relative RMSE on the training set, importance weights -> fitted weights:\n");
-      for (const auto& [levels, kernels] : table.levels) {
-        std::printf("  %2u levels:", levels);
-        for (const auto& k : kernels) std::printf(" %.3f->%.3f", k.trainingErrorBefore, k.trainingErrorAfter);
-        std::printf("\n");
-      }
+      prism::reference::KernelTable table = prism::runFitKernel(fit);
+      std::printf("wrote %s (%u taps, chains of %u..%u levels)\n%s", fit.out.c_str(), fit.taps, fit.minLevels,
+                  fit.maxLevels, prism::formatFitReport(table).c_str());
     }
     if (bn->parsed()) {
       auto rows = prism::runPrefilterBench(bench);

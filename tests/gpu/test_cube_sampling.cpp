@@ -13,39 +13,55 @@
 
 using prism::test::GpuTest;
 
+namespace {
+
+constexpr prism::ImageState kSampled{VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_SAMPLED_READ_BIT,
+                                     VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
+
+// An n x n R32_UINT cube whose texel (face, i, j) holds its id face*n*n + j*n + i, ready to sample.
+prism::Image idCube(const prism::Context& ctx, prism::CommandRunner& runner, uint32_t n) {
+  prism::ImageDesc d;
+  d.format = VK_FORMAT_R32_UINT;
+  d.width = d.height = n;
+  d.cube = true;
+  d.usage = VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT;
+  prism::Image cube = prism::createImage(ctx, d);
+  std::vector<uint32_t> ids(6 * n * n);
+  std::iota(ids.begin(), ids.end(), 0u);  // layer-major, row-major
+  prism::uploadImage(ctx, runner, cube, std::as_bytes(std::span(ids)), kSampled);
+  return cube;
+}
+
+// Makes a compute shader's writes to `buffer` visible to the host.
+void toHost(VkCommandBuffer cmd, VkBuffer buffer) {
+  prism::pipelineBarrier(cmd,
+                         {prism::bufferBarrier(buffer, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
+                                               VK_PIPELINE_STAGE_2_HOST_BIT, VK_ACCESS_2_HOST_READ_BIT)},
+                         {});
+}
+
+}  // namespace
+
 TEST_F(GpuTest, SamplerAgreesWithTheCubeTableAtEveryTexel) {
   for (uint32_t n : {1u, 2u, 7u, 16u}) {
     SCOPED_TRACE("face size " + std::to_string(n));
-    prism::ImageDesc d;
-    d.format = VK_FORMAT_R32_UINT;
-    d.width = d.height = n;
-    d.cube = true;
-    d.usage = VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT;
-    prism::Image cube = prism::createImage(*ctx, d);
-    std::vector<uint32_t> ids(6 * n * n);
-    std::iota(ids.begin(), ids.end(), 0u);  // layer-major, row-major: id = face*n*n + j*n + i
-    prism::ImageState read{VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_SAMPLED_READ_BIT,
-                           VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
-    prism::uploadImage(*ctx, *runner, cube, std::as_bytes(std::span(ids)), read);
+    prism::Image cube = idCube(*ctx, *runner, n);
+    const uint32_t count = 6 * n * n;
     prism::UniqueSampler sampler =
         prism::createSampler(*ctx, {VK_FILTER_NEAREST, VK_SAMPLER_MIPMAP_MODE_NEAREST});
 
     prism::Program program = prism::createComputeProgram(*ctx, prism::loadShader(*ctx, "test_cube_lookup.comp"),
                                                          sizeof(glm::uvec4), {PRISM_TEST_GROUP, 1, 1});
-    prism::Buffer out = prism::createBuffer(*ctx, ids.size() * 4, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, prism::MemoryUse::Readback);
+    prism::Buffer out = prism::createBuffer(*ctx, count * 4, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, prism::MemoryUse::Readback);
     VkCommandBuffer cmd = runner->begin();
     prism::bindProgram(*ctx, cmd, program,
                        {prism::Bind::sampled(PRISM_BIND_PROBE, cube.view, sampler), prism::Bind::buf(PRISM_BIND_TARGET, out.buffer)});
     prism::pushConstants(cmd, program, glm::uvec4(n, 0u, 0u, 0u));
-    vkCmdDispatch(cmd, prism::groupCount(uint32_t(ids.size()), PRISM_TEST_GROUP), 1, 1);
-    prism::pipelineBarrier(cmd,
-                           {prism::bufferBarrier(out.buffer, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
-                                                 VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, VK_PIPELINE_STAGE_2_HOST_BIT,
-                                                 VK_ACCESS_2_HOST_READ_BIT)},
-                           {});
+    vkCmdDispatch(cmd, prism::groupCount(count, PRISM_TEST_GROUP), 1, 1);
+    toHost(cmd, out.buffer);
     runner->submitAndWait();
     const auto* got = static_cast<const uint32_t*>(out.mapped);
-    for (uint32_t k = 0; k < ids.size(); ++k) ASSERT_EQ(got[k], k) << "texel id " << k;
+    for (uint32_t k = 0; k < count; ++k) ASSERT_EQ(got[k], k) << "texel id " << k;
   }
 }
 
@@ -56,17 +72,7 @@ TEST_F(GpuTest, SamplerAgreesWithTheCubeTableAtEdgesCornersAndTies) {
   // avoided (nearest filtering may round either way there); on face edges the texel is the edge
   // row or column of the chosen face.
   const uint32_t n = 8;
-  prism::ImageDesc d;
-  d.format = VK_FORMAT_R32_UINT;
-  d.width = d.height = n;
-  d.cube = true;
-  d.usage = VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT;
-  prism::Image cube = prism::createImage(*ctx, d);
-  std::vector<uint32_t> ids(6 * n * n);
-  std::iota(ids.begin(), ids.end(), 0u);
-  prism::uploadImage(*ctx, *runner, cube, std::as_bytes(std::span(ids)),
-                     {VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_SAMPLED_READ_BIT,
-                      VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL});
+  prism::Image cube = idCube(*ctx, *runner, n);
   prism::UniqueSampler sampler = prism::createSampler(*ctx, {VK_FILTER_NEAREST, VK_SAMPLER_MIPMAP_MODE_NEAREST});
 
   std::vector<glm::vec4> dirs;
@@ -104,11 +110,7 @@ TEST_F(GpuTest, SamplerAgreesWithTheCubeTableAtEdgesCornersAndTies) {
                       prism::Bind::buf(PRISM_BIND_TARGET, out.buffer)});
   prism::pushConstants(cmd, program, glm::uvec4(uint32_t(dirs.size()), 0u, 0u, 0u));
   vkCmdDispatch(cmd, prism::groupCount(uint32_t(dirs.size()), PRISM_TEST_GROUP), 1, 1);
-  prism::pipelineBarrier(cmd,
-                         {prism::bufferBarrier(out.buffer, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
-                                               VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, VK_PIPELINE_STAGE_2_HOST_BIT,
-                                               VK_ACCESS_2_HOST_READ_BIT)},
-                         {});
+  toHost(cmd, out.buffer);
   runner->submitAndWait();
   const auto* got = static_cast<const uint32_t*>(out.mapped);
   for (size_t k = 0; k < dirs.size(); ++k)
@@ -148,24 +150,18 @@ TEST_F(GpuTest, WhatComputeWritesAtATexelIsWhatTheSamplerReturnsForItsDirection)
   prism::Buffer in = prism::createBuffer(*ctx, dirs.size() * 16, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, prism::MemoryUse::Upload);
   std::memcpy(in.mapped, dirs.data(), dirs.size() * 16);
   prism::Buffer out = prism::createBuffer(*ctx, dirs.size() * 16, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, prism::MemoryUse::Readback);
-  constexpr prism::ImageState sampled{VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_SAMPLED_READ_BIT,
-                                      VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
   VkCommandBuffer cmd = runner->begin();
   prism::pipelineBarrier(cmd, {}, {prism::imageBarrier(cube.image, prism::state::undefined, prism::state::computeWrite)});
   prism::bindProgram(*ctx, cmd, write, {prism::Bind::storage(PRISM_BIND_TARGET, cube.mipViews[0])});
   prism::pushConstants(cmd, write, glm::uvec4(n, 0u, 0u, 0u));
   vkCmdDispatch(cmd, prism::groupCount(6 * n * n, PRISM_TEST_GROUP), 1, 1);
-  prism::pipelineBarrier(cmd, {}, {prism::imageBarrier(cube.image, prism::state::computeWrite, sampled)});
+  prism::pipelineBarrier(cmd, {}, {prism::imageBarrier(cube.image, prism::state::computeWrite, kSampled)});
   prism::bindProgram(*ctx, cmd, sample,
                      {prism::Bind::sampled(PRISM_BIND_PROBE, cube.view, sampler), prism::Bind::buf(PRISM_BIND_SOURCE, in.buffer),
                       prism::Bind::buf(PRISM_BIND_TARGET, out.buffer)});
   prism::pushConstants(cmd, sample, glm::uvec4(uint32_t(dirs.size()), 0u, 0u, 0u));
   vkCmdDispatch(cmd, prism::groupCount(uint32_t(dirs.size()), PRISM_TEST_GROUP), 1, 1);
-  prism::pipelineBarrier(cmd,
-                         {prism::bufferBarrier(out.buffer, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
-                                               VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, VK_PIPELINE_STAGE_2_HOST_BIT,
-                                               VK_ACCESS_2_HOST_READ_BIT)},
-                         {});
+  toHost(cmd, out.buffer);
   runner->submitAndWait();
   const auto* got = static_cast<const glm::vec4*>(out.mapped);
   for (size_t k = 0; k < dirs.size(); ++k) {
