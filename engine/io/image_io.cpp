@@ -68,8 +68,11 @@ void writeImage(const std::filesystem::path& path, const ImageData& image) {
   std::error_code ec;
   if (!std::filesystem::is_directory(dir, ec)) throw Error(path.string() + ": directory " + dir.string() + " does not exist");
   // Same directory (so rename is atomic), same extension (so OpenImageIO picks the format).
-  std::filesystem::path tmp = dir / ("." + path.stem().string() + ".tmp" + std::to_string(::getpid()) +
-                                     path.extension().string());
+  std::string tmpName = ".";  // built step by step: GCC 12 warns (-Wrestrict, falsely) on one long + chain
+  tmpName += path.stem().string();
+  tmpName += ".tmp" + std::to_string(::getpid());
+  tmpName += path.extension().string();
+  std::filesystem::path tmp = dir / tmpName;
   auto fail = [&](const std::string& why) {
     std::filesystem::remove(tmp, ec);
     throw Error(path.string() + ": cannot write image: " + why);

@@ -6,6 +6,7 @@
 #include <ImfFloatVectorAttribute.h>
 #include <ImfHeader.h>
 #include <ImfStandardAttributes.h>
+#include <ImfRgbaFile.h>
 #include <ImfTiledRgbaFile.h>
 
 #include <cmath>
@@ -91,5 +92,71 @@ TEST(Bake, FileFollowsOpenExrCubeOrientation) {
       }
   EXPECT_LT(worst, 0.02);
   std::printf("  largest direction-code error over the cube: %.4f\n", worst);
+  fs::remove_all(dir);
+}
+
+namespace {
+
+// Level 0 of an OpenEXR file as rgb floats (row-major), read with OpenEXR itself.
+std::vector<glm::vec3> readRaw(const fs::path& path, int& w, int& h) {
+  Imf::RgbaInputFile in(path.string().c_str());
+  Imath::Box2i dw = in.dataWindow();
+  w = dw.max.x - dw.min.x + 1;
+  h = dw.max.y - dw.min.y + 1;
+  std::vector<Imf::Rgba> px(size_t(w) * h);
+  in.setFrameBuffer(px.data() - dw.min.x - size_t(dw.min.y) * w, 1, w);
+  in.readPixels(dw.min.y, dw.max.y);
+  std::vector<glm::vec3> out;
+  for (const auto& p : px) out.emplace_back(float(p.r), float(p.g), float(p.b));
+  return out;
+}
+
+// Normalized cross-correlation of two equally sized images (all channels).
+double ncc(const std::vector<glm::vec3>& a, const std::vector<glm::vec3>& b) {
+  double ma = 0, mb = 0;
+  for (size_t i = 0; i < a.size(); ++i) ma += a[i].r + a[i].g + a[i].b, mb += b[i].r + b[i].g + b[i].b;
+  ma /= 3.0 * a.size(), mb /= 3.0 * b.size();
+  double ab = 0, aa = 0, bb = 0;
+  for (size_t i = 0; i < a.size(); ++i)
+    for (int c = 0; c < 3; ++c) {
+      double x = a[i][c] - ma, y = b[i][c] - mb;
+      ab += x * y, aa += x * x, bb += y * y;
+    }
+  return ab / std::sqrt(aa * bb);
+}
+
+}  // namespace
+
+TEST(Bake, OpenExrOrientationLatLongBakesToOpenExrOrientationCube) {
+  // OpenEXR's orientation test maps (reduced, tests/data): baking the lat-long must give the cube
+  // map OpenEXR made of the same scene, pixel for pixel in OpenEXR's own layout, read back with
+  // OpenEXR. Threshold: NCC > 0.9 (measured 0.937; the maps are sharp labels resampled three
+  // times), and every face mirrored or the whole file flipped scores at least 0.1 lower.
+  fs::path dir = tempDir();
+  prism::BakeOptions options;
+  options.env = fs::path(PRISM_TEST_DATA) / "orientation_latlong_128x64.exr";
+  options.out = dir / "orientation.exr";
+  options.size = 32;
+  options.levels = 1;
+  options.validate = true;
+  prism::runBake(options);
+  int w = 0, h = 0, w2 = 0, h2 = 0;
+  std::vector<glm::vec3> baked = readRaw(options.out, w, h);
+  std::vector<glm::vec3> expected = readRaw(fs::path(PRISM_TEST_DATA) / "orientation_cube_32.exr", w2, h2);
+  ASSERT_EQ(w, w2);
+  ASSERT_EQ(h, h2);
+  double score = ncc(baked, expected);
+  std::vector<glm::vec3> mirrored(baked.size()), flipped(baked.size());
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      mirrored[size_t(y) * w + x] = baked[size_t(y) * w + (w - 1 - x)];
+      int face = y / w, row = y % w;
+      flipped[size_t(y) * w + x] = baked[size_t(face * w + (w - 1 - row)) * w + x];
+    }
+  std::printf("  NCC with OpenEXR's own cube: %.3f (faces mirrored: %.3f, flipped: %.3f)\n", score, ncc(mirrored, expected),
+              ncc(flipped, expected));
+  EXPECT_GT(score, 0.9);
+  EXPECT_LT(ncc(mirrored, expected), score - 0.1);
+  EXPECT_LT(ncc(flipped, expected), score - 0.1);
   fs::remove_all(dir);
 }
