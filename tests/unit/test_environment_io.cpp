@@ -85,8 +85,8 @@ TEST(EnvironmentIo, WrongShapesAreErrorsNamingTheFile) {
             std::string::npos);
   std::array<fs::path, 6> faces;
   for (int f = 0; f < 6; ++f) {
-    faces[f] = dir.path / ("f" + std::to_string(f));
-    faces[f] += ".exr";
+    std::string name = std::to_string(f);  // "f" + ... trips GCC 12's -Wrestrict false positive
+    faces[f] = dir.path / name.insert(0, "f").append(".exr");
     prism::writeImage(faces[f], latLong(f == 4 ? 16 : 8, 8, 1.0f));
   }
   EXPECT_NE(errorOf([&] { prism::loadEnvironmentFaces(faces); }).find("f4.exr: a cube face must be square"), std::string::npos);
