@@ -85,8 +85,8 @@ TEST(EnvironmentIo, WrongShapesAreErrorsNamingTheFile) {
             std::string::npos);
   std::array<fs::path, 6> faces;
   for (int f = 0; f < 6; ++f) {
-    std::string name = std::to_string(f);  // "f" + ... trips GCC 12's -Wrestrict false positive
-    faces[f] = dir.path / name.insert(0, "f").append(".exr");
+    static const char* names[] = {"f0.exr", "f1.exr", "f2.exr", "f3.exr", "f4.exr", "f5.exr"};
+    faces[f] = dir.path / names[f];
     prism::writeImage(faces[f], latLong(f == 4 ? 16 : 8, 8, 1.0f));
   }
   EXPECT_NE(errorOf([&] { prism::loadEnvironmentFaces(faces); }).find("f4.exr: a cube face must be square"), std::string::npos);
