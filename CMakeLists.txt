@@ -38,6 +38,7 @@ find_package(OpenEXR REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(tinyobjloader REQUIRED)
+find_package(TinyGLTF REQUIRED)
 find_package(GTest REQUIRED)
 find_program(GLSLANG_VALIDATOR glslangValidator REQUIRED)
 

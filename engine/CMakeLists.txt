@@ -14,5 +14,5 @@ target_include_directories(prism_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PRO
 target_compile_definitions(prism_engine
   PUBLIC GLM_FORCE_DEPTH_ZERO_TO_ONE GLM_FORCE_RADIANS GLM_ENABLE_EXPERIMENTAL
   PRIVATE PRISM_SHADER_DIR="${PRISM_SHADER_DIR}" PRISM_ASSET_DIR="${PRISM_ASSET_DIR}")
-target_link_libraries(prism_engine PUBLIC Vulkan::Vulkan glm::glm PRIVATE OpenImageIO::OpenImageIO OpenEXR::OpenEXR nlohmann_json::nlohmann_json tinyobjloader::tinyobjloader)
+target_link_libraries(prism_engine PUBLIC Vulkan::Vulkan glm::glm PRIVATE OpenImageIO::OpenImageIO OpenEXR::OpenEXR nlohmann_json::nlohmann_json tinyobjloader::tinyobjloader TinyGLTF::TinyGLTF)
 add_dependencies(prism_engine prism_shaders)

@@ -13,8 +13,8 @@ packages=(
   libglfw3-dev libglm-dev
   # images
   libopenimageio-dev openimageio-tools libopenexr-dev
-  # JSON scenes, CLI parsing, OBJ meshes, tests
-  nlohmann-json3-dev libcli11-dev libtinyobjloader-dev libgtest-dev
+  # JSON scenes, CLI parsing, OBJ and glTF meshes, tests
+  nlohmann-json3-dev libcli11-dev libtinyobjloader-dev libtinygltf-dev libgtest-dev
 )
 
 missing=()

@@ -1,15 +1,20 @@
 #include "scene/mesh.h"
 
+#include <tiny_gltf.h>
 #include <tiny_obj_loader.h>
 
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <iostream>
 #include <map>
 #include <sstream>
+
+#include <glm/gtc/matrix_transform.hpp>
+#include <glm/gtc/quaternion.hpp>
 
 #include "vk/check.h"
 
@@ -181,23 +186,29 @@ struct Welder {
 
 }  // namespace
 
-Mesh loadObj(const std::filesystem::path& file, ObjStats* stats) {
-  const std::string name = file.string();
-  ObjData d = readObj(file, name);
-  std::vector<std::array<Corner, 3>> tris = objTriangles(d, name);
+namespace {
 
-  ObjStats st;
+// One loaded triangle: corner positions and (optionally, all three or none) normals.
+struct RawTriangle {
+  std::array<glm::vec3, 3> p;
+  std::array<glm::vec3, 3> n;
+  bool hasNormals;
+};
+
+// What OBJ and glTF loading share: zero-area triangles dropped (one warning), and either the
+// file's normals (one vertex per distinct position and normal) or smooth area-weighted normals
+// over welded positions.
+Mesh buildMesh(const std::vector<RawTriangle>& tris, const std::string& name, MeshStats* stats) {
+  MeshStats st;
   bool fileNormals = true;
-  std::vector<std::array<Corner, 3>> kept;
-  for (const auto& t : tris) {
-    if (degenerate(objVec3(d.attrib.vertices, t[0].position), objVec3(d.attrib.vertices, t[1].position),
-                   objVec3(d.attrib.vertices, t[2].position))) {
+  std::vector<const RawTriangle*> kept;
+  for (const RawTriangle& t : tris) {
+    if (degenerate(t.p[0], t.p[1], t.p[2])) {
       ++st.degenerateDropped;
       continue;
     }
-    for (const Corner& c : t)
-      fileNormals = fileNormals && c.normal >= 0 && glm::length(objVec3(d.attrib.normals, c.normal)) > 0.0f;
-    kept.push_back(t);
+    for (const glm::vec3& n : t.n) fileNormals = fileNormals && t.hasNormals && glm::length(n) > 0.0f;
+    kept.push_back(&t);
   }
   if (kept.empty())
     throw Error(name + ": no triangles" +
@@ -207,22 +218,19 @@ Mesh loadObj(const std::filesystem::path& file, ObjStats* stats) {
 
   Mesh m;
   if (fileNormals) {
-    // One vertex per distinct (position, normal) pair.
-    std::map<std::pair<int, int>, uint32_t> index;
-    for (const auto& t : kept)
-      for (const Corner& c : t) {
-        auto [it, added] = index.emplace(std::pair{c.position, c.normal}, uint32_t(m.vertices.size()));
-        if (added)
-          m.vertices.push_back({glm::vec4(objVec3(d.attrib.vertices, c.position), 1.0f),
-                                glm::vec4(glm::normalize(objVec3(d.attrib.normals, c.normal)), 0.0f)});
+    std::map<std::array<float, 6>, uint32_t> index;
+    for (const RawTriangle* t : kept)
+      for (int c = 0; c < 3; ++c) {
+        glm::vec3 p = t->p[c], n = glm::normalize(t->n[c]);
+        auto [it, added] = index.emplace(std::array{p.x, p.y, p.z, n.x, n.y, n.z}, uint32_t(m.vertices.size()));
+        if (added) m.vertices.push_back({glm::vec4(p, 1.0f), glm::vec4(n, 0.0f)});
         m.indices.push_back(it->second);
       }
   } else {
     st.normalsComputed = true;
     Welder weld;
-    for (const auto& t : kept)
-      for (const Corner& c : t) {
-        glm::vec3 p = objVec3(d.attrib.vertices, c.position);
+    for (const RawTriangle* t : kept)
+      for (const glm::vec3& p : t->p) {
         uint32_t i = weld(p);
         if (i == m.vertices.size()) m.vertices.push_back({glm::vec4(p, 1.0f), glm::vec4(0.0f)});
         m.indices.push_back(i);
@@ -240,6 +248,153 @@ Mesh loadObj(const std::filesystem::path& file, ObjStats* stats) {
   }
   if (stats) *stats = st;
   return m;
+}
+
+}  // namespace
+
+Mesh loadObj(const std::filesystem::path& file, MeshStats* stats) {
+  const std::string name = file.string();
+  ObjData d = readObj(file, name);
+  std::vector<RawTriangle> raw;
+  for (const auto& t : objTriangles(d, name)) {
+    RawTriangle r{};
+    r.hasNormals = true;
+    for (int c = 0; c < 3; ++c) {
+      r.p[c] = objVec3(d.attrib.vertices, t[c].position);
+      r.hasNormals = r.hasNormals && t[c].normal >= 0;
+      if (t[c].normal >= 0) r.n[c] = objVec3(d.attrib.normals, t[c].normal);
+    }
+    raw.push_back(r);
+  }
+  return buildMesh(raw, name, stats);
+}
+
+namespace {
+
+// Element `i` of a float VEC3 accessor.
+glm::vec3 readVec3(const tinygltf::Model& model, const tinygltf::Accessor& acc, size_t i, const std::string& what) {
+  const tinygltf::BufferView& view = model.bufferViews.at(size_t(acc.bufferView));
+  const tinygltf::Buffer& buffer = model.buffers.at(size_t(view.buffer));
+  size_t stride = view.byteStride ? view.byteStride : 12;
+  size_t at = view.byteOffset + acc.byteOffset + i * stride;
+  if (at + 12 > buffer.data.size()) throw Error(what + " reads past its buffer");
+  float v[3];
+  std::memcpy(v, buffer.data.data() + at, 12);
+  return {v[0], v[1], v[2]};
+}
+
+uint32_t readIndex(const tinygltf::Model& model, const tinygltf::Accessor& acc, size_t i, const std::string& what) {
+  const tinygltf::BufferView& view = model.bufferViews.at(size_t(acc.bufferView));
+  const tinygltf::Buffer& buffer = model.buffers.at(size_t(view.buffer));
+  size_t size = acc.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE    ? 1
+                : acc.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT ? 2
+                : acc.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT   ? 4
+                                                                               : 0;
+  if (size == 0) throw Error(what + ": indices must be unsigned integers");
+  size_t stride = view.byteStride ? view.byteStride : size;
+  size_t at = view.byteOffset + acc.byteOffset + i * stride;
+  if (at + size > buffer.data.size()) throw Error(what + " reads past its buffer");
+  uint32_t v = 0;
+  std::memcpy(&v, buffer.data.data() + at, size);  // little-endian, as glTF
+  return v;
+}
+
+glm::mat4 nodeMatrix(const tinygltf::Node& n) {
+  if (n.matrix.size() == 16) {
+    glm::mat4 m;
+    for (int i = 0; i < 16; ++i) m[i / 4][i % 4] = float(n.matrix[size_t(i)]);  // column-major, as glTF
+    return m;
+  }
+  glm::mat4 m(1.0f);
+  if (n.translation.size() == 3) m = glm::translate(m, glm::vec3(n.translation[0], n.translation[1], n.translation[2]));
+  if (n.rotation.size() == 4)
+    m *= glm::mat4_cast(glm::quat(float(n.rotation[3]), float(n.rotation[0]), float(n.rotation[1]), float(n.rotation[2])));
+  if (n.scale.size() == 3) m = glm::scale(m, glm::vec3(n.scale[0], n.scale[1], n.scale[2]));
+  return m;
+}
+
+void gltfNode(const tinygltf::Model& model, int index, const glm::mat4& parent, int depth, const std::string& name,
+              std::vector<RawTriangle>& out) {
+  if (index < 0 || size_t(index) >= model.nodes.size() || depth > 64) throw Error(name + ": bad node hierarchy");
+  const tinygltf::Node& node = model.nodes[size_t(index)];
+  glm::mat4 world = parent * nodeMatrix(node);
+  glm::mat3 normalMatrix = glm::transpose(glm::inverse(glm::mat3(world)));
+  if (node.mesh >= 0) {
+    if (size_t(node.mesh) >= model.meshes.size()) throw Error(name + ": node " + std::to_string(index) + ": bad mesh index");
+    const tinygltf::Mesh& mesh = model.meshes[size_t(node.mesh)];
+    for (size_t p = 0; p < mesh.primitives.size(); ++p) {
+      const tinygltf::Primitive& prim = mesh.primitives[p];
+      std::string what = name + ": meshes[" + std::to_string(node.mesh) + "].primitives[" + std::to_string(p) + "]";
+      if (prim.mode != TINYGLTF_MODE_TRIANGLES && prim.mode != -1) continue;  // points and lines have no surface
+      auto pos = prim.attributes.find("POSITION");
+      if (pos == prim.attributes.end()) throw Error(what + ": no POSITION");
+      const tinygltf::Accessor& pa = model.accessors.at(size_t(pos->second));
+      if (pa.componentType != TINYGLTF_COMPONENT_TYPE_FLOAT || pa.type != TINYGLTF_TYPE_VEC3 || pa.sparse.isSparse ||
+          pa.bufferView < 0)
+        throw Error(what + ": POSITION must be a dense float VEC3 accessor");
+      const tinygltf::Accessor* na = nullptr;
+      if (auto nit = prim.attributes.find("NORMAL"); nit != prim.attributes.end()) {
+        na = &model.accessors.at(size_t(nit->second));
+        if (na->componentType != TINYGLTF_COMPONENT_TYPE_FLOAT || na->type != TINYGLTF_TYPE_VEC3 || na->count != pa.count ||
+            na->sparse.isSparse || na->bufferView < 0)
+          throw Error(what + ": NORMAL must be a dense float VEC3 accessor of POSITION's count");
+      }
+      std::vector<uint32_t> indices;
+      if (prim.indices >= 0) {
+        const tinygltf::Accessor& ia = model.accessors.at(size_t(prim.indices));
+        if (ia.bufferView < 0 || ia.sparse.isSparse) throw Error(what + ": indices must be dense");
+        for (size_t i = 0; i < ia.count; ++i) indices.push_back(readIndex(model, ia, i, what));
+      } else {
+        for (size_t i = 0; i < pa.count; ++i) indices.push_back(uint32_t(i));
+      }
+      if (indices.size() % 3) throw Error(what + ": the index count is not a multiple of 3");
+      for (size_t t = 0; t < indices.size(); t += 3) {
+        RawTriangle r{};
+        r.hasNormals = na != nullptr;
+        for (int c = 0; c < 3; ++c) {
+          uint32_t v = indices[t + size_t(c)];
+          if (v >= pa.count)
+            throw Error(what + ": index " + std::to_string(v) + " is out of range (" + std::to_string(pa.count) + " vertices)");
+          glm::vec3 p = readVec3(model, pa, v, what);
+          if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
+            throw Error(what + ": vertex " + std::to_string(v) + " is not finite");
+          r.p[c] = glm::vec3(world * glm::vec4(p, 1.0f));
+          if (na) r.n[c] = normalMatrix * readVec3(model, *na, v, what);
+        }
+        out.push_back(r);
+      }
+    }
+  }
+  for (int child : node.children) gltfNode(model, child, world, depth + 1, name, out);
+}
+
+}  // namespace
+
+Mesh loadGltf(const std::filesystem::path& file, MeshStats* stats) {
+  const std::string name = file.string();
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(file, ec)) throw Error(name + ": no such mesh file");
+  tinygltf::TinyGLTF loader;
+  tinygltf::Model model;
+  std::string err, warn;
+  bool binary = file.extension() == ".glb";
+  bool ok = binary ? loader.LoadBinaryFromFile(&model, &err, &warn, name) : loader.LoadASCIIFromFile(&model, &err, &warn, name);
+  if (!ok || !err.empty()) throw Error(name + ": cannot read glTF: " + (err.empty() ? "unknown error" : err));
+  std::vector<RawTriangle> raw;
+  // The default scene's node trees (world transforms applied); without scenes, every mesh as is.
+  if (!model.scenes.empty()) {
+    size_t scene = model.defaultScene >= 0 ? size_t(model.defaultScene) : 0;
+    if (scene >= model.scenes.size()) throw Error(name + ": bad default scene");
+    for (int n : model.scenes[scene].nodes) gltfNode(model, n, glm::mat4(1.0f), 0, name, raw);
+  } else {
+    for (size_t m = 0; m < model.meshes.size(); ++m) {
+      tinygltf::Node node;
+      node.mesh = int(m);
+      model.nodes.push_back(node);
+      gltfNode(model, int(model.nodes.size() - 1), glm::mat4(1.0f), 0, name, raw);
+    }
+  }
+  return buildMesh(raw, name, stats);
 }
 
 GeometryRange SceneGeometry::append(const Mesh& mesh, std::span<const gpu::GpuBvhNode> bvh) {

@@ -23,7 +23,7 @@ Mesh makeBox();
 // The square [-1, 1]^2 in y = 0, both sides: normal +Y seen from above, -Y from below.
 Mesh makeQuad();
 
-struct ObjStats {
+struct MeshStats {
   uint32_t degenerateDropped = 0;  // zero-area triangles left out
   bool normalsComputed = false;    // the file had no (usable) normals: smooth ones were computed
 };
@@ -32,7 +32,14 @@ struct ObjStats {
 // on stderr saying how many), smooth area-weighted normals over welded positions when the file
 // has none. Throws prism::Error "<file>: [line N: ]<what>" for a missing or unreadable file,
 // malformed or non-finite numbers, out-of-range indices, or no triangles.
-Mesh loadObj(const std::filesystem::path& file, ObjStats* stats = nullptr);
+Mesh loadObj(const std::filesystem::path& file, MeshStats* stats = nullptr);
+
+// Loads a glTF 2.0 file (.gltf with embedded or external buffers, or .glb) through tinygltf: every
+// triangle primitive of the default scene's nodes, with the nodes' world transforms applied (so the
+// mesh is in the file's scene space), then as loadObj (degenerate triangles dropped, smooth normals
+// when a primitive has no NORMAL). Materials and texture coordinates are ignored. Throws
+// prism::Error naming the file and the primitive for anything it cannot use.
+Mesh loadGltf(const std::filesystem::path& file, MeshStats* stats = nullptr);
 
 // Where one shape's entries start in SceneGeometry (GpuObject.geometry).
 struct GeometryRange {

@@ -238,7 +238,9 @@ class Shapes {
     auto key = file.lexically_normal();
     auto it = meshes_.find(key);
     if (it != meshes_.end()) return it->second;
-    Mesh m = loadObj(file);
+    std::string ext = file.extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+    Mesh m = ext == ".gltf" || ext == ".glb" ? loadGltf(file) : loadObj(file);
     std::vector<gpu::GpuBvhNode> bvh = buildBvh(m);
     return meshes_[key] = g_.append(m, bvh);
   }

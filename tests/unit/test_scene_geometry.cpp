@@ -252,7 +252,7 @@ TEST_F(GeometryTest, ObjErrorsInASceneNameTheSceneFieldAndFile) {
 }
 
 TEST_F(GeometryTest, DegenerateTrianglesAreDroppedAndPolygonsFanned) {
-  prism::ObjStats stats;
+  prism::MeshStats stats;
   prism::Mesh m = prism::loadObj(write("mixed.obj",
                                        "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 2 0 0\n"
                                        "f 1 2 3 4\n"  // a quad: two triangles
@@ -266,7 +266,7 @@ TEST_F(GeometryTest, DegenerateTrianglesAreDroppedAndPolygonsFanned) {
 }
 
 TEST_F(GeometryTest, FileNormalsAreKept) {
-  prism::ObjStats stats;
+  prism::MeshStats stats;
   prism::Mesh m =
       prism::loadObj(write("n.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 2\nvn 1 0 0\nf 1//1 2//1 3//2\n"), &stats);
   EXPECT_FALSE(stats.normalsComputed);
@@ -287,7 +287,7 @@ TEST_F(GeometryTest, SmoothNormalsWeldUnweldedPositions) {
         << sphere.vertices[i].position.z << "\n";
   for (uint32_t t = 0; t < sphere.triangleCount(); ++t)
     obj << "f " << 3 * t + 1 << " " << 3 * t + 2 << " " << 3 * t + 3 << "\n";
-  prism::ObjStats stats;
+  prism::MeshStats stats;
   prism::Mesh m = prism::loadObj(write("sphere.obj", obj.str()), &stats);
   EXPECT_TRUE(stats.normalsComputed);
   EXPECT_EQ(m.triangleCount(), sphere.triangleCount());
@@ -299,7 +299,7 @@ TEST_F(GeometryTest, SmoothNormalsWeldUnweldedPositions) {
 }
 
 TEST_F(GeometryTest, TeapotIsWeldedWithSmoothNormals) {
-  prism::ObjStats stats;
+  prism::MeshStats stats;
   prism::Mesh m = prism::loadObj(kMeshes / "teapot.obj", &stats);
   EXPECT_TRUE(stats.normalsComputed);
   EXPECT_LT(m.vertices.size(), 3644u) << "seams welded";
@@ -465,4 +465,51 @@ TEST(Mesh, BoxAndQuadAreOutwardWoundWithTheirFaceNormals) {
   int up = 0;
   for (const auto& v : quad.vertices) up += v.normal.y > 0.0f;
   EXPECT_EQ(up, 4) << "one side up, one down";
+}
+
+TEST(SceneGeometryGltf, LoadsTheDefaultSceneWithNodeTransforms) {
+  // tests/data/cube.gltf: the cube [-1, 1]^3 under a child node (translate (0, 2, 0), scale 0.5)
+  // of a node rotated 90 degrees about +Y: world bounds [-0.5, 0.5] x [1.5, 2.5] x [-0.5, 0.5].
+  prism::MeshStats stats;
+  prism::Mesh m = prism::loadGltf(std::filesystem::path(PRISM_TEST_DATA) / "cube.gltf", &stats);
+  EXPECT_EQ(m.triangleCount(), 12u);
+  EXPECT_TRUE(stats.normalsComputed);
+  glm::vec3 lo(1e9f), hi(-1e9f);
+  for (const auto& v : m.vertices) {
+    lo = glm::min(lo, glm::vec3(v.position));
+    hi = glm::max(hi, glm::vec3(v.position));
+    EXPECT_NEAR(glm::length(glm::vec3(v.normal)), 1.0f, 1e-5f);
+  }
+  EXPECT_NEAR(lo.x, -0.5f, 1e-5f);
+  EXPECT_NEAR(hi.x, 0.5f, 1e-5f);
+  EXPECT_NEAR(lo.y, 1.5f, 1e-5f);
+  EXPECT_NEAR(hi.y, 2.5f, 1e-5f);
+  EXPECT_NEAR(lo.z, -0.5f, 1e-5f);
+  EXPECT_NEAR(hi.z, 0.5f, 1e-5f);
+}
+
+TEST(SceneGeometryGltf, BadFilesAreClearErrors) {
+  auto message = [](const std::filesystem::path& p) {
+    try {
+      prism::loadGltf(p);
+    } catch (const prism::Error& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  const std::filesystem::path data = PRISM_TEST_DATA;
+  std::string m = message(data / "bad_index.gltf");
+  EXPECT_NE(m.find("bad_index.gltf: meshes[0].primitives[0]: index 99 is out of range (8 vertices)"), std::string::npos) << m;
+  m = message(data / "missing.gltf");
+  EXPECT_NE(m.find("missing.gltf: no such mesh file"), std::string::npos) << m;
+  m = message(data / "tiny_latlong.exr");  // not JSON at all
+  EXPECT_NE(m.find("tiny_latlong.exr: cannot read glTF"), std::string::npos) << m;
+}
+
+TEST(SceneGeometryGltf, SceneMeshObjectsTakeGltf) {
+  prism::Scene s = prism::parseScene(R"({"environment": {"color": [0, 0, 0]}, "materials": {"m": {}},
+      "objects": [{"type": "mesh", "file": "cube.gltf", "material": "m"}]})",
+                                     "test.json", PRISM_TEST_DATA);
+  ASSERT_EQ(s.objects.size(), 1u);
+  EXPECT_EQ(s.geometry.triangles.size() >= 12, true);
 }
