@@ -11,7 +11,9 @@ layout(std140, binding = PRISM_BIND_FRAME) uniform FrameBlock { FrameUniforms fr
 #include "trace.glsl"  // the objects and ray intersection (uses `frame`)
 layout(std430, binding = PRISM_BIND_MATERIALS) readonly buffer MaterialBlock { GpuMaterial materials[]; };
 layout(std430, binding = PRISM_BIND_LIGHTS) readonly buffer LightBlock { GpuLight lights[]; };
-layout(binding = PRISM_BIND_ENV) uniform samplerCube envMap;  // RGBA32F with box mips
+layout(binding = PRISM_BIND_ENV) uniform samplerCube envMap;  // RGBA32F with solid-angle weighted mips
+// Irradiance of the distant environment (intensity applied), computed on the host at load.
+layout(std430, binding = PRISM_BIND_ENV_SH) readonly buffer EnvShBlock { GpuSH envSH; };
 
 // Radiance of the distant environment seen along d (world space), averaged over a footprint of
 // `lod` levels of its mip chain (0: its finest texels).
@@ -81,18 +83,27 @@ vec3 directLighting(GpuMaterial m, vec3 p, vec3 N, vec3 V) {
   return sum;
 }
 
-// Radiance leaving a surface hit by a probe ray: direct light, diffuse ambient from the
-// environment's mean, a one-bounce environment reflection for the specular part, and emission.
+// Irradiance E(n) (not divided by pi) from 9 RGB SH coefficients; world axes are the SH axes.
+vec3 evalIrradianceSH(GpuSH s, vec3 n) {
+  return s.coeffs[0].rgb * 0.282095 + s.coeffs[1].rgb * (0.488603 * n.y) + s.coeffs[2].rgb * (0.488603 * n.z) +
+         s.coeffs[3].rgb * (0.488603 * n.x) + s.coeffs[4].rgb * (1.092548 * n.x * n.y) +
+         s.coeffs[5].rgb * (1.092548 * n.y * n.z) + s.coeffs[6].rgb * (0.315392 * (3.0 * n.z * n.z - 1.0)) +
+         s.coeffs[7].rgb * (1.092548 * n.x * n.z) + s.coeffs[8].rgb * (0.546274 * (n.x * n.x - n.y * n.y));
+}
+
+// Radiance leaving a surface hit by a probe ray: direct light, diffuse from the distant
+// environment's irradiance SH (the shading pass uses the probe's own SH the same way), a one-bounce
+// reflection of the environment (blurred with roughness along its mip chain), and emission.
 vec3 shadeProbeHit(GpuMaterial m, vec3 p, vec3 N, vec3 V) {
   vec3 f0 = specularF0(m);
   float NdotV = max(dot(N, V), 1e-4);
   vec3 F = fresnelSchlick(f0, NdotV);
   vec3 diffuseColor = m.baseColor.rgb * (1.0 - m.params.x) * (1.0 - m.params.w);
-  vec3 reflected = environment(reflect(-V, N), environmentLod(frame.probe.w));
-  vec3 ambient = frame.ambient.rgb;
-  // Rough surfaces see the mean rather than the mirror direction.
-  vec3 spec = mix(reflected, ambient, saturate(m.params.y));
-  return directLighting(m, p, N, V) + (1.0 - F) * diffuseColor * ambient + F * spec + m.emissive.rgb;
+  float maxLod = float(textureQueryLevels(envMap) - 1);
+  float lod = mix(environmentLod(frame.probe.w), maxLod, saturate(m.params.y));
+  vec3 spec = environment(reflect(-V, N), lod);
+  vec3 diffuse = diffuseColor * max(evalIrradianceSH(envSH, N), vec3(0.0)) / float(PRISM_PI);
+  return directLighting(m, p, N, V) + (1.0 - F) * diffuse + F * spec + m.emissive.rgb;
 }
 
 // fp32 storage of radiance: no NaN (becomes 0), no Inf (clamped), never negative.

@@ -15,14 +15,6 @@ layout(location = 0) in vec3 worldPos;
 layout(location = 1) in vec3 worldNormal;
 layout(location = 0) out vec4 color;
 
-// Irradiance E(n) from the SH coefficients (world axes are the SH axes).
-vec3 irradianceSH(vec3 n) {
-  return sh.coeffs[0].rgb * 0.282095 + sh.coeffs[1].rgb * (0.488603 * n.y) + sh.coeffs[2].rgb * (0.488603 * n.z) +
-         sh.coeffs[3].rgb * (0.488603 * n.x) + sh.coeffs[4].rgb * (1.092548 * n.x * n.y) +
-         sh.coeffs[5].rgb * (1.092548 * n.y * n.z) + sh.coeffs[6].rgb * (0.315392 * (3.0 * n.z * n.z - 1.0)) +
-         sh.coeffs[7].rgb * (1.092548 * n.x * n.z) + sh.coeffs[8].rgb * (0.546274 * (n.x * n.x - n.y * n.y));
-}
-
 void main() {
   GpuMaterial m = materials[pc.info.x];
   vec3 N = normalize(worldNormal);
@@ -49,7 +41,7 @@ void main() {
     else transmitted = m.baseColor.rgb * textureLod(probe, T, lod).rgb;
   }
   vec3 diffuseColor = m.baseColor.rgb * (1.0 - m.params.x) * (1.0 - transmission);
-  vec3 diffuse = diffuseColor * max(irradianceSH(N), vec3(0.0)) / float(PRISM_PI);
+  vec3 diffuse = diffuseColor * max(evalIrradianceSH(sh, N), vec3(0.0)) / float(PRISM_PI);
   vec3 c = directLighting(m, worldPos, N, V) + specularWeight * reflected +
            (1.0 - specularWeight) * (diffuse + transmission * transmitted) + m.emissive.rgb;
   color = vec4(toHalfRange(c), 1.0);

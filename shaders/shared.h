@@ -37,6 +37,7 @@ using uint = std::uint32_t;
 #define PRISM_BIND_OBJECTS 9     // GpuObject[] (storage buffer, rewritten each frame)
 #define PRISM_BIND_BVH 10        // GpuBvhNode[] of every mesh (storage buffer)
 #define PRISM_BIND_TRIANGLES 11  // GpuTriangle[] of every shape (storage buffer)
+#define PRISM_BIND_ENV_SH 12     // GpuSH irradiance of the distant environment (storage buffer)
 
 // Prefilter bindings (their own programs, so they may reuse numbers freely).
 #define PRISM_BIND_KERNEL 20     // GpuTap[] fixed-kernel taps (storage buffer)
@@ -117,6 +118,7 @@ struct FrameUniforms {
   uvec4 counts;    // x objects, y lights, z probe mip levels, w unused
   vec4 env;        // x environment intensity, y time (s), zw unused
   vec4 ambient;    // rgb mean radiance of the distant environment (intensity applied), a unused
+                   // (the probe's last resort; surfaces are lit by the environment's SH)
 };
 
 struct GpuVertex {

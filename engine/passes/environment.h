@@ -2,6 +2,8 @@
 // direction at the LOD of the reader's footprint (so that a small, bright sun is averaged, not
 // point-sampled).
 #pragma once
+#include <array>
+
 #include "io/cube_image.h"
 #include "scene/scene.h"
 #include "vk/commands.h"
@@ -13,6 +15,7 @@ struct EnvironmentMap {
   Image cube;
   UniqueSampler sampler;
   glm::vec3 mean{0.0f};  // solid-angle weighted mean radiance (before intensity)
+  std::array<glm::vec3, 9> irradianceSH{};  // E(n) as SH (shaders/shared.h GpuSH), before intensity
   size_t nonFinite = 0;
 };
 

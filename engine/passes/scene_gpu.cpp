@@ -58,6 +58,7 @@ SceneGpu::SceneGpu(const Context& ctx, CommandRunner& runner, const Scene& scene
       objects_(createBuffer(ctx, arrayBytes<gpu::GpuObject>(scene.objects.size()), kStorage, MemoryUse::Upload)),
       materials_(createBuffer(ctx, arrayBytes<gpu::GpuMaterial>(scene.materials.size()), kStorage, MemoryUse::Upload)),
       lights_(createBuffer(ctx, arrayBytes<gpu::GpuLight>(scene.lights.size()), kStorage, MemoryUse::Upload)),
+      envSH_(createBuffer(ctx, sizeof(gpu::GpuSH), kStorage, MemoryUse::Upload)),
       vertices_(uploadStorage(ctx, runner, scene.geometry.vertices)),
       triangles_(uploadStorage(ctx, runner, scene.geometry.triangles)),
       nodes_(uploadStorage(ctx, runner, scene.geometry.nodes)),
@@ -77,7 +78,9 @@ SceneGpu::SceneGpu(const Context& ctx, CommandRunner& runner, const Scene& scene
     lights[i] = {glm::vec4(dir ? l.direction : l.position, dir ? float(PRISM_LIGHT_DIRECTIONAL) : float(PRISM_LIGHT_POINT)),
                  glm::vec4(l.color * l.intensity, 0.0f)};
   }
-  binds_ = {Bind::buf(PRISM_BIND_FRAME, frame_.buffer), Bind::buf(PRISM_BIND_OBJECTS, objects_.buffer),
+  auto* sh = static_cast<gpu::GpuSH*>(envSH_.mapped);
+  for (size_t k = 0; k < 9; ++k) sh->coeffs[k] = glm::vec4(env_.irradianceSH[k] * scene.environment.intensity, 0.0f);
+  binds_ = {Bind::buf(PRISM_BIND_ENV_SH, envSH_.buffer), Bind::buf(PRISM_BIND_FRAME, frame_.buffer), Bind::buf(PRISM_BIND_OBJECTS, objects_.buffer),
             Bind::buf(PRISM_BIND_MATERIALS, materials_.buffer), Bind::buf(PRISM_BIND_LIGHTS, lights_.buffer),
             Bind::sampled(PRISM_BIND_ENV, env_.cube.view, env_.sampler),
             Bind::buf(PRISM_BIND_VERTICES, vertices_.buffer), Bind::buf(PRISM_BIND_TRIANGLES, triangles_.buffer),

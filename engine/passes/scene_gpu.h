@@ -28,10 +28,10 @@ class SceneGpu {
   const gpu::FrameUniforms& uniforms() const { return uniforms_; }
 
  private:
-  Buffer frame_, objects_, materials_, lights_, vertices_, triangles_, nodes_;
+  Buffer frame_, objects_, materials_, lights_, vertices_, triangles_, nodes_, envSH_;
   EnvironmentMap env_;
   gpu::FrameUniforms uniforms_{};
-  std::array<Bind, 8> binds_;
+  std::array<Bind, 9> binds_;
 };
 
 }  // namespace prism
