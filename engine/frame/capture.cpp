@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "frame/bake.h"
+#include "frame/profile.h"
 #include "io/paths.h"
 #include "vk/check.h"
 
@@ -36,6 +37,11 @@ CaptureReport runCapture(const CaptureOptions& options) {
     if (!std::filesystem::is_directory(dumpDir, ec))
       throw Error(options.dumpProbe.string() + ": directory " + dumpDir.string() + " does not exist");
   }
+  if (!options.profile.empty()) {
+    std::filesystem::path dir = options.profile.parent_path().empty() ? "." : options.profile.parent_path();
+    if (!std::filesystem::is_directory(dir, ec))
+      throw Error(options.profile.string() + ": directory " + dir.string() + " does not exist");
+  }
   Scene scene = loadScene(options.scene);
 
   ContextOptions co;
@@ -63,6 +69,7 @@ CaptureReport runCapture(const CaptureOptions& options) {
     ctx.checkValidation("prism capture");  // never write the output of a run with validation errors
     writeImage(options.out, image);
     if (!options.dumpProbe.empty()) writeCubeExr(options.dumpProbe, probe, probeMeta, true);
+    if (!options.profile.empty()) writeTrace(options.profile, frames, ctx.deviceName());
   }
   ctx.checkValidation("prism capture");
 

@@ -11,7 +11,8 @@ namespace prism {
 struct CaptureOptions {
   std::filesystem::path scene;
   std::filesystem::path out;  // .png (tone-mapped) or .exr (linear HDR)
-  std::filesystem::path dumpProbe;  // optional: the last frame's prefiltered probe as an OpenEXR cube
+  std::filesystem::path dumpProbe;
+  std::filesystem::path profile;  // optional: per-frame, per-pass timings as a Chrome trace (.json)  // optional: the last frame's prefiltered probe as an OpenEXR cube
   uint32_t frames = 1;
   double timeStep = 1.0 / 60.0;  // frame i is rendered at time i * timeStep
   RenderSettings render;

@@ -58,6 +58,7 @@ FrameTiming Renderer::renderFrame(double time, TimingClock clock) {
   using Clock = std::chrono::steady_clock;
   auto ms = [](Clock::duration d) { return std::chrono::duration<double, std::milli>(d).count(); };
   auto frameStart = Clock::now();
+  auto sinceEpoch = [&](Clock::time_point t) { return ms(t.time_since_epoch()); };
   time_ = time;
 
   const Camera& cam = scene_.camera;
@@ -78,7 +79,7 @@ FrameTiming Renderer::renderFrame(double time, TimingClock clock) {
   timing.clock = clock;
   queries_.reset();
   const uint32_t n = uint32_t(steps_.size());
-  std::vector<double> wall(n, 0.0);
+  std::vector<double> wall(n, 0.0), wallStart(n, 0.0);
   if (clock == TimingClock::Timestamps) {
     VkCommandBuffer cmd = runner_.begin();
     for (uint32_t i = 0; i < n; ++i) {
@@ -96,6 +97,7 @@ FrameTiming Renderer::renderFrame(double time, TimingClock clock) {
       auto t0 = Clock::now();
       runner_.submitAndWait();
       wall[i] = ms(Clock::now() - t0);
+      wallStart[i] = sinceEpoch(t0);
     }
   }
   std::vector<uint64_t> ticks = queries_.read(2 * n);
@@ -105,8 +107,10 @@ FrameTiming Renderer::renderFrame(double time, TimingClock clock) {
     p.skipped = !updateProbe && steps_[i].updatesProbe;
     p.gpuMs = queries_.ticksToMs(ticks[2 * i + 1] - ticks[2 * i]);
     p.ms = clock == TimingClock::Fenced ? wall[i] : p.gpuMs;
+    p.startMs = clock == TimingClock::Fenced ? wallStart[i] : queries_.ticksToMs(ticks[2 * i]);
     timing.passes.push_back(p);
   }
+  timing.cpuStartMs = sinceEpoch(frameStart);
   timing.cpuFrameMs = ms(Clock::now() - frameStart);
   return timing;
 }

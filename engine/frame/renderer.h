@@ -33,6 +33,7 @@ struct PassTiming {
   std::string name;
   double ms = 0.0;       // from the frame's clock
   double gpuMs = 0.0;    // from timestamps (also recorded under the fenced clock, for comparison)
+  double startMs = 0.0;  // when it started on the frame's clock (host steady clock or GPU timestamps), ms
   bool skipped = false;  // not run this frame (the probe was still valid)
   uint32_t runs = 1;     // in a capture report: on how many of the timed frames it ran
 };
@@ -40,6 +41,7 @@ struct PassTiming {
 struct FrameTiming {
   TimingClock clock = TimingClock::Timestamps;
   std::vector<PassTiming> passes;
+  double cpuStartMs = 0.0;  // host steady clock at the frame's start, ms
   double cpuFrameMs = 0.0;  // host time for the whole frame: update, record, submit, wait
 };
 

@@ -1,0 +1,69 @@
+#include "frame/profile.h"
+
+#include <unistd.h>
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "vk/check.h"
+
+namespace prism {
+
+std::string traceJson(const std::vector<FrameTiming>& frames, const std::string& device) {
+  using json = nlohmann::ordered_json;
+  json events = json::array();
+  enum { kHost = 1, kPasses = 2 };
+  auto threadName = [&](int tid, const std::string& name) {
+    events.push_back({{"name", "thread_name"}, {"ph", "M"}, {"pid", 1}, {"tid", tid}, {"args", {{"name", name}}}});
+  };
+  if (frames.empty()) return json{{"traceEvents", events}}.dump();
+  const TimingClock clock = frames[0].clock;
+  const double hostZero = frames[0].cpuStartMs;
+  threadName(kHost, "host: frames (steady clock)");
+  threadName(kPasses, std::string("passes: ") + clockName(clock));
+  // Microseconds from the first frame's start on the host clock. The fenced clock is that clock;
+  // GPU timestamps have their own origin, so each frame's passes start at the frame's host start.
+  const bool timestamps = clock == TimingClock::Timestamps;
+  for (size_t i = 0; i < frames.size(); ++i) {
+    const FrameTiming& f = frames[i];
+    events.push_back({{"name", "frame " + std::to_string(i)}, {"cat", "frame"}, {"ph", "X"}, {"pid", 1}, {"tid", kHost},
+                      {"ts", (f.cpuStartMs - hostZero) * 1000.0}, {"dur", f.cpuFrameMs * 1000.0},
+                      {"args", {{"clock", "host steady clock"}}}});
+    double frameGpuZero = 0.0;
+    bool first = true;
+    for (const auto& p : f.passes)
+      if (!p.skipped && (first || p.startMs < frameGpuZero)) frameGpuZero = p.startMs, first = false;
+    for (const auto& p : f.passes) {
+      if (p.skipped) continue;
+      double ts = timestamps ? (f.cpuStartMs - hostZero) + (p.startMs - frameGpuZero) : p.startMs - hostZero;
+      events.push_back({{"name", p.name}, {"cat", "pass"}, {"ph", "X"}, {"pid", 1}, {"tid", kPasses}, {"ts", ts * 1000.0},
+                        {"dur", p.ms * 1000.0},
+                        {"args", {{"clock", clockName(clock)}, {"frame", i}, {"timestamp_ms", p.gpuMs}}}});
+    }
+  }
+  json trace = {{"traceEvents", events},
+                {"displayTimeUnit", "ms"},
+                {"otherData", {{"device", device}, {"clock", clockName(clock)}, {"frames", frames.size()}}}};
+  return trace.dump(1);
+}
+
+void writeTrace(const std::filesystem::path& path, const std::vector<FrameTiming>& frames, const std::string& device) {
+  std::filesystem::path tmp = path;
+  tmp += ".tmp" + std::to_string(::getpid());
+  std::error_code ec;
+  {
+    std::ofstream out(tmp);
+    out << traceJson(frames, device) << "\n";
+    if (!out) {
+      std::filesystem::remove(tmp, ec);
+      throw Error(path.string() + ": cannot write the profile");
+    }
+  }
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) {
+    std::filesystem::remove(tmp, ec);
+    throw Error(path.string() + ": cannot write the profile: " + ec.message());
+  }
+}
+
+}  // namespace prism

@@ -1,0 +1,57 @@
+// prism capture --profile: a Chrome trace with one complete event per frame and per pass run,
+// nested in time, each naming its clock.
+#include <nlohmann/json.hpp>
+
+#include <fstream>
+
+#include "frame/capture.h"
+#include "gpu/gpu_test.h"
+
+namespace fs = std::filesystem;
+
+TEST(Profile, CaptureWritesAChromeTraceOfEveryFrameAndPass) {
+  fs::path dir = fs::temp_directory_path() / ("prism_profile_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  fs::path scene = dir / "scene.json";
+  std::ofstream(scene) << R"({"environment": {"color": [0.2, 0.3, 0.4]}, "materials": {"m": {"metallic": 1, "roughness": 0}},
+      "objects": [{"type": "sphere", "material": "m", "hero": true}], "probe": {"size": 16, "update": "onChange"}})";
+  for (prism::TimingClock clock : {prism::TimingClock::Fenced, prism::TimingClock::Timestamps}) {
+    prism::CaptureOptions o;
+    o.scene = scene;
+    o.out = dir / "frame.png";
+    o.profile = dir / "trace.json";
+    o.frames = 4;
+    o.render = {32, 32};
+    o.validate = true;
+    o.clock = clock;
+    prism::runCapture(o);
+    nlohmann::json trace = nlohmann::json::parse(std::ifstream(o.profile));
+    int frames = 0, passes = 0, probeRenders = 0;
+    double lastFrameEnd = -1.0;
+    std::vector<std::pair<double, double>> frameSpans;
+    for (const auto& e : trace.at("traceEvents")) {
+      if (e.at("ph") != "X") continue;
+      double ts = e.at("ts"), dur = e.at("dur");
+      EXPECT_GE(dur, 0.0);
+      EXPECT_TRUE(e.at("args").contains("clock"));
+      if (e.at("cat") == "frame") {
+        EXPECT_GE(ts, lastFrameEnd) << "frames do not overlap";
+        lastFrameEnd = ts + dur;
+        frameSpans.push_back({ts, ts + dur});
+        ++frames;
+      } else {
+        ++passes;
+        if (e.at("name") == "probe render") ++probeRenders;
+        const auto& span = frameSpans.at(e.at("args").at("frame").get<size_t>());
+        if (clock == prism::TimingClock::Fenced) {  // the same clock: a pass lies inside its frame
+          EXPECT_GE(ts, span.first);
+          EXPECT_LE(ts + dur, span.second + 1.0);
+        }
+      }
+    }
+    EXPECT_EQ(frames, 4);
+    EXPECT_EQ(probeRenders, 1) << "onChange: a static scene renders its probe once";
+    EXPECT_GT(passes, 4 * 3);
+  }
+  fs::remove_all(dir);
+}
