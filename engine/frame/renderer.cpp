@@ -27,7 +27,10 @@ Renderer::Renderer(const Context& ctx, const Scene& scene, const RenderSettings&
       shade_(ctx, settings.width, settings.height),
       tonemap_(ctx, settings.width, settings.height),
       steps_(makeSteps()),
-      queries_(ctx, uint32_t(2 * steps_.size())) {}
+      queries_(ctx, uint32_t(2 * steps_.size())),
+      wall_(steps_.size()),
+      wallStart_(steps_.size()),
+      ticks_(2 * steps_.size()) {}
 
 std::vector<Renderer::Step> Renderer::makeSteps() {
   constexpr VkPipelineStageFlags2 compute = VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT;
@@ -70,16 +73,17 @@ FrameTiming Renderer::renderFrame(double time, TimingClock clock) {
   sceneGpu_.update(scene_, time, proj * view, cam.position, probe_.faceSize(), prefilter_.levels());
 
   // OnChange: the probe is rendered only when what it sees moved since its last update.
-  std::vector<float> inputs = probeInputs(time);
-  bool updateProbe = scene_.probe.update == ProbeSettings::Update::EveryFrame || !probeValid_ || inputs != lastProbeInputs_;
-  lastProbeInputs_ = std::move(inputs);
+  probeInputs(time, probeInputs_);
+  bool updateProbe = scene_.probe.update == ProbeSettings::Update::EveryFrame || !probeValid_ || probeInputs_ != lastProbeInputs_;
+  std::swap(lastProbeInputs_, probeInputs_);
   probeValid_ = true;
 
   FrameTiming timing;
   timing.clock = clock;
   queries_.reset();
   const uint32_t n = uint32_t(steps_.size());
-  std::vector<double> wall(n, 0.0), wallStart(n, 0.0);
+  std::vector<double>& wall = wall_;  // per-pass scratch, sized once with the steps
+  std::vector<double>& wallStart = wallStart_;
   if (clock == TimingClock::Timestamps) {
     VkCommandBuffer cmd = runner_.begin();
     for (uint32_t i = 0; i < n; ++i) {
@@ -100,7 +104,8 @@ FrameTiming Renderer::renderFrame(double time, TimingClock clock) {
       wallStart[i] = sinceEpoch(t0);
     }
   }
-  std::vector<uint64_t> ticks = queries_.read(2 * n);
+  queries_.read(ticks_);
+  const std::vector<uint64_t>& ticks = ticks_;
   for (uint32_t i = 0; i < n; ++i) {
     PassTiming p;
     p.name = steps_[i].name;
@@ -115,15 +120,14 @@ FrameTiming Renderer::renderFrame(double time, TimingClock clock) {
   return timing;
 }
 
-std::vector<float> Renderer::probeInputs(double time) const {
+void Renderer::probeInputs(double time, std::vector<float>& v) const {
   glm::vec3 p = probePosition(scene_, time);
-  std::vector<float> v = {p.x, p.y, p.z};
+  v.assign({p.x, p.y, p.z});  // keeps its capacity: no allocation after the first frame
   for (const Object& o : scene_.objects) {
     if (o.hero) continue;
     glm::mat4 m = objectTransform(o, time);
     v.insert(v.end(), &m[0][0], &m[0][0] + 16);
   }
-  return v;
 }
 
 ImageData Renderer::readDisplay() { return readbackImage(ctx_, runner_, tonemap_.ldr(), TonemapPass::kLdrReadyState); }

@@ -73,7 +73,7 @@ class Renderer {
   };
   // What the probe sees at `time` (the probe position and every object but the hero), to tell
   // whether an OnChange probe must be updated.
-  std::vector<float> probeInputs(double time) const;
+  void probeInputs(double time, std::vector<float>& out) const;
   std::vector<Step> makeSteps();
 
   const Context& ctx_;
@@ -88,7 +88,9 @@ class Renderer {
   std::vector<Step> steps_;
   TimestampQueries queries_;
   double time_ = 0.0;
-  std::vector<float> lastProbeInputs_;
+  std::vector<double> wall_, wallStart_;  // per-pass host times of the frame being timed
+  std::vector<uint64_t> ticks_;           // its timestamp read-back
+  std::vector<float> probeInputs_, lastProbeInputs_;
   bool probeValid_ = false;
 };
 

@@ -72,13 +72,12 @@ void TimestampQueries::write(VkCommandBuffer cmd, VkPipelineStageFlags2 stage, u
   vkCmdWriteTimestamp2(cmd, stage, pool_, index);
 }
 
-std::vector<uint64_t> TimestampQueries::read(uint32_t count) {
-  std::vector<uint64_t> values(count);
-  if (count == 0) return values;
-  VK_CHECK(vkGetQueryPoolResults(ctx_.device(), pool_, 0, count, count * sizeof(uint64_t), values.data(),
+void TimestampQueries::read(std::span<uint64_t> out) {
+  if (out.empty()) return;
+  if (out.size() > count_) throw Error("timestamp read-back larger than the pool");
+  VK_CHECK(vkGetQueryPoolResults(ctx_.device(), pool_, 0, uint32_t(out.size()), out.size_bytes(), out.data(),
                                  sizeof(uint64_t), VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT));
-  for (auto& v : values) v &= mask_;
-  return values;
+  for (auto& v : out) v &= mask_;
 }
 
 }  // namespace prism

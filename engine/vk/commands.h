@@ -1,5 +1,6 @@
 // Command recording and submission, and GPU timestamp queries.
 #pragma once
+#include <span>
 #include <vector>
 
 #include "vk/context.h"
@@ -29,8 +30,8 @@ class TimestampQueries {
   TimestampQueries(const Context& ctx, uint32_t count);
   void reset();  // host reset of all queries (call when the GPU no longer uses them)
   void write(VkCommandBuffer cmd, VkPipelineStageFlags2 stage, uint32_t index);
-  // Milliseconds between two written queries; waits for availability.
-  std::vector<uint64_t> read(uint32_t count);
+  // Reads the first out.size() queries (raw ticks, masked to the valid bits); waits for them.
+  void read(std::span<uint64_t> out);
   double ticksToMs(uint64_t ticks) const { return double(ticks) * periodNs_ * 1e-6; }
   uint32_t capacity() const { return count_; }
 

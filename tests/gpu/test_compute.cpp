@@ -53,7 +53,8 @@ TEST_F(GpuTest, GpuTimestampsAdvance) {
   queries.write(cmd, VK_PIPELINE_STAGE_2_TOP_OF_PIPE_BIT, 0);
   queries.write(cmd, VK_PIPELINE_STAGE_2_BOTTOM_OF_PIPE_BIT, 1);
   runner->submitAndWait();
-  auto t = queries.read(2);
+  std::vector<uint64_t> t(2);
+  queries.read(t);
   EXPECT_GE(t[1], t[0]);
   EXPECT_GT(t[0], 0u);
 }
