@@ -22,7 +22,7 @@ Buffer uploadStorage(const Context& ctx, CommandRunner& runner, const std::vecto
   const VkDeviceSize size = arrayBytes<T>(items.size());
   Buffer staging = createBuffer(ctx, size, VK_BUFFER_USAGE_TRANSFER_SRC_BIT, MemoryUse::Upload);
   std::memset(staging.mapped, 0, size);
-  std::memcpy(staging.mapped, items.data(), items.size() * sizeof(T));
+  if (!items.empty()) std::memcpy(staging.mapped, items.data(), items.size() * sizeof(T));  // data() may be null
   Buffer b = createBuffer(ctx, size, kStorage | VK_BUFFER_USAGE_TRANSFER_DST_BIT, MemoryUse::Device);
   VkCommandBuffer cmd = runner.begin();
   VkBufferCopy region{0, 0, size};
