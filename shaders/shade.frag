@@ -4,6 +4,7 @@
 // refraction T = refract(I, N, 1/ior) read the prefiltered cube at the level of the material's
 // roughness; split-sum specular (Karis 2013) with the BRDF table; diffuse from the irradiance SH;
 // direct lights.
+#include "optics.h"
 #include "scene.glsl"
 
 layout(binding = PRISM_BIND_PROBE) uniform samplerCube probe;  // prefiltered: level l = roughness l/(levels-1)
@@ -28,7 +29,7 @@ void main() {
   float roughness = m.params.y;
   float lod = roughness * float(frame.counts.z - 1u);
   vec3 I = -V;
-  vec3 reflected = textureLod(probe, reflect(I, N), lod).rgb;
+  vec3 reflected = textureLod(probe, reflectDir(I, N), lod).rgb;
   vec2 ab = textureLod(brdfLut, vec2(NdotV, roughness), 0.0).rg;
   vec3 f0 = specularF0(m);
   vec3 specularWeight = f0 * ab.x + ab.y;  // split-sum: directional albedo of the specular lobe
@@ -36,8 +37,9 @@ void main() {
   vec3 transmitted = vec3(0.0);
   float transmission = m.params.w;
   if (transmission > 0.0) {
-    vec3 T = refract(I, N, 1.0 / m.params.z);
-    if (dot(T, T) == 0.0) specularWeight = vec3(1.0);  // total internal reflection: all reflected
+    float eta = 1.0 / m.params.z;  // entering from air
+    vec3 T = refractDir(I, N, eta);
+    if (totalInternalReflection(NdotV, eta)) specularWeight = vec3(1.0);  // all reflected, no zero-vector lookup
     else transmitted = m.baseColor.rgb * textureLod(probe, T, lod).rgb;
   }
   vec3 diffuseColor = m.baseColor.rgb * (1.0 - m.params.x) * (1.0 - transmission);

@@ -3,7 +3,7 @@ include(GoogleTest)
 # CPU unit tests: no Vulkan device needed.
 add_executable(prism_unit_tests
   unit/test_cube_map.cpp unit/test_scene.cpp unit/test_image_io.cpp unit/test_spirv_reflect.cpp unit/test_mesh.cpp
-  unit/test_cube_image.cpp unit/test_cube_exr.cpp unit/test_reference.cpp unit/test_environment_io.cpp unit/test_kernel_fit.cpp unit/test_scene_geometry.cpp)
+  unit/test_cube_image.cpp unit/test_cube_exr.cpp unit/test_reference.cpp unit/test_environment_io.cpp unit/test_kernel_fit.cpp unit/test_optics.cpp unit/test_scene_geometry.cpp)
 target_link_libraries(prism_unit_tests PRIVATE prism::engine GTest::gtest_main)
 target_compile_definitions(prism_unit_tests PRIVATE PRISM_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
                                                     PRISM_SHADER_DIR="${PRISM_SHADER_DIR}")
