@@ -31,6 +31,8 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"fenced", "timestamps"}));
 
   std::string captureMethod = "importance";
+  cap->add_flag("--everything", capture.render.everything,
+                "run every pass and prefilter level, not only what the scene's materials need (for comparison)");
   cap->add_option("--profile", capture.profile, "write per-frame, per-pass timings as a Chrome trace (.json, for Perfetto)");
   cap->add_option("--dump-probe", capture.dumpProbe, "also write the last frame's prefiltered probe (OpenEXR cube, .exr)");
   cap->add_option("--method", captureMethod, "prefilter method: importance or kernel (default importance)")

@@ -69,7 +69,6 @@ BakeReport runBake(const BakeOptions& options) {
       });
     timed("irradiance SH", [&](VkCommandBuffer cmd) {
       prefilter.recordIrradiance(cmd, source.cube.view, source.sampler, srcSize, srcLevels);
-      prefilter.recordFinish(cmd);
     });
   }
   CubeMips mips = readPrefiltered(ctx, runner, prefilter);

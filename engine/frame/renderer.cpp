@@ -21,9 +21,10 @@ Renderer::Renderer(const Context& ctx, const Scene& scene, const RenderSettings&
       runner_(ctx),
       sceneGpu_(ctx, runner_, scene),
       probe_(ctx, scene.probe.size, mipCount(scene.probe.size)),
+      plan_(settings.everything ? FramePlan{} : framePlan(scene, chainLength(scene, settings))),
       prefilter_(ctx, runner_,
-                 {scene.probe.size, settings.levels ? settings.levels : scene.probe.levels, settings.method,
-                  settings.samples, settings.sampleGrowth, {}}),
+                 {scene.probe.size, chainLength(scene, settings), settings.method, settings.samples, settings.sampleGrowth, {},
+                  plan_.levels}),
       shade_(ctx, settings.width, settings.height),
       tonemap_(ctx, settings.width, settings.height),
       steps_(makeSteps()),
@@ -32,28 +33,64 @@ Renderer::Renderer(const Context& ctx, const Scene& scene, const RenderSettings&
       wallStart_(steps_.size()),
       ticks_(2 * steps_.size()) {}
 
+FramePlan framePlan(const Scene& scene, uint32_t levels) {
+  FramePlan plan;
+  plan.levels.assign(levels, false);
+  plan.irradiance = false;
+  plan.probe = !scene.objects.empty();
+  for (const Object& o : scene.objects) {
+    const Material& m = scene.materials.at(o.material);
+    float lod = m.roughness * float(levels - 1);
+    uint32_t below = std::min(levels - 1, uint32_t(std::floor(lod)));
+    plan.levels[below] = true;
+    if (float(below) < lod) plan.levels[std::min(levels - 1, below + 1)] = true;
+    float diffuse = (1.0f - m.metallic) * (1.0f - m.transmission) * std::max({m.baseColor.r, m.baseColor.g, m.baseColor.b});
+    plan.irradiance = plan.irradiance || diffuse > 0.0f;
+  }
+  return plan;
+}
+
+uint32_t Renderer::chainLength(const Scene& scene, const RenderSettings& settings) {
+  uint32_t levels = settings.levels ? settings.levels : scene.probe.levels;
+  return levels ? levels : mipCount(scene.probe.size);
+}
+
+Renderer::Step Renderer::shadeStep() {
+  return {"shade", VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, [this](VkCommandBuffer cmd) {
+            ProbeLighting lighting{prefilter_.cube().view, prefilter_.sampler(), prefilter_.levels(),
+                                   prefilter_.shBuffer(), prefilter_.brdfLut().view, prefilter_.lutSampler()};
+            shade_.record(cmd, scene_, time_, sceneGpu_.binds(), lighting);
+          }};
+}
+
+Renderer::Step Renderer::tonemapStep() {
+  return {"tonemap", VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+          [this](VkCommandBuffer cmd) { tonemap_.record(cmd, shade_.hdr().view, scene_.camera.exposure); }};
+}
+
 std::vector<Renderer::Step> Renderer::makeSteps() {
   constexpr VkPipelineStageFlags2 compute = VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT;
   std::vector<Step> steps;
+  if (!plan_.probe) {
+    steps.push_back(shadeStep());
+    steps.push_back(tonemapStep());
+    return steps;
+  }
   steps.push_back({"probe render", compute, [this](VkCommandBuffer cmd) { probe_.recordRender(cmd, sceneGpu_.binds()); }, true});
   steps.push_back({"probe mips", compute, [this](VkCommandBuffer cmd) { probe_.recordMips(cmd); }, true});
   for (uint32_t level = 0; level < prefilter_.levels(); ++level)
+    if (plan_.levels.empty() || plan_.levels[level])
     steps.push_back({"prefilter " + std::to_string(level), compute, [this, level](VkCommandBuffer cmd) {
                        prefilter_.recordLevels(cmd, probe_.cube().view, probe_.sampler(), probe_.faceSize(),
                                                probe_.levels(), level, 1);
                      }, true});
-  steps.push_back({"irradiance SH", compute, [this](VkCommandBuffer cmd) {
-                     prefilter_.recordIrradiance(cmd, probe_.cube().view, probe_.sampler(), probe_.faceSize(),
-                                                 probe_.levels());
-                     prefilter_.recordFinish(cmd);
-                   }, true});
-  steps.push_back({"shade", VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, [this](VkCommandBuffer cmd) {
-                     ProbeLighting lighting{prefilter_.cube().view, prefilter_.sampler(), prefilter_.levels(),
-                                            prefilter_.shBuffer(), prefilter_.brdfLut().view, prefilter_.lutSampler()};
-                     shade_.record(cmd, scene_, time_, sceneGpu_.binds(), lighting);
-                   }});
-  steps.push_back({"tonemap", compute,
-                   [this](VkCommandBuffer cmd) { tonemap_.record(cmd, shade_.hdr().view, scene_.camera.exposure); }});
+  if (plan_.irradiance)
+    steps.push_back({"irradiance SH", compute, [this](VkCommandBuffer cmd) {
+                       prefilter_.recordIrradiance(cmd, probe_.cube().view, probe_.sampler(), probe_.faceSize(),
+                                                   probe_.levels());
+                     }, true});
+  steps.push_back(shadeStep());
+  steps.push_back(tonemapStep());
   return steps;
 }
 

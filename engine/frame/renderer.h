@@ -45,12 +45,23 @@ struct FrameTiming {
   double cpuFrameMs = 0.0;  // host time for the whole frame: update, record, submit, wait
 };
 
+// Only the work the scene needs: which prefiltered levels some material samples (a roughness r
+// reads lod r (levels - 1), i.e. the two levels around it), whether any material has a diffuse
+// part (irradiance), whether anything samples the probe at all.
+struct FramePlan {
+  bool probe = true;
+  std::vector<bool> levels;
+  bool irradiance = true;
+};
+FramePlan framePlan(const Scene& scene, uint32_t levels);
+
 struct RenderSettings {
   uint32_t width = 1280, height = 720;
   PrefilterMethod method = PrefilterMethod::Importance;
   uint32_t samples = 64;  // importance samples per texel at level 1
   float sampleGrowth = 2.0f;  // per level (PrefilterSettings)
   uint32_t levels = 0;    // prefiltered levels; 0: the scene's probe.levels (whose 0 is the whole chain)
+  bool everything = false;  // run every pass and level whatever the scene needs (for comparison)
 };
 
 class Renderer {
@@ -63,6 +74,7 @@ class Renderer {
   ImageData readHdr();      // linear radiance
   const ProbePass& probe() const { return probe_; }
   const PrefilterPass& prefilter() const { return prefilter_; }
+  const FramePlan& plan() const { return plan_; }
 
  private:
   struct Step {
@@ -75,6 +87,9 @@ class Renderer {
   // whether an OnChange probe must be updated.
   void probeInputs(double time, std::vector<float>& out) const;
   std::vector<Step> makeSteps();
+  Step shadeStep();
+  Step tonemapStep();
+  static uint32_t chainLength(const Scene& scene, const RenderSettings& settings);
 
   const Context& ctx_;
   const Scene& scene_;
@@ -82,6 +97,7 @@ class Renderer {
   CommandRunner runner_;
   SceneGpu sceneGpu_;
   ProbePass probe_;
+  FramePlan plan_;
   PrefilterPass prefilter_;
   ShadePass shade_;
   TonemapPass tonemap_;

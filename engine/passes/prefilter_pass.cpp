@@ -39,6 +39,8 @@ PrefilterPass::PrefilterPass(const Context& ctx, CommandRunner& runner, const Pr
                                       {PRISM_PREFILTER_GROUP, PRISM_PREFILTER_GROUP, 1})),
       project_(createComputeProgram(ctx, loadShader(ctx, "sh_project.comp"), sizeof(gpu::ShPush), {PRISM_SH_GROUP, 1, 1})) {
   if (settings_.levels == 0) settings_.levels = mipCount(settings_.size);
+  if (!settings_.computedLevels.empty() && settings_.computedLevels.size() != settings_.levels)
+    throw Error("PrefilterSettings::computedLevels must have one entry per level");
   if (settings_.levels > mipCount(settings_.size))
     throw Error("prefilter level count " + std::to_string(settings_.levels) + " is out of range 1.." +
                 std::to_string(mipCount(settings_.size)) + " for size " + std::to_string(settings_.size));
@@ -89,7 +91,12 @@ PrefilterPass::PrefilterPass(const Context& ctx, CommandRunner& runner, const Pr
   pushConstants(cmd, lutProgram, gpu::LutPush{glm::uvec4(kLutSize, 1024u, 0u, 0u)});
   vkCmdDispatch(cmd, groupCount(kLutSize, PRISM_LUT_GROUP), groupCount(kLutSize, PRISM_LUT_GROUP), 1);
   pipelineBarrier(cmd, {}, {imageBarrier(lut_.image, kShaderWrite, kReadyState)});
+  // Levels never computed still need the layout the shading pass's descriptor names.
+  for (uint32_t level = 0; level < settings_.levels; ++level)
+    if (!settings_.computedLevels.empty() && !settings_.computedLevels.at(level))
+      pipelineBarrier(cmd, {}, {imageBarrier(cube_.image, state::undefined, kReadyState, {level, 1})});
   runner.submitAndWait();
+  std::memset(sh_.mapped, 0, sizeof(gpu::GpuSH));  // zero irradiance until (unless) it is computed
 }
 
 uint32_t PrefilterPass::samplesAtLevel(uint32_t level) const {
@@ -106,7 +113,8 @@ std::vector<float> PrefilterPass::roughnessPerLevel() const {
 
 void PrefilterPass::recordLevels(VkCommandBuffer cmd, VkImageView source, VkSampler sampler, uint32_t sourceSize,
                                  uint32_t sourceLevels, uint32_t firstLevel, uint32_t levelCount) {
-  // Last frame's fragment reads of these levels finish first; their old contents are discarded.
+  // Each call leaves its levels ready to sample: last frame's reads of them finish first, their old
+  // contents are discarded, and they are handed back to the readers at the end.
   ImageState previous{kReadyState.stage, VK_ACCESS_2_NONE, VK_IMAGE_LAYOUT_UNDEFINED};
   pipelineBarrier(cmd, {}, {imageBarrier(cube_.image, previous, kShaderWrite, {firstLevel, levelCount})});
   for (uint32_t level = firstLevel; level < firstLevel + levelCount; ++level) {
@@ -119,9 +127,10 @@ void PrefilterPass::recordLevels(VkCommandBuffer cmd, VkImageView source, VkSamp
                                                                     : PRISM_PREFILTER_IMPORTANCE;
     uint32_t count = settings_.method == PrefilterMethod::Kernel ? levelTaps_[level].second : samplesAtLevel(level);
     // A group per texel when a lane per texel would leave the device idle: fewer texels than
-    // lanes x 64 and enough samples to split (the same sums, in another order).
+    // lanes x 8 and enough samples to split (the same sums, in another order). Measured on lavapipe:
+    // at 16 x 16 x 6 texels one lane per texel is faster (6.5 vs 8.6 ms), at 8 x 8 x 6 and below the group.
     constexpr uint32_t lanes = PRISM_PREFILTER_GROUP * PRISM_PREFILTER_GROUP;
-    bool perGroup = method == PRISM_PREFILTER_IMPORTANCE && 6 * n * n < 64 * lanes && count >= 4 * lanes;
+    bool perGroup = method == PRISM_PREFILTER_IMPORTANCE && 6 * n * n < 8 * lanes && count >= 4 * lanes;
     gpu::PrefilterPush push{glm::uvec4(n, method, count, levelTaps_[level].first),
                             glm::vec4(levelRoughness(level, levels()), float(sourceSize), float(sourceLevels),
                                       perGroup ? 1.0f : 0.0f)};
@@ -129,6 +138,7 @@ void PrefilterPass::recordLevels(VkCommandBuffer cmd, VkImageView source, VkSamp
     if (perGroup) vkCmdDispatch(cmd, n, n, 6);
     else vkCmdDispatch(cmd, groupCount(n, PRISM_PREFILTER_GROUP), groupCount(n, PRISM_PREFILTER_GROUP), 6);
   }
+  pipelineBarrier(cmd, {}, {imageBarrier(cube_.image, kShaderWrite, kReadyState, {firstLevel, levelCount})});
 }
 
 void PrefilterPass::recordIrradiance(VkCommandBuffer cmd, VkImageView source, VkSampler sampler, uint32_t sourceSize,
@@ -144,14 +154,11 @@ void PrefilterPass::recordIrradiance(VkCommandBuffer cmd, VkImageView source, Vk
   bindProgram(ctx_, cmd, project_, {Bind::sampled(PRISM_BIND_SOURCE, source, sampler), Bind::buf(PRISM_BIND_SH, sh_.buffer)});
   pushConstants(cmd, project_, gpu::ShPush{glm::uvec4(std::max(1u, sourceSize >> mip), mip, 0u, 0u)});
   vkCmdDispatch(cmd, 1, 1, 1);
-}
-
-void PrefilterPass::recordFinish(VkCommandBuffer cmd) {
   pipelineBarrier(cmd,
                   {bufferBarrier(sh_.buffer, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
                                  VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT | VK_PIPELINE_STAGE_2_HOST_BIT,
                                  VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_HOST_READ_BIT)},
-                  {imageBarrier(cube_.image, kShaderWrite, kReadyState)});
+                  {});
 }
 
 gpu::GpuSH PrefilterPass::readIrradianceSH() const {

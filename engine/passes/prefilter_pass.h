@@ -6,6 +6,7 @@
 // One pass over (face, level): one dispatch per level, z = face.
 #pragma once
 #include <filesystem>
+#include <vector>
 #include <string>
 #include <vector>
 
@@ -31,6 +32,9 @@ struct PrefilterSettings {
   // count. Rough levels need more: their lobes pick up small bright sources through few samples.
   float sampleGrowth = 2.0f;
   std::filesystem::path kernelTable;  // fixed-kernel taps; empty: io/paths.h's default
+  // Levels that will be computed (empty: all). The others are made sampleable once, with
+  // undefined contents, and must never be sampled: the frame plan leaves them out.
+  std::vector<bool> computedLevels;
 };
 
 // Perceptual roughness of level `level` out of `levels`: level / (levels - 1) (0 for one level).
@@ -41,13 +45,12 @@ class PrefilterPass {
   PrefilterPass(const Context& ctx, CommandRunner& runner, const PrefilterSettings& settings);
 
   // `source` is a cube view (all mips) in a shader-read state visible to compute; `sourceSize`
-  // its level-0 face size and `sourceLevels` its level count.
+  // its level-0 face size and `sourceLevels` its level count. Leaves the levels in kReadyState.
   void recordLevels(VkCommandBuffer cmd, VkImageView source, VkSampler sampler, uint32_t sourceSize,
                     uint32_t sourceLevels, uint32_t firstLevel, uint32_t levelCount);
+  // Leaves the SH buffer readable by fragment shaders and the host.
   void recordIrradiance(VkCommandBuffer cmd, VkImageView source, VkSampler sampler, uint32_t sourceSize,
                         uint32_t sourceLevels);
-  // Moves the prefiltered cube and SH buffer to the fragment-read state (after all levels).
-  void recordFinish(VkCommandBuffer cmd);
 
   const Image& cube() const { return cube_; }
   VkSampler sampler() const { return sampler_; }

@@ -23,6 +23,15 @@ prism::Scene sceneFrom(const std::string& objects, const std::string& extra = ""
                            "test", ".");
 }
 
+// Settings that run every pass whatever the scene needs (to test the probe of an empty scene).
+prism::RenderSettings everything(uint32_t w, uint32_t h) {
+  prism::RenderSettings s;
+  s.width = w;
+  s.height = h;
+  s.everything = true;
+  return s;
+}
+
 }  // namespace
 
 TEST_F(GpuTest, SkyOnlyFrameIsTheEnvironmentEverywhere) {
@@ -62,7 +71,7 @@ TEST_F(GpuTest, DielectricSphereCenterMatchesFresnelAtNormalIncidence) {
 
 TEST_F(GpuTest, ProbeOfConstantEnvironmentIsConstantInEveryLevel) {
   prism::Scene scene = sceneFrom("", R"(, "probe": {"size": 16})");
-  prism::Renderer renderer(*ctx, scene, {16, 16});
+  prism::Renderer renderer(*ctx, scene, everything(16, 16));  // no object: the plan would skip the probe
   renderer.renderFrame(0.0, prism::TimingClock::Timestamps);
   const prism::Image& cube = renderer.probe().cube();
   ASSERT_EQ(renderer.probe().levels(), 5u);
@@ -167,7 +176,7 @@ TEST_F(GpuTest, SixFaceEnvironmentKeepsFaceOrderAndOrientation) {
   }
   prism::Scene scene = prism::parseScene(R"({"environment": {"faces": [)" + faces + R"(]}, "probe": {"size": 8}})",
                                          "faces", dir);
-  prism::Renderer renderer(*ctx, scene, {8, 8});
+  prism::Renderer renderer(*ctx, scene, everything(8, 8));  // no object: the plan would skip the probe
   renderer.renderFrame(0.0, prism::TimingClock::Timestamps);
   for (uint32_t f = 0; f < 6; ++f) {
     prism::ImageData got = prism::readbackImage(*ctx, *runner, renderer.probe().cube(), prism::ProbePass::kReadyState, 0, f);
@@ -179,4 +188,37 @@ TEST_F(GpuTest, SixFaceEnvironmentKeepsFaceOrderAndOrientation) {
       }
   }
   fs::remove_all(dir);
+}
+
+TEST_F(GpuTest, FramePlanDoesOnlyTheWorkTheSceneNeeds) {
+  // Level l has roughness l/4 (16-texel probe, 5 levels): a mirror reads level 0, roughness 0.5
+  // reads level 2, roughness 0.6 reads levels 2 and 3; only non-metals need irradiance.
+  prism::Scene metals = sceneFrom(R"({"type": "sphere", "radius": 1, "material": "mirror", "hero": true},
+      {"type": "sphere", "center": [2, 0, 0], "radius": 0.4, "material": "mirror"})",
+                                  R"(, "probe": {"size": 16})");
+  metals.materials.push_back({"rough", glm::vec3(0.9f), 1.0f, 0.6f});  // metallic, roughness 0.6
+  metals.objects[1].material = uint32_t(metals.materials.size() - 1);
+  prism::FramePlan plan = prism::framePlan(metals, 5);
+  EXPECT_TRUE(plan.probe);
+  EXPECT_EQ(plan.levels, (std::vector<bool>{true, false, true, true, false}));
+  EXPECT_FALSE(plan.irradiance);
+  prism::Scene plastic = sceneFrom(R"({"type": "sphere", "radius": 1, "material": "plastic", "hero": true})");
+  EXPECT_EQ(prism::framePlan(plastic, 5).levels, (std::vector<bool>{false, false, true, false, false}));
+  EXPECT_TRUE(prism::framePlan(plastic, 5).irradiance);
+  EXPECT_FALSE(prism::framePlan(sceneFrom(""), 5).probe);
+
+  // The derived plan renders the same image as the everything-on plan, with fewer passes.
+  auto render = [&](const prism::Scene& scene, bool all, size_t* passes) {
+    prism::RenderSettings s = everything(48, 32);
+    s.everything = all;
+    prism::Renderer renderer(*ctx, scene, s);
+    *passes = renderer.renderFrame(0.0, prism::TimingClock::Timestamps).passes.size();
+    return renderer.readHdr();
+  };
+  for (const prism::Scene* scene : {&metals, &plastic}) {
+    size_t derived = 0, all = 0;
+    prism::ImageData a = render(*scene, false, &derived), b = render(*scene, true, &all);
+    EXPECT_EQ(a.pixels, b.pixels);
+    EXPECT_LT(derived, all);
+  }
 }

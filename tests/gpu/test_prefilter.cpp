@@ -38,7 +38,6 @@ Result prefilter(prism::Context& ctx, prism::CommandRunner& runner, const prism:
   VkCommandBuffer cmd = runner.begin();
   pass.recordLevels(cmd, env.cube.view, env.sampler, source.size, env.cube.desc.mipLevels, 0, pass.levels());
   pass.recordIrradiance(cmd, env.cube.view, env.sampler, source.size, env.cube.desc.mipLevels);
-  pass.recordFinish(cmd);
   runner.submitAndWait();
   return {prism::readPrefiltered(ctx, runner, pass), pass.readIrradianceSH()};
 }

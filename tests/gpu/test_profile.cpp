@@ -51,7 +51,9 @@ TEST(Profile, CaptureWritesAChromeTraceOfEveryFrameAndPass) {
     }
     EXPECT_EQ(frames, 4);
     EXPECT_EQ(probeRenders, 1) << "onChange: a static scene renders its probe once";
-    EXPECT_GT(passes, 4 * 3);
+    // A mirror needs level 0 only and no irradiance: probe render, mips and level 0 once, then
+    // shade and tone mapping every frame.
+    EXPECT_EQ(passes, 3 + 4 * 2);
   }
   fs::remove_all(dir);
 }
