@@ -42,8 +42,10 @@ std::string unsuitable(VkPhysicalDevice pd, const std::vector<std::string>& extr
   vkGetPhysicalDeviceProperties(pd, &props);
   if (props.apiVersion < VK_API_VERSION_1_3) return "it supports Vulkan 1.2 or older, prism needs 1.3";
   VkPhysicalDeviceVulkan13Features f13{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_3_FEATURES};
-  VkPhysicalDeviceFeatures2 f2{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2, &f13};
+  VkPhysicalDeviceVulkan12Features f12{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_2_FEATURES, &f13};
+  VkPhysicalDeviceFeatures2 f2{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2, &f12};
   vkGetPhysicalDeviceFeatures2(pd, &f2);
+  if (!f12.hostQueryReset) return "it lacks hostQueryReset";
   // maintenance4: glslang writes the workgroup size of SPIR-V 1.6 as LocalSizeId.
   if (!f13.synchronization2 || !f13.dynamicRendering || !f13.maintenance4)
     return "it lacks synchronization2, dynamicRendering or maintenance4";
