@@ -227,13 +227,8 @@ double roughnessLod(double roughness, uint32_t levelCount) {
 CubeImage prefilterCube(const Environment& env, uint32_t size, double roughness, unsigned threads) {
   checkRoughness(roughness);
   if (size == 0) throw Error("prefilterCube: size must be > 0");
-  CubeImage cube;
-  cube.size = size;
-  for (ImageData& face : cube.faces) {
-    face.width = face.height = size;
-    face.channels = 4;
-    face.pixels.assign(size_t(size) * size * 4, 1.0f);
-  }
+  CubeImage cube = makeCube(size);
+  for (ImageData& face : cube.faces) std::fill(face.pixels.begin(), face.pixels.end(), 1.0f);  // alpha 1
   // Rows (face, j) interleaved over the threads; each texel is computed by the same serial code, so
   // the result is bit-identical for any thread count.
   const uint32_t rows = 6 * size;
