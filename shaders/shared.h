@@ -117,8 +117,6 @@ struct FrameUniforms {
   vec4 probe;      // xyz world probe position, w probe face size
   uvec4 counts;    // x objects, y lights, z probe mip levels, w unused
   vec4 env;        // x environment intensity, y time (s), zw unused
-  vec4 ambient;    // rgb mean radiance of the distant environment (intensity applied), a unused
-                   // (the probe's last resort; surfaces are lit by the environment's SH)
 };
 
 struct GpuVertex {
@@ -187,7 +185,7 @@ static_assert(sizeof(GpuTriangle) == 16);
 static_assert(sizeof(GpuBvhNode) == 48 && offsetof(GpuBvhNode, boundsMax) == 16 && offsetof(GpuBvhNode, info) == 32);
 static_assert(sizeof(GpuLight) == 32 && offsetof(GpuLight, color) == 16);
 static_assert(sizeof(GpuVertex) == 32 && offsetof(GpuVertex, normal) == 16);
-static_assert(sizeof(FrameUniforms) == 208 && offsetof(FrameUniforms, ambient) == 192 && offsetof(FrameUniforms, invViewProj) == 64 &&
+static_assert(sizeof(FrameUniforms) == 192 && offsetof(FrameUniforms, invViewProj) == 64 &&
               offsetof(FrameUniforms, eye) == 128 && offsetof(FrameUniforms, probe) == 144 &&
               offsetof(FrameUniforms, counts) == 160 && offsetof(FrameUniforms, env) == 176);
 static_assert(sizeof(ProbePush) == 16);

@@ -36,7 +36,6 @@ EnvironmentMap loadEnvironment(const Context& ctx, CommandRunner& runner, const 
 EnvironmentMap uploadEnvironment(const Context& ctx, CommandRunner& runner, const CubeImage& cube) {
   EnvironmentMap e;
   reference::Environment hostTexels = reference::fromCube(cube);
-  e.mean = glm::vec3(reference::meanRadiance(hostTexels));
   reference::SH9 sh = reference::irradianceSH9(reference::projectRadianceSH9(hostTexels));
   for (size_t k = 0; k < 9; ++k) e.irradianceSH[k] = glm::vec3(sh[k]);
   const uint32_t n = cube.size;

@@ -14,7 +14,6 @@ namespace prism {
 struct EnvironmentMap {
   Image cube;
   UniqueSampler sampler;
-  glm::vec3 mean{0.0f};  // solid-angle weighted mean radiance (before intensity)
   std::array<glm::vec3, 9> irradianceSH{};  // E(n) as SH (shaders/shared.h GpuSH), before intensity
   size_t nonFinite = 0;
 };

@@ -98,7 +98,6 @@ void SceneGpu::update(const Scene& scene, double time, const glm::mat4& viewProj
   u.probe = glm::vec4(probePosition(scene, time), float(probeSize));
   u.counts = glm::uvec4(uint32_t(scene.objects.size()), uint32_t(scene.lights.size()), probeLevels, 0u);
   u.env = glm::vec4(scene.environment.intensity, float(time), 0.0f, 0.0f);
-  u.ambient = glm::vec4(env_.mean * scene.environment.intensity, 0.0f);
   std::memcpy(frame_.mapped, &u, sizeof(u));
 }
 
