@@ -29,6 +29,7 @@ void makeLayout(const Context& ctx, Program& p, std::initializer_list<const Shad
       }
     }
   }
+  if (bindings.size() > kMaxBindings) throw Error(p.name + ": more than " + std::to_string(kMaxBindings) + " bindings");
   VkDescriptorSetLayoutCreateInfo dslci{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
   dslci.flags = VK_DESCRIPTOR_SET_LAYOUT_CREATE_PUSH_DESCRIPTOR_BIT_KHR;
   dslci.bindingCount = uint32_t(bindings.size());
@@ -152,9 +153,10 @@ void bindProgram(const Context& ctx, VkCommandBuffer cmd, const Program& program
                  std::span<const Bind> shared) {
   vkCmdBindPipeline(cmd, program.bindPoint, program.pipeline);
   if (program.bindings.empty()) return;
-  std::vector<VkWriteDescriptorSet> writes;
-  std::vector<VkDescriptorBufferInfo> bufferInfos(program.bindings.size());
-  std::vector<VkDescriptorImageInfo> imageInfos(program.bindings.size());
+  // Recorded for every pass and draw of every frame: fixed-size arrays, no allocation.
+  std::array<VkWriteDescriptorSet, kMaxBindings> writes;
+  std::array<VkDescriptorBufferInfo, kMaxBindings> bufferInfos;
+  std::array<VkDescriptorImageInfo, kMaxBindings> imageInfos;
   for (size_t i = 0; i < program.bindings.size(); ++i) {
     const ShaderBinding& sb = program.bindings[i];
     const Bind* given = nullptr;
@@ -180,9 +182,9 @@ void bindProgram(const Context& ctx, VkCommandBuffer cmd, const Program& program
       imageInfos[i] = {given->sampler, given->view, given->layout};
       w.pImageInfo = &imageInfos[i];
     }
-    writes.push_back(w);
+    writes[i] = w;
   }
-  ctx.cmdPushDescriptorSet(cmd, program.bindPoint, program.layout, 0, uint32_t(writes.size()), writes.data());
+  ctx.cmdPushDescriptorSet(cmd, program.bindPoint, program.layout, 0, uint32_t(program.bindings.size()), writes.data());
 }
 
 }  // namespace prism

@@ -11,6 +11,9 @@
 
 namespace prism {
 
+// Descriptors one program may use (push descriptors: every binding of set 0).
+constexpr size_t kMaxBindings = 32;
+
 struct Program {
   UniqueSetLayout setLayout;
   UniquePipelineLayout layout;
