@@ -1,13 +1,13 @@
 #version 460
 #extension GL_GOOGLE_include_directive : require
-// Shades objects with the frame's probe, in world space: reflection R = reflect(I, N) and
-// refraction T = refract(I, N, 1/ior) read the prefiltered cube at the level of the material's
-// roughness; split-sum specular (Karis 2013) with the BRDF table; diffuse from the irradiance SH;
-// direct lights.
-#include "optics.h"
-#include "scene.glsl"
+// Shades objects with the frame's probe, in world space (probe_shading.glsl): reflection
+// R = reflect(I, N) and refraction through both interfaces read the prefiltered probe at the level
+// of the material's roughness; Fresnel (exact or Schlick) mixes them; split-sum specular (Karis
+// 2013) with the BRDF table for rough lobes and metals; diffuse from the irradiance SH; direct lights.
+// Spheres are shaded on the analytic sphere (the raster's polygon only finds the pixel). One
+// pipeline per variant (probe_shading.glsl's kVariant).
+#include "probe_shading.glsl"
 
-layout(binding = PRISM_BIND_PROBE) uniform samplerCube probe;  // prefiltered: level l = roughness l/(levels-1)
 layout(std430, binding = PRISM_BIND_SH) readonly buffer ShBlock { GpuSH sh; };
 layout(binding = PRISM_BIND_BRDF_LUT) uniform sampler2D brdfLut;
 layout(push_constant) uniform PushBlock { DrawPush pc; };
@@ -17,34 +17,49 @@ layout(location = 1) in vec3 worldNormal;
 layout(location = 0) out vec4 color;
 
 void main() {
+  uint obj = pc.info.w;
   GpuMaterial m = materials[pc.info.x];
+  vec3 P = worldPos;
   vec3 N = normalize(worldNormal);
-  vec3 V = normalize(frame.eye.xyz - worldPos);
+  vec3 I = normalize(worldPos - frame.eye.xyz);
+  if (kAnalyticSphere) {
+    // The analytic sphere along this pixel's ray.
+    vec4 s = objects[obj].params;
+    vec3 oc = frame.eye.xyz - s.xyz;
+    float b = dot(oc, I);
+    float disc = b * b - (dot(oc, oc) - s.w * s.w);
+    if (disc < 0.0) discard;  // the enlarged polygon's margin (shade.vert)
+    P = frame.eye.xyz + (-b - sqrt(disc)) * I;
+    N = normalize(P - s.xyz);
+  }
+  vec3 V = -I;
   // Interpolated normals can face away from the viewer at silhouettes: bend them back so that
   // N.V >= 0 (no black rims, no reflection into the surface).
   float NdotV = dot(N, V);
   if (NdotV < 1e-4) N = normalize(N + (1e-4 - NdotV) * V);
   NdotV = clamp(dot(N, V), 1e-4, 1.0);
 
-  float roughness = m.params.y;
+  float roughness = m.params.y, metallic = m.params.x, transmission = m.params.w;
   float lod = roughness * float(frame.counts.z - 1u);
-  vec3 I = -V;
-  vec3 reflected = textureLod(probe, reflectDir(I, N), lod).rgb;
-  vec2 ab = textureLod(brdfLut, vec2(NdotV, roughness), 0.0).rg;
-  vec3 f0 = specularF0(m);
-  vec3 specularWeight = f0 * ab.x + ab.y;  // split-sum: directional albedo of the specular lobe
-
-  vec3 transmitted = vec3(0.0);
-  float transmission = m.params.w;
-  if (transmission > 0.0) {
-    float eta = 1.0 / m.params.z;  // entering from air
-    vec3 T = refractDir(I, N, eta);
-    if (totalInternalReflection(NdotV, eta)) specularWeight = vec3(1.0);  // all reflected, no zero-vector lookup
-    else transmitted = m.baseColor.rgb * textureLod(probe, T, lod).rgb;
+  vec3 R = reflectDir(I, N);
+  vec3 reflected = probeRadiance(P, R, lod);
+  if (kMode == PRISM_MODE_REFLECTION) {
+    color = vec4(toHalfRange(reflected), 1.0);
+    return;
   }
-  vec3 diffuseColor = m.baseColor.rgb * (1.0 - m.params.x) * (1.0 - transmission);
+  if (kMode == PRISM_MODE_REFRACTION) {
+    color = vec4(kTransmission ? toHalfRange(transmitted(obj, m, P, N, I, lod)) : vec3(0.0), 1.0);
+    return;
+  }
+  // Specular weight: the GGX lobe's directional albedo (split sum); a dielectric's Fresnel at N.V
+  // (exact or Schlick) scales the lobe's energy, a metal's follows the table's Schlick fit.
+  vec2 ab = textureLod(brdfLut, vec2(NdotV, roughness), 0.0).rg;
+  float F = dielectricFresnel(NdotV, 1.0 / m.params.z);
+  vec3 specularWeight = mix(vec3(F * (ab.x + ab.y)), m.baseColor.rgb * ab.x + ab.y, metallic);
+  vec3 through = kTransmission ? transmitted(obj, m, P, N, I, lod) : vec3(0.0);
+  vec3 diffuseColor = m.baseColor.rgb * (1.0 - metallic) * (1.0 - transmission);
   vec3 diffuse = diffuseColor * max(evalIrradianceSH(sh, N), vec3(0.0)) / float(PRISM_PI);
-  vec3 c = directLighting(m, worldPos, N, V) + specularWeight * reflected +
-           (1.0 - specularWeight) * (diffuse + transmission * transmitted) + m.emissive.rgb;
+  vec3 c = directLighting(m, P, N, V) + specularWeight * reflected +
+           (1.0 - specularWeight) * ((1.0 - metallic) * transmission * through + diffuse) + m.emissive.rgb;
   color = vec4(toHalfRange(c), 1.0);
 }

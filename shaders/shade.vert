@@ -5,6 +5,7 @@
 #include "shared.h"
 
 layout(std140, binding = PRISM_BIND_FRAME) uniform FrameBlock { FrameUniforms frame; };
+layout(std430, binding = PRISM_BIND_OBJECTS) readonly buffer ObjectBlock { GpuObject objects[]; };
 layout(std430, binding = PRISM_BIND_VERTICES) readonly buffer VertexBlock { GpuVertex vertices[]; };
 layout(std430, binding = PRISM_BIND_TRIANGLES) readonly buffer TriangleBlock { GpuTriangle triangles[]; };
 layout(push_constant) uniform PushBlock { DrawPush pc; };
@@ -15,7 +16,14 @@ layout(location = 1) out vec3 worldNormal;
 void main() {
   uint index = triangles[gl_VertexIndex / 3].v[gl_VertexIndex % 3];
   GpuVertex v = vertices[pc.info.z + index];
-  vec4 world = pc.model * vec4(v.position.xyz, 1.0);
+  vec3 p = v.position.xyz;
+  if (objects[pc.info.w].info.x == PRISM_OBJECT_SPHERE) {
+    // Circumscribe the analytic sphere: no rim pixel of it is left uncovered by the polygon.
+    const float pi = 3.14159265;
+    float a = length(vec2(pi / float(PRISM_SPHERE_SEGMENTS), pi / float(2 * PRISM_SPHERE_RINGS)));
+    p /= cos(a);
+  }
+  vec4 world = pc.model * vec4(p, 1.0);
   worldPos = world.xyz;
   // Normal matrix: inverse transpose of the model's upper 3x3 (non-uniform scale safe).
   worldNormal = transpose(inverse(mat3(pc.model))) * v.normal.xyz;

@@ -23,6 +23,8 @@ using uint = std::uint32_t;
 #define PRISM_PREFILTER_GROUP 8
 #define PRISM_SH_GROUP 256
 #define PRISM_LUT_GROUP 8
+#define PRISM_SPHERE_GROUP 8
+#define PRISM_REFERENCE_GROUP 8
 
 // Descriptor bindings (set 0, push descriptors).
 #define PRISM_BIND_FRAME 0       // FrameUniforms (uniform buffer)
@@ -38,6 +40,9 @@ using uint = std::uint32_t;
 #define PRISM_BIND_BVH 10        // GpuBvhNode[] of every mesh (storage buffer)
 #define PRISM_BIND_TRIANGLES 11  // GpuTriangle[] of every shape (storage buffer)
 #define PRISM_BIND_ENV_SH 12     // GpuSH irradiance of the distant environment (storage buffer)
+#define PRISM_BIND_PROBE_DISTANCE 13  // the probe's radiance cube, alpha = hit distance (nearest sampler)
+#define PRISM_BIND_SPHERE_MAP 14      // the sphere map made from the prefiltered probe (combined image sampler)
+#define PRISM_BIND_REFERENCE 15       // the reference renderer's output (storage image)
 
 // Prefilter bindings (their own programs, so they may reuse numbers freely).
 #define PRISM_BIND_KERNEL 20     // GpuTap[] fixed-kernel taps (storage buffer)
@@ -55,11 +60,43 @@ using uint = std::uint32_t;
 #define PRISM_OBJECT_PLANE 2u   // analytic square [-1, 1]^2 in y = 0, two-sided
 #define PRISM_OBJECT_MESH 3u    // triangles through the mesh's BVH
 
+// The tessellation spheres are rasterized with. The raster draws it enlarged to contain the
+// analytic sphere (its faces' planes lie at least cos(a) from the center, a the angular radius of
+// one face); the fragment shader then shades the analytic sphere and discards what misses it.
+#define PRISM_SPHERE_SEGMENTS 96
+#define PRISM_SPHERE_RINGS 48
+
 // Deepest BVH the shaders' traversal stack holds (the builder never goes deeper).
 #define PRISM_BVH_STACK 64
 
 // Rays start this far (world units) from their origin: no self-hits at t = 0.
 #define PRISM_RAY_TMIN 1e-4
+
+// The shading pass's variants (specialization constant 0 of shade.frag, one pipeline per variant in
+// use): what one object's material and the frame's options need, so that each pipeline holds only
+// that code (a CPU rasterizer runs both sides of a branch).
+#define PRISM_VARIANT_TRANSMISSION 1u    // refraction through the object (transmission > 0, or refraction mode)
+#define PRISM_VARIANT_DISPERSION 2u      // one refracted path per channel
+#define PRISM_VARIANT_SPHERE 4u          // shaded on the analytic sphere
+#define PRISM_VARIANT_SCHLICK 8u         // Schlick's Fresnel (else exact)
+#define PRISM_VARIANT_SPHERE_MAP 16u     // look up the sphere map (else the cube)
+#define PRISM_VARIANT_CORRECTION_SHIFT 5u  // 2 bits: 0 none, 1 box projection, 2 distance march
+#define PRISM_VARIANT_MODE_SHIFT 7u        // 2 bits: 0 Fresnel mix, 1 reflection only, 2 refraction only
+#define PRISM_CORRECTION_NONE 0u
+#define PRISM_CORRECTION_BOX 1u
+#define PRISM_CORRECTION_MARCH 2u
+#define PRISM_MODE_MIX 0u
+#define PRISM_MODE_REFLECTION 1u
+#define PRISM_MODE_REFRACTION 2u
+
+// Internal paths followed inside a transparent object (each exit splits off a transmitted ray and
+// reflects the rest back inside); the reference renderer's deepest path and its ray stack.
+#define PRISM_INTERIOR_BOUNCES 8
+#define PRISM_REFERENCE_DEPTH 10
+#define PRISM_REFERENCE_STACK 24
+// Steps of the distance-channel march (geometric), then bisection steps on the crossing.
+#define PRISM_MARCH_STEPS 32
+#define PRISM_MARCH_REFINE 6
 
 #define PRISM_LIGHT_DIRECTIONAL 0u
 #define PRISM_LIGHT_POINT 1u
@@ -117,6 +154,9 @@ struct FrameUniforms {
   vec4 probe;      // xyz world probe position, w probe face size
   uvec4 counts;    // x objects, y lights, z probe mip levels, w unused
   vec4 env;        // x environment intensity, y time (s), zw unused
+  mat4 view;       // world to view (the sphere map's frame)
+  vec4 boxMin;     // the probe's proxy box for box projection (world), w: 1 = valid
+  vec4 boxMax;     // xyz, w: scene extent (world units) for the distance march
 };
 
 struct GpuVertex {
@@ -135,7 +175,15 @@ struct MipPush {
 
 struct DrawPush {
   mat4 model;   // object to world
-  uvec4 info;   // x material index, y 1 = sample the probe (hero), z the shape's first vertex, w unused
+  uvec4 info;   // x material index, y 1 = sample the probe (hero), z the shape's first vertex, w object index
+};
+
+struct SpherePush {
+  uvec4 size;  // x sphere-map size at this level, y level, zw unused
+};
+
+struct ReferencePush {
+  uvec4 size;  // xy image size, zw unused
 };
 
 struct TonemapPush {
@@ -185,12 +233,15 @@ static_assert(sizeof(GpuTriangle) == 16);
 static_assert(sizeof(GpuBvhNode) == 48 && offsetof(GpuBvhNode, boundsMax) == 16 && offsetof(GpuBvhNode, info) == 32);
 static_assert(sizeof(GpuLight) == 32 && offsetof(GpuLight, color) == 16);
 static_assert(sizeof(GpuVertex) == 32 && offsetof(GpuVertex, normal) == 16);
-static_assert(sizeof(FrameUniforms) == 192 && offsetof(FrameUniforms, invViewProj) == 64 &&
+static_assert(sizeof(FrameUniforms) == 288 && offsetof(FrameUniforms, invViewProj) == 64 &&
               offsetof(FrameUniforms, eye) == 128 && offsetof(FrameUniforms, probe) == 144 &&
-              offsetof(FrameUniforms, counts) == 160 && offsetof(FrameUniforms, env) == 176);
+              offsetof(FrameUniforms, counts) == 160 && offsetof(FrameUniforms, env) == 176 &&
+              offsetof(FrameUniforms, view) == 192 && offsetof(FrameUniforms, boxMin) == 256 &&
+              offsetof(FrameUniforms, boxMax) == 272);
 static_assert(sizeof(ProbePush) == 16);
 static_assert(sizeof(MipPush) == 16);
 static_assert(sizeof(DrawPush) == 80 && offsetof(DrawPush, info) == 64);
+static_assert(sizeof(SpherePush) == 16 && sizeof(ReferencePush) == 16);
 static_assert(sizeof(TonemapPush) == 32 && offsetof(TonemapPush, exposure) == 16);
 }  // namespace prism::gpu
 #endif

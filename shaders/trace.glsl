@@ -152,46 +152,58 @@ Candidate hitMesh(vec3 o, vec3 d, uvec4 geometry, float tMax) {
   return bestTriangle == 0xffffffffu ? kMiss : meshCandidate(geometry, bestTriangle, best, bestUV);
 }
 
+// Object i's nearest hit along origin + t * dir (world, dir unit) before tMax, in the space it was
+// found in; `d` is the ray direction in that space (for the front-face test).
+Candidate hitObject(uint i, vec3 origin, vec3 dir, float tMax, out vec3 d) {
+  uvec4 info = objects[i].info;
+  d = dir;
+  if (info.x == PRISM_OBJECT_SPHERE) return hitSphere(origin, dir, objects[i].params, tMax);
+  mat4 toObject = objects[i].objectFromWorld;
+  vec3 o = (toObject * vec4(origin, 1.0)).xyz;
+  d = mat3(toObject) * dir;
+  if (info.x == PRISM_OBJECT_BOX) return hitBox(o, d, tMax);
+  if (info.x == PRISM_OBJECT_PLANE) return hitPlane(o, d, tMax);
+  return hitMesh(o, d, objects[i].geometry, tMax);
+}
+
+// The world-space surface of object i at a candidate hit (normal turned to the ray's side).
+SurfaceHit surfaceHit(uint i, Candidate c, vec3 origin, vec3 dir, vec3 d) {
+  GpuObject o = objects[i];
+  // dot(geometric, d) has the same sign in object and world space (normals go by the inverse transpose).
+  bool front = dot(c.geometric, d) <= 0.0;
+  vec3 n = o.info.x == PRISM_OBJECT_SPHERE ? c.normal : transpose(mat3(o.objectFromWorld)) * c.normal;
+  n = normalize(n);
+  return SurfaceHit(origin + c.t * dir, front ? n : -n, o.info.y, i, front);
+}
+
 // The nearest hit along origin + t * dir (dir unit), t > kRayTMin; skipHero leaves out the probe's
 // owner. Returns t (kNoHit when nothing is hit) and, on a hit, the surface in `hit`.
 float traceScene(vec3 origin, vec3 dir, bool skipHero, out SurfaceHit hit) {
   hit = SurfaceHit(vec3(0.0), vec3(0.0, 1.0, 0.0), 0u, 0u, true);
   Candidate best = kMiss;
   uint bestObject = 0u;
-  bool bestFront = true;
+  vec3 bestD = dir;
   for (uint i = 0u; i < frame.counts.x; ++i) {
-    uvec4 info = objects[i].info;
-    if (skipHero && info.z != 0u) continue;
-    Candidate c;
-    vec3 d = dir;
-    if (info.x == PRISM_OBJECT_SPHERE) {
-      c = hitSphere(origin, dir, objects[i].params, best.t);
-    } else {
-      mat4 toObject = objects[i].objectFromWorld;
-      vec3 o = (toObject * vec4(origin, 1.0)).xyz;
-      d = mat3(toObject) * dir;
-      if (info.x == PRISM_OBJECT_BOX) c = hitBox(o, d, best.t);
-      else if (info.x == PRISM_OBJECT_PLANE) c = hitPlane(o, d, best.t);
-      else c = hitMesh(o, d, objects[i].geometry, best.t);
-    }
+    if (skipHero && objects[i].info.z != 0u) continue;
+    vec3 d;
+    Candidate c = hitObject(i, origin, dir, best.t, d);
     if (c.t < best.t) {
       best = c;
       bestObject = i;
-      // dot(geometric, d) has the same sign in object and world space (normals go by the inverse transpose).
-      bestFront = dot(c.geometric, d) <= 0.0;
+      bestD = d;
     }
   }
-  if (best.t < kNoHit) {
-    GpuObject o = objects[bestObject];
-    vec3 n = o.info.x == PRISM_OBJECT_SPHERE ? best.normal : transpose(mat3(o.objectFromWorld)) * best.normal;
-    n = normalize(n);
-    hit.position = origin + best.t * dir;
-    hit.normal = bestFront ? n : -n;
-    hit.material = o.info.y;
-    hit.object = bestObject;
-    hit.frontFace = bestFront;
-  }
+  if (best.t < kNoHit) hit = surfaceHit(bestObject, best, origin, dir, bestD);
   return best.t;
+}
+
+// The nearest hit of object i alone (a ray inside a transparent object finding its way out).
+float traceObject(uint i, vec3 origin, vec3 dir, out SurfaceHit hit) {
+  hit = SurfaceHit(vec3(0.0), vec3(0.0, 1.0, 0.0), 0u, i, true);
+  vec3 d;
+  Candidate c = hitObject(i, origin, dir, kNoHit, d);
+  if (c.t < kNoHit) hit = surfaceHit(i, c, origin, dir, d);
+  return c.t;
 }
 
 #endif

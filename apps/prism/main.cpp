@@ -44,6 +44,21 @@ int main(int argc, char** argv) {
   cap->add_option("--levels", capture.render.levels, "prefiltered levels (default: the whole chain)")
       ->check(CLI::Range(1u, 16u));
 
+  std::string fresnel = "exact", mode = "mix", correction = "none", lookup = "cube";
+  bool noDispersion = false;
+  cap->add_option("--fresnel", fresnel, "Fresnel: exact (default) or schlick")->check(CLI::IsMember({"exact", "schlick"}));
+  cap->add_option("--mode", mode, "mix (Fresnel-mixed, default), reflection or refraction alone")
+      ->check(CLI::IsMember({"mix", "reflection", "refraction"}));
+  cap->add_option("--correction", correction, "local correction of probe lookups: none (default), box or march")
+      ->check(CLI::IsMember({"none", "box", "march"}));
+  cap->add_option("--lookup", lookup, "probe lookups in the cube (default) or a sphere map made from it")
+      ->check(CLI::IsMember({"cube", "spheremap"}));
+  cap->add_flag("--no-dispersion", noDispersion, "one IOR for all channels even where a material has dispersion");
+  cap->add_flag("--reference", capture.render.reference, "render the reference instead (ray traced, no probe)");
+  cap->add_flag("--compare-reference", capture.compareReference,
+                "also render the reference and print the capture's image error against it");
+  cap->add_option("--reference-out", capture.referenceOut, "with --compare-reference: write the reference image here");
+
   prism::BakeOptions bake;
   std::string bakeMethod = "importance";
   auto* bk = app.add_subcommand("bake", "prefilter a distant environment offline into a mip-mapped OpenEXR cube map");
@@ -84,6 +99,7 @@ int main(int argc, char** argv) {
       if (clock == "fenced") capture.clock = prism::TimingClock::Fenced;
       if (clock == "timestamps") capture.clock = prism::TimingClock::Timestamps;
       capture.render.method = prism::parseMethod(captureMethod);
+      capture.render.shading = prism::parseShadingOptions(fresnel, mode, correction, lookup, !noDispersion);
       prism::CaptureReport report = prism::runCapture(capture);
       std::printf("wrote %s (%ux%u)\n%s", capture.out.c_str(), capture.render.width, capture.render.height,
                   prism::formatReport(report).c_str());

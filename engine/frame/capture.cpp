@@ -37,6 +37,10 @@ CaptureReport runCapture(const CaptureOptions& options) {
     if (!std::filesystem::is_directory(dumpDir, ec))
       throw Error(options.dumpProbe.string() + ": directory " + dumpDir.string() + " does not exist");
   }
+  if (!options.referenceOut.empty()) {
+    outputFormat(options.referenceOut);
+    if (!options.compareReference) throw Error("--reference-out needs --compare-reference");
+  }
   if (!options.profile.empty()) {
     std::filesystem::path dir = options.profile.parent_path().empty() ? "." : options.profile.parent_path();
     if (!std::filesystem::is_directory(dir, ec))
@@ -58,7 +62,24 @@ CaptureReport runCapture(const CaptureOptions& options) {
   {
     Renderer renderer(ctx, scene, options.render);
     for (uint32_t i = 0; i < options.frames; ++i) frames.push_back(renderer.renderFrame(i * options.timeStep, report.clock));
-    ImageData image = dropAlpha(format == ImageFormat::Png ? renderer.readDisplay() : renderer.readHdr());
+    ImageData display = renderer.readDisplay(), hdr = renderer.readHdr();
+    ImageData image = dropAlpha(format == ImageFormat::Png ? display : hdr);
+    ImageData referenceImage;
+    if (options.compareReference) {
+      RenderSettings rs = options.render;
+      rs.reference = true;
+      Renderer reference(ctx, scene, rs);
+      double t = (options.frames - 1) * options.timeStep;
+      reference.renderFrame(t, TimingClock::Fenced);  // warm-up (pipeline compilation)
+      FrameTiming ft = reference.renderFrame(t, TimingClock::Fenced);
+      report.referenceMs = ft.passes.at(0).ms;
+      ImageData refDisplay = reference.readDisplay(), refHdr = reference.readHdr();
+      ImageError e = compareImages(hdr, refHdr);
+      e.ssim = compareImages(display, refDisplay).ssim;  // SSIM on what is seen
+      report.errorVsReference = e;
+      if (!options.referenceOut.empty())
+        referenceImage = dropAlpha(outputFormat(options.referenceOut) == ImageFormat::Png ? refDisplay : refHdr);
+    }
     CubeMips probe;
     CubeExrMeta probeMeta;
     if (!options.dumpProbe.empty()) {
@@ -68,6 +89,7 @@ CaptureReport runCapture(const CaptureOptions& options) {
     }
     ctx.checkValidation("prism capture");  // never write the output of a run with validation errors
     writeImage(options.out, image);
+    if (!referenceImage.pixels.empty()) writeImage(options.referenceOut, referenceImage);
     if (!options.dumpProbe.empty()) writeCubeExr(options.dumpProbe, probe, probeMeta, true);
     if (!options.profile.empty()) writeTrace(options.profile, frames, ctx.deviceName());
   }
@@ -117,7 +139,32 @@ std::string formatReport(const CaptureReport& r) {
   s << line;
   std::snprintf(line, sizeof line, "  %-14s %10.3f\n", "cpu frame", r.medianCpuFrameMs);
   s << line;
+  if (r.errorVsReference) {
+    s << "error against the reference renderer (" << std::to_string(r.referenceMs) << " ms): "
+      << formatImageError(*r.errorVsReference) << "\n";
+  }
   return s.str();
+}
+
+ShadingOptions parseShadingOptions(const std::string& fresnel, const std::string& mode, const std::string& correction,
+                                   const std::string& lookup, bool dispersion) {
+  ShadingOptions o;
+  auto pick = [](const std::string& value, const char* option, std::initializer_list<const char*> names) {
+    uint32_t i = 0;
+    std::string known;
+    for (const char* n : names) {
+      if (value == n) return i;
+      known += (i ? ", " : "") + std::string(n);
+      ++i;
+    }
+    throw Error(std::string(option) + ": unknown value '" + value + "' (known: " + known + ")");
+  };
+  o.fresnel = ShadingOptions::Fresnel(pick(fresnel, "--fresnel", {"exact", "schlick"}));
+  o.mode = ShadingOptions::Mode(pick(mode, "--mode", {"mix", "reflection", "refraction"}));
+  o.correction = ShadingOptions::Correction(pick(correction, "--correction", {"none", "box", "march"}));
+  o.lookup = ShadingOptions::Lookup(pick(lookup, "--lookup", {"cube", "spheremap"}));
+  o.dispersion = dispersion;
+  return o;
 }
 
 }  // namespace prism

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "frame/renderer.h"
+#include "io/image_compare.h"
 
 namespace prism {
 
@@ -19,6 +20,10 @@ struct CaptureOptions {
   bool validate = false;  // validation + synchronization validation; any error fails the capture
   std::string device;
   std::optional<TimingClock> clock;
+  // Also render the reference (ray traced, no probe) of the last frame and report the image error
+  // of the capture against it; `referenceOut` optionally keeps the reference image.
+  bool compareReference = false;
+  std::filesystem::path referenceOut;
 };
 
 struct CaptureReport {
@@ -28,11 +33,18 @@ struct CaptureReport {
   std::vector<PassTiming> medianPasses;  // median over the timed frames (the first is warm-up)
   double medianCpuFrameMs = 0.0;
   uint32_t validationErrors = 0;
+  std::optional<ImageError> errorVsReference;  // with compareReference (linear RMSE; SSIM of the display images)
+  double referenceMs = 0.0;                    // the reference render's time (second frame, fenced)
 };
 
 // Throws prism::Error with a message for the user; writes nothing on failure.
 CaptureReport runCapture(const CaptureOptions& options);
 std::string formatReport(const CaptureReport& report);
+
+// Shading options by name (--fresnel exact|schlick, --mode mix|reflection|refraction, --correction
+// none|box|march, --lookup cube|spheremap); throws prism::Error naming the option.
+ShadingOptions parseShadingOptions(const std::string& fresnel, const std::string& mode, const std::string& correction,
+                                   const std::string& lookup, bool dispersion);
 
 // The default demo scene shipped in assets/ (absolute; PRISM_ASSET_DIR overrides the root).
 std::filesystem::path defaultScenePath();

@@ -25,7 +25,9 @@ Renderer::Renderer(const Context& ctx, const Scene& scene, const RenderSettings&
       prefilter_(ctx, runner_,
                  {scene.probe.size, chainLength(scene, settings), settings.method, settings.samples, settings.sampleGrowth, {},
                   plan_.levels}),
+      sphereMap_(ctx, runner_, scene.probe.size, chainLength(scene, settings)),
       shade_(ctx, settings.width, settings.height),
+      reference_(settings.reference ? std::make_optional<ReferencePass>(ctx, settings.width, settings.height) : std::nullopt),
       tonemap_(ctx, settings.width, settings.height),
       steps_(makeSteps()),
       queries_(ctx, uint32_t(2 * steps_.size())),
@@ -58,19 +60,27 @@ uint32_t Renderer::chainLength(const Scene& scene, const RenderSettings& setting
 Renderer::Step Renderer::shadeStep() {
   return {"shade", VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, [this](VkCommandBuffer cmd) {
             ProbeLighting lighting{prefilter_.cube().view, prefilter_.sampler(), prefilter_.levels(),
-                                   prefilter_.shBuffer(), prefilter_.brdfLut().view, prefilter_.lutSampler()};
-            shade_.record(cmd, scene_, time_, sceneGpu_.binds(), lighting);
+                                   prefilter_.shBuffer(), prefilter_.brdfLut().view, prefilter_.lutSampler(),
+                                   probe_.cube().view, sphereMap_.image().view, sphereMap_.sampler()};
+            shade_.record(cmd, scene_, time_, sceneGpu_.binds(), lighting, settings_.shading);
           }};
 }
 
 Renderer::Step Renderer::tonemapStep() {
   return {"tonemap", VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
-          [this](VkCommandBuffer cmd) { tonemap_.record(cmd, shade_.hdr().view, scene_.camera.exposure); }};
+          [this](VkCommandBuffer cmd) {
+            tonemap_.record(cmd, reference_ ? reference_->hdr().view : shade_.hdr().view, scene_.camera.exposure);
+          }};
 }
 
 std::vector<Renderer::Step> Renderer::makeSteps() {
   constexpr VkPipelineStageFlags2 compute = VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT;
   std::vector<Step> steps;
+  if (reference_) {
+    steps.push_back({"reference", compute, [this](VkCommandBuffer cmd) { reference_->record(cmd, sceneGpu_.binds()); }});
+    steps.push_back(tonemapStep());
+    return steps;
+  }
   if (!plan_.probe) {
     steps.push_back(shadeStep());
     steps.push_back(tonemapStep());
@@ -89,9 +99,19 @@ std::vector<Renderer::Step> Renderer::makeSteps() {
                        prefilter_.recordIrradiance(cmd, probe_.cube().view, probe_.sampler(), probe_.faceSize(),
                                                    probe_.levels());
                      }, true});
+  // The sphere map is made for the current view, from the prefiltered probe, when it is looked up.
+  Step sphere{"sphere map", compute, [this](VkCommandBuffer cmd) {
+                sphereMap_.record(cmd, sceneGpu_.binds(), prefilter_.cube().view, prefilter_.sampler());
+              }};
+  sphere.enabled = [](const RenderSettings& s) { return s.shading.lookup == ShadingOptions::Lookup::SphereMap; };
+  steps.push_back(sphere);
   steps.push_back(shadeStep());
   steps.push_back(tonemapStep());
   return steps;
+}
+
+bool Renderer::runs(const Step& step, bool updateProbe) const {
+  return (updateProbe || !step.updatesProbe) && (!step.enabled || step.enabled(settings_));
 }
 
 FrameTiming Renderer::renderFrame(double time, TimingClock clock) {
@@ -107,7 +127,9 @@ FrameTiming Renderer::renderFrame(double time, TimingClock clock) {
   // Reversed-Z (near -> 1, far -> 0) and Vulkan's downward y.
   glm::mat4 proj = glm::perspectiveRH_ZO(glm::radians(cam.fovY), aspect, 1000.0f, 0.05f);
   proj[1][1] *= -1.0f;
-  sceneGpu_.update(scene_, time, proj * view, cam.position, probe_.faceSize(), prefilter_.levels());
+  sceneGpu_.update(scene_, time, view, proj, cam.position, probe_.faceSize(), prefilter_.levels());
+
+  shade_.prepare(scene_, settings_.shading);  // new pipeline variants only when the options changed
 
   // OnChange: the probe is rendered only when what it sees moved since its last update.
   probeInputs(time, probeInputs_);
@@ -125,7 +147,7 @@ FrameTiming Renderer::renderFrame(double time, TimingClock clock) {
     VkCommandBuffer cmd = runner_.begin();
     for (uint32_t i = 0; i < n; ++i) {
       queries_.write(cmd, VK_PIPELINE_STAGE_2_TOP_OF_PIPE_BIT, 2 * i);
-      if (updateProbe || !steps_[i].updatesProbe) steps_[i].record(cmd);
+      if (runs(steps_[i], updateProbe)) steps_[i].record(cmd);
       queries_.write(cmd, steps_[i].stage, 2 * i + 1);
     }
     runner_.submitAndWait();
@@ -133,7 +155,7 @@ FrameTiming Renderer::renderFrame(double time, TimingClock clock) {
     for (uint32_t i = 0; i < n; ++i) {
       VkCommandBuffer cmd = runner_.begin();
       queries_.write(cmd, VK_PIPELINE_STAGE_2_TOP_OF_PIPE_BIT, 2 * i);
-      if (updateProbe || !steps_[i].updatesProbe) steps_[i].record(cmd);
+      if (runs(steps_[i], updateProbe)) steps_[i].record(cmd);
       queries_.write(cmd, steps_[i].stage, 2 * i + 1);
       auto t0 = Clock::now();
       runner_.submitAndWait();
@@ -146,7 +168,7 @@ FrameTiming Renderer::renderFrame(double time, TimingClock clock) {
   for (uint32_t i = 0; i < n; ++i) {
     PassTiming p;
     p.name = steps_[i].name;
-    p.skipped = !updateProbe && steps_[i].updatesProbe;
+    p.skipped = !runs(steps_[i], updateProbe);
     p.gpuMs = queries_.ticksToMs(ticks[2 * i + 1] - ticks[2 * i]);
     p.ms = clock == TimingClock::Fenced ? wall[i] : p.gpuMs;
     p.startMs = clock == TimingClock::Fenced ? wallStart[i] : queries_.ticksToMs(ticks[2 * i]);
@@ -169,6 +191,9 @@ void Renderer::probeInputs(double time, std::vector<float>& v) const {
 
 ImageData Renderer::readDisplay() { return readbackImage(ctx_, runner_, tonemap_.ldr(), TonemapPass::kLdrReadyState); }
 
-ImageData Renderer::readHdr() { return readbackImage(ctx_, runner_, shade_.hdr(), ShadePass::kHdrReadyState); }
+ImageData Renderer::readHdr() {
+  if (reference_) return readbackImage(ctx_, runner_, reference_->hdr(), ReferencePass::kHdrReadyState);
+  return readbackImage(ctx_, runner_, shade_.hdr(), ShadePass::kHdrReadyState);
+}
 
 }  // namespace prism

@@ -3,6 +3,7 @@
 // (graphics) -> tone mapping (compute). Owns the passes and times them.
 #pragma once
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -10,7 +11,9 @@
 #include "passes/prefilter_pass.h"
 #include "passes/probe_pass.h"
 #include "passes/scene_gpu.h"
+#include "passes/reference_pass.h"
 #include "passes/shade_pass.h"
+#include "passes/sphere_map_pass.h"
 #include "passes/tonemap_pass.h"
 #include "vk/commands.h"
 
@@ -62,6 +65,9 @@ struct RenderSettings {
   float sampleGrowth = 2.0f;  // per level (PrefilterSettings)
   uint32_t levels = 0;    // prefiltered levels; 0: the scene's probe.levels (whose 0 is the whole chain)
   bool everything = false;  // run every pass and level whatever the scene needs (for comparison)
+  ShadingOptions shading;   // can also be changed between frames (setShading)
+  // Render the reference instead (ReferencePass: ray traced, no probe), then tone map it.
+  bool reference = false;
 };
 
 class Renderer {
@@ -69,6 +75,13 @@ class Renderer {
   Renderer(const Context& ctx, const Scene& scene, const RenderSettings& settings);
 
   FrameTiming renderFrame(double time, TimingClock clock);
+
+  // Takes effect from the next frame; no pipeline is rebuilt.
+  void setShading(const ShadingOptions& shading) { settings_.shading = shading; }
+  const RenderSettings& settings() const { return settings_; }
+  // The tone-mapped RGBA8 image (sRGB-encoded values) of the last frame, in TonemapPass::kLdrReadyState
+  // (a presenter copies it out and must leave it in that state).
+  const Image& display() const { return tonemap_.ldr(); }
 
   ImageData readDisplay();  // tone-mapped, sRGB-encoded RGBA8 as float
   ImageData readHdr();      // linear radiance
@@ -82,11 +95,13 @@ class Renderer {
     VkPipelineStageFlags2 stage;  // where the pass's work ends (for its end timestamp)
     std::function<void(VkCommandBuffer)> record;
     bool updatesProbe = false;    // skipped on frames whose probe is still valid
+    bool (*enabled)(const RenderSettings&) = nullptr;  // skipped on frames where this says no
   };
   // What the probe sees at `time` (the probe position and every object but the hero), to tell
   // whether an OnChange probe must be updated.
   void probeInputs(double time, std::vector<float>& out) const;
   std::vector<Step> makeSteps();
+  bool runs(const Step& step, bool updateProbe) const;
   Step shadeStep();
   Step tonemapStep();
   static uint32_t chainLength(const Scene& scene, const RenderSettings& settings);
@@ -99,7 +114,9 @@ class Renderer {
   ProbePass probe_;
   FramePlan plan_;
   PrefilterPass prefilter_;
+  SphereMapPass sphereMap_;
   ShadePass shade_;
+  std::optional<ReferencePass> reference_;
   TonemapPass tonemap_;
   std::vector<Step> steps_;
   TimestampQueries queries_;

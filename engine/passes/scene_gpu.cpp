@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <limits>
 
 #include "io/image_io.h"
 #include "vk/check.h"
@@ -63,14 +64,6 @@ SceneGpu::SceneGpu(const Context& ctx, CommandRunner& runner, const Scene& scene
       triangles_(uploadStorage(ctx, runner, scene.geometry.triangles)),
       nodes_(uploadStorage(ctx, runner, scene.geometry.nodes)),
       env_(loadEnvironment(ctx, runner, scene.environment)) {
-  auto* mats = static_cast<gpu::GpuMaterial*>(materials_.mapped);
-  for (size_t i = 0; i < scene.materials.size(); ++i) {
-    const Material& m = scene.materials[i];
-    mats[i] = {glm::vec4(m.baseColor, 1.0f), glm::vec4(m.metallic, m.roughness, m.ior, m.transmission),
-               glm::vec4(m.emissive, 0.0f),
-               glm::vec4(m.thickness, std::min(m.attenuationDistance, 3e38f), m.dispersion, 0.0f),
-               glm::vec4(m.attenuationColor, 0.0f)};
-  }
   auto* lights = static_cast<gpu::GpuLight*>(lights_.mapped);
   for (size_t i = 0; i < scene.lights.size(); ++i) {
     const Light& l = scene.lights[i];
@@ -87,13 +80,43 @@ SceneGpu::SceneGpu(const Context& ctx, CommandRunner& runner, const Scene& scene
             Bind::buf(PRISM_BIND_BVH, nodes_.buffer)};
 }
 
-void SceneGpu::update(const Scene& scene, double time, const glm::mat4& viewProj, const glm::vec3& eye,
-                      uint32_t probeSize, uint32_t probeLevels) {
+void SceneGpu::update(const Scene& scene, double time, const glm::mat4& view, const glm::mat4& proj,
+                      const glm::vec3& eye, uint32_t probeSize, uint32_t probeLevels) {
+  // Materials are rewritten each frame too (an interactive viewer edits them; a few hundred bytes).
+  auto* mats = static_cast<gpu::GpuMaterial*>(materials_.mapped);
+  for (size_t i = 0; i < scene.materials.size(); ++i) {
+    const Material& m = scene.materials[i];
+    mats[i] = {glm::vec4(m.baseColor, 1.0f), glm::vec4(m.metallic, m.roughness, m.ior, m.transmission),
+               glm::vec4(m.emissive, 0.0f),
+               glm::vec4(m.thickness, std::min(m.attenuationDistance, 3e38f), m.dispersion, 0.0f),
+               glm::vec4(m.attenuationColor, 0.0f)};
+  }
   auto* objects = static_cast<gpu::GpuObject*>(objects_.mapped);
   for (size_t i = 0; i < scene.objects.size(); ++i) objects[i] = gpuObject(scene.objects[i], time);
   gpu::FrameUniforms& u = uniforms_;
-  u.viewProj = viewProj;
-  u.invViewProj = glm::inverse(viewProj);
+  u.viewProj = proj * view;
+  u.invViewProj = glm::inverse(u.viewProj);
+  u.view = view;
+  // Local correction: the proxy box (the scene's, else the bounds of what the probe sees) and the
+  // extent the distance march covers (the bounds of everything, the probe included).
+  glm::vec3 probe = probePosition(scene, time);
+  glm::vec3 lo(std::numeric_limits<float>::infinity()), hi(-std::numeric_limits<float>::infinity());
+  glm::vec3 allLo = probe, allHi = probe;
+  for (const Object& o : scene.objects) {
+    auto b = objectBounds(scene, o, time);
+    allLo = glm::min(allLo, b[0]);
+    allHi = glm::max(allHi, b[1]);
+    if (o.hero) continue;
+    lo = glm::min(lo, b[0]);
+    hi = glm::max(hi, b[1]);
+  }
+  if (scene.probe.box) {
+    lo = (*scene.probe.box)[0];
+    hi = (*scene.probe.box)[1];
+  }
+  bool box = glm::all(glm::lessThan(lo, probe)) && glm::all(glm::lessThan(probe, hi));
+  u.boxMin = glm::vec4(box ? lo : glm::vec3(0.0f), box ? 1.0f : 0.0f);
+  u.boxMax = glm::vec4(box ? hi : glm::vec3(0.0f), glm::length(allHi - allLo));
   u.eye = glm::vec4(eye, 1.0f);
   u.probe = glm::vec4(probePosition(scene, time), float(probeSize));
   u.counts = glm::uvec4(uint32_t(scene.objects.size()), uint32_t(scene.lights.size()), probeLevels, 0u);

@@ -19,8 +19,8 @@ class SceneGpu {
   SceneGpu(const Context& ctx, CommandRunner& runner, const Scene& scene);
 
   // Writes the state of the scene at `time` (objects animated) with the given camera matrices.
-  void update(const Scene& scene, double time, const glm::mat4& viewProj, const glm::vec3& eye, uint32_t probeSize,
-              uint32_t probeLevels);
+  void update(const Scene& scene, double time, const glm::mat4& view, const glm::mat4& proj, const glm::vec3& eye,
+              uint32_t probeSize, uint32_t probeLevels);
 
   // The bindings every scene-reading shader uses (frame, objects, materials, lights, environment,
   // vertices, triangles, BVH nodes).

@@ -6,14 +6,23 @@
 #include "vk/commands.h"
 
 namespace prism {
+
+const char* name(ShadingOptions::Fresnel v) { return v == ShadingOptions::Fresnel::Exact ? "exact" : "schlick"; }
+const char* name(ShadingOptions::Mode v) {
+  return v == ShadingOptions::Mode::Mix ? "mix" : v == ShadingOptions::Mode::Reflection ? "reflection" : "refraction";
+}
+const char* name(ShadingOptions::Correction v) {
+  return v == ShadingOptions::Correction::None ? "none" : v == ShadingOptions::Correction::Box ? "box" : "march";
+}
+const char* name(ShadingOptions::Lookup v) { return v == ShadingOptions::Lookup::Cube ? "cube" : "spheremap"; }
 // The objects' triangles are the scene's (SceneGpu uploads them): nothing to upload here.
 ShadePass::ShadePass(const Context& ctx, uint32_t width, uint32_t height)
     : ctx_(ctx),
+      nearest_(createSampler(ctx, {VK_FILTER_NEAREST, VK_SAMPLER_MIPMAP_MODE_NEAREST})),
       sky_(createGraphicsProgram(ctx, loadShader(ctx, "sky.vert"), loadShader(ctx, "sky.frag"),
                                  {{kHdrFormat}, kDepthFormat, false, false, VK_COMPARE_OP_ALWAYS, VK_CULL_MODE_NONE}, 0)),
-      objects_(createGraphicsProgram(ctx, loadShader(ctx, "shade.vert"), loadShader(ctx, "shade.frag"),
-                                     {{kHdrFormat}, kDepthFormat, true, true, VK_COMPARE_OP_GREATER, VK_CULL_MODE_BACK_BIT},
-                                     sizeof(gpu::DrawPush))) {
+      vertex_(loadShader(ctx, "shade.vert")),
+      fragment_(loadShader(ctx, "shade.frag")) {
   ImageDesc hd;
   hd.format = kHdrFormat;
   hd.width = width;
@@ -29,8 +38,30 @@ ShadePass::ShadePass(const Context& ctx, uint32_t width, uint32_t height)
   depth_ = createImage(ctx, dd);
 }
 
+uint32_t ShadePass::variant(const Object& o, const Material& m, const ShadingOptions& options) {
+  uint32_t v = 0;
+  bool refracts = m.transmission > 0.0f || options.mode == ShadingOptions::Mode::Refraction;
+  if (refracts && options.mode != ShadingOptions::Mode::Reflection) v |= PRISM_VARIANT_TRANSMISSION;
+  if ((v & PRISM_VARIANT_TRANSMISSION) && options.dispersion && m.dispersion > 0.0f) v |= PRISM_VARIANT_DISPERSION;
+  if (o.type == Object::Type::Sphere) v |= PRISM_VARIANT_SPHERE;
+  if (options.fresnel == ShadingOptions::Fresnel::Schlick) v |= PRISM_VARIANT_SCHLICK;
+  if (options.lookup == ShadingOptions::Lookup::SphereMap) v |= PRISM_VARIANT_SPHERE_MAP;
+  v |= uint32_t(options.correction) << PRISM_VARIANT_CORRECTION_SHIFT;
+  v |= uint32_t(options.mode) << PRISM_VARIANT_MODE_SHIFT;
+  return v;
+}
+
+void ShadePass::prepare(const Scene& scene, const ShadingOptions& options) {
+  for (const Object& o : scene.objects) {
+    uint32_t v = variant(o, scene.materials.at(o.material), options);
+    if (variants_.count(v)) continue;
+    GraphicsState state{{kHdrFormat}, kDepthFormat, true, true, VK_COMPARE_OP_GREATER, VK_CULL_MODE_BACK_BIT, {v}};
+    variants_.emplace(v, createGraphicsProgram(ctx_, vertex_, fragment_, state, sizeof(gpu::DrawPush)));
+  }
+}
+
 void ShadePass::record(VkCommandBuffer cmd, const Scene& scene, double time, std::span<const Bind> sceneBinds,
-                       const ProbeLighting& probe) {
+                       const ProbeLighting& probe, const ShadingOptions& options) {
   // Last frame the tone mapper read the HDR target and the depth was written: both are cleared now.
   ImageState hdrBefore{kHdrReadyState.stage, VK_ACCESS_2_NONE, VK_IMAGE_LAYOUT_UNDEFINED};
   ImageState depthBefore{state::depthAttachment.stage, state::depthAttachment.access, VK_IMAGE_LAYOUT_UNDEFINED};
@@ -65,16 +96,26 @@ void ShadePass::record(VkCommandBuffer cmd, const Scene& scene, double time, std
   bindProgram(ctx_, cmd, sky_, {}, sceneBinds);
   vkCmdDraw(cmd, 3, 1, 0, 0);
 
-  bindProgram(ctx_, cmd, objects_,
-              {Bind::sampled(PRISM_BIND_PROBE, probe.prefiltered, probe.sampler),
-               Bind::buf(PRISM_BIND_SH, probe.irradianceSH), Bind::sampled(PRISM_BIND_BRDF_LUT, probe.brdfLut, probe.lutSampler)},
-              sceneBinds);
   // Each object draws its shape's triangle range (shade.vert pulls the indices): the same
-  // triangles and the same objectTransform the probe's ray tracing uses.
-  for (const Object& o : scene.objects) {
+  // triangles and the same objectTransform the probe's ray tracing uses, with its variant.
+  const Program* bound = nullptr;
+  for (uint32_t i = 0; i < uint32_t(scene.objects.size()); ++i) {
+    const Object& o = scene.objects[i];
     const GeometryRange& g = o.geometry;
-    pushConstants(cmd, objects_,
-                  gpu::DrawPush{objectTransform(o, time), glm::uvec4(o.material, o.hero ? 1u : 0u, g.firstVertex, 0u)});
+    auto it = variants_.find(variant(o, scene.materials.at(o.material), options));
+    if (it == variants_.end()) throw Error("shading pass: variant not prepared (call prepare)");
+    if (bound != &it->second) {
+      bound = &it->second;
+      bindProgram(ctx_, cmd, *bound,
+                  {Bind::sampled(PRISM_BIND_PROBE, probe.prefiltered, probe.sampler),
+                   Bind::buf(PRISM_BIND_SH, probe.irradianceSH),
+                   Bind::sampled(PRISM_BIND_BRDF_LUT, probe.brdfLut, probe.lutSampler),
+                   Bind::sampled(PRISM_BIND_PROBE_DISTANCE, probe.radiance, nearest_),
+                   Bind::sampled(PRISM_BIND_SPHERE_MAP, probe.sphereMap, probe.sphereSampler)},
+                  sceneBinds);
+    }
+    pushConstants(cmd, *bound,
+                  gpu::DrawPush{objectTransform(o, time), glm::uvec4(o.material, o.hero ? 1u : 0u, g.firstVertex, i)});
     vkCmdDraw(cmd, 3 * g.triangleCount, 1, 3 * g.firstTriangle, 0);
   }
   vkCmdEndRendering(cmd);

@@ -1,12 +1,36 @@
 // The graphics pass: the environment behind everything, then the objects rasterized with
 // dynamic rendering into an HDR target, shaded with the frame's probe.
 #pragma once
+#include <map>
+
 #include "scene/scene.h"
 #include "vk/barriers.h"
 #include "vk/pipeline.h"
 #include "vk/resources.h"
 
 namespace prism {
+
+// How the shading pass uses the probe (switchable per frame: FrameUniforms.shading).
+struct ShadingOptions {
+  enum class Fresnel : uint32_t { Exact = 0, Schlick = 1 };
+  // Mix: Fresnel-weighted reflection + refraction; the other two show one term alone (unweighted).
+  enum class Mode : uint32_t { Mix = 0, Reflection = 1, Refraction = 2 };
+  // Local correction of probe lookups: none (the environment is far away), box projection
+  // (Lagarde 2012, against the probe's proxy box), or a march along the probe's distance channel.
+  enum class Correction : uint32_t { None = 0, Box = 1, March = 2 };
+  // Where reflection and refraction are looked up: the prefiltered cube, or a sphere map made from
+  // it for the current view (the lecture's classic, view dependent).
+  enum class Lookup : uint32_t { Cube = 0, SphereMap = 1 };
+  Fresnel fresnel = Fresnel::Exact;
+  Mode mode = Mode::Mix;
+  Correction correction = Correction::None;
+  Lookup lookup = Lookup::Cube;
+  bool dispersion = true;  // per-channel IOR for materials with dispersion > 0
+};
+const char* name(ShadingOptions::Fresnel v);
+const char* name(ShadingOptions::Mode v);
+const char* name(ShadingOptions::Correction v);
+const char* name(ShadingOptions::Lookup v);
 
 
 // What the shading pass reads of the frame's probe.
@@ -17,15 +41,24 @@ struct ProbeLighting {
   VkBuffer irradianceSH;  // GpuSH
   VkImageView brdfLut;
   VkSampler lutSampler;
+  VkImageView radiance;   // the probe's radiance cube (alpha: hit distance), for the distance march
+  VkImageView sphereMap;  // SphereMapPass's map (read only when the options ask for it)
+  VkSampler sphereSampler;
 };
 
 class ShadePass {
  public:
   ShadePass(const Context& ctx, uint32_t width, uint32_t height);
 
-  // Leaves the HDR target in `kHdrReadyState` for the tone mapper.
+  // Creates the pipeline variants the scene's objects need under `options` (each variant once;
+  // the first use of a variant pays its compilation, outside any recorded pass).
+  void prepare(const Scene& scene, const ShadingOptions& options);
+  // Leaves the HDR target in `kHdrReadyState` for the tone mapper. prepare() must have seen `options`.
   void record(VkCommandBuffer cmd, const Scene& scene, double time, std::span<const Bind> sceneBinds,
-              const ProbeLighting& probe);
+              const ProbeLighting& probe, const ShadingOptions& options);
+  // The shade.frag variant (PRISM_VARIANT_* bits) object `o` is drawn with.
+  static uint32_t variant(const Object& o, const Material& m, const ShadingOptions& options);
+  size_t variantCount() const { return variants_.size(); }
 
   const Image& hdr() const { return hdr_; }
   static constexpr ImageState kHdrReadyState{VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_READ_BIT,
@@ -36,7 +69,10 @@ class ShadePass {
  private:
   const Context& ctx_;
   Image hdr_, depth_;
-  Program sky_, objects_;
+  UniqueSampler nearest_;  // the distance channel: no blending across depth edges
+  Program sky_;
+  Shader vertex_, fragment_;
+  std::map<uint32_t, Program> variants_;
 };
 
 }  // namespace prism

@@ -1,5 +1,7 @@
 #include "scene/scene.h"
 
+#include "shared.h"
+
 #include <algorithm>
 #include <array>
 #include <bit>
@@ -226,8 +228,7 @@ class Shapes {
   GeometryRange analytic(Object::Type type) {
     std::optional<GeometryRange>& slot = analytic_[size_t(type)];
     if (!slot) {
-      static constexpr uint32_t kSphereSegments = 96, kSphereRings = 48;
-      slot = g_.append(type == Object::Type::Sphere ? makeUvSphere(kSphereSegments, kSphereRings)
+      slot = g_.append(type == Object::Type::Sphere ? makeUvSphere(PRISM_SPHERE_SEGMENTS, PRISM_SPHERE_RINGS)
                        : type == Object::Type::Box  ? makeBox()
                                                     : makeQuad());
     }
@@ -452,6 +453,14 @@ Scene parseScene(std::string_view text, const std::string& name, const std::file
     s.probe.size = p.integer("size", s.probe.size, 1, 65536);
     uint32_t chain = uint32_t(std::bit_width(s.probe.size));
     s.probe.levels = p.integer("levels", 0, 1, chain);  // the message gives the range for this size
+    if (p.has("box")) {
+      Reader b = p.object("box");
+      glm::vec3 lo = b.vec3("min", glm::vec3(0.0f)), hi = b.vec3("max", glm::vec3(0.0f));
+      if (!b.has("min") || !b.has("max")) b.fail("needs both min and max", b.has("min") ? "max" : "min");
+      if (!(lo.x < hi.x && lo.y < hi.y && lo.z < hi.z)) b.fail("must be smaller than max on every axis", "min");
+      b.finish();
+      s.probe.box = std::array<glm::vec3, 2>{lo, hi};
+    }
     std::string update = p.string("update", "everyFrame");
     if (update == "everyFrame") s.probe.update = ProbeSettings::Update::EveryFrame;
     else if (update == "onChange") s.probe.update = ProbeSettings::Update::OnChange;
@@ -498,4 +507,25 @@ glm::vec3 probePosition(const Scene& scene, double time) {
   return glm::vec3(0.0f);
 }
 
+}  // namespace prism
+
+namespace prism {
+std::array<glm::vec3, 2> objectBounds(const Scene& scene, const Object& object, double time) {
+  glm::vec3 lo(-1.0f), hi(1.0f);
+  if (object.type == Object::Type::Plane) lo.y = hi.y = 0.0f;
+  if (object.type == Object::Type::Mesh && object.geometry.firstNode < scene.geometry.nodes.size()) {
+    const gpu::GpuBvhNode& root = scene.geometry.nodes[object.geometry.firstNode];
+    lo = glm::vec3(root.boundsMin);
+    hi = glm::vec3(root.boundsMax);
+  }
+  glm::mat4 m = objectTransform(object, time);
+  glm::vec3 wlo(std::numeric_limits<float>::infinity()), whi(-std::numeric_limits<float>::infinity());
+  for (int corner = 0; corner < 8; ++corner) {
+    glm::vec3 c((corner & 1) ? hi.x : lo.x, (corner & 2) ? hi.y : lo.y, (corner & 4) ? hi.z : lo.z);
+    glm::vec3 w = glm::vec3(m * glm::vec4(c, 1.0f));
+    wlo = glm::min(wlo, w);
+    whi = glm::max(whi, w);
+  }
+  return {wlo, whi};
+}
 }  // namespace prism

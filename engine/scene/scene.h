@@ -102,6 +102,9 @@ struct ProbeSettings {
   // EveryFrame: render and prefilter the probe every frame. OnChange: only when something it sees
   // moved (an object other than the hero, or the probe itself) since its last update.
   Update update = Update::EveryFrame;
+  // The proxy box of box-projected local correction (world, min and max); default: the bounds of
+  // everything the probe sees (objectBounds of every object but the hero).
+  std::optional<std::array<glm::vec3, 2>> box;
 };
 
 struct Scene {
@@ -127,5 +130,9 @@ glm::vec3 objectCenter(const Object& object, double time);
 // size. The probe's ray tracing and the rasterizer both place objects with it.
 glm::mat4 objectTransform(const Object& object, double time);
 glm::vec3 probePosition(const Scene& scene, double time);
+
+// World-space axis-aligned bounds {min, max} of an object at `time` (its shape's object-space
+// bounds through objectTransform).
+std::array<glm::vec3, 2> objectBounds(const Scene& scene, const Object& object, double time);
 
 }  // namespace prism

@@ -80,6 +80,8 @@ constexpr ImageState transferSrc{VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANS
                                  VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL};
 constexpr ImageState transferDst{VK_PIPELINE_STAGE_2_COPY_BIT | VK_PIPELINE_STAGE_2_BLIT_BIT,
                                  VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL};
+constexpr ImageState clearDst{VK_PIPELINE_STAGE_2_CLEAR_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                              VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL};
 }  // namespace state
 
 }  // namespace prism

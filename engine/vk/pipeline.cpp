@@ -98,6 +98,12 @@ Program createGraphicsProgram(const Context& ctx, const Shader& vertex, const Sh
   stages[1].stage = VK_SHADER_STAGE_FRAGMENT_BIT;
   stages[1].module = fragment.module;
   stages[1].pName = "main";
+  std::vector<VkSpecializationMapEntry> entries;
+  for (uint32_t i = 0; i < uint32_t(state.fragmentConstants.size()); ++i)
+    entries.push_back({i, uint32_t(i * sizeof(uint32_t)), sizeof(uint32_t)});
+  VkSpecializationInfo specialization{uint32_t(entries.size()), entries.data(),
+                                      state.fragmentConstants.size() * sizeof(uint32_t), state.fragmentConstants.data()};
+  if (!entries.empty()) stages[1].pSpecializationInfo = &specialization;
 
   VkPipelineVertexInputStateCreateInfo vertexInput{VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO};
   VkPipelineInputAssemblyStateCreateInfo assembly{VK_STRUCTURE_TYPE_PIPELINE_INPUT_ASSEMBLY_STATE_CREATE_INFO};

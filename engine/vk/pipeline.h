@@ -38,6 +38,8 @@ struct GraphicsState {
   bool depthWrite = false;
   VkCompareOp depthCompare = VK_COMPARE_OP_GREATER_OR_EQUAL;  // reversed-Z: 1 near, 0 far
   VkCullModeFlags cull = VK_CULL_MODE_BACK_BIT;
+  // Specialization constants of the fragment shader: constant_id i takes fragmentConstants[i].
+  std::vector<uint32_t> fragmentConstants;
 };
 
 // Vertex input is pulled from storage buffers by the vertex shader: no vertex attributes.

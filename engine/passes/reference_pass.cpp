@@ -1,0 +1,29 @@
+#include "passes/reference_pass.h"
+
+#include "shared.h"
+
+namespace prism {
+
+ReferencePass::ReferencePass(const Context& ctx, uint32_t width, uint32_t height)
+    : ctx_(ctx),
+      program_(createComputeProgram(ctx, loadShader(ctx, "reference.comp"), sizeof(gpu::ReferencePush),
+                                    {PRISM_REFERENCE_GROUP, PRISM_REFERENCE_GROUP, 1})) {
+  ImageDesc d;
+  d.format = VK_FORMAT_R16G16B16A16_SFLOAT;
+  d.width = width;
+  d.height = height;
+  d.usage = VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
+  hdr_ = createImage(ctx, d);
+}
+
+void ReferencePass::record(VkCommandBuffer cmd, std::span<const Bind> scene) {
+  ImageState before{kHdrReadyState.stage, VK_ACCESS_2_NONE, VK_IMAGE_LAYOUT_UNDEFINED};
+  pipelineBarrier(cmd, {}, {imageBarrier(hdr_.image, before, state::computeWrite)});
+  bindProgram(ctx_, cmd, program_, {Bind::storage(PRISM_BIND_REFERENCE, hdr_.view)}, scene);
+  uint32_t w = hdr_.desc.width, h = hdr_.desc.height;
+  pushConstants(cmd, program_, gpu::ReferencePush{glm::uvec4(w, h, 0u, 0u)});
+  vkCmdDispatch(cmd, groupCount(w, PRISM_REFERENCE_GROUP), groupCount(h, PRISM_REFERENCE_GROUP), 1);
+  pipelineBarrier(cmd, {}, {imageBarrier(hdr_.image, state::computeWrite, kHdrReadyState)});
+}
+
+}  // namespace prism

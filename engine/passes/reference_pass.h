@@ -1,0 +1,26 @@
+// The reference renderer (shaders/reference.comp): the scene ray traced per pixel in compute, with
+// exact recursive reflection and refraction, no probe. The ground truth the probe's shortcuts are
+// measured against (image error in tests and in the benchmark).
+#pragma once
+#include "vk/barriers.h"
+#include "vk/pipeline.h"
+#include "vk/resources.h"
+
+namespace prism {
+
+class ReferencePass {
+ public:
+  ReferencePass(const Context& ctx, uint32_t width, uint32_t height);
+  // Leaves the image in kHdrReadyState (what the tone mapper and the read-back expect).
+  void record(VkCommandBuffer cmd, std::span<const Bind> scene);
+  const Image& hdr() const { return hdr_; }
+  static constexpr ImageState kHdrReadyState{VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_READ_BIT,
+                                            VK_IMAGE_LAYOUT_GENERAL};
+
+ private:
+  const Context& ctx_;
+  Image hdr_;
+  Program program_;
+};
+
+}  // namespace prism

@@ -1,0 +1,158 @@
+// Shading a surface with the frame's probe (the shading pass): lookups in the prefiltered cube or
+// its sphere map, local correction of the lookup direction (box projection or a march along the
+// probe's distance channel), and Fresnel-mixed reflection and refraction through both interfaces
+// of a transparent object (traced inside the object itself), with Beer-Lambert attenuation and
+// per-channel IOR for dispersion. What runs is the pipeline's variant (PRISM_VARIANT_*, shared.h), a
+// specialization constant, so each pipeline holds only the code its objects need.
+#ifndef PRISM_PROBE_SHADING_GLSL
+#define PRISM_PROBE_SHADING_GLSL
+
+#include "optics.h"
+#include "scene.glsl"
+
+layout(constant_id = 0) const uint kVariant = 0u;
+const bool kTransmission = (kVariant & PRISM_VARIANT_TRANSMISSION) != 0u;
+const bool kDispersion = (kVariant & PRISM_VARIANT_DISPERSION) != 0u;
+const bool kAnalyticSphere = (kVariant & PRISM_VARIANT_SPHERE) != 0u;
+const bool kSchlick = (kVariant & PRISM_VARIANT_SCHLICK) != 0u;
+const bool kSphereMap = (kVariant & PRISM_VARIANT_SPHERE_MAP) != 0u;
+const uint kCorrection = (kVariant >> PRISM_VARIANT_CORRECTION_SHIFT) & 3u;
+const uint kMode = (kVariant >> PRISM_VARIANT_MODE_SHIFT) & 3u;
+
+layout(binding = PRISM_BIND_PROBE) uniform samplerCube probe;  // prefiltered: level l = roughness l/(levels-1)
+layout(binding = PRISM_BIND_PROBE_DISTANCE) uniform samplerCube probeDistance;  // alpha: hit distance from the probe
+layout(binding = PRISM_BIND_SPHERE_MAP) uniform sampler2D sphereMap;  // level l made from probe level l
+
+// The sphere map's texture coordinates for a world direction: the classic mapping of the view-space
+// reflection vector r, (s, t) = r.xy / m + 1/2 with m = 2 sqrt(r.x^2 + r.y^2 + (r.z + 1)^2); t grows
+// downwards in the image (row 0 at the top). Singular at r = (0, 0, -1), straight ahead.
+vec2 sphereMapCoord(vec3 worldDir) {
+  vec3 r = mat3(frame.view) * worldDir;
+  float m = 2.0 * sqrt(r.x * r.x + r.y * r.y + (r.z + 1.0) * (r.z + 1.0));
+  vec2 st = r.xy / max(m, 1e-20);
+  return vec2(0.5 + st.x, 0.5 - st.y);
+}
+
+// Box projection (Lagarde 2012): where the ray p + t d leaves the probe's proxy box, seen from the
+// probe. Outside the box (or with no box) the direction is left alone.
+vec3 boxCorrected(vec3 p, vec3 d) {
+  vec3 lo = frame.boxMin.xyz, hi = frame.boxMax.xyz;
+  if (frame.boxMin.w == 0.0 || any(lessThanEqual(p, lo)) || any(greaterThanEqual(p, hi))) return d;
+  vec3 safe = mix(d, vec3(1e-20), equal(d, vec3(0.0)));
+  vec3 tHi = (hi - p) / safe, tLo = (lo - p) / safe;
+  vec3 tExit = max(tHi, tLo);
+  float t = min(min(tExit.x, tExit.y), tExit.z);
+  return p + t * d - frame.probe.xyz;
+}
+
+// How far x lies beyond what the probe saw in its direction (negative: in front of it).
+float beyondProbe(vec3 x) {
+  vec3 u = x - frame.probe.xyz;
+  float r = length(u);
+  return r - textureLod(probeDistance, u, 0.0).a;
+}
+
+// A march along the probe's distance channel: the first point of p + t d that the probe saw on a
+// surface (geometric steps out to the scene's extent, then bisection); its direction from the probe.
+// A ray that crosses only depth discontinuities (passes behind an edge) keeps d (the far environment).
+vec3 marchCorrected(vec3 p, vec3 d) {
+  float extent = frame.boxMax.w;
+  if (extent <= 0.0) return d;
+  float tPrev = 0.0, fPrev = beyondProbe(p);
+  float t = extent * 1e-3;
+  const float grow = pow(2.0 * 1e3, 1.0 / float(PRISM_MARCH_STEPS - 1));  // reaches 2 x extent
+  for (int i = 0; i < PRISM_MARCH_STEPS; ++i, t *= grow) {
+    float f = beyondProbe(p + t * d);
+    if (fPrev < 0.0 && f >= 0.0) {
+      float a = tPrev, b = t;
+      for (int k = 0; k < PRISM_MARCH_REFINE; ++k) {
+        float m = 0.5 * (a + b);
+        if (beyondProbe(p + m * d) < 0.0) a = m; else b = m;
+      }
+      vec3 x = p + b * d;
+      // A real surface: the crossing lands on it (a jump behind an edge stays far beyond it).
+      if (beyondProbe(x) <= 0.05 * length(x - frame.probe.xyz) + 2.0 * (b - a)) return x - frame.probe.xyz;
+    }
+    tPrev = t;
+    fPrev = f;
+  }
+  return d;
+}
+
+// Radiance arriving at world point p from direction d through the probe, blurred to the
+// prefiltered level `lod` (correction and lookup as the frame's options say).
+vec3 probeRadiance(vec3 p, vec3 d, float lod) {
+  vec3 dir = d;
+  if (kCorrection == PRISM_CORRECTION_BOX) dir = boxCorrected(p, d);
+  else if (kCorrection == PRISM_CORRECTION_MARCH) dir = marchCorrected(p, d);
+  if (kSphereMap) return textureLod(sphereMap, sphereMapCoord(normalize(dir)), lod).rgb;
+  return textureLod(probe, dir, lod).rgb;
+}
+
+// The dielectric Fresnel reflectance the options ask for (exact, or Schlick's approximation).
+float dielectricFresnel(float cosI, float eta) {
+  return kSchlick ? fresnelSchlickDielectric(cosI, eta) : fresnelDielectric(cosI, eta);
+}
+
+// Beer-Lambert: the absorption coefficient per channel (per world unit) of material m.
+vec3 absorption(GpuMaterial m) {
+  float distance = m.volume.y;
+  if (distance >= 1e38) return vec3(0.0);
+  return -log(max(m.attenuation.rgb, vec3(1e-6))) / max(distance, 1e-6);
+}
+
+// The three channels' IOR under KHR_materials_dispersion (dispersion = 20 / Abbe number): the
+// Abbe number V = (n_d - 1) / (n_F - n_C) spreads n_F - n_C = (n_d - 1) dispersion / 20 around n_d,
+// red at the C line, blue at the F line.
+vec3 channelIors(GpuMaterial m) {
+  float ior = m.params.z;
+  float half_ = (ior - 1.0) * m.volume.z / 40.0;
+  return vec3(ior - half_, ior, ior + half_);
+}
+
+// Radiance carried out of object `obj` by light that entered at p along the refracted direction d
+// (inside), for one IOR: the ray is traced inside the object; at each exit the transmitted part
+// leaves through the probe and the rest reflects back in (PRISM_INTERIOR_BOUNCES exits). Open meshes
+// and planes (no exit found) fall back to KHR_materials_volume's thickness: a slab with parallel faces.
+vec3 transmittedThrough(uint obj, GpuMaterial m, vec3 p, vec3 d, vec3 I, float ior, float lod) {
+  vec3 sigma = absorption(m);
+  vec3 sum = vec3(0.0), w = vec3(1.0);
+  for (int k = 0; k < PRISM_INTERIOR_BOUNCES; ++k) {
+    SurfaceHit h;
+    float t = traceObject(obj, p, d, h);
+    if (t >= kNoHit) {
+      // No way out found: a slab of the material's thickness (object scale), leaving along I.
+      float thickness = m.volume.x * length(mat3(objects[obj].worldFromObject)[0]);
+      float cosT = max(abs(dot(d, I)), 1e-3);
+      return sum + w * exp(-sigma * thickness / cosT) * probeRadiance(p + thickness * d, k == 0 ? I : d, lod);
+    }
+    w *= exp(-sigma * t);
+    float cosI = -dot(d, h.normal);  // h.normal faces the ray (inward)
+    float F = dielectricFresnel(cosI, ior);
+    if (F < 1.0) sum += w * (1.0 - F) * probeRadiance(h.position, refractDir(d, h.normal, ior), lod);
+    w *= F;
+    if (max(w.r, max(w.g, w.b)) < 1e-4) break;
+    d = reflectDir(d, h.normal);
+    p = h.position;
+  }
+  return sum;
+}
+
+// Everything transmitted into object `obj` at p (normal N facing the viewer, incident I), tinted
+// by the base colour (KHR_materials_transmission); one path per channel with dispersion.
+vec3 transmitted(uint obj, GpuMaterial m, vec3 p, vec3 N, vec3 I, float lod) {
+  bool disperse = kDispersion && m.volume.z > 0.0;
+  vec3 iors = disperse ? channelIors(m) : vec3(m.params.z);
+  vec3 result;
+  for (int c = 0; c < (disperse ? 3 : 1); ++c) {
+    float ior = iors[c];
+    vec3 T = refractDir(I, N, 1.0 / ior);
+    if (dot(T, T) == 0.0) { result[c] = 0.0; continue; }  // total internal reflection (ior < 1)
+    vec3 L = transmittedThrough(obj, m, p, T, I, ior, lod);
+    if (!disperse) return m.baseColor.rgb * L;
+    result[c] = L[c];
+  }
+  return m.baseColor.rgb * result;
+}
+
+#endif

@@ -1,0 +1,117 @@
+#version 460
+#extension GL_GOOGLE_include_directive : require
+// The reference renderer: the frame's scene ray traced per pixel, no probe. Smooth specular paths
+// are exact and recursive: every mirror and every dielectric interface splits the ray into its
+// reflected and refracted parts with the exact Fresnel (a ray stack, PRISM_REFERENCE_DEPTH deep),
+// through every object, the hero included (self-reflection, inter-reflection, parallax), with
+// Beer-Lambert inside media and one path per channel for dispersion. Where a path ends on a rough
+// or diffuse surface, that surface is shaded locally as the probe render shades its hits
+// (shadeProbeHit: direct lights, the distant environment's irradiance SH and blurred reflection).
+// Misses see the distant environment at its finest level (the primary ray at the pixel's footprint,
+// as the sky pass).
+#include "optics.h"
+#include "scene.glsl"
+
+layout(local_size_x = PRISM_REFERENCE_GROUP, local_size_y = PRISM_REFERENCE_GROUP, local_size_z = 1) in;
+layout(binding = PRISM_BIND_REFERENCE, rgba16f) uniform writeonly image2D outImage;
+layout(push_constant) uniform PushBlock { ReferencePush pc; };
+
+struct PathRay {
+  vec3 origin;
+  vec3 dir;
+  vec3 weight;
+  uint depth;
+  int medium;   // the object the ray travels inside, or -1 (air)
+  int channel;  // -1: all channels; 0..2: one channel's IOR (dispersion)
+};
+
+// The world ray through pixel coordinate `pixel` (0..size, y down).
+vec3 pixelRay(vec2 pixel) {
+  vec2 ndc = 2.0 * pixel / vec2(pc.size.xy) - 1.0;
+  vec4 far = frame.invViewProj * vec4(ndc, 0.0, 1.0);  // reversed-Z: depth 0 is the far plane
+  vec4 near = frame.invViewProj * vec4(ndc, 1.0, 1.0);
+  return normalize(far.xyz / far.w - near.xyz / near.w);
+}
+
+vec3 absorptionOf(GpuMaterial m) {
+  float distance = m.volume.y;
+  if (distance >= 1e38) return vec3(0.0);
+  return -log(max(m.attenuation.rgb, vec3(1e-6))) / max(distance, 1e-6);
+}
+
+float channelIor(GpuMaterial m, int channel) {
+  float ior = m.params.z;
+  if (channel < 0) return ior;
+  float half_ = (ior - 1.0) * m.volume.z / 40.0;
+  return ior + float(channel - 1) * half_;
+}
+
+vec3 channelMask(int channel) { return channel < 0 ? vec3(1.0) : vec3(equal(ivec3(channel), ivec3(0, 1, 2))); }
+
+void main() {
+  uvec2 px = gl_GlobalInvocationID.xy;
+  if (px.x >= pc.size.x || px.y >= pc.size.y) return;
+  vec2 centre = vec2(px) + 0.5;
+  vec3 dir = pixelRay(centre);
+  // The sky pass's footprint (fwidth of the ray direction) for primary misses.
+  vec3 dx = pixelRay(centre + vec2(1.0, 0.0)) - dir, dy = pixelRay(centre + vec2(0.0, 1.0)) - dir;
+  float pixelAngle = length(abs(dx) + abs(dy));
+  float texelAngle = float(PRISM_PI) / (2.0 * float(textureSize(envMap, 0).x));
+  float skyLod = max(0.0, log2(pixelAngle / texelAngle));
+
+  PathRay stack[PRISM_REFERENCE_STACK];
+  uint sp = 0u;
+  stack[sp++] = PathRay(frame.eye.xyz, dir, vec3(1.0), 0u, -1, -1);
+  vec3 sum = vec3(0.0);
+  while (sp > 0u) {
+    PathRay r = stack[--sp];
+    SurfaceHit h;
+    float t = traceScene(r.origin, r.dir, false, h);
+    if (r.medium >= 0) r.weight *= exp(-absorptionOf(materials[objects[r.medium].info.y]) * min(t, 1e30));
+    if (t >= kNoHit) {
+      sum += r.weight * environment(r.dir, r.depth == 0u ? skyLod : 0.0);
+      continue;
+    }
+    GpuMaterial m = materials[h.material];
+    vec3 N = h.normal, I = r.dir, V = -I;
+    float NdotV = max(dot(N, V), 1e-4);
+    float metallic = m.params.x, roughness = m.params.y, transmission = m.params.w;
+    bool smooth_ = roughness == 0.0;
+    if (!smooth_ || r.depth + 1u >= PRISM_REFERENCE_DEPTH) {
+      // A rough or diffuse end of the path (or the deepest bounce): shaded locally.
+      if (r.medium < 0) sum += r.weight * shadeProbeHit(m, h.position, N, V);
+      continue;
+    }
+    // Inside the object the ray travels from n = ior into air, outside from air into n.
+    float ior = channelIor(m, r.channel);
+    float eta = h.frontFace ? 1.0 / ior : ior;
+    float Fd = fresnelDielectric(NdotV, eta);
+    vec3 f0 = m.baseColor.rgb;
+    vec3 Fm = f0 + (1.0 - f0) * pow(1.0 - NdotV, 5.0);  // metals: Schlick with the base colour as F0
+    vec3 F = mix(vec3(Fd), Fm, metallic);
+    if (r.medium < 0) sum += r.weight * (directLighting(m, h.position, N, V) + m.emissive.rgb);
+    // The rest of the surface: the diffuse part shaded locally (only seen from outside).
+    vec3 diffuseColor = m.baseColor.rgb * (1.0 - metallic) * (1.0 - transmission);
+    if (r.medium < 0 && max(diffuseColor.r, max(diffuseColor.g, diffuseColor.b)) > 0.0)
+      sum += r.weight * (1.0 - F) * diffuseColor * max(evalIrradianceSH(envSH, N), vec3(0.0)) / float(PRISM_PI);
+    vec3 wr = r.weight * F;
+    int mediumAfterReflection = r.medium;
+    if (max(wr.r, max(wr.g, wr.b)) > 1e-4 && sp < uint(PRISM_REFERENCE_STACK))
+      stack[sp++] = PathRay(h.position, reflectDir(I, N), wr, r.depth + 1u, mediumAfterReflection, r.channel);
+    float through = (1.0 - metallic) * transmission;
+    if (through <= 0.0 || Fd >= 1.0) continue;
+    bool disperse = m.volume.z > 0.0 && r.channel < 0;
+    int medium = h.frontFace ? int(h.object) : -1;
+    vec3 tint = h.frontFace ? m.baseColor.rgb : vec3(1.0);  // KHR_materials_transmission: tinted once, on entry
+    for (int c = disperse ? 0 : -1; c < (disperse ? 3 : 0); ++c) {
+      int channel = disperse ? c : r.channel;
+      float etaC = h.frontFace ? 1.0 / channelIor(m, channel) : channelIor(m, channel);
+      float Fc = disperse ? fresnelDielectric(NdotV, etaC) : Fd;
+      vec3 T = refractDir(I, N, etaC);
+      vec3 wt = r.weight * (1.0 - Fc) * through * tint * channelMask(channel);
+      if (dot(T, T) > 0.0 && max(wt.r, max(wt.g, wt.b)) > 1e-4 && sp < uint(PRISM_REFERENCE_STACK))
+        stack[sp++] = PathRay(h.position, T, wt, r.depth + 1u, medium, channel);
+    }
+  }
+  imageStore(outImage, ivec2(px), vec4(toHalfRange(sum), 1.0));
+}
