@@ -8,7 +8,8 @@
 // or diffuse surface, that surface is shaded locally as the probe render shades its hits
 // (shadeProbeHit: direct lights, the distant environment's irradiance SH and blurred reflection).
 // Misses see the distant environment at its finest level (the primary ray at the pixel's footprint,
-// as the sky pass).
+// as the sky pass). Alpha holds 1 + the index of the object the primary ray hit (0: none), so that
+// errors can be measured on one object's pixels.
 #include "optics.h"
 #include "scene.glsl"
 
@@ -63,10 +64,12 @@ void main() {
   uint sp = 0u;
   stack[sp++] = PathRay(frame.eye.xyz, dir, vec3(1.0), 0u, -1, -1);
   vec3 sum = vec3(0.0);
+  float primary = 0.0;  // alpha: 1 + the object the primary ray hits, 0 for the sky
   while (sp > 0u) {
     PathRay r = stack[--sp];
     SurfaceHit h;
     float t = traceScene(r.origin, r.dir, false, h);
+    if (r.depth == 0u && t < kNoHit) primary = float(h.object + 1u);
     if (r.medium >= 0) r.weight *= exp(-absorptionOf(materials[objects[r.medium].info.y]) * min(t, 1e30));
     if (t >= kNoHit) {
       sum += r.weight * environment(r.dir, r.depth == 0u ? skyLod : 0.0);
@@ -113,5 +116,5 @@ void main() {
         stack[sp++] = PathRay(h.position, T, wt, r.depth + 1u, medium, channel);
     }
   }
-  imageStore(outImage, ivec2(px), vec4(toHalfRange(sum), 1.0));
+  imageStore(outImage, ivec2(px), vec4(toHalfRange(sum), primary));
 }

@@ -93,7 +93,8 @@ vec3 evalIrradianceSH(GpuSH s, vec3 n) {
 
 // Radiance leaving a surface hit by a probe ray: direct light, diffuse from the distant
 // environment's irradiance SH (the shading pass uses the probe's own SH the same way), a one-bounce
-// reflection of the environment (blurred with roughness along its mip chain), and emission.
+// reflection of the environment (blurred with roughness along its mip chain), transmission as a
+// thin slab (the environment behind, same blur), and emission.
 vec3 shadeProbeHit(GpuMaterial m, vec3 p, vec3 N, vec3 V) {
   vec3 f0 = specularF0(m);
   float NdotV = max(dot(N, V), 1e-4);
@@ -103,7 +104,9 @@ vec3 shadeProbeHit(GpuMaterial m, vec3 p, vec3 N, vec3 V) {
   float lod = mix(environmentLod(frame.probe.w), maxLod, saturate(m.params.y));
   vec3 spec = environment(reflect(-V, N), lod);
   vec3 diffuse = diffuseColor * max(evalIrradianceSH(envSH, N), vec3(0.0)) / float(PRISM_PI);
-  return directLighting(m, p, N, V) + (1.0 - F) * diffuse + F * spec + m.emissive.rgb;
+  // Transmission as a thin slab: the environment straight through, tinted, blurred like the lobe.
+  vec3 through = (1.0 - m.params.x) * m.params.w * m.baseColor.rgb * environment(-V, lod);
+  return directLighting(m, p, N, V) + (1.0 - F) * (diffuse + through) + F * spec + m.emissive.rgb;
 }
 
 // fp32 storage of radiance: no NaN (becomes 0), no Inf (clamped), never negative.

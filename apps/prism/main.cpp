@@ -15,7 +15,7 @@ int main(int argc, char** argv) {
   prism::CaptureOptions capture;
   std::string clock;
   auto* cap = app.add_subcommand("capture", "render N frames headlessly, write the last one, print per-pass timings");
-  cap->add_option("--scene", capture.scene, "scene file (JSON); default: the demo scene in assets/scenes/default.json")
+  cap->add_option("--scene", capture.scene, "scene file (JSON); default: the demo scene in assets/scenes/dynamic.json")
       ->check(CLI::ExistingFile);
   cap->add_option("--frames", capture.frames, "frames to render at a fixed time step (default 1)")
       ->check(CLI::Range(1u, 100000u));

@@ -12,7 +12,7 @@
 
 namespace prism {
 
-std::filesystem::path defaultScenePath() { return assetDirectory() / "scenes" / "default.json"; }
+std::filesystem::path defaultScenePath() { return assetDirectory() / "scenes" / "dynamic.json"; }
 
 namespace {
 double median(std::vector<double> v) {
@@ -77,6 +77,12 @@ CaptureReport runCapture(const CaptureOptions& options) {
       ImageError e = compareImages(hdr, refHdr);
       e.ssim = compareImages(display, refDisplay).ssim;  // SSIM on what is seen
       report.errorVsReference = e;
+      for (uint32_t i = 0; i < scene.objects.size(); ++i) {
+        if (!scene.objects[i].hero) continue;
+        std::vector<uint8_t> mask(size_t(refHdr.width) * refHdr.height);
+        for (size_t k = 0; k < mask.size(); ++k) mask[k] = refHdr.pixels[4 * k + 3] == float(i + 1);
+        report.heroErrorVsReference = compareImages(hdr, refHdr, 0.0, mask);
+      }
       if (!options.referenceOut.empty())
         referenceImage = dropAlpha(outputFormat(options.referenceOut) == ImageFormat::Png ? refDisplay : refHdr);
     }
@@ -143,6 +149,8 @@ std::string formatReport(const CaptureReport& r) {
     s << "error against the reference renderer (" << std::to_string(r.referenceMs) << " ms): "
       << formatImageError(*r.errorVsReference) << "\n";
   }
+  if (r.heroErrorVsReference)
+    s << "  on the hero's " << r.heroErrorVsReference->pixels << " pixels: " << formatImageError(*r.heroErrorVsReference) << "\n";
   return s.str();
 }
 

@@ -34,6 +34,7 @@ struct CaptureReport {
   double medianCpuFrameMs = 0.0;
   uint32_t validationErrors = 0;
   std::optional<ImageError> errorVsReference;  // with compareReference (linear RMSE; SSIM of the display images)
+  std::optional<ImageError> heroErrorVsReference;  // the same on the hero's pixels (where the reference sees it)
   double referenceMs = 0.0;                    // the reference render's time (second frame, fenced)
 };
 

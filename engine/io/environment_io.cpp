@@ -58,6 +58,7 @@ EnvironmentCube loadEnvironmentFile(const std::filesystem::path& file) {
     out.cube = readCubeExr(file).mips.levels.at(0);
   } else {
     ImageData img = readImage(file);
+    if (img.displayEncoded) srgbToLinear(img);
     if (img.width != 2 * img.height)
       throw Error(file.string() + ": a lat-long environment must be twice as wide as high, it is " +
                   std::to_string(img.width) + "x" + std::to_string(img.height));
@@ -73,6 +74,7 @@ EnvironmentCube loadEnvironmentFaces(const std::array<std::filesystem::path, 6>&
   EnvironmentCube out;
   for (int f = 0; f < 6; ++f) {
     ImageData img = readImage(files[f]);
+    if (img.displayEncoded) srgbToLinear(img);  // LDR faces are sRGB-encoded
     out.nonFinite += zeroNonFinite(img);
     if (img.width != img.height)
       throw Error(files[f].string() + ": a cube face must be square, it is " + std::to_string(img.width) + "x" +

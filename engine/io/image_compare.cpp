@@ -49,14 +49,18 @@ double ssim(const ImageData& a, const ImageData& b) {
 }
 }  // namespace
 
-ImageError compareImages(const ImageData& test, const ImageData& reference, double threshold) {
+ImageError compareImages(const ImageData& test, const ImageData& reference, double threshold,
+                         const std::vector<uint8_t>& mask) {
   checkSizes(test, reference);
+  if (!mask.empty() && mask.size() != size_t(test.width) * test.height) throw Error("comparison mask has the wrong size");
   ImageError e;
-  e.pixels = test.width * test.height;
+  e.pixels = 0;
   double se = 0.0, ref2 = 0.0;
   size_t over = 0;
   for (uint32_t j = 0; j < test.height; ++j)
     for (uint32_t i = 0; i < test.width; ++i) {
+      if (!mask.empty() && !mask[size_t(j) * test.width + i]) continue;
+      ++e.pixels;
       double worst = 0.0;
       for (uint32_t c = 0; c < 3; ++c) {
         double a = test.at(i, j, std::min(c, test.channels - 1)), b = reference.at(i, j, std::min(c, reference.channels - 1));

@@ -20,8 +20,10 @@ struct ImageError {
   uint32_t pixels = 0;
 };
 
-// `threshold` sets fractionOver. Throws prism::Error when the sizes differ.
-ImageError compareImages(const ImageData& test, const ImageData& reference, double threshold = 0.0);
+// `threshold` sets fractionOver; a non-empty `mask` (one byte per pixel) limits the RMSE, max and
+// fraction to the pixels it marks (SSIM stays whole-image). Throws prism::Error when sizes differ.
+ImageError compareImages(const ImageData& test, const ImageData& reference, double threshold = 0.0,
+                         const std::vector<uint8_t>& mask = {});
 std::string formatImageError(const ImageError& e);
 
 // |test - reference| per channel, scaled by `gain` (alpha 1): the image a failed comparison writes.

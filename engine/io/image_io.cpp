@@ -24,6 +24,15 @@ ImageData dropAlpha(const ImageData& in) {
   return out;
 }
 
+void srgbToLinear(ImageData& image) {
+  for (size_t i = 0; i < image.pixels.size(); ++i) {
+    if (image.channels == 4 && i % 4 == 3) continue;
+    float v = image.pixels[i];
+    image.pixels[i] = v <= 0.04045f ? v / 12.92f : std::pow((v + 0.055f) / 1.055f, 2.4f);
+  }
+  image.displayEncoded = false;
+}
+
 ImageFormat outputFormat(const std::filesystem::path& path) {
   std::string ext = path.extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
@@ -44,6 +53,9 @@ ImageData readImage(const std::filesystem::path& path) {
   img.width = uint32_t(spec.width);
   img.height = uint32_t(spec.height);
   img.channels = 4;
+  std::string space = spec.get_string_attribute("oiio:ColorSpace");
+  std::transform(space.begin(), space.end(), space.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+  img.displayEncoded = !spec.format.is_floating_point() && space.find("linear") == std::string::npos;
   const int nc = spec.nchannels;
   std::vector<float> raw(size_t(spec.width) * spec.height * nc);
   if (!in->read_image(0, 0, 0, nc, OIIO::TypeDesc::FLOAT, raw.data()))

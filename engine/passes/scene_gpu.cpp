@@ -40,7 +40,8 @@ Buffer uploadStorage(const Context& ctx, CommandRunner& runner, const std::vecto
 
 // An object as the shaders see it at `time` (objectTransform, shared with the rasterizer).
 gpu::GpuObject gpuObject(const Object& o, double time) {
-  static const uint32_t kTypes[] = {PRISM_OBJECT_SPHERE, PRISM_OBJECT_BOX, PRISM_OBJECT_PLANE, PRISM_OBJECT_MESH};
+  static const uint32_t kTypes[] = {PRISM_OBJECT_SPHERE, PRISM_OBJECT_BOX, PRISM_OBJECT_PLANE, PRISM_OBJECT_MESH,
+                                    PRISM_OBJECT_MESH};  // a torus is traced as its mesh
   glm::mat4 model = objectTransform(o, time);
   gpu::GpuObject g;
   g.worldFromObject = model;

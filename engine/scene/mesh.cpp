@@ -42,6 +42,27 @@ Mesh makeUvSphere(uint32_t segments, uint32_t rings) {
   return m;
 }
 
+Mesh makeTorus(float tube, uint32_t ringSegments, uint32_t tubeSegments) {
+  Mesh m;
+  for (uint32_t i = 0; i <= ringSegments; ++i) {
+    double u = 2.0 * M_PI * double(i) / ringSegments;
+    glm::dvec3 ring(std::cos(u), 0.0, -std::sin(u));
+    for (uint32_t j = 0; j <= tubeSegments; ++j) {
+      double v = 2.0 * M_PI * double(j) / tubeSegments;
+      glm::dvec3 n = std::cos(v) * ring + glm::dvec3(0.0, std::sin(v), 0.0);
+      glm::dvec3 p = ring + double(tube) * n;
+      m.vertices.push_back({glm::vec4(glm::vec3(p), 1.0f), glm::vec4(glm::vec3(n), 0.0f)});
+    }
+  }
+  const uint32_t row = tubeSegments + 1;
+  for (uint32_t i = 0; i < ringSegments; ++i)
+    for (uint32_t j = 0; j < tubeSegments; ++j) {
+      uint32_t a = i * row + j, b = a + row;
+      m.indices.insert(m.indices.end(), {a, b, a + 1, a + 1, b, b + 1});
+    }
+  return m;
+}
+
 namespace {
 
 // The square center + [-1, 1] u + [-1, 1] v with normal n = cross(u, v): counter-clockwise seen from n.

@@ -20,6 +20,9 @@ struct Mesh {
 Mesh makeUvSphere(uint32_t segments, uint32_t rings);
 // The cube [-1, 1]^3 with one normal per face (24 vertices, 12 triangles).
 Mesh makeBox();
+// A torus about the y axis: ring radius 1, tube radius `tube` (< 1), smooth normals,
+// counter-clockwise seen from outside.
+Mesh makeTorus(float tube, uint32_t ringSegments, uint32_t tubeSegments);
 // The square [-1, 1]^2 in y = 0, both sides: normal +Y seen from above, -Y from below.
 Mesh makeQuad();
 

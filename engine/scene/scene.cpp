@@ -250,12 +250,24 @@ class Shapes {
   SceneGeometry& g_;
   std::array<std::optional<GeometryRange>, 3> analytic_;
   std::map<std::filesystem::path, GeometryRange> meshes_;
+  std::map<float, GeometryRange> tori_;
+
+ public:
+  // A ring of radius 1 with tube `tube` (the object scales it by its major radius), with its BVH.
+  GeometryRange torus(float tube) {
+    auto it = tori_.find(tube);
+    if (it != tori_.end()) return it->second;
+    Mesh m = makeTorus(tube, 128, 48);
+    std::vector<gpu::GpuBvhNode> bvh = buildBvh(m);
+    return tori_[tube] = g_.append(m, bvh);
+  }
 };
 
 const std::map<std::string, Object::Type> kObjectTypes = {{"box", Object::Type::Box},
                                                           {"mesh", Object::Type::Mesh},
                                                           {"plane", Object::Type::Plane},
-                                                          {"sphere", Object::Type::Sphere}};
+                                                          {"sphere", Object::Type::Sphere},
+                                                          {"torus", Object::Type::Torus}};
 
 // The shape's own fields; everything else is common to all objects.
 void parseShape(Reader& o, Object& obj, const std::filesystem::path& baseDir, Shapes& shapes) {
@@ -272,6 +284,12 @@ void parseShape(Reader& o, Object& obj, const std::filesystem::path& baseDir, Sh
       obj.normal = glm::normalize(nonZero(o, "normal", obj.normal));
       obj.size = o.vec<2>("size", obj.size, 1e-4f, 1e5f);
       break;
+    case Object::Type::Torus:
+      obj.majorRadius = o.number("majorRadius", obj.majorRadius, 1e-4f, 1e5f);
+      obj.minorRadius = o.number("minorRadius", obj.minorRadius, 1e-5f, 1e5f);
+      if (!(obj.minorRadius < obj.majorRadius)) o.fail("must be smaller than majorRadius", "minorRadius");
+      obj.geometry = shapes.torus(obj.minorRadius / obj.majorRadius);
+      return;
     case Object::Type::Mesh:
       obj.file = existingFile(o, "file", baseDir);
       try {
@@ -338,6 +356,7 @@ glm::mat4 shapeMatrix(const Object& o) {
     case Object::Type::Plane:
       return glm::mat4_cast(glm::rotation(glm::vec3(0.0f, 1.0f, 0.0f), o.normal)) *
              glm::scale(id, glm::vec3(0.5f * o.size.x, 1.0f, 0.5f * o.size.y));
+    case Object::Type::Torus: return glm::scale(id, glm::vec3(o.majorRadius));
     case Object::Type::Mesh: break;
   }
   return id;
@@ -513,7 +532,8 @@ namespace prism {
 std::array<glm::vec3, 2> objectBounds(const Scene& scene, const Object& object, double time) {
   glm::vec3 lo(-1.0f), hi(1.0f);
   if (object.type == Object::Type::Plane) lo.y = hi.y = 0.0f;
-  if (object.type == Object::Type::Mesh && object.geometry.firstNode < scene.geometry.nodes.size()) {
+  bool meshLike = object.type == Object::Type::Mesh || object.type == Object::Type::Torus;
+  if (meshLike && object.geometry.firstNode < scene.geometry.nodes.size()) {
     const gpu::GpuBvhNode& root = scene.geometry.nodes[object.geometry.firstNode];
     lo = glm::vec3(root.boundsMin);
     hi = glm::vec3(root.boundsMax);

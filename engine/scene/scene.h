@@ -52,7 +52,7 @@ struct Keyframe {
 };
 
 struct Object {
-  enum class Type { Sphere, Box, Plane, Mesh };
+  enum class Type { Sphere, Box, Plane, Mesh, Torus };
   Type type = Type::Sphere;
   glm::vec3 center{0.0f};     // the position ("center" or "position"), unless keyframes give it
   glm::vec3 rotation{0.0f};   // Euler angles in degrees, applied about X, then Y, then Z
@@ -61,6 +61,7 @@ struct Object {
   glm::vec3 halfExtents{0.5f};  // box
   glm::vec3 normal{0.0f, 1.0f, 0.0f};  // plane: its +Y turns to this
   glm::vec2 size{1.0f};       // plane: extent along its own X and Z
+  float majorRadius = 1.0f, minorRadius = 0.3f;  // torus about its own Y axis (traced as a mesh)
   std::filesystem::path file;  // mesh: the OBJ
   GeometryRange geometry;     // its triangles (and BVH) in Scene::geometry
   uint32_t material = 0;

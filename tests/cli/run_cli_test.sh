@@ -85,6 +85,20 @@ case $case_name in
     oiiotool --info -v "$work/probe.exr" | grep -q 'textureformat: "CubeFace Environment"' || fail "probe dump is not a cube map"
     oiiotool --info -v "$work/probe.exr" | grep -q '128 x  768' || fail "probe dump is not 128 x 768"
     ;;
+  golden_*)
+    # A demo scene against its committed golden image (re-bless: scripts/bless.sh). Tolerance: a
+    # pixel fails above 0.03 (8 of 255) in some channel; the test fails when more than 0.5 % of the
+    # pixels fail or any differs by more than 0.25. On failure the scaled difference is written
+    # next to the capture ($work/diff.png) and the paths are printed.
+    scene=${case_name#golden_}
+    root=$(cd "$(dirname "$0")/../.." && pwd)
+    "$prism" capture --validate --scene "$root/assets/scenes/$scene.json" --frames 3 --width 192 --height 108 \
+      --out "$work/$scene.png" >/dev/null
+    if ! idiff -fail 0.03 -failpercent 0.5 -hardfail 0.25 -abs -scale 4 -o "$work/diff.png" \
+         "$work/$scene.png" "$root/tests/golden/$scene.png"; then
+      fail "$scene differs from tests/golden/$scene.png (capture $work/$scene.png, difference x4 $work/diff.png)"
+    fi
+    ;;
   help)
     "$prism" --help | grep -q capture || fail "--help does not list capture"
     "$prism" capture --help | grep -q -- '--frames' || fail "capture --help lacks --frames"

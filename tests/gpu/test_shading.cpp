@@ -128,3 +128,24 @@ TEST_F(GpuTest, MovingTheCameraMovesReflectionsAsAWorldSpaceLookupMust) {
   }
   EXPECT_GT(glm::length(centre[0] - centre[1]), 0.1f);
 }
+
+TEST_F(GpuTest, LocalCorrectionReducesTheMirrorsErrorNearWalls) {
+  // The local-reflection demo: a mirror sphere near the walls of a room, the probe at the room's
+  // center. On the mirror's pixels (where the reference sees it) box projection and the distance
+  // march both cut the error of the far-away assumption.
+  prism::Scene scene = prism::loadScene(prism::assetDirectory() / "scenes" / "local.json");
+  double rmse[3];
+  for (int c = 0; c < 3; ++c) {
+    prism::ShadingOptions o;
+    o.correction = prism::ShadingOptions::Correction(c);
+    Pair p = renderBoth(*ctx, scene, 160, 90, o);
+    std::vector<uint8_t> mask(size_t(160) * 90);
+    for (size_t k = 0; k < mask.size(); ++k) mask[k] = p.refHdr.pixels[4 * k + 3] == 1.0f;  // object 0, the mirror
+    prism::ImageError e = prism::compareImages(p.probeHdr, p.refHdr, 0.0, mask);
+    ASSERT_GT(e.pixels, 100u);
+    rmse[c] = e.relativeRmse;
+    std::printf("correction %s: mirror %s\n", prism::name(o.correction), prism::formatImageError(e).c_str());
+  }
+  EXPECT_LT(rmse[1], 0.8 * rmse[0]);
+  EXPECT_LT(rmse[2], 0.8 * rmse[0]);
+}
