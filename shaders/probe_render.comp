@@ -22,7 +22,7 @@ void main() {
   vec3 radiance;
   float distance;
   if (t < kNoHit) {
-    radiance = shadeProbeHit(materials[hit.material], hit.position, hit.normal, -dir);
+    radiance = shadeProbeHit(materials[hit.material], hit.position, hit.normal, -dir, environmentLod(float(n)));
     distance = t;
   } else {
     radiance = environment(dir, environmentLod(float(n)));

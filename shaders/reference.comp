@@ -5,8 +5,12 @@
 // reflected and refracted parts with the exact Fresnel (a ray stack, PRISM_REFERENCE_DEPTH deep),
 // through every object, the hero included (self-reflection, inter-reflection, parallax), with
 // Beer-Lambert inside media and one path per channel for dispersion. Where a path ends on a rough
-// or diffuse surface, that surface is shaded locally as the probe render shades its hits
-// (shadeProbeHit: direct lights, the distant environment's irradiance SH and blurred reflection).
+// or diffuse surface, its light is gathered by Monte Carlo (gather(): GGX and cosine importance
+// sampling, the same deterministic points in every pixel, each ray traced through the scene; a
+// ray that escapes reads the environment at its sample's footprint, one that hits a surface takes
+// that surface's local shading, shadeProbeHit). Limits, by design: direct lights cast no shadows
+// (as in the shading pass), rough refraction is a thin slab (the environment straight through,
+// blurred), and light that bounces more than once off rough surfaces is shaded locally.
 // Misses see the distant environment at its finest level (the primary ray at the pixel's footprint,
 // as the sky pass). Alpha holds 1 + the index of the object the primary ray hit (0: none), so that
 // errors can be measured on one object's pixels.
@@ -47,6 +51,49 @@ float channelIor(GpuMaterial m, int channel) {
   return ior + float(channel - 1) * half_;
 }
 
+// Radiance arriving at p from direction L: the surface it hits, shaded locally, or the environment
+// at `lod` levels.
+vec3 incoming(vec3 p, vec3 L, float lod) {
+  SurfaceHit h;
+  if (traceScene(p, L, false, h) >= kNoHit) return environment(L, lod);
+  return shadeProbeHit(materials[h.material], h.position, h.normal, -L, lod);
+}
+
+// Light leaving a rough or diffuse surface towards V, by Monte Carlo over its two lobes.
+vec3 gather(GpuMaterial m, vec3 p, vec3 N, vec3 V) {
+  const uint n = pc.size.z;
+  float a = max(m.params.y * m.params.y, 1e-3);
+  float NdotV = max(dot(N, V), 1e-4);
+  vec3 f0 = specularF0(m);
+  vec3 diffuseColor = m.baseColor.rgb * (1.0 - m.params.x) * (1.0 - m.params.w);
+  float envSize = float(textureSize(envMap, 0).x);
+  mat3 basis = basisAround(N);
+  vec3 spec = vec3(0.0), diff = vec3(0.0);
+  for (uint i = 0u; i < n; ++i) {
+    vec2 xi = hammersley(i, n);
+    // Specular: L about a GGX half vector; BRDF cos / pdf = F Vis 4 (V.H) (N.L) / (N.H).
+    vec3 H = basis * sampleGgxHalfVector(xi, a);
+    vec3 L = reflect(-V, H);
+    float NdotL = dot(N, L), NdotH = max(dot(N, H), 1e-4), VdotH = max(dot(V, H), 1e-4);
+    if (NdotL > 0.0) {
+      float pdf = ggxD(NdotH, a) * NdotH / (4.0 * VdotH);
+      vec3 w = fresnelSchlick(f0, VdotH) * smithVisibility(NdotV, NdotL, a) * 4.0 * VdotH * NdotL / NdotH;
+      spec += w * incoming(p, L, sampleLod(pdf, n, envSize));
+    }
+    // Diffuse: cosine-weighted, BRDF cos / pdf = the diffuse colour.
+    if (max(diffuseColor.r, max(diffuseColor.g, diffuseColor.b)) > 0.0) {
+      float r = sqrt(xi.y), phi = float(2.0 * PRISM_PI) * xi.x;
+      vec3 Ld = basis * vec3(r * cos(phi), r * sin(phi), sqrt(max(0.0, 1.0 - xi.y)));
+      float pdf = max(dot(N, Ld), 1e-4) / float(PRISM_PI);
+      diff += incoming(p, Ld, sampleLod(pdf, n, envSize));
+    }
+  }
+  vec3 F = fresnelSchlick(f0, NdotV);
+  vec3 through = (1.0 - m.params.x) * m.params.w * m.baseColor.rgb *
+                 environment(-V, mix(0.0, float(textureQueryLevels(envMap) - 1), m.params.y));
+  return directLighting(m, p, N, V) + m.emissive.rgb + spec / float(n) + (1.0 - F) * (diffuseColor * diff / float(n) + through);
+}
+
 vec3 channelMask(int channel) { return channel < 0 ? vec3(1.0) : vec3(equal(ivec3(channel), ivec3(0, 1, 2))); }
 
 void main() {
@@ -81,8 +128,9 @@ void main() {
     float metallic = m.params.x, roughness = m.params.y, transmission = m.params.w;
     bool smooth_ = roughness == 0.0;
     if (!smooth_ || r.depth + 1u >= PRISM_REFERENCE_DEPTH) {
-      // A rough or diffuse end of the path (or the deepest bounce): shaded locally.
-      if (r.medium < 0) sum += r.weight * shadeProbeHit(m, h.position, N, V);
+      // A rough or diffuse end of the path: gathered near the camera, shaded locally deeper.
+      if (r.medium < 0)
+        sum += r.weight * (r.depth < PRISM_REFERENCE_GATHER_DEPTH ? gather(m, h.position, N, V) : shadeProbeHit(m, h.position, N, V, 0.0));
       continue;
     }
     // Inside the object the ray travels from n = ior into air, outside from air into n.

@@ -6,6 +6,7 @@
 
 #include "shared.h"
 #include "cube_map.h"
+#include "ggx.h"
 
 layout(std140, binding = PRISM_BIND_FRAME) uniform FrameBlock { FrameUniforms frame; };
 #include "trace.glsl"  // the objects and ray intersection (uses `frame`)
@@ -29,12 +30,7 @@ float environmentLod(float n) {
 
 float saturate(float x) { return clamp(x, 0.0, 1.0); }
 
-// GGX normal distribution and Smith height-correlated visibility (Karis 2013 notation).
-float ggxD(float NdotH, float a) {
-  float a2 = a * a;
-  float d = NdotH * NdotH * (a2 - 1.0) + 1.0;
-  return a2 / (float(PRISM_PI) * d * d);
-}
+// Smith height-correlated visibility (Karis 2013 notation; ggxD is in ggx.h).
 float smithVisibility(float NdotV, float NdotL, float a) {
   float a2 = a * a;
   float gv = NdotL * sqrt(NdotV * NdotV * (1.0 - a2) + a2);
@@ -95,13 +91,15 @@ vec3 evalIrradianceSH(GpuSH s, vec3 n) {
 // environment's irradiance SH (the shading pass uses the probe's own SH the same way), a one-bounce
 // reflection of the environment (blurred with roughness along its mip chain), transmission as a
 // thin slab (the environment behind, same blur), and emission.
-vec3 shadeProbeHit(GpuMaterial m, vec3 p, vec3 N, vec3 V) {
+// `footprintLod`: the finest environment level the lookups may use (the probe texel's footprint,
+// or a Monte Carlo sample's).
+vec3 shadeProbeHit(GpuMaterial m, vec3 p, vec3 N, vec3 V, float footprintLod) {
   vec3 f0 = specularF0(m);
   float NdotV = max(dot(N, V), 1e-4);
   vec3 F = fresnelSchlick(f0, NdotV);
   vec3 diffuseColor = m.baseColor.rgb * (1.0 - m.params.x) * (1.0 - m.params.w);
   float maxLod = float(textureQueryLevels(envMap) - 1);
-  float lod = mix(environmentLod(frame.probe.w), maxLod, saturate(m.params.y));
+  float lod = mix(min(footprintLod, maxLod), maxLod, saturate(m.params.y));
   vec3 spec = environment(reflect(-V, N), lod);
   vec3 diffuse = diffuseColor * max(evalIrradianceSH(envSH, N), vec3(0.0)) / float(PRISM_PI);
   // Transmission as a thin slab: the environment straight through, tinted, blurred like the lobe.

@@ -94,6 +94,14 @@ using uint = std::uint32_t;
 #define PRISM_INTERIOR_BOUNCES 8
 #define PRISM_REFERENCE_DEPTH 10
 #define PRISM_REFERENCE_STACK 24
+// Where a reference path ends on a rough or diffuse surface (up to PRISM_REFERENCE_GATHER_DEPTH
+// bounces from the camera), its light is gathered with this many rays per lobe (GGX and cosine
+// importance sampling, Hammersley points, per-sample environment LOD; ReferencePush.size.z rays per
+// lobe); deeper, it is shaded locally, as the probe render shades what it sees. With depth 1 only
+// the surfaces the camera sees directly are gathered: what a mirror or glass shows is shaded exactly
+// as in the probe, so its error against the reference is the geometry of environment mapping
+// (parallax, resolution, missing self-reflection), not a different lighting model.
+#define PRISM_REFERENCE_GATHER_DEPTH 1
 // Steps of the distance-channel march (geometric), then bisection steps on the crossing.
 #define PRISM_MARCH_STEPS 32
 #define PRISM_MARCH_REFINE 6
@@ -183,7 +191,7 @@ struct SpherePush {
 };
 
 struct ReferencePush {
-  uvec4 size;  // xy image size, zw unused
+  uvec4 size;  // xy image size, z rays per lobe where a path is gathered, w unused
 };
 
 struct TonemapPush {

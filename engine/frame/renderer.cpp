@@ -27,7 +27,7 @@ Renderer::Renderer(const Context& ctx, const Scene& scene, const RenderSettings&
                   plan_.levels}),
       sphereMap_(ctx, runner_, scene.probe.size, chainLength(scene, settings)),
       shade_(ctx, settings.width, settings.height),
-      reference_(settings.reference ? std::make_optional<ReferencePass>(ctx, settings.width, settings.height) : std::nullopt),
+      reference_(settings.reference ? std::make_optional<ReferencePass>(ctx, settings.width, settings.height, settings.referenceSamples) : std::nullopt),
       tonemap_(ctx, settings.width, settings.height),
       steps_(makeSteps()),
       queries_(ctx, uint32_t(2 * steps_.size())),

@@ -68,6 +68,7 @@ struct RenderSettings {
   ShadingOptions shading;   // can also be changed between frames (setShading)
   // Render the reference instead (ReferencePass: ray traced, no probe), then tone map it.
   bool reference = false;
+  uint32_t referenceSamples = 128;  // rays per lobe where a reference path is gathered
 };
 
 class Renderer {
@@ -76,7 +77,7 @@ class Renderer {
 
   FrameTiming renderFrame(double time, TimingClock clock);
 
-  // Takes effect from the next frame; no pipeline is rebuilt.
+  // Takes effect from the next frame (a shading variant not used before is compiled then).
   void setShading(const ShadingOptions& shading) { settings_.shading = shading; }
   const RenderSettings& settings() const { return settings_; }
   // The tone-mapped RGBA8 image (sRGB-encoded values) of the last frame, in TonemapPass::kLdrReadyState

@@ -1,13 +1,16 @@
 #include "passes/reference_pass.h"
 
+#include <algorithm>
+
 #include "shared.h"
 
 namespace prism {
 
-ReferencePass::ReferencePass(const Context& ctx, uint32_t width, uint32_t height)
+ReferencePass::ReferencePass(const Context& ctx, uint32_t width, uint32_t height, uint32_t samples)
     : ctx_(ctx),
       program_(createComputeProgram(ctx, loadShader(ctx, "reference.comp"), sizeof(gpu::ReferencePush),
-                                    {PRISM_REFERENCE_GROUP, PRISM_REFERENCE_GROUP, 1})) {
+                                    {PRISM_REFERENCE_GROUP, PRISM_REFERENCE_GROUP, 1})),
+      samples_(std::max(1u, samples)) {
   ImageDesc d;
   d.format = VK_FORMAT_R16G16B16A16_SFLOAT;
   d.width = width;
@@ -21,7 +24,7 @@ void ReferencePass::record(VkCommandBuffer cmd, std::span<const Bind> scene) {
   pipelineBarrier(cmd, {}, {imageBarrier(hdr_.image, before, state::computeWrite)});
   bindProgram(ctx_, cmd, program_, {Bind::storage(PRISM_BIND_REFERENCE, hdr_.view)}, scene);
   uint32_t w = hdr_.desc.width, h = hdr_.desc.height;
-  pushConstants(cmd, program_, gpu::ReferencePush{glm::uvec4(w, h, 0u, 0u)});
+  pushConstants(cmd, program_, gpu::ReferencePush{glm::uvec4(w, h, samples_, 0u)});
   vkCmdDispatch(cmd, groupCount(w, PRISM_REFERENCE_GROUP), groupCount(h, PRISM_REFERENCE_GROUP), 1);
   pipelineBarrier(cmd, {}, {imageBarrier(hdr_.image, state::computeWrite, kHdrReadyState)});
 }

@@ -10,7 +10,8 @@ namespace prism {
 
 class ReferencePass {
  public:
-  ReferencePass(const Context& ctx, uint32_t width, uint32_t height);
+  // `samples`: rays per lobe where a path ends on a rough or diffuse surface (reference.comp).
+  ReferencePass(const Context& ctx, uint32_t width, uint32_t height, uint32_t samples);
   // Leaves the image in kHdrReadyState (what the tone mapper and the read-back expect).
   void record(VkCommandBuffer cmd, std::span<const Bind> scene);
   const Image& hdr() const { return hdr_; }
@@ -21,6 +22,7 @@ class ReferencePass {
   const Context& ctx_;
   Image hdr_;
   Program program_;
+  uint32_t samples_;
 };
 
 }  // namespace prism

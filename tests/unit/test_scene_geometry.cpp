@@ -137,8 +137,8 @@ TEST_F(GeometryTest, NewFieldErrorsNameTheField) {
   expectError(R"({"type": "mesh", "file": 3, "material": "m"})", {"objects[0].file: must be a string"});
   expectError(R"({"type": "mesh", "file": "missing.obj", "material": "m"})",
               {"objects[0].file", "missing.obj", "does not exist"});
-  expectError(R"({"type": "torus", "material": "m"})",
-              {"objects[0].type: unknown object type 'torus' (known: box, mesh, plane, sphere)"});
+  expectError(R"({"type": "cone", "material": "m"})",
+              {"objects[0].type: unknown object type 'cone' (known: box, mesh, plane, sphere, torus)"});
 }
 
 TEST_F(GeometryTest, AnimationErrorsNameTheField) {
@@ -512,4 +512,24 @@ TEST(SceneGeometryGltf, SceneMeshObjectsTakeGltf) {
                                      "test.json", PRISM_TEST_DATA);
   ASSERT_EQ(s.objects.size(), 1u);
   EXPECT_EQ(s.geometry.triangles.size() >= 12, true);
+}
+
+TEST_F(GeometryTest, TorusIsATracedMeshAtItsRadii) {
+  prism::Scene s = parse(R"({"type": "torus", "majorRadius": 2, "minorRadius": 0.5, "material": "m"})");
+  ASSERT_EQ(s.objects.size(), 1u);
+  const prism::Object& o = s.objects[0];
+  EXPECT_EQ(o.type, prism::Object::Type::Torus);
+  EXPECT_GT(o.geometry.triangleCount, 1000u);
+  // Every vertex lies on the tube: distance 0.5 from the ring of radius 2 (after the object's scale).
+  glm::mat4 m = prism::objectTransform(o, 0.0);
+  for (uint32_t i = 0; i < 200; ++i) {
+    glm::vec3 p(m * s.geometry.vertices[o.geometry.firstVertex + i].position);
+    float ring = std::sqrt(p.x * p.x + p.z * p.z);
+    EXPECT_NEAR(std::hypot(ring - 2.0f, p.y), 0.5f, 1e-4f);
+  }
+  auto b = prism::objectBounds(s, o, 0.0);
+  EXPECT_NEAR(b[1].x, 2.5f, 1e-3f);
+  EXPECT_NEAR(b[1].y, 0.5f, 1e-3f);
+  expectError(R"({"type": "torus", "majorRadius": 1, "minorRadius": 1, "material": "m"})",
+              {"objects[0].minorRadius", "smaller than majorRadius"});
 }
