@@ -40,6 +40,7 @@ find_package(CLI11 REQUIRED)
 find_package(tinyobjloader REQUIRED)
 find_package(TinyGLTF REQUIRED)
 find_package(GTest REQUIRED)
+find_package(glfw3 3.3 REQUIRED)  # prism-view only (the engine is headless)
 find_program(GLSLANG_VALIDATOR glslangValidator REQUIRED)
 
 include(cmake/Shaders.cmake)

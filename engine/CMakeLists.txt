@@ -2,6 +2,8 @@
 #   frame/   what runs each frame, in order; headless capture
 #   passes/  probe, shading and tone-mapping passes; the scene's GPU buffers
 #   vk/ scene/ io/ reference/   Vulkan helpers, scene description, image files, CPU reference integrators
+#   present/ (prism::present, a separate library) swapchain and presentation of a frame to a window
+#            surface; windowed apps only, no windowing library (the app makes the surface)
 add_library(prism_engine
   vk/check.cpp vk/context.cpp vk/resources.cpp vk/shader.cpp vk/pipeline.cpp vk/commands.cpp vk/transfer.cpp
   scene/scene.cpp scene/mesh.cpp scene/bvh.cpp
@@ -16,3 +18,7 @@ target_compile_definitions(prism_engine
   PRIVATE PRISM_SHADER_DIR="${PRISM_SHADER_DIR}" PRISM_ASSET_DIR="${PRISM_ASSET_DIR}")
 target_link_libraries(prism_engine PUBLIC Vulkan::Vulkan glm::glm PRIVATE OpenImageIO::OpenImageIO OpenEXR::OpenEXR nlohmann_json::nlohmann_json tinyobjloader::tinyobjloader TinyGLTF::TinyGLTF)
 add_dependencies(prism_engine prism_shaders)
+
+add_library(prism_present present/swapchain.cpp present/presenter.cpp)
+add_library(prism::present ALIAS prism_present)
+target_link_libraries(prism_present PUBLIC prism::engine)

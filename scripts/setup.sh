@@ -9,8 +9,8 @@ packages=(
   cmake g++ make pkg-config
   # Vulkan: loader, headers, lavapipe (CPU device), validation layers, shader compiler
   libvulkan-dev mesa-vulkan-drivers vulkan-validationlayers glslang-tools
-  # windowing (windowed apps only), math
-  libglfw3-dev libglm-dev
+  # windowing (prism-view only), math; a virtual X display and window automation for its tests
+  libglfw3-dev libglm-dev xvfb xauth xdotool
   # images
   libopenimageio-dev openimageio-tools libopenexr-dev
   # JSON scenes, CLI parsing, OBJ and glTF meshes, tests

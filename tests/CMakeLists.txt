@@ -27,3 +27,21 @@ foreach(case capture_png capture_exr capture_deterministic bad_scene missing_sce
                                          ${CMAKE_CURRENT_SOURCE_DIR}/data)
   set_tests_properties(cli.${case} PROPERTIES LABELS "gpu;cli")
 endforeach()
+
+# prism-view's logic without a window (keys, presets, orbit camera, title timings).
+add_executable(prism_view_unit_tests unit/test_view_controls.cpp ${PROJECT_SOURCE_DIR}/apps/prism-view/controls.cpp
+                                     ${PROJECT_SOURCE_DIR}/apps/prism-view/frame_stats.cpp)
+target_include_directories(prism_view_unit_tests PRIVATE ${PROJECT_SOURCE_DIR}/apps/prism-view)
+target_link_libraries(prism_view_unit_tests PRIVATE prism::engine glfw GTest::gtest_main)
+# Found at configure time (gtest_discover_tests cannot give a test two labels).
+gtest_add_tests(TARGET prism_view_unit_tests TEST_LIST prism_view_unit_test_names)
+set_tests_properties(${prism_view_unit_test_names} PROPERTIES LABELS "unit;gui")
+
+# prism-view in a virtual X display (xvfb-run; xdotool drives resizes and keys). Skipped (77) when
+# those are not installed. One Xvfb at a time: parallel `xvfb-run -a` can race for a display number.
+set(PRISM_VIEW_TEST ${CMAKE_CURRENT_SOURCE_DIR}/cli/run_view_test.sh)
+foreach(case screenshot no_display resize orbit keys reload_error)
+  add_test(NAME gui.${case} COMMAND bash ${PRISM_VIEW_TEST} ${case} $<TARGET_FILE:prism-view> $<TARGET_FILE:prism>
+                                        ${CMAKE_CURRENT_BINARY_DIR}/gui_out)
+  set_tests_properties(gui.${case} PROPERTIES LABELS "gpu;gui" SKIP_RETURN_CODE 77 RESOURCE_LOCK xvfb TIMEOUT 600)
+endforeach()

@@ -48,6 +48,7 @@ using UniquePipelineLayout = Unique<VkPipelineLayout, vkDestroyPipelineLayout>;
 using UniqueSetLayout = Unique<VkDescriptorSetLayout, vkDestroyDescriptorSetLayout>;
 using UniqueCommandPool = Unique<VkCommandPool, vkDestroyCommandPool>;
 using UniqueFence = Unique<VkFence, vkDestroyFence>;
+using UniqueSemaphore = Unique<VkSemaphore, vkDestroySemaphore>;
 using UniqueQueryPool = Unique<VkQueryPool, vkDestroyQueryPool>;
 
 }  // namespace prism

@@ -168,7 +168,17 @@ ShaderInfo reflectSpirv(std::span<const uint32_t> w, const std::string& name) {
   return info;
 }
 
+namespace {
+std::filesystem::path& shaderDirectoryOverride() {
+  static std::filesystem::path dir;
+  return dir;
+}
+}  // namespace
+
+void setShaderDirectory(const std::filesystem::path& dir) { shaderDirectoryOverride() = dir; }
+
 std::filesystem::path shaderDirectory() {
+  if (!shaderDirectoryOverride().empty()) return shaderDirectoryOverride();
   if (const char* env = std::getenv("PRISM_SHADER_DIR"); env && *env) return env;
   return PRISM_SHADER_DIR;
 }

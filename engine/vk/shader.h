@@ -35,8 +35,13 @@ struct Shader {
   ShaderInfo info;
 };
 
-// The directory holding compiled shaders: $PRISM_SHADER_DIR, else the build tree's (compiled in).
+// The directory holding compiled shaders: the one set by setShaderDirectory, else
+// $PRISM_SHADER_DIR, else the build tree's (compiled in).
 std::filesystem::path shaderDirectory();
+// Overrides where loadShader looks from now on (e.g. freshly recompiled shaders for a hot reload);
+// an empty path removes the override. Pipelines already created keep their shaders. Not
+// thread-safe: call it while no pipeline is being created.
+void setShaderDirectory(const std::filesystem::path& dir);
 // Loads <shaderDirectory()>/<name>.spv, e.g. loadShader(ctx, "probe_render.comp").
 Shader loadShader(const Context& ctx, const std::string& name);
 Shader createShader(const Context& ctx, const std::string& name, std::span<const uint32_t> words);

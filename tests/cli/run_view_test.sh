@@ -1,0 +1,125 @@
+#!/usr/bin/env bash
+# End-to-end tests of prism-view in a virtual X display (Xvfb), as a user runs it; the
+# interactive cases drive the window with xdotool (resize, keys).
+# usage: run_view_test.sh CASE PRISM_VIEW PRISM WORK_DIR
+# Exits 77 (CTest: skipped) when xvfb-run, or xdotool for the interactive cases, is missing.
+set -euo pipefail
+case_name=$1 view=$2 prism=$3 out=$4 work=$4/${1#inner-}
+fail() { echo "FAIL: $*" >&2; exit 1; }
+need() { command -v "$1" >/dev/null || { echo "SKIP: $1 is not installed (scripts/setup.sh)"; exit 77; }; }
+in_xvfb() { need xvfb-run; xvfb-run -a -s "-screen 0 1280x720x24" bash "${BASH_SOURCE[0]}" "inner-$case_name" "$view" "$prism" "$out"; }
+small=(--width 320 --height 180 --dt 0.0166)
+
+# Interactive helpers (inside Xvfb).
+start_view() {  # start_view [ENV=VALUE...] -- args...: the viewer in the background, $pid
+  local envs=()
+  while [ "$1" != "--" ]; do envs+=("$1"); shift; done; shift
+  env "${envs[@]}" "$view" "$@" >"$work/stdout" 2>"$work/stderr" &
+  pid=$!
+  wid=$(timeout 60 xdotool search --sync --onlyvisible --name '^prism-view' | head -n 1) || fail "no prism-view window appeared"
+  wait_for "$work/stdout" "Esc, Q" 120  # the help comes once the swapchain and the renderer are made
+}
+wait_for() {  # wait_for FILE TEXT SECONDS
+  for _ in $(seq 1 $(($3 * 5))); do
+    grep -qF -- "$2" "$1" && return 0
+    kill -0 "$pid" 2>/dev/null || break
+    sleep 0.2
+  done
+  cat "$work/stdout" "$work/stderr" >&2
+  fail "'$2' did not appear in $(basename "$1")"
+}
+finish_view() {  # waits (up to 2 minutes) for the viewer; fails unless it exited 0
+  for _ in $(seq 1 600); do kill -0 "$pid" 2>/dev/null || break; sleep 0.2; done
+  if kill -0 "$pid" 2>/dev/null; then kill "$pid"; fail "prism-view did not exit"; fi
+  set +e; wait "$pid"; local rc=$?; set -e
+  [ $rc -eq 0 ] || { cat "$work/stderr" >&2; fail "prism-view exited $rc"; }
+}
+key() { xdotool key --window "$wid" "$@"; }
+
+case $case_name in
+  screenshot|resize|keys|reload_error|orbit)
+    rm -rf "$work" && mkdir -p "$work"
+    in_xvfb
+    ;;
+
+  inner-screenshot)
+    set +e; "$view" --validate --frames 5 "${small[@]}" --screenshot "$work/shot.png" >"$work/stdout" 2>"$work/stderr"
+    rc=$?; set -e
+    [ $rc -eq 0 ] || { cat "$work/stderr" >&2; fail "prism-view exited $rc"; }
+    grep -q 'Esc, Q' "$work/stdout" || fail "no key help printed"
+    oiiotool --info "$work/shot.png" | grep -q '320 x  180, 3 channel, uint8 png' || fail "not a 320x180 PNG"
+    # Not blank: some channel varies (standard deviation in 8-bit steps).
+    stddev=$(oiiotool "$work/shot.png" --printstats | awk '/StdDev:/ {m = $3; for (i = 4; i <= 5; ++i) if ($i > m) m = $i; print m; exit}')
+    awk -v s="$stddev" 'BEGIN { exit !(s > 8) }' || fail "the screenshot is blank (stddev $stddev of 255)"
+    # What was presented is what the headless capture renders for the same frames.
+    "$prism" capture --frames 5 "${small[@]}" --out "$work/capture.png" >/dev/null
+    idiff -fail 0.004 "$work/shot.png" "$work/capture.png" >"$work/idiff" || { cat "$work/idiff" >&2; fail "presented != captured"; }
+    ;;
+
+  inner-resize)
+    need xdotool
+    start_view -- --validate --frames 80 "${small[@]}" --screenshot "$work/shot.png"
+    xdotool windowsize "$wid" 400 240
+    wait_for "$work/stdout" "resized to 400 x 240" 60
+    xdotool windowsize "$wid" 240 160
+    finish_view
+    oiiotool --info "$work/shot.png" | grep -q '240 x  160' || fail "the last frame is not 240 x 160: $(oiiotool --info "$work/shot.png")"
+    ;;
+
+  inner-orbit)
+    need xdotool
+    start_view -- --validate --frames 40 "${small[@]}" --screenshot "$work/shot.png"
+    xdotool mousemove --window "$wid" 160 90 mousedown 1 mousemove_relative 60 20 mouseup 1 click 4 click 4
+    finish_view
+    "$prism" capture --frames 40 "${small[@]}" --out "$work/capture.png" >/dev/null
+    if idiff -fail 0.004 "$work/shot.png" "$work/capture.png" >/dev/null; then fail "dragging and the wheel did not move the camera"; fi
+    ;;
+
+  inner-keys)
+    need xdotool
+    start_view -- --validate "${small[@]}"
+    key 1 2 3 f c s d m bracketright bracketleft period comma
+    wait_for "$work/stdout" "material" 60
+    key p
+    wait_for "$work/stdout" "probe 256" 60
+    key r
+    wait_for "$work/stdout" "shader reload (" 300
+    key Escape
+    finish_view
+    grep -q 'shading: reflection' "$work/stdout" || fail "1 did not select reflection"
+    grep -q 'ior 1.33, roughness 0.00' "$work/stdout" || fail "M did not apply the water preset"
+    ;;
+
+  inner-reload_error)
+    need xdotool
+    cp -r "$(dirname "${BASH_SOURCE[0]}")/../../shaders" "$work/shaders"
+    echo 'this is not GLSL' >>"$work/shaders/tonemap.comp"
+    start_view PRISM_SHADER_SOURCE_DIR="$work/shaders" -- --validate "${small[@]}"
+    key r
+    wait_for "$work/stderr" "shader reload failed" 300
+    for _ in $(seq 1 50); do
+      xdotool getwindowname "$wid" | grep -qF 'shader error (see terminal)' && break
+      sleep 0.2
+    done
+    xdotool getwindowname "$wid" | grep -qF 'shader error (see terminal)' || fail "title: $(xdotool getwindowname "$wid")"
+    key q
+    finish_view
+    grep -q 'tonemap.comp' "$work/stderr" || fail "the glslang message does not name the shader"
+    ;;
+
+  no_display)
+    rm -rf "$work" && mkdir -p "$work"
+    for display in unset :4242; do
+      set +e
+      if [ $display = unset ]; then env -u DISPLAY -u WAYLAND_DISPLAY "$view" --frames 1 >"$work/stdout" 2>"$work/stderr"
+      else env -u WAYLAND_DISPLAY DISPLAY=$display "$view" --frames 1 >"$work/stdout" 2>"$work/stderr"; fi
+      rc=$?; set -e
+      [ $rc -eq 1 ] || fail "DISPLAY $display: exit $rc, expected 1"
+      grep -q '^prism-view: error: .*display' "$work/stderr" || { cat "$work/stderr" >&2; fail "DISPLAY $display: no message about the display"; }
+      [ "$(grep -c . "$work/stderr")" -eq 1 ] || { cat "$work/stderr" >&2; fail "DISPLAY $display: more than one message"; }
+    done
+    ;;
+
+  *) fail "unknown case $case_name" ;;
+esac
+echo "PASS: $case_name"
