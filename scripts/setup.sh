@@ -11,6 +11,8 @@ packages=(
   libvulkan-dev mesa-vulkan-drivers vulkan-validationlayers glslang-tools
   # windowing (prism-view only), math; a virtual X display and window automation for its tests
   libglfw3-dev libglm-dev xvfb xauth xdotool
+  # the benchmark's speed-against-error pictures
+  gnuplot-nox
   # images
   libopenimageio-dev openimageio-tools libopenexr-dev
   # JSON scenes, CLI parsing, OBJ and glTF meshes, tests

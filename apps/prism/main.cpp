@@ -6,6 +6,9 @@
 #include "frame/bench.h"
 #include "frame/capture.h"
 #include "frame/fit_kernel.h"
+#include "frame/plot.h"
+#include "io/paths.h"
+#include "frame/scene_bench.h"
 #include "vk/check.h"
 
 int main(int argc, char** argv) {
@@ -93,6 +96,8 @@ int main(int argc, char** argv) {
   bn->add_option("--out-dir", bench.outDir, "write prefilter_bench.csv and .json here");
   bn->add_option("--runs", bench.runs, "timed runs per setting, median reported (default 5)")->check(CLI::Range(1u, 1000u));
   bn->add_option("--device", bench.device, "Vulkan device (see capture --help)");
+  std::string benchPart = "all";
+  bn->add_option("--part", benchPart, "prefilter, scenes or all (default)")->check(CLI::IsMember({"prefilter", "scenes", "all"}));
 
   CLI11_PARSE(app, argc, argv);
 
@@ -113,9 +118,27 @@ int main(int argc, char** argv) {
                   fit.maxLevels, prism::formatFitReport(table).c_str());
     }
     if (bn->parsed()) {
-      auto rows = prism::runPrefilterBench(bench);
-      std::printf("%s", prism::formatPrefilterBench(rows).c_str());
-      if (!bench.outDir.empty()) prism::writePrefilterBench(bench.outDir, rows);
+      if (!bench.outDir.empty()) prism::requireDirectory(bench.outDir);
+      if (benchPart != "scenes") {
+        auto rows = prism::runPrefilterBench(bench);
+        std::printf("%s", prism::formatPrefilterBench(rows).c_str());
+        if (!bench.outDir.empty()) {
+          prism::writePrefilterBench(bench.outDir, rows);
+          prism::plotPrefilterBench(bench.outDir / "prefilter_speed_vs_error.png", rows);
+        }
+      }
+      if (benchPart != "prefilter") {
+        prism::SceneBenchOptions so;
+        so.quick = bench.quick;
+        so.device = bench.device;
+        so.runs = bench.runs;
+        auto rows = prism::runSceneBench(so);
+        std::printf("%s", prism::formatSceneBench(rows).c_str());
+        if (!bench.outDir.empty()) {
+          prism::writeSceneBench(bench.outDir, rows);
+          prism::plotSceneBench(bench.outDir / "scene_speed_vs_error.png", rows);
+        }
+      }
     }
     if (bk->parsed()) {
       bake.method = prism::parseMethod(bakeMethod);

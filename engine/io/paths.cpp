@@ -1,5 +1,7 @@
 #include "io/paths.h"
 
+#include "vk/check.h"
+
 #include <cstdlib>
 
 #ifndef PRISM_ASSET_DIR
@@ -14,5 +16,10 @@ std::filesystem::path assetDirectory() {
 }
 
 std::filesystem::path defaultKernelTablePath() { return assetDirectory() / "kernels" / "ggx_kernel.json"; }
+
+void requireDirectory(const std::filesystem::path& dir) {
+  std::error_code ec;
+  if (!std::filesystem::is_directory(dir, ec)) throw Error(dir.string() + ": no such directory");
+}
 
 }  // namespace prism

@@ -9,5 +9,7 @@ namespace prism {
 std::filesystem::path assetDirectory();
 // The fixed-kernel prefilter's fitted taps (written by `prism fit-kernel`).
 std::filesystem::path defaultKernelTablePath();
+// Throws prism::Error naming `dir` unless it is an existing directory.
+void requireDirectory(const std::filesystem::path& dir);
 
 }  // namespace prism

@@ -1,0 +1,196 @@
+#include "frame/scene_bench.h"
+
+#include <algorithm>
+#include <cstdio>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "io/paths.h"
+#include "scene/scene.h"
+#include "vk/check.h"
+
+namespace prism {
+namespace {
+
+struct Setting {
+  std::string name;
+  uint32_t probeSize = 128;
+  ShadingOptions shading;
+  bool everything = false;
+};
+
+std::vector<Setting> settingsFor(bool quick) {
+  std::vector<Setting> s;
+  auto add = [&](const std::string& name, auto&& edit) {
+    Setting x;
+    x.name = name;
+    edit(x);
+    s.push_back(x);
+  };
+  add("default", [](Setting&) {});
+  for (uint32_t size : quick ? std::vector<uint32_t>{64} : std::vector<uint32_t>{64, 256, 512})
+    add("probe " + std::to_string(size), [size](Setting& x) { x.probeSize = size; });
+  add("schlick", [](Setting& x) { x.shading.fresnel = ShadingOptions::Fresnel::Schlick; });
+  add("box correction", [](Setting& x) { x.shading.correction = ShadingOptions::Correction::Box; });
+  add("march correction", [](Setting& x) { x.shading.correction = ShadingOptions::Correction::March; });
+  add("sphere map", [](Setting& x) { x.shading.lookup = ShadingOptions::Lookup::SphereMap; });
+  if (!quick) {
+    add("no dispersion", [](Setting& x) { x.shading.dispersion = false; });
+    add("everything on", [](Setting& x) { x.everything = true; });
+  }
+  return s;
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+bool isProbeUpdate(const std::string& pass) {
+  return pass.rfind("probe", 0) == 0 || pass.rfind("prefilter", 0) == 0 || pass == "irradiance SH" || pass == "sphere map";
+}
+
+double probeBytes(uint32_t n) {
+  double texels = 0.0;
+  for (uint32_t s = n; s >= 1; s /= 2) texels += 6.0 * s * s;
+  return texels * (16.0 + 8.0);  // RGBA32F radiance + RGBA16F prefiltered
+}
+
+}  // namespace
+
+std::vector<SceneBenchRow> runSceneBench(const SceneBenchOptions& options) {
+  ContextOptions co;
+  co.device = options.device;
+  Context ctx(co);
+  std::vector<std::string> scenes = options.scenes;
+  if (scenes.empty()) scenes = options.quick ? std::vector<std::string>{"dynamic", "local"}
+                                             : std::vector<std::string>{"dynamic", "classic", "materials", "local"};
+  const uint32_t w = options.quick ? 160 : 320, h = options.quick ? 90 : 180;
+  const double time = 1.0;  // every frame and the reference at the same scene time
+  std::vector<SceneBenchRow> rows;
+  for (const std::string& name : scenes) {
+    Scene scene = loadScene(assetDirectory() / "scenes" / (name + ".json"));
+    scene.probe.update = ProbeSettings::Update::EveryFrame;  // the cost of a full update, every frame
+    uint32_t heroIndex = ~0u;
+    for (uint32_t i = 0; i < scene.objects.size(); ++i)
+      if (scene.objects[i].hero) heroIndex = i;
+    // The reference, once per scene.
+    RenderSettings rs;
+    rs.width = w;
+    rs.height = h;
+    rs.reference = true;
+    ImageData refHdr, refDisplay;
+    double referenceMs;
+    {
+      Renderer ref(ctx, scene, rs);
+      ref.renderFrame(time, TimingClock::Fenced);
+      referenceMs = ref.renderFrame(time, TimingClock::Fenced).passes.at(0).ms;
+      refHdr = ref.readHdr();
+      refDisplay = ref.readDisplay();
+    }
+    std::vector<uint8_t> heroMask(size_t(w) * h);
+    for (size_t k = 0; k < heroMask.size(); ++k) heroMask[k] = refHdr.pixels[4 * k + 3] == float(heroIndex + 1);
+    for (const Setting& s : settingsFor(options.quick)) {
+      Scene sc = scene;
+      sc.probe.size = s.probeSize;
+      sc.probe.levels = 0;
+      RenderSettings settings;
+      settings.width = w;
+      settings.height = h;
+      settings.shading = s.shading;
+      settings.everything = s.everything;
+      Renderer r(ctx, sc, settings);
+      std::vector<FrameTiming> frames;
+      for (uint32_t i = 0; i <= options.runs; ++i) {
+        FrameTiming t = r.renderFrame(time, TimingClock::Fenced);
+        if (i > 0) frames.push_back(t);  // frame 0: pipeline compilation and first touches
+      }
+      SceneBenchRow row;
+      row.scene = name;
+      row.setting = s.name;
+      row.probeSize = s.probeSize;
+      row.width = w;
+      row.height = h;
+      row.shading = s.shading;
+      row.everything = s.everything;
+      for (size_t p = 0; p < frames[0].passes.size(); ++p) {
+        std::vector<double> ms;
+        for (const FrameTiming& f : frames)
+          if (!f.passes[p].skipped) ms.push_back(f.passes[p].ms);
+        PassTiming t{frames[0].passes[p].name, median(ms)};
+        t.runs = uint32_t(ms.size());
+        t.skipped = ms.empty();
+        row.passes.push_back(t);
+        if (t.skipped) continue;
+        row.frameMs += t.ms;
+        if (isProbeUpdate(t.name)) row.probeUpdateMs += t.ms;
+        if (t.name == "shade") row.shadeMs = t.ms;
+      }
+      std::vector<double> cpu;
+      for (const FrameTiming& f : frames) cpu.push_back(f.cpuFrameMs);
+      row.cpuFrameMs = median(cpu);
+      row.probeMiB = probeBytes(s.probeSize) / (1024.0 * 1024.0);
+      ImageData hdr = r.readHdr(), display = r.readDisplay();
+      // Display-referred (tone-mapped, sRGB-encoded, 0..1): a 69 000 sun would swamp a linear RMSE.
+      row.image = compareImages(display, refDisplay);
+      row.imageLinear = compareImages(hdr, refHdr);
+      if (heroIndex != ~0u) row.hero = compareImages(display, refDisplay, 0.0, heroMask);
+      row.referenceMs = referenceMs;
+      rows.push_back(row);
+      std::fprintf(stderr, "  %-10s %-18s frame %7.2f ms, display RMSE %.4f, on the hero %.4f\n", name.c_str(), s.name.c_str(),
+                   row.frameMs, row.image.rmse, row.hero.rmse);
+    }
+  }
+  ctx.checkValidation("prism bench");
+  return rows;
+}
+
+std::string formatSceneBench(const std::vector<SceneBenchRow>& rows) {
+  std::ostringstream s;
+  char line[256];
+  std::snprintf(line, sizeof line, "%-10s %-18s %6s %9s %9s %9s %9s %7s %10s %7s %10s\n", "scene", "setting", "probe", "update ms",
+                "shade ms", "frame ms", "cpu ms", "MiB", "image RMSE", "SSIM", "hero RMSE");
+  s << line;
+  for (const SceneBenchRow& r : rows) {
+    std::snprintf(line, sizeof line, "%-10s %-18s %6u %9.2f %9.2f %9.2f %9.2f %7.2f %10.4f %7.4f %10.4f\n", r.scene.c_str(),
+                  r.setting.c_str(), r.probeSize, r.probeUpdateMs, r.shadeMs, r.frameMs, r.cpuFrameMs, r.probeMiB,
+                  r.image.rmse, r.image.ssim, r.hero.rmse);
+    s << line;
+  }
+  return s.str();
+}
+
+void writeSceneBench(const std::filesystem::path& dir, const std::vector<SceneBenchRow>& rows) {
+  std::error_code ec;
+  if (!std::filesystem::is_directory(dir, ec)) throw Error(dir.string() + ": no such directory");
+  std::ofstream csv(dir / "scene_bench.csv");
+  csv << "scene,setting,probe_size,width,height,fresnel,correction,lookup,dispersion,everything,probe_update_ms,shade_ms,"
+         "frame_ms,cpu_frame_ms,probe_mib,image_rmse,image_ssim,image_linear_relative_rmse,hero_rmse,hero_pixels,"
+         "reference_ms\n";
+  nlohmann::json j = nlohmann::json::array();
+  for (const SceneBenchRow& r : rows) {
+    csv << r.scene << "," << r.setting << "," << r.probeSize << "," << r.width << "," << r.height << ","
+        << name(r.shading.fresnel) << "," << name(r.shading.correction) << "," << name(r.shading.lookup) << ","
+        << r.shading.dispersion << "," << r.everything << "," << r.probeUpdateMs << "," << r.shadeMs << "," << r.frameMs
+        << "," << r.cpuFrameMs << "," << r.probeMiB << "," << r.image.rmse << "," << r.image.ssim << ","
+        << r.imageLinear.relativeRmse << "," << r.hero.rmse << "," << r.hero.pixels << "," << r.referenceMs
+        << "\n";
+    nlohmann::json passes = nlohmann::json::object();
+    for (const PassTiming& p : r.passes) passes[p.name] = p.skipped ? nlohmann::json(nullptr) : nlohmann::json(p.ms);
+    j.push_back({{"scene", r.scene}, {"setting", r.setting}, {"probeSize", r.probeSize}, {"width", r.width},
+                 {"height", r.height}, {"fresnel", name(r.shading.fresnel)}, {"correction", name(r.shading.correction)},
+                 {"lookup", name(r.shading.lookup)}, {"dispersion", r.shading.dispersion}, {"everything", r.everything},
+                 {"passesMs", passes}, {"probeUpdateMs", r.probeUpdateMs}, {"shadeMs", r.shadeMs}, {"frameMs", r.frameMs},
+                 {"cpuFrameMs", r.cpuFrameMs}, {"probeMiB", r.probeMiB},
+                 {"image", {{"displayRmse", r.image.rmse}, {"ssim", r.image.ssim}, {"maxAbs", r.image.maxAbs}}},
+                 {"imageLinear", {{"rmse", r.imageLinear.rmse}, {"relativeRmse", r.imageLinear.relativeRmse}}},
+                 {"hero", {{"displayRmse", r.hero.rmse}, {"pixels", r.hero.pixels}}},
+                 {"referenceMs", r.referenceMs}});
+  }
+  std::ofstream(dir / "scene_bench.json") << j.dump(1) << "\n";
+  if (!csv) throw Error((dir / "scene_bench.csv").string() + ": cannot write");
+}
+
+}  // namespace prism
