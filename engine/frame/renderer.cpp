@@ -86,19 +86,23 @@ std::vector<Renderer::Step> Renderer::makeSteps() {
     steps.push_back(tonemapStep());
     return steps;
   }
-  steps.push_back({"probe render", compute, [this](VkCommandBuffer cmd) { probe_.recordRender(cmd, sceneGpu_.binds()); }, true});
-  steps.push_back({"probe mips", compute, [this](VkCommandBuffer cmd) { probe_.recordMips(cmd); }, true});
+  using G = Step::Group;
+  steps.push_back({"probe render", compute, [this](VkCommandBuffer cmd) {
+                     if (work_.faceCount == 6) probe_.recordRender(cmd, sceneGpu_.probeBinds());
+                     else probe_.recordSlice(cmd, sceneGpu_.probeBinds(), work_.firstFace, work_.faceCount, work_.filter);
+                   }, G::Render});
+  steps.push_back({"probe mips", compute, [this](VkCommandBuffer cmd) { probe_.recordMips(cmd); }, G::Filter});
   for (uint32_t level = 0; level < prefilter_.levels(); ++level)
     if (plan_.levels.empty() || plan_.levels[level])
     steps.push_back({"prefilter " + std::to_string(level), compute, [this, level](VkCommandBuffer cmd) {
                        prefilter_.recordLevels(cmd, probe_.cube().view, probe_.sampler(), probe_.faceSize(),
                                                probe_.levels(), level, 1);
-                     }, true});
+                     }, G::Filter});
   if (plan_.irradiance)
     steps.push_back({"irradiance SH", compute, [this](VkCommandBuffer cmd) {
                        prefilter_.recordIrradiance(cmd, probe_.cube().view, probe_.sampler(), probe_.faceSize(),
                                                    probe_.levels());
-                     }, true});
+                     }, G::Filter});
   // The sphere map is made for the current view, from the prefiltered probe, when it is looked up.
   Step sphere{"sphere map", compute, [this](VkCommandBuffer cmd) {
                 sphereMap_.record(cmd, sceneGpu_.binds(), prefilter_.cube().view, prefilter_.sampler());
@@ -110,8 +114,34 @@ std::vector<Renderer::Step> Renderer::makeSteps() {
   return steps;
 }
 
-bool Renderer::runs(const Step& step, bool updateProbe) const {
-  return (updateProbe || !step.updatesProbe) && (!step.enabled || step.enabled(settings_));
+bool Renderer::runs(const Step& step) const {
+  if (step.group == Step::Group::Render && !work_.render) return false;
+  if (step.group == Step::Group::Filter && !work_.filter) return false;
+  return !step.enabled || step.enabled(settings_);
+}
+
+Renderer::ProbeWork Renderer::planProbe(double time) {
+  ProbeWork w;
+  const ProbeSettings& p = scene_.probe;
+  // OnChange: the probe is rendered only when what it sees moved since its last update.
+  probeInputs(time, probeInputs_);
+  bool changed = !probeValid_ || probeInputs_ != lastProbeInputs_;
+  std::swap(lastProbeInputs_, probeInputs_);
+  if (p.update == ProbeSettings::Update::TimeSliced && probeValid_ && p.facesPerFrame < 6) {
+    if (slice_ == 0) cycleTime_ = time;  // every face of this cycle shows the scene at its start
+    w.render = true;
+    w.firstFace = slice_ * p.facesPerFrame;
+    w.faceCount = p.facesPerFrame;
+    w.filter = w.firstFace + w.faceCount == 6;
+    w.captureTime = cycleTime_;
+    slice_ = w.filter ? 0 : slice_ + 1;
+  } else {
+    w.render = w.filter = p.update != ProbeSettings::Update::OnChange || changed;
+    w.captureTime = time;
+  }
+  if (w.filter) publishedTime_ = w.captureTime;
+  probeValid_ = true;
+  return w;
 }
 
 FrameTiming Renderer::renderFrame(double time, TimingClock clock) {
@@ -127,15 +157,11 @@ FrameTiming Renderer::renderFrame(double time, TimingClock clock) {
   // Reversed-Z (near -> 1, far -> 0) and Vulkan's downward y.
   glm::mat4 proj = glm::perspectiveRH_ZO(glm::radians(cam.fovY), aspect, 1000.0f, 0.05f);
   proj[1][1] *= -1.0f;
-  sceneGpu_.update(scene_, time, view, proj, cam.position, probe_.faceSize(), prefilter_.levels());
-
+  work_ = planProbe(time);
+  sceneGpu_.update(scene_, time, view, proj, cam.position, probe_.faceSize(), prefilter_.levels(), publishedTime_);
+  // The probe's own view of the scene: rewritten when a cycle (or a whole update) starts.
+  if (work_.render && (work_.firstFace == 0 || work_.faceCount == 6)) sceneGpu_.updateProbeState(scene_, work_.captureTime);
   shade_.prepare(scene_, settings_.shading);  // new pipeline variants only when the options changed
-
-  // OnChange: the probe is rendered only when what it sees moved since its last update.
-  probeInputs(time, probeInputs_);
-  bool updateProbe = scene_.probe.update == ProbeSettings::Update::EveryFrame || !probeValid_ || probeInputs_ != lastProbeInputs_;
-  std::swap(lastProbeInputs_, probeInputs_);
-  probeValid_ = true;
 
   FrameTiming timing;
   timing.clock = clock;
@@ -147,7 +173,7 @@ FrameTiming Renderer::renderFrame(double time, TimingClock clock) {
     VkCommandBuffer cmd = runner_.begin();
     for (uint32_t i = 0; i < n; ++i) {
       queries_.write(cmd, VK_PIPELINE_STAGE_2_TOP_OF_PIPE_BIT, 2 * i);
-      if (runs(steps_[i], updateProbe)) steps_[i].record(cmd);
+      if (runs(steps_[i])) steps_[i].record(cmd);
       queries_.write(cmd, steps_[i].stage, 2 * i + 1);
     }
     runner_.submitAndWait();
@@ -155,7 +181,7 @@ FrameTiming Renderer::renderFrame(double time, TimingClock clock) {
     for (uint32_t i = 0; i < n; ++i) {
       VkCommandBuffer cmd = runner_.begin();
       queries_.write(cmd, VK_PIPELINE_STAGE_2_TOP_OF_PIPE_BIT, 2 * i);
-      if (runs(steps_[i], updateProbe)) steps_[i].record(cmd);
+      if (runs(steps_[i])) steps_[i].record(cmd);
       queries_.write(cmd, steps_[i].stage, 2 * i + 1);
       auto t0 = Clock::now();
       runner_.submitAndWait();
@@ -168,7 +194,7 @@ FrameTiming Renderer::renderFrame(double time, TimingClock clock) {
   for (uint32_t i = 0; i < n; ++i) {
     PassTiming p;
     p.name = steps_[i].name;
-    p.skipped = !runs(steps_[i], updateProbe);
+    p.skipped = !runs(steps_[i]);
     p.gpuMs = queries_.ticksToMs(ticks[2 * i + 1] - ticks[2 * i]);
     p.ms = clock == TimingClock::Fenced ? wall[i] : p.gpuMs;
     p.startMs = clock == TimingClock::Fenced ? wallStart[i] : queries_.ticksToMs(ticks[2 * i]);

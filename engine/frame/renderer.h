@@ -95,14 +95,23 @@ class Renderer {
     std::string name;
     VkPipelineStageFlags2 stage;  // where the pass's work ends (for its end timestamp)
     std::function<void(VkCommandBuffer)> record;
-    bool updatesProbe = false;    // skipped on frames whose probe is still valid
+    // Probe work: Render (the probe render, or this frame's slice of it) and Filter (mips,
+    // prefilter, irradiance: run when a probe update completes) are skipped on other frames.
+    enum class Group { Always, Render, Filter } group = Group::Always;
     bool (*enabled)(const RenderSettings&) = nullptr;  // skipped on frames where this says no
   };
   // What the probe sees at `time` (the probe position and every object but the hero), to tell
   // whether an OnChange probe must be updated.
   void probeInputs(double time, std::vector<float>& out) const;
   std::vector<Step> makeSteps();
-  bool runs(const Step& step, bool updateProbe) const;
+  // What this frame does of the probe (update policy, OnChange inputs, the time-sliced cycle).
+  struct ProbeWork {
+    bool render = false, filter = false;
+    uint32_t firstFace = 0, faceCount = 6;
+    double captureTime = 0.0;  // the scene time the probe being rendered shows
+  };
+  ProbeWork planProbe(double time);
+  bool runs(const Step& step) const;
   Step shadeStep();
   Step tonemapStep();
   static uint32_t chainLength(const Scene& scene, const RenderSettings& settings);
@@ -126,6 +135,10 @@ class Renderer {
   std::vector<uint64_t> ticks_;           // its timestamp read-back
   std::vector<float> probeInputs_, lastProbeInputs_;
   bool probeValid_ = false;
+  ProbeWork work_;               // this frame's
+  uint32_t slice_ = 0;           // TimeSliced: the next slice of the cycle
+  double cycleTime_ = 0.0;       // TimeSliced: the time the cycle in progress renders
+  double publishedTime_ = 0.0;   // when the probe being shaded with was captured
 };
 
 }  // namespace prism

@@ -37,6 +37,25 @@ void ProbePass::recordRender(VkCommandBuffer cmd, std::span<const Bind> scene) {
   vkCmdDispatch(cmd, groupCount(n, PRISM_PROBE_GROUP), groupCount(n, PRISM_PROBE_GROUP), 6);
 }
 
+void ProbePass::recordSlice(VkCommandBuffer cmd, std::span<const Bind> scene, uint32_t firstFace, uint32_t faceCount,
+                            bool complete) {
+  if (firstFace + faceCount > 6 || faceCount == 0) throw Error("probe slice out of range");
+  // Level 0 goes to the storage layout whole (its view is bound whole) and keeps its texels: the
+  // other faces hold older slices of this cycle or the previous cycle's.
+  pipelineBarrier(cmd, {}, {imageBarrier(cube_.image, kReadyState, state::computeWrite, {0, 1})});
+  bindProgram(ctx_, cmd, render_, {Bind::storage(PRISM_BIND_TARGET, cube_.mipViews[0])}, scene);
+  uint32_t n = faceSize();
+  pushConstants(cmd, render_, gpu::ProbePush{glm::uvec4(n, firstFace, faceCount, 0u)});
+  vkCmdDispatch(cmd, groupCount(n, PRISM_PROBE_GROUP), groupCount(n, PRISM_PROBE_GROUP), faceCount);
+  if (!complete) {
+    pipelineBarrier(cmd, {}, {imageBarrier(cube_.image, state::computeWrite, kReadyState, {0, 1})});
+    return;
+  }
+  // The cycle is complete: the other levels (rebuilt from level 0 by recordMips) are discarded.
+  ImageState discard{kReadyState.stage, VK_ACCESS_2_NONE, VK_IMAGE_LAYOUT_UNDEFINED};
+  if (levels() > 1) pipelineBarrier(cmd, {}, {imageBarrier(cube_.image, discard, state::computeWrite, {1, levels() - 1})});
+}
+
 void ProbePass::recordMips(VkCommandBuffer cmd) { mips_.record(cmd, cube_, kReadyState); }
 
 }  // namespace prism

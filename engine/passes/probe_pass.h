@@ -13,7 +13,12 @@ class ProbePass {
  public:
   ProbePass(const Context& ctx, uint32_t faceSize, uint32_t levels);
 
+  // Renders all six faces, discarding the cube's previous contents.
   void recordRender(VkCommandBuffer cmd, std::span<const Bind> scene);
+  // Renders faces [firstFace, firstFace + faceCount) of level 0 and keeps the others. With
+  // `complete` the cube is left ready for recordMips() (this slice ends a cycle); otherwise the
+  // slice's faces return to kReadyState (level 0 stays sampleable between slices).
+  void recordSlice(VkCommandBuffer cmd, std::span<const Bind> scene, uint32_t firstFace, uint32_t faceCount, bool complete);
   void recordMips(VkCommandBuffer cmd);
 
   const Image& cube() const { return cube_; }

@@ -61,6 +61,8 @@ SceneGpu::SceneGpu(const Context& ctx, CommandRunner& runner, const Scene& scene
       materials_(createBuffer(ctx, arrayBytes<gpu::GpuMaterial>(scene.materials.size()), kStorage, MemoryUse::Upload)),
       lights_(createBuffer(ctx, arrayBytes<gpu::GpuLight>(scene.lights.size()), kStorage, MemoryUse::Upload)),
       envSH_(createBuffer(ctx, sizeof(gpu::GpuSH), kStorage, MemoryUse::Upload)),
+      probeFrame_(createBuffer(ctx, sizeof(gpu::FrameUniforms), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, MemoryUse::Upload)),
+      probeObjects_(createBuffer(ctx, arrayBytes<gpu::GpuObject>(scene.objects.size()), kStorage, MemoryUse::Upload)),
       vertices_(uploadStorage(ctx, runner, scene.geometry.vertices)),
       triangles_(uploadStorage(ctx, runner, scene.geometry.triangles)),
       nodes_(uploadStorage(ctx, runner, scene.geometry.nodes)),
@@ -79,10 +81,22 @@ SceneGpu::SceneGpu(const Context& ctx, CommandRunner& runner, const Scene& scene
             Bind::sampled(PRISM_BIND_ENV, env_.cube.view, env_.sampler),
             Bind::buf(PRISM_BIND_VERTICES, vertices_.buffer), Bind::buf(PRISM_BIND_TRIANGLES, triangles_.buffer),
             Bind::buf(PRISM_BIND_BVH, nodes_.buffer)};
+  probeBinds_ = binds_;
+  probeBinds_[1] = Bind::buf(PRISM_BIND_FRAME, probeFrame_.buffer);
+  probeBinds_[2] = Bind::buf(PRISM_BIND_OBJECTS, probeObjects_.buffer);
+}
+
+void SceneGpu::updateProbeState(const Scene& scene, double time) {
+  auto* objects = static_cast<gpu::GpuObject*>(probeObjects_.mapped);
+  for (size_t i = 0; i < scene.objects.size(); ++i) objects[i] = gpuObject(scene.objects[i], time);
+  gpu::FrameUniforms u = uniforms_;
+  u.probe = glm::vec4(probePosition(scene, time), u.probe.w);
+  u.env.y = float(time);
+  std::memcpy(probeFrame_.mapped, &u, sizeof(u));
 }
 
 void SceneGpu::update(const Scene& scene, double time, const glm::mat4& view, const glm::mat4& proj,
-                      const glm::vec3& eye, uint32_t probeSize, uint32_t probeLevels) {
+                      const glm::vec3& eye, uint32_t probeSize, uint32_t probeLevels, double probeTime) {
   // Materials are rewritten each frame too (an interactive viewer edits them; a few hundred bytes).
   auto* mats = static_cast<gpu::GpuMaterial*>(materials_.mapped);
   for (size_t i = 0; i < scene.materials.size(); ++i) {
@@ -100,7 +114,7 @@ void SceneGpu::update(const Scene& scene, double time, const glm::mat4& view, co
   u.view = view;
   // Local correction: the proxy box (the scene's, else the bounds of what the probe sees) and the
   // extent the distance march covers (the bounds of everything, the probe included).
-  glm::vec3 probe = probePosition(scene, time);
+  glm::vec3 probe = glm::vec3(u.probe);
   glm::vec3 lo(std::numeric_limits<float>::infinity()), hi(-std::numeric_limits<float>::infinity());
   glm::vec3 allLo = probe, allHi = probe;
   for (const Object& o : scene.objects) {
@@ -119,7 +133,7 @@ void SceneGpu::update(const Scene& scene, double time, const glm::mat4& view, co
   u.boxMin = glm::vec4(box ? lo : glm::vec3(0.0f), box ? 1.0f : 0.0f);
   u.boxMax = glm::vec4(box ? hi : glm::vec3(0.0f), glm::length(allHi - allLo));
   u.eye = glm::vec4(eye, 1.0f);
-  u.probe = glm::vec4(probePosition(scene, time), float(probeSize));
+  u.probe = glm::vec4(probePosition(scene, probeTime), float(probeSize));
   u.counts = glm::uvec4(uint32_t(scene.objects.size()), uint32_t(scene.lights.size()), probeLevels, 0u);
   u.env = glm::vec4(scene.environment.intensity, float(time), 0.0f, 0.0f);
   std::memcpy(frame_.mapped, &u, sizeof(u));

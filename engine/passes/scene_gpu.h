@@ -18,9 +18,14 @@ class SceneGpu {
  public:
   SceneGpu(const Context& ctx, CommandRunner& runner, const Scene& scene);
 
-  // Writes the state of the scene at `time` (objects animated) with the given camera matrices.
+  // Writes the state of the scene at `time` (objects animated) with the given camera matrices;
+  // `probeTime` is when the probe being shaded with was captured (where it stood).
   void update(const Scene& scene, double time, const glm::mat4& view, const glm::mat4& proj, const glm::vec3& eye,
-              uint32_t probeSize, uint32_t probeLevels);
+              uint32_t probeSize, uint32_t probeLevels, double probeTime);
+  // The scene as the probe render sees it, at `time` (a time-sliced probe renders all faces of a
+  // cycle at its first frame's time): probeBinds() read it. Call after update().
+  void updateProbeState(const Scene& scene, double time);
+  std::span<const Bind> probeBinds() const { return probeBinds_; }
 
   // The bindings every scene-reading shader uses (frame, objects, materials, lights, environment,
   // vertices, triangles, BVH nodes).
@@ -28,10 +33,10 @@ class SceneGpu {
   const gpu::FrameUniforms& uniforms() const { return uniforms_; }
 
  private:
-  Buffer frame_, objects_, materials_, lights_, vertices_, triangles_, nodes_, envSH_;
+  Buffer frame_, objects_, materials_, lights_, vertices_, triangles_, nodes_, envSH_, probeFrame_, probeObjects_;
   EnvironmentMap env_;
   gpu::FrameUniforms uniforms_{};
-  std::array<Bind, 9> binds_;
+  std::array<Bind, 9> binds_, probeBinds_;
 };
 
 }  // namespace prism

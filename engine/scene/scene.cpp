@@ -483,7 +483,10 @@ Scene parseScene(std::string_view text, const std::string& name, const std::file
     std::string update = p.string("update", "everyFrame");
     if (update == "everyFrame") s.probe.update = ProbeSettings::Update::EveryFrame;
     else if (update == "onChange") s.probe.update = ProbeSettings::Update::OnChange;
-    else p.fail("unknown update policy '" + update + "' (known: everyFrame, onChange)", "update");
+    else if (update == "timeSliced") s.probe.update = ProbeSettings::Update::TimeSliced;
+    else p.fail("unknown update policy '" + update + "' (known: everyFrame, onChange, timeSliced)", "update");
+    s.probe.facesPerFrame = p.integer("facesPerFrame", 6, 1, 6);
+    if (6 % s.probe.facesPerFrame != 0) p.fail("must divide 6 (1, 2, 3 or 6)", "facesPerFrame");
     p.finish();
   }
   root.finish();

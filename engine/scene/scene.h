@@ -99,10 +99,14 @@ struct ProbeSettings {
   std::optional<glm::vec3> position;  // default: the hero's center, else the origin
   uint32_t size = 128;                // face size in texels
   uint32_t levels = 0;                // prefiltered levels; 0: the whole chain (log2 size + 1)
-  enum class Update { EveryFrame, OnChange };
+  enum class Update { EveryFrame, OnChange, TimeSliced };
   // EveryFrame: render and prefilter the probe every frame. OnChange: only when something it sees
-  // moved (an object other than the hero, or the probe itself) since its last update.
+  // moved (an object other than the hero, or the probe itself) since its last update. TimeSliced:
+  // facesPerFrame faces a frame, all of one cycle rendered at the scene time of the cycle's first
+  // frame (no seams from content that moved between faces), then filtered and published at once;
+  // until then the previous cycle's probe is shaded with.
   Update update = Update::EveryFrame;
+  uint32_t facesPerFrame = 6;  // TimeSliced: 1, 2, 3 or 6
   // The proxy box of box-projected local correction (world, min and max); default: the bounds of
   // everything the probe sees (objectBounds of every object but the hero).
   std::optional<std::array<glm::vec3, 2>> box;

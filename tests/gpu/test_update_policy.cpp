@@ -1,0 +1,68 @@
+// Probe update policies: a time-sliced probe (k faces a frame) publishes, at the end of each cycle,
+// exactly the cube a full update renders at the cycle's first frame: no seams from content that
+// moved between faces, and it is never ahead of that time.
+#include "frame/renderer.h"
+#include "gpu/gpu_test.h"
+#include "scene/scene.h"
+#include "vk/transfer.h"
+
+using prism::test::GpuTest;
+
+namespace {
+
+prism::Scene movingScene(const std::string& update) {
+  return prism::parseScene(R"({"camera": {"position": [0, 1, 5], "target": [0, 0, 0]},
+      "environment": {"color": [0.2, 0.3, 0.5]},
+      "materials": {"mirror": {"baseColor": [1, 1, 1], "metallic": 1, "roughness": 0},
+                    "red": {"baseColor": [0.9, 0.1, 0.1], "roughness": 0.5}},
+      "objects": [{"type": "sphere", "radius": 0.5, "material": "mirror", "hero": true},
+                  {"type": "sphere", "center": [1.6, 0, 0], "radius": 0.4, "material": "red",
+                   "animation": {"orbit": {"axis": [0, 1, 0], "period": 1}}}],
+      "probe": {"size": 16, )" + update + "}}",
+                           "test", ".");
+}
+
+prism::CubeImage level0(const prism::Context& ctx, prism::CommandRunner& runner, const prism::Renderer& r) {
+  return prism::readbackCube(ctx, runner, r.probe().cube(), prism::ProbePass::kReadyState, 0);
+}
+
+}  // namespace
+
+TEST_F(GpuTest, TimeSlicedProbePublishesTheCubeOfItsCyclesFirstFrame) {
+  prism::Scene sliced = movingScene(R"("update": "timeSliced", "facesPerFrame": 2)");
+  prism::Scene full = movingScene(R"("update": "everyFrame")");
+  prism::RenderSettings s{32, 32};
+  prism::Renderer a(*ctx, sliced, s);
+  const double dt = 0.05;  // the red sphere moves 18 degrees a frame: faces of different frames disagree
+  std::vector<prism::FrameTiming> t;
+  for (int i = 0; i < 4; ++i) t.push_back(a.renderFrame(i * dt, prism::TimingClock::Fenced));
+  // Frame 0 renders everything; frames 1..3 are one cycle (faces 0-1, 2-3, 4-5) at time 1 dt,
+  // filtered and published on frame 3 only.
+  auto ran = [&](int frame, const std::string& pass) {
+    for (const auto& p : t[frame].passes)
+      if (p.name == pass) return !p.skipped;
+    return false;
+  };
+  EXPECT_TRUE(ran(0, "probe render") && ran(0, "probe mips"));
+  EXPECT_TRUE(ran(1, "probe render") && !ran(1, "probe mips") && !ran(1, "prefilter 0"));
+  EXPECT_TRUE(ran(2, "probe render") && !ran(2, "probe mips"));
+  EXPECT_TRUE(ran(3, "probe render") && ran(3, "probe mips") && ran(3, "prefilter 0"));
+  prism::CubeImage got = level0(*ctx, *runner, a);
+
+  prism::Renderer b(*ctx, full, s);
+  b.renderFrame(1 * dt, prism::TimingClock::Fenced);
+  prism::CubeImage want = level0(*ctx, *runner, b);
+  ASSERT_EQ(got.size, want.size);
+  for (int f = 0; f < 6; ++f)
+    for (size_t k = 0; k < want.faces[f].pixels.size(); ++k)
+      ASSERT_EQ(got.faces[f].pixels[k], want.faces[f].pixels[k]) << "face " << f << " value " << k;
+
+  // The same cube is not the one of the last frame's time (the content did move).
+  prism::Renderer c(*ctx, full, s);
+  c.renderFrame(3 * dt, prism::TimingClock::Fenced);
+  prism::CubeImage later = level0(*ctx, *runner, c);
+  double diff = 0.0;
+  for (int f = 0; f < 6; ++f)
+    for (size_t k = 0; k < later.faces[f].pixels.size(); ++k) diff += std::abs(later.faces[f].pixels[k] - got.faces[f].pixels[k]);
+  EXPECT_GT(diff, 1.0);
+}
