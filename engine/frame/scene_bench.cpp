@@ -15,6 +15,8 @@ namespace {
 
 struct Setting {
   std::string name;
+  ProbeSettings::Update update = ProbeSettings::Update::EveryFrame;
+  uint32_t facesPerFrame = 6;
   uint32_t probeSize = 128;
   ShadingOptions shading;
   bool everything = false;
@@ -35,6 +37,10 @@ std::vector<Setting> settingsFor(bool quick) {
   add("box correction", [](Setting& x) { x.shading.correction = ShadingOptions::Correction::Box; });
   add("march correction", [](Setting& x) { x.shading.correction = ShadingOptions::Correction::March; });
   add("sphere map", [](Setting& x) { x.shading.lookup = ShadingOptions::Lookup::SphereMap; });
+  add("time sliced 2/frame", [](Setting& x) {
+    x.update = ProbeSettings::Update::TimeSliced;
+    x.facesPerFrame = 2;
+  });
   if (!quick) {
     add("no dispersion", [](Setting& x) { x.shading.dispersion = false; });
     add("everything on", [](Setting& x) { x.everything = true; });
@@ -72,7 +78,7 @@ std::vector<SceneBenchRow> runSceneBench(const SceneBenchOptions& options) {
   std::vector<SceneBenchRow> rows;
   for (const std::string& name : scenes) {
     Scene scene = loadScene(assetDirectory() / "scenes" / (name + ".json"));
-    scene.probe.update = ProbeSettings::Update::EveryFrame;  // the cost of a full update, every frame
+    // The scene's own update policy is replaced by each setting's (a full update every frame by default).
     uint32_t heroIndex = ~0u;
     for (uint32_t i = 0; i < scene.objects.size(); ++i)
       if (scene.objects[i].hero) heroIndex = i;
@@ -96,6 +102,8 @@ std::vector<SceneBenchRow> runSceneBench(const SceneBenchOptions& options) {
       Scene sc = scene;
       sc.probe.size = s.probeSize;
       sc.probe.levels = 0;
+      sc.probe.update = s.update;
+      sc.probe.facesPerFrame = s.facesPerFrame;
       RenderSettings settings;
       settings.width = w;
       settings.height = h;
@@ -103,7 +111,9 @@ std::vector<SceneBenchRow> runSceneBench(const SceneBenchOptions& options) {
       settings.everything = s.everything;
       Renderer r(ctx, sc, settings);
       std::vector<FrameTiming> frames;
-      for (uint32_t i = 0; i <= options.runs; ++i) {
+      // A time-sliced probe is timed over whole cycles (6 / k frames each).
+      uint32_t frameCount = s.update == ProbeSettings::Update::TimeSliced ? 3 * (6 / s.facesPerFrame) : options.runs;
+      for (uint32_t i = 0; i <= frameCount; ++i) {
         FrameTiming t = r.renderFrame(time, TimingClock::Fenced);
         if (i > 0) frames.push_back(t);  // frame 0: pipeline compilation and first touches
       }
@@ -123,11 +133,15 @@ std::vector<SceneBenchRow> runSceneBench(const SceneBenchOptions& options) {
         t.runs = uint32_t(ms.size());
         t.skipped = ms.empty();
         row.passes.push_back(t);
-        if (t.skipped) continue;
-        row.frameMs += t.ms;
-        if (isProbeUpdate(t.name)) row.probeUpdateMs += t.ms;
         if (t.name == "shade") row.shadeMs = t.ms;
       }
+      // Per frame, amortized: the mean over the timed frames of what each frame ran.
+      for (const FrameTiming& f : frames)
+        for (const PassTiming& p : f.passes) {
+          if (p.skipped) continue;
+          row.frameMs += p.ms / double(frames.size());
+          if (isProbeUpdate(p.name)) row.probeUpdateMs += p.ms / double(frames.size());
+        }
       std::vector<double> cpu;
       for (const FrameTiming& f : frames) cpu.push_back(f.cpuFrameMs);
       row.cpuFrameMs = median(cpu);

@@ -1,6 +1,6 @@
 // prism bench, the scene part: speed against image error on the demo scenes. For each scene and
-// setting (probe face size, Fresnel, local correction, cube or sphere map, dispersion, the derived
-// frame plan or everything on) it reports the medians of every pass (fenced host clock, after a
+// setting (probe face size, Fresnel, local correction, cube or sphere map, dispersion, the update
+// policy, the derived frame plan or everything on) it reports the medians of every pass (fenced host clock, after a
 // warm-up frame that pays pipeline compilation), the CPU frame time, the probe's memory, and the
 // image error against the reference renderer at the same time: RMSE of the display values and SSIM
 // over the image, RMSE on the hero's pixels (io/image_compare.h).
@@ -27,6 +27,8 @@ struct SceneBenchRow {
   ShadingOptions shading;
   bool everything = false;
   std::vector<PassTiming> passes;  // medians over the timed frames
+  // Means per frame over the timed frames (amortized: a time-sliced or on-change probe does not
+  // run everything every frame); shadeMs is the shading pass's median.
   double probeUpdateMs = 0.0;      // probe render + mips + prefilter + SH (+ sphere map)
   double shadeMs = 0.0;
   double frameMs = 0.0;            // all passes
