@@ -10,7 +10,7 @@ add_library(prism_engine
   io/image_io.cpp io/image_compare.cpp io/paths.cpp io/cube_image.cpp io/cube_exr.cpp io/environment_io.cpp
   reference/prefilter_reference.cpp reference/kernel_fit.cpp
   passes/scene_gpu.cpp passes/environment.cpp passes/mip_chain.cpp passes/probe_pass.cpp passes/prefilter_pass.cpp passes/shade_pass.cpp passes/tonemap_pass.cpp passes/sphere_map_pass.cpp passes/reference_pass.cpp
-  frame/renderer.cpp frame/capture.cpp frame/bake.cpp frame/bench.cpp frame/scene_bench.cpp frame/plot.cpp frame/fit_kernel.cpp frame/profile.cpp)
+  frame/renderer.cpp frame/capture.cpp frame/bake.cpp frame/bench.cpp frame/scene_bench.cpp frame/plot.cpp frame/clock_check.cpp frame/fit_kernel.cpp frame/profile.cpp)
 add_library(prism::engine ALIAS prism_engine)
 target_include_directories(prism_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/shaders)
 target_compile_definitions(prism_engine

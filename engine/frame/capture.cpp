@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "frame/bake.h"
+#include "frame/clock_check.h"
 #include "frame/profile.h"
 #include "io/paths.h"
 #include "vk/check.h"
@@ -53,10 +54,12 @@ CaptureReport runCapture(const CaptureOptions& options) {
   co.syncValidation = options.validate;
   co.device = options.device;
   Context ctx(co);
+  checkDeviceLimits(scene, ctx.limits().maxImageDimensionCube);  // names the scene file and field
 
   CaptureReport report;
   report.device = ctx.deviceName();
   report.clock = options.clock.value_or(defaultClock(ctx));
+  report.clockCheck = describe(checkClocks(ctx));
   report.frames = options.frames;
   std::vector<FrameTiming> frames;
   {
@@ -129,6 +132,7 @@ std::string formatReport(const CaptureReport& r) {
   s << "frames: " << r.frames << " (medians over " << r.timedFrames << (r.timedFrames == r.frames ? "" : ", first frame is warm-up")
     << ")\n";
   s << "clock: " << clockName(r.clock) << "\n";
+  if (!r.clockCheck.empty()) s << "clock check: " << r.clockCheck << "\n";
   std::snprintf(line, sizeof line, "  %-14s %10s %14s\n", "pass", "ms", "ms(timestamps)");
   s << line;
   double total = 0.0;

@@ -29,6 +29,7 @@ struct CaptureOptions {
 struct CaptureReport {
   std::string device;
   TimingClock clock = TimingClock::Timestamps;
+  std::string clockCheck;  // what checkClocks measured (why this clock)
   uint32_t frames = 0, timedFrames = 0;
   std::vector<PassTiming> medianPasses;  // median over the timed frames (the first is warm-up)
   double medianCpuFrameMs = 0.0;

@@ -4,6 +4,7 @@
 
 #include <glm/gtc/matrix_transform.hpp>
 
+#include "frame/clock_check.h"
 #include "vk/transfer.h"
 
 namespace prism {
@@ -12,7 +13,9 @@ const char* clockName(TimingClock clock) {
   return clock == TimingClock::Fenced ? "fenced host clock (one submit-and-wait per pass)" : "GPU timestamps";
 }
 
-TimingClock defaultClock(const Context& ctx) { return ctx.isCpuDevice() ? TimingClock::Fenced : TimingClock::Timestamps; }
+TimingClock defaultClock(const Context& ctx) {
+  return checkClocks(ctx).timestampsTrusted ? TimingClock::Timestamps : TimingClock::Fenced;
+}
 
 Renderer::Renderer(const Context& ctx, const Scene& scene, const RenderSettings& settings)
     : ctx_(ctx),

@@ -29,7 +29,8 @@ enum class TimingClock {
   Fenced,
 };
 const char* clockName(TimingClock clock);
-// Fenced on CPU devices (lavapipe), timestamps elsewhere.
+// Timestamps where they measure compute work after a render pass (checkClocks, frame/clock_check.h),
+// else fenced (lavapipe).
 TimingClock defaultClock(const Context& ctx);
 
 struct PassTiming {

@@ -2,9 +2,11 @@
 // nested in time, each naming its clock.
 #include <nlohmann/json.hpp>
 
+#include <cstdio>
 #include <fstream>
 
 #include "frame/capture.h"
+#include "frame/clock_check.h"
 #include "gpu/gpu_test.h"
 
 namespace fs = std::filesystem;
@@ -56,4 +58,17 @@ TEST(Profile, CaptureWritesAChromeTraceOfEveryFrameAndPass) {
     EXPECT_EQ(passes, 3 + 4 * 2);
   }
   fs::remove_all(dir);
+}
+
+using prism::test::GpuTest;
+
+TEST_F(GpuTest, ClockCheckMeasuresAComputeDispatchAfterARenderPass) {
+  // The check behind the default clock: a dispatch of real work after a render pass, read by both
+  // clocks. lavapipe's compute timestamps do not measure it (the default is then the fenced clock).
+  const prism::ClockCheck& c = prism::checkClocks(*ctx);
+  std::printf("%s\n", prism::describe(c).c_str());
+  EXPECT_GT(c.hostMs, 0.5);  // real work, not just a submit
+  EXPECT_EQ(c.timestampsTrusted, c.timestampMs >= 0.5 * c.hostMs);
+  EXPECT_EQ(prism::defaultClock(*ctx), c.timestampsTrusted ? prism::TimingClock::Timestamps : prism::TimingClock::Fenced);
+  EXPECT_EQ(&prism::checkClocks(*ctx), &c);  // once per context
 }
