@@ -66,6 +66,10 @@ using uint = std::uint32_t;
 #define PRISM_SPHERE_SEGMENTS 96
 #define PRISM_SPHERE_RINGS 48
 
+// Specialization constant 1 of every shader that traces rays (trace.glsl): the shapes there are to
+// intersect, bit (1 << PRISM_OBJECT_*) each; code for the others is left out of the pipeline.
+#define PRISM_SHAPES_ALL 15u
+
 // Deepest BVH the shaders' traversal stack holds (the builder never goes deeper).
 #define PRISM_BVH_STACK 64
 

@@ -13,6 +13,13 @@ layout(std430, binding = PRISM_BIND_VERTICES) readonly buffer VertexBlock { GpuV
 layout(std430, binding = PRISM_BIND_TRIANGLES) readonly buffer TriangleBlock { GpuTriangle triangles[]; };
 layout(std430, binding = PRISM_BIND_BVH) readonly buffer BvhBlock { GpuBvhNode bvhNodes[]; };
 
+// The shapes this pipeline intersects (shared.h: specialization constant 1).
+layout(constant_id = 1) const uint kShapes = PRISM_SHAPES_ALL;
+const bool kSpheres = (kShapes & (1u << PRISM_OBJECT_SPHERE)) != 0u;
+const bool kBoxes = (kShapes & (1u << PRISM_OBJECT_BOX)) != 0u;
+const bool kPlanes = (kShapes & (1u << PRISM_OBJECT_PLANE)) != 0u;
+const bool kMeshes = (kShapes & (1u << PRISM_OBJECT_MESH)) != 0u;
+
 const float kNoHit = 3.0e38;
 const float kRayTMin = PRISM_RAY_TMIN;
 
@@ -157,13 +164,15 @@ Candidate hitMesh(vec3 o, vec3 d, uvec4 geometry, float tMax) {
 Candidate hitObject(uint i, vec3 origin, vec3 dir, float tMax, out vec3 d) {
   uvec4 info = objects[i].info;
   d = dir;
-  if (info.x == PRISM_OBJECT_SPHERE) return hitSphere(origin, dir, objects[i].params, tMax);
+  if (kSpheres && info.x == PRISM_OBJECT_SPHERE) return hitSphere(origin, dir, objects[i].params, tMax);
+  if (kShapes == (1u << PRISM_OBJECT_SPHERE)) return kMiss;
   mat4 toObject = objects[i].objectFromWorld;
   vec3 o = (toObject * vec4(origin, 1.0)).xyz;
   d = mat3(toObject) * dir;
-  if (info.x == PRISM_OBJECT_BOX) return hitBox(o, d, tMax);
-  if (info.x == PRISM_OBJECT_PLANE) return hitPlane(o, d, tMax);
-  return hitMesh(o, d, objects[i].geometry, tMax);
+  if (kBoxes && info.x == PRISM_OBJECT_BOX) return hitBox(o, d, tMax);
+  if (kPlanes && info.x == PRISM_OBJECT_PLANE) return hitPlane(o, d, tMax);
+  if (kMeshes && info.x == PRISM_OBJECT_MESH) return hitMesh(o, d, objects[i].geometry, tMax);
+  return kMiss;
 }
 
 // The world-space surface of object i at a candidate hit (normal turned to the ray's side).

@@ -3,6 +3,7 @@
 // After recordMips() the cube is ready to sample in fragment shaders.
 #pragma once
 #include "passes/mip_chain.h"
+#include "shared.h"
 #include "vk/barriers.h"
 #include "vk/pipeline.h"
 #include "vk/resources.h"
@@ -11,7 +12,8 @@ namespace prism {
 
 class ProbePass {
  public:
-  ProbePass(const Context& ctx, uint32_t faceSize, uint32_t levels);
+  // `shapes`: what the probe's rays may hit (shapeMask of the scene without the hero).
+  ProbePass(const Context& ctx, uint32_t faceSize, uint32_t levels, uint32_t shapes = PRISM_SHAPES_ALL);
 
   // Renders all six faces, discarding the cube's previous contents.
   void recordRender(VkCommandBuffer cmd, std::span<const Bind> scene);

@@ -11,7 +11,8 @@ namespace prism {
 class ReferencePass {
  public:
   // `samples`: rays per lobe where a path ends on a rough or diffuse surface (reference.comp).
-  ReferencePass(const Context& ctx, uint32_t width, uint32_t height, uint32_t samples);
+  // `shapes`: the scene's (shapeMask).
+  ReferencePass(const Context& ctx, uint32_t width, uint32_t height, uint32_t samples, uint32_t shapes);
   // Leaves the image in kHdrReadyState (what the tone mapper and the read-back expect).
   void record(VkCommandBuffer cmd, std::span<const Bind> scene);
   const Image& hdr() const { return hdr_; }

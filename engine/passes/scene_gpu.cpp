@@ -40,13 +40,11 @@ Buffer uploadStorage(const Context& ctx, CommandRunner& runner, const std::vecto
 
 // An object as the shaders see it at `time` (objectTransform, shared with the rasterizer).
 gpu::GpuObject gpuObject(const Object& o, double time) {
-  static const uint32_t kTypes[] = {PRISM_OBJECT_SPHERE, PRISM_OBJECT_BOX, PRISM_OBJECT_PLANE, PRISM_OBJECT_MESH,
-                                    PRISM_OBJECT_MESH};  // a torus is traced as its mesh
   glm::mat4 model = objectTransform(o, time);
   gpu::GpuObject g;
   g.worldFromObject = model;
   g.objectFromWorld = glm::mat4(glm::inverse(glm::dmat4(model)));
-  g.info = glm::uvec4(kTypes[size_t(o.type)], o.material, o.hero ? 1u : 0u, 0u);
+  g.info = glm::uvec4(gpuShapeType(o.type), o.material, o.hero ? 1u : 0u, 0u);
   const GeometryRange& r = o.geometry;
   g.geometry = glm::uvec4(r.firstNode, r.firstTriangle, r.firstVertex, r.triangleCount);
   // Spheres are traced analytically in world space (their scale is uniform).
@@ -54,6 +52,19 @@ gpu::GpuObject gpuObject(const Object& o, double time) {
   return g;
 }
 }  // namespace
+
+uint32_t gpuShapeType(Object::Type type) {
+  static const uint32_t kTypes[] = {PRISM_OBJECT_SPHERE, PRISM_OBJECT_BOX, PRISM_OBJECT_PLANE, PRISM_OBJECT_MESH,
+                                    PRISM_OBJECT_MESH};  // a torus is traced as its mesh
+  return kTypes[size_t(type)];
+}
+
+uint32_t shapeMask(const Scene& scene, bool skipHero) {
+  uint32_t mask = 0;
+  for (const Object& o : scene.objects)
+    if (!(skipHero && o.hero)) mask |= 1u << gpuShapeType(o.type);
+  return mask;
+}
 
 SceneGpu::SceneGpu(const Context& ctx, CommandRunner& runner, const Scene& scene)
     : frame_(createBuffer(ctx, sizeof(gpu::FrameUniforms), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, MemoryUse::Upload)),
@@ -114,6 +125,7 @@ void SceneGpu::update(const Scene& scene, double time, const glm::mat4& view, co
   u.view = view;
   // Local correction: the proxy box (the scene's, else the bounds of what the probe sees) and the
   // extent the distance march covers (the bounds of everything, the probe included).
+  u.probe = glm::vec4(probePosition(scene, probeTime), float(probeSize));
   glm::vec3 probe = glm::vec3(u.probe);
   glm::vec3 lo(std::numeric_limits<float>::infinity()), hi(-std::numeric_limits<float>::infinity());
   glm::vec3 allLo = probe, allHi = probe;
@@ -133,7 +145,6 @@ void SceneGpu::update(const Scene& scene, double time, const glm::mat4& view, co
   u.boxMin = glm::vec4(box ? lo : glm::vec3(0.0f), box ? 1.0f : 0.0f);
   u.boxMax = glm::vec4(box ? hi : glm::vec3(0.0f), glm::length(allHi - allLo));
   u.eye = glm::vec4(eye, 1.0f);
-  u.probe = glm::vec4(probePosition(scene, probeTime), float(probeSize));
   u.counts = glm::uvec4(uint32_t(scene.objects.size()), uint32_t(scene.lights.size()), probeLevels, 0u);
   u.env = glm::vec4(scene.environment.intensity, float(time), 0.0f, 0.0f);
   std::memcpy(frame_.mapped, &u, sizeof(u));

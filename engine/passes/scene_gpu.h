@@ -14,6 +14,11 @@
 
 namespace prism {
 
+// The shape type shaders trace an object as (PRISM_OBJECT_*; a torus is its mesh).
+uint32_t gpuShapeType(Object::Type type);
+// The shapes present (bit 1 << PRISM_OBJECT_* each): the trace shaders' specialization constant 1.
+uint32_t shapeMask(const Scene& scene, bool skipHero);
+
 class SceneGpu {
  public:
   SceneGpu(const Context& ctx, CommandRunner& runner, const Scene& scene);

@@ -1,5 +1,7 @@
 #include "passes/shade_pass.h"
 
+#include "passes/scene_gpu.h"
+
 #include "shared.h"
 #include "vk/barriers.h"
 #include "vk/check.h"
@@ -51,12 +53,19 @@ uint32_t ShadePass::variant(const Object& o, const Material& m, const ShadingOpt
   return v;
 }
 
+namespace {
+// A pipeline per (variant, the object's own shape): paths inside an object trace only its shape.
+uint64_t variantKey(uint32_t variant, const Object& o) { return uint64_t(variant) << 8 | gpuShapeType(o.type); }
+}  // namespace
+
 void ShadePass::prepare(const Scene& scene, const ShadingOptions& options) {
   for (const Object& o : scene.objects) {
     uint32_t v = variant(o, scene.materials.at(o.material), options);
-    if (variants_.count(v)) continue;
-    GraphicsState state{{kHdrFormat}, kDepthFormat, true, true, VK_COMPARE_OP_GREATER, VK_CULL_MODE_BACK_BIT, {v}};
-    variants_.emplace(v, createGraphicsProgram(ctx_, vertex_, fragment_, state, sizeof(gpu::DrawPush)));
+    uint64_t key = variantKey(v, o);
+    if (variants_.count(key)) continue;
+    GraphicsState state{{kHdrFormat}, kDepthFormat, true, true, VK_COMPARE_OP_GREATER, VK_CULL_MODE_BACK_BIT,
+                        {v, 1u << gpuShapeType(o.type)}};
+    variants_.emplace(key, createGraphicsProgram(ctx_, vertex_, fragment_, state, sizeof(gpu::DrawPush)));
   }
 }
 
@@ -102,7 +111,7 @@ void ShadePass::record(VkCommandBuffer cmd, const Scene& scene, double time, std
   for (uint32_t i = 0; i < uint32_t(scene.objects.size()); ++i) {
     const Object& o = scene.objects[i];
     const GeometryRange& g = o.geometry;
-    auto it = variants_.find(variant(o, scene.materials.at(o.material), options));
+    auto it = variants_.find(variantKey(variant(o, scene.materials.at(o.material), options), o));
     if (it == variants_.end()) throw Error("shading pass: variant not prepared (call prepare)");
     if (bound != &it->second) {
       bound = &it->second;

@@ -72,7 +72,7 @@ class ShadePass {
   UniqueSampler nearest_;  // the distance channel: no blending across depth edges
   Program sky_;
   Shader vertex_, fragment_;
-  std::map<uint32_t, Program> variants_;
+  std::map<uint64_t, Program> variants_;  // by variant and shape
 };
 
 }  // namespace prism

@@ -57,8 +57,20 @@ void checkPushSize(const Program& p, uint32_t pushSize) {
 
 }  // namespace
 
+namespace {
+struct Specialization {
+  std::vector<VkSpecializationMapEntry> entries;
+  VkSpecializationInfo info{};
+  explicit Specialization(const std::vector<uint32_t>& values) {
+    for (uint32_t i = 0; i < uint32_t(values.size()); ++i) entries.push_back({i, uint32_t(i * sizeof(uint32_t)), sizeof(uint32_t)});
+    info = {uint32_t(entries.size()), entries.data(), values.size() * sizeof(uint32_t), values.data()};
+  }
+  const VkSpecializationInfo* get() const { return entries.empty() ? nullptr : &info; }
+};
+}  // namespace
+
 Program createComputeProgram(const Context& ctx, const Shader& shader, uint32_t pushSize,
-                             std::array<uint32_t, 3> localSize) {
+                             std::array<uint32_t, 3> localSize, const std::vector<uint32_t>& constants) {
   Program p;
   p.name = shader.name;
   if (shader.info.stage != VK_SHADER_STAGE_COMPUTE_BIT) throw Error(shader.name + " is not a compute shader");
@@ -73,6 +85,8 @@ Program createComputeProgram(const Context& ctx, const Shader& shader, uint32_t 
   cpci.stage.stage = VK_SHADER_STAGE_COMPUTE_BIT;
   cpci.stage.module = shader.module;
   cpci.stage.pName = "main";
+  Specialization specialization(constants);
+  cpci.stage.pSpecializationInfo = specialization.get();
   cpci.layout = p.layout;
   VkPipeline pipe;
   VK_CHECK(vkCreateComputePipelines(ctx.device(), VK_NULL_HANDLE, 1, &cpci, nullptr, &pipe));
@@ -98,12 +112,8 @@ Program createGraphicsProgram(const Context& ctx, const Shader& vertex, const Sh
   stages[1].stage = VK_SHADER_STAGE_FRAGMENT_BIT;
   stages[1].module = fragment.module;
   stages[1].pName = "main";
-  std::vector<VkSpecializationMapEntry> entries;
-  for (uint32_t i = 0; i < uint32_t(state.fragmentConstants.size()); ++i)
-    entries.push_back({i, uint32_t(i * sizeof(uint32_t)), sizeof(uint32_t)});
-  VkSpecializationInfo specialization{uint32_t(entries.size()), entries.data(),
-                                      state.fragmentConstants.size() * sizeof(uint32_t), state.fragmentConstants.data()};
-  if (!entries.empty()) stages[1].pSpecializationInfo = &specialization;
+  Specialization specialization(state.fragmentConstants);
+  stages[1].pSpecializationInfo = specialization.get();
 
   VkPipelineVertexInputStateCreateInfo vertexInput{VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO};
   VkPipelineInputAssemblyStateCreateInfo assembly{VK_STRUCTURE_TYPE_PIPELINE_INPUT_ASSEMBLY_STATE_CREATE_INFO};

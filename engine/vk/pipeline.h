@@ -28,8 +28,10 @@ struct Program {
 
 // `pushSize` is sizeof the C++ push struct and `localSize` the workgroup size the C++ side divides
 // dispatches by: both are checked against the SPIR-V (a mismatch throws, naming the shader).
+// `constants`: specialization constants, constant_id i takes constants[i] (ids a shader does not
+// declare are ignored).
 Program createComputeProgram(const Context& ctx, const Shader& shader, uint32_t pushSize,
-                             std::array<uint32_t, 3> localSize);
+                             std::array<uint32_t, 3> localSize, const std::vector<uint32_t>& constants = {});
 
 struct GraphicsState {
   std::vector<VkFormat> colorFormats;
