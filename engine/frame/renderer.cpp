@@ -21,14 +21,17 @@ Renderer::Renderer(const Context& ctx, const Scene& scene, const RenderSettings&
     : ctx_(ctx),
       scene_(scene),
       settings_(settings),
+      probeSize_(scene.probe.autoSize ? std::min(autoProbeSize(scene, settings.width, settings.height),
+                                                 ctx.limits().maxImageDimensionCube)
+                                      : scene.probe.size),
       runner_(ctx),
       sceneGpu_(ctx, runner_, scene),
-      probe_(ctx, scene.probe.size, mipCount(scene.probe.size), shapeMask(scene, true)),
-      plan_(settings.everything ? FramePlan{} : framePlan(scene, chainLength(scene, settings))),
+      probe_(ctx, probeSize_, mipCount(probeSize_), shapeMask(scene, true)),
+      plan_(settings.everything ? FramePlan{} : framePlan(scene, chainLength(scene, settings, probeSize_))),
       prefilter_(ctx, runner_,
-                 {scene.probe.size, chainLength(scene, settings), settings.method, settings.samples, settings.sampleGrowth, {},
-                  plan_.levels}),
-      sphereMap_(ctx, runner_, scene.probe.size, chainLength(scene, settings)),
+                 {probeSize_, chainLength(scene, settings, probeSize_), settings.method, settings.samples, settings.sampleGrowth,
+                  {}, plan_.levels}),
+      sphereMap_(ctx, runner_, probeSize_, chainLength(scene, settings, probeSize_)),
       shade_(ctx, settings.width, settings.height),
       reference_(settings.reference ? std::make_optional<ReferencePass>(ctx, settings.width, settings.height, settings.referenceSamples,
                                                                       shapeMask(scene, false)) : std::nullopt),
@@ -56,9 +59,30 @@ FramePlan framePlan(const Scene& scene, uint32_t levels) {
   return plan;
 }
 
-uint32_t Renderer::chainLength(const Scene& scene, const RenderSettings& settings) {
+uint32_t Renderer::chainLength(const Scene& scene, const RenderSettings& settings, uint32_t probeSize) {
   uint32_t levels = settings.levels ? settings.levels : scene.probe.levels;
-  return levels ? levels : mipCount(scene.probe.size);
+  return levels ? std::min(levels, mipCount(probeSize)) : mipCount(probeSize);
+}
+
+uint32_t autoProbeSize(const Scene& scene, uint32_t width, uint32_t height) {
+  const Camera& cam = scene.camera;
+  const double halfHeight = 0.5 * double(height) / std::tan(0.5 * glm::radians(double(cam.fovY)));  // pixels per unit at distance 1
+  (void)width;
+  double finest = M_PI / 2.0 / 16.0;  // radians per texel: at least a 16 face
+  for (const Object& o : scene.objects) {
+    auto b = objectBounds(scene, o, 0.0);
+    glm::dvec3 centre = 0.5 * (glm::dvec3(b[0]) + glm::dvec3(b[1]));
+    double radius = o.type == Object::Type::Sphere ? 0.5 * (double(b[1].x) - double(b[0].x))  // exact for a sphere
+                                                   : 0.5 * glm::length(glm::dvec3(b[1]) - glm::dvec3(b[0]));
+    double distance = std::max(glm::length(centre - glm::dvec3(cam.position)) - radius, 1e-3);
+    double pixels = std::max(radius * halfHeight / distance, 1.0);  // projected radius
+    const Material& m = scene.materials.at(o.material);
+    double blur = 0.5 * double(m.roughness) * double(m.roughness);
+    finest = std::min(finest, std::max(2.0 / pixels, blur));
+  }
+  uint32_t n = 16;
+  while (n < 512 && M_PI / 2.0 / n > finest) n *= 2;
+  return n;
 }
 
 Renderer::Step Renderer::shadeStep() {

@@ -59,6 +59,13 @@ struct FramePlan {
 };
 FramePlan framePlan(const Scene& scene, uint32_t levels);
 
+// `probe.size: "auto"`: the smallest power of two (16..512, and the device limit) whose texels are
+// no coarser than what the camera can resolve in any object's reflection at this image size (at
+// time 0): a mirror of projected radius r pixels turns one pixel into about 2 / r radians of
+// reflected direction, a GGX lobe of roughness a blurs over about a^2 / 2 radians anyway; a cube
+// face of n texels spans pi / 2.
+uint32_t autoProbeSize(const Scene& scene, uint32_t width, uint32_t height);
+
 struct RenderSettings {
   uint32_t width = 1280, height = 720;
   PrefilterMethod method = PrefilterMethod::Importance;
@@ -90,6 +97,7 @@ class Renderer {
   const ProbePass& probe() const { return probe_; }
   const PrefilterPass& prefilter() const { return prefilter_; }
   const FramePlan& plan() const { return plan_; }
+  uint32_t probeSize() const { return probeSize_; }
 
  private:
   struct Step {
@@ -115,11 +123,12 @@ class Renderer {
   bool runs(const Step& step) const;
   Step shadeStep();
   Step tonemapStep();
-  static uint32_t chainLength(const Scene& scene, const RenderSettings& settings);
+  static uint32_t chainLength(const Scene& scene, const RenderSettings& settings, uint32_t probeSize);
 
   const Context& ctx_;
   const Scene& scene_;
   RenderSettings settings_;
+  uint32_t probeSize_;  // the scene's, or what autoProbeSize derives
   CommandRunner runner_;
   SceneGpu sceneGpu_;
   ProbePass probe_;

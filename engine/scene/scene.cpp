@@ -41,6 +41,7 @@ class Reader {
     seen_.insert(key);
     return j_.contains(key);
   }
+  bool isString(const std::string& key) { return has(key) && j_.at(key).is_string(); }
 
   float number(const std::string& key, float def, float lo, float hi) {
     if (!has(key)) return def;
@@ -469,8 +470,10 @@ Scene parseScene(std::string_view text, const std::string& name, const std::file
     if (p.has("position")) s.probe.position = p.vec3("position", glm::vec3(0.0f));
     // The upper bound here is the format's; the device limit (maxImageDimensionCube) is checked
     // when the probe is created.
-    s.probe.size = p.integer("size", s.probe.size, 1, 65536);
-    uint32_t chain = uint32_t(std::bit_width(s.probe.size));
+    if (p.isString("size") && p.string("size", "") != "auto") p.fail("must be an integer or \"auto\"", "size");
+    s.probe.autoSize = p.isString("size");
+    if (!s.probe.autoSize) s.probe.size = p.integer("size", s.probe.size, 1, 65536);
+    uint32_t chain = uint32_t(std::bit_width(s.probe.autoSize ? 512u : s.probe.size));
     s.probe.levels = p.integer("levels", 0, 1, chain);  // the message gives the range for this size
     if (p.has("box")) {
       Reader b = p.object("box");

@@ -98,6 +98,7 @@ struct Environment {
 struct ProbeSettings {
   std::optional<glm::vec3> position;  // default: the hero's center, else the origin
   uint32_t size = 128;                // face size in texels
+  bool autoSize = false;              // "size": "auto": the renderer derives it (autoProbeSize)
   uint32_t levels = 0;                // prefiltered levels; 0: the whole chain (log2 size + 1)
   enum class Update { EveryFrame, OnChange, TimeSliced };
   // EveryFrame: render and prefilter the probe every frame. OnChange: only when something it sees

@@ -12,6 +12,7 @@
 #include <unistd.h>
 
 #include "scene/bvh.h"
+#include "frame/renderer.h"
 #include "scene/scene.h"
 #include "vk/check.h"
 
@@ -532,4 +533,25 @@ TEST_F(GeometryTest, TorusIsATracedMeshAtItsRadii) {
   EXPECT_NEAR(b[1].y, 0.5f, 1e-3f);
   expectError(R"({"type": "torus", "majorRadius": 1, "minorRadius": 1, "material": "m"})",
               {"objects[0].minorRadius", "smaller than majorRadius"});
+}
+
+TEST_F(GeometryTest, AutoProbeSizeFollowsWhatTheCameraResolves) {
+  // A mirror sphere of radius 1 five units away, fovY 40: at 180 pixels high its projected radius
+  // is about 50 pixels, at 720 about 200; a 1-pixel step of reflection is 2 / r radians, a cube
+  // texel pi / (2 n): n = 64 and 256 (the next power of two).
+  auto scene = [&](const char* material) {
+    return prism::parseScene(std::string(R"({"camera": {"position": [0, 0, 5], "target": [0, 0, 0], "fovY": 40},
+        "environment": {"color": [1, 1, 1]}, "materials": {"mirror": {"metallic": 1, "roughness": 0},
+        "rough": {"metallic": 1, "roughness": 0.6}},
+        "objects": [{"type": "sphere", "radius": 1, "material": ")") + material + R"("}], "probe": {"size": "auto"}})",
+                             "test.json", ".");
+  };
+  prism::Scene mirror = scene("mirror");
+  EXPECT_TRUE(mirror.probe.autoSize);
+  EXPECT_EQ(prism::autoProbeSize(mirror, 320, 180), 64u);
+  EXPECT_EQ(prism::autoProbeSize(mirror, 1280, 720), 256u);
+  // A rough lobe (a = 0.36, about 0.18 rad wide) needs no more than a small cube.
+  EXPECT_EQ(prism::autoProbeSize(scene("rough"), 1280, 720), 16u);
+  EXPECT_THROW(prism::parseScene(R"({"environment": {"color": [0, 0, 0]}, "probe": {"size": "big"}})", "test.json", "."),
+               prism::Error);
 }
