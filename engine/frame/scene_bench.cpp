@@ -18,6 +18,7 @@ struct Setting {
   ProbeSettings::Update update = ProbeSettings::Update::EveryFrame;
   uint32_t facesPerFrame = 6;
   uint32_t probeSize = 128;
+  bool autoSize = false;
   ShadingOptions shading;
   bool everything = false;
 };
@@ -33,6 +34,7 @@ std::vector<Setting> settingsFor(bool quick) {
   add("default", [](Setting&) {});
   for (uint32_t size : quick ? std::vector<uint32_t>{64} : std::vector<uint32_t>{64, 256, 512})
     add("probe " + std::to_string(size), [size](Setting& x) { x.probeSize = size; });
+  add("probe auto", [](Setting& x) { x.autoSize = true; });
   add("schlick", [](Setting& x) { x.shading.fresnel = ShadingOptions::Fresnel::Schlick; });
   add("box correction", [](Setting& x) { x.shading.correction = ShadingOptions::Correction::Box; });
   add("march correction", [](Setting& x) { x.shading.correction = ShadingOptions::Correction::March; });
@@ -101,6 +103,7 @@ std::vector<SceneBenchRow> runSceneBench(const SceneBenchOptions& options) {
     for (const Setting& s : settingsFor(options.quick)) {
       Scene sc = scene;
       sc.probe.size = s.probeSize;
+      sc.probe.autoSize = s.autoSize;
       sc.probe.levels = 0;
       sc.probe.update = s.update;
       sc.probe.facesPerFrame = s.facesPerFrame;
@@ -120,7 +123,7 @@ std::vector<SceneBenchRow> runSceneBench(const SceneBenchOptions& options) {
       SceneBenchRow row;
       row.scene = name;
       row.setting = s.name;
-      row.probeSize = s.probeSize;
+      row.probeSize = r.probeSize();
       row.width = w;
       row.height = h;
       row.shading = s.shading;
@@ -145,7 +148,7 @@ std::vector<SceneBenchRow> runSceneBench(const SceneBenchOptions& options) {
       std::vector<double> cpu;
       for (const FrameTiming& f : frames) cpu.push_back(f.cpuFrameMs);
       row.cpuFrameMs = median(cpu);
-      row.probeMiB = probeBytes(s.probeSize) / (1024.0 * 1024.0);
+      row.probeMiB = probeBytes(row.probeSize) / (1024.0 * 1024.0);
       ImageData hdr = r.readHdr(), display = r.readDisplay();
       // Display-referred (tone-mapped, sRGB-encoded, 0..1): a 69 000 sun would swamp a linear RMSE.
       row.image = compareImages(display, refDisplay);
