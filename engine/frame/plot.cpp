@@ -45,8 +45,9 @@ std::string gp(const std::string& s) {
 }
 
 // One data block per curve, then one per front (keyed by `frontKey` of the curve name).
+// `connect`: the points of a curve are one method's settings in order (else separate settings).
 void draw(const std::filesystem::path& png, const std::string& title, const std::string& xlabel, const std::string& ylabel,
-          const Series& curves, const std::map<std::string, std::vector<Point>>& fronts) {
+          const Series& curves, const std::map<std::string, std::vector<Point>>& fronts, bool connect) {
   std::filesystem::path dir = png.parent_path().empty() ? std::filesystem::path(".") : png.parent_path();
   std::error_code ec;
   if (!std::filesystem::is_directory(dir, ec)) throw Error(png.string() + ": directory " + dir.string() + " does not exist");
@@ -64,7 +65,7 @@ void draw(const std::filesystem::path& png, const std::string& title, const std:
     std::sort(sorted.begin(), sorted.end(), [](const Point& a, const Point& b) { return a.x < b.x; });
     for (const Point& p : sorted) d << p.x << " " << p.y << " \"" << p.label << "\"\n";
     d << "\n\n";
-    plot << (block ? ", " : "") << gp(data.string()) << " index " << block << " using 1:2 with linespoints lw 2 pt 7 ps 1.2 title "
+    plot << (block ? ", " : "") << gp(data.string()) << " index " << block << " using 1:2 with " << (connect ? "linespoints lw 2" : "points") << " pt 7 ps 1.2 title "
          << gp(name) << ", '' index " << block << " using 1:2:3 with labels offset 0.8,0.6 font ',8' left notitle";
     ++block;
   }
@@ -119,7 +120,8 @@ void plotPrefilterBench(const std::filesystem::path& png, const std::vector<Pref
     fronts[env] = pareto(all);
   }
   draw(png, "Prefilter: time for all levels against the worst level's relative RMSE (vs. the CPU reference)",
-       "time for all prefiltered levels (ms, fenced host clock, median)", "worst relative RMSE over levels 1..L-1", curves, fronts);
+       "time for all prefiltered levels (ms, fenced host clock, median)", "worst relative RMSE over levels 1..L-1", curves, fronts,
+       true);
 }
 
 void plotSceneBench(const std::filesystem::path& png, const std::vector<SceneBenchRow>& rows) {
@@ -135,7 +137,7 @@ void plotSceneBench(const std::filesystem::path& png, const std::vector<SceneBen
   for (auto& [scene, points] : all) fronts[scene] = pareto(points);
   draw(png, "Demo scenes: frame time against image error on the hero (vs. the reference renderer)",
        "frame time, all passes (ms, fenced host clock, median)", "RMSE of the display values (0..1) on the hero's pixels (whole image if no hero)",
-       curves, fronts);
+       curves, fronts, false);
 }
 
 }  // namespace prism
