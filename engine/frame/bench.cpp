@@ -46,7 +46,9 @@ std::vector<PrefilterBenchRow> runPrefilterBench(const BenchOptions& options) {
       {PrefilterMethod::Importance, 256, 4.0f},   {PrefilterMethod::Kernel, 0, 1.0f}};
   if (options.quick) settings = {settings[0], settings[3], settings[5], settings[6]};
   std::vector<PrefilterBenchRow> rows;
-  for (const char* name : {"rooitou_park_1k.hdr", "studio_small_03_1k.hdr"}) {
+  std::vector<const char*> envs = {"rooitou_park_1k.hdr", "studio_small_03_1k.hdr", "kerner_latlong_1k.exr"};
+  if (options.quick) envs.pop_back();
+  for (const char* name : envs) {
     CubeMips chain = reference::boxMips(loadEnvironmentFile(assetDirectory() / "env" / name).cube);
     CubeImage source;
     for (const CubeImage& level : chain.levels)
