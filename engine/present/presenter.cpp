@@ -1,5 +1,7 @@
 #include "present/presenter.h"
 
+#include "vk/commands.h"
+
 #include "vk/check.h"
 
 namespace prism {
@@ -50,28 +52,12 @@ void copyOrBlit(VkCommandBuffer cmd, const Context& ctx, const Image& source, Vk
 }  // namespace
 
 Presenter::Presenter(const Context& ctx, VkSurfaceKHR surface, VkExtent2D extent)
-    : ctx_(ctx), swapchain_(ctx, surface, extent) {
-  VkCommandPoolCreateInfo cpci{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
-  cpci.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;
-  cpci.queueFamilyIndex = ctx.queueFamily();
-  VkCommandPool pool;
-  VK_CHECK(vkCreateCommandPool(ctx.device(), &cpci, nullptr, &pool));
-  pool_ = UniqueCommandPool(ctx.device(), pool);
-  VkCommandBufferAllocateInfo cbai{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
-  cbai.commandPool = pool;
-  cbai.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
-  cbai.commandBufferCount = 1;
-  VK_CHECK(vkAllocateCommandBuffers(ctx.device(), &cbai, &cmd_));  // freed with the pool
-  VkSemaphoreCreateInfo semci{VK_STRUCTURE_TYPE_SEMAPHORE_CREATE_INFO};
-  VkSemaphore sem;
-  VK_CHECK(vkCreateSemaphore(ctx.device(), &semci, nullptr, &sem));
-  acquired_ = UniqueSemaphore(ctx.device(), sem);
-  VkFenceCreateInfo fci{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
-  fci.flags = VK_FENCE_CREATE_SIGNALED_BIT;
-  VkFence fence;
-  VK_CHECK(vkCreateFence(ctx.device(), &fci, nullptr, &fence));
-  done_ = UniqueFence(ctx.device(), fence);
-}
+    : ctx_(ctx),
+      swapchain_(ctx, surface, extent),
+      pool_(createCommandPool(ctx)),
+      cmd_(allocateCommandBuffer(ctx, pool_)),
+      acquired_(createSemaphore(ctx)),
+      done_(createFence(ctx, true)) {}
 
 Presenter::~Presenter() {
   // No throwing here: a lost device has been reported by whoever saw it first.

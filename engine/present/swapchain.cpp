@@ -1,5 +1,7 @@
 #include "present/swapchain.h"
 
+#include "vk/commands.h"
+
 #include <algorithm>
 
 #include "vk/check.h"
@@ -114,12 +116,7 @@ void Swapchain::create(VkExtent2D wanted, VkSwapchainKHR old) {
   images_.resize(count);
   VK_CHECK(vkGetSwapchainImagesKHR(ctx_.device(), raw, &count, images_.data()));
   renderDone_.clear();
-  for (uint32_t i = 0; i < count; ++i) {
-    VkSemaphoreCreateInfo semci{VK_STRUCTURE_TYPE_SEMAPHORE_CREATE_INFO};
-    VkSemaphore s;
-    VK_CHECK(vkCreateSemaphore(ctx_.device(), &semci, nullptr, &s));
-    renderDone_.emplace_back(ctx_.device(), s);
-  }
+  for (uint32_t i = 0; i < count; ++i) renderDone_.push_back(createSemaphore(ctx_));
 }
 
 Swapchain::Status Swapchain::acquire(VkSemaphore signal, uint32_t* index) {

@@ -4,23 +4,42 @@
 
 namespace prism {
 
-CommandRunner::CommandRunner(const Context& ctx) : ctx_(ctx) {
+UniqueCommandPool createCommandPool(const Context& ctx) {
   VkCommandPoolCreateInfo cpci{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
   cpci.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;
   cpci.queueFamilyIndex = ctx.queueFamily();
   VkCommandPool pool;
   VK_CHECK(vkCreateCommandPool(ctx.device(), &cpci, nullptr, &pool));
-  pool_ = UniqueCommandPool(ctx.device(), pool);
+  return UniqueCommandPool(ctx.device(), pool);
+}
+
+VkCommandBuffer allocateCommandBuffer(const Context& ctx, VkCommandPool pool) {
   VkCommandBufferAllocateInfo cbai{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
   cbai.commandPool = pool;
   cbai.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
   cbai.commandBufferCount = 1;
-  VK_CHECK(vkAllocateCommandBuffers(ctx.device(), &cbai, &cmd_));  // freed with the pool
+  VkCommandBuffer cmd;
+  VK_CHECK(vkAllocateCommandBuffers(ctx.device(), &cbai, &cmd));
+  return cmd;
+}
+
+UniqueFence createFence(const Context& ctx, bool signaled) {
   VkFenceCreateInfo fci{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
+  if (signaled) fci.flags = VK_FENCE_CREATE_SIGNALED_BIT;
   VkFence fence;
   VK_CHECK(vkCreateFence(ctx.device(), &fci, nullptr, &fence));
-  fence_ = UniqueFence(ctx.device(), fence);
+  return UniqueFence(ctx.device(), fence);
 }
+
+UniqueSemaphore createSemaphore(const Context& ctx) {
+  VkSemaphoreCreateInfo sci{VK_STRUCTURE_TYPE_SEMAPHORE_CREATE_INFO};
+  VkSemaphore sem;
+  VK_CHECK(vkCreateSemaphore(ctx.device(), &sci, nullptr, &sem));
+  return UniqueSemaphore(ctx.device(), sem);
+}
+
+CommandRunner::CommandRunner(const Context& ctx)
+    : ctx_(ctx), pool_(createCommandPool(ctx)), cmd_(allocateCommandBuffer(ctx, pool_)), fence_(createFence(ctx, false)) {}
 
 VkCommandBuffer CommandRunner::begin() {
   if (recording_) throw Error("CommandRunner::begin called twice");

@@ -8,6 +8,13 @@
 
 namespace prism {
 
+// A resettable command pool on the context's queue family, and one primary command buffer from it
+// (freed with the pool).
+UniqueCommandPool createCommandPool(const Context& ctx);
+VkCommandBuffer allocateCommandBuffer(const Context& ctx, VkCommandPool pool);
+UniqueFence createFence(const Context& ctx, bool signaled);
+UniqueSemaphore createSemaphore(const Context& ctx);
+
 // A command pool with one reusable primary command buffer and a fence: begin(), record,
 // submitAndWait(). Used for uploads, read-backs and (in fenced timing) for one pass at a time.
 class CommandRunner {
