@@ -14,6 +14,8 @@ if(PRISM_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 add_compile_options(-Wall -Wextra -Wno-missing-field-initializers)
+# libFuzzer targets in fuzz/ (clang): scripts/fuzz.sh configures build-fuzz/ with this on.
+option(PRISM_FUZZ "Build the libFuzzer targets in fuzz/ (needs clang)" OFF)
 
 find_package(Vulkan REQUIRED)
 find_package(glm REQUIRED)
@@ -56,3 +58,6 @@ add_subdirectory(apps)
 
 enable_testing()
 add_subdirectory(tests)
+if(PRISM_FUZZ)
+  add_subdirectory(fuzz)
+endif()

@@ -1,24 +1,34 @@
 #!/usr/bin/env bash
 # AddressSanitizer + UndefinedBehaviorSanitizer: builds build-sanitize/ (-DPRISM_SANITIZE=ON) and
-# runs the unit tests (LeakSanitizer on) and a short validated capture and bake (leak detection off:
-# Mesa's LLVM JIT leaks on exit, outside prism). Any sanitizer report fails. Not yet part of CI.
+# runs the unit tests and the robustness tests (the bad-input corpus through the loaders, every
+# fuzzer regression input replayed; LeakSanitizer on, fuzz/lsan.supp for a leak inside
+# OpenImageIO), a short validated capture and bake, and the bad-input corpus through the sanitized
+# `prism capture` (leak detection off for the binary: Mesa's LLVM JIT leaks on exit, outside prism).
+# Any sanitizer report fails. Not part of .ci/run (see README: it would take the suite past its time budget).
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 bash "$root/scripts/setup.sh"
-build=$root/build-sanitize
+build=${PRISM_SANITIZE_BUILD_DIR:-$root/build-sanitize}
 log=$build/build.log
 mkdir -p "$build"
 echo "prism: building the sanitizer configuration in $build (log: $log)" >&2
 if [ ! -f "$build/CMakeCache.txt" ]; then
   cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DPRISM_SANITIZE=ON >"$log" 2>&1 || { tail -n 40 "$log" >&2; exit 1; }
 fi
-cmake --build "$build" -j"$(nproc)" --target prism prism_unit_tests >"$log" 2>&1 || { tail -n 40 "$log" >&2; exit 1; }
+cmake --build "$build" -j"$(nproc)" --target prism prism_unit_tests prism_robust_tests >"$log" 2>&1 || { tail -n 40 "$log" >&2; exit 1; }
 export UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1
+export LSAN_OPTIONS=suppressions=$root/fuzz/lsan.supp
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
 ASAN_OPTIONS=detect_leaks=1 "$build/tests/prism_unit_tests" --gtest_brief=1
+ASAN_OPTIONS=detect_leaks=1 "$build/tests/prism_robust_tests" --gtest_brief=1
 ASAN_OPTIONS=detect_leaks=0 "$build/apps/prism" capture --validate --frames 3 --width 160 --height 90 \
   --scene "$root/assets/scenes/meshes.json" --out "$out/frame.png" >/dev/null
 ASAN_OPTIONS=detect_leaks=0 "$build/apps/prism" bake --validate --env "$root/tests/data/orientation_latlong_128x64.exr" \
   --size 16 --out "$out/probe.exr" >/dev/null
-echo "sanitize: unit tests, capture and bake ran clean"
+# Every error path of `prism capture` (many of them after the device and renderer exist): an ASan
+# or UBSan report is more than the one line of message the script allows, and fails the case.
+# (libpng's own error lines get through here: image_io's stderr capture is off under ASan.)
+ASAN_OPTIONS=detect_leaks=0 PRISM_BAD_INPUT_TIMEOUT=120 PRISM_BAD_INPUT_IGNORE='^libpng (error|warning): ' bash "$root/tests/cli/run_bad_inputs.sh" "$build/apps/prism" \
+  "$out/bad" "$root/tests/bad"
+echo "sanitize: unit and robustness tests, capture, bake and the bad inputs ran clean"

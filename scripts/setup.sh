@@ -17,6 +17,8 @@ packages=(
   libopenimageio-dev openimageio-tools libopenexr-dev
   # JSON scenes, CLI parsing, OBJ and glTF meshes, tests
   nlohmann-json3-dev libcli11-dev libtinyobjloader-dev libtinygltf-dev libgtest-dev
+  # fuzzing (scripts/fuzz.sh): clang with libFuzzer and the sanitizer runtimes, llvm-symbolizer
+  clang libclang-rt-14-dev llvm
 )
 
 missing=()

@@ -45,3 +45,31 @@ foreach(case screenshot no_display resize orbit keys reload_error)
                                         ${CMAKE_CURRENT_BINARY_DIR}/gui_out)
   set_tests_properties(gui.${case} PROPERTIES LABELS "gpu;gui" SKIP_RETURN_CODE 77 RESOURCE_LOCK xvfb TIMEOUT 600)
 endforeach()
+
+# Robustness (README, "What the tests cover"). The bad-input corpus tests/bad/ (cases.txt) straight
+# through the loaders (BadInputs.*), and every fuzzer regression input in tests/fuzz-corpus/ replayed
+# through its target (FuzzRegressions.*; fuzz/targets.cpp, also built into the libFuzzer targets).
+add_executable(prism_robust_tests unit/test_bad_inputs.cpp unit/test_fuzz_regressions.cpp
+                                  ${PROJECT_SOURCE_DIR}/fuzz/targets.cpp)
+target_include_directories(prism_robust_tests PRIVATE ${PROJECT_SOURCE_DIR}/fuzz)
+target_link_libraries(prism_robust_tests PRIVATE prism::engine GTest::gtest_main)
+target_compile_definitions(prism_robust_tests PRIVATE PRISM_BAD_DIR="${CMAKE_CURRENT_SOURCE_DIR}/bad"
+                                                      PRISM_FUZZ_CORPUS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/fuzz-corpus")
+gtest_discover_tests(prism_robust_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+
+# The same corpus through `prism capture`, as a user meets it (tests/cli/run_bad_inputs.sh): one
+# test per kind of input, so that CTest runs them side by side.
+set(PRISM_BAD_INPUTS ${CMAKE_CURRENT_SOURCE_DIR}/cli/run_bad_inputs.sh)
+foreach(kind scene env faces mesh)
+  add_test(NAME cli.bad_inputs_${kind} COMMAND bash ${PRISM_BAD_INPUTS} $<TARGET_FILE:prism> ${CMAKE_CURRENT_BINARY_DIR}/bad_out/${kind}
+                                               ${CMAKE_CURRENT_SOURCE_DIR}/bad ${kind})
+  set_tests_properties(cli.bad_inputs_${kind} PROPERTIES LABELS "gpu;cli" TIMEOUT 900)
+endforeach()
+
+# Soak: thousands of validated frames of an animated scene; resident memory, live Vulkan objects and
+# device memory must not grow (tests/gpu/test_soak.cpp; PRISM_SOAK_FRAMES overrides the count).
+add_executable(prism_soak_test gpu/test_soak.cpp)
+target_link_libraries(prism_soak_test PRIVATE prism::engine GTest::gtest_main ${CMAKE_DL_LIBS})
+target_compile_definitions(prism_soak_test PRIVATE PRISM_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+add_test(NAME soak.frames COMMAND prism_soak_test)
+set_tests_properties(soak.frames PROPERTIES LABELS "gpu;soak" TIMEOUT 600)

@@ -46,4 +46,11 @@ struct CubeExr {
 // attribute or a non-cube one, or a data window that is not N x 6N.
 CubeExr readCubeExr(const std::filesystem::path& path);
 
+// Throws prism::Error "<file>: corrupt OpenEXR header: ..." when an OpenEXR file's header promises
+// more than the file holds: an attribute longer than the rest of the file, a data window of more
+// than maxImagePixels() pixels, an offset table larger than the file. OpenEXR allocates what a
+// header says before it finds out (a string attribute claiming 2 GB is read as one). readImage
+// (for .exr), readCubeExr and isCubeExr check first. Files that are not OpenEXR pass.
+void checkExrHeader(const std::filesystem::path& path);
+
 }  // namespace prism

@@ -14,35 +14,37 @@
 namespace prism {
 namespace {
 
-// Non-finite and negative radiance become 0 (counted), alpha becomes 1.
-void sanitize(CubeImage& cube, EnvironmentCube& out) {
-  for (ImageData& face : cube.faces)
-    for (size_t i = 0; i < face.pixels.size(); ++i) {
-      float& v = face.pixels[i];
-      if (i % 4 == 3) {
-        v = 1.0f;
-      } else if (!std::isfinite(v)) {
-        v = 0.0f;
-        ++out.nonFinite;
-      } else if (v < 0.0f) {
-        v = 0.0f;
-        ++out.negative;
-      }
+// Non-finite and negative radiance become 0 (counted), alpha becomes 1. Done on the source texels,
+// before any resampling: a bad texel must neither spread into its neighbours nor be counted once
+// per cube texel it reaches.
+void sanitize(ImageData& img, EnvironmentCube& out) {
+  for (size_t i = 0; i < img.pixels.size(); ++i) {
+    float& v = img.pixels[i];
+    if (img.channels == 4 && i % 4 == 3) {
+      v = 1.0f;
+    } else if (!std::isfinite(v)) {
+      v = 0.0f;
+      ++out.nonFinite;
+    } else if (v < 0.0f) {
+      v = 0.0f;
+      ++out.negative;
     }
+  }
 }
 
-// Non-finite texels of a source image become 0 before any filtering spreads them.
-size_t zeroNonFinite(ImageData& img) {
-  size_t n = 0;
-  for (float& v : img.pixels)
-    if (!std::isfinite(v)) v = 0.0f, ++n;
-  return n;
+// After resampling: finite non-negative sources stay so, unless sums of huge values overflow to
+// infinity (a float file can hold 3e38); those become 0 too, counted as non-finite.
+void sanitizeResampled(CubeImage& cube, EnvironmentCube& out) {
+  for (ImageData& face : cube.faces)
+    for (float& v : face.pixels)
+      if (!std::isfinite(v)) v = 0.0f, ++out.nonFinite;
 }
 
 }  // namespace
 
 bool isCubeExr(const std::filesystem::path& file) {
   try {
+    checkExrHeader(file);  // (a corrupt header: not a cube here; the image reader then says why)
     Imf::InputFile in(file.string().c_str());
     return Imf::hasEnvmap(in.header()) && Imf::envmap(in.header()) == Imf::ENVMAP_CUBE;
   } catch (const std::exception&) {
@@ -55,18 +57,23 @@ EnvironmentCube loadEnvironmentFile(const std::filesystem::path& file) {
   std::string ext = file.extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
   if (ext == ".exr" && isCubeExr(file)) {
-    out.cube = readCubeExr(file).mips.levels.at(0);
+    CubeExr exr = readCubeExr(file);
+    if (exr.mips.levels.empty()) throw Error(file.string() + ": the cube map has no levels");
+    out.cube = std::move(exr.mips.levels[0]);
+    // The resampling to Vulkan's layout mixes a file pixel's neighbours in: the count is of cube
+    // texels touched, and every value is made finite and non-negative.
+    for (ImageData& face : out.cube.faces) sanitize(face, out);
   } else {
     ImageData img = readImage(file);
     if (img.displayEncoded) srgbToLinear(img);
     if (img.width != 2 * img.height)
       throw Error(file.string() + ": a lat-long environment must be twice as wide as high, it is " +
                   std::to_string(img.width) + "x" + std::to_string(img.height));
-    out.nonFinite = zeroNonFinite(img);
+    sanitize(img, out);
     uint32_t n = std::clamp(std::bit_floor(std::max(1u, img.width / 4)), 16u, 1024u);
     out.cube = downsampleCube(cubeFromLatLong(img, 2 * n));  // 2 x 2 supersampling
+    sanitizeResampled(out.cube, out);
   }
-  sanitize(out.cube, out);
   return out;
 }
 
@@ -75,7 +82,7 @@ EnvironmentCube loadEnvironmentFaces(const std::array<std::filesystem::path, 6>&
   for (int f = 0; f < 6; ++f) {
     ImageData img = readImage(files[f]);
     if (img.displayEncoded) srgbToLinear(img);  // LDR faces are sRGB-encoded
-    out.nonFinite += zeroNonFinite(img);
+    sanitize(img, out);
     if (img.width != img.height)
       throw Error(files[f].string() + ": a cube face must be square, it is " + std::to_string(img.width) + "x" +
                   std::to_string(img.height));
@@ -85,7 +92,6 @@ EnvironmentCube loadEnvironmentFaces(const std::array<std::filesystem::path, 6>&
                   "), this one is " + std::to_string(img.width));
     out.cube.faces[f] = std::move(img);
   }
-  sanitize(out.cube, out);
   return out;
 }
 

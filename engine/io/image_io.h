@@ -32,8 +32,16 @@ enum class ImageFormat { Png, Exr };
 ImageFormat outputFormat(const std::filesystem::path& path);
 
 // Reads an image as RGBA float (grey and RGB are expanded, alpha defaults to 1). Throws
-// prism::Error naming the file when it is missing, unreadable or empty.
+// prism::Error naming the file when it is missing, unreadable, empty or larger than
+// maxImagePixels() (a header can promise any size; the check comes before any allocation).
+// What the image library prints on stderr while a read fails (libpng does) is dropped: the error
+// is the one message.
 ImageData readImage(const std::filesystem::path& path);
+
+// The largest image readImage (and readCubeExr) accept, in pixels: 2^27 by default (a 16384 x 8192
+// lat-long; 4 GiB as float RGBA, read and converted). Tests and the fuzzers lower it.
+uint64_t maxImagePixels();
+void setMaxImagePixels(uint64_t pixels);
 
 // PNG: values are clamped to [0, 1] and quantized to 8 bits as they are (no transfer function is
 // applied here). EXR: half float. Throws prism::Error naming the file; never leaves a partial file.

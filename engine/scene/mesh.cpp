@@ -5,12 +5,14 @@
 
 #include <algorithm>
 #include <array>
+#include <cctype>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <optional>
 #include <sstream>
 
 #include <glm/gtc/matrix_transform.hpp>
@@ -99,9 +101,15 @@ Mesh makeQuad() {
 
 namespace {
 
+// Mesh coordinates (after any glTF node transform) must be within this of the origin: beyond it the
+// BVH's box areas and surface-area costs overflow float (and a ray tracer has no business there).
+constexpr float kMaxCoordinate = 1e15f;
+
 // The lines of an OBJ that tinyobjloader does not number for us: vertex, normal and face records
 // in file order (1-based line numbers), with every vertex and normal checked to be 3 finite numbers
-// (tinyobjloader reads "nan" or "abc" as 0).
+// (tinyobjloader reads "nan" or "abc" as 0) that fit a float, and every face to have at most 255
+// corners (tinyobjloader counts them in an unsigned char: a larger face would wrap and shift every
+// face after it).
 struct ObjLines {
   std::vector<size_t> vertex, normal, face;
 };
@@ -111,19 +119,26 @@ ObjLines scanObj(const std::string& text, const std::string& name) {
   std::istringstream in(text);
   std::string line;
   for (size_t number = 1; std::getline(in, line); ++number) {
+    auto fail = [&](const std::string& what) { return Error(name + ": line " + std::to_string(number) + ": " + what); };
     std::istringstream words(line);
     std::string tag;
     if (!(words >> tag)) continue;
-    if (tag == "f") lines.face.push_back(number);
+    if (tag == "f") {
+      lines.face.push_back(number);
+      size_t corners = 0;
+      for (std::string word; words >> word && word[0] != '#';) ++corners;
+      if (corners > 255) throw fail("a face with " + std::to_string(corners) + " corners (at most 255 are supported)");
+    }
     if (tag != "v" && tag != "vn") continue;
     (tag == "v" ? lines.vertex : lines.normal).push_back(number);
     for (int i = 0; i < 3; ++i) {
       std::string word;
       char* end = nullptr;
-      if (!(words >> word)) throw Error(name + ": line " + std::to_string(number) + ": '" + tag + "' needs 3 numbers");
+      if (!(words >> word)) throw fail("'" + tag + "' needs 3 numbers");
       double x = std::strtod(word.c_str(), &end);
-      if (*end != '\0') throw Error(name + ": line " + std::to_string(number) + ": '" + word + "' is not a number");
-      if (!std::isfinite(x)) throw Error(name + ": line " + std::to_string(number) + ": '" + word + "' is not finite");
+      if (*end != '\0') throw fail("'" + word + "' is not a number");
+      if (!std::isfinite(x)) throw fail("'" + word + "' is not finite");
+      if (!(std::abs(x) <= kMaxCoordinate)) throw fail("'" + word + "' is out of range (at most 1e15 in magnitude)");
     }
   }
   return lines;
@@ -133,7 +148,24 @@ struct ObjData {
   tinyobj::attrib_t attrib;
   std::vector<tinyobj::shape_t> shapes;
   ObjLines lines;
+  std::string text;  // the file, for quoting a face's own index in a message
 };
+
+// Corner `k` (0-based) of the face on 1-based line `line`, as written ("-5", "7/1/2").
+std::string objCorner(const std::string& text, size_t line, size_t k) {
+  std::istringstream in(text);
+  std::string s;
+  for (size_t n = 1; std::getline(in, s); ++n)
+    if (n == line) {
+      std::istringstream words(s);
+      std::string word;
+      words >> word;  // "f"
+      for (size_t i = 0; i <= k; ++i)
+        if (!(words >> word)) return "";
+      return word;
+    }
+  return "";
+}
 
 ObjData readObj(const std::filesystem::path& file, const std::string& name) {
   std::error_code ec;
@@ -143,10 +175,11 @@ ObjData readObj(const std::filesystem::path& file, const std::string& name) {
   ss << in.rdbuf();
   if (!in) throw Error(name + ": cannot read mesh file");
   ObjData d;
-  d.lines = scanObj(ss.str(), name);
+  d.text = ss.str();
+  d.lines = scanObj(d.text, name);
   std::vector<tinyobj::material_t> materials;
   std::string warn, err;
-  std::istringstream text(ss.str());
+  std::istringstream text(d.text);
   // Polygons are kept whole (triangulate = false) so that face k is the k-th 'f' line.
   if (!tinyobj::LoadObj(&d.attrib, &d.shapes, &materials, &warn, &err, &text, nullptr, false)) {
     while (!err.empty() && (err.back() == '\n' || err.back() == ' ')) err.pop_back();
@@ -166,18 +199,29 @@ std::vector<std::array<Corner, 3>> objTriangles(const ObjData& d, const std::str
   size_t face = 0;
   for (const auto& shape : d.shapes) {
     size_t first = 0;
-    for (unsigned char count : shape.mesh.num_face_vertices) {
-      auto outOfRange = [&](const char* what, int index, int size, const char* plural) {
-        size_t line = face < d.lines.face.size() ? d.lines.face[face] : 0;
-        return Error(name + ": line " + std::to_string(line) + ": " + what + " index " + std::to_string(index + 1) +
+    for (size_t count : shape.mesh.num_face_vertices) {
+      const size_t line = face < d.lines.face.size() ? d.lines.face[face] : 0;
+      if (first + count > shape.mesh.indices.size())
+        throw Error(name + ": line " + std::to_string(line) + ": face corners do not match the file");
+      // The index as the file writes it (tinyobjloader has already turned a relative -5 into an
+      // absolute one, which would read as nonsense in the message).
+      auto outOfRange = [&](const char* what, size_t k, int index, int size, const char* plural) {
+        std::string written = std::to_string(index + 1);
+        const std::string corner = objCorner(d.text, line, k);  // v, v/t, v//n or v/t/n
+        const size_t slash1 = corner.find('/');
+        const size_t slash2 = slash1 == std::string::npos ? slash1 : corner.find('/', slash1 + 1);
+        if (what[0] == 'v' && !corner.empty()) written = corner.substr(0, slash1);
+        if (what[0] == 'n' && slash2 != std::string::npos) written = corner.substr(slash2 + 1);
+        return Error(name + ": line " + std::to_string(line) + ": " + what + " index " + written +
                      " is out of range (the file has " + std::to_string(size) + " " + plural + ")");
       };
       std::vector<Corner> poly;
       for (size_t k = 0; k < count; ++k) {
         const tinyobj::index_t& ix = shape.mesh.indices[first + k];
         if (ix.vertex_index < 0 || ix.vertex_index >= positions)
-          throw outOfRange("vertex", ix.vertex_index, positions, "vertices");
-        if (ix.normal_index >= normals) throw outOfRange("normal", ix.normal_index, normals, "normals");
+          throw outOfRange("vertex", k, ix.vertex_index, positions, "vertices");
+        if (ix.normal_index < -1 || ix.normal_index >= normals)  // -1: no normal given
+          throw outOfRange("normal", k, ix.normal_index, normals, "normals");
         poly.push_back({ix.vertex_index, ix.normal_index});
       }
       for (size_t k = 2; k < poly.size(); ++k) tris.push_back({poly[0], poly[k - 1], poly[k]});  // a fan
@@ -292,32 +336,65 @@ Mesh loadObj(const std::filesystem::path& file, MeshStats* stats) {
 
 namespace {
 
-// Element `i` of a float VEC3 accessor.
-glm::vec3 readVec3(const tinygltf::Model& model, const tinygltf::Accessor& acc, size_t i, const std::string& what) {
-  const tinygltf::BufferView& view = model.bufferViews.at(size_t(acc.bufferView));
-  const tinygltf::Buffer& buffer = model.buffers.at(size_t(view.buffer));
-  size_t stride = view.byteStride ? view.byteStride : 12;
-  size_t at = view.byteOffset + acc.byteOffset + i * stride;
-  if (at + 12 > buffer.data.size()) throw Error(what + " reads past its buffer");
+// Element `index` of `list`, or an error naming what refers to it (tinygltf does not check the
+// indices one object uses to name another).
+template <class T>
+const T& element(const std::vector<T>& list, int index, const std::string& what, const char* kind, const char* kinds) {
+  if (index < 0 || size_t(index) >= list.size())
+    throw Error(what + ": " + kind + " " + std::to_string(index) + " does not exist (the file has " +
+                std::to_string(list.size()) + " " + kinds + ")");
+  return list[size_t(index)];
+}
+
+// A dense accessor's bytes, checked once against its buffer view and buffer, so that reading
+// element i < count is in bounds (and a huge count is an error before anything is allocated).
+struct AccessorBytes {
+  const unsigned char* data = nullptr;
+  size_t stride = 0, count = 0;
+};
+
+AccessorBytes accessorBytes(const tinygltf::Model& model, const tinygltf::Accessor& acc, size_t elementSize,
+                            const std::string& what) {
+  const tinygltf::BufferView& view = element(model.bufferViews, acc.bufferView, what, "bufferView", "bufferViews");
+  const tinygltf::Buffer& buffer = element(model.buffers, view.buffer, what, "buffer", "buffers");
+  if (view.byteOffset > buffer.data.size() || view.byteLength > buffer.data.size() - view.byteOffset)
+    throw Error(what + ": bufferView " + std::to_string(acc.bufferView) + " reads past its buffer");
+  const size_t stride = view.byteStride ? view.byteStride : elementSize;
+  if (stride < elementSize) throw Error(what + ": byteStride " + std::to_string(stride) + " is smaller than an element");
+  AccessorBytes r{buffer.data.data() + view.byteOffset, stride, acc.count};
+  if (acc.count == 0) return r;
+  // byteOffset + (count - 1) * stride + elementSize <= byteLength, without overflow.
+  if (acc.byteOffset > view.byteLength || view.byteLength - acc.byteOffset < elementSize ||
+      (acc.count - 1) > (view.byteLength - acc.byteOffset - elementSize) / stride)
+    throw Error(what + " reads past its buffer (" + std::to_string(acc.count) + " elements)");
+  r.data += acc.byteOffset;
+  return r;
+}
+
+glm::vec3 readVec3(const AccessorBytes& a, size_t i) {
   float v[3];
-  std::memcpy(v, buffer.data.data() + at, 12);
+  std::memcpy(v, a.data + i * a.stride, 12);
   return {v[0], v[1], v[2]};
 }
 
-uint32_t readIndex(const tinygltf::Model& model, const tinygltf::Accessor& acc, size_t i, const std::string& what) {
-  const tinygltf::BufferView& view = model.bufferViews.at(size_t(acc.bufferView));
-  const tinygltf::Buffer& buffer = model.buffers.at(size_t(view.buffer));
-  size_t size = acc.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE    ? 1
-                : acc.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT ? 2
-                : acc.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT   ? 4
-                                                                               : 0;
-  if (size == 0) throw Error(what + ": indices must be unsigned integers");
-  size_t stride = view.byteStride ? view.byteStride : size;
-  size_t at = view.byteOffset + acc.byteOffset + i * stride;
-  if (at + size > buffer.data.size()) throw Error(what + " reads past its buffer");
+size_t indexSize(const tinygltf::Accessor& acc) {
+  return acc.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE    ? 1
+         : acc.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT ? 2
+         : acc.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT   ? 4
+                                                                        : 0;
+}
+
+uint32_t readIndex(const AccessorBytes& a, size_t size, size_t i) {
   uint32_t v = 0;
-  std::memcpy(&v, buffer.data.data() + at, size);  // little-endian, as glTF
+  std::memcpy(&v, a.data + i * a.stride, size);  // little-endian, as glTF
   return v;
+}
+
+bool finite(const glm::mat4& m) {
+  for (int c = 0; c < 4; ++c)
+    for (int r = 0; r < 4; ++r)
+      if (!std::isfinite(m[c][r])) return false;
+  return true;
 }
 
 glm::mat4 nodeMatrix(const tinygltf::Node& n) {
@@ -334,59 +411,101 @@ glm::mat4 nodeMatrix(const tinygltf::Node& n) {
   return m;
 }
 
-void gltfNode(const tinygltf::Model& model, int index, const glm::mat4& parent, int depth, const std::string& name,
-              std::vector<RawTriangle>& out) {
-  if (index < 0 || size_t(index) >= model.nodes.size() || depth > 64) throw Error(name + ": bad node hierarchy");
+struct GltfWalk {
+  const tinygltf::Model& model;
+  const std::string& name;
+  std::vector<RawTriangle>& out;
+  std::vector<bool> visited;  // glTF node hierarchies are disjoint trees: each node is reached once
+};
+
+void gltfPrimitive(GltfWalk& w, const glm::mat4& world, const glm::mat3& normalMatrix, const tinygltf::Primitive& prim,
+                   const std::string& what) {
+  const tinygltf::Model& model = w.model;
+  auto pos = prim.attributes.find("POSITION");
+  if (pos == prim.attributes.end()) throw Error(what + ": no POSITION");
+  const tinygltf::Accessor& pa = element(model.accessors, pos->second, what + ": POSITION", "accessor", "accessors");
+  if (pa.componentType != TINYGLTF_COMPONENT_TYPE_FLOAT || pa.type != TINYGLTF_TYPE_VEC3 || pa.sparse.isSparse ||
+      pa.bufferView < 0)
+    throw Error(what + ": POSITION must be a dense float VEC3 accessor");
+  const AccessorBytes positions = accessorBytes(model, pa, 12, what + ": POSITION");
+  std::optional<AccessorBytes> normals;
+  if (auto nit = prim.attributes.find("NORMAL"); nit != prim.attributes.end()) {
+    const tinygltf::Accessor& na = element(model.accessors, nit->second, what + ": NORMAL", "accessor", "accessors");
+    if (na.componentType != TINYGLTF_COMPONENT_TYPE_FLOAT || na.type != TINYGLTF_TYPE_VEC3 || na.count != pa.count ||
+        na.sparse.isSparse || na.bufferView < 0)
+      throw Error(what + ": NORMAL must be a dense float VEC3 accessor of POSITION's count");
+    normals = accessorBytes(model, na, 12, what + ": NORMAL");
+  }
+  std::vector<uint32_t> indices;
+  if (prim.indices >= 0) {
+    const tinygltf::Accessor& ia = element(model.accessors, prim.indices, what + ": indices", "accessor", "accessors");
+    const size_t size = indexSize(ia);
+    if (size == 0 || ia.type != TINYGLTF_TYPE_SCALAR) throw Error(what + ": indices must be unsigned integer scalars");
+    if (ia.bufferView < 0 || ia.sparse.isSparse) throw Error(what + ": indices must be dense");
+    const AccessorBytes bytes = accessorBytes(model, ia, size, what + ": indices");
+    indices.resize(bytes.count);
+    for (size_t i = 0; i < bytes.count; ++i) indices[i] = readIndex(bytes, size, i);
+  } else {
+    indices.resize(positions.count);
+    for (size_t i = 0; i < positions.count; ++i) indices[i] = uint32_t(i);
+  }
+  if (indices.size() % 3) throw Error(what + ": the index count is not a multiple of 3");
+  for (size_t t = 0; t < indices.size(); t += 3) {
+    RawTriangle r{};
+    r.hasNormals = normals.has_value();
+    for (int c = 0; c < 3; ++c) {
+      uint32_t v = indices[t + size_t(c)];
+      if (v >= positions.count)
+        throw Error(what + ": index " + std::to_string(v) + " is out of range (" + std::to_string(pa.count) + " vertices)");
+      glm::vec3 p = readVec3(positions, v);
+      if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
+        throw Error(what + ": vertex " + std::to_string(v) + " is not finite");
+      r.p[c] = glm::vec3(world * glm::vec4(p, 1.0f));
+      if (!(glm::all(glm::lessThanEqual(glm::abs(r.p[c]), glm::vec3(kMaxCoordinate)))))
+        throw Error(what + ": vertex " + std::to_string(v) + " is out of range (at most 1e15 in magnitude, after the node transforms)");
+      if (normals) r.n[c] = normalMatrix * readVec3(*normals, v);
+    }
+    w.out.push_back(r);
+  }
+}
+
+void gltfNode(GltfWalk& w, int index, const glm::mat4& parent, int depth) {
+  const tinygltf::Model& model = w.model;
+  if (index < 0 || size_t(index) >= model.nodes.size())
+    throw Error(w.name + ": node " + std::to_string(index) + " does not exist (the file has " +
+                std::to_string(model.nodes.size()) + " nodes)");
+  if (w.visited[size_t(index)])
+    throw Error(w.name + ": node " + std::to_string(index) +
+                " is reached twice (a node has at most one parent, and the hierarchy has no cycles)");
+  if (depth > 64) throw Error(w.name + ": node " + std::to_string(index) + " is nested more than 64 deep");
+  w.visited[size_t(index)] = true;
   const tinygltf::Node& node = model.nodes[size_t(index)];
   glm::mat4 world = parent * nodeMatrix(node);
+  if (!finite(world)) throw Error(w.name + ": node " + std::to_string(index) + ": the transform is not finite");
   glm::mat3 normalMatrix = glm::transpose(glm::inverse(glm::mat3(world)));
   if (node.mesh >= 0) {
-    if (size_t(node.mesh) >= model.meshes.size()) throw Error(name + ": node " + std::to_string(index) + ": bad mesh index");
-    const tinygltf::Mesh& mesh = model.meshes[size_t(node.mesh)];
+    const tinygltf::Mesh& mesh = element(model.meshes, node.mesh, w.name + ": node " + std::to_string(index), "mesh", "meshes");
     for (size_t p = 0; p < mesh.primitives.size(); ++p) {
       const tinygltf::Primitive& prim = mesh.primitives[p];
-      std::string what = name + ": meshes[" + std::to_string(node.mesh) + "].primitives[" + std::to_string(p) + "]";
       if (prim.mode != TINYGLTF_MODE_TRIANGLES && prim.mode != -1) continue;  // points and lines have no surface
-      auto pos = prim.attributes.find("POSITION");
-      if (pos == prim.attributes.end()) throw Error(what + ": no POSITION");
-      const tinygltf::Accessor& pa = model.accessors.at(size_t(pos->second));
-      if (pa.componentType != TINYGLTF_COMPONENT_TYPE_FLOAT || pa.type != TINYGLTF_TYPE_VEC3 || pa.sparse.isSparse ||
-          pa.bufferView < 0)
-        throw Error(what + ": POSITION must be a dense float VEC3 accessor");
-      const tinygltf::Accessor* na = nullptr;
-      if (auto nit = prim.attributes.find("NORMAL"); nit != prim.attributes.end()) {
-        na = &model.accessors.at(size_t(nit->second));
-        if (na->componentType != TINYGLTF_COMPONENT_TYPE_FLOAT || na->type != TINYGLTF_TYPE_VEC3 || na->count != pa.count ||
-            na->sparse.isSparse || na->bufferView < 0)
-          throw Error(what + ": NORMAL must be a dense float VEC3 accessor of POSITION's count");
-      }
-      std::vector<uint32_t> indices;
-      if (prim.indices >= 0) {
-        const tinygltf::Accessor& ia = model.accessors.at(size_t(prim.indices));
-        if (ia.bufferView < 0 || ia.sparse.isSparse) throw Error(what + ": indices must be dense");
-        for (size_t i = 0; i < ia.count; ++i) indices.push_back(readIndex(model, ia, i, what));
-      } else {
-        for (size_t i = 0; i < pa.count; ++i) indices.push_back(uint32_t(i));
-      }
-      if (indices.size() % 3) throw Error(what + ": the index count is not a multiple of 3");
-      for (size_t t = 0; t < indices.size(); t += 3) {
-        RawTriangle r{};
-        r.hasNormals = na != nullptr;
-        for (int c = 0; c < 3; ++c) {
-          uint32_t v = indices[t + size_t(c)];
-          if (v >= pa.count)
-            throw Error(what + ": index " + std::to_string(v) + " is out of range (" + std::to_string(pa.count) + " vertices)");
-          glm::vec3 p = readVec3(model, pa, v, what);
-          if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
-            throw Error(what + ": vertex " + std::to_string(v) + " is not finite");
-          r.p[c] = glm::vec3(world * glm::vec4(p, 1.0f));
-          if (na) r.n[c] = normalMatrix * readVec3(model, *na, v, what);
-        }
-        out.push_back(r);
-      }
+      gltfPrimitive(w, world, normalMatrix, prim,
+                    w.name + ": meshes[" + std::to_string(node.mesh) + "].primitives[" + std::to_string(p) + "]");
     }
   }
-  for (int child : node.children) gltfNode(model, child, world, depth + 1, name, out);
+  for (int child : node.children) gltfNode(w, child, world, depth + 1);
+}
+
+// Textures are never used: images are not decoded (an undecodable or huge one is no reason to
+// refuse the geometry).
+bool skipImage(tinygltf::Image*, const int, std::string*, std::string*, int, int, const unsigned char*, int, void*) {
+  return true;
+}
+
+std::string trimmed(std::string s) {
+  while (!s.empty() && std::isspace(static_cast<unsigned char>(s.back()))) s.pop_back();
+  for (char& c : s)
+    if (c == '\n') c = ' ';
+  return s;
 }
 
 }  // namespace
@@ -396,23 +515,26 @@ Mesh loadGltf(const std::filesystem::path& file, MeshStats* stats) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(file, ec)) throw Error(name + ": no such mesh file");
   tinygltf::TinyGLTF loader;
+  loader.SetImageLoader(&skipImage, nullptr);
   tinygltf::Model model;
   std::string err, warn;
-  bool binary = file.extension() == ".glb";
-  bool ok = binary ? loader.LoadBinaryFromFile(&model, &err, &warn, name) : loader.LoadASCIIFromFile(&model, &err, &warn, name);
-  if (!ok || !err.empty()) throw Error(name + ": cannot read glTF: " + (err.empty() ? "unknown error" : err));
+  std::string ext = file.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+  bool ok = ext == ".glb" ? loader.LoadBinaryFromFile(&model, &err, &warn, name) : loader.LoadASCIIFromFile(&model, &err, &warn, name);
+  if (!ok || !err.empty()) throw Error(name + ": cannot read glTF: " + (err.empty() ? "unknown error" : trimmed(err)));
   std::vector<RawTriangle> raw;
+  GltfWalk walk{model, name, raw, std::vector<bool>(model.nodes.size() + model.meshes.size(), false)};
   // The default scene's node trees (world transforms applied); without scenes, every mesh as is.
   if (!model.scenes.empty()) {
     size_t scene = model.defaultScene >= 0 ? size_t(model.defaultScene) : 0;
     if (scene >= model.scenes.size()) throw Error(name + ": bad default scene");
-    for (int n : model.scenes[scene].nodes) gltfNode(model, n, glm::mat4(1.0f), 0, name, raw);
+    for (int n : model.scenes[scene].nodes) gltfNode(walk, n, glm::mat4(1.0f), 0);
   } else {
     for (size_t m = 0; m < model.meshes.size(); ++m) {
       tinygltf::Node node;
       node.mesh = int(m);
       model.nodes.push_back(node);
-      gltfNode(model, int(model.nodes.size() - 1), glm::mat4(1.0f), 0, name, raw);
+      gltfNode(walk, int(model.nodes.size() - 1), glm::mat4(1.0f), 0);
     }
   }
   return buildMesh(raw, name, stats);

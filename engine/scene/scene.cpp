@@ -60,10 +60,14 @@ class Reader {
     if (!has(key)) return def;
     const json& v = j_.at(key);
     if (!v.is_number_integer() && !v.is_number_unsigned()) fail("must be an integer", key);
-    long long x = v.get<long long>();
-    if (x < lo || x > hi)
-      fail("value " + std::to_string(x) + " is out of range [" + std::to_string(lo) + ", " + std::to_string(hi) + "]", key);
-    return uint32_t(x);
+    // Unsigned first: 18446744073709551615 read as a signed value would be reported as -1.
+    const std::string value = v.is_number_unsigned() ? std::to_string(v.get<unsigned long long>())
+                                                     : std::to_string(v.get<long long>());
+    const bool inRange = v.is_number_unsigned() ? v.get<unsigned long long>() >= lo && v.get<unsigned long long>() <= hi
+                                                : v.get<long long>() >= lo && v.get<long long>() <= hi;
+    if (!inRange)
+      fail("value " + value + " is out of range [" + std::to_string(lo) + ", " + std::to_string(hi) + "]", key);
+    return uint32_t(v.get<long long>());
   }
 
   bool boolean(const std::string& key, bool def) {
@@ -152,6 +156,7 @@ std::filesystem::path existingFile(Reader& r, const std::string& key, const std:
   if (f.empty()) r.fail("must not be empty", key);
   f = f.is_absolute() ? f : baseDir / f;
   std::error_code ec;
+  if (std::filesystem::is_directory(f, ec)) r.fail("'" + f.string() + "' is a directory, not a file", key);
   if (!std::filesystem::is_regular_file(f, ec)) r.fail("file '" + f.string() + "' does not exist", key);
   return f;
 }
@@ -379,6 +384,12 @@ Scene parseScene(std::string_view text, const std::string& name, const std::file
     auto pos = what.find("syntax error");
     throw Error(name + ": invalid JSON at line " + std::to_string(line) + ", column " + std::to_string(column) + ": " +
                 (pos == std::string::npos ? what : what.substr(pos)));
+  } catch (const json::exception& e) {
+    // Not a syntax error but still the text's fault, e.g. out_of_range.406 "number overflow
+    // parsing '1e999'" (no position is given for those).
+    std::string what = e.what();
+    auto pos = what.find("] ");
+    throw Error(name + ": invalid JSON: " + (pos == std::string::npos ? what : what.substr(pos + 2)));
   }
   Scene s;
   Reader root(j, "", name);
@@ -498,6 +509,7 @@ Scene parseScene(std::string_view text, const std::string& name, const std::file
 
 Scene loadScene(const std::filesystem::path& file) {
   std::error_code ec;
+  if (std::filesystem::is_directory(file, ec)) throw Error(file.string() + ": is a directory, not a scene file");
   if (!std::filesystem::is_regular_file(file, ec)) throw Error(file.string() + ": no such scene file");
   std::ifstream in(file, std::ios::binary);
   if (!in) throw Error(file.string() + ": cannot open scene file");
@@ -507,6 +519,12 @@ Scene loadScene(const std::filesystem::path& file) {
   Scene s = parseScene(ss.str(), file.string(), base);
   s.file = file;
   return s;
+}
+
+void checkDeviceLimits(const Scene& scene, uint32_t maxImageDimensionCube) {
+  if (scene.probe.size > maxImageDimensionCube)
+    throw Error(scene.file.string() + ": probe.size: " + std::to_string(scene.probe.size) +
+                " exceeds the device's maxImageDimensionCube (" + std::to_string(maxImageDimensionCube) + ")");
 }
 
 glm::vec3 objectCenter(const Object& object, double time) {

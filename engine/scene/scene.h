@@ -129,6 +129,10 @@ Scene loadScene(const std::filesystem::path& file);
 // `name` is used in messages and `baseDir` resolves relative paths.
 Scene parseScene(std::string_view json, const std::string& name, const std::filesystem::path& baseDir);
 
+// The limits only the device knows: throws prism::Error "<file>: probe.size: N exceeds the device's
+// maxImageDimensionCube (M)" when the probe cube cannot be created.
+void checkDeviceLimits(const Scene& scene, uint32_t maxImageDimensionCube);
+
 // Where an object's center is at `time` seconds: keyframes (or the fixed center), then the orbit.
 glm::vec3 objectCenter(const Object& object, double time);
 // World from the shape's own space (the unit sphere, the cube [-1, 1]^3, the square [-1, 1]^2 in

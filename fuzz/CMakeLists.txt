@@ -1,0 +1,28 @@
+# libFuzzer targets (configure with -DPRISM_FUZZ=ON and clang; scripts/fuzz.sh does both). Only the
+# engine's CPU-side file handling is built, instrumented for coverage, ASan and UBSan: the scene
+# parser, the OBJ/glTF loaders and the BVH, image and environment reading. The libraries they call
+# (OpenImageIO, OpenEXR, libpng, tinyobjloader, tinygltf) are the system's shared builds, so their
+# insides are not instrumented: a crash there is still caught (ASan's SEGV handler), a silent
+# out-of-bounds read there is not; nlohmann_json is header-only and is instrumented.
+if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  message(FATAL_ERROR "PRISM_FUZZ needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++")
+endif()
+
+set(engine ${PROJECT_SOURCE_DIR}/engine)
+add_library(prism_fuzz_core STATIC
+  ${engine}/vk/check.cpp ${engine}/scene/scene.cpp ${engine}/scene/mesh.cpp ${engine}/scene/bvh.cpp
+  ${engine}/io/image_io.cpp ${engine}/io/cube_image.cpp ${engine}/io/cube_exr.cpp ${engine}/io/environment_io.cpp
+  targets.cpp)
+target_include_directories(prism_fuzz_core PUBLIC ${engine} ${PROJECT_SOURCE_DIR}/shaders ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(prism_fuzz_core PUBLIC GLM_FORCE_DEPTH_ZERO_TO_ONE GLM_FORCE_RADIANS GLM_ENABLE_EXPERIMENTAL)
+target_compile_options(prism_fuzz_core PUBLIC -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
+                                              -fno-omit-frame-pointer -g)
+target_link_libraries(prism_fuzz_core PUBLIC Vulkan::Vulkan glm::glm OpenImageIO::OpenImageIO OpenEXR::OpenEXR
+                                             nlohmann_json::nlohmann_json tinyobjloader::tinyobjloader TinyGLTF::TinyGLTF)
+
+foreach(target scene image mesh)
+  add_executable(fuzz_${target} fuzz_${target}.cpp)
+  target_link_libraries(fuzz_${target} PRIVATE prism_fuzz_core)
+  target_link_options(fuzz_${target} PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_compile_definitions(fuzz_${target} PRIVATE PRISM_FUZZ_SCENE_BASE="${PROJECT_SOURCE_DIR}/tests/bad/scenes")
+endforeach()

@@ -1,0 +1,12 @@
+// libFuzzer entry point: prism::fuzz::image (targets.h) on each input. Built by scripts/fuzz.sh.
+#include "targets.h"
+
+extern "C" int LLVMFuzzerInitialize(int*, char***) {
+  prism::fuzz::setup(PRISM_FUZZ_SCENE_BASE);
+  return 0;
+}
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  prism::fuzz::image({data, size});
+  return 0;
+}
