@@ -26,3 +26,18 @@ foreach(target scene image mesh)
   target_link_options(fuzz_${target} PRIVATE -fsanitize=fuzzer,address,undefined)
   target_compile_definitions(fuzz_${target} PRIVATE PRISM_FUZZ_SCENE_BASE="${PROJECT_SOURCE_DIR}/tests/bad/scenes")
 endforeach()
+
+# The CPU-side unit tests of the same files, on the same instrumented build (ASan, UBSan, and
+# LeakSanitizer at exit), with GoogleTest's main instead of libFuzzer's: the bad-input corpus, every
+# regression input in tests/fuzz-corpus/, and the scene, image, cube and environment tests.
+# scripts/fuzz.sh runs them before fuzzing.
+set(tests ${PROJECT_SOURCE_DIR}/tests/unit)
+add_executable(fuzz_unit_tests
+  ${tests}/test_bad_inputs.cpp ${tests}/test_fuzz_regressions.cpp ${tests}/test_scene.cpp ${tests}/test_image_io.cpp
+  ${tests}/test_environment_io.cpp ${tests}/test_cube_exr.cpp ${tests}/test_cube_image.cpp ${tests}/test_mesh.cpp
+  ${tests}/test_cube_map.cpp ${engine}/reference/prefilter_reference.cpp)
+target_link_libraries(fuzz_unit_tests PRIVATE prism_fuzz_core GTest::gtest_main)
+target_link_options(fuzz_unit_tests PRIVATE -fsanitize=address,undefined)
+target_compile_definitions(fuzz_unit_tests PRIVATE PRISM_TEST_DATA="${PROJECT_SOURCE_DIR}/tests/data"
+                                                   PRISM_BAD_DIR="${PROJECT_SOURCE_DIR}/tests/bad"
+                                                   PRISM_FUZZ_CORPUS_DIR="${PROJECT_SOURCE_DIR}/tests/fuzz-corpus")

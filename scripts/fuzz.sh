@@ -1,5 +1,7 @@
 #!/usr/bin/env bash
-# libFuzzer: builds build-fuzz/ (clang, -DPRISM_FUZZ=ON: -fsanitize=fuzzer,address,undefined) and runs
+# libFuzzer: builds build-fuzz/ (clang, -DPRISM_FUZZ=ON: -fsanitize=fuzzer,address,undefined), runs
+# the CPU-side unit tests on that instrumented build (fuzz_unit_tests: the bad-input corpus, every
+# regression input, the scene/image/cube/environment tests; ASan, UBSan, LeakSanitizer), then runs
 # each target of fuzz/targets.h for a while, seeded from tests/bad, tests/data, assets/scenes and
 # tests/fuzz-corpus. Every crash, leak, timeout or out-of-memory input it finds is copied to
 # tests/fuzz-corpus/<target>/ (the normal suite replays that folder: FuzzRegressions.*) and the
@@ -22,7 +24,7 @@ if [ ! -f "$build/CMakeCache.txt" ]; then
   cmake -S "$root" -B "$build" -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo -DPRISM_FUZZ=ON \
     >"$log" 2>&1 || { tail -n 40 "$log" >&2; exit 1; }
 fi
-cmake --build "$build" -j"$(nproc)" --target "${targets[@]/#/fuzz_}" >"$log" 2>&1 || { grep -E 'error' "$log" | head -n 20 >&2; tail -n 20 "$log" >&2; exit 1; }
+cmake --build "$build" -j"$(nproc)" --target fuzz_unit_tests "${targets[@]/#/fuzz_}" >"$log" 2>&1 || { grep -E 'error' "$log" | head -n 20 >&2; tail -n 20 "$log" >&2; exit 1; }
 
 # Seeds. Image and mesh inputs start with one byte that picks the file's extension (targets.h).
 seeds=$build/seeds
@@ -62,6 +64,12 @@ export UBSAN_OPTIONS=${UBSAN_OPTIONS:-halt_on_error=1:print_stacktrace=1}
 export LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$supp}
 
 status=0
+echo "fuzz: the unit tests on the instrumented build (log: $build/fuzz_unit_tests.log)" >&2
+if ! ASAN_OPTIONS=$ASAN_OPTIONS:detect_leaks=1 "$build/fuzz/fuzz_unit_tests" --gtest_brief=1 >"$build/fuzz_unit_tests.log" 2>&1; then
+  status=1
+  echo "fuzz: fuzz_unit_tests FAILED:" >&2
+  grep -a -E -m 20 'Failure|FAILED|ERROR|runtime error|SUMMARY' "$build/fuzz_unit_tests.log" >&2 || true
+fi
 for t in "${targets[@]}"; do
   corpus=$build/corpus/$t artifacts=$build/artifacts/$t
   mkdir -p "$corpus" "$artifacts" "$root/tests/fuzz-corpus/$t"

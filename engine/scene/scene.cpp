@@ -6,6 +6,7 @@
 #include <array>
 #include <bit>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -368,6 +369,22 @@ glm::mat4 shapeMatrix(const Object& o) {
   return id;
 }
 
+// nlohmann's messages quote the text they stopped at ("last read: '...'"), bytes as they are: a
+// binary file's would reach the terminal raw. Bytes outside printable ASCII are shown as \xNN.
+std::string printable(const std::string& s) {
+  std::string out;
+  for (unsigned char c : s) {
+    if (c >= 0x20 && c < 0x7f) {
+      out += char(c);
+    } else {
+      char hex[8];
+      std::snprintf(hex, sizeof hex, "\\x%02x", c);
+      out += hex;
+    }
+  }
+  return out;
+}
+
 }  // namespace
 
 Scene parseScene(std::string_view text, const std::string& name, const std::filesystem::path& baseDir) {
@@ -383,13 +400,13 @@ Scene parseScene(std::string_view text, const std::string& name, const std::file
     std::string what = e.what();
     auto pos = what.find("syntax error");
     throw Error(name + ": invalid JSON at line " + std::to_string(line) + ", column " + std::to_string(column) + ": " +
-                (pos == std::string::npos ? what : what.substr(pos)));
+                printable(pos == std::string::npos ? what : what.substr(pos)));
   } catch (const json::exception& e) {
     // Not a syntax error but still the text's fault, e.g. out_of_range.406 "number overflow
     // parsing '1e999'" (no position is given for those).
     std::string what = e.what();
     auto pos = what.find("] ");
-    throw Error(name + ": invalid JSON: " + (pos == std::string::npos ? what : what.substr(pos + 2)));
+    throw Error(name + ": invalid JSON: " + printable(pos == std::string::npos ? what : what.substr(pos + 2)));
   }
   Scene s;
   Reader root(j, "", name);

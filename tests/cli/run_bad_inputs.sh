@@ -47,18 +47,18 @@ while IFS= read -r line || [ -n "$line" ]; do
   [ "$expect" = error ] || [ "$expect" = error-gpu ] || args+=(--validate)
   (cd "$dir" && timeout -k 5 "$limit" "$prism" "${args[@]}" >"$dir/stdout" 2>"$dir/stderr")
   rc=$?
-  if [ -n "$ignore" ]; then grep -v -E -- "$ignore" "$dir/stderr" >"$dir/stderr.kept" || true; mv "$dir/stderr.kept" "$dir/stderr"; fi
+  if [ -n "$ignore" ]; then grep -a -v -E -- "$ignore" "$dir/stderr" >"$dir/stderr.kept" || true; mv "$dir/stderr.kept" "$dir/stderr"; fi
   if [ $rc -eq 124 ] || [ $rc -eq 137 ]; then fail "hung (killed after ${limit} s)"; continue; fi
   if [ $rc -ge 128 ]; then fail "crashed (exit $rc)"; continue; fi
-  lines=$(grep -c . "$dir/stderr")
+  lines=$(grep -a -c . "$dir/stderr")
   case $expect in
     error|error-gpu)
       [ $rc -ne 0 ] || { fail "exit 0, expected an error"; continue; }
       [ "$lines" -eq 1 ] || { fail "$lines lines on stderr, expected one message"; continue; }
-      grep -q '^prism: error: ' "$dir/stderr" || { fail "the message does not start with 'prism: error: '"; continue; }
-      grep -qF -- "$fragment" "$dir/stderr" || { fail "stderr lacks '$fragment'"; continue; }
+      grep -a -q "^prism: error: " "$dir/stderr" || { fail "the message does not start with 'prism: error: '"; continue; }
+      grep -a -qF -- "$fragment" "$dir/stderr" || { fail "stderr lacks '$fragment'"; continue; }
       if [ "$kind" != faces ]; then
-        grep -qF -- "$(basename "$input")" "$dir/stderr" || { fail "the message does not name $(basename "$input")"; continue; }
+        grep -a -qF -- "$(basename "$input")" "$dir/stderr" || { fail "the message does not name $(basename "$input")"; continue; }
       fi
       left=$(cd "$dir" && ls -A | grep -v -x -e stdout -e stderr -e scene.json)
       [ -z "$left" ] || { fail "left files behind: $left"; continue; }
@@ -69,7 +69,7 @@ while IFS= read -r line || [ -n "$line" ]; do
       if [ "$expect" = ok ]; then
         [ "$lines" -eq 0 ] || { fail "expected nothing on stderr"; continue; }
       else
-        [ "$(grep -cF -- "$fragment" "$dir/stderr")" -eq 1 ] || { fail "'$fragment' not exactly once on stderr"; continue; }
+        [ "$(grep -a -cF -- "$fragment" "$dir/stderr")" -eq 1 ] || { fail "'$fragment' not exactly once on stderr"; continue; }
         [ "$lines" -eq 1 ] || { fail "$lines lines on stderr, expected the one warning"; continue; }
       fi
       ;;

@@ -127,6 +127,7 @@ TEST_P(BadInputs, Loader) {
       EXPECT_NE(msg.find(fs::path(c.input).filename().string()), std::string::npos) << "the message does not name the file: " << msg;
     }
     EXPECT_EQ(msg.find('\n'), std::string::npos) << "one line: " << msg;
+    for (unsigned char ch : msg) EXPECT_TRUE(ch >= 0x20 && ch < 0x7f) << "a raw byte " << int(ch) << " in: " << msg;
     return;
   } catch (const std::exception& e) {
     FAIL() << "threw something other than prism::Error: " << e.what();
