@@ -94,22 +94,6 @@ float dielectricFresnel(float cosI, float eta) {
   return kSchlick ? fresnelSchlickDielectric(cosI, eta) : fresnelDielectric(cosI, eta);
 }
 
-// Beer-Lambert: the absorption coefficient per channel (per world unit) of material m.
-vec3 absorption(GpuMaterial m) {
-  float distance = m.volume.y;
-  if (distance >= 1e38) return vec3(0.0);
-  return -log(max(m.attenuation.rgb, vec3(1e-6))) / max(distance, 1e-6);
-}
-
-// The three channels' IOR under KHR_materials_dispersion (dispersion = 20 / Abbe number): the
-// Abbe number V = (n_d - 1) / (n_F - n_C) spreads n_F - n_C = (n_d - 1) dispersion / 20 around n_d,
-// red at the C line, blue at the F line.
-vec3 channelIors(GpuMaterial m) {
-  float ior = m.params.z;
-  float half_ = (ior - 1.0) * m.volume.z / 40.0;
-  return vec3(ior - half_, ior, ior + half_);
-}
-
 // Radiance carried out of object `obj` by light that entered at p along the refracted direction d
 // (inside), for one IOR: the ray is traced inside the object; at each exit the transmitted part
 // leaves through the probe and the rest reflects back in (PRISM_INTERIOR_BOUNCES exits). Open meshes

@@ -38,18 +38,8 @@ vec3 pixelRay(vec2 pixel) {
   return normalize(far.xyz / far.w - near.xyz / near.w);
 }
 
-vec3 absorptionOf(GpuMaterial m) {
-  float distance = m.volume.y;
-  if (distance >= 1e38) return vec3(0.0);
-  return -log(max(m.attenuation.rgb, vec3(1e-6))) / max(distance, 1e-6);
-}
-
-float channelIor(GpuMaterial m, int channel) {
-  float ior = m.params.z;
-  if (channel < 0) return ior;
-  float half_ = (ior - 1.0) * m.volume.z / 40.0;
-  return ior + float(channel - 1) * half_;
-}
+// One channel's IOR (channel 0..2, channelIors), or the material's own for -1.
+float channelIor(GpuMaterial m, int channel) { return channel < 0 ? m.params.z : channelIors(m)[channel]; }
 
 // Radiance arriving at p from direction L: the surface it hits, shaded locally, or the environment
 // at `lod` levels.
@@ -117,7 +107,7 @@ void main() {
     SurfaceHit h;
     float t = traceScene(r.origin, r.dir, false, h);
     if (r.depth == 0u && t < kNoHit) primary = float(h.object + 1u);
-    if (r.medium >= 0) r.weight *= exp(-absorptionOf(materials[objects[r.medium].info.y]) * min(t, 1e30));
+    if (r.medium >= 0) r.weight *= exp(-absorption(materials[objects[r.medium].info.y]) * min(t, 1e30));
     if (t >= kNoHit) {
       sum += r.weight * environment(r.dir, r.depth == 0u ? skyLod : 0.0);
       continue;

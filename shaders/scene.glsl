@@ -107,6 +107,22 @@ vec3 shadeProbeHit(GpuMaterial m, vec3 p, vec3 N, vec3 V, float footprintLod) {
   return directLighting(m, p, N, V) + (1.0 - F) * (diffuse + through) + F * spec + m.emissive.rgb;
 }
 
+// Beer-Lambert: the absorption coefficient per channel (per world unit) of material m.
+vec3 absorption(GpuMaterial m) {
+  float distance = m.volume.y;
+  if (distance >= 1e38) return vec3(0.0);
+  return -log(max(m.attenuation.rgb, vec3(1e-6))) / max(distance, 1e-6);
+}
+
+// The three channels' IOR under KHR_materials_dispersion (dispersion = 20 / Abbe number): the
+// Abbe number V = (n_d - 1) / (n_F - n_C) spreads n_F - n_C = (n_d - 1) dispersion / 20 around n_d,
+// red at the C line, blue at the F line.
+vec3 channelIors(GpuMaterial m) {
+  float ior = m.params.z;
+  float half_ = (ior - 1.0) * m.volume.z / 40.0;
+  return vec3(ior - half_, ior, ior + half_);
+}
+
 // fp32 storage of radiance: no NaN (becomes 0), no Inf (clamped), never negative.
 vec3 finiteRadiance(vec3 c) {
   c = mix(c, vec3(0.0), isnan(c));
