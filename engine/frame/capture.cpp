@@ -82,9 +82,7 @@ CaptureReport runCapture(const CaptureOptions& options) {
       report.errorVsReference = e;
       for (uint32_t i = 0; i < scene.objects.size(); ++i) {
         if (!scene.objects[i].hero) continue;
-        std::vector<uint8_t> mask(size_t(refHdr.width) * refHdr.height);
-        for (size_t k = 0; k < mask.size(); ++k) mask[k] = refHdr.pixels[4 * k + 3] == float(i + 1);
-        report.heroErrorVsReference = compareImages(hdr, refHdr, 0.0, mask);
+        report.heroErrorVsReference = compareImages(hdr, refHdr, 0.0, ReferencePass::objectMask(refHdr, i));
       }
       if (!options.referenceOut.empty())
         referenceImage = dropAlpha(outputFormat(options.referenceOut) == ImageFormat::Png ? refDisplay : refHdr);

@@ -98,8 +98,7 @@ std::vector<SceneBenchRow> runSceneBench(const SceneBenchOptions& options) {
       refHdr = ref.readHdr();
       refDisplay = ref.readDisplay();
     }
-    std::vector<uint8_t> heroMask(size_t(w) * h);
-    for (size_t k = 0; k < heroMask.size(); ++k) heroMask[k] = refHdr.pixels[4 * k + 3] == float(heroIndex + 1);
+    std::vector<uint8_t> heroMask = ReferencePass::objectMask(refHdr, heroIndex);
     for (const Setting& s : settingsFor(options.quick)) {
       Scene sc = scene;
       sc.probe.size = s.probeSize;

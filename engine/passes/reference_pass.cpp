@@ -19,6 +19,13 @@ ReferencePass::ReferencePass(const Context& ctx, uint32_t width, uint32_t height
   hdr_ = createImage(ctx, d);
 }
 
+std::vector<uint8_t> ReferencePass::objectMask(const ImageData& referenceHdr, uint32_t object) {
+  std::vector<uint8_t> mask(size_t(referenceHdr.width) * referenceHdr.height);
+  for (size_t k = 0; k < mask.size(); ++k)
+    mask[k] = referenceHdr.pixels[k * referenceHdr.channels + referenceHdr.channels - 1] == float(object + 1);
+  return mask;
+}
+
 void ReferencePass::record(VkCommandBuffer cmd, std::span<const Bind> scene) {
   ImageState before{kHdrReadyState.stage, VK_ACCESS_2_NONE, VK_IMAGE_LAYOUT_UNDEFINED};
   pipelineBarrier(cmd, {}, {imageBarrier(hdr_.image, before, state::computeWrite)});

@@ -2,6 +2,9 @@
 // exact recursive reflection and refraction, no probe. The ground truth the probe's shortcuts are
 // measured against (image error in tests and in the benchmark).
 #pragma once
+#include <vector>
+
+#include "io/image_io.h"
 #include "vk/barriers.h"
 #include "vk/pipeline.h"
 #include "vk/resources.h"
@@ -16,6 +19,9 @@ class ReferencePass {
   // Leaves the image in kHdrReadyState (what the tone mapper and the read-back expect).
   void record(VkCommandBuffer cmd, std::span<const Bind> scene);
   const Image& hdr() const { return hdr_; }
+  // The pixels where the reference's primary ray hit object `object` (its read-back hdr() carries
+  // 1 + that index in alpha): a mask for compareImages.
+  static std::vector<uint8_t> objectMask(const ImageData& referenceHdr, uint32_t object);
   static constexpr ImageState kHdrReadyState{VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_READ_BIT,
                                             VK_IMAGE_LAYOUT_GENERAL};
 

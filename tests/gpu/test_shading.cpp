@@ -139,8 +139,7 @@ TEST_F(GpuTest, LocalCorrectionReducesTheMirrorsErrorNearWalls) {
     prism::ShadingOptions o;
     o.correction = prism::ShadingOptions::Correction(c);
     Pair p = renderBoth(*ctx, scene, 160, 90, o);
-    std::vector<uint8_t> mask(size_t(160) * 90);
-    for (size_t k = 0; k < mask.size(); ++k) mask[k] = p.refHdr.pixels[4 * k + 3] == 1.0f;  // object 0, the mirror
+    std::vector<uint8_t> mask = prism::ReferencePass::objectMask(p.refHdr, 0);  // object 0, the mirror
     prism::ImageError e = prism::compareImages(p.probeHdr, p.refHdr, 0.0, mask);
     ASSERT_GT(e.pixels, 100u);
     rmse[c] = e.relativeRmse;
