@@ -8,6 +8,11 @@
 # script fails, naming the files. The growing working corpus stays in build-fuzz/corpus/.
 #
 # usage: scripts/fuzz.sh [SECONDS_PER_TARGET] [TARGET...]     (default: 30 s each; scene image mesh)
+#
+# Reproducible runs: libFuzzer's random seed is PRISM_FUZZ_SEED (default 1), never the clock, and
+# PRISM_FUZZ_RUNS="scene:4000,image:4000,mesh:80000" bounds each target by a number of inputs
+# instead of by time (SECONDS_PER_TARGET stays the ceiling). With both, and a fresh corpus (as in
+# CI), every run tries the same inputs, so a failure found in CI is found again here.
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 seconds=${1:-30}
@@ -79,9 +84,11 @@ for t in "${targets[@]}"; do
   # would cost a full leak scan, two orders of magnitude slower. Leaks are checked when the found
   # inputs are replayed (FuzzRegressions under scripts/sanitize.sh) instead.
   [ "$t" != image ] || extra+=(-detect_leaks=0)
-  echo "fuzz: $t for ${seconds} s (log: $build/fuzz_$t.log)" >&2
+  runs=$(tr ',' '\n' <<<"${PRISM_FUZZ_RUNS:-}" | sed -n "s/^$t://p" | head -n 1)
+  [ -z "$runs" ] || extra+=(-runs="$runs")
+  echo "fuzz: $t for ${runs:+$runs inputs, at most }${seconds} s, seed ${PRISM_FUZZ_SEED:-1} (log: $build/fuzz_$t.log)" >&2
   set +e
-  "$build/fuzz/fuzz_$t" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2560 -max_len=65536 \
+  "$build/fuzz/fuzz_$t" -seed="${PRISM_FUZZ_SEED:-1}" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2560 -max_len=65536 \
     -dict="$root/fuzz/$t.dict" -artifact_prefix="$artifacts/" -print_final_stats=1 "${extra[@]}" \
     "$corpus" "$seeds/$t" "$root/tests/fuzz-corpus/$t" >"$build/fuzz_$t.log" 2>&1
   rc=$?
@@ -99,5 +106,5 @@ for t in "${targets[@]}"; do
     done
   fi
 done
-[ $status -eq 0 ] && echo "fuzz: ${targets[*]} ran clean for ${seconds} s each" >&2
+[ $status -eq 0 ] && echo "fuzz: ${targets[*]} ran clean" >&2
 exit $status

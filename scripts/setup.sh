@@ -9,8 +9,9 @@ packages=(
   cmake g++ make pkg-config
   # Vulkan: loader, headers, lavapipe (CPU device), validation layers, shader compiler
   libvulkan-dev mesa-vulkan-drivers vulkan-validationlayers glslang-tools
-  # windowing (prism-view only), math; a virtual X display and window automation for its tests
-  libglfw3-dev libglm-dev xvfb xauth xdotool
+  # windowing (prism-view only), math; a virtual X display, window automation and a small window
+  # manager (jwm: minimizing is the window manager's business) for its tests
+  libglfw3-dev libglm-dev xvfb xauth xdotool jwm
   # the benchmark's speed-against-error pictures
   gnuplot-nox
   # images

@@ -40,10 +40,11 @@ set_tests_properties(${prism_view_unit_test_names} PROPERTIES LABELS "unit;gui")
 # prism-view in a virtual X display (xvfb-run; xdotool drives resizes and keys). Skipped (77) when
 # those are not installed. One Xvfb at a time: parallel `xvfb-run -a` can race for a display number.
 set(PRISM_VIEW_TEST ${CMAKE_CURRENT_SOURCE_DIR}/cli/run_view_test.sh)
-foreach(case screenshot no_display resize orbit keys reload_error)
+foreach(case screenshot no_display resize orbit keys reload_error swapchain_faults swapchain_stuck device_lost minimize)
   add_test(NAME gui.${case} COMMAND bash ${PRISM_VIEW_TEST} ${case} $<TARGET_FILE:prism-view> $<TARGET_FILE:prism>
                                         ${CMAKE_CURRENT_BINARY_DIR}/gui_out)
-  set_tests_properties(gui.${case} PROPERTIES LABELS "gpu;gui" SKIP_RETURN_CODE 77 RESOURCE_LOCK xvfb TIMEOUT 600)
+  set_tests_properties(gui.${case} PROPERTIES LABELS "gpu;gui" SKIP_RETURN_CODE 77 RESOURCE_LOCK xvfb TIMEOUT 600
+                                              ENVIRONMENT PRISM_VK_FAULT_LIB=$<TARGET_FILE:prism_vk_fault>)
 endforeach()
 
 # Robustness (README, "What the tests cover"). The bad-input corpus tests/bad/ (cases.txt) straight
@@ -73,3 +74,16 @@ target_link_libraries(prism_soak_test PRIVATE prism::engine GTest::gtest_main ${
 target_compile_definitions(prism_soak_test PRIVATE PRISM_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 add_test(NAME soak.frames COMMAND prism_soak_test)
 set_tests_properties(soak.frames PROPERTIES LABELS "gpu;soak" TIMEOUT 600)
+
+# Runtime faults (a lost device, out of memory, an out-of-date swapchain) injected in front of the
+# Vulkan loader by tests/fault/vk_fault.cpp (LD_PRELOAD, PRISM_VK_FAULT), through prism capture and
+# bake (tests/cli/run_fault_test.sh) and through prism-view (gui.swapchain_*, gui.device_lost).
+add_library(prism_vk_fault SHARED fault/vk_fault.cpp)
+target_include_directories(prism_vk_fault PRIVATE ${Vulkan_INCLUDE_DIRS})
+target_link_libraries(prism_vk_fault PRIVATE ${CMAKE_DL_LIBS})
+set(PRISM_FAULT_TEST ${CMAKE_CURRENT_SOURCE_DIR}/cli/run_fault_test.sh)
+foreach(case capture_device_lost capture_out_of_memory bake_device_lost)
+  add_test(NAME cli.fault_${case} COMMAND bash ${PRISM_FAULT_TEST} ${case} $<TARGET_FILE:prism> $<TARGET_FILE:prism_vk_fault>
+                                              ${CMAKE_CURRENT_BINARY_DIR}/fault_out ${CMAKE_CURRENT_SOURCE_DIR}/data)
+  set_tests_properties(cli.fault_${case} PROPERTIES LABELS "gpu;cli" TIMEOUT 600)
+endforeach()

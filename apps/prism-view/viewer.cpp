@@ -83,6 +83,7 @@ Viewer::Viewer(const ViewerOptions& options)
       camera_(OrbitCamera::from(scene_.camera)),
       material_(editableMaterial(scene_)),
       reloader_(options.glslang, options.shaderSources) {
+  checkDeviceLimits(scene_, ctx_.limits().maxImageDimensionCube);  // names the scene file and field
   requirePresentSupport(ctx_, surface_.get());
   presenter_ = std::make_unique<Presenter>(ctx_, surface_.get(), window_.framebufferSize());
   settings_.width = presenter_->swapchain().extent().width;
@@ -136,9 +137,22 @@ double Viewer::frameTime() const {
 }
 
 bool Viewer::waitWhileMinimized() {
+  std::optional<Clock::time_point> pausedAt;
   while (!window_.shouldClose()) {
     const VkExtent2D e = window_.framebufferSize();
-    if (e.width > 0 && e.height > 0) return true;
+    if (e.width > 0 && e.height > 0) {
+      if (pausedAt) {
+        std::printf("prism-view: restored after %.0f ms, nothing rendered meanwhile (frame %u)\n", msSince(*pausedAt),
+                    frameIndex_);
+        std::fflush(stdout);
+      }
+      return true;
+    }
+    if (!pausedAt) {
+      pausedAt = Clock::now();
+      std::printf("prism-view: minimized: paused at frame %u\n", frameIndex_);
+      std::fflush(stdout);
+    }
     window_.wait();  // minimized: sleep until something happens, recreate nothing
   }
   return false;
@@ -185,6 +199,9 @@ void Viewer::present(ImageData* capture) {
   for (int attempt = 0; attempt < kAttempts; ++attempt) {
     const Swapchain::Status status = presenter_->present(renderer_->display(), TonemapPass::kLdrReadyState, capture);
     if (status == Swapchain::Status::Ok) return;
+    std::printf("prism-view: swapchain %s at frame %u: recreating it\n",
+                status == Swapchain::Status::Suboptimal ? "suboptimal" : "out of date", frameIndex_);
+    std::fflush(stdout);
     if (!recreateSwapchain()) return;  // closed while minimized
     if (status == Swapchain::Status::Suboptimal) return;  // it was presented
   }

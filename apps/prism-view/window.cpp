@@ -67,6 +67,8 @@ VkSurfaceKHR Window::createSurface(VkInstance instance) const {
 }
 
 VkExtent2D Window::framebufferSize() const {
+  // X11 keeps an iconified window's size: report 0 x 0 there too, so that nothing renders.
+  if (glfwGetWindowAttrib(window_, GLFW_ICONIFIED)) return {0, 0};
   int w = 0, h = 0;
   glfwGetFramebufferSize(window_, &w, &h);
   return {uint32_t(w > 0 ? w : 0), uint32_t(h > 0 ? h : 0)};

@@ -42,7 +42,7 @@ class Window {
   Window& operator=(const Window&) = delete;
 
   VkSurfaceKHR createSurface(VkInstance instance) const;  // the caller owns it
-  VkExtent2D framebufferSize() const;                      // 0 x 0 while minimized
+  VkExtent2D framebufferSize() const;                      // 0 x 0 while minimized (iconified)
   bool shouldClose() const;
   void setTitle(const std::string& title);
   void poll();  // glfwPollEvents

@@ -64,7 +64,13 @@ CaptureReport runCapture(const CaptureOptions& options) {
   std::vector<FrameTiming> frames;
   {
     Renderer renderer(ctx, scene, options.render);
-    for (uint32_t i = 0; i < options.frames; ++i) frames.push_back(renderer.renderFrame(i * options.timeStep, report.clock));
+    for (uint32_t i = 0; i < options.frames; ++i) {
+      try {
+        frames.push_back(renderer.renderFrame(i * options.timeStep, report.clock));
+      } catch (const Error& e) {  // a lost device, say: which frame of how many
+        throw Error("frame " + std::to_string(i) + " of " + std::to_string(options.frames) + ": " + e.what());
+      }
+    }
     ImageData display = renderer.readDisplay(), hdr = renderer.readHdr();
     ImageData image = dropAlpha(format == ImageFormat::Png ? display : hdr);
     ImageData referenceImage;

@@ -21,12 +21,16 @@ EnvironmentMap loadEnvironment(const Context& ctx, CommandRunner& runner, const 
     source.cube = makeCube(1);
     for (ImageData& face : source.cube.faces) face.pixels = {env.color.r, env.color.g, env.color.b, 1.0f};
   }
+  // What the messages name: the lat-long or cube file, or the six faces' folder.
+  const std::string what = !env.file.empty()        ? env.file.string()
+                           : !env.faces[0].empty() ? env.faces[0].parent_path().string() + " (environment.faces)"
+                                                   : std::string("environment.color");
   if (source.nonFinite || source.negative)
-    std::fprintf(stderr, "prism: warning: %s: %zu non-finite and %zu negative texels were set to 0\n",
-                 env.file.string().c_str(), source.nonFinite, source.negative);
+    std::fprintf(stderr, "prism: warning: %s: %zu non-finite and %zu negative texels were set to 0\n", what.c_str(),
+                 source.nonFinite, source.negative);
 
   if (source.cube.size > ctx.limits().maxImageDimensionCube)
-    throw Error(env.file.string() + ": environment face size " + std::to_string(source.cube.size) +
+    throw Error(what + ": environment face size " + std::to_string(source.cube.size) +
                 " exceeds the device's maxImageDimensionCube");
   EnvironmentMap e = uploadEnvironment(ctx, runner, source.cube);
   e.nonFinite = source.nonFinite;

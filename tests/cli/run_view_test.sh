@@ -36,10 +36,81 @@ finish_view() {  # waits (up to 2 minutes) for the viewer; fails unless it exite
 }
 key() { xdotool key --window "$wid" "$@"; }
 
+# Faults injected in front of the Vulkan loader (tests/fault/vk_fault.cpp): PRISM_VK_FAULT_LIB names it.
+need_fault_lib() { [ -f "${PRISM_VK_FAULT_LIB:-}" ] || fail "PRISM_VK_FAULT_LIB does not name the fault library"; }
+
 case $case_name in
-  screenshot|resize|keys|reload_error|orbit)
+  screenshot|resize|keys|reload_error|orbit|swapchain_faults|swapchain_stuck|device_lost)
     rm -rf "$work" && mkdir -p "$work"
     in_xvfb
+    ;;
+
+  minimize)
+    # Minimizing needs a window manager (an iconic window is the WM's business): jwm in the Xvfb.
+    need xdotool; need jwm
+    rm -rf "$work" && mkdir -p "$work"
+    in_xvfb
+    ;;
+
+  inner-minimize)
+    jwm >/dev/null 2>&1 &
+    wm=$!
+    trap 'kill $wm 2>/dev/null || true' EXIT
+    sleep 1
+    start_view -- --validate "${small[@]}"
+    sleep 1
+    xdotool windowminimize "$wid"
+    wait_for "$work/stdout" "minimized: paused at frame" 60
+    sleep 2  # paused: no frames meanwhile (the restore line says at which frame it resumes)
+    paused=$(sed -n 's/.*paused at frame \([0-9]*\).*/\1/p' "$work/stdout" | head -n 1)
+    xdotool windowmap "$wid"; xdotool windowactivate "$wid" 2>/dev/null || true
+    wait_for "$work/stdout" "restored after" 60
+    resumed=$(sed -n 's/.*nothing rendered meanwhile (frame \([0-9]*\)).*/\1/p' "$work/stdout" | head -n 1)
+    [ "$paused" = "$resumed" ] || fail "frames rendered while minimized: paused at $paused, resumed at $resumed"
+    sleep 1
+    key q
+    finish_view
+    ;;
+
+  inner-swapchain_faults)
+    # Out of date at acquire (twice in a row) and at present, suboptimal at both: each time the
+    # swapchain is recreated and the run goes on to a valid last frame, with no validation error.
+    need xdotool; need_fault_lib
+    start_view LD_PRELOAD="$PRISM_VK_FAULT_LIB" PRISM_VK_FAULT='acquire:out_of_date@4,acquire:out_of_date@5,present:out_of_date@8,acquire:suboptimal@11,present:suboptimal@14' \
+      PRISM_VK_FAULT_LOG="$work/faults.log" -- --validate --frames 20 "${small[@]}" --screenshot "$work/shot.png"
+    finish_view
+    [ "$(grep -c . "$work/faults.log")" -eq 5 ] || { cat "$work/faults.log" >&2; fail "not every fault was injected"; }
+    [ "$(grep -c 'swapchain out of date at frame' "$work/stdout")" -ge 2 ] || { cat "$work/stdout" >&2; fail "out of date not handled"; }
+    grep -q 'swapchain suboptimal at frame' "$work/stdout" || { cat "$work/stdout" >&2; fail "suboptimal not handled"; }
+    oiiotool --info "$work/shot.png" | grep -q '320 x  180' || fail "no valid last frame"
+    "$prism" capture --frames 20 "${small[@]}" --out "$work/capture.png" >/dev/null
+    idiff -fail 0.004 "$work/shot.png" "$work/capture.png" >"$work/idiff" || { cat "$work/idiff" >&2; fail "the last frame differs from the capture"; }
+    ;;
+
+  inner-swapchain_stuck)
+    # A swapchain that stays out of date however often it is recreated: one clear error, exit 1.
+    need_fault_lib
+    set +e
+    env LD_PRELOAD="$PRISM_VK_FAULT_LIB" PRISM_VK_FAULT='acquire:out_of_date@3+' timeout 120 "$view" --validate --frames 20 "${small[@]}" \
+      >"$work/stdout" 2>"$work/stderr"
+    rc=$?; set -e
+    [ $rc -eq 1 ] || { cat "$work/stderr" >&2; fail "exit $rc, expected 1"; }
+    [ "$(grep -c . "$work/stderr")" -eq 1 ] || { cat "$work/stderr" >&2; fail "not exactly one message"; }
+    grep -q '^prism-view: error: frame 2: vkAcquireNextImageKHR still returns VK_ERROR_OUT_OF_DATE_KHR' "$work/stderr" ||
+      { cat "$work/stderr" >&2; fail "the message does not say what and where"; }
+    ;;
+
+  inner-device_lost)
+    need_fault_lib
+    set +e
+    env LD_PRELOAD="$PRISM_VK_FAULT_LIB" PRISM_VK_FAULT='submit:device_lost@30' timeout 120 "$view" --validate --frames 20 "${small[@]}" \
+      --screenshot "$work/shot.png" >"$work/stdout" 2>"$work/stderr"
+    rc=$?; set -e
+    [ $rc -eq 1 ] || { cat "$work/stderr" >&2; fail "exit $rc, expected 1"; }
+    [ "$(grep -c . "$work/stderr")" -eq 1 ] || { cat "$work/stderr" >&2; fail "not exactly one message"; }
+    grep -q '^prism-view: error: frame [0-9]*: Vulkan device lost: vkQueueSubmit2' "$work/stderr" ||
+      { cat "$work/stderr" >&2; fail "the message does not say what and where"; }
+    [ ! -e "$work/shot.png" ] || fail "a screenshot was written after the device was lost"
     ;;
 
   inner-screenshot)
