@@ -19,12 +19,25 @@ using uint = std::uint32_t;
 
 // The face the Vulkan sampler picks for direction d (spec table "Cube map face selection"): the
 // major axis, ties broken z > y > x (what lavapipe does). The zero vector gives +Z. A NaN component
-// makes every comparison false; such a d gives face 1 (-X) here, callers sanitize first.
+// makes every comparison false; such a d gives face 1 (-X) here: cubeTexel sanitizes first.
 PRISM_FN uint cubeFace(vec3 d) {
   vec3 a = abs(d);
   if (a.z >= a.y && a.z >= a.x) return d.z >= 0.0 ? 4u : 5u;
   if (a.y >= a.x) return d.y >= 0.0 ? 2u : 3u;
   return d.x >= 0.0 ? 0u : 1u;
+}
+
+// A direction every cube function is defined for, from any d: NaN and denormal components become 0
+// (GPUs flush denormals; the CPU does the same here so that both agree), infinite components +-1
+// with the finite ones 0 (the limit of d / |d|), and the zero vector +Z (the face the table gives
+// it). Finite, non-denormal, non-zero directions are returned unchanged.
+PRISM_FN vec3 cubeSafeDirection(vec3 d) {
+  bvec3 inf = isinf(d);
+  if (any(inf)) d = mix(vec3(0.0f), sign(d), inf);
+  d = mix(d, vec3(0.0f), isnan(d));
+  d = mix(d, vec3(0.0f), lessThan(abs(d), vec3(1.17549435e-38f)));
+  if (d == vec3(0.0f)) d = vec3(0.0f, 0.0f, 1.0f);
+  return d;
 }
 
 // (s, t) in [0, 1] on face `face` for direction d, as the spec: s = (sc / |ma| + 1) / 2, t likewise;
@@ -38,6 +51,17 @@ PRISM_FN vec2 cubeFaceST(vec3 d, uint face) {
   else if (face == 4u) { sc = d.x;  tc = -d.y; ma = d.z; }
   else                 { sc = -d.x; tc = -d.y; ma = -d.z; }
   return vec2(0.5 * (sc / ma + 1.0), 0.5 * (tc / ma + 1.0));
+}
+
+// The texel (face, i, j) of an n x n cube that direction d points into, for every d (see
+// cubeSafeDirection: the zero vector and NaN give the centre texel of +Z); always in range: a
+// direction on a face's far edge (s or t = 1) gives the edge texel.
+PRISM_FN uvec3 cubeTexel(vec3 d, uint n) {
+  d = cubeSafeDirection(d);
+  uint face = cubeFace(d);
+  vec2 st = cubeFaceST(d, face) * float(n);
+  ivec2 ij = clamp(ivec2(floor(st)), ivec2(0), ivec2(int(n) - 1));
+  return uvec3(face, uint(ij.x), uint(ij.y));
 }
 
 // The (unnormalized) direction through point (s, t) in [0, 1] of face `face`: the inverse of

@@ -33,20 +33,31 @@ PRISM_FN vec2 hammersley(uint i, uint n) {
   return vec2((float(i) + 0.5f) / float(n), float(bitfieldReverse(i) >> 8u) * (1.0f / 16777216.0f));
 }
 
-// D(h) for cos(theta_h) = NdotH.
+// D(h) for cos(theta_h) = NdotH. The denominator is sin^2 + a^2 cos^2 written as
+// (1 - c)(1 + c) + a^2 c^2: 1 - c is exact near c = 1, where (a^2 - 1) c^2 + 1 cancels.
 PRISM_FN float ggxD(float NdotH, float a) {
   float a2 = a * a;
-  float d = NdotH * NdotH * (a2 - 1.0f) + 1.0f;
+  float c2 = NdotH * NdotH;
+  float d = (1.0f - NdotH) * (1.0f + NdotH) + a2 * c2;
   return a2 / (float(PRISM_PI) * d * d);
 }
 
-// A half vector in the frame where z is the normal, distributed as D(h) cos(theta_h).
-PRISM_FN vec3 sampleGgxHalfVector(vec2 xi, float a) {
+// A half vector in the frame where z is the normal, distributed as D(h) cos(theta_h), and D(h)
+// (xyz, w). From the inverse CDF cos^2 = (1 - u) / ((1 - u) + a^2 u), written so that nothing
+// cancels: 1 - u is exact for the 24-bit u of hammersley(), sin^2 = a^2 u / ((1 - u) + a^2 u)
+// comes without 1 - cos^2, and D = ((1 - u) + a^2 u)^2 / (pi a^2) without the cancelling D(cos).
+// (The textbook 1 + (a^2 - 1) u loses every digit when a^2 is below float precision: at
+// a = 1e-4 it gave cos = 1 where the true value is 0.9993.)
+PRISM_FN vec4 sampleGgx(vec2 xi, float a) {
   float phi = float(2.0 * PRISM_PI) * xi.x;
-  float cosTheta = sqrt((1.0f - xi.y) / (1.0f + (a * a - 1.0f) * xi.y));
-  float sinTheta = sqrt(max(0.0f, 1.0f - cosTheta * cosTheta));
-  return vec3(sinTheta * cos(phi), sinTheta * sin(phi), cosTheta);
+  float a2 = a * a;
+  float q = (1.0f - xi.y) + a2 * xi.y;
+  float cosTheta = sqrt((1.0f - xi.y) / q);
+  float sinTheta = sqrt(a2 * xi.y / q);
+  return vec4(sinTheta * cos(phi), sinTheta * sin(phi), cosTheta, q * q / (float(PRISM_PI) * a2));
 }
+
+PRISM_FN vec3 sampleGgxHalfVector(vec2 xi, float a) { return vec3(sampleGgx(xi, a)); }
 
 // An orthonormal basis whose third column is n (Duff et al. 2017, branchless).
 PRISM_FN mat3 basisAround(vec3 n) {

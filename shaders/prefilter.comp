@@ -29,13 +29,14 @@ vec4 importanceSum(vec3 R, uint first, uint stride, uint count) {
   mat3 frame = basisAround(R);
   vec4 sum = vec4(0.0);
   for (uint i = first; i < count; i += stride) {
-    vec3 h = sampleGgxHalfVector(hammersley(i, count), a);
+    vec4 hD = sampleGgx(hammersley(i, count), a);
+    vec3 h = hD.xyz;
     // With N = V = R in the local frame (z), l = reflect(-z, h) = 2 (z.h) h - z.
     vec3 l = 2.0 * h.z * h - vec3(0.0, 0.0, 1.0);
     float NdotL = l.z;
     if (NdotL <= 0.0) continue;
     // pdf(l) = D(h) (n.h) / (4 (v.h)) = D(h) / 4 for n = v.
-    float pdf = ggxD(h.z, a) * 0.25;
+    float pdf = hD.w * 0.25;
     float lod = min(sampleLod(pdf, count, pc.params.y), maxLod);
     sum += vec4(textureLod(source, frame * l, lod).rgb * NdotL, NdotL);
   }

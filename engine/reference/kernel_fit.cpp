@@ -39,10 +39,11 @@ KernelLevel initialKernel(float roughness, uint32_t taps) {
   for (uint32_t n = taps; k.taps.size() < taps; n += taps) {
     k.taps.clear();
     for (uint32_t i = 0; i < n && k.taps.size() < taps; ++i) {
-      glm::vec3 h = gpu::sampleGgxHalfVector(gpu::hammersley(i, n), a);
+      glm::vec4 hD = gpu::sampleGgx(gpu::hammersley(i, n), a);
+      glm::vec3 h(hD);
       glm::vec3 l = 2.0f * h.z * h - glm::vec3(0, 0, 1);
       if (l.z <= 0.0f) continue;
-      float pdf = gpu::ggxD(h.z, a) * 0.25f;
+      float pdf = hD.w * 0.25f;
       // Krivanek & Colbert for a source of size 1 (the engine adds log2(size)): not clamped here.
       float omegaS = 1.0f / (float(taps) * pdf), omegaP = float(4.0 * M_PI) / 6.0f;
       k.taps.push_back({glm::normalize(l), 0.5f * std::log2(omegaS / omegaP) + 1.0f, l.z});

@@ -179,6 +179,37 @@ TEST_F(GpuTest, SunOf69000HasNoFireflyAndNoOverflow) {
   }
 }
 
+TEST_F(GpuTest, SunOfAMillionIsClampedToHalfFloatNeverInfinite) {
+  // One texel of 1e6 (beyond fp16's 65504) in a sky of 1: the RGBA16F levels hold no Inf and no
+  // NaN; where the true value exceeds 65504 (the mirror level at the sun) it is clamped to 65504,
+  // and the rough levels, whose true values fit, follow the reference (the sun's energy is spread,
+  // not lost to the clamp).
+  prism::CubeImage source = prism::makeCube(32);
+  for (auto& face : source.faces)
+    for (size_t i = 0; i < face.pixels.size(); ++i) face.pixels[i] = 1.0f;
+  for (int c = 0; c < 3; ++c) source.faces[2].at(20, 11, c) = 1e6f;  // on +Y, off-centre
+  ref::Environment env = ref::fromCube(source);
+  Result r = prefilter(*ctx, *runner, source, 16, prism::PrefilterMethod::Importance, 256, 4.0f);
+  float mirrorMax = 0.0f;
+  for (uint32_t l = 0; l < r.levels.levels.size(); ++l) {
+    prism::CubeImage expected = ref::prefilterCube(env, 16 >> l, ref::levelRoughness(l, 5));
+    float refMax = 0.0f;
+    for (int f = 0; f < 6; ++f)
+      for (size_t i = 0; i < expected.faces[f].pixels.size(); ++i) {
+        if (i % 4 == 3) continue;
+        const float v = r.levels.levels[l].faces[f].pixels[i];
+        ASSERT_TRUE(std::isfinite(v)) << "level " << l;
+        ASSERT_LE(v, 65504.0f) << "level " << l;
+        if (l == 0) mirrorMax = std::max(mirrorMax, v);
+        refMax = std::max(refMax, expected.faces[f].pixels[i]);
+      }
+    const double err = ref::relativeRMSE(r.levels.levels[l], expected);
+    std::printf("  1e6 sun level %u: reference max %.1f, relative RMSE %.4f\n", l, refMax, err);
+    if (l >= 1) EXPECT_LT(err, 0.35) << "level " << l << " (its reference max is " << refMax << ")";
+  }
+  EXPECT_EQ(mirrorMax, 65504.0f) << "the sun in the mirror level is clamped to the largest half";
+}
+
 TEST_F(GpuTest, LevelsAreContinuousAcrossFaceEdges) {
   // A smooth environment with a bright lobe aimed at a cube corner (where three faces meet): in
   // every level the step between texels on either side of a face edge is no larger than the largest
