@@ -12,6 +12,10 @@ layout(local_size_x = PRISM_PREFILTER_GROUP, local_size_y = PRISM_PREFILTER_GROU
 layout(binding = PRISM_BIND_SOURCE) uniform samplerCube source;
 layout(binding = PRISM_BIND_TARGET, rgba16f) uniform writeonly image2DArray target;
 layout(std430, binding = PRISM_BIND_KERNEL) readonly buffer KernelBlock { GpuTap taps[]; };
+layout(std430, binding = PRISM_BIND_BRIGHT) readonly buffer BrightBlock {
+  BrightHeader brightHeader;
+  GpuBright bright[];
+};
 layout(push_constant) uniform PushBlock { PrefilterPush pc; };
 
 vec3 finiteHalf(vec3 c) {
@@ -43,6 +47,27 @@ vec4 importanceSum(vec3 R, uint first, uint stride, uint count) {
   return sum;
 }
 
+// The bright texels' share, exactly: sum of max(L - T, 0) w(l) over the list, with the reference's
+// weight w = (a^2 / d)^2 (n.l) omega, d = |n x l|^2 / (2 (1 + n.l)) + a^2 (1 + n.l) / 2 (GGX with
+// N = V = R, without the cancelling 1 - cos^2), divided by W, w's integral over the sphere.
+vec3 brightSum(vec3 R) {
+  if (pc.bright.x == 0.0) return vec3(0.0);
+  float alpha = max(pc.params.x * pc.params.x, 1e-4);
+  float a2 = alpha * alpha;
+  vec3 sum = vec3(0.0);
+  uint count = brightHeader.info.x;
+  for (uint k = 0u; k < count; ++k) {
+    vec4 ds = bright[k].dirSolidAngle;
+    float nl = dot(R, ds.xyz);
+    if (nl <= 0.0) continue;
+    vec3 c = cross(R, ds.xyz);
+    float onePlus = 1.0 + nl;
+    float q = a2 / (dot(c, c) / (2.0 * onePlus) + a2 * onePlus * 0.5);
+    sum += (q * q * nl * ds.w) * bright[k].radiance.rgb;
+  }
+  return sum * pc.bright.x;
+}
+
 void main() {
   uint n = pc.mode.x;
   bool perGroup = pc.params.w != 0.0;
@@ -59,7 +84,8 @@ void main() {
       if (lane < stride) partial[lane] += partial[lane + stride];
       barrier();
     }
-    if (lane == 0u) imageStore(target, ivec3(texel, face), vec4(finiteHalf(partial[0].rgb / max(partial[0].a, 1e-20)), 1.0));
+    if (lane == 0u)
+      imageStore(target, ivec3(texel, face), vec4(finiteHalf(partial[0].rgb / max(partial[0].a, 1e-20) + brightSum(R)), 1.0));
     return;
   }
   if (texel.x >= n || texel.y >= n) return;
@@ -87,5 +113,5 @@ void main() {
     }
     weight = 1.0;
   }
-  imageStore(target, ivec3(texel, face), vec4(finiteHalf(sum / max(weight, 1e-20)), 1.0));
+  imageStore(target, ivec3(texel, face), vec4(finiteHalf(sum / max(weight, 1e-20) + brightSum(R)), 1.0));
 }

@@ -21,6 +21,9 @@ using uint = std::uint32_t;
 #define PRISM_TONEMAP_GROUP 8
 #define PRISM_TEST_GROUP 64
 #define PRISM_PREFILTER_GROUP 8
+#define PRISM_BRIGHT_GROUP 256   // bright_split.comp: one workgroup scans the whole source
+#define PRISM_BRIGHT_CAPACITY 1024  // entries a BrightList holds at most (settings choose fewer)
+#define PRISM_BRIGHT_LEVELS 24   // candidate thresholds: 4 x mean x 2^k, k = 0 .. 23
 #define PRISM_SH_GROUP 256
 #define PRISM_LUT_GROUP 8
 #define PRISM_SPHERE_GROUP 8
@@ -48,6 +51,7 @@ using uint = std::uint32_t;
 #define PRISM_BIND_KERNEL 20     // GpuTap[] fixed-kernel taps (storage buffer)
 #define PRISM_BIND_SH 21         // GpuSH irradiance coefficients (storage buffer)
 #define PRISM_BIND_BRDF_LUT 22   // split-sum BRDF table (combined image sampler)
+#define PRISM_BIND_BRIGHT 23     // BrightList: the source's brightest texels, integrated exactly (storage buffer)
 
 // Prefilter methods (PrefilterPush.mode.y).
 #define PRISM_PREFILTER_MIRROR 0u      // level 0: one fetch per texel, no filtering
@@ -207,6 +211,23 @@ struct PrefilterPush {
   uvec4 mode;    // x destination face size, y method, z sample or tap count, w first tap
   vec4 params;   // x roughness (perceptual), y source face size, z source level count,
                  // w 1 = one workgroup per texel (its samples split over the group's lanes), 0 = one lane per texel
+  vec4 bright;   // x 1 / W, W the lobe's weight integral (0: no bright list), yzw unused
+};
+
+// The bright/residual split of a prefilter source (bright_split.comp): every texel whose largest
+// channel exceeds the threshold T contributes max(L - T, 0) here, as a point of its exact solid
+// angle, and min(L, T) to the residual cube the samples read. T is the smallest candidate that
+// leaves at most the requested number of entries.
+struct GpuBright {
+  vec4 dirSolidAngle;  // xyz unit direction of the texel centre, w its solid angle
+  vec4 radiance;       // rgb max(L - T, 0), w unused
+};
+struct BrightHeader {
+  uvec4 info;    // x entry count, y entries allowed, z candidate chosen (PRISM_BRIGHT_LEVELS: none), w texels scanned
+  vec4 params;   // x threshold T, y the largest channel of the mean radiance (top mip), zw unused
+};
+struct BrightPush {
+  uvec4 size;    // x source face size, y entries allowed (<= PRISM_BRIGHT_CAPACITY), z source level count, w unused
 };
 
 // One fixed-kernel tap in the frame of R (z = R): direction, LOD relative to the source's
@@ -231,7 +252,9 @@ struct LutPush {
 };
 
 #ifdef __cplusplus
-static_assert(sizeof(PrefilterPush) == 32 && offsetof(PrefilterPush, params) == 16);
+static_assert(sizeof(PrefilterPush) == 48 && offsetof(PrefilterPush, params) == 16 && offsetof(PrefilterPush, bright) == 32);
+static_assert(sizeof(GpuBright) == 32 && offsetof(GpuBright, radiance) == 16);
+static_assert(sizeof(BrightHeader) == 32 && offsetof(BrightHeader, params) == 16 && sizeof(BrightPush) == 16);
 static_assert(sizeof(GpuTap) == 32 && offsetof(GpuTap, weight) == 16);
 static_assert(sizeof(GpuSH) == 144);
 static_assert(sizeof(ShPush) == 16 && sizeof(LutPush) == 16);

@@ -9,6 +9,7 @@
 #include "frame/plot.h"
 #include "io/paths.h"
 #include "frame/scene_bench.h"
+#include "shared.h"
 #include "vk/check.h"
 
 int main(int argc, char** argv) {
@@ -44,6 +45,9 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1u, 65536u));
   cap->add_option("--growth", capture.render.sampleGrowth, "importance samples grow by this factor per level (default 2)")
       ->check(CLI::Range(1.0f, 4.0f));
+  cap->add_option("--bright", capture.render.brightTexels,
+                  "brightest probe texels integrated exactly by the prefilter, the rest sampled (default 64; 0: off)")
+      ->check(CLI::Range(0u, unsigned(PRISM_BRIGHT_CAPACITY)));
   cap->add_option("--levels", capture.render.levels, "prefiltered levels (default: the whole chain)")
       ->check(CLI::Range(1u, 16u));
 
@@ -75,6 +79,9 @@ int main(int argc, char** argv) {
   bk->add_option("--samples", bake.samples, "importance samples per texel at level 1 (default 256)")->check(CLI::Range(1u, 65536u));
   bk->add_option("--growth", bake.sampleGrowth, "importance samples grow by this factor per level (default 4)")
       ->check(CLI::Range(1.0f, 4.0f));
+  bk->add_option("--bright", bake.brightTexels,
+                 "brightest environment texels integrated exactly, the rest sampled (default 256; 0: off)")
+      ->check(CLI::Range(0u, unsigned(PRISM_BRIGHT_CAPACITY)));
   bk->add_option("--out", bake.out, "output OpenEXR cube map (.exr)")->required();
   bk->add_flag("--validate", bake.validate, "enable Vulkan validation and synchronization validation");
   bk->add_option("--device", bake.device, "Vulkan device (see capture --help)");

@@ -45,7 +45,8 @@ BakeReport runBake(const BakeOptions& options) {
   Environment env;
   env.file = options.env;
   EnvironmentMap source = loadEnvironment(ctx, runner, env);
-  PrefilterPass prefilter(ctx, runner, {options.size, options.levels, options.method, options.samples, options.sampleGrowth, {}});
+  PrefilterPass prefilter(ctx, runner, {options.size, options.levels, options.method, options.samples, options.sampleGrowth, {}, {},
+                                         options.brightTexels});
 
   BakeReport report;
   report.device = ctx.deviceName();
@@ -63,6 +64,8 @@ BakeReport runBake(const BakeOptions& options) {
       runner.submitAndWait();
       report.passes.push_back({name, std::chrono::duration<double, std::milli>(Clock::now() - t0).count(), 0.0});
     };
+    if (prefilter.levels() > 1 && options.brightTexels > 0)
+      timed("bright split", [&](VkCommandBuffer cmd) { prefilter.recordSplit(cmd, source.cube, srcSize); });
     for (uint32_t level = 0; level < prefilter.levels(); ++level)
       timed("prefilter " + std::to_string(level), [&](VkCommandBuffer cmd) {
         prefilter.recordLevels(cmd, source.cube.view, source.sampler, srcSize, srcLevels, level, 1);

@@ -18,6 +18,7 @@ struct BakeOptions {
   PrefilterMethod method = PrefilterMethod::Importance;
   uint32_t samples = 256;     // offline: the accurate setting (docs/BENCHMARKS.md)
   float sampleGrowth = 4.0f;
+  uint32_t brightTexels = 256;  // integrated exactly (PrefilterSettings::brightTexels; 0: off)
   bool validate = false;
   std::string device;
 };

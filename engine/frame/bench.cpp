@@ -24,6 +24,7 @@ struct Setting {
   PrefilterMethod method;
   uint32_t samples;
   float growth;
+  uint32_t bright = 0;  // texels integrated exactly (the bright split); 0: off
 };
 
 double median(std::vector<double> v) {
@@ -43,8 +44,12 @@ std::vector<PrefilterBenchRow> runPrefilterBench(const BenchOptions& options) {
       {PrefilterMethod::Importance, 1024, 1.0f},  // the baseline: 1024 samples on every level
       {PrefilterMethod::Importance, 16, 1.0f},    {PrefilterMethod::Importance, 64, 1.0f},
       {PrefilterMethod::Importance, 64, 2.0f},    {PrefilterMethod::Importance, 64, 4.0f},
-      {PrefilterMethod::Importance, 256, 4.0f},   {PrefilterMethod::Kernel, 0, 1.0f}};
-  if (options.quick) settings = {settings[0], settings[3], settings[5], settings[6]};
+      {PrefilterMethod::Importance, 256, 4.0f},   {PrefilterMethod::Kernel, 0, 1.0f},
+      // The bright split: the brightest texels integrated exactly, the samples see the rest.
+      {PrefilterMethod::Importance, 16, 2.0f, 64}, {PrefilterMethod::Importance, 32, 2.0f, 64},
+      {PrefilterMethod::Importance, 64, 2.0f, 64}, {PrefilterMethod::Importance, 64, 2.0f, 256},
+      {PrefilterMethod::Importance, 64, 4.0f, 256}, {PrefilterMethod::Importance, 256, 4.0f, 256}};
+  if (options.quick) settings = {settings[0], settings[3], settings[5], settings[6], settings[9], settings[12]};
   std::vector<PrefilterBenchRow> rows;
   std::vector<const char*> envs = {"rooitou_park_1k.hdr", "studio_small_03_1k.hdr", "kerner_latlong_1k.exr"};
   if (options.quick) envs.pop_back();
@@ -62,9 +67,17 @@ std::vector<PrefilterBenchRow> runPrefilterBench(const BenchOptions& options) {
       expected.push_back(l == 0 ? chain.levels.at(size_t(std::log2(double(chain.levels[0].size) / outputSize)))
                                 : reference::prefilterCube(env, outputSize >> l, reference::levelRoughness(l, levels)));
     for (const Setting& s : settings) {
-      PrefilterPass pass(ctx, runner, {outputSize, 0, s.method, std::max(1u, s.samples), s.growth, {}});
+      PrefilterPass pass(ctx, runner, {outputSize, 0, s.method, std::max(1u, s.samples), s.growth, {}, {}, s.bright});
       std::vector<std::vector<double>> times(levels);
-      for (uint32_t run = 0; run <= options.runs; ++run)  // run 0 is the warm-up
+      std::vector<double> splitTimes;
+      for (uint32_t run = 0; run <= options.runs; ++run) {  // run 0 is the warm-up
+        if (s.bright > 0) {
+          VkCommandBuffer cmd = runner.begin();
+          pass.recordSplit(cmd, gpuSource.cube, sourceSize);
+          auto t0 = std::chrono::steady_clock::now();
+          runner.submitAndWait();
+          if (run > 0) splitTimes.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+        }
         for (uint32_t l = 0; l < levels; ++l) {
           VkCommandBuffer cmd = runner.begin();
           pass.recordLevels(cmd, gpuSource.cube.view, gpuSource.sampler, sourceSize, gpuSource.cube.desc.mipLevels, l, 1);
@@ -72,12 +85,15 @@ std::vector<PrefilterBenchRow> runPrefilterBench(const BenchOptions& options) {
           runner.submitAndWait();
           if (run > 0) times[l].push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
         }
+      }
       for (uint32_t l = 0; l < levels; ++l) {
         CubeImage got = readbackCube(ctx, runner, pass.cube(), PrefilterPass::kReadyState, l);
         glm::dvec3 mean = reference::meanRadiance(got);
         PrefilterBenchRow row;
         row.env = name;
-        row.method = methodName(s.method);
+        row.method = std::string(methodName(s.method)) + (s.bright > 0 ? "+split" : "");
+        row.bright = s.bright;
+        row.splitMs = splitTimes.empty() ? 0.0 : median(splitTimes);
         row.samples = s.method == PrefilterMethod::Kernel ? 32 : s.samples;
         row.growth = s.growth;
         row.sourceSize = sourceSize;
@@ -87,6 +103,10 @@ std::vector<PrefilterBenchRow> runPrefilterBench(const BenchOptions& options) {
         row.ms = median(times[l]);
         row.relativeRMSE = reference::relativeRMSE(got, expected[l]);
         row.energyError = (mean.r + mean.g + mean.b) / (sourceMean.r + sourceMean.g + sourceMean.b) - 1.0;
+        // The reference's own mean at this level's texel centres differs from the source's too (a
+        // coarse level is a coarse quadrature of the filtered sphere): the error against it is ours.
+        const glm::dvec3 refMean = reference::meanRadiance(expected[l]);
+        row.energyErrorVsReference = (mean.r + mean.g + mean.b) / (refMean.r + refMean.g + refMean.b) - 1.0;
         rows.push_back(row);
       }
     }
@@ -99,27 +119,29 @@ std::string formatPrefilterBench(const std::vector<PrefilterBenchRow>& rows) {
   // then the per-level errors.
   std::ostringstream s;
   char line[256];
-  std::snprintf(line, sizeof line, "%-24s %-10s %7s %6s %9s %10s %9s  %s\n", "environment", "method", "samples", "growth",
-                "total ms", "worst RMSE", "worst E", "relative RMSE per level (level 0 = mirror)");
+  std::snprintf(line, sizeof line, "%-24s %-16s %7s %6s %6s %9s %10s %9s %9s  %s\n", "environment", "method", "samples",
+                "growth", "bright", "total ms", "worst RMSE", "worst E", "E vs ref", "relative RMSE per level (level 0 = mirror)");
   s << line;
   for (size_t i = 0; i < rows.size();) {
     size_t j = i;
-    double total = 0.0, worst = 0.0, worstE = 0.0;
+    double total = rows[i].splitMs, worst = 0.0, worstE = 0.0, worstER = 0.0;  // the split runs once per source
     std::string levels;
     for (; j < rows.size() && rows[j].env == rows[i].env && rows[j].method == rows[i].method &&
-           rows[j].samples == rows[i].samples && rows[j].growth == rows[i].growth;
+           rows[j].samples == rows[i].samples && rows[j].growth == rows[i].growth && rows[j].bright == rows[i].bright;
          ++j) {
       total += rows[j].ms;
       if (rows[j].level > 0) {
         worst = std::max(worst, rows[j].relativeRMSE);
         worstE = std::max(worstE, std::abs(rows[j].energyError));
+        worstER = std::max(worstER, std::abs(rows[j].energyErrorVsReference));
       }
       char e[16];
       std::snprintf(e, sizeof e, " %.3f", rows[j].relativeRMSE);
       levels += e;
     }
-    std::snprintf(line, sizeof line, "%-24s %-10s %7u %6.0f %9.2f %10.4f %9.4f %s\n", rows[i].env.c_str(),
-                  rows[i].method.c_str(), rows[i].samples, rows[i].growth, total, worst, worstE, levels.c_str());
+    std::snprintf(line, sizeof line, "%-24s %-16s %7u %6.0f %6u %9.2f %10.4f %9.4f %9.4f %s\n", rows[i].env.c_str(),
+                  rows[i].method.c_str(), rows[i].samples, rows[i].growth, rows[i].bright, total, worst, worstE, worstER,
+                  levels.c_str());
     s << line;
     i = j;
   }
@@ -130,15 +152,18 @@ void writePrefilterBench(const std::filesystem::path& dir, const std::vector<Pre
   std::error_code ec;
   if (!std::filesystem::is_directory(dir, ec)) throw Error(dir.string() + ": no such directory");
   std::ofstream csv(dir / "prefilter_bench.csv");
-  csv << "env,method,samples,growth,source_size,output_size,level,roughness,ms,relative_rmse,energy_error\n";
+  csv << "env,method,samples,growth,bright,split_ms,source_size,output_size,level,roughness,ms,relative_rmse,energy_error,energy_error_vs_reference\n";
   nlohmann::json j = nlohmann::json::array();
   for (const auto& r : rows) {
-    csv << r.env << "," << r.method << "," << r.samples << "," << r.growth << "," << r.sourceSize << "," << r.outputSize
-        << "," << r.level << "," << r.roughness << "," << r.ms << "," << r.relativeRMSE << "," << r.energyError << "\n";
+    csv << r.env << "," << r.method << "," << r.samples << "," << r.growth << "," << r.bright << "," << r.splitMs << ","
+        << r.sourceSize << "," << r.outputSize
+        << "," << r.level << "," << r.roughness << "," << r.ms << "," << r.relativeRMSE << "," << r.energyError << ","
+        << r.energyErrorVsReference << "\n";
     j.push_back({{"env", r.env}, {"method", r.method}, {"samples", r.samples}, {"growth", r.growth},
+                 {"bright", r.bright}, {"splitMs", r.splitMs},
                  {"sourceSize", r.sourceSize}, {"outputSize", r.outputSize}, {"level", r.level},
                  {"roughness", r.roughness}, {"ms", r.ms}, {"relativeRMSE", r.relativeRMSE},
-                 {"energyError", r.energyError}});
+                 {"energyError", r.energyError}, {"energyErrorVsReference", r.energyErrorVsReference}});
   }
   std::ofstream(dir / "prefilter_bench.json") << j.dump(1) << "\n";
   if (!csv) throw Error((dir / "prefilter_bench.csv").string() + ": cannot write");

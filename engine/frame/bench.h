@@ -20,11 +20,14 @@ struct PrefilterBenchRow {
   std::string env, method;
   uint32_t samples = 0;  // importance samples at level 1 (kernel: taps)
   float growth = 1.0f;
+  uint32_t bright = 0;   // texels integrated exactly by the bright split (0: off)
+  double splitMs = 0.0;  // median time of the split (once per source, not per level)
   uint32_t sourceSize = 0, outputSize = 0, level = 0;
   float roughness = 0.0f;
   double ms = 0.0;             // median time of this level
   double relativeRMSE = 0.0;   // against the reference
   double energyError = 0.0;    // mean radiance relative to the source's, minus 1
+  double energyErrorVsReference = 0.0;  // mean radiance relative to the reference level's, minus 1
 };
 
 std::vector<PrefilterBenchRow> runPrefilterBench(const BenchOptions& options);

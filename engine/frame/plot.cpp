@@ -104,7 +104,9 @@ void plotPrefilterBench(const std::filesystem::path& png, const std::vector<Pref
   Series curves;
   for (const PrefilterBenchRow& r : rows) {
     std::string setting = r.method == "kernel" ? "kernel" : std::to_string(r.samples) + "x" + std::to_string(int(r.growth));
+    if (r.bright > 0) setting += "+b" + std::to_string(r.bright);
     Point& p = byEnv[r.env][setting];
+    if (p.label.empty()) p.x += r.splitMs;  // once per setting
     p.label = setting;
     p.x += r.ms;
     if (r.level > 0) p.y = std::max(p.y, r.relativeRMSE);
@@ -113,7 +115,10 @@ void plotPrefilterBench(const std::filesystem::path& png, const std::vector<Pref
   for (const auto& [env, settings] : byEnv) {
     std::vector<Point> all;
     for (const auto& [setting, p] : settings) {
-      std::string family = setting == "kernel" ? "fixed kernel" : "importance, growth x" + setting.substr(setting.find('x') + 1);
+      const size_t x = setting.find('x'), plus = setting.find('+');
+      std::string family = setting == "kernel" ? "fixed kernel"
+                           : plus == std::string::npos ? "importance, growth x" + setting.substr(x + 1)
+                                                       : "bright split + importance, growth x" + setting.substr(x + 1, plus - x - 1);
       curves[env + ": " + family].push_back(p);
       all.push_back(p);
     }

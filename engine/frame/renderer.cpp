@@ -30,7 +30,7 @@ Renderer::Renderer(const Context& ctx, const Scene& scene, const RenderSettings&
       plan_(settings.everything ? FramePlan{} : framePlan(scene, chainLength(scene, settings, probeSize_))),
       prefilter_(ctx, runner_,
                  {probeSize_, chainLength(scene, settings, probeSize_), settings.method, settings.samples, settings.sampleGrowth,
-                  {}, plan_.levels}),
+                  {}, plan_.levels, settings.brightTexels}),
       sphereMap_(ctx, runner_, probeSize_, chainLength(scene, settings, probeSize_)),
       shade_(ctx, settings.width, settings.height),
       reference_(settings.reference ? std::make_optional<ReferencePass>(ctx, settings.width, settings.height, settings.referenceSamples,
@@ -120,6 +120,12 @@ std::vector<Renderer::Step> Renderer::makeSteps() {
                      else probe_.recordSlice(cmd, sceneGpu_.probeBinds(), work_.firstFace, work_.faceCount, work_.filter);
                    }, G::Render});
   steps.push_back({"probe mips", compute, [this](VkCommandBuffer cmd) { probe_.recordMips(cmd); }, G::Filter});
+  bool rough = false;  // a level above the mirror is filtered: split off the bright texels first
+  for (uint32_t level = 1; level < prefilter_.levels(); ++level) rough = rough || plan_.levels.empty() || plan_.levels[level];
+  if (rough && prefilter_.settings().brightTexels > 0)
+    steps.push_back({"bright split", compute, [this](VkCommandBuffer cmd) {
+                       prefilter_.recordSplit(cmd, probe_.cube(), probe_.faceSize());
+                     }, G::Filter});
   for (uint32_t level = 0; level < prefilter_.levels(); ++level)
     if (plan_.levels.empty() || plan_.levels[level])
     steps.push_back({"prefilter " + std::to_string(level), compute, [this, level](VkCommandBuffer cmd) {

@@ -71,6 +71,7 @@ struct RenderSettings {
   PrefilterMethod method = PrefilterMethod::Importance;
   uint32_t samples = 64;  // importance samples per texel at level 1
   float sampleGrowth = 2.0f;  // per level (PrefilterSettings)
+  uint32_t brightTexels = 64;  // integrated exactly, the rest sampled (PrefilterSettings; 0: off)
   uint32_t levels = 0;    // prefiltered levels; 0: the scene's probe.levels (whose 0 is the whole chain)
   bool everything = false;  // run every pass and level whatever the scene needs (for comparison)
   ShadingOptions shading;   // can also be changed between frames (setShading)

@@ -6,6 +6,7 @@
 
 #include "io/paths.h"
 #include "reference/kernel_fit.h"
+#include "reference/prefilter_reference.h"
 #include "vk/check.h"
 
 namespace prism {
@@ -37,7 +38,15 @@ PrefilterPass::PrefilterPass(const Context& ctx, CommandRunner& runner, const Pr
       sh_(createBuffer(ctx, sizeof(gpu::GpuSH), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, MemoryUse::Readback)),
       prefilter_(createComputeProgram(ctx, loadShader(ctx, "prefilter.comp"), sizeof(gpu::PrefilterPush),
                                       {PRISM_PREFILTER_GROUP, PRISM_PREFILTER_GROUP, 1})),
-      project_(createComputeProgram(ctx, loadShader(ctx, "sh_project.comp"), sizeof(gpu::ShPush), {PRISM_SH_GROUP, 1, 1})) {
+      project_(createComputeProgram(ctx, loadShader(ctx, "sh_project.comp"), sizeof(gpu::ShPush), {PRISM_SH_GROUP, 1, 1})),
+      split_(createComputeProgram(ctx, loadShader(ctx, "bright_split.comp"), sizeof(gpu::BrightPush), {PRISM_BRIGHT_GROUP, 1, 1})),
+      bright_(createBuffer(ctx, sizeof(gpu::BrightHeader) + PRISM_BRIGHT_CAPACITY * sizeof(gpu::GpuBright),
+                           VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, MemoryUse::Readback)),
+      residualMips_(ctx) {
+  std::memset(bright_.mapped, 0, sizeof(gpu::BrightHeader));  // an empty list until a split runs
+  if (settings_.brightTexels > PRISM_BRIGHT_CAPACITY)
+    throw Error("PrefilterSettings::brightTexels " + std::to_string(settings_.brightTexels) + " is above " +
+                std::to_string(PRISM_BRIGHT_CAPACITY));
   if (settings_.levels == 0) settings_.levels = mipCount(settings_.size);
   if (!settings_.computedLevels.empty() && settings_.computedLevels.size() != settings_.levels)
     throw Error("PrefilterSettings::computedLevels must have one entry per level");
@@ -54,6 +63,10 @@ PrefilterPass::PrefilterPass(const Context& ctx, CommandRunner& runner, const Pr
   d.usage = VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
   cube_ = createImage(ctx, d);
   sampler_ = createSampler(ctx, {});
+  for (uint32_t level = 0; level < settings_.levels; ++level) {
+    const float r = levelRoughness(level, settings_.levels);
+    inverseLobeWeight_.push_back(r > 0.0f ? 1.0 / reference::ggxLobeWeightIntegral(r) : 0.0);
+  }
 
   // Fixed-kernel taps: filled by the kernel table when that method is chosen; one dummy tap
   // otherwise (storage buffers are never empty).
@@ -111,16 +124,70 @@ std::vector<float> PrefilterPass::roughnessPerLevel() const {
   return r;
 }
 
+void PrefilterPass::recordSplit(VkCommandBuffer cmd, const Image& source, uint32_t sourceSize) {
+  if (settings_.brightTexels == 0) return;
+  if (!residual_.image) {
+    ImageDesc d;
+    d.format = VK_FORMAT_R32G32B32A32_SFLOAT;
+    d.width = d.height = sourceSize;
+    d.mipLevels = mipCount(sourceSize);
+    d.cube = true;
+    d.usage = VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;  // (tests read it back)
+    residual_ = createImage(ctx_, d);
+  } else if (residual_.desc.width != sourceSize) {
+    throw Error("PrefilterPass::recordSplit: the source's face size changed from " + std::to_string(residual_.desc.width) +
+                " to " + std::to_string(sourceSize) + " (one pass filters one source size)");
+  }
+  // Last time's reads of the residual and of the list (compute) finish before they are rewritten.
+  const ImageState discard{kReadyState.stage, VK_ACCESS_2_NONE, VK_IMAGE_LAYOUT_UNDEFINED};
+  pipelineBarrier(cmd,
+                  {bufferBarrier(bright_.buffer, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_NONE,
+                                 VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT)},
+                  {imageBarrier(residual_.image, discard, kShaderWrite)});
+  bindProgram(ctx_, cmd, split_,
+              {Bind::sampled(PRISM_BIND_SOURCE, source.mipViews.at(0), sampler_), Bind::sampled(PRISM_BIND_PROBE, source.view, sampler_),
+               Bind::storage(PRISM_BIND_TARGET, residual_.mipViews[0]), Bind::buf(PRISM_BIND_BRIGHT, bright_.buffer)});
+  pushConstants(cmd, split_, gpu::BrightPush{glm::uvec4(sourceSize, settings_.brightTexels, source.desc.mipLevels, 0u)});
+  vkCmdDispatch(cmd, 1, 1, 1);
+  pipelineBarrier(cmd,
+                  {bufferBarrier(bright_.buffer, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
+                                 VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_2_HOST_BIT,
+                                 VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_HOST_READ_BIT)},
+                  {});
+  residualMips_.record(cmd, residual_, kSourceReadyState);
+  splitRecorded_ = true;
+}
+
+gpu::BrightHeader PrefilterPass::readBrightHeader() const {
+  gpu::BrightHeader h;
+  std::memcpy(&h, bright_.mapped, sizeof h);
+  return h;
+}
+
+std::vector<gpu::GpuBright> PrefilterPass::readBrightEntries() const {
+  const uint32_t n = std::min(readBrightHeader().info.x, uint32_t(PRISM_BRIGHT_CAPACITY));
+  std::vector<gpu::GpuBright> entries(n);
+  std::memcpy(entries.data(), static_cast<const char*>(bright_.mapped) + sizeof(gpu::BrightHeader), n * sizeof(gpu::GpuBright));
+  return entries;
+}
+
 void PrefilterPass::recordLevels(VkCommandBuffer cmd, VkImageView source, VkSampler sampler, uint32_t sourceSize,
                                  uint32_t sourceLevels, uint32_t firstLevel, uint32_t levelCount) {
+  const bool split = settings_.brightTexels > 0 && firstLevel + levelCount > 1;
+  if (split && !splitRecorded_)
+    throw Error("PrefilterPass: recordSplit must run on the source before recordLevels (the bright split is on)");
   // Each call leaves its levels ready to sample: last frame's reads of them finish first, their old
   // contents are discarded, and they are handed back to the readers at the end.
   ImageState previous{kReadyState.stage, VK_ACCESS_2_NONE, VK_IMAGE_LAYOUT_UNDEFINED};
   pipelineBarrier(cmd, {}, {imageBarrier(cube_.image, previous, kShaderWrite, {firstLevel, levelCount})});
   for (uint32_t level = firstLevel; level < firstLevel + levelCount; ++level) {
+    // Above the mirror level, with the split: the residual (and the list, integrated exactly).
+    const bool residual = split && level > 0;
     bindProgram(ctx_, cmd, prefilter_,
-                {Bind::sampled(PRISM_BIND_SOURCE, source, sampler), Bind::buf(PRISM_BIND_KERNEL, taps_.buffer),
+                {Bind::sampled(PRISM_BIND_SOURCE, residual ? residual_.view.get() : source, sampler),
+                 Bind::buf(PRISM_BIND_KERNEL, taps_.buffer), Bind::buf(PRISM_BIND_BRIGHT, bright_.buffer),
                  Bind::storage(PRISM_BIND_TARGET, cube_.mipViews[level])});
+    const uint32_t readLevels = residual ? residual_.desc.mipLevels : sourceLevels;
     uint32_t n = std::max(1u, settings_.size >> level);
     uint32_t method = level == 0 ? PRISM_PREFILTER_MIRROR
                       : settings_.method == PrefilterMethod::Kernel ? PRISM_PREFILTER_KERNEL
@@ -132,8 +199,9 @@ void PrefilterPass::recordLevels(VkCommandBuffer cmd, VkImageView source, VkSamp
     constexpr uint32_t lanes = PRISM_PREFILTER_GROUP * PRISM_PREFILTER_GROUP;
     bool perGroup = method == PRISM_PREFILTER_IMPORTANCE && 6 * n * n < 8 * lanes && count >= 4 * lanes;
     gpu::PrefilterPush push{glm::uvec4(n, method, count, levelTaps_[level].first),
-                            glm::vec4(levelRoughness(level, levels()), float(sourceSize), float(sourceLevels),
-                                      perGroup ? 1.0f : 0.0f)};
+                            glm::vec4(levelRoughness(level, levels()), float(sourceSize), float(readLevels),
+                                      perGroup ? 1.0f : 0.0f),
+                            glm::vec4(residual ? float(inverseLobeWeight_[level]) : 0.0f, 0.0f, 0.0f, 0.0f)};
     pushConstants(cmd, prefilter_, push);
     if (perGroup) vkCmdDispatch(cmd, n, n, 6);
     else vkCmdDispatch(cmd, groupCount(n, PRISM_PREFILTER_GROUP), groupCount(n, PRISM_PREFILTER_GROUP), 6);

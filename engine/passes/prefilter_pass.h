@@ -13,6 +13,7 @@
 #include "shared.h"
 #include "vk/barriers.h"
 #include "vk/commands.h"
+#include "passes/mip_chain.h"
 #include "vk/pipeline.h"
 #include "vk/resources.h"
 
@@ -35,6 +36,11 @@ struct PrefilterSettings {
   // Levels that will be computed (empty: all). The others are made sampleable once, with
   // undefined contents, and must never be sampled: the frame plan leaves them out.
   std::vector<bool> computedLevels;
+  // Bright/residual split (bright_split.comp): at most this many of the source's brightest texels
+  // are integrated exactly by every level above the mirror and the samples see only the rest,
+  // clamped to the threshold. 0: no split (samples see the source itself). When on, recordSplit
+  // must run on each new source before recordLevels.
+  uint32_t brightTexels = 64;
 };
 
 // Perceptual roughness of level `level` out of `levels`: level / (levels - 1) (0 for one level).
@@ -44,6 +50,11 @@ class PrefilterPass {
  public:
   PrefilterPass(const Context& ctx, CommandRunner& runner, const PrefilterSettings& settings);
 
+  // Splits `source` (a cube in a shader-read state visible to compute, level 0 of `sourceSize`)
+  // into its brightest texels and the residual cube with its mips, which recordLevels then reads
+  // for every level above the mirror. Needed whenever settings().brightTexels > 0 and the source
+  // changed; a no-op otherwise.
+  void recordSplit(VkCommandBuffer cmd, const Image& source, uint32_t sourceSize);
   // `source` is a cube view (all mips) in a shader-read state visible to compute; `sourceSize`
   // its level-0 face size and `sourceLevels` its level count. Leaves the levels in kReadyState.
   void recordLevels(VkCommandBuffer cmd, VkImageView source, VkSampler sampler, uint32_t sourceSize,
@@ -61,11 +72,18 @@ class PrefilterPass {
   VkBuffer shBuffer() const { return sh_.buffer; }
   gpu::GpuSH readIrradianceSH() const;  // host copy of the last computed coefficients (after a wait)
   const Image& brdfLut() const { return lut_; }
+  // The last split's header (entry count, threshold, mean) and entries: host copies, valid after
+  // a wait; the residual cube (kSourceReadyState), made at the first split.
+  gpu::BrightHeader readBrightHeader() const;
+  std::vector<gpu::GpuBright> readBrightEntries() const;
+  const Image& residual() const { return residual_; }
   VkSampler lutSampler() const { return lutSampler_; }
 
   static constexpr ImageState kReadyState{VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT | VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
                                          VK_ACCESS_2_SHADER_SAMPLED_READ_BIT, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
   static constexpr uint32_t kLutSize = 64;
+  static constexpr ImageState kSourceReadyState{VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_SAMPLED_READ_BIT,
+                                               VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
 
  private:
   const Context& ctx_;
@@ -78,6 +96,13 @@ class PrefilterPass {
   Image lut_;
   UniqueSampler lutSampler_;
   Program prefilter_, project_;
+  // The split: its program, the list, the residual cube (made at the first split's source size).
+  Program split_;
+  Buffer bright_;
+  Image residual_;
+  MipChain residualMips_;
+  bool splitRecorded_ = false;
+  std::vector<double> inverseLobeWeight_;  // 1 / ggxLobeWeightIntegral per level (0 at level 0)
 };
 
 }  // namespace prism

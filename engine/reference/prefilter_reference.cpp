@@ -133,6 +133,23 @@ std::array<double, 9> shBasis(glm::dvec3 d) {
 
 }  // namespace
 
+double ggxLobeWeightIntegral(double roughness) {
+  const double alpha = roughness * roughness, a2 = alpha * alpha;
+  if (!(a2 > 0.0)) throw Error("ggxLobeWeightIntegral: roughness must be positive");
+  // du = (u + a2) ds: the integrand becomes (1 - u) / ((1 + u)(u + a2)).
+  const double s0 = std::log(a2), s1 = std::log(1.0 + a2);
+  const int steps = 4096;
+  const double h = (s1 - s0) / steps;
+  auto f = [&](double s) {
+    double u = std::max(0.0, std::exp(s) - a2);
+    return (1.0 - u) / ((1.0 + u) * (u + a2));
+  };
+  double sum = f(s0) + f(s1);
+  for (int k = 1; k < steps; ++k) sum += f(s0 + k * h) * (k % 2 ? 4.0 : 2.0);
+  return 4.0 * kPi * a2 * a2 * sum * h / 3.0;
+}
+
+
 Environment fromCube(const CubeImage& cube) {
   const uint32_t n = cube.size;
   if (n == 0) throw Error("fromCube: cube has size 0");

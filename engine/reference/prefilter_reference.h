@@ -91,6 +91,13 @@ SH9 irradianceSH9(const SH9& radiance);
 // Σ c_lm·Y_lm(normalize(n)).
 glm::dvec3 evalSH9(const SH9& coeffs, glm::dvec3 n);
 
+// W(roughness) = the integral over the sphere of prefilterGGX's weight without the solid angle,
+// (α²/d)²·(n·l) for n·l > 0 (α = roughness²): what the weights of a fine enough cube sum to. With
+// u = tan²(θ/2), W = 4π α⁴ ∫₀¹ (1 − u) / ((1 + u)(u + α²)²) du, integrated in s = ln(u + α²)
+// (Simpson, 4096 steps: smooth in s however small α is). The prefilter divides the exactly
+// integrated bright texels by it.
+double ggxLobeWeightIntegral(double roughness);
+
 // The engine's roughness per prefiltered level: level / (levelCount − 1), so level 0 is the mirror
 // (roughness 0) and the last level roughness 1; levelCount ≤ 1 gives 0. Levels past the end clamp to 1.
 double levelRoughness(uint32_t level, uint32_t levelCount);

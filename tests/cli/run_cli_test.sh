@@ -94,10 +94,14 @@ case $case_name in
     root=$(cd "$(dirname "$0")/../.." && pwd)
     "$prism" capture --validate --scene "$root/assets/scenes/$scene.json" --frames 3 --width 192 --height 108 \
       --out "$work/$scene.png" >/dev/null
-    if ! idiff -fail 0.03 -failpercent 0.5 -hardfail 0.25 -abs -scale 4 -o "$work/diff.png" \
-         "$work/$scene.png" "$root/tests/golden/$scene.png"; then
-      fail "$scene differs from tests/golden/$scene.png (capture $work/$scene.png, difference x4 $work/diff.png)"
-    fi
+    # idiff exits 0 (identical within -warn), 1 (WARNING: differences within the tolerance) or 2 and
+    # above (FAILURE, different sizes, unreadable): a warning passes.
+    set +e
+    idiff -fail 0.03 -failpercent 0.5 -hardfail 0.25 -abs -scale 4 -o "$work/diff.png" \
+      "$work/$scene.png" "$root/tests/golden/$scene.png"
+    rc=$?
+    set -e
+    [ $rc -le 1 ] || fail "$scene differs from tests/golden/$scene.png (capture $work/$scene.png, difference x4 $work/diff.png)"
     ;;
   help)
     "$prism" --help | grep -q capture || fail "--help does not list capture"

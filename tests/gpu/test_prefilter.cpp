@@ -1,6 +1,8 @@
 // The GPU prefilter against the CPU double-precision reference (engine/reference), per level and
 // per method, on real environments reduced to test size; energy, SH irradiance, seams, hard cases.
+#include <algorithm>
 #include <cmath>
+#include <cstring>
 
 #include "cube_map.h"
 #include "frame/bake.h"
@@ -32,10 +34,11 @@ struct Result {
 };
 
 Result prefilter(prism::Context& ctx, prism::CommandRunner& runner, const prism::CubeImage& source, uint32_t size,
-                 prism::PrefilterMethod method, uint32_t samples, float growth = 2.0f) {
+                 prism::PrefilterMethod method, uint32_t samples, float growth = 2.0f, uint32_t bright = 64) {
   prism::EnvironmentMap env = prism::uploadEnvironment(ctx, runner, source);
-  prism::PrefilterPass pass(ctx, runner, {size, 0, method, samples, growth, {}});
+  prism::PrefilterPass pass(ctx, runner, {size, 0, method, samples, growth, {}, {}, bright});
   VkCommandBuffer cmd = runner.begin();
+  pass.recordSplit(cmd, env.cube, source.size);
   pass.recordLevels(cmd, env.cube.view, env.sampler, source.size, env.cube.desc.mipLevels, 0, pass.levels());
   pass.recordIrradiance(cmd, env.cube.view, env.sampler, source.size, env.cube.desc.mipLevels);
   runner.submitAndWait();
@@ -93,22 +96,30 @@ TEST_F(GpuTest, ConstantEnvironmentStaysConstantInEveryLevel) {
 TEST_F(GpuTest, PrefilterMatchesTheReferencePerLevel) {
   // Both shipped environments at 32 per face (reduced from their cubes); output 16 per face, 5
   // levels (roughness 0, .25, .5, .75, 1). Tolerances: the worst relative RMSE and energy error
-  // (level mean radiance against the source's) each setting shows over levels 1-4 on this machine,
-  // with about 1.5x margin; measured values are printed. Level 0 is the mirror level: fp16 only.
+  // each setting shows over levels 1-4 on this machine, with about 1.5x margin; measured values are
+  // printed. Energy: the level's mean radiance against the reference level's (the reference's own
+  // mean differs from the source's by up to 4.5 % at these coarse levels: texel centres are a
+  // coarse quadrature of the filtered sphere). Level 0 is the mirror level: fp16 only.
   struct Case {
     const char* env;
     prism::PrefilterMethod method;
     uint32_t samples;
     float growth;
+    uint32_t bright;  // the bright split's texels (0: off)
     double tolerance, energyTolerance;
   } cases[] = {
-      // The dynamic default (64 samples, x2 per level) and the bake default (256, x4).
-      {"studio_small_03_1k.hdr", prism::PrefilterMethod::Importance, 64, 2.0f, 0.18, 0.10},
-      {"studio_small_03_1k.hdr", prism::PrefilterMethod::Importance, 256, 4.0f, 0.035, 0.04},
-      {"studio_small_03_1k.hdr", prism::PrefilterMethod::Kernel, 0, 1.0f, 0.33, 0.15},
-      {"rooitou_park_1k.hdr", prism::PrefilterMethod::Importance, 64, 2.0f, 0.33, 0.12},
-      {"rooitou_park_1k.hdr", prism::PrefilterMethod::Importance, 256, 4.0f, 0.10, 0.05},
-      {"rooitou_park_1k.hdr", prism::PrefilterMethod::Kernel, 0, 1.0f, 1.2, 0.25},
+      // The dynamic default (64 samples, x2 per level, 64 bright texels) and the bake default
+      // (256, x4, 256), each also without the split, and the fixed kernel.
+      {"studio_small_03_1k.hdr", prism::PrefilterMethod::Importance, 64, 2.0f, 64, 0.03, 0.004},
+      {"studio_small_03_1k.hdr", prism::PrefilterMethod::Importance, 256, 4.0f, 256, 0.004, 0.001},
+      {"studio_small_03_1k.hdr", prism::PrefilterMethod::Importance, 64, 2.0f, 0, 0.18, 0.04},
+      {"studio_small_03_1k.hdr", prism::PrefilterMethod::Importance, 256, 4.0f, 0, 0.035, 0.017},
+      {"studio_small_03_1k.hdr", prism::PrefilterMethod::Kernel, 0, 1.0f, 0, 0.33, 0.16},
+      {"rooitou_park_1k.hdr", prism::PrefilterMethod::Importance, 64, 2.0f, 64, 0.007, 0.002},
+      {"rooitou_park_1k.hdr", prism::PrefilterMethod::Importance, 256, 4.0f, 256, 0.002, 0.001},
+      {"rooitou_park_1k.hdr", prism::PrefilterMethod::Importance, 64, 2.0f, 0, 0.33, 0.06},
+      {"rooitou_park_1k.hdr", prism::PrefilterMethod::Importance, 256, 4.0f, 0, 0.10, 0.025},
+      {"rooitou_park_1k.hdr", prism::PrefilterMethod::Kernel, 0, 1.0f, 0, 1.2, 0.22},
   };
   std::string loaded;
   prism::CubeImage source;
@@ -123,21 +134,82 @@ TEST_F(GpuTest, PrefilterMatchesTheReferencePerLevel) {
       expected.push_back(ref::boxMips(source).levels[1]);  // the mirror level of a 16 output from a 32 source
       for (uint32_t l = 1; l < 5; ++l) expected.push_back(ref::prefilterCube(env, 16 >> l, ref::levelRoughness(l, 5)));
     }
-    glm::dvec3 sourceMean = ref::meanRadiance(env);
-    Result r = prefilter(*ctx, *runner, source, 16, c.method, c.samples, c.growth);
+    Result r = prefilter(*ctx, *runner, source, 16, c.method, c.samples, c.growth, c.bright);
     ASSERT_EQ(r.levels.levels.size(), 5u);
+    const std::string what = std::string(c.env) + " " + prism::methodName(c.method) + " " + std::to_string(c.samples) +
+                             (c.bright ? " split " + std::to_string(c.bright) : "");
     double worst = 0.0, worstEnergy = 0.0;
     for (uint32_t l = 0; l < 5; ++l) {
       double err = ref::relativeRMSE(r.levels.levels[l], expected[l]);
-      glm::dvec3 mean = ref::meanRadiance(r.levels.levels[l]);
-      double energy = (mean.r + mean.g + mean.b) / (sourceMean.r + sourceMean.g + sourceMean.b) - 1.0;
-      EXPECT_LT(err, l == 0 ? 1e-3 : c.tolerance) << c.env << " " << prism::methodName(c.method) << " level " << l;
-      EXPECT_LT(std::abs(energy), l == 0 ? 1e-3 : c.energyTolerance) << c.env << " " << prism::methodName(c.method) << " level " << l;
+      glm::dvec3 mean = ref::meanRadiance(r.levels.levels[l]), refMean = ref::meanRadiance(expected[l]);
+      double energy = (mean.r + mean.g + mean.b) / (refMean.r + refMean.g + refMean.b) - 1.0;
+      EXPECT_LT(err, l == 0 ? 1e-3 : c.tolerance) << what << " level " << l;
+      EXPECT_LT(std::abs(energy), l == 0 ? 1e-3 : c.energyTolerance) << what << " level " << l;
       if (l > 0) worst = std::max(worst, err), worstEnergy = std::max(worstEnergy, std::abs(energy));
     }
-    std::printf("  %-24s %-10s samples %4u x%.0f: worst relative RMSE %.4f, worst energy error %.4f\n", c.env,
-                prism::methodName(c.method), c.samples, c.growth, worst, worstEnergy);
+    std::printf("  %-44s x%.0f: worst relative RMSE %.4f, worst energy error %.4f\n", what.c_str(), c.growth, worst,
+                worstEnergy);
   }
+}
+
+TEST_F(GpuTest, BrightSplitConservesTheSourceAndIsDeterministic) {
+  // The split of rooitou_park (its 69 000 sun) at 32 per face into at most 64 texels: the list is
+  // within its bound, every entry is above the threshold, the residual never is, and bright +
+  // residual is the source texel for texel; two runs give the same bits.
+  prism::CubeImage source = reducedEnvironment("rooitou_park_1k.hdr", 32);
+  prism::EnvironmentMap env = prism::uploadEnvironment(*ctx, *runner, source);
+  prism::PrefilterPass pass(*ctx, *runner, {16, 0, prism::PrefilterMethod::Importance, 64, 2.0f, {}, {}, 64});
+  auto split = [&] {
+    VkCommandBuffer cmd = runner->begin();
+    pass.recordSplit(cmd, env.cube, source.size);
+    runner->submitAndWait();
+    return pass.readBrightHeader();
+  };
+  const prism::gpu::BrightHeader h = split();
+  const uint32_t count = h.info.x;
+  const float T = h.params.x;
+  std::printf("  split: %u entries above T = %.1f (mean %.3f, candidate %u)\n", count, T, h.params.y, h.info.z);
+  ASSERT_GT(count, 0u) << "the sun is above any threshold";
+  ASSERT_LE(count, 64u);
+  EXPECT_EQ(h.info.w, 6u * 32u * 32u);
+  // The largest channel of the mean radiance, from the box mips' 1 x 1 top level (as the GPU).
+  const prism::CubeMips boxMips = ref::boxMips(source);
+  const prism::CubeImage& topLevel = boxMips.levels.back();
+  glm::dvec3 meanRgb(0.0);
+  for (uint32_t f = 0; f < 6; ++f)
+    for (int c = 0; c < 3; ++c) meanRgb[c] += topLevel.faces[f].at(0, 0, c) / 6.0;
+  const double mean = std::max({meanRgb.r, meanRgb.g, meanRgb.b});
+  uint32_t above = 0;
+  for (uint32_t f = 0; f < 6; ++f)
+    for (uint32_t j = 0; j < 32; ++j)
+      for (uint32_t i = 0; i < 32; ++i)
+        above += std::max({source.faces[f].at(i, j, 0), source.faces[f].at(i, j, 1), source.faces[f].at(i, j, 2)}) > T ? 1u : 0u;
+  EXPECT_NEAR(h.params.y, mean, 1e-4 * mean);
+  EXPECT_EQ(above, count) << "the list holds exactly the texels above the threshold";
+  // The residual's level 0, read back: min(L, T) of every texel.
+  prism::CubeImage residual = prism::readbackCube(*ctx, *runner, pass.residual(), prism::PrefilterPass::kSourceReadyState, 0);
+  for (uint32_t f = 0; f < 6; ++f)
+    for (size_t k = 0; k < residual.faces[f].pixels.size(); ++k)
+      if (k % 4 != 3) ASSERT_EQ(residual.faces[f].pixels[k], std::min(source.faces[f].pixels[k], T)) << "face " << f << " value " << k;
+  // Deterministic: the same list (its order included) and threshold.
+  std::vector<prism::gpu::GpuBright> first = pass.readBrightEntries();
+  const prism::gpu::BrightHeader again = split();
+  EXPECT_EQ(again.info, h.info);
+  EXPECT_EQ(again.params, h.params);
+  std::vector<prism::gpu::GpuBright> second = pass.readBrightEntries();
+  ASSERT_EQ(first.size(), second.size());
+  EXPECT_EQ(std::memcmp(first.data(), second.data(), first.size() * sizeof(first[0])), 0);
+}
+
+TEST_F(GpuTest, BrightSplitOfAConstantEnvironmentIsEmpty) {
+  prism::CubeImage source = prism::makeCube(16);
+  for (auto& face : source.faces) std::fill(face.pixels.begin(), face.pixels.end(), 2.0f);
+  prism::EnvironmentMap env = prism::uploadEnvironment(*ctx, *runner, source);
+  prism::PrefilterPass pass(*ctx, *runner, {8, 0, prism::PrefilterMethod::Importance, 64, 2.0f, {}, {}, 64});
+  VkCommandBuffer cmd = runner->begin();
+  pass.recordSplit(cmd, env.cube, source.size);
+  runner->submitAndWait();
+  EXPECT_EQ(pass.readBrightHeader().info.x, 0u) << "nothing is 4x brighter than the mean";
 }
 
 TEST_F(GpuTest, IrradianceShMatchesTheReference) {

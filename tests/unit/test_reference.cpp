@@ -460,3 +460,28 @@ TEST(ReferenceMetrics, RelativeRMSEAndMeanRadiance) {
       for (int c = 0; c < 3; ++c) f.at(i, j, c) = 1.0f;
   EXPECT_LT(meanRadiance(corners).x, 4.0 / 16.0 * 0.8);
 }
+
+TEST(Reference, LobeWeightIntegralIsWhatFineCubeWeightsSumTo) {
+  // ggxLobeWeightIntegral against the sum of prefilterGGX's weights over every texel of a 256 cube
+  // (exact solid angles), around a direction off every axis: within 0.1 % for roughness 0.25 to 1,
+  // 1 % at 0.1 (a lobe a few texels wide). At roughness 1 (alpha 1) the weight is 1 (n.l): pi.
+  const glm::dvec3 n = glm::normalize(glm::dvec3(0.3, 0.5, 0.81));
+  const uint32_t size = 256;
+  for (double roughness : {0.1, 0.25, 0.5, 0.75, 1.0}) {
+    const double a2 = std::pow(roughness, 4.0);
+    double sum = 0.0;
+    for (uint32_t f = 0; f < 6; ++f)
+      for (uint32_t j = 0; j < size; ++j)
+        for (uint32_t i = 0; i < size; ++i) {
+          glm::dvec3 l = glm::normalize(glm::dvec3(gpu::cubeDirection(f, (glm::vec2(i, j) + 0.5f) / float(size))));
+          double nl = glm::dot(n, l);
+          if (nl <= 0.0) continue;
+          glm::dvec3 c = glm::cross(n, l);
+          double d = glm::dot(c, c) / (2.0 * (1.0 + nl)) + a2 * (1.0 + nl) * 0.5;
+          sum += (a2 / d) * (a2 / d) * nl * gpu::cubeTexelSolidAngle(i, j, size);
+        }
+    const double w = reference::ggxLobeWeightIntegral(roughness);
+    EXPECT_NEAR(sum / w, 1.0, roughness < 0.2 ? 1e-2 : 1e-3) << "roughness " << roughness << ": sum " << sum << ", W " << w;
+  }
+  EXPECT_NEAR(reference::ggxLobeWeightIntegral(1.0), 3.14159265358979, 1e-9);
+}
