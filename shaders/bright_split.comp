@@ -34,10 +34,13 @@ float largest(vec3 c) { return max(c.r, max(c.g, c.b)); }
 
 // The bin of value v: -1 at or below base, else k with base 2^k < v <= base 2^(k+1) (the last bin
 // open above).
+// From the float's bits (no log2/exp2): x = v / base > 1 has exponent k = floor(log2 x); an exact
+// power of two (zero mantissa) belongs to the bin below.
 int binOf(float v, float base) {
   if (!(v > base)) return -1;
-  int k = int(floor(log2(v / base)));
-  if (v <= base * exp2(float(k))) --k;  // exact powers of two belong to the bin below
+  uint bits = floatBitsToUint(v / base);
+  int k = int(bits >> 23u) - 127;
+  if ((bits & 0x7fffffu) == 0u) --k;
   return clamp(k, 0, PRISM_BRIGHT_LEVELS - 1);
 }
 
