@@ -10,6 +10,7 @@
 
 layout(local_size_x = PRISM_PREFILTER_GROUP, local_size_y = PRISM_PREFILTER_GROUP, local_size_z = 1) in;
 layout(binding = PRISM_BIND_SOURCE) uniform samplerCube source;
+layout(binding = PRISM_BIND_PROBE) uniform sampler2DArray sameSize;  // the source level of the output's size, as layers
 layout(binding = PRISM_BIND_TARGET, rgba16f) uniform writeonly image2DArray target;
 layout(std430, binding = PRISM_BIND_KERNEL) readonly buffer KernelBlock { GpuTap taps[]; };
 layout(std430, binding = PRISM_BIND_BRIGHT) readonly buffer BrightBlock {
@@ -96,8 +97,9 @@ void main() {
   float weight = 0.0;
 
   if (pc.mode.y == PRISM_PREFILTER_MIRROR) {
-    // The source level whose texels match the output's (exact for equal or power-of-two sizes).
-    sum = textureLod(source, R, max(0.0, log2(sourceSize / float(n)))).rgb;
+    // The source level whose texels match the output's: that texel (pc.bright.y = 1), else filtered.
+    sum = pc.bright.y != 0.0 ? texelFetch(sameSize, ivec3(texel, face), 0).rgb
+                             : textureLod(source, R, max(0.0, log2(sourceSize / float(n)))).rgb;
     weight = 1.0;
   } else if (pc.mode.y == PRISM_PREFILTER_IMPORTANCE) {
     vec4 s = importanceSum(R, 0u, 1u, pc.mode.z);

@@ -211,7 +211,8 @@ struct PrefilterPush {
   uvec4 mode;    // x destination face size, y method, z sample or tap count, w first tap
   vec4 params;   // x roughness (perceptual), y source face size, z source level count,
                  // w 1 = one workgroup per texel (its samples split over the group's lanes), 0 = one lane per texel
-  vec4 bright;   // x 1 / W, W the lobe's weight integral (0: no bright list), yzw unused
+  vec4 bright;   // x 1 / W, W the lobe's weight integral (0: no bright list),
+                 // y 1 = mirror level by texelFetch of the same-size source level, zw unused
 };
 
 // The bright/residual split of a prefilter source (bright_split.comp): every texel whose largest
@@ -227,7 +228,8 @@ struct BrightHeader {
   vec4 params;   // x threshold T, y the largest channel of the mean radiance (top mip), zw unused
 };
 struct BrightPush {
-  uvec4 size;    // x source face size, y entries allowed (<= PRISM_BRIGHT_CAPACITY), z source level count, w unused
+  uvec4 size;    // x source face size, y entries allowed (<= PRISM_BRIGHT_CAPACITY), z source level count,
+                 // w 1 = also write the prefiltered mirror level (same size as the source)
 };
 
 // One fixed-kernel tap in the frame of R (z = R): direction, LOD relative to the source's

@@ -68,10 +68,10 @@ BakeReport runBake(const BakeOptions& options) {
       timed("bright split", [&](VkCommandBuffer cmd) { prefilter.recordSplit(cmd, source.cube, srcSize); });
     for (uint32_t level = 0; level < prefilter.levels(); ++level)
       timed("prefilter " + std::to_string(level), [&](VkCommandBuffer cmd) {
-        prefilter.recordLevels(cmd, source.cube.view, source.sampler, srcSize, srcLevels, level, 1);
+        prefilter.recordLevels(cmd, source.cube, source.sampler, level, 1);
       });
     timed("irradiance SH", [&](VkCommandBuffer cmd) {
-      prefilter.recordIrradiance(cmd, source.cube.view, source.sampler, srcSize, srcLevels);
+      prefilter.recordIrradiance(cmd, source.cube, source.sampler);
     });
   }
   CubeMips mips = readPrefiltered(ctx, runner, prefilter);

@@ -80,7 +80,7 @@ std::vector<PrefilterBenchRow> runPrefilterBench(const BenchOptions& options) {
         }
         for (uint32_t l = 0; l < levels; ++l) {
           VkCommandBuffer cmd = runner.begin();
-          pass.recordLevels(cmd, gpuSource.cube.view, gpuSource.sampler, sourceSize, gpuSource.cube.desc.mipLevels, l, 1);
+          pass.recordLevels(cmd, gpuSource.cube, gpuSource.sampler, l, 1);
           auto t0 = std::chrono::steady_clock::now();
           runner.submitAndWait();
           if (run > 0) times[l].push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());

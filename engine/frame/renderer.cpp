@@ -122,20 +122,21 @@ std::vector<Renderer::Step> Renderer::makeSteps() {
   steps.push_back({"probe mips", compute, [this](VkCommandBuffer cmd) { probe_.recordMips(cmd); }, G::Filter});
   bool rough = false;  // a level above the mirror is filtered: split off the bright texels first
   for (uint32_t level = 1; level < prefilter_.levels(); ++level) rough = rough || plan_.levels.empty() || plan_.levels[level];
-  if (rough && prefilter_.settings().brightTexels > 0)
+  const bool split = rough && prefilter_.settings().brightTexels > 0;
+  if (split)
     steps.push_back({"bright split", compute, [this](VkCommandBuffer cmd) {
                        prefilter_.recordSplit(cmd, probe_.cube(), probe_.faceSize());
                      }, G::Filter});
-  for (uint32_t level = 0; level < prefilter_.levels(); ++level)
+  // The split writes the mirror level from the texels it reads anyway: no pass of its own then.
+  const bool mirrorInSplit = split && prefilter_.splitWritesMirror(probe_.faceSize());
+  for (uint32_t level = mirrorInSplit ? 1 : 0; level < prefilter_.levels(); ++level)
     if (plan_.levels.empty() || plan_.levels[level])
     steps.push_back({"prefilter " + std::to_string(level), compute, [this, level](VkCommandBuffer cmd) {
-                       prefilter_.recordLevels(cmd, probe_.cube().view, probe_.sampler(), probe_.faceSize(),
-                                               probe_.levels(), level, 1);
+                       prefilter_.recordLevels(cmd, probe_.cube(), probe_.sampler(), level, 1);
                      }, G::Filter});
   if (plan_.irradiance)
     steps.push_back({"irradiance SH", compute, [this](VkCommandBuffer cmd) {
-                       prefilter_.recordIrradiance(cmd, probe_.cube().view, probe_.sampler(), probe_.faceSize(),
-                                                   probe_.levels());
+                       prefilter_.recordIrradiance(cmd, probe_.cube(), probe_.sampler());
                      }, G::Filter});
   // The sphere map is made for the current view, from the prefiltered probe, when it is looked up.
   Step sphere{"sphere map", compute, [this](VkCommandBuffer cmd) {

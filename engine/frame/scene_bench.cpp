@@ -21,6 +21,7 @@ struct Setting {
   bool autoSize = false;
   ShadingOptions shading;
   bool everything = false;
+  uint32_t brightTexels = RenderSettings{}.brightTexels;
 };
 
 std::vector<Setting> settingsFor(bool quick) {
@@ -39,6 +40,7 @@ std::vector<Setting> settingsFor(bool quick) {
   add("box correction", [](Setting& x) { x.shading.correction = ShadingOptions::Correction::Box; });
   add("march correction", [](Setting& x) { x.shading.correction = ShadingOptions::Correction::March; });
   add("sphere map", [](Setting& x) { x.shading.lookup = ShadingOptions::Lookup::SphereMap; });
+  add("no bright split", [](Setting& x) { x.brightTexels = 0; });
   add("time sliced 2/frame", [](Setting& x) {
     x.update = ProbeSettings::Update::TimeSliced;
     x.facesPerFrame = 2;
@@ -111,6 +113,7 @@ std::vector<SceneBenchRow> runSceneBench(const SceneBenchOptions& options) {
       settings.height = h;
       settings.shading = s.shading;
       settings.everything = s.everything;
+      settings.brightTexels = s.brightTexels;
       Renderer r(ctx, sc, settings);
       std::vector<FrameTiming> frames;
       // A time-sliced probe is timed over whole cycles (6 / k frames each).

@@ -90,6 +90,14 @@ PrefilterPass::PrefilterPass(const Context& ctx, CommandRunner& runner, const Pr
   taps_ = createBuffer(ctx, taps.size() * sizeof(gpu::GpuTap), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, MemoryUse::Upload);
   std::memcpy(taps_.mapped, taps.data(), taps.size() * sizeof(gpu::GpuTap));
 
+  // The split's stand-in for the mirror level (see recordSplit), in GENERAL from the start.
+  ImageDesc sd;
+  sd.format = VK_FORMAT_R16G16B16A16_SFLOAT;
+  sd.width = sd.height = 1;
+  sd.cube = true;
+  sd.usage = VK_IMAGE_USAGE_STORAGE_BIT;
+  mirrorStandIn_ = createImage(ctx, sd);
+
   // The BRDF table, once.
   ImageDesc ld;
   ld.format = VK_FORMAT_R32G32_SFLOAT;
@@ -103,7 +111,8 @@ PrefilterPass::PrefilterPass(const Context& ctx, CommandRunner& runner, const Pr
   bindProgram(ctx, cmd, lutProgram, {Bind::storage(PRISM_BIND_TARGET, lut_.view)});
   pushConstants(cmd, lutProgram, gpu::LutPush{glm::uvec4(kLutSize, 1024u, 0u, 0u)});
   vkCmdDispatch(cmd, groupCount(kLutSize, PRISM_LUT_GROUP), groupCount(kLutSize, PRISM_LUT_GROUP), 1);
-  pipelineBarrier(cmd, {}, {imageBarrier(lut_.image, kShaderWrite, kReadyState)});
+  pipelineBarrier(cmd, {}, {imageBarrier(lut_.image, kShaderWrite, kReadyState),
+                            imageBarrier(mirrorStandIn_.image, state::undefined, kShaderWrite)});
   // Levels never computed still need the layout the shading pass's descriptor names.
   for (uint32_t level = 0; level < settings_.levels; ++level)
     if (!settings_.computedLevels.empty() && !settings_.computedLevels.at(level))
@@ -138,17 +147,26 @@ void PrefilterPass::recordSplit(VkCommandBuffer cmd, const Image& source, uint32
     throw Error("PrefilterPass::recordSplit: the source's face size changed from " + std::to_string(residual_.desc.width) +
                 " to " + std::to_string(sourceSize) + " (one pass filters one source size)");
   }
-  // Last time's reads of the residual and of the list (compute) finish before they are rewritten.
+  // Last time's reads of the residual, of the list (compute) and of the mirror level (shading,
+  // compute) finish before they are rewritten.
   const ImageState discard{kReadyState.stage, VK_ACCESS_2_NONE, VK_IMAGE_LAYOUT_UNDEFINED};
-  pipelineBarrier(cmd,
-                  {bufferBarrier(bright_.buffer, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_NONE,
-                                 VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT)},
-                  {imageBarrier(residual_.image, discard, kShaderWrite)});
+  const bool mirror = splitWritesMirror(sourceSize);
+  const VkBufferMemoryBarrier2 list = bufferBarrier(bright_.buffer, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_NONE,
+                                                    VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
+  if (mirror)
+    pipelineBarrier(cmd, {list}, {imageBarrier(residual_.image, discard, kShaderWrite), imageBarrier(cube_.image, discard, kShaderWrite, {0, 1})});
+  else
+    pipelineBarrier(cmd, {list}, {imageBarrier(residual_.image, discard, kShaderWrite)});
+  // Without the mirror write the binding still needs an rgba16f storage image in GENERAL: a 1 x 1
+  // stand-in that is never written.
   bindProgram(ctx_, cmd, split_,
               {Bind::sampled(PRISM_BIND_SOURCE, source.mipViews.at(0), sampler_), Bind::sampled(PRISM_BIND_PROBE, source.view, sampler_),
-               Bind::storage(PRISM_BIND_TARGET, residual_.mipViews[0]), Bind::buf(PRISM_BIND_BRIGHT, bright_.buffer)});
-  pushConstants(cmd, split_, gpu::BrightPush{glm::uvec4(sourceSize, settings_.brightTexels, source.desc.mipLevels, 0u)});
+               Bind::storage(PRISM_BIND_TARGET, residual_.mipViews[0]), Bind::buf(PRISM_BIND_BRIGHT, bright_.buffer),
+               Bind::storage(PRISM_BIND_SPHERE_MAP, mirror ? cube_.mipViews[0].get() : mirrorStandIn_.mipViews[0].get())});
+  pushConstants(cmd, split_, gpu::BrightPush{glm::uvec4(sourceSize, settings_.brightTexels, source.desc.mipLevels, mirror ? 1u : 0u)});
   vkCmdDispatch(cmd, 1, 1, 1);
+  if (mirror) pipelineBarrier(cmd, {}, {imageBarrier(cube_.image, kShaderWrite, kReadyState, {0, 1})});
+  mirrorWritten_ = mirror;
   pipelineBarrier(cmd,
                   {bufferBarrier(bright_.buffer, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
                                  VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_2_HOST_BIT,
@@ -156,6 +174,11 @@ void PrefilterPass::recordSplit(VkCommandBuffer cmd, const Image& source, uint32
                   {});
   residualMips_.record(cmd, residual_, kSourceReadyState);
   splitRecorded_ = true;
+}
+
+bool PrefilterPass::splitWritesMirror(uint32_t sourceSize) const {
+  return settings_.brightTexels > 0 && sourceSize == settings_.size &&
+         (settings_.computedLevels.empty() || settings_.computedLevels[0]);
 }
 
 gpu::BrightHeader PrefilterPass::readBrightHeader() const {
@@ -171,11 +194,18 @@ std::vector<gpu::GpuBright> PrefilterPass::readBrightEntries() const {
   return entries;
 }
 
-void PrefilterPass::recordLevels(VkCommandBuffer cmd, VkImageView source, VkSampler sampler, uint32_t sourceSize,
-                                 uint32_t sourceLevels, uint32_t firstLevel, uint32_t levelCount) {
+void PrefilterPass::recordLevels(VkCommandBuffer cmd, const Image& source, VkSampler sampler, uint32_t firstLevel,
+                                 uint32_t levelCount) {
+  const uint32_t sourceSize = source.desc.width, sourceLevels = source.desc.mipLevels;
   const bool split = settings_.brightTexels > 0 && firstLevel + levelCount > 1;
   if (split && !splitRecorded_)
     throw Error("PrefilterPass: recordSplit must run on the source before recordLevels (the bright split is on)");
+  if (firstLevel == 0 && mirrorWritten_) {  // the last split wrote (and handed over) level 0
+    mirrorWritten_ = false;                 // once: a later call is for a new source
+    ++firstLevel;
+    --levelCount;
+    if (levelCount == 0) return;
+  }
   // Each call leaves its levels ready to sample: last frame's reads of them finish first, their old
   // contents are discarded, and they are handed back to the readers at the end.
   ImageState previous{kReadyState.stage, VK_ACCESS_2_NONE, VK_IMAGE_LAYOUT_UNDEFINED};
@@ -183,12 +213,18 @@ void PrefilterPass::recordLevels(VkCommandBuffer cmd, VkImageView source, VkSamp
   for (uint32_t level = firstLevel; level < firstLevel + levelCount; ++level) {
     // Above the mirror level, with the split: the residual (and the list, integrated exactly).
     const bool residual = split && level > 0;
+    uint32_t n = std::max(1u, settings_.size >> level);
+    // The mirror level copies the source level of its own size texel for texel where there is one
+    // (texelFetch of that level as layers: one tap, not a filtered cube lookup).
+    uint32_t same = 0;
+    while (same + 1 < sourceLevels && (sourceSize >> same) > n) ++same;
+    const bool fetch = level == 0 && (sourceSize >> same) == n;
     bindProgram(ctx_, cmd, prefilter_,
-                {Bind::sampled(PRISM_BIND_SOURCE, residual ? residual_.view.get() : source, sampler),
+                {Bind::sampled(PRISM_BIND_SOURCE, residual ? residual_.view.get() : source.view.get(), sampler),
+                 Bind::sampled(PRISM_BIND_PROBE, source.mipViews.at(same), sampler_),
                  Bind::buf(PRISM_BIND_KERNEL, taps_.buffer), Bind::buf(PRISM_BIND_BRIGHT, bright_.buffer),
                  Bind::storage(PRISM_BIND_TARGET, cube_.mipViews[level])});
     const uint32_t readLevels = residual ? residual_.desc.mipLevels : sourceLevels;
-    uint32_t n = std::max(1u, settings_.size >> level);
     uint32_t method = level == 0 ? PRISM_PREFILTER_MIRROR
                       : settings_.method == PrefilterMethod::Kernel ? PRISM_PREFILTER_KERNEL
                                                                     : PRISM_PREFILTER_IMPORTANCE;
@@ -201,7 +237,7 @@ void PrefilterPass::recordLevels(VkCommandBuffer cmd, VkImageView source, VkSamp
     gpu::PrefilterPush push{glm::uvec4(n, method, count, levelTaps_[level].first),
                             glm::vec4(levelRoughness(level, levels()), float(sourceSize), float(readLevels),
                                       perGroup ? 1.0f : 0.0f),
-                            glm::vec4(residual ? float(inverseLobeWeight_[level]) : 0.0f, 0.0f, 0.0f, 0.0f)};
+                            glm::vec4(residual ? float(inverseLobeWeight_[level]) : 0.0f, fetch ? 1.0f : 0.0f, 0.0f, 0.0f)};
     pushConstants(cmd, prefilter_, push);
     if (perGroup) vkCmdDispatch(cmd, n, n, 6);
     else vkCmdDispatch(cmd, groupCount(n, PRISM_PREFILTER_GROUP), groupCount(n, PRISM_PREFILTER_GROUP), 6);
@@ -209,8 +245,9 @@ void PrefilterPass::recordLevels(VkCommandBuffer cmd, VkImageView source, VkSamp
   pipelineBarrier(cmd, {}, {imageBarrier(cube_.image, kShaderWrite, kReadyState, {firstLevel, levelCount})});
 }
 
-void PrefilterPass::recordIrradiance(VkCommandBuffer cmd, VkImageView source, VkSampler sampler, uint32_t sourceSize,
-                                     uint32_t sourceLevels) {
+void PrefilterPass::recordIrradiance(VkCommandBuffer cmd, const Image& image, VkSampler sampler) {
+  const VkImageView source = image.view;
+  const uint32_t sourceSize = image.desc.width, sourceLevels = image.desc.mipLevels;
   // Band-2 SH needs little resolution: project the first mip of at most 32 x 32 texels per face.
   uint32_t mip = 0;
   while ((sourceSize >> mip) > 32 && mip + 1 < sourceLevels) ++mip;

@@ -54,14 +54,16 @@ class PrefilterPass {
   // into its brightest texels and the residual cube with its mips, which recordLevels then reads
   // for every level above the mirror. Needed whenever settings().brightTexels > 0 and the source
   // changed; a no-op otherwise.
+  // When the source has the prefiltered cube's size, the split also writes the mirror level (level
+  // 0, when computed) from the texels it reads anyway, and recordLevels skips it.
   void recordSplit(VkCommandBuffer cmd, const Image& source, uint32_t sourceSize);
-  // `source` is a cube view (all mips) in a shader-read state visible to compute; `sourceSize`
-  // its level-0 face size and `sourceLevels` its level count. Leaves the levels in kReadyState.
-  void recordLevels(VkCommandBuffer cmd, VkImageView source, VkSampler sampler, uint32_t sourceSize,
-                    uint32_t sourceLevels, uint32_t firstLevel, uint32_t levelCount);
+  // Whether recordSplit writes the mirror level for a source of this face size.
+  bool splitWritesMirror(uint32_t sourceSize) const;
+  // `source` is a cube with its mips in a shader-read state visible to compute, `sampler` the one
+  // to filter it with. Leaves the levels in kReadyState.
+  void recordLevels(VkCommandBuffer cmd, const Image& source, VkSampler sampler, uint32_t firstLevel, uint32_t levelCount);
   // Leaves the SH buffer readable by fragment shaders and the host.
-  void recordIrradiance(VkCommandBuffer cmd, VkImageView source, VkSampler sampler, uint32_t sourceSize,
-                        uint32_t sourceLevels);
+  void recordIrradiance(VkCommandBuffer cmd, const Image& source, VkSampler sampler);
 
   const Image& cube() const { return cube_; }
   VkSampler sampler() const { return sampler_; }
@@ -102,6 +104,8 @@ class PrefilterPass {
   Image residual_;
   MipChain residualMips_;
   bool splitRecorded_ = false;
+  bool mirrorWritten_ = false;  // the last split wrote level 0
+  Image mirrorStandIn_;         // bound in place of level 0 when the split does not write it
   std::vector<double> inverseLobeWeight_;  // 1 / ggxLobeWeightIntegral per level (0 at level 0)
 };
 

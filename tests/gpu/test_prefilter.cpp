@@ -39,8 +39,8 @@ Result prefilter(prism::Context& ctx, prism::CommandRunner& runner, const prism:
   prism::PrefilterPass pass(ctx, runner, {size, 0, method, samples, growth, {}, {}, bright});
   VkCommandBuffer cmd = runner.begin();
   pass.recordSplit(cmd, env.cube, source.size);
-  pass.recordLevels(cmd, env.cube.view, env.sampler, source.size, env.cube.desc.mipLevels, 0, pass.levels());
-  pass.recordIrradiance(cmd, env.cube.view, env.sampler, source.size, env.cube.desc.mipLevels);
+  pass.recordLevels(cmd, env.cube, env.sampler, 0, pass.levels());
+  pass.recordIrradiance(cmd, env.cube, env.sampler);
   runner.submitAndWait();
   return {prism::readPrefiltered(ctx, runner, pass), pass.readIrradianceSH()};
 }
@@ -354,4 +354,25 @@ TEST_F(GpuTest, BrdfLutMatchesQuadrature) {
       EXPECT_NEAR(lut.at(x, y, 1), bias, 0.012) << "N.V " << (x + 0.5) / n << " roughness " << (y + 0.5) / n;
     }
   std::printf("  BRDF table against quadrature: largest difference %.5f\n", worst);
+}
+
+TEST_F(GpuTest, MirrorLevelWrittenByTheSplitIsTheMirrorPass) {
+  // When the source has the output's size the split writes the mirror level itself (the renderer
+  // then runs no mirror pass): it must be what the mirror pass writes, bit for bit, the fp16 clamp
+  // of a 69 000 sun included.
+  prism::CubeImage source = reducedEnvironment("rooitou_park_1k.hdr", 32);
+  prism::EnvironmentMap env = prism::uploadEnvironment(*ctx, *runner, source);
+  auto level0 = [&](uint32_t bright) {
+    prism::PrefilterPass pass(*ctx, *runner, {32, 0, prism::PrefilterMethod::Importance, 16, 2.0f, {}, {}, bright});
+    EXPECT_EQ(pass.splitWritesMirror(32), bright > 0);
+    VkCommandBuffer cmd = runner->begin();
+    pass.recordSplit(cmd, env.cube, 32);
+    pass.recordLevels(cmd, env.cube, env.sampler, 0, pass.levels());
+    runner->submitAndWait();
+    return prism::readbackCube(*ctx, *runner, pass.cube(), prism::PrefilterPass::kReadyState, 0);
+  };
+  const prism::CubeImage bySplit = level0(64), byPass = level0(0);
+  for (uint32_t f = 0; f < 6; ++f)
+    ASSERT_EQ(std::memcmp(bySplit.faces[f].pixels.data(), byPass.faces[f].pixels.data(), bySplit.faces[f].pixels.size() * 4), 0)
+        << "face " << f;
 }

@@ -43,10 +43,12 @@ TEST_F(GpuTest, TimeSlicedProbePublishesTheCubeOfItsCyclesFirstFrame) {
       if (p.name == pass) return !p.skipped;
     return false;
   };
+  // The mirror level is written by its own pass, or by the bright split when the split runs.
+  auto mirror = [&](int frame) { return ran(frame, "prefilter 0") || ran(frame, "bright split"); };
   EXPECT_TRUE(ran(0, "probe render") && ran(0, "probe mips"));
-  EXPECT_TRUE(ran(1, "probe render") && !ran(1, "probe mips") && !ran(1, "prefilter 0"));
-  EXPECT_TRUE(ran(2, "probe render") && !ran(2, "probe mips"));
-  EXPECT_TRUE(ran(3, "probe render") && ran(3, "probe mips") && ran(3, "prefilter 0"));
+  EXPECT_TRUE(ran(1, "probe render") && !ran(1, "probe mips") && !mirror(1));
+  EXPECT_TRUE(ran(2, "probe render") && !ran(2, "probe mips") && !mirror(2));
+  EXPECT_TRUE(ran(3, "probe render") && ran(3, "probe mips") && mirror(3));
   prism::CubeImage got = level0(*ctx, *runner, a);
 
   prism::Renderer b(*ctx, full, s);
