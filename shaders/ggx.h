@@ -69,12 +69,14 @@ PRISM_FN mat3 basisAround(vec3 n) {
 
 // Per-sample LOD for a sample of pdf `pdf` (per steradian) out of `count`, reading a cube whose
 // level 0 has faces of `size` texels: the level whose texel solid angle matches the sample's
-// (Krivanek & Colbert 2008), plus their bias of one level.
-PRISM_FN float sampleLod(float pdf, uint count, float size) {
+// (Krivanek & Colbert 2008), plus `bias` levels (theirs is 1: blur that hides the noise of bright
+// texels; after the bright split the residual is smooth and a bias of 0.25 is more accurate).
+PRISM_FN float sampleLod(float pdf, uint count, float size, float bias) {
   float omegaS = 1.0f / (float(count) * pdf);
   float omegaP = float(4.0 * PRISM_PI) / (6.0f * size * size);
-  return max(0.5f * log2(omegaS / omegaP) + 1.0f, 0.0f);
+  return max(0.5f * log2(omegaS / omegaP) + bias, 0.0f);
 }
+PRISM_FN float sampleLod(float pdf, uint count, float size) { return sampleLod(pdf, count, size, 1.0f); }
 
 #ifdef __cplusplus
 }  // namespace prism::gpu

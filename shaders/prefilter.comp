@@ -42,7 +42,7 @@ vec4 importanceSum(vec3 R, uint first, uint stride, uint count) {
     if (NdotL <= 0.0) continue;
     // pdf(l) = D(h) (n.h) / (4 (v.h)) = D(h) / 4 for n = v.
     float pdf = hD.w * 0.25;
-    float lod = min(sampleLod(pdf, count, pc.params.y), maxLod);
+    float lod = min(sampleLod(pdf, count, pc.params.y, pc.bright.z), maxLod);
     sum += vec4(textureLod(source, frame * l, lod).rgb * NdotL, NdotL);
   }
   return sum;

@@ -212,7 +212,8 @@ struct PrefilterPush {
   vec4 params;   // x roughness (perceptual), y source face size, z source level count,
                  // w 1 = one workgroup per texel (its samples split over the group's lanes), 0 = one lane per texel
   vec4 bright;   // x 1 / W, W the lobe's weight integral (0: no bright list),
-                 // y 1 = mirror level by texelFetch of the same-size source level, zw unused
+                 // y 1 = mirror level by texelFetch of the same-size source level,
+                 // z the per-sample LOD bias (levels; sampleLod in ggx.h), w unused
 };
 
 // The bright/residual split of a prefilter source (bright_split.comp): every texel whose largest

@@ -237,7 +237,8 @@ void PrefilterPass::recordLevels(VkCommandBuffer cmd, const Image& source, VkSam
     gpu::PrefilterPush push{glm::uvec4(n, method, count, levelTaps_[level].first),
                             glm::vec4(levelRoughness(level, levels()), float(sourceSize), float(readLevels),
                                       perGroup ? 1.0f : 0.0f),
-                            glm::vec4(residual ? float(inverseLobeWeight_[level]) : 0.0f, fetch ? 1.0f : 0.0f, 0.0f, 0.0f)};
+                            glm::vec4(residual ? float(inverseLobeWeight_[level]) : 0.0f, fetch ? 1.0f : 0.0f,
+                                      residual ? kSplitLodBias : kLodBias, 0.0f)};
     pushConstants(cmd, prefilter_, push);
     if (perGroup) vkCmdDispatch(cmd, n, n, 6);
     else vkCmdDispatch(cmd, groupCount(n, PRISM_PREFILTER_GROUP), groupCount(n, PRISM_PREFILTER_GROUP), 6);

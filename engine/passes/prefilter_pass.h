@@ -84,6 +84,11 @@ class PrefilterPass {
   static constexpr ImageState kReadyState{VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT | VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
                                          VK_ACCESS_2_SHADER_SAMPLED_READ_BIT, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
   static constexpr uint32_t kLutSize = 64;
+  // Per-sample LOD bias of importance sampling (levels): Krivanek & Colbert's 1 on the source
+  // itself, 0.25 on the bright split's residual, which is smooth. Measured (prism bench, 64 x 2 +
+  // 64 bright texels, worst level): 1 gives 0.39 / 1.8 / 1.3 % on rooitou / studio / Kerner,
+  // 0.5 0.2 / 1.0 / 0.7 %, 0.25 0.20 / 1.02 / 0.52 %, 0 0.2 / 1.1 / 0.4 %; without the split 1 is best.
+  static constexpr float kLodBias = 1.0f, kSplitLodBias = 0.25f;
   static constexpr ImageState kSourceReadyState{VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_SAMPLED_READ_BIT,
                                                VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
 

@@ -110,13 +110,13 @@ TEST_F(GpuTest, PrefilterMatchesTheReferencePerLevel) {
   } cases[] = {
       // The dynamic default (64 samples, x2 per level, 64 bright texels) and the bake default
       // (256, x4, 256), each also without the split, and the fixed kernel.
-      {"studio_small_03_1k.hdr", prism::PrefilterMethod::Importance, 64, 2.0f, 64, 0.03, 0.004},
-      {"studio_small_03_1k.hdr", prism::PrefilterMethod::Importance, 256, 4.0f, 256, 0.004, 0.001},
+      {"studio_small_03_1k.hdr", prism::PrefilterMethod::Importance, 64, 2.0f, 64, 0.018, 0.005},
+      {"studio_small_03_1k.hdr", prism::PrefilterMethod::Importance, 256, 4.0f, 256, 0.0012, 0.0008},
       {"studio_small_03_1k.hdr", prism::PrefilterMethod::Importance, 64, 2.0f, 0, 0.18, 0.04},
       {"studio_small_03_1k.hdr", prism::PrefilterMethod::Importance, 256, 4.0f, 0, 0.035, 0.017},
       {"studio_small_03_1k.hdr", prism::PrefilterMethod::Kernel, 0, 1.0f, 0, 0.33, 0.16},
-      {"rooitou_park_1k.hdr", prism::PrefilterMethod::Importance, 64, 2.0f, 64, 0.007, 0.002},
-      {"rooitou_park_1k.hdr", prism::PrefilterMethod::Importance, 256, 4.0f, 256, 0.002, 0.001},
+      {"rooitou_park_1k.hdr", prism::PrefilterMethod::Importance, 64, 2.0f, 64, 0.0035, 0.0015},
+      {"rooitou_park_1k.hdr", prism::PrefilterMethod::Importance, 256, 4.0f, 256, 0.002, 0.002},
       {"rooitou_park_1k.hdr", prism::PrefilterMethod::Importance, 64, 2.0f, 0, 0.33, 0.06},
       {"rooitou_park_1k.hdr", prism::PrefilterMethod::Importance, 256, 4.0f, 0, 0.10, 0.025},
       {"rooitou_park_1k.hdr", prism::PrefilterMethod::Kernel, 0, 1.0f, 0, 1.2, 0.22},
