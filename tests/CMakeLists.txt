@@ -72,6 +72,7 @@ endforeach()
 add_executable(prism_soak_test gpu/test_soak.cpp)
 target_link_libraries(prism_soak_test PRIVATE prism::engine GTest::gtest_main ${CMAKE_DL_LIBS})
 target_compile_definitions(prism_soak_test PRIVATE PRISM_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+target_include_directories(prism_soak_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 add_test(NAME soak.frames COMMAND prism_soak_test)
 set_tests_properties(soak.frames PROPERTIES LABELS "gpu;soak" TIMEOUT 600)
 

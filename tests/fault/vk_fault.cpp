@@ -20,6 +20,8 @@
 #include <dlfcn.h>
 #include <vulkan/vulkan.h>
 
+#include "next_symbol.h"
+
 #include <atomic>
 #include <cstdio>
 #include <cstdlib>
@@ -119,12 +121,7 @@ VkResult injected(Call call) {
 
 template <class F>
 F real(const char* name) {
-  void* f = dlsym(RTLD_NEXT, name);
-  if (!f) {
-    std::fprintf(stderr, "vk_fault: cannot find %s in the Vulkan loader\n", name);
-    std::abort();
-  }
-  return reinterpret_cast<F>(f);
+  return prism::test::nextSymbol<F>(name, "vk_fault");
 }
 
 }  // namespace

@@ -20,6 +20,7 @@
 #include <mutex>
 #include <string>
 
+#include "fault/next_symbol.h"
 #include "frame/renderer.h"
 #include "scene/scene.h"
 #include "vk/context.h"
@@ -39,14 +40,7 @@ const char* kNames[kKinds] = {"buffers", "images", "image views", "memory alloca
 
 template <class F>
 F real(const char* name) {
-  static std::mutex m;
-  std::lock_guard lock(m);
-  void* f = dlsym(RTLD_NEXT, name);
-  if (!f) {
-    std::fprintf(stderr, "soak: cannot find %s in the Vulkan loader\n", name);
-    std::abort();
-  }
-  return reinterpret_cast<F>(f);
+  return prism::test::nextSymbol<F>(name, "soak");
 }
 
 }  // namespace
