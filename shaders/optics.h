@@ -15,6 +15,18 @@ using namespace glm;
 #define PRISM_FN
 #endif
 
+// The shading normal for an interpolated normal N (any length, even zero) seen from V (unit,
+// towards the viewer): N normalized and, where it faces away (N.V < 1e-4: silhouettes of smooth
+// meshes, where interpolation tilts normals past the horizon), bent towards V until N.V is 1e-4
+// before the last normalization: no black rims, no reflection into the surface. A zero N gives V.
+PRISM_FN vec3 facingNormal(vec3 N, vec3 V) {
+  float len = length(N);
+  N = len > 0.0f ? N / len : V;
+  float NdotV = dot(N, V);
+  if (NdotV < 1e-4f) N = normalize(N + (1e-4f - NdotV) * V);
+  return N;
+}
+
 // Mirror direction R = I - 2 (N.I) N, i.e. the lecture's R = 2 (N.V) N - V with V = -I.
 PRISM_FN vec3 reflectDir(vec3 I, vec3 N) { return I - 2.0f * dot(N, I) * N; }
 

@@ -33,11 +33,8 @@ void main() {
     N = normalize(P - s.xyz);
   }
   vec3 V = -I;
-  // Interpolated normals can face away from the viewer at silhouettes: bend them back so that
-  // N.V >= 0 (no black rims, no reflection into the surface).
-  float NdotV = dot(N, V);
-  if (NdotV < 1e-4) N = normalize(N + (1e-4 - NdotV) * V);
-  NdotV = clamp(dot(N, V), 1e-4, 1.0);
+  N = facingNormal(N, V);  // bent back where interpolation makes it face away (optics.h)
+  float NdotV = clamp(dot(N, V), 1e-4, 1.0);
 
   float roughness = m.params.y, metallic = m.params.x, transmission = m.params.w;
   float lod = roughness * float(frame.counts.z - 1u);

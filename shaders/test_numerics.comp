@@ -3,7 +3,7 @@
 // Test kernel: the shared headers' numerics (optics.h, cube_map.h, ggx.h) evaluated on the GPU for
 // a list of hard cases, to compare with the same functions compiled for the CPU
 // (tests/gpu/test_numerics.cpp). Case k reads cases[3k .. 3k+2] = (I, eta), (N, alpha),
-// (hammersley index, hammersley count, cube face size, -) and writes out[5k .. 5k+4].
+// (hammersley index, hammersley count, cube face size, -) and writes out[6k .. 6k+5].
 #include "cube_map.h"
 #include "ggx.h"
 #include "optics.h"
@@ -24,9 +24,10 @@ void main() {
   vec2 xi = hammersley(ints.x, ints.y);
   vec4 hD = sampleGgx(xi, alpha);
   vec3 h = hD.xyz;
-  results[5u * k] = vec4(reflectDir(I, N), fresnelDielectric(cosI, eta));
-  results[5u * k + 1u] = vec4(refractDir(I, N, eta), fresnelSchlickDielectric(cosI, eta));
-  results[5u * k + 2u] = vec4(vec3(cubeTexel(I, ints.z)), totalInternalReflection(cosI, eta) ? 1.0 : 0.0);
-  results[5u * k + 3u] = vec4(xi, hD.w, ggxD(h.z, alpha));
-  results[5u * k + 4u] = vec4(h, determinant(basisAround(normalize(N))));
+  results[6u * k] = vec4(reflectDir(I, N), fresnelDielectric(cosI, eta));
+  results[6u * k + 1u] = vec4(refractDir(I, N, eta), fresnelSchlickDielectric(cosI, eta));
+  results[6u * k + 2u] = vec4(vec3(cubeTexel(I, ints.z)), totalInternalReflection(cosI, eta) ? 1.0 : 0.0);
+  results[6u * k + 3u] = vec4(xi, hD.w, ggxD(h.z, alpha));
+  results[6u * k + 4u] = vec4(h, determinant(basisAround(normalize(N))));
+  results[6u * k + 5u] = vec4(facingNormal(N, -I), 0.0);
 }

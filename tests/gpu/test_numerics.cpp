@@ -30,7 +30,7 @@ struct Case {
 };
 
 struct Out {
-  glm::vec4 v[5];
+  glm::vec4 v[6];
 };
 
 Out cpu(const Case& c) {
@@ -44,6 +44,7 @@ Out cpu(const Case& c) {
   o.v[2] = glm::vec4(glm::vec3(cubeTexel(c.I, c.cubeSize)), totalInternalReflection(cosI, c.eta) ? 1.0f : 0.0f);
   o.v[3] = glm::vec4(xi, hD.w, ggxD(h.z, c.alpha));
   o.v[4] = glm::vec4(h, glm::determinant(basisAround(glm::normalize(c.N))));
+  o.v[5] = glm::vec4(facingNormal(c.N, -c.I), 0.0f);
   return o;
 }
 
@@ -80,6 +81,12 @@ std::vector<Case> hardCases() {
   for (float alpha : {1.0f, 0.5f, 1e-2f, 1e-4f, 1e-8f})
     for (uint32_t i : {0u, 1u, 32767u, 65535u})
       cases.push_back({incidentAt(0.3), n, 1.5f, alpha, i, 65536, 8, "ggx alpha " + std::to_string(alpha)});
+  // Shading normals: front-facing, back-facing, pointing exactly away from the viewer (along I),
+  // at the horizon, unnormalized (long and short), tiny, zero.
+  const glm::vec3 I0 = incidentAt(0.5);
+  for (glm::vec3 nn : {glm::vec3(0, 0, 1), glm::vec3(0.9f, 0, -0.2f), I0, glm::vec3(std::cos(0.5f), 0, std::sin(0.5f)),
+                       glm::vec3(0, 0, 7), glm::vec3(0, 3e-3f, -4e-3f), glm::vec3(1e-15f, 0, 1e-15f), glm::vec3(0, 0, 0)})
+    cases.push_back({I0, nn, 1.5f, 0.5f, 0, 1, 8, "facing"});
   // The basis around directions at and next to -z (its branch), and +z.
   for (glm::vec3 d : {glm::vec3(0, 0, -1), glm::vec3(1e-4f, 0, -1), glm::vec3(0, 0, 1), glm::vec3(0.6f, 0, 0.8f)})
     cases.push_back({incidentAt(0.3), d, 1.5f, 0.5f, 0, 1, 8, "basis"});
@@ -93,22 +100,31 @@ TEST(NumericsCpu, HardCasesHaveTheirDefinedResults) {
     const Out o = cpu(c);
     SCOPED_TRACE(c.what);
     const bool direction = c.what == "direction";  // only the texel is meaningful for these inputs
-    for (int r = 0; r < 5; ++r)
+    const bool facing = c.what == "facing";        // only the shading normal is
+    for (int r = 0; r < 6; ++r)
       for (int k = 0; k < 4; ++k)
-        if (!direction || r == 2) ASSERT_TRUE(std::isfinite(o.v[r][k])) << "row " << r << " component " << k;
+        if ((!direction || r == 2) && (!facing || r == 5)) ASSERT_TRUE(std::isfinite(o.v[r][k])) << "row " << r << " component " << k;
     // The texel is always in range; the zero vector and NaN give the centre of +Z.
     ASSERT_LE(o.v[2].x, 5.0f);
     ASSERT_LT(o.v[2].y, float(c.cubeSize));
     ASSERT_LT(o.v[2].z, float(c.cubeSize));
     if (direction && (c.I == glm::vec3(0.0f) || glm::all(glm::isnan(c.I)) || c.I == glm::vec3(1e-39f, 1e-39f, 1e-39f)))
       EXPECT_EQ(glm::vec3(o.v[2]), glm::vec3(4, 4, 4)) << "zero, NaN and denormal give the centre texel of +Z";
-    if (direction) continue;
+    if (direction || facing) continue;
     // Fresnel in [0, 1]; 1 under total internal reflection; refraction zero there and unit elsewhere.
     EXPECT_GE(o.v[0].w, 0.0f);
     EXPECT_LE(o.v[0].w, 1.0f);
     EXPECT_GE(o.v[1].w, 0.0f);
     EXPECT_LE(o.v[1].w, 1.0f + 1e-6f);
-    if (direction || c.what == "basis" || c.what.rfind("ggx", 0) == 0) continue;
+    if (c.what == "facing") {  // unit, and facing the viewer by at least the bend's margin
+      const glm::vec3 f(o.v[5]);
+      EXPECT_NEAR(glm::length(f), 1.0f, 1e-5f);
+      EXPECT_GE(glm::dot(f, -c.I), 0.0f);
+      const float len = glm::length(c.N);
+      if (len > 0.0f && glm::dot(c.N / len, -c.I) >= 1e-4f) EXPECT_LT(glm::length(f - c.N / len), 1e-6f) << "front-facing: unchanged";
+      if (len == 0.0f) EXPECT_LT(glm::length(f + c.I), 1e-6f) << "zero normal: the view direction";
+    }
+    if (direction || c.what == "basis" || c.what == "facing" || c.what.rfind("ggx", 0) == 0) continue;
     if (o.v[2].w != 0.0f) {
       EXPECT_EQ(o.v[0].w, 1.0f);
       EXPECT_EQ(glm::vec3(o.v[1]), glm::vec3(0.0f));
@@ -171,13 +187,17 @@ TEST_F(GpuTest, NumericsAgreeBetweenDeviceAndCpuOnHardCases) {
   for (size_t k = 0; k < cases.size(); ++k) {
     const Out want = cpu(cases[k]);
     SCOPED_TRACE(cases[k].what + " (case " + std::to_string(k) + ")");
+    if (cases[k].what == "facing") {
+      EXPECT_LT(glm::length(glm::vec3(got[k].v[5]) - glm::vec3(want.v[5])), 2e-5f) << "shading normal";
+      continue;
+    }
     if (cases[k].what == "direction") {
       EXPECT_EQ(glm::vec3(got[k].v[2]), glm::vec3(want.v[2])) << "cube texel (face, i, j) is exact";
       continue;
     }
     EXPECT_EQ(got[k].v[2], want.v[2]) << "cube texel (face, i, j) and the TIR flag are exact";
     EXPECT_EQ(glm::vec2(got[k].v[3]), glm::vec2(want.v[3])) << "Hammersley points are exact";
-    for (int r : {0, 1, 4})
+    for (int r : {0, 1, 4, 5})
       for (int c = 0; c < 4; ++c) {
         const float w = want.v[r][c], g = got[k].v[r][c];
         ASSERT_TRUE(std::isfinite(g)) << "row " << r << " component " << c;
