@@ -64,9 +64,12 @@ BakeReport runBake(const BakeOptions& options) {
       runner.submitAndWait();
       report.passes.push_back({name, std::chrono::duration<double, std::milli>(Clock::now() - t0).count(), 0.0});
     };
-    if (prefilter.levels() > 1 && options.brightTexels > 0)
-      timed("bright split", [&](VkCommandBuffer cmd) { prefilter.recordSplit(cmd, source.cube, srcSize); });
-    for (uint32_t level = 0; level < prefilter.levels(); ++level)
+    const bool split = prefilter.levels() > 1 && options.brightTexels > 0;
+    const bool mirrorInSplit = split && prefilter.splitWritesMirror(srcSize);
+    if (split)
+      timed(mirrorInSplit ? "bright split + level 0" : "bright split",
+            [&](VkCommandBuffer cmd) { prefilter.recordSplit(cmd, source.cube, srcSize); });
+    for (uint32_t level = mirrorInSplit ? 1 : 0; level < prefilter.levels(); ++level)
       timed("prefilter " + std::to_string(level), [&](VkCommandBuffer cmd) {
         prefilter.recordLevels(cmd, source.cube, source.sampler, level, 1);
       });
@@ -88,13 +91,14 @@ std::string formatBakeReport(const BakeReport& r) {
   s << "source cube: " << r.sourceSize << " texels per face";
   if (r.nonFiniteTexels) s << " (" << r.nonFiniteTexels << " non-finite texels set to 0)";
   s << "\nclock: fenced host clock (one submit-and-wait per pass), after one warm-up run\n";
-  std::snprintf(line, sizeof line, "  %-14s %10s %10s\n", "pass", "roughness", "ms");
+  std::snprintf(line, sizeof line, "  %-22s %10s %10s\n", "pass", "roughness", "ms");
   s << line;
-  for (size_t i = 0; i < r.passes.size(); ++i) {
-    if (i < r.roughness.size())
-      std::snprintf(line, sizeof line, "  %-14s %10.4f %10.3f\n", r.passes[i].name.c_str(), r.roughness[i], r.passes[i].ms);
+  for (const auto& pass : r.passes) {
+    unsigned level = 0;  // "prefilter L" has level L's roughness
+    if (std::sscanf(pass.name.c_str(), "prefilter %u", &level) == 1 && level < r.roughness.size())
+      std::snprintf(line, sizeof line, "  %-22s %10.4f %10.3f\n", pass.name.c_str(), r.roughness[level], pass.ms);
     else
-      std::snprintf(line, sizeof line, "  %-14s %10s %10.3f\n", r.passes[i].name.c_str(), "", r.passes[i].ms);
+      std::snprintf(line, sizeof line, "  %-22s %10s %10.3f\n", pass.name.c_str(), "", pass.ms);
     s << line;
   }
   return s.str();
