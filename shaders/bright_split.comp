@@ -35,6 +35,13 @@ shared uint chosen;
 
 float largest(vec3 c) { return max(c.r, max(c.g, c.b)); }
 
+// A source texel, NaN as 0 (sources are finite: the probe render and the loaders make them so;
+// this keeps a stray NaN out of the list, the residual and the mirror level all the same).
+vec4 sourceTexel(ivec3 p) {
+  vec4 v = texelFetch(source, p, 0);
+  return mix(v, vec4(0.0), isnan(v));
+}
+
 // The bin of value v: -1 at or below base, else k with base 2^k < v <= base 2^(k+1) (the last bin
 // open above).
 // From the float's bits (no log2/exp2): x = v / base > 1 has exponent k = floor(log2 x); an exact
@@ -66,7 +73,7 @@ void main() {
   // 2. Per lane and bin.
   for (int k = 0; k < PRISM_BRIGHT_LEVELS; ++k) laneCounts[k][lane] = 0u;
   for (uint t = first; t < last; ++t) {
-    int k = binOf(largest(texelFetch(source, TEXEL(t), 0).rgb), base);
+    int k = binOf(largest(sourceTexel(TEXEL(t)).rgb), base);
     if (k >= 0) ++laneCounts[k][lane];
   }
   barrier();
@@ -104,7 +111,7 @@ void main() {
   uint at = offsets[lane];
   for (uint t = first; t < last; ++t) {
     ivec3 p = TEXEL(t);
-    vec4 v = texelFetch(source, p, 0);
+    vec4 v = sourceTexel(p);
     if (c < PRISM_BRIGHT_LEVELS && binOf(largest(v.rgb), base) >= c) {
       vec3 d = normalize(cubeDirection(uint(p.z), (vec2(p.xy) + 0.5) / float(n)));
       entries[at] = GpuBright(vec4(d, cubeTexelSolidAngle(uint(p.x), uint(p.y), n)), vec4(max(v.rgb - vec3(T), vec3(0.0)), 0.0));
