@@ -18,11 +18,11 @@
 
 layout(local_size_x = PRISM_BRIGHT_GROUP) in;
 layout(binding = PRISM_BIND_SOURCE) uniform sampler2DArray source;  // level 0 of the source, as layers
-layout(binding = PRISM_BIND_PROBE) uniform samplerCube sourceCube;  // the same source, all mips
+layout(binding = PRISM_BIND_SOURCE_VIEW) uniform samplerCube sourceCube;  // the same source, all mips
 layout(binding = PRISM_BIND_TARGET, rgba32f) uniform writeonly image2DArray residual;
 // The prefiltered cube's mirror level, written here when it has the source's size (pc.size.w = 1):
 // the texel itself, clamped to the fp16 range, so that no pass of its own reads the source again.
-layout(binding = PRISM_BIND_SPHERE_MAP, rgba16f) uniform writeonly image2DArray mirror;
+layout(binding = PRISM_BIND_MIRROR, rgba16f) uniform writeonly image2DArray mirror;
 layout(std430, binding = PRISM_BIND_BRIGHT) writeonly buffer BrightBlock {
   BrightHeader header;
   GpuBright entries[];

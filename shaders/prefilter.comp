@@ -10,7 +10,7 @@
 
 layout(local_size_x = PRISM_PREFILTER_GROUP, local_size_y = PRISM_PREFILTER_GROUP, local_size_z = 1) in;
 layout(binding = PRISM_BIND_SOURCE) uniform samplerCube source;
-layout(binding = PRISM_BIND_PROBE) uniform sampler2DArray sameSize;  // the source level of the output's size, as layers
+layout(binding = PRISM_BIND_SOURCE_VIEW) uniform sampler2DArray sameSize;  // the source level of the output's size, as layers
 layout(binding = PRISM_BIND_TARGET, rgba16f) uniform writeonly image2DArray target;
 layout(std430, binding = PRISM_BIND_KERNEL) readonly buffer KernelBlock { GpuTap taps[]; };
 layout(std430, binding = PRISM_BIND_BRIGHT) readonly buffer BrightBlock {

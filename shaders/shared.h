@@ -52,6 +52,8 @@ using uint = std::uint32_t;
 #define PRISM_BIND_SH 21         // GpuSH irradiance coefficients (storage buffer)
 #define PRISM_BIND_BRDF_LUT 22   // split-sum BRDF table (combined image sampler)
 #define PRISM_BIND_BRIGHT 23     // BrightList: the source's brightest texels, integrated exactly (storage buffer)
+#define PRISM_BIND_SOURCE_VIEW 24  // a second view of a compute pass's source: all mips, or one level as layers
+#define PRISM_BIND_MIRROR 25     // the prefiltered cube's mirror level, written by bright_split.comp (storage image)
 
 // Prefilter methods (PrefilterPush.mode.y).
 #define PRISM_PREFILTER_MIRROR 0u      // level 0: one fetch per texel, no filtering

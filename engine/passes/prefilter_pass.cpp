@@ -160,9 +160,9 @@ void PrefilterPass::recordSplit(VkCommandBuffer cmd, const Image& source, uint32
   // Without the mirror write the binding still needs an rgba16f storage image in GENERAL: a 1 x 1
   // stand-in that is never written.
   bindProgram(ctx_, cmd, split_,
-              {Bind::sampled(PRISM_BIND_SOURCE, source.mipViews.at(0), sampler_), Bind::sampled(PRISM_BIND_PROBE, source.view, sampler_),
+              {Bind::sampled(PRISM_BIND_SOURCE, source.mipViews.at(0), sampler_), Bind::sampled(PRISM_BIND_SOURCE_VIEW, source.view, sampler_),
                Bind::storage(PRISM_BIND_TARGET, residual_.mipViews[0]), Bind::buf(PRISM_BIND_BRIGHT, bright_.buffer),
-               Bind::storage(PRISM_BIND_SPHERE_MAP, mirror ? cube_.mipViews[0].get() : mirrorStandIn_.mipViews[0].get())});
+               Bind::storage(PRISM_BIND_MIRROR, mirror ? cube_.mipViews[0].get() : mirrorStandIn_.mipViews[0].get())});
   pushConstants(cmd, split_, gpu::BrightPush{glm::uvec4(sourceSize, settings_.brightTexels, source.desc.mipLevels, mirror ? 1u : 0u)});
   vkCmdDispatch(cmd, 1, 1, 1);
   if (mirror) pipelineBarrier(cmd, {}, {imageBarrier(cube_.image, kShaderWrite, kReadyState, {0, 1})});
@@ -221,7 +221,7 @@ void PrefilterPass::recordLevels(VkCommandBuffer cmd, const Image& source, VkSam
     const bool fetch = level == 0 && (sourceSize >> same) == n;
     bindProgram(ctx_, cmd, prefilter_,
                 {Bind::sampled(PRISM_BIND_SOURCE, residual ? residual_.view.get() : source.view.get(), sampler),
-                 Bind::sampled(PRISM_BIND_PROBE, source.mipViews.at(same), sampler_),
+                 Bind::sampled(PRISM_BIND_SOURCE_VIEW, source.mipViews.at(same), sampler_),
                  Bind::buf(PRISM_BIND_KERNEL, taps_.buffer), Bind::buf(PRISM_BIND_BRIGHT, bright_.buffer),
                  Bind::storage(PRISM_BIND_TARGET, cube_.mipViews[level])});
     const uint32_t readLevels = residual ? residual_.desc.mipLevels : sourceLevels;
