@@ -21,10 +21,11 @@ target_link_libraries(prism_fuzz_core PUBLIC Vulkan::Vulkan glm::glm OpenImageIO
                                              nlohmann_json::nlohmann_json tinyobjloader::tinyobjloader TinyGLTF::TinyGLTF)
 
 foreach(target scene image mesh)
-  add_executable(fuzz_${target} fuzz_${target}.cpp)
+  add_executable(fuzz_${target} fuzz_main.cpp)
   target_link_libraries(fuzz_${target} PRIVATE prism_fuzz_core)
   target_link_options(fuzz_${target} PRIVATE -fsanitize=fuzzer,address,undefined)
-  target_compile_definitions(fuzz_${target} PRIVATE PRISM_FUZZ_SCENE_BASE="${PROJECT_SOURCE_DIR}/tests/bad/scenes")
+  target_compile_definitions(fuzz_${target} PRIVATE PRISM_FUZZ_TARGET=${target}
+                                                      PRISM_FUZZ_SCENE_BASE="${PROJECT_SOURCE_DIR}/tests/bad/scenes")
 endforeach()
 
 # The CPU-side unit tests of the same files, on the same instrumented build (ASan, UBSan, and
