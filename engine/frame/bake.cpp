@@ -53,7 +53,7 @@ BakeReport runBake(const BakeOptions& options) {
   report.sourceSize = source.cube.desc.width;
   report.roughness = prefilter.roughnessPerLevel();
   report.nonFiniteTexels = source.nonFinite;
-  const uint32_t srcSize = source.cube.desc.width, srcLevels = source.cube.desc.mipLevels;
+  const uint32_t srcSize = source.cube.desc.width;
   using Clock = std::chrono::steady_clock;
   for (int run = 0; run < 2; ++run) {  // run 0 warms up pipelines; run 1 is timed and kept
     report.passes.clear();
@@ -68,7 +68,7 @@ BakeReport runBake(const BakeOptions& options) {
     const bool mirrorInSplit = split && prefilter.splitWritesMirror(srcSize);
     if (split)
       timed(mirrorInSplit ? "bright split + level 0" : "bright split",
-            [&](VkCommandBuffer cmd) { prefilter.recordSplit(cmd, source.cube, srcSize); });
+            [&](VkCommandBuffer cmd) { prefilter.recordSplit(cmd, source.cube); });
     for (uint32_t level = mirrorInSplit ? 1 : 0; level < prefilter.levels(); ++level)
       timed("prefilter " + std::to_string(level), [&](VkCommandBuffer cmd) {
         prefilter.recordLevels(cmd, source.cube, source.sampler, level, 1);

@@ -73,7 +73,7 @@ std::vector<PrefilterBenchRow> runPrefilterBench(const BenchOptions& options) {
       for (uint32_t run = 0; run <= options.runs; ++run) {  // run 0 is the warm-up
         if (s.bright > 0) {
           VkCommandBuffer cmd = runner.begin();
-          pass.recordSplit(cmd, gpuSource.cube, sourceSize);
+          pass.recordSplit(cmd, gpuSource.cube);
           auto t0 = std::chrono::steady_clock::now();
           runner.submitAndWait();
           if (run > 0) splitTimes.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());

@@ -125,7 +125,7 @@ std::vector<Renderer::Step> Renderer::makeSteps() {
   const bool split = rough && prefilter_.settings().brightTexels > 0;
   if (split)
     steps.push_back({"bright split", compute, [this](VkCommandBuffer cmd) {
-                       prefilter_.recordSplit(cmd, probe_.cube(), probe_.faceSize());
+                       prefilter_.recordSplit(cmd, probe_.cube());
                      }, G::Filter});
   // The split writes the mirror level from the texels it reads anyway: no pass of its own then.
   const bool mirrorInSplit = split && prefilter_.splitWritesMirror(probe_.faceSize());

@@ -8,6 +8,7 @@
 #include "reference/kernel_fit.h"
 #include "reference/prefilter_reference.h"
 #include "vk/check.h"
+#include "vk/transfer.h"
 
 namespace prism {
 
@@ -41,9 +42,9 @@ PrefilterPass::PrefilterPass(const Context& ctx, CommandRunner& runner, const Pr
       project_(createComputeProgram(ctx, loadShader(ctx, "sh_project.comp"), sizeof(gpu::ShPush), {PRISM_SH_GROUP, 1, 1})),
       split_(createComputeProgram(ctx, loadShader(ctx, "bright_split.comp"), sizeof(gpu::BrightPush), {PRISM_BRIGHT_GROUP, 1, 1})),
       bright_(createBuffer(ctx, sizeof(gpu::BrightHeader) + PRISM_BRIGHT_CAPACITY * sizeof(gpu::GpuBright),
-                           VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, MemoryUse::Readback)),
+                           VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT,
+                           MemoryUse::Device)),
       residualMips_(ctx) {
-  std::memset(bright_.mapped, 0, sizeof(gpu::BrightHeader));  // an empty list until a split runs
   if (settings_.brightTexels > PRISM_BRIGHT_CAPACITY)
     throw Error("PrefilterSettings::brightTexels " + std::to_string(settings_.brightTexels) + " is above " +
                 std::to_string(PRISM_BRIGHT_CAPACITY));
@@ -111,8 +112,12 @@ PrefilterPass::PrefilterPass(const Context& ctx, CommandRunner& runner, const Pr
   bindProgram(ctx, cmd, lutProgram, {Bind::storage(PRISM_BIND_TARGET, lut_.view)});
   pushConstants(cmd, lutProgram, gpu::LutPush{glm::uvec4(kLutSize, 1024u, 0u, 0u)});
   vkCmdDispatch(cmd, groupCount(kLutSize, PRISM_LUT_GROUP), groupCount(kLutSize, PRISM_LUT_GROUP), 1);
-  pipelineBarrier(cmd, {}, {imageBarrier(lut_.image, kShaderWrite, kReadyState),
-                            imageBarrier(mirrorStandIn_.image, state::undefined, kShaderWrite)});
+  vkCmdFillBuffer(cmd, bright_.buffer, 0, sizeof(gpu::BrightHeader), 0u);  // an empty list until a split runs
+  pipelineBarrier(cmd,
+                  {bufferBarrier(bright_.buffer, VK_PIPELINE_STAGE_2_CLEAR_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                                 VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                                 VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT)},
+                  {imageBarrier(lut_.image, kShaderWrite, kReadyState), imageBarrier(mirrorStandIn_.image, state::undefined, kShaderWrite)});
   // Levels never computed still need the layout the shading pass's descriptor names.
   for (uint32_t level = 0; level < settings_.levels; ++level)
     if (!settings_.computedLevels.empty() && !settings_.computedLevels.at(level))
@@ -133,8 +138,9 @@ std::vector<float> PrefilterPass::roughnessPerLevel() const {
   return r;
 }
 
-void PrefilterPass::recordSplit(VkCommandBuffer cmd, const Image& source, uint32_t sourceSize) {
+void PrefilterPass::recordSplit(VkCommandBuffer cmd, const Image& source) {
   if (settings_.brightTexels == 0) return;
+  const uint32_t sourceSize = source.desc.width;
   if (!residual_.image) {
     ImageDesc d;
     d.format = VK_FORMAT_R32G32B32A32_SFLOAT;
@@ -165,13 +171,11 @@ void PrefilterPass::recordSplit(VkCommandBuffer cmd, const Image& source, uint32
                Bind::storage(PRISM_BIND_MIRROR, mirror ? cube_.mipViews[0].get() : mirrorStandIn_.mipViews[0].get())});
   pushConstants(cmd, split_, gpu::BrightPush{glm::uvec4(sourceSize, settings_.brightTexels, source.desc.mipLevels, mirror ? 1u : 0u)});
   vkCmdDispatch(cmd, 1, 1, 1);
-  if (mirror) pipelineBarrier(cmd, {}, {imageBarrier(cube_.image, kShaderWrite, kReadyState, {0, 1})});
-  mirrorWritten_ = mirror;
-  pipelineBarrier(cmd,
-                  {bufferBarrier(bright_.buffer, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
-                                 VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_2_HOST_BIT,
-                                 VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_HOST_READ_BIT)},
-                  {});
+  const VkBufferMemoryBarrier2 listReady =
+      bufferBarrier(bright_.buffer, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
+                    VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_READ_BIT);
+  if (mirror) pipelineBarrier(cmd, {listReady}, {imageBarrier(cube_.image, kShaderWrite, kReadyState, {0, 1})});
+  else pipelineBarrier(cmd, {listReady}, {});
   residualMips_.record(cmd, residual_, kSourceReadyState);
   splitRecorded_ = true;
 }
@@ -181,16 +185,22 @@ bool PrefilterPass::splitWritesMirror(uint32_t sourceSize) const {
          (settings_.computedLevels.empty() || settings_.computedLevels[0]);
 }
 
-gpu::BrightHeader PrefilterPass::readBrightHeader() const {
+gpu::BrightHeader PrefilterPass::readBrightHeader(CommandRunner& runner) const {
+  const std::vector<std::byte> bytes = readbackBuffer(ctx_, runner, bright_.buffer, sizeof(gpu::BrightHeader),
+                                                      VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
   gpu::BrightHeader h;
-  std::memcpy(&h, bright_.mapped, sizeof h);
+  std::memcpy(&h, bytes.data(), sizeof h);
   return h;
 }
 
-std::vector<gpu::GpuBright> PrefilterPass::readBrightEntries() const {
-  const uint32_t n = std::min(readBrightHeader().info.x, uint32_t(PRISM_BRIGHT_CAPACITY));
+std::vector<gpu::GpuBright> PrefilterPass::readBrightEntries(CommandRunner& runner) const {
+  const uint32_t n = std::min(readBrightHeader(runner).info.x, uint32_t(PRISM_BRIGHT_CAPACITY));
   std::vector<gpu::GpuBright> entries(n);
-  std::memcpy(entries.data(), static_cast<const char*>(bright_.mapped) + sizeof(gpu::BrightHeader), n * sizeof(gpu::GpuBright));
+  if (n == 0) return entries;
+  const std::vector<std::byte> bytes =
+      readbackBuffer(ctx_, runner, bright_.buffer, sizeof(gpu::BrightHeader) + n * sizeof(gpu::GpuBright),
+                     VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
+  std::memcpy(entries.data(), bytes.data() + sizeof(gpu::BrightHeader), n * sizeof(gpu::GpuBright));
   return entries;
 }
 
@@ -200,8 +210,7 @@ void PrefilterPass::recordLevels(VkCommandBuffer cmd, const Image& source, VkSam
   const bool split = settings_.brightTexels > 0 && firstLevel + levelCount > 1;
   if (split && !splitRecorded_)
     throw Error("PrefilterPass: recordSplit must run on the source before recordLevels (the bright split is on)");
-  if (firstLevel == 0 && mirrorWritten_) {  // the last split wrote (and handed over) level 0
-    mirrorWritten_ = false;                 // once: a later call is for a new source
+  if (firstLevel == 0 && splitRecorded_ && splitWritesMirror(sourceSize)) {  // the last split wrote level 0
     ++firstLevel;
     --levelCount;
     if (levelCount == 0) return;

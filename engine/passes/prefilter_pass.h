@@ -56,7 +56,7 @@ class PrefilterPass {
   // changed; a no-op otherwise.
   // When the source has the prefiltered cube's size, the split also writes the mirror level (level
   // 0, when computed) from the texels it reads anyway, and recordLevels skips it.
-  void recordSplit(VkCommandBuffer cmd, const Image& source, uint32_t sourceSize);
+  void recordSplit(VkCommandBuffer cmd, const Image& source);
   // Whether recordSplit writes the mirror level for a source of this face size.
   bool splitWritesMirror(uint32_t sourceSize) const;
   // `source` is a cube with its mips in a shader-read state visible to compute, `sampler` the one
@@ -74,10 +74,11 @@ class PrefilterPass {
   VkBuffer shBuffer() const { return sh_.buffer; }
   gpu::GpuSH readIrradianceSH() const;  // host copy of the last computed coefficients (after a wait)
   const Image& brdfLut() const { return lut_; }
-  // The last split's header (entry count, threshold, mean) and entries: host copies, valid after
-  // a wait; the residual cube (kSourceReadyState), made at the first split.
-  gpu::BrightHeader readBrightHeader() const;
-  std::vector<gpu::GpuBright> readBrightEntries() const;
+  // The last split's header (entry count, threshold, mean) and entries, read back (for tests and
+  // tools: the list itself stays in device memory); the residual cube (kSourceReadyState), made
+  // at the first split.
+  gpu::BrightHeader readBrightHeader(CommandRunner& runner) const;
+  std::vector<gpu::GpuBright> readBrightEntries(CommandRunner& runner) const;
   const Image& residual() const { return residual_; }
   VkSampler lutSampler() const { return lutSampler_; }
 
@@ -108,8 +109,7 @@ class PrefilterPass {
   Buffer bright_;
   Image residual_;
   MipChain residualMips_;
-  bool splitRecorded_ = false;
-  bool mirrorWritten_ = false;  // the last split wrote level 0
+  bool splitRecorded_ = false;  // the levels above the mirror (and the mirror, see splitWritesMirror) come from the last split
   Image mirrorStandIn_;         // bound in place of level 0 when the split does not write it
   std::vector<double> inverseLobeWeight_;  // 1 / ggxLobeWeightIntegral per level (0 at level 0)
 };

@@ -38,7 +38,8 @@ class SceneGpu {
   const gpu::FrameUniforms& uniforms() const { return uniforms_; }
 
  private:
-  Buffer frame_, objects_, materials_, lights_, vertices_, triangles_, nodes_, envSH_, probeFrame_, probeObjects_;
+  // (In the constructor's initialization order.)
+  Buffer frame_, objects_, materials_, lights_, envSH_, probeFrame_, probeObjects_, vertices_, triangles_, nodes_;
   EnvironmentMap env_;
   gpu::FrameUniforms uniforms_{};
   std::array<Bind, 9> binds_, probeBinds_;

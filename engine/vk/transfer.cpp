@@ -36,6 +36,24 @@ void uploadImage(const Context& ctx, CommandRunner& runner, const Image& image, 
   runner.submitAndWait();
 }
 
+std::vector<std::byte> readbackBuffer(const Context& ctx, CommandRunner& runner, VkBuffer buffer, VkDeviceSize size,
+                                      VkPipelineStageFlags2 writerStage, VkAccessFlags2 writerAccess) {
+  Buffer staging = createBuffer(ctx, size, VK_BUFFER_USAGE_TRANSFER_DST_BIT, MemoryUse::Readback);
+  VkCommandBuffer cmd = runner.begin();
+  pipelineBarrier(cmd, {bufferBarrier(buffer, writerStage, writerAccess, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT)},
+                  {});
+  const VkBufferCopy region{0, 0, size};
+  vkCmdCopyBuffer(cmd, buffer, staging.buffer, 1, &region);
+  pipelineBarrier(cmd,
+                  {bufferBarrier(staging.buffer, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                                 VK_PIPELINE_STAGE_2_HOST_BIT, VK_ACCESS_2_HOST_READ_BIT)},
+                  {});
+  runner.submitAndWait();
+  std::vector<std::byte> out(size);
+  std::memcpy(out.data(), staging.mapped, size);
+  return out;
+}
+
 ImageData readbackImage(const Context& ctx, CommandRunner& runner, const Image& image, ImageState current,
                         uint32_t mip, uint32_t layer) {
   const ImageDesc& d = image.desc;

@@ -23,6 +23,11 @@ ImageData readbackImage(const Context& ctx, CommandRunner& runner, const Image& 
 // All six faces of one mip of a cube image, as a host cube (see readbackImage).
 CubeImage readbackCube(const Context& ctx, CommandRunner& runner, const Image& cube, ImageState current, uint32_t mip);
 
+// The first `size` bytes of a device buffer (created with TRANSFER_SRC usage) last written by
+// `writer` (stage and access, e.g. a compute shader's storage writes), through a staging copy.
+std::vector<std::byte> readbackBuffer(const Context& ctx, CommandRunner& runner, VkBuffer buffer, VkDeviceSize size,
+                                      VkPipelineStageFlags2 writerStage, VkAccessFlags2 writerAccess);
+
 uint32_t bytesPerTexel(VkFormat format);
 
 }  // namespace prism

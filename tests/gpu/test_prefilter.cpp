@@ -38,7 +38,7 @@ Result prefilter(prism::Context& ctx, prism::CommandRunner& runner, const prism:
   prism::EnvironmentMap env = prism::uploadEnvironment(ctx, runner, source);
   prism::PrefilterPass pass(ctx, runner, {size, 0, method, samples, growth, {}, {}, bright});
   VkCommandBuffer cmd = runner.begin();
-  pass.recordSplit(cmd, env.cube, source.size);
+  pass.recordSplit(cmd, env.cube);
   pass.recordLevels(cmd, env.cube, env.sampler, 0, pass.levels());
   pass.recordIrradiance(cmd, env.cube, env.sampler);
   runner.submitAndWait();
@@ -161,9 +161,9 @@ TEST_F(GpuTest, BrightSplitConservesTheSourceAndIsDeterministic) {
   prism::PrefilterPass pass(*ctx, *runner, {16, 0, prism::PrefilterMethod::Importance, 64, 2.0f, {}, {}, 64});
   auto split = [&] {
     VkCommandBuffer cmd = runner->begin();
-    pass.recordSplit(cmd, env.cube, source.size);
+    pass.recordSplit(cmd, env.cube);
     runner->submitAndWait();
-    return pass.readBrightHeader();
+    return pass.readBrightHeader(*runner);
   };
   const prism::gpu::BrightHeader h = split();
   const uint32_t count = h.info.x;
@@ -190,13 +190,15 @@ TEST_F(GpuTest, BrightSplitConservesTheSourceAndIsDeterministic) {
   prism::CubeImage residual = prism::readbackCube(*ctx, *runner, pass.residual(), prism::PrefilterPass::kSourceReadyState, 0);
   for (uint32_t f = 0; f < 6; ++f)
     for (size_t k = 0; k < residual.faces[f].pixels.size(); ++k)
-      if (k % 4 != 3) ASSERT_EQ(residual.faces[f].pixels[k], std::min(source.faces[f].pixels[k], T)) << "face " << f << " value " << k;
+      if (k % 4 != 3) {
+        ASSERT_EQ(residual.faces[f].pixels[k], std::min(source.faces[f].pixels[k], T)) << "face " << f << " value " << k;
+      }
   // Deterministic: the same list (its order included) and threshold.
-  std::vector<prism::gpu::GpuBright> first = pass.readBrightEntries();
+  std::vector<prism::gpu::GpuBright> first = pass.readBrightEntries(*runner);
   const prism::gpu::BrightHeader again = split();
   EXPECT_EQ(again.info, h.info);
   EXPECT_EQ(again.params, h.params);
-  std::vector<prism::gpu::GpuBright> second = pass.readBrightEntries();
+  std::vector<prism::gpu::GpuBright> second = pass.readBrightEntries(*runner);
   ASSERT_EQ(first.size(), second.size());
   EXPECT_EQ(std::memcmp(first.data(), second.data(), first.size() * sizeof(first[0])), 0);
 }
@@ -207,9 +209,9 @@ TEST_F(GpuTest, BrightSplitOfAConstantEnvironmentIsEmpty) {
   prism::EnvironmentMap env = prism::uploadEnvironment(*ctx, *runner, source);
   prism::PrefilterPass pass(*ctx, *runner, {8, 0, prism::PrefilterMethod::Importance, 64, 2.0f, {}, {}, 64});
   VkCommandBuffer cmd = runner->begin();
-  pass.recordSplit(cmd, env.cube, source.size);
+  pass.recordSplit(cmd, env.cube);
   runner->submitAndWait();
-  EXPECT_EQ(pass.readBrightHeader().info.x, 0u) << "nothing is 4x brighter than the mean";
+  EXPECT_EQ(pass.readBrightHeader(*runner).info.x, 0u) << "nothing is 4x brighter than the mean";
 }
 
 TEST_F(GpuTest, IrradianceShMatchesTheReference) {
@@ -277,7 +279,9 @@ TEST_F(GpuTest, SunOfAMillionIsClampedToHalfFloatNeverInfinite) {
       }
     const double err = ref::relativeRMSE(r.levels.levels[l], expected);
     std::printf("  1e6 sun level %u: reference max %.1f, relative RMSE %.4f\n", l, refMax, err);
-    if (l >= 1) EXPECT_LT(err, 0.35) << "level " << l << " (its reference max is " << refMax << ")";
+    if (l >= 1) {
+      EXPECT_LT(err, 0.35) << "level " << l << " (its reference max is " << refMax << ")";
+    }
   }
   EXPECT_EQ(mirrorMax, 65504.0f) << "the sun in the mirror level is clamped to the largest half";
 }
@@ -366,7 +370,7 @@ TEST_F(GpuTest, MirrorLevelWrittenByTheSplitIsTheMirrorPass) {
     prism::PrefilterPass pass(*ctx, *runner, {32, 0, prism::PrefilterMethod::Importance, 16, 2.0f, {}, {}, bright});
     EXPECT_EQ(pass.splitWritesMirror(32), bright > 0);
     VkCommandBuffer cmd = runner->begin();
-    pass.recordSplit(cmd, env.cube, 32);
+    pass.recordSplit(cmd, env.cube);
     pass.recordLevels(cmd, env.cube, env.sampler, 0, pass.levels());
     runner->submitAndWait();
     return prism::readbackCube(*ctx, *runner, pass.cube(), prism::PrefilterPass::kReadyState, 0);
