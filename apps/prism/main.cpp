@@ -103,6 +103,14 @@ int main(int argc, char** argv) {
   bn->add_option("--out-dir", bench.outDir, "write prefilter_bench.csv and .json here");
   bn->add_option("--runs", bench.runs, "timed runs per setting, median reported (default 5)")->check(CLI::Range(1u, 1000u));
   bn->add_option("--device", bench.device, "Vulkan device (see capture --help)");
+  bn->add_option("--settings", bench.settings,
+                 "prefilter settings to sweep instead of the built-in list (the baseline still runs first): "
+                 "importance:SAMPLES[xGROWTH][+BRIGHT] or kernel, e.g. importance:64x2+64")
+      ->delimiter(',');
+  bn->add_option("--source-size", bench.sourceSize, "prefilter sweep: source face size (default 64, --quick 32)")
+      ->check(CLI::IsMember({16u, 32u, 64u, 128u, 256u}));
+  bn->add_option("--output-size", bench.outputSize, "prefilter sweep: output face size (default 32, --quick 16)")
+      ->check(CLI::IsMember({4u, 8u, 16u, 32u, 64u, 128u, 256u}));
   std::string benchPart = "all";
   bn->add_option("--part", benchPart, "prefilter, scenes or all (default)")->check(CLI::IsMember({"prefilter", "scenes", "all"}));
 

@@ -27,6 +27,35 @@ struct Setting {
   uint32_t bright = 0;  // texels integrated exactly (the bright split); 0: off
 };
 
+// "importance:64x2+64", "importance:1024", "kernel" (see BenchOptions::settings).
+Setting parseSetting(const std::string& text) {
+  const auto colon = text.find(':');
+  Setting s{parseMethod(text.substr(0, colon)), 1024, 1.0f, 0};
+  if (s.method == PrefilterMethod::Kernel) {
+    if (colon != std::string::npos) throw Error("bench setting '" + text + "': the kernel method takes no parameters");
+    s.samples = 0;
+    return s;
+  }
+  if (colon == std::string::npos) throw Error("bench setting '" + text + "': expected importance:SAMPLES[xGROWTH][+BRIGHT]");
+  unsigned samples = 0, bright = 0;
+  float growth = 1.0f;
+  char x = 0, plus = 0;
+  int used = 0;
+  const std::string rest = text.substr(colon + 1);
+  const char* c = rest.c_str();
+  bool ok = std::sscanf(c, "%u%n", &samples, &used) == 1;
+  c += used;
+  if (ok && *c == 'x') ok = std::sscanf(c, "%c%f%n", &x, &growth, &used) == 2, c += used;
+  if (ok && *c == '+') ok = std::sscanf(c, "%c%u%n", &plus, &bright, &used) == 2, c += used;
+  if (!ok || *c != 0 || samples < 1 || samples > 65536 || !(growth >= 1.0f && growth <= 16.0f) || bright > PRISM_BRIGHT_CAPACITY)
+    throw Error("bench setting '" + text + "': expected importance:SAMPLES[xGROWTH][+BRIGHT] with 1 <= SAMPLES <= 65536, 1 <= GROWTH <= 16, BRIGHT <= " +
+                std::to_string(PRISM_BRIGHT_CAPACITY));
+  s.samples = samples;
+  s.growth = growth;
+  s.bright = bright;
+  return s;
+}
+
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   return v.empty() ? 0.0 : v[v.size() / 2];
@@ -39,7 +68,11 @@ std::vector<PrefilterBenchRow> runPrefilterBench(const BenchOptions& options) {
   co.device = options.device;
   Context ctx(co);
   CommandRunner runner(ctx);
-  const uint32_t sourceSize = options.quick ? 32 : 64, outputSize = options.quick ? 16 : 32;
+  const uint32_t sourceSize = options.sourceSize ? options.sourceSize : options.quick ? 32 : 64;
+  const uint32_t outputSize = options.outputSize ? options.outputSize : options.quick ? 16 : 32;
+  if (outputSize > sourceSize || (sourceSize & (sourceSize - 1)) || (outputSize & (outputSize - 1)))
+    throw Error("bench: the source and output face sizes must be powers of two, the output at most the source (got " +
+                std::to_string(sourceSize) + " and " + std::to_string(outputSize) + ")");
   std::vector<Setting> settings = {
       {PrefilterMethod::Importance, 1024, 1.0f},  // the baseline: 1024 samples on every level
       {PrefilterMethod::Importance, 16, 1.0f},    {PrefilterMethod::Importance, 64, 1.0f},
@@ -50,6 +83,10 @@ std::vector<PrefilterBenchRow> runPrefilterBench(const BenchOptions& options) {
       {PrefilterMethod::Importance, 64, 2.0f, 64}, {PrefilterMethod::Importance, 64, 2.0f, 256},
       {PrefilterMethod::Importance, 64, 4.0f, 256}, {PrefilterMethod::Importance, 256, 4.0f, 256}};
   if (options.quick) settings = {settings[0], settings[3], settings[5], settings[6], settings[9], settings[12]};
+  if (!options.settings.empty()) {
+    settings.resize(1);  // the baseline
+    for (const std::string& text : options.settings) settings.push_back(parseSetting(text));
+  }
   std::vector<PrefilterBenchRow> rows;
   std::vector<const char*> envs = {"rooitou_park_1k.hdr", "studio_small_03_1k.hdr", "kerner_latlong_1k.exr"};
   if (options.quick) envs.pop_back();
@@ -86,6 +123,7 @@ std::vector<PrefilterBenchRow> runPrefilterBench(const BenchOptions& options) {
           if (run > 0) times[l].push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
         }
       }
+      const uint32_t listed = s.bright > 0 ? pass.readBrightHeader(runner).info.x : 0;
       for (uint32_t l = 0; l < levels; ++l) {
         CubeImage got = readbackCube(ctx, runner, pass.cube(), PrefilterPass::kReadyState, l);
         glm::dvec3 mean = reference::meanRadiance(got);
@@ -94,6 +132,7 @@ std::vector<PrefilterBenchRow> runPrefilterBench(const BenchOptions& options) {
         row.method = std::string(methodName(s.method)) + (s.bright > 0 ? "+split" : "");
         row.bright = s.bright;
         row.splitMs = splitTimes.empty() ? 0.0 : median(splitTimes);
+        row.brightListed = listed;
         row.samples = s.method == PrefilterMethod::Kernel ? 32 : s.samples;
         row.growth = s.growth;
         row.sourceSize = sourceSize;
@@ -119,8 +158,8 @@ std::string formatPrefilterBench(const std::vector<PrefilterBenchRow>& rows) {
   // then the per-level errors.
   std::ostringstream s;
   char line[256];
-  std::snprintf(line, sizeof line, "%-24s %-16s %7s %6s %6s %9s %10s %9s %9s  %s\n", "environment", "method", "samples",
-                "growth", "bright", "total ms", "worst RMSE", "worst E", "E vs ref", "relative RMSE per level (level 0 = mirror)");
+  std::snprintf(line, sizeof line, "%-24s %-16s %7s %6s %6s %6s %9s %10s %9s %9s  %s\n", "environment", "method", "samples",
+                "growth", "bright", "listed", "total ms", "worst RMSE", "worst E", "E vs ref", "relative RMSE per level (level 0 = mirror)");
   s << line;
   for (size_t i = 0; i < rows.size();) {
     size_t j = i;
@@ -139,8 +178,8 @@ std::string formatPrefilterBench(const std::vector<PrefilterBenchRow>& rows) {
       std::snprintf(e, sizeof e, " %.3f", rows[j].relativeRMSE);
       levels += e;
     }
-    std::snprintf(line, sizeof line, "%-24s %-16s %7u %6.0f %6u %9.2f %10.4f %9.4f %9.4f %s\n", rows[i].env.c_str(),
-                  rows[i].method.c_str(), rows[i].samples, rows[i].growth, rows[i].bright, total, worst, worstE, worstER,
+    std::snprintf(line, sizeof line, "%-24s %-16s %7u %6.3g %6u %6u %9.2f %10.4f %9.4f %9.4f %s\n", rows[i].env.c_str(),
+                  rows[i].method.c_str(), rows[i].samples, rows[i].growth, rows[i].bright, rows[i].brightListed, total, worst, worstE, worstER,
                   levels.c_str());
     s << line;
     i = j;
@@ -152,15 +191,15 @@ void writePrefilterBench(const std::filesystem::path& dir, const std::vector<Pre
   std::error_code ec;
   if (!std::filesystem::is_directory(dir, ec)) throw Error(dir.string() + ": no such directory");
   std::ofstream csv(dir / "prefilter_bench.csv");
-  csv << "env,method,samples,growth,bright,split_ms,source_size,output_size,level,roughness,ms,relative_rmse,energy_error,energy_error_vs_reference\n";
+  csv << "env,method,samples,growth,bright,bright_listed,split_ms,source_size,output_size,level,roughness,ms,relative_rmse,energy_error,energy_error_vs_reference\n";
   nlohmann::json j = nlohmann::json::array();
   for (const auto& r : rows) {
-    csv << r.env << "," << r.method << "," << r.samples << "," << r.growth << "," << r.bright << "," << r.splitMs << ","
+    csv << r.env << "," << r.method << "," << r.samples << "," << r.growth << "," << r.bright << "," << r.brightListed << "," << r.splitMs << ","
         << r.sourceSize << "," << r.outputSize
         << "," << r.level << "," << r.roughness << "," << r.ms << "," << r.relativeRMSE << "," << r.energyError << ","
         << r.energyErrorVsReference << "\n";
     j.push_back({{"env", r.env}, {"method", r.method}, {"samples", r.samples}, {"growth", r.growth},
-                 {"bright", r.bright}, {"splitMs", r.splitMs},
+                 {"bright", r.bright}, {"brightListed", r.brightListed}, {"splitMs", r.splitMs},
                  {"sourceSize", r.sourceSize}, {"outputSize", r.outputSize}, {"level", r.level},
                  {"roughness", r.roughness}, {"ms", r.ms}, {"relativeRMSE", r.relativeRMSE},
                  {"energyError", r.energyError}, {"energyErrorVsReference", r.energyErrorVsReference}});

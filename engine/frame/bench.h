@@ -14,6 +14,11 @@ struct BenchOptions {
   std::filesystem::path outDir;   // bench.csv and bench.json are written here (empty: not written)
   std::string device;
   uint32_t runs = 5;              // timed runs per setting (median reported)
+  // Prefilter settings to sweep instead of the built-in list, each "importance:S[xG][+B]" (S samples
+  // at level 1, growth G per level, B bright texels) or "kernel"; the baseline always runs first.
+  std::vector<std::string> settings;
+  // Face sizes of the prefilter sweep's source and output (0: 64 and 32, --quick 32 and 16).
+  uint32_t sourceSize = 0, outputSize = 0;
 };
 
 struct PrefilterBenchRow {
@@ -22,6 +27,7 @@ struct PrefilterBenchRow {
   float growth = 1.0f;
   uint32_t bright = 0;   // texels integrated exactly by the bright split (0: off)
   double splitMs = 0.0;  // median time of the split (once per source, not per level)
+  uint32_t brightListed = 0;  // texels the split listed (at most `bright`)
   uint32_t sourceSize = 0, outputSize = 0, level = 0;
   float roughness = 0.0f;
   double ms = 0.0;             // median time of this level
