@@ -5,14 +5,17 @@
 // reference's GGX weight, and importance-samples only the residual, whose largest value is the
 // threshold T: the noise of a sample hitting a 69 000 sun is gone, the sun's light is not.
 //
-// One workgroup; lane k owns a contiguous run of texels (face-major, then rows), so every count and
-// the order of the list are fixed: the same source gives the same bits.
-//  1. M = the largest channel of the source's mean radiance: the mean of its six 1 x 1 top-mip texels;
-//  2. each texel's bin k (base 2^k < v <= base 2^(k+1), base = 4 M, v its largest channel), counted
-//     per lane and bin in shared memory;
-//  3. T = base 2^c for the smallest c that leaves at most `allowed` texels in bins >= c (none: no split);
-//  4. an exclusive prefix of the lanes' counts, then the entries in texel order, and the residual
-//     min(L, T) for every texel.
+// Three dispatches of this shader (pc.phase.x), over G groups of 256 lanes; group g owns the
+// texels [g 4096, (g + 1) 4096) in face-major, then row order, and its lane k a contiguous run of
+// 16 of them, so every count and the order of the list are fixed: the same source gives the same
+// bits, whatever the device runs in parallel.
+//  COUNT  (G groups): M = the largest channel of the source's mean radiance (the mean of its six
+//         1 x 1 top-mip texels), base = 4 M; each texel's candidate bin k (t_k < v <= t_k+1, v its
+//         largest channel, t_k = base 2^(k >> 2) (1 + (k & 3) / 4)), counted per group;
+//  SELECT (1 group): T = t_c for the smallest c that leaves at most `allowed` texels in bins >= c
+//         (none: no split), and each group's first entry, an exclusive prefix in group order;
+//  WRITE  (G groups): an exclusive prefix of the lanes' counts, then the entries in texel order,
+//         and the residual min(L, T) (and the mirror level) for every texel.
 #include "cube_map.h"
 #include "shared.h"
 
@@ -23,15 +26,20 @@ layout(binding = PRISM_BIND_TARGET, rgba32f) uniform writeonly image2DArray resi
 // The prefiltered cube's mirror level, written here when it has the source's size (pc.size.w = 1):
 // the texel itself, clamped to the fp16 range, so that no pass of its own reads the source again.
 layout(binding = PRISM_BIND_MIRROR, rgba16f) uniform writeonly image2DArray mirror;
-layout(std430, binding = PRISM_BIND_BRIGHT) writeonly buffer BrightBlock {
+layout(std430, binding = PRISM_BIND_BRIGHT) buffer BrightBlock {
   BrightHeader header;
   GpuBright entries[];
 };
+// counts[g * PRISM_BRIGHT_LEVELS + k]: group g's texels in bin k; then counts[G * LEVELS + g]:
+// group g's first entry.
+layout(std430, binding = PRISM_BIND_BRIGHT_COUNTS) buffer CountBlock { uint counts[]; };
 layout(push_constant) uniform PushBlock { BrightPush pc; };
 
-shared uint laneCounts[PRISM_BRIGHT_LEVELS][PRISM_BRIGHT_GROUP];
+shared uint binCounts[PRISM_BRIGHT_LEVELS];
 shared uint offsets[PRISM_BRIGHT_GROUP];
 shared uint chosen;
+
+const uint kPerGroup = PRISM_BRIGHT_GROUP * PRISM_BRIGHT_TEXELS_PER_LANE;
 
 float largest(vec3 c) { return max(c.r, max(c.g, c.b)); }
 
@@ -42,77 +50,113 @@ vec4 sourceTexel(ivec3 p) {
   return mix(v, vec4(0.0), isnan(v));
 }
 
-// The bin of value v: -1 at or below base, else k with base 2^k < v <= base 2^(k+1) (the last bin
-// open above).
-// From the float's bits (no log2/exp2): x = v / base > 1 has exponent k = floor(log2 x); an exact
-// power of two (zero mantissa) belongs to the bin below.
-int binOf(float v, float base) {
-  if (!(v > base)) return -1;
-  uint bits = floatBitsToUint(v / base);
-  int k = int(bits >> 23u) - 127;
-  if ((bits & 0x7fffffu) == 0u) --k;
-  return clamp(k, 0, PRISM_BRIGHT_LEVELS - 1);
-}
+ivec3 texelAt(uint t, uint n) { return ivec3(int(t % n), int((t / n) % n), int(t / (n * n))); }
 
-void main() {
-  const uint n = pc.size.x, allowed = pc.size.y;
-  const uint total = 6u * n * n;
-  const uint lane = gl_LocalInvocationIndex;
-  const uint chunk = (total + PRISM_BRIGHT_GROUP - 1u) / PRISM_BRIGHT_GROUP;
-  const uint first = min(total, lane * chunk), last = min(total, first + chunk);
-#define TEXEL(t) ivec3(int((t) % n), int(((t) / n) % n), int((t) / (n * n)))
-
-  // 1. The mean radiance from the top mip (1 x 1 per face: each face's box average).
+// The largest channel of the mean radiance, from the top mip (1 x 1 per face: each face's box average).
+float meanRadiance() {
   const float top = float(pc.size.z) - 1.0;
   vec3 sum = textureLod(sourceCube, vec3(1, 0, 0), top).rgb + textureLod(sourceCube, vec3(-1, 0, 0), top).rgb +
              textureLod(sourceCube, vec3(0, 1, 0), top).rgb + textureLod(sourceCube, vec3(0, -1, 0), top).rgb +
              textureLod(sourceCube, vec3(0, 0, 1), top).rgb + textureLod(sourceCube, vec3(0, 0, -1), top).rgb;
-  const float mean = largest(sum / 6.0);
-  const float base = 4.0 * mean;
+  return largest(sum / 6.0);
+}
 
-  // 2. Per lane and bin.
-  for (int k = 0; k < PRISM_BRIGHT_LEVELS; ++k) laneCounts[k][lane] = 0u;
-  for (uint t = first; t < last; ++t) {
-    int k = binOf(largest(sourceTexel(TEXEL(t)).rgb), base);
-    if (k >= 0) ++laneCounts[k][lane];
-  }
-  barrier();
+// The bin of value v: -1 at or below base, else k with t_k < v <= t_k+1 (the last bin open above).
+// From the float's bits (no log2/exp2): x = v / base > 1 has exponent e and the top two mantissa
+// bits q, so 4 e + q is its quarter octave; a value exactly on a candidate (the lower mantissa bits
+// zero) belongs to the bin below.
+int binOf(float v, float base) {
+  if (!(v > base)) return -1;
+  uint bits = floatBitsToUint(v / base);
+  int k = int(bits >> 21u) - (127 << 2);
+  if ((bits & 0x1fffffu) == 0u) --k;
+  return clamp(k, 0, PRISM_BRIGHT_LEVELS - 1);
+}
 
-  // 3. The smallest candidate with at most `allowed` texels above it.
-  if (lane == 0u) {
-    uint above = 0u;
-    chosen = uint(PRISM_BRIGHT_LEVELS);
-    for (int k = PRISM_BRIGHT_LEVELS - 1; k >= 0 && base > 0.0; --k) {
-      for (uint l = 0u; l < PRISM_BRIGHT_GROUP; ++l) above += laneCounts[k][l];
-      if (above > allowed) break;
-      chosen = uint(k);
+float candidate(int k, float base) { return base * exp2(float(k >> 2)) * (1.0 + 0.25 * float(k & 3)); }
+
+void main() {
+  const uint n = pc.size.x, allowed = pc.size.y, groups = pc.phase.y;
+  const uint total = 6u * n * n;
+  const uint lane = gl_LocalInvocationIndex, group = gl_WorkGroupID.x;
+  const uint first = min(total, group * kPerGroup + lane * PRISM_BRIGHT_TEXELS_PER_LANE);
+  const uint last = min(total, first + PRISM_BRIGHT_TEXELS_PER_LANE);
+
+  if (pc.phase.x == PRISM_BRIGHT_COUNT) {
+    const float base = 4.0 * meanRadiance();
+    if (lane < PRISM_BRIGHT_LEVELS) binCounts[lane] = 0u;
+    barrier();
+    for (uint t = first; t < last; ++t) {
+      int k = binOf(largest(sourceTexel(texelAt(t, n)).rgb), base);
+      if (k >= 0) atomicAdd(binCounts[k], 1u);  // integer sums: the order does not matter
     }
+    barrier();
+    if (lane < PRISM_BRIGHT_LEVELS) counts[group * PRISM_BRIGHT_LEVELS + lane] = binCounts[lane];
+    return;
   }
-  barrier();
-  const int c = int(chosen);
-  const float T = c < PRISM_BRIGHT_LEVELS ? base * exp2(float(c)) : 3.0e38;
 
-  // 4. Entries in texel order, and the residual.
+  if (pc.phase.x == PRISM_BRIGHT_SELECT) {
+    const float mean = meanRadiance(), base = 4.0 * mean;
+    if (lane < PRISM_BRIGHT_LEVELS) {
+      uint sum = 0u;
+      for (uint g = 0u; g < groups; ++g) sum += counts[g * PRISM_BRIGHT_LEVELS + lane];
+      binCounts[lane] = sum;
+    }
+    barrier();
+    if (lane == 0u) {  // the smallest candidate with at most `allowed` texels above it
+      uint above = 0u;
+      chosen = uint(PRISM_BRIGHT_LEVELS);
+      for (int k = PRISM_BRIGHT_LEVELS - 1; k >= 0 && base > 0.0; --k) {
+        above += binCounts[k];
+        if (above > allowed) break;
+        chosen = uint(k);
+      }
+    }
+    barrier();
+    const uint c = chosen;
+    for (uint g = lane; g < groups; g += PRISM_BRIGHT_GROUP) {  // each group's entries
+      uint m = 0u;
+      for (uint k = c; k < PRISM_BRIGHT_LEVELS; ++k) m += counts[g * PRISM_BRIGHT_LEVELS + k];
+      counts[groups * PRISM_BRIGHT_LEVELS + g] = m;
+    }
+    memoryBarrierBuffer();
+    barrier();
+    if (lane == 0u) {  // exclusive prefix, in group order
+      uint running = 0u;
+      for (uint g = 0u; g < groups; ++g) {
+        uint m = counts[groups * PRISM_BRIGHT_LEVELS + g];
+        counts[groups * PRISM_BRIGHT_LEVELS + g] = running;
+        running += m;
+      }
+      const float T = c < uint(PRISM_BRIGHT_LEVELS) ? candidate(int(c), base) : 3.0e38;
+      header.info = uvec4(running, allowed, c, total);
+      header.params = vec4(T, mean, base, 0.0);
+    }
+    return;
+  }
+
+  // PRISM_BRIGHT_WRITE
+  const int c = int(header.info.z);
+  const float T = header.params.x, base = header.params.z;
   uint mine = 0u;
-  for (int k = c; k < PRISM_BRIGHT_LEVELS; ++k) mine += laneCounts[k][lane];
+  if (c < PRISM_BRIGHT_LEVELS)
+    for (uint t = first; t < last; ++t) mine += binOf(largest(sourceTexel(texelAt(t, n)).rgb), base) >= c ? 1u : 0u;
   offsets[lane] = mine;
   barrier();
-  if (lane == 0u) {  // exclusive prefix, in lane order
-    uint running = 0u;
+  if (lane == 0u) {  // exclusive prefix, in lane order, from the group's first entry
+    uint running = counts[groups * PRISM_BRIGHT_LEVELS + group];
     for (uint l = 0u; l < PRISM_BRIGHT_GROUP; ++l) {
       uint m = offsets[l];
       offsets[l] = running;
       running += m;
     }
-    header.info = uvec4(running, allowed, chosen, total);
-    header.params = vec4(T, mean, 0.0, 0.0);
   }
   barrier();
   uint at = offsets[lane];
   for (uint t = first; t < last; ++t) {
-    ivec3 p = TEXEL(t);
+    ivec3 p = texelAt(t, n);
     vec4 v = sourceTexel(p);
-    if (c < PRISM_BRIGHT_LEVELS && binOf(largest(v.rgb), base) >= c) {
+    if (c < PRISM_BRIGHT_LEVELS && binOf(largest(v.rgb), base) >= c && at < allowed) {
       vec3 d = normalize(cubeDirection(uint(p.z), (vec2(p.xy) + 0.5) / float(n)));
       entries[at] = GpuBright(vec4(d, cubeTexelSolidAngle(uint(p.x), uint(p.y), n)), vec4(max(v.rgb - vec3(T), vec3(0.0)), 0.0));
       ++at;

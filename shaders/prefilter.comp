@@ -13,9 +13,11 @@ layout(binding = PRISM_BIND_SOURCE) uniform samplerCube source;
 layout(binding = PRISM_BIND_SOURCE_VIEW) uniform sampler2DArray sameSize;  // the source level of the output's size, as layers
 layout(binding = PRISM_BIND_TARGET, rgba16f) uniform writeonly image2DArray target;
 layout(std430, binding = PRISM_BIND_KERNEL) readonly buffer KernelBlock { GpuTap taps[]; };
-layout(std430, binding = PRISM_BIND_BRIGHT) readonly buffer BrightBlock {
+// The bright list as a uniform buffer: every lane reads the same entry (std140 lays these
+// 16-byte-member structs out as std430 does).
+layout(std140, binding = PRISM_BIND_BRIGHT) uniform BrightBlock {
   BrightHeader brightHeader;
-  GpuBright bright[];
+  GpuBright bright[PRISM_BRIGHT_CAPACITY];
 };
 layout(push_constant) uniform PushBlock { PrefilterPush pc; };
 
@@ -50,21 +52,24 @@ vec4 importanceSum(vec3 R, uint first, uint stride, uint count) {
 
 // The bright texels' share, exactly: sum of max(L - T, 0) w(l) over the list, with the reference's
 // weight w = (a^2 / d)^2 (n.l) omega, d = |n x l|^2 / (2 (1 + n.l)) + a^2 (1 + n.l) / 2 (GGX with
-// N = V = R, without the cancelling 1 - cos^2), divided by W, w's integral over the sphere.
+// N = V = R), divided by W, w's integral over the sphere. With e = |n - l|^2 = 2 (1 - n.l) (no
+// cancelling: it is taken from the difference), |n x l|^2 = (1 - n.l)(1 + n.l) gives
+// d = e / 4 + a^2 (1 - e / 4) = a^2 + e (1 - a^2) / 4 and n.l = 1 - e / 2: one difference, one
+// square and one division per entry.
 vec3 brightSum(vec3 R) {
   if (pc.bright.x == 0.0) return vec3(0.0);
   float alpha = max(pc.params.x * pc.params.x, 1e-4);
-  float a2 = alpha * alpha;
+  float a2 = alpha * alpha, k = 0.25 * (1.0 - a2);
   vec3 sum = vec3(0.0);
   uint count = brightHeader.info.x;
-  for (uint k = 0u; k < count; ++k) {
-    vec4 ds = bright[k].dirSolidAngle;
-    float nl = dot(R, ds.xyz);
+  for (uint i = 0u; i < count; ++i) {
+    vec4 ds = bright[i].dirSolidAngle;
+    vec3 diff = R - ds.xyz;
+    float e = dot(diff, diff);
+    float nl = 1.0 - 0.5 * e;
     if (nl <= 0.0) continue;
-    vec3 c = cross(R, ds.xyz);
-    float onePlus = 1.0 + nl;
-    float q = a2 / (dot(c, c) / (2.0 * onePlus) + a2 * onePlus * 0.5);
-    sum += (q * q * nl * ds.w) * bright[k].radiance.rgb;
+    float q = a2 / (a2 + k * e);
+    sum += (q * q * nl * ds.w) * bright[i].radiance.rgb;
   }
   return sum * pc.bright.x;
 }

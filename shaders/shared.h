@@ -21,9 +21,17 @@ using uint = std::uint32_t;
 #define PRISM_TONEMAP_GROUP 8
 #define PRISM_TEST_GROUP 64
 #define PRISM_PREFILTER_GROUP 8
-#define PRISM_BRIGHT_GROUP 256   // bright_split.comp: one workgroup scans the whole source
+#define PRISM_BRIGHT_GROUP 256   // bright_split.comp: lanes per workgroup
+#define PRISM_BRIGHT_TEXELS_PER_LANE 16  // bright_split.comp: each group scans 256 x 16 texels
 #define PRISM_BRIGHT_CAPACITY 1024  // entries a BrightList holds at most (settings choose fewer)
-#define PRISM_BRIGHT_LEVELS 24   // candidate thresholds: 4 x mean x 2^k, k = 0 .. 23
+// Candidate thresholds: t_k = 4 x mean x 2^(k/4) with the quarter octaves linear in between,
+// t_k = 4 mean 2^(k >> 2) (1 + (k & 3) / 4), k = 0 .. 95 (24 octaves).
+#define PRISM_BRIGHT_LEVELS 96
+// Phases of the split (BrightPush.phase.x), three dispatches: per group, count its texels per
+// candidate; one group: choose the threshold and each group's first entry; per group, write.
+#define PRISM_BRIGHT_COUNT 0u
+#define PRISM_BRIGHT_SELECT 1u
+#define PRISM_BRIGHT_WRITE 2u
 #define PRISM_SH_GROUP 256
 #define PRISM_LUT_GROUP 8
 #define PRISM_SPHERE_GROUP 8
@@ -54,6 +62,7 @@ using uint = std::uint32_t;
 #define PRISM_BIND_BRIGHT 23     // BrightList: the source's brightest texels, integrated exactly (storage buffer)
 #define PRISM_BIND_SOURCE_VIEW 24  // a second view of a compute pass's source: all mips, or one level as layers
 #define PRISM_BIND_MIRROR 25     // the prefiltered cube's mirror level, written by bright_split.comp (storage image)
+#define PRISM_BIND_BRIGHT_COUNTS 26  // bright_split.comp's per-group counts per candidate, then each group's first entry (storage buffer)
 
 // Prefilter methods (PrefilterPush.mode.y).
 #define PRISM_PREFILTER_MIRROR 0u      // level 0: one fetch per texel, no filtering
@@ -228,11 +237,12 @@ struct GpuBright {
 };
 struct BrightHeader {
   uvec4 info;    // x entry count, y entries allowed, z candidate chosen (PRISM_BRIGHT_LEVELS: none), w texels scanned
-  vec4 params;   // x threshold T, y the largest channel of the mean radiance (top mip), zw unused
+  vec4 params;   // x threshold T, y the largest channel of the mean radiance (top mip), z the base 4 x mean, w unused
 };
 struct BrightPush {
   uvec4 size;    // x source face size, y entries allowed (<= PRISM_BRIGHT_CAPACITY), z source level count,
                  // w 1 = also write the prefiltered mirror level (same size as the source)
+  uvec4 phase;   // x PRISM_BRIGHT_COUNT / SELECT / WRITE, y workgroups of the count and write phases, zw unused
 };
 
 // One fixed-kernel tap in the frame of R (z = R): direction, LOD relative to the source's
@@ -259,7 +269,7 @@ struct LutPush {
 #ifdef __cplusplus
 static_assert(sizeof(PrefilterPush) == 48 && offsetof(PrefilterPush, params) == 16 && offsetof(PrefilterPush, bright) == 32);
 static_assert(sizeof(GpuBright) == 32 && offsetof(GpuBright, radiance) == 16);
-static_assert(sizeof(BrightHeader) == 32 && offsetof(BrightHeader, params) == 16 && sizeof(BrightPush) == 16);
+static_assert(sizeof(BrightHeader) == 32 && offsetof(BrightHeader, params) == 16 && sizeof(BrightPush) == 32);
 static_assert(sizeof(GpuTap) == 32 && offsetof(GpuTap, weight) == 16);
 static_assert(sizeof(GpuSH) == 144);
 static_assert(sizeof(ShPush) == 16 && sizeof(LutPush) == 16);

@@ -42,12 +42,19 @@ PrefilterPass::PrefilterPass(const Context& ctx, CommandRunner& runner, const Pr
       project_(createComputeProgram(ctx, loadShader(ctx, "sh_project.comp"), sizeof(gpu::ShPush), {PRISM_SH_GROUP, 1, 1})),
       split_(createComputeProgram(ctx, loadShader(ctx, "bright_split.comp"), sizeof(gpu::BrightPush), {PRISM_BRIGHT_GROUP, 1, 1})),
       bright_(createBuffer(ctx, sizeof(gpu::BrightHeader) + PRISM_BRIGHT_CAPACITY * sizeof(gpu::GpuBright),
-                           VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT,
+                           VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT,
                            MemoryUse::Device)),
       residualMips_(ctx) {
   if (settings_.brightTexels > PRISM_BRIGHT_CAPACITY)
     throw Error("PrefilterSettings::brightTexels " + std::to_string(settings_.brightTexels) + " is above " +
                 std::to_string(PRISM_BRIGHT_CAPACITY));
+  // The prefilter reads the list as a uniform buffer (every lane reads the same entry: the fast
+  // path on GPUs, and 7 % faster than a storage buffer at level 1 on lavapipe); Vulkan only
+  // promises 16 KiB of it.
+  if (settings_.brightTexels > 0 && ctx.limits().maxUniformBufferRange < sizeof(gpu::BrightHeader) + PRISM_BRIGHT_CAPACITY * sizeof(gpu::GpuBright))
+    throw Error("the bright split needs uniform buffers of " +
+                std::to_string(sizeof(gpu::BrightHeader) + PRISM_BRIGHT_CAPACITY * sizeof(gpu::GpuBright)) + " bytes; this device allows " +
+                std::to_string(ctx.limits().maxUniformBufferRange) + " (turn the split off: --bright 0)");
   if (settings_.levels == 0) settings_.levels = mipCount(settings_.size);
   if (!settings_.computedLevels.empty() && settings_.computedLevels.size() != settings_.levels)
     throw Error("PrefilterSettings::computedLevels must have one entry per level");
@@ -116,7 +123,7 @@ PrefilterPass::PrefilterPass(const Context& ctx, CommandRunner& runner, const Pr
   pipelineBarrier(cmd,
                   {bufferBarrier(bright_.buffer, VK_PIPELINE_STAGE_2_CLEAR_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
                                  VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
-                                 VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT)},
+                                 VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT | VK_ACCESS_2_UNIFORM_READ_BIT)},
                   {imageBarrier(lut_.image, kShaderWrite, kReadyState), imageBarrier(mirrorStandIn_.image, state::undefined, kShaderWrite)});
   // Levels never computed still need the layout the shading pass's descriptor names.
   for (uint32_t level = 0; level < settings_.levels; ++level)
@@ -153,31 +160,49 @@ void PrefilterPass::recordSplit(VkCommandBuffer cmd, const Image& source) {
     throw Error("PrefilterPass::recordSplit: the source's face size changed from " + std::to_string(residual_.desc.width) +
                 " to " + std::to_string(sourceSize) + " (one pass filters one source size)");
   }
-  // Last time's reads of the residual, of the list (compute) and of the mirror level (shading,
-  // compute) finish before they are rewritten.
+  const uint32_t groups = splitGroups(sourceSize);
+  if (!splitCounts_.buffer)
+    splitCounts_ = createBuffer(ctx_, (groups * PRISM_BRIGHT_LEVELS + groups) * sizeof(uint32_t), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
+                                MemoryUse::Device);
+  // Last time's reads of the residual, of the list and counts (compute) and of the mirror level
+  // (shading, compute) finish before they are rewritten.
   const ImageState discard{kReadyState.stage, VK_ACCESS_2_NONE, VK_IMAGE_LAYOUT_UNDEFINED};
   const bool mirror = splitWritesMirror(sourceSize);
-  const VkBufferMemoryBarrier2 list = bufferBarrier(bright_.buffer, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_NONE,
-                                                    VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
+  constexpr VkPipelineStageFlags2 cs = VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT;
+  constexpr VkAccessFlags2 read = VK_ACCESS_2_SHADER_STORAGE_READ_BIT, write = VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT;
+  const VkBufferMemoryBarrier2 list = bufferBarrier(bright_.buffer, cs, VK_ACCESS_2_NONE, cs, write),
+                                counts = bufferBarrier(splitCounts_.buffer, cs, VK_ACCESS_2_NONE, cs, write);
   if (mirror)
-    pipelineBarrier(cmd, {list}, {imageBarrier(residual_.image, discard, kShaderWrite), imageBarrier(cube_.image, discard, kShaderWrite, {0, 1})});
+    pipelineBarrier(cmd, {list, counts}, {imageBarrier(residual_.image, discard, kShaderWrite), imageBarrier(cube_.image, discard, kShaderWrite, {0, 1})});
   else
-    pipelineBarrier(cmd, {list}, {imageBarrier(residual_.image, discard, kShaderWrite)});
+    pipelineBarrier(cmd, {list, counts}, {imageBarrier(residual_.image, discard, kShaderWrite)});
   // Without the mirror write the binding still needs an rgba16f storage image in GENERAL: a 1 x 1
   // stand-in that is never written.
   bindProgram(ctx_, cmd, split_,
               {Bind::sampled(PRISM_BIND_SOURCE, source.mipViews.at(0), sampler_), Bind::sampled(PRISM_BIND_SOURCE_VIEW, source.view, sampler_),
                Bind::storage(PRISM_BIND_TARGET, residual_.mipViews[0]), Bind::buf(PRISM_BIND_BRIGHT, bright_.buffer),
-               Bind::storage(PRISM_BIND_MIRROR, mirror ? cube_.mipViews[0].get() : mirrorStandIn_.mipViews[0].get())});
-  pushConstants(cmd, split_, gpu::BrightPush{glm::uvec4(sourceSize, settings_.brightTexels, source.desc.mipLevels, mirror ? 1u : 0u)});
+               Bind::storage(PRISM_BIND_MIRROR, mirror ? cube_.mipViews[0].get() : mirrorStandIn_.mipViews[0].get()),
+               Bind::buf(PRISM_BIND_BRIGHT_COUNTS, splitCounts_.buffer)});
+  const glm::uvec4 size(sourceSize, settings_.brightTexels, source.desc.mipLevels, mirror ? 1u : 0u);
+  // Count per group, select (one group), write per group; each phase reads what the one before wrote.
+  pushConstants(cmd, split_, gpu::BrightPush{size, glm::uvec4(PRISM_BRIGHT_COUNT, groups, 0u, 0u)});
+  vkCmdDispatch(cmd, groups, 1, 1);
+  pipelineBarrier(cmd, {bufferBarrier(splitCounts_.buffer, cs, write, cs, read | write)}, {});
+  pushConstants(cmd, split_, gpu::BrightPush{size, glm::uvec4(PRISM_BRIGHT_SELECT, groups, 0u, 0u)});
   vkCmdDispatch(cmd, 1, 1, 1);
-  const VkBufferMemoryBarrier2 listReady =
-      bufferBarrier(bright_.buffer, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
-                    VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_READ_BIT);
+  pipelineBarrier(cmd, {bufferBarrier(splitCounts_.buffer, cs, write, cs, read), bufferBarrier(bright_.buffer, cs, write, cs, read | write)}, {});
+  pushConstants(cmd, split_, gpu::BrightPush{size, glm::uvec4(PRISM_BRIGHT_WRITE, groups, 0u, 0u)});
+  vkCmdDispatch(cmd, groups, 1, 1);
+  // (the prefilter reads the list as a uniform buffer, tests and tools copy it)
+  const VkBufferMemoryBarrier2 listReady = bufferBarrier(bright_.buffer, cs, write, cs, read | VK_ACCESS_2_UNIFORM_READ_BIT);
   if (mirror) pipelineBarrier(cmd, {listReady}, {imageBarrier(cube_.image, kShaderWrite, kReadyState, {0, 1})});
   else pipelineBarrier(cmd, {listReady}, {});
   residualMips_.record(cmd, residual_, kSourceReadyState);
   splitRecorded_ = true;
+}
+
+uint32_t PrefilterPass::splitGroups(uint32_t sourceSize) {
+  return groupCount(6 * sourceSize * sourceSize, PRISM_BRIGHT_GROUP * PRISM_BRIGHT_TEXELS_PER_LANE);
 }
 
 bool PrefilterPass::splitWritesMirror(uint32_t sourceSize) const {

@@ -46,6 +46,7 @@ struct PrefilterSettings {
 // Perceptual roughness of level `level` out of `levels`: level / (levels - 1) (0 for one level).
 float levelRoughness(uint32_t level, uint32_t levels);
 
+
 class PrefilterPass {
  public:
   PrefilterPass(const Context& ctx, CommandRunner& runner, const PrefilterSettings& settings);
@@ -57,6 +58,8 @@ class PrefilterPass {
   // When the source has the prefiltered cube's size, the split also writes the mirror level (level
   // 0, when computed) from the texels it reads anyway, and recordLevels skips it.
   void recordSplit(VkCommandBuffer cmd, const Image& source);
+  // Workgroups of the split's count and write phases for a source of this face size.
+  static uint32_t splitGroups(uint32_t sourceSize);
   // Whether recordSplit writes the mirror level for a source of this face size.
   bool splitWritesMirror(uint32_t sourceSize) const;
   // `source` is a cube with its mips in a shader-read state visible to compute, `sampler` the one
@@ -107,6 +110,7 @@ class PrefilterPass {
   // The split: its program, the list, the residual cube (made at the first split's source size).
   Program split_;
   Buffer bright_;
+  Buffer splitCounts_;  // per group and candidate, then each group's first entry (made at the first split)
   Image residual_;
   MipChain residualMips_;
   bool splitRecorded_ = false;  // the levels above the mirror (and the mirror, see splitWritesMirror) come from the last split

@@ -152,26 +152,35 @@ TEST_F(GpuTest, PrefilterMatchesTheReferencePerLevel) {
   }
 }
 
-TEST_F(GpuTest, BrightSplitConservesTheSourceAndIsDeterministic) {
-  // The split of rooitou_park (its 69 000 sun) at 32 per face into at most 64 texels: the list is
-  // within its bound, every entry is above the threshold, the residual never is, and bright +
-  // residual is the source texel for texel; two runs give the same bits.
-  prism::CubeImage source = reducedEnvironment("rooitou_park_1k.hdr", 32);
-  prism::EnvironmentMap env = prism::uploadEnvironment(*ctx, *runner, source);
-  prism::PrefilterPass pass(*ctx, *runner, {16, 0, prism::PrefilterMethod::Importance, 64, 2.0f, {}, {}, 64});
+namespace {
+
+// The split's candidate thresholds (shared.h): t_k = 4 mean 2^(k >> 2) (1 + (k & 3) / 4).
+double splitCandidate(uint32_t k, double base) { return base * std::ldexp(1.0 + 0.25 * (k & 3u), int(k >> 2)); }
+
+void checkBrightSplit(prism::Context& ctx, prism::CommandRunner& runner, const char* envName, uint32_t size, uint32_t allowed) {
+  // The split of `envName` at `size` per face into at most `allowed` texels: the threshold is the
+  // smallest candidate that leaves at most `allowed` texels above it; the list is exactly those
+  // texels, in texel order (face, row, column: the order across the split's workgroups), with
+  // their directions, solid angles and max(L - T, 0); the residual is min(L, T) texel for texel;
+  // two runs give the same bits.
+  SCOPED_TRACE(std::string(envName) + " at " + std::to_string(size) + ", " + std::to_string(allowed) + " texels");
+  prism::CubeImage source = reducedEnvironment(envName, size);
+  prism::EnvironmentMap env = prism::uploadEnvironment(ctx, runner, source);
+  prism::PrefilterPass pass(ctx, runner, {size / 2, 0, prism::PrefilterMethod::Importance, 64, 2.0f, {}, {}, allowed});
   auto split = [&] {
-    VkCommandBuffer cmd = runner->begin();
+    VkCommandBuffer cmd = runner.begin();
     pass.recordSplit(cmd, env.cube);
-    runner->submitAndWait();
-    return pass.readBrightHeader(*runner);
+    runner.submitAndWait();
+    return pass.readBrightHeader(runner);
   };
   const prism::gpu::BrightHeader h = split();
   const uint32_t count = h.info.x;
   const float T = h.params.x;
-  std::printf("  split: %u entries above T = %.1f (mean %.3f, candidate %u)\n", count, T, h.params.y, h.info.z);
-  ASSERT_GT(count, 0u) << "the sun is above any threshold";
-  ASSERT_LE(count, 64u);
-  EXPECT_EQ(h.info.w, 6u * 32u * 32u);
+  std::printf("  split of %s at %u (%u groups): %u entries of %u above T = %.2f (mean %.3f, candidate %u)\n", envName, size,
+              prism::PrefilterPass::splitGroups(size), count, allowed, T, h.params.y, h.info.z);
+  ASSERT_GT(count, 0u);
+  ASSERT_LE(count, allowed);
+  EXPECT_EQ(h.info.w, 6u * size * size);
   // The largest channel of the mean radiance, from the box mips' 1 x 1 top level (as the GPU).
   const prism::CubeMips boxMips = ref::boxMips(source);
   const prism::CubeImage& topLevel = boxMips.levels.back();
@@ -179,28 +188,62 @@ TEST_F(GpuTest, BrightSplitConservesTheSourceAndIsDeterministic) {
   for (uint32_t f = 0; f < 6; ++f)
     for (int c = 0; c < 3; ++c) meanRgb[c] += topLevel.faces[f].at(0, 0, c) / 6.0;
   const double mean = std::max({meanRgb.r, meanRgb.g, meanRgb.b});
-  uint32_t above = 0;
-  for (uint32_t f = 0; f < 6; ++f)
-    for (uint32_t j = 0; j < 32; ++j)
-      for (uint32_t i = 0; i < 32; ++i)
-        above += std::max({source.faces[f].at(i, j, 0), source.faces[f].at(i, j, 1), source.faces[f].at(i, j, 2)}) > T ? 1u : 0u;
   EXPECT_NEAR(h.params.y, mean, 1e-4 * mean);
-  EXPECT_EQ(above, count) << "the list holds exactly the texels above the threshold";
-  // The residual's level 0, read back: min(L, T) of every texel.
-  prism::CubeImage residual = prism::readbackCube(*ctx, *runner, pass.residual(), prism::PrefilterPass::kSourceReadyState, 0);
+  ASSERT_LT(h.info.z, uint32_t(PRISM_BRIGHT_LEVELS));
+  EXPECT_NEAR(T, splitCandidate(h.info.z, 4.0 * h.params.y), 1e-6 * T);
+  auto largest = [&](uint32_t f, uint32_t i, uint32_t j) {
+    return std::max({source.faces[f].at(i, j, 0), source.faces[f].at(i, j, 1), source.faces[f].at(i, j, 2)});
+  };
+  // The smallest candidate: the one below it would leave more than `allowed`.
+  if (h.info.z > 0) {
+    const double lower = splitCandidate(h.info.z - 1, 4.0 * h.params.y);
+    uint32_t aboveLower = 0;
+    for (uint32_t f = 0; f < 6; ++f)
+      for (uint32_t j = 0; j < size; ++j)
+        for (uint32_t i = 0; i < size; ++i) aboveLower += largest(f, i, j) > lower ? 1u : 0u;
+    EXPECT_GT(aboveLower, allowed) << "candidate " << h.info.z - 1 << " (" << lower << ") would have been allowed";
+  }
+  // The list: the texels above T in texel order.
+  const std::vector<prism::gpu::GpuBright> entries = pass.readBrightEntries(runner);
+  ASSERT_EQ(entries.size(), count);
+  uint32_t k = 0;
   for (uint32_t f = 0; f < 6; ++f)
-    for (size_t k = 0; k < residual.faces[f].pixels.size(); ++k)
-      if (k % 4 != 3) {
-        ASSERT_EQ(residual.faces[f].pixels[k], std::min(source.faces[f].pixels[k], T)) << "face " << f << " value " << k;
+    for (uint32_t j = 0; j < size; ++j)
+      for (uint32_t i = 0; i < size; ++i) {
+        if (!(largest(f, i, j) > T)) continue;
+        ASSERT_LT(k, count) << "more texels above T than entries";
+        const glm::vec3 d = glm::normalize(prism::gpu::cubeDirection(f, (glm::vec2(i, j) + 0.5f) / float(size)));
+        const prism::gpu::GpuBright& e = entries[k++];
+        EXPECT_LT(glm::length(glm::vec3(e.dirSolidAngle) - d), 1e-6f) << "entry " << k - 1 << ": face " << f << " texel " << i << "," << j;
+        // (float atan on both sides, the device's to its own precision)
+        EXPECT_NEAR(e.dirSolidAngle.w, prism::gpu::cubeTexelSolidAngle(i, j, size), 2e-4 * e.dirSolidAngle.w);
+        for (int c = 0; c < 3; ++c) EXPECT_EQ(e.radiance[c], std::max(source.faces[f].at(i, j, c) - T, 0.0f));
+      }
+  EXPECT_EQ(k, count) << "the list holds exactly the texels above the threshold";
+  // The residual's level 0, read back: min(L, T) of every texel.
+  prism::CubeImage residual = prism::readbackCube(ctx, runner, pass.residual(), prism::PrefilterPass::kSourceReadyState, 0);
+  for (uint32_t f = 0; f < 6; ++f)
+    for (size_t p = 0; p < residual.faces[f].pixels.size(); ++p)
+      if (p % 4 != 3) {
+        ASSERT_EQ(residual.faces[f].pixels[p], std::min(source.faces[f].pixels[p], T)) << "face " << f << " value " << p;
       }
   // Deterministic: the same list (its order included) and threshold.
-  std::vector<prism::gpu::GpuBright> first = pass.readBrightEntries(*runner);
   const prism::gpu::BrightHeader again = split();
   EXPECT_EQ(again.info, h.info);
   EXPECT_EQ(again.params, h.params);
-  std::vector<prism::gpu::GpuBright> second = pass.readBrightEntries(*runner);
-  ASSERT_EQ(first.size(), second.size());
-  EXPECT_EQ(std::memcmp(first.data(), second.data(), first.size() * sizeof(first[0])), 0);
+  std::vector<prism::gpu::GpuBright> second = pass.readBrightEntries(runner);
+  ASSERT_EQ(entries.size(), second.size());
+  EXPECT_EQ(std::memcmp(entries.data(), second.data(), entries.size() * sizeof(entries[0])), 0);
+}
+
+}  // namespace
+
+TEST_F(GpuTest, BrightSplitConservesTheSourceAndIsDeterministic) {
+  // rooitou_park's 69 000 sun in 2 groups; the studio's soft boxes and Kerner's sky at 64 (6 groups),
+  // whose lists fill many groups.
+  checkBrightSplit(*ctx, *runner, "rooitou_park_1k.hdr", 32, 64);
+  checkBrightSplit(*ctx, *runner, "studio_small_03_1k.hdr", 64, 256);
+  checkBrightSplit(*ctx, *runner, "kerner_latlong_1k.exr", 64, 64);
 }
 
 TEST_F(GpuTest, BrightSplitOfAConstantEnvironmentIsEmpty) {
