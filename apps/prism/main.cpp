@@ -12,6 +12,22 @@
 #include "shared.h"
 #include "vk/check.h"
 
+namespace {
+
+// --bright: a texel count 0..PRISM_BRIGHT_CAPACITY, or "auto" (scaled with the source).
+CLI::Option* addBrightOption(CLI::App* app, uint32_t& texels, const std::string& what) {
+  return app
+      ->add_option_function<std::string>(
+          "--bright",
+          [&texels](const std::string& v) {
+            texels = v == "auto" ? prism::PrefilterSettings::kBrightAuto : uint32_t(std::stoul(v));
+          },
+          what)
+      ->check(CLI::IsMember({"auto"}) | CLI::Range(0u, unsigned(PRISM_BRIGHT_CAPACITY)));
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   CLI::App app{"prism: dynamic environment mapping on Vulkan (compute probe + PBR shading)"};
   app.require_subcommand(1);
@@ -41,13 +57,13 @@ int main(int argc, char** argv) {
   cap->add_option("--dump-probe", capture.dumpProbe, "also write the last frame's prefiltered probe (OpenEXR cube, .exr)");
   cap->add_option("--method", captureMethod, "prefilter method: importance or kernel (default importance)")
       ->check(CLI::IsMember({"importance", "kernel"}));
-  cap->add_option("--samples", capture.render.samples, "importance samples per texel (default 64)")
+  cap->add_option("--samples", capture.render.samples, "importance samples per texel at level 1 (default 48)")
       ->check(CLI::Range(1u, 65536u));
   cap->add_option("--growth", capture.render.sampleGrowth, "importance samples grow by this factor per level (default 2)")
       ->check(CLI::Range(1.0f, 4.0f));
-  cap->add_option("--bright", capture.render.brightTexels,
-                  "brightest probe texels integrated exactly by the prefilter, the rest sampled (default 64; 0: off)")
-      ->check(CLI::Range(0u, unsigned(PRISM_BRIGHT_CAPACITY)));
+  addBrightOption(cap, capture.render.brightTexels,
+                  "brightest probe texels integrated exactly by the prefilter, the rest sampled: a count (0: off) or auto "
+                  "(default: size^2 / 128 for faces of `size`, 128..1024)");
   cap->add_option("--levels", capture.render.levels, "prefiltered levels (default: the whole chain)")
       ->check(CLI::Range(1u, 16u));
 
@@ -79,9 +95,9 @@ int main(int argc, char** argv) {
   bk->add_option("--samples", bake.samples, "importance samples per texel at level 1 (default 256)")->check(CLI::Range(1u, 65536u));
   bk->add_option("--growth", bake.sampleGrowth, "importance samples grow by this factor per level (default 4)")
       ->check(CLI::Range(1.0f, 4.0f));
-  bk->add_option("--bright", bake.brightTexels,
-                 "brightest environment texels integrated exactly, the rest sampled (default 256; 0: off)")
-      ->check(CLI::Range(0u, unsigned(PRISM_BRIGHT_CAPACITY)));
+  addBrightOption(bk, bake.brightTexels,
+                  "brightest environment texels integrated exactly, the rest sampled: a count (0: off) or auto "
+                  "(size^2 / 128, 128..1024; default 1024)");
   bk->add_option("--out", bake.out, "output OpenEXR cube map (.exr)")->required();
   bk->add_flag("--validate", bake.validate, "enable Vulkan validation and synchronization validation");
   bk->add_option("--device", bake.device, "Vulkan device (see capture --help)");

@@ -18,7 +18,8 @@ struct BakeOptions {
   PrefilterMethod method = PrefilterMethod::Importance;
   uint32_t samples = 256;     // offline: the accurate setting (docs/BENCHMARKS.md)
   float sampleGrowth = 4.0f;
-  uint32_t brightTexels = 256;  // integrated exactly (PrefilterSettings::brightTexels; 0: off)
+  // Integrated exactly (PrefilterSettings::brightTexels; 0: off): offline, as many as the list holds.
+  uint32_t brightTexels = PRISM_BRIGHT_CAPACITY;
   bool validate = false;
   std::string device;
 };

@@ -46,9 +46,10 @@ Setting parseSetting(const std::string& text) {
   bool ok = std::sscanf(c, "%u%n", &samples, &used) == 1;
   c += used;
   if (ok && *c == 'x') ok = std::sscanf(c, "%c%f%n", &x, &growth, &used) == 2, c += used;
+  if (ok && std::string(c) == "+auto") bright = PrefilterSettings::kBrightAuto, c += 5;
   if (ok && *c == '+') ok = std::sscanf(c, "%c%u%n", &plus, &bright, &used) == 2, c += used;
-  if (!ok || *c != 0 || samples < 1 || samples > 65536 || !(growth >= 1.0f && growth <= 16.0f) || bright > PRISM_BRIGHT_CAPACITY)
-    throw Error("bench setting '" + text + "': expected importance:SAMPLES[xGROWTH][+BRIGHT] with 1 <= SAMPLES <= 65536, 1 <= GROWTH <= 16, BRIGHT <= " +
+  if (!ok || *c != 0 || samples < 1 || samples > 65536 || !(growth >= 1.0f && growth <= 16.0f) || (bright > PRISM_BRIGHT_CAPACITY && bright != PrefilterSettings::kBrightAuto))
+    throw Error("bench setting '" + text + "': expected importance:SAMPLES[xGROWTH][+BRIGHT] with 1 <= SAMPLES <= 65536, 1 <= GROWTH <= 16, BRIGHT auto or at most " +
                 std::to_string(PRISM_BRIGHT_CAPACITY));
   s.samples = samples;
   s.growth = growth;
@@ -61,35 +62,15 @@ double median(std::vector<double> v) {
   return v.empty() ? 0.0 : v[v.size() / 2];
 }
 
-}  // namespace
+constexpr uint32_t kAuto = PrefilterSettings::kBrightAuto;
 
-std::vector<PrefilterBenchRow> runPrefilterBench(const BenchOptions& options) {
-  ContextOptions co;
-  co.device = options.device;
-  Context ctx(co);
-  CommandRunner runner(ctx);
-  const uint32_t sourceSize = options.sourceSize ? options.sourceSize : options.quick ? 32 : 64;
-  const uint32_t outputSize = options.outputSize ? options.outputSize : options.quick ? 16 : 32;
+// One sweep: every setting on every environment, the source reduced to `sourceSize` per face,
+// the output `outputSize` per face (all its levels).
+void runSweep(Context& ctx, CommandRunner& runner, uint32_t sourceSize, uint32_t outputSize, const std::vector<Setting>& settings,
+              const std::vector<const char*>& envs, uint32_t runs, std::vector<PrefilterBenchRow>& rows) {
   if (outputSize > sourceSize || (sourceSize & (sourceSize - 1)) || (outputSize & (outputSize - 1)))
     throw Error("bench: the source and output face sizes must be powers of two, the output at most the source (got " +
                 std::to_string(sourceSize) + " and " + std::to_string(outputSize) + ")");
-  std::vector<Setting> settings = {
-      {PrefilterMethod::Importance, 1024, 1.0f},  // the baseline: 1024 samples on every level
-      {PrefilterMethod::Importance, 16, 1.0f},    {PrefilterMethod::Importance, 64, 1.0f},
-      {PrefilterMethod::Importance, 64, 2.0f},    {PrefilterMethod::Importance, 64, 4.0f},
-      {PrefilterMethod::Importance, 256, 4.0f},   {PrefilterMethod::Kernel, 0, 1.0f},
-      // The bright split: the brightest texels integrated exactly, the samples see the rest.
-      {PrefilterMethod::Importance, 16, 2.0f, 64}, {PrefilterMethod::Importance, 32, 2.0f, 64},
-      {PrefilterMethod::Importance, 64, 2.0f, 64}, {PrefilterMethod::Importance, 64, 2.0f, 256},
-      {PrefilterMethod::Importance, 64, 4.0f, 256}, {PrefilterMethod::Importance, 256, 4.0f, 256}};
-  if (options.quick) settings = {settings[0], settings[3], settings[5], settings[6], settings[9], settings[12]};
-  if (!options.settings.empty()) {
-    settings.resize(1);  // the baseline
-    for (const std::string& text : options.settings) settings.push_back(parseSetting(text));
-  }
-  std::vector<PrefilterBenchRow> rows;
-  std::vector<const char*> envs = {"rooitou_park_1k.hdr", "studio_small_03_1k.hdr", "kerner_latlong_1k.exr"};
-  if (options.quick) envs.pop_back();
   for (const char* name : envs) {
     CubeMips chain = reference::boxMips(loadEnvironmentFile(assetDirectory() / "env" / name).cube);
     CubeImage source;
@@ -107,7 +88,7 @@ std::vector<PrefilterBenchRow> runPrefilterBench(const BenchOptions& options) {
       PrefilterPass pass(ctx, runner, {outputSize, 0, s.method, std::max(1u, s.samples), s.growth, {}, {}, s.bright});
       std::vector<std::vector<double>> times(levels);
       std::vector<double> splitTimes;
-      for (uint32_t run = 0; run <= options.runs; ++run) {  // run 0 is the warm-up
+      for (uint32_t run = 0; run <= runs; ++run) {  // run 0 is the warm-up
         if (s.bright > 0) {
           VkCommandBuffer cmd = runner.begin();
           pass.recordSplit(cmd, gpuSource.cube);
@@ -130,7 +111,7 @@ std::vector<PrefilterBenchRow> runPrefilterBench(const BenchOptions& options) {
         PrefilterBenchRow row;
         row.env = name;
         row.method = std::string(methodName(s.method)) + (s.bright > 0 ? "+split" : "");
-        row.bright = s.bright;
+        row.bright = s.bright > 0 ? brightTexelsFor(s.bright, sourceSize) : 0;
         row.splitMs = splitTimes.empty() ? 0.0 : median(splitTimes);
         row.brightListed = listed;
         row.samples = s.method == PrefilterMethod::Kernel ? 32 : s.samples;
@@ -150,6 +131,44 @@ std::vector<PrefilterBenchRow> runPrefilterBench(const BenchOptions& options) {
       }
     }
   }
+}
+
+}  // namespace
+
+std::vector<PrefilterBenchRow> runPrefilterBench(const BenchOptions& options) {
+  ContextOptions co;
+  co.device = options.device;
+  Context ctx(co);
+  CommandRunner runner(ctx);
+  const Setting baseline{PrefilterMethod::Importance, 1024, 1.0f};  // 1024 samples on every level, no split
+  std::vector<Setting> settings = {
+      baseline,
+      {PrefilterMethod::Importance, 16, 1.0f},    {PrefilterMethod::Importance, 64, 1.0f},
+      {PrefilterMethod::Importance, 64, 2.0f},    {PrefilterMethod::Importance, 64, 4.0f},
+      {PrefilterMethod::Importance, 256, 4.0f},   {PrefilterMethod::Kernel, 0, 1.0f},
+      // The floor: one sample per texel, no split: what any method pays at this size for its
+      // dispatches and their submit-and-wait (the fenced clock), whatever its samples.
+      {PrefilterMethod::Importance, 1, 1.0f},
+      // The bright split: the brightest texels integrated exactly, the samples see the rest. The
+      // default (48 x 2 + auto), the previous one (64 x 2 + 64), the bake default (256 x 4 + 1024).
+      {PrefilterMethod::Importance, 16, 2.0f, kAuto}, {PrefilterMethod::Importance, 32, 2.0f, kAuto},
+      {PrefilterMethod::Importance, 48, 2.0f, kAuto}, {PrefilterMethod::Importance, 64, 2.0f, 64},
+      {PrefilterMethod::Importance, 64, 2.0f, 256},   {PrefilterMethod::Importance, 64, 4.0f, 256},
+      {PrefilterMethod::Importance, 256, 4.0f, 1024}};
+  // At the dynamic probe's size (128 per face, 8 levels): the bright areas cover 4x the texels.
+  std::vector<Setting> probeSettings = {baseline, settings[3], settings[7], settings[10], settings[11], settings[14]};
+  if (options.quick) settings = {settings[0], settings[3], settings[5], settings[6], settings[10], settings[14]};
+  const bool custom = !options.settings.empty() || options.sourceSize || options.outputSize;
+  if (!options.settings.empty()) {
+    settings = {baseline};
+    for (const std::string& text : options.settings) settings.push_back(parseSetting(text));
+  }
+  std::vector<const char*> envs = {"rooitou_park_1k.hdr", "studio_small_03_1k.hdr", "kerner_latlong_1k.exr"};
+  if (options.quick) envs.pop_back();
+  std::vector<PrefilterBenchRow> rows;
+  runSweep(ctx, runner, options.sourceSize ? options.sourceSize : options.quick ? 32 : 64,
+           options.outputSize ? options.outputSize : options.quick ? 16 : 32, settings, envs, options.runs, rows);
+  if (!options.quick && !custom) runSweep(ctx, runner, 128, 128, probeSettings, envs, std::max(1u, options.runs / 2), rows);
   return rows;
 }
 
@@ -158,14 +177,14 @@ std::string formatPrefilterBench(const std::vector<PrefilterBenchRow>& rows) {
   // then the per-level errors.
   std::ostringstream s;
   char line[256];
-  std::snprintf(line, sizeof line, "%-24s %-16s %7s %6s %6s %6s %9s %10s %9s %9s  %s\n", "environment", "method", "samples",
+  std::snprintf(line, sizeof line, "%-24s %7s %-16s %7s %6s %6s %6s %9s %10s %9s %9s  %s\n", "environment", "size", "method", "samples",
                 "growth", "bright", "listed", "total ms", "worst RMSE", "worst E", "E vs ref", "relative RMSE per level (level 0 = mirror)");
   s << line;
   for (size_t i = 0; i < rows.size();) {
     size_t j = i;
     double total = rows[i].splitMs, worst = 0.0, worstE = 0.0, worstER = 0.0;  // the split runs once per source
     std::string levels;
-    for (; j < rows.size() && rows[j].env == rows[i].env && rows[j].method == rows[i].method &&
+    for (; j < rows.size() && rows[j].env == rows[i].env && rows[j].sourceSize == rows[i].sourceSize && rows[j].method == rows[i].method &&
            rows[j].samples == rows[i].samples && rows[j].growth == rows[i].growth && rows[j].bright == rows[i].bright;
          ++j) {
       total += rows[j].ms;
@@ -178,8 +197,9 @@ std::string formatPrefilterBench(const std::vector<PrefilterBenchRow>& rows) {
       std::snprintf(e, sizeof e, " %.3f", rows[j].relativeRMSE);
       levels += e;
     }
-    std::snprintf(line, sizeof line, "%-24s %-16s %7u %6.3g %6u %6u %9.2f %10.4f %9.4f %9.4f %s\n", rows[i].env.c_str(),
-                  rows[i].method.c_str(), rows[i].samples, rows[i].growth, rows[i].bright, rows[i].brightListed, total, worst, worstE, worstER,
+    const std::string size = std::to_string(rows[i].sourceSize) + ">" + std::to_string(rows[i].outputSize << rows[i].level);
+    std::snprintf(line, sizeof line, "%-24s %7s %-16s %7u %6.3g %6u %6u %9.2f %10.4f %9.4f %9.4f %s\n", rows[i].env.c_str(),
+                  size.c_str(), rows[i].method.c_str(), rows[i].samples, rows[i].growth, rows[i].bright, rows[i].brightListed, total, worst, worstE, worstER,
                   levels.c_str());
     s << line;
     i = j;

@@ -105,7 +105,8 @@ void plotPrefilterBench(const std::filesystem::path& png, const std::vector<Pref
   for (const PrefilterBenchRow& r : rows) {
     std::string setting = r.method == "kernel" ? "kernel" : std::to_string(r.samples) + "x" + std::to_string(int(r.growth));
     if (r.bright > 0) setting += "+b" + std::to_string(r.bright);
-    Point& p = byEnv[r.env][setting];
+    // Each source and output size is a group of its own (the standard sweep and the probe's size).
+    Point& p = byEnv[r.env + " " + std::to_string(r.sourceSize) + ">" + std::to_string(r.outputSize << r.level)][setting];
     if (p.label.empty()) p.x += r.splitMs;  // once per setting
     p.label = setting;
     p.x += r.ms;

@@ -69,9 +69,10 @@ uint32_t autoProbeSize(const Scene& scene, uint32_t width, uint32_t height);
 struct RenderSettings {
   uint32_t width = 1280, height = 720;
   PrefilterMethod method = PrefilterMethod::Importance;
-  uint32_t samples = 64;  // importance samples per texel at level 1
-  float sampleGrowth = 2.0f;  // per level (PrefilterSettings)
-  uint32_t brightTexels = 64;  // integrated exactly, the rest sampled (PrefilterSettings; 0: off)
+  uint32_t samples = PrefilterSettings{}.samples;  // importance samples per texel at level 1
+  float sampleGrowth = PrefilterSettings{}.sampleGrowth;  // per level
+  // Integrated exactly, the rest sampled (PrefilterSettings: 0 off, kBrightAuto scaled with the probe)
+  uint32_t brightTexels = PrefilterSettings::kBrightAuto;
   uint32_t levels = 0;    // prefiltered levels; 0: the scene's probe.levels (whose 0 is the whole chain)
   bool everything = false;  // run every pass and level whatever the scene needs (for comparison)
   ShadingOptions shading;   // can also be changed between frames (setShading)

@@ -20,6 +20,15 @@ PrefilterMethod parseMethod(const std::string& name) {
   throw Error("unknown prefilter method '" + name + "' (known: importance, kernel)");
 }
 
+uint32_t autoBrightTexels(uint32_t sourceSize) {
+  const uint64_t n = uint64_t(sourceSize) * sourceSize / 128;
+  return uint32_t(std::clamp<uint64_t>(n, 128, PRISM_BRIGHT_CAPACITY));
+}
+
+uint32_t brightTexelsFor(uint32_t texels, uint32_t sourceSize) {
+  return texels == PrefilterSettings::kBrightAuto ? autoBrightTexels(sourceSize) : texels;
+}
+
 float levelRoughness(uint32_t level, uint32_t levels) { return levels <= 1 ? 0.0f : float(level) / float(levels - 1); }
 
 namespace {
@@ -45,7 +54,7 @@ PrefilterPass::PrefilterPass(const Context& ctx, CommandRunner& runner, const Pr
                            VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT,
                            MemoryUse::Device)),
       residualMips_(ctx) {
-  if (settings_.brightTexels > PRISM_BRIGHT_CAPACITY)
+  if (settings_.brightTexels > PRISM_BRIGHT_CAPACITY && settings_.brightTexels != PrefilterSettings::kBrightAuto)
     throw Error("PrefilterSettings::brightTexels " + std::to_string(settings_.brightTexels) + " is above " +
                 std::to_string(PRISM_BRIGHT_CAPACITY));
   // The prefilter reads the list as a uniform buffer (every lane reads the same entry: the fast
@@ -183,7 +192,7 @@ void PrefilterPass::recordSplit(VkCommandBuffer cmd, const Image& source) {
                Bind::storage(PRISM_BIND_TARGET, residual_.mipViews[0]), Bind::buf(PRISM_BIND_BRIGHT, bright_.buffer),
                Bind::storage(PRISM_BIND_MIRROR, mirror ? cube_.mipViews[0].get() : mirrorStandIn_.mipViews[0].get()),
                Bind::buf(PRISM_BIND_BRIGHT_COUNTS, splitCounts_.buffer)});
-  const glm::uvec4 size(sourceSize, settings_.brightTexels, source.desc.mipLevels, mirror ? 1u : 0u);
+  const glm::uvec4 size(sourceSize, brightTexelsFor(settings_.brightTexels, sourceSize), source.desc.mipLevels, mirror ? 1u : 0u);
   // Count per group, select (one group), write per group; each phase reads what the one before wrote.
   pushConstants(cmd, split_, gpu::BrightPush{size, glm::uvec4(PRISM_BRIGHT_COUNT, groups, 0u, 0u)});
   vkCmdDispatch(cmd, groups, 1, 1);

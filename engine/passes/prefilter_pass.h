@@ -27,7 +27,7 @@ struct PrefilterSettings {
   uint32_t size = 128;    // face size of the prefiltered cube (and its level 0)
   uint32_t levels = 0;    // 0: the whole chain, mipCount(size)
   PrefilterMethod method = PrefilterMethod::Importance;
-  uint32_t samples = 64;  // importance samples per texel at level 1
+  uint32_t samples = 48;  // importance samples per texel at level 1
   // Level l uses samples * growth^(l-1) (at most 65536): each level has a quarter of the texels of
   // the one above, so growth 4 keeps the cost per level constant and 1 gives every level the same
   // count. Rough levels need more: their lobes pick up small bright sources through few samples.
@@ -38,10 +38,21 @@ struct PrefilterSettings {
   std::vector<bool> computedLevels;
   // Bright/residual split (bright_split.comp): at most this many of the source's brightest texels
   // are integrated exactly by every level above the mirror and the samples see only the rest,
-  // clamped to the threshold. 0: no split (samples see the source itself). When on, recordSplit
-  // must run on each new source before recordLevels.
-  uint32_t brightTexels = 64;
+  // clamped to the threshold. 0: no split (samples see the source itself); kBrightAuto: scaled
+  // with the source (autoBrightTexels). When on, recordSplit must run on each new source before
+  // recordLevels.
+  static constexpr uint32_t kBrightAuto = ~0u;
+  uint32_t brightTexels = kBrightAuto;
 };
+
+// The bright split's texels for a source of `sourceSize` per face when asked for kBrightAuto:
+// size^2 / 128 (a bright area is a fixed share of the sphere, so its texels grow with the face's
+// area), at least 128 and at most PRISM_BRIGHT_CAPACITY: 128 up to 128 per face, 512 at 256.
+// Measured (prism bench at 64 -> 32 and 128 -> 128): the studio's soft boxes take about 110 texels
+// at 128 per face; 64 texels left them in the residual (3.9 % worst level), 128 give 0.88 %.
+uint32_t autoBrightTexels(uint32_t sourceSize);
+// `texels` (PrefilterSettings::brightTexels) for a source of `sourceSize` per face.
+uint32_t brightTexelsFor(uint32_t texels, uint32_t sourceSize);
 
 // Perceptual roughness of level `level` out of `levels`: level / (levels - 1) (0 for one level).
 float levelRoughness(uint32_t level, uint32_t levels);

@@ -107,16 +107,18 @@ TEST_F(GpuTest, PrefilterMatchesTheReferencePerLevel) {
     float growth;
     uint32_t bright;  // the bright split's texels (0: off)
     double tolerance, energyTolerance;
-  } cases[] = {
-      // The dynamic default (64 samples, x2 per level, 64 bright texels) and the bake default
-      // (256, x4, 256), each also without the split, and the fixed kernel.
-      {"studio_small_03_1k.hdr", prism::PrefilterMethod::Importance, 64, 2.0f, 64, 0.018, 0.005},
-      {"studio_small_03_1k.hdr", prism::PrefilterMethod::Importance, 256, 4.0f, 256, 0.0012, 0.0008},
+  };
+  constexpr uint32_t kAuto = prism::PrefilterSettings::kBrightAuto;
+  const Case cases[] = {
+      // The dynamic default (48 samples, x2 per level, bright texels auto: 128 here) and the bake
+      // default (256, x4, 1024), each also without the split, and the fixed kernel.
+      {"studio_small_03_1k.hdr", prism::PrefilterMethod::Importance, 48, 2.0f, kAuto, 0.009, 0.005},
+      {"studio_small_03_1k.hdr", prism::PrefilterMethod::Importance, 256, 4.0f, 1024, 0.0012, 0.0008},
       {"studio_small_03_1k.hdr", prism::PrefilterMethod::Importance, 64, 2.0f, 0, 0.18, 0.04},
       {"studio_small_03_1k.hdr", prism::PrefilterMethod::Importance, 256, 4.0f, 0, 0.035, 0.017},
       {"studio_small_03_1k.hdr", prism::PrefilterMethod::Kernel, 0, 1.0f, 0, 0.33, 0.16},
-      {"rooitou_park_1k.hdr", prism::PrefilterMethod::Importance, 64, 2.0f, 64, 0.0035, 0.0015},
-      {"rooitou_park_1k.hdr", prism::PrefilterMethod::Importance, 256, 4.0f, 256, 0.002, 0.002},
+      {"rooitou_park_1k.hdr", prism::PrefilterMethod::Importance, 48, 2.0f, kAuto, 0.0045, 0.0015},
+      {"rooitou_park_1k.hdr", prism::PrefilterMethod::Importance, 256, 4.0f, 1024, 0.002, 0.002},
       {"rooitou_park_1k.hdr", prism::PrefilterMethod::Importance, 64, 2.0f, 0, 0.33, 0.06},
       {"rooitou_park_1k.hdr", prism::PrefilterMethod::Importance, 256, 4.0f, 0, 0.10, 0.025},
       {"rooitou_park_1k.hdr", prism::PrefilterMethod::Kernel, 0, 1.0f, 0, 1.2, 0.22},
@@ -137,7 +139,7 @@ TEST_F(GpuTest, PrefilterMatchesTheReferencePerLevel) {
     Result r = prefilter(*ctx, *runner, source, 16, c.method, c.samples, c.growth, c.bright);
     ASSERT_EQ(r.levels.levels.size(), 5u);
     const std::string what = std::string(c.env) + " " + prism::methodName(c.method) + " " + std::to_string(c.samples) +
-                             (c.bright ? " split " + std::to_string(c.bright) : "");
+                             (c.bright == kAuto ? " split auto" : c.bright ? " split " + std::to_string(c.bright) : "");
     double worst = 0.0, worstEnergy = 0.0;
     for (uint32_t l = 0; l < 5; ++l) {
       double err = ref::relativeRMSE(r.levels.levels[l], expected[l]);
@@ -244,6 +246,19 @@ TEST_F(GpuTest, BrightSplitConservesTheSourceAndIsDeterministic) {
   checkBrightSplit(*ctx, *runner, "rooitou_park_1k.hdr", 32, 64);
   checkBrightSplit(*ctx, *runner, "studio_small_03_1k.hdr", 64, 256);
   checkBrightSplit(*ctx, *runner, "kerner_latlong_1k.exr", 64, 64);
+}
+
+TEST(BrightSplit, AutoTexelCountGrowsWithTheFaceArea) {
+  // size^2 / 128, at least 128, at most the list's capacity.
+  EXPECT_EQ(prism::autoBrightTexels(16), 128u);
+  EXPECT_EQ(prism::autoBrightTexels(128), 128u);
+  EXPECT_EQ(prism::autoBrightTexels(256), 512u);
+  EXPECT_EQ(prism::autoBrightTexels(362), 1023u);
+  EXPECT_EQ(prism::autoBrightTexels(512), uint32_t(PRISM_BRIGHT_CAPACITY));
+  EXPECT_EQ(prism::autoBrightTexels(16384), uint32_t(PRISM_BRIGHT_CAPACITY));
+  EXPECT_EQ(prism::brightTexelsFor(prism::PrefilterSettings::kBrightAuto, 256), 512u);
+  EXPECT_EQ(prism::brightTexelsFor(0, 256), 0u);
+  EXPECT_EQ(prism::brightTexelsFor(64, 256), 64u);
 }
 
 TEST_F(GpuTest, BrightSplitOfAConstantEnvironmentIsEmpty) {
