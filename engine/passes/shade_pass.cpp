@@ -22,7 +22,9 @@ ShadePass::ShadePass(const Context& ctx, uint32_t width, uint32_t height)
     : ctx_(ctx),
       nearest_(createSampler(ctx, {VK_FILTER_NEAREST, VK_SAMPLER_MIPMAP_MODE_NEAREST})),
       sky_(createGraphicsProgram(ctx, loadShader(ctx, "sky.vert"), loadShader(ctx, "sky.frag"),
-                                 {{kHdrFormat}, kDepthFormat, false, false, VK_COMPARE_OP_ALWAYS, VK_CULL_MODE_NONE}, 0)),
+                                 // Drawn last at the far plane (reversed-Z: 0), only where no object wrote
+                                 // depth: the depth test culls the pixels under objects before shading.
+                                 {{kHdrFormat}, kDepthFormat, true, false, VK_COMPARE_OP_GREATER_OR_EQUAL, VK_CULL_MODE_NONE}, 0)),
       vertex_(loadShader(ctx, "shade.vert")),
       fragment_(loadShader(ctx, "shade.frag")) {
   ImageDesc hd;
@@ -82,7 +84,7 @@ void ShadePass::record(VkCommandBuffer cmd, const Scene& scene, double time, std
   VkRenderingAttachmentInfo color{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
   color.imageView = hdr_.view;
   color.imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
-  color.loadOp = VK_ATTACHMENT_LOAD_OP_DONT_CARE;  // the sky covers every pixel
+  color.loadOp = VK_ATTACHMENT_LOAD_OP_DONT_CARE;  // the objects and then the sky cover every pixel
   color.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
   VkRenderingAttachmentInfo depth{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
   depth.imageView = depth_.view;
@@ -101,9 +103,6 @@ void ShadePass::record(VkCommandBuffer cmd, const Scene& scene, double time, std
   VkRect2D scissor{{0, 0}, {w, h}};
   vkCmdSetViewport(cmd, 0, 1, &viewport);
   vkCmdSetScissor(cmd, 0, 1, &scissor);
-
-  bindProgram(ctx_, cmd, sky_, {}, sceneBinds);
-  vkCmdDraw(cmd, 3, 1, 0, 0);
 
   // Each object draws its shape's triangle range (shade.vert pulls the indices): the same
   // triangles and the same objectTransform the probe's ray tracing uses, with its variant.
@@ -127,6 +126,9 @@ void ShadePass::record(VkCommandBuffer cmd, const Scene& scene, double time, std
                   gpu::DrawPush{objectTransform(o, time), glm::uvec4(o.material, o.hero ? 1u : 0u, g.firstVertex, i)});
     vkCmdDraw(cmd, 3 * g.triangleCount, 1, 3 * g.firstTriangle, 0);
   }
+  // The sky last: every pixel no object covers (the depth is still the cleared far plane there).
+  bindProgram(ctx_, cmd, sky_, {}, sceneBinds);
+  vkCmdDraw(cmd, 3, 1, 0, 0);
   vkCmdEndRendering(cmd);
   pipelineBarrier(cmd, {}, {imageBarrier(hdr_.image, state::colorAttachment, kHdrReadyState)});
 }
