@@ -1,5 +1,8 @@
 #version 460
 #extension GL_GOOGLE_include_directive : require
+#extension GL_KHR_shader_subgroup_basic : require
+#extension GL_KHR_shader_subgroup_ballot : require
+#extension GL_KHR_shader_subgroup_shuffle : require
 // One level of the prefiltered probe, all six faces (z = face): the GGX lobe of the level's
 // roughness around R, with N = V = R (split sum, Karis 2013), read from the source radiance cube
 // and its box mip chain. Method (push constant): mirror (level 0), importance sampling with
@@ -13,11 +16,9 @@ layout(binding = PRISM_BIND_SOURCE) uniform samplerCube source;
 layout(binding = PRISM_BIND_SOURCE_VIEW) uniform sampler2DArray sameSize;  // the source level of the output's size, as layers
 layout(binding = PRISM_BIND_TARGET, rgba16f) uniform writeonly image2DArray target;
 layout(std430, binding = PRISM_BIND_KERNEL) readonly buffer KernelBlock { GpuTap taps[]; };
-// The bright list as a uniform buffer: every lane reads the same entry (std140 lays these
-// 16-byte-member structs out as std430 does).
-layout(std140, binding = PRISM_BIND_BRIGHT) uniform BrightBlock {
+layout(std430, binding = PRISM_BIND_BRIGHT) readonly buffer BrightBlock {
   BrightHeader brightHeader;
-  GpuBright bright[PRISM_BRIGHT_CAPACITY];
+  GpuBright bright[];
 };
 layout(push_constant) uniform PushBlock { PrefilterPush pc; };
 
@@ -28,6 +29,7 @@ vec3 finiteHalf(vec3 c) {
 
 const uint kLanes = PRISM_PREFILTER_GROUP * PRISM_PREFILTER_GROUP;
 shared vec4 partial[kLanes];
+shared vec3 partialBright[kLanes];
 
 // Importance samples first, first + stride, ... of `count` around R: (sum of L n.l, sum of n.l).
 vec4 importanceSum(vec3 R, uint first, uint stride, uint count) {
@@ -56,13 +58,14 @@ vec4 importanceSum(vec3 R, uint first, uint stride, uint count) {
 // cancelling: it is taken from the difference), |n x l|^2 = (1 - n.l)(1 + n.l) gives
 // d = e / 4 + a^2 (1 - e / 4) = a^2 + e (1 - a^2) / 4 and n.l = 1 - e / 2: one difference, one
 // square and one division per entry.
-vec3 brightSum(vec3 R) {
+// Entries first, first + stride, ... of the list.
+vec3 brightSum(vec3 R, uint first, uint stride) {
   if (pc.bright.x == 0.0) return vec3(0.0);
   float alpha = max(pc.params.x * pc.params.x, 1e-4);
   float a2 = alpha * alpha, k = 0.25 * (1.0 - a2);
   vec3 sum = vec3(0.0);
   uint count = brightHeader.info.x;
-  for (uint i = 0u; i < count; ++i) {
+  for (uint i = first; i < count; i += stride) {
     vec4 ds = bright[i].dirSolidAngle;
     vec3 diff = R - ds.xyz;
     float e = dot(diff, diff);
@@ -74,34 +77,84 @@ vec3 brightSum(vec3 R) {
   return sum * pc.bright.x;
 }
 
+// One entry's term of brightSum: max(L - T, 0) w(l) with w as there, e = |R - l|^2.
+vec3 brightTerm(vec3 R, vec4 dirSolidAngle, vec3 L, float a2, float k) {
+  const vec3 diff = R - dirSolidAngle.xyz;
+  const float e = dot(diff, diff);
+  const float nl = 1.0 - 0.5 * e;
+  const float q = a2 / (a2 + k * e);
+  return (nl > 0.0 ? q * q * nl * dirSolidAngle.w : 0.0) * L;
+}
+
+// The same for lanes that each have their own R (every lane of the group calls it, in uniform
+// control flow): each active lane of the subgroup loads one entry of a run, then all lanes go
+// through the run by shuffles from the lane that loaded it, so an entry is read from memory once
+// per subgroup, not once per lane (on lavapipe 2.3 instead of 6.2 ms at level 1 of a 128 probe
+// with 128 entries). A partial subgroup takes its lanes from the ballot, lowest first.
+vec3 brightSumShared(vec3 R) {
+  if (pc.bright.x == 0.0) return vec3(0.0);
+  float alpha = max(pc.params.x * pc.params.x, 1e-4);
+  float a2 = alpha * alpha, k = 0.25 * (1.0 - a2);
+  vec3 sum = vec3(0.0);
+  const uint count = brightHeader.info.x;
+  const uvec4 present = subgroupBallot(true);
+  const uint lanes = subgroupBallotBitCount(present), rank = subgroupBallotExclusiveBitCount(present);
+  const bool full = lanes == gl_SubgroupSize;  // then lane i has rank i
+  for (uint first = 0u; first < count; first += lanes) {
+    const uint mine = first + rank;
+    const vec4 myDir = mine < count ? bright[mine].dirSolidAngle : vec4(0.0, 0.0, 1.0, 0.0);
+    const vec4 myRadiance = mine < count ? bright[mine].radiance : vec4(0.0);
+    const uint m = min(lanes, count - first);
+    if (full) {
+      for (uint i = 0u; i < m; ++i)
+        sum += brightTerm(R, subgroupShuffle(myDir, i), subgroupShuffle(myRadiance, i).rgb, a2, k);
+    } else {
+      uvec4 left = present;  // the lanes whose entries are still to be used
+      for (uint i = 0u; i < m; ++i) {
+        const uint from = subgroupBallotFindLSB(left);
+        left[from >> 5u] &= ~(1u << (from & 31u));
+        sum += brightTerm(R, subgroupShuffle(myDir, from), subgroupShuffle(myRadiance, from).rgb, a2, k);
+      }
+    }
+  }
+  return sum * pc.bright.x;
+}
+
 void main() {
   uint n = pc.mode.x;
   bool perGroup = pc.params.w != 0.0;
   uvec2 texel = perGroup ? gl_WorkGroupID.xy : gl_GlobalInvocationID.xy;
   uint face = gl_GlobalInvocationID.z;
   if (perGroup && pc.mode.y == PRISM_PREFILTER_IMPORTANCE) {
-    // Small levels: few texels, many samples each. One group per texel, the samples split over
-    // its lanes and summed in a fixed tree (deterministic), so the level is not latency-bound.
+    // Small levels: few texels, many samples each. One group per texel, the samples and the
+    // bright entries split over its lanes and summed in a fixed tree (deterministic), so the level
+    // is not latency-bound.
     vec3 R = normalize(cubeDirection(face, (vec2(texel) + 0.5) / float(n)));
     uint lane = gl_LocalInvocationIndex;
     partial[lane] = importanceSum(R, lane, kLanes, pc.mode.z);
+    partialBright[lane] = brightSum(R, lane, kLanes);
     barrier();
     for (uint stride = kLanes / 2u; stride > 0u; stride /= 2u) {
-      if (lane < stride) partial[lane] += partial[lane + stride];
+      if (lane < stride) {
+        partial[lane] += partial[lane + stride];
+        partialBright[lane] += partialBright[lane + stride];
+      }
       barrier();
     }
     if (lane == 0u)
-      imageStore(target, ivec3(texel, face), vec4(finiteHalf(partial[0].rgb / max(partial[0].a, 1e-20) + brightSum(R)), 1.0));
+      imageStore(target, ivec3(texel, face), vec4(finiteHalf(partial[0].rgb / max(partial[0].a, 1e-20) + partialBright[0]), 1.0));
     return;
   }
-  if (texel.x >= n || texel.y >= n) return;
-  vec3 R = normalize(cubeDirection(face, (vec2(texel) + 0.5) / float(n)));
+  // No early return for texels past the edge: the bright list is shared by the subgroup's lanes.
+  const bool inside = texel.x < n && texel.y < n;
+  vec3 R = normalize(cubeDirection(face, (vec2(min(texel, uvec2(n - 1u))) + 0.5) / float(n)));
   float sourceSize = pc.params.y;
   float maxLod = pc.params.z - 1.0;
   vec3 sum = vec3(0.0);
   float weight = 0.0;
 
-  if (pc.mode.y == PRISM_PREFILTER_MIRROR) {
+  if (!inside) {
+  } else if (pc.mode.y == PRISM_PREFILTER_MIRROR) {
     // The source level whose texels match the output's: that texel (pc.bright.y = 1), else filtered.
     sum = pc.bright.y != 0.0 ? texelFetch(sameSize, ivec3(texel, face), 0).rgb
                              : textureLod(source, R, max(0.0, log2(sourceSize / float(n)))).rgb;
@@ -120,5 +173,6 @@ void main() {
     }
     weight = 1.0;
   }
-  imageStore(target, ivec3(texel, face), vec4(finiteHalf(sum / max(weight, 1e-20) + brightSum(R)), 1.0));
+  vec3 b = brightSumShared(R);
+  if (inside) imageStore(target, ivec3(texel, face), vec4(finiteHalf(sum / max(weight, 1e-20) + b), 1.0));
 }

@@ -168,7 +168,7 @@ std::vector<PrefilterBenchRow> runPrefilterBench(const BenchOptions& options) {
   std::vector<PrefilterBenchRow> rows;
   runSweep(ctx, runner, options.sourceSize ? options.sourceSize : options.quick ? 32 : 64,
            options.outputSize ? options.outputSize : options.quick ? 16 : 32, settings, envs, options.runs, rows);
-  if (!options.quick && !custom) runSweep(ctx, runner, 128, 128, probeSettings, envs, std::max(1u, options.runs / 2), rows);
+  if (!options.quick && !custom) runSweep(ctx, runner, 128, 128, probeSettings, envs, options.runs, rows);
   return rows;
 }
 

@@ -51,19 +51,12 @@ PrefilterPass::PrefilterPass(const Context& ctx, CommandRunner& runner, const Pr
       project_(createComputeProgram(ctx, loadShader(ctx, "sh_project.comp"), sizeof(gpu::ShPush), {PRISM_SH_GROUP, 1, 1})),
       split_(createComputeProgram(ctx, loadShader(ctx, "bright_split.comp"), sizeof(gpu::BrightPush), {PRISM_BRIGHT_GROUP, 1, 1})),
       bright_(createBuffer(ctx, sizeof(gpu::BrightHeader) + PRISM_BRIGHT_CAPACITY * sizeof(gpu::GpuBright),
-                           VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT,
+                           VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT,
                            MemoryUse::Device)),
       residualMips_(ctx) {
   if (settings_.brightTexels > PRISM_BRIGHT_CAPACITY && settings_.brightTexels != PrefilterSettings::kBrightAuto)
     throw Error("PrefilterSettings::brightTexels " + std::to_string(settings_.brightTexels) + " is above " +
                 std::to_string(PRISM_BRIGHT_CAPACITY));
-  // The prefilter reads the list as a uniform buffer (every lane reads the same entry: the fast
-  // path on GPUs, and 7 % faster than a storage buffer at level 1 on lavapipe); Vulkan only
-  // promises 16 KiB of it.
-  if (settings_.brightTexels > 0 && ctx.limits().maxUniformBufferRange < sizeof(gpu::BrightHeader) + PRISM_BRIGHT_CAPACITY * sizeof(gpu::GpuBright))
-    throw Error("the bright split needs uniform buffers of " +
-                std::to_string(sizeof(gpu::BrightHeader) + PRISM_BRIGHT_CAPACITY * sizeof(gpu::GpuBright)) + " bytes; this device allows " +
-                std::to_string(ctx.limits().maxUniformBufferRange) + " (turn the split off: --bright 0)");
   if (settings_.levels == 0) settings_.levels = mipCount(settings_.size);
   if (!settings_.computedLevels.empty() && settings_.computedLevels.size() != settings_.levels)
     throw Error("PrefilterSettings::computedLevels must have one entry per level");
@@ -132,7 +125,7 @@ PrefilterPass::PrefilterPass(const Context& ctx, CommandRunner& runner, const Pr
   pipelineBarrier(cmd,
                   {bufferBarrier(bright_.buffer, VK_PIPELINE_STAGE_2_CLEAR_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
                                  VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
-                                 VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT | VK_ACCESS_2_UNIFORM_READ_BIT)},
+                                 VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT)},
                   {imageBarrier(lut_.image, kShaderWrite, kReadyState), imageBarrier(mirrorStandIn_.image, state::undefined, kShaderWrite)});
   // Levels never computed still need the layout the shading pass's descriptor names.
   for (uint32_t level = 0; level < settings_.levels; ++level)
@@ -202,8 +195,7 @@ void PrefilterPass::recordSplit(VkCommandBuffer cmd, const Image& source) {
   pipelineBarrier(cmd, {bufferBarrier(splitCounts_.buffer, cs, write, cs, read), bufferBarrier(bright_.buffer, cs, write, cs, read | write)}, {});
   pushConstants(cmd, split_, gpu::BrightPush{size, glm::uvec4(PRISM_BRIGHT_WRITE, groups, 0u, 0u)});
   vkCmdDispatch(cmd, groups, 1, 1);
-  // (the prefilter reads the list as a uniform buffer, tests and tools copy it)
-  const VkBufferMemoryBarrier2 listReady = bufferBarrier(bright_.buffer, cs, write, cs, read | VK_ACCESS_2_UNIFORM_READ_BIT);
+  const VkBufferMemoryBarrier2 listReady = bufferBarrier(bright_.buffer, cs, write, cs, read);
   if (mirror) pipelineBarrier(cmd, {listReady}, {imageBarrier(cube_.image, kShaderWrite, kReadyState, {0, 1})});
   else pipelineBarrier(cmd, {listReady}, {});
   residualMips_.record(cmd, residual_, kSourceReadyState);

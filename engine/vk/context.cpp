@@ -50,6 +50,13 @@ std::string unsuitable(VkPhysicalDevice pd, const std::vector<std::string>& extr
   if (!f13.synchronization2 || !f13.dynamicRendering || !f13.maintenance4)
     return "it lacks synchronization2, dynamicRendering or maintenance4";
   if (!hasDeviceExtension(pd, VK_KHR_PUSH_DESCRIPTOR_EXTENSION_NAME)) return "it lacks VK_KHR_push_descriptor";
+  // prefilter.comp shares the bright list among a subgroup's lanes (ballot and shuffle).
+  VkPhysicalDeviceSubgroupProperties subgroup{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_SUBGROUP_PROPERTIES};
+  VkPhysicalDeviceProperties2 props2{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_PROPERTIES_2, &subgroup};
+  vkGetPhysicalDeviceProperties2(pd, &props2);
+  const VkSubgroupFeatureFlags ops = VK_SUBGROUP_FEATURE_BASIC_BIT | VK_SUBGROUP_FEATURE_BALLOT_BIT | VK_SUBGROUP_FEATURE_SHUFFLE_BIT;
+  if (!(subgroup.supportedStages & VK_SHADER_STAGE_COMPUTE_BIT) || (subgroup.supportedOperations & ops) != ops)
+    return "it lacks subgroup ballot and shuffle in compute shaders";
   for (const auto& e : extraExtensions)
     if (!hasDeviceExtension(pd, e.c_str())) return "it lacks " + e;
   uint32_t count = 0;
