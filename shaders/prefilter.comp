@@ -52,6 +52,15 @@ vec4 importanceSum(vec3 R, uint first, uint stride, uint count) {
   return sum;
 }
 
+// One entry's term of the bright texels' share (brightSum, below): max(L - T, 0) w(l), e = |R - l|^2.
+vec3 brightTerm(vec3 R, vec4 dirSolidAngle, vec3 L, float a2, float k) {
+  const vec3 diff = R - dirSolidAngle.xyz;
+  const float e = dot(diff, diff);
+  const float nl = 1.0 - 0.5 * e;
+  const float q = a2 / (a2 + k * e);
+  return (nl > 0.0 ? q * q * nl * dirSolidAngle.w : 0.0) * L;
+}
+
 // The bright texels' share, exactly: sum of max(L - T, 0) w(l) over the list, with the reference's
 // weight w = (a^2 / d)^2 (n.l) omega, d = |n x l|^2 / (2 (1 + n.l)) + a^2 (1 + n.l) / 2 (GGX with
 // N = V = R), divided by W, w's integral over the sphere. With e = |n - l|^2 = 2 (1 - n.l) (no
@@ -65,25 +74,8 @@ vec3 brightSum(vec3 R, uint first, uint stride) {
   float a2 = alpha * alpha, k = 0.25 * (1.0 - a2);
   vec3 sum = vec3(0.0);
   uint count = brightHeader.info.x;
-  for (uint i = first; i < count; i += stride) {
-    vec4 ds = bright[i].dirSolidAngle;
-    vec3 diff = R - ds.xyz;
-    float e = dot(diff, diff);
-    float nl = 1.0 - 0.5 * e;
-    if (nl <= 0.0) continue;
-    float q = a2 / (a2 + k * e);
-    sum += (q * q * nl * ds.w) * bright[i].radiance.rgb;
-  }
+  for (uint i = first; i < count; i += stride) sum += brightTerm(R, bright[i].dirSolidAngle, bright[i].radiance.rgb, a2, k);
   return sum * pc.bright.x;
-}
-
-// One entry's term of brightSum: max(L - T, 0) w(l) with w as there, e = |R - l|^2.
-vec3 brightTerm(vec3 R, vec4 dirSolidAngle, vec3 L, float a2, float k) {
-  const vec3 diff = R - dirSolidAngle.xyz;
-  const float e = dot(diff, diff);
-  const float nl = 1.0 - 0.5 * e;
-  const float q = a2 / (a2 + k * e);
-  return (nl > 0.0 ? q * q * nl * dirSolidAngle.w : 0.0) * L;
 }
 
 // The same for lanes that each have their own R (every lane of the group calls it, in uniform
