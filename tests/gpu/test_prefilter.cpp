@@ -248,6 +248,27 @@ TEST_F(GpuTest, BrightSplitConservesTheSourceAndIsDeterministic) {
   checkBrightSplit(*ctx, *runner, "kerner_latlong_1k.exr", 64, 64);
 }
 
+TEST_F(GpuTest, DefaultPrefilterMeetsOnePercentAtTheDynamicProbesSize) {
+  // The renderer's default setting (PrefilterSettings{}: 48 samples x 2 per level, bright texels
+  // auto) on the studio at the dynamic probe's own size, 128 per face in and out (8 levels): its
+  // soft boxes cover about 110 texels there, which a fixed 64-texel budget left in the residual
+  // (3.1-3.9 % at levels 2-4). Levels 2..7 against the CPU reference (level 1's reference alone
+  // would take longer than the rest of this file); measured 0.69-0.89 %, tolerance 1.2 %.
+  prism::CubeImage source = reducedEnvironment("studio_small_03_1k.hdr", 128);
+  const prism::PrefilterSettings defaults;
+  Result r = prefilter(*ctx, *runner, source, 128, defaults.method, defaults.samples, defaults.sampleGrowth, defaults.brightTexels);
+  ASSERT_EQ(r.levels.levels.size(), 8u);
+  ref::Environment env = ref::fromCube(source);
+  double worst = 0.0;
+  for (uint32_t l = 2; l < 8; ++l) {
+    const prism::CubeImage expected = ref::prefilterCube(env, 128 >> l, ref::levelRoughness(l, 8));
+    const double err = ref::relativeRMSE(r.levels.levels[l], expected);
+    EXPECT_LT(err, 0.012) << "level " << l;
+    worst = std::max(worst, err);
+  }
+  std::printf("  studio at 128 per face, default setting: worst relative RMSE over levels 2-7 %.4f\n", worst);
+}
+
 TEST(BrightSplit, AutoTexelCountGrowsWithTheFaceArea) {
   // size^2 / 128, at least 128, at most the list's capacity.
   EXPECT_EQ(prism::autoBrightTexels(16), 128u);
