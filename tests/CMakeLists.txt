@@ -22,7 +22,7 @@ gtest_discover_tests(prism_gpu_tests PROPERTIES LABELS gpu DISCOVERY_TIMEOUT 60)
 # The CLI end to end, as a user runs it.
 set(PRISM_CLI_TEST ${CMAKE_CURRENT_SOURCE_DIR}/cli/run_cli_test.sh)
 foreach(case capture_png capture_exr capture_deterministic bad_scene missing_scene bad_extension no_partial_output help
-             bake bake_errors dump_probe golden_classic golden_dynamic golden_materials golden_local golden_meshes)
+             bake bake_errors dump_probe bench golden_classic golden_dynamic golden_materials golden_local golden_meshes)
   add_test(NAME cli.${case} COMMAND bash ${PRISM_CLI_TEST} ${case} $<TARGET_FILE:prism> ${CMAKE_CURRENT_BINARY_DIR}/cli_out
                                          ${CMAKE_CURRENT_SOURCE_DIR}/data)
   set_tests_properties(cli.${case} PROPERTIES LABELS "gpu;cli")

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <fstream>
 #include <map>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -84,26 +85,38 @@ void runSweep(Context& ctx, CommandRunner& runner, uint32_t sourceSize, uint32_t
     for (uint32_t l = 0; l < levels; ++l)
       expected.push_back(l == 0 ? chain.levels.at(size_t(std::log2(double(chain.levels[0].size) / outputSize)))
                                 : reference::prefilterCube(env, outputSize >> l, reference::levelRoughness(l, levels)));
-    for (const Setting& s : settings) {
-      PrefilterPass pass(ctx, runner, {outputSize, 0, s.method, std::max(1u, s.samples), s.growth, {}, {}, s.bright});
-      std::vector<std::vector<double>> times(levels);
-      std::vector<double> splitTimes;
-      for (uint32_t run = 0; run <= runs; ++run) {  // run 0 is the warm-up
-        if (s.bright > 0) {
+    // Every setting's pass exists at once and the runs go round the settings, so a burst of load
+    // on the shared machine spreads over all of them instead of skewing one setting's median.
+    std::vector<std::unique_ptr<PrefilterPass>> passes;
+    for (const Setting& s : settings)
+      passes.push_back(std::make_unique<PrefilterPass>(
+          ctx, runner, PrefilterSettings{outputSize, 0, s.method, std::max(1u, s.samples), s.growth, {}, {}, s.bright}));
+    std::vector<std::vector<std::vector<double>>> levelTimes(settings.size(), std::vector<std::vector<double>>(levels));
+    std::vector<std::vector<double>> splitTimesOf(settings.size());
+    for (uint32_t run = 0; run <= runs; ++run) {  // run 0 is the warm-up
+      for (size_t k = 0; k < settings.size(); ++k) {
+        PrefilterPass& pass = *passes[k];
+        if (settings[k].bright > 0) {
           VkCommandBuffer cmd = runner.begin();
           pass.recordSplit(cmd, gpuSource.cube);
           auto t0 = std::chrono::steady_clock::now();
           runner.submitAndWait();
-          if (run > 0) splitTimes.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+          if (run > 0) splitTimesOf[k].push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
         }
         for (uint32_t l = 0; l < levels; ++l) {
           VkCommandBuffer cmd = runner.begin();
           pass.recordLevels(cmd, gpuSource.cube, gpuSource.sampler, l, 1);
           auto t0 = std::chrono::steady_clock::now();
           runner.submitAndWait();
-          if (run > 0) times[l].push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+          if (run > 0) levelTimes[k][l].push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
         }
       }
+    }
+    for (size_t k = 0; k < settings.size(); ++k) {
+      const Setting& s = settings[k];
+      PrefilterPass& pass = *passes[k];
+      const std::vector<std::vector<double>>& times = levelTimes[k];
+      const std::vector<double>& splitTimes = splitTimesOf[k];
       const uint32_t listed = s.bright > 0 ? pass.readBrightHeader(runner).info.x : 0;
       for (uint32_t l = 0; l < levels; ++l) {
         CubeImage got = readbackCube(ctx, runner, pass.cube(), PrefilterPass::kReadyState, l);

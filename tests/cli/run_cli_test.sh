@@ -103,6 +103,22 @@ case $case_name in
     set -e
     [ $rc -le 1 ] || fail "$scene differs from tests/golden/$scene.png (capture $work/$scene.png, difference x4 $work/diff.png)"
     ;;
+  bench)
+    # The quick prefilter sweep writes its table, CSV, JSON and picture; every setting has a row per
+    # level with finite errors; the baseline runs first; a malformed setting is one clear message.
+    "$prism" bench --quick --part prefilter --runs 1 --out-dir "$work" >"$work/table"
+    for f in prefilter_bench.csv prefilter_bench.json prefilter_speed_vs_error.png; do [ -s "$work/$f" ] || fail "no $f"; done
+    oiiotool --info "$work/prefilter_speed_vs_error.png" | grep -q 'png' || fail "the picture is not a PNG"
+    head -1 "$work/prefilter_bench.csv" | grep -q '^env,method,samples,growth,bright,bright_listed,split_ms,' || fail "CSV header"
+    # 2 environments x 6 settings x 5 levels (16 per face), one header line
+    [ "$(wc -l <"$work/prefilter_bench.csv")" -eq 61 ] || fail "expected 60 CSV rows, got $(($(wc -l <"$work/prefilter_bench.csv") - 1))"
+    awk -F, 'NR > 1 && !($12 >= 0 && $12 < 10) { bad = 1 } END { exit bad }' "$work/prefilter_bench.csv" || fail "an error that is not finite"
+    sed -n 2p "$work/table" | grep -q 'importance  *1024 ' || fail "the baseline is not the first row"
+    grep -q 'importance+split  *48  *2  *128' "$work/table" || fail "no row for the default setting (48 x 2 + auto)"
+    "$prism" bench --part prefilter --runs 1 --settings importance:16x2+auto --source-size 16 --output-size 8 >"$work/custom"
+    [ "$(grep -c . "$work/custom")" -eq 7 ] || fail "a custom sweep has the baseline and its one setting per environment"
+    expect_error "bench setting 'importance:12q'" bench --part prefilter --settings importance:12q
+    ;;
   help)
     "$prism" --help | grep -q capture || fail "--help does not list capture"
     "$prism" capture --help | grep -q -- '--frames' || fail "capture --help lacks --frames"
