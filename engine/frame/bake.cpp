@@ -64,9 +64,8 @@ BakeReport runBake(const BakeOptions& options) {
       runner.submitAndWait();
       report.passes.push_back({name, std::chrono::duration<double, std::milli>(Clock::now() - t0).count(), 0.0});
     };
-    const bool split = prefilter.levels() > 1 && options.brightTexels > 0;
-    const bool mirrorInSplit = split && prefilter.splitWritesMirror(srcSize);
-    if (split)
+    const bool mirrorInSplit = prefilter.splitWritesMirror(srcSize);
+    if (prefilter.usesSplit())
       timed(mirrorInSplit ? "bright split + level 0" : "bright split",
             [&](VkCommandBuffer cmd) { prefilter.recordSplit(cmd, source.cube); });
     for (uint32_t level = mirrorInSplit ? 1 : 0; level < prefilter.levels(); ++level)

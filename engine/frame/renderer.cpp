@@ -120,15 +120,12 @@ std::vector<Renderer::Step> Renderer::makeSteps() {
                      else probe_.recordSlice(cmd, sceneGpu_.probeBinds(), work_.firstFace, work_.faceCount, work_.filter);
                    }, G::Render});
   steps.push_back({"probe mips", compute, [this](VkCommandBuffer cmd) { probe_.recordMips(cmd); }, G::Filter});
-  bool rough = false;  // a level above the mirror is filtered: split off the bright texels first
-  for (uint32_t level = 1; level < prefilter_.levels(); ++level) rough = rough || plan_.levels.empty() || plan_.levels[level];
-  const bool split = rough && prefilter_.settings().brightTexels > 0;
-  if (split)
+  if (prefilter_.usesSplit())  // a level above the mirror is filtered: split off the bright texels first
     steps.push_back({"bright split", compute, [this](VkCommandBuffer cmd) {
                        prefilter_.recordSplit(cmd, probe_.cube());
                      }, G::Filter});
   // The split writes the mirror level from the texels it reads anyway: no pass of its own then.
-  const bool mirrorInSplit = split && prefilter_.splitWritesMirror(probe_.faceSize());
+  const bool mirrorInSplit = prefilter_.splitWritesMirror(probe_.faceSize());
   for (uint32_t level = mirrorInSplit ? 1 : 0; level < prefilter_.levels(); ++level)
     if (plan_.levels.empty() || plan_.levels[level])
     steps.push_back({"prefilter " + std::to_string(level), compute, [this, level](VkCommandBuffer cmd) {

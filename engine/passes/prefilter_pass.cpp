@@ -148,7 +148,7 @@ std::vector<float> PrefilterPass::roughnessPerLevel() const {
 }
 
 void PrefilterPass::recordSplit(VkCommandBuffer cmd, const Image& source) {
-  if (settings_.brightTexels == 0) return;
+  if (!usesSplit()) return;
   const uint32_t sourceSize = source.desc.width;
   if (!residual_.image) {
     ImageDesc d;
@@ -206,8 +206,15 @@ uint32_t PrefilterPass::splitGroups(uint32_t sourceSize) {
   return groupCount(6 * sourceSize * sourceSize, PRISM_BRIGHT_GROUP * PRISM_BRIGHT_TEXELS_PER_LANE);
 }
 
+bool PrefilterPass::usesSplit() const {
+  if (settings_.brightTexels == 0) return false;
+  for (uint32_t level = 1; level < settings_.levels; ++level)
+    if (settings_.computedLevels.empty() || settings_.computedLevels[level]) return true;
+  return false;
+}
+
 bool PrefilterPass::splitWritesMirror(uint32_t sourceSize) const {
-  return settings_.brightTexels > 0 && sourceSize == settings_.size &&
+  return usesSplit() && sourceSize == settings_.size &&
          (settings_.computedLevels.empty() || settings_.computedLevels[0]);
 }
 
@@ -233,7 +240,7 @@ std::vector<gpu::GpuBright> PrefilterPass::readBrightEntries(CommandRunner& runn
 void PrefilterPass::recordLevels(VkCommandBuffer cmd, const Image& source, VkSampler sampler, uint32_t firstLevel,
                                  uint32_t levelCount) {
   const uint32_t sourceSize = source.desc.width, sourceLevels = source.desc.mipLevels;
-  const bool split = settings_.brightTexels > 0 && firstLevel + levelCount > 1;
+  const bool split = usesSplit() && firstLevel + levelCount > 1;
   if (split && !splitRecorded_)
     throw Error("PrefilterPass: recordSplit must run on the source before recordLevels (the bright split is on)");
   if (firstLevel == 0 && splitRecorded_ && splitWritesMirror(sourceSize)) {  // the last split wrote level 0

@@ -64,14 +64,17 @@ class PrefilterPass {
 
   // Splits `source` (a cube in a shader-read state visible to compute, level 0 of `sourceSize`)
   // into its brightest texels and the residual cube with its mips, which recordLevels then reads
-  // for every level above the mirror. Needed whenever settings().brightTexels > 0 and the source
-  // changed; a no-op otherwise.
+  // for every level above the mirror. Needed whenever usesSplit() and the source changed; a no-op
+  // otherwise.
   // When the source has the prefiltered cube's size, the split also writes the mirror level (level
   // 0, when computed) from the texels it reads anyway, and recordLevels skips it.
   void recordSplit(VkCommandBuffer cmd, const Image& source);
   // Workgroups of the split's count and write phases for a source of this face size.
   static uint32_t splitGroups(uint32_t sourceSize);
-  // Whether recordSplit writes the mirror level for a source of this face size.
+  // Whether the split is on and some level above the mirror is computed (it is what they read).
+  bool usesSplit() const;
+  // Whether recordSplit writes the mirror level for a source of this face size (then no pass of
+  // its own computes level 0).
   bool splitWritesMirror(uint32_t sourceSize) const;
   // `source` is a cube with its mips in a shader-read state visible to compute, `sampler` the one
   // to filter it with. Leaves the levels in kReadyState.
