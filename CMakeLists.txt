@@ -54,6 +54,7 @@ set(PRISM_ASSET_DIR ${CMAKE_SOURCE_DIR}/assets)
 
 add_subdirectory(shaders)
 add_subdirectory(engine)
+add_subdirectory(tools)
 add_subdirectory(apps)
 
 enable_testing()

@@ -1,42 +1,24 @@
-# prism_add_shader(TARGET <target> SOURCE <file.comp|.vert|.frag>)
-# One custom command per shader: glslangValidator compiles it into ${PRISM_SHADER_DIR}/<name>.spv.
-# glslang 12 cannot write depfiles, so the #include graph is scanned here (recursively) and listed
-# in DEPENDS; the shader is also a configure dependency, so adding an #include re-scans.
-function(_prism_scan_includes file out_var)
-  set(result "")
-  set(stack "${file}")
-  while(stack)
-    list(POP_FRONT stack current)
-    file(STRINGS "${current}" lines REGEX "^[ \t]*#[ \t]*include[ \t]*\"[^\"]+\"")
-    get_filename_component(dir "${current}" DIRECTORY)
-    foreach(line IN LISTS lines)
-      string(REGEX REPLACE "^[ \t]*#[ \t]*include[ \t]*\"([^\"]+)\".*" "\\1" inc "${line}")
-      set(path "${dir}/${inc}")
-      if(NOT EXISTS "${path}")
-        set(path "${PROJECT_SOURCE_DIR}/shaders/${inc}")
-      endif()
-      get_filename_component(path "${path}" ABSOLUTE)
-      if(NOT path IN_LIST result)
-        list(APPEND result "${path}")
-        list(APPEND stack "${path}")
-      endif()
-    endforeach()
-  endwhile()
-  set(${out_var} "${result}" PARENT_SCOPE)
-endfunction()
-
+# prism_add_shader(TARGET <target> SOURCE <file.comp|.vert|.frag> [OUTPUT_DIR <dir>])
+# One custom command per shader: glslangValidator compiles it into <dir>/<name>.spv (default
+# ${PRISM_SHADER_DIR}) and writes a depfile of the headers it included (--depfile), which the build
+# tool reads (CMake's DEPFILE): editing a header rebuilds exactly the shaders that include it, and
+# editing a shader never re-runs CMake.
 function(prism_add_shader)
-  cmake_parse_arguments(ARG "" "TARGET;SOURCE" "" ${ARGN})
+  cmake_parse_arguments(ARG "" "TARGET;SOURCE;OUTPUT_DIR" "" ${ARGN})
   get_filename_component(src "${ARG_SOURCE}" ABSOLUTE)
   get_filename_component(name "${src}" NAME)
-  set(out "${PRISM_SHADER_DIR}/${name}.spv")
-  _prism_scan_includes("${src}" deps)
-  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${src}" ${deps})
+  set(dir "${PRISM_SHADER_DIR}")
+  if(ARG_OUTPUT_DIR)
+    set(dir "${ARG_OUTPUT_DIR}")
+  endif()
+  set(out "${dir}/${name}.spv")
   add_custom_command(
     OUTPUT "${out}"
+    COMMAND ${CMAKE_COMMAND} -E make_directory "${dir}"
     COMMAND "${GLSLANG_VALIDATOR}" --quiet --target-env vulkan1.3 -I${PROJECT_SOURCE_DIR}/shaders
-            "${src}" -o "${out}"
-    DEPENDS "${src}" ${deps}
+            "${src}" -o "${out}" --depfile "${out}.d"
+    MAIN_DEPENDENCY "${src}"
+    DEPFILE "${out}.d"
     COMMENT "glslang ${name}"
     VERBATIM)
   target_sources(${ARG_TARGET} PRIVATE "${out}")

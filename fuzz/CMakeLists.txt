@@ -10,14 +10,17 @@ endif()
 
 set(engine ${PROJECT_SOURCE_DIR}/engine)
 add_library(prism_fuzz_core STATIC
-  ${engine}/vk/check.cpp ${engine}/scene/scene.cpp ${engine}/scene/mesh.cpp ${engine}/scene/bvh.cpp
-  ${engine}/io/image_io.cpp ${engine}/io/cube_image.cpp ${engine}/io/cube_exr.cpp ${engine}/io/environment_io.cpp
+  ${engine}/base/atomic_file.cpp ${engine}/base/host_image.cpp ${engine}/base/strings.cpp
+  ${engine}/scene/scene_file.cpp ${engine}/scene/animation.cpp ${engine}/scene/mesh.cpp ${engine}/scene/shapes.cpp
+  ${engine}/scene/obj_loader.cpp ${engine}/scene/gltf_loader.cpp ${engine}/scene/bvh.cpp
+  ${engine}/io/image_io.cpp ${engine}/io/cube_sampling.cpp ${engine}/io/cube_exr.cpp ${engine}/io/exr_header.cpp
+  ${engine}/io/environment_io.cpp
   targets.cpp)
 target_include_directories(prism_fuzz_core PUBLIC ${engine} ${PROJECT_SOURCE_DIR}/shaders ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(prism_fuzz_core PUBLIC GLM_FORCE_DEPTH_ZERO_TO_ONE GLM_FORCE_RADIANS GLM_ENABLE_EXPERIMENTAL)
 target_compile_options(prism_fuzz_core PUBLIC -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
                                               -fno-omit-frame-pointer -g)
-target_link_libraries(prism_fuzz_core PUBLIC Vulkan::Vulkan glm::glm OpenImageIO::OpenImageIO OpenEXR::OpenEXR
+target_link_libraries(prism_fuzz_core PUBLIC glm::glm OpenImageIO::OpenImageIO OpenEXR::OpenEXR
                                              nlohmann_json::nlohmann_json tinyobjloader::tinyobjloader TinyGLTF::TinyGLTF)
 
 foreach(target scene image mesh)

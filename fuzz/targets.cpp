@@ -14,7 +14,7 @@
 #include "scene/bvh.h"
 #include "scene/mesh.h"
 #include "scene/scene.h"
-#include "vk/check.h"
+#include "base/error.h"
 
 namespace prism::fuzz {
 namespace {

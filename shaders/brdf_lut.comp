@@ -19,14 +19,14 @@ float visibility(float NdotV, float NdotL, float a) {
 
 void main() {
   uvec2 p = gl_GlobalInvocationID.xy;
-  uint n = pc.size.x;
+  uint n = pc.size;
   if (p.x >= n || p.y >= n) return;
   float NdotV = (float(p.x) + 0.5) / float(n);
   float roughness = (float(p.y) + 0.5) / float(n);
   float a = roughness * roughness;
   vec3 V = vec3(sqrt(1.0 - NdotV * NdotV), 0.0, NdotV);
   float scale = 0.0, bias = 0.0;
-  uint count = pc.size.y;
+  uint count = pc.samples;
   for (uint i = 0u; i < count; ++i) {
     vec3 H = sampleGgxHalfVector(hammersley(i, count), a);
     vec3 L = 2.0 * dot(V, H) * H - V;

@@ -5,7 +5,7 @@
 // reference's GGX weight, and importance-samples only the residual, whose largest value is the
 // threshold T: the noise of a sample hitting a 69 000 sun is gone, the sun's light is not.
 //
-// Three dispatches of this shader (pc.phase.x), over G groups of 256 lanes; group g owns the
+// Three dispatches of this shader (pc.phase), over G groups of 256 lanes; group g owns the
 // texels [g 4096, (g + 1) 4096) in face-major, then row order, and its lane k a contiguous run of
 // 16 of them, so every count and the order of the list are fixed: the same source gives the same
 // bits, whatever the device runs in parallel.
@@ -23,7 +23,7 @@ layout(local_size_x = PRISM_BRIGHT_GROUP) in;
 layout(binding = PRISM_BIND_SOURCE) uniform sampler2DArray source;  // level 0 of the source, as layers
 layout(binding = PRISM_BIND_SOURCE_VIEW) uniform samplerCube sourceCube;  // the same source, all mips
 layout(binding = PRISM_BIND_TARGET, rgba32f) uniform writeonly image2DArray residual;
-// The prefiltered cube's mirror level, written here when it has the source's size (pc.size.w = 1):
+// The prefiltered cube's mirror level, written here when it has the source's size (pc.writeMirror = 1):
 // the texel itself, clamped to the fp16 range, so that no pass of its own reads the source again.
 layout(binding = PRISM_BIND_MIRROR, rgba16f) uniform writeonly image2DArray mirror;
 layout(std430, binding = PRISM_BIND_BRIGHT) buffer BrightBlock {
@@ -54,7 +54,7 @@ ivec3 texelAt(uint t, uint n) { return ivec3(int(t % n), int((t / n) % n), int(t
 
 // The largest channel of the mean radiance, from the top mip (1 x 1 per face: each face's box average).
 float meanRadiance() {
-  const float top = float(pc.size.z) - 1.0;
+  const float top = float(pc.sourceLevels) - 1.0;
   vec3 sum = textureLod(sourceCube, vec3(1, 0, 0), top).rgb + textureLod(sourceCube, vec3(-1, 0, 0), top).rgb +
              textureLod(sourceCube, vec3(0, 1, 0), top).rgb + textureLod(sourceCube, vec3(0, -1, 0), top).rgb +
              textureLod(sourceCube, vec3(0, 0, 1), top).rgb + textureLod(sourceCube, vec3(0, 0, -1), top).rgb;
@@ -76,13 +76,13 @@ int binOf(float v, float base) {
 float candidate(int k, float base) { return base * exp2(float(k >> 2)) * (1.0 + 0.25 * float(k & 3)); }
 
 void main() {
-  const uint n = pc.size.x, allowed = pc.size.y, groups = pc.phase.y;
+  const uint n = pc.sourceSize, allowed = pc.allowed, groups = pc.groups;
   const uint total = 6u * n * n;
   const uint lane = gl_LocalInvocationIndex, group = gl_WorkGroupID.x;
   const uint first = min(total, group * kPerGroup + lane * PRISM_BRIGHT_TEXELS_PER_LANE);
   const uint last = min(total, first + PRISM_BRIGHT_TEXELS_PER_LANE);
 
-  if (pc.phase.x == PRISM_BRIGHT_COUNT) {
+  if (pc.phase == PRISM_BRIGHT_COUNT) {
     const float base = 4.0 * meanRadiance();
     if (lane < PRISM_BRIGHT_LEVELS) binCounts[lane] = 0u;
     barrier();
@@ -95,7 +95,7 @@ void main() {
     return;
   }
 
-  if (pc.phase.x == PRISM_BRIGHT_SELECT) {
+  if (pc.phase == PRISM_BRIGHT_SELECT) {
     const float mean = meanRadiance(), base = 4.0 * mean;
     if (lane < PRISM_BRIGHT_LEVELS) {
       uint sum = 0u;
@@ -162,6 +162,6 @@ void main() {
       ++at;
     }
     imageStore(residual, p, vec4(min(v.rgb, vec3(T)), 1.0));
-    if (pc.size.w != 0u) imageStore(mirror, p, vec4(clamp(v.rgb, vec3(0.0), vec3(PRISM_HALF_MAX)), 1.0));
+    if (pc.writeMirror != 0u) imageStore(mirror, p, vec4(clamp(v.rgb, vec3(0.0), vec3(PRISM_HALF_MAX)), 1.0));
   }
 }

@@ -14,7 +14,7 @@ layout(binding = PRISM_BIND_TARGET, rgba32f) uniform writeonly image2DArray dst;
 layout(push_constant) uniform PushBlock { MipPush pc; };
 
 void main() {
-  uint n = pc.size.x;
+  uint n = pc.size;
   ivec3 p = ivec3(gl_GlobalInvocationID.xy, gl_GlobalInvocationID.z);
   if (p.x >= int(n) || p.y >= int(n)) return;
   ivec3 s = ivec3(p.xy * 2, p.z);

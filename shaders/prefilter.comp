@@ -33,8 +33,8 @@ shared vec3 partialBright[kLanes];
 
 // Importance samples first, first + stride, ... of `count` around R: (sum of L n.l, sum of n.l).
 vec4 importanceSum(vec3 R, uint first, uint stride, uint count) {
-  float a = max(pc.params.x * pc.params.x, 1e-4);
-  float maxLod = pc.params.z - 1.0;
+  float a = max(pc.roughness * pc.roughness, 1e-4);
+  float maxLod = float(pc.sourceLevels) - 1.0;
   mat3 frame = basisAround(R);
   vec4 sum = vec4(0.0);
   for (uint i = first; i < count; i += stride) {
@@ -46,7 +46,7 @@ vec4 importanceSum(vec3 R, uint first, uint stride, uint count) {
     if (NdotL <= 0.0) continue;
     // pdf(l) = D(h) (n.h) / (4 (v.h)) = D(h) / 4 for n = v.
     float pdf = hD.w * 0.25;
-    float lod = min(sampleLod(pdf, count, pc.params.y, pc.bright.z), maxLod);
+    float lod = min(sampleLod(pdf, count, float(pc.sourceSize), pc.lodBias), maxLod);
     sum += vec4(textureLod(source, frame * l, lod).rgb * NdotL, NdotL);
   }
   return sum;
@@ -69,13 +69,13 @@ vec3 brightTerm(vec3 R, vec4 dirSolidAngle, vec3 L, float a2, float k) {
 // square and one division per entry.
 // Entries first, first + stride, ... of the list.
 vec3 brightSum(vec3 R, uint first, uint stride) {
-  if (pc.bright.x == 0.0) return vec3(0.0);
-  float alpha = max(pc.params.x * pc.params.x, 1e-4);
+  if (pc.inverseLobeWeight == 0.0) return vec3(0.0);
+  float alpha = max(pc.roughness * pc.roughness, 1e-4);
   float a2 = alpha * alpha, k = 0.25 * (1.0 - a2);
   vec3 sum = vec3(0.0);
   uint count = brightHeader.info.x;
   for (uint i = first; i < count; i += stride) sum += brightTerm(R, bright[i].dirSolidAngle, bright[i].radiance.rgb, a2, k);
-  return sum * pc.bright.x;
+  return sum * pc.inverseLobeWeight;
 }
 
 // The same for lanes that each have their own R (every lane of the group calls it, in uniform
@@ -84,8 +84,8 @@ vec3 brightSum(vec3 R, uint first, uint stride) {
 // per subgroup, not once per lane (on lavapipe 2.3 instead of 6.2 ms at level 1 of a 128 probe
 // with 128 entries). A partial subgroup takes its lanes from the ballot, lowest first.
 vec3 brightSumShared(vec3 R) {
-  if (pc.bright.x == 0.0) return vec3(0.0);
-  float alpha = max(pc.params.x * pc.params.x, 1e-4);
+  if (pc.inverseLobeWeight == 0.0) return vec3(0.0);
+  float alpha = max(pc.roughness * pc.roughness, 1e-4);
   float a2 = alpha * alpha, k = 0.25 * (1.0 - a2);
   vec3 sum = vec3(0.0);
   const uint count = brightHeader.info.x;
@@ -109,21 +109,21 @@ vec3 brightSumShared(vec3 R) {
       }
     }
   }
-  return sum * pc.bright.x;
+  return sum * pc.inverseLobeWeight;
 }
 
 void main() {
-  uint n = pc.mode.x;
-  bool perGroup = pc.params.w != 0.0;
+  uint n = pc.size;
+  bool perGroup = pc.perGroup != 0u;
   uvec2 texel = perGroup ? gl_WorkGroupID.xy : gl_GlobalInvocationID.xy;
   uint face = gl_GlobalInvocationID.z;
-  if (perGroup && pc.mode.y == PRISM_PREFILTER_IMPORTANCE) {
+  if (perGroup && pc.method == PRISM_PREFILTER_IMPORTANCE) {
     // Small levels: few texels, many samples each. One group per texel, the samples and the
     // bright entries split over its lanes and summed in a fixed tree (deterministic), so the level
     // is not latency-bound.
     vec3 R = normalize(cubeDirection(face, (vec2(texel) + 0.5) / float(n)));
     uint lane = gl_LocalInvocationIndex;
-    partial[lane] = importanceSum(R, lane, kLanes, pc.mode.z);
+    partial[lane] = importanceSum(R, lane, kLanes, pc.count);
     partialBright[lane] = brightSum(R, lane, kLanes);
     barrier();
     for (uint stride = kLanes / 2u; stride > 0u; stride /= 2u) {
@@ -140,26 +140,26 @@ void main() {
   // No early return for texels past the edge: the bright list is shared by the subgroup's lanes.
   const bool inside = texel.x < n && texel.y < n;
   vec3 R = normalize(cubeDirection(face, (vec2(min(texel, uvec2(n - 1u))) + 0.5) / float(n)));
-  float sourceSize = pc.params.y;
-  float maxLod = pc.params.z - 1.0;
+  float sourceSize = float(pc.sourceSize);
+  float maxLod = float(pc.sourceLevels) - 1.0;
   vec3 sum = vec3(0.0);
   float weight = 0.0;
 
   if (!inside) {
-  } else if (pc.mode.y == PRISM_PREFILTER_MIRROR) {
-    // The source level whose texels match the output's: that texel (pc.bright.y = 1), else filtered.
-    sum = pc.bright.y != 0.0 ? texelFetch(sameSize, ivec3(texel, face), 0).rgb
+  } else if (pc.method == PRISM_PREFILTER_MIRROR) {
+    // The source level whose texels match the output's: that texel (pc.mirrorFetch = 1), else filtered.
+    sum = pc.mirrorFetch != 0u ? texelFetch(sameSize, ivec3(texel, face), 0).rgb
                              : textureLod(source, R, max(0.0, log2(sourceSize / float(n)))).rgb;
     weight = 1.0;
-  } else if (pc.mode.y == PRISM_PREFILTER_IMPORTANCE) {
-    vec4 s = importanceSum(R, 0u, 1u, pc.mode.z);
+  } else if (pc.method == PRISM_PREFILTER_IMPORTANCE) {
+    vec4 s = importanceSum(R, 0u, 1u, pc.count);
     sum = s.rgb;
     weight = s.a;
   } else {
     mat3 frame = basisAround(R);
     float baseLod = log2(sourceSize);
-    for (uint k = 0u; k < pc.mode.z; ++k) {
-      GpuTap tap = taps[pc.mode.w + k];
+    for (uint k = 0u; k < pc.count; ++k) {
+      GpuTap tap = taps[pc.firstTap + k];
       float lod = clamp(tap.dirLod.w + baseLod, 0.0, maxLod);
       sum += tap.weight.x * textureLod(source, frame * tap.dirLod.xyz, lod).rgb;
     }

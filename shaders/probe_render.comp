@@ -10,10 +10,10 @@ layout(binding = PRISM_BIND_TARGET, rgba32f) uniform writeonly image2DArray prob
 layout(push_constant) uniform PushBlock { ProbePush pc; };
 
 void main() {
-  uint n = pc.face.x;
+  uint n = pc.faceSize;
   uvec2 texel = gl_GlobalInvocationID.xy;
-  uint face = pc.face.y + gl_GlobalInvocationID.z;
-  if (texel.x >= n || texel.y >= n || gl_GlobalInvocationID.z >= pc.face.z) return;
+  uint face = pc.firstFace + gl_GlobalInvocationID.z;
+  if (texel.x >= n || texel.y >= n || gl_GlobalInvocationID.z >= pc.faceCount) return;
 
   vec3 dir = normalize(cubeDirection(face, (vec2(texel) + 0.5) / float(n)));
   vec3 origin = frame.probe.xyz;

@@ -32,7 +32,7 @@ struct PathRay {
 
 // The world ray through pixel coordinate `pixel` (0..size, y down).
 vec3 pixelRay(vec2 pixel) {
-  vec2 ndc = 2.0 * pixel / vec2(pc.size.xy) - 1.0;
+  vec2 ndc = 2.0 * pixel / vec2(pc.width, pc.height) - 1.0;
   vec4 far = frame.invViewProj * vec4(ndc, 0.0, 1.0);  // reversed-Z: depth 0 is the far plane
   vec4 near = frame.invViewProj * vec4(ndc, 1.0, 1.0);
   return normalize(far.xyz / far.w - near.xyz / near.w);
@@ -51,7 +51,7 @@ vec3 incoming(vec3 p, vec3 L, float lod) {
 
 // Light leaving a rough or diffuse surface towards V, by Monte Carlo over its two lobes.
 vec3 gather(GpuMaterial m, vec3 p, vec3 N, vec3 V) {
-  const uint n = pc.size.z;
+  const uint n = pc.raysPerLobe;
   float a = max(m.params.y * m.params.y, 1e-3);
   float NdotV = max(dot(N, V), 1e-4);
   vec3 f0 = specularF0(m);
@@ -88,7 +88,7 @@ vec3 channelMask(int channel) { return channel < 0 ? vec3(1.0) : vec3(equal(ivec
 
 void main() {
   uvec2 px = gl_GlobalInvocationID.xy;
-  if (px.x >= pc.size.x || px.y >= pc.size.y) return;
+  if (px.x >= pc.width || px.y >= pc.height) return;
   vec2 centre = vec2(px) + 0.5;
   vec3 dir = pixelRay(centre);
   // The sky pass's footprint (fwidth of the ray direction) for primary misses.

@@ -15,7 +15,7 @@ layout(push_constant) uniform PushBlock { ShPush pc; };
 shared vec3 partial[PRISM_SH_GROUP][9];
 
 void main() {
-  uint n = pc.size.x;
+  uint n = pc.size;
   uint lane = gl_LocalInvocationID.x;
   vec3 c[9];
   for (int k = 0; k < 9; ++k) c[k] = vec3(0.0);
@@ -23,7 +23,7 @@ void main() {
   for (uint id = lane; id < total; id += PRISM_SH_GROUP) {
     uint face = id / (n * n), j = (id / n) % n, i = id % n;
     vec3 d = normalize(cubeDirection(face, (vec2(i, j) + 0.5) / float(n)));
-    vec3 L = textureLod(source, d, float(pc.size.y)).rgb * cubeTexelSolidAngle(i, j, n);
+    vec3 L = textureLod(source, d, float(pc.mip)).rgb * cubeTexelSolidAngle(i, j, n);
     c[0] += L * 0.282095;
     c[1] += L * 0.488603 * d.y;
     c[2] += L * 0.488603 * d.z;

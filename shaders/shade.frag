@@ -17,8 +17,8 @@ layout(location = 1) in vec3 worldNormal;
 layout(location = 0) out vec4 color;
 
 void main() {
-  uint obj = pc.info.w;
-  GpuMaterial m = materials[pc.info.x];
+  uint obj = pc.object;
+  GpuMaterial m = materials[pc.material];
   vec3 P = worldPos;
   vec3 N = normalize(worldNormal);
   vec3 I = normalize(worldPos - frame.eye.xyz);

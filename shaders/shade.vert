@@ -15,9 +15,9 @@ layout(location = 1) out vec3 worldNormal;
 
 void main() {
   uint index = triangles[gl_VertexIndex / 3].v[gl_VertexIndex % 3];
-  GpuVertex v = vertices[pc.info.z + index];
+  GpuVertex v = vertices[pc.firstVertex + index];
   vec3 p = v.position.xyz;
-  if (objects[pc.info.w].info.x == PRISM_OBJECT_SPHERE) {
+  if (objects[pc.object].info.x == PRISM_OBJECT_SPHERE) {
     // Circumscribe the analytic sphere: no rim pixel of it is left uncovered by the polygon.
     const float pi = 3.14159265;
     float a = length(vec2(pi / float(PRISM_SPHERE_SEGMENTS), pi / float(2 * PRISM_SPHERE_RINGS)));

@@ -1,5 +1,7 @@
-// Structs and constants shared by C++ and GLSL. Every struct is made of 16-byte members
-// (vec4 / uvec4 / mat4) so std140, std430 and C++ agree; the C++ half checks sizes and offsets.
+// Structs and constants shared by C++ and GLSL; the C++ half checks sizes and offsets. Buffer
+// structs are made of 16-byte members (vec4 / uvec4 / mat4) so std140, std430 and C++ agree.
+// Push-constant structs have named 4-byte scalars (uint / float; std430, which push constants use,
+// and C++ lay those out alike), after a leading mat4 where there is one.
 #ifndef PRISM_SHARED_H
 #define PRISM_SHARED_H
 
@@ -27,7 +29,7 @@ using uint = std::uint32_t;
 // Candidate thresholds: t_k = 4 x mean x 2^(k/4) with the quarter octaves linear in between,
 // t_k = 4 mean 2^(k >> 2) (1 + (k & 3) / 4), k = 0 .. 95 (24 octaves).
 #define PRISM_BRIGHT_LEVELS 96
-// Phases of the split (BrightPush.phase.x), three dispatches: per group, count its texels per
+// Phases of the split (BrightPush.phase), three dispatches: per group, count its texels per
 // candidate; one group: choose the threshold and each group's first entry; per group, write.
 #define PRISM_BRIGHT_COUNT 0u
 #define PRISM_BRIGHT_SELECT 1u
@@ -39,7 +41,6 @@ using uint = std::uint32_t;
 
 // Descriptor bindings (set 0, push descriptors).
 #define PRISM_BIND_FRAME 0       // FrameUniforms (uniform buffer)
-// 1 is retired (it was GpuSphere[]; every object is a GpuObject at PRISM_BIND_OBJECTS now).
 #define PRISM_BIND_MATERIALS 2   // GpuMaterial[] (storage buffer)
 #define PRISM_BIND_LIGHTS 3      // GpuLight[] (storage buffer)
 #define PRISM_BIND_ENV 4         // distant environment, a cube with mips (combined image sampler)
@@ -64,7 +65,7 @@ using uint = std::uint32_t;
 #define PRISM_BIND_MIRROR 25     // the prefiltered cube's mirror level, written by bright_split.comp (storage image)
 #define PRISM_BIND_BRIGHT_COUNTS 26  // bright_split.comp's per-group counts per candidate, then each group's first entry (storage buffer)
 
-// Prefilter methods (PrefilterPush.mode.y).
+// Prefilter methods (PrefilterPush.method).
 #define PRISM_PREFILTER_MIRROR 0u      // level 0: one fetch per texel, no filtering
 #define PRISM_PREFILTER_IMPORTANCE 1u  // GGX importance sampling with per-sample LOD (Krivanek & Colbert)
 #define PRISM_PREFILTER_KERNEL 2u      // fixed taps per level, fitted offline (after Manson & Sloan 2016)
@@ -115,8 +116,8 @@ using uint = std::uint32_t;
 #define PRISM_REFERENCE_STACK 24
 // Where a reference path ends on a rough or diffuse surface (up to PRISM_REFERENCE_GATHER_DEPTH
 // bounces from the camera), its light is gathered with this many rays per lobe (GGX and cosine
-// importance sampling, Hammersley points, per-sample environment LOD; ReferencePush.size.z rays per
-// lobe); deeper, it is shaded locally, as the probe render shades what it sees. With depth 1 only
+// importance sampling, Hammersley points, per-sample environment LOD; ReferencePush.raysPerLobe
+// rays per lobe); deeper, it is shaded locally, as the probe render shades what it sees. With depth 1 only
 // the surfaces the camera sees directly are gathered: what a mirror or glass shows is shaded exactly
 // as in the probe, so its error against the reference is the geometry of environment mapping
 // (parallax, resolution, missing self-reflection), not a different lighting model.
@@ -193,38 +194,51 @@ struct GpuVertex {
 
 // Push constants.
 struct ProbePush {
-  uvec4 face;  // x face size in texels, y first face, z face count, w unused
+  uint faceSize;   // texels
+  uint firstFace;  // the faces rendered: firstFace .. firstFace + faceCount - 1
+  uint faceCount;
 };
 
 struct MipPush {
-  uvec4 size;  // x destination face size, y destination mip, zw unused
+  uint size;  // destination face size
+  uint mip;   // destination mip
 };
 
 struct DrawPush {
-  mat4 model;   // object to world
-  uvec4 info;   // x material index, y 1 = sample the probe (hero), z the shape's first vertex, w object index
+  mat4 model;        // object to world
+  uint material;     // material index
+  uint sampleProbe;  // 1 = sample the probe (the hero)
+  uint firstVertex;  // the shape's first vertex
+  uint object;       // object index
 };
 
 struct SpherePush {
-  uvec4 size;  // x sphere-map size at this level, y level, zw unused
+  uint size;   // sphere-map size at this level
+  uint level;
 };
 
 struct ReferencePush {
-  uvec4 size;  // xy image size, z rays per lobe where a path is gathered, w unused
+  uint width, height;
+  uint raysPerLobe;  // where a path is gathered
 };
 
 struct TonemapPush {
-  uvec4 size;  // xy image size, zw unused
-  vec4 exposure;  // x exposure multiplier, yzw unused
+  uint width, height;
+  float exposure;  // multiplier
 };
 
 struct PrefilterPush {
-  uvec4 mode;    // x destination face size, y method, z sample or tap count, w first tap
-  vec4 params;   // x roughness (perceptual), y source face size, z source level count,
-                 // w 1 = one workgroup per texel (its samples split over the group's lanes), 0 = one lane per texel
-  vec4 bright;   // x 1 / W, W the lobe's weight integral (0: no bright list),
-                 // y 1 = mirror level by texelFetch of the same-size source level,
-                 // z the per-sample LOD bias (levels; sampleLod in ggx.h), w unused
+  uint size;          // destination face size
+  uint method;        // PRISM_PREFILTER_*
+  uint count;         // importance samples or taps
+  uint firstTap;      // kernel: the level's first tap
+  float roughness;    // perceptual
+  uint sourceSize;    // source face size
+  uint sourceLevels;  // source mip levels
+  uint perGroup;      // 1 = one workgroup per texel (its samples split over the group's lanes), 0 = one lane per texel
+  float inverseLobeWeight;  // 1 / W, W the lobe's weight integral (0: no bright list)
+  uint mirrorFetch;   // 1 = mirror level by texelFetch of the same-size source level
+  float lodBias;      // per-sample LOD bias (levels; sampleLod in ggx.h)
 };
 
 // The bright/residual split of a prefilter source (bright_split.comp): every texel whose largest
@@ -240,9 +254,12 @@ struct BrightHeader {
   vec4 params;   // x threshold T, y the largest channel of the mean radiance (top mip), z the base 4 x mean, w unused
 };
 struct BrightPush {
-  uvec4 size;    // x source face size, y entries allowed (<= PRISM_BRIGHT_CAPACITY), z source level count,
-                 // w 1 = also write the prefiltered mirror level (same size as the source)
-  uvec4 phase;   // x PRISM_BRIGHT_COUNT / SELECT / WRITE, y workgroups of the count and write phases, zw unused
+  uint sourceSize;    // source face size
+  uint allowed;       // entries allowed (<= PRISM_BRIGHT_CAPACITY)
+  uint sourceLevels;  // source mip levels
+  uint writeMirror;   // 1 = also write the prefiltered mirror level (same size as the source)
+  uint phase;         // PRISM_BRIGHT_COUNT / SELECT / WRITE
+  uint groups;        // workgroups of the count and write phases
 };
 
 // One fixed-kernel tap in the frame of R (z = R): direction, LOD relative to the source's
@@ -259,20 +276,29 @@ struct GpuSH {
 };
 
 struct ShPush {
-  uvec4 size;  // x source face size (of the mip read), y source mip, zw unused
+  uint size;  // source face size (of the mip read)
+  uint mip;   // source mip
+};
+
+struct ClockPush {
+  uint iterations;  // multiply-adds per lane
+  uint lanes;
 };
 
 struct LutPush {
-  uvec4 size;  // x table size, y samples, zw unused
+  uint size;     // table size
+  uint samples;
 };
 
 #ifdef __cplusplus
-static_assert(sizeof(PrefilterPush) == 48 && offsetof(PrefilterPush, params) == 16 && offsetof(PrefilterPush, bright) == 32);
+static_assert(sizeof(PrefilterPush) == 44 && offsetof(PrefilterPush, roughness) == 16 && offsetof(PrefilterPush, perGroup) == 28 &&
+              offsetof(PrefilterPush, inverseLobeWeight) == 32 && offsetof(PrefilterPush, lodBias) == 40);
 static_assert(sizeof(GpuBright) == 32 && offsetof(GpuBright, radiance) == 16);
-static_assert(sizeof(BrightHeader) == 32 && offsetof(BrightHeader, params) == 16 && sizeof(BrightPush) == 32);
+static_assert(sizeof(BrightHeader) == 32 && offsetof(BrightHeader, params) == 16);
+static_assert(sizeof(BrightPush) == 24 && offsetof(BrightPush, writeMirror) == 12 && offsetof(BrightPush, groups) == 20);
 static_assert(sizeof(GpuTap) == 32 && offsetof(GpuTap, weight) == 16);
 static_assert(sizeof(GpuSH) == 144);
-static_assert(sizeof(ShPush) == 16 && sizeof(LutPush) == 16);
+static_assert(sizeof(ShPush) == 8 && sizeof(LutPush) == 8 && sizeof(ClockPush) == 8);
 static_assert(sizeof(GpuMaterial) == 80 && offsetof(GpuMaterial, params) == 16 &&
               offsetof(GpuMaterial, emissive) == 32 && offsetof(GpuMaterial, volume) == 48 &&
               offsetof(GpuMaterial, attenuation) == 64);
@@ -288,11 +314,11 @@ static_assert(sizeof(FrameUniforms) == 288 && offsetof(FrameUniforms, invViewPro
               offsetof(FrameUniforms, counts) == 160 && offsetof(FrameUniforms, env) == 176 &&
               offsetof(FrameUniforms, view) == 192 && offsetof(FrameUniforms, boxMin) == 256 &&
               offsetof(FrameUniforms, boxMax) == 272);
-static_assert(sizeof(ProbePush) == 16);
-static_assert(sizeof(MipPush) == 16);
-static_assert(sizeof(DrawPush) == 80 && offsetof(DrawPush, info) == 64);
-static_assert(sizeof(SpherePush) == 16 && sizeof(ReferencePush) == 16);
-static_assert(sizeof(TonemapPush) == 32 && offsetof(TonemapPush, exposure) == 16);
+static_assert(sizeof(ProbePush) == 12 && offsetof(ProbePush, faceCount) == 8);
+static_assert(sizeof(MipPush) == 8);
+static_assert(sizeof(DrawPush) == 80 && offsetof(DrawPush, material) == 64 && offsetof(DrawPush, object) == 76);
+static_assert(sizeof(SpherePush) == 8 && sizeof(ReferencePush) == 12);
+static_assert(sizeof(TonemapPush) == 12 && offsetof(TonemapPush, exposure) == 8);
 }  // namespace prism::gpu
 #endif
 

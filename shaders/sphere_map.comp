@@ -14,7 +14,7 @@ layout(binding = PRISM_BIND_TARGET, rgba16f) uniform writeonly image2D sphereOut
 layout(push_constant) uniform PushBlock { SpherePush pc; };
 
 void main() {
-  uint n = pc.size.x;
+  uint n = pc.size;
   uvec2 texel = gl_GlobalInvocationID.xy;
   if (texel.x >= n || texel.y >= n) return;
   vec2 st = (vec2(texel) + 0.5) / float(n);
@@ -24,5 +24,5 @@ void main() {
   vec3 nrm = vec3(xy, sqrt(max(0.0, 1.0 - dot(xy, xy))));
   vec3 r = 2.0 * nrm.z * nrm - vec3(0.0, 0.0, 1.0);
   vec3 world = transpose(mat3(frame.view)) * r;  // the view's rotation is orthonormal
-  imageStore(sphereOut, ivec2(texel), vec4(textureLod(probe, world, float(pc.size.y)).rgb, 1.0));
+  imageStore(sphereOut, ivec2(texel), vec4(textureLod(probe, world, float(pc.level)).rgb, 1.0));
 }

@@ -19,8 +19,8 @@ vec3 srgbEncode(vec3 c) {
 
 void main() {
   ivec2 p = ivec2(gl_GlobalInvocationID.xy);
-  if (p.x >= int(pc.size.x) || p.y >= int(pc.size.y)) return;
-  vec3 c = imageLoad(hdr, p).rgb * pc.exposure.x;
+  if (p.x >= int(pc.width) || p.y >= int(pc.height)) return;
+  vec3 c = imageLoad(hdr, p).rgb * pc.exposure;
   c = mix(c, vec3(0.0), isnan(c));
   imageStore(ldr, p, vec4(srgbEncode(acesFit(max(c, vec3(0.0)))), 1.0));
 }

@@ -1,10 +1,21 @@
 include(GoogleTest)
 
+# Test kernels (tests/shaders), compiled like the engine's shaders into a directory of their own.
+set(PRISM_TEST_SHADER_DIR ${CMAKE_CURRENT_BINARY_DIR}/shaders)
+add_custom_target(prism_test_shaders ALL)
+foreach(shader test_fill.comp test_cube_lookup.comp test_cube_dirs.comp test_cube_write.comp test_cube_sample.comp test_numerics.comp)
+  prism_add_shader(TARGET prism_test_shaders SOURCE shaders/${shader} OUTPUT_DIR ${PRISM_TEST_SHADER_DIR})
+endforeach()
+
+# The layering of docs/ARCHITECTURE.md: no #include points up a layer, no source file is over 600 lines.
+add_test(NAME unit.layering COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/layering.cmake)
+set_tests_properties(unit.layering PROPERTIES LABELS unit)
+
 # CPU unit tests: no Vulkan device needed.
 add_executable(prism_unit_tests
   unit/test_cube_map.cpp unit/test_scene.cpp unit/test_image_io.cpp unit/test_spirv_reflect.cpp unit/test_mesh.cpp
   unit/test_cube_image.cpp unit/test_cube_exr.cpp unit/test_reference.cpp unit/test_environment_io.cpp unit/test_kernel_fit.cpp unit/test_optics.cpp unit/test_scene_geometry.cpp)
-target_link_libraries(prism_unit_tests PRIVATE prism::engine GTest::gtest_main)
+target_link_libraries(prism_unit_tests PRIVATE prism::tools GTest::gtest_main)
 target_compile_definitions(prism_unit_tests PRIVATE PRISM_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
                                                     PRISM_SHADER_DIR="${PRISM_SHADER_DIR}")
 add_dependencies(prism_unit_tests prism_shaders)
@@ -14,15 +25,17 @@ gtest_discover_tests(prism_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 6
 add_executable(prism_gpu_tests
   gpu/gpu_test.cpp gpu/test_context.cpp gpu/test_compute.cpp gpu/test_graphics.cpp gpu/test_cube_sampling.cpp gpu/test_geometry.cpp
   gpu/test_prefilter.cpp gpu/test_bake.cpp gpu/test_profile.cpp gpu/test_shading.cpp gpu/test_update_policy.cpp gpu/test_numerics.cpp)
-target_link_libraries(prism_gpu_tests PRIVATE prism::engine GTest::gtest OpenEXR::OpenEXR nlohmann_json::nlohmann_json)
+target_link_libraries(prism_gpu_tests PRIVATE prism::tools GTest::gtest OpenEXR::OpenEXR nlohmann_json::nlohmann_json)
 target_include_directories(prism_gpu_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_compile_definitions(prism_gpu_tests PRIVATE PRISM_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+target_compile_definitions(prism_gpu_tests PRIVATE PRISM_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+                                                   PRISM_TEST_SHADER_DIR="${PRISM_TEST_SHADER_DIR}")
+add_dependencies(prism_gpu_tests prism_test_shaders)
 gtest_discover_tests(prism_gpu_tests PROPERTIES LABELS gpu DISCOVERY_TIMEOUT 60)
 
 # The CLI end to end, as a user runs it.
 set(PRISM_CLI_TEST ${CMAKE_CURRENT_SOURCE_DIR}/cli/run_cli_test.sh)
 foreach(case capture_png capture_exr capture_deterministic bad_scene missing_scene bad_extension no_partial_output help
-             bake bake_errors dump_probe bench golden_classic golden_dynamic golden_materials golden_local golden_meshes)
+             bake bake_errors bad_numbers dump_probe bench golden_classic golden_dynamic golden_materials golden_local golden_meshes)
   add_test(NAME cli.${case} COMMAND bash ${PRISM_CLI_TEST} ${case} $<TARGET_FILE:prism> ${CMAKE_CURRENT_BINARY_DIR}/cli_out
                                          ${CMAKE_CURRENT_SOURCE_DIR}/data)
   set_tests_properties(cli.${case} PROPERTIES LABELS "gpu;cli")
@@ -32,7 +45,7 @@ endforeach()
 add_executable(prism_view_unit_tests unit/test_view_controls.cpp ${PROJECT_SOURCE_DIR}/apps/prism-view/controls.cpp
                                      ${PROJECT_SOURCE_DIR}/apps/prism-view/frame_stats.cpp)
 target_include_directories(prism_view_unit_tests PRIVATE ${PROJECT_SOURCE_DIR}/apps/prism-view)
-target_link_libraries(prism_view_unit_tests PRIVATE prism::engine glfw GTest::gtest_main)
+target_link_libraries(prism_view_unit_tests PRIVATE prism::tools glfw GTest::gtest_main)
 # Found at configure time (gtest_discover_tests cannot give a test two labels).
 gtest_add_tests(TARGET prism_view_unit_tests TEST_LIST prism_view_unit_test_names)
 set_tests_properties(${prism_view_unit_test_names} PROPERTIES LABELS "unit;gui")
@@ -53,7 +66,7 @@ endforeach()
 add_executable(prism_robust_tests unit/test_bad_inputs.cpp unit/test_fuzz_regressions.cpp
                                   ${PROJECT_SOURCE_DIR}/fuzz/targets.cpp)
 target_include_directories(prism_robust_tests PRIVATE ${PROJECT_SOURCE_DIR}/fuzz)
-target_link_libraries(prism_robust_tests PRIVATE prism::engine GTest::gtest_main)
+target_link_libraries(prism_robust_tests PRIVATE prism::tools GTest::gtest_main)
 target_compile_definitions(prism_robust_tests PRIVATE PRISM_BAD_DIR="${CMAKE_CURRENT_SOURCE_DIR}/bad"
                                                       PRISM_FUZZ_CORPUS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/fuzz-corpus")
 gtest_discover_tests(prism_robust_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
@@ -70,7 +83,7 @@ endforeach()
 # Soak: thousands of validated frames of an animated scene; resident memory, live Vulkan objects and
 # device memory must not grow (tests/gpu/test_soak.cpp; PRISM_SOAK_FRAMES overrides the count).
 add_executable(prism_soak_test gpu/test_soak.cpp)
-target_link_libraries(prism_soak_test PRIVATE prism::engine GTest::gtest_main ${CMAKE_DL_LIBS})
+target_link_libraries(prism_soak_test PRIVATE prism::tools GTest::gtest_main ${CMAKE_DL_LIBS})
 target_compile_definitions(prism_soak_test PRIVATE PRISM_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 target_include_directories(prism_soak_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 add_test(NAME soak.frames COMMAND prism_soak_test)

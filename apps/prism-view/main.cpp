@@ -3,7 +3,8 @@
 #include <cstdio>
 #include <cstdlib>
 
-#include "frame/capture.h"
+#include "io/paths.h"
+#include "tools/cli_checks.h"
 #include "viewer.h"
 
 #ifndef PRISM_SHADER_SOURCE_DIR
@@ -29,7 +30,7 @@ int main(int argc, char** argv) {
   app.add_option("--screenshot", options.screenshot, "with --frames: write the last presented frame (.png)")->needs(frames);
   app.add_option("--profile", options.profile, "write per-frame, per-pass timings as a Chrome trace (.json, for Perfetto)");
   auto* step = app.add_option("--dt", dt, "fixed time step per frame in seconds (default: real time)")
-                   ->check(CLI::Range(0.0, 3600.0));
+                   ->check(prism::cli::finiteRange(0.0, 3600.0));
   CLI11_PARSE(app, argc, argv);
 
   if (options.scene.empty()) options.scene = prism::defaultScenePath();

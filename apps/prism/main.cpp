@@ -2,13 +2,12 @@
 #include <CLI/CLI.hpp>
 #include <cstdio>
 
-#include "frame/bake.h"
-#include "frame/bench.h"
-#include "frame/capture.h"
-#include "frame/fit_kernel.h"
-#include "frame/plot.h"
+#include "tools/bake.h"
+#include "tools/bench.h"
+#include "tools/capture.h"
+#include "tools/fit_kernel.h"
 #include "io/paths.h"
-#include "frame/scene_bench.h"
+#include "tools/cli_checks.h"
 #include "shared.h"
 #include "vk/check.h"
 
@@ -20,7 +19,7 @@ CLI::Option* addBrightOption(CLI::App* app, uint32_t& texels, const std::string&
       ->add_option_function<std::string>(
           "--bright",
           [&texels](const std::string& v) {
-            texels = v == "auto" ? prism::PrefilterSettings::kBrightAuto : uint32_t(std::stoul(v));
+            texels = v == "auto" ? prism::kBrightAuto : uint32_t(std::stoul(v));
           },
           what)
       ->check(CLI::IsMember({"auto"}) | CLI::Range(0u, unsigned(PRISM_BRIGHT_CAPACITY)));
@@ -39,7 +38,7 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingFile);
   cap->add_option("--frames", capture.frames, "frames to render at a fixed time step (default 1)")
       ->check(CLI::Range(1u, 100000u));
-  cap->add_option("--dt", capture.timeStep, "time step in seconds (default 1/60)")->check(CLI::Range(0.0, 3600.0));
+  cap->add_option("--dt", capture.timeStep, "time step in seconds (default 1/60)")->check(prism::cli::finiteRange(0.0, 3600.0));
   cap->add_option("--out", capture.out, "output image: .png (tone-mapped) or .exr (linear HDR)")->required();
   cap->add_option("--width", capture.render.width, "image width (default 1280)")->check(CLI::Range(1u, 16384u));
   cap->add_option("--height", capture.render.height, "image height (default 720)")->check(CLI::Range(1u, 16384u));
@@ -60,7 +59,7 @@ int main(int argc, char** argv) {
   cap->add_option("--samples", capture.render.samples, "importance samples per texel at level 1 (default 48)")
       ->check(CLI::Range(1u, 65536u));
   cap->add_option("--growth", capture.render.sampleGrowth, "importance samples grow by this factor per level (default 2)")
-      ->check(CLI::Range(1.0f, 4.0f));
+      ->check(prism::cli::finiteRange(1.0, 4.0));
   addBrightOption(cap, capture.render.brightTexels,
                   "brightest probe texels integrated exactly by the prefilter, the rest sampled: a count (0: off) or auto "
                   "(default: size^2 / 128 for faces of `size`, 128..1024)");
@@ -94,7 +93,7 @@ int main(int argc, char** argv) {
   bk->add_option("--method", bakeMethod, "prefilter method: importance or kernel")->check(CLI::IsMember({"importance", "kernel"}));
   bk->add_option("--samples", bake.samples, "importance samples per texel at level 1 (default 256)")->check(CLI::Range(1u, 65536u));
   bk->add_option("--growth", bake.sampleGrowth, "importance samples grow by this factor per level (default 4)")
-      ->check(CLI::Range(1.0f, 4.0f));
+      ->check(prism::cli::finiteRange(1.0, 4.0));
   addBrightOption(bk, bake.brightTexels,
                   "brightest environment texels integrated exactly, the rest sampled: a count (0: off) or auto "
                   "(size^2 / 128, 128..1024; default 1024)");
@@ -148,29 +147,7 @@ int main(int argc, char** argv) {
       std::printf("wrote %s (%u taps, chains of %u..%u levels)\n%s", fit.out.c_str(), fit.taps, fit.minLevels,
                   fit.maxLevels, prism::formatFitReport(table).c_str());
     }
-    if (bn->parsed()) {
-      if (!bench.outDir.empty()) prism::requireDirectory(bench.outDir);
-      if (benchPart != "scenes") {
-        auto rows = prism::runPrefilterBench(bench);
-        std::printf("%s", prism::formatPrefilterBench(rows).c_str());
-        if (!bench.outDir.empty()) {
-          prism::writePrefilterBench(bench.outDir, rows);
-          prism::plotPrefilterBench(bench.outDir / "prefilter_speed_vs_error.png", rows);
-        }
-      }
-      if (benchPart != "prefilter") {
-        prism::SceneBenchOptions so;
-        so.quick = bench.quick;
-        so.device = bench.device;
-        so.runs = bench.runs;
-        auto rows = prism::runSceneBench(so);
-        std::printf("%s", prism::formatSceneBench(rows).c_str());
-        if (!bench.outDir.empty()) {
-          prism::writeSceneBench(bench.outDir, rows);
-          prism::plotSceneBench(bench.outDir / "scene_speed_vs_error.png", rows);
-        }
-      }
-    }
+    if (bn->parsed()) prism::runBench(bench, benchPart);
     if (bk->parsed()) {
       bake.method = prism::parseMethod(bakeMethod);
       prism::BakeReport report = prism::runBake(bake);

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <map>
 #include <mutex>
+#include <string>
 
 #include "shared.h"
 #include "vk/barriers.h"
@@ -34,7 +35,7 @@ void recordRenderPass(VkCommandBuffer cmd, const Image& target) {
 ClockCheck run(const Context& ctx) {
   CommandRunner runner(ctx);
   TimestampQueries queries(ctx, 2);
-  Program program = createComputeProgram(ctx, loadShader(ctx, "clock_probe.comp"), sizeof(glm::uvec4), {PRISM_TEST_GROUP, 1, 1});
+  Program program = createComputeProgram(ctx, loadShader(ctx, "clock_probe.comp"), sizeof(gpu::ClockPush), {PRISM_TEST_GROUP, 1, 1});
   const uint32_t lanes = 1u << 13, iterations = 1u << 12;
   Buffer out = createBuffer(ctx, lanes * sizeof(float), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, MemoryUse::Device);
   ImageDesc d;
@@ -48,7 +49,7 @@ ClockCheck run(const Context& ctx) {
     recordRenderPass(cmd, target);
     queries.write(cmd, VK_PIPELINE_STAGE_2_TOP_OF_PIPE_BIT, 0);
     bindProgram(ctx, cmd, program, {Bind::buf(PRISM_BIND_TARGET, out.buffer)});
-    pushConstants(cmd, program, glm::uvec4(iterations, lanes, 0u, 0u));
+    pushConstants(cmd, program, gpu::ClockPush{iterations, lanes});
     vkCmdDispatch(cmd, groupCount(lanes, PRISM_TEST_GROUP), 1, 1);
     queries.write(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, 1);
     auto t0 = std::chrono::steady_clock::now();
@@ -66,11 +67,17 @@ ClockCheck run(const Context& ctx) {
 }  // namespace
 
 const ClockCheck& checkClocks(const Context& ctx) {
+  // Keyed by what the device is (its name, IDs, driver version and pipeline-cache UUID), not by
+  // the Context's address: a new context at a freed one's address may be another device.
+  const VkPhysicalDeviceProperties& p = ctx.properties();
+  std::string key(p.deviceName);
+  key += '/' + std::to_string(p.vendorID) + '/' + std::to_string(p.deviceID) + '/' + std::to_string(p.driverVersion) + '/';
+  key.append(reinterpret_cast<const char*>(p.pipelineCacheUUID), VK_UUID_SIZE);
   static std::mutex mutex;
-  static std::map<const Context*, ClockCheck> cache;
+  static std::map<std::string, ClockCheck> cache;
   std::lock_guard<std::mutex> lock(mutex);
-  auto it = cache.find(&ctx);
-  if (it == cache.end()) it = cache.emplace(&ctx, run(ctx)).first;
+  auto it = cache.find(key);
+  if (it == cache.end()) it = cache.emplace(key, run(ctx)).first;
   return it->second;
 }
 

@@ -15,7 +15,8 @@ struct ClockCheck {
   bool timestampsTrusted = false;  // the timestamps account for at least half of the host's time
 };
 
-// Runs the check once per context (two dispatches of about 10 ms on lavapipe) and caches it.
+// Runs the check once per device (two dispatches of about 10 ms on lavapipe) and caches it: the
+// answer is the device's and its driver's, the same for every context on it.
 const ClockCheck& checkClocks(const Context& ctx);
 std::string describe(const ClockCheck& check);
 

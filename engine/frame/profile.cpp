@@ -1,11 +1,10 @@
 #include "frame/profile.h"
 
-#include <unistd.h>
-
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "vk/check.h"
+#include "base/atomic_file.h"
+#include "base/error.h"
 
 namespace prism {
 
@@ -48,22 +47,11 @@ std::string traceJson(const std::vector<FrameTiming>& frames, const std::string&
 }
 
 void writeTrace(const std::filesystem::path& path, const std::vector<FrameTiming>& frames, const std::string& device) {
-  std::filesystem::path tmp = path;
-  tmp += ".tmp" + std::to_string(::getpid());
-  std::error_code ec;
-  {
+  writeAtomically(path, "the profile", [&](const std::filesystem::path& tmp) {
     std::ofstream out(tmp);
     out << traceJson(frames, device) << "\n";
-    if (!out) {
-      std::filesystem::remove(tmp, ec);
-      throw Error(path.string() + ": cannot write the profile");
-    }
-  }
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::filesystem::remove(tmp, ec);
-    throw Error(path.string() + ": cannot write the profile: " + ec.message());
-  }
+    if (!out) throw Error(path.string() + ": cannot write the profile");
+  });
 }
 
 }  // namespace prism

@@ -30,7 +30,11 @@ Renderer::Renderer(const Context& ctx, const Scene& scene, const RenderSettings&
       plan_(settings.everything ? FramePlan{} : framePlan(scene, chainLength(scene, settings, probeSize_))),
       prefilter_(ctx, runner_,
                  {probeSize_, chainLength(scene, settings, probeSize_), settings.method, settings.samples, settings.sampleGrowth,
-                  {}, plan_.levels, settings.brightTexels}),
+                  {}, plan_.levels}),
+      filter_(filterPlan(settings.brightTexels, prefilter_, probeSize_)),
+      split_(filter_.split ? std::make_optional<BrightSplitPass>(ctx, settings.brightTexels) : std::nullopt),
+      irradiance_(ctx),
+      brdf_(ctx, runner_),
       sphereMap_(ctx, runner_, probeSize_, chainLength(scene, settings, probeSize_)),
       shade_(ctx, settings.width, settings.height),
       reference_(settings.reference ? std::make_optional<ReferencePass>(ctx, settings.width, settings.height, settings.referenceSamples,
@@ -42,53 +46,15 @@ Renderer::Renderer(const Context& ctx, const Scene& scene, const RenderSettings&
       wallStart_(steps_.size()),
       ticks_(2 * steps_.size()) {}
 
-FramePlan framePlan(const Scene& scene, uint32_t levels) {
-  FramePlan plan;
-  plan.levels.assign(levels, false);
-  plan.irradiance = false;
-  plan.probe = !scene.objects.empty();
-  for (const Object& o : scene.objects) {
-    const Material& m = scene.materials.at(o.material);
-    float lod = m.roughness * float(levels - 1);
-    uint32_t below = std::min(levels - 1, uint32_t(std::floor(lod)));
-    plan.levels[below] = true;
-    if (float(below) < lod) plan.levels[std::min(levels - 1, below + 1)] = true;
-    float diffuse = (1.0f - m.metallic) * (1.0f - m.transmission) * std::max({m.baseColor.r, m.baseColor.g, m.baseColor.b});
-    plan.irradiance = plan.irradiance || diffuse > 0.0f;
-  }
-  return plan;
-}
-
 uint32_t Renderer::chainLength(const Scene& scene, const RenderSettings& settings, uint32_t probeSize) {
   uint32_t levels = settings.levels ? settings.levels : scene.probe.levels;
   return levels ? std::min(levels, mipCount(probeSize)) : mipCount(probeSize);
 }
 
-uint32_t autoProbeSize(const Scene& scene, uint32_t width, uint32_t height) {
-  const Camera& cam = scene.camera;
-  const double halfHeight = 0.5 * double(height) / std::tan(0.5 * glm::radians(double(cam.fovY)));  // pixels per unit at distance 1
-  (void)width;
-  double finest = M_PI / 2.0 / 16.0;  // radians per texel: at least a 16 face
-  for (const Object& o : scene.objects) {
-    auto b = objectBounds(scene, o, 0.0);
-    glm::dvec3 centre = 0.5 * (glm::dvec3(b[0]) + glm::dvec3(b[1]));
-    double radius = o.type == Object::Type::Sphere ? 0.5 * (double(b[1].x) - double(b[0].x))  // exact for a sphere
-                                                   : 0.5 * glm::length(glm::dvec3(b[1]) - glm::dvec3(b[0]));
-    double distance = std::max(glm::length(centre - glm::dvec3(cam.position)) - radius, 1e-3);
-    double pixels = std::max(radius * halfHeight / distance, 1.0);  // projected radius
-    const Material& m = scene.materials.at(o.material);
-    double blur = 0.5 * double(m.roughness) * double(m.roughness);
-    finest = std::min(finest, std::max(2.0 / pixels, blur));
-  }
-  uint32_t n = 16;
-  while (n < 512 && M_PI / 2.0 / n > finest) n *= 2;
-  return n;
-}
-
 Renderer::Step Renderer::shadeStep() {
   return {"shade", VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, [this](VkCommandBuffer cmd) {
             ProbeLighting lighting{prefilter_.cube().view, prefilter_.sampler(), prefilter_.levels(),
-                                   prefilter_.shBuffer(), prefilter_.brdfLut().view, prefilter_.lutSampler(),
+                                   irradiance_.buffer(), brdf_.image().view, brdf_.sampler(),
                                    probe_.cube().view, sphereMap_.image().view, sphereMap_.sampler()};
             shade_.record(cmd, scene_, time_, sceneGpu_.binds(), lighting, settings_.shading);
           }};
@@ -120,20 +86,20 @@ std::vector<Renderer::Step> Renderer::makeSteps() {
                      else probe_.recordSlice(cmd, sceneGpu_.probeBinds(), work_.firstFace, work_.faceCount, work_.filter);
                    }, G::Render});
   steps.push_back({"probe mips", compute, [this](VkCommandBuffer cmd) { probe_.recordMips(cmd); }, G::Filter});
-  if (prefilter_.usesSplit())  // a level above the mirror is filtered: split off the bright texels first
+  if (filter_.split)  // a level above the mirror is filtered: split off the bright texels first
     steps.push_back({"bright split", compute, [this](VkCommandBuffer cmd) {
-                       prefilter_.recordSplit(cmd, probe_.cube());
+                       const MirrorTarget mirror = prefilter_.mirrorTarget();
+                       split_->record(cmd, probe_.cube(), filter_.mirrorInSplit ? &mirror : nullptr);
                      }, G::Filter});
-  // The split writes the mirror level from the texels it reads anyway: no pass of its own then.
-  const bool mirrorInSplit = prefilter_.splitWritesMirror(probe_.faceSize());
-  for (uint32_t level = mirrorInSplit ? 1 : 0; level < prefilter_.levels(); ++level)
-    if (plan_.levels.empty() || plan_.levels[level])
-    steps.push_back({"prefilter " + std::to_string(level), compute, [this, level](VkCommandBuffer cmd) {
-                       prefilter_.recordLevels(cmd, probe_.cube(), probe_.sampler(), level, 1);
-                     }, G::Filter});
+  for (uint32_t level = filter_.firstLevel(); level < prefilter_.levels(); ++level)
+    if (prefilter_.computes(level))
+      steps.push_back({"prefilter " + std::to_string(level), compute, [this, level](VkCommandBuffer cmd) {
+                         const std::optional<BrightSplit> split = split_ ? std::make_optional(split_->output()) : std::nullopt;
+                         prefilter_.recordLevels(cmd, probe_.cube(), probe_.sampler(), level, 1, split ? &*split : nullptr);
+                       }, G::Filter});
   if (plan_.irradiance)
     steps.push_back({"irradiance SH", compute, [this](VkCommandBuffer cmd) {
-                       prefilter_.recordIrradiance(cmd, probe_.cube(), probe_.sampler());
+                       irradiance_.record(cmd, probe_.cube(), probe_.sampler());
                      }, G::Filter});
   // The sphere map is made for the current view, from the prefiltered probe, when it is looked up.
   Step sphere{"sphere map", compute, [this](VkCommandBuffer cmd) {
@@ -250,8 +216,8 @@ void Renderer::probeInputs(double time, std::vector<float>& v) const {
 ImageData Renderer::readDisplay() { return readbackImage(ctx_, runner_, tonemap_.ldr(), TonemapPass::kLdrReadyState); }
 
 ImageData Renderer::readHdr() {
-  if (reference_) return readbackImage(ctx_, runner_, reference_->hdr(), ReferencePass::kHdrReadyState);
-  return readbackImage(ctx_, runner_, shade_.hdr(), ShadePass::kHdrReadyState);
+  if (reference_) return readbackImage(ctx_, runner_, reference_->hdr(), kHdrReadyState);
+  return readbackImage(ctx_, runner_, shade_.hdr(), kHdrReadyState);
 }
 
 }  // namespace prism

@@ -1,13 +1,17 @@
 // What runs each frame, in order: scene upload -> probe render (compute) -> probe mip chain
-// (compute) -> prefilter, one dispatch per level (compute) -> irradiance SH (compute) -> shading
-// (graphics) -> tone mapping (compute). Owns the passes and times them.
+// (compute) -> bright split (compute) -> prefilter, one dispatch per level (compute) -> irradiance
+// SH (compute) -> shading (graphics) -> tone mapping (compute). Owns the passes and times them.
 #pragma once
 #include <functional>
 #include <optional>
 #include <string>
 #include <vector>
 
-#include "io/image_io.h"
+#include "base/host_image.h"
+#include "frame/frame_plan.h"
+#include "passes/brdf_table.h"
+#include "passes/bright_split_pass.h"
+#include "passes/irradiance_pass.h"
 #include "passes/prefilter_pass.h"
 #include "passes/probe_pass.h"
 #include "passes/scene_gpu.h"
@@ -49,30 +53,13 @@ struct FrameTiming {
   double cpuFrameMs = 0.0;  // host time for the whole frame: update, record, submit, wait
 };
 
-// Only the work the scene needs: which prefiltered levels some material samples (a roughness r
-// reads lod r (levels - 1), i.e. the two levels around it), whether any material has a diffuse
-// part (irradiance), whether anything samples the probe at all.
-struct FramePlan {
-  bool probe = true;
-  std::vector<bool> levels;
-  bool irradiance = true;
-};
-FramePlan framePlan(const Scene& scene, uint32_t levels);
-
-// `probe.size: "auto"`: the smallest power of two (16..512, and the device limit) whose texels are
-// no coarser than what the camera can resolve in any object's reflection at this image size (at
-// time 0): a mirror of projected radius r pixels turns one pixel into about 2 / r radians of
-// reflected direction, a GGX lobe of roughness a blurs over about a^2 / 2 radians anyway; a cube
-// face of n texels spans pi / 2.
-uint32_t autoProbeSize(const Scene& scene, uint32_t width, uint32_t height);
-
 struct RenderSettings {
   uint32_t width = 1280, height = 720;
   PrefilterMethod method = PrefilterMethod::Importance;
   uint32_t samples = PrefilterSettings{}.samples;  // importance samples per texel at level 1
   float sampleGrowth = PrefilterSettings{}.sampleGrowth;  // per level
   // Integrated exactly, the rest sampled (PrefilterSettings: 0 off, kBrightAuto scaled with the probe)
-  uint32_t brightTexels = PrefilterSettings::kBrightAuto;
+  uint32_t brightTexels = kBrightAuto;
   uint32_t levels = 0;    // prefiltered levels; 0: the scene's probe.levels (whose 0 is the whole chain)
   bool everything = false;  // run every pass and level whatever the scene needs (for comparison)
   ShadingOptions shading;   // can also be changed between frames (setShading)
@@ -98,7 +85,9 @@ class Renderer {
   ImageData readHdr();      // linear radiance
   const ProbePass& probe() const { return probe_; }
   const PrefilterPass& prefilter() const { return prefilter_; }
+  const IrradiancePass& irradiance() const { return irradiance_; }
   const FramePlan& plan() const { return plan_; }
+  const FilterPlan& filter() const { return filter_; }
   uint32_t probeSize() const { return probeSize_; }
 
  private:
@@ -136,6 +125,10 @@ class Renderer {
   ProbePass probe_;
   FramePlan plan_;
   PrefilterPass prefilter_;
+  FilterPlan filter_;
+  std::optional<BrightSplitPass> split_;  // when filter_.split
+  IrradiancePass irradiance_;
+  BrdfTable brdf_;
   SphereMapPass sphereMap_;
   ShadePass shade_;
   std::optional<ReferencePass> reference_;

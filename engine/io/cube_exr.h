@@ -10,7 +10,7 @@
 #include <filesystem>
 #include <vector>
 
-#include "io/cube_image.h"
+#include "io/cube_sampling.h"
 
 namespace prism {
 
@@ -24,8 +24,8 @@ struct CubeExrMeta {
 // "roughness" and "irradianceSH" (FloatVectorAttribute, each only when non-empty) and
 // "prismCubeLevels" (int, mips.levels.size()). File level L (N>>L x 6(N>>L)) is mips.levels[L].
 // OpenEXR wants the whole mip chain of the N x 6N image, floor(log2 6N) + 1 levels, more than a
-// cube's log2 N + 1: cube levels beyond mips.levels are each a 2 x 2 box of the cube level above
-// (as the engine's probe mips are), and the last two file levels (1 x 3, 1 x 1; not cubes) a 2 x 2
+// cube's log2 N + 1: cube levels beyond mips.levels are each downsampleCube of the cube level above
+// (solid-angle weighted, as the engine's probe mips are), and the last two file levels (1 x 3, 1 x 1; not cubes) a 2 x 2
 // box of the file level above (ROUND_DOWN drops the odd last row). Readers here ignore those.
 // Requires: at least one level, N a power of two, level L of size max(1, N >> L) with 4-channel
 // faces, at most log2 N + 1 levels, roughness empty or one per level, irradianceSH empty or 27 floats.
@@ -45,12 +45,5 @@ struct CubeExr {
 // when absent). Throws prism::Error naming the file when it is missing or unreadable, has no envmap
 // attribute or a non-cube one, or a data window that is not N x 6N.
 CubeExr readCubeExr(const std::filesystem::path& path);
-
-// Throws prism::Error "<file>: corrupt OpenEXR header: ..." when an OpenEXR file's header promises
-// more than the file holds: an attribute longer than the rest of the file, a data window of more
-// than maxImagePixels() pixels, an offset table larger than the file. OpenEXR allocates what a
-// header says before it finds out (a string attribute claiming 2 GB is read as one). readImage
-// (for .exr), readCubeExr and isCubeExr check first. Files that are not OpenEXR pass.
-void checkExrHeader(const std::filesystem::path& path);
 
 }  // namespace prism

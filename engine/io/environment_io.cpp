@@ -9,7 +9,10 @@
 #include <cmath>
 
 #include "io/cube_exr.h"
-#include "vk/check.h"
+#include "io/exr_header.h"
+#include "io/image_io.h"
+#include "base/error.h"
+#include "base/strings.h"
 
 namespace prism {
 namespace {
@@ -54,8 +57,7 @@ bool isCubeExr(const std::filesystem::path& file) {
 
 EnvironmentCube loadEnvironmentFile(const std::filesystem::path& file) {
   EnvironmentCube out;
-  std::string ext = file.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+  const std::string ext = lowerExtension(file);
   if (ext == ".exr" && isCubeExr(file)) {
     CubeExr exr = readCubeExr(file);
     if (exr.mips.levels.empty()) throw Error(file.string() + ": the cube map has no levels");

@@ -5,7 +5,7 @@
 #include <array>
 #include <filesystem>
 
-#include "io/cube_image.h"
+#include "io/cube_sampling.h"
 
 namespace prism {
 

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include "vk/check.h"
+#include "base/error.h"
 
 namespace prism {
 

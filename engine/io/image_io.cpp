@@ -14,8 +14,10 @@
 #include <string>
 #include <system_error>
 
-#include "io/cube_exr.h"
-#include "vk/check.h"
+#include "base/atomic_file.h"
+#include "base/error.h"
+#include "base/strings.h"
+#include "io/exr_header.h"
 
 namespace prism {
 
@@ -23,16 +25,6 @@ namespace {
 
 std::atomic<uint64_t> gMaxImagePixels{uint64_t(1) << 27};
 
-// OpenImageIO's messages can span lines ("...\nPNG read error: ...\nPNG library error"): one line.
-std::string oneLine(std::string s) {
-  while (!s.empty() && std::isspace(static_cast<unsigned char>(s.back()))) s.pop_back();
-  std::string out;
-  for (char c : s) {
-    if (c == '\n') out += "; ";
-    else out += c;
-  }
-  return out;
-}
 
 #if defined(__SANITIZE_ADDRESS__)
 #define PRISM_SANITIZED 1
@@ -124,30 +116,10 @@ void checkPngChunks(const std::filesystem::path& path) {
 uint64_t maxImagePixels() { return gMaxImagePixels.load(); }
 void setMaxImagePixels(uint64_t pixels) { gMaxImagePixels = pixels; }
 
-ImageData dropAlpha(const ImageData& in) {
-  if (in.channels != 4) throw Error("dropAlpha needs an RGBA image");
-  ImageData out;
-  out.width = in.width;
-  out.height = in.height;
-  out.channels = 3;
-  out.pixels.resize(size_t(in.width) * in.height * 3);
-  for (size_t i = 0, n = size_t(in.width) * in.height; i < n; ++i)
-    for (int c = 0; c < 3; ++c) out.pixels[i * 3 + c] = in.pixels[i * 4 + c];
-  return out;
-}
 
-void srgbToLinear(ImageData& image) {
-  for (size_t i = 0; i < image.pixels.size(); ++i) {
-    if (image.channels == 4 && i % 4 == 3) continue;
-    float v = image.pixels[i];
-    image.pixels[i] = v <= 0.04045f ? v / 12.92f : std::pow((v + 0.055f) / 1.055f, 2.4f);
-  }
-  image.displayEncoded = false;
-}
 
 ImageFormat outputFormat(const std::filesystem::path& path) {
-  std::string ext = path.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+  const std::string ext = lowerExtension(path);
   if (ext == ".png") return ImageFormat::Png;
   if (ext == ".exr") return ImageFormat::Exr;
   throw Error(path.string() + ": unsupported output format '" + ext + "' (use .png or .exr)");
@@ -169,8 +141,7 @@ ImageData readImage(const std::filesystem::path& path) {
   // and through far more parsers than an environment or a face image should ever meet.
   // (ImageInput::create with the whole file name also tries the others when the file does not look
   // right: given only the extension, it makes that reader without looking at the file.)
-  std::string ext = path.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+  const std::string ext = lowerExtension(path);
   if (ext.size() < 2) throw fail("cannot read image: no file extension to tell its format by");
   try {
     if (ext == ".exr") checkExrHeader(path);
@@ -196,8 +167,7 @@ ImageData readImage(const std::filesystem::path& path) {
   img.width = uint32_t(spec.width);
   img.height = uint32_t(spec.height);
   img.channels = 4;
-  std::string space = spec.get_string_attribute("oiio:ColorSpace");
-  std::transform(space.begin(), space.end(), space.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+  const std::string space = lowercase(spec.get_string_attribute("oiio:ColorSpace"));
   img.displayEncoded = !spec.format.is_floating_point() && space.find("linear") == std::string::npos;
   const int nc = spec.nchannels;
   const size_t values = size_t(spec.width) * spec.height * nc;
@@ -233,20 +203,8 @@ void writeImage(const std::filesystem::path& path, const ImageData& image) {
   ImageFormat format = outputFormat(path);
   if (image.width == 0 || image.height == 0 || image.pixels.size() != size_t(image.width) * image.height * image.channels)
     throw Error(path.string() + ": refusing to write an empty or inconsistent image");
-  std::filesystem::path dir = path.parent_path().empty() ? std::filesystem::path(".") : path.parent_path();
-  std::error_code ec;
-  if (!std::filesystem::is_directory(dir, ec)) throw Error(path.string() + ": directory " + dir.string() + " does not exist");
-  // Same directory (so rename is atomic), same extension (so OpenImageIO picks the format).
-  std::string tmpName = ".";  // built step by step: GCC 12 warns (-Wrestrict, falsely) on one long + chain
-  tmpName += path.stem().string();
-  tmpName += ".tmp" + std::to_string(::getpid());
-  tmpName += path.extension().string();
-  std::filesystem::path tmp = dir / tmpName;
-  auto fail = [&](const std::string& why) {
-    std::filesystem::remove(tmp, ec);
-    throw Error(path.string() + ": cannot write image: " + why);
-  };
-  {
+  writeAtomically(path, "image", [&](const std::filesystem::path& tmp) {
+    auto fail = [&](const std::string& why) { throw Error(path.string() + ": cannot write image: " + why); };
     auto out = OIIO::ImageOutput::create(tmp.string());
     if (!out) fail(OIIO::geterror());
     OIIO::ImageSpec spec(int(image.width), int(image.height), int(image.channels),
@@ -258,9 +216,7 @@ void writeImage(const std::filesystem::path& path, const ImageData& image) {
     if (!out->open(tmp.string(), spec)) fail(out->geterror());
     if (!out->write_image(OIIO::TypeDesc::FLOAT, data.data())) fail(out->geterror());
     if (!out->close()) fail(out->geterror());
-  }
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) fail(ec.message());
+  });
 }
 
 }  // namespace prism

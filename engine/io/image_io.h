@@ -6,24 +6,10 @@
 #include <filesystem>
 #include <vector>
 
+#include "base/host_image.h"
+
 namespace prism {
 
-struct ImageData {
-  uint32_t width = 0, height = 0;
-  uint32_t channels = 4;
-  std::vector<float> pixels;  // row-major, top row first, `channels` floats per pixel
-  // Read from an integer file not tagged linear (8/16-bit PNG, JPEG, ...): values are display
-  // (sRGB) encoded, as stored; radiance needs srgbToLinear first.
-  bool displayEncoded = false;
-  float& at(uint32_t x, uint32_t y, uint32_t c) { return pixels[(size_t(y) * width + x) * channels + c]; }
-  float at(uint32_t x, uint32_t y, uint32_t c) const { return pixels[(size_t(y) * width + x) * channels + c]; }
-};
-
-// The sRGB transfer function undone (IEC 61966-2-1) on the RGB channels; clears displayEncoded.
-void srgbToLinear(ImageData& image);
-
-// The same image without its alpha channel (RGBA -> RGB).
-ImageData dropAlpha(const ImageData& rgba);
 
 enum class ImageFormat { Png, Exr };
 

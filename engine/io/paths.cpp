@@ -1,6 +1,6 @@
 #include "io/paths.h"
 
-#include "vk/check.h"
+#include "base/error.h"
 
 #include <cstdlib>
 
@@ -14,6 +14,8 @@ std::filesystem::path assetDirectory() {
   if (const char* env = std::getenv("PRISM_ASSET_DIR"); env && *env) return env;
   return PRISM_ASSET_DIR;
 }
+
+std::filesystem::path defaultScenePath() { return assetDirectory() / "scenes" / "dynamic.json"; }
 
 std::filesystem::path defaultKernelTablePath() { return assetDirectory() / "kernels" / "ggx_kernel.json"; }
 

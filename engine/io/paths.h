@@ -7,6 +7,8 @@ namespace prism {
 
 // assets/ of the source tree, or $PRISM_ASSET_DIR.
 std::filesystem::path assetDirectory();
+// The default demo scene, assets/scenes/dynamic.json.
+std::filesystem::path defaultScenePath();
 // The fixed-kernel prefilter's fitted taps (written by `prism fit-kernel`).
 std::filesystem::path defaultKernelTablePath();
 // Throws prism::Error naming `dir` unless it is an existing directory.

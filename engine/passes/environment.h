@@ -4,7 +4,7 @@
 #pragma once
 #include <array>
 
-#include "io/cube_image.h"
+#include "io/cube_sampling.h"
 #include "scene/scene.h"
 #include "vk/commands.h"
 #include "vk/resources.h"

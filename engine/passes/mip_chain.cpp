@@ -18,7 +18,7 @@ void MipChain::record(VkCommandBuffer cmd, const Image& cube, ImageState after) 
     bindProgram(ctx_, cmd, program_,
                 {Bind::storage(PRISM_BIND_SOURCE, cube.mipViews[mip - 1]), Bind::storage(PRISM_BIND_TARGET, cube.mipViews[mip])});
     uint32_t n = std::max(1u, cube.desc.width >> mip);
-    pushConstants(cmd, program_, gpu::MipPush{glm::uvec4(n, mip, 0u, 0u)});
+    pushConstants(cmd, program_, gpu::MipPush{n, mip});
     vkCmdDispatch(cmd, groupCount(n, PRISM_MIP_GROUP), groupCount(n, PRISM_MIP_GROUP), 6);
   }
   // Every level was last written (and all but the last also read) by compute.

@@ -33,7 +33,7 @@ void ProbePass::recordRender(VkCommandBuffer cmd, std::span<const Bind> scene) {
   pipelineBarrier(cmd, {}, {imageBarrier(cube_.image, previous, state::computeWrite)});
   bindProgram(ctx_, cmd, render_, {Bind::storage(PRISM_BIND_TARGET, cube_.mipViews[0])}, scene);
   uint32_t n = faceSize();
-  pushConstants(cmd, render_, gpu::ProbePush{glm::uvec4(n, 0u, 6u, 0u)});
+  pushConstants(cmd, render_, gpu::ProbePush{n, 0u, 6u});
   vkCmdDispatch(cmd, groupCount(n, PRISM_PROBE_GROUP), groupCount(n, PRISM_PROBE_GROUP), 6);
 }
 
@@ -45,7 +45,7 @@ void ProbePass::recordSlice(VkCommandBuffer cmd, std::span<const Bind> scene, ui
   pipelineBarrier(cmd, {}, {imageBarrier(cube_.image, kReadyState, state::computeWrite, {0, 1})});
   bindProgram(ctx_, cmd, render_, {Bind::storage(PRISM_BIND_TARGET, cube_.mipViews[0])}, scene);
   uint32_t n = faceSize();
-  pushConstants(cmd, render_, gpu::ProbePush{glm::uvec4(n, firstFace, faceCount, 0u)});
+  pushConstants(cmd, render_, gpu::ProbePush{n, firstFace, faceCount});
   vkCmdDispatch(cmd, groupCount(n, PRISM_PROBE_GROUP), groupCount(n, PRISM_PROBE_GROUP), faceCount);
   if (!complete) {
     pipelineBarrier(cmd, {}, {imageBarrier(cube_.image, state::computeWrite, kReadyState, {0, 1})});

@@ -31,7 +31,7 @@ void ReferencePass::record(VkCommandBuffer cmd, std::span<const Bind> scene) {
   pipelineBarrier(cmd, {}, {imageBarrier(hdr_.image, before, state::computeWrite)});
   bindProgram(ctx_, cmd, program_, {Bind::storage(PRISM_BIND_REFERENCE, hdr_.view)}, scene);
   uint32_t w = hdr_.desc.width, h = hdr_.desc.height;
-  pushConstants(cmd, program_, gpu::ReferencePush{glm::uvec4(w, h, samples_, 0u)});
+  pushConstants(cmd, program_, gpu::ReferencePush{w, h, samples_});
   vkCmdDispatch(cmd, groupCount(w, PRISM_REFERENCE_GROUP), groupCount(h, PRISM_REFERENCE_GROUP), 1);
   pipelineBarrier(cmd, {}, {imageBarrier(hdr_.image, state::computeWrite, kHdrReadyState)});
 }

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "io/image_io.h"
+#include "passes/hdr_target.h"
 #include "vk/barriers.h"
 #include "vk/pipeline.h"
 #include "vk/resources.h"
@@ -22,8 +23,6 @@ class ReferencePass {
   // The pixels where the reference's primary ray hit object `object` (its read-back hdr() carries
   // 1 + that index in alpha): a mask for compareImages.
   static std::vector<uint8_t> objectMask(const ImageData& referenceHdr, uint32_t object);
-  static constexpr ImageState kHdrReadyState{VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_READ_BIT,
-                                            VK_IMAGE_LAYOUT_GENERAL};
 
  private:
   const Context& ctx_;

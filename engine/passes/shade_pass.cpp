@@ -123,7 +123,7 @@ void ShadePass::record(VkCommandBuffer cmd, const Scene& scene, double time, std
                   sceneBinds);
     }
     pushConstants(cmd, *bound,
-                  gpu::DrawPush{objectTransform(o, time), glm::uvec4(o.material, o.hero ? 1u : 0u, g.firstVertex, i)});
+                  gpu::DrawPush{objectTransform(o, time), o.material, o.hero ? 1u : 0u, g.firstVertex, i});
     vkCmdDraw(cmd, 3 * g.triangleCount, 1, 3 * g.firstTriangle, 0);
   }
   // The sky last: every pixel no object covers (the depth is still the cleared far plane there).

@@ -4,6 +4,7 @@
 #include <map>
 
 #include "scene/scene.h"
+#include "passes/hdr_target.h"
 #include "vk/barriers.h"
 #include "vk/pipeline.h"
 #include "vk/resources.h"
@@ -61,8 +62,6 @@ class ShadePass {
   size_t variantCount() const { return variants_.size(); }
 
   const Image& hdr() const { return hdr_; }
-  static constexpr ImageState kHdrReadyState{VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_READ_BIT,
-                                            VK_IMAGE_LAYOUT_GENERAL};
   static constexpr VkFormat kHdrFormat = VK_FORMAT_R16G16B16A16_SFLOAT;
   static constexpr VkFormat kDepthFormat = VK_FORMAT_D32_SFLOAT;
 

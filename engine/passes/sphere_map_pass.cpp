@@ -40,7 +40,7 @@ void SphereMapPass::record(VkCommandBuffer cmd, std::span<const Bind> frame, VkI
     bindProgram(ctx_, cmd, program_,
                 {Bind::sampled(PRISM_BIND_PROBE, probe, sampler), Bind::storage(PRISM_BIND_TARGET, image_.mipViews[level])},
                 frame);
-    pushConstants(cmd, program_, gpu::SpherePush{glm::uvec4(n, level, 0u, 0u)});
+    pushConstants(cmd, program_, gpu::SpherePush{n, level});
     vkCmdDispatch(cmd, groupCount(n, PRISM_SPHERE_GROUP), groupCount(n, PRISM_SPHERE_GROUP), 1);
   }
   pipelineBarrier(cmd, {}, {imageBarrier(image_.image, state::computeWrite, kReadyState)});

@@ -24,7 +24,7 @@ void TonemapPass::record(VkCommandBuffer cmd, VkImageView hdrView, float exposur
   pipelineBarrier(cmd, {}, {imageBarrier(ldr_.image, before, state::computeWrite)});
   bindProgram(ctx_, cmd, program_, {Bind::storage(PRISM_BIND_SOURCE, hdrView), Bind::storage(PRISM_BIND_TARGET, ldr_.view)});
   uint32_t w = ldr_.desc.width, h = ldr_.desc.height;
-  pushConstants(cmd, program_, gpu::TonemapPush{glm::uvec4(w, h, 0u, 0u), glm::vec4(exposure, 0.0f, 0.0f, 0.0f)});
+  pushConstants(cmd, program_, gpu::TonemapPush{w, h, exposure});
   vkCmdDispatch(cmd, groupCount(w, PRISM_TONEMAP_GROUP), groupCount(h, PRISM_TONEMAP_GROUP), 1);
 }
 

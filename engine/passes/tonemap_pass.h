@@ -9,7 +9,7 @@ namespace prism {
 class TonemapPass {
  public:
   TonemapPass(const Context& ctx, uint32_t width, uint32_t height);
-  // `hdrView` must be in ShadePass::kHdrReadyState. Leaves the output in kLdrReadyState.
+  // `hdrView` must be in kHdrReadyState (passes/hdr_target.h). Leaves the output in kLdrReadyState.
   void record(VkCommandBuffer cmd, VkImageView hdrView, float exposure);
   const Image& ldr() const { return ldr_; }
   static constexpr ImageState kLdrReadyState{VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,

@@ -2,7 +2,7 @@
 // colour image into the next swapchain image and presents it. One frame in flight: an acquire
 // semaphore, one command buffer and a fence; the swapchain's per-image semaphores gate present.
 #pragma once
-#include "io/image_io.h"
+#include "base/host_image.h"
 #include "present/swapchain.h"
 #include "vk/barriers.h"
 #include "vk/resources.h"

@@ -5,21 +5,15 @@
 #include <tuple>
 #include <nlohmann/json.hpp>
 #include <sstream>
-#include <unistd.h>
 
 #include "cube_map.h"
 #include "ggx.h"
 #include "reference/prefilter_reference.h"
-#include "vk/check.h"
+#include "base/atomic_file.h"
+#include "base/error.h"
 
 namespace prism::reference {
 
-CubeMips boxMips(const CubeImage& level0) {
-  CubeMips m;
-  m.levels.push_back(level0);
-  while (m.levels.back().size > 1) m.levels.push_back(downsampleCube(m.levels.back()));
-  return m;
-}
 
 glm::vec4 sampleCubeLod(const CubeMips& mips, glm::vec3 dir, float lod) {
   float maxLod = float(mips.levels.size() - 1);
@@ -113,7 +107,7 @@ std::pair<double, double> fitKernelWeights(KernelLevel& kernel, const std::vecto
     glm::dvec3 R, ref;
   };
   std::vector<CubeMips> chains;
-  for (const CubeImage& t : training) chains.push_back(boxMips(t));
+  for (const CubeImage& t : training) chains.push_back(cubeMipChain(t));
   std::vector<Row> rows;
   for (size_t t = 0; t < training.size(); ++t) {
     Environment env = fromCube(training[t]);
@@ -226,20 +220,11 @@ void writeKernelTable(const std::filesystem::path& path, const KernelTable& tabl
     levels[std::to_string(M)] = arr;
   }
   j["levels"] = levels;
-  std::filesystem::path tmp = path;
-  tmp += ".tmp" + std::to_string(::getpid());
-  {
+  writeAtomically(path, "the kernel table", [&](const std::filesystem::path& tmp) {
     std::ofstream out(tmp);
-    if (!out) throw Error(path.string() + ": cannot write the kernel table");
     out << j.dump(1) << "\n";
     if (!out) throw Error(path.string() + ": cannot write the kernel table");
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::filesystem::remove(tmp, ec);
-    throw Error(path.string() + ": cannot write the kernel table");
-  }
+  });
 }
 
 KernelTable readKernelTable(const std::filesystem::path& path) {

@@ -15,7 +15,7 @@
 
 #include <glm/glm.hpp>
 
-#include "io/cube_image.h"
+#include "io/cube_sampling.h"
 
 namespace prism::reference {
 
@@ -38,8 +38,6 @@ struct KernelTable {
   std::map<uint32_t, std::vector<KernelLevel>> levels;
 };
 
-// The box mip chain of a cube (2 x 2 means, as the GPU builds it).
-CubeMips boxMips(const CubeImage& level0);
 // Trilinear sample of a mip chain (bilinear seamless per level, linear between levels; lod clamped).
 glm::vec4 sampleCubeLod(const CubeMips& mips, glm::vec3 dir, float lod);
 

@@ -6,7 +6,7 @@
 #include <string>
 #include <thread>
 
-#include "vk/check.h"
+#include "base/error.h"
 
 namespace prism::reference {
 namespace {

@@ -14,7 +14,7 @@
 
 #include <glm/glm.hpp>
 
-#include "io/cube_image.h"
+#include "io/cube_sampling.h"
 #include "io/image_io.h"
 
 namespace prism::reference {

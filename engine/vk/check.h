@@ -1,15 +1,12 @@
-// Error type and Vulkan result checking. Every VkResult goes through VK_CHECK; a failure throws
-// prism::Error naming the call, the result and where it happened.
+// Vulkan result checking. Every VkResult goes through VK_CHECK; a failure throws prism::Error
+// (base/error.h) naming the call, the result and where it happened.
 #pragma once
-#include <stdexcept>
 #include <string>
 #include <vulkan/vulkan.h>
 
-namespace prism {
+#include "base/error.h"
 
-struct Error : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
+namespace prism {
 
 const char* vkResultName(VkResult result);
 [[noreturn]] void throwVkError(VkResult result, const char* call, const char* file, int line);

@@ -196,8 +196,10 @@ Shader createShader(const Context& ctx, const std::string& name, std::span<const
   return s;
 }
 
-Shader loadShader(const Context& ctx, const std::string& name) {
-  std::filesystem::path path = shaderDirectory() / (name + ".spv");
+Shader loadShader(const Context& ctx, const std::string& name) { return loadShaderFile(ctx, shaderDirectory() / (name + ".spv")); }
+
+Shader loadShaderFile(const Context& ctx, const std::filesystem::path& path) {
+  const std::string name = path.stem().string();  // "probe_render.comp" for probe_render.comp.spv
   std::ifstream f(path, std::ios::binary | std::ios::ate);
   if (!f) throw Error("cannot open compiled shader " + path.string() + " (set PRISM_SHADER_DIR or rebuild)");
   auto bytes = static_cast<size_t>(f.tellg());

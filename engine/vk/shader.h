@@ -44,6 +44,8 @@ std::filesystem::path shaderDirectory();
 void setShaderDirectory(const std::filesystem::path& dir);
 // Loads <shaderDirectory()>/<name>.spv, e.g. loadShader(ctx, "probe_render.comp").
 Shader loadShader(const Context& ctx, const std::string& name);
+// Loads one compiled shader from a path (e.g. the tests' own kernels, outside shaderDirectory()).
+Shader loadShaderFile(const Context& ctx, const std::filesystem::path& spv);
 Shader createShader(const Context& ctx, const std::string& name, std::span<const uint32_t> words);
 
 }  // namespace prism

@@ -2,8 +2,7 @@
 #pragma once
 #include <span>
 
-#include "io/cube_image.h"
-#include "io/image_io.h"
+#include "base/host_image.h"
 #include "vk/barriers.h"
 #include "vk/commands.h"
 #include "vk/resources.h"

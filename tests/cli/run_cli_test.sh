@@ -92,7 +92,8 @@ case $case_name in
     # next to the capture ($work/diff.png) and the paths are printed.
     scene=${case_name#golden_}
     root=$(cd "$(dirname "$0")/../.." && pwd)
-    "$prism" capture --validate --scene "$root/assets/scenes/$scene.json" --frames 3 --width 192 --height 108 \
+    source "$root/tests/golden/golden.sh"
+    "$prism" capture --validate --scene "$root/assets/scenes/$scene.json" "${golden_capture_args[@]}" \
       --out "$work/$scene.png" >/dev/null
     # idiff exits 0 (identical within -warn), 1 (WARNING: differences within the tolerance) or 2 and
     # above (FAILURE, different sizes, unreadable): a warning passes.
@@ -120,6 +121,17 @@ case $case_name in
     "$prism" bench --part prefilter --runs 1 --settings importance:16x2+auto --source-size 16 --output-size 8 >"$work/custom"
     [ "$(grep -c . "$work/custom")" -eq 7 ] || fail "a custom sweep has the baseline and its one setting per environment"
     expect_error "bench setting 'importance:12q'" bench --part prefilter --settings importance:12q
+    ;;
+  bad_numbers)
+    # Non-finite numbers are refused where they enter (CLI::Range alone lets NaN through).
+    for v in nan NaN inf -inf; do
+      expect_error "not a finite number" capture "${small[@]}" --dt "$v" --out "$work/x.png"
+    done
+    expect_error "not a finite number" capture "${small[@]}" --growth nan --out "$work/x.png"
+    expect_error "not a number" capture "${small[@]}" --dt 1/60 --out "$work/x.png"
+    expect_error "not in range" capture "${small[@]}" --dt -1 --out "$work/x.png"
+    expect_error "not a finite number" bake --env "$data/tiny_latlong.exr" --size 8 --growth nan --out "$work/x.exr"
+    [ ! -e "$work/x.png" ] && [ ! -e "$work/x.exr" ] || fail "an output was written"
     ;;
   help)
     "$prism" --help | grep -q capture || fail "--help does not list capture"

@@ -45,7 +45,7 @@ case $case_name in
     no_output "$work/frame.exr"
     ;;
   capture_out_of_memory)
-    expect_fault 'submit:out_of_device_memory@10' "VK_ERROR_OUT_OF_DEVICE_MEMORY" "vkQueueSubmit2" "frame " \
+    expect_fault 'submit:out_of_device_memory@12' "VK_ERROR_OUT_OF_DEVICE_MEMORY" "vkQueueSubmit2" "frame " \
       -- capture --validate --frames 6 "${small[@]}" --out "$work/frame.png"
     no_output "$work/frame.png"
     ;;

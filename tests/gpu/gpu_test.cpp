@@ -10,6 +10,10 @@ void GpuTest::SetUp() {
   runner = std::make_unique<CommandRunner>(*ctx);
 }
 
+Shader loadTestShader(const Context& ctx, const std::string& name) {
+  return loadShaderFile(ctx, std::filesystem::path(PRISM_TEST_SHADER_DIR) / (name + ".spv"));
+}
+
 void GpuTest::TearDown() {
   if (!ctx) return;
   runner.reset();

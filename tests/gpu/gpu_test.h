@@ -7,8 +7,12 @@
 
 #include "vk/commands.h"
 #include "vk/context.h"
+#include "vk/shader.h"
 
 namespace prism::test {
+
+// A test kernel of tests/shaders (built into PRISM_TEST_SHADER_DIR), e.g. "test_fill.comp".
+Shader loadTestShader(const Context& ctx, const std::string& name);
 
 class GpuTest : public ::testing::Test {
  protected:

@@ -12,7 +12,7 @@
 #include <cmath>
 
 #include "cube_map.h"
-#include "frame/bake.h"
+#include "tools/bake.h"
 #include "gpu/gpu_test.h"
 #include "io/image_io.h"
 

@@ -12,7 +12,7 @@ using prism::test::GpuTest;
 
 TEST_F(GpuTest, ComputeDispatchIsExact) {
   const uint32_t count = 100003;  // not a multiple of the workgroup: the tail is guarded
-  prism::Program program = prism::createComputeProgram(*ctx, prism::loadShader(*ctx, "test_fill.comp"),
+  prism::Program program = prism::createComputeProgram(*ctx, prism::test::loadTestShader(*ctx, "test_fill.comp"),
                                                        sizeof(glm::uvec4), {PRISM_TEST_GROUP, 1, 1});
   prism::Buffer out = prism::createBuffer(*ctx, (count + 64) * 4, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT,
                                           prism::MemoryUse::Readback);
@@ -33,14 +33,14 @@ TEST_F(GpuTest, ComputeDispatchIsExact) {
 }
 
 TEST_F(GpuTest, WorkgroupSizeMismatchIsRefused) {
-  EXPECT_THROW(prism::createComputeProgram(*ctx, prism::loadShader(*ctx, "test_fill.comp"), sizeof(glm::uvec4), {32, 1, 1}),
+  EXPECT_THROW(prism::createComputeProgram(*ctx, prism::test::loadTestShader(*ctx, "test_fill.comp"), sizeof(glm::uvec4), {32, 1, 1}),
                prism::Error);
-  EXPECT_THROW(prism::createComputeProgram(*ctx, prism::loadShader(*ctx, "test_fill.comp"), 32, {PRISM_TEST_GROUP, 1, 1}),
+  EXPECT_THROW(prism::createComputeProgram(*ctx, prism::test::loadTestShader(*ctx, "test_fill.comp"), 32, {PRISM_TEST_GROUP, 1, 1}),
                prism::Error);
 }
 
 TEST_F(GpuTest, MissingBindingIsRefused) {
-  prism::Program program = prism::createComputeProgram(*ctx, prism::loadShader(*ctx, "test_fill.comp"),
+  prism::Program program = prism::createComputeProgram(*ctx, prism::test::loadTestShader(*ctx, "test_fill.comp"),
                                                        sizeof(glm::uvec4), {PRISM_TEST_GROUP, 1, 1});
   VkCommandBuffer cmd = runner->begin();
   EXPECT_THROW(prism::bindProgram(*ctx, cmd, program, {}), prism::Error);

@@ -1,4 +1,7 @@
 // Device creation and the validation safety net itself.
+#include <string>
+#include <vector>
+
 #include "gpu/gpu_test.h"
 #include "vk/barriers.h"
 #include "vk/check.h"
@@ -76,11 +79,66 @@ TEST(Context, UnknownDeviceIsAClearError) {
   }
 }
 
+namespace {
+
+// The device names in the loader's order, from an instance of our own (what an index selects).
+std::vector<std::string> deviceNames() {
+  VkApplicationInfo app{VK_STRUCTURE_TYPE_APPLICATION_INFO};
+  app.apiVersion = VK_API_VERSION_1_3;
+  VkInstanceCreateInfo ci{VK_STRUCTURE_TYPE_INSTANCE_CREATE_INFO};
+  ci.pApplicationInfo = &app;
+  VkInstance instance = VK_NULL_HANDLE;
+  if (vkCreateInstance(&ci, nullptr, &instance) != VK_SUCCESS) return {};
+  uint32_t count = 0;
+  vkEnumeratePhysicalDevices(instance, &count, nullptr);
+  std::vector<VkPhysicalDevice> devices(count);
+  vkEnumeratePhysicalDevices(instance, &count, devices.data());
+  std::vector<std::string> names;
+  for (VkPhysicalDevice d : devices) {
+    VkPhysicalDeviceProperties p;
+    vkGetPhysicalDeviceProperties(d, &p);
+    names.push_back(p.deviceName);
+  }
+  vkDestroyInstance(instance, nullptr);
+  return names;
+}
+
+}  // namespace
+
 TEST(Context, DeviceByIndexAndName) {
+  const std::vector<std::string> names = deviceNames();
+  ASSERT_FALSE(names.empty()) << "no Vulkan device to select";
+  // By index: every usable index gives the device the loader lists there (lavapipe at least).
+  bool lavapipeByIndex = false;
+  for (size_t i = 0; i < names.size(); ++i) {
+    prism::ContextOptions options;
+    options.device = std::to_string(i);
+    try {
+      prism::Context byIndex(options);
+      EXPECT_EQ(byIndex.deviceName(), names[i]) << "index " << i;
+      lavapipeByIndex = lavapipeByIndex || byIndex.isCpuDevice();
+    } catch (const prism::Error& e) {
+      // A device prism cannot use (missing features) is listed as such; anything else is a bug.
+      if (std::string(e.what()).find("[" + std::to_string(i) + "] " + names[i] + " (unusable") == std::string::npos)
+        ADD_FAILURE() << "index " << i << " (" << names[i] << "): " << e.what();
+    }
+  }
+  EXPECT_TRUE(lavapipeByIndex) << "lavapipe was not selected by its index";
+  // One past the last index selects nothing, with a message naming what was asked for.
+  prism::ContextOptions past;
+  past.device = std::to_string(names.size());
+  try {
+    prism::Context none(past);
+    ADD_FAILURE() << "index " << names.size() << " selected " << none.deviceName();
+  } catch (const prism::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("'" + past.device + "'"), std::string::npos) << e.what();
+  }
+  // By part of the name.
   prism::ContextOptions options;
   options.device = "llvmpipe";
   prism::Context byName(options);
   EXPECT_TRUE(byName.isCpuDevice());
+  EXPECT_NE(byName.deviceName().find("llvmpipe"), std::string::npos) << byName.deviceName();
 }
 
 TEST_F(GpuTest, ImageOverTheDeviceLimitIsAClearError) {

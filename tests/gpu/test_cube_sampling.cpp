@@ -50,7 +50,7 @@ TEST_F(GpuTest, SamplerAgreesWithTheCubeTableAtEveryTexel) {
     prism::UniqueSampler sampler =
         prism::createSampler(*ctx, {VK_FILTER_NEAREST, VK_SAMPLER_MIPMAP_MODE_NEAREST});
 
-    prism::Program program = prism::createComputeProgram(*ctx, prism::loadShader(*ctx, "test_cube_lookup.comp"),
+    prism::Program program = prism::createComputeProgram(*ctx, prism::test::loadTestShader(*ctx, "test_cube_lookup.comp"),
                                                          sizeof(glm::uvec4), {PRISM_TEST_GROUP, 1, 1});
     prism::Buffer out = prism::createBuffer(*ctx, count * 4, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, prism::MemoryUse::Readback);
     VkCommandBuffer cmd = runner->begin();
@@ -102,7 +102,7 @@ TEST_F(GpuTest, SamplerAgreesWithTheCubeTableAtEdgesCornersAndTies) {
                                          prism::MemoryUse::Upload);
   std::memcpy(in.mapped, dirs.data(), dirs.size() * sizeof(glm::vec4));
   prism::Buffer out = prism::createBuffer(*ctx, dirs.size() * 4, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, prism::MemoryUse::Readback);
-  prism::Program program = prism::createComputeProgram(*ctx, prism::loadShader(*ctx, "test_cube_dirs.comp"),
+  prism::Program program = prism::createComputeProgram(*ctx, prism::test::loadTestShader(*ctx, "test_cube_dirs.comp"),
                                                        sizeof(glm::uvec4), {PRISM_TEST_GROUP, 1, 1});
   VkCommandBuffer cmd = runner->begin();
   prism::bindProgram(*ctx, cmd, program,
@@ -143,9 +143,9 @@ TEST_F(GpuTest, WhatComputeWritesAtATexelIsWhatTheSamplerReturnsForItsDirection)
     if (glm::any(glm::lessThan(frac, glm::vec2(0.02f))) || glm::any(glm::greaterThan(frac, glm::vec2(0.98f)))) continue;
     dirs.push_back(glm::vec4(v, 0.0f));
   }
-  prism::Program write = prism::createComputeProgram(*ctx, prism::loadShader(*ctx, "test_cube_write.comp"),
+  prism::Program write = prism::createComputeProgram(*ctx, prism::test::loadTestShader(*ctx, "test_cube_write.comp"),
                                                      sizeof(glm::uvec4), {PRISM_TEST_GROUP, 1, 1});
-  prism::Program sample = prism::createComputeProgram(*ctx, prism::loadShader(*ctx, "test_cube_sample.comp"),
+  prism::Program sample = prism::createComputeProgram(*ctx, prism::test::loadTestShader(*ctx, "test_cube_sample.comp"),
                                                       sizeof(glm::uvec4), {PRISM_TEST_GROUP, 1, 1});
   prism::Buffer in = prism::createBuffer(*ctx, dirs.size() * 16, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, prism::MemoryUse::Upload);
   std::memcpy(in.mapped, dirs.data(), dirs.size() * 16);

@@ -172,7 +172,7 @@ TEST_F(GpuTest, NumericsAgreeBetweenDeviceAndCpuOnHardCases) {
   std::memcpy(inBuf.mapped, in.data(), in.size() * sizeof(glm::vec4));
   prism::Buffer out = prism::createBuffer(*ctx, cases.size() * sizeof(Out), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
                                           prism::MemoryUse::Readback);
-  prism::Program program = prism::createComputeProgram(*ctx, prism::loadShader(*ctx, "test_numerics.comp"),
+  prism::Program program = prism::createComputeProgram(*ctx, prism::test::loadTestShader(*ctx, "test_numerics.comp"),
                                                        sizeof(glm::uvec4), {PRISM_TEST_GROUP, 1, 1});
   VkCommandBuffer cmd = runner->begin();
   prism::bindProgram(*ctx, cmd, program, {prism::Bind::buf(PRISM_BIND_SOURCE, inBuf.buffer), prism::Bind::buf(PRISM_BIND_TARGET, out.buffer)});

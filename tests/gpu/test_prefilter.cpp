@@ -3,13 +3,18 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <optional>
 
 #include "cube_map.h"
-#include "frame/bake.h"
 #include "gpu/gpu_test.h"
 #include "io/environment_io.h"
 #include "io/paths.h"
 #include "passes/environment.h"
+#include "frame/frame_plan.h"
+#include "frame/renderer.h"
+#include "passes/brdf_table.h"
+#include "passes/bright_split_pass.h"
+#include "passes/irradiance_pass.h"
 #include "passes/prefilter_pass.h"
 #include "reference/kernel_fit.h"
 #include "reference/prefilter_reference.h"
@@ -22,7 +27,7 @@ namespace {
 
 // A shipped environment reduced to `size` texels per face by the same box filter the GPU uses.
 prism::CubeImage reducedEnvironment(const char* name, uint32_t size) {
-  prism::CubeMips mips = ref::boxMips(prism::loadEnvironmentFile(prism::assetDirectory() / "env" / name).cube);
+  prism::CubeMips mips = prism::cubeMipChain(prism::loadEnvironmentFile(prism::assetDirectory() / "env" / name).cube);
   for (const auto& level : mips.levels)
     if (level.size == size) return level;
   throw std::runtime_error("no such level");
@@ -36,13 +41,16 @@ struct Result {
 Result prefilter(prism::Context& ctx, prism::CommandRunner& runner, const prism::CubeImage& source, uint32_t size,
                  prism::PrefilterMethod method, uint32_t samples, float growth = 2.0f, uint32_t bright = 64) {
   prism::EnvironmentMap env = prism::uploadEnvironment(ctx, runner, source);
-  prism::PrefilterPass pass(ctx, runner, {size, 0, method, samples, growth, {}, {}, bright});
+  prism::PrefilterPass pass(ctx, runner, {size, 0, method, samples, growth, {}, {}});
+  prism::IrradiancePass irradiance(ctx);
+  const prism::FilterPlan plan = prism::filterPlan(bright, pass, source.size);
+  std::optional<prism::BrightSplitPass> split;
+  if (plan.split) split.emplace(ctx, bright);
   VkCommandBuffer cmd = runner.begin();
-  pass.recordSplit(cmd, env.cube);
-  pass.recordLevels(cmd, env.cube, env.sampler, 0, pass.levels());
-  pass.recordIrradiance(cmd, env.cube, env.sampler);
+  prism::recordFilter(cmd, plan, split ? &*split : nullptr, pass, env.cube, env.sampler);
+  irradiance.record(cmd, env.cube, env.sampler);
   runner.submitAndWait();
-  return {prism::readPrefiltered(ctx, runner, pass), pass.readIrradianceSH()};
+  return {pass.read(runner), irradiance.read()};
 }
 
 // Largest step between texels adjacent across any face edge, and between neighbours inside faces.
@@ -108,7 +116,7 @@ TEST_F(GpuTest, PrefilterMatchesTheReferencePerLevel) {
     uint32_t bright;  // the bright split's texels (0: off)
     double tolerance, energyTolerance;
   };
-  constexpr uint32_t kAuto = prism::PrefilterSettings::kBrightAuto;
+  constexpr uint32_t kAuto = prism::kBrightAuto;
   const Case cases[] = {
       // The dynamic default (48 samples, x2 per level, bright texels auto: 128 here) and the bake
       // default (256, x4, 1024), each also without the split, and the fixed kernel.
@@ -133,7 +141,7 @@ TEST_F(GpuTest, PrefilterMatchesTheReferencePerLevel) {
       source = reducedEnvironment(c.env, 32);
       env = ref::fromCube(source);
       expected.clear();
-      expected.push_back(ref::boxMips(source).levels[1]);  // the mirror level of a 16 output from a 32 source
+      expected.push_back(prism::cubeMipChain(source).levels[1]);  // the mirror level of a 16 output from a 32 source
       for (uint32_t l = 1; l < 5; ++l) expected.push_back(ref::prefilterCube(env, 16 >> l, ref::levelRoughness(l, 5)));
     }
     Result r = prefilter(*ctx, *runner, source, 16, c.method, c.samples, c.growth, c.bright);
@@ -168,24 +176,24 @@ void checkBrightSplit(prism::Context& ctx, prism::CommandRunner& runner, const c
   SCOPED_TRACE(std::string(envName) + " at " + std::to_string(size) + ", " + std::to_string(allowed) + " texels");
   prism::CubeImage source = reducedEnvironment(envName, size);
   prism::EnvironmentMap env = prism::uploadEnvironment(ctx, runner, source);
-  prism::PrefilterPass pass(ctx, runner, {size / 2, 0, prism::PrefilterMethod::Importance, 64, 2.0f, {}, {}, allowed});
+  prism::BrightSplitPass pass(ctx, allowed);
   auto split = [&] {
     VkCommandBuffer cmd = runner.begin();
-    pass.recordSplit(cmd, env.cube);
+    pass.record(cmd, env.cube);
     runner.submitAndWait();
-    return pass.readBrightHeader(runner);
+    return pass.readHeader(runner);
   };
   const prism::gpu::BrightHeader h = split();
   const uint32_t count = h.info.x;
   const float T = h.params.x;
   std::printf("  split of %s at %u (%u groups): %u entries of %u above T = %.2f (mean %.3f, candidate %u)\n", envName, size,
-              prism::PrefilterPass::splitGroups(size), count, allowed, T, h.params.y, h.info.z);
+              prism::BrightSplitPass::groups(size), count, allowed, T, h.params.y, h.info.z);
   ASSERT_GT(count, 0u);
   ASSERT_LE(count, allowed);
   EXPECT_EQ(h.info.w, 6u * size * size);
   // The largest channel of the mean radiance, from the box mips' 1 x 1 top level (as the GPU).
-  const prism::CubeMips boxMips = ref::boxMips(source);
-  const prism::CubeImage& topLevel = boxMips.levels.back();
+  const prism::CubeMips chain = prism::cubeMipChain(source);
+  const prism::CubeImage& topLevel = chain.levels.back();
   glm::dvec3 meanRgb(0.0);
   for (uint32_t f = 0; f < 6; ++f)
     for (int c = 0; c < 3; ++c) meanRgb[c] += topLevel.faces[f].at(0, 0, c) / 6.0;
@@ -206,7 +214,7 @@ void checkBrightSplit(prism::Context& ctx, prism::CommandRunner& runner, const c
     EXPECT_GT(aboveLower, allowed) << "candidate " << h.info.z - 1 << " (" << lower << ") would have been allowed";
   }
   // The list: the texels above T in texel order.
-  const std::vector<prism::gpu::GpuBright> entries = pass.readBrightEntries(runner);
+  const std::vector<prism::gpu::GpuBright> entries = pass.readEntries(runner);
   ASSERT_EQ(entries.size(), count);
   uint32_t k = 0;
   for (uint32_t f = 0; f < 6; ++f)
@@ -223,7 +231,7 @@ void checkBrightSplit(prism::Context& ctx, prism::CommandRunner& runner, const c
       }
   EXPECT_EQ(k, count) << "the list holds exactly the texels above the threshold";
   // The residual's level 0, read back: min(L, T) of every texel.
-  prism::CubeImage residual = prism::readbackCube(ctx, runner, pass.residual(), prism::PrefilterPass::kSourceReadyState, 0);
+  prism::CubeImage residual = prism::readbackCube(ctx, runner, pass.residual(), prism::BrightSplitPass::kResidualReadyState, 0);
   for (uint32_t f = 0; f < 6; ++f)
     for (size_t p = 0; p < residual.faces[f].pixels.size(); ++p)
       if (p % 4 != 3) {
@@ -233,7 +241,7 @@ void checkBrightSplit(prism::Context& ctx, prism::CommandRunner& runner, const c
   const prism::gpu::BrightHeader again = split();
   EXPECT_EQ(again.info, h.info);
   EXPECT_EQ(again.params, h.params);
-  std::vector<prism::gpu::GpuBright> second = pass.readBrightEntries(runner);
+  std::vector<prism::gpu::GpuBright> second = pass.readEntries(runner);
   ASSERT_EQ(entries.size(), second.size());
   EXPECT_EQ(std::memcmp(entries.data(), second.data(), entries.size() * sizeof(entries[0])), 0);
 }
@@ -249,13 +257,13 @@ TEST_F(GpuTest, BrightSplitConservesTheSourceAndIsDeterministic) {
 }
 
 TEST_F(GpuTest, DefaultPrefilterMeetsOnePercentAtTheDynamicProbesSize) {
-  // The renderer's default setting (PrefilterSettings{}: 48 samples x 2 per level, bright texels
+  // The renderer's default setting (RenderSettings{}: 48 samples x 2 per level, bright texels
   // auto) on the studio at the dynamic probe's own size, 128 per face in and out (8 levels): its
   // soft boxes cover about 110 texels there, which a fixed 64-texel budget left in the residual
   // (3.1-3.9 % at levels 2-4). Levels 2..7 against the CPU reference (level 1's reference alone
   // would take longer than the rest of this file); measured 0.69-0.89 %, tolerance 1.2 %.
   prism::CubeImage source = reducedEnvironment("studio_small_03_1k.hdr", 128);
-  const prism::PrefilterSettings defaults;
+  const prism::RenderSettings defaults;
   Result r = prefilter(*ctx, *runner, source, 128, defaults.method, defaults.samples, defaults.sampleGrowth, defaults.brightTexels);
   ASSERT_EQ(r.levels.levels.size(), 8u);
   ref::Environment env = ref::fromCube(source);
@@ -277,7 +285,7 @@ TEST(BrightSplit, AutoTexelCountGrowsWithTheFaceArea) {
   EXPECT_EQ(prism::autoBrightTexels(362), 1023u);
   EXPECT_EQ(prism::autoBrightTexels(512), uint32_t(PRISM_BRIGHT_CAPACITY));
   EXPECT_EQ(prism::autoBrightTexels(16384), uint32_t(PRISM_BRIGHT_CAPACITY));
-  EXPECT_EQ(prism::brightTexelsFor(prism::PrefilterSettings::kBrightAuto, 256), 512u);
+  EXPECT_EQ(prism::brightTexelsFor(prism::kBrightAuto, 256), 512u);
   EXPECT_EQ(prism::brightTexelsFor(0, 256), 0u);
   EXPECT_EQ(prism::brightTexelsFor(64, 256), 64u);
 }
@@ -286,11 +294,11 @@ TEST_F(GpuTest, BrightSplitOfAConstantEnvironmentIsEmpty) {
   prism::CubeImage source = prism::makeCube(16);
   for (auto& face : source.faces) std::fill(face.pixels.begin(), face.pixels.end(), 2.0f);
   prism::EnvironmentMap env = prism::uploadEnvironment(*ctx, *runner, source);
-  prism::PrefilterPass pass(*ctx, *runner, {8, 0, prism::PrefilterMethod::Importance, 64, 2.0f, {}, {}, 64});
+  prism::BrightSplitPass pass(*ctx, 64);
   VkCommandBuffer cmd = runner->begin();
-  pass.recordSplit(cmd, env.cube);
+  pass.record(cmd, env.cube);
   runner->submitAndWait();
-  EXPECT_EQ(pass.readBrightHeader(*runner).info.x, 0u) << "nothing is 4x brighter than the mean";
+  EXPECT_EQ(pass.readHeader(*runner).info.x, 0u) << "nothing is 4x brighter than the mean";
 }
 
 TEST_F(GpuTest, IrradianceShMatchesTheReference) {
@@ -393,9 +401,9 @@ TEST_F(GpuTest, BrdfLutMatchesQuadrature) {
   // Vis the height-correlated Smith visibility. Tolerance 0.012 absolute (measured 0.007: the
   // importance estimate's noise); scale + bias <= 1 everywhere (energy). The quadrature cannot
   // resolve a lobe this narrow at grazing (roughness 0.13 at N.V 0.04), so that corner is skipped.
-  prism::PrefilterPass pass(*ctx, *runner, {4, 0, prism::PrefilterMethod::Importance, 16, 2.0f, {}});
-  prism::ImageData lut = prism::readbackImage(*ctx, *runner, pass.brdfLut(), prism::PrefilterPass::kReadyState);
-  const uint32_t n = prism::PrefilterPass::kLutSize;
+  prism::BrdfTable table(*ctx, *runner);
+  prism::ImageData lut = prism::readbackImage(*ctx, *runner, table.image(), prism::BrdfTable::kReadyState);
+  const uint32_t n = prism::BrdfTable::kSize;
   for (uint32_t y = 0; y < n; ++y)
     for (uint32_t x = 0; x < n; ++x) {
       ASSERT_GE(lut.at(x, y, 0), 0.0f);
@@ -446,11 +454,13 @@ TEST_F(GpuTest, MirrorLevelWrittenByTheSplitIsTheMirrorPass) {
   prism::CubeImage source = reducedEnvironment("rooitou_park_1k.hdr", 32);
   prism::EnvironmentMap env = prism::uploadEnvironment(*ctx, *runner, source);
   auto level0 = [&](uint32_t bright) {
-    prism::PrefilterPass pass(*ctx, *runner, {32, 0, prism::PrefilterMethod::Importance, 16, 2.0f, {}, {}, bright});
-    EXPECT_EQ(pass.splitWritesMirror(32), bright > 0);
+    prism::PrefilterPass pass(*ctx, *runner, {32, 0, prism::PrefilterMethod::Importance, 16, 2.0f, {}, {}});
+    const prism::FilterPlan plan = prism::filterPlan(bright, pass, 32);
+    EXPECT_EQ(plan.mirrorInSplit, bright > 0);
+    std::optional<prism::BrightSplitPass> split;
+    if (plan.split) split.emplace(*ctx, bright);
     VkCommandBuffer cmd = runner->begin();
-    pass.recordSplit(cmd, env.cube);
-    pass.recordLevels(cmd, env.cube, env.sampler, 0, pass.levels());
+    prism::recordFilter(cmd, plan, split ? &*split : nullptr, pass, env.cube, env.sampler);
     runner->submitAndWait();
     return prism::readbackCube(*ctx, *runner, pass.cube(), prism::PrefilterPass::kReadyState, 0);
   };

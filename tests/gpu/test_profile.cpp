@@ -5,7 +5,7 @@
 #include <cstdio>
 #include <fstream>
 
-#include "frame/capture.h"
+#include "tools/capture.h"
 #include "frame/clock_check.h"
 #include "gpu/gpu_test.h"
 

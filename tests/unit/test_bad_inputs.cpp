@@ -16,7 +16,7 @@
 #include "io/image_io.h"
 #include "scene/mesh.h"
 #include "scene/scene.h"
-#include "vk/check.h"
+#include "base/error.h"
 
 namespace fs = std::filesystem;
 

@@ -31,7 +31,7 @@ OPENEXR_IMF_INTERNAL_NAMESPACE_HEADER_EXIT
 #include "cube_map.h"
 #include "io/cube_exr.h"
 #include "io/image_io.h"
-#include "vk/check.h"
+#include "base/error.h"
 
 namespace fs = std::filesystem;
 using glm::vec2;

@@ -7,8 +7,8 @@
 #include <random>
 
 #include "cube_map.h"
-#include "io/cube_image.h"
-#include "vk/check.h"
+#include "io/cube_sampling.h"
+#include "base/error.h"
 
 using glm::vec2;
 using glm::vec3;

@@ -6,7 +6,7 @@
 #include "cube_map.h"
 #include "io/environment_io.h"
 #include "reference/prefilter_reference.h"
-#include "vk/check.h"
+#include "base/error.h"
 
 namespace fs = std::filesystem;
 

@@ -19,7 +19,9 @@ void replay(const char* target, void (*run)(std::span<const uint8_t>)) {
   prism::fuzz::setup(fs::path(PRISM_BAD_DIR) / "scenes");
   size_t files = 0;
   const fs::path dir = fs::path(PRISM_FUZZ_CORPUS_DIR) / target;
-  if (fs::is_directory(dir)) {
+  // A replay of nothing would pass whatever the code does: the folder must exist and hold inputs.
+  ASSERT_TRUE(fs::is_directory(dir)) << dir << " does not exist: nothing to replay";
+  {
     for (const auto& entry : fs::directory_iterator(dir)) {
       if (!entry.is_regular_file()) continue;
       ++files;
@@ -37,6 +39,7 @@ void replay(const char* target, void (*run)(std::span<const uint8_t>)) {
   }
   prism::setMaxImagePixels(limit);
   ::testing::Test::RecordProperty("inputs", int(files));
+  EXPECT_GT(files, 0u) << dir << " holds no inputs: nothing was replayed";
 }
 
 }  // namespace

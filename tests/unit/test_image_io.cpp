@@ -6,7 +6,7 @@
 #include <glm/gtc/packing.hpp>
 
 #include "io/image_io.h"
-#include "vk/check.h"
+#include "base/error.h"
 
 namespace fs = std::filesystem;
 

@@ -16,7 +16,7 @@ TEST(KernelFit, CommittedTableIsReproducedByTheTool) {
   ASSERT_EQ(committed.tapCount, 32u);
   prism::CubeImage training = prism::loadEnvironmentFile(prism::assetDirectory() / "env" / "studio_small_03_1k.hdr").cube;
   std::vector<prism::CubeImage> sizes;
-  for (const auto& level : ref::boxMips(training).levels)
+  for (const auto& level : prism::cubeMipChain(training).levels)
     if (level.size == 64 || level.size == 32) sizes.push_back(level);
   ref::KernelTable fresh = ref::fitKernelTable(sizes, "test", 32, 5, 5, 512);
   const auto& a = fresh.levels.at(5);
@@ -42,7 +42,7 @@ TEST(KernelFit, ConstantEnvironmentIsReproducedExactly) {
   prism::CubeImage c = prism::makeCube(16);
   for (auto& f : c.faces)
     for (size_t i = 0; i < f.pixels.size(); ++i) f.pixels[i] = 2.0f;
-  prism::CubeMips mips = ref::boxMips(c);
+  prism::CubeMips mips = prism::cubeMipChain(c);
   for (const auto& [levels, kernels] : table.levels)
     for (const auto& k : kernels) {
       glm::vec3 v = ref::applyKernel(k, mips, glm::normalize(glm::vec3(0.3f, -0.4f, 0.85f)));

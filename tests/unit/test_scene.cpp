@@ -2,7 +2,7 @@
 #include <gtest/gtest.h>
 
 #include "scene/scene.h"
-#include "vk/check.h"
+#include "base/error.h"
 
 namespace {
 

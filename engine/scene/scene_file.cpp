@@ -1,6 +1,6 @@
+// The scene file: strict JSON (every field checked, unknown keys rejected), parsed into a Scene.
 #include "scene/scene.h"
 
-#include "shared.h"
 
 #include <algorithm>
 #include <array>
@@ -13,12 +13,10 @@
 #include <set>
 #include <sstream>
 
-#include <glm/gtc/matrix_transform.hpp>
-#include <glm/gtc/quaternion.hpp>
-#include <glm/gtx/quaternion.hpp>
-
 #include "scene/bvh.h"
-#include "vk/check.h"
+#include "shared.h"
+#include "base/error.h"
+#include "base/strings.h"
 
 namespace prism {
 namespace {
@@ -246,8 +244,7 @@ class Shapes {
     auto key = file.lexically_normal();
     auto it = meshes_.find(key);
     if (it != meshes_.end()) return it->second;
-    std::string ext = file.extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+    const std::string ext = lowerExtension(file);
     Mesh m = ext == ".gltf" || ext == ".glb" ? loadGltf(file) : loadObj(file);
     std::vector<gpu::GpuBvhNode> bvh = buildBvh(m);
     return meshes_[key] = g_.append(m, bvh);
@@ -339,35 +336,8 @@ Object parseObject(Reader o, const std::map<std::string, uint32_t>& materialInde
   return obj;
 }
 
-// 2 pi (time / period), as a rotation about `axis`.
-glm::quat turn(glm::vec3 axis, float period, double time) {
-  double angle = 2.0 * M_PI * std::fmod(time / period, 1.0);
-  return glm::angleAxis(float(angle), glm::normalize(axis));
-}
 
-glm::vec3 keyframePosition(const std::vector<Keyframe>& keys, double time) {
-  if (time <= keys.front().time) return keys.front().position;
-  if (time >= keys.back().time) return keys.back().position;
-  auto next = std::upper_bound(keys.begin(), keys.end(), time, [](double t, const Keyframe& k) { return t < k.time; });
-  auto prev = next - 1;
-  double s = (time - prev->time) / (double(next->time) - prev->time);
-  return glm::vec3(glm::mix(glm::dvec3(prev->position), glm::dvec3(next->position), s));
-}
 
-// The canonical shape (unit sphere, cube [-1, 1]^3, square [-1, 1]^2 in y = 0) at its size.
-glm::mat4 shapeMatrix(const Object& o) {
-  const glm::mat4 id(1.0f);
-  switch (o.type) {
-    case Object::Type::Sphere: return glm::scale(id, glm::vec3(o.radius));
-    case Object::Type::Box: return glm::scale(id, o.halfExtents);
-    case Object::Type::Plane:
-      return glm::mat4_cast(glm::rotation(glm::vec3(0.0f, 1.0f, 0.0f), o.normal)) *
-             glm::scale(id, glm::vec3(0.5f * o.size.x, 1.0f, 0.5f * o.size.y));
-    case Object::Type::Torus: return glm::scale(id, glm::vec3(o.majorRadius));
-    case Object::Type::Mesh: break;
-  }
-  return id;
-}
 
 // nlohmann's messages quote the text they stopped at ("last read: '...'"), bytes as they are: a
 // binary file's would reach the terminal raw. Bytes outside printable ASCII are shown as \xNN.
@@ -385,12 +355,10 @@ std::string printable(const std::string& s) {
   return out;
 }
 
-}  // namespace
-
-Scene parseScene(std::string_view text, const std::string& name, const std::filesystem::path& baseDir) {
-  json j;
+// The text as JSON; a syntax error is reported with its line and column.
+json parseJson(std::string_view text, const std::string& name) {
   try {
-    j = json::parse(text.begin(), text.end());
+    return json::parse(text.begin(), text.end());
   } catch (const json::parse_error& e) {
     size_t line = 1, column = 1;
     for (size_t i = 0; i + 1 < e.byte && i < text.size(); ++i) {
@@ -408,46 +376,112 @@ Scene parseScene(std::string_view text, const std::string& name, const std::file
     auto pos = what.find("] ");
     throw Error(name + ": invalid JSON: " + printable(pos == std::string::npos ? what : what.substr(pos + 2)));
   }
+}
+
+// "camera": where it is, where it looks, its field of view and exposure.
+Camera parseCamera(Reader c) {
+  Camera cam;
+  cam.position = c.vec3("position", cam.position);
+  cam.target = c.vec3("target", cam.target);
+  cam.up = nonZero(c, "up", cam.up);
+  cam.fovY = c.number("fovY", cam.fovY, 1.0f, 170.0f);
+  cam.exposure = c.number("exposure", cam.exposure, 1e-6f, 1e6f);
+  if (glm::length(cam.target - cam.position) < 1e-6f) c.fail("position and target must differ");
+  c.finish();
+  return cam;
+}
+
+// "environment": exactly one of a file (lat-long or OpenEXR cube), six face images or a colour.
+Environment parseEnvironment(Reader e, const std::filesystem::path& baseDir) {
+  Environment env;
+  bool hasFile = e.has("file"), hasColor = e.has("color"), hasFaces = e.has("faces");
+  if (int(hasFile) + int(hasColor) + int(hasFaces) != 1) e.fail("needs exactly one of 'file', 'faces' or 'color'");
+  if (hasFile) {
+    env.file = existingFile(e, "file", baseDir);
+  } else if (hasFaces) {
+    const json& faces = e.raw("faces");
+    if (!faces.is_array() || faces.size() != 6)
+      e.fail("must be an array of six image files (+X, -X, +Y, -Y, +Z, -Z)", "faces");
+    for (size_t f = 0; f < 6; ++f) {
+      if (!faces[f].is_string()) e.fail("must be an array of six image files", "faces");
+      std::filesystem::path p = faces[f].get<std::string>();
+      p = p.is_absolute() ? p : baseDir / p;
+      std::error_code ec;
+      if (!std::filesystem::is_regular_file(p, ec))
+        e.fail("file '" + p.string() + "' does not exist", "faces[" + std::to_string(f) + "]");
+      env.faces[f] = p;
+    }
+  } else {
+    env.color = e.vec3("color", env.color, 0.0f, 1e6f);
+  }
+  env.intensity = e.number("intensity", 1.0f, 0.0f, 1e6f);
+  e.finish();
+  return env;
+}
+
+// "lights": directional and point lights.
+std::vector<Light> parseLights(const json& ls, const std::string& name) {
+  std::vector<Light> lights;
+  for (size_t i = 0; i < ls.size(); ++i) {
+    Reader l(ls[i], "lights[" + std::to_string(i) + "]", name);
+    Light light;
+    std::string type = l.string("type", "", true);
+    if (type == "directional") {
+      light.type = Light::Type::Directional;
+      light.direction = glm::normalize(nonZero(l, "direction", light.direction));
+    } else if (type == "point") {
+      light.type = Light::Type::Point;
+      light.position = l.vec3("position", light.position);
+    } else {
+      l.fail("unknown light type '" + type + "' (known: directional, point)", "type");
+    }
+    light.color = l.vec3("color", light.color, 0.0f, 1e6f);
+    light.intensity = l.number("intensity", light.intensity, 0.0f, 1e9f);
+    l.finish();
+    lights.push_back(light);
+  }
+  return lights;
+}
+
+// "probe": position, size ("auto" or texels), levels, proxy box and update policy.
+ProbeSettings parseProbe(Reader p) {
+  ProbeSettings probe;
+  if (p.has("position")) probe.position = p.vec3("position", glm::vec3(0.0f));
+  // The upper bound here is the format's; the device limit (maxImageDimensionCube) is checked
+  // when the probe is created.
+  if (p.isString("size") && p.string("size", "") != "auto") p.fail("must be an integer or \"auto\"", "size");
+  probe.autoSize = p.isString("size");
+  if (!probe.autoSize) probe.size = p.integer("size", probe.size, 1, 65536);
+  uint32_t chain = uint32_t(std::bit_width(probe.autoSize ? 512u : probe.size));
+  probe.levels = p.integer("levels", 0, 1, chain);  // the message gives the range for this size
+  if (p.has("box")) {
+    Reader b = p.object("box");
+    glm::vec3 lo = b.vec3("min", glm::vec3(0.0f)), hi = b.vec3("max", glm::vec3(0.0f));
+    if (!b.has("min") || !b.has("max")) b.fail("needs both min and max", b.has("min") ? "max" : "min");
+    if (!(lo.x < hi.x && lo.y < hi.y && lo.z < hi.z)) b.fail("must be smaller than max on every axis", "min");
+    b.finish();
+    probe.box = std::array<glm::vec3, 2>{lo, hi};
+  }
+  std::string update = p.string("update", "everyFrame");
+  if (update == "everyFrame") probe.update = ProbeSettings::Update::EveryFrame;
+  else if (update == "onChange") probe.update = ProbeSettings::Update::OnChange;
+  else if (update == "timeSliced") probe.update = ProbeSettings::Update::TimeSliced;
+  else p.fail("unknown update policy '" + update + "' (known: everyFrame, onChange, timeSliced)", "update");
+  probe.facesPerFrame = p.integer("facesPerFrame", 6, 1, 6);
+  if (6 % probe.facesPerFrame != 0) p.fail("must divide 6 (1, 2, 3 or 6)", "facesPerFrame");
+  p.finish();
+  return probe;
+}
+
+}  // namespace
+
+Scene parseScene(std::string_view text, const std::string& name, const std::filesystem::path& baseDir) {
+  const json j = parseJson(text, name);
   Scene s;
   Reader root(j, "", name);
-
-  if (root.has("camera")) {
-    Reader c = root.object("camera");
-    s.camera.position = c.vec3("position", s.camera.position);
-    s.camera.target = c.vec3("target", s.camera.target);
-    s.camera.up = nonZero(c, "up", s.camera.up);
-    s.camera.fovY = c.number("fovY", s.camera.fovY, 1.0f, 170.0f);
-    s.camera.exposure = c.number("exposure", s.camera.exposure, 1e-6f, 1e6f);
-    if (glm::length(s.camera.target - s.camera.position) < 1e-6f) c.fail("position and target must differ");
-    c.finish();
-  }
-
+  if (root.has("camera")) s.camera = parseCamera(root.object("camera"));
   if (!root.has("environment")) root.fail("is required", "environment");
-  {
-    Reader e = root.object("environment");
-    bool hasFile = e.has("file"), hasColor = e.has("color"), hasFaces = e.has("faces");
-    if (int(hasFile) + int(hasColor) + int(hasFaces) != 1) e.fail("needs exactly one of 'file', 'faces' or 'color'");
-    if (hasFile) {
-      s.environment.file = existingFile(e, "file", baseDir);
-    } else if (hasFaces) {
-      const json& faces = e.raw("faces");
-      if (!faces.is_array() || faces.size() != 6)
-        e.fail("must be an array of six image files (+X, -X, +Y, -Y, +Z, -Z)", "faces");
-      for (size_t f = 0; f < 6; ++f) {
-        if (!faces[f].is_string()) e.fail("must be an array of six image files", "faces");
-        std::filesystem::path p = faces[f].get<std::string>();
-        p = p.is_absolute() ? p : baseDir / p;
-        std::error_code ec;
-        if (!std::filesystem::is_regular_file(p, ec))
-          e.fail("file '" + p.string() + "' does not exist", "faces[" + std::to_string(f) + "]");
-        s.environment.faces[f] = p;
-      }
-    } else {
-      s.environment.color = e.vec3("color", s.environment.color, 0.0f, 1e6f);
-    }
-    s.environment.intensity = e.number("intensity", 1.0f, 0.0f, 1e6f);
-    e.finish();
-  }
+  s.environment = parseEnvironment(root.object("environment"), baseDir);
 
   std::map<std::string, uint32_t> materialIndex;
   if (root.has("materials")) {
@@ -473,53 +507,9 @@ Scene parseScene(std::string_view text, const std::string& name, const std::file
   if (root.has("lights")) {
     const json& ls = root.raw("lights");
     if (!ls.is_array()) root.fail("must be an array", "lights");
-    for (size_t i = 0; i < ls.size(); ++i) {
-      Reader l(ls[i], "lights[" + std::to_string(i) + "]", name);
-      Light light;
-      std::string type = l.string("type", "", true);
-      if (type == "directional") {
-        light.type = Light::Type::Directional;
-        light.direction = glm::normalize(nonZero(l, "direction", light.direction));
-      } else if (type == "point") {
-        light.type = Light::Type::Point;
-        light.position = l.vec3("position", light.position);
-      } else {
-        l.fail("unknown light type '" + type + "' (known: directional, point)", "type");
-      }
-      light.color = l.vec3("color", light.color, 0.0f, 1e6f);
-      light.intensity = l.number("intensity", light.intensity, 0.0f, 1e9f);
-      l.finish();
-      s.lights.push_back(light);
-    }
+    s.lights = parseLights(ls, name);
   }
-
-  if (root.has("probe")) {
-    Reader p = root.object("probe");
-    if (p.has("position")) s.probe.position = p.vec3("position", glm::vec3(0.0f));
-    // The upper bound here is the format's; the device limit (maxImageDimensionCube) is checked
-    // when the probe is created.
-    if (p.isString("size") && p.string("size", "") != "auto") p.fail("must be an integer or \"auto\"", "size");
-    s.probe.autoSize = p.isString("size");
-    if (!s.probe.autoSize) s.probe.size = p.integer("size", s.probe.size, 1, 65536);
-    uint32_t chain = uint32_t(std::bit_width(s.probe.autoSize ? 512u : s.probe.size));
-    s.probe.levels = p.integer("levels", 0, 1, chain);  // the message gives the range for this size
-    if (p.has("box")) {
-      Reader b = p.object("box");
-      glm::vec3 lo = b.vec3("min", glm::vec3(0.0f)), hi = b.vec3("max", glm::vec3(0.0f));
-      if (!b.has("min") || !b.has("max")) b.fail("needs both min and max", b.has("min") ? "max" : "min");
-      if (!(lo.x < hi.x && lo.y < hi.y && lo.z < hi.z)) b.fail("must be smaller than max on every axis", "min");
-      b.finish();
-      s.probe.box = std::array<glm::vec3, 2>{lo, hi};
-    }
-    std::string update = p.string("update", "everyFrame");
-    if (update == "everyFrame") s.probe.update = ProbeSettings::Update::EveryFrame;
-    else if (update == "onChange") s.probe.update = ProbeSettings::Update::OnChange;
-    else if (update == "timeSliced") s.probe.update = ProbeSettings::Update::TimeSliced;
-    else p.fail("unknown update policy '" + update + "' (known: everyFrame, onChange, timeSliced)", "update");
-    s.probe.facesPerFrame = p.integer("facesPerFrame", 6, 1, 6);
-    if (6 % s.probe.facesPerFrame != 0) p.fail("must divide 6 (1, 2, 3 or 6)", "facesPerFrame");
-    p.finish();
-  }
+  if (root.has("probe")) s.probe = parseProbe(root.object("probe"));
   root.finish();
   return s;
 }
@@ -544,49 +534,7 @@ void checkDeviceLimits(const Scene& scene, uint32_t maxImageDimensionCube) {
                 " exceeds the device's maxImageDimensionCube (" + std::to_string(maxImageDimensionCube) + ")");
 }
 
-glm::vec3 objectCenter(const Object& object, double time) {
-  glm::vec3 p = object.keyframes.empty() ? object.center : keyframePosition(object.keyframes, time);
-  if (!object.orbit) return p;
-  const Orbit& o = *object.orbit;
-  return o.center + turn(o.axis, o.period, time) * (p - o.center);
-}
 
-glm::mat4 objectTransform(const Object& object, double time) {
-  const glm::vec3 r = glm::radians(object.rotation);
-  glm::quat q = glm::angleAxis(r.z, glm::vec3(0, 0, 1)) * glm::angleAxis(r.y, glm::vec3(0, 1, 0)) *
-                glm::angleAxis(r.x, glm::vec3(1, 0, 0));
-  if (object.spin) q = turn(object.spin->axis, object.spin->period, time) * q;
-  return glm::translate(glm::mat4(1.0f), objectCenter(object, time)) * glm::mat4_cast(q) *
-         glm::scale(glm::mat4(1.0f), object.scale) * shapeMatrix(object);
-}
 
-glm::vec3 probePosition(const Scene& scene, double time) {
-  if (scene.probe.position) return *scene.probe.position;
-  for (const auto& o : scene.objects)
-    if (o.hero) return objectCenter(o, time);
-  return glm::vec3(0.0f);
-}
 
-}  // namespace prism
-
-namespace prism {
-std::array<glm::vec3, 2> objectBounds(const Scene& scene, const Object& object, double time) {
-  glm::vec3 lo(-1.0f), hi(1.0f);
-  if (object.type == Object::Type::Plane) lo.y = hi.y = 0.0f;
-  bool meshLike = object.type == Object::Type::Mesh || object.type == Object::Type::Torus;
-  if (meshLike && object.geometry.firstNode < scene.geometry.nodes.size()) {
-    const gpu::GpuBvhNode& root = scene.geometry.nodes[object.geometry.firstNode];
-    lo = glm::vec3(root.boundsMin);
-    hi = glm::vec3(root.boundsMax);
-  }
-  glm::mat4 m = objectTransform(object, time);
-  glm::vec3 wlo(std::numeric_limits<float>::infinity()), whi(-std::numeric_limits<float>::infinity());
-  for (int corner = 0; corner < 8; ++corner) {
-    glm::vec3 c((corner & 1) ? hi.x : lo.x, (corner & 2) ? hi.y : lo.y, (corner & 4) ? hi.z : lo.z);
-    glm::vec3 w = glm::vec3(m * glm::vec4(c, 1.0f));
-    wlo = glm::min(wlo, w);
-    whi = glm::max(whi, w);
-  }
-  return {wlo, whi};
-}
 }  // namespace prism

@@ -1,4 +1,4 @@
-#include "frame/scene_bench.h"
+#include "tools/scene_bench.h"
 
 #include <algorithm>
 #include <cstdio>
@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "base/atomic_file.h"
 #include "io/paths.h"
 #include "scene/scene.h"
 #include "vk/check.h"
@@ -184,7 +185,7 @@ std::string formatSceneBench(const std::vector<SceneBenchRow>& rows) {
 void writeSceneBench(const std::filesystem::path& dir, const std::vector<SceneBenchRow>& rows) {
   std::error_code ec;
   if (!std::filesystem::is_directory(dir, ec)) throw Error(dir.string() + ": no such directory");
-  std::ofstream csv(dir / "scene_bench.csv");
+  std::ostringstream csv;  // written whole or not at all, below
   csv << "scene,setting,probe_size,width,height,fresnel,correction,lookup,dispersion,everything,probe_update_ms,shade_ms,"
          "frame_ms,cpu_frame_ms,probe_mib,image_rmse,image_ssim,image_linear_relative_rmse,hero_rmse,hero_pixels,"
          "reference_ms\n";
@@ -208,8 +209,12 @@ void writeSceneBench(const std::filesystem::path& dir, const std::vector<SceneBe
                  {"hero", {{"displayRmse", r.hero.rmse}, {"pixels", r.hero.pixels}}},
                  {"referenceMs", r.referenceMs}});
   }
-  std::ofstream(dir / "scene_bench.json") << j.dump(1) << "\n";
-  if (!csv) throw Error((dir / "scene_bench.csv").string() + ": cannot write");
+  for (const auto& [file, text] : {std::pair{dir / "scene_bench.csv", csv.str()}, std::pair{dir / "scene_bench.json", j.dump(1) + "\n"}})
+    writeAtomically(file, "the benchmark results", [&](const std::filesystem::path& tmp) {
+      std::ofstream out(tmp);
+      out << text;
+      if (!out) throw Error(file.string() + ": cannot write");
+    });
 }
 
 }  // namespace prism

@@ -6,8 +6,8 @@
 #include <filesystem>
 #include <vector>
 
-#include "frame/bench.h"
-#include "frame/scene_bench.h"
+#include "tools/bench.h"
+#include "tools/scene_bench.h"
 
 namespace prism {
 

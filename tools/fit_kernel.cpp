@@ -1,4 +1,4 @@
-#include "frame/fit_kernel.h"
+#include "tools/fit_kernel.h"
 
 #include <cstdio>
 #include <sstream>
@@ -15,7 +15,7 @@ reference::KernelTable runFitKernel(FitKernelOptions& o) {
     throw Error(o.env.string() + ": its cube (" + std::to_string(training.size) + " per face) is smaller than --train-size");
   if (o.minLevels > o.maxLevels) throw Error("--min-levels is larger than --max-levels");
   std::vector<CubeImage> sizes;
-  for (const CubeImage& level : reference::boxMips(training).levels)
+  for (const CubeImage& level : cubeMipChain(training).levels)
     if (level.size == o.trainSize || 2 * level.size == o.trainSize) sizes.push_back(level);
   if (sizes.empty()) throw Error("--train-size " + std::to_string(o.trainSize) + " must be a power of two");
   if (o.out.empty()) o.out = defaultKernelTablePath();

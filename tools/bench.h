@@ -36,6 +36,11 @@ struct PrefilterBenchRow {
   double energyErrorVsReference = 0.0;  // mean radiance relative to the reference level's, minus 1
 };
 
+// `prism bench`: the prefilter sweep ("prefilter"), the scene sweep ("scenes", tools/scene_bench.h)
+// or both ("all"); each table is printed to stdout when its sweep is done and, with outDir, written
+// there with its CSV, JSON and picture (tools/plot.h).
+void runBench(const BenchOptions& options, const std::string& part);
+
 std::vector<PrefilterBenchRow> runPrefilterBench(const BenchOptions& options);
 std::string formatPrefilterBench(const std::vector<PrefilterBenchRow>& rows);
 void writePrefilterBench(const std::filesystem::path& dir, const std::vector<PrefilterBenchRow>& rows);

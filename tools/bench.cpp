@@ -1,4 +1,4 @@
-#include "frame/bench.h"
+#include "tools/bench.h"
 
 #include <algorithm>
 #include <chrono>
@@ -6,10 +6,13 @@
 #include <fstream>
 #include <map>
 #include <memory>
+#include <optional>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "frame/frame_plan.h"
 #include "io/environment_io.h"
+#include "base/atomic_file.h"
 #include "io/paths.h"
 #include "passes/environment.h"
 #include "passes/prefilter_pass.h"
@@ -47,9 +50,9 @@ Setting parseSetting(const std::string& text) {
   bool ok = std::sscanf(c, "%u%n", &samples, &used) == 1;
   c += used;
   if (ok && *c == 'x') ok = std::sscanf(c, "%c%f%n", &x, &growth, &used) == 2, c += used;
-  if (ok && std::string(c) == "+auto") bright = PrefilterSettings::kBrightAuto, c += 5;
+  if (ok && std::string(c) == "+auto") bright = kBrightAuto, c += 5;
   if (ok && *c == '+') ok = std::sscanf(c, "%c%u%n", &plus, &bright, &used) == 2, c += used;
-  if (!ok || *c != 0 || samples < 1 || samples > 65536 || !(growth >= 1.0f && growth <= 16.0f) || (bright > PRISM_BRIGHT_CAPACITY && bright != PrefilterSettings::kBrightAuto))
+  if (!ok || *c != 0 || samples < 1 || samples > 65536 || !(growth >= 1.0f && growth <= 16.0f) || (bright > PRISM_BRIGHT_CAPACITY && bright != kBrightAuto))
     throw Error("bench setting '" + text + "': expected importance:SAMPLES[xGROWTH][+BRIGHT] with 1 <= SAMPLES <= 65536, 1 <= GROWTH <= 16, BRIGHT auto or at most " +
                 std::to_string(PRISM_BRIGHT_CAPACITY));
   s.samples = samples;
@@ -63,7 +66,7 @@ double median(std::vector<double> v) {
   return v.empty() ? 0.0 : v[v.size() / 2];
 }
 
-constexpr uint32_t kAuto = PrefilterSettings::kBrightAuto;
+constexpr uint32_t kAuto = kBrightAuto;  // (shorter in the tables below)
 
 // One sweep: every setting on every environment, the source reduced to `sourceSize` per face,
 // the output `outputSize` per face (all its levels).
@@ -73,7 +76,7 @@ void runSweep(Context& ctx, CommandRunner& runner, uint32_t sourceSize, uint32_t
     throw Error("bench: the source and output face sizes must be powers of two, the output at most the source (got " +
                 std::to_string(sourceSize) + " and " + std::to_string(outputSize) + ")");
   for (const char* name : envs) {
-    CubeMips chain = reference::boxMips(loadEnvironmentFile(assetDirectory() / "env" / name).cube);
+    CubeMips chain = cubeMipChain(loadEnvironmentFile(assetDirectory() / "env" / name).cube);
     CubeImage source;
     for (const CubeImage& level : chain.levels)
       if (level.size == sourceSize) source = level;
@@ -87,25 +90,36 @@ void runSweep(Context& ctx, CommandRunner& runner, uint32_t sourceSize, uint32_t
                                 : reference::prefilterCube(env, outputSize >> l, reference::levelRoughness(l, levels)));
     // Every setting's pass exists at once and the runs go round the settings, so a burst of load
     // on the shared machine spreads over all of them instead of skewing one setting's median.
-    std::vector<std::unique_ptr<PrefilterPass>> passes;
-    for (const Setting& s : settings)
-      passes.push_back(std::make_unique<PrefilterPass>(
-          ctx, runner, PrefilterSettings{outputSize, 0, s.method, std::max(1u, s.samples), s.growth, {}, {}, s.bright}));
+    struct Passes {
+      PrefilterPass prefilter;
+      FilterPlan plan;
+      std::optional<BrightSplitPass> split;
+    };
+    std::vector<std::unique_ptr<Passes>> passes;
+    for (const Setting& s : settings) {
+      std::unique_ptr<Passes> p(new Passes{
+          PrefilterPass(ctx, runner, PrefilterSettings{outputSize, 0, s.method, std::max(1u, s.samples), s.growth, {}, {}}), {}, {}});
+      p->plan = filterPlan(s.bright, p->prefilter, sourceSize);
+      if (p->plan.split) p->split.emplace(ctx, s.bright);
+      passes.push_back(std::move(p));
+    }
     std::vector<std::vector<std::vector<double>>> levelTimes(settings.size(), std::vector<std::vector<double>>(levels));
     std::vector<std::vector<double>> splitTimesOf(settings.size());
     for (uint32_t run = 0; run <= runs; ++run) {  // run 0 is the warm-up
       for (size_t k = 0; k < settings.size(); ++k) {
-        PrefilterPass& pass = *passes[k];
-        if (settings[k].bright > 0) {
+        Passes& p = *passes[k];
+        const MirrorTarget mirror = p.prefilter.mirrorTarget();
+        if (p.plan.split) {
           VkCommandBuffer cmd = runner.begin();
-          pass.recordSplit(cmd, gpuSource.cube);
+          p.split->record(cmd, gpuSource.cube, p.plan.mirrorInSplit ? &mirror : nullptr);
           auto t0 = std::chrono::steady_clock::now();
           runner.submitAndWait();
           if (run > 0) splitTimesOf[k].push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
         }
+        const std::optional<BrightSplit> split = p.split ? std::make_optional(p.split->output()) : std::nullopt;
         for (uint32_t l = 0; l < levels; ++l) {
           VkCommandBuffer cmd = runner.begin();
-          pass.recordLevels(cmd, gpuSource.cube, gpuSource.sampler, l, 1);
+          if (l >= p.plan.firstLevel()) p.prefilter.recordLevels(cmd, gpuSource.cube, gpuSource.sampler, l, 1, split ? &*split : nullptr);
           auto t0 = std::chrono::steady_clock::now();
           runner.submitAndWait();
           if (run > 0) levelTimes[k][l].push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
@@ -114,12 +128,12 @@ void runSweep(Context& ctx, CommandRunner& runner, uint32_t sourceSize, uint32_t
     }
     for (size_t k = 0; k < settings.size(); ++k) {
       const Setting& s = settings[k];
-      PrefilterPass& pass = *passes[k];
+      const Passes& p = *passes[k];
       const std::vector<std::vector<double>>& times = levelTimes[k];
       const std::vector<double>& splitTimes = splitTimesOf[k];
-      const uint32_t listed = s.bright > 0 ? pass.readBrightHeader(runner).info.x : 0;
+      const uint32_t listed = p.split ? p.split->readHeader(runner).info.x : 0;
       for (uint32_t l = 0; l < levels; ++l) {
-        CubeImage got = readbackCube(ctx, runner, pass.cube(), PrefilterPass::kReadyState, l);
+        CubeImage got = readbackCube(ctx, runner, p.prefilter.cube(), PrefilterPass::kReadyState, l);
         glm::dvec3 mean = reference::meanRadiance(got);
         PrefilterBenchRow row;
         row.env = name;
@@ -223,7 +237,7 @@ std::string formatPrefilterBench(const std::vector<PrefilterBenchRow>& rows) {
 void writePrefilterBench(const std::filesystem::path& dir, const std::vector<PrefilterBenchRow>& rows) {
   std::error_code ec;
   if (!std::filesystem::is_directory(dir, ec)) throw Error(dir.string() + ": no such directory");
-  std::ofstream csv(dir / "prefilter_bench.csv");
+  std::ostringstream csv;  // written whole or not at all, below
   csv << "env,method,samples,growth,bright,bright_listed,split_ms,source_size,output_size,level,roughness,ms,relative_rmse,energy_error,energy_error_vs_reference\n";
   nlohmann::json j = nlohmann::json::array();
   for (const auto& r : rows) {
@@ -237,8 +251,12 @@ void writePrefilterBench(const std::filesystem::path& dir, const std::vector<Pre
                  {"roughness", r.roughness}, {"ms", r.ms}, {"relativeRMSE", r.relativeRMSE},
                  {"energyError", r.energyError}, {"energyErrorVsReference", r.energyErrorVsReference}});
   }
-  std::ofstream(dir / "prefilter_bench.json") << j.dump(1) << "\n";
-  if (!csv) throw Error((dir / "prefilter_bench.csv").string() + ": cannot write");
+  for (const auto& [file, text] : {std::pair{dir / "prefilter_bench.csv", csv.str()}, std::pair{dir / "prefilter_bench.json", j.dump(1) + "\n"}})
+    writeAtomically(file, "the benchmark results", [&](const std::filesystem::path& tmp) {
+      std::ofstream out(tmp);
+      out << text;
+      if (!out) throw Error(file.string() + ": cannot write");
+    });
 }
 
 }  // namespace prism

@@ -1,11 +1,11 @@
-#include "io/cube_image.h"
+#include "io/cube_sampling.h"
 
 #include <algorithm>
 #include <cmath>
 #include <string>
 
 #include "cube_map.h"
-#include "vk/check.h"
+#include "base/error.h"
 
 namespace prism {
 
@@ -42,17 +42,6 @@ glm::vec4 edgeTexel(const CubeImage& cube, uint32_t face, int i, int j) {
 
 }  // namespace
 
-CubeImage makeCube(uint32_t n) {
-  if (n == 0) throw Error("makeCube: face size must be at least 1");
-  CubeImage cube;
-  cube.size = n;
-  for (ImageData& face : cube.faces) {
-    face.width = face.height = n;
-    face.channels = 4;
-    face.pixels.assign(size_t(n) * n * 4, 0.0f);
-  }
-  return cube;
-}
 
 glm::vec4 sampleCube(const CubeImage& cube, glm::vec3 dir) {
   checkCube(cube);
@@ -105,24 +94,5 @@ CubeImage cubeFromLatLong(const ImageData& ll, uint32_t n) {
   return cube;
 }
 
-CubeImage downsampleCube(const CubeImage& c) {
-  if (c.size < 2 || c.size % 2) throw Error("downsampleCube: the face size must be even");
-  CubeImage out = makeCube(c.size / 2);
-  for (int f = 0; f < 6; ++f)
-    for (uint32_t y = 0; y < out.size; ++y)
-      for (uint32_t x = 0; x < out.size; ++x) {
-        glm::vec4 sum(0.0f);
-        float weight = 0.0f;
-        for (uint32_t dy = 0; dy < 2; ++dy)
-          for (uint32_t dx = 0; dx < 2; ++dx) {
-            uint32_t i = 2 * x + dx, j = 2 * y + dy;
-            float w = gpu::cubeTexelSolidAngle(i, j, c.size);
-            for (int ch = 0; ch < 4; ++ch) sum[ch] += w * c.faces[f].at(i, j, uint32_t(ch));
-            weight += w;
-          }
-        for (int ch = 0; ch < 4; ++ch) out.faces[f].at(x, y, uint32_t(ch)) = sum[ch] / weight;
-      }
-  return out;
-}
 
 }  // namespace prism

@@ -1,12 +1,11 @@
-// Offline prefiltering of a distant environment with the engine's compute passes, and the export
-// of a prefiltered probe as one mip-mapped OpenEXR cube map (docs/CONVENTIONS.md, README).
+// `prism bake`: offline prefiltering of a distant environment with the engine's compute passes,
+// written as one mip-mapped OpenEXR cube map (frame/probe_file.h; docs/CONVENTIONS.md, README).
 #pragma once
 #include <filesystem>
 #include <string>
 #include <vector>
 
 #include "frame/renderer.h"
-#include "io/cube_exr.h"
 
 namespace prism {
 
@@ -34,9 +33,5 @@ struct BakeReport {
 
 BakeReport runBake(const BakeOptions& options);
 std::string formatBakeReport(const BakeReport& report);
-
-// The prefiltered cube (all levels) and its metadata, read back from the device.
-CubeMips readPrefiltered(const Context& ctx, CommandRunner& runner, const PrefilterPass& prefilter);
-CubeExrMeta prefilterMeta(const PrefilterPass& prefilter);
 
 }  // namespace prism

@@ -1,24 +1,12 @@
-// A cube map in host memory, in the Vulkan layer convention of docs/CONVENTIONS.md: faces in
-// layer order (+X, -X, +Y, -Y, +Z, -Z), each an N x N RGBA float image, texel (i, j) centred on
-// cubeDirection(face, ((i, j) + 0.5) / N).
+// Sampling host cubes (base/host_image.h) as the GPU does, and building them from lat-long images.
 #pragma once
-#include <array>
 #include <cstdint>
-#include <vector>
 
 #include <glm/glm.hpp>
 
-#include "io/image_io.h"
+#include "base/host_image.h"
 
 namespace prism {
-
-struct CubeImage {
-  uint32_t size = 0;  // face size N
-  std::array<ImageData, 6> faces;
-};
-
-// A blank cube (all texels zero, alpha zero) of face size n.
-CubeImage makeCube(uint32_t n);
 
 // Bilinear sample along `dir` (any length > 0) with seamless filtering across face edges and
 // corners: a tap that falls off its face is re-projected onto the neighbouring face.
@@ -41,13 +29,5 @@ glm::vec4 sampleCube(const CubeImage& cube, glm::vec3 dir);
 // unless the image has 4 channels. Throws prism::Error for an empty image or n == 0.
 CubeImage cubeFromLatLong(const ImageData& latlong, uint32_t n);
 
-// A mip-mapped cube: levels[0] is size N, levels[l] size max(1, N >> l).
-struct CubeMips {
-  std::vector<CubeImage> levels;
-};
-
-// The next level of a cube's mip chain (size N/2, N even): each texel the solid-angle weighted mean
-// of the 2 x 2 texels below it, exactly as shaders/mip_downsample.comp builds it on the GPU.
-CubeImage downsampleCube(const CubeImage& cube);
 
 }  // namespace prism

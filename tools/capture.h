@@ -48,7 +48,4 @@ std::string formatReport(const CaptureReport& report);
 ShadingOptions parseShadingOptions(const std::string& fresnel, const std::string& mode, const std::string& correction,
                                    const std::string& lookup, bool dispersion);
 
-// The default demo scene shipped in assets/ (absolute; PRISM_ASSET_DIR overrides the root).
-std::filesystem::path defaultScenePath();
-
 }  // namespace prism

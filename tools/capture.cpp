@@ -1,19 +1,19 @@
-#include "frame/capture.h"
+#include "tools/capture.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <sstream>
 
-#include "frame/bake.h"
 #include "frame/clock_check.h"
 #include "frame/profile.h"
 #include "io/paths.h"
+#include "base/atomic_file.h"
+#include "frame/probe_file.h"
 #include "vk/check.h"
 
 namespace prism {
-
-std::filesystem::path defaultScenePath() { return assetDirectory() / "scenes" / "dynamic.json"; }
 
 namespace {
 double median(std::vector<double> v) {
@@ -26,27 +26,20 @@ double median(std::vector<double> v) {
 
 CaptureReport runCapture(const CaptureOptions& options) {
   if (options.frames == 0) throw Error("--frames must be at least 1");
+  if (!std::isfinite(options.timeStep) || options.timeStep < 0.0)
+    throw Error("--dt must be a finite number of seconds, at least 0");
   ImageFormat format = outputFormat(options.out);  // fail before any work
-  std::error_code ec;
-  std::filesystem::path outDir = options.out.parent_path().empty() ? "." : options.out.parent_path();
-  if (!std::filesystem::is_directory(outDir, ec))
-    throw Error(options.out.string() + ": directory " + outDir.string() + " does not exist");
+  requireOutputDirectory(options.out);
   if (!options.dumpProbe.empty()) {
     if (outputFormat(options.dumpProbe) != ImageFormat::Exr)
       throw Error(options.dumpProbe.string() + ": --dump-probe writes an OpenEXR cube map (.exr)");
-    std::filesystem::path dumpDir = options.dumpProbe.parent_path().empty() ? "." : options.dumpProbe.parent_path();
-    if (!std::filesystem::is_directory(dumpDir, ec))
-      throw Error(options.dumpProbe.string() + ": directory " + dumpDir.string() + " does not exist");
+    requireOutputDirectory(options.dumpProbe);
   }
   if (!options.referenceOut.empty()) {
     outputFormat(options.referenceOut);
     if (!options.compareReference) throw Error("--reference-out needs --compare-reference");
   }
-  if (!options.profile.empty()) {
-    std::filesystem::path dir = options.profile.parent_path().empty() ? "." : options.profile.parent_path();
-    if (!std::filesystem::is_directory(dir, ec))
-      throw Error(options.profile.string() + ": directory " + dir.string() + " does not exist");
-  }
+  if (!options.profile.empty()) requireOutputDirectory(options.profile);
   Scene scene = loadScene(options.scene);
 
   ContextOptions co;
@@ -97,8 +90,8 @@ CaptureReport runCapture(const CaptureOptions& options) {
     CubeExrMeta probeMeta;
     if (!options.dumpProbe.empty()) {
       CommandRunner runner(ctx);
-      probe = readPrefiltered(ctx, runner, renderer.prefilter());
-      probeMeta = prefilterMeta(renderer.prefilter());
+      probe = renderer.prefilter().read(runner);
+      probeMeta = prefilterMeta(renderer.prefilter(), renderer.irradiance());
     }
     ctx.checkValidation("prism capture");  // never write the output of a run with validation errors
     writeImage(options.out, image);

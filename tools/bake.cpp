@@ -1,36 +1,21 @@
-#include "frame/bake.h"
+#include "tools/bake.h"
 
 #include <chrono>
+#include <optional>
 #include <cstdio>
 #include <sstream>
 
+#include "base/atomic_file.h"
+#include "frame/probe_file.h"
 #include "io/environment_io.h"
 #include "vk/check.h"
 #include "vk/transfer.h"
 
 namespace prism {
 
-CubeMips readPrefiltered(const Context& ctx, CommandRunner& runner, const PrefilterPass& prefilter) {
-  CubeMips mips;
-  for (uint32_t level = 0; level < prefilter.levels(); ++level)
-    mips.levels.push_back(readbackCube(ctx, runner, prefilter.cube(), PrefilterPass::kReadyState, level));
-  return mips;
-}
-
-CubeExrMeta prefilterMeta(const PrefilterPass& prefilter) {
-  CubeExrMeta meta;
-  meta.roughness = prefilter.roughnessPerLevel();
-  gpu::GpuSH sh = prefilter.readIrradianceSH();
-  for (const auto& c : sh.coeffs) meta.irradianceSH.insert(meta.irradianceSH.end(), {c.r, c.g, c.b});
-  return meta;
-}
-
 BakeReport runBake(const BakeOptions& options) {
   if (outputFormat(options.out) != ImageFormat::Exr) throw Error(options.out.string() + ": bake writes an OpenEXR cube map (.exr)");
-  std::error_code ec;
-  std::filesystem::path outDir = options.out.parent_path().empty() ? "." : options.out.parent_path();
-  if (!std::filesystem::is_directory(outDir, ec))
-    throw Error(options.out.string() + ": directory " + outDir.string() + " does not exist");
+  requireOutputDirectory(options.out);
   if (options.size == 0 || (options.size & (options.size - 1)) != 0)
     throw Error("--size " + std::to_string(options.size) + " must be a power of two");
 
@@ -45,15 +30,18 @@ BakeReport runBake(const BakeOptions& options) {
   Environment env;
   env.file = options.env;
   EnvironmentMap source = loadEnvironment(ctx, runner, env);
-  PrefilterPass prefilter(ctx, runner, {options.size, options.levels, options.method, options.samples, options.sampleGrowth, {}, {},
-                                         options.brightTexels});
+  PrefilterPass prefilter(ctx, runner, {options.size, options.levels, options.method, options.samples, options.sampleGrowth, {}, {}});
+  IrradiancePass irradiance(ctx);
+  const uint32_t srcSize = source.cube.desc.width;
+  const FilterPlan plan = filterPlan(options.brightTexels, prefilter, srcSize);
+  std::optional<BrightSplitPass> split;
+  if (plan.split) split.emplace(ctx, options.brightTexels);
 
   BakeReport report;
   report.device = ctx.deviceName();
   report.sourceSize = source.cube.desc.width;
   report.roughness = prefilter.roughnessPerLevel();
   report.nonFiniteTexels = source.nonFinite;
-  const uint32_t srcSize = source.cube.desc.width;
   using Clock = std::chrono::steady_clock;
   for (int run = 0; run < 2; ++run) {  // run 0 warms up pipelines; run 1 is timed and kept
     report.passes.clear();
@@ -64,20 +52,19 @@ BakeReport runBake(const BakeOptions& options) {
       runner.submitAndWait();
       report.passes.push_back({name, std::chrono::duration<double, std::milli>(Clock::now() - t0).count(), 0.0});
     };
-    const bool mirrorInSplit = prefilter.splitWritesMirror(srcSize);
-    if (prefilter.usesSplit())
-      timed(mirrorInSplit ? "bright split + level 0" : "bright split",
-            [&](VkCommandBuffer cmd) { prefilter.recordSplit(cmd, source.cube); });
-    for (uint32_t level = mirrorInSplit ? 1 : 0; level < prefilter.levels(); ++level)
+    const MirrorTarget mirror = prefilter.mirrorTarget();
+    if (plan.split)
+      timed(plan.mirrorInSplit ? "bright split + level 0" : "bright split",
+            [&](VkCommandBuffer cmd) { split->record(cmd, source.cube, plan.mirrorInSplit ? &mirror : nullptr); });
+    const std::optional<BrightSplit> out = split ? std::make_optional(split->output()) : std::nullopt;
+    for (uint32_t level = plan.firstLevel(); level < prefilter.levels(); ++level)
       timed("prefilter " + std::to_string(level), [&](VkCommandBuffer cmd) {
-        prefilter.recordLevels(cmd, source.cube, source.sampler, level, 1);
+        prefilter.recordLevels(cmd, source.cube, source.sampler, level, 1, out ? &*out : nullptr);
       });
-    timed("irradiance SH", [&](VkCommandBuffer cmd) {
-      prefilter.recordIrradiance(cmd, source.cube, source.sampler);
-    });
+    timed("irradiance SH", [&](VkCommandBuffer cmd) { irradiance.record(cmd, source.cube, source.sampler); });
   }
-  CubeMips mips = readPrefiltered(ctx, runner, prefilter);
-  CubeExrMeta meta = prefilterMeta(prefilter);
+  CubeMips mips = prefilter.read(runner);
+  CubeExrMeta meta = prefilterMeta(prefilter, irradiance);
   ctx.checkValidation("prism bake");  // never write the output of a run with validation errors
   writeCubeExr(options.out, mips, meta, true);
   return report;

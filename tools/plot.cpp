@@ -1,4 +1,4 @@
-#include "frame/plot.h"
+#include "tools/plot.h"
 
 #include <unistd.h>
 
@@ -8,7 +8,8 @@
 #include <map>
 #include <sstream>
 
-#include "vk/check.h"
+#include "base/atomic_file.h"
+#include "base/error.h"
 
 namespace prism {
 namespace {
@@ -48,14 +49,12 @@ std::string gp(const std::string& s) {
 // `connect`: the points of a curve are one method's settings in order (else separate settings).
 void draw(const std::filesystem::path& png, const std::string& title, const std::string& xlabel, const std::string& ylabel,
           const Series& curves, const std::map<std::string, std::vector<Point>>& fronts, bool connect) {
-  std::filesystem::path dir = png.parent_path().empty() ? std::filesystem::path(".") : png.parent_path();
-  std::error_code ec;
-  if (!std::filesystem::is_directory(dir, ec)) throw Error(png.string() + ": directory " + dir.string() + " does not exist");
+  requireOutputDirectory(png);
+  const std::filesystem::path dir = png.parent_path().empty() ? std::filesystem::path(".") : png.parent_path();
   if (std::system("command -v gnuplot >/dev/null 2>&1") != 0)
     throw Error(png.string() + ": gnuplot is not installed (scripts/setup.sh installs gnuplot-nox)");
   std::string stem = ".plot" + std::to_string(::getpid());
-  std::filesystem::path data = dir / (stem + ".dat"), script = dir / (stem + ".gp"), tmp = dir / (stem + ".png"),
-                        log = dir / (stem + ".log");
+  const std::filesystem::path data = dir / (stem + ".dat"), script = dir / (stem + ".gp"), log = dir / (stem + ".log");
   std::ofstream d(data);
   std::ostringstream plot;
   int block = 0;
@@ -77,23 +76,21 @@ void draw(const std::filesystem::path& png, const std::string& title, const std:
     ++block;
   }
   d.close();
-  std::ofstream g(script);
-  g << "set terminal pngcairo size 1400,900 font ',11' noenhanced\nset output " << gp(tmp.string()) << "\n"
-    << "set title " << gp(title) << "\nset xlabel " << gp(xlabel) << "\nset ylabel " << gp(ylabel) << "\n"
-    << "set logscale xy\nset grid\nset key outside right top\n"
-    << plot.str() << "\n";
-  g.close();
-  std::string cmd = "gnuplot " + quoted(script.string()) + " >" + quoted(log.string()) + " 2>&1";
-  int rc = std::system(cmd.c_str());
-  std::string message;
-  std::getline(std::ifstream(log), message, '\0');
-  for (const auto& f : {data, script, log}) std::filesystem::remove(f, ec);
-  if (rc != 0 || !std::filesystem::is_regular_file(tmp, ec)) {
-    std::filesystem::remove(tmp, ec);
-    throw Error(png.string() + ": gnuplot failed: " + message.substr(0, 400));
-  }
-  std::filesystem::rename(tmp, png, ec);
-  if (ec) throw Error(png.string() + ": cannot write: " + ec.message());
+  writeAtomically(png, "the plot", [&](const std::filesystem::path& tmp) {
+    std::ofstream g(script);
+    g << "set terminal pngcairo size 1400,900 font ',11' noenhanced\nset output " << gp(tmp.string()) << "\n"
+      << "set title " << gp(title) << "\nset xlabel " << gp(xlabel) << "\nset ylabel " << gp(ylabel) << "\n"
+      << "set logscale xy\nset grid\nset key outside right top\n"
+      << plot.str() << "\n";
+    g.close();
+    std::string cmd = "gnuplot " + quoted(script.string()) + " >" + quoted(log.string()) + " 2>&1";
+    int rc = std::system(cmd.c_str());
+    std::string message;
+    std::getline(std::ifstream(log), message, '\0');
+    std::error_code ec;
+    for (const auto& f : {data, script, log}) std::filesystem::remove(f, ec);
+    if (rc != 0 || !std::filesystem::is_regular_file(tmp, ec)) throw Error(png.string() + ": gnuplot failed: " + message.substr(0, 400));
+  });
 }
 
 }  // namespace

@@ -1,0 +1,43 @@
+#include "passes/irradiance_pass.h"
+
+#include <algorithm>
+#include <cstring>
+
+#include "vk/barriers.h"
+
+namespace prism {
+
+IrradiancePass::IrradiancePass(const Context& ctx)
+    : ctx_(ctx),
+      sh_(createBuffer(ctx, sizeof(gpu::GpuSH), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, MemoryUse::Readback)),
+      program_(createComputeProgram(ctx, loadShader(ctx, "sh_project.comp"), sizeof(gpu::ShPush), {PRISM_SH_GROUP, 1, 1})) {
+  std::memset(sh_.mapped, 0, sizeof(gpu::GpuSH));  // zero irradiance until (unless) it is computed
+}
+
+void IrradiancePass::record(VkCommandBuffer cmd, const Image& image, VkSampler sampler) {
+  const uint32_t sourceSize = image.desc.width, sourceLevels = image.desc.mipLevels;
+  // Band-2 SH needs little resolution: project the first mip of at most 32 x 32 texels per face.
+  uint32_t mip = 0;
+  while ((sourceSize >> mip) > 32 && mip + 1 < sourceLevels) ++mip;
+  pipelineBarrier(cmd,
+                  {bufferBarrier(sh_.buffer, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT | VK_PIPELINE_STAGE_2_HOST_BIT,
+                                 VK_ACCESS_2_NONE, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                                 VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT)},
+                  {});
+  bindProgram(ctx_, cmd, program_, {Bind::sampled(PRISM_BIND_SOURCE, image.view, sampler), Bind::buf(PRISM_BIND_SH, sh_.buffer)});
+  pushConstants(cmd, program_, gpu::ShPush{std::max(1u, sourceSize >> mip), mip});
+  vkCmdDispatch(cmd, 1, 1, 1);
+  pipelineBarrier(cmd,
+                  {bufferBarrier(sh_.buffer, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
+                                 VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT | VK_PIPELINE_STAGE_2_HOST_BIT,
+                                 VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_HOST_READ_BIT)},
+                  {});
+}
+
+gpu::GpuSH IrradiancePass::read() const {
+  gpu::GpuSH sh;
+  std::memcpy(&sh, sh_.mapped, sizeof sh);
+  return sh;
+}
+
+}  // namespace prism

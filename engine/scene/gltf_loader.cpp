@@ -1,0 +1,228 @@
+// glTF 2.0 (.gltf, .glb) geometry through tinygltf: the default scene's triangle primitives in
+// scene space, every index checked before it is used.
+#include <tiny_gltf.h>
+
+#include <cctype>
+#include <cmath>
+#include <cstring>
+#include <optional>
+#include <string>
+
+#include <glm/gtc/matrix_transform.hpp>
+#include <glm/gtc/quaternion.hpp>
+
+#include "base/error.h"
+#include "base/strings.h"
+#include "scene/mesh_build.h"
+
+namespace prism {
+namespace {
+
+using detail::kMaxCoordinate;
+using detail::RawTriangle;
+
+// Element `index` of `list`, or an error naming what refers to it (tinygltf does not check the
+// indices one object uses to name another).
+template <class T>
+const T& element(const std::vector<T>& list, int index, const std::string& what, const char* kind, const char* kinds) {
+  if (index < 0 || size_t(index) >= list.size())
+    throw Error(what + ": " + kind + " " + std::to_string(index) + " does not exist (the file has " +
+                std::to_string(list.size()) + " " + kinds + ")");
+  return list[size_t(index)];
+}
+
+// A dense accessor's bytes, checked once against its buffer view and buffer, so that reading
+// element i < count is in bounds (and a huge count is an error before anything is allocated).
+struct AccessorBytes {
+  const unsigned char* data = nullptr;
+  size_t stride = 0, count = 0;
+};
+
+AccessorBytes accessorBytes(const tinygltf::Model& model, const tinygltf::Accessor& acc, size_t elementSize,
+                            const std::string& what) {
+  const tinygltf::BufferView& view = element(model.bufferViews, acc.bufferView, what, "bufferView", "bufferViews");
+  const tinygltf::Buffer& buffer = element(model.buffers, view.buffer, what, "buffer", "buffers");
+  if (view.byteOffset > buffer.data.size() || view.byteLength > buffer.data.size() - view.byteOffset)
+    throw Error(what + ": bufferView " + std::to_string(acc.bufferView) + " reads past its buffer");
+  const size_t stride = view.byteStride ? view.byteStride : elementSize;
+  if (stride < elementSize) throw Error(what + ": byteStride " + std::to_string(stride) + " is smaller than an element");
+  AccessorBytes r{buffer.data.data() + view.byteOffset, stride, acc.count};
+  if (acc.count == 0) return r;
+  // byteOffset + (count - 1) * stride + elementSize <= byteLength, without overflow.
+  if (acc.byteOffset > view.byteLength || view.byteLength - acc.byteOffset < elementSize ||
+      (acc.count - 1) > (view.byteLength - acc.byteOffset - elementSize) / stride)
+    throw Error(what + " reads past its buffer (" + std::to_string(acc.count) + " elements)");
+  r.data += acc.byteOffset;
+  return r;
+}
+
+glm::vec3 readVec3(const AccessorBytes& a, size_t i) {
+  float v[3];
+  std::memcpy(v, a.data + i * a.stride, 12);
+  return {v[0], v[1], v[2]};
+}
+
+size_t indexSize(const tinygltf::Accessor& acc) {
+  return acc.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE    ? 1
+         : acc.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT ? 2
+         : acc.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT   ? 4
+                                                                        : 0;
+}
+
+uint32_t readIndex(const AccessorBytes& a, size_t size, size_t i) {
+  uint32_t v = 0;
+  std::memcpy(&v, a.data + i * a.stride, size);  // little-endian, as glTF
+  return v;
+}
+
+bool finite(const glm::mat4& m) {
+  for (int c = 0; c < 4; ++c)
+    for (int r = 0; r < 4; ++r)
+      if (!std::isfinite(m[c][r])) return false;
+  return true;
+}
+
+glm::mat4 nodeMatrix(const tinygltf::Node& n) {
+  if (n.matrix.size() == 16) {
+    glm::mat4 m;
+    for (int i = 0; i < 16; ++i) m[i / 4][i % 4] = float(n.matrix[size_t(i)]);  // column-major, as glTF
+    return m;
+  }
+  glm::mat4 m(1.0f);
+  if (n.translation.size() == 3) m = glm::translate(m, glm::vec3(n.translation[0], n.translation[1], n.translation[2]));
+  if (n.rotation.size() == 4)
+    m *= glm::mat4_cast(glm::quat(float(n.rotation[3]), float(n.rotation[0]), float(n.rotation[1]), float(n.rotation[2])));
+  if (n.scale.size() == 3) m = glm::scale(m, glm::vec3(n.scale[0], n.scale[1], n.scale[2]));
+  return m;
+}
+
+struct GltfWalk {
+  const tinygltf::Model& model;
+  const std::string& name;
+  std::vector<RawTriangle>& out;
+  std::vector<bool> visited;  // glTF node hierarchies are disjoint trees: each node is reached once
+};
+
+void gltfPrimitive(GltfWalk& w, const glm::mat4& world, const glm::mat3& normalMatrix, const tinygltf::Primitive& prim,
+                   const std::string& what) {
+  const tinygltf::Model& model = w.model;
+  auto pos = prim.attributes.find("POSITION");
+  if (pos == prim.attributes.end()) throw Error(what + ": no POSITION");
+  const tinygltf::Accessor& pa = element(model.accessors, pos->second, what + ": POSITION", "accessor", "accessors");
+  if (pa.componentType != TINYGLTF_COMPONENT_TYPE_FLOAT || pa.type != TINYGLTF_TYPE_VEC3 || pa.sparse.isSparse ||
+      pa.bufferView < 0)
+    throw Error(what + ": POSITION must be a dense float VEC3 accessor");
+  const AccessorBytes positions = accessorBytes(model, pa, 12, what + ": POSITION");
+  std::optional<AccessorBytes> normals;
+  if (auto nit = prim.attributes.find("NORMAL"); nit != prim.attributes.end()) {
+    const tinygltf::Accessor& na = element(model.accessors, nit->second, what + ": NORMAL", "accessor", "accessors");
+    if (na.componentType != TINYGLTF_COMPONENT_TYPE_FLOAT || na.type != TINYGLTF_TYPE_VEC3 || na.count != pa.count ||
+        na.sparse.isSparse || na.bufferView < 0)
+      throw Error(what + ": NORMAL must be a dense float VEC3 accessor of POSITION's count");
+    normals = accessorBytes(model, na, 12, what + ": NORMAL");
+  }
+  std::vector<uint32_t> indices;
+  if (prim.indices >= 0) {
+    const tinygltf::Accessor& ia = element(model.accessors, prim.indices, what + ": indices", "accessor", "accessors");
+    const size_t size = indexSize(ia);
+    if (size == 0 || ia.type != TINYGLTF_TYPE_SCALAR) throw Error(what + ": indices must be unsigned integer scalars");
+    if (ia.bufferView < 0 || ia.sparse.isSparse) throw Error(what + ": indices must be dense");
+    const AccessorBytes bytes = accessorBytes(model, ia, size, what + ": indices");
+    indices.resize(bytes.count);
+    for (size_t i = 0; i < bytes.count; ++i) indices[i] = readIndex(bytes, size, i);
+  } else {
+    indices.resize(positions.count);
+    for (size_t i = 0; i < positions.count; ++i) indices[i] = uint32_t(i);
+  }
+  if (indices.size() % 3) throw Error(what + ": the index count is not a multiple of 3");
+  for (size_t t = 0; t < indices.size(); t += 3) {
+    RawTriangle r{};
+    r.hasNormals = normals.has_value();
+    for (int c = 0; c < 3; ++c) {
+      uint32_t v = indices[t + size_t(c)];
+      if (v >= positions.count)
+        throw Error(what + ": index " + std::to_string(v) + " is out of range (" + std::to_string(pa.count) + " vertices)");
+      glm::vec3 p = readVec3(positions, v);
+      if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
+        throw Error(what + ": vertex " + std::to_string(v) + " is not finite");
+      r.p[c] = glm::vec3(world * glm::vec4(p, 1.0f));
+      if (!(glm::all(glm::lessThanEqual(glm::abs(r.p[c]), glm::vec3(kMaxCoordinate)))))
+        throw Error(what + ": vertex " + std::to_string(v) + " is out of range (at most 1e15 in magnitude, after the node transforms)");
+      if (normals) r.n[c] = normalMatrix * readVec3(*normals, v);
+    }
+    w.out.push_back(r);
+  }
+}
+
+void gltfNode(GltfWalk& w, int index, const glm::mat4& parent, int depth) {
+  const tinygltf::Model& model = w.model;
+  if (index < 0 || size_t(index) >= model.nodes.size())
+    throw Error(w.name + ": node " + std::to_string(index) + " does not exist (the file has " +
+                std::to_string(model.nodes.size()) + " nodes)");
+  if (w.visited[size_t(index)])
+    throw Error(w.name + ": node " + std::to_string(index) +
+                " is reached twice (a node has at most one parent, and the hierarchy has no cycles)");
+  if (depth > 64) throw Error(w.name + ": node " + std::to_string(index) + " is nested more than 64 deep");
+  w.visited[size_t(index)] = true;
+  const tinygltf::Node& node = model.nodes[size_t(index)];
+  glm::mat4 world = parent * nodeMatrix(node);
+  if (!finite(world)) throw Error(w.name + ": node " + std::to_string(index) + ": the transform is not finite");
+  glm::mat3 normalMatrix = glm::transpose(glm::inverse(glm::mat3(world)));
+  if (node.mesh >= 0) {
+    const tinygltf::Mesh& mesh = element(model.meshes, node.mesh, w.name + ": node " + std::to_string(index), "mesh", "meshes");
+    for (size_t p = 0; p < mesh.primitives.size(); ++p) {
+      const tinygltf::Primitive& prim = mesh.primitives[p];
+      if (prim.mode != TINYGLTF_MODE_TRIANGLES && prim.mode != -1) continue;  // points and lines have no surface
+      gltfPrimitive(w, world, normalMatrix, prim,
+                    w.name + ": meshes[" + std::to_string(node.mesh) + "].primitives[" + std::to_string(p) + "]");
+    }
+  }
+  for (int child : node.children) gltfNode(w, child, world, depth + 1);
+}
+
+// Textures are never used: images are not decoded (an undecodable or huge one is no reason to
+// refuse the geometry).
+bool skipImage(tinygltf::Image*, const int, std::string*, std::string*, int, int, const unsigned char*, int, void*) {
+  return true;
+}
+
+// tinygltf's messages as one line.
+std::string trimmed(std::string s) {
+  while (!s.empty() && std::isspace(static_cast<unsigned char>(s.back()))) s.pop_back();
+  for (char& c : s)
+    if (c == '\n') c = ' ';
+  return s;
+}
+
+}  // namespace
+
+Mesh loadGltf(const std::filesystem::path& file, MeshStats* stats) {
+  const std::string name = file.string();
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(file, ec)) throw Error(name + ": no such mesh file");
+  tinygltf::TinyGLTF loader;
+  loader.SetImageLoader(&skipImage, nullptr);
+  tinygltf::Model model;
+  std::string err, warn;
+  const std::string ext = lowerExtension(file);
+  bool ok = ext == ".glb" ? loader.LoadBinaryFromFile(&model, &err, &warn, name) : loader.LoadASCIIFromFile(&model, &err, &warn, name);
+  if (!ok || !err.empty()) throw Error(name + ": cannot read glTF: " + (err.empty() ? "unknown error" : trimmed(err)));
+  std::vector<RawTriangle> raw;
+  GltfWalk walk{model, name, raw, std::vector<bool>(model.nodes.size() + model.meshes.size(), false)};
+  // The default scene's node trees (world transforms applied); without scenes, every mesh as is.
+  if (!model.scenes.empty()) {
+    size_t scene = model.defaultScene >= 0 ? size_t(model.defaultScene) : 0;
+    if (scene >= model.scenes.size()) throw Error(name + ": bad default scene");
+    for (int n : model.scenes[scene].nodes) gltfNode(walk, n, glm::mat4(1.0f), 0);
+  } else {
+    for (size_t m = 0; m < model.meshes.size(); ++m) {
+      tinygltf::Node node;
+      node.mesh = int(m);
+      model.nodes.push_back(node);
+      gltfNode(walk, int(model.nodes.size() - 1), glm::mat4(1.0f), 0);
+    }
+  }
+  return detail::buildMesh(raw, name, stats);
+}
+
+}  // namespace prism

@@ -1,0 +1,30 @@
+// What the OBJ and glTF loaders share (internal to scene/): a loaded triangle, and the mesh built
+// from a list of them.
+#pragma once
+#include <array>
+#include <string>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "scene/mesh.h"
+
+namespace prism::detail {
+
+// Mesh coordinates (after any glTF node transform) must be within this of the origin: beyond it the
+// BVH's box areas and surface-area costs overflow float (and a ray tracer has no business there).
+constexpr float kMaxCoordinate = 1e15f;
+
+// One loaded triangle: corner positions and (optionally, all three or none) normals.
+struct RawTriangle {
+  std::array<glm::vec3, 3> p;
+  std::array<glm::vec3, 3> n;
+  bool hasNormals;
+};
+
+// Zero-area triangles dropped (one warning), and either the file's normals (one vertex per
+// distinct position and normal) or smooth area-weighted normals over welded positions. Throws
+// prism::Error "<name>: no triangles" when none is left.
+Mesh buildMesh(const std::vector<RawTriangle>& tris, const std::string& name, MeshStats* stats);
+
+}  // namespace prism::detail

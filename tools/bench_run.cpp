@@ -1,0 +1,40 @@
+#include <cstdio>
+
+#include "base/atomic_file.h"
+#include "base/error.h"
+#include "io/paths.h"
+#include "tools/bench.h"
+#include "tools/plot.h"
+#include "tools/scene_bench.h"
+
+namespace prism {
+
+void runBench(const BenchOptions& options, const std::string& part) {
+  if (part != "prefilter" && part != "scenes" && part != "all")
+    throw Error("bench part '" + part + "' is none of prefilter, scenes, all");
+  if (!options.outDir.empty()) requireDirectory(options.outDir);
+  if (part != "scenes") {
+    auto rows = runPrefilterBench(options);
+    std::printf("%s", formatPrefilterBench(rows).c_str());
+    std::fflush(stdout);
+    if (!options.outDir.empty()) {
+      writePrefilterBench(options.outDir, rows);
+      plotPrefilterBench(options.outDir / "prefilter_speed_vs_error.png", rows);
+    }
+  }
+  if (part != "prefilter") {
+    SceneBenchOptions so;
+    so.quick = options.quick;
+    so.device = options.device;
+    so.runs = options.runs;
+    auto rows = runSceneBench(so);
+    std::printf("%s", formatSceneBench(rows).c_str());
+    std::fflush(stdout);
+    if (!options.outDir.empty()) {
+      writeSceneBench(options.outDir, rows);
+      plotSceneBench(options.outDir / "scene_speed_vs_error.png", rows);
+    }
+  }
+}
+
+}  // namespace prism
