@@ -2,7 +2,7 @@
 // CPU side) and GLSL (shading). Conventions (docs/CONVENTIONS.md): I is the incident direction
 // (towards the surface), N the surface normal on the side I comes from (dot(I, N) <= 0), and
 // eta = n_i / n_t, the index of the medium I travels in over the index of the medium it enters
-// (GLSL's refract convention; the lecture's ratio of speeds c_t / c_i is the same number).
+// (GLSL's refract convention; the lecture's (docs/CONVENTIONS.md, *Sources*) ratio of speeds c_t / c_i is the same number).
 #ifndef PRISM_OPTICS_H
 #define PRISM_OPTICS_H
 

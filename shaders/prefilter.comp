@@ -81,8 +81,8 @@ vec3 brightSum(vec3 R, uint first, uint stride) {
 // The same for lanes that each have their own R (every lane of the group calls it, in uniform
 // control flow): each active lane of the subgroup loads one entry of a run, then all lanes go
 // through the run by shuffles from the lane that loaded it, so an entry is read from memory once
-// per subgroup, not once per lane (on lavapipe 2.3 instead of 6.2 ms at level 1 of a 128 probe
-// with 128 entries). A partial subgroup takes its lanes from the ballot, lowest first.
+// per subgroup, not once per lane (its cost: docs/BENCHMARKS.md). A partial subgroup takes its lanes
+// from the ballot, lowest first.
 vec3 brightSumShared(vec3 R) {
   if (pc.inverseLobeWeight == 0.0) return vec3(0.0);
   float alpha = max(pc.roughness * pc.roughness, 1e-4);

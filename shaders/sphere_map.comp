@@ -1,7 +1,7 @@
 #version 460
 #extension GL_GOOGLE_include_directive : require
 // Makes one level of the sphere map from the same level of the prefiltered probe, for the current
-// view (the lecture's classic: the image of a mirror ball seen from far away along the view axis).
+// view (the lecture's classic, docs/CONVENTIONS.md *Sources*: the image of a mirror ball seen from far away along the view axis).
 // Texel (s, t) holds the direction r whose sphere-map coordinate it is (probe_shading.glsl's
 // sphereMapCoord): n = (x, y, sqrt(1 - x^2 - y^2)) with x = 2s - 1, y = 1 - 2t, r = 2 n.z n - (0, 0, 1)
 // in view space. Texels outside the disc repeat its rim (bilinear lookups near it stay on the rim).

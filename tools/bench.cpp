@@ -10,9 +10,10 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "base/atomic_file.h"
+#include "base/stats.h"
 #include "frame/frame_plan.h"
 #include "io/environment_io.h"
-#include "base/atomic_file.h"
 #include "io/paths.h"
 #include "passes/environment.h"
 #include "passes/prefilter_pass.h"
@@ -59,11 +60,6 @@ Setting parseSetting(const std::string& text) {
   s.growth = growth;
   s.bright = bright;
   return s;
-}
-
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v.empty() ? 0.0 : v[v.size() / 2];
 }
 
 constexpr uint32_t kAuto = kBrightAuto;  // (shorter in the tables below)
@@ -251,12 +247,8 @@ void writePrefilterBench(const std::filesystem::path& dir, const std::vector<Pre
                  {"roughness", r.roughness}, {"ms", r.ms}, {"relativeRMSE", r.relativeRMSE},
                  {"energyError", r.energyError}, {"energyErrorVsReference", r.energyErrorVsReference}});
   }
-  for (const auto& [file, text] : {std::pair{dir / "prefilter_bench.csv", csv.str()}, std::pair{dir / "prefilter_bench.json", j.dump(1) + "\n"}})
-    writeAtomically(file, "the benchmark results", [&](const std::filesystem::path& tmp) {
-      std::ofstream out(tmp);
-      out << text;
-      if (!out) throw Error(file.string() + ": cannot write");
-    });
+  writeTextAtomically(dir / "prefilter_bench.csv", "the benchmark results", csv.str());
+  writeTextAtomically(dir / "prefilter_bench.json", "the benchmark results", j.dump(1) + "\n");
 }
 
 }  // namespace prism

@@ -6,23 +6,15 @@
 #include <cstdlib>
 #include <sstream>
 
+#include "base/atomic_file.h"
+#include "base/stats.h"
 #include "frame/clock_check.h"
+#include "frame/probe_file.h"
 #include "frame/profile.h"
 #include "io/paths.h"
-#include "base/atomic_file.h"
-#include "frame/probe_file.h"
 #include "vk/check.h"
 
 namespace prism {
-
-namespace {
-double median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-}  // namespace
 
 CaptureReport runCapture(const CaptureOptions& options) {
   if (options.frames == 0) throw Error("--frames must be at least 1");

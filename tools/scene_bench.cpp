@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "base/atomic_file.h"
+#include "base/stats.h"
 #include "io/paths.h"
 #include "scene/scene.h"
 #include "vk/check.h"
@@ -51,12 +52,6 @@ std::vector<Setting> settingsFor(bool quick) {
     add("everything on", [](Setting& x) { x.everything = true; });
   }
   return s;
-}
-
-double median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  return v[v.size() / 2];
 }
 
 bool isProbeUpdate(const std::string& pass) {
@@ -209,12 +204,8 @@ void writeSceneBench(const std::filesystem::path& dir, const std::vector<SceneBe
                  {"hero", {{"displayRmse", r.hero.rmse}, {"pixels", r.hero.pixels}}},
                  {"referenceMs", r.referenceMs}});
   }
-  for (const auto& [file, text] : {std::pair{dir / "scene_bench.csv", csv.str()}, std::pair{dir / "scene_bench.json", j.dump(1) + "\n"}})
-    writeAtomically(file, "the benchmark results", [&](const std::filesystem::path& tmp) {
-      std::ofstream out(tmp);
-      out << text;
-      if (!out) throw Error(file.string() + ": cannot write");
-    });
+  writeTextAtomically(dir / "scene_bench.csv", "the benchmark results", csv.str());
+  writeTextAtomically(dir / "scene_bench.json", "the benchmark results", j.dump(1) + "\n");
 }
 
 }  // namespace prism

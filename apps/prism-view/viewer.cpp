@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cstdio>
 
+#include "base/atomic_file.h"
+#include "base/stats.h"
 #include "frame/profile.h"
 #include "vk/check.h"
 #include "vk/shader.h"
@@ -13,20 +15,8 @@ namespace {
 constexpr auto kTitleInterval = std::chrono::milliseconds(500);
 constexpr auto kResizeSettle = std::chrono::milliseconds(250);  // then the renderer follows the window's size
 
-double median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
-}
-
 double msSince(std::chrono::steady_clock::time_point t) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
-}
-
-void requireDirectory(const std::filesystem::path& file) {
-  std::filesystem::path dir = file.parent_path().empty() ? "." : file.parent_path();
-  std::error_code ec;
-  if (!std::filesystem::is_directory(dir, ec)) throw Error(file.string() + ": directory " + dir.string() + " does not exist");
 }
 
 // Output mistakes are reported before a window opens.
@@ -34,9 +24,9 @@ const ViewerOptions& checked(const ViewerOptions& o) {
   if (!o.screenshot.empty()) {
     if (o.frames == 0) throw Error("--screenshot needs --frames (the screenshot is the last frame's)");
     if (outputFormat(o.screenshot) != ImageFormat::Png) throw Error(o.screenshot.string() + ": --screenshot writes a .png");
-    requireDirectory(o.screenshot);
+    requireOutputDirectory(o.screenshot);
   }
-  if (!o.profile.empty()) requireDirectory(o.profile);
+  if (!o.profile.empty()) requireOutputDirectory(o.profile);
   return o;
 }
 

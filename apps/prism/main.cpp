@@ -2,13 +2,13 @@
 #include <CLI/CLI.hpp>
 #include <cstdio>
 
+#include "io/paths.h"
+#include "shared.h"
 #include "tools/bake.h"
 #include "tools/bench.h"
 #include "tools/capture.h"
-#include "tools/fit_kernel.h"
-#include "io/paths.h"
 #include "tools/cli_checks.h"
-#include "shared.h"
+#include "tools/fit_kernel.h"
 #include "vk/check.h"
 
 namespace {

@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <fstream>
 #include <system_error>
 
 #include "base/error.h"
@@ -46,6 +47,15 @@ void writeAtomically(const std::filesystem::path& path, const std::string& what,
     discard();
     throw Error(path.string() + ": cannot write " + what + ": " + ec.message());
   }
+}
+
+void writeTextAtomically(const std::filesystem::path& path, const std::string& what, const std::string& text) {
+  writeAtomically(path, what, [&](const std::filesystem::path& tmp) {
+    std::ofstream out(tmp, std::ios::binary);
+    out << text;
+    out.close();
+    if (!out) throw Error(path.string() + ": cannot write " + what);
+  });
 }
 
 }  // namespace prism

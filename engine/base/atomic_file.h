@@ -19,4 +19,7 @@ void requireOutputDirectory(const std::filesystem::path& path);
 void writeAtomically(const std::filesystem::path& path, const std::string& what,
                      const std::function<void(const std::filesystem::path& tmp)>& write);
 
+// `text` as the whole file at `path`, by writeAtomically.
+void writeTextAtomically(const std::filesystem::path& path, const std::string& what, const std::string& text);
+
 }  // namespace prism

@@ -43,9 +43,7 @@ CubeImage makeCube(uint32_t n) {
 CubeImage downsampleCube(const CubeImage& c) {
   if (c.size < 2 || c.size % 2) throw Error("downsampleCube: the face size must be even");
   CubeImage out = makeCube(c.size / 2);
-  for (int f = 0; f < 6; ++f)
-    for (uint32_t y = 0; y < out.size; ++y)
-      for (uint32_t x = 0; x < out.size; ++x) {
+  forEachCubeTexel(out.size, [&](uint32_t f, uint32_t x, uint32_t y) {
         glm::vec4 sum(0.0f);
         float weight = 0.0f;
         for (uint32_t dy = 0; dy < 2; ++dy)
@@ -56,7 +54,7 @@ CubeImage downsampleCube(const CubeImage& c) {
             weight += w;
           }
         for (int ch = 0; ch < 4; ++ch) out.faces[f].at(x, y, uint32_t(ch)) = sum[ch] / weight;
-      }
+      });
   return out;
 }
 

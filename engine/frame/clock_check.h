@@ -1,5 +1,5 @@
 // Which per-pass clock tells the truth on this device. lavapipe's compute timestamps stop measuring
-// the work once any render pass has run on the queue (they read 10-90 us whatever the dispatch);
+// the work once any render pass has run on the queue (what they read: docs/BENCHMARKS.md);
 // this checks it directly: a render pass, then a compute dispatch of a few milliseconds between two
 // timestamps, timed by the host around its submit-and-wait as well.
 #pragma once
@@ -15,7 +15,7 @@ struct ClockCheck {
   bool timestampsTrusted = false;  // the timestamps account for at least half of the host's time
 };
 
-// Runs the check once per device (two dispatches of about 10 ms on lavapipe) and caches it: the
+// Runs the check once per device (two short dispatches) and caches it: the
 // answer is the device's and its driver's, the same for every context on it.
 const ClockCheck& checkClocks(const Context& ctx);
 std::string describe(const ClockCheck& check);

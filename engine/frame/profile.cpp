@@ -47,11 +47,7 @@ std::string traceJson(const std::vector<FrameTiming>& frames, const std::string&
 }
 
 void writeTrace(const std::filesystem::path& path, const std::vector<FrameTiming>& frames, const std::string& device) {
-  writeAtomically(path, "the profile", [&](const std::filesystem::path& tmp) {
-    std::ofstream out(tmp);
-    out << traceJson(frames, device) << "\n";
-    if (!out) throw Error(path.string() + ": cannot write the profile");
-  });
+  writeTextAtomically(path, "the profile", traceJson(frames, device) + "\n");
 }
 
 }  // namespace prism

@@ -14,8 +14,8 @@
 #include "passes/irradiance_pass.h"
 #include "passes/prefilter_pass.h"
 #include "passes/probe_pass.h"
-#include "passes/scene_gpu.h"
 #include "passes/reference_pass.h"
+#include "passes/scene_gpu.h"
 #include "passes/shade_pass.h"
 #include "passes/sphere_map_pass.h"
 #include "passes/tonemap_pass.h"
@@ -28,7 +28,7 @@ enum class TimingClock {
   // GPU timestamp queries around each pass, one submission per frame.
   Timestamps,
   // Each pass submitted alone and waited for; the host's steady clock around submit-and-wait
-  // (includes one submit, about 60-70 us on lavapipe). Right on lavapipe, whose compute timestamps
+  // (includes one submit: docs/BENCHMARKS.md gives its cost on lavapipe). Right on lavapipe, whose compute timestamps
   // stop measuring work once any render pass has run on the queue.
   Fenced,
 };

@@ -22,9 +22,9 @@
 #include <string>
 #include <system_error>
 
-#include "cube_map.h"
 #include "base/atomic_file.h"
 #include "base/error.h"
+#include "cube_map.h"
 #include "io/exr_header.h"
 #include "io/image_io.h"
 
@@ -94,9 +94,7 @@ CubeImage fromExrLayout(const Plane& p, uint32_t n) {
   CubeImage cube = makeCube(n);
   const Box2i dw = planeWindow(p);
   const int last = int(n) - 1;
-  for (uint32_t f = 0; f < 6; ++f)
-    for (uint32_t j = 0; j < n; ++j)
-      for (uint32_t i = 0; i < n; ++i) {
+  forEachCubeTexel(n, [&](uint32_t f, uint32_t i, uint32_t j) {
         glm::vec3 d = gpu::cubeDirection(f, (glm::vec2(float(i), float(j)) + 0.5f) / float(n));
         Imf::CubeMapFace face;
         V2f pif;
@@ -113,7 +111,7 @@ CubeImage fromExrLayout(const Plane& p, uint32_t n) {
         float* out = &cube.faces[f].pixels[(size_t(j) * n + i) * 4];
         for (int c = 0; c < 4; ++c)
           out[c] = (p00[c] * (1 - wx) + p10[c] * wx) * (1 - wy) + (p01[c] * (1 - wx) + p11[c] * wx) * wy;
-      }
+      });
   return cube;
 }
 

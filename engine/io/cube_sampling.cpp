@@ -4,8 +4,8 @@
 #include <cmath>
 #include <string>
 
-#include "cube_map.h"
 #include "base/error.h"
+#include "cube_map.h"
 
 namespace prism {
 
@@ -79,9 +79,7 @@ CubeImage cubeFromLatLong(const ImageData& ll, uint32_t n) {
     if (ll.channels < 3) return glm::vec4(p[0], p[0], p[0], 1.0f);  // grey (and grey + alpha) replicated
     return glm::vec4(p[0], p[1], p[2], ll.channels == 4 ? p[3] : 1.0f);
   };
-  for (uint32_t f = 0; f < 6; ++f)
-    for (uint32_t j = 0; j < n; ++j)
-      for (uint32_t i = 0; i < n; ++i) {
+  forEachCubeTexel(n, [&](uint32_t f, uint32_t i, uint32_t j) {
         glm::vec3 d = gpu::cubeDirection(f, (glm::vec2(float(i), float(j)) + 0.5f) / float(n));
         glm::vec2 p = gpu::latLongUV(d) * glm::vec2(float(w), float(h)) - 0.5f;
         glm::vec2 p0 = glm::floor(p), t = p - p0;
@@ -90,7 +88,7 @@ CubeImage cubeFromLatLong(const ImageData& ll, uint32_t n) {
                       (pixel(x, y + 1) * (1.0f - t.x) + pixel(x + 1, y + 1) * t.x) * t.y;
         float* out = &cube.faces[f].pixels[(size_t(j) * n + i) * 4];
         for (int c = 0; c < 4; ++c) out[c] = v[c];
-      }
+      });
   return cube;
 }
 

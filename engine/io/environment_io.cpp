@@ -8,11 +8,11 @@
 #include <bit>
 #include <cmath>
 
+#include "base/error.h"
+#include "base/strings.h"
 #include "io/cube_exr.h"
 #include "io/exr_header.h"
 #include "io/image_io.h"
-#include "base/error.h"
-#include "base/strings.h"
 
 namespace prism {
 namespace {

@@ -3,8 +3,8 @@
 #pragma once
 #include <map>
 
-#include "scene/scene.h"
 #include "passes/hdr_target.h"
+#include "scene/scene.h"
 #include "vk/barriers.h"
 #include "vk/pipeline.h"
 #include "vk/resources.h"
@@ -20,7 +20,7 @@ struct ShadingOptions {
   // (Lagarde 2012, against the probe's proxy box), or a march along the probe's distance channel.
   enum class Correction : uint32_t { None = 0, Box = 1, March = 2 };
   // Where reflection and refraction are looked up: the prefiltered cube, or a sphere map made from
-  // it for the current view (the lecture's classic, view dependent).
+  // it for the current view (the lecture's classic, view dependent; the lecture: docs/CONVENTIONS.md, *Sources*).
   enum class Lookup : uint32_t { Cube = 0, SphereMap = 1 };
   Fresnel fresnel = Fresnel::Exact;
   Mode mode = Mode::Mix;

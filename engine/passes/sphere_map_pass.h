@@ -1,4 +1,4 @@
-// The sphere map (the lecture's classic, view dependent): made each frame from the prefiltered
+// The sphere map (the lecture's classic, view dependent; docs/CONVENTIONS.md, *Sources*): made each frame from the prefiltered
 // probe for the current view, level l from probe level l, in compute. Its size gives it the cube's
 // memory: s = round(n sqrt 6) for a cube of face size n (s^2 = 6 n^2 texels).
 #pragma once

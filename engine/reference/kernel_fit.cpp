@@ -6,11 +6,11 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "base/atomic_file.h"
+#include "base/error.h"
 #include "cube_map.h"
 #include "ggx.h"
 #include "reference/prefilter_reference.h"
-#include "base/atomic_file.h"
-#include "base/error.h"
 
 namespace prism::reference {
 
@@ -220,11 +220,7 @@ void writeKernelTable(const std::filesystem::path& path, const KernelTable& tabl
     levels[std::to_string(M)] = arr;
   }
   j["levels"] = levels;
-  writeAtomically(path, "the kernel table", [&](const std::filesystem::path& tmp) {
-    std::ofstream out(tmp);
-    out << j.dump(1) << "\n";
-    if (!out) throw Error(path.string() + ": cannot write the kernel table");
-  });
+  writeTextAtomically(path, "the kernel table", j.dump(1) + "\n");
 }
 
 KernelTable readKernelTable(const std::filesystem::path& path) {

@@ -156,10 +156,9 @@ Environment fromCube(const CubeImage& cube) {
   for (uint32_t f = 0; f < 6; ++f) checkImage(cube.faces[f], n, n, ("fromCube: face " + std::to_string(f)).c_str());
   Environment env;
   env.texels.reserve(size_t(6) * n * n);
-  for (uint32_t f = 0; f < 6; ++f)
-    for (uint32_t j = 0; j < n; ++j)
-      for (uint32_t i = 0; i < n; ++i)
-        addTexel(env, texelCentre(f, i, j, n), texelSolidAngle(i, j, n), pixelRgb(cube.faces[f], size_t(j) * n + i));
+  forEachCubeTexel(n, [&](uint32_t f, uint32_t i, uint32_t j) {
+    addTexel(env, texelCentre(f, i, j, n), texelSolidAngle(i, j, n), pixelRgb(cube.faces[f], size_t(j) * n + i));
+  });
   return env;
 }
 
@@ -278,9 +277,7 @@ double relativeRMSE(const CubeImage& test, const CubeImage& ref) {
   }
   double err = 0.0, norm = 0.0;
   bool bad = false;
-  for (uint32_t f = 0; f < 6; ++f)
-    for (uint32_t j = 0; j < n; ++j)
-      for (uint32_t i = 0; i < n; ++i) {
+  forEachCubeTexel(n, [&](uint32_t f, uint32_t i, uint32_t j) {
         double omega = texelSolidAngle(i, j, n);
         size_t p = size_t(j) * n + i;
         glm::dvec3 a = pixelRgb(test.faces[f], p), b = pixelRgb(ref.faces[f], p);
@@ -289,7 +286,7 @@ double relativeRMSE(const CubeImage& test, const CubeImage& ref) {
         glm::dvec3 d = a - b;
         err += omega * glm::dot(d, d);
         norm += omega * glm::dot(b, b);
-      }
+      });
   if (bad) return std::numeric_limits<double>::infinity();
   if (!(norm > 0.0)) throw Error("relativeRMSE: the reference is zero everywhere");
   return std::sqrt(err / norm);

@@ -13,10 +13,10 @@
 #include <set>
 #include <sstream>
 
-#include "scene/bvh.h"
-#include "shared.h"
 #include "base/error.h"
 #include "base/strings.h"
+#include "scene/bvh.h"
+#include "shared.h"
 
 namespace prism {
 namespace {

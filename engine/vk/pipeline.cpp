@@ -55,9 +55,7 @@ void checkPushSize(const Program& p, uint32_t pushSize) {
                 " bytes, the C++ struct " + std::to_string(pushSize));
 }
 
-}  // namespace
 
-namespace {
 struct Specialization {
   std::vector<VkSpecializationMapEntry> entries;
   VkSpecializationInfo info{};

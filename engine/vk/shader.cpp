@@ -31,6 +31,11 @@ struct Id {
   std::unordered_map<uint32_t, uint32_t> memberOffset;
 };
 
+std::filesystem::path& shaderDirectoryOverride() {
+  static std::filesystem::path dir;
+  return dir;
+}
+
 }  // namespace
 
 ShaderInfo reflectSpirv(std::span<const uint32_t> w, const std::string& name) {
@@ -167,13 +172,6 @@ ShaderInfo reflectSpirv(std::span<const uint32_t> w, const std::string& name) {
   if (info.stage == VK_SHADER_STAGE_ALL) throw fail("no entry point");
   return info;
 }
-
-namespace {
-std::filesystem::path& shaderDirectoryOverride() {
-  static std::filesystem::path dir;
-  return dir;
-}
-}  // namespace
 
 void setShaderDirectory(const std::filesystem::path& dir) { shaderDirectoryOverride() = dir; }
 

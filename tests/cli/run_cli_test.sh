@@ -25,8 +25,10 @@ case $case_name in
     "$prism" capture --validate --frames 2 "${small[@]}" --out "$work/frame.exr" >/dev/null
     oiiotool --info -v "$work/frame.exr" | grep -q 'half' || fail "EXR is not half float"
     # HDR: the sun-lit scene has radiance above 1 somewhere
-    max=$(oiiotool "$work/frame.exr" --printstats | awk '/Max:/ {print $2; exit}')
-    awk -v m="$max" 'BEGIN { exit !(m > 1.0) }' || fail "EXR max $max is not HDR"
+    # ("Stats Max: R G B (half)": the largest of the three channels, as a number)
+    max=$(oiiotool "$work/frame.exr" --printstats | awk '/Stats Max:/ { m = $3; if ($4 > m) m = $4; if ($5 > m) m = $5; print m + 0; exit }')
+    [ -n "$max" ] || fail "no statistics for the EXR"
+    awk -v m="$max" 'BEGIN { exit !(m + 0 > 1.0) }' || fail "EXR max $max is not HDR"
     ;;
   capture_deterministic)
     "$prism" capture --frames 4 "${small[@]}" --out "$work/a.png" >/dev/null

@@ -2,11 +2,17 @@
 # End-to-end tests of prism-view in a virtual X display (Xvfb), as a user runs it; the
 # interactive cases drive the window with xdotool (resize, keys).
 # usage: run_view_test.sh CASE PRISM_VIEW PRISM WORK_DIR
-# Exits 77 (CTest: skipped) when xvfb-run, or xdotool for the interactive cases, is missing.
+# Exits 77 (CTest: skipped) when xvfb-run, or xdotool for the interactive cases, is missing
+# (unless PRISM_REQUIRE_GUI=1).
 set -euo pipefail
 case_name=$1 view=$2 prism=$3 out=$4 work=$4/${1#inner-}
 fail() { echo "FAIL: $*" >&2; exit 1; }
-need() { command -v "$1" >/dev/null || { echo "SKIP: $1 is not installed (scripts/setup.sh)"; exit 77; }; }
+# With PRISM_REQUIRE_GUI=1 (CI, which installs them through scripts/setup.sh) a missing tool fails.
+need() {
+  command -v "$1" >/dev/null && return 0
+  [ "${PRISM_REQUIRE_GUI:-0}" = 1 ] && { echo "FAIL: $1 is not installed and PRISM_REQUIRE_GUI=1" >&2; exit 1; }
+  echo "SKIP: $1 is not installed (scripts/setup.sh)"; exit 77
+}
 in_xvfb() { need xvfb-run; xvfb-run -a -s "-screen 0 1280x720x24" bash "${BASH_SOURCE[0]}" "inner-$case_name" "$view" "$prism" "$out"; }
 small=(--width 320 --height 180 --dt 0.0166)
 
@@ -143,14 +149,18 @@ case $case_name in
     xdotool mousemove --window "$wid" 160 90 mousedown 1 mousemove_relative 60 20 mouseup 1 click 4 click 4
     finish_view
     "$prism" capture --frames 40 "${small[@]}" --out "$work/capture.png" >/dev/null
-    if idiff -fail 0.004 "$work/shot.png" "$work/capture.png" >/dev/null; then fail "dragging and the wheel did not move the camera"; fi
+    oiiotool --info "$work/shot.png" | grep -q '320 x  180' || fail "no 320 x 180 screenshot: $(oiiotool --info "$work/shot.png" 2>&1)"
+    # idiff: 2 is FAILURE (the images differ beyond -fail); 0 or 1 would mean the same view, 3 and
+    # above a size mismatch or an unreadable file, none of which shows that the camera moved.
+    set +e; idiff -fail 0.004 "$work/shot.png" "$work/capture.png" >/dev/null; rc=$?; set -e
+    [ $rc -eq 2 ] || fail "dragging and the wheel did not move the camera (idiff exit $rc)"
     ;;
 
   inner-keys)
     need xdotool
     start_view -- --validate "${small[@]}"
     key 1 2 3 f c s d m bracketright bracketleft period comma
-    wait_for "$work/stdout" "material" 60
+    wait_for "$work/stdout" "ior 1.33, roughness 0.05" 60  # the last material line but one (period)
     key p
     wait_for "$work/stdout" "probe 256" 60
     key r
@@ -158,7 +168,15 @@ case $case_name in
     key Escape
     finish_view
     grep -q 'shading: reflection' "$work/stdout" || fail "1 did not select reflection"
-    grep -q 'ior 1.33, roughness 0.00' "$work/stdout" || fail "M did not apply the water preset"
+    grep -q 'shading: refraction' "$work/stdout" || fail "2 did not select refraction"
+    # After 3 f c s d: every option changed, in the one line the last of them printed.
+    grep -qF 'shading: Fresnel mix, Schlick, box corrected, sphere map, no dispersion' "$work/stdout" ||
+      fail "3, F, C, S, D did not give mix, Schlick, box, sphere map, no dispersion: $(grep 'shading:' "$work/stdout" | tail -n 1)"
+    # M (water), ] and [ (IOR up and back), . and , (roughness up and back), in that order.
+    grep '^material ' "$work/stdout" | sed 's/^material [^:]*: //' >"$work/materials"
+    printf '%s\n' 'ior 1.33, roughness 0.00' 'ior 1.34, roughness 0.00' 'ior 1.33, roughness 0.00' \
+      'ior 1.33, roughness 0.05' 'ior 1.33, roughness 0.00' >"$work/materials.expected"
+    diff "$work/materials.expected" "$work/materials" >&2 || fail "M ] [ . , did not edit the material as expected"
     ;;
 
   inner-reload_error)

@@ -87,7 +87,7 @@ TEST_F(GpuTest, SamplerAgreesWithTheCubeTableAtEdgesCornersAndTies) {
         dirs.push_back({sx * big, sy * big, sz * s, 0});
         dirs.push_back({sx * tiny, sy * s * tiny, sz * tiny, 0});
       }
-  dirs.push_back({-4, 3, -1, 0});  // the lecture's example: -X, (s, t) = (0.375, 0.125)
+  dirs.push_back({-4, 3, -1, 0});  // the lecture's example (docs/CONVENTIONS.md, *Sources*): -X, (s, t) = (0.375, 0.125)
   std::vector<uint32_t> expected;
   for (const glm::vec4& v : dirs) {
     glm::vec3 dir(v);

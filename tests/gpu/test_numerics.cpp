@@ -103,13 +103,16 @@ TEST(NumericsCpu, HardCasesHaveTheirDefinedResults) {
     const bool facing = c.what == "facing";        // only the shading normal is
     for (int r = 0; r < 6; ++r)
       for (int k = 0; k < 4; ++k)
-        if ((!direction || r == 2) && (!facing || r == 5)) ASSERT_TRUE(std::isfinite(o.v[r][k])) << "row " << r << " component " << k;
+        if ((!direction || r == 2) && (!facing || r == 5)) {
+          ASSERT_TRUE(std::isfinite(o.v[r][k])) << "row " << r << " component " << k;
+        }
     // The texel is always in range; the zero vector and NaN give the centre of +Z.
     ASSERT_LE(o.v[2].x, 5.0f);
     ASSERT_LT(o.v[2].y, float(c.cubeSize));
     ASSERT_LT(o.v[2].z, float(c.cubeSize));
-    if (direction && (c.I == glm::vec3(0.0f) || glm::all(glm::isnan(c.I)) || c.I == glm::vec3(1e-39f, 1e-39f, 1e-39f)))
+    if (direction && (c.I == glm::vec3(0.0f) || glm::all(glm::isnan(c.I)) || c.I == glm::vec3(1e-39f, 1e-39f, 1e-39f))) {
       EXPECT_EQ(glm::vec3(o.v[2]), glm::vec3(4, 4, 4)) << "zero, NaN and denormal give the centre texel of +Z";
+    }
     if (direction || facing) continue;
     // Fresnel in [0, 1]; 1 under total internal reflection; refraction zero there and unit elsewhere.
     EXPECT_GE(o.v[0].w, 0.0f);
@@ -121,8 +124,12 @@ TEST(NumericsCpu, HardCasesHaveTheirDefinedResults) {
       EXPECT_NEAR(glm::length(f), 1.0f, 1e-5f);
       EXPECT_GE(glm::dot(f, -c.I), 0.0f);
       const float len = glm::length(c.N);
-      if (len > 0.0f && glm::dot(c.N / len, -c.I) >= 1e-4f) EXPECT_LT(glm::length(f - c.N / len), 1e-6f) << "front-facing: unchanged";
-      if (len == 0.0f) EXPECT_LT(glm::length(f + c.I), 1e-6f) << "zero normal: the view direction";
+      if (len > 0.0f && glm::dot(c.N / len, -c.I) >= 1e-4f) {
+        EXPECT_LT(glm::length(f - c.N / len), 1e-6f) << "front-facing: unchanged";
+      }
+      if (len == 0.0f) {
+        EXPECT_LT(glm::length(f + c.I), 1e-6f) << "zero normal: the view direction";
+      }
     }
     if (direction || c.what == "basis" || c.what == "facing" || c.what.rfind("ggx", 0) == 0) continue;
     if (o.v[2].w != 0.0f) {
@@ -131,8 +138,12 @@ TEST(NumericsCpu, HardCasesHaveTheirDefinedResults) {
     } else {
       EXPECT_NEAR(glm::length(glm::vec3(o.v[1])), 1.0f, 1e-5f);
     }
-    if (c.what.rfind("critical -", 0) == 0) EXPECT_EQ(o.v[2].w, 0.0f) << "below the critical angle: transmitted";
-    if (c.what.rfind("critical 0", 0) == 0) EXPECT_EQ(o.v[2].w, 1.0f) << "above the critical angle: total internal reflection";
+    if (c.what.rfind("critical -", 0) == 0) {
+      EXPECT_EQ(o.v[2].w, 0.0f) << "below the critical angle: transmitted";
+    }
+    if (c.what.rfind("critical 0", 0) == 0) {
+      EXPECT_EQ(o.v[2].w, 1.0f) << "above the critical angle: total internal reflection";
+    }
   }
   // GGX sampling at tiny alpha against double precision: cos(theta_h), sin(theta_h) and D(h) from
   // the inverse CDF cos^2 = (1 - u) / ((1 - u) + a^2 u), to float rounding (relative 1e-6 for

@@ -129,7 +129,8 @@ TEST_F(GpuTest, PrefilterMatchesTheReferencePerLevel) {
       {"rooitou_park_1k.hdr", prism::PrefilterMethod::Importance, 256, 4.0f, 1024, 0.002, 0.002},
       {"rooitou_park_1k.hdr", prism::PrefilterMethod::Importance, 64, 2.0f, 0, 0.33, 0.06},
       {"rooitou_park_1k.hdr", prism::PrefilterMethod::Importance, 256, 4.0f, 0, 0.10, 0.025},
-      {"rooitou_park_1k.hdr", prism::PrefilterMethod::Kernel, 0, 1.0f, 0, 1.2, 0.22},
+      // (measured 0.77: the kernel does not generalize to a sun; below 1, where a black level would pass)
+      {"rooitou_park_1k.hdr", prism::PrefilterMethod::Kernel, 0, 1.0f, 0, 0.9, 0.22},
   };
   std::string loaded;
   prism::CubeImage source;

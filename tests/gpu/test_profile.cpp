@@ -70,5 +70,13 @@ TEST_F(GpuTest, ClockCheckMeasuresAComputeDispatchAfterARenderPass) {
   EXPECT_GT(c.hostMs, 0.5);  // real work, not just a submit
   EXPECT_EQ(c.timestampsTrusted, c.timestampMs >= 0.5 * c.hostMs);
   EXPECT_EQ(prism::defaultClock(*ctx), c.timestampsTrusted ? prism::TimingClock::Timestamps : prism::TimingClock::Fenced);
-  EXPECT_EQ(&prism::checkClocks(*ctx), &c);  // once per context
+  if (ctx->isCpuDevice()) {  // what the README and docs/BENCHMARKS.md say of lavapipe
+    EXPECT_LT(c.timestampMs, 0.25 * c.hostMs) << "lavapipe's timestamps now measure the dispatch: revisit the default clock";
+    EXPECT_EQ(prism::defaultClock(*ctx), prism::TimingClock::Fenced);
+  }
+  EXPECT_EQ(&prism::checkClocks(*ctx), &c);  // once per device
+  // A second context on the same device gets the same answer without measuring again; the cache
+  // is keyed by the device, not by the Context's address (which a new context may reuse).
+  prism::Context other(prism::ContextOptions{});
+  EXPECT_EQ(&prism::checkClocks(other), &c);
 }

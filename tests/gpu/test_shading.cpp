@@ -150,7 +150,7 @@ TEST_F(GpuTest, LocalCorrectionReducesTheMirrorsErrorNearWalls) {
 }
 
 TEST_F(GpuTest, SphereMapCostsErrorAgainstTheCubeAtEqualMemory) {
-  // The lecture's sphere map, made each frame from the probe for the current view, at the cube's
+  // The lecture's (docs/CONVENTIONS.md, *Sources*) sphere map, made each frame from the probe for the current view, at the cube's
   // memory (s^2 = 6 n^2): finite everywhere, and measurably worse than the cube on a mirror (its
   // texels are spread unevenly and the rim, the directions behind the sphere, is singular).
   prism::Scene scene = heroScene("mirror", kCamera);

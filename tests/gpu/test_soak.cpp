@@ -313,6 +313,8 @@ SoakResult soak(uint32_t frames, bool inject) {
 TEST(Soak, ThousandsOfFramesGrowNothing) {
   const char* env = std::getenv("PRISM_SOAK_FRAMES");
   const uint32_t frames = env && *env ? uint32_t(std::strtoul(env, nullptr, 10)) : 2000u;
+  // Fewer frames leave no steady state to compare with the warm-up (and 0 checks nothing at all).
+  ASSERT_GE(frames, 400u) << "PRISM_SOAK_FRAMES='" << (env ? env : "") << "': at least 400 frames";
   SoakResult r = soak(frames, false);
   EXPECT_EQ(r.objectGrowth, 0) << "live Vulkan objects grew " << r.growth;
   EXPECT_EQ(r.memoryGrowth, 0) << "device memory grew " << r.growth;

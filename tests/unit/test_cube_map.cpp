@@ -90,6 +90,7 @@ TEST(LatLong, DirectionRoundTrips) {
     }
 }
 
+// The lecture: docs/CONVENTIONS.md, *Sources*.
 TEST(CubeMap, TheLecturesWorkedExample) {
   // R = (-4, 3, -1): the major axis is x (|-4|), negative, so face -X; the lecture's (u, v) with v
   // up is (0.375, 0.875), Vulkan's (s, t) with t down is (0.375, 0.125) = (u, 1 - v).

@@ -43,6 +43,7 @@ TEST(KernelFit, ConstantEnvironmentIsReproducedExactly) {
   for (auto& f : c.faces)
     for (size_t i = 0; i < f.pixels.size(); ++i) f.pixels[i] = 2.0f;
   prism::CubeMips mips = prism::cubeMipChain(c);
+  ASSERT_FALSE(table.levels.empty()) << "the shipped kernel table holds no kernels";
   for (const auto& [levels, kernels] : table.levels)
     for (const auto& k : kernels) {
       glm::vec3 v = ref::applyKernel(k, mips, glm::normalize(glm::vec3(0.3f, -0.4f, 0.85f)));

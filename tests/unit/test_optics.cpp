@@ -16,6 +16,7 @@ vec3 incident(double theta) { return vec3(float(std::sin(theta)), 0.0f, float(-s
 const vec3 kN(0, 0, 1);
 }  // namespace
 
+// The lecture: docs/CONVENTIONS.md, *Sources*.
 TEST(Optics, ReflectIsTheLecturesFormula) {
   vec3 I = normalize(vec3(0.3f, -0.2f, -1.0f));
   vec3 V = -I;
@@ -62,7 +63,9 @@ TEST(Optics, ExactFresnelAtNormalAndGrazingIncidence) {
     float f0 = (n - 1) * (n - 1) / ((n + 1) * (n + 1));
     EXPECT_NEAR(fresnelDielectric(1.0f, 1.0f / n), f0, 1e-6f) << "entering, n = " << n;
     EXPECT_NEAR(fresnelDielectric(1.0f, n), f0, 1e-6f) << "leaving, n = " << n;
-    if (n != 1.0f) EXPECT_NEAR(fresnelDielectric(0.0f, 1.0f / n), 1.0f, 1e-6f) << "grazing, n = " << n;
+    if (n != 1.0f) {
+      EXPECT_NEAR(fresnelDielectric(0.0f, 1.0f / n), 1.0f, 1e-6f) << "grazing, n = " << n;
+    }
   }
   EXPECT_EQ(fresnelDielectric(0.5f, 1.0f), 0.0f);                  // no interface
   EXPECT_NEAR(fresnelDielectric(1.0f, 1.0f / 1.5f), 0.04f, 1e-6f);  // glass

@@ -130,11 +130,14 @@ TEST(Scene, LoadSceneNamesAMissingFile) {
 }
 
 TEST(Scene, ShippedScenesParse) {
+  size_t scenes = 0;
   for (const auto& entry : std::filesystem::directory_iterator(std::filesystem::path(PRISM_TEST_DATA) / ".." / ".." / "assets" / "scenes")) {
     if (entry.path().extension() != ".json") continue;
     SCOPED_TRACE(entry.path().string());
     EXPECT_NO_THROW(prism::loadScene(entry.path()));
+    ++scenes;
   }
+  EXPECT_GE(scenes, 5u) << "the five demo scenes (README) were not all found";
 }
 
 TEST(Scene, VolumeDispersionProbeLevelsAndUpdatePolicy) {

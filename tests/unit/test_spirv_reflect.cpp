@@ -57,7 +57,20 @@ TEST(SpirvReflect, EveryComputeShaderHasItsHeaderSize) {
     const char* name;
     uint32_t group, push;
   } cases[] = {{"mip_downsample.comp", PRISM_MIP_GROUP, sizeof(prism::gpu::MipPush)},
-               {"tonemap.comp", PRISM_TONEMAP_GROUP, sizeof(prism::gpu::TonemapPush)}};
+               {"tonemap.comp", PRISM_TONEMAP_GROUP, sizeof(prism::gpu::TonemapPush)},
+               {"probe_render.comp", PRISM_PROBE_GROUP, sizeof(prism::gpu::ProbePush)},
+               {"prefilter.comp", PRISM_PREFILTER_GROUP, sizeof(prism::gpu::PrefilterPush)},
+               {"bright_split.comp", PRISM_BRIGHT_GROUP, sizeof(prism::gpu::BrightPush)},
+               {"sh_project.comp", PRISM_SH_GROUP, sizeof(prism::gpu::ShPush)},
+               {"brdf_lut.comp", PRISM_LUT_GROUP, sizeof(prism::gpu::LutPush)},
+               {"sphere_map.comp", PRISM_SPHERE_GROUP, sizeof(prism::gpu::SpherePush)},
+               {"reference.comp", PRISM_REFERENCE_GROUP, sizeof(prism::gpu::ReferencePush)},
+               {"clock_probe.comp", PRISM_TEST_GROUP, sizeof(prism::gpu::ClockPush)}};
+  // Every compute shader the engine builds has a case here.
+  size_t built = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(PRISM_SHADER_DIR))
+    if (entry.path().string().ends_with(".comp.spv")) ++built;
+  EXPECT_EQ(built, std::size(cases)) << "a compute shader in " << PRISM_SHADER_DIR << " has no case here";
   for (const Case& c : cases) {
     prism::ShaderInfo info = reflectFile(c.name);
     EXPECT_EQ(info.localSize[0], c.group) << c.name;
