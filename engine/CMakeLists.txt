@@ -28,7 +28,7 @@ prism_layer(io
 target_compile_definitions(prism_io PRIVATE PRISM_ASSET_DIR="${PRISM_ASSET_DIR}")
 prism_layer(scene
   SOURCES scene/scene_file.cpp scene/animation.cpp scene/mesh.cpp scene/shapes.cpp scene/obj_loader.cpp
-          scene/gltf_loader.cpp scene/bvh.cpp
+          scene/gltf_loader.cpp scene/gltf_scene.cpp scene/bvh.cpp
   DEPS prism::base PRIVATE_DEPS nlohmann_json::nlohmann_json tinyobjloader::tinyobjloader TinyGLTF::TinyGLTF)
 prism_layer(reference
   SOURCES reference/prefilter_reference.cpp reference/kernel_fit.cpp

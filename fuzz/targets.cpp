@@ -98,6 +98,9 @@ void mesh(std::span<const uint8_t> data) {
     SceneGeometry g;
     g.append(m, bvh);
   });
+  // The same glTF file as a scene: its materials, cameras and lights too (the environment is only
+  // named, never read, here).
+  if (pick != 0) expectOnlyPrismErrors([&] { (void)loadGltfScene(file, {"environment.hdr", {}}); });
 }
 
 }  // namespace prism::fuzz

@@ -14,8 +14,9 @@ set_tests_properties(unit.layering PROPERTIES LABELS unit)
 # CPU unit tests: no Vulkan device needed.
 add_executable(prism_unit_tests
   unit/test_cube_map.cpp unit/test_scene.cpp unit/test_image_io.cpp unit/test_spirv_reflect.cpp unit/test_mesh.cpp
-  unit/test_cube_image.cpp unit/test_cube_exr.cpp unit/test_reference.cpp unit/test_environment_io.cpp unit/test_kernel_fit.cpp unit/test_optics.cpp unit/test_scene_geometry.cpp)
-target_link_libraries(prism_unit_tests PRIVATE prism::tools GTest::gtest_main)
+  unit/test_cube_image.cpp unit/test_cube_exr.cpp unit/test_reference.cpp unit/test_environment_io.cpp unit/test_kernel_fit.cpp unit/test_optics.cpp unit/test_scene_geometry.cpp
+  unit/test_gltf_scene.cpp)
+target_link_libraries(prism_unit_tests PRIVATE prism::tools TinyGLTF::TinyGLTF GTest::gtest_main)
 target_compile_definitions(prism_unit_tests PRIVATE PRISM_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
                                                     PRISM_SHADER_DIR="${PRISM_SHADER_DIR}")
 add_dependencies(prism_unit_tests prism_shaders)
@@ -35,7 +36,7 @@ gtest_discover_tests(prism_gpu_tests PROPERTIES LABELS gpu DISCOVERY_TIMEOUT 60)
 # The CLI end to end, as a user runs it.
 set(PRISM_CLI_TEST ${CMAKE_CURRENT_SOURCE_DIR}/cli/run_cli_test.sh)
 foreach(case capture_png capture_exr capture_deterministic bad_scene missing_scene bad_extension no_partial_output help
-             bake bake_errors bad_numbers dump_probe bench golden_classic golden_dynamic golden_materials golden_local golden_meshes)
+             bake bake_errors bad_numbers gltf_scene dump_probe bench golden_classic golden_dynamic golden_materials golden_local golden_meshes)
   add_test(NAME cli.${case} COMMAND bash ${PRISM_CLI_TEST} ${case} $<TARGET_FILE:prism> ${CMAKE_CURRENT_BINARY_DIR}/cli_out
                                          ${CMAKE_CURRENT_SOURCE_DIR}/data)
   set_tests_properties(cli.${case} PROPERTIES LABELS "gpu;cli")
@@ -53,7 +54,7 @@ set_tests_properties(${prism_view_unit_test_names} PROPERTIES LABELS "unit;gui")
 # prism-view in a virtual X display (xvfb-run; xdotool drives resizes and keys). Skipped (77) when
 # those are not installed. One Xvfb at a time: parallel `xvfb-run -a` can race for a display number.
 set(PRISM_VIEW_TEST ${CMAKE_CURRENT_SOURCE_DIR}/cli/run_view_test.sh)
-foreach(case screenshot no_display resize orbit keys reload_error swapchain_faults swapchain_stuck device_lost minimize)
+foreach(case screenshot gltf no_display resize orbit keys reload_error swapchain_faults swapchain_stuck device_lost minimize)
   add_test(NAME gui.${case} COMMAND bash ${PRISM_VIEW_TEST} ${case} $<TARGET_FILE:prism-view> $<TARGET_FILE:prism>
                                         ${CMAKE_CURRENT_BINARY_DIR}/gui_out)
   set_tests_properties(gui.${case} PROPERTIES LABELS "gpu;gui" SKIP_RETURN_CODE 77 RESOURCE_LOCK xvfb TIMEOUT 600

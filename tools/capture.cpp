@@ -32,7 +32,7 @@ CaptureReport runCapture(const CaptureOptions& options) {
     if (!options.compareReference) throw Error("--reference-out needs --compare-reference");
   }
   if (!options.profile.empty()) requireOutputDirectory(options.profile);
-  Scene scene = loadScene(options.scene);
+  Scene scene = loadSceneInput(options.scene);
 
   ContextOptions co;
   co.validation = options.validate;

@@ -6,11 +6,12 @@
 
 #include "frame/renderer.h"
 #include "io/image_compare.h"
+#include "tools/scene_input.h"
 
 namespace prism {
 
 struct CaptureOptions {
-  std::filesystem::path scene;
+  SceneInput scene;  // a JSON scene, or a glTF file with its environment and probe position
   std::filesystem::path out;  // .png (tone-mapped) or .exr (linear HDR)
   std::filesystem::path dumpProbe;
   std::filesystem::path profile;  // optional: per-frame, per-pass timings as a Chrome trace (.json)  // optional: the last frame's prefiltered probe as an OpenEXR cube

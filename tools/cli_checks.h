@@ -2,6 +2,10 @@
 #pragma once
 #include <CLI/CLI.hpp>
 #include <cmath>
+#include <optional>
+#include <vector>
+
+#include <glm/glm.hpp>
 #include <sstream>
 #include <string>
 
@@ -22,6 +26,17 @@ inline CLI::Validator finiteRange(double lo, double hi) {
         return std::string();
       },
       "FINITE in " + text);
+}
+
+// --probe X,Y,Z: where a glTF scene's probe sits (finite numbers).
+inline CLI::Option* addProbeOption(CLI::App* app, std::optional<glm::vec3>& probe) {
+  return app
+      ->add_option_function<std::vector<double>>(
+          "--probe", [&probe](const std::vector<double>& v) { probe = glm::vec3(float(v[0]), float(v[1]), float(v[2])); },
+          "glTF scenes: the probe's position X,Y,Z (default: the centre of the scene's bounds)")
+      ->expected(3)
+      ->delimiter(',')
+      ->check(finiteRange(-1e6, 1e6));
 }
 
 }  // namespace prism::cli

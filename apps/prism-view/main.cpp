@@ -18,7 +18,11 @@ int main(int argc, char** argv) {
   CLI::App app{"prism-view: dynamic environment mapping in a window (orbit camera, live per-pass timings)"};
   prism::view::ViewerOptions options;
   double dt = 0.0;
-  app.add_option("scene", options.scene, "scene file (JSON); default: the demo scene, as for prism capture")->check(CLI::ExistingFile);
+  app.add_option("scene", options.scene.scene, "scene file: JSON or glTF 2.0 (.gltf, .glb); default: the demo scene, as for prism capture")
+      ->check(CLI::ExistingFile);
+  app.add_option("--env", options.scene.env, "glTF scenes: the environment (default: assets/env/studio_small_03_1k.hdr)")
+      ->check(CLI::ExistingFile);
+  prism::cli::addProbeOption(&app, options.scene.probe);
   app.add_flag("--validate", options.validate,
                "enable Vulkan validation and synchronization validation; any error makes the exit status non-zero");
   app.add_option("--device", options.device,
@@ -33,7 +37,7 @@ int main(int argc, char** argv) {
                    ->check(prism::cli::finiteRange(0.0, 3600.0));
   CLI11_PARSE(app, argc, argv);
 
-  if (options.scene.empty()) options.scene = prism::defaultScenePath();
+  if (options.scene.scene.empty()) options.scene.scene = prism::defaultScenePath();
   if (step->count()) options.timeStep = dt;
   options.glslang = PRISM_GLSLANG;
   // Like PRISM_SHADER_DIR and PRISM_ASSET_DIR, the compiled-in source directory can be overridden.

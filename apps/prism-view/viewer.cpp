@@ -65,7 +65,7 @@ void throwOnValidationErrors(const Context& ctx) {
 
 Viewer::Viewer(const ViewerOptions& options)
     : options_(checked(options)),
-      scene_(loadScene(options.scene)),
+      scene_(loadSceneInput(options.scene)),
       window_(glfw_, options.width, options.height, "prism-view"),
       ctx_(contextOptions(options, glfw_)),
       surface_(ctx_.instance(), window_.createSurface(ctx_.instance())),
@@ -82,7 +82,7 @@ Viewer::Viewer(const ViewerOptions& options)
 }
 
 void Viewer::run() {
-  std::printf("%sprism-view: %s on %s, %u x %u\n", kKeyHelp, options_.scene.string().c_str(), ctx_.deviceName().c_str(),
+  std::printf("%sprism-view: %s on %s, %u x %u\n", kKeyHelp, options_.scene.scene.string().c_str(), ctx_.deviceName().c_str(),
               settings_.width, settings_.height);
   std::fflush(stdout);
   for (; options_.frames == 0 || frameIndex_ < options_.frames; ++frameIndex_) {

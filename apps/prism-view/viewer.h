@@ -13,13 +13,14 @@
 #include "frame_stats.h"
 #include "orbit_camera.h"
 #include "present/presenter.h"
+#include "tools/scene_input.h"
 #include "shader_reload.h"
 #include "window.h"
 
 namespace prism::view {
 
 struct ViewerOptions {
-  std::filesystem::path scene;
+  SceneInput scene;  // a JSON scene, or a glTF file with its environment and probe position
   bool validate = false;  // validation + synchronization validation; any error fails the run
   std::string device;
   uint32_t width = 1280, height = 720;  // the window's initial size

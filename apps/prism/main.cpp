@@ -34,8 +34,13 @@ int main(int argc, char** argv) {
   prism::CaptureOptions capture;
   std::string clock;
   auto* cap = app.add_subcommand("capture", "render N frames headlessly, write the last one, print per-pass timings");
-  cap->add_option("--scene", capture.scene, "scene file (JSON); default: the demo scene in assets/scenes/dynamic.json")
+  cap->add_option("--scene", capture.scene.scene,
+                  "scene file: JSON, or glTF 2.0 (.gltf, .glb); default: the demo scene in assets/scenes/dynamic.json")
       ->check(CLI::ExistingFile);
+  cap->add_option("--env", capture.scene.env,
+                  "glTF scenes: the environment (lat-long .hdr/.exr or OpenEXR cube); default: assets/env/studio_small_03_1k.hdr")
+      ->check(CLI::ExistingFile);
+  prism::cli::addProbeOption(cap, capture.scene.probe);
   cap->add_option("--frames", capture.frames, "frames to render at a fixed time step (default 1)")
       ->check(CLI::Range(1u, 100000u));
   cap->add_option("--dt", capture.timeStep, "time step in seconds (default 1/60)")->check(prism::cli::finiteRange(0.0, 3600.0));
@@ -133,7 +138,7 @@ int main(int argc, char** argv) {
 
   try {
     if (cap->parsed()) {
-      if (capture.scene.empty()) capture.scene = prism::defaultScenePath();
+      if (capture.scene.scene.empty()) capture.scene.scene = prism::defaultScenePath();
       if (clock == "fenced") capture.clock = prism::TimingClock::Fenced;
       if (clock == "timestamps") capture.clock = prism::TimingClock::Timestamps;
       capture.render.method = prism::parseMethod(captureMethod);

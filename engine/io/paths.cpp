@@ -17,6 +17,8 @@ std::filesystem::path assetDirectory() {
 
 std::filesystem::path defaultScenePath() { return assetDirectory() / "scenes" / "dynamic.json"; }
 
+std::filesystem::path defaultGltfEnvironment() { return assetDirectory() / "env" / "studio_small_03_1k.hdr"; }
+
 std::filesystem::path defaultKernelTablePath() { return assetDirectory() / "kernels" / "ggx_kernel.json"; }
 
 void requireDirectory(const std::filesystem::path& dir) {

@@ -9,6 +9,8 @@ namespace prism {
 std::filesystem::path assetDirectory();
 // The default demo scene, assets/scenes/dynamic.json.
 std::filesystem::path defaultScenePath();
+// The environment a glTF scene is lit by unless the user names one: the studio HDR in assets/env.
+std::filesystem::path defaultGltfEnvironment();
 // The fixed-kernel prefilter's fitted taps (written by `prism fit-kernel`).
 std::filesystem::path defaultKernelTablePath();
 // Throws prism::Error naming `dir` unless it is an existing directory.

@@ -1,6 +1,6 @@
-// glTF 2.0 (.gltf, .glb) geometry through tinygltf: the default scene's triangle primitives in
-// scene space, every index checked before it is used.
-#include <tiny_gltf.h>
+// glTF 2.0 (.gltf, .glb) through tinygltf: the default scene's triangle primitives in scene space,
+// every index checked before it is used, and the cameras and lights its nodes place.
+#include "scene/gltf_file.h"
 
 #include <cctype>
 #include <cmath>
@@ -18,6 +18,7 @@
 namespace prism {
 namespace {
 
+using detail::GltfFile;
 using detail::kMaxCoordinate;
 using detail::RawTriangle;
 
@@ -97,11 +98,19 @@ glm::mat4 nodeMatrix(const tinygltf::Node& n) {
 }
 
 struct GltfWalk {
+  GltfFile& file;
   const tinygltf::Model& model;
   const std::string& name;
-  std::vector<RawTriangle>& out;
   std::vector<bool> visited;  // glTF node hierarchies are disjoint trees: each node is reached once
 };
+
+// The node's KHR_lights_punctual light, or -1.
+int nodeLight(const tinygltf::Node& node) {
+  auto it = node.extensions.find("KHR_lights_punctual");
+  if (it == node.extensions.end() || !it->second.IsObject() || !it->second.Has("light")) return -1;
+  const tinygltf::Value& v = it->second.Get("light");
+  return v.IsNumber() ? int(v.GetNumberAsInt()) : -2;
+}
 
 void gltfPrimitive(GltfWalk& w, const glm::mat4& world, const glm::mat3& normalMatrix, const tinygltf::Primitive& prim,
                    const std::string& what) {
@@ -150,7 +159,8 @@ void gltfPrimitive(GltfWalk& w, const glm::mat4& world, const glm::mat3& normalM
         throw Error(what + ": vertex " + std::to_string(v) + " is out of range (at most 1e15 in magnitude, after the node transforms)");
       if (normals) r.n[c] = normalMatrix * readVec3(*normals, v);
     }
-    w.out.push_back(r);
+    w.file.triangles.push_back(r);
+    w.file.triangleMaterial.push_back(prim.material);
   }
 }
 
@@ -173,9 +183,19 @@ void gltfNode(GltfWalk& w, int index, const glm::mat4& parent, int depth) {
     for (size_t p = 0; p < mesh.primitives.size(); ++p) {
       const tinygltf::Primitive& prim = mesh.primitives[p];
       if (prim.mode != TINYGLTF_MODE_TRIANGLES && prim.mode != -1) continue;  // points and lines have no surface
-      gltfPrimitive(w, world, normalMatrix, prim,
-                    w.name + ": meshes[" + std::to_string(node.mesh) + "].primitives[" + std::to_string(p) + "]");
+      const std::string what = w.name + ": meshes[" + std::to_string(node.mesh) + "].primitives[" + std::to_string(p) + "]";
+      if (prim.material >= 0) element(model.materials, prim.material, what, "material", "materials");
+      gltfPrimitive(w, world, normalMatrix, prim, what);
     }
+  }
+  const std::string here = w.name + ": nodes[" + std::to_string(index) + "]";
+  if (node.camera >= 0) {
+    element(model.cameras, node.camera, here, "camera", "cameras");
+    w.file.cameras.push_back({node.camera, index, world});
+  }
+  if (const int light = nodeLight(node); light != -1) {
+    element(model.lights, light, here + ": KHR_lights_punctual", "light", "lights");
+    w.file.lights.push_back({light, index, world});
   }
   for (int child : node.children) gltfNode(w, child, world, depth + 1);
 }
@@ -196,19 +216,22 @@ std::string trimmed(std::string s) {
 
 }  // namespace
 
-Mesh loadGltf(const std::filesystem::path& file, MeshStats* stats) {
-  const std::string name = file.string();
+namespace detail {
+
+GltfFile readGltfFile(const std::filesystem::path& file) {
+  GltfFile out;
+  out.name = file.string();
+  const std::string& name = out.name;
   std::error_code ec;
-  if (!std::filesystem::is_regular_file(file, ec)) throw Error(name + ": no such mesh file");
+  if (!std::filesystem::is_regular_file(file, ec)) throw Error(name + ": no such glTF file");
   tinygltf::TinyGLTF loader;
   loader.SetImageLoader(&skipImage, nullptr);
-  tinygltf::Model model;
+  tinygltf::Model& model = out.model;
   std::string err, warn;
   const std::string ext = lowerExtension(file);
   bool ok = ext == ".glb" ? loader.LoadBinaryFromFile(&model, &err, &warn, name) : loader.LoadASCIIFromFile(&model, &err, &warn, name);
   if (!ok || !err.empty()) throw Error(name + ": cannot read glTF: " + (err.empty() ? "unknown error" : trimmed(err)));
-  std::vector<RawTriangle> raw;
-  GltfWalk walk{model, name, raw, std::vector<bool>(model.nodes.size() + model.meshes.size(), false)};
+  GltfWalk walk{out, model, name, std::vector<bool>(model.nodes.size() + model.meshes.size(), false)};
   // The default scene's node trees (world transforms applied); without scenes, every mesh as is.
   if (!model.scenes.empty()) {
     size_t scene = model.defaultScene >= 0 ? size_t(model.defaultScene) : 0;
@@ -219,10 +242,20 @@ Mesh loadGltf(const std::filesystem::path& file, MeshStats* stats) {
       tinygltf::Node node;
       node.mesh = int(m);
       model.nodes.push_back(node);
+      walk.visited.push_back(false);
       gltfNode(walk, int(model.nodes.size() - 1), glm::mat4(1.0f), 0);
     }
   }
-  return detail::buildMesh(raw, name, stats);
+  return out;
+}
+
+}  // namespace detail
+
+Mesh loadGltf(const std::filesystem::path& file, MeshStats* stats) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(file, ec)) throw Error(file.string() + ": no such mesh file");
+  const GltfFile f = detail::readGltfFile(file);
+  return detail::buildMesh(f.triangles, f.name, stats);
 }
 
 }  // namespace prism

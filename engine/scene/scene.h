@@ -129,6 +129,22 @@ Scene loadScene(const std::filesystem::path& file);
 // `name` is used in messages and `baseDir` resolves relative paths.
 Scene parseScene(std::string_view json, const std::string& name, const std::filesystem::path& baseDir);
 
+// A glTF 2.0 file (.gltf, .glb) as a scene (docs/SCENE.md, "glTF files as scenes"): one mesh object
+// per material, with the file's materials (core factors; KHR_materials_ior, _transmission, _volume,
+// _dispersion, _emissive_strength), its first perspective camera (else one that frames the
+// scene's bounds) and its KHR_lights_punctual lights, the probe at the bounds' centre. A file that
+// requires an extension prism does not support is refused, naming it; optional ones it ignores get
+// one warning. Throws prism::Error naming the file and the glTF object.
+struct GltfSceneOptions {
+  std::filesystem::path environment;  // the distant environment (lat-long or OpenEXR cube); required
+  std::optional<glm::vec3> probe;     // default: the centre of the scene's bounds
+};
+bool isGltfFile(const std::filesystem::path& file);  // by extension: .gltf or .glb
+Scene loadGltfScene(const std::filesystem::path& file, const GltfSceneOptions& options);
+// A glTF file as above, anything else as a JSON scene (whose own environment and probe `gltf`
+// must then leave unset).
+Scene loadAnyScene(const std::filesystem::path& file, const GltfSceneOptions& gltf);
+
 // The limits only the device knows: throws prism::Error "<file>: probe.size: N exceeds the device's
 // maxImageDimensionCube (M)" when the probe cube cannot be created.
 void checkDeviceLimits(const Scene& scene, uint32_t maxImageDimensionCube);

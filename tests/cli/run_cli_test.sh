@@ -124,6 +124,26 @@ case $case_name in
     [ "$(grep -c . "$work/custom")" -eq 7 ] || fail "a custom sweep has the baseline and its one setting per environment"
     expect_error "bench setting 'importance:12q'" bench --part prefilter --settings importance:12q
     ;;
+  gltf_scene)
+    # The shipped glTF sample models as scenes (their own materials, cameras; the default studio
+    # environment), validation-clean; the glTF options' mistakes.
+    root=$(cd "$(dirname "$0")/../.." && pwd)
+    for model in BoxTextured/BoxTextured.glb Cameras/Cameras.gltf; do
+      name=$(basename "$model")
+      "$prism" capture --validate --scene "$root/assets/models/$model" --frames 2 "${small[@]}" --out "$work/$name.png" \
+        >"$work/$name.log" 2>"$work/$name.err" || { cat "$work/$name.err" >&2; fail "capture of $model"; }
+      oiiotool --info "$work/$name.png" | grep -q '160 x   90' || fail "$name: not a 160x90 PNG"
+      grep -q 'probe render' "$work/$name.log" || fail "$name: no timings"
+    done
+    [ "$(grep -c 'textures are not applied yet' "$work/BoxTextured.glb.err")" -eq 1 ] || fail "BoxTextured: expected one warning about its texture"
+    "$prism" capture --scene "$root/assets/models/Cameras/Cameras.gltf" --env "$data/tiny_latlong.exr" --probe 0.5,0.5,0 \
+      --frames 1 "${small[@]}" --out "$work/env.png" >/dev/null
+    expect_error "--env and --probe are for glTF scenes" capture --env "$data/tiny_latlong.exr" "${small[@]}" --out "$work/x.png"
+    expect_error "not a finite number" capture --scene "$root/assets/models/Cameras/Cameras.gltf" --probe 0,nan,0 "${small[@]}" --out "$work/x.png"
+    printf '{"asset": {"version": "2.0"}, "extensionsRequired": ["EXT_unknown_thing"], "extensionsUsed": ["EXT_unknown_thing"]}' >"$work/required.gltf"
+    expect_error "required.gltf: requires the glTF extension EXT_unknown_thing" capture --scene "$work/required.gltf" "${small[@]}" --out "$work/x.png"
+    [ ! -e "$work/x.png" ] || fail "an output was written"
+    ;;
   bad_numbers)
     # Non-finite numbers are refused where they enter (CLI::Range alone lets NaN through).
     for v in nan NaN inf -inf; do

@@ -46,7 +46,7 @@ key() { xdotool key --window "$wid" "$@"; }
 need_fault_lib() { [ -f "${PRISM_VK_FAULT_LIB:-}" ] || fail "PRISM_VK_FAULT_LIB does not name the fault library"; }
 
 case $case_name in
-  screenshot|resize|keys|reload_error|orbit|swapchain_faults|swapchain_stuck|device_lost)
+  screenshot|gltf|resize|keys|reload_error|orbit|swapchain_faults|swapchain_stuck|device_lost)
     rm -rf "$work" && mkdir -p "$work"
     in_xvfb
     ;;
@@ -130,6 +130,16 @@ case $case_name in
     awk -v s="$stddev" 'BEGIN { exit !(s > 8) }' || fail "the screenshot is blank (stddev $stddev of 255)"
     # What was presented is what the headless capture renders for the same frames.
     "$prism" capture --frames 5 "${small[@]}" --out "$work/capture.png" >/dev/null
+    idiff -fail 0.004 "$work/shot.png" "$work/capture.png" >"$work/idiff" || { cat "$work/idiff" >&2; fail "presented != captured"; }
+    ;;
+
+  inner-gltf)
+    # A glTF sample model as the viewer's scene: what it presents is what prism capture renders.
+    model=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)/assets/models/BoxTextured/BoxTextured.glb
+    set +e; "$view" "$model" --validate --frames 5 "${small[@]}" --screenshot "$work/shot.png" >"$work/stdout" 2>"$work/stderr"
+    rc=$?; set -e
+    [ $rc -eq 0 ] || { cat "$work/stderr" >&2; fail "prism-view exited $rc"; }
+    "$prism" capture --scene "$model" --frames 5 "${small[@]}" --out "$work/capture.png" >/dev/null 2>&1
     idiff -fail 0.004 "$work/shot.png" "$work/capture.png" >"$work/idiff" || { cat "$work/idiff" >&2; fail "presented != captured"; }
     ;;
 

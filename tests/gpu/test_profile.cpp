@@ -19,7 +19,7 @@ TEST(Profile, CaptureWritesAChromeTraceOfEveryFrameAndPass) {
       "objects": [{"type": "sphere", "material": "m", "hero": true}], "probe": {"size": 16, "update": "onChange"}})";
   for (prism::TimingClock clock : {prism::TimingClock::Fenced, prism::TimingClock::Timestamps}) {
     prism::CaptureOptions o;
-    o.scene = scene;
+    o.scene.scene = scene;
     o.out = dir / "frame.png";
     o.profile = dir / "trace.json";
     o.frames = 4;

@@ -133,7 +133,9 @@ TEST_P(BadInputs, Loader) {
     FAIL() << "threw something other than prism::Error: " << e.what();
   }
   ASSERT_TRUE(c.expect == "warn" || c.expect == "ok") << "loaded without an error";
-  if (c.expect == "ok") EXPECT_EQ(reported, "") << "expected a clean load";
+  if (c.expect == "ok") {
+    EXPECT_EQ(reported, "") << "expected a clean load";
+  }
   // The warning prism prints is built from these counts: the fragment must contain them.
   if (c.expect == "warn") {
     EXPECT_FALSE(reported.empty()) << "nothing to warn about";
@@ -168,7 +170,9 @@ TEST(BadInputsCorpus, NonFiniteTexelsAreCountedOnceAndSetToZero) {
     for (size_t i = 0; i < face.pixels.size(); ++i) {
       ASSERT_TRUE(std::isfinite(face.pixels[i]));
       ASSERT_GE(face.pixels[i], 0.0f);
-      if (i % 4 != 3) ASSERT_LE(face.pixels[i], 0.5f + 1e-6f);
+      if (i % 4 != 3) {
+        ASSERT_LE(face.pixels[i], 0.5f + 1e-6f);
+      }
     }
 }
 

@@ -1,0 +1,280 @@
+// A glTF 2.0 file as a scene: its materials (the core metallic-roughness factors and the material
+// extensions prism shades), its cameras and KHR_lights_punctual lights, every triangle primitive
+// placed by the node hierarchy. docs/SCENE.md, "glTF files as scenes".
+#include <algorithm>
+#include <cmath>
+#include <iostream>
+#include <limits>
+#include <optional>
+#include <map>
+#include <set>
+
+#include "base/error.h"
+#include "base/strings.h"
+#include "scene/bvh.h"
+#include "scene/gltf_file.h"
+#include "scene/scene.h"
+
+namespace prism {
+namespace {
+
+using detail::GltfFile;
+
+// What prism reads of each material extension; the others are named in one warning (or refused
+// when the file requires them).
+const std::set<std::string> kSupportedExtensions = {"KHR_materials_ior",        "KHR_materials_transmission",
+                                                    "KHR_materials_volume",     "KHR_materials_dispersion",
+                                                    "KHR_materials_emissive_strength", "KHR_lights_punctual"};
+
+// Reads numbers of one glTF object (a material or one of its extensions), each checked against the
+// range prism accepts, with messages naming the file, the object and the field.
+class Fields {
+ public:
+  Fields(const tinygltf::Value* v, std::string what) : v_(v), what_(std::move(what)) {}
+  double number(const char* key, double def, double lo, double hi) const {
+    if (!v_ || !v_->IsObject() || !v_->Has(key)) return def;
+    const tinygltf::Value& x = v_->Get(key);
+    if (!x.IsNumber()) throw Error(what_ + "." + key + ": must be a number");
+    return checked(key, x.GetNumberAsDouble(), lo, hi);
+  }
+  glm::vec3 vec3(const char* key, glm::vec3 def, double lo, double hi) const {
+    if (!v_ || !v_->IsObject() || !v_->Has(key)) return def;
+    const tinygltf::Value& x = v_->Get(key);
+    if (!x.IsArray() || x.ArrayLen() != 3) throw Error(what_ + "." + key + ": must be an array of 3 numbers");
+    glm::vec3 out;
+    for (int c = 0; c < 3; ++c) {
+      if (!x.Get(c).IsNumber()) throw Error(what_ + "." + key + ": must be an array of 3 numbers");
+      out[c] = float(checked(key, x.Get(c).GetNumberAsDouble(), lo, hi));
+    }
+    return out;
+  }
+  double checked(const std::string& key, double v, double lo, double hi) const {
+    if (!std::isfinite(v) || v < lo || v > hi)
+      throw Error(what_ + "." + key + ": " + std::to_string(v) + " is outside " + std::to_string(lo) + ".." + std::to_string(hi));
+    return v;
+  }
+
+ private:
+  const tinygltf::Value* v_;
+  std::string what_;
+};
+
+const tinygltf::Value* extension(const tinygltf::ExtensionMap& map, const char* name) {
+  auto it = map.find(name);
+  return it == map.end() ? nullptr : &it->second;
+}
+
+bool hasTexture(const tinygltf::Material& m) {
+  const auto& pbr = m.pbrMetallicRoughness;
+  if (pbr.baseColorTexture.index >= 0 || pbr.metallicRoughnessTexture.index >= 0 || m.normalTexture.index >= 0 ||
+      m.occlusionTexture.index >= 0 || m.emissiveTexture.index >= 0)
+    return true;
+  for (const char* ext : {"KHR_materials_transmission", "KHR_materials_volume"})
+    if (const tinygltf::Value* v = extension(m.extensions, ext))
+      for (const char* key : {"transmissionTexture", "thicknessTexture"})
+        if (v->IsObject() && v->Has(key)) return true;
+  return false;
+}
+
+// glTF's material: the core factors and the extensions prism shades. (glTF's defaults: base colour
+// 1, metallic 1, roughness 1, IOR 1.5.)
+Material material(const tinygltf::Material& m, const std::string& what) {
+  Material out;
+  out.name = m.name.empty() ? what.substr(what.rfind(' ') + 1) : m.name;
+  const auto& pbr = m.pbrMetallicRoughness;
+  Fields f(nullptr, what);
+  if (!pbr.baseColorFactor.empty()) {
+    if (pbr.baseColorFactor.size() != 4) throw Error(what + ".pbrMetallicRoughness.baseColorFactor: must have 4 numbers");
+    for (int c = 0; c < 3; ++c)
+      out.baseColor[c] = float(f.checked("pbrMetallicRoughness.baseColorFactor", pbr.baseColorFactor[size_t(c)], 0.0, 1.0));
+  } else {
+    out.baseColor = glm::vec3(1.0f);
+  }
+  out.metallic = float(f.checked("pbrMetallicRoughness.metallicFactor", pbr.metallicFactor, 0.0, 1.0));
+  out.roughness = float(f.checked("pbrMetallicRoughness.roughnessFactor", pbr.roughnessFactor, 0.0, 1.0));
+  if (!m.emissiveFactor.empty()) {
+    if (m.emissiveFactor.size() != 3) throw Error(what + ".emissiveFactor: must have 3 numbers");
+    for (int c = 0; c < 3; ++c) out.emissive[c] = float(f.checked("emissiveFactor", m.emissiveFactor[size_t(c)], 0.0, 1.0));
+  }
+  const Fields strength(extension(m.extensions, "KHR_materials_emissive_strength"), what + ".KHR_materials_emissive_strength");
+  out.emissive *= float(strength.number("emissiveStrength", 1.0, 0.0, 1e6));
+  // ior 0 (the extension's "infinite" index) is not among what prism shades: refused by the range.
+  out.ior = float(Fields(extension(m.extensions, "KHR_materials_ior"), what + ".KHR_materials_ior").number("ior", 1.5, 1.0, 5.0));
+  out.transmission = float(Fields(extension(m.extensions, "KHR_materials_transmission"), what + ".KHR_materials_transmission")
+                               .number("transmissionFactor", 0.0, 0.0, 1.0));
+  const Fields volume(extension(m.extensions, "KHR_materials_volume"), what + ".KHR_materials_volume");
+  out.thickness = float(volume.number("thicknessFactor", 0.0, 0.0, 1e6));
+  out.attenuationColor = volume.vec3("attenuationColor", glm::vec3(1.0f), 0.0, 1.0);
+  out.attenuationDistance = float(volume.number("attenuationDistance", std::numeric_limits<double>::infinity(), 1e-6,
+                                                std::numeric_limits<double>::infinity()));
+  out.dispersion = float(Fields(extension(m.extensions, "KHR_materials_dispersion"), what + ".KHR_materials_dispersion")
+                             .number("dispersion", 0.0, 0.0, 10.0));
+  return out;
+}
+
+glm::vec3 transformPoint(const glm::mat4& m, glm::vec3 p) { return glm::vec3(m * glm::vec4(p, 1.0f)); }
+glm::vec3 transformDirection(const glm::mat4& m, glm::vec3 d) { return glm::vec3(m * glm::vec4(d, 0.0f)); }
+
+// The file's first camera (in traversal order, perspective): where its node puts it.
+std::optional<Camera> fileCamera(const GltfFile& f) {
+  for (const GltfFile::Placed& placed : f.cameras) {
+    const tinygltf::Camera& c = f.model.cameras[size_t(placed.index)];
+    const std::string what = f.name + ": cameras[" + std::to_string(placed.index) + "]";
+    if (c.type != "perspective") {
+      std::cerr << "warning: " << what << ": an " << c.type << " camera is not supported yet; looking for a perspective one\n";
+      continue;
+    }
+    Camera cam;
+    const double fov = c.perspective.yfov * 180.0 / M_PI;
+    if (!(fov >= 1.0 && fov <= 170.0)) throw Error(what + ".perspective.yfov: " + std::to_string(c.perspective.yfov) + " rad is outside 1..170 degrees");
+    cam.fovY = float(fov);
+    cam.position = transformPoint(placed.world, glm::vec3(0.0f));
+    const glm::vec3 forward = transformDirection(placed.world, glm::vec3(0, 0, -1)), up = transformDirection(placed.world, glm::vec3(0, 1, 0));
+    if (!(glm::length(forward) > 1e-6f) || !(glm::length(glm::cross(forward, up)) > 1e-6f))
+      throw Error(what + ": its node's transform (nodes[" + std::to_string(placed.node) + "]) is degenerate");
+    cam.target = cam.position + glm::normalize(forward);
+    cam.up = glm::normalize(up);
+    return cam;
+  }
+  return std::nullopt;
+}
+
+// A camera that sees all of `lo`..`hi` from the front (+Z), a little above.
+Camera framingCamera(glm::vec3 lo, glm::vec3 hi) {
+  Camera cam;
+  const glm::vec3 centre = 0.5f * (lo + hi);
+  const float radius = std::max(0.5f * glm::length(hi - lo), 1e-3f);
+  const float distance = radius / std::sin(0.5f * glm::radians(cam.fovY)) * 1.05f;
+  cam.target = centre;
+  cam.position = centre + glm::normalize(glm::vec3(0.0f, 0.35f, 1.0f)) * distance;
+  cam.up = glm::vec3(0.0f, 1.0f, 0.0f);
+  return cam;
+}
+
+std::vector<Light> fileLights(const GltfFile& f) {
+  std::vector<Light> lights;
+  bool spotWarned = false;
+  for (const GltfFile::Placed& placed : f.lights) {
+    const tinygltf::Light& l = f.model.lights[size_t(placed.index)];
+    const std::string what = f.name + ": KHR_lights_punctual.lights[" + std::to_string(placed.index) + "]";
+    Light light;
+    if (!l.color.empty()) {
+      if (l.color.size() != 3) throw Error(what + ".color: must have 3 numbers");
+      for (int c = 0; c < 3; ++c) light.color[c] = float(Fields(nullptr, what).checked("color", l.color[size_t(c)], 0.0, 1e6));
+    }
+    light.intensity = float(Fields(nullptr, what).checked("intensity", l.intensity, 0.0, 1e9));
+    if (l.type == "directional") {
+      light.type = Light::Type::Directional;
+      const glm::vec3 d = transformDirection(placed.world, glm::vec3(0, 0, -1));  // the light shines along its node's -Z
+      if (!(glm::length(d) > 1e-6f)) throw Error(what + ": its node's transform is degenerate");
+      light.direction = glm::normalize(d);
+    } else if (l.type == "point" || l.type == "spot") {
+      if (l.type == "spot" && !spotWarned) {
+        std::cerr << "warning: " << f.name << ": spot lights are shaded as point lights (no cone yet)\n";
+        spotWarned = true;
+      }
+      light.type = Light::Type::Point;
+      light.position = transformPoint(placed.world, glm::vec3(0.0f));
+    } else {
+      throw Error(what + ".type: unknown light type '" + l.type + "' (known: directional, point, spot)");
+    }
+    lights.push_back(light);
+  }
+  return lights;
+}
+
+void checkExtensions(const GltfFile& f) {
+  for (const std::string& e : f.model.extensionsRequired)
+    if (!kSupportedExtensions.count(e)) throw Error(f.name + ": requires the glTF extension " + e + ", which prism does not support");
+  std::string unsupported;
+  for (const std::string& e : f.model.extensionsUsed)
+    if (!kSupportedExtensions.count(e)) unsupported += (unsupported.empty() ? "" : ", ") + e;
+  if (!unsupported.empty()) std::cerr << "warning: " << f.name << ": ignoring the glTF extensions " << unsupported << "\n";
+}
+
+}  // namespace
+
+bool isGltfFile(const std::filesystem::path& file) {
+  const std::string ext = lowerExtension(file);
+  return ext == ".gltf" || ext == ".glb";
+}
+
+Scene loadGltfScene(const std::filesystem::path& file, const GltfSceneOptions& options) {
+  if (options.environment.empty()) throw Error(file.string() + ": a glTF scene needs an environment (--env)");
+  GltfFile f = detail::readGltfFile(file);
+  checkExtensions(f);
+  Scene s;
+  s.file = file;
+  s.environment.file = options.environment;
+
+  // Materials: the file's, then glTF's default material for primitives that name none.
+  bool textures = false;
+  for (size_t m = 0; m < f.model.materials.size(); ++m) {
+    s.materials.push_back(material(f.model.materials[m], f.name + ": materials[" + std::to_string(m) + "]"));
+    textures = textures || hasTexture(f.model.materials[m]);
+  }
+  if (textures)
+    std::cerr << "warning: " << f.name << ": its textures are not applied yet (the materials' factors are)\n";
+  const uint32_t defaultMaterial = uint32_t(s.materials.size());
+  bool usesDefault = false;
+
+  // One mesh object per material: every triangle of the file that uses it, already in scene space.
+  std::map<int, std::vector<detail::RawTriangle>> groups;
+  for (size_t t = 0; t < f.triangles.size(); ++t) groups[f.triangleMaterial[t]].push_back(f.triangles[t]);
+  if (groups.empty()) throw Error(f.name + ": the default scene has no triangles");
+  for (const auto& [materialIndex, triangles] : groups) {
+    Object o;
+    o.type = Object::Type::Mesh;
+    o.file = file;
+    const std::string what = f.name + (materialIndex >= 0 ? " (material " + std::to_string(materialIndex) + ")" : " (default material)");
+    Mesh mesh = detail::buildMesh(triangles, what, nullptr);
+    o.geometry = s.geometry.append(mesh, buildBvh(mesh));
+    o.material = materialIndex >= 0 ? uint32_t(materialIndex) : defaultMaterial;
+    usesDefault = usesDefault || materialIndex < 0;
+    s.objects.push_back(o);
+  }
+  if (usesDefault) {
+    Material m;
+    m.name = "glTF default";
+    m.baseColor = glm::vec3(1.0f);
+    m.metallic = 1.0f;
+    m.roughness = 1.0f;
+    s.materials.push_back(m);
+  }
+
+  // The scene's bounds: the camera frames them, the probe sits at their centre.
+  glm::vec3 lo(std::numeric_limits<float>::infinity()), hi(-std::numeric_limits<float>::infinity());
+  for (const Object& o : s.objects) {
+    const auto b = objectBounds(s, o, 0.0);
+    lo = glm::min(lo, b[0]);
+    hi = glm::max(hi, b[1]);
+  }
+  s.camera = fileCamera(f).value_or(framingCamera(lo, hi));
+  s.lights = fileLights(f);
+  const glm::vec3 probe = options.probe.value_or(0.5f * (lo + hi));
+  s.probe.position = probe;
+  // The object that holds the probe (the largest whose bounds contain it) is left out of its own
+  // probe, as a JSON scene's hero: the probe sees what surrounds it, not the asset's inside.
+  float largest = -1.0f;
+  Object* hero = nullptr;
+  for (Object& o : s.objects) {
+    const auto b = objectBounds(s, o, 0.0);
+    const bool inside = glm::all(glm::greaterThanEqual(probe, b[0])) && glm::all(glm::lessThanEqual(probe, b[1]));
+    const glm::vec3 e = b[1] - b[0];
+    if (inside && e.x * e.y * e.z > largest) {
+      largest = e.x * e.y * e.z;
+      hero = &o;
+    }
+  }
+  if (hero) hero->hero = true;
+  return s;
+}
+
+Scene loadAnyScene(const std::filesystem::path& file, const GltfSceneOptions& gltf) {
+  if (isGltfFile(file)) return loadGltfScene(file, gltf);
+  if (!gltf.environment.empty() || gltf.probe)
+    throw Error(file.string() + ": --env and --probe are for glTF scenes (a JSON scene names its environment and probe)");
+  return loadScene(file);
+}
+
+}  // namespace prism
