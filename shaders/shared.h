@@ -190,6 +190,7 @@ struct FrameUniforms {
 struct GpuVertex {
   vec4 position;  // xyz object space, w 1
   vec4 normal;    // xyz object space, w 0
+  vec4 uv;        // xy TEXCOORD_0, zw TEXCOORD_1 (zero where the shape has none)
 };
 
 // Push constants.
@@ -308,7 +309,7 @@ static_assert(sizeof(GpuObject) == 176 && offsetof(GpuObject, objectFromWorld) =
 static_assert(sizeof(GpuTriangle) == 16);
 static_assert(sizeof(GpuBvhNode) == 48 && offsetof(GpuBvhNode, boundsMax) == 16 && offsetof(GpuBvhNode, info) == 32);
 static_assert(sizeof(GpuLight) == 32 && offsetof(GpuLight, color) == 16);
-static_assert(sizeof(GpuVertex) == 32 && offsetof(GpuVertex, normal) == 16);
+static_assert(sizeof(GpuVertex) == 48 && offsetof(GpuVertex, normal) == 16 && offsetof(GpuVertex, uv) == 32);
 static_assert(sizeof(FrameUniforms) == 288 && offsetof(FrameUniforms, invViewProj) == 64 &&
               offsetof(FrameUniforms, eye) == 128 && offsetof(FrameUniforms, probe) == 144 &&
               offsetof(FrameUniforms, counts) == 160 && offsetof(FrameUniforms, env) == 176 &&

@@ -130,6 +130,43 @@ void gltfPrimitive(GltfWalk& w, const glm::mat4& world, const glm::mat3& normalM
       throw Error(what + ": NORMAL must be a dense float VEC3 accessor of POSITION's count");
     normals = accessorBytes(model, na, 12, what + ": NORMAL");
   }
+  // TEXCOORD_0 and _1: float, or normalized unsigned byte or short VEC2 (glTF's three kinds).
+  struct TexCoords {
+    AccessorBytes bytes;
+    int componentType = 0;
+  };
+  std::optional<TexCoords> texCoords[2];
+  for (int set = 0; set < 2; ++set) {
+    const std::string key = "TEXCOORD_" + std::to_string(set);
+    auto tit = prim.attributes.find(key);
+    if (tit == prim.attributes.end()) continue;
+    const tinygltf::Accessor& ta = element(model.accessors, tit->second, what + ": " + key, "accessor", "accessors");
+    const size_t size = ta.componentType == TINYGLTF_COMPONENT_TYPE_FLOAT            ? 8
+                        : ta.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT ? 4
+                        : ta.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE  ? 2
+                                                                                     : 0;
+    if (size == 0 || ta.type != TINYGLTF_TYPE_VEC2 || ta.count != pa.count || ta.sparse.isSparse || ta.bufferView < 0 ||
+        (size != 8 && !ta.normalized))
+      throw Error(what + ": " + key + " must be a dense VEC2 accessor of POSITION's count (float, or normalized unsigned byte or short)");
+    texCoords[set] = TexCoords{accessorBytes(model, ta, size, what + ": " + key), ta.componentType};
+  }
+  auto texCoord = [&](int set, uint32_t v) {
+    const TexCoords& t = *texCoords[set];
+    const unsigned char* p = t.bytes.data + v * t.bytes.stride;
+    glm::vec2 out;
+    if (t.componentType == TINYGLTF_COMPONENT_TYPE_FLOAT) {
+      std::memcpy(&out, p, 8);
+      if (!std::isfinite(out.x) || !std::isfinite(out.y))
+        throw Error(what + ": TEXCOORD_" + std::to_string(set) + " of vertex " + std::to_string(v) + " is not finite");
+    } else if (t.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT) {
+      uint16_t s[2];
+      std::memcpy(s, p, 4);
+      out = glm::vec2(s[0], s[1]) / 65535.0f;
+    } else {
+      out = glm::vec2(p[0], p[1]) / 255.0f;
+    }
+    return out;
+  };
   std::vector<uint32_t> indices;
   if (prim.indices >= 0) {
     const tinygltf::Accessor& ia = element(model.accessors, prim.indices, what + ": indices", "accessor", "accessors");
@@ -158,6 +195,8 @@ void gltfPrimitive(GltfWalk& w, const glm::mat4& world, const glm::mat3& normalM
       if (!(glm::all(glm::lessThanEqual(glm::abs(r.p[c]), glm::vec3(kMaxCoordinate)))))
         throw Error(what + ": vertex " + std::to_string(v) + " is out of range (at most 1e15 in magnitude, after the node transforms)");
       if (normals) r.n[c] = normalMatrix * readVec3(*normals, v);
+      if (texCoords[0]) r.uv[c] = glm::vec4(texCoord(0, v), r.uv[c].z, r.uv[c].w);
+      if (texCoords[1]) r.uv[c] = glm::vec4(r.uv[c].x, r.uv[c].y, texCoord(1, v));
     }
     w.file.triangles.push_back(r);
     w.file.triangleMaterial.push_back(prim.material);

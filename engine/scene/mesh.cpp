@@ -47,32 +47,48 @@ Mesh buildMesh(const std::vector<RawTriangle>& tris, const std::string& name, Me
 
   Mesh m;
   if (fileNormals) {
-    std::map<std::array<float, 6>, uint32_t> index;
+    std::map<std::array<float, 10>, uint32_t> index;  // position, normal and texture coordinates
     for (const RawTriangle* t : kept)
       for (int c = 0; c < 3; ++c) {
         glm::vec3 p = t->p[c], n = glm::normalize(t->n[c]);
-        auto [it, added] = index.emplace(std::array{p.x, p.y, p.z, n.x, n.y, n.z}, uint32_t(m.vertices.size()));
-        if (added) m.vertices.push_back({glm::vec4(p, 1.0f), glm::vec4(n, 0.0f)});
+        const glm::vec4 uv = t->uv[c];
+        auto [it, added] = index.emplace(std::array{p.x, p.y, p.z, n.x, n.y, n.z, uv.x, uv.y, uv.z, uv.w}, uint32_t(m.vertices.size()));
+        if (added) m.vertices.push_back({glm::vec4(p, 1.0f), glm::vec4(n, 0.0f), uv});
         m.indices.push_back(it->second);
       }
   } else {
     st.normalsComputed = true;
+    // Normals are smoothed over welded positions; a vertex is a distinct (position, texture
+    // coordinates) pair, so a texture seam keeps its two sides' coordinates (without coordinates
+    // there is one vertex per position).
     Welder weld;
+    std::vector<uint32_t> welded;  // per corner: its position's index
+    std::map<std::pair<uint32_t, std::array<float, 4>>, uint32_t> index;
+    std::vector<uint32_t> positionOf;  // per vertex: its position's index
     for (const RawTriangle* t : kept)
-      for (const glm::vec3& p : t->p) {
-        uint32_t i = weld(p);
-        if (i == m.vertices.size()) m.vertices.push_back({glm::vec4(p, 1.0f), glm::vec4(0.0f)});
-        m.indices.push_back(i);
+      for (int c = 0; c < 3; ++c) {
+        const uint32_t w = weld(t->p[c]);
+        welded.push_back(w);
+        const glm::vec4 uv = t->uv[c];
+        auto [it, added] = index.emplace(std::pair{w, std::array{uv.x, uv.y, uv.z, uv.w}}, uint32_t(m.vertices.size()));
+        if (added) {
+          m.vertices.push_back({glm::vec4(t->p[c], 1.0f), glm::vec4(0.0f), uv});
+          positionOf.push_back(w);
+        }
+        m.indices.push_back(it->second);
       }
     // Area-weighted: the unnormalized face normal has length twice the triangle's area.
+    std::vector<glm::vec3> normals(weld.index.size(), glm::vec3(0.0f));
     for (size_t k = 0; k < m.indices.size(); k += 3) {
-      gpu::GpuVertex* v[3] = {&m.vertices[m.indices[k]], &m.vertices[m.indices[k + 1]], &m.vertices[m.indices[k + 2]]};
-      glm::vec3 n = glm::cross(glm::vec3(v[1]->position - v[0]->position), glm::vec3(v[2]->position - v[0]->position));
-      for (auto* x : v) x->normal += glm::vec4(n, 0.0f);
+      const glm::vec3 a(m.vertices[m.indices[k]].position), b(m.vertices[m.indices[k + 1]].position),
+          c(m.vertices[m.indices[k + 2]].position);
+      const glm::vec3 n = glm::cross(b - a, c - a);
+      for (size_t j = 0; j < 3; ++j) normals[welded[k + j]] += n;
     }
-    for (auto& v : m.vertices) {
-      float len = glm::length(glm::vec3(v.normal));
-      v.normal = len > 0.0f ? v.normal / len : glm::vec4(0, 1, 0, 0);  // opposite faces cancelled: any unit normal
+    for (size_t i = 0; i < m.vertices.size(); ++i) {
+      const glm::vec3 n = normals[positionOf[i]];
+      const float len = glm::length(n);
+      m.vertices[i].normal = len > 0.0f ? glm::vec4(n / len, 0.0f) : glm::vec4(0, 1, 0, 0);  // opposite faces cancelled: any unit normal
     }
   }
   if (stats) *stats = st;

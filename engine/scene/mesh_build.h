@@ -15,11 +15,13 @@ namespace prism::detail {
 // BVH's box areas and surface-area costs overflow float (and a ray tracer has no business there).
 constexpr float kMaxCoordinate = 1e15f;
 
-// One loaded triangle: corner positions and (optionally, all three or none) normals.
+// One loaded triangle: corner positions, (optionally, all three or none) normals, and texture
+// coordinates (xy TEXCOORD_0, zw TEXCOORD_1; zero where the file has none).
 struct RawTriangle {
   std::array<glm::vec3, 3> p;
   std::array<glm::vec3, 3> n;
   bool hasNormals;
+  std::array<glm::vec4, 3> uv{};
 };
 
 // Zero-area triangles dropped (one warning), and either the file's normals (one vertex per
