@@ -98,9 +98,13 @@ void mesh(std::span<const uint8_t> data) {
     SceneGeometry g;
     g.append(m, bvh);
   });
-  // The same glTF file as a scene: its materials, cameras and lights too (the environment is only
-  // named, never read, here).
-  if (pick != 0) expectOnlyPrismErrors([&] { (void)loadGltfScene(file, {"environment.hdr", {}}); });
+  // The same glTF file as a scene: its materials, cameras, lights and images too (the environment
+  // is only named, never read, here), every image decoded as the upload decodes it.
+  if (pick != 0)
+    expectOnlyPrismErrors([&] {
+      const Scene s = loadGltfScene(file, {"environment.hdr", {}});
+      for (const TextureImage& t : s.images) expectOnlyPrismErrors([&] { (void)decodeImage(t.encoded, t.extension, t.name); });
+    });
 }
 
 }  // namespace prism::fuzz

@@ -22,7 +22,9 @@ void main() {
   vec3 radiance;
   float distance;
   if (t < kNoHit) {
-    radiance = shadeProbeHit(materials[hit.material], hit.position, hit.normal, -dir, environmentLod(float(n)));
+    // The texel's ray cone: 2 / n face-plane units (at distance 1) wide, t away.
+    GpuMaterial m = texturedMaterialAt(materials[hit.material], hit, t * 2.0 / float(n), dot(hit.normal, dir));
+    radiance = shadeProbeHit(m, hit.position, hit.normal, -dir, environmentLod(float(n)));
     distance = t;
   } else {
     radiance = environment(dir, environmentLod(float(n)));

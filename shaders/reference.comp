@@ -43,10 +43,15 @@ float channelIor(GpuMaterial m, int channel) { return channel < 0 ? m.params.z :
 
 // Radiance arriving at p from direction L: the surface it hits, shaded locally, or the environment
 // at `lod` levels.
+// The spread of the pixel's ray cone (radians): texture footprints are this times the distance
+// (Akenine-Moller et al. 2019, without the growth at curved surfaces).
+float gConeAngle = 0.0;
+
 vec3 incoming(vec3 p, vec3 L, float lod) {
   SurfaceHit h;
-  if (traceScene(p, L, false, h) >= kNoHit) return environment(L, lod);
-  return shadeProbeHit(materials[h.material], h.position, h.normal, -L, lod);
+  float t = traceScene(p, L, false, h);
+  if (t >= kNoHit) return environment(L, lod);
+  return shadeProbeHit(texturedMaterialAt(materials[h.material], h, t * gConeAngle, dot(h.normal, L)), h.position, h.normal, -L, lod);
 }
 
 // Light leaving a rough or diffuse surface towards V, by Monte Carlo over its two lobes.
@@ -94,6 +99,7 @@ void main() {
   // The sky pass's footprint (fwidth of the ray direction) for primary misses.
   vec3 dx = pixelRay(centre + vec2(1.0, 0.0)) - dir, dy = pixelRay(centre + vec2(0.0, 1.0)) - dir;
   float pixelAngle = length(abs(dx) + abs(dy));
+  gConeAngle = pixelAngle;
   float texelAngle = float(PRISM_PI) / (2.0 * float(textureSize(envMap, 0).x));
   float skyLod = max(0.0, log2(pixelAngle / texelAngle));
 
@@ -112,7 +118,7 @@ void main() {
       sum += r.weight * environment(r.dir, r.depth == 0u ? skyLod : 0.0);
       continue;
     }
-    GpuMaterial m = materials[h.material];
+    GpuMaterial m = texturedMaterialAt(materials[h.material], h, t * gConeAngle, dot(h.normal, r.dir));
     vec3 N = h.normal, I = r.dir, V = -I;
     float NdotV = max(dot(N, V), 1e-4);
     float metallic = m.params.x, roughness = m.params.y, transmission = m.params.w;

@@ -15,6 +15,41 @@ layout(std430, binding = PRISM_BIND_LIGHTS) readonly buffer LightBlock { GpuLigh
 layout(binding = PRISM_BIND_ENV) uniform samplerCube envMap;  // RGBA32F with solid-angle weighted mips
 // Irradiance of the distant environment (intensity applied), computed on the host at load.
 layout(std430, binding = PRISM_BIND_ENV_SH) readonly buffer EnvShBlock { GpuSH envSH; };
+// The materials' textures, a layer each (sRGB, trilinear, repeat; other wrap modes in wrapTexCoord).
+layout(binding = PRISM_BIND_TEXTURES) uniform sampler2DArray materialTextures;
+
+// glTF's wrap modes on one coordinate: repeat (the sampler's), clamp to the edge texels' centres,
+// mirrored repeat (continuous, so the repeating sampler filters it right).
+float wrapTexCoord(float x, uint mode, float halfTexel) {
+  if (mode == PRISM_WRAP_CLAMP) return clamp(x, halfTexel, 1.0 - halfTexel);
+  if (mode == PRISM_WRAP_MIRROR) {
+    float f = mod(x, 2.0);
+    return f > 1.0 ? 2.0 - f : f;
+  }
+  return x;
+}
+
+// The material's base colour texture (if any) at texture coordinates `texCoord` (TEXCOORD_0 xy,
+// _1 zw), filtered over the gradients dx, dy (texture-coordinate units, the set's own), multiplied
+// into the base colour.
+GpuMaterial texturedMaterial(GpuMaterial m, vec4 texCoord, vec4 dx, vec4 dy) {
+  if (!kTextured || m.textures.x == 0u) return m;
+  bool second = m.textures.y != 0u;
+  vec2 uv = second ? texCoord.zw : texCoord.xy;
+  float halfTexel = 0.5 / float(textureSize(materialTextures, 0).x);
+  uv = vec2(wrapTexCoord(uv.x, m.textures.z & 3u, halfTexel), wrapTexCoord(uv.y, (m.textures.z >> 2u) & 3u, halfTexel));
+  vec4 c = textureGrad(materialTextures, vec3(uv, float(m.textures.x - 1u)), second ? dx.zw : dx.xy, second ? dy.zw : dy.xy);
+  m.baseColor.rgb *= c.rgb;
+  return m;
+}
+
+// The same at a ray-traced hit: a ray cone of width `coneWidth` (world units) meeting the surface
+// at cosine `cosine` covers coneWidth / cosine world units, hit.uvPerWorld texture units each.
+GpuMaterial texturedMaterialAt(GpuMaterial m, SurfaceHit hit, float coneWidth, float cosine) {
+  if (!kTextured) return m;
+  vec2 width = hit.uvPerWorld * coneWidth / max(abs(cosine), 0.05);
+  return texturedMaterial(m, hit.texCoord, vec4(width.x, 0.0, width.y, 0.0), vec4(0.0, width.x, 0.0, width.y));
+}
 
 // Radiance of the distant environment seen along d (world space), averaged over a footprint of
 // `lod` levels of its mip chain (0: its finest texels).

@@ -14,11 +14,12 @@ layout(push_constant) uniform PushBlock { DrawPush pc; };
 
 layout(location = 0) in vec3 worldPos;
 layout(location = 1) in vec3 worldNormal;
+layout(location = 2) in vec4 texCoord;
 layout(location = 0) out vec4 color;
 
 void main() {
   uint obj = pc.object;
-  GpuMaterial m = materials[pc.material];
+  GpuMaterial m = texturedMaterial(materials[pc.material], texCoord, dFdx(texCoord), dFdy(texCoord));
   vec3 P = worldPos;
   vec3 N = normalize(worldNormal);
   vec3 I = normalize(worldPos - frame.eye.xyz);

@@ -12,6 +12,7 @@ layout(push_constant) uniform PushBlock { DrawPush pc; };
 
 layout(location = 0) out vec3 worldPos;
 layout(location = 1) out vec3 worldNormal;
+layout(location = 2) out vec4 texCoord;
 
 void main() {
   uint index = triangles[gl_VertexIndex / 3].v[gl_VertexIndex % 3];
@@ -25,6 +26,7 @@ void main() {
   }
   vec4 world = pc.model * vec4(p, 1.0);
   worldPos = world.xyz;
+  texCoord = v.uv;
   // Normal matrix: inverse transpose of the model's upper 3x3 (non-uniform scale safe).
   worldNormal = transpose(inverse(mat3(pc.model))) * v.normal.xyz;
   gl_Position = frame.viewProj * world;

@@ -55,6 +55,7 @@ using uint = std::uint32_t;
 #define PRISM_BIND_PROBE_DISTANCE 13  // the probe's radiance cube, alpha = hit distance (nearest sampler)
 #define PRISM_BIND_SPHERE_MAP 14      // the sphere map made from the prefiltered probe (combined image sampler)
 #define PRISM_BIND_REFERENCE 15       // the reference renderer's output (storage image)
+#define PRISM_BIND_TEXTURES 16        // materials' base colour textures: one sRGB 2D array, a layer each (combined image sampler)
 
 // Prefilter bindings (their own programs, so they may reuse numbers freely).
 #define PRISM_BIND_KERNEL 20     // GpuTap[] fixed-kernel taps (storage buffer)
@@ -85,6 +86,13 @@ using uint = std::uint32_t;
 // Specialization constant 1 of every shader that traces rays (trace.glsl): the shapes there are to
 // intersect, bit (1 << PRISM_OBJECT_*) each; code for the others is left out of the pipeline.
 #define PRISM_SHAPES_ALL 15u
+// Specialization constant 2 of the same shaders: 1 when some material the rays can hit samples a
+// texture (else the texture coordinates and the lookups are left out).
+
+// Texture wrap modes (GpuMaterial.textures.z: S in bits 0-1, T in bits 2-3), as glTF's samplers.
+#define PRISM_WRAP_REPEAT 0u
+#define PRISM_WRAP_CLAMP 1u
+#define PRISM_WRAP_MIRROR 2u
 
 // Deepest BVH the shaders' traversal stack holds (the builder never goes deeper).
 #define PRISM_BVH_STACK 64
@@ -102,6 +110,7 @@ using uint = std::uint32_t;
 #define PRISM_VARIANT_SPHERE_MAP 16u     // look up the sphere map (else the cube)
 #define PRISM_VARIANT_CORRECTION_SHIFT 5u  // 2 bits: 0 none, 1 box projection, 2 distance march
 #define PRISM_VARIANT_MODE_SHIFT 7u        // 2 bits: 0 Fresnel mix, 1 reflection only, 2 refraction only
+#define PRISM_VARIANT_TEXTURED 512u        // the material samples a texture
 #define PRISM_CORRECTION_NONE 0u
 #define PRISM_CORRECTION_BOX 1u
 #define PRISM_CORRECTION_MARCH 2u
@@ -142,6 +151,8 @@ struct GpuMaterial {
   vec4 emissive;   // rgb linear radiance, a unused
   vec4 volume;     // x thickness, y attenuation distance (3e38: none), z dispersion (20 / Abbe), w unused
   vec4 attenuation;  // rgb attenuation colour, a unused
+  uvec4 textures;    // x base colour texture: layer + 1 of PRISM_BIND_TEXTURES (0: none), y its TEXCOORD set,
+                     // z its wrap modes (PRISM_WRAP_*: S | T << 2), w unused
 };
 
 // One scene object at the frame's time. Ray tracing transforms rays into object space with
@@ -300,9 +311,9 @@ static_assert(sizeof(BrightPush) == 24 && offsetof(BrightPush, writeMirror) == 1
 static_assert(sizeof(GpuTap) == 32 && offsetof(GpuTap, weight) == 16);
 static_assert(sizeof(GpuSH) == 144);
 static_assert(sizeof(ShPush) == 8 && sizeof(LutPush) == 8 && sizeof(ClockPush) == 8);
-static_assert(sizeof(GpuMaterial) == 80 && offsetof(GpuMaterial, params) == 16 &&
+static_assert(sizeof(GpuMaterial) == 96 && offsetof(GpuMaterial, params) == 16 &&
               offsetof(GpuMaterial, emissive) == 32 && offsetof(GpuMaterial, volume) == 48 &&
-              offsetof(GpuMaterial, attenuation) == 64);
+              offsetof(GpuMaterial, attenuation) == 64 && offsetof(GpuMaterial, textures) == 80);
 static_assert(sizeof(GpuObject) == 176 && offsetof(GpuObject, objectFromWorld) == 64 &&
               offsetof(GpuObject, info) == 128 && offsetof(GpuObject, geometry) == 144 &&
               offsetof(GpuObject, params) == 160);

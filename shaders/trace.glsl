@@ -19,6 +19,10 @@ const bool kSpheres = (kShapes & (1u << PRISM_OBJECT_SPHERE)) != 0u;
 const bool kBoxes = (kShapes & (1u << PRISM_OBJECT_BOX)) != 0u;
 const bool kPlanes = (kShapes & (1u << PRISM_OBJECT_PLANE)) != 0u;
 const bool kMeshes = (kShapes & (1u << PRISM_OBJECT_MESH)) != 0u;
+// Whether a material the rays can hit samples a texture (shared.h: specialization constant 2): else
+// the hits' texture coordinates are never computed.
+layout(constant_id = 2) const uint kTexturedScene = 0u;
+const bool kTextured = kTexturedScene != 0u;
 
 const float kNoHit = 3.0e38;
 const float kRayTMin = PRISM_RAY_TMIN;
@@ -29,16 +33,21 @@ struct SurfaceHit {
   uint material;
   uint object;
   bool frontFace;  // the ray hit the outside (the normal was not turned)
+  vec4 texCoord;   // TEXCOORD_0 xy, TEXCOORD_1 zw (meshes, with kTextured; else 0)
+  vec2 uvPerWorld; // texture-coordinate units per world unit on the triangle, per set (for the texture LOD)
 };
 
-// A hit candidate: distance, normal (shading and geometric) in the space it was found in.
+// A hit candidate: distance, normal (shading and geometric) in the space it was found in, and
+// (meshes, with kTextured) the texture coordinates and their units per object-space unit.
 struct Candidate {
   float t;
   vec3 normal;
   vec3 geometric;
+  vec4 texCoord;
+  vec2 uvPerUnit;
 };
 
-const Candidate kMiss = Candidate(kNoHit, vec3(0.0, 1.0, 0.0), vec3(0.0, 1.0, 0.0));
+const Candidate kMiss = Candidate(kNoHit, vec3(0.0, 1.0, 0.0), vec3(0.0, 1.0, 0.0), vec4(0.0), vec2(0.0));
 
 // World-space sphere (xyz center, w radius); dir is unit. The near root unless it is behind.
 Candidate hitSphere(vec3 origin, vec3 dir, vec4 sphere, float tMax) {
@@ -50,7 +59,7 @@ Candidate hitSphere(vec3 origin, vec3 dir, vec4 sphere, float tMax) {
   float t = -b - s > kRayTMin ? -b - s : -b + s;
   if (t <= kRayTMin || t >= tMax) return kMiss;
   vec3 n = oc + t * dir;
-  return Candidate(t, n, n);
+  return Candidate(t, n, n, vec4(0.0), vec2(0.0));
 }
 
 // The cube [-1, 1]^3 by slabs; from inside, the exit face.
@@ -67,7 +76,7 @@ Candidate hitBox(vec3 o, vec3 d, float tMax) {
   vec3 n = a.x >= a.y && a.x >= a.z ? vec3(sign(p.x), 0.0, 0.0)
          : a.y >= a.z               ? vec3(0.0, sign(p.y), 0.0)
                                     : vec3(0.0, 0.0, sign(p.z));
-  return Candidate(t, n, n);
+  return Candidate(t, n, n, vec4(0.0), vec2(0.0));
 }
 
 // The square [-1, 1]^2 in y = 0.
@@ -76,7 +85,7 @@ Candidate hitPlane(vec3 o, vec3 d, float tMax) {
   float t = -o.y / d.y;
   vec3 p = o + t * d;
   if (t <= kRayTMin || t >= tMax || abs(p.x) > 1.0 || abs(p.z) > 1.0) return kMiss;
-  return Candidate(t, vec3(0.0, 1.0, 0.0), vec3(0.0, 1.0, 0.0));
+  return Candidate(t, vec3(0.0, 1.0, 0.0), vec3(0.0, 1.0, 0.0), vec4(0.0), vec2(0.0));
 }
 
 // Entry distance into a BVH node's box within (kRayTMin, tMax), else kNoHit (as bvh.cpp).
@@ -118,7 +127,16 @@ Candidate meshCandidate(uvec4 geometry, uint triangle, float t, vec2 uv) {
   GpuVertex a = vertices[geometry.z + v.x], b = vertices[geometry.z + v.y], c = vertices[geometry.z + v.z];
   vec3 n = (1.0 - uv.x - uv.y) * a.normal.xyz + uv.x * b.normal.xyz + uv.y * c.normal.xyz;
   vec3 g = cross(b.position.xyz - a.position.xyz, c.position.xyz - a.position.xyz);
-  return Candidate(t, n, g);
+  vec4 tc = vec4(0.0);
+  vec2 perUnit = vec2(0.0);
+  if (kTextured) {
+    tc = (1.0 - uv.x - uv.y) * a.uv + uv.x * b.uv + uv.y * c.uv;
+    // Ray cones (Akenine-Moller et al. 2019): the triangle's texture-space over its surface area.
+    vec4 e1 = b.uv - a.uv, e2 = c.uv - a.uv;
+    vec2 uvArea = abs(vec2(e1.x * e2.y - e1.y * e2.x, e1.z * e2.w - e1.w * e2.z));
+    perUnit = sqrt(uvArea / max(length(g), 1e-30));
+  }
+  return Candidate(t, n, g, tc, perUnit);
 }
 
 // Stack traversal, nearer child first; the farther one is pushed with its entry distance and
@@ -182,13 +200,15 @@ SurfaceHit surfaceHit(uint i, Candidate c, vec3 origin, vec3 dir, vec3 d) {
   bool front = dot(c.geometric, d) <= 0.0;
   vec3 n = o.info.x == PRISM_OBJECT_SPHERE ? c.normal : transpose(mat3(o.objectFromWorld)) * c.normal;
   n = normalize(n);
-  return SurfaceHit(origin + c.t * dir, front ? n : -n, o.info.y, i, front);
+  // Object-space lengths to world ones: the transform's mean scale.
+  float scale = o.info.x == PRISM_OBJECT_SPHERE ? 1.0 : pow(abs(determinant(mat3(o.worldFromObject))), 1.0 / 3.0);
+  return SurfaceHit(origin + c.t * dir, front ? n : -n, o.info.y, i, front, c.texCoord, c.uvPerUnit / max(scale, 1e-30));
 }
 
 // The nearest hit along origin + t * dir (dir unit), t > kRayTMin; skipHero leaves out the probe's
 // owner. Returns t (kNoHit when nothing is hit) and, on a hit, the surface in `hit`.
 float traceScene(vec3 origin, vec3 dir, bool skipHero, out SurfaceHit hit) {
-  hit = SurfaceHit(vec3(0.0), vec3(0.0, 1.0, 0.0), 0u, 0u, true);
+  hit = SurfaceHit(vec3(0.0), vec3(0.0, 1.0, 0.0), 0u, 0u, true, vec4(0.0), vec2(0.0));
   Candidate best = kMiss;
   uint bestObject = 0u;
   vec3 bestD = dir;
@@ -208,7 +228,7 @@ float traceScene(vec3 origin, vec3 dir, bool skipHero, out SurfaceHit hit) {
 
 // The nearest hit of object i alone (a ray inside a transparent object finding its way out).
 float traceObject(uint i, vec3 origin, vec3 dir, out SurfaceHit hit) {
-  hit = SurfaceHit(vec3(0.0), vec3(0.0, 1.0, 0.0), 0u, i, true);
+  hit = SurfaceHit(vec3(0.0), vec3(0.0, 1.0, 0.0), 0u, i, true, vec4(0.0), vec2(0.0));
   vec3 d;
   Candidate c = hitObject(i, origin, dir, kNoHit, d);
   if (c.t < kNoHit) hit = surfaceHit(i, c, origin, dir, d);

@@ -1,5 +1,6 @@
 #include "io/image_io.h"
 
+#include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
 #include <unistd.h>
 
@@ -11,6 +12,7 @@
 #include <cstring>
 #include <fstream>
 #include <mutex>
+#include <span>
 #include <string>
 #include <system_error>
 
@@ -86,29 +88,44 @@ class StderrCapture {
 
 // libpng allocates a chunk's stated length before it reads the chunk (a 2 KB file whose text chunk
 // claims 1.9 GB costs 1.9 GB): every chunk must fit in what is left of the file.
-void checkPngChunks(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::error_code ec;
-  const uint64_t size = std::filesystem::file_size(path, ec);
+// `read(at, n, out)` reads n bytes at offset `at` of a source of `size` bytes (false past its end).
+template <class Read>
+void checkPngChunks(const std::string& name, uint64_t size, Read&& read) {
   unsigned char signature[8];
-  if (!in || ec || !in.read(reinterpret_cast<char*>(signature), 8) ||
-      std::memcmp(signature, "\x89PNG\r\n\x1a\n", 8) != 0)
-    return;  // not a PNG: libpng says so
+  if (!read(0, 8, signature) || std::memcmp(signature, "\x89PNG\r\n\x1a\n", 8) != 0) return;  // not a PNG: libpng says so
   for (uint64_t at = 8; at + 8 <= size;) {
     unsigned char head[8];
-    in.seekg(std::streamoff(at));
-    if (!in.read(reinterpret_cast<char*>(head), 8)) return;
+    if (!read(at, 8, head)) return;
     const uint64_t length = uint64_t(head[0]) << 24 | uint64_t(head[1]) << 16 | uint64_t(head[2]) << 8 | head[3];
     std::string type(reinterpret_cast<const char*>(head) + 4, 4);
     for (char& c : type)
       if (!std::isalpha(static_cast<unsigned char>(c))) c = '?';
     const uint64_t left = size - at - 8;
     if (length + 4 > left)  // data and CRC
-      throw Error(path.string() + ": corrupt PNG: chunk '" + type + "' claims " + std::to_string(length) +
+      throw Error(name + ": corrupt PNG: chunk '" + type + "' claims " + std::to_string(length) +
                   " bytes, the file has " + std::to_string(left < 4 ? 0 : left - 4) + " left");
     if (type == "IEND") return;
     at += 12 + length;
   }
+}
+
+void checkPngChunks(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::error_code ec;
+  const uint64_t size = std::filesystem::file_size(path, ec);
+  if (!in || ec) return;
+  checkPngChunks(path.string(), size, [&](uint64_t at, size_t n, unsigned char* out) {
+    in.seekg(std::streamoff(at));
+    return bool(in.read(reinterpret_cast<char*>(out), std::streamsize(n)));
+  });
+}
+
+void checkPngChunks(const std::string& name, std::span<const unsigned char> bytes) {
+  checkPngChunks(name, bytes.size(), [&](uint64_t at, size_t n, unsigned char* out) {
+    if (at > bytes.size() || n > bytes.size() - at) return false;
+    std::memcpy(out, bytes.data() + at, n);
+    return true;
+  });
 }
 
 }  // namespace
@@ -125,27 +142,42 @@ ImageFormat outputFormat(const std::filesystem::path& path) {
   throw Error(path.string() + ": unsupported output format '" + ext + "' (use .png or .exr)");
 }
 
+ImageData readImageFrom(const std::string& name, const std::string& ext, const std::filesystem::path& path,
+                        std::span<const unsigned char> bytes);
+
 ImageData readImage(const std::filesystem::path& path) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) {
     if (std::filesystem::exists(path, ec)) throw Error(path.string() + ": not a regular file");
     throw Error(path.string() + ": no such image file");
   }
+  return readImageFrom(path.string(), lowerExtension(path), path, {});
+}
+
+ImageData decodeImage(std::span<const unsigned char> bytes, const std::string& extension, const std::string& name) {
+  return readImageFrom(name, lowercase(extension), {}, bytes);
+}
+
+// From the file at `path`, or (path empty) from `bytes` in memory; `name` in every message.
+ImageData readImageFrom(const std::string& name, const std::string& ext, const std::filesystem::path& path,
+                        std::span<const unsigned char> bytes) {
+  const bool memory = path.empty();
   StderrCapture quiet;
   auto fail = [&](const std::string& why) {
     quiet.finish(false);
-    return Error(path.string() + ": " + oneLine(why));
+    return Error(name + ": " + oneLine(why));
   };
   // The reader the extension names, and only that one: ImageInput::open would, when it fails, try
   // every format OpenImageIO knows on the file (JPEG 2000, DICOM, camera raw, movies, ...), slowly
   // and through far more parsers than an environment or a face image should ever meet.
   // (ImageInput::create with the whole file name also tries the others when the file does not look
   // right: given only the extension, it makes that reader without looking at the file.)
-  const std::string ext = lowerExtension(path);
   if (ext.size() < 2) throw fail("cannot read image: no file extension to tell its format by");
+  if (memory && ext != ".png" && ext != ".jpg" && ext != ".jpeg")
+    throw fail("cannot decode a " + ext + " image from memory (PNG and JPEG can be)");
   try {
     if (ext == ".exr") checkExrHeader(path);
-    if (ext == ".png") checkPngChunks(path);
+    if (ext == ".png") memory ? checkPngChunks(name, bytes) : checkPngChunks(path);
   } catch (const Error&) {
     quiet.finish(false);
     throw;
@@ -156,7 +188,9 @@ ImageData readImage(const std::filesystem::path& path) {
     return e.empty() ? std::string() : " (" + e + ")";
   }());
   OIIO::ImageSpec spec;
-  if (!in->open(path.string(), spec)) throw fail("cannot read image: " + in->geterror());
+  OIIO::Filesystem::IOMemReader proxy(bytes.data(), bytes.size());
+  if (memory && !in->set_ioproxy(&proxy)) throw fail("cannot read image from memory: " + in->geterror());
+  if (!in->open(memory ? name : path.string(), spec)) throw fail("cannot read image: " + in->geterror());
   if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0) throw fail("image has no pixels");
   const uint64_t pixels = uint64_t(spec.width) * uint64_t(spec.height), limit = maxImagePixels();
   if (pixels > limit || pixels * uint64_t(spec.nchannels) > 4 * limit)

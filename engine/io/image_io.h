@@ -4,6 +4,8 @@
 #pragma once
 #include <cstdint>
 #include <filesystem>
+#include <span>
+#include <string>
 #include <vector>
 
 #include "base/host_image.h"
@@ -23,6 +25,10 @@ ImageFormat outputFormat(const std::filesystem::path& path);
 // What the image library prints on stderr while a read fails (libpng does) is dropped: the error
 // is the one message.
 ImageData readImage(const std::filesystem::path& path);
+
+// Decodes a PNG or JPEG image held in memory (a glTF file's embedded image), with readImage's
+// checks; `extension` (".png", ".jpg") picks the decoder, `name` is used in messages.
+ImageData decodeImage(std::span<const unsigned char> bytes, const std::string& extension, const std::string& name);
 
 // The largest image readImage (and readCubeExr) accept, in pixels: 2^27 by default (a 16384 x 8192
 // lat-long; 4 GiB as float RGBA, read and converted). Tests and the fuzzers lower it.

@@ -13,7 +13,8 @@ namespace prism {
 class ProbePass {
  public:
   // `shapes`: what the probe's rays may hit (shapeMask of the scene without the hero).
-  ProbePass(const Context& ctx, uint32_t faceSize, uint32_t levels, uint32_t shapes = PRISM_SHAPES_ALL);
+  // `shapes`, `textured`: the trace shaders' specialization constants 1 and 2 (shared.h).
+  ProbePass(const Context& ctx, uint32_t faceSize, uint32_t levels, uint32_t shapes = PRISM_SHAPES_ALL, bool textured = false);
 
   // Renders all six faces, discarding the cube's previous contents.
   void recordRender(VkCommandBuffer cmd, std::span<const Bind> scene);

@@ -16,7 +16,8 @@ class ReferencePass {
  public:
   // `samples`: rays per lobe where a path ends on a rough or diffuse surface (reference.comp).
   // `shapes`: the scene's (shapeMask).
-  ReferencePass(const Context& ctx, uint32_t width, uint32_t height, uint32_t samples, uint32_t shapes);
+  // `shapes`, `textured`: the trace shaders' specialization constants 1 and 2 (shared.h).
+  ReferencePass(const Context& ctx, uint32_t width, uint32_t height, uint32_t samples, uint32_t shapes, bool textured = false);
   // Leaves the image in kHdrReadyState (what the tone mapper and the read-back expect).
   void record(VkCommandBuffer cmd, std::span<const Bind> scene);
   const Image& hdr() const { return hdr_; }

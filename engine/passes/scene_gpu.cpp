@@ -77,7 +77,8 @@ SceneGpu::SceneGpu(const Context& ctx, CommandRunner& runner, const Scene& scene
       vertices_(uploadStorage(ctx, runner, scene.geometry.vertices)),
       triangles_(uploadStorage(ctx, runner, scene.geometry.triangles)),
       nodes_(uploadStorage(ctx, runner, scene.geometry.nodes)),
-      env_(loadEnvironment(ctx, runner, scene.environment)) {
+      env_(loadEnvironment(ctx, runner, scene.environment)),
+      textures_(ctx, runner, scene) {
   auto* lights = static_cast<gpu::GpuLight*>(lights_.mapped);
   for (size_t i = 0; i < scene.lights.size(); ++i) {
     const Light& l = scene.lights[i];
@@ -91,7 +92,7 @@ SceneGpu::SceneGpu(const Context& ctx, CommandRunner& runner, const Scene& scene
             Bind::buf(PRISM_BIND_MATERIALS, materials_.buffer), Bind::buf(PRISM_BIND_LIGHTS, lights_.buffer),
             Bind::sampled(PRISM_BIND_ENV, env_.cube.view, env_.sampler),
             Bind::buf(PRISM_BIND_VERTICES, vertices_.buffer), Bind::buf(PRISM_BIND_TRIANGLES, triangles_.buffer),
-            Bind::buf(PRISM_BIND_BVH, nodes_.buffer)};
+            Bind::buf(PRISM_BIND_BVH, nodes_.buffer), textures_.bind()};
   probeBinds_ = binds_;
   probeBinds_[1] = Bind::buf(PRISM_BIND_FRAME, probeFrame_.buffer);
   probeBinds_[2] = Bind::buf(PRISM_BIND_OBJECTS, probeObjects_.buffer);
@@ -115,7 +116,10 @@ void SceneGpu::update(const Scene& scene, double time, const glm::mat4& view, co
     mats[i] = {glm::vec4(m.baseColor, 1.0f), glm::vec4(m.metallic, m.roughness, m.ior, m.transmission),
                glm::vec4(m.emissive, 0.0f),
                glm::vec4(m.thickness, std::min(m.attenuationDistance, 3e38f), m.dispersion, 0.0f),
-               glm::vec4(m.attenuationColor, 0.0f)};
+               glm::vec4(m.attenuationColor, 0.0f),
+               glm::uvec4(m.baseColorTexture.image >= 0 ? textures_.layer(m.baseColorTexture.image) + 1u : 0u,
+                          m.baseColorTexture.texCoord,
+                          uint32_t(m.baseColorTexture.wrapS) | uint32_t(m.baseColorTexture.wrapT) << 2, 0u)};
   }
   auto* objects = static_cast<gpu::GpuObject*>(objects_.mapped);
   for (size_t i = 0; i < scene.objects.size(); ++i) objects[i] = gpuObject(scene.objects[i], time);

@@ -6,6 +6,7 @@
 
 #include "io/image_io.h"
 #include "passes/environment.h"
+#include "passes/material_textures.h"
 #include "scene/scene.h"
 #include "shared.h"
 #include "vk/commands.h"
@@ -36,13 +37,15 @@ class SceneGpu {
   // vertices, triangles, BVH nodes).
   std::span<const Bind> binds() const { return binds_; }
   const gpu::FrameUniforms& uniforms() const { return uniforms_; }
+  const MaterialTextures& textures() const { return textures_; }
 
  private:
   // (In the constructor's initialization order.)
   Buffer frame_, objects_, materials_, lights_, envSH_, probeFrame_, probeObjects_, vertices_, triangles_, nodes_;
   EnvironmentMap env_;
+  MaterialTextures textures_;
   gpu::FrameUniforms uniforms_{};
-  std::array<Bind, 9> binds_, probeBinds_;
+  std::array<Bind, 10> binds_, probeBinds_;
 };
 
 }  // namespace prism

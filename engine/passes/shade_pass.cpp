@@ -52,6 +52,7 @@ uint32_t ShadePass::variant(const Object& o, const Material& m, const ShadingOpt
   if (options.lookup == ShadingOptions::Lookup::SphereMap) v |= PRISM_VARIANT_SPHERE_MAP;
   v |= uint32_t(options.correction) << PRISM_VARIANT_CORRECTION_SHIFT;
   v |= uint32_t(options.mode) << PRISM_VARIANT_MODE_SHIFT;
+  if (m.baseColorTexture.image >= 0) v |= PRISM_VARIANT_TEXTURED;
   return v;
 }
 
@@ -66,7 +67,7 @@ void ShadePass::prepare(const Scene& scene, const ShadingOptions& options) {
     uint64_t key = variantKey(v, o);
     if (variants_.count(key)) continue;
     GraphicsState state{{kHdrFormat}, kDepthFormat, true, true, VK_COMPARE_OP_GREATER, VK_CULL_MODE_BACK_BIT,
-                        {v, 1u << gpuShapeType(o.type)}};
+                        {v, 1u << gpuShapeType(o.type), (v & PRISM_VARIANT_TEXTURED) ? 1u : 0u}};
     variants_.emplace(key, createGraphicsProgram(ctx_, vertex_, fragment_, state, sizeof(gpu::DrawPush)));
   }
 }

@@ -25,6 +25,13 @@ struct GltfFile {
     glm::mat4 world;   // the node's world transform
   };
   std::vector<Placed> cameras, lights;
+  struct Primitive {
+    int material;           // -1: the default material
+    uint32_t texCoordSets;  // bit n: it has TEXCOORD_n
+    std::string what;       // "<file>: meshes[m].primitives[p]"
+  };
+  std::vector<Primitive> primitives;  // every triangle primitive placed, in traversal order
+  // (model.images[i].image holds image i's encoded bytes, not its pixels)
 };
 
 // Throws prism::Error naming the file (and the glTF object) for anything it cannot use. Images are

@@ -2,6 +2,7 @@
 // every index checked before it is used, and the cameras and lights its nodes place.
 #include "scene/gltf_file.h"
 
+#include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <cstring>
@@ -225,6 +226,9 @@ void gltfNode(GltfWalk& w, int index, const glm::mat4& parent, int depth) {
       const std::string what = w.name + ": meshes[" + std::to_string(node.mesh) + "].primitives[" + std::to_string(p) + "]";
       if (prim.material >= 0) element(model.materials, prim.material, what, "material", "materials");
       gltfPrimitive(w, world, normalMatrix, prim, what);
+      uint32_t sets = 0;
+      for (uint32_t set = 0; set < 2; ++set) sets |= prim.attributes.count("TEXCOORD_" + std::to_string(set)) ? 1u << set : 0u;
+      w.file.primitives.push_back({prim.material, sets, what});
     }
   }
   const std::string here = w.name + ": nodes[" + std::to_string(index) + "]";
@@ -239,9 +243,13 @@ void gltfNode(GltfWalk& w, int index, const glm::mat4& parent, int depth) {
   for (int child : node.children) gltfNode(w, child, world, depth + 1);
 }
 
-// Textures are never used: images are not decoded (an undecodable or huge one is no reason to
-// refuse the geometry).
-bool skipImage(tinygltf::Image*, const int, std::string*, std::string*, int, int, const unsigned char*, int, void*) {
+// Images are not decoded here: their bytes are kept as they are (a scene's textures are decoded
+// when it is uploaded; for a mesh object an undecodable or huge image is no reason to refuse the
+// geometry).
+bool keepImageBytes(tinygltf::Image* image, const int, std::string*, std::string*, int, int, const unsigned char* bytes,
+                    int size, void*) {
+  image->image.assign(bytes, bytes + std::max(size, 0));
+  image->width = image->height = image->component = 0;
   return true;
 }
 
@@ -264,7 +272,7 @@ GltfFile readGltfFile(const std::filesystem::path& file) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(file, ec)) throw Error(name + ": no such glTF file");
   tinygltf::TinyGLTF loader;
-  loader.SetImageLoader(&skipImage, nullptr);
+  loader.SetImageLoader(&keepImageBytes, nullptr);
   tinygltf::Model& model = out.model;
   std::string err, warn;
   const std::string ext = lowerExtension(file);

@@ -3,6 +3,7 @@
 // placed by the node hierarchy. docs/SCENE.md, "glTF files as scenes".
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <iostream>
 #include <limits>
 #include <optional>
@@ -64,16 +65,74 @@ const tinygltf::Value* extension(const tinygltf::ExtensionMap& map, const char* 
   return it == map.end() ? nullptr : &it->second;
 }
 
-bool hasTexture(const tinygltf::Material& m) {
-  const auto& pbr = m.pbrMetallicRoughness;
-  if (pbr.baseColorTexture.index >= 0 || pbr.metallicRoughnessTexture.index >= 0 || m.normalTexture.index >= 0 ||
-      m.occlusionTexture.index >= 0 || m.emissiveTexture.index >= 0)
-    return true;
-  for (const char* ext : {"KHR_materials_transmission", "KHR_materials_volume"})
-    if (const tinygltf::Value* v = extension(m.extensions, ext))
-      for (const char* key : {"transmissionTexture", "thicknessTexture"})
-        if (v->IsObject() && v->Has(key)) return true;
-  return false;
+// The textures of `m` prism does not apply yet, by name (empty: none).
+std::string unappliedTextures(const tinygltf::Material& m) {
+  std::string names;
+  auto add = [&](bool used, const char* name) {
+    if (used) names += (names.empty() ? "" : ", ") + std::string(name);
+  };
+  add(m.pbrMetallicRoughness.metallicRoughnessTexture.index >= 0, "metallicRoughnessTexture");
+  add(m.normalTexture.index >= 0, "normalTexture");
+  add(m.occlusionTexture.index >= 0, "occlusionTexture");
+  add(m.emissiveTexture.index >= 0, "emissiveTexture");
+  for (const auto& [ext, key] : {std::pair{"KHR_materials_transmission", "transmissionTexture"},
+                                 std::pair{"KHR_materials_volume", "thicknessTexture"}})
+    if (const tinygltf::Value* v = extension(m.extensions, ext)) add(v->IsObject() && v->Has(key), key);
+  return names;
+}
+
+TextureRef::Wrap wrapMode(int gl, const std::string& what) {
+  switch (gl) {
+    case TINYGLTF_TEXTURE_WRAP_REPEAT: return TextureRef::Wrap::Repeat;
+    case TINYGLTF_TEXTURE_WRAP_CLAMP_TO_EDGE: return TextureRef::Wrap::Clamp;
+    case TINYGLTF_TEXTURE_WRAP_MIRRORED_REPEAT: return TextureRef::Wrap::Mirror;
+  }
+  throw Error(what + ": unknown wrap mode " + std::to_string(gl));
+}
+
+// The scene image of the file's image `index` (each copied once), its format from its bytes.
+int sceneImage(const GltfFile& f, int index, const std::string& what, std::map<int, int>& images, Scene& s) {
+  if (index < 0 || size_t(index) >= f.model.images.size())
+    throw Error(what + ": image " + std::to_string(index) + " does not exist (the file has " +
+                std::to_string(f.model.images.size()) + " images)");
+  if (auto it = images.find(index); it != images.end()) return it->second;
+  const tinygltf::Image& image = f.model.images[size_t(index)];
+  TextureImage t;
+  t.name = f.name + ": images[" + std::to_string(index) + "]" + (image.uri.empty() || image.uri.rfind("data:", 0) == 0 ? "" : " (" + image.uri + ")");
+  t.encoded = image.image;
+  const auto& b = t.encoded;
+  if (b.size() >= 8 && std::memcmp(b.data(), "\x89PNG\r\n\x1a\n", 8) == 0) t.extension = ".png";
+  else if (b.size() >= 3 && b[0] == 0xff && b[1] == 0xd8 && b[2] == 0xff) t.extension = ".jpg";
+  else throw Error(t.name + ": neither PNG nor JPEG (" + std::to_string(b.size()) + " bytes)");
+  s.images.push_back(std::move(t));
+  return images[index] = int(s.images.size() - 1);
+}
+
+// A material's texture: its image, its TEXCOORD set and its sampler's wrap modes.
+TextureRef textureRef(const GltfFile& f, const tinygltf::TextureInfo& info, const std::string& what,
+                      std::map<int, int>& images, Scene& s) {
+  TextureRef r;
+  if (info.index < 0) return r;
+  if (size_t(info.index) >= f.model.textures.size())
+    throw Error(what + ": texture " + std::to_string(info.index) + " does not exist (the file has " +
+                std::to_string(f.model.textures.size()) + " textures)");
+  if (info.texCoord < 0 || info.texCoord > 1)
+    throw Error(what + ".texCoord: " + std::to_string(info.texCoord) + " (prism reads TEXCOORD_0 and TEXCOORD_1)");
+  const tinygltf::Texture& t = f.model.textures[size_t(info.index)];
+  const std::string here = f.name + ": textures[" + std::to_string(info.index) + "]";
+  if (t.source < 0) throw Error(here + ": no source image (prism reads PNG and JPEG images)");
+  r.image = sceneImage(f, t.source, here, images, s);
+  r.texCoord = uint32_t(info.texCoord);
+  if (t.sampler >= 0) {
+    if (size_t(t.sampler) >= f.model.samplers.size())
+      throw Error(here + ": sampler " + std::to_string(t.sampler) + " does not exist (the file has " +
+                  std::to_string(f.model.samplers.size()) + " samplers)");
+    const tinygltf::Sampler& sampler = f.model.samplers[size_t(t.sampler)];
+    const std::string which = f.name + ": samplers[" + std::to_string(t.sampler) + "]";
+    r.wrapS = wrapMode(sampler.wrapS, which + ".wrapS");
+    r.wrapT = wrapMode(sampler.wrapT, which + ".wrapT");
+  }
+  return r;
 }
 
 // glTF's material: the core factors and the extensions prism shades. (glTF's defaults: base colour
@@ -208,13 +267,27 @@ Scene loadGltfScene(const std::filesystem::path& file, const GltfSceneOptions& o
   s.environment.file = options.environment;
 
   // Materials: the file's, then glTF's default material for primitives that name none.
-  bool textures = false;
+  std::map<int, int> images;
+  std::string unapplied;
   for (size_t m = 0; m < f.model.materials.size(); ++m) {
-    s.materials.push_back(material(f.model.materials[m], f.name + ": materials[" + std::to_string(m) + "]"));
-    textures = textures || hasTexture(f.model.materials[m]);
+    const tinygltf::Material& gm = f.model.materials[m];
+    const std::string what = f.name + ": materials[" + std::to_string(m) + "]";
+    s.materials.push_back(material(gm, what));
+    s.materials.back().baseColorTexture =
+        textureRef(f, gm.pbrMetallicRoughness.baseColorTexture, what + ".pbrMetallicRoughness.baseColorTexture", images, s);
+    if (const std::string names = unappliedTextures(gm); !names.empty() && unapplied.find(names) == std::string::npos)
+      unapplied += (unapplied.empty() ? "" : ", ") + names;
   }
-  if (textures)
-    std::cerr << "warning: " << f.name << ": its textures are not applied yet (the materials' factors are)\n";
+  if (!unapplied.empty())
+    std::cerr << "warning: " << f.name << ": these textures are not applied yet: " << unapplied << "\n";
+  // Every primitive has the texture coordinates its material's texture reads.
+  for (const GltfFile::Primitive& p : f.primitives) {
+    if (p.material < 0) continue;
+    const TextureRef& t = s.materials[size_t(p.material)].baseColorTexture;
+    if (t.image >= 0 && !(p.texCoordSets & (1u << t.texCoord)))
+      throw Error(p.what + ": its material " + std::to_string(p.material) + "'s baseColorTexture reads TEXCOORD_" +
+                  std::to_string(t.texCoord) + ", which the primitive does not have");
+  }
   const uint32_t defaultMaterial = uint32_t(s.materials.size());
   bool usesDefault = false;
 
@@ -268,6 +341,12 @@ Scene loadGltfScene(const std::filesystem::path& file, const GltfSceneOptions& o
   }
   if (hero) hero->hero = true;
   return s;
+}
+
+bool sceneHasTextures(const Scene& scene) {
+  for (const Material& m : scene.materials)
+    if (m.baseColorTexture.image >= 0) return true;
+  return false;
 }
 
 Scene loadAnyScene(const std::filesystem::path& file, const GltfSceneOptions& gltf) {

@@ -16,6 +16,22 @@
 
 namespace prism {
 
+// A material's texture: an image of Scene::images, the set of texture coordinates it reads and how
+// it wraps (glTF's sampler). Filtering is always trilinear.
+struct TextureRef {
+  enum class Wrap : uint32_t { Repeat = 0, Clamp = 1, Mirror = 2 };  // = PRISM_WRAP_*
+  int image = -1;         // into Scene::images; -1: none
+  uint32_t texCoord = 0;  // TEXCOORD_n, 0 or 1
+  Wrap wrapS = Wrap::Repeat, wrapT = Wrap::Repeat;
+};
+
+// An image as the file holds it (PNG or JPEG bytes), decoded when the scene is uploaded.
+struct TextureImage {
+  std::string name;                   // for messages: "<file>: images[2]"
+  std::vector<unsigned char> encoded;
+  std::string extension;              // ".png" or ".jpg": the decoder, from the bytes' signature
+};
+
 struct Material {
   std::string name;
   glm::vec3 baseColor{0.8f};
@@ -31,6 +47,8 @@ struct Material {
   float attenuationDistance = std::numeric_limits<float>::infinity();
   // KHR_materials_dispersion: 20 / Abbe number (0: none).
   float dispersion = 0.0f;
+  // glTF's baseColorTexture (sRGB): multiplies baseColor.
+  TextureRef baseColorTexture;
 };
 
 // Circular motion of an object's center around `center` in the plane orthogonal to `axis`.
@@ -122,7 +140,11 @@ struct Scene {
   std::vector<Light> lights;
   ProbeSettings probe;
   SceneGeometry geometry;  // every object's shape as triangles (meshes with their BVHs), built on load
+  std::vector<TextureImage> images;  // what materials' textures read
 };
+
+// Whether any material samples a texture.
+bool sceneHasTextures(const Scene& scene);
 
 // Throws prism::Error "<file>: <field path>: <what is wrong>".
 Scene loadScene(const std::filesystem::path& file);

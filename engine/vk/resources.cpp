@@ -62,6 +62,9 @@ Image createImage(const Context& ctx, const ImageDesc& desc) {
   if (desc.width == 0 || desc.height == 0 || desc.width > maxDim || desc.height > maxDim)
     throw Error("image size " + std::to_string(desc.width) + "x" + std::to_string(desc.height) +
                 " is outside the device limit 1.." + std::to_string(maxDim) + (desc.cube ? " (maxImageDimensionCube)" : ""));
+  if (desc.arrayLayers > limits.maxImageArrayLayers)
+    throw Error("image of " + std::to_string(desc.arrayLayers) + " layers is over the device limit of " +
+                std::to_string(limits.maxImageArrayLayers) + " (maxImageArrayLayers)");
   if (desc.mipLevels == 0 || desc.mipLevels > mipCount(std::max(desc.width, desc.height)))
     throw Error("image mip level count " + std::to_string(desc.mipLevels) + " is out of range");
 
@@ -93,11 +96,12 @@ Image createImage(const Context& ctx, const ImageDesc& desc) {
   img.memory = UniqueMemory(dev, mem);
   VK_CHECK(vkBindImageMemory(dev, raw, mem, 0));
 
-  img.view = makeView(dev, raw, desc.cube ? VK_IMAGE_VIEW_TYPE_CUBE : VK_IMAGE_VIEW_TYPE_2D, desc.format, desc.aspect, 0,
-                      desc.mipLevels, img.layers());
+  img.view = makeView(dev, raw,
+                      desc.cube ? VK_IMAGE_VIEW_TYPE_CUBE : desc.arrayLayers ? VK_IMAGE_VIEW_TYPE_2D_ARRAY : VK_IMAGE_VIEW_TYPE_2D,
+                      desc.format, desc.aspect, 0, desc.mipLevels, img.layers());
   if (desc.usage & VK_IMAGE_USAGE_STORAGE_BIT) {
     for (uint32_t m = 0; m < desc.mipLevels; ++m)
-      img.mipViews.push_back(makeView(dev, raw, desc.cube ? VK_IMAGE_VIEW_TYPE_2D_ARRAY : VK_IMAGE_VIEW_TYPE_2D,
+      img.mipViews.push_back(makeView(dev, raw, desc.cube || desc.arrayLayers ? VK_IMAGE_VIEW_TYPE_2D_ARRAY : VK_IMAGE_VIEW_TYPE_2D,
                                       desc.format, desc.aspect, m, 1, img.layers()));
   }
   return img;

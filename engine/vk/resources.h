@@ -1,5 +1,6 @@
 // Buffers, images (2D and cube, with one view per mip for storage writes) and samplers.
 #pragma once
+#include <algorithm>
 #include <vector>
 
 #include "vk/context.h"
@@ -23,6 +24,7 @@ struct ImageDesc {
   uint32_t width = 1, height = 1;
   uint32_t mipLevels = 1;
   bool cube = false;  // 6 layers, cube-compatible; `view` is then a VK_IMAGE_VIEW_TYPE_CUBE
+  uint32_t arrayLayers = 0;  // not a cube: a 2D array of this many layers (`view` a 2D_ARRAY); 0: one 2D image
   VkImageUsageFlags usage = 0;
   VkImageAspectFlags aspect = VK_IMAGE_ASPECT_COLOR_BIT;
 };
@@ -33,7 +35,7 @@ struct Image {
   UniqueImageView view;                  // all mips (and faces): for sampling
   std::vector<UniqueImageView> mipViews; // one per mip, all layers (2D array for cubes): for storage
   ImageDesc desc;
-  uint32_t layers() const { return desc.cube ? 6u : 1u; }
+  uint32_t layers() const { return desc.cube ? 6u : std::max(desc.arrayLayers, 1u); }
 };
 
 Image createImage(const Context& ctx, const ImageDesc& desc);

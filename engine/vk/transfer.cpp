@@ -1,5 +1,6 @@
 #include "vk/transfer.h"
 
+#include <algorithm>
 #include <cstring>
 
 #include <glm/gtc/packing.hpp>
@@ -11,6 +12,7 @@ namespace prism {
 uint32_t bytesPerTexel(VkFormat format) {
   switch (format) {
     case VK_FORMAT_R8G8B8A8_UNORM: return 4;
+    case VK_FORMAT_R8G8B8A8_SRGB: return 4;
     case VK_FORMAT_R16G16B16A16_SFLOAT: return 8;
     case VK_FORMAT_R32G32B32A32_SFLOAT: return 16;
     case VK_FORMAT_R32G32_SFLOAT: return 8;
@@ -32,6 +34,34 @@ void uploadImage(const Context& ctx, CommandRunner& runner, const Image& image, 
   region.imageSubresource = {d.aspect, 0, 0, image.layers()};
   region.imageExtent = {d.width, d.height, 1};
   vkCmdCopyBufferToImage(cmd, staging.buffer, image.image, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &region);
+  pipelineBarrier(cmd, {}, {imageBarrier(image.image, state::transferDst, after)});
+  runner.submitAndWait();
+}
+
+void uploadImageLevels(const Context& ctx, CommandRunner& runner, const Image& image,
+                       std::span<const std::vector<std::byte>> levels, ImageState after) {
+  const ImageDesc& d = image.desc;
+  if (levels.size() != d.mipLevels) throw Error("uploadImageLevels: one texel array per mip level is needed");
+  VkDeviceSize total = 0;
+  std::vector<VkBufferImageCopy> regions;
+  for (uint32_t m = 0; m < d.mipLevels; ++m) {
+    const uint32_t w = std::max(1u, d.width >> m), h = std::max(1u, d.height >> m);
+    const VkDeviceSize size = VkDeviceSize(w) * h * image.layers() * bytesPerTexel(d.format);
+    if (levels[m].size() != size) throw Error("uploadImageLevels: the texel data of mip " + std::to_string(m) + " does not match the image");
+    VkBufferImageCopy region{};
+    region.bufferOffset = total;
+    region.imageSubresource = {d.aspect, m, 0, image.layers()};
+    region.imageExtent = {w, h, 1};
+    regions.push_back(region);
+    total += size;
+  }
+  Buffer staging = createBuffer(ctx, total, VK_BUFFER_USAGE_TRANSFER_SRC_BIT, MemoryUse::Upload);
+  for (uint32_t m = 0; m < d.mipLevels; ++m)
+    std::memcpy(static_cast<std::byte*>(staging.mapped) + regions[m].bufferOffset, levels[m].data(), levels[m].size());
+  VkCommandBuffer cmd = runner.begin();
+  pipelineBarrier(cmd, {}, {imageBarrier(image.image, state::undefined, state::transferDst)});
+  vkCmdCopyBufferToImage(cmd, staging.buffer, image.image, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, uint32_t(regions.size()),
+                         regions.data());
   pipelineBarrier(cmd, {}, {imageBarrier(image.image, state::transferDst, after)});
   runner.submitAndWait();
 }

@@ -14,6 +14,10 @@ namespace prism {
 void uploadImage(const Context& ctx, CommandRunner& runner, const Image& image, std::span<const std::byte> texels,
                  ImageState after);
 
+// Every mip level of `image`: levels[m] holds mip m's tightly packed texels, all layers, layer-major.
+void uploadImageLevels(const Context& ctx, CommandRunner& runner, const Image& image,
+                       std::span<const std::vector<std::byte>> levels, ImageState after);
+
 // Reads mip `mip`, layer `layer` of an RGBA8_UNORM, RGBA16_SFLOAT, RGBA32_SFLOAT or RG32_SFLOAT
 // image as float RGBA (RG: b = 0, a = 1). `current` is the image's state; the image is returned to it afterwards.
 ImageData readbackImage(const Context& ctx, CommandRunner& runner, const Image& image, ImageState current,

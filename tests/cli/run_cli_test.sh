@@ -135,7 +135,8 @@ case $case_name in
       oiiotool --info "$work/$name.png" | grep -q '160 x   90' || fail "$name: not a 160x90 PNG"
       grep -q 'probe render' "$work/$name.log" || fail "$name: no timings"
     done
-    [ "$(grep -c 'textures are not applied yet' "$work/BoxTextured.glb.err")" -eq 1 ] || fail "BoxTextured: expected one warning about its texture"
+    # Box Textured's one texture is its base colour's, which is applied: no warning about it.
+    ! grep -q 'not applied' "$work/BoxTextured.glb.err" || fail "BoxTextured: $(cat "$work/BoxTextured.glb.err")"
     "$prism" capture --scene "$root/assets/models/Cameras/Cameras.gltf" --env "$data/tiny_latlong.exr" --probe 0.5,0.5,0 \
       --frames 1 "${small[@]}" --out "$work/env.png" >/dev/null
     expect_error "--env and --probe are for glTF scenes" capture --env "$data/tiny_latlong.exr" "${small[@]}" --out "$work/x.png"

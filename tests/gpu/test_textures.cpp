@@ -1,0 +1,241 @@
+// glTF base colour textures, in the shading pass and the reference renderer, against computed
+// expectations: a quad whose texture is two flat colours must show, on each half, what the same
+// quad with that colour as its baseColorFactor shows; wrap modes place the texels as glTF says;
+// images that cannot be decoded are clear errors.
+#include <tiny_gltf.h>
+
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <string>
+
+#include "frame/renderer.h"
+#include "gpu/gpu_test.h"
+#include "io/image_io.h"
+#include "scene/scene.h"
+
+using prism::test::GpuTest;
+namespace fs = std::filesystem;
+
+namespace {
+
+const fs::path kDir = fs::temp_directory_path() / "prism_texture_test";
+
+// Two sRGB 8-bit colours, left and right halves of an 8 x 8 texture.
+constexpr float kLeft[3] = {200 / 255.0f, 40 / 255.0f, 30 / 255.0f}, kRight[3] = {20 / 255.0f, 180 / 255.0f, 90 / 255.0f};
+
+fs::path writeTexture() {
+  prism::ImageData img;
+  img.width = img.height = 8;
+  img.channels = 4;
+  img.pixels.resize(8 * 8 * 4);
+  for (uint32_t y = 0; y < 8; ++y)
+    for (uint32_t x = 0; x < 8; ++x)
+      for (uint32_t c = 0; c < 4; ++c) img.at(x, y, c) = c == 3 ? 1.0f : (x < 4 ? kLeft[c] : kRight[c]);
+  fs::create_directories(kDir);
+  const fs::path file = kDir / "halves.png";
+  prism::writeImage(file, img);  // PNG: 8-bit values as given (the file is sRGB-encoded by meaning)
+  return file;
+}
+
+float srgbToLinear(float v) { return v <= 0.04045f ? v / 12.92f : std::pow((v + 0.055f) / 1.055f, 2.4f); }
+
+// A quad [-1, 1]^2 in z = 0 facing +Z with texture coordinates u = (x + 1) / 2 * uScale and
+// v = (1 - y) / 2 (glTF: v down), its material's base colour `factor`, textured by `image` unless
+// empty, with sampler wrap mode `wrapS`.
+fs::path writeQuad(const std::string& name, glm::vec3 factor, const fs::path& image, float uScale = 1.0f,
+                   int wrapS = TINYGLTF_TEXTURE_WRAP_REPEAT) {
+  tinygltf::Model model;
+  const float positions[] = {-1, -1, 0, 1, -1, 0, 1, 1, 0, -1, 1, 0};
+  const float uvs[] = {0, 1, uScale, 1, uScale, 0, 0, 0};
+  const uint16_t indices[] = {0, 1, 2, 0, 2, 3};
+  tinygltf::Buffer buffer;
+  buffer.data.resize(sizeof positions + sizeof uvs + sizeof indices);
+  std::memcpy(buffer.data.data(), positions, sizeof positions);
+  std::memcpy(buffer.data.data() + sizeof positions, uvs, sizeof uvs);
+  std::memcpy(buffer.data.data() + sizeof positions + sizeof uvs, indices, sizeof indices);
+  model.buffers.push_back(buffer);
+  auto view = [&](size_t offset, size_t length) {
+    tinygltf::BufferView v;
+    v.buffer = 0;
+    v.byteOffset = offset;
+    v.byteLength = length;
+    model.bufferViews.push_back(v);
+    return int(model.bufferViews.size() - 1);
+  };
+  auto accessor = [&](int v, int component, int type, size_t count) {
+    tinygltf::Accessor a;
+    a.bufferView = v;
+    a.componentType = component;
+    a.type = type;
+    a.count = count;
+    model.accessors.push_back(a);
+    return int(model.accessors.size() - 1);
+  };
+  const int pos = accessor(view(0, sizeof positions), TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, 4);
+  model.accessors.back().minValues = {-1, -1, 0};
+  model.accessors.back().maxValues = {1, 1, 0};
+  const int uv = accessor(view(sizeof positions, sizeof uvs), TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC2, 4);
+  const int idx = accessor(view(sizeof positions + sizeof uvs, sizeof indices), TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT,
+                           TINYGLTF_TYPE_SCALAR, 6);
+  tinygltf::Material m;
+  m.pbrMetallicRoughness.baseColorFactor = {factor.r, factor.g, factor.b, 1.0};
+  m.pbrMetallicRoughness.metallicFactor = 0.0;
+  m.pbrMetallicRoughness.roughnessFactor = 1.0;
+  if (!image.empty()) {
+    tinygltf::Image img;
+    img.uri = image.filename().string();
+    model.images.push_back(img);
+    tinygltf::Sampler s;
+    s.wrapS = wrapS;
+    s.wrapT = TINYGLTF_TEXTURE_WRAP_REPEAT;
+    model.samplers.push_back(s);
+    tinygltf::Texture t;
+    t.source = 0;
+    t.sampler = 0;
+    model.textures.push_back(t);
+    m.pbrMetallicRoughness.baseColorTexture.index = 0;
+  }
+  model.materials.push_back(m);
+  tinygltf::Primitive p;
+  p.attributes["POSITION"] = pos;
+  p.attributes["TEXCOORD_0"] = uv;
+  p.indices = idx;
+  p.material = 0;
+  p.mode = TINYGLTF_MODE_TRIANGLES;
+  tinygltf::Mesh mesh;
+  mesh.primitives.push_back(p);
+  model.meshes.push_back(mesh);
+  tinygltf::Node node;
+  node.mesh = 0;
+  model.nodes.push_back(node);
+  tinygltf::Camera cam;  // straight on, the quad filling the middle of the image
+  cam.type = "perspective";
+  cam.perspective.yfov = 2.0 * std::atan(1.25 / 4.0);
+  cam.perspective.znear = 0.1;
+  model.cameras.push_back(cam);
+  tinygltf::Node camNode;
+  camNode.camera = 0;
+  camNode.translation = {0, 0, 4};
+  model.nodes.push_back(camNode);
+  tinygltf::Scene scene;
+  scene.nodes = {0, 1};
+  model.scenes.push_back(scene);
+  model.defaultScene = 0;
+  model.asset.version = "2.0";
+  fs::create_directories(kDir);
+  const fs::path file = kDir / name;
+  tinygltf::TinyGLTF writer;
+  EXPECT_TRUE(writer.WriteGltfSceneToFile(&model, file.string(), false, true, true, false));
+  return file;
+}
+
+// The scene lit by a constant white sky (so the expectation does not depend on where a texel is).
+prism::Scene load(const fs::path& file) {
+  prism::Scene s = prism::loadGltfScene(file, {fs::path(PRISM_TEST_DATA) / "tiny_latlong.exr", {}});
+  s.environment.file.clear();
+  s.environment.color = glm::vec3(1.0f);
+  return s;
+}
+
+prism::ImageData render(const prism::Context& ctx, const prism::Scene& scene, bool reference) {
+  prism::RenderSettings s;
+  s.width = s.height = 64;
+  s.reference = reference;
+  s.referenceSamples = 64;
+  prism::Renderer r(ctx, scene, s);
+  r.renderFrame(0.0, prism::TimingClock::Fenced);
+  return r.readHdr();
+}
+
+// The mean rgb over a box of pixels.
+glm::vec3 mean(const prism::ImageData& img, uint32_t x0, uint32_t x1, uint32_t y0, uint32_t y1) {
+  glm::vec3 sum(0.0f);
+  for (uint32_t y = y0; y < y1; ++y)
+    for (uint32_t x = x0; x < x1; ++x) sum += glm::vec3(img.at(x, y, 0), img.at(x, y, 1), img.at(x, y, 2));
+  return sum / float((x1 - x0) * (y1 - y0));
+}
+
+}  // namespace
+
+TEST_F(GpuTest, TexturedQuadShowsItsTexelsAsItsFactorWould) {
+  // The quad spans pixels 6.4..57.6 of 64 both ways (half its height over tan of half the field of
+  // view, 1 / 1.25, at 4 units); its left half shows the texture's left
+  // colour, its right half the right one. Each half is compared with the same quad untextured,
+  // its baseColorFactor the linear value of that colour, in the shading pass and in the reference.
+  // Tolerance 1 % relative: 8-bit sRGB decoding by the device against the exact decode here.
+  const fs::path texture = writeTexture();
+  const prism::Scene textured = load(writeQuad("textured.gltf", glm::vec3(1.0f), texture));
+  const glm::vec3 left(srgbToLinear(kLeft[0]), srgbToLinear(kLeft[1]), srgbToLinear(kLeft[2]));
+  const glm::vec3 right(srgbToLinear(kRight[0]), srgbToLinear(kRight[1]), srgbToLinear(kRight[2]));
+  const prism::Scene plainLeft = load(writeQuad("left.gltf", left, {}));
+  const prism::Scene plainRight = load(writeQuad("right.gltf", right, {}));
+  ASSERT_TRUE(prism::sceneHasTextures(textured));
+  ASSERT_FALSE(prism::sceneHasTextures(plainLeft));
+  for (bool reference : {false, true}) {
+    SCOPED_TRACE(reference ? "reference renderer" : "shading pass");
+    const prism::ImageData t = render(*ctx, textured, reference), l = render(*ctx, plainLeft, reference),
+                           r = render(*ctx, plainRight, reference);
+    const glm::vec3 tl = mean(t, 18, 28, 22, 42), ll = mean(l, 18, 28, 22, 42);
+    const glm::vec3 tr = mean(t, 36, 46, 22, 42), rr = mean(r, 36, 46, 22, 42);
+    for (int c = 0; c < 3; ++c) {
+      EXPECT_NEAR(tl[c], ll[c], 0.01f * ll[c] + 1e-4f) << "left half, channel " << c;
+      EXPECT_NEAR(tr[c], rr[c], 0.01f * rr[c] + 1e-4f) << "right half, channel " << c;
+    }
+    // And the halves do differ: the texture is really read.
+    EXPECT_GT(tl.r, 2.0f * tr.r);
+    EXPECT_GT(tr.g, 2.0f * tl.g);
+  }
+}
+
+TEST_F(GpuTest, TextureWrapModesPlaceTexelsAsGltfSays) {
+  // u runs 0..2 across the quad. Repeat: the texture twice, so the quad's second quarter shows the
+  // right colour; clamp to edge: u > 1 keeps the edge texel (right colour) over the whole right half,
+  // and the second quarter (u 0.5..1) is right-coloured too; mirrored repeat: the third quarter
+  // (u 1..1.5) mirrors back to the right colour, the last (u 1.5..2) to the left.
+  const fs::path texture = writeTexture();
+  auto quarters = [&](int wrap) {
+    const prism::ImageData img = render(*ctx, load(writeQuad("wrap" + std::to_string(wrap) + ".gltf", glm::vec3(1.0f), texture, 2.0f, wrap)), false);
+    // The quad spans 6.4..57.6: quarters of 12.8 pixels, sampled in their middle 4.
+    std::array<float, 4> redness{};
+    for (int q = 0; q < 4; ++q) {
+      const uint32_t x0 = uint32_t(6.4 + q * 12.8 + 4.4);
+      const glm::vec3 c = mean(img, x0, x0 + 4, 26, 38);
+      redness[size_t(q)] = c.r / std::max(c.g, 1e-6f);
+    }
+    return redness;
+  };
+  const auto repeat = quarters(TINYGLTF_TEXTURE_WRAP_REPEAT), clamp = quarters(TINYGLTF_TEXTURE_WRAP_CLAMP_TO_EDGE),
+             mirror = quarters(TINYGLTF_TEXTURE_WRAP_MIRRORED_REPEAT);
+  auto isLeft = [](float redness) { return redness > 2.0f; };
+  EXPECT_TRUE(isLeft(repeat[0]) && !isLeft(repeat[1]) && isLeft(repeat[2]) && !isLeft(repeat[3]));
+  EXPECT_TRUE(isLeft(clamp[0]) && !isLeft(clamp[1]) && !isLeft(clamp[2]) && !isLeft(clamp[3]));
+  EXPECT_TRUE(isLeft(mirror[0]) && !isLeft(mirror[1]) && !isLeft(mirror[2]) && isLeft(mirror[3]));
+}
+
+TEST_F(GpuTest, UndecodableTextureIsAClearError) {
+  fs::create_directories(kDir);
+  {  // PNG's signature, then nothing a decoder can use
+    std::FILE* f = std::fopen((kDir / "broken.png").c_str(), "wb");
+    std::fputs("\x89PNG\r\n\x1a\n this is not the rest of a PNG file", f);
+    std::fclose(f);
+  }
+  const prism::Scene s = load(writeQuad("broken.gltf", glm::vec3(1.0f), kDir / "broken.png"));
+  try {
+    render(*ctx, s, false);
+    FAIL() << "an undecodable texture rendered";
+  } catch (const prism::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("broken.gltf: images[0] (broken.png)"), std::string::npos) << e.what();
+  }
+  // A texture whose file is missing: the glTF file cannot be read, and the message says which.
+  fs::remove(kDir / "gone.png");
+  try {
+    load(writeQuad("gone.gltf", glm::vec3(1.0f), kDir / "gone.png"));
+    FAIL() << "a missing texture loaded";
+  } catch (const prism::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("gone.gltf"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("gone.png"), std::string::npos) << e.what();
+  }
+}
