@@ -35,10 +35,14 @@ float wrapTexCoord(float x, uint mode, float halfTexel) {
 GpuMaterial texturedMaterial(GpuMaterial m, vec4 texCoord, vec4 dx, vec4 dy) {
   if (!kTextured || m.textures.x == 0u) return m;
   bool second = m.textures.y != 0u;
-  vec2 uv = second ? texCoord.zw : texCoord.xy;
+  // KHR_texture_transform: an affine map of the coordinates; the gradients take its linear part.
+  mat2 linear = mat2(m.uvTransformS.x, m.uvTransformT.x, m.uvTransformS.y, m.uvTransformT.y);
+  vec2 uv0 = second ? texCoord.zw : texCoord.xy;
+  vec2 uv = linear * uv0 + vec2(m.uvTransformS.z, m.uvTransformT.z);
+  vec2 gx = linear * (second ? dx.zw : dx.xy), gy = linear * (second ? dy.zw : dy.xy);
   float halfTexel = 0.5 / float(textureSize(materialTextures, 0).x);
   uv = vec2(wrapTexCoord(uv.x, m.textures.z & 3u, halfTexel), wrapTexCoord(uv.y, (m.textures.z >> 2u) & 3u, halfTexel));
-  vec4 c = textureGrad(materialTextures, vec3(uv, float(m.textures.x - 1u)), second ? dx.zw : dx.xy, second ? dy.zw : dy.xy);
+  vec4 c = textureGrad(materialTextures, vec3(uv, float(m.textures.x - 1u)), gx, gy);
   m.baseColor.rgb *= c.rgb;
   return m;
 }

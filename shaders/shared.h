@@ -153,6 +153,8 @@ struct GpuMaterial {
   vec4 attenuation;  // rgb attenuation colour, a unused
   uvec4 textures;    // x base colour texture: layer + 1 of PRISM_BIND_TEXTURES (0: none), y its TEXCOORD set,
                      // z its wrap modes (PRISM_WRAP_*: S | T << 2), w unused
+  vec4 uvTransformS; // the texture's coordinates (KHR_texture_transform): s' = dot(xyz, (s, t, 1)), w unused
+  vec4 uvTransformT; // t' = dot(xyz, (s, t, 1)), w unused
 };
 
 // One scene object at the frame's time. Ray tracing transforms rays into object space with
@@ -311,9 +313,10 @@ static_assert(sizeof(BrightPush) == 24 && offsetof(BrightPush, writeMirror) == 1
 static_assert(sizeof(GpuTap) == 32 && offsetof(GpuTap, weight) == 16);
 static_assert(sizeof(GpuSH) == 144);
 static_assert(sizeof(ShPush) == 8 && sizeof(LutPush) == 8 && sizeof(ClockPush) == 8);
-static_assert(sizeof(GpuMaterial) == 96 && offsetof(GpuMaterial, params) == 16 &&
+static_assert(sizeof(GpuMaterial) == 128 && offsetof(GpuMaterial, params) == 16 &&
               offsetof(GpuMaterial, emissive) == 32 && offsetof(GpuMaterial, volume) == 48 &&
-              offsetof(GpuMaterial, attenuation) == 64 && offsetof(GpuMaterial, textures) == 80);
+              offsetof(GpuMaterial, attenuation) == 64 && offsetof(GpuMaterial, textures) == 80 &&
+              offsetof(GpuMaterial, uvTransformS) == 96 && offsetof(GpuMaterial, uvTransformT) == 112);
 static_assert(sizeof(GpuObject) == 176 && offsetof(GpuObject, objectFromWorld) == 64 &&
               offsetof(GpuObject, info) == 128 && offsetof(GpuObject, geometry) == 144 &&
               offsetof(GpuObject, params) == 160);

@@ -119,7 +119,8 @@ void SceneGpu::update(const Scene& scene, double time, const glm::mat4& view, co
                glm::vec4(m.attenuationColor, 0.0f),
                glm::uvec4(m.baseColorTexture.image >= 0 ? textures_.layer(m.baseColorTexture.image) + 1u : 0u,
                           m.baseColorTexture.texCoord,
-                          uint32_t(m.baseColorTexture.wrapS) | uint32_t(m.baseColorTexture.wrapT) << 2, 0u)};
+                          uint32_t(m.baseColorTexture.wrapS) | uint32_t(m.baseColorTexture.wrapT) << 2, 0u),
+               glm::vec4(m.baseColorTexture.transformS, 0.0f), glm::vec4(m.baseColorTexture.transformT, 0.0f)};
   }
   auto* objects = static_cast<gpu::GpuObject*>(objects_.mapped);
   for (size_t i = 0; i < scene.objects.size(); ++i) objects[i] = gpuObject(scene.objects[i], time);

@@ -25,7 +25,8 @@ using detail::GltfFile;
 // when the file requires them).
 const std::set<std::string> kSupportedExtensions = {"KHR_materials_ior",        "KHR_materials_transmission",
                                                     "KHR_materials_volume",     "KHR_materials_dispersion",
-                                                    "KHR_materials_emissive_strength", "KHR_lights_punctual"};
+                                                    "KHR_materials_emissive_strength", "KHR_lights_punctual",
+                                                    "KHR_texture_transform"};
 
 // Reads numbers of one glTF object (a material or one of its extensions), each checked against the
 // range prism accepts, with messages naming the file, the object and the field.
@@ -123,6 +124,30 @@ TextureRef textureRef(const GltfFile& f, const tinygltf::TextureInfo& info, cons
   if (t.source < 0) throw Error(here + ": no source image (prism reads PNG and JPEG images)");
   r.image = sceneImage(f, t.source, here, images, s);
   r.texCoord = uint32_t(info.texCoord);
+  if (const tinygltf::Value* x = extension(info.extensions, "KHR_texture_transform")) {
+    const Fields tf(x, what + ".KHR_texture_transform");
+    const std::string at = what + ".KHR_texture_transform";
+    auto pair = [&](const char* key, glm::vec2 def) {
+      if (!x->IsObject() || !x->Has(key)) return def;
+      const tinygltf::Value& v = x->Get(key);
+      if (!v.IsArray() || v.ArrayLen() != 2 || !v.Get(0).IsNumber() || !v.Get(1).IsNumber())
+        throw Error(at + "." + key + ": must be an array of 2 numbers");
+      return glm::vec2(float(tf.checked(key, v.Get(0).GetNumberAsDouble(), -1e6, 1e6)),
+                       float(tf.checked(key, v.Get(1).GetNumberAsDouble(), -1e6, 1e6)));
+    };
+    const glm::vec2 offset = pair("offset", glm::vec2(0.0f)), scale = pair("scale", glm::vec2(1.0f));
+    const float rotation = float(tf.number("rotation", 0.0, -1e6, 1e6));
+    if (x->IsObject() && x->Has("texCoord")) {
+      const double set = tf.number("texCoord", 0.0, 0.0, 1.0);
+      if (set != 0.0 && set != 1.0) throw Error(at + ".texCoord: must be 0 or 1");
+      r.texCoord = uint32_t(set);
+    }
+    // T * R * S as the extension writes them, its rotation mat3(cos, sin, 0, -sin, cos, 0, 0, 0, 1)
+    // column by column, i.e. the rows (cos, -sin) and (sin, cos).
+    const float c = std::cos(rotation), sn = std::sin(rotation);
+    r.transformS = glm::vec3(c * scale.x, -sn * scale.y, offset.x);
+    r.transformT = glm::vec3(sn * scale.x, c * scale.y, offset.y);
+  }
   if (t.sampler >= 0) {
     if (size_t(t.sampler) >= f.model.samplers.size())
       throw Error(here + ": sampler " + std::to_string(t.sampler) + " does not exist (the file has " +

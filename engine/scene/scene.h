@@ -23,6 +23,8 @@ struct TextureRef {
   int image = -1;         // into Scene::images; -1: none
   uint32_t texCoord = 0;  // TEXCOORD_n, 0 or 1
   Wrap wrapS = Wrap::Repeat, wrapT = Wrap::Repeat;
+  // KHR_texture_transform: (s', t') = rows * (s, t, 1), glTF's T * R * S (identity without it).
+  glm::vec3 transformS{1.0f, 0.0f, 0.0f}, transformT{0.0f, 1.0f, 0.0f};
 };
 
 // An image as the file holds it (PNG or JPEG bytes), decoded when the scene is uploaded.

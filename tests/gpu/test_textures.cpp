@@ -46,7 +46,7 @@ float srgbToLinear(float v) { return v <= 0.04045f ? v / 12.92f : std::pow((v + 
 // v = (1 - y) / 2 (glTF: v down), its material's base colour `factor`, textured by `image` unless
 // empty, with sampler wrap mode `wrapS`.
 fs::path writeQuad(const std::string& name, glm::vec3 factor, const fs::path& image, float uScale = 1.0f,
-                   int wrapS = TINYGLTF_TEXTURE_WRAP_REPEAT) {
+                   int wrapS = TINYGLTF_TEXTURE_WRAP_REPEAT, glm::vec2 offset = glm::vec2(0.0f)) {
   tinygltf::Model model;
   const float positions[] = {-1, -1, 0, 1, -1, 0, 1, 1, 0, -1, 1, 0};
   const float uvs[] = {0, 1, uScale, 1, uScale, 0, 0, 0};
@@ -97,6 +97,12 @@ fs::path writeQuad(const std::string& name, glm::vec3 factor, const fs::path& im
     t.sampler = 0;
     model.textures.push_back(t);
     m.pbrMetallicRoughness.baseColorTexture.index = 0;
+    if (offset != glm::vec2(0.0f)) {
+      tinygltf::Value::Object transform;
+      transform["offset"] = tinygltf::Value(tinygltf::Value::Array{tinygltf::Value(double(offset.x)), tinygltf::Value(double(offset.y))});
+      m.pbrMetallicRoughness.baseColorTexture.extensions["KHR_texture_transform"] = tinygltf::Value(transform);
+      model.extensionsUsed.push_back("KHR_texture_transform");
+    }
   }
   model.materials.push_back(m);
   tinygltf::Primitive p;
@@ -144,7 +150,7 @@ prism::ImageData render(const prism::Context& ctx, const prism::Scene& scene, bo
   prism::RenderSettings s;
   s.width = s.height = 64;
   s.reference = reference;
-  s.referenceSamples = 64;
+  s.referenceSamples = 16;  // (the same sample pattern in every render compared: noise cancels)
   prism::Renderer r(ctx, scene, s);
   r.renderFrame(0.0, prism::TimingClock::Fenced);
   return r.readHdr();
@@ -239,3 +245,20 @@ TEST_F(GpuTest, UndecodableTextureIsAClearError) {
     EXPECT_NE(std::string(e.what()).find("gone.png"), std::string::npos) << e.what();
   }
 }
+
+TEST_F(GpuTest, TextureTransformOffsetMovesTheTexels) {
+  // KHR_texture_transform's offset (0.5, 0) with repeat moves the texture half a width: the quad's
+  // left half shows the texture's right colour and the other way round, in the shading pass and in
+  // the reference renderer.
+  const fs::path texture = writeTexture();
+  const prism::Scene moved = load(writeQuad("offset.gltf", glm::vec3(1.0f), texture, 1.0f, TINYGLTF_TEXTURE_WRAP_REPEAT,
+                                            glm::vec2(0.5f, 0.0f)));
+  for (bool reference : {false, true}) {
+    SCOPED_TRACE(reference ? "reference renderer" : "shading pass");
+    const prism::ImageData img = render(*ctx, moved, reference);
+    const glm::vec3 left = mean(img, 18, 28, 22, 42), right = mean(img, 36, 46, 22, 42);
+    EXPECT_GT(left.g, 2.0f * left.r) << "the left half shows the right colour";
+    EXPECT_GT(right.r, 2.0f * right.g) << "the right half shows the left colour";
+  }
+}
+

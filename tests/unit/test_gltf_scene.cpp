@@ -5,6 +5,7 @@
 #include <tiny_gltf.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <string>
@@ -316,3 +317,50 @@ TEST(GltfScene, ErrorsNameTheFileAndTheObject) {
     EXPECT_NE(std::string(e.what()).find("--env and --probe are for glTF scenes"), std::string::npos) << e.what();
   }
 }
+
+TEST(GltfScene, TextureTransformIsTheExtensionsMatrix) {
+  // offset (0.25, 0.5), rotation pi/2, scale (2, 3): T * R * S of the extension's GLSL, whose
+  // rotation has the rows (cos, -sin) and (sin, cos): s' = -3 t + 0.25, t' = 2 s + 0.5.
+  Builder b;
+  const fs::path dir = fs::temp_directory_path() / "prism_gltf_scene_test";
+  fs::create_directories(dir);
+  std::FILE* f = std::fopen((dir / "one.png").c_str(), "wb");
+  std::fputs("\x89PNG\r\n\x1a\n", f);  // the signature is all loading looks at (decoding comes at upload)
+  std::fclose(f);
+  tinygltf::Image image;
+  image.uri = "one.png";
+  b.model.images = {image};
+  tinygltf::Texture texture;
+  texture.source = 0;
+  b.model.textures = {texture};
+  tinygltf::Material m;
+  m.pbrMetallicRoughness.baseColorTexture.index = 0;
+  m.pbrMetallicRoughness.baseColorTexture.extensions["KHR_texture_transform"] =
+      object({{"offset", tinygltf::Value(tinygltf::Value::Array{tinygltf::Value(0.25), tinygltf::Value(0.5)})},
+              {"rotation", tinygltf::Value(M_PI / 2)},
+              {"scale", tinygltf::Value(tinygltf::Value::Array{tinygltf::Value(2.0), tinygltf::Value(3.0)})}});
+  b.model.materials = {m};
+  b.model.extensionsUsed = {"KHR_texture_transform"};
+  b.model.extensionsRequired = {"KHR_texture_transform"};  // supported: not refused
+  b.model.accessors.push_back(b.model.accessors[0]);  // TEXCOORD_0 (the positions' first two floats will do)
+  b.model.accessors.back().type = TINYGLTF_TYPE_VEC2;
+  b.model.accessors.back().minValues.clear();
+  b.model.accessors.back().maxValues.clear();
+  b.model.bufferViews[0].byteStride = 12;
+  tinygltf::Node n;
+  n.mesh = b.addQuad(0);
+  b.model.meshes[0].primitives[0].attributes["TEXCOORD_0"] = 2;
+  b.addNode(n);
+  const prism::Scene s = prism::loadGltfScene(b.write("transform.gltf"), {kEnv, {}});
+  const prism::TextureRef& t = s.materials[0].baseColorTexture;
+  ASSERT_EQ(t.image, 0);
+  auto apply = [&](glm::vec2 uv) { return glm::vec2(glm::dot(t.transformS, glm::vec3(uv, 1)), glm::dot(t.transformT, glm::vec3(uv, 1))); };
+  for (glm::vec2 uv : {glm::vec2(0, 0), glm::vec2(1, 0), glm::vec2(0, 1), glm::vec2(0.3f, 0.7f)}) {
+    const glm::vec2 got = apply(uv), want(-3.0f * uv.y + 0.25f, 2.0f * uv.x + 0.5f);
+    EXPECT_NEAR(got.x, want.x, 1e-5f) << uv.x << ", " << uv.y;
+    EXPECT_NEAR(got.y, want.y, 1e-5f) << uv.x << ", " << uv.y;
+  }
+  ASSERT_EQ(s.images.size(), 1u);
+  EXPECT_EQ(s.images[0].extension, ".png");
+}
+
