@@ -15,8 +15,10 @@ layout(std430, binding = PRISM_BIND_LIGHTS) readonly buffer LightBlock { GpuLigh
 layout(binding = PRISM_BIND_ENV) uniform samplerCube envMap;  // RGBA32F with solid-angle weighted mips
 // Irradiance of the distant environment (intensity applied), computed on the host at load.
 layout(std430, binding = PRISM_BIND_ENV_SH) readonly buffer EnvShBlock { GpuSH envSH; };
-// The materials' textures, a layer each (sRGB, trilinear, repeat; other wrap modes in wrapTexCoord).
-layout(binding = PRISM_BIND_TEXTURES) uniform sampler2DArray materialTextures;
+// The materials' textures, a layer each: colour (sRGB) and data (linear) arrays, trilinear, repeat
+// (the other wrap modes in wrapTexCoord).
+layout(binding = PRISM_BIND_TEXTURES) uniform sampler2DArray colourTextures;
+layout(binding = PRISM_BIND_LINEAR_TEXTURES) uniform sampler2DArray dataTextures;
 
 // glTF's wrap modes on one coordinate: repeat (the sampler's), clamp to the edge texels' centres,
 // mirrored repeat (continuous, so the repeating sampler filters it right).
@@ -29,21 +31,33 @@ float wrapTexCoord(float x, uint mode, float halfTexel) {
   return x;
 }
 
-// The material's base colour texture (if any) at texture coordinates `texCoord` (TEXCOORD_0 xy,
-// _1 zw), filtered over the gradients dx, dy (texture-coordinate units, the set's own), multiplied
-// into the base colour.
-GpuMaterial texturedMaterial(GpuMaterial m, vec4 texCoord, vec4 dx, vec4 dy) {
-  if (!kTextured || m.textures.x == 0u) return m;
-  bool second = m.textures.y != 0u;
+// Texture t (its array: colour or data) at texture coordinates `texCoord` (TEXCOORD_0 xy, _1 zw),
+// filtered over the gradients dx, dy of those coordinates.
+vec4 sampleTexture(GpuTexture t, bool colour, vec4 texCoord, vec4 dx, vec4 dy) {
+  bool second = t.info.y != 0u;
   // KHR_texture_transform: an affine map of the coordinates; the gradients take its linear part.
-  mat2 linear = mat2(m.uvTransformS.x, m.uvTransformT.x, m.uvTransformS.y, m.uvTransformT.y);
-  vec2 uv0 = second ? texCoord.zw : texCoord.xy;
-  vec2 uv = linear * uv0 + vec2(m.uvTransformS.z, m.uvTransformT.z);
+  mat2 linear = mat2(t.transformS.x, t.transformT.x, t.transformS.y, t.transformT.y);
+  vec2 uv = linear * (second ? texCoord.zw : texCoord.xy) + vec2(t.transformS.z, t.transformT.z);
   vec2 gx = linear * (second ? dx.zw : dx.xy), gy = linear * (second ? dy.zw : dy.xy);
-  float halfTexel = 0.5 / float(textureSize(materialTextures, 0).x);
-  uv = vec2(wrapTexCoord(uv.x, m.textures.z & 3u, halfTexel), wrapTexCoord(uv.y, (m.textures.z >> 2u) & 3u, halfTexel));
-  vec4 c = textureGrad(materialTextures, vec3(uv, float(m.textures.x - 1u)), gx, gy);
-  m.baseColor.rgb *= c.rgb;
+  float halfTexel = 0.5 / float(colour ? textureSize(colourTextures, 0).x : textureSize(dataTextures, 0).x);
+  uv = vec2(wrapTexCoord(uv.x, t.info.z & 3u, halfTexel), wrapTexCoord(uv.y, (t.info.z >> 2u) & 3u, halfTexel));
+  vec3 at = vec3(uv, float(t.info.x - 1u));
+  return colour ? textureGrad(colourTextures, at, gx, gy) : textureGrad(dataTextures, at, gx, gy);
+}
+
+// The material with its textures applied at a surface point, each multiplying its factor: base
+// colour and emissive (sRGB), metallic (B) and roughness (G).
+GpuMaterial texturedMaterial(GpuMaterial m, vec4 texCoord, vec4 dx, vec4 dy) {
+  if (!kTextured) return m;
+  GpuTexture base = m.textures[PRISM_TEXTURE_BASE_COLOR], emissive = m.textures[PRISM_TEXTURE_EMISSIVE],
+             mr = m.textures[PRISM_TEXTURE_METALLIC_ROUGHNESS];
+  if (base.info.x != 0u) m.baseColor.rgb *= sampleTexture(base, true, texCoord, dx, dy).rgb;
+  if (emissive.info.x != 0u) m.emissive.rgb *= sampleTexture(emissive, true, texCoord, dx, dy).rgb;
+  if (mr.info.x != 0u) {
+    vec4 c = sampleTexture(mr, false, texCoord, dx, dy);
+    m.params.x *= c.b;
+    m.params.y *= c.g;
+  }
   return m;
 }
 

@@ -55,7 +55,15 @@ using uint = std::uint32_t;
 #define PRISM_BIND_PROBE_DISTANCE 13  // the probe's radiance cube, alpha = hit distance (nearest sampler)
 #define PRISM_BIND_SPHERE_MAP 14      // the sphere map made from the prefiltered probe (combined image sampler)
 #define PRISM_BIND_REFERENCE 15       // the reference renderer's output (storage image)
-#define PRISM_BIND_TEXTURES 16        // materials' base colour textures: one sRGB 2D array, a layer each (combined image sampler)
+#define PRISM_BIND_TEXTURES 16        // materials' colour textures (base colour, emissive): one sRGB 2D array, a layer each
+#define PRISM_BIND_LINEAR_TEXTURES 17 // materials' data textures (metallic-roughness): one linear 2D array, a layer each
+
+// The textures a material can sample (GpuMaterial.textures[i]); the first two read the sRGB array,
+// the others the linear one.
+#define PRISM_TEXTURE_BASE_COLOR 0
+#define PRISM_TEXTURE_EMISSIVE 1
+#define PRISM_TEXTURE_METALLIC_ROUGHNESS 2  // glTF: B metallic, G roughness
+#define PRISM_MATERIAL_TEXTURES 3
 
 // Prefilter bindings (their own programs, so they may reuse numbers freely).
 #define PRISM_BIND_KERNEL 20     // GpuTap[] fixed-kernel taps (storage buffer)
@@ -145,16 +153,20 @@ using uint = std::uint32_t;
 // Hit distance stored for a probe ray that hits nothing.
 #define PRISM_MISS_DISTANCE 1.0e30
 
+// One texture of a material.
+struct GpuTexture {
+  uvec4 info;        // x layer + 1 in its array (0: none), y its TEXCOORD set, z its wrap modes (PRISM_WRAP_*: S | T << 2), w unused
+  vec4 transformS;   // its coordinates' affine map (KHR_texture_transform): s' = dot(xyz, (s, t, 1)), w unused
+  vec4 transformT;   // t' = dot(xyz, (s, t, 1)), w unused
+};
+
 struct GpuMaterial {
   vec4 baseColor;  // rgb linear, a unused
   vec4 params;     // x metallic, y roughness, z ior, w transmission
   vec4 emissive;   // rgb linear radiance, a unused
   vec4 volume;     // x thickness, y attenuation distance (3e38: none), z dispersion (20 / Abbe), w unused
   vec4 attenuation;  // rgb attenuation colour, a unused
-  uvec4 textures;    // x base colour texture: layer + 1 of PRISM_BIND_TEXTURES (0: none), y its TEXCOORD set,
-                     // z its wrap modes (PRISM_WRAP_*: S | T << 2), w unused
-  vec4 uvTransformS; // the texture's coordinates (KHR_texture_transform): s' = dot(xyz, (s, t, 1)), w unused
-  vec4 uvTransformT; // t' = dot(xyz, (s, t, 1)), w unused
+  GpuTexture textures[PRISM_MATERIAL_TEXTURES];  // PRISM_TEXTURE_*
 };
 
 // One scene object at the frame's time. Ray tracing transforms rays into object space with
@@ -313,10 +325,10 @@ static_assert(sizeof(BrightPush) == 24 && offsetof(BrightPush, writeMirror) == 1
 static_assert(sizeof(GpuTap) == 32 && offsetof(GpuTap, weight) == 16);
 static_assert(sizeof(GpuSH) == 144);
 static_assert(sizeof(ShPush) == 8 && sizeof(LutPush) == 8 && sizeof(ClockPush) == 8);
-static_assert(sizeof(GpuMaterial) == 128 && offsetof(GpuMaterial, params) == 16 &&
+static_assert(sizeof(GpuTexture) == 48 && offsetof(GpuTexture, transformS) == 16 && offsetof(GpuTexture, transformT) == 32);
+static_assert(sizeof(GpuMaterial) == 80 + 48 * PRISM_MATERIAL_TEXTURES && offsetof(GpuMaterial, params) == 16 &&
               offsetof(GpuMaterial, emissive) == 32 && offsetof(GpuMaterial, volume) == 48 &&
-              offsetof(GpuMaterial, attenuation) == 64 && offsetof(GpuMaterial, textures) == 80 &&
-              offsetof(GpuMaterial, uvTransformS) == 96 && offsetof(GpuMaterial, uvTransformT) == 112);
+              offsetof(GpuMaterial, attenuation) == 64 && offsetof(GpuMaterial, textures) == 80);
 static_assert(sizeof(GpuObject) == 176 && offsetof(GpuObject, objectFromWorld) == 64 &&
               offsetof(GpuObject, info) == 128 && offsetof(GpuObject, geometry) == 144 &&
               offsetof(GpuObject, params) == 160);

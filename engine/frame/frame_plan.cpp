@@ -21,7 +21,12 @@ FramePlan framePlan(const Scene& scene, uint32_t levels) {
     uint32_t below = std::min(levels - 1, uint32_t(std::floor(lod)));
     plan.levels[below] = true;
     if (float(below) < lod) plan.levels[std::min(levels - 1, below + 1)] = true;
-    float diffuse = (1.0f - m.metallic) * (1.0f - m.transmission) * std::max({m.baseColor.r, m.baseColor.g, m.baseColor.b});
+    // A metallic-roughness texture scales both down anywhere between 0 and the factor: every level
+    // up to the factor's, and the diffuse part whatever the metallic factor.
+    const bool mapped = m.metallicRoughnessTexture.image >= 0;
+    if (mapped)
+      for (uint32_t l = 0; l <= std::min(levels - 1, uint32_t(std::ceil(lod))); ++l) plan.levels[l] = true;
+    float diffuse = (mapped ? 1.0f : 1.0f - m.metallic) * (1.0f - m.transmission) * std::max({m.baseColor.r, m.baseColor.g, m.baseColor.b});
     plan.irradiance = plan.irradiance || diffuse > 0.0f;
   }
   return plan;

@@ -11,8 +11,9 @@
 namespace prism {
 
 // Only the work the scene needs: which prefiltered levels some material samples (a roughness r
-// reads lod r (levels - 1), i.e. the two levels around it), whether any material has a diffuse
-// part (irradiance), whether anything samples the probe at all.
+// reads lod r (levels - 1), i.e. the two levels around it; a roughness texture, every level up to
+// its factor's), whether any material has a diffuse part (irradiance), whether anything samples the
+// probe at all.
 struct FramePlan {
   bool probe = true;
   std::vector<bool> levels;

@@ -92,7 +92,7 @@ SceneGpu::SceneGpu(const Context& ctx, CommandRunner& runner, const Scene& scene
             Bind::buf(PRISM_BIND_MATERIALS, materials_.buffer), Bind::buf(PRISM_BIND_LIGHTS, lights_.buffer),
             Bind::sampled(PRISM_BIND_ENV, env_.cube.view, env_.sampler),
             Bind::buf(PRISM_BIND_VERTICES, vertices_.buffer), Bind::buf(PRISM_BIND_TRIANGLES, triangles_.buffer),
-            Bind::buf(PRISM_BIND_BVH, nodes_.buffer), textures_.bind()};
+            Bind::buf(PRISM_BIND_BVH, nodes_.buffer), textures_.bind(true), textures_.bind(false)};
   probeBinds_ = binds_;
   probeBinds_[1] = Bind::buf(PRISM_BIND_FRAME, probeFrame_.buffer);
   probeBinds_[2] = Bind::buf(PRISM_BIND_OBJECTS, probeObjects_.buffer);
@@ -117,10 +117,14 @@ void SceneGpu::update(const Scene& scene, double time, const glm::mat4& view, co
                glm::vec4(m.emissive, 0.0f),
                glm::vec4(m.thickness, std::min(m.attenuationDistance, 3e38f), m.dispersion, 0.0f),
                glm::vec4(m.attenuationColor, 0.0f),
-               glm::uvec4(m.baseColorTexture.image >= 0 ? textures_.layer(m.baseColorTexture.image) + 1u : 0u,
-                          m.baseColorTexture.texCoord,
-                          uint32_t(m.baseColorTexture.wrapS) | uint32_t(m.baseColorTexture.wrapT) << 2, 0u),
-               glm::vec4(m.baseColorTexture.transformS, 0.0f), glm::vec4(m.baseColorTexture.transformT, 0.0f)};
+               {}};
+    const auto textures = m.textures();
+    for (size_t k = 0; k < textures.size(); ++k) {
+      const TextureRef& t = *textures[k];
+      mats[i].textures[k] = {glm::uvec4(t.image >= 0 ? textures_.layer(t.image, Material::kSrgb[k]) + 1u : 0u, t.texCoord,
+                                        uint32_t(t.wrapS) | uint32_t(t.wrapT) << 2, 0u),
+                             glm::vec4(t.transformS, 0.0f), glm::vec4(t.transformT, 0.0f)};
+    }
   }
   auto* objects = static_cast<gpu::GpuObject*>(objects_.mapped);
   for (size_t i = 0; i < scene.objects.size(); ++i) objects[i] = gpuObject(scene.objects[i], time);

@@ -45,7 +45,7 @@ class SceneGpu {
   EnvironmentMap env_;
   MaterialTextures textures_;
   gpu::FrameUniforms uniforms_{};
-  std::array<Bind, 10> binds_, probeBinds_;
+  std::array<Bind, 11> binds_, probeBinds_;
 };
 
 }  // namespace prism

@@ -52,7 +52,8 @@ uint32_t ShadePass::variant(const Object& o, const Material& m, const ShadingOpt
   if (options.lookup == ShadingOptions::Lookup::SphereMap) v |= PRISM_VARIANT_SPHERE_MAP;
   v |= uint32_t(options.correction) << PRISM_VARIANT_CORRECTION_SHIFT;
   v |= uint32_t(options.mode) << PRISM_VARIANT_MODE_SHIFT;
-  if (m.baseColorTexture.image >= 0) v |= PRISM_VARIANT_TEXTURED;
+  for (const TextureRef* t : m.textures())
+    if (t->image >= 0) v |= PRISM_VARIANT_TEXTURED;
   return v;
 }
 

@@ -72,10 +72,8 @@ std::string unappliedTextures(const tinygltf::Material& m) {
   auto add = [&](bool used, const char* name) {
     if (used) names += (names.empty() ? "" : ", ") + std::string(name);
   };
-  add(m.pbrMetallicRoughness.metallicRoughnessTexture.index >= 0, "metallicRoughnessTexture");
   add(m.normalTexture.index >= 0, "normalTexture");
   add(m.occlusionTexture.index >= 0, "occlusionTexture");
-  add(m.emissiveTexture.index >= 0, "emissiveTexture");
   for (const auto& [ext, key] : {std::pair{"KHR_materials_transmission", "transmissionTexture"},
                                  std::pair{"KHR_materials_volume", "thicknessTexture"}})
     if (const tinygltf::Value* v = extension(m.extensions, ext)) add(v->IsObject() && v->Has(key), key);
@@ -298,8 +296,12 @@ Scene loadGltfScene(const std::filesystem::path& file, const GltfSceneOptions& o
     const tinygltf::Material& gm = f.model.materials[m];
     const std::string what = f.name + ": materials[" + std::to_string(m) + "]";
     s.materials.push_back(material(gm, what));
-    s.materials.back().baseColorTexture =
+    Material& mat = s.materials.back();
+    mat.baseColorTexture =
         textureRef(f, gm.pbrMetallicRoughness.baseColorTexture, what + ".pbrMetallicRoughness.baseColorTexture", images, s);
+    mat.metallicRoughnessTexture = textureRef(f, gm.pbrMetallicRoughness.metallicRoughnessTexture,
+                                              what + ".pbrMetallicRoughness.metallicRoughnessTexture", images, s);
+    mat.emissiveTexture = textureRef(f, gm.emissiveTexture, what + ".emissiveTexture", images, s);
     if (const std::string names = unappliedTextures(gm); !names.empty() && unapplied.find(names) == std::string::npos)
       unapplied += (unapplied.empty() ? "" : ", ") + names;
   }
@@ -308,10 +310,14 @@ Scene loadGltfScene(const std::filesystem::path& file, const GltfSceneOptions& o
   // Every primitive has the texture coordinates its material's texture reads.
   for (const GltfFile::Primitive& p : f.primitives) {
     if (p.material < 0) continue;
-    const TextureRef& t = s.materials[size_t(p.material)].baseColorTexture;
-    if (t.image >= 0 && !(p.texCoordSets & (1u << t.texCoord)))
-      throw Error(p.what + ": its material " + std::to_string(p.material) + "'s baseColorTexture reads TEXCOORD_" +
-                  std::to_string(t.texCoord) + ", which the primitive does not have");
+    const char* kNames[] = {"baseColorTexture", "emissiveTexture", "metallicRoughnessTexture"};
+    const auto textures = s.materials[size_t(p.material)].textures();
+    for (size_t k = 0; k < textures.size(); ++k) {
+      const TextureRef& t = *textures[k];
+      if (t.image >= 0 && !(p.texCoordSets & (1u << t.texCoord)))
+        throw Error(p.what + ": its material " + std::to_string(p.material) + "'s " + kNames[k] + " reads TEXCOORD_" +
+                    std::to_string(t.texCoord) + ", which the primitive does not have");
+    }
   }
   const uint32_t defaultMaterial = uint32_t(s.materials.size());
   bool usesDefault = false;
@@ -370,7 +376,8 @@ Scene loadGltfScene(const std::filesystem::path& file, const GltfSceneOptions& o
 
 bool sceneHasTextures(const Scene& scene) {
   for (const Material& m : scene.materials)
-    if (m.baseColorTexture.image >= 0) return true;
+    for (const TextureRef* t : m.textures())
+      if (t->image >= 0) return true;
   return false;
 }
 

@@ -49,8 +49,12 @@ struct Material {
   float attenuationDistance = std::numeric_limits<float>::infinity();
   // KHR_materials_dispersion: 20 / Abbe number (0: none).
   float dispersion = 0.0f;
-  // glTF's baseColorTexture (sRGB): multiplies baseColor.
-  TextureRef baseColorTexture;
+  // glTF's textures, each multiplying its factor: baseColorTexture and emissiveTexture (sRGB),
+  // metallicRoughnessTexture (linear: B metallic, G roughness).
+  TextureRef baseColorTexture, emissiveTexture, metallicRoughnessTexture;
+  // In PRISM_TEXTURE_* order; srgb: read as sRGB colour.
+  std::array<const TextureRef*, 3> textures() const { return {&baseColorTexture, &emissiveTexture, &metallicRoughnessTexture}; }
+  static constexpr std::array<bool, 3> kSrgb{true, true, false};
 };
 
 // Circular motion of an object's center around `center` in the plane orthogonal to `axis`.

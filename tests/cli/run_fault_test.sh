@@ -36,7 +36,9 @@ no_output() { for f in "$@"; do [ ! -e "$f" ] || fail "$(basename "$f") was writ
 case $case_name in
   capture_device_lost)
     # The 12th submit is in the middle of frame 2 or 3 (the fenced clock submits once per pass).
-    expect_fault 'submit:device_lost@12' "Vulkan device lost" "vkQueueSubmit2" "VK_ERROR_DEVICE_LOST" "frame " " of 6: " \
+    # Submit 16: inside the frames. The renderer's construction submits first (the clock check,
+    # uploads, the BRDF table, the texture arrays), so an index below that fails before frame 0.
+    expect_fault 'submit:device_lost@16' "Vulkan device lost" "vkQueueSubmit2" "VK_ERROR_DEVICE_LOST" "frame " " of 6: " \
       -- capture --validate --frames 6 "${small[@]}" --out "$work/frame.png" --profile "$work/trace.json"
     no_output "$work/frame.png" "$work/trace.json"
     # The device is lost while waiting for a frame's work.
@@ -45,7 +47,7 @@ case $case_name in
     no_output "$work/frame.exr"
     ;;
   capture_out_of_memory)
-    expect_fault 'submit:out_of_device_memory@12' "VK_ERROR_OUT_OF_DEVICE_MEMORY" "vkQueueSubmit2" "frame " \
+    expect_fault 'submit:out_of_device_memory@16' "VK_ERROR_OUT_OF_DEVICE_MEMORY" "vkQueueSubmit2" "frame " \
       -- capture --validate --frames 6 "${small[@]}" --out "$work/frame.png"
     no_output "$work/frame.png"
     ;;

@@ -26,16 +26,16 @@ const fs::path kDir = fs::temp_directory_path() / "prism_texture_test";
 // Two sRGB 8-bit colours, left and right halves of an 8 x 8 texture.
 constexpr float kLeft[3] = {200 / 255.0f, 40 / 255.0f, 30 / 255.0f}, kRight[3] = {20 / 255.0f, 180 / 255.0f, 90 / 255.0f};
 
-fs::path writeTexture() {
+fs::path writeTexture(const std::string& name = "halves.png", const float* left = kLeft, const float* right = kRight) {
   prism::ImageData img;
   img.width = img.height = 8;
   img.channels = 4;
   img.pixels.resize(8 * 8 * 4);
   for (uint32_t y = 0; y < 8; ++y)
     for (uint32_t x = 0; x < 8; ++x)
-      for (uint32_t c = 0; c < 4; ++c) img.at(x, y, c) = c == 3 ? 1.0f : (x < 4 ? kLeft[c] : kRight[c]);
+      for (uint32_t c = 0; c < 4; ++c) img.at(x, y, c) = c == 3 ? 1.0f : (x < 4 ? left[c] : right[c]);
   fs::create_directories(kDir);
-  const fs::path file = kDir / "halves.png";
+  const fs::path file = kDir / name;
   prism::writeImage(file, img);  // PNG: 8-bit values as given (the file is sRGB-encoded by meaning)
   return file;
 }
@@ -45,8 +45,16 @@ float srgbToLinear(float v) { return v <= 0.04045f ? v / 12.92f : std::pow((v + 
 // A quad [-1, 1]^2 in z = 0 facing +Z with texture coordinates u = (x + 1) / 2 * uScale and
 // v = (1 - y) / 2 (glTF: v down), its material's base colour `factor`, textured by `image` unless
 // empty, with sampler wrap mode `wrapS`.
+enum class Slot { BaseColor, Emissive, MetallicRoughness };
+
+struct Factors {
+  float metallic = 0.0f, roughness = 1.0f;
+  glm::vec3 emissive{0.0f};
+};
+
 fs::path writeQuad(const std::string& name, glm::vec3 factor, const fs::path& image, float uScale = 1.0f,
-                   int wrapS = TINYGLTF_TEXTURE_WRAP_REPEAT, glm::vec2 offset = glm::vec2(0.0f)) {
+                   int wrapS = TINYGLTF_TEXTURE_WRAP_REPEAT, glm::vec2 offset = glm::vec2(0.0f), Slot slot = Slot::BaseColor,
+                   Factors factors = {}) {
   tinygltf::Model model;
   const float positions[] = {-1, -1, 0, 1, -1, 0, 1, 1, 0, -1, 1, 0};
   const float uvs[] = {0, 1, uScale, 1, uScale, 0, 0, 0};
@@ -82,8 +90,12 @@ fs::path writeQuad(const std::string& name, glm::vec3 factor, const fs::path& im
                            TINYGLTF_TYPE_SCALAR, 6);
   tinygltf::Material m;
   m.pbrMetallicRoughness.baseColorFactor = {factor.r, factor.g, factor.b, 1.0};
-  m.pbrMetallicRoughness.metallicFactor = 0.0;
-  m.pbrMetallicRoughness.roughnessFactor = 1.0;
+  m.pbrMetallicRoughness.metallicFactor = factors.metallic;
+  m.pbrMetallicRoughness.roughnessFactor = factors.roughness;
+  m.emissiveFactor = {factors.emissive.r, factors.emissive.g, factors.emissive.b};
+  tinygltf::TextureInfo& info = slot == Slot::BaseColor ? m.pbrMetallicRoughness.baseColorTexture
+                                : slot == Slot::Emissive ? m.emissiveTexture
+                                                         : m.pbrMetallicRoughness.metallicRoughnessTexture;
   if (!image.empty()) {
     tinygltf::Image img;
     img.uri = image.filename().string();
@@ -96,11 +108,11 @@ fs::path writeQuad(const std::string& name, glm::vec3 factor, const fs::path& im
     t.source = 0;
     t.sampler = 0;
     model.textures.push_back(t);
-    m.pbrMetallicRoughness.baseColorTexture.index = 0;
+    info.index = 0;
     if (offset != glm::vec2(0.0f)) {
       tinygltf::Value::Object transform;
       transform["offset"] = tinygltf::Value(tinygltf::Value::Array{tinygltf::Value(double(offset.x)), tinygltf::Value(double(offset.y))});
-      m.pbrMetallicRoughness.baseColorTexture.extensions["KHR_texture_transform"] = tinygltf::Value(transform);
+      info.extensions["KHR_texture_transform"] = tinygltf::Value(transform);
       model.extensionsUsed.push_back("KHR_texture_transform");
     }
   }
@@ -138,11 +150,12 @@ fs::path writeQuad(const std::string& name, glm::vec3 factor, const fs::path& im
   return file;
 }
 
-// The scene lit by a constant white sky (so the expectation does not depend on where a texel is).
-prism::Scene load(const fs::path& file) {
+// The scene lit by a constant sky (white by default, so the expectation does not depend on where a
+// texel is).
+prism::Scene load(const fs::path& file, glm::vec3 sky = glm::vec3(1.0f)) {
   prism::Scene s = prism::loadGltfScene(file, {fs::path(PRISM_TEST_DATA) / "tiny_latlong.exr", {}});
   s.environment.file.clear();
-  s.environment.color = glm::vec3(1.0f);
+  s.environment.color = sky;
   return s;
 }
 
@@ -164,6 +177,24 @@ glm::vec3 mean(const prism::ImageData& img, uint32_t x0, uint32_t x1, uint32_t y
   return sum / float((x1 - x0) * (y1 - y0));
 }
 
+// The quad's left and right halves (away from the middle and the rims): mean rgb of each.
+struct Halves {
+  glm::vec3 left, right;
+};
+Halves halves(const prism::ImageData& img) { return {mean(img, 18, 28, 22, 42), mean(img, 36, 46, 22, 42)}; }
+
+// `textured` renders, on its left half, as `leftScene` does there and on its right as `rightScene`
+// (1 % + 1e-4 per channel), in the shading pass and in the reference; returns the halves of both.
+void expectHalvesMatch(const prism::Context& ctx, const prism::Scene& textured, const prism::Scene& leftScene,
+                       const prism::Scene& rightScene, bool reference, Halves& got, Halves& want) {
+  got = halves(render(ctx, textured, reference));
+  want = {halves(render(ctx, leftScene, reference)).left, halves(render(ctx, rightScene, reference)).right};
+  for (int c = 0; c < 3; ++c) {
+    EXPECT_NEAR(got.left[c], want.left[c], 0.01f * want.left[c] + 1e-4f) << "left half, channel " << c;
+    EXPECT_NEAR(got.right[c], want.right[c], 0.01f * want.right[c] + 1e-4f) << "right half, channel " << c;
+  }
+}
+
 }  // namespace
 
 TEST_F(GpuTest, TexturedQuadShowsItsTexelsAsItsFactorWould) {
@@ -182,17 +213,11 @@ TEST_F(GpuTest, TexturedQuadShowsItsTexelsAsItsFactorWould) {
   ASSERT_FALSE(prism::sceneHasTextures(plainLeft));
   for (bool reference : {false, true}) {
     SCOPED_TRACE(reference ? "reference renderer" : "shading pass");
-    const prism::ImageData t = render(*ctx, textured, reference), l = render(*ctx, plainLeft, reference),
-                           r = render(*ctx, plainRight, reference);
-    const glm::vec3 tl = mean(t, 18, 28, 22, 42), ll = mean(l, 18, 28, 22, 42);
-    const glm::vec3 tr = mean(t, 36, 46, 22, 42), rr = mean(r, 36, 46, 22, 42);
-    for (int c = 0; c < 3; ++c) {
-      EXPECT_NEAR(tl[c], ll[c], 0.01f * ll[c] + 1e-4f) << "left half, channel " << c;
-      EXPECT_NEAR(tr[c], rr[c], 0.01f * rr[c] + 1e-4f) << "right half, channel " << c;
-    }
+    Halves got, want;
+    expectHalvesMatch(*ctx, textured, plainLeft, plainRight, reference, got, want);
     // And the halves do differ: the texture is really read.
-    EXPECT_GT(tl.r, 2.0f * tr.r);
-    EXPECT_GT(tr.g, 2.0f * tl.g);
+    EXPECT_GT(got.left.r, 2.0f * got.right.r);
+    EXPECT_GT(got.right.g, 2.0f * got.left.g);
   }
 }
 
@@ -255,10 +280,53 @@ TEST_F(GpuTest, TextureTransformOffsetMovesTheTexels) {
                                             glm::vec2(0.5f, 0.0f)));
   for (bool reference : {false, true}) {
     SCOPED_TRACE(reference ? "reference renderer" : "shading pass");
-    const prism::ImageData img = render(*ctx, moved, reference);
-    const glm::vec3 left = mean(img, 18, 28, 22, 42), right = mean(img, 36, 46, 22, 42);
+    const auto [left, right] = halves(render(*ctx, moved, reference));
     EXPECT_GT(left.g, 2.0f * left.r) << "the left half shows the right colour";
     EXPECT_GT(right.r, 2.0f * right.g) << "the right half shows the left colour";
+  }
+}
+
+TEST_F(GpuTest, EmissiveTextureGivesItsTexelsUnderNoLight) {
+  // A black quad (base colour 0) under a black sky, emissive factor 1 and the two-colour texture as
+  // its emissiveTexture: what leaves it is the texture's colour in linear light, in the shading pass
+  // and the reference. Tolerance 3 %: the device's 8-bit sRGB decode (lavapipe's is an approximation:
+  // measured 1.9 % low at 30/255; the other five values here, 20 to 200/255, within 1 % + 1e-4).
+  const fs::path texture = writeTexture();
+  Factors f;
+  f.emissive = glm::vec3(1.0f);
+  const prism::Scene s = load(writeQuad("emissive.gltf", glm::vec3(0.0f), texture, 1.0f, TINYGLTF_TEXTURE_WRAP_REPEAT,
+                                        glm::vec2(0.0f), Slot::Emissive, f),
+                              glm::vec3(0.0f));
+  for (bool reference : {false, true}) {
+    SCOPED_TRACE(reference ? "reference renderer" : "shading pass");
+    const auto [left, right] = halves(render(*ctx, s, reference));
+    for (int c = 0; c < 3; ++c) {
+      EXPECT_NEAR(left[c], srgbToLinear(kLeft[c]), 0.03f * srgbToLinear(kLeft[c])) << "channel " << c;
+      EXPECT_NEAR(right[c], srgbToLinear(kRight[c]), 0.03f * srgbToLinear(kRight[c])) << "channel " << c;
+    }
+  }
+}
+
+TEST_F(GpuTest, MetallicRoughnessTextureScalesItsFactors) {
+  // A linear data texture, B = metallic and G = roughness: left half (G 1, B 1), right half (G 1,
+  // B 0), on a quad with metallic and roughness factors 1 and a reddish base colour, under a white
+  // sky. Each half must match the untextured quad with metallic 1 (left) or 0 (right), roughness 1:
+  // data, so no sRGB decoding (255 is 1 exactly).
+  const float metal[3] = {0.0f, 1.0f, 1.0f}, dielectric[3] = {0.0f, 1.0f, 0.0f};
+  const fs::path texture = writeTexture("mr.png", metal, dielectric);
+  const glm::vec3 base(0.8f, 0.3f, 0.2f);
+  Factors ones;
+  ones.metallic = 1.0f;
+  const prism::Scene mapped = load(writeQuad("mr.gltf", base, texture, 1.0f, TINYGLTF_TEXTURE_WRAP_REPEAT, glm::vec2(0.0f),
+                                             Slot::MetallicRoughness, ones));
+  const prism::Scene metallic = load(writeQuad("metal.gltf", base, {}, 1.0f, TINYGLTF_TEXTURE_WRAP_REPEAT, glm::vec2(0.0f),
+                                               Slot::BaseColor, ones));
+  const prism::Scene plain = load(writeQuad("plain.gltf", base, {}));
+  for (bool reference : {false, true}) {
+    SCOPED_TRACE(reference ? "reference renderer" : "shading pass");
+    Halves got, want;
+    expectHalvesMatch(*ctx, mapped, metallic, plain, reference, got, want);
+    EXPECT_GT(std::abs(want.left.b - want.right.b), 0.05f * want.right.b) << "metal and dielectric differ (else the test shows nothing)";
   }
 }
 
