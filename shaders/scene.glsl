@@ -19,6 +19,7 @@ layout(std430, binding = PRISM_BIND_ENV_SH) readonly buffer EnvShBlock { GpuSH e
 // (the other wrap modes in wrapTexCoord).
 layout(binding = PRISM_BIND_TEXTURES) uniform sampler2DArray colourTextures;
 layout(binding = PRISM_BIND_LINEAR_TEXTURES) uniform sampler2DArray dataTextures;
+layout(std430, binding = PRISM_BIND_MATERIAL_TEXTURES) readonly buffer MaterialTextureBlock { GpuMaterialTextures materialTextures[]; };
 
 // glTF's wrap modes on one coordinate: repeat (the sampler's), clamp to the edge texels' centres,
 // mirrored repeat (continuous, so the repeating sampler filters it right).
@@ -47,10 +48,11 @@ vec4 sampleTexture(GpuTexture t, bool colour, vec4 texCoord, vec4 dx, vec4 dy) {
 
 // The material with its textures applied at a surface point, each multiplying its factor: base
 // colour and emissive (sRGB), metallic (B) and roughness (G).
-GpuMaterial texturedMaterial(GpuMaterial m, vec4 texCoord, vec4 dx, vec4 dy) {
+GpuMaterial texturedMaterial(GpuMaterial m, uint index, vec4 texCoord, vec4 dx, vec4 dy) {
   if (!kTextured) return m;
-  GpuTexture base = m.textures[PRISM_TEXTURE_BASE_COLOR], emissive = m.textures[PRISM_TEXTURE_EMISSIVE],
-             mr = m.textures[PRISM_TEXTURE_METALLIC_ROUGHNESS];
+  GpuTexture base = materialTextures[index].textures[PRISM_TEXTURE_BASE_COLOR],
+             emissive = materialTextures[index].textures[PRISM_TEXTURE_EMISSIVE],
+             mr = materialTextures[index].textures[PRISM_TEXTURE_METALLIC_ROUGHNESS];
   if (base.info.x != 0u) m.baseColor.rgb *= sampleTexture(base, true, texCoord, dx, dy).rgb;
   if (emissive.info.x != 0u) m.emissive.rgb *= sampleTexture(emissive, true, texCoord, dx, dy).rgb;
   if (mr.info.x != 0u) {
@@ -66,7 +68,7 @@ GpuMaterial texturedMaterial(GpuMaterial m, vec4 texCoord, vec4 dx, vec4 dy) {
 GpuMaterial texturedMaterialAt(GpuMaterial m, SurfaceHit hit, float coneWidth, float cosine) {
   if (!kTextured) return m;
   vec2 width = hit.uvPerWorld * coneWidth / max(abs(cosine), 0.05);
-  return texturedMaterial(m, hit.texCoord, vec4(width.x, 0.0, width.y, 0.0), vec4(0.0, width.x, 0.0, width.y));
+  return texturedMaterial(m, hit.material, hit.texCoord, vec4(width.x, 0.0, width.y, 0.0), vec4(0.0, width.x, 0.0, width.y));
 }
 
 // Radiance of the distant environment seen along d (world space), averaged over a footprint of

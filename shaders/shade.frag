@@ -19,7 +19,7 @@ layout(location = 0) out vec4 color;
 
 void main() {
   uint obj = pc.object;
-  GpuMaterial m = texturedMaterial(materials[pc.material], texCoord, dFdx(texCoord), dFdy(texCoord));
+  GpuMaterial m = texturedMaterial(materials[pc.material], pc.material, texCoord, dFdx(texCoord), dFdy(texCoord));
   vec3 P = worldPos;
   vec3 N = normalize(worldNormal);
   vec3 I = normalize(worldPos - frame.eye.xyz);

@@ -57,6 +57,7 @@ using uint = std::uint32_t;
 #define PRISM_BIND_REFERENCE 15       // the reference renderer's output (storage image)
 #define PRISM_BIND_TEXTURES 16        // materials' colour textures (base colour, emissive): one sRGB 2D array, a layer each
 #define PRISM_BIND_LINEAR_TEXTURES 17 // materials' data textures (metallic-roughness): one linear 2D array, a layer each
+#define PRISM_BIND_MATERIAL_TEXTURES 18  // GpuMaterialTextures[], one per material (storage buffer; read only where textures are)
 
 // The textures a material can sample (GpuMaterial.textures[i]); the first two read the sRGB array,
 // the others the linear one.
@@ -166,6 +167,11 @@ struct GpuMaterial {
   vec4 emissive;   // rgb linear radiance, a unused
   vec4 volume;     // x thickness, y attenuation distance (3e38: none), z dispersion (20 / Abbe), w unused
   vec4 attenuation;  // rgb attenuation colour, a unused
+};
+
+// A material's textures, apart from its factors (GpuMaterial) so that shading that samples no
+// texture never loads them.
+struct GpuMaterialTextures {
   GpuTexture textures[PRISM_MATERIAL_TEXTURES];  // PRISM_TEXTURE_*
 };
 
@@ -326,9 +332,10 @@ static_assert(sizeof(GpuTap) == 32 && offsetof(GpuTap, weight) == 16);
 static_assert(sizeof(GpuSH) == 144);
 static_assert(sizeof(ShPush) == 8 && sizeof(LutPush) == 8 && sizeof(ClockPush) == 8);
 static_assert(sizeof(GpuTexture) == 48 && offsetof(GpuTexture, transformS) == 16 && offsetof(GpuTexture, transformT) == 32);
-static_assert(sizeof(GpuMaterial) == 80 + 48 * PRISM_MATERIAL_TEXTURES && offsetof(GpuMaterial, params) == 16 &&
+static_assert(sizeof(GpuMaterialTextures) == 48 * PRISM_MATERIAL_TEXTURES);
+static_assert(sizeof(GpuMaterial) == 80 && offsetof(GpuMaterial, params) == 16 &&
               offsetof(GpuMaterial, emissive) == 32 && offsetof(GpuMaterial, volume) == 48 &&
-              offsetof(GpuMaterial, attenuation) == 64 && offsetof(GpuMaterial, textures) == 80);
+              offsetof(GpuMaterial, attenuation) == 64);
 static_assert(sizeof(GpuObject) == 176 && offsetof(GpuObject, objectFromWorld) == 64 &&
               offsetof(GpuObject, info) == 128 && offsetof(GpuObject, geometry) == 144 &&
               offsetof(GpuObject, params) == 160);

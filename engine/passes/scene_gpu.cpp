@@ -70,6 +70,7 @@ SceneGpu::SceneGpu(const Context& ctx, CommandRunner& runner, const Scene& scene
     : frame_(createBuffer(ctx, sizeof(gpu::FrameUniforms), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, MemoryUse::Upload)),
       objects_(createBuffer(ctx, arrayBytes<gpu::GpuObject>(scene.objects.size()), kStorage, MemoryUse::Upload)),
       materials_(createBuffer(ctx, arrayBytes<gpu::GpuMaterial>(scene.materials.size()), kStorage, MemoryUse::Upload)),
+      materialTextures_(createBuffer(ctx, arrayBytes<gpu::GpuMaterialTextures>(scene.materials.size()), kStorage, MemoryUse::Upload)),
       lights_(createBuffer(ctx, arrayBytes<gpu::GpuLight>(scene.lights.size()), kStorage, MemoryUse::Upload)),
       envSH_(createBuffer(ctx, sizeof(gpu::GpuSH), kStorage, MemoryUse::Upload)),
       probeFrame_(createBuffer(ctx, sizeof(gpu::FrameUniforms), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, MemoryUse::Upload)),
@@ -92,7 +93,8 @@ SceneGpu::SceneGpu(const Context& ctx, CommandRunner& runner, const Scene& scene
             Bind::buf(PRISM_BIND_MATERIALS, materials_.buffer), Bind::buf(PRISM_BIND_LIGHTS, lights_.buffer),
             Bind::sampled(PRISM_BIND_ENV, env_.cube.view, env_.sampler),
             Bind::buf(PRISM_BIND_VERTICES, vertices_.buffer), Bind::buf(PRISM_BIND_TRIANGLES, triangles_.buffer),
-            Bind::buf(PRISM_BIND_BVH, nodes_.buffer), textures_.bind(true), textures_.bind(false)};
+            Bind::buf(PRISM_BIND_BVH, nodes_.buffer), textures_.bind(true), textures_.bind(false),
+            Bind::buf(PRISM_BIND_MATERIAL_TEXTURES, materialTextures_.buffer)};
   probeBinds_ = binds_;
   probeBinds_[1] = Bind::buf(PRISM_BIND_FRAME, probeFrame_.buffer);
   probeBinds_[2] = Bind::buf(PRISM_BIND_OBJECTS, probeObjects_.buffer);
@@ -116,12 +118,11 @@ void SceneGpu::update(const Scene& scene, double time, const glm::mat4& view, co
     mats[i] = {glm::vec4(m.baseColor, 1.0f), glm::vec4(m.metallic, m.roughness, m.ior, m.transmission),
                glm::vec4(m.emissive, 0.0f),
                glm::vec4(m.thickness, std::min(m.attenuationDistance, 3e38f), m.dispersion, 0.0f),
-               glm::vec4(m.attenuationColor, 0.0f),
-               {}};
+               glm::vec4(m.attenuationColor, 0.0f)};
     const auto textures = m.textures();
     for (size_t k = 0; k < textures.size(); ++k) {
       const TextureRef& t = *textures[k];
-      mats[i].textures[k] = {glm::uvec4(t.image >= 0 ? textures_.layer(t.image, Material::kSrgb[k]) + 1u : 0u, t.texCoord,
+      static_cast<gpu::GpuMaterialTextures*>(materialTextures_.mapped)[i].textures[k] = {glm::uvec4(t.image >= 0 ? textures_.layer(t.image, Material::kSrgb[k]) + 1u : 0u, t.texCoord,
                                         uint32_t(t.wrapS) | uint32_t(t.wrapT) << 2, 0u),
                              glm::vec4(t.transformS, 0.0f), glm::vec4(t.transformT, 0.0f)};
     }

@@ -41,11 +41,11 @@ class SceneGpu {
 
  private:
   // (In the constructor's initialization order.)
-  Buffer frame_, objects_, materials_, lights_, envSH_, probeFrame_, probeObjects_, vertices_, triangles_, nodes_;
+  Buffer frame_, objects_, materials_, materialTextures_, lights_, envSH_, probeFrame_, probeObjects_, vertices_, triangles_, nodes_;
   EnvironmentMap env_;
   MaterialTextures textures_;
   gpu::FrameUniforms uniforms_{};
-  std::array<Bind, 11> binds_, probeBinds_;
+  std::array<Bind, 12> binds_, probeBinds_;
 };
 
 }  // namespace prism
