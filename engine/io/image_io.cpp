@@ -128,35 +128,6 @@ void checkPngChunks(const std::string& name, std::span<const unsigned char> byte
   });
 }
 
-}  // namespace
-
-uint64_t maxImagePixels() { return gMaxImagePixels.load(); }
-void setMaxImagePixels(uint64_t pixels) { gMaxImagePixels = pixels; }
-
-
-
-ImageFormat outputFormat(const std::filesystem::path& path) {
-  const std::string ext = lowerExtension(path);
-  if (ext == ".png") return ImageFormat::Png;
-  if (ext == ".exr") return ImageFormat::Exr;
-  throw Error(path.string() + ": unsupported output format '" + ext + "' (use .png or .exr)");
-}
-
-ImageData readImageFrom(const std::string& name, const std::string& ext, const std::filesystem::path& path,
-                        std::span<const unsigned char> bytes);
-
-ImageData readImage(const std::filesystem::path& path) {
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) {
-    if (std::filesystem::exists(path, ec)) throw Error(path.string() + ": not a regular file");
-    throw Error(path.string() + ": no such image file");
-  }
-  return readImageFrom(path.string(), lowerExtension(path), path, {});
-}
-
-ImageData decodeImage(std::span<const unsigned char> bytes, const std::string& extension, const std::string& name) {
-  return readImageFrom(name, lowercase(extension), {}, bytes);
-}
 
 // From the file at `path`, or (path empty) from `bytes` in memory; `name` in every message.
 ImageData readImageFrom(const std::string& name, const std::string& ext, const std::filesystem::path& path,
@@ -232,6 +203,32 @@ ImageData readImageFrom(const std::string& name, const std::string& ext, const s
   }
   return img;
 }
+
+}  // namespace
+
+uint64_t maxImagePixels() { return gMaxImagePixels.load(); }
+void setMaxImagePixels(uint64_t pixels) { gMaxImagePixels = pixels; }
+
+ImageFormat outputFormat(const std::filesystem::path& path) {
+  const std::string ext = lowerExtension(path);
+  if (ext == ".png") return ImageFormat::Png;
+  if (ext == ".exr") return ImageFormat::Exr;
+  throw Error(path.string() + ": unsupported output format '" + ext + "' (use .png or .exr)");
+}
+
+ImageData readImage(const std::filesystem::path& path) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) {
+    if (std::filesystem::exists(path, ec)) throw Error(path.string() + ": not a regular file");
+    throw Error(path.string() + ": no such image file");
+  }
+  return readImageFrom(path.string(), lowerExtension(path), path, {});
+}
+
+ImageData decodeImage(std::span<const unsigned char> bytes, const std::string& extension, const std::string& name) {
+  return readImageFrom(name, lowercase(extension), {}, bytes);
+}
+
 
 void writeImage(const std::filesystem::path& path, const ImageData& image) {
   ImageFormat format = outputFormat(path);

@@ -100,6 +100,7 @@ int sceneImage(const GltfFile& f, int index, const std::string& what, std::map<i
   t.name = f.name + ": images[" + std::to_string(index) + "]" + (image.uri.empty() || image.uri.rfind("data:", 0) == 0 ? "" : " (" + image.uri + ")");
   t.encoded = image.image;
   const auto& b = t.encoded;
+  if (b.empty()) throw Error(t.name + ": no image data (its file is missing or empty)");
   if (b.size() >= 8 && std::memcmp(b.data(), "\x89PNG\r\n\x1a\n", 8) == 0) t.extension = ".png";
   else if (b.size() >= 3 && b[0] == 0xff && b[1] == 0xd8 && b[2] == 0xff) t.extension = ".jpg";
   else throw Error(t.name + ": neither PNG nor JPEG (" + std::to_string(b.size()) + " bytes)");
