@@ -23,7 +23,7 @@ void main() {
   float distance;
   if (t < kNoHit) {
     // The texel's ray cone: 2 / n face-plane units (at distance 1) wide, t away.
-    GpuMaterial m = texturedMaterialAt(materials[hit.material], hit, t * 2.0 / float(n), dot(hit.normal, dir));
+    GpuMaterial m = texturedMaterialAt(materials[hit.material], hit, t * 2.0 / float(n), dir);
     radiance = shadeProbeHit(m, hit.position, hit.normal, -dir, environmentLod(float(n)));
     distance = t;
   } else {

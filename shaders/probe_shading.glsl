@@ -98,16 +98,17 @@ float dielectricFresnel(float cosI, float eta) {
 // (inside), for one IOR: the ray is traced inside the object; at each exit the transmitted part
 // leaves through the probe and the rest reflects back in (PRISM_INTERIOR_BOUNCES exits). Open meshes
 // and planes (no exit found) fall back to KHR_materials_volume's thickness: a slab with parallel faces.
-vec3 transmittedThrough(uint obj, GpuMaterial m, vec3 p, vec3 d, vec3 I, float ior, float lod) {
+vec3 transmittedThrough(uint obj, GpuMaterial m, vec3 p, vec3 d, vec3 I, vec3 N, float ior, float lod) {
   vec3 sigma = absorption(m);
   vec3 sum = vec3(0.0), w = vec3(1.0);
   for (int k = 0; k < PRISM_INTERIOR_BOUNCES; ++k) {
     SurfaceHit h;
     float t = traceObject(obj, p, d, h);
     if (t >= kNoHit) {
-      // No way out found: a slab of the material's thickness (object scale), leaving along I.
+      // No way out found: a slab of the material's thickness (object scale) with faces parallel to
+      // the surface at p (normal N), crossed along d, leaving along I.
       float thickness = m.volume.x * length(mat3(objects[obj].worldFromObject)[0]);
-      float cosT = max(abs(dot(d, I)), 1e-3);
+      float cosT = max(abs(dot(d, N)), 1e-3);
       return sum + w * exp(-sigma * thickness / cosT) * probeRadiance(p + thickness * d, k == 0 ? I : d, lod);
     }
     w *= exp(-sigma * t);
@@ -118,6 +119,7 @@ vec3 transmittedThrough(uint obj, GpuMaterial m, vec3 p, vec3 d, vec3 I, float i
     if (max(w.r, max(w.g, w.b)) < 1e-4) break;
     d = reflectDir(d, h.normal);
     p = h.position;
+    N = h.normal;
   }
   return sum;
 }
@@ -132,7 +134,7 @@ vec3 transmitted(uint obj, GpuMaterial m, vec3 p, vec3 N, vec3 I, float lod) {
     float ior = iors[c];
     vec3 T = refractDir(I, N, 1.0 / ior);
     if (dot(T, T) == 0.0) { result[c] = 0.0; continue; }  // total internal reflection (ior < 1)
-    vec3 L = transmittedThrough(obj, m, p, T, I, ior, lod);
+    vec3 L = transmittedThrough(obj, m, p, T, I, N, ior, lod);
     if (!disperse) return m.baseColor.rgb * L;
     result[c] = L[c];
   }

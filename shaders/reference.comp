@@ -51,7 +51,8 @@ vec3 incoming(vec3 p, vec3 L, float lod) {
   SurfaceHit h;
   float t = traceScene(p, L, false, h);
   if (t >= kNoHit) return environment(L, lod);
-  return shadeProbeHit(texturedMaterialAt(materials[h.material], h, t * gConeAngle, dot(h.normal, L)), h.position, h.normal, -L, lod);
+  GpuMaterial m = texturedMaterialAt(materials[h.material], h, t * gConeAngle, L);  // (bends h.normal by a normal texture)
+  return shadeProbeHit(m, h.position, h.normal, -L, lod);
 }
 
 // Light leaving a rough or diffuse surface towards V, by Monte Carlo over its two lobes.
@@ -86,7 +87,9 @@ vec3 gather(GpuMaterial m, vec3 p, vec3 N, vec3 V) {
   vec3 F = fresnelSchlick(f0, NdotV);
   vec3 through = (1.0 - m.params.x) * m.params.w * m.baseColor.rgb *
                  environment(-V, mix(0.0, float(textureQueryLevels(envMap) - 1), m.params.y));
-  return directLighting(m, p, N, V) + m.emissive.rgb + spec / float(n) + (1.0 - F) * (diffuseColor * diff / float(n) + through);
+  float occlusion = m.emissive.a;  // an occlusion texture darkens indirect light, gathered or not (glTF)
+  return directLighting(m, p, N, V) + m.emissive.rgb + occlusion * spec / float(n) +
+         (1.0 - F) * (occlusion * diffuseColor * diff / float(n) + through);
 }
 
 vec3 channelMask(int channel) { return channel < 0 ? vec3(1.0) : vec3(equal(ivec3(channel), ivec3(0, 1, 2))); }
@@ -118,7 +121,7 @@ void main() {
       sum += r.weight * environment(r.dir, r.depth == 0u ? skyLod : 0.0);
       continue;
     }
-    GpuMaterial m = texturedMaterialAt(materials[h.material], h, t * gConeAngle, dot(h.normal, r.dir));
+    GpuMaterial m = texturedMaterialAt(materials[h.material], h, t * gConeAngle, r.dir);
     vec3 N = h.normal, I = r.dir, V = -I;
     float NdotV = max(dot(N, V), 1e-4);
     float metallic = m.params.x, roughness = m.params.y, transmission = m.params.w;
@@ -140,8 +143,8 @@ void main() {
     // The rest of the surface: the diffuse part shaded locally (only seen from outside).
     vec3 diffuseColor = m.baseColor.rgb * (1.0 - metallic) * (1.0 - transmission);
     if (r.medium < 0 && max(diffuseColor.r, max(diffuseColor.g, diffuseColor.b)) > 0.0)
-      sum += r.weight * (1.0 - F) * diffuseColor * max(evalIrradianceSH(envSH, N), vec3(0.0)) / float(PRISM_PI);
-    vec3 wr = r.weight * F;
+      sum += r.weight * (1.0 - F) * m.emissive.a * diffuseColor * max(evalIrradianceSH(envSH, N), vec3(0.0)) / float(PRISM_PI);
+    vec3 wr = r.weight * F * (r.medium < 0 ? m.emissive.a : 1.0);  // (occlusion, as the shading pass's reflection)
     int mediumAfterReflection = r.medium;
     if (max(wr.r, max(wr.g, wr.b)) > 1e-4 && sp < uint(PRISM_REFERENCE_STACK))
       stack[sp++] = PathRay(h.position, reflectDir(I, N), wr, r.depth + 1u, mediumAfterReflection, r.channel);
@@ -156,8 +159,17 @@ void main() {
       float Fc = disperse ? fresnelDielectric(NdotV, etaC) : Fd;
       vec3 T = refractDir(I, N, etaC);
       vec3 wt = r.weight * (1.0 - Fc) * through * tint * channelMask(channel);
-      if (dot(T, T) > 0.0 && max(wt.r, max(wt.g, wt.b)) > 1e-4 && sp < uint(PRISM_REFERENCE_STACK))
+      if (dot(T, T) == 0.0 || max(wt.r, max(wt.g, wt.b)) <= 1e-4 || sp >= uint(PRISM_REFERENCE_STACK)) continue;
+      SurfaceHit exit;
+      if (h.frontFace && traceObject(h.object, h.position, T, exit) >= kNoHit) {
+        // No way out of an open mesh or a plane: KHR_materials_volume's thin slab of the material's
+        // thickness (as the shading pass: parallel faces, leaving along I).
+        float thickness = m.volume.x * length(mat3(objects[h.object].worldFromObject)[0]);
+        wt *= exp(-absorption(m) * thickness / max(abs(dot(T, N)), 1e-3));
+        stack[sp++] = PathRay(h.position + thickness * T, I, wt, r.depth + 1u, -1, channel);
+      } else {
         stack[sp++] = PathRay(h.position, T, wt, r.depth + 1u, medium, channel);
+      }
     }
   }
   imageStore(outImage, ivec2(px), vec4(toHalfRange(sum), primary));

@@ -7,6 +7,7 @@
 #include "shared.h"
 #include "cube_map.h"
 #include "ggx.h"
+#include "optics.h"
 
 layout(std140, binding = PRISM_BIND_FRAME) uniform FrameBlock { FrameUniforms frame; };
 #include "trace.glsl"  // the objects and ray intersection (uses `frame`)
@@ -47,12 +48,16 @@ vec4 sampleTexture(GpuTexture t, bool colour, vec4 texCoord, vec4 dx, vec4 dy) {
 }
 
 // The material with its textures applied at a surface point, each multiplying its factor: base
-// colour and emissive (sRGB), metallic (B) and roughness (G).
+// colour and emissive (sRGB), metallic (B) and roughness (G), transmission (R), thickness (G); the
+// occlusion texture's 1 + strength (R - 1) goes to emissive.a (what indirect light keeps).
 GpuMaterial texturedMaterial(GpuMaterial m, uint index, vec4 texCoord, vec4 dx, vec4 dy) {
   if (!kTextured) return m;
   GpuTexture base = materialTextures[index].textures[PRISM_TEXTURE_BASE_COLOR],
              emissive = materialTextures[index].textures[PRISM_TEXTURE_EMISSIVE],
-             mr = materialTextures[index].textures[PRISM_TEXTURE_METALLIC_ROUGHNESS];
+             mr = materialTextures[index].textures[PRISM_TEXTURE_METALLIC_ROUGHNESS],
+             occlusion = materialTextures[index].textures[PRISM_TEXTURE_OCCLUSION],
+             transmission = materialTextures[index].textures[PRISM_TEXTURE_TRANSMISSION],
+             thickness = materialTextures[index].textures[PRISM_TEXTURE_THICKNESS];
   if (base.info.x != 0u) m.baseColor.rgb *= sampleTexture(base, true, texCoord, dx, dy).rgb;
   if (emissive.info.x != 0u) m.emissive.rgb *= sampleTexture(emissive, true, texCoord, dx, dy).rgb;
   if (mr.info.x != 0u) {
@@ -60,15 +65,43 @@ GpuMaterial texturedMaterial(GpuMaterial m, uint index, vec4 texCoord, vec4 dx, 
     m.params.x *= c.b;
     m.params.y *= c.g;
   }
+  if (occlusion.info.x != 0u)
+    m.emissive.a = 1.0 + uintBitsToFloat(occlusion.info.w) * (sampleTexture(occlusion, false, texCoord, dx, dy).r - 1.0);
+  if (transmission.info.x != 0u) m.params.w *= sampleTexture(transmission, false, texCoord, dx, dy).r;
+  if (thickness.info.x != 0u) m.volume.x *= sampleTexture(thickness, false, texCoord, dx, dy).g;
   return m;
 }
 
-// The same at a ray-traced hit: a ray cone of width `coneWidth` (world units) meeting the surface
-// at cosine `cosine` covers coneWidth / cosine world units, hit.uvPerWorld texture units each.
-GpuMaterial texturedMaterialAt(GpuMaterial m, SurfaceHit hit, float coneWidth, float cosine) {
+// The shading normal where material `index` has a normal texture: glTF's
+// normalize(TBN ((2 c - 1) (scale, scale, 1))) with T the tangent (xyz, made orthogonal to N), B =
+// T.w cross(N, T), N the unit surface normal (the outside one). N itself without a normal texture
+// or a tangent.
+vec3 mappedNormal(uint index, vec4 texCoord, vec4 dx, vec4 dy, vec3 N, vec4 T) {
+  if (!kTextured) return N;
+  GpuTexture normalTexture = materialTextures[index].textures[PRISM_TEXTURE_NORMAL];
+  if (normalTexture.info.x == 0u) return N;
+  vec3 t = T.xyz - N * dot(N, T.xyz);
+  if (dot(t, t) < 1e-20) return N;
+  t = normalize(t);
+  vec3 b = (T.w < 0.0 ? -1.0 : 1.0) * cross(N, t);
+  vec3 c = sampleTexture(normalTexture, false, texCoord, dx, dy).xyz * 2.0 - 1.0;
+  c.xy *= uintBitsToFloat(normalTexture.info.w);
+  vec3 n = t * c.x + b * c.y + N * c.z;
+  return dot(n, n) > 1e-20 ? normalize(n) : N;
+}
+
+// The same at a ray-traced hit of a ray along `dir`: a ray cone of width `coneWidth` (world units)
+// covers coneWidth / |cos| world units on the surface, hit.uvPerWorld texture units each. The
+// normal texture bends hit.normal (the outside normal, turned back to the ray's side after, and
+// kept facing the ray: facingNormal).
+GpuMaterial texturedMaterialAt(GpuMaterial m, inout SurfaceHit hit, float coneWidth, vec3 dir) {
   if (!kTextured) return m;
-  vec2 width = hit.uvPerWorld * coneWidth / max(abs(cosine), 0.05);
-  return texturedMaterial(m, hit.material, hit.texCoord, vec4(width.x, 0.0, width.y, 0.0), vec4(0.0, width.x, 0.0, width.y));
+  vec2 width = hit.uvPerWorld * coneWidth / max(abs(dot(hit.normal, dir)), 0.05);
+  vec4 dx = vec4(width.x, 0.0, width.y, 0.0), dy = vec4(0.0, width.x, 0.0, width.y);
+  vec3 outside = hit.frontFace ? hit.normal : -hit.normal;
+  vec3 n = mappedNormal(hit.material, hit.texCoord, dx, dy, outside, hit.tangent);
+  hit.normal = facingNormal(hit.frontFace ? n : -n, -dir);
+  return texturedMaterial(m, hit.material, hit.texCoord, dx, dy);
 }
 
 // Radiance of the distant environment seen along d (world space), averaged over a footprint of
@@ -159,7 +192,8 @@ vec3 shadeProbeHit(GpuMaterial m, vec3 p, vec3 N, vec3 V, float footprintLod) {
   vec3 diffuse = diffuseColor * max(evalIrradianceSH(envSH, N), vec3(0.0)) / float(PRISM_PI);
   // Transmission as a thin slab: the environment straight through, tinted, blurred like the lobe.
   vec3 through = (1.0 - m.params.x) * m.params.w * m.baseColor.rgb * environment(-V, lod);
-  return directLighting(m, p, N, V) + (1.0 - F) * (diffuse + through) + F * spec + m.emissive.rgb;
+  float occlusion = m.emissive.a;  // of indirect light (an occlusion texture)
+  return directLighting(m, p, N, V) + (1.0 - F) * (occlusion * diffuse + through) + occlusion * F * spec + m.emissive.rgb;
 }
 
 // Beer-Lambert: the absorption coefficient per channel (per world unit) of material m.

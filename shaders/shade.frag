@@ -15,13 +15,15 @@ layout(push_constant) uniform PushBlock { DrawPush pc; };
 layout(location = 0) in vec3 worldPos;
 layout(location = 1) in vec3 worldNormal;
 layout(location = 2) in vec4 texCoord;
+layout(location = 3) in vec4 worldTangent;
 layout(location = 0) out vec4 color;
 
 void main() {
   uint obj = pc.object;
-  GpuMaterial m = texturedMaterial(materials[pc.material], pc.material, texCoord, dFdx(texCoord), dFdy(texCoord));
+  vec4 dx = dFdx(texCoord), dy = dFdy(texCoord);
+  GpuMaterial m = texturedMaterial(materials[pc.material], pc.material, texCoord, dx, dy);
   vec3 P = worldPos;
-  vec3 N = normalize(worldNormal);
+  vec3 N = mappedNormal(pc.material, texCoord, dx, dy, normalize(worldNormal), worldTangent);
   vec3 I = normalize(worldPos - frame.eye.xyz);
   if (kAnalyticSphere) {
     // The analytic sphere along this pixel's ray.
@@ -57,7 +59,8 @@ void main() {
   vec3 through = kTransmission ? transmitted(obj, m, P, N, I, lod) : vec3(0.0);
   vec3 diffuseColor = m.baseColor.rgb * (1.0 - metallic) * (1.0 - transmission);
   vec3 diffuse = diffuseColor * max(evalIrradianceSH(sh, N), vec3(0.0)) / float(PRISM_PI);
-  vec3 c = directLighting(m, P, N, V) + specularWeight * reflected +
-           (1.0 - specularWeight) * ((1.0 - metallic) * transmission * through + diffuse) + m.emissive.rgb;
+  float occlusion = m.emissive.a;  // of indirect light (an occlusion texture)
+  vec3 c = directLighting(m, P, N, V) + occlusion * specularWeight * reflected +
+           (1.0 - specularWeight) * ((1.0 - metallic) * transmission * through + occlusion * diffuse) + m.emissive.rgb;
   color = vec4(toHalfRange(c), 1.0);
 }

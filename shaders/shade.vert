@@ -13,6 +13,7 @@ layout(push_constant) uniform PushBlock { DrawPush pc; };
 layout(location = 0) out vec3 worldPos;
 layout(location = 1) out vec3 worldNormal;
 layout(location = 2) out vec4 texCoord;
+layout(location = 3) out vec4 worldTangent;  // xyz world (not unit), w the bitangent's sign
 
 void main() {
   uint index = triangles[gl_VertexIndex / 3].v[gl_VertexIndex % 3];
@@ -29,5 +30,7 @@ void main() {
   texCoord = v.uv;
   // Normal matrix: inverse transpose of the model's upper 3x3 (non-uniform scale safe).
   worldNormal = transpose(inverse(mat3(pc.model))) * v.normal.xyz;
+  // Tangents go as vectors; a mirroring model matrix turns the frame's handedness.
+  worldTangent = vec4(mat3(pc.model) * v.tangent.xyz, determinant(mat3(pc.model)) < 0.0 ? -v.tangent.w : v.tangent.w);
   gl_Position = frame.viewProj * world;
 }

@@ -56,15 +56,19 @@ using uint = std::uint32_t;
 #define PRISM_BIND_SPHERE_MAP 14      // the sphere map made from the prefiltered probe (combined image sampler)
 #define PRISM_BIND_REFERENCE 15       // the reference renderer's output (storage image)
 #define PRISM_BIND_TEXTURES 16        // materials' colour textures (base colour, emissive): one sRGB 2D array, a layer each
-#define PRISM_BIND_LINEAR_TEXTURES 17 // materials' data textures (metallic-roughness): one linear 2D array, a layer each
+#define PRISM_BIND_LINEAR_TEXTURES 17 // materials' data textures (metallic-roughness, normal, occlusion, transmission, thickness): one linear 2D array, a layer each
 #define PRISM_BIND_MATERIAL_TEXTURES 18  // GpuMaterialTextures[], one per material (storage buffer; read only where textures are)
 
-// The textures a material can sample (GpuMaterial.textures[i]); the first two read the sRGB array,
-// the others the linear one.
+// The textures a material can sample (GpuMaterialTextures.textures[i]); the first two read the sRGB
+// array, the others the linear one.
 #define PRISM_TEXTURE_BASE_COLOR 0
 #define PRISM_TEXTURE_EMISSIVE 1
 #define PRISM_TEXTURE_METALLIC_ROUGHNESS 2  // glTF: B metallic, G roughness
-#define PRISM_MATERIAL_TEXTURES 3
+#define PRISM_TEXTURE_NORMAL 3              // tangent space, rgb = (n + 1) / 2; GpuTexture.info.w: its scale
+#define PRISM_TEXTURE_OCCLUSION 4           // R; GpuTexture.info.w: its strength
+#define PRISM_TEXTURE_TRANSMISSION 5        // KHR_materials_transmission: R
+#define PRISM_TEXTURE_THICKNESS 6           // KHR_materials_volume: G
+#define PRISM_MATERIAL_TEXTURES 7
 
 // Prefilter bindings (their own programs, so they may reuse numbers freely).
 #define PRISM_BIND_KERNEL 20     // GpuTap[] fixed-kernel taps (storage buffer)
@@ -156,7 +160,8 @@ using uint = std::uint32_t;
 
 // One texture of a material.
 struct GpuTexture {
-  uvec4 info;        // x layer + 1 in its array (0: none), y its TEXCOORD set, z its wrap modes (PRISM_WRAP_*: S | T << 2), w unused
+  uvec4 info;        // x layer + 1 in its array (0: none), y its TEXCOORD set, z its wrap modes (PRISM_WRAP_*: S | T << 2),
+                     // w the bits of a float: the normal texture's scale, the occlusion's strength (else 1)
   vec4 transformS;   // its coordinates' affine map (KHR_texture_transform): s' = dot(xyz, (s, t, 1)), w unused
   vec4 transformT;   // t' = dot(xyz, (s, t, 1)), w unused
 };
@@ -164,7 +169,7 @@ struct GpuTexture {
 struct GpuMaterial {
   vec4 baseColor;  // rgb linear, a unused
   vec4 params;     // x metallic, y roughness, z ior, w transmission
-  vec4 emissive;   // rgb linear radiance, a unused
+  vec4 emissive;   // rgb linear radiance; a the occlusion of indirect light (1: none; an occlusion texture sets it)
   vec4 volume;     // x thickness, y attenuation distance (3e38: none), z dispersion (20 / Abbe), w unused
   vec4 attenuation;  // rgb attenuation colour, a unused
 };
@@ -222,6 +227,7 @@ struct GpuVertex {
   vec4 position;  // xyz object space, w 1
   vec4 normal;    // xyz object space, w 0
   vec4 uv;        // xy TEXCOORD_0, zw TEXCOORD_1 (zero where the shape has none)
+  vec4 tangent;   // xyz object space, w the bitangent's sign (B = w cross(N, T)); zero where the shape has none
 };
 
 // Push constants.
@@ -342,7 +348,8 @@ static_assert(sizeof(GpuObject) == 176 && offsetof(GpuObject, objectFromWorld) =
 static_assert(sizeof(GpuTriangle) == 16);
 static_assert(sizeof(GpuBvhNode) == 48 && offsetof(GpuBvhNode, boundsMax) == 16 && offsetof(GpuBvhNode, info) == 32);
 static_assert(sizeof(GpuLight) == 32 && offsetof(GpuLight, color) == 16);
-static_assert(sizeof(GpuVertex) == 48 && offsetof(GpuVertex, normal) == 16 && offsetof(GpuVertex, uv) == 32);
+static_assert(sizeof(GpuVertex) == 64 && offsetof(GpuVertex, normal) == 16 && offsetof(GpuVertex, uv) == 32 &&
+              offsetof(GpuVertex, tangent) == 48);
 static_assert(sizeof(FrameUniforms) == 288 && offsetof(FrameUniforms, invViewProj) == 64 &&
               offsetof(FrameUniforms, eye) == 128 && offsetof(FrameUniforms, probe) == 144 &&
               offsetof(FrameUniforms, counts) == 160 && offsetof(FrameUniforms, env) == 176 &&

@@ -26,7 +26,10 @@ FramePlan framePlan(const Scene& scene, uint32_t levels) {
     const bool mapped = m.metallicRoughnessTexture.image >= 0;
     if (mapped)
       for (uint32_t l = 0; l <= std::min(levels - 1, uint32_t(std::ceil(lod))); ++l) plan.levels[l] = true;
-    float diffuse = (mapped ? 1.0f : 1.0f - m.metallic) * (1.0f - m.transmission) * std::max({m.baseColor.r, m.baseColor.g, m.baseColor.b});
+    // A transmission texture likewise leaves some of the diffuse part anywhere below its factor.
+    const bool transmissionMapped = m.transmissionTexture.image >= 0;
+    float diffuse = (mapped ? 1.0f : 1.0f - m.metallic) * (transmissionMapped ? 1.0f : 1.0f - m.transmission) *
+                    std::max({m.baseColor.r, m.baseColor.g, m.baseColor.b});
     plan.irradiance = plan.irradiance || diffuse > 0.0f;
   }
   return plan;

@@ -1,5 +1,6 @@
 #include "passes/scene_gpu.h"
 
+#include <bit>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -116,15 +117,17 @@ void SceneGpu::update(const Scene& scene, double time, const glm::mat4& view, co
   for (size_t i = 0; i < scene.materials.size(); ++i) {
     const Material& m = scene.materials[i];
     mats[i] = {glm::vec4(m.baseColor, 1.0f), glm::vec4(m.metallic, m.roughness, m.ior, m.transmission),
-               glm::vec4(m.emissive, 0.0f),
+               glm::vec4(m.emissive, 1.0f),
                glm::vec4(m.thickness, std::min(m.attenuationDistance, 3e38f), m.dispersion, 0.0f),
                glm::vec4(m.attenuationColor, 0.0f)};
     const auto textures = m.textures();
     for (size_t k = 0; k < textures.size(); ++k) {
       const TextureRef& t = *textures[k];
-      static_cast<gpu::GpuMaterialTextures*>(materialTextures_.mapped)[i].textures[k] = {glm::uvec4(t.image >= 0 ? textures_.layer(t.image, Material::kSrgb[k]) + 1u : 0u, t.texCoord,
-                                        uint32_t(t.wrapS) | uint32_t(t.wrapT) << 2, 0u),
-                             glm::vec4(t.transformS, 0.0f), glm::vec4(t.transformT, 0.0f)};
+      const float param = k == PRISM_TEXTURE_NORMAL ? m.normalScale : k == PRISM_TEXTURE_OCCLUSION ? m.occlusionStrength : 1.0f;
+      static_cast<gpu::GpuMaterialTextures*>(materialTextures_.mapped)[i].textures[k] = {
+          glm::uvec4(t.image >= 0 ? textures_.layer(t.image, Material::kSrgb[k]) + 1u : 0u, t.texCoord,
+                     uint32_t(t.wrapS) | uint32_t(t.wrapT) << 2, std::bit_cast<uint32_t>(param)),
+          glm::vec4(t.transformS, 0.0f), glm::vec4(t.transformT, 0.0f)};
     }
   }
   auto* objects = static_cast<gpu::GpuObject*>(objects_.mapped);

@@ -131,6 +131,17 @@ void gltfPrimitive(GltfWalk& w, const glm::mat4& world, const glm::mat3& normalM
       throw Error(what + ": NORMAL must be a dense float VEC3 accessor of POSITION's count");
     normals = accessorBytes(model, na, 12, what + ": NORMAL");
   }
+  std::optional<AccessorBytes> tangents;
+  if (auto tit = prim.attributes.find("TANGENT"); tit != prim.attributes.end()) {
+    const tinygltf::Accessor& ta = element(model.accessors, tit->second, what + ": TANGENT", "accessor", "accessors");
+    if (ta.componentType != TINYGLTF_COMPONENT_TYPE_FLOAT || ta.type != TINYGLTF_TYPE_VEC4 || ta.count != pa.count ||
+        ta.sparse.isSparse || ta.bufferView < 0)
+      throw Error(what + ": TANGENT must be a dense float VEC4 accessor of POSITION's count");
+    tangents = accessorBytes(model, ta, 16, what + ": TANGENT");
+  }
+  // A mirroring transform turns the winding (glTF: the triangles are then clockwise) and the
+  // tangent frames' handedness.
+  const bool mirrored = glm::determinant(glm::mat3(world)) < 0.0f;
   // TEXCOORD_0 and _1: float, or normalized unsigned byte or short VEC2 (glTF's three kinds).
   struct TexCoords {
     AccessorBytes bytes;
@@ -185,8 +196,9 @@ void gltfPrimitive(GltfWalk& w, const glm::mat4& world, const glm::mat3& normalM
   for (size_t t = 0; t < indices.size(); t += 3) {
     RawTriangle r{};
     r.hasNormals = normals.has_value();
+    r.hasTangents = tangents.has_value();
     for (int c = 0; c < 3; ++c) {
-      uint32_t v = indices[t + size_t(c)];
+      uint32_t v = indices[t + size_t(mirrored && c ? 3 - c : c)];
       if (v >= positions.count)
         throw Error(what + ": index " + std::to_string(v) + " is out of range (" + std::to_string(pa.count) + " vertices)");
       glm::vec3 p = readVec3(positions, v);
@@ -196,6 +208,13 @@ void gltfPrimitive(GltfWalk& w, const glm::mat4& world, const glm::mat3& normalM
       if (!(glm::all(glm::lessThanEqual(glm::abs(r.p[c]), glm::vec3(kMaxCoordinate)))))
         throw Error(what + ": vertex " + std::to_string(v) + " is out of range (at most 1e15 in magnitude, after the node transforms)");
       if (normals) r.n[c] = normalMatrix * readVec3(*normals, v);
+      if (tangents) {
+        float q[4];
+        std::memcpy(q, tangents->data + v * tangents->stride, 16);
+        if (!std::isfinite(q[0]) || !std::isfinite(q[1]) || !std::isfinite(q[2]) || !std::isfinite(q[3]))
+          throw Error(what + ": TANGENT of vertex " + std::to_string(v) + " is not finite");
+        r.t[c] = glm::vec4(glm::mat3(world) * glm::vec3(q[0], q[1], q[2]), (q[3] < 0.0f) != mirrored ? -1.0f : 1.0f);
+      }
       if (texCoords[0]) r.uv[c] = glm::vec4(texCoord(0, v), r.uv[c].z, r.uv[c].w);
       if (texCoords[1]) r.uv[c] = glm::vec4(r.uv[c].x, r.uv[c].y, texCoord(1, v));
     }
@@ -302,7 +321,7 @@ Mesh loadGltf(const std::filesystem::path& file, MeshStats* stats) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(file, ec)) throw Error(file.string() + ": no such mesh file");
   const GltfFile f = detail::readGltfFile(file);
-  return detail::buildMesh(f.triangles, f.name, stats);
+  return detail::buildMesh(f.triangles, f.name, stats, {.flatNormals = true});
 }
 
 }  // namespace prism

@@ -66,20 +66,6 @@ const tinygltf::Value* extension(const tinygltf::ExtensionMap& map, const char* 
   return it == map.end() ? nullptr : &it->second;
 }
 
-// The textures of `m` prism does not apply yet, by name (empty: none).
-std::string unappliedTextures(const tinygltf::Material& m) {
-  std::string names;
-  auto add = [&](bool used, const char* name) {
-    if (used) names += (names.empty() ? "" : ", ") + std::string(name);
-  };
-  add(m.normalTexture.index >= 0, "normalTexture");
-  add(m.occlusionTexture.index >= 0, "occlusionTexture");
-  for (const auto& [ext, key] : {std::pair{"KHR_materials_transmission", "transmissionTexture"},
-                                 std::pair{"KHR_materials_volume", "thicknessTexture"}})
-    if (const tinygltf::Value* v = extension(m.extensions, ext)) add(v->IsObject() && v->Has(key), key);
-  return names;
-}
-
 TextureRef::Wrap wrapMode(int gl, const std::string& what) {
   switch (gl) {
     case TINYGLTF_TEXTURE_WRAP_REPEAT: return TextureRef::Wrap::Repeat;
@@ -108,9 +94,23 @@ int sceneImage(const GltfFile& f, int index, const std::string& what, std::map<i
   return images[index] = int(s.images.size() - 1);
 }
 
+// A texture an extension names (a textureInfo object in its JSON): index, texCoord and extensions.
+tinygltf::TextureInfo extensionTexture(const tinygltf::Value* ext, const char* key, const std::string& what) {
+  tinygltf::TextureInfo info;
+  if (!ext || !ext->IsObject() || !ext->Has(key)) return info;
+  const tinygltf::Value& v = ext->Get(key);
+  const std::string at = what + "." + key;
+  if (!v.IsObject() || !v.Has("index") || !v.Get("index").IsNumber()) throw Error(at + ": must be an object with a numeric index");
+  info.index = int(Fields(&v, at).number("index", -1.0, 0.0, 1e9));
+  info.texCoord = int(Fields(&v, at).number("texCoord", 0.0, 0.0, 1e9));
+  if (v.Has("extensions") && v.Get("extensions").IsObject())
+    for (const std::string& name : v.Get("extensions").Keys()) info.extensions[name] = v.Get("extensions").Get(name);
+  return info;
+}
+
 // A material's texture: its image, its TEXCOORD set and its sampler's wrap modes.
-TextureRef textureRef(const GltfFile& f, const tinygltf::TextureInfo& info, const std::string& what,
-                      std::map<int, int>& images, Scene& s) {
+template <class Info>
+TextureRef textureRef(const GltfFile& f, const Info& info, const std::string& what, std::map<int, int>& images, Scene& s) {
   TextureRef r;
   if (info.index < 0) return r;
   if (size_t(info.index) >= f.model.textures.size())
@@ -292,7 +292,6 @@ Scene loadGltfScene(const std::filesystem::path& file, const GltfSceneOptions& o
 
   // Materials: the file's, then glTF's default material for primitives that name none.
   std::map<int, int> images;
-  std::string unapplied;
   for (size_t m = 0; m < f.model.materials.size(); ++m) {
     const tinygltf::Material& gm = f.model.materials[m];
     const std::string what = f.name + ": materials[" + std::to_string(m) + "]";
@@ -303,20 +302,25 @@ Scene loadGltfScene(const std::filesystem::path& file, const GltfSceneOptions& o
     mat.metallicRoughnessTexture = textureRef(f, gm.pbrMetallicRoughness.metallicRoughnessTexture,
                                               what + ".pbrMetallicRoughness.metallicRoughnessTexture", images, s);
     mat.emissiveTexture = textureRef(f, gm.emissiveTexture, what + ".emissiveTexture", images, s);
-    if (const std::string names = unappliedTextures(gm); !names.empty() && unapplied.find(names) == std::string::npos)
-      unapplied += (unapplied.empty() ? "" : ", ") + names;
+    mat.normalTexture = textureRef(f, gm.normalTexture, what + ".normalTexture", images, s);
+    mat.normalScale = float(Fields(nullptr, what).checked("normalTexture.scale", gm.normalTexture.scale, -1e3, 1e3));
+    mat.occlusionTexture = textureRef(f, gm.occlusionTexture, what + ".occlusionTexture", images, s);
+    mat.occlusionStrength = float(Fields(nullptr, what).checked("occlusionTexture.strength", gm.occlusionTexture.strength, 0.0, 1.0));
+    const std::string transmission = what + ".KHR_materials_transmission", volume = what + ".KHR_materials_volume";
+    mat.transmissionTexture = textureRef(
+        f, extensionTexture(extension(gm.extensions, "KHR_materials_transmission"), "transmissionTexture", transmission),
+        transmission + ".transmissionTexture", images, s);
+    mat.thicknessTexture = textureRef(f, extensionTexture(extension(gm.extensions, "KHR_materials_volume"), "thicknessTexture", volume),
+                                      volume + ".thicknessTexture", images, s);
   }
-  if (!unapplied.empty())
-    std::cerr << "warning: " << f.name << ": these textures are not applied yet: " << unapplied << "\n";
   // Every primitive has the texture coordinates its material's texture reads.
   for (const GltfFile::Primitive& p : f.primitives) {
     if (p.material < 0) continue;
-    const char* kNames[] = {"baseColorTexture", "emissiveTexture", "metallicRoughnessTexture"};
     const auto textures = s.materials[size_t(p.material)].textures();
     for (size_t k = 0; k < textures.size(); ++k) {
       const TextureRef& t = *textures[k];
       if (t.image >= 0 && !(p.texCoordSets & (1u << t.texCoord)))
-        throw Error(p.what + ": its material " + std::to_string(p.material) + "'s " + kNames[k] + " reads TEXCOORD_" +
+        throw Error(p.what + ": its material " + std::to_string(p.material) + "'s " + Material::kNames[k] + " reads TEXCOORD_" +
                     std::to_string(t.texCoord) + ", which the primitive does not have");
     }
   }
@@ -332,7 +336,8 @@ Scene loadGltfScene(const std::filesystem::path& file, const GltfSceneOptions& o
     o.type = Object::Type::Mesh;
     o.file = file;
     const std::string what = f.name + (materialIndex >= 0 ? " (material " + std::to_string(materialIndex) + ")" : " (default material)");
-    Mesh mesh = detail::buildMesh(triangles, what, nullptr);
+    const int tangentSet = materialIndex >= 0 ? s.materials[size_t(materialIndex)].tangentSet() : -1;
+    Mesh mesh = detail::buildMesh(triangles, what, nullptr, {.flatNormals = true, .tangentSet = tangentSet});
     o.geometry = s.geometry.append(mesh, buildBvh(mesh));
     o.material = materialIndex >= 0 ? uint32_t(materialIndex) : defaultMaterial;
     usesDefault = usesDefault || materialIndex < 0;

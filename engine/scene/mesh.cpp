@@ -27,9 +27,9 @@ struct Welder {
 
 }  // namespace
 
-Mesh buildMesh(const std::vector<RawTriangle>& tris, const std::string& name, MeshStats* stats) {
+Mesh buildMesh(const std::vector<RawTriangle>& tris, const std::string& name, MeshStats* stats, BuildOptions options) {
   MeshStats st;
-  bool fileNormals = true;
+  bool fileNormals = true, fileTangents = true;
   std::vector<const RawTriangle*> kept;
   for (const RawTriangle& t : tris) {
     if (degenerate(t.p[0], t.p[1], t.p[2])) {
@@ -37,6 +37,7 @@ Mesh buildMesh(const std::vector<RawTriangle>& tris, const std::string& name, Me
       continue;
     }
     for (const glm::vec3& n : t.n) fileNormals = fileNormals && t.hasNormals && glm::length(n) > 0.0f;
+    for (const glm::vec4& tg : t.t) fileTangents = fileTangents && t.hasTangents && glm::length(glm::vec3(tg)) > 0.0f;
     kept.push_back(&t);
   }
   if (kept.empty())
@@ -44,18 +45,29 @@ Mesh buildMesh(const std::vector<RawTriangle>& tris, const std::string& name, Me
                 (st.degenerateDropped ? " (all " + std::to_string(st.degenerateDropped) + " are degenerate)" : ""));
   if (st.degenerateDropped)
     std::cerr << "warning: " << name << ": dropped " << st.degenerateDropped << " degenerate (zero-area) triangles\n";
+  // glTF: tangents without normals are ignored (the computed normals would not match them).
+  fileTangents = fileTangents && fileNormals && options.tangentSet >= 0;
 
   Mesh m;
-  if (fileNormals) {
-    std::map<std::array<float, 10>, uint32_t> index;  // position, normal and texture coordinates
-    for (const RawTriangle* t : kept)
+  if (fileNormals || options.flatNormals) {
+    // One vertex per distinct position, normal, tangent and texture coordinates; flat normals for
+    // the triangles that have none (glTF: per primitive).
+    std::map<std::array<float, 14>, uint32_t> index;
+    for (const RawTriangle* t : kept) {
+      const glm::vec3 face = glm::normalize(glm::cross(t->p[1] - t->p[0], t->p[2] - t->p[0]));
+      const bool own = t->hasNormals && glm::length(t->n[0]) > 0.0f && glm::length(t->n[1]) > 0.0f && glm::length(t->n[2]) > 0.0f;
+      st.normalsComputed = st.normalsComputed || !own;
       for (int c = 0; c < 3; ++c) {
-        glm::vec3 p = t->p[c], n = glm::normalize(t->n[c]);
+        const glm::vec3 p = t->p[c], n = own ? glm::normalize(t->n[c]) : face;
         const glm::vec4 uv = t->uv[c];
-        auto [it, added] = index.emplace(std::array{p.x, p.y, p.z, n.x, n.y, n.z, uv.x, uv.y, uv.z, uv.w}, uint32_t(m.vertices.size()));
-        if (added) m.vertices.push_back({glm::vec4(p, 1.0f), glm::vec4(n, 0.0f), uv});
+        glm::vec4 tg(0.0f);
+        if (fileTangents) tg = glm::vec4(glm::normalize(glm::vec3(t->t[c])), t->t[c].w < 0.0f ? -1.0f : 1.0f);
+        auto [it, added] = index.emplace(std::array{p.x, p.y, p.z, n.x, n.y, n.z, uv.x, uv.y, uv.z, uv.w, tg.x, tg.y, tg.z, tg.w},
+                                         uint32_t(m.vertices.size()));
+        if (added) m.vertices.push_back({glm::vec4(p, 1.0f), glm::vec4(n, 0.0f), uv, tg});
         m.indices.push_back(it->second);
       }
+    }
   } else {
     st.normalsComputed = true;
     // Normals are smoothed over welded positions; a vertex is a distinct (position, texture
@@ -90,6 +102,10 @@ Mesh buildMesh(const std::vector<RawTriangle>& tris, const std::string& name, Me
       const float len = glm::length(n);
       m.vertices[i].normal = len > 0.0f ? glm::vec4(n / len, 0.0f) : glm::vec4(0, 1, 0, 0);  // opposite faces cancelled: any unit normal
     }
+  }
+  if (options.tangentSet >= 0 && !fileTangents) {
+    generateTangents(m, uint32_t(options.tangentSet));
+    st.tangentsGenerated = true;
   }
   if (stats) *stats = st;
   return m;

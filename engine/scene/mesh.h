@@ -28,7 +28,8 @@ Mesh makeQuad();
 
 struct MeshStats {
   uint32_t degenerateDropped = 0;  // zero-area triangles left out
-  bool normalsComputed = false;    // the file had no (usable) normals: smooth ones were computed
+  bool normalsComputed = false;    // the file had no (usable) normals: they were computed
+  bool tangentsGenerated = false;  // tangents were generated (generateTangents)
 };
 
 // Loads a Wavefront OBJ: polygons fanned into triangles, zero-area triangles dropped (one warning
@@ -39,10 +40,19 @@ Mesh loadObj(const std::filesystem::path& file, MeshStats* stats = nullptr);
 
 // Loads a glTF 2.0 file (.gltf with embedded or external buffers, or .glb) through tinygltf: every
 // triangle primitive of the default scene's nodes, with the nodes' world transforms applied (so the
-// mesh is in the file's scene space), then as loadObj (degenerate triangles dropped, smooth normals
-// when a primitive has no NORMAL). Materials and texture coordinates are ignored. Throws
+// mesh is in the file's scene space), then as loadObj (degenerate triangles dropped), but with flat
+// normals where a primitive has no NORMAL, as glTF says. Materials are ignored. Throws
 // prism::Error naming the file and the primitive for anything it cannot use.
 Mesh loadGltf(const std::filesystem::path& file, MeshStats* stats = nullptr);
+
+// Tangents for a normal texture read through TEXCOORD set `texCoordSet` (0 or 1), with MikkTSpace's
+// semantics (what glTF asks for when a file has no TANGENT): each triangle's tangent and bitangent
+// are the directions of increasing u and v; at each vertex the triangles' tangents, projected into
+// the plane of the vertex normal, are summed weighted by the corner angle; a vertex where triangles
+// of both handednesses meet is split in two; w is the handedness (B = w cross(N, T)). A vertex with
+// no usable triangle (zero texture area) gets some unit tangent orthogonal to its normal, w = 1.
+// (Not MikkTSpace's code: its welding and degenerate-triangle rules may differ in corner cases.)
+void generateTangents(Mesh& mesh, uint32_t texCoordSet);
 
 // Where one shape's entries start in SceneGeometry (GpuObject.geometry).
 struct GeometryRange {

@@ -50,12 +50,27 @@ struct Material {
   // KHR_materials_dispersion: 20 / Abbe number (0: none).
   float dispersion = 0.0f;
   // glTF's textures, each multiplying its factor: baseColorTexture and emissiveTexture (sRGB),
-  // metallicRoughnessTexture (linear: B metallic, G roughness).
-  TextureRef baseColorTexture, emissiveTexture, metallicRoughnessTexture;
-  // In PRISM_TEXTURE_* order; srgb: read as sRGB colour.
-  std::array<const TextureRef*, 3> textures() const { return {&baseColorTexture, &emissiveTexture, &metallicRoughnessTexture}; }
-  static constexpr std::array<bool, 3> kSrgb{true, true, false};
+  // metallicRoughnessTexture (linear: B metallic, G roughness), transmissionTexture (R) and
+  // thicknessTexture (G). normalTexture (tangent space, its xy scaled by normalScale) bends the
+  // shading normal; occlusionTexture (R) darkens indirect light: 1 + strength (R - 1).
+  TextureRef baseColorTexture, emissiveTexture, metallicRoughnessTexture, normalTexture, occlusionTexture,
+      transmissionTexture, thicknessTexture;
+  float normalScale = 1.0f, occlusionStrength = 1.0f;
+  static constexpr size_t kTextureSlots = 7;
+  // In PRISM_TEXTURE_* order; kSrgb: read as sRGB colour; kNames: glTF's names, for messages.
+  std::array<const TextureRef*, kTextureSlots> textures() const {
+    return {&baseColorTexture, &emissiveTexture, &metallicRoughnessTexture, &normalTexture, &occlusionTexture,
+            &transmissionTexture, &thicknessTexture};
+  }
+  static constexpr std::array<bool, kTextureSlots> kSrgb{true, true, false, false, false, false, false};
+  static constexpr std::array<const char*, kTextureSlots> kNames{"baseColorTexture", "emissiveTexture", "metallicRoughnessTexture",
+                                                                 "normalTexture",    "occlusionTexture", "transmissionTexture",
+                                                                 "thicknessTexture"};
+  // The texture coordinate set whose tangents the normal texture needs (-1: none).
+  int tangentSet() const { return normalTexture.image >= 0 ? int(normalTexture.texCoord) : -1; }
 };
+
+static_assert(Material::kTextureSlots == PRISM_MATERIAL_TEXTURES);
 
 // Circular motion of an object's center around `center` in the plane orthogonal to `axis`.
 struct Orbit {

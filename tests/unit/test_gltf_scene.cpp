@@ -14,6 +14,7 @@
 #include <glm/gtc/quaternion.hpp>
 
 #include "base/error.h"
+#include "scene/gltf_file.h"
 #include "scene/scene.h"
 
 namespace fs = std::filesystem;
@@ -364,3 +365,55 @@ TEST(GltfScene, TextureTransformIsTheExtensionsMatrix) {
   EXPECT_EQ(s.images[0].extension, ".png");
 }
 
+
+TEST(GltfScene, FileTangentsAreKeptAndAMirroringNodeTurnsThemAndTheWinding) {
+  // The quad with NORMAL +Z and TANGENT (+X, w +1) per vertex, placed twice: as it is, and under a
+  // node that mirrors x (scale (-1, 1, 1)). The loader must keep the tangent as it is in the first,
+  // and in the mirrored one turn it to -X (a vector under the transform) with w -1 (the frame's
+  // handedness flips), and reverse the triangles' winding so that they stay counter-clockwise seen
+  // from the side the normal points to.
+  Builder b;
+  const float normals[] = {0, 0, 1, 0, 0, 1, 0, 0, 1, 0, 0, 1};
+  const float tangents[] = {1, 0, 0, 1, 1, 0, 0, 1, 1, 0, 0, 1, 1, 0, 0, 1};
+  auto& data = b.model.buffers[0].data;
+  const size_t nOffset = data.size();
+  data.resize(nOffset + sizeof normals + sizeof tangents);
+  std::memcpy(data.data() + nOffset, normals, sizeof normals);
+  std::memcpy(data.data() + nOffset + sizeof normals, tangents, sizeof tangents);
+  auto add = [&](size_t offset, size_t length, int type) {
+    tinygltf::BufferView v;
+    v.buffer = 0;
+    v.byteOffset = offset;
+    v.byteLength = length;
+    b.model.bufferViews.push_back(v);
+    tinygltf::Accessor a;
+    a.bufferView = int(b.model.bufferViews.size() - 1);
+    a.componentType = TINYGLTF_COMPONENT_TYPE_FLOAT;
+    a.type = type;
+    a.count = 4;
+    b.model.accessors.push_back(a);
+    return int(b.model.accessors.size() - 1);
+  };
+  const int na = add(nOffset, sizeof normals, TINYGLTF_TYPE_VEC3), ta = add(nOffset + sizeof normals, sizeof tangents, TINYGLTF_TYPE_VEC4);
+  const int mesh = b.addQuad(-1);
+  b.model.meshes[size_t(mesh)].primitives[0].attributes["NORMAL"] = na;
+  b.model.meshes[size_t(mesh)].primitives[0].attributes["TANGENT"] = ta;
+  tinygltf::Node plain, mirrored;
+  plain.mesh = mirrored.mesh = mesh;
+  b.addNode(plain);
+  mirrored.scale = {-1, 1, 1};
+  b.addNode(mirrored);
+  const prism::detail::GltfFile f = prism::detail::readGltfFile(b.write("tangents.gltf"));
+  ASSERT_EQ(f.triangles.size(), 4u);
+  for (size_t t = 0; t < 4; ++t) {
+    const prism::detail::RawTriangle& r = f.triangles[t];
+    const bool flipped = t >= 2;
+    ASSERT_TRUE(r.hasTangents && r.hasNormals);
+    const glm::vec3 face = glm::cross(r.p[1] - r.p[0], r.p[2] - r.p[0]);
+    EXPECT_GT(glm::dot(face, r.n[0]), 0.0f) << "triangle " << t << ": counter-clockwise seen along its normal";
+    for (int c = 0; c < 3; ++c) {
+      EXPECT_EQ(glm::vec3(r.t[c]), flipped ? glm::vec3(-1, 0, 0) : glm::vec3(1, 0, 0)) << "triangle " << t;
+      EXPECT_EQ(r.t[c].w, flipped ? -1.0f : 1.0f) << "triangle " << t;
+    }
+  }
+}
