@@ -16,20 +16,9 @@ void main() {
   if (texel.x >= n || texel.y >= n || gl_GlobalInvocationID.z >= pc.faceCount) return;
 
   vec3 dir = normalize(cubeDirection(face, (vec2(texel) + 0.5) / float(n)));
-  vec3 origin = frame.probe.xyz;
-  SurfaceHit hit;
-  float t = traceScene(origin, dir, true, hit);
-  vec3 radiance;
+  // The texel's ray cone: 2 / n face-plane units wide at distance 1.
   float distance;
-  if (t < kNoHit) {
-    // The texel's ray cone: 2 / n face-plane units (at distance 1) wide, t away.
-    GpuMaterial m = texturedMaterialAt(materials[hit.material], hit, t * 2.0 / float(n), dir);
-    radiance = shadeProbeHit(m, hit.position, hit.normal, -dir, environmentLod(float(n)));
-    distance = t;
-  } else {
-    radiance = environment(dir, environmentLod(float(n)));
-    distance = PRISM_MISS_DISTANCE;
-  }
+  vec3 radiance = radianceAlong(frame.probe.xyz, dir, true, 2.0 / float(n), environmentLod(float(n)), distance);
   // alpha carries the hit distance (for local correction); misses store PRISM_MISS_DISTANCE.
   imageStore(probeOut, ivec3(texel, face), vec4(finiteRadiance(radiance), min(distance, PRISM_MISS_DISTANCE)));
 }

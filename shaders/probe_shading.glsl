@@ -18,6 +18,9 @@ const bool kSchlick = (kVariant & PRISM_VARIANT_SCHLICK) != 0u;
 const bool kSphereMap = (kVariant & PRISM_VARIANT_SPHERE_MAP) != 0u;
 const uint kCorrection = (kVariant >> PRISM_VARIANT_CORRECTION_SHIFT) & 3u;
 const uint kMode = (kVariant >> PRISM_VARIANT_MODE_SHIFT) & 3u;
+const bool kAlphaMask = (kVariant & PRISM_VARIANT_ALPHA_MASK) != 0u;
+const bool kBlend = (kVariant & PRISM_VARIANT_BLEND) != 0u;
+const bool kDoubleSided = (kVariant & PRISM_VARIANT_DOUBLE_SIDED) != 0u;
 
 layout(binding = PRISM_BIND_PROBE) uniform samplerCube probe;  // prefiltered: level l = roughness l/(levels-1)
 layout(binding = PRISM_BIND_PROBE_DISTANCE) uniform samplerCube probeDistance;  // alpha: hit distance from the probe

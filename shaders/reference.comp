@@ -48,11 +48,8 @@ float channelIor(GpuMaterial m, int channel) { return channel < 0 ? m.params.z :
 float gConeAngle = 0.0;
 
 vec3 incoming(vec3 p, vec3 L, float lod) {
-  SurfaceHit h;
-  float t = traceScene(p, L, false, h);
-  if (t >= kNoHit) return environment(L, lod);
-  GpuMaterial m = texturedMaterialAt(materials[h.material], h, t * gConeAngle, L);  // (bends h.normal by a normal texture)
-  return shadeProbeHit(m, h.position, h.normal, -L, lod);
+  float distance;
+  return radianceAlong(p, L, false, gConeAngle, lod, distance);
 }
 
 // Light leaving a rough or diffuse surface towards V, by Monte Carlo over its two lobes.
@@ -115,13 +112,19 @@ void main() {
     PathRay r = stack[--sp];
     SurfaceHit h;
     float t = traceScene(r.origin, r.dir, false, h);
-    if (r.depth == 0u && t < kNoHit) primary = float(h.object + 1u);
     if (r.medium >= 0) r.weight *= exp(-absorption(materials[objects[r.medium].info.y]) * min(t, 1e30));
     if (t >= kNoHit) {
       sum += r.weight * environment(r.dir, r.depth == 0u ? skyLod : 0.0);
       continue;
     }
     GpuMaterial m = texturedMaterialAt(materials[h.material], h, t * gConeAngle, r.dir);
+    // What the surface does not cover (alphaMode MASK, BLEND) goes on behind it, unchanged.
+    float covered = coverage(m);
+    if (covered < 1.0 && sp < uint(PRISM_REFERENCE_STACK))
+      stack[sp++] = PathRay(h.position, r.dir, r.weight * (1.0 - covered), r.depth, r.medium, r.channel);
+    if (r.depth == 0u && covered >= 0.5 && primary == 0.0) primary = float(h.object + 1u);
+    if (covered <= 0.0) continue;
+    r.weight *= covered;
     vec3 N = h.normal, I = r.dir, V = -I;
     float NdotV = max(dot(N, V), 1e-4);
     float metallic = m.params.x, roughness = m.params.y, transmission = m.params.w;

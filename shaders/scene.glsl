@@ -47,18 +47,20 @@ vec4 sampleTexture(GpuTexture t, bool colour, vec4 texCoord, vec4 dx, vec4 dy) {
   return colour ? textureGrad(colourTextures, at, gx, gy) : textureGrad(dataTextures, at, gx, gy);
 }
 
-// The material with its textures applied at a surface point, each multiplying its factor: base
-// colour and emissive (sRGB), metallic (B) and roughness (G), transmission (R), thickness (G); the
-// occlusion texture's 1 + strength (R - 1) goes to emissive.a (what indirect light keeps).
-GpuMaterial texturedMaterial(GpuMaterial m, uint index, vec4 texCoord, vec4 dx, vec4 dy) {
+// The material with its textures applied at a surface point, each multiplying its factor: the
+// vertex colour and base colour (sRGB, with alpha), emissive (sRGB), metallic (B) and roughness
+// (G), transmission (R), thickness (G); the occlusion texture's 1 + strength (R - 1) goes to
+// emissive.a (what indirect light keeps).
+GpuMaterial texturedMaterial(GpuMaterial m, uint index, vec4 texCoord, vec4 dx, vec4 dy, vec4 vertexColor) {
   if (!kTextured) return m;
+  m.baseColor *= vertexColor;
   GpuTexture base = materialTextures[index].textures[PRISM_TEXTURE_BASE_COLOR],
              emissive = materialTextures[index].textures[PRISM_TEXTURE_EMISSIVE],
              mr = materialTextures[index].textures[PRISM_TEXTURE_METALLIC_ROUGHNESS],
              occlusion = materialTextures[index].textures[PRISM_TEXTURE_OCCLUSION],
              transmission = materialTextures[index].textures[PRISM_TEXTURE_TRANSMISSION],
              thickness = materialTextures[index].textures[PRISM_TEXTURE_THICKNESS];
-  if (base.info.x != 0u) m.baseColor.rgb *= sampleTexture(base, true, texCoord, dx, dy).rgb;
+  if (base.info.x != 0u) m.baseColor *= sampleTexture(base, true, texCoord, dx, dy);
   if (emissive.info.x != 0u) m.emissive.rgb *= sampleTexture(emissive, true, texCoord, dx, dy).rgb;
   if (mr.info.x != 0u) {
     vec4 c = sampleTexture(mr, false, texCoord, dx, dy);
@@ -101,7 +103,21 @@ GpuMaterial texturedMaterialAt(GpuMaterial m, inout SurfaceHit hit, float coneWi
   vec3 outside = hit.frontFace ? hit.normal : -hit.normal;
   vec3 n = mappedNormal(hit.material, hit.texCoord, dx, dy, outside, hit.tangent);
   hit.normal = facingNormal(hit.frontFace ? n : -n, -dir);
-  return texturedMaterial(m, hit.material, hit.texCoord, dx, dy);
+  return texturedMaterial(m, hit.material, hit.texCoord, dx, dy, hit.color);
+}
+
+// Whether some material is not opaque (shared.h: specialization constant 3).
+layout(constant_id = 3) const uint kCoverageScene = 0u;
+const bool kCoverage = kCoverageScene != 0u;
+
+// How much of what lies behind a surface of material m (textures applied) hides: glTF's alphaMode,
+// OPAQUE 1, MASK 0 or 1 by the cutoff, BLEND alpha.
+float coverage(GpuMaterial m) {
+  if (!kCoverage) return 1.0;
+  uint mode = uint(m.volume.w);
+  if (mode == PRISM_ALPHA_MASK) return m.baseColor.a >= m.attenuation.a ? 1.0 : 0.0;
+  if (mode == PRISM_ALPHA_BLEND) return clamp(m.baseColor.a, 0.0, 1.0);
+  return 1.0;
 }
 
 // Radiance of the distant environment seen along d (world space), averaged over a footprint of
@@ -194,6 +210,31 @@ vec3 shadeProbeHit(GpuMaterial m, vec3 p, vec3 N, vec3 V, float footprintLod) {
   vec3 through = (1.0 - m.params.x) * m.params.w * m.baseColor.rgb * environment(-V, lod);
   float occlusion = m.emissive.a;  // of indirect light (an occlusion texture)
   return directLighting(m, p, N, V) + (1.0 - F) * (occlusion * diffuse + through) + occlusion * F * spec + m.emissive.rgb;
+}
+
+// Radiance arriving at `origin` along `dir` (unit): the surfaces hit shaded locally (shadeProbeHit,
+// textures at a ray cone `spread` wide per unit of distance), seen through what they do not cover
+// (coverage: up to PRISM_COVERAGE_LAYERS of them), and the environment beyond, all lookups at
+// `lod` levels or coarser. `distance`: to the first surface that covers at least half
+// (PRISM_MISS_DISTANCE: none). skipHero leaves out the probe's owner.
+vec3 radianceAlong(vec3 origin, vec3 dir, bool skipHero, float spread, float lod, out float distance) {
+  vec3 sum = vec3(0.0);
+  float keep = 1.0, travelled = 0.0;
+  distance = PRISM_MISS_DISTANCE;
+  for (int layer = 0; layer < (kCoverage ? PRISM_COVERAGE_LAYERS : 1); ++layer) {
+    SurfaceHit hit;
+    float t = traceScene(origin, dir, skipHero, hit);
+    if (t >= kNoHit) return sum + keep * environment(dir, lod);
+    travelled += t;
+    GpuMaterial m = texturedMaterialAt(materials[hit.material], hit, travelled * spread, dir);  // (bends hit.normal)
+    float a = coverage(m);
+    if (a >= 0.5 && distance == PRISM_MISS_DISTANCE) distance = travelled;
+    if (a > 0.0) sum += keep * a * shadeProbeHit(m, hit.position, hit.normal, -dir, lod);
+    keep *= 1.0 - a;
+    if (keep <= 1e-4) return sum;
+    origin = hit.position;
+  }
+  return sum + keep * environment(dir, lod);
 }
 
 // Beer-Lambert: the absorption coefficient per channel (per world unit) of material m.

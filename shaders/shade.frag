@@ -16,14 +16,27 @@ layout(location = 0) in vec3 worldPos;
 layout(location = 1) in vec3 worldNormal;
 layout(location = 2) in vec4 texCoord;
 layout(location = 3) in vec4 worldTangent;
+layout(location = 4) in vec4 vertexColor;
 layout(location = 0) out vec4 color;
+
+// The pixel's radiance c, out: with BLEND premultiplied by the material's alpha ("over", the
+// pipeline's blend), else opaque.
+float gAlpha = 1.0;
+void writeColor(vec3 c) {
+  color = kBlend ? vec4(toHalfRange(c) * gAlpha, gAlpha) : vec4(toHalfRange(c), 1.0);
+}
 
 void main() {
   uint obj = pc.object;
   vec4 dx = dFdx(texCoord), dy = dFdy(texCoord);
-  GpuMaterial m = texturedMaterial(materials[pc.material], pc.material, texCoord, dx, dy);
+  GpuMaterial m = texturedMaterial(materials[pc.material], pc.material, texCoord, dx, dy, vertexColor);
+  if (kAlphaMask && m.baseColor.a < m.attenuation.a) discard;  // glTF MASK: below the cutoff
+  gAlpha = clamp(m.baseColor.a, 0.0, 1.0);
   vec3 P = worldPos;
+  // A double-sided material's back face: the frame (N and the tangent's) turned, as glTF says.
+  bool back = kDoubleSided && !gl_FrontFacing;
   vec3 N = mappedNormal(pc.material, texCoord, dx, dy, normalize(worldNormal), worldTangent);
+  if (back) N = -N;
   vec3 I = normalize(worldPos - frame.eye.xyz);
   if (kAnalyticSphere) {
     // The analytic sphere along this pixel's ray.
@@ -44,11 +57,11 @@ void main() {
   vec3 R = reflectDir(I, N);
   vec3 reflected = probeRadiance(P, R, lod);
   if (kMode == PRISM_MODE_REFLECTION) {
-    color = vec4(toHalfRange(reflected), 1.0);
+    writeColor(reflected);
     return;
   }
   if (kMode == PRISM_MODE_REFRACTION) {
-    color = vec4(kTransmission ? toHalfRange(transmitted(obj, m, P, N, I, lod)) : vec3(0.0), 1.0);
+    writeColor(kTransmission ? transmitted(obj, m, P, N, I, lod) : vec3(0.0));
     return;
   }
   // Specular weight: the GGX lobe's directional albedo (split sum); a dielectric's Fresnel at N.V
@@ -62,5 +75,5 @@ void main() {
   float occlusion = m.emissive.a;  // of indirect light (an occlusion texture)
   vec3 c = directLighting(m, P, N, V) + occlusion * specularWeight * reflected +
            (1.0 - specularWeight) * ((1.0 - metallic) * transmission * through + occlusion * diffuse) + m.emissive.rgb;
-  color = vec4(toHalfRange(c), 1.0);
+  writeColor(c);
 }

@@ -14,6 +14,7 @@ layout(location = 0) out vec3 worldPos;
 layout(location = 1) out vec3 worldNormal;
 layout(location = 2) out vec4 texCoord;
 layout(location = 3) out vec4 worldTangent;  // xyz world (not unit), w the bitangent's sign
+layout(location = 4) out vec4 vertexColor;   // glTF COLOR_0 (1 where the shape has none)
 
 void main() {
   uint index = triangles[gl_VertexIndex / 3].v[gl_VertexIndex % 3];
@@ -28,6 +29,7 @@ void main() {
   vec4 world = pc.model * vec4(p, 1.0);
   worldPos = world.xyz;
   texCoord = v.uv;
+  vertexColor = v.color;
   // Normal matrix: inverse transpose of the model's upper 3x3 (non-uniform scale safe).
   worldNormal = transpose(inverse(mat3(pc.model))) * v.normal.xyz;
   // Tangents go as vectors; a mirroring model matrix turns the frame's handedness.

@@ -100,12 +100,23 @@ using uint = std::uint32_t;
 // intersect, bit (1 << PRISM_OBJECT_*) each; code for the others is left out of the pipeline.
 #define PRISM_SHAPES_ALL 15u
 // Specialization constant 2 of the same shaders: 1 when some material the rays can hit samples a
-// texture (else the texture coordinates and the lookups are left out).
+// texture or some object has vertex colours (else the texture coordinates, colours and the lookups
+// are left out). Constant 3: 1 when some material is not opaque (glTF alphaMode MASK or BLEND: a
+// ray goes on through what it does not cover).
+
+// GpuMaterial.volume.w: the coverage mode (glTF's alphaMode).
+#define PRISM_ALPHA_OPAQUE 0u
+#define PRISM_ALPHA_MASK 1u   // covered where alpha >= the cutoff (GpuMaterial.attenuation.a)
+#define PRISM_ALPHA_BLEND 2u  // covers alpha of what is behind
 
 // Texture wrap modes (GpuMaterial.textures.z: S in bits 0-1, T in bits 2-3), as glTF's samplers.
 #define PRISM_WRAP_REPEAT 0u
 #define PRISM_WRAP_CLAMP 1u
 #define PRISM_WRAP_MIRROR 2u
+
+// Surfaces a ray looks through (glTF alphaMode MASK or BLEND) before it takes what lies beyond as
+// the environment.
+#define PRISM_COVERAGE_LAYERS 8
 
 // Deepest BVH the shaders' traversal stack holds (the builder never goes deeper).
 #define PRISM_BVH_STACK 64
@@ -123,7 +134,10 @@ using uint = std::uint32_t;
 #define PRISM_VARIANT_SPHERE_MAP 16u     // look up the sphere map (else the cube)
 #define PRISM_VARIANT_CORRECTION_SHIFT 5u  // 2 bits: 0 none, 1 box projection, 2 distance march
 #define PRISM_VARIANT_MODE_SHIFT 7u        // 2 bits: 0 Fresnel mix, 1 reflection only, 2 refraction only
-#define PRISM_VARIANT_TEXTURED 512u        // the material samples a texture
+#define PRISM_VARIANT_TEXTURED 512u        // the material samples a texture, or the object has vertex colours
+#define PRISM_VARIANT_ALPHA_MASK 1024u     // glTF alphaMode MASK: discarded below the cutoff
+#define PRISM_VARIANT_BLEND 2048u          // glTF alphaMode BLEND: drawn after the sky, premultiplied "over"
+#define PRISM_VARIANT_DOUBLE_SIDED 4096u   // glTF doubleSided: no culling, back faces shaded with the frame turned
 #define PRISM_CORRECTION_NONE 0u
 #define PRISM_CORRECTION_BOX 1u
 #define PRISM_CORRECTION_MARCH 2u
@@ -167,11 +181,11 @@ struct GpuTexture {
 };
 
 struct GpuMaterial {
-  vec4 baseColor;  // rgb linear, a unused
+  vec4 baseColor;  // rgb linear, a alpha (coverage: volume.w)
   vec4 params;     // x metallic, y roughness, z ior, w transmission
   vec4 emissive;   // rgb linear radiance; a the occlusion of indirect light (1: none; an occlusion texture sets it)
-  vec4 volume;     // x thickness, y attenuation distance (3e38: none), z dispersion (20 / Abbe), w unused
-  vec4 attenuation;  // rgb attenuation colour, a unused
+  vec4 volume;     // x thickness, y attenuation distance (3e38: none), z dispersion (20 / Abbe), w PRISM_ALPHA_*
+  vec4 attenuation;  // rgb attenuation colour, a the alpha cutoff (PRISM_ALPHA_MASK)
 };
 
 // A material's textures, apart from its factors (GpuMaterial) so that shading that samples no
@@ -228,6 +242,7 @@ struct GpuVertex {
   vec4 normal;    // xyz object space, w 0
   vec4 uv;        // xy TEXCOORD_0, zw TEXCOORD_1 (zero where the shape has none)
   vec4 tangent;   // xyz object space, w the bitangent's sign (B = w cross(N, T)); zero where the shape has none
+  vec4 color;     // glTF COLOR_0 (linear rgba), multiplying the base colour; 1 where the shape has none
 };
 
 // Push constants.
@@ -348,8 +363,8 @@ static_assert(sizeof(GpuObject) == 176 && offsetof(GpuObject, objectFromWorld) =
 static_assert(sizeof(GpuTriangle) == 16);
 static_assert(sizeof(GpuBvhNode) == 48 && offsetof(GpuBvhNode, boundsMax) == 16 && offsetof(GpuBvhNode, info) == 32);
 static_assert(sizeof(GpuLight) == 32 && offsetof(GpuLight, color) == 16);
-static_assert(sizeof(GpuVertex) == 64 && offsetof(GpuVertex, normal) == 16 && offsetof(GpuVertex, uv) == 32 &&
-              offsetof(GpuVertex, tangent) == 48);
+static_assert(sizeof(GpuVertex) == 80 && offsetof(GpuVertex, normal) == 16 && offsetof(GpuVertex, uv) == 32 &&
+              offsetof(GpuVertex, tangent) == 48 && offsetof(GpuVertex, color) == 64);
 static_assert(sizeof(FrameUniforms) == 288 && offsetof(FrameUniforms, invViewProj) == 64 &&
               offsetof(FrameUniforms, eye) == 128 && offsetof(FrameUniforms, probe) == 144 &&
               offsetof(FrameUniforms, counts) == 160 && offsetof(FrameUniforms, env) == 176 &&

@@ -36,6 +36,7 @@ struct SurfaceHit {
   vec4 texCoord;   // TEXCOORD_0 xy, TEXCOORD_1 zw (meshes, with kTextured; else 0)
   vec2 uvPerWorld; // texture-coordinate units per world unit on the triangle, per set (for the texture LOD)
   vec4 tangent;    // world xyz (not unit), w the bitangent's sign, of the outside surface (meshes, with kTextured; else 0)
+  vec4 color;      // the vertex colour (meshes, with kTextured; else 1)
 };
 
 // A hit candidate: distance, normal (shading and geometric) in the space it was found in, and
@@ -47,9 +48,10 @@ struct Candidate {
   vec4 texCoord;
   vec2 uvPerUnit;
   vec4 tangent;
+  vec4 color;
 };
 
-const Candidate kMiss = Candidate(kNoHit, vec3(0.0, 1.0, 0.0), vec3(0.0, 1.0, 0.0), vec4(0.0), vec2(0.0), vec4(0.0));
+const Candidate kMiss = Candidate(kNoHit, vec3(0.0, 1.0, 0.0), vec3(0.0, 1.0, 0.0), vec4(0.0), vec2(0.0), vec4(0.0), vec4(1.0));
 
 // World-space sphere (xyz center, w radius); dir is unit. The near root unless it is behind.
 Candidate hitSphere(vec3 origin, vec3 dir, vec4 sphere, float tMax) {
@@ -61,7 +63,7 @@ Candidate hitSphere(vec3 origin, vec3 dir, vec4 sphere, float tMax) {
   float t = -b - s > kRayTMin ? -b - s : -b + s;
   if (t <= kRayTMin || t >= tMax) return kMiss;
   vec3 n = oc + t * dir;
-  return Candidate(t, n, n, vec4(0.0), vec2(0.0), vec4(0.0));
+  return Candidate(t, n, n, vec4(0.0), vec2(0.0), vec4(0.0), vec4(1.0));
 }
 
 // The cube [-1, 1]^3 by slabs; from inside, the exit face.
@@ -78,7 +80,7 @@ Candidate hitBox(vec3 o, vec3 d, float tMax) {
   vec3 n = a.x >= a.y && a.x >= a.z ? vec3(sign(p.x), 0.0, 0.0)
          : a.y >= a.z               ? vec3(0.0, sign(p.y), 0.0)
                                     : vec3(0.0, 0.0, sign(p.z));
-  return Candidate(t, n, n, vec4(0.0), vec2(0.0), vec4(0.0));
+  return Candidate(t, n, n, vec4(0.0), vec2(0.0), vec4(0.0), vec4(1.0));
 }
 
 // The square [-1, 1]^2 in y = 0.
@@ -87,7 +89,7 @@ Candidate hitPlane(vec3 o, vec3 d, float tMax) {
   float t = -o.y / d.y;
   vec3 p = o + t * d;
   if (t <= kRayTMin || t >= tMax || abs(p.x) > 1.0 || abs(p.z) > 1.0) return kMiss;
-  return Candidate(t, vec3(0.0, 1.0, 0.0), vec3(0.0, 1.0, 0.0), vec4(0.0), vec2(0.0), vec4(0.0));
+  return Candidate(t, vec3(0.0, 1.0, 0.0), vec3(0.0, 1.0, 0.0), vec4(0.0), vec2(0.0), vec4(0.0), vec4(1.0));
 }
 
 // Entry distance into a BVH node's box within (kRayTMin, tMax), else kNoHit (as bvh.cpp).
@@ -129,17 +131,18 @@ Candidate meshCandidate(uvec4 geometry, uint triangle, float t, vec2 uv) {
   GpuVertex a = vertices[geometry.z + v.x], b = vertices[geometry.z + v.y], c = vertices[geometry.z + v.z];
   vec3 n = (1.0 - uv.x - uv.y) * a.normal.xyz + uv.x * b.normal.xyz + uv.y * c.normal.xyz;
   vec3 g = cross(b.position.xyz - a.position.xyz, c.position.xyz - a.position.xyz);
-  vec4 tc = vec4(0.0), tangent = vec4(0.0);
+  vec4 tc = vec4(0.0), tangent = vec4(0.0), color = vec4(1.0);
   vec2 perUnit = vec2(0.0);
   if (kTextured) {
     tc = (1.0 - uv.x - uv.y) * a.uv + uv.x * b.uv + uv.y * c.uv;
     tangent = vec4((1.0 - uv.x - uv.y) * a.tangent.xyz + uv.x * b.tangent.xyz + uv.y * c.tangent.xyz, a.tangent.w);
+    color = (1.0 - uv.x - uv.y) * a.color + uv.x * b.color + uv.y * c.color;
     // Ray cones (Akenine-Moller et al. 2019): the triangle's texture-space over its surface area.
     vec4 e1 = b.uv - a.uv, e2 = c.uv - a.uv;
     vec2 uvArea = abs(vec2(e1.x * e2.y - e1.y * e2.x, e1.z * e2.w - e1.w * e2.z));
     perUnit = sqrt(uvArea / max(length(g), 1e-30));
   }
-  return Candidate(t, n, g, tc, perUnit, tangent);
+  return Candidate(t, n, g, tc, perUnit, tangent, color);
 }
 
 // Stack traversal, nearer child first; the farther one is pushed with its entry distance and
@@ -208,13 +211,13 @@ SurfaceHit surfaceHit(uint i, Candidate c, vec3 origin, vec3 dir, vec3 d) {
   float scale = pow(abs(det), 1.0 / 3.0);
   // Tangents go as vectors; a mirroring transform turns the frame's handedness.
   vec4 tangent = vec4(mat3(o.worldFromObject) * c.tangent.xyz, det < 0.0 ? -c.tangent.w : c.tangent.w);
-  return SurfaceHit(origin + c.t * dir, front ? n : -n, o.info.y, i, front, c.texCoord, c.uvPerUnit / max(scale, 1e-30), tangent);
+  return SurfaceHit(origin + c.t * dir, front ? n : -n, o.info.y, i, front, c.texCoord, c.uvPerUnit / max(scale, 1e-30), tangent, c.color);
 }
 
 // The nearest hit along origin + t * dir (dir unit), t > kRayTMin; skipHero leaves out the probe's
 // owner. Returns t (kNoHit when nothing is hit) and, on a hit, the surface in `hit`.
 float traceScene(vec3 origin, vec3 dir, bool skipHero, out SurfaceHit hit) {
-  hit = SurfaceHit(vec3(0.0), vec3(0.0, 1.0, 0.0), 0u, 0u, true, vec4(0.0), vec2(0.0), vec4(0.0));
+  hit = SurfaceHit(vec3(0.0), vec3(0.0, 1.0, 0.0), 0u, 0u, true, vec4(0.0), vec2(0.0), vec4(0.0), vec4(1.0));
   Candidate best = kMiss;
   uint bestObject = 0u;
   vec3 bestD = dir;
@@ -234,7 +237,7 @@ float traceScene(vec3 origin, vec3 dir, bool skipHero, out SurfaceHit hit) {
 
 // The nearest hit of object i alone (a ray inside a transparent object finding its way out).
 float traceObject(uint i, vec3 origin, vec3 dir, out SurfaceHit hit) {
-  hit = SurfaceHit(vec3(0.0), vec3(0.0, 1.0, 0.0), 0u, i, true, vec4(0.0), vec2(0.0), vec4(0.0));
+  hit = SurfaceHit(vec3(0.0), vec3(0.0, 1.0, 0.0), 0u, i, true, vec4(0.0), vec2(0.0), vec4(0.0), vec4(1.0));
   vec3 d;
   Candidate c = hitObject(i, origin, dir, kNoHit, d);
   if (c.t < kNoHit) hit = surfaceHit(i, c, origin, dir, d);

@@ -161,7 +161,11 @@ ImageData readImageFrom(const std::string& name, const std::string& ext, const s
   OIIO::ImageSpec spec;
   OIIO::Filesystem::IOMemReader proxy(bytes.data(), bytes.size());
   if (memory && !in->set_ioproxy(&proxy)) throw fail("cannot read image from memory: " + in->geterror());
-  if (!in->open(memory ? name : path.string(), spec)) throw fail("cannot read image: " + in->geterror());
+  // Colour as stored: OpenImageIO would otherwise premultiply a PNG's (straight) alpha into it, and
+  // glTF's base colour and its alpha are separate (MASK and BLEND read the alpha).
+  OIIO::ImageSpec config;
+  config.attribute("oiio:UnassociatedAlpha", 1);
+  if (!in->open(memory ? name : path.string(), spec, config)) throw fail("cannot read image: " + in->geterror());
   if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0) throw fail("image has no pixels");
   const uint64_t pixels = uint64_t(spec.width) * uint64_t(spec.height), limit = maxImagePixels();
   if (pixels > limit || pixels * uint64_t(spec.nchannels) > 4 * limit)
@@ -241,6 +245,7 @@ void writeImage(const std::filesystem::path& path, const ImageData& image) {
     OIIO::ImageSpec spec(int(image.width), int(image.height), int(image.channels),
                          format == ImageFormat::Png ? OIIO::TypeDesc::UINT8 : OIIO::TypeDesc::HALF);
     if (format == ImageFormat::Exr) spec.attribute("compression", "zip");
+    spec.attribute("oiio:UnassociatedAlpha", 1);  // the colour is written as it is, not divided by alpha
     std::vector<float> data = image.pixels;
     if (format == ImageFormat::Png)
       for (float& v : data) v = std::isfinite(v) ? std::clamp(v, 0.0f, 1.0f) : 0.0f;

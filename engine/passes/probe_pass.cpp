@@ -6,10 +6,10 @@
 
 namespace prism {
 
-ProbePass::ProbePass(const Context& ctx, uint32_t faceSize, uint32_t levels, uint32_t shapes, bool textured)
+ProbePass::ProbePass(const Context& ctx, uint32_t faceSize, uint32_t levels, const TraceFeatures& features)
     : ctx_(ctx),
       render_(createComputeProgram(ctx, loadShader(ctx, "probe_render.comp"), sizeof(gpu::ProbePush),
-                                   {PRISM_PROBE_GROUP, PRISM_PROBE_GROUP, 1}, {0u, shapes, textured ? 1u : 0u})),
+                                   {PRISM_PROBE_GROUP, PRISM_PROBE_GROUP, 1}, features.constants())),
       mips_(ctx) {
   if (faceSize > ctx.limits().maxImageDimensionCube)
     throw Error("probe size " + std::to_string(faceSize) + " exceeds the device's maxImageDimensionCube (" +

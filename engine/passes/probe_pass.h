@@ -4,6 +4,7 @@
 #pragma once
 #include "passes/mip_chain.h"
 #include "shared.h"
+#include "passes/trace_features.h"
 #include "vk/barriers.h"
 #include "vk/pipeline.h"
 #include "vk/resources.h"
@@ -14,7 +15,7 @@ class ProbePass {
  public:
   // `shapes`: what the probe's rays may hit (shapeMask of the scene without the hero).
   // `shapes`, `textured`: the trace shaders' specialization constants 1 and 2 (shared.h).
-  ProbePass(const Context& ctx, uint32_t faceSize, uint32_t levels, uint32_t shapes = PRISM_SHAPES_ALL, bool textured = false);
+  ProbePass(const Context& ctx, uint32_t faceSize, uint32_t levels, const TraceFeatures& features = {});
 
   // Renders all six faces, discarding the cube's previous contents.
   void recordRender(VkCommandBuffer cmd, std::span<const Bind> scene);

@@ -6,10 +6,10 @@
 
 namespace prism {
 
-ReferencePass::ReferencePass(const Context& ctx, uint32_t width, uint32_t height, uint32_t samples, uint32_t shapes, bool textured)
+ReferencePass::ReferencePass(const Context& ctx, uint32_t width, uint32_t height, uint32_t samples, const TraceFeatures& features)
     : ctx_(ctx),
       program_(createComputeProgram(ctx, loadShader(ctx, "reference.comp"), sizeof(gpu::ReferencePush),
-                                    {PRISM_REFERENCE_GROUP, PRISM_REFERENCE_GROUP, 1}, {0u, shapes, textured ? 1u : 0u})),
+                                    {PRISM_REFERENCE_GROUP, PRISM_REFERENCE_GROUP, 1}, features.constants())),
       samples_(std::max(1u, samples)) {
   ImageDesc d;
   d.format = VK_FORMAT_R16G16B16A16_SFLOAT;

@@ -6,6 +6,7 @@
 
 #include "io/image_io.h"
 #include "passes/hdr_target.h"
+#include "passes/trace_features.h"
 #include "vk/barriers.h"
 #include "vk/pipeline.h"
 #include "vk/resources.h"
@@ -17,7 +18,7 @@ class ReferencePass {
   // `samples`: rays per lobe where a path ends on a rough or diffuse surface (reference.comp).
   // `shapes`: the scene's (shapeMask).
   // `shapes`, `textured`: the trace shaders' specialization constants 1 and 2 (shared.h).
-  ReferencePass(const Context& ctx, uint32_t width, uint32_t height, uint32_t samples, uint32_t shapes, bool textured = false);
+  ReferencePass(const Context& ctx, uint32_t width, uint32_t height, uint32_t samples, const TraceFeatures& features);
   // Leaves the image in kHdrReadyState (what the tone mapper and the read-back expect).
   void record(VkCommandBuffer cmd, std::span<const Bind> scene);
   const Image& hdr() const { return hdr_; }

@@ -67,6 +67,10 @@ uint32_t shapeMask(const Scene& scene, bool skipHero) {
   return mask;
 }
 
+TraceFeatures traceFeatures(const Scene& scene, bool skipHero) {
+  return {shapeMask(scene, skipHero), sceneReadsSurfaceData(scene), sceneHasCoverage(scene)};
+}
+
 SceneGpu::SceneGpu(const Context& ctx, CommandRunner& runner, const Scene& scene)
     : frame_(createBuffer(ctx, sizeof(gpu::FrameUniforms), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, MemoryUse::Upload)),
       objects_(createBuffer(ctx, arrayBytes<gpu::GpuObject>(scene.objects.size()), kStorage, MemoryUse::Upload)),
@@ -116,10 +120,10 @@ void SceneGpu::update(const Scene& scene, double time, const glm::mat4& view, co
   auto* mats = static_cast<gpu::GpuMaterial*>(materials_.mapped);
   for (size_t i = 0; i < scene.materials.size(); ++i) {
     const Material& m = scene.materials[i];
-    mats[i] = {glm::vec4(m.baseColor, 1.0f), glm::vec4(m.metallic, m.roughness, m.ior, m.transmission),
+    mats[i] = {glm::vec4(m.baseColor, m.alpha), glm::vec4(m.metallic, m.roughness, m.ior, m.transmission),
                glm::vec4(m.emissive, 1.0f),
-               glm::vec4(m.thickness, std::min(m.attenuationDistance, 3e38f), m.dispersion, 0.0f),
-               glm::vec4(m.attenuationColor, 0.0f)};
+               glm::vec4(m.thickness, std::min(m.attenuationDistance, 3e38f), m.dispersion, float(uint32_t(m.alphaMode))),
+               glm::vec4(m.attenuationColor, m.alphaCutoff)};
     const auto textures = m.textures();
     for (size_t k = 0; k < textures.size(); ++k) {
       const TextureRef& t = *textures[k];

@@ -7,6 +7,7 @@
 #include "io/image_io.h"
 #include "passes/environment.h"
 #include "passes/material_textures.h"
+#include "passes/trace_features.h"
 #include "scene/scene.h"
 #include "shared.h"
 #include "vk/commands.h"
@@ -19,6 +20,8 @@ namespace prism {
 uint32_t gpuShapeType(Object::Type type);
 // The shapes present (bit 1 << PRISM_OBJECT_* each): the trace shaders' specialization constant 1.
 uint32_t shapeMask(const Scene& scene, bool skipHero);
+// The features a tracer of the scene meets (skipHero: the probe's, which leaves the hero out).
+TraceFeatures traceFeatures(const Scene& scene, bool skipHero);
 
 class SceneGpu {
  public:

@@ -1,5 +1,7 @@
 #include "passes/shade_pass.h"
 
+#include <algorithm>
+
 #include "passes/scene_gpu.h"
 
 #include "shared.h"
@@ -54,6 +56,10 @@ uint32_t ShadePass::variant(const Object& o, const Material& m, const ShadingOpt
   v |= uint32_t(options.mode) << PRISM_VARIANT_MODE_SHIFT;
   for (const TextureRef* t : m.textures())
     if (t->image >= 0) v |= PRISM_VARIANT_TEXTURED;
+  if (o.vertexColors) v |= PRISM_VARIANT_TEXTURED;
+  if (m.alphaMode == Material::AlphaMode::Mask) v |= PRISM_VARIANT_ALPHA_MASK;
+  if (m.alphaMode == Material::AlphaMode::Blend) v |= PRISM_VARIANT_BLEND;
+  if (m.doubleSided) v |= PRISM_VARIANT_DOUBLE_SIDED;
   return v;
 }
 
@@ -67,8 +73,17 @@ void ShadePass::prepare(const Scene& scene, const ShadingOptions& options) {
     uint32_t v = variant(o, scene.materials.at(o.material), options);
     uint64_t key = variantKey(v, o);
     if (variants_.count(key)) continue;
-    GraphicsState state{{kHdrFormat}, kDepthFormat, true, true, VK_COMPARE_OP_GREATER, VK_CULL_MODE_BACK_BIT,
-                        {v, 1u << gpuShapeType(o.type), (v & PRISM_VARIANT_TEXTURED) ? 1u : 0u}};
+    // Blended objects test depth against what is opaque but write none (they are drawn after it,
+    // far to near); double-sided ones are not culled.
+    const bool blend = (v & PRISM_VARIANT_BLEND) != 0;
+    GraphicsState state{{kHdrFormat},
+                        kDepthFormat,
+                        true,
+                        !blend,
+                        VK_COMPARE_OP_GREATER,
+                        VkCullModeFlags((v & PRISM_VARIANT_DOUBLE_SIDED) ? VK_CULL_MODE_NONE : VK_CULL_MODE_BACK_BIT),
+                        blend,
+                        {v, 1u << gpuShapeType(o.type), (v & PRISM_VARIANT_TEXTURED) ? 1u : 0u, 0u}};
     variants_.emplace(key, createGraphicsProgram(ctx_, vertex_, fragment_, state, sizeof(gpu::DrawPush)));
   }
 }
@@ -107,9 +122,20 @@ void ShadePass::record(VkCommandBuffer cmd, const Scene& scene, double time, std
   vkCmdSetScissor(cmd, 0, 1, &scissor);
 
   // Each object draws its shape's triangle range (shade.vert pulls the indices): the same
-  // triangles and the same objectTransform the probe's ray tracing uses, with its variant.
+  // triangles and the same objectTransform the probe's ray tracing uses, with its variant. Opaque
+  // (and masked) objects first, then the sky, then blended ones from far to near (by their bounds'
+  // centres: glTF's BLEND is "over" what lies behind, and the order is per object, not per pixel).
+  std::vector<uint32_t> opaque, blended;
+  for (uint32_t i = 0; i < uint32_t(scene.objects.size()); ++i)
+    (scene.materials.at(scene.objects[i].material).alphaMode == Material::AlphaMode::Blend ? blended : opaque).push_back(i);
+  std::vector<float> distance(scene.objects.size(), 0.0f);
+  for (uint32_t i : blended) {
+    const auto b = objectBounds(scene, scene.objects[i], time);
+    distance[i] = glm::length(0.5f * (b[0] + b[1]) - scene.camera.position);
+  }
+  std::stable_sort(blended.begin(), blended.end(), [&](uint32_t a, uint32_t b) { return distance[a] > distance[b]; });
   const Program* bound = nullptr;
-  for (uint32_t i = 0; i < uint32_t(scene.objects.size()); ++i) {
+  auto draw = [&](uint32_t i) {
     const Object& o = scene.objects[i];
     const GeometryRange& g = o.geometry;
     auto it = variants_.find(variantKey(variant(o, scene.materials.at(o.material), options), o));
@@ -127,10 +153,13 @@ void ShadePass::record(VkCommandBuffer cmd, const Scene& scene, double time, std
     pushConstants(cmd, *bound,
                   gpu::DrawPush{objectTransform(o, time), o.material, o.hero ? 1u : 0u, g.firstVertex, i});
     vkCmdDraw(cmd, 3 * g.triangleCount, 1, 3 * g.firstTriangle, 0);
-  }
-  // The sky last: every pixel no object covers (the depth is still the cleared far plane there).
+  };
+  for (uint32_t i : opaque) draw(i);
+  // The sky: every pixel no opaque object covers (the depth is still the cleared far plane there).
   bindProgram(ctx_, cmd, sky_, {}, sceneBinds);
   vkCmdDraw(cmd, 3, 1, 0, 0);
+  bound = nullptr;
+  for (uint32_t i : blended) draw(i);
   vkCmdEndRendering(cmd);
   pipelineBarrier(cmd, {}, {imageBarrier(hdr_.image, state::colorAttachment, kHdrReadyState)});
 }

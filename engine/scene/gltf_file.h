@@ -19,6 +19,7 @@ struct GltfFile {
   tinygltf::Model model;
   std::vector<RawTriangle> triangles;  // every triangle primitive of the default scene, in scene space
   std::vector<int> triangleMaterial;   // per triangle: its primitive's material (-1: the default material)
+  std::vector<bool> triangleColored;   // per triangle: its primitive has COLOR_0
   struct Placed {
     int index;         // into model.cameras, or into the KHR_lights_punctual lights
     int node;
@@ -28,6 +29,7 @@ struct GltfFile {
   struct Primitive {
     int material;           // -1: the default material
     uint32_t texCoordSets;  // bit n: it has TEXCOORD_n
+    bool colors;            // it has COLOR_0
     std::string what;       // "<file>: meshes[m].primitives[p]"
   };
   std::vector<Primitive> primitives;  // every triangle primitive placed, in traversal order

@@ -162,6 +162,39 @@ void gltfPrimitive(GltfWalk& w, const glm::mat4& world, const glm::mat3& normalM
       throw Error(what + ": " + key + " must be a dense VEC2 accessor of POSITION's count (float, or normalized unsigned byte or short)");
     texCoords[set] = TexCoords{accessorBytes(model, ta, size, what + ": " + key), ta.componentType};
   }
+  // COLOR_0: VEC3 or VEC4, float or normalized unsigned byte or short (linear; alpha 1 for VEC3).
+  std::optional<TexCoords> colors;
+  int colorComponents = 0;
+  if (auto cit = prim.attributes.find("COLOR_0"); cit != prim.attributes.end()) {
+    const tinygltf::Accessor& ca = element(model.accessors, cit->second, what + ": COLOR_0", "accessor", "accessors");
+    const size_t component = ca.componentType == TINYGLTF_COMPONENT_TYPE_FLOAT            ? 4
+                             : ca.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT ? 2
+                             : ca.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE  ? 1
+                                                                                          : 0;
+    colorComponents = ca.type == TINYGLTF_TYPE_VEC3 ? 3 : ca.type == TINYGLTF_TYPE_VEC4 ? 4 : 0;
+    if (component == 0 || colorComponents == 0 || ca.count != pa.count || ca.sparse.isSparse || ca.bufferView < 0 ||
+        (component != 4 && !ca.normalized))
+      throw Error(what + ": COLOR_0 must be a dense VEC3 or VEC4 accessor of POSITION's count (float, or normalized unsigned byte or short)");
+    colors = TexCoords{accessorBytes(model, ca, component * size_t(colorComponents), what + ": COLOR_0"), ca.componentType};
+  }
+  auto color = [&](uint32_t v) {
+    const unsigned char* p = colors->bytes.data + v * colors->bytes.stride;
+    glm::vec4 out(1.0f);
+    for (int c = 0; c < colorComponents; ++c) {
+      if (colors->componentType == TINYGLTF_COMPONENT_TYPE_FLOAT) {
+        std::memcpy(&out[c], p + 4 * c, 4);
+        if (!std::isfinite(out[c])) throw Error(what + ": COLOR_0 of vertex " + std::to_string(v) + " is not finite");
+        out[c] = std::clamp(out[c], 0.0f, 1.0f);
+      } else if (colors->componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT) {
+        uint16_t x;
+        std::memcpy(&x, p + 2 * c, 2);
+        out[c] = float(x) / 65535.0f;
+      } else {
+        out[c] = float(p[c]) / 255.0f;
+      }
+    }
+    return out;
+  };
   auto texCoord = [&](int set, uint32_t v) {
     const TexCoords& t = *texCoords[set];
     const unsigned char* p = t.bytes.data + v * t.bytes.stride;
@@ -215,11 +248,13 @@ void gltfPrimitive(GltfWalk& w, const glm::mat4& world, const glm::mat3& normalM
           throw Error(what + ": TANGENT of vertex " + std::to_string(v) + " is not finite");
         r.t[c] = glm::vec4(glm::mat3(world) * glm::vec3(q[0], q[1], q[2]), (q[3] < 0.0f) != mirrored ? -1.0f : 1.0f);
       }
+      if (colors) r.color[c] = color(v);
       if (texCoords[0]) r.uv[c] = glm::vec4(texCoord(0, v), r.uv[c].z, r.uv[c].w);
       if (texCoords[1]) r.uv[c] = glm::vec4(r.uv[c].x, r.uv[c].y, texCoord(1, v));
     }
     w.file.triangles.push_back(r);
     w.file.triangleMaterial.push_back(prim.material);
+    w.file.triangleColored.push_back(colors.has_value());
   }
 }
 
@@ -247,7 +282,7 @@ void gltfNode(GltfWalk& w, int index, const glm::mat4& parent, int depth) {
       gltfPrimitive(w, world, normalMatrix, prim, what);
       uint32_t sets = 0;
       for (uint32_t set = 0; set < 2; ++set) sets |= prim.attributes.count("TEXCOORD_" + std::to_string(set)) ? 1u << set : 0u;
-      w.file.primitives.push_back({prim.material, sets, what});
+      w.file.primitives.push_back({prim.material, sets, prim.attributes.count("COLOR_0") > 0, what});
     }
   }
   const std::string here = w.name + ": nodes[" + std::to_string(index) + "]";

@@ -170,9 +170,16 @@ Material material(const tinygltf::Material& m, const std::string& what) {
     if (pbr.baseColorFactor.size() != 4) throw Error(what + ".pbrMetallicRoughness.baseColorFactor: must have 4 numbers");
     for (int c = 0; c < 3; ++c)
       out.baseColor[c] = float(f.checked("pbrMetallicRoughness.baseColorFactor", pbr.baseColorFactor[size_t(c)], 0.0, 1.0));
+    out.alpha = float(f.checked("pbrMetallicRoughness.baseColorFactor", pbr.baseColorFactor[3], 0.0, 1.0));
   } else {
     out.baseColor = glm::vec3(1.0f);
   }
+  if (m.alphaMode == "MASK") out.alphaMode = Material::AlphaMode::Mask;
+  else if (m.alphaMode == "BLEND") out.alphaMode = Material::AlphaMode::Blend;
+  else if (m.alphaMode != "OPAQUE" && !m.alphaMode.empty())
+    throw Error(what + ".alphaMode: '" + m.alphaMode + "' (known: OPAQUE, MASK, BLEND)");
+  out.alphaCutoff = float(f.checked("alphaCutoff", m.alphaCutoff, 0.0, 1e6));
+  out.doubleSided = m.doubleSided;
   out.metallic = float(f.checked("pbrMetallicRoughness.metallicFactor", pbr.metallicFactor, 0.0, 1.0));
   out.roughness = float(f.checked("pbrMetallicRoughness.roughnessFactor", pbr.roughnessFactor, 0.0, 1.0));
   if (!m.emissiveFactor.empty()) {
@@ -329,7 +336,11 @@ Scene loadGltfScene(const std::filesystem::path& file, const GltfSceneOptions& o
 
   // One mesh object per material: every triangle of the file that uses it, already in scene space.
   std::map<int, std::vector<detail::RawTriangle>> groups;
-  for (size_t t = 0; t < f.triangles.size(); ++t) groups[f.triangleMaterial[t]].push_back(f.triangles[t]);
+  std::set<int> colored;  // the groups with a COLOR_0 primitive
+  for (size_t t = 0; t < f.triangles.size(); ++t) {
+    groups[f.triangleMaterial[t]].push_back(f.triangles[t]);
+    if (f.triangleColored[t]) colored.insert(f.triangleMaterial[t]);
+  }
   if (groups.empty()) throw Error(f.name + ": the default scene has no triangles");
   for (const auto& [materialIndex, triangles] : groups) {
     Object o;
@@ -340,6 +351,7 @@ Scene loadGltfScene(const std::filesystem::path& file, const GltfSceneOptions& o
     Mesh mesh = detail::buildMesh(triangles, what, nullptr, {.flatNormals = true, .tangentSet = tangentSet});
     o.geometry = s.geometry.append(mesh, buildBvh(mesh));
     o.material = materialIndex >= 0 ? uint32_t(materialIndex) : defaultMaterial;
+    o.vertexColors = colored.count(materialIndex) > 0;
     usesDefault = usesDefault || materialIndex < 0;
     s.objects.push_back(o);
   }
@@ -384,6 +396,19 @@ bool sceneHasTextures(const Scene& scene) {
   for (const Material& m : scene.materials)
     for (const TextureRef* t : m.textures())
       if (t->image >= 0) return true;
+  return false;
+}
+
+bool sceneReadsSurfaceData(const Scene& scene) {
+  if (sceneHasTextures(scene)) return true;
+  for (const Object& o : scene.objects)
+    if (o.vertexColors) return true;
+  return false;
+}
+
+bool sceneHasCoverage(const Scene& scene) {
+  for (const Material& m : scene.materials)
+    if (m.alphaMode != Material::AlphaMode::Opaque) return true;
   return false;
 }
 

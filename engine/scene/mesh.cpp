@@ -50,9 +50,9 @@ Mesh buildMesh(const std::vector<RawTriangle>& tris, const std::string& name, Me
 
   Mesh m;
   if (fileNormals || options.flatNormals) {
-    // One vertex per distinct position, normal, tangent and texture coordinates; flat normals for
-    // the triangles that have none (glTF: per primitive).
-    std::map<std::array<float, 14>, uint32_t> index;
+    // One vertex per distinct position, normal, tangent, texture coordinates and colour; flat
+    // normals for the triangles that have none (glTF: per primitive).
+    std::map<std::array<float, 18>, uint32_t> index;
     for (const RawTriangle* t : kept) {
       const glm::vec3 face = glm::normalize(glm::cross(t->p[1] - t->p[0], t->p[2] - t->p[0]));
       const bool own = t->hasNormals && glm::length(t->n[0]) > 0.0f && glm::length(t->n[1]) > 0.0f && glm::length(t->n[2]) > 0.0f;
@@ -62,29 +62,32 @@ Mesh buildMesh(const std::vector<RawTriangle>& tris, const std::string& name, Me
         const glm::vec4 uv = t->uv[c];
         glm::vec4 tg(0.0f);
         if (fileTangents) tg = glm::vec4(glm::normalize(glm::vec3(t->t[c])), t->t[c].w < 0.0f ? -1.0f : 1.0f);
-        auto [it, added] = index.emplace(std::array{p.x, p.y, p.z, n.x, n.y, n.z, uv.x, uv.y, uv.z, uv.w, tg.x, tg.y, tg.z, tg.w},
+        const glm::vec4 col = t->color[c];
+        auto [it, added] = index.emplace(std::array{p.x, p.y, p.z, n.x, n.y, n.z, uv.x, uv.y, uv.z, uv.w, tg.x, tg.y, tg.z, tg.w,
+                                                    col.r, col.g, col.b, col.a},
                                          uint32_t(m.vertices.size()));
-        if (added) m.vertices.push_back({glm::vec4(p, 1.0f), glm::vec4(n, 0.0f), uv, tg});
+        if (added) m.vertices.push_back(makeVertex(p, n, uv, tg, col));
         m.indices.push_back(it->second);
       }
     }
   } else {
     st.normalsComputed = true;
     // Normals are smoothed over welded positions; a vertex is a distinct (position, texture
-    // coordinates) pair, so a texture seam keeps its two sides' coordinates (without coordinates
+    // coordinates, colour) triple, so a texture seam keeps its two sides' coordinates (without coordinates
     // there is one vertex per position).
     Welder weld;
     std::vector<uint32_t> welded;  // per corner: its position's index
-    std::map<std::pair<uint32_t, std::array<float, 4>>, uint32_t> index;
+    std::map<std::pair<uint32_t, std::array<float, 8>>, uint32_t> index;
     std::vector<uint32_t> positionOf;  // per vertex: its position's index
     for (const RawTriangle* t : kept)
       for (int c = 0; c < 3; ++c) {
         const uint32_t w = weld(t->p[c]);
         welded.push_back(w);
-        const glm::vec4 uv = t->uv[c];
-        auto [it, added] = index.emplace(std::pair{w, std::array{uv.x, uv.y, uv.z, uv.w}}, uint32_t(m.vertices.size()));
+        const glm::vec4 uv = t->uv[c], col = t->color[c];
+        auto [it, added] = index.emplace(std::pair{w, std::array{uv.x, uv.y, uv.z, uv.w, col.r, col.g, col.b, col.a}},
+                                         uint32_t(m.vertices.size()));
         if (added) {
-          m.vertices.push_back({glm::vec4(t->p[c], 1.0f), glm::vec4(0.0f), uv});
+          m.vertices.push_back(makeVertex(t->p[c], glm::vec3(0.0f), uv, glm::vec4(0.0f), col));
           positionOf.push_back(w);
         }
         m.indices.push_back(it->second);

@@ -10,6 +10,12 @@
 
 namespace prism {
 
+// A vertex: no tangent unless given, vertex colour 1 unless given.
+inline gpu::GpuVertex makeVertex(glm::vec3 position, glm::vec3 normal, glm::vec4 uv = glm::vec4(0.0f),
+                                 glm::vec4 tangent = glm::vec4(0.0f), glm::vec4 color = glm::vec4(1.0f)) {
+  return {glm::vec4(position, 1.0f), glm::vec4(normal, 0.0f), uv, tangent, color};
+}
+
 struct Mesh {
   std::vector<gpu::GpuVertex> vertices;
   std::vector<uint32_t> indices;  // counter-clockwise triangles seen from outside

@@ -25,6 +25,7 @@ struct RawTriangle {
   std::array<glm::vec4, 3> uv{};
   std::array<glm::vec4, 3> t{};
   bool hasTangents = false;
+  std::array<glm::vec4, 3> color{glm::vec4(1.0f), glm::vec4(1.0f), glm::vec4(1.0f)};  // glTF COLOR_0 (linear rgba)
 };
 
 struct BuildOptions {
@@ -33,7 +34,7 @@ struct BuildOptions {
 };
 
 // Zero-area triangles dropped (one warning), and either the file's normals and tangents (one
-// vertex per distinct position, normal, tangent and texture coordinates) or computed normals:
+// vertex per distinct position, normal, tangent, texture coordinates and colour) or computed normals:
 // smooth area-weighted ones over welded positions, or flat ones. Tangents the file does not give
 // (or that come with computed normals, which glTF says to ignore) are generated for
 // options.tangentSet (generateTangents). Throws prism::Error "<name>: no triangles" when none is left.

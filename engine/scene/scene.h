@@ -66,6 +66,12 @@ struct Material {
   static constexpr std::array<const char*, kTextureSlots> kNames{"baseColorTexture", "emissiveTexture", "metallicRoughnessTexture",
                                                                  "normalTexture",    "occlusionTexture", "transmissionTexture",
                                                                  "thicknessTexture"};
+  // glTF's alphaMode: OPAQUE ignores alpha; MASK covers where alpha >= alphaCutoff; BLEND covers
+  // alpha of what lies behind ("over"). alpha = baseColorFactor's a times the texture's and COLOR_0's.
+  enum class AlphaMode : uint32_t { Opaque = 0, Mask = 1, Blend = 2 };  // = PRISM_ALPHA_*
+  AlphaMode alphaMode = AlphaMode::Opaque;
+  float alpha = 1.0f, alphaCutoff = 0.5f;
+  bool doubleSided = false;  // the raster draws its back faces too (rays always see both sides)
   // The texture coordinate set whose tangents the normal texture needs (-1: none).
   int tangentSet() const { return normalTexture.image >= 0 ? int(normalTexture.texCoord) : -1; }
 };
@@ -104,6 +110,7 @@ struct Object {
   std::filesystem::path file;  // mesh: the OBJ
   GeometryRange geometry;     // its triangles (and BVH) in Scene::geometry
   uint32_t material = 0;
+  bool vertexColors = false;  // its mesh has glTF COLOR_0 (multiplying the base colour)
   bool hero = false;  // owns the probe: left out of it
   std::optional<Orbit> orbit;
   std::optional<Spin> spin;
@@ -166,6 +173,11 @@ struct Scene {
 
 // Whether any material samples a texture.
 bool sceneHasTextures(const Scene& scene);
+// Whether shading reads anything per point beyond the material's factors: a texture or vertex
+// colours (the ray tracers' specialization constant 2).
+bool sceneReadsSurfaceData(const Scene& scene);
+// Whether some material is not opaque (alphaMode MASK or BLEND: constant 3).
+bool sceneHasCoverage(const Scene& scene);
 
 // Throws prism::Error "<file>: <field path>: <what is wrong>".
 Scene loadScene(const std::filesystem::path& file);

@@ -15,7 +15,7 @@ Mesh makeUvSphere(uint32_t segments, uint32_t rings) {
       double phi = 2.0 * M_PI * double(s) / segments;
       glm::vec3 n(float(std::sin(theta) * std::sin(phi)), float(std::cos(theta)),
                   float(std::sin(theta) * std::cos(phi)));
-      m.vertices.push_back({glm::vec4(n, 1.0f), glm::vec4(n, 0.0f)});
+      m.vertices.push_back(makeVertex(n, n));
     }
   }
   const uint32_t row = segments + 1;
@@ -38,7 +38,7 @@ Mesh makeTorus(float tube, uint32_t ringSegments, uint32_t tubeSegments) {
       double v = 2.0 * M_PI * double(j) / tubeSegments;
       glm::dvec3 n = std::cos(v) * ring + glm::dvec3(0.0, std::sin(v), 0.0);
       glm::dvec3 p = ring + double(tube) * n;
-      m.vertices.push_back({glm::vec4(glm::vec3(p), 1.0f), glm::vec4(glm::vec3(n), 0.0f)});
+      m.vertices.push_back(makeVertex(glm::vec3(p), glm::vec3(n)));
     }
   }
   const uint32_t row = tubeSegments + 1;
@@ -57,7 +57,7 @@ void appendSquare(Mesh& m, glm::vec3 center, glm::vec3 u, glm::vec3 v) {
   glm::vec3 n = glm::cross(u, v);
   uint32_t base = uint32_t(m.vertices.size());
   for (glm::vec2 c : {glm::vec2(-1, -1), glm::vec2(1, -1), glm::vec2(1, 1), glm::vec2(-1, 1)})
-    m.vertices.push_back({glm::vec4(center + c.x * u + c.y * v, 1.0f), glm::vec4(n, 0.0f)});
+    m.vertices.push_back(makeVertex(center + c.x * u + c.y * v, n));
   m.indices.insert(m.indices.end(), {base, base + 1, base + 2, base, base + 2, base + 3});
 }
 

@@ -131,7 +131,14 @@ Program createGraphicsProgram(const Context& ctx, const Shader& vertex, const Sh
   depth.depthWriteEnable = state.depthWrite;
   depth.depthCompareOp = state.depthCompare;
   std::vector<VkPipelineColorBlendAttachmentState> blends(state.colorFormats.size());
-  for (auto& b : blends) b.colorWriteMask = 0xf;
+  for (auto& b : blends) {
+    b.colorWriteMask = 0xf;
+    if (!state.blendOver) continue;
+    b.blendEnable = VK_TRUE;
+    b.srcColorBlendFactor = b.srcAlphaBlendFactor = VK_BLEND_FACTOR_ONE;
+    b.dstColorBlendFactor = b.dstAlphaBlendFactor = VK_BLEND_FACTOR_ONE_MINUS_SRC_ALPHA;
+    b.colorBlendOp = b.alphaBlendOp = VK_BLEND_OP_ADD;
+  }
   VkPipelineColorBlendStateCreateInfo blend{VK_STRUCTURE_TYPE_PIPELINE_COLOR_BLEND_STATE_CREATE_INFO};
   blend.attachmentCount = uint32_t(blends.size());
   blend.pAttachments = blends.data();

@@ -40,6 +40,7 @@ struct GraphicsState {
   bool depthWrite = false;
   VkCompareOp depthCompare = VK_COMPARE_OP_GREATER_OR_EQUAL;  // reversed-Z: 1 near, 0 far
   VkCullModeFlags cull = VK_CULL_MODE_BACK_BIT;
+  bool blendOver = false;  // premultiplied "over": colour = src + (1 - src alpha) dst (alpha alike)
   // Specialization constants of the fragment shader: constant_id i takes fragmentConstants[i].
   std::vector<uint32_t> fragmentConstants;
 };

@@ -74,6 +74,14 @@ fs::path writeQuad(const std::string& name, const QuadSpec& spec) {
   const int uv = accessor(view(sizeof positions, sizeof uvs), TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC2, 4);
   const int idx = accessor(view(sizeof positions + sizeof uvs, sizeof indices), TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT,
                            TINYGLTF_TYPE_SCALAR, 6);
+  int colors = -1;
+  if (spec.vertexColor) {
+    auto& data = model.buffers[0].data;
+    const size_t offset = data.size();
+    data.resize(offset + 4 * 16);
+    for (int k = 0; k < 4; ++k) std::memcpy(data.data() + offset + 16 * size_t(k), &*spec.vertexColor, 16);
+    colors = accessor(view(offset, 4 * 16), TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC4, 4);
+  }
 
   tinygltf::Material m;
   m.pbrMetallicRoughness.baseColorFactor = {spec.baseColor.r, spec.baseColor.g, spec.baseColor.b, spec.baseColor.a};
@@ -147,6 +155,7 @@ fs::path writeQuad(const std::string& name, const QuadSpec& spec) {
   tinygltf::Primitive p;
   p.attributes["POSITION"] = pos;
   p.attributes["TEXCOORD_0"] = uv;
+  if (colors >= 0) p.attributes["COLOR_0"] = colors;
   p.indices = idx;
   p.material = 0;
   p.mode = TINYGLTF_MODE_TRIANGLES;

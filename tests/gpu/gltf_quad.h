@@ -52,6 +52,7 @@ struct QuadSpec {
   float alphaCutoff = 0.5f;
   bool doubleSided = false;
   bool behindCamera = false;  // the camera looks at the quad's back (from -Z)
+  std::optional<glm::vec4> vertexColor;  // COLOR_0 (float VEC4), the same at every corner
 };
 fs::path writeQuad(const std::string& name, const QuadSpec& spec);
 

@@ -53,6 +53,25 @@ TEST(ImageIo, PngRoundTripIsExactAt8Bits) {
   EXPECT_EQ(dir.count(), 1u);  // no temporary left behind
 }
 
+TEST(ImageIo, PngAlphaIsStraightBothWays) {
+  // PNG's alpha is unassociated (and glTF reads base colour and alpha apart): a texel (0.8, 0.4,
+  // 0.2) at alpha 0.25 must be written and read back as those 8-bit values, neither divided by
+  // alpha on the way out nor multiplied by it on the way in (OpenImageIO's defaults).
+  TempDir dir;
+  prism::ImageData img = gradient(4, 4);
+  for (uint32_t y = 0; y < 4; ++y)
+    for (uint32_t x = 0; x < 4; ++x) {
+      img.at(x, y, 0) = 204 / 255.0f;
+      img.at(x, y, 1) = 102 / 255.0f;
+      img.at(x, y, 2) = 51 / 255.0f;
+      img.at(x, y, 3) = 64 / 255.0f;
+    }
+  prism::writeImage(dir.path / "alpha.png", img);
+  const prism::ImageData back = prism::readImage(dir.path / "alpha.png");
+  for (size_t i = 0; i < img.pixels.size(); ++i)
+    EXPECT_EQ(std::lround(back.pixels[i] * 255.0f), std::lround(img.pixels[i] * 255.0f)) << i;
+}
+
 TEST(ImageIo, ExrRoundTripKeepsHalfPrecisionAndHdr) {
   TempDir dir;
   prism::ImageData img = gradient(16, 8);

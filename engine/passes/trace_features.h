@@ -1,0 +1,19 @@
+// What a ray-tracing pipeline meets (shaders/shared.h, its specialization constants): the shapes
+// (constant 1), per-point surface data (2: textures or vertex colours), coverage (3: materials
+// that are not opaque). Code for what a scene lacks is left out of the pipeline.
+#pragma once
+#include <cstdint>
+#include <vector>
+
+#include "shared.h"
+
+namespace prism {
+
+struct TraceFeatures {
+  uint32_t shapes = PRISM_SHAPES_ALL;
+  bool surfaceData = false;
+  bool coverage = false;
+  std::vector<uint32_t> constants() const { return {0u, shapes, surfaceData ? 1u : 0u, coverage ? 1u : 0u}; }
+};
+
+}  // namespace prism
