@@ -8,8 +8,8 @@
 // or diffuse surface, its light is gathered by Monte Carlo (gather(): GGX and cosine importance
 // sampling, the same deterministic points in every pixel, each ray traced through the scene; a
 // ray that escapes reads the environment at its sample's footprint, one that hits a surface takes
-// that surface's local shading, shadeProbeHit). Limits, by design: direct lights cast no shadows
-// (as in the shading pass), rough refraction is a thin slab (the environment straight through,
+// that surface's local shading, shadeProbeHit). Direct lights cast shadows as in the shading pass
+// (lightThrough, when on). Limits, by design: rough refraction is a thin slab (the environment straight through,
 // blurred), and light that bounces more than once off rough surfaces is shaded locally.
 // Misses see the distant environment at its finest level (the primary ray at the pixel's footprint,
 // as the sky pass). Alpha holds 1 + the index of the object the primary ray hit (0: none), so that
@@ -85,7 +85,7 @@ vec3 gather(GpuMaterial m, vec3 p, vec3 N, vec3 V) {
   vec3 through = (1.0 - m.params.x) * m.params.w * m.baseColor.rgb *
                  environment(-V, mix(0.0, float(textureQueryLevels(envMap) - 1), m.params.y));
   float occlusion = m.emissive.a;  // an occlusion texture darkens indirect light, gathered or not (glTF)
-  return directLighting(m, p, N, V) + m.emissive.rgb + occlusion * spec / float(n) +
+  return directLighting(m, p, N, V, false) + m.emissive.rgb + occlusion * spec / float(n) +
          (1.0 - F) * (occlusion * diffuseColor * diff / float(n) + through);
 }
 
@@ -132,7 +132,7 @@ void main() {
     if (!smooth_ || r.depth + 1u >= PRISM_REFERENCE_DEPTH) {
       // A rough or diffuse end of the path: gathered near the camera, shaded locally deeper.
       if (r.medium < 0)
-        sum += r.weight * (r.depth < PRISM_REFERENCE_GATHER_DEPTH ? gather(m, h.position, N, V) : shadeProbeHit(m, h.position, N, V, 0.0));
+        sum += r.weight * (r.depth < PRISM_REFERENCE_GATHER_DEPTH ? gather(m, h.position, N, V) : shadeProbeHit(m, h.position, N, V, 0.0, false));
       continue;
     }
     // Inside the object the ray travels from n = ior into air, outside from air into n.
@@ -142,7 +142,7 @@ void main() {
     vec3 f0 = m.baseColor.rgb;
     vec3 Fm = f0 + (1.0 - f0) * pow(1.0 - NdotV, 5.0);  // metals: Schlick with the base colour as F0
     vec3 F = mix(vec3(Fd), Fm, metallic);
-    if (r.medium < 0) sum += r.weight * (directLighting(m, h.position, N, V) + m.emissive.rgb);
+    if (r.medium < 0) sum += r.weight * (directLighting(m, h.position, N, V, false) + m.emissive.rgb);
     // The rest of the surface: the diffuse part shaded locally (only seen from outside).
     vec3 diffuseColor = m.baseColor.rgb * (1.0 - metallic) * (1.0 - transmission);
     if (r.medium < 0 && max(diffuseColor.r, max(diffuseColor.g, diffuseColor.b)) > 0.0)

@@ -152,8 +152,46 @@ vec3 specularF0(GpuMaterial m) {
   return mix(vec3(f * f), m.baseColor.rgb, m.params.x);
 }
 
-// Direct lighting from the scene's lights at point p with normal N seen from V (all world space).
-vec3 directLighting(GpuMaterial m, vec3 p, vec3 N, vec3 V) {
+vec3 absorption(GpuMaterial m);
+
+// Whether direct lights cast shadows (shared.h: specialization constant 4).
+layout(constant_id = 4) const uint kShadowsOn = 0u;
+const bool kShadows = kShadowsOn != 0u;
+
+// What of a light's radiance reaches p from direction L (unit) over the distance maxT: all of it
+// without shadows; else what the surfaces in between let through, up to PRISM_COVERAGE_LAYERS of
+// them: what a surface does not cover (coverage), and of what it covers, the transmitted part
+// ((1 - metallic) transmission) through each interface, 1 - F (exact dielectric Fresnel at the
+// angle on the air side, as through a slab with parallel faces, whose two crossings reflect alike),
+// tinted by the base colour on the way in, Beer-Lambert on the way out. No refraction: the shadow
+// ray keeps its direction (no caustics). skipHero leaves out the probe's owner.
+vec3 lightThrough(vec3 p, vec3 L, float maxT, bool skipHero) {
+  if (!kShadows) return vec3(1.0);
+  vec3 pass = vec3(1.0);
+  for (int layer = 0; layer < PRISM_COVERAGE_LAYERS; ++layer) {
+    SurfaceHit h;
+    float t = traceScene(p, L, skipHero, h);
+    if (t >= maxT) return pass;
+    GpuMaterial m = texturedMaterialAt(materials[h.material], h, 0.0, L);
+    float a = coverage(m);
+    float through = (1.0 - m.params.x) * m.params.w;
+    if (through > 0.0) {
+      float F = fresnelDielectric(abs(dot(L, h.normal)), 1.0 / m.params.z);
+      vec3 crossing = through * (1.0 - F) * (h.frontFace ? m.baseColor.rgb : exp(-absorption(m) * t));
+      pass *= (1.0 - a) + a * crossing;
+    } else {
+      pass *= 1.0 - a;
+    }
+    if (max(pass.r, max(pass.g, pass.b)) <= 1e-4) return vec3(0.0);
+    p = h.position;
+    maxT -= t;
+  }
+  return pass;
+}
+
+// Direct lighting from the scene's lights at point p with normal N seen from V (all world space),
+// shadowed (lightThrough; skipHero: as the probe sees the scene).
+vec3 directLighting(GpuMaterial m, vec3 p, vec3 N, vec3 V, bool skipHero) {
   vec3 sum = vec3(0.0);
   float a = max(m.params.y * m.params.y, 1e-3);
   vec3 f0 = specularF0(m);
@@ -163,6 +201,7 @@ vec3 directLighting(GpuMaterial m, vec3 p, vec3 N, vec3 V) {
     GpuLight light = lights[i];
     vec3 L;
     vec3 radiance = light.color.rgb;
+    float distance = kNoHit;
     if (uint(light.position.w) == PRISM_LIGHT_DIRECTIONAL) {
       L = -normalize(light.position.xyz);
     } else {
@@ -170,9 +209,11 @@ vec3 directLighting(GpuMaterial m, vec3 p, vec3 N, vec3 V) {
       float d2 = max(dot(d, d), 1e-8);
       L = d * inversesqrt(d2);
       radiance /= d2;
+      distance = sqrt(d2);
     }
     float NdotL = dot(N, L);
     if (NdotL <= 0.0) continue;
+    radiance *= lightThrough(p, L, distance, skipHero);
     vec3 H = normalize(L + V);
     float NdotH = saturate(dot(N, H));
     vec3 F = fresnelSchlick(f0, dot(V, H));
@@ -197,7 +238,7 @@ vec3 evalIrradianceSH(GpuSH s, vec3 n) {
 // thin slab (the environment behind, same blur), and emission.
 // `footprintLod`: the finest environment level the lookups may use (the probe texel's footprint,
 // or a Monte Carlo sample's).
-vec3 shadeProbeHit(GpuMaterial m, vec3 p, vec3 N, vec3 V, float footprintLod) {
+vec3 shadeProbeHit(GpuMaterial m, vec3 p, vec3 N, vec3 V, float footprintLod, bool skipHero) {
   vec3 f0 = specularF0(m);
   float NdotV = max(dot(N, V), 1e-4);
   vec3 F = fresnelSchlick(f0, NdotV);
@@ -209,7 +250,7 @@ vec3 shadeProbeHit(GpuMaterial m, vec3 p, vec3 N, vec3 V, float footprintLod) {
   // Transmission as a thin slab: the environment straight through, tinted, blurred like the lobe.
   vec3 through = (1.0 - m.params.x) * m.params.w * m.baseColor.rgb * environment(-V, lod);
   float occlusion = m.emissive.a;  // of indirect light (an occlusion texture)
-  return directLighting(m, p, N, V) + (1.0 - F) * (occlusion * diffuse + through) + occlusion * F * spec + m.emissive.rgb;
+  return directLighting(m, p, N, V, skipHero) + (1.0 - F) * (occlusion * diffuse + through) + occlusion * F * spec + m.emissive.rgb;
 }
 
 // Radiance arriving at `origin` along `dir` (unit): the surfaces hit shaded locally (shadeProbeHit,
@@ -229,7 +270,7 @@ vec3 radianceAlong(vec3 origin, vec3 dir, bool skipHero, float spread, float lod
     GpuMaterial m = texturedMaterialAt(materials[hit.material], hit, travelled * spread, dir);  // (bends hit.normal)
     float a = coverage(m);
     if (a >= 0.5 && distance == PRISM_MISS_DISTANCE) distance = travelled;
-    if (a > 0.0) sum += keep * a * shadeProbeHit(m, hit.position, hit.normal, -dir, lod);
+    if (a > 0.0) sum += keep * a * shadeProbeHit(m, hit.position, hit.normal, -dir, lod, skipHero);
     keep *= 1.0 - a;
     if (keep <= 1e-4) return sum;
     origin = hit.position;

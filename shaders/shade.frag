@@ -73,7 +73,7 @@ void main() {
   vec3 diffuseColor = m.baseColor.rgb * (1.0 - metallic) * (1.0 - transmission);
   vec3 diffuse = diffuseColor * max(evalIrradianceSH(sh, N), vec3(0.0)) / float(PRISM_PI);
   float occlusion = m.emissive.a;  // of indirect light (an occlusion texture)
-  vec3 c = directLighting(m, P, N, V) + occlusion * specularWeight * reflected +
+  vec3 c = directLighting(m, P, N, V, false) + occlusion * specularWeight * reflected +
            (1.0 - specularWeight) * ((1.0 - metallic) * transmission * through + occlusion * diffuse) + m.emissive.rgb;
   writeColor(c);
 }

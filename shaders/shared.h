@@ -102,7 +102,7 @@ using uint = std::uint32_t;
 // Specialization constant 2 of the same shaders: 1 when some material the rays can hit samples a
 // texture or some object has vertex colours (else the texture coordinates, colours and the lookups
 // are left out). Constant 3: 1 when some material is not opaque (glTF alphaMode MASK or BLEND: a
-// ray goes on through what it does not cover).
+// ray goes on through what it does not cover). Constant 4: 1 when direct lights cast shadows.
 
 // GpuMaterial.volume.w: the coverage mode (glTF's alphaMode).
 #define PRISM_ALPHA_OPAQUE 0u
@@ -138,6 +138,7 @@ using uint = std::uint32_t;
 #define PRISM_VARIANT_ALPHA_MASK 1024u     // glTF alphaMode MASK: discarded below the cutoff
 #define PRISM_VARIANT_BLEND 2048u          // glTF alphaMode BLEND: drawn after the sky, premultiplied "over"
 #define PRISM_VARIANT_DOUBLE_SIDED 4096u   // glTF doubleSided: no culling, back faces shaded with the frame turned
+#define PRISM_VARIANT_SHADOWS 8192u        // direct lights cast shadows (shadow rays through the whole scene)
 #define PRISM_CORRECTION_NONE 0u
 #define PRISM_CORRECTION_BOX 1u
 #define PRISM_CORRECTION_MARCH 2u

@@ -26,7 +26,7 @@ gtest_discover_tests(prism_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 6
 add_executable(prism_gpu_tests
   gpu/gpu_test.cpp gpu/test_context.cpp gpu/test_compute.cpp gpu/test_graphics.cpp gpu/test_cube_sampling.cpp gpu/test_geometry.cpp
   gpu/test_prefilter.cpp gpu/test_bake.cpp gpu/test_profile.cpp gpu/test_shading.cpp gpu/test_update_policy.cpp gpu/test_numerics.cpp
-  gpu/test_textures.cpp gpu/gltf_quad.cpp gpu/test_material_maps.cpp gpu/test_alpha.cpp)
+  gpu/test_textures.cpp gpu/gltf_quad.cpp gpu/test_material_maps.cpp gpu/test_alpha.cpp gpu/test_shadows.cpp)
 target_link_libraries(prism_gpu_tests PRIVATE prism::tools GTest::gtest OpenEXR::OpenEXR nlohmann_json::nlohmann_json TinyGLTF::TinyGLTF)
 target_include_directories(prism_gpu_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(prism_gpu_tests PRIVATE PRISM_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
@@ -37,7 +37,7 @@ gtest_discover_tests(prism_gpu_tests PROPERTIES LABELS gpu DISCOVERY_TIMEOUT 60)
 # The CLI end to end, as a user runs it.
 set(PRISM_CLI_TEST ${CMAKE_CURRENT_SOURCE_DIR}/cli/run_cli_test.sh)
 foreach(case capture_png capture_exr capture_deterministic bad_scene missing_scene bad_extension no_partial_output help
-             bake bake_errors bad_numbers gltf_scene dump_probe bench golden_classic golden_dynamic golden_materials golden_local golden_meshes)
+             bake bake_errors bad_numbers gltf_scene dump_probe bench golden_classic golden_dynamic golden_materials golden_local golden_meshes golden_textured)
   add_test(NAME cli.${case} COMMAND bash ${PRISM_CLI_TEST} ${case} $<TARGET_FILE:prism> ${CMAKE_CURRENT_BINARY_DIR}/cli_out
                                          ${CMAKE_CURRENT_SOURCE_DIR}/data)
   set_tests_properties(cli.${case} PROPERTIES LABELS "gpu;cli")

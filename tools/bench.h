@@ -19,6 +19,10 @@ struct BenchOptions {
   std::vector<std::string> settings;
   // Face sizes of the prefilter sweep's source and output (0: 64 and 32, --quick 32 and 16).
   uint32_t sourceSize = 0, outputSize = 0;
+  // The scene sweep on these files (JSON scenes or glTF files) instead of the demo scenes; glTF
+  // files are lit by `env` (default: the studio HDR).
+  std::vector<std::filesystem::path> sceneFiles;
+  std::filesystem::path env;
 };
 
 struct PrefilterBenchRow {

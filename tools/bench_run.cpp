@@ -27,6 +27,8 @@ void runBench(const BenchOptions& options, const std::string& part) {
     so.quick = options.quick;
     so.device = options.device;
     so.runs = options.runs;
+    so.files = options.sceneFiles;
+    so.env = options.env;
     auto rows = runSceneBench(so);
     std::printf("%s", formatSceneBench(rows).c_str());
     std::fflush(stdout);

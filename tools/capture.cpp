@@ -148,7 +148,7 @@ std::string formatReport(const CaptureReport& r) {
 }
 
 ShadingOptions parseShadingOptions(const std::string& fresnel, const std::string& mode, const std::string& correction,
-                                   const std::string& lookup, bool dispersion) {
+                                   const std::string& lookup, bool dispersion, bool shadows) {
   ShadingOptions o;
   auto pick = [](const std::string& value, const char* option, std::initializer_list<const char*> names) {
     uint32_t i = 0;
@@ -165,6 +165,7 @@ ShadingOptions parseShadingOptions(const std::string& fresnel, const std::string
   o.correction = ShadingOptions::Correction(pick(correction, "--correction", {"none", "box", "march"}));
   o.lookup = ShadingOptions::Lookup(pick(lookup, "--lookup", {"cube", "spheremap"}));
   o.dispersion = dispersion;
+  o.shadows = shadows;
   return o;
 }
 

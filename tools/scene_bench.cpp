@@ -24,7 +24,18 @@ struct Setting {
   ShadingOptions shading;
   bool everything = false;
   uint32_t brightTexels = RenderSettings{}.brightTexels;
+  bool factorOnly = false;
 };
+
+// The scene without its textures and vertex colours: the same geometry and factors.
+Scene factorOnly(Scene s) {
+  for (Material& m : s.materials)
+    for (TextureRef* t : {&m.baseColorTexture, &m.emissiveTexture, &m.metallicRoughnessTexture, &m.normalTexture,
+                          &m.occlusionTexture, &m.transmissionTexture, &m.thicknessTexture})
+      t->image = -1;
+  for (Object& o : s.objects) o.vertexColors = false;
+  return s;
+}
 
 std::vector<Setting> settingsFor(bool quick) {
   std::vector<Setting> s;
@@ -43,6 +54,8 @@ std::vector<Setting> settingsFor(bool quick) {
   add("march correction", [](Setting& x) { x.shading.correction = ShadingOptions::Correction::March; });
   add("sphere map", [](Setting& x) { x.shading.lookup = ShadingOptions::Lookup::SphereMap; });
   add("no bright split", [](Setting& x) { x.brightTexels = 0; });
+  add("no shadows", [](Setting& x) { x.shading.shadows = false; });
+  add("factor only", [](Setting& x) { x.factorOnly = true; });  // (scenes with textures or vertex colours)
   add("time sliced 2/frame", [](Setting& x) {
     x.update = ProbeSettings::Update::TimeSliced;
     x.facesPerFrame = 2;
@@ -70,14 +83,21 @@ std::vector<SceneBenchRow> runSceneBench(const SceneBenchOptions& options) {
   ContextOptions co;
   co.device = options.device;
   Context ctx(co);
-  std::vector<std::string> scenes = options.scenes;
-  if (scenes.empty()) scenes = options.quick ? std::vector<std::string>{"dynamic", "local"}
-                                             : std::vector<std::string>{"dynamic", "classic", "materials", "local"};
+  // (name, file): the demo scenes by name, or the files given.
+  std::vector<std::pair<std::string, std::filesystem::path>> scenes;
+  for (const std::filesystem::path& f : options.files) scenes.push_back({f.stem().string(), f});
+  std::vector<std::string> names = options.scenes;
+  if (names.empty() && options.files.empty())
+    names = options.quick ? std::vector<std::string>{"dynamic", "local"}
+                          : std::vector<std::string>{"dynamic", "classic", "materials", "local", "textured"};
+  for (const std::string& n : names) scenes.push_back({n, assetDirectory() / "scenes" / (n + ".json")});
+  GltfSceneOptions gltf;
+  gltf.environment = options.env.empty() ? defaultGltfEnvironment() : options.env;
   const uint32_t w = options.quick ? 160 : 320, h = options.quick ? 90 : 180;
   const double time = 1.0;  // every frame and the reference at the same scene time
   std::vector<SceneBenchRow> rows;
-  for (const std::string& name : scenes) {
-    Scene scene = loadScene(assetDirectory() / "scenes" / (name + ".json"));
+  for (const auto& [name, file] : scenes) {
+    const Scene scene = isGltfFile(file) ? loadGltfScene(file, gltf) : loadScene(file);
     // The scene's own update policy is replaced by each setting's (a full update every frame by default).
     uint32_t heroIndex = ~0u;
     for (uint32_t i = 0; i < scene.objects.size(); ++i)
@@ -98,7 +118,8 @@ std::vector<SceneBenchRow> runSceneBench(const SceneBenchOptions& options) {
     }
     std::vector<uint8_t> heroMask = ReferencePass::objectMask(refHdr, heroIndex);
     for (const Setting& s : settingsFor(options.quick)) {
-      Scene sc = scene;
+      if (s.factorOnly && !sceneReadsSurfaceData(scene)) continue;  // nothing to leave out
+      Scene sc = s.factorOnly ? factorOnly(scene) : scene;
       sc.probe.size = s.probeSize;
       sc.probe.autoSize = s.autoSize;
       sc.probe.levels = 0;
@@ -147,6 +168,8 @@ std::vector<SceneBenchRow> runSceneBench(const SceneBenchOptions& options) {
       for (const FrameTiming& f : frames) cpu.push_back(f.cpuFrameMs);
       row.cpuFrameMs = median(cpu);
       row.probeMiB = probeBytes(row.probeSize) / (1024.0 * 1024.0);
+      row.textureMiB = double(r.textureBytes()) / (1024.0 * 1024.0);
+      row.factorOnly = s.factorOnly;
       ImageData hdr = r.readHdr(), display = r.readDisplay();
       // Display-referred (tone-mapped, sRGB-encoded, 0..1): a 69 000 sun would swamp a linear RMSE.
       row.image = compareImages(display, refDisplay);
@@ -165,13 +188,16 @@ std::vector<SceneBenchRow> runSceneBench(const SceneBenchOptions& options) {
 std::string formatSceneBench(const std::vector<SceneBenchRow>& rows) {
   std::ostringstream s;
   char line[256];
-  std::snprintf(line, sizeof line, "%-10s %-18s %6s %9s %9s %9s %9s %7s %10s %7s %10s\n", "scene", "setting", "probe", "update ms",
-                "shade ms", "frame ms", "cpu ms", "MiB", "image RMSE", "SSIM", "hero RMSE");
+  std::snprintf(line, sizeof line, "%-10s %-18s %6s %9s %9s %9s %9s %9s %7s %7s %10s %7s %10s\n", "scene", "setting", "probe",
+                "render ms", "update ms", "shade ms", "frame ms", "cpu ms", "MiB", "tex MiB", "image RMSE", "SSIM", "hero RMSE");
   s << line;
   for (const SceneBenchRow& r : rows) {
-    std::snprintf(line, sizeof line, "%-10s %-18s %6u %9.2f %9.2f %9.2f %9.2f %7.2f %10.4f %7.4f %10.4f\n", r.scene.c_str(),
-                  r.setting.c_str(), r.probeSize, r.probeUpdateMs, r.shadeMs, r.frameMs, r.cpuFrameMs, r.probeMiB,
-                  r.image.rmse, r.image.ssim, r.hero.rmse);
+    double render = 0.0;
+    for (const PassTiming& p : r.passes)
+      if (p.name == "probe render" && !p.skipped) render = p.ms;
+    std::snprintf(line, sizeof line, "%-10s %-18s %6u %9.2f %9.2f %9.2f %9.2f %9.2f %7.2f %7.2f %10.4f %7.4f %10.4f\n",
+                  r.scene.c_str(), r.setting.c_str(), r.probeSize, render, r.probeUpdateMs, r.shadeMs, r.frameMs, r.cpuFrameMs,
+                  r.probeMiB, r.textureMiB, r.image.rmse, r.image.ssim, r.hero.rmse);
     s << line;
   }
   return s.str();
@@ -181,24 +207,24 @@ void writeSceneBench(const std::filesystem::path& dir, const std::vector<SceneBe
   std::error_code ec;
   if (!std::filesystem::is_directory(dir, ec)) throw Error(dir.string() + ": no such directory");
   std::ostringstream csv;  // written whole or not at all, below
-  csv << "scene,setting,probe_size,width,height,fresnel,correction,lookup,dispersion,everything,probe_update_ms,shade_ms,"
-         "frame_ms,cpu_frame_ms,probe_mib,image_rmse,image_ssim,image_linear_relative_rmse,hero_rmse,hero_pixels,"
+  csv << "scene,setting,probe_size,width,height,fresnel,correction,lookup,dispersion,shadows,factor_only,everything,probe_update_ms,"
+         "shade_ms,frame_ms,cpu_frame_ms,probe_mib,texture_mib,image_rmse,image_ssim,image_linear_relative_rmse,hero_rmse,hero_pixels,"
          "reference_ms\n";
   nlohmann::json j = nlohmann::json::array();
   for (const SceneBenchRow& r : rows) {
     csv << r.scene << "," << r.setting << "," << r.probeSize << "," << r.width << "," << r.height << ","
         << name(r.shading.fresnel) << "," << name(r.shading.correction) << "," << name(r.shading.lookup) << ","
-        << r.shading.dispersion << "," << r.everything << "," << r.probeUpdateMs << "," << r.shadeMs << "," << r.frameMs
-        << "," << r.cpuFrameMs << "," << r.probeMiB << "," << r.image.rmse << "," << r.image.ssim << ","
+        << r.shading.dispersion << "," << r.shading.shadows << "," << r.factorOnly << "," << r.everything << "," << r.probeUpdateMs << "," << r.shadeMs << "," << r.frameMs
+        << "," << r.cpuFrameMs << "," << r.probeMiB << "," << r.textureMiB << "," << r.image.rmse << "," << r.image.ssim << ","
         << r.imageLinear.relativeRmse << "," << r.hero.rmse << "," << r.hero.pixels << "," << r.referenceMs
         << "\n";
     nlohmann::json passes = nlohmann::json::object();
     for (const PassTiming& p : r.passes) passes[p.name] = p.skipped ? nlohmann::json(nullptr) : nlohmann::json(p.ms);
     j.push_back({{"scene", r.scene}, {"setting", r.setting}, {"probeSize", r.probeSize}, {"width", r.width},
                  {"height", r.height}, {"fresnel", name(r.shading.fresnel)}, {"correction", name(r.shading.correction)},
-                 {"lookup", name(r.shading.lookup)}, {"dispersion", r.shading.dispersion}, {"everything", r.everything},
+                 {"lookup", name(r.shading.lookup)}, {"dispersion", r.shading.dispersion}, {"shadows", r.shading.shadows}, {"factorOnly", r.factorOnly}, {"everything", r.everything},
                  {"passesMs", passes}, {"probeUpdateMs", r.probeUpdateMs}, {"shadeMs", r.shadeMs}, {"frameMs", r.frameMs},
-                 {"cpuFrameMs", r.cpuFrameMs}, {"probeMiB", r.probeMiB},
+                 {"cpuFrameMs", r.cpuFrameMs}, {"probeMiB", r.probeMiB}, {"textureMiB", r.textureMiB},
                  {"image", {{"displayRmse", r.image.rmse}, {"ssim", r.image.ssim}, {"maxAbs", r.image.maxAbs}}},
                  {"imageLinear", {{"rmse", r.imageLinear.rmse}, {"relativeRmse", r.imageLinear.relativeRmse}}},
                  {"hero", {{"displayRmse", r.hero.rmse}, {"pixels", r.hero.pixels}}},

@@ -1,6 +1,7 @@
 // prism bench, the scene part: speed against image error on the demo scenes. For each scene and
-// setting (probe face size, Fresnel, local correction, cube or sphere map, dispersion, the update
-// policy, the derived frame plan or everything on) it reports the medians of every pass (fenced host clock, after a
+// setting (probe face size, Fresnel, local correction, cube or sphere map, dispersion, shadows, the
+// update policy, the derived frame plan or everything on; for a scene with textures, the same
+// scene factor-only) it reports the medians of every pass (fenced host clock, after a
 // warm-up frame that pays pipeline compilation), the CPU frame time, the probe's memory, and the
 // image error against the reference renderer at the same time: RMSE of the display values and SSIM
 // over the image, RMSE on the hero's pixels (io/image_compare.h).
@@ -18,7 +19,10 @@ struct SceneBenchOptions {
   bool quick = false;  // two scenes, fewer settings, 160x90: well under a minute
   std::string device;
   uint32_t runs = 5;   // timed frames per setting (median)
-  std::vector<std::string> scenes;  // names in assets/scenes (empty: the four demo scenes)
+  std::vector<std::string> scenes;  // names in assets/scenes (empty: the four demo scenes, or `files`)
+  // Scene files to measure instead: JSON scenes or glTF files (lit by `env`, default the studio HDR).
+  std::vector<std::filesystem::path> files;
+  std::filesystem::path env;
 };
 
 struct SceneBenchRow {
@@ -34,6 +38,8 @@ struct SceneBenchRow {
   double frameMs = 0.0;            // all passes
   double cpuFrameMs = 0.0;
   double probeMiB = 0.0;           // radiance cube (RGBA32F) + prefiltered cube (RGBA16F), all levels
+  double textureMiB = 0.0;         // the materials' textures on the device, all mips
+  bool factorOnly = false;         // the scene's textures and vertex colours left out (their cost)
   // Against the reference renderer: display-referred (tone-mapped, sRGB-encoded, 0..1) over the
   // image and on the hero's pixels; the image's linear-radiance error too.
   ImageError image, hero, imageLinear;

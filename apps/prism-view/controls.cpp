@@ -13,6 +13,7 @@ const char* const kKeyHelp =
     "  C           local correction: none / box / march\n"
     "  S           lookup: cube / sphere map\n"
     "  D           dispersion on / off\n"
+    "  H           shadows of direct lights on / off\n"
     "  M           hero material preset: water 1.33 / glass 1.52 / sapphire 1.77 / diamond 2.42\n"
     "  [ / ]       IOR - / +\n"
     "  , / .       roughness - / +\n"
@@ -70,6 +71,7 @@ KeyAction applyKey(const KeyPress& key, ShadingOptions& s, Material* material, u
     case GLFW_KEY_C: s.correction = cycle(s.correction, 3); return KeyAction::Shading;
     case GLFW_KEY_S: s.lookup = cycle(s.lookup, 2); return KeyAction::Shading;
     case GLFW_KEY_D: s.dispersion = !s.dispersion; return KeyAction::Shading;
+    case GLFW_KEY_H: s.shadows = !s.shadows; return KeyAction::Shadows;
     case GLFW_KEY_P: return KeyAction::ProbeSize;
     case GLFW_KEY_R: return KeyAction::ReloadShaders;
     case GLFW_KEY_M:
@@ -98,7 +100,7 @@ std::string shadingLabel(const ShadingOptions& s) {
                                                                  : "marched";
   const char* lookup = s.lookup == O::Lookup::Cube ? "cube" : "sphere map";
   return std::string(mode) + ", " + fresnel + ", " + correction + ", " + lookup + ", " +
-         (s.dispersion ? "dispersion" : "no dispersion");
+         (s.dispersion ? "dispersion" : "no dispersion") + ", " + (s.shadows ? "shadows" : "no shadows");
 }
 
 std::string materialLabel(const Material& m) {

@@ -13,7 +13,7 @@ namespace prism::view {
 extern const char* const kKeyHelp;
 
 // What the viewer must do after a key; the options and material are already edited in place.
-enum class KeyAction { None, Quit, Shading, Material, ProbeSize, ReloadShaders };
+enum class KeyAction { None, Quit, Shading, Shadows, Material, ProbeSize, ReloadShaders };  // Shadows: the tracers too (a new renderer)
 
 struct MaterialPreset {
   const char* name;

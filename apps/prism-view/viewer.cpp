@@ -167,6 +167,11 @@ void Viewer::handleInput() {
         renderer_->setShading(settings_.shading);
         std::printf("shading: %s\n", shadingLabel(settings_.shading).c_str());
         break;
+      case KeyAction::Shadows:
+        // The probe render's and the reference's pipelines are specialized on shadows: a new renderer.
+        rebuildRenderer(settings_, settings_.shading.shadows ? "shadows on" : "shadows off");
+        std::printf("shading: %s\n", shadingLabel(settings_.shading).c_str());
+        break;
       case KeyAction::Material:
         materialChanged = true;
         std::printf("material %s\n", materialLabel(*material_).c_str());

@@ -72,7 +72,7 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1u, 16u));
 
   std::string fresnel = "exact", mode = "mix", correction = "none", lookup = "cube";
-  bool noDispersion = false;
+  bool noDispersion = false, noShadows = false;
   cap->add_option("--fresnel", fresnel, "Fresnel: exact (default) or schlick")->check(CLI::IsMember({"exact", "schlick"}));
   cap->add_option("--mode", mode, "mix (Fresnel-mixed, default), reflection or refraction alone")
       ->check(CLI::IsMember({"mix", "reflection", "refraction"}));
@@ -81,6 +81,7 @@ int main(int argc, char** argv) {
   cap->add_option("--lookup", lookup, "probe lookups in the cube (default) or a sphere map made from it")
       ->check(CLI::IsMember({"cube", "spheremap"}));
   cap->add_flag("--no-dispersion", noDispersion, "one IOR for all channels even where a material has dispersion");
+  cap->add_flag("--no-shadows", noShadows, "direct lights cast no shadows (they do by default, shadow rays through the scene)");
   cap->add_flag("--reference", capture.render.reference, "render the reference instead (ray traced, no probe)");
   cap->add_flag("--compare-reference", capture.compareReference,
                 "also render the reference and print the capture's image error against it");
@@ -131,6 +132,9 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({16u, 32u, 64u, 128u, 256u}));
   bn->add_option("--output-size", bench.outputSize, "prefilter sweep: output face size (default 32, --quick 16)")
       ->check(CLI::IsMember({4u, 8u, 16u, 32u, 64u, 128u, 256u}));
+  bn->add_option("--scene", bench.sceneFiles, "scene sweep: these scene files (JSON, .gltf, .glb) instead of the demo scenes")
+      ->check(CLI::ExistingFile);
+  bn->add_option("--env", bench.env, "scene sweep: the environment of glTF scenes (default: the studio HDR)")->check(CLI::ExistingFile);
   std::string benchPart = "all";
   bn->add_option("--part", benchPart, "prefilter, scenes or all (default)")->check(CLI::IsMember({"prefilter", "scenes", "all"}));
 
@@ -142,7 +146,7 @@ int main(int argc, char** argv) {
       if (clock == "fenced") capture.clock = prism::TimingClock::Fenced;
       if (clock == "timestamps") capture.clock = prism::TimingClock::Timestamps;
       capture.render.method = prism::parseMethod(captureMethod);
-      capture.render.shading = prism::parseShadingOptions(fresnel, mode, correction, lookup, !noDispersion);
+      capture.render.shading = prism::parseShadingOptions(fresnel, mode, correction, lookup, !noDispersion, !noShadows);
       prism::CaptureReport report = prism::runCapture(capture);
       std::printf("wrote %s (%ux%u)\n%s", capture.out.c_str(), capture.render.width, capture.render.height,
                   prism::formatReport(report).c_str());

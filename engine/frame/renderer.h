@@ -84,6 +84,7 @@ class Renderer {
   ImageData readDisplay();  // tone-mapped, sRGB-encoded RGBA8 as float
   ImageData readHdr();      // linear radiance
   const ProbePass& probe() const { return probe_; }
+  uint64_t textureBytes() const { return sceneGpu_.textures().bytes(); }  // the materials' textures, all mips
   const PrefilterPass& prefilter() const { return prefilter_; }
   const IrradiancePass& irradiance() const { return irradiance_; }
   const FramePlan& plan() const { return plan_; }

@@ -67,8 +67,8 @@ uint32_t shapeMask(const Scene& scene, bool skipHero) {
   return mask;
 }
 
-TraceFeatures traceFeatures(const Scene& scene, bool skipHero) {
-  return {shapeMask(scene, skipHero), sceneReadsSurfaceData(scene), sceneHasCoverage(scene)};
+TraceFeatures traceFeatures(const Scene& scene, bool skipHero, bool shadows) {
+  return {shapeMask(scene, skipHero), sceneReadsSurfaceData(scene), sceneHasCoverage(scene), shadows && !scene.lights.empty()};
 }
 
 SceneGpu::SceneGpu(const Context& ctx, CommandRunner& runner, const Scene& scene)

@@ -60,6 +60,7 @@ uint32_t ShadePass::variant(const Object& o, const Material& m, const ShadingOpt
   if (m.alphaMode == Material::AlphaMode::Mask) v |= PRISM_VARIANT_ALPHA_MASK;
   if (m.alphaMode == Material::AlphaMode::Blend) v |= PRISM_VARIANT_BLEND;
   if (m.doubleSided) v |= PRISM_VARIANT_DOUBLE_SIDED;
+  if (options.shadows) v |= PRISM_VARIANT_SHADOWS;
   return v;
 }
 
@@ -69,6 +70,9 @@ uint64_t variantKey(uint32_t variant, const Object& o) { return uint64_t(variant
 }  // namespace
 
 void ShadePass::prepare(const Scene& scene, const ShadingOptions& options) {
+  // Shadow rays meet every shape of the scene, and read what the blockers cover.
+  const bool shadows = options.shadows && !scene.lights.empty();
+  const TraceFeatures features = traceFeatures(scene, false, shadows);
   for (const Object& o : scene.objects) {
     uint32_t v = variant(o, scene.materials.at(o.material), options);
     uint64_t key = variantKey(v, o);
@@ -83,7 +87,9 @@ void ShadePass::prepare(const Scene& scene, const ShadingOptions& options) {
                         VK_COMPARE_OP_GREATER,
                         VkCullModeFlags((v & PRISM_VARIANT_DOUBLE_SIDED) ? VK_CULL_MODE_NONE : VK_CULL_MODE_BACK_BIT),
                         blend,
-                        {v, 1u << gpuShapeType(o.type), (v & PRISM_VARIANT_TEXTURED) ? 1u : 0u, 0u}};
+                        {v, (1u << gpuShapeType(o.type)) | (shadows ? features.shapes : 0u),
+                         ((v & PRISM_VARIANT_TEXTURED) || (shadows && features.surfaceData && features.coverage)) ? 1u : 0u,
+                         shadows && features.coverage ? 1u : 0u, shadows ? 1u : 0u}};
     variants_.emplace(key, createGraphicsProgram(ctx_, vertex_, fragment_, state, sizeof(gpu::DrawPush)));
   }
 }

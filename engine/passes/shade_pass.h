@@ -27,6 +27,7 @@ struct ShadingOptions {
   Correction correction = Correction::None;
   Lookup lookup = Lookup::Cube;
   bool dispersion = true;  // per-channel IOR for materials with dispersion > 0
+  bool shadows = true;     // direct lights cast shadows (shadow rays through the scene)
 };
 const char* name(ShadingOptions::Fresnel v);
 const char* name(ShadingOptions::Mode v);

@@ -1,6 +1,7 @@
 // What a ray-tracing pipeline meets (shaders/shared.h, its specialization constants): the shapes
 // (constant 1), per-point surface data (2: textures or vertex colours), coverage (3: materials
-// that are not opaque). Code for what a scene lacks is left out of the pipeline.
+// that are not opaque), shadows (4: direct lights cast them). Code for what a scene lacks is left
+// out of the pipeline.
 #pragma once
 #include <cstdint>
 #include <vector>
@@ -13,7 +14,10 @@ struct TraceFeatures {
   uint32_t shapes = PRISM_SHAPES_ALL;
   bool surfaceData = false;
   bool coverage = false;
-  std::vector<uint32_t> constants() const { return {0u, shapes, surfaceData ? 1u : 0u, coverage ? 1u : 0u}; }
+  bool shadows = false;
+  std::vector<uint32_t> constants() const {
+    return {0u, shapes, surfaceData ? 1u : 0u, coverage ? 1u : 0u, shadows ? 1u : 0u};
+  }
 };
 
 }  // namespace prism

@@ -282,22 +282,12 @@ void checkExtensions(const GltfFile& f) {
   if (!unsupported.empty()) std::cerr << "warning: " << f.name << ": ignoring the glTF extensions " << unsupported << "\n";
 }
 
-}  // namespace
-
-bool isGltfFile(const std::filesystem::path& file) {
-  const std::string ext = lowerExtension(file);
-  return ext == ".gltf" || ext == ".glb";
-}
-
-Scene loadGltfScene(const std::filesystem::path& file, const GltfSceneOptions& options) {
-  if (options.environment.empty()) throw Error(file.string() + ": a glTF scene needs an environment (--env)");
-  GltfFile f = detail::readGltfFile(file);
-  checkExtensions(f);
-  Scene s;
-  s.file = file;
-  s.environment.file = options.environment;
-
-  // Materials: the file's, then glTF's default material for primitives that name none.
+// The file's triangles as mesh objects of `s`, one per material, placed as `placement` says (its
+// transform, animation and hero flag; the file's node transforms within it), with the file's
+// materials and images appended to the scene's (glTF's default material for primitives that name
+// none).
+void appendFileObjects(Scene& s, const GltfFile& f, const Object& placement) {
+  const uint32_t firstMaterial = uint32_t(s.materials.size());
   std::map<int, int> images;
   for (size_t m = 0; m < f.model.materials.size(); ++m) {
     const tinygltf::Material& gm = f.model.materials[m];
@@ -323,7 +313,7 @@ Scene loadGltfScene(const std::filesystem::path& file, const GltfSceneOptions& o
   // Every primitive has the texture coordinates its material's texture reads.
   for (const GltfFile::Primitive& p : f.primitives) {
     if (p.material < 0) continue;
-    const auto textures = s.materials[size_t(p.material)].textures();
+    const auto textures = s.materials[firstMaterial + size_t(p.material)].textures();
     for (size_t k = 0; k < textures.size(); ++k) {
       const TextureRef& t = *textures[k];
       if (t.image >= 0 && !(p.texCoordSets & (1u << t.texCoord)))
@@ -343,14 +333,14 @@ Scene loadGltfScene(const std::filesystem::path& file, const GltfSceneOptions& o
   }
   if (groups.empty()) throw Error(f.name + ": the default scene has no triangles");
   for (const auto& [materialIndex, triangles] : groups) {
-    Object o;
+    Object o = placement;
     o.type = Object::Type::Mesh;
-    o.file = file;
+    o.file = f.name;
     const std::string what = f.name + (materialIndex >= 0 ? " (material " + std::to_string(materialIndex) + ")" : " (default material)");
-    const int tangentSet = materialIndex >= 0 ? s.materials[size_t(materialIndex)].tangentSet() : -1;
+    const int tangentSet = materialIndex >= 0 ? s.materials[firstMaterial + size_t(materialIndex)].tangentSet() : -1;
     Mesh mesh = detail::buildMesh(triangles, what, nullptr, {.flatNormals = true, .tangentSet = tangentSet});
     o.geometry = s.geometry.append(mesh, buildBvh(mesh));
-    o.material = materialIndex >= 0 ? uint32_t(materialIndex) : defaultMaterial;
+    o.material = materialIndex >= 0 ? firstMaterial + uint32_t(materialIndex) : defaultMaterial;
     o.vertexColors = colored.count(materialIndex) > 0;
     usesDefault = usesDefault || materialIndex < 0;
     s.objects.push_back(o);
@@ -363,6 +353,31 @@ Scene loadGltfScene(const std::filesystem::path& file, const GltfSceneOptions& o
     m.roughness = 1.0f;
     s.materials.push_back(m);
   }
+
+}
+
+}  // namespace
+
+bool isGltfFile(const std::filesystem::path& file) {
+  const std::string ext = lowerExtension(file);
+  return ext == ".gltf" || ext == ".glb";
+}
+
+void appendGltfObjects(Scene& s, const std::filesystem::path& file, const Object& placement) {
+  const GltfFile f = detail::readGltfFile(file);
+  checkExtensions(f);
+  appendFileObjects(s, f, placement);
+}
+
+Scene loadGltfScene(const std::filesystem::path& file, const GltfSceneOptions& options) {
+  if (options.environment.empty()) throw Error(file.string() + ": a glTF scene needs an environment (--env)");
+  GltfFile f = detail::readGltfFile(file);
+  checkExtensions(f);
+  Scene s;
+  s.file = file;
+  s.environment.file = options.environment;
+
+  appendFileObjects(s, f, Object{});
 
   // The scene's bounds: the camera frames them, the probe sits at their centre.
   glm::vec3 lo(std::numeric_limits<float>::infinity()), hi(-std::numeric_limits<float>::infinity());

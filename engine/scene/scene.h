@@ -195,6 +195,10 @@ struct GltfSceneOptions {
   std::optional<glm::vec3> probe;     // default: the centre of the scene's bounds
 };
 bool isGltfFile(const std::filesystem::path& file);  // by extension: .gltf or .glb
+// A JSON scene's `mesh` object of a glTF file with no `material`: the file's triangles as one mesh
+// object per material, each placed as `placement` (transform, animation, hero), with the file's own
+// materials and images appended to the scene's. Errors as loadGltfScene's.
+void appendGltfObjects(Scene& s, const std::filesystem::path& file, const Object& placement);
 Scene loadGltfScene(const std::filesystem::path& file, const GltfSceneOptions& options);
 // A glTF file as above, anything else as a JSON scene (whose own environment and probe `gltf`
 // must then leave unset).

@@ -274,7 +274,8 @@ const std::map<std::string, Object::Type> kObjectTypes = {{"box", Object::Type::
                                                           {"torus", Object::Type::Torus}};
 
 // The shape's own fields; everything else is common to all objects.
-void parseShape(Reader& o, Object& obj, const std::filesystem::path& baseDir, Shapes& shapes) {
+// ownMaterials: a glTF mesh with no `material` (its geometry comes with its materials, later).
+void parseShape(Reader& o, Object& obj, const std::filesystem::path& baseDir, Shapes& shapes, bool ownMaterials) {
   switch (obj.type) {
     case Object::Type::Sphere:
       obj.radius = o.number("radius", obj.radius, 1e-4f, 1e5f);
@@ -296,6 +297,9 @@ void parseShape(Reader& o, Object& obj, const std::filesystem::path& baseDir, Sh
       return;
     case Object::Type::Mesh:
       obj.file = existingFile(o, "file", baseDir);
+      if (ownMaterials && !isGltfFile(obj.file))
+        o.fail("is required (only a glTF mesh brings materials of its own)", "material");
+      if (ownMaterials) return;
       try {
         obj.geometry = shapes.mesh(obj.file);
       } catch (const Error& e) {
@@ -306,8 +310,9 @@ void parseShape(Reader& o, Object& obj, const std::filesystem::path& baseDir, Sh
   obj.geometry = shapes.analytic(obj.type);
 }
 
+// ownMaterials (out): a glTF mesh that keeps the file's materials (appendGltfObjects places it).
 Object parseObject(Reader o, const std::map<std::string, uint32_t>& materialIndex, const std::filesystem::path& baseDir,
-                   Shapes& shapes) {
+                   Shapes& shapes, bool& ownMaterials) {
   Object obj;
   std::string type = o.string("type", "", true);
   auto t = kObjectTypes.find(type);
@@ -323,15 +328,18 @@ Object parseObject(Reader o, const std::map<std::string, uint32_t>& materialInde
   obj.center = o.vec3(positionKey, obj.center);
   obj.rotation = o.vec3("rotation", obj.rotation);
   obj.scale = o.vec3OrNumber("scale", obj.scale, 1e-4f, 1e4f);
-  std::string mat = o.string("material", "", true);
-  auto m = materialIndex.find(mat);
-  if (m == materialIndex.end()) o.fail("unknown material '" + mat + "'", "material");
-  obj.material = m->second;
+  ownMaterials = obj.type == Object::Type::Mesh && !o.has("material");
+  if (!ownMaterials) {
+    std::string mat = o.string("material", "", true);
+    auto m = materialIndex.find(mat);
+    if (m == materialIndex.end()) o.fail("unknown material '" + mat + "'", "material");
+    obj.material = m->second;
+  }
   obj.hero = o.boolean("hero", false);
   if (o.has("animation")) parseAnimation(o.object("animation"), obj);
   if (!obj.keyframes.empty() && (hasCenter || hasPosition))
     o.fail("must not be given with animation.keyframes (the keyframes give the position)", positionKey);
-  parseShape(o, obj, baseDir, shapes);
+  parseShape(o, obj, baseDir, shapes, ownMaterials);
   o.finish();
   return obj;
 }
@@ -497,12 +505,23 @@ Scene parseScene(std::string_view text, const std::string& name, const std::file
     const json& objs = root.raw("objects");
     if (!objs.is_array()) root.fail("must be an array", "objects");
     Shapes shapes(s.geometry);
-    for (size_t i = 0; i < objs.size(); ++i)
-      s.objects.push_back(parseObject(root.element("objects", i), materialIndex, baseDir, shapes));
+    int heroes = 0;
+    for (size_t i = 0; i < objs.size(); ++i) {
+      bool ownMaterials = false;
+      Object o = parseObject(root.element("objects", i), materialIndex, baseDir, shapes, ownMaterials);
+      heroes += o.hero;
+      if (!ownMaterials) {
+        s.objects.push_back(o);
+        continue;
+      }
+      try {
+        appendGltfObjects(s, o.file, o);  // every part of it the hero, if it is
+      } catch (const Error& e) {
+        throw Error(name + ": objects[" + std::to_string(i) + "].file: " + e.what());
+      }
+    }
+    if (heroes > 1) root.fail("at most one object may be the hero (the probe's owner)", "objects");
   }
-  int heroes = 0;
-  for (const auto& o : s.objects) heroes += o.hero;
-  if (heroes > 1) root.fail("at most one object may be the hero (the probe's owner)", "objects");
 
   if (root.has("lights")) {
     const json& ls = root.raw("lights");

@@ -11,6 +11,7 @@
 
 #include <unistd.h>
 
+#include "io/paths.h"
 #include "scene/bvh.h"
 #include "frame/renderer.h"
 #include "scene/scene.h"
@@ -554,4 +555,37 @@ TEST_F(GeometryTest, AutoProbeSizeFollowsWhatTheCameraResolves) {
   EXPECT_EQ(prism::autoProbeSize(scene("rough"), 1280, 720), 16u);
   EXPECT_THROW(prism::parseScene(R"({"environment": {"color": [0, 0, 0]}, "probe": {"size": "big"}})", "test.json", "."),
                prism::Error);
+}
+
+TEST(SceneGeometryGltf, AMeshObjectWithoutAMaterialKeepsTheFilesOwn) {
+  // A JSON scene places the shipped BoxTextured.glb (one textured material) with no `material`:
+  // its object keeps the file's material (base colour texture and all, appended after the scene's
+  // own materials) and its image, placed by the object's transform, and carries the hero flag.
+  // With a `material` the file is one mesh of that material; an OBJ needs one.
+  const std::filesystem::path box = prism::assetDirectory() / "models" / "BoxTextured" / "BoxTextured.glb";
+  prism::Scene s = prism::parseScene(R"({"environment": {"color": [0, 0, 0]}, "materials": {"m": {}},
+      "objects": [{"type": "mesh", "file": ")" + box.string() + R"(", "center": [3, 0, 0], "scale": 2, "hero": true},
+                  {"type": "mesh", "file": ")" + box.string() + R"(", "material": "m"}]})",
+                                     "test.json", PRISM_TEST_DATA);
+  ASSERT_EQ(s.objects.size(), 2u);
+  ASSERT_EQ(s.materials.size(), 2u);
+  const prism::Object& own = s.objects[0];
+  EXPECT_EQ(own.material, 1u);
+  EXPECT_TRUE(own.hero);
+  EXPECT_GE(s.materials[1].baseColorTexture.image, 0);
+  EXPECT_EQ(s.images.size(), 1u);
+  EXPECT_EQ(s.objects[1].material, 0u);
+  EXPECT_TRUE(prism::sceneHasTextures(s));
+  // The box is [-0.5, 0.5]^3 in the file: at (3, 0, 0) scaled 2 it spans [2, 4] in x.
+  const auto b = prism::objectBounds(s, own, 0.0);
+  EXPECT_NEAR(b[0].x, 2.0f, 1e-4f);
+  EXPECT_NEAR(b[1].x, 4.0f, 1e-4f);
+  try {
+    const std::filesystem::path cow = prism::assetDirectory() / "meshes" / "spot" / "spot_triangulated.obj";
+    prism::parseScene(R"({"environment": {"color": [0, 0, 0]}, "objects": [{"type": "mesh", "file": ")" + cow.string() + R"("}]})",
+                      "test.json", PRISM_TEST_DATA);
+    FAIL() << "an OBJ mesh without a material parsed";
+  } catch (const prism::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("objects[0].material: is required"), std::string::npos) << e.what();
+  }
 }

@@ -33,6 +33,9 @@ TEST(ViewControls, ModeKeysAndCycles) {
   applyKey(press(GLFW_KEY_D), s, nullptr, preset);
   EXPECT_NE(s.dispersion, dispersion);
   EXPECT_EQ(applyKey({GLFW_KEY_D, true}, s, nullptr, preset), KeyAction::None) << "toggles ignore auto-repeat";
+  EXPECT_TRUE(s.shadows);
+  EXPECT_EQ(applyKey(press(GLFW_KEY_H), s, nullptr, preset), KeyAction::Shadows);
+  EXPECT_FALSE(s.shadows);
   EXPECT_EQ(applyKey(press(GLFW_KEY_ESCAPE), s, nullptr, preset), KeyAction::Quit);
   EXPECT_EQ(applyKey(press(GLFW_KEY_Q), s, nullptr, preset), KeyAction::Quit);
   EXPECT_EQ(applyKey(press(GLFW_KEY_P), s, nullptr, preset), KeyAction::ProbeSize);
