@@ -105,7 +105,10 @@ void main() {
 
   PathRay stack[PRISM_REFERENCE_STACK];
   uint sp = 0u;
-  stack[sp++] = PathRay(frame.eye.xyz, dir, vec3(1.0), 0u, -1, -1);
+  // (An orthographic camera's rays start on its near plane, each pixel's own.)
+  vec4 nearPoint = frame.invViewProj * vec4(2.0 * centre / vec2(pc.width, pc.height) - 1.0, 1.0, 1.0);
+  vec3 origin = frame.eye.w != 0.0 ? frame.eye.xyz : nearPoint.xyz / nearPoint.w;
+  stack[sp++] = PathRay(origin, dir, vec3(1.0), 0u, -1, -1);
   vec3 sum = vec3(0.0);
   float primary = 0.0;  // alpha: 1 + the object the primary ray hits, 0 for the sky
   while (sp > 0u) {

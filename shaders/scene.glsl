@@ -120,6 +120,19 @@ float coverage(GpuMaterial m) {
   return 1.0;
 }
 
+// The camera's ray through world point p: its origin (the eye, or for an orthographic camera the
+// point of the camera's plane behind p) and direction I (unit, towards p; orthographic: the view's
+// forward axis).
+struct ViewRay {
+  vec3 origin;
+  vec3 dir;
+};
+ViewRay viewRay(vec3 p) {
+  if (frame.eye.w != 0.0) return ViewRay(frame.eye.xyz, normalize(p - frame.eye.xyz));
+  vec3 forward = -vec3(frame.view[0][2], frame.view[1][2], frame.view[2][2]);
+  return ViewRay(p - forward * dot(p - frame.eye.xyz, forward), forward);
+}
+
 // Radiance of the distant environment seen along d (world space), averaged over a footprint of
 // `lod` levels of its mip chain (0: its finest texels).
 vec3 environment(vec3 d, float lod) {

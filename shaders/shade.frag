@@ -37,15 +37,16 @@ void main() {
   bool back = kDoubleSided && !gl_FrontFacing;
   vec3 N = mappedNormal(pc.material, texCoord, dx, dy, normalize(worldNormal), worldTangent);
   if (back) N = -N;
-  vec3 I = normalize(worldPos - frame.eye.xyz);
+  ViewRay ray = viewRay(worldPos);
+  vec3 I = ray.dir;
   if (kAnalyticSphere) {
     // The analytic sphere along this pixel's ray.
     vec4 s = objects[obj].params;
-    vec3 oc = frame.eye.xyz - s.xyz;
+    vec3 oc = ray.origin - s.xyz;
     float b = dot(oc, I);
     float disc = b * b - (dot(oc, oc) - s.w * s.w);
     if (disc < 0.0) discard;  // the enlarged polygon's margin (shade.vert)
-    P = frame.eye.xyz + (-b - sqrt(disc)) * I;
+    P = ray.origin + (-b - sqrt(disc)) * I;
     N = normalize(P - s.xyz);
   }
   vec3 V = -I;

@@ -229,7 +229,7 @@ struct GpuLight {
 struct FrameUniforms {
   mat4 viewProj;
   mat4 invViewProj;
-  vec4 eye;        // xyz world camera position
+  vec4 eye;        // xyz world camera position, w 1 perspective, 0 orthographic (viewRay in scene.glsl)
   vec4 probe;      // xyz world probe position, w probe face size
   uvec4 counts;    // x objects, y lights, z probe mip levels, w unused
   vec4 env;        // x environment intensity, y time (s), zw unused

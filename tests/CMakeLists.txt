@@ -76,7 +76,7 @@ gtest_discover_tests(prism_robust_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT
 # The same corpus through `prism capture`, as a user meets it (tests/cli/run_bad_inputs.sh): one
 # test per kind of input, so that CTest runs them side by side.
 set(PRISM_BAD_INPUTS ${CMAKE_CURRENT_SOURCE_DIR}/cli/run_bad_inputs.sh)
-foreach(kind scene env faces mesh)
+foreach(kind scene gltf env faces mesh)
   add_test(NAME cli.bad_inputs_${kind} COMMAND bash ${PRISM_BAD_INPUTS} $<TARGET_FILE:prism> ${CMAKE_CURRENT_BINARY_DIR}/bad_out/${kind}
                                                ${CMAKE_CURRENT_SOURCE_DIR}/bad ${kind})
   set_tests_properties(cli.bad_inputs_${kind} PROPERTIES LABELS "gpu;cli" TIMEOUT 900)

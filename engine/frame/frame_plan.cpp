@@ -46,7 +46,8 @@ uint32_t autoProbeSize(const Scene& scene, uint32_t width, uint32_t height) {
     double radius = o.type == Object::Type::Sphere ? 0.5 * (double(b[1].x) - double(b[0].x))  // exact for a sphere
                                                    : 0.5 * glm::length(glm::dvec3(b[1]) - glm::dvec3(b[0]));
     double distance = std::max(glm::length(centre - glm::dvec3(cam.position)) - radius, 1e-3);
-    double pixels = std::max(radius * halfHeight / distance, 1.0);  // projected radius
+    // Projected radius (orthographic: the same at any distance).
+    double pixels = std::max(cam.orthographic ? radius * 0.5 * double(height) / double(cam.ymag) : radius * halfHeight / distance, 1.0);
     const Material& m = scene.materials.at(o.material);
     double blur = 0.5 * double(m.roughness) * double(m.roughness);
     finest = std::min(finest, std::max(2.0 / pixels, blur));

@@ -153,7 +153,8 @@ FrameTiming Renderer::renderFrame(double time, TimingClock clock) {
   float aspect = float(settings_.width) / float(settings_.height);
   glm::mat4 view = glm::lookAt(cam.position, cam.target, cam.up);
   // Reversed-Z (near -> 1, far -> 0) and Vulkan's downward y.
-  glm::mat4 proj = glm::perspectiveRH_ZO(glm::radians(cam.fovY), aspect, 1000.0f, 0.05f);
+  glm::mat4 proj = cam.orthographic ? glm::orthoRH_ZO(-cam.ymag * aspect, cam.ymag * aspect, -cam.ymag, cam.ymag, cam.zfar, cam.znear)
+                                    : glm::perspectiveRH_ZO(glm::radians(cam.fovY), aspect, 1000.0f, 0.05f);
   proj[1][1] *= -1.0f;
   work_ = planProbe(time);
   sceneGpu_.update(scene_, time, view, proj, cam.position, probe_.faceSize(), prefilter_.levels(), publishedTime_);

@@ -161,7 +161,7 @@ void SceneGpu::update(const Scene& scene, double time, const glm::mat4& view, co
   bool box = glm::all(glm::lessThan(lo, probe)) && glm::all(glm::lessThan(probe, hi));
   u.boxMin = glm::vec4(box ? lo : glm::vec3(0.0f), box ? 1.0f : 0.0f);
   u.boxMax = glm::vec4(box ? hi : glm::vec3(0.0f), glm::length(allHi - allLo));
-  u.eye = glm::vec4(eye, 1.0f);
+  u.eye = glm::vec4(eye, scene.camera.orthographic ? 0.0f : 1.0f);
   u.counts = glm::uvec4(uint32_t(scene.objects.size()), uint32_t(scene.lights.size()), probeLevels, 0u);
   u.env = glm::vec4(scene.environment.intensity, float(time), 0.0f, 0.0f);
   std::memcpy(frame_.mapped, &u, sizeof(u));

@@ -205,19 +205,27 @@ Material material(const tinygltf::Material& m, const std::string& what) {
 glm::vec3 transformPoint(const glm::mat4& m, glm::vec3 p) { return glm::vec3(m * glm::vec4(p, 1.0f)); }
 glm::vec3 transformDirection(const glm::mat4& m, glm::vec3 d) { return glm::vec3(m * glm::vec4(d, 0.0f)); }
 
-// The file's first camera (in traversal order, perspective): where its node puts it.
+// The file's first camera (in traversal order, perspective or orthographic): where its node puts it.
 std::optional<Camera> fileCamera(const GltfFile& f) {
   for (const GltfFile::Placed& placed : f.cameras) {
     const tinygltf::Camera& c = f.model.cameras[size_t(placed.index)];
     const std::string what = f.name + ": cameras[" + std::to_string(placed.index) + "]";
-    if (c.type != "perspective") {
-      std::cerr << "warning: " << what << ": an " << c.type << " camera is not supported yet; looking for a perspective one\n";
-      continue;
-    }
     Camera cam;
-    const double fov = c.perspective.yfov * 180.0 / M_PI;
-    if (!(fov >= 1.0 && fov <= 170.0)) throw Error(what + ".perspective.yfov: " + std::to_string(c.perspective.yfov) + " rad is outside 1..170 degrees");
-    cam.fovY = float(fov);
+    if (c.type == "orthographic") {
+      const Fields f(nullptr, what + ".orthographic");
+      cam.orthographic = true;
+      cam.ymag = float(f.checked("ymag", std::abs(c.orthographic.ymag), 1e-6, 1e6));
+      cam.znear = float(f.checked("znear", c.orthographic.znear, 0.0, 1e6));
+      cam.zfar = float(f.checked("zfar", c.orthographic.zfar, 1e-6, 1e9));
+      if (!(cam.zfar > cam.znear)) throw Error(what + ".orthographic.zfar: must be greater than znear");
+    } else if (c.type == "perspective") {
+      const double fov = c.perspective.yfov * 180.0 / M_PI;
+      if (!(fov >= 1.0 && fov <= 170.0))
+        throw Error(what + ".perspective.yfov: " + std::to_string(c.perspective.yfov) + " rad is outside 1..170 degrees");
+      cam.fovY = float(fov);
+    } else {
+      throw Error(what + ".type: unknown camera type '" + c.type + "' (known: perspective, orthographic)");
+    }
     cam.position = transformPoint(placed.world, glm::vec3(0.0f));
     const glm::vec3 forward = transformDirection(placed.world, glm::vec3(0, 0, -1)), up = transformDirection(placed.world, glm::vec3(0, 1, 0));
     if (!(glm::length(forward) > 1e-6f) || !(glm::length(glm::cross(forward, up)) > 1e-6f))

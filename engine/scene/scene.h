@@ -130,8 +130,13 @@ struct Camera {
   glm::vec3 position{0.0f, 1.0f, 5.0f};
   glm::vec3 target{0.0f};
   glm::vec3 up{0.0f, 1.0f, 0.0f};
-  float fovY = 45.0f;  // degrees
+  float fovY = 45.0f;  // degrees (perspective)
   float exposure = 1.0f;
+  // Orthographic instead (glTF's orthographic camera): half the view's height in world units (its
+  // width follows the image's aspect), and the depth range.
+  bool orthographic = false;
+  float ymag = 1.0f;
+  float znear = 0.05f, zfar = 1000.0f;
 };
 
 struct Environment {

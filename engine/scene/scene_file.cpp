@@ -393,6 +393,10 @@ Camera parseCamera(Reader c) {
   cam.target = c.vec3("target", cam.target);
   cam.up = nonZero(c, "up", cam.up);
   cam.fovY = c.number("fovY", cam.fovY, 1.0f, 170.0f);
+  if (c.has("ymag")) {  // orthographic: half the view's height
+    cam.orthographic = true;
+    cam.ymag = c.number("ymag", cam.ymag, 1e-6f, 1e6f);
+  }
   cam.exposure = c.number("exposure", cam.exposure, 1e-6f, 1e6f);
   if (glm::length(cam.target - cam.position) < 1e-6f) c.fail("position and target must differ");
   c.finish();

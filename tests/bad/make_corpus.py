@@ -121,6 +121,29 @@ def glb(json_text, bin_chunk=b""):
     return b"glTF" + struct.pack("<II", 2, 12 + len(body)) + body
 
 
+def textured_glb(image_bytes, mime="image/png", texcoord=0, extra=None):
+    """A textured triangle (TEXCOORD_0) whose base colour texture is one image embedded in the BIN chunk."""
+    pos = b"".join(struct.pack("<3f", *p) for p in TRI)
+    uv = struct.pack("<6f", 0, 0, 1, 0, 0, 1)
+    img = image_bytes + b"\0" * (-len(image_bytes) % 4)
+    data = pos + uv + img
+    doc = {"asset": {"version": "2.0", "generator": "prism tests/bad/make_corpus.py"},
+           "scene": 0, "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0}],
+           "meshes": [{"primitives": [{"attributes": {"POSITION": 0, "TEXCOORD_0": 1}, "material": 0, "mode": 4}]}],
+           "materials": [{"pbrMetallicRoughness": {"baseColorTexture": {"index": 0, "texCoord": texcoord}}}],
+           "textures": [{"source": 0}], "images": [{"bufferView": 2, "mimeType": mime}],
+           "accessors": [{"bufferView": 0, "componentType": 5126, "type": "VEC3", "count": 3,
+                          "min": [0, 0, 0], "max": [1, 1, 0]},
+                         {"bufferView": 1, "componentType": 5126, "type": "VEC2", "count": 3}],
+           "bufferViews": [{"buffer": 0, "byteOffset": 0, "byteLength": len(pos)},
+                           {"buffer": 0, "byteOffset": len(pos), "byteLength": len(uv)},
+                           {"buffer": 0, "byteOffset": len(pos) + len(uv), "byteLength": len(image_bytes)}],
+           "buffers": [{"byteLength": len(data)}]}
+    if extra:
+        doc.update(extra)
+    return glb(json.dumps(doc), data)
+
+
 TRI = [(0, 0, 0), (1, 0, 0), (0, 1, 0)]
 QUAD = [(0, 0, 0), (1, 0, 0), (1, 1, 0), (0, 1, 0)]
 
@@ -215,6 +238,19 @@ def main():
     # Textures are ignored: an undecodable embedded image must not reject the mesh.
     write("meshes/bad_texture.gltf", gltf(TRI, images=[{"uri": "data:image/png;base64," +
                                                         base64.b64encode(b"\x89PNG\r\n\x1a\nnot a png").decode()}]))
+
+    # glTF files as whole scenes (prism capture --scene FILE): their materials and images are used.
+    good_png = png(4, 4)
+    write("gltfs/textured_ok.glb", textured_glb(good_png))
+    write("gltfs/corrupt_image.glb", textured_glb(b"\x89PNG\r\n\x1a\n" + bytes(range(40))))
+    write("gltfs/not_an_image.glb", textured_glb(b"GIF89a" + bytes(20), mime="image/gif"))
+    write("gltfs/texcoord_missing.glb", textured_glb(good_png, texcoord=1))
+    write("gltfs/required_extension.glb", textured_glb(good_png, extra={
+        "extensionsUsed": ["KHR_materials_sheen"], "extensionsRequired": ["KHR_materials_sheen"]}))
+    bad_chunk = bytearray(textured_glb(good_png))  # its BIN chunk claims a megabyte the file does not hold
+    at = bad_chunk.index(b"BIN\0") - 4
+    bad_chunk[at:at + 4] = struct.pack("<I", 1 << 20)
+    write("gltfs/bad_chunk.glb", bytes(bad_chunk))
 
     # Scenes. `env` is a constant environment, so only the mistake under test can fail.
     env = '"environment": {"color": [0.5, 0.5, 0.5]}'

@@ -3,7 +3,7 @@
 # every case must give one clear message naming the file (and the field or line), a non-zero exit
 # below 128 (no crash), within the time limit (no hang), and leave no output file behind.
 # usage: run_bad_inputs.sh PRISM_BINARY WORK_DIR BAD_DIR [KIND]
-#   KIND: only the cases of that kind (scene, env, faces or mesh).
+#   KIND: only the cases of that kind (scene, gltf, env, faces or mesh).
 set -uo pipefail
 prism=$(realpath "$1") work=$2 bad=$(cd "$3" && pwd) only=${4:-}
 limit=${PRISM_BAD_INPUT_TIMEOUT:-60}  # seconds per case; the well-behaved ones take about one
@@ -29,7 +29,7 @@ while IFS= read -r line || [ -n "$line" ]; do
   mkdir -p "$dir"
   # The scene the case is run with: the file itself, or a one-line scene around the input.
   case $kind in
-    scene) scene=$(abs "$input") ;;
+    scene|gltf) scene=$(abs "$input") ;;
     env) scene=$dir/scene.json; printf '{"environment": {"file": "%s"}}\n' "$(abs "$input")" >"$scene" ;;
     faces)
       scene=$dir/scene.json list=""

@@ -169,6 +169,12 @@ fs::path writeQuad(const std::string& name, const QuadSpec& spec) {
   cam.type = "perspective";
   cam.perspective.yfov = 2.0 * std::atan(1.25 / 4.0);
   cam.perspective.znear = 0.1;
+  if (spec.orthographicYmag) {
+    cam.type = "orthographic";
+    cam.orthographic.xmag = cam.orthographic.ymag = *spec.orthographicYmag;
+    cam.orthographic.znear = 0.1;
+    cam.orthographic.zfar = 100.0;
+  }
   model.cameras.push_back(cam);
   tinygltf::Node camNode;
   camNode.camera = 0;

@@ -53,6 +53,7 @@ struct QuadSpec {
   bool doubleSided = false;
   bool behindCamera = false;  // the camera looks at the quad's back (from -Z)
   std::optional<glm::vec4> vertexColor;  // COLOR_0 (float VEC4), the same at every corner
+  std::optional<float> orthographicYmag;  // an orthographic camera of this half height instead
 };
 fs::path writeQuad(const std::string& name, const QuadSpec& spec);
 

@@ -186,3 +186,31 @@ TEST_F(GpuTest, ThicknessTextureAttenuatesAsBeerLambertSays) {
     }
   }
 }
+
+TEST_F(GpuTest, OrthographicCameraSeesParallelRays) {
+  // glTF's orthographic camera, ymag 2, 4 in front of a mirror quad [-1, 1]^2: the quad covers the
+  // middle half of the 64 x 64 image exactly (pixels 16..47 both ways: the sky at 14 and 49), and
+  // since every ray is parallel (V = +Z everywhere) the flat mirror shows the one direction +Z
+  // across all of it (within 0.75 degrees), in the shading pass and the reference.
+  const auto sky = directionSky();
+  QuadSpec mirror;
+  mirror.metallic = 1.0f;
+  mirror.roughness = 0.0f;
+  mirror.orthographicYmag = 2.0f;
+  const prism::Scene s = loadQuad(writeQuad("ortho_mirror.gltf", mirror), glm::vec3(0.0f), &sky);
+  ASSERT_TRUE(s.camera.orthographic);
+  for (bool reference : {false, true}) {
+    SCOPED_TRACE(reference ? "reference renderer" : "shading pass");
+    const prism::ImageData img = renderQuad(*ctx, s, reference);
+    for (uint32_t y : {17u, 32u, 46u})
+      for (uint32_t x : {17u, 24u, 32u, 40u, 46u}) {
+        const glm::vec3 d = decodedDirection(meanRgb(img, x, x + 1, y, y + 1));
+        EXPECT_LT(angleBetween(d, glm::vec3(0, 0, 1)), 0.75f) << "pixel (" << x << ", " << y << ")";
+      }
+    // Outside the quad the sky straight ahead: the direction the camera looks along, -Z.
+    for (uint32_t x : {14u, 49u}) {
+      const glm::vec3 d = decodedDirection(meanRgb(img, x, x + 1, 32, 33));
+      EXPECT_LT(angleBetween(d, glm::vec3(0, 0, -1)), 2.0f) << "pixel (" << x << ", 32)";
+    }
+  }
+}

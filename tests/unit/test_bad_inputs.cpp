@@ -14,6 +14,7 @@
 #include "io/cube_exr.h"
 #include "io/environment_io.h"
 #include "io/image_io.h"
+#include "io/paths.h"
 #include "scene/mesh.h"
 #include "scene/scene.h"
 #include "base/error.h"
@@ -82,6 +83,11 @@ std::string load(const BadCase& c) {
     prism::Scene s = prism::loadScene(kBad / c.input);
     // The device limit (error-gpu): only the device knows it; here, a device whose cubes stop at 16384.
     if (c.expect == "error-gpu") prism::checkDeviceLimits(s, 16384);
+    return "";
+  }
+  if (c.kind == "gltf") {
+    const prism::Scene s = prism::loadGltfScene(kBad / c.input, {prism::defaultGltfEnvironment(), {}});
+    for (const prism::TextureImage& t : s.images) (void)prism::decodeImage(t.encoded, t.extension, t.name);
     return "";
   }
   if (c.kind == "env") {
