@@ -57,7 +57,6 @@ vec3 gather(GpuMaterial m, vec3 p, vec3 N, vec3 V) {
   const uint n = pc.raysPerLobe;
   float a = max(m.params.y * m.params.y, 1e-3);
   float NdotV = max(dot(N, V), 1e-4);
-  vec3 f0 = specularF0(m);
   vec3 diffuseColor = m.baseColor.rgb * (1.0 - m.params.x) * (1.0 - m.params.w);
   float envSize = float(textureSize(envMap, 0).x);
   mat3 basis = basisAround(N);
@@ -70,7 +69,7 @@ vec3 gather(GpuMaterial m, vec3 p, vec3 N, vec3 V) {
     float NdotL = dot(N, L), NdotH = max(dot(N, H), 1e-4), VdotH = max(dot(V, H), 1e-4);
     if (NdotL > 0.0) {
       float pdf = ggxD(NdotH, a) * NdotH / (4.0 * VdotH);
-      vec3 w = fresnelSchlick(f0, VdotH) * smithVisibility(NdotV, NdotL, a) * 4.0 * VdotH * NdotL / NdotH;
+      vec3 w = surfaceFresnel(m, VdotH) * smithVisibility(NdotV, NdotL, a) * 4.0 * VdotH * NdotL / NdotH;
       spec += w * incoming(p, L, sampleLod(pdf, n, envSize));
     }
     // Diffuse: cosine-weighted, BRDF cos / pdf = the diffuse colour.
@@ -81,7 +80,7 @@ vec3 gather(GpuMaterial m, vec3 p, vec3 N, vec3 V) {
       diff += incoming(p, Ld, sampleLod(pdf, n, envSize));
     }
   }
-  vec3 F = fresnelSchlick(f0, NdotV);
+  vec3 F = surfaceFresnel(m, NdotV);
   vec3 through = (1.0 - m.params.x) * m.params.w * m.baseColor.rgb *
                  environment(-V, mix(0.0, float(textureQueryLevels(envMap) - 1), m.params.y));
   float occlusion = m.emissive.a;  // an occlusion texture darkens indirect light, gathered or not (glTF)
@@ -144,7 +143,8 @@ void main() {
     float Fd = fresnelDielectric(NdotV, eta);
     vec3 f0 = m.baseColor.rgb;
     vec3 Fm = f0 + (1.0 - f0) * pow(1.0 - NdotV, 5.0);  // metals: Schlick with the base colour as F0
-    vec3 F = mix(vec3(Fd), Fm, metallic);
+    // KHR_materials_specular on the surface seen from outside (inside, the plain interface).
+    vec3 F = mix(h.frontFace ? specularFresnel(m, Fd) : vec3(Fd), Fm, metallic);
     if (r.medium < 0) sum += r.weight * (directLighting(m, h.position, N, V, false) + m.emissive.rgb);
     // The rest of the surface: the diffuse part shaded locally (only seen from outside).
     vec3 diffuseColor = m.baseColor.rgb * (1.0 - metallic) * (1.0 - transmission);
@@ -164,7 +164,7 @@ void main() {
       float etaC = h.frontFace ? 1.0 / channelIor(m, channel) : channelIor(m, channel);
       float Fc = disperse ? fresnelDielectric(NdotV, etaC) : Fd;
       vec3 T = refractDir(I, N, etaC);
-      vec3 wt = r.weight * (1.0 - Fc) * through * tint * channelMask(channel);
+      vec3 wt = r.weight * (1.0 - (h.frontFace ? specularFresnel(m, Fc) : vec3(Fc))) * through * tint * channelMask(channel);
       if (dot(T, T) == 0.0 || max(wt.r, max(wt.g, wt.b)) <= 1e-4 || sp >= uint(PRISM_REFERENCE_STACK)) continue;
       SurfaceHit exit;
       if (h.frontFace && traceObject(h.object, h.position, T, exit) >= kNoHit) {

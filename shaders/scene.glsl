@@ -49,7 +49,7 @@ vec4 sampleTexture(GpuTexture t, bool colour, vec4 texCoord, vec4 dx, vec4 dy) {
 
 // The material with its textures applied at a surface point, each multiplying its factor: the
 // vertex colour and base colour (sRGB, with alpha), emissive (sRGB), metallic (B) and roughness
-// (G), transmission (R), thickness (G); the occlusion texture's 1 + strength (R - 1) goes to
+// (G), transmission (R), thickness (G), specular (A) and specular colour (sRGB); the occlusion texture's 1 + strength (R - 1) goes to
 // emissive.a (what indirect light keeps).
 GpuMaterial texturedMaterial(GpuMaterial m, uint index, vec4 texCoord, vec4 dx, vec4 dy, vec4 vertexColor) {
   if (!kTextured) return m;
@@ -71,6 +71,10 @@ GpuMaterial texturedMaterial(GpuMaterial m, uint index, vec4 texCoord, vec4 dx, 
     m.emissive.a = 1.0 + uintBitsToFloat(occlusion.info.w) * (sampleTexture(occlusion, false, texCoord, dx, dy).r - 1.0);
   if (transmission.info.x != 0u) m.params.w *= sampleTexture(transmission, false, texCoord, dx, dy).r;
   if (thickness.info.x != 0u) m.volume.x *= sampleTexture(thickness, false, texCoord, dx, dy).g;
+  GpuTexture specular = materialTextures[index].textures[PRISM_TEXTURE_SPECULAR],
+             specularColor = materialTextures[index].textures[PRISM_TEXTURE_SPECULAR_COLOR];
+  if (specular.info.x != 0u) m.specular.a *= sampleTexture(specular, false, texCoord, dx, dy).a;
+  if (specularColor.info.x != 0u) m.specular.rgb *= sampleTexture(specularColor, true, texCoord, dx, dy).rgb;
   return m;
 }
 
@@ -165,6 +169,26 @@ vec3 specularF0(GpuMaterial m) {
   return mix(vec3(f * f), m.baseColor.rgb, m.params.x);
 }
 
+// KHR_materials_specular on a dielectric's reflectance F (exact or Schlick, at some angle): its F0
+// ((ior - 1) / (ior + 1))^2 becomes min(F0 specularColor, 1) per channel, the curve above F0
+// remapped onto [F0', 1] (so grazing still reflects everything), all of it times the specular
+// factor. F itself when the material leaves both at 1.
+vec3 specularFresnel(GpuMaterial m, float F) {
+  if (m.specular == vec4(1.0)) return vec3(F);
+  float f = (m.params.z - 1.0) / (m.params.z + 1.0), f0 = f * f;
+  vec3 tinted = min(vec3(f0) * m.specular.rgb, vec3(1.0));
+  return m.specular.a * (tinted + (1.0 - tinted) * saturate((F - f0) / max(1.0 - f0, 1e-6)));
+}
+
+// Schlick's Fresnel of material m at cosine `cosTheta`: a metal's from its base colour, a
+// dielectric's from its IOR with KHR_materials_specular applied, mixed by metallic.
+vec3 surfaceFresnel(GpuMaterial m, float cosTheta) {
+  if (m.specular == vec4(1.0)) return fresnelSchlick(specularF0(m), cosTheta);
+  float f = (m.params.z - 1.0) / (m.params.z + 1.0);
+  vec3 dielectric = specularFresnel(m, fresnelSchlick(vec3(f * f), cosTheta).x);
+  return mix(dielectric, fresnelSchlick(m.baseColor.rgb, cosTheta), m.params.x);
+}
+
 vec3 absorption(GpuMaterial m);
 
 // Whether direct lights cast shadows (shared.h: specialization constant 4).
@@ -207,7 +231,6 @@ vec3 lightThrough(vec3 p, vec3 L, float maxT, bool skipHero) {
 vec3 directLighting(GpuMaterial m, vec3 p, vec3 N, vec3 V, bool skipHero) {
   vec3 sum = vec3(0.0);
   float a = max(m.params.y * m.params.y, 1e-3);
-  vec3 f0 = specularF0(m);
   vec3 diffuseColor = m.baseColor.rgb * (1.0 - m.params.x) * (1.0 - m.params.w);
   float NdotV = max(dot(N, V), 1e-4);
   for (uint i = 0u; i < frame.counts.y; ++i) {
@@ -223,13 +246,19 @@ vec3 directLighting(GpuMaterial m, vec3 p, vec3 N, vec3 V, bool skipHero) {
       L = d * inversesqrt(d2);
       radiance /= d2;
       distance = sqrt(d2);
+      if (uint(light.position.w) == PRISM_LIGHT_SPOT) {
+        // KHR_lights_punctual's cone: full inside the inner angle, none outside the outer, the
+        // square of a linear ramp between (in the cosine).
+        float t = saturate((dot(-L, light.spot.xyz) - light.spot.w) / max(light.color.a - light.spot.w, 1e-4));
+        radiance *= t * t;
+      }
     }
     float NdotL = dot(N, L);
     if (NdotL <= 0.0) continue;
     radiance *= lightThrough(p, L, distance, skipHero);
     vec3 H = normalize(L + V);
     float NdotH = saturate(dot(N, H));
-    vec3 F = fresnelSchlick(f0, dot(V, H));
+    vec3 F = surfaceFresnel(m, dot(V, H));
     vec3 spec = F * ggxD(NdotH, a) * smithVisibility(NdotV, NdotL, a);
     vec3 diff = (1.0 - F) * diffuseColor / float(PRISM_PI);
     sum += (diff + spec) * radiance * NdotL;
@@ -252,9 +281,8 @@ vec3 evalIrradianceSH(GpuSH s, vec3 n) {
 // `footprintLod`: the finest environment level the lookups may use (the probe texel's footprint,
 // or a Monte Carlo sample's).
 vec3 shadeProbeHit(GpuMaterial m, vec3 p, vec3 N, vec3 V, float footprintLod, bool skipHero) {
-  vec3 f0 = specularF0(m);
   float NdotV = max(dot(N, V), 1e-4);
-  vec3 F = fresnelSchlick(f0, NdotV);
+  vec3 F = surfaceFresnel(m, NdotV);
   vec3 diffuseColor = m.baseColor.rgb * (1.0 - m.params.x) * (1.0 - m.params.w);
   float maxLod = float(textureQueryLevels(envMap) - 1);
   float lod = mix(min(footprintLod, maxLod), maxLod, saturate(m.params.y));

@@ -68,8 +68,8 @@ void main() {
   // Specular weight: the GGX lobe's directional albedo (split sum); a dielectric's Fresnel at N.V
   // (exact or Schlick) scales the lobe's energy, a metal's follows the table's Schlick fit.
   vec2 ab = textureLod(brdfLut, vec2(NdotV, roughness), 0.0).rg;
-  float F = dielectricFresnel(NdotV, 1.0 / m.params.z);
-  vec3 specularWeight = mix(vec3(F * (ab.x + ab.y)), m.baseColor.rgb * ab.x + ab.y, metallic);
+  vec3 F = specularFresnel(m, dielectricFresnel(NdotV, 1.0 / m.params.z));  // (KHR_materials_specular)
+  vec3 specularWeight = mix(F * (ab.x + ab.y), m.baseColor.rgb * ab.x + ab.y, metallic);
   vec3 through = kTransmission ? transmitted(obj, m, P, N, I, lod) : vec3(0.0);
   vec3 diffuseColor = m.baseColor.rgb * (1.0 - metallic) * (1.0 - transmission);
   vec3 diffuse = diffuseColor * max(evalIrradianceSH(sh, N), vec3(0.0)) / float(PRISM_PI);

@@ -59,8 +59,8 @@ using uint = std::uint32_t;
 #define PRISM_BIND_LINEAR_TEXTURES 17 // materials' data textures (metallic-roughness, normal, occlusion, transmission, thickness): one linear 2D array, a layer each
 #define PRISM_BIND_MATERIAL_TEXTURES 18  // GpuMaterialTextures[], one per material (storage buffer; read only where textures are)
 
-// The textures a material can sample (GpuMaterialTextures.textures[i]); the first two read the sRGB
-// array, the others the linear one.
+// The textures a material can sample (GpuMaterialTextures.textures[i]); base colour, emissive and
+// specular colour read the sRGB array, the others the linear one.
 #define PRISM_TEXTURE_BASE_COLOR 0
 #define PRISM_TEXTURE_EMISSIVE 1
 #define PRISM_TEXTURE_METALLIC_ROUGHNESS 2  // glTF: B metallic, G roughness
@@ -68,7 +68,9 @@ using uint = std::uint32_t;
 #define PRISM_TEXTURE_OCCLUSION 4           // R; GpuTexture.info.w: its strength
 #define PRISM_TEXTURE_TRANSMISSION 5        // KHR_materials_transmission: R
 #define PRISM_TEXTURE_THICKNESS 6           // KHR_materials_volume: G
-#define PRISM_MATERIAL_TEXTURES 7
+#define PRISM_TEXTURE_SPECULAR 7            // KHR_materials_specular: A, the specular factor
+#define PRISM_TEXTURE_SPECULAR_COLOR 8      // KHR_materials_specular: rgb (sRGB: read from the colour array)
+#define PRISM_MATERIAL_TEXTURES 9
 
 // Prefilter bindings (their own programs, so they may reuse numbers freely).
 #define PRISM_BIND_KERNEL 20     // GpuTap[] fixed-kernel taps (storage buffer)
@@ -165,6 +167,7 @@ using uint = std::uint32_t;
 
 #define PRISM_LIGHT_DIRECTIONAL 0u
 #define PRISM_LIGHT_POINT 1u
+#define PRISM_LIGHT_SPOT 2u
 
 // Largest finite fp16 value: radiance is clamped to it before an RGBA16F store.
 #define PRISM_HALF_MAX 65504.0
@@ -187,6 +190,7 @@ struct GpuMaterial {
   vec4 emissive;   // rgb linear radiance; a the occlusion of indirect light (1: none; an occlusion texture sets it)
   vec4 volume;     // x thickness, y attenuation distance (3e38: none), z dispersion (20 / Abbe), w PRISM_ALPHA_*
   vec4 attenuation;  // rgb attenuation colour, a the alpha cutoff (PRISM_ALPHA_MASK)
+  vec4 specular;   // KHR_materials_specular: rgb its colour factor, a its factor (1, 1, 1, 1: none)
 };
 
 // A material's textures, apart from its factors (GpuMaterial) so that shading that samples no
@@ -222,8 +226,9 @@ struct GpuBvhNode {
 };
 
 struct GpuLight {
-  vec4 position;  // xyz direction the light travels (directional) or position (point); w type
-  vec4 color;     // rgb linear radiance (directional: irradiance at normal incidence), a unused
+  vec4 position;  // xyz direction the light travels (directional) or position (point, spot); w type
+  vec4 color;     // rgb linear radiance (directional: irradiance at normal incidence), a spot: cos(inner cone angle)
+  vec4 spot;      // spot: xyz the unit direction it shines along, w cos(outer cone angle); else unused
 };
 
 struct FrameUniforms {
@@ -355,15 +360,15 @@ static_assert(sizeof(GpuSH) == 144);
 static_assert(sizeof(ShPush) == 8 && sizeof(LutPush) == 8 && sizeof(ClockPush) == 8);
 static_assert(sizeof(GpuTexture) == 48 && offsetof(GpuTexture, transformS) == 16 && offsetof(GpuTexture, transformT) == 32);
 static_assert(sizeof(GpuMaterialTextures) == 48 * PRISM_MATERIAL_TEXTURES);
-static_assert(sizeof(GpuMaterial) == 80 && offsetof(GpuMaterial, params) == 16 &&
+static_assert(sizeof(GpuMaterial) == 96 && offsetof(GpuMaterial, params) == 16 &&
               offsetof(GpuMaterial, emissive) == 32 && offsetof(GpuMaterial, volume) == 48 &&
-              offsetof(GpuMaterial, attenuation) == 64);
+              offsetof(GpuMaterial, attenuation) == 64 && offsetof(GpuMaterial, specular) == 80);
 static_assert(sizeof(GpuObject) == 176 && offsetof(GpuObject, objectFromWorld) == 64 &&
               offsetof(GpuObject, info) == 128 && offsetof(GpuObject, geometry) == 144 &&
               offsetof(GpuObject, params) == 160);
 static_assert(sizeof(GpuTriangle) == 16);
 static_assert(sizeof(GpuBvhNode) == 48 && offsetof(GpuBvhNode, boundsMax) == 16 && offsetof(GpuBvhNode, info) == 32);
-static_assert(sizeof(GpuLight) == 32 && offsetof(GpuLight, color) == 16);
+static_assert(sizeof(GpuLight) == 48 && offsetof(GpuLight, color) == 16 && offsetof(GpuLight, spot) == 32);
 static_assert(sizeof(GpuVertex) == 80 && offsetof(GpuVertex, normal) == 16 && offsetof(GpuVertex, uv) == 32 &&
               offsetof(GpuVertex, tangent) == 48 && offsetof(GpuVertex, color) == 64);
 static_assert(sizeof(FrameUniforms) == 288 && offsetof(FrameUniforms, invViewProj) == 64 &&

@@ -30,9 +30,7 @@ struct Setting {
 // The scene without its textures and vertex colours: the same geometry and factors.
 Scene factorOnly(Scene s) {
   for (Material& m : s.materials)
-    for (TextureRef* t : {&m.baseColorTexture, &m.emissiveTexture, &m.metallicRoughnessTexture, &m.normalTexture,
-                          &m.occlusionTexture, &m.transmissionTexture, &m.thicknessTexture})
-      t->image = -1;
+    for (TextureRef* t : m.textures()) t->image = -1;
   for (Object& o : s.objects) o.vertexColors = false;
   return s;
 }

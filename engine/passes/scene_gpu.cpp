@@ -88,9 +88,11 @@ SceneGpu::SceneGpu(const Context& ctx, CommandRunner& runner, const Scene& scene
   auto* lights = static_cast<gpu::GpuLight*>(lights_.mapped);
   for (size_t i = 0; i < scene.lights.size(); ++i) {
     const Light& l = scene.lights[i];
-    bool dir = l.type == Light::Type::Directional;
-    lights[i] = {glm::vec4(dir ? l.direction : l.position, dir ? float(PRISM_LIGHT_DIRECTIONAL) : float(PRISM_LIGHT_POINT)),
-                 glm::vec4(l.color * l.intensity, 0.0f)};
+    const bool dir = l.type == Light::Type::Directional, spot = l.type == Light::Type::Spot;
+    const float type = dir ? float(PRISM_LIGHT_DIRECTIONAL) : spot ? float(PRISM_LIGHT_SPOT) : float(PRISM_LIGHT_POINT);
+    lights[i] = {glm::vec4(dir ? l.direction : l.position, type),
+                 glm::vec4(l.color * l.intensity, spot ? std::cos(l.innerConeAngle) : 0.0f),
+                 glm::vec4(glm::normalize(l.direction), spot ? std::cos(l.outerConeAngle) : 0.0f)};
   }
   auto* sh = static_cast<gpu::GpuSH*>(envSH_.mapped);
   for (size_t k = 0; k < 9; ++k) sh->coeffs[k] = glm::vec4(env_.irradianceSH[k] * scene.environment.intensity, 0.0f);
@@ -123,7 +125,7 @@ void SceneGpu::update(const Scene& scene, double time, const glm::mat4& view, co
     mats[i] = {glm::vec4(m.baseColor, m.alpha), glm::vec4(m.metallic, m.roughness, m.ior, m.transmission),
                glm::vec4(m.emissive, 1.0f),
                glm::vec4(m.thickness, std::min(m.attenuationDistance, 3e38f), m.dispersion, float(uint32_t(m.alphaMode))),
-               glm::vec4(m.attenuationColor, m.alphaCutoff)};
+               glm::vec4(m.attenuationColor, m.alphaCutoff), glm::vec4(m.specularColor, m.specular)};
     const auto textures = m.textures();
     for (size_t k = 0; k < textures.size(); ++k) {
       const TextureRef& t = *textures[k];

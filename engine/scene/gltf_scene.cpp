@@ -26,7 +26,7 @@ using detail::GltfFile;
 const std::set<std::string> kSupportedExtensions = {"KHR_materials_ior",        "KHR_materials_transmission",
                                                     "KHR_materials_volume",     "KHR_materials_dispersion",
                                                     "KHR_materials_emissive_strength", "KHR_lights_punctual",
-                                                    "KHR_texture_transform"};
+                                                    "KHR_texture_transform", "KHR_materials_specular"};
 
 // Reads numbers of one glTF object (a material or one of its extensions), each checked against the
 // range prism accepts, with messages naming the file, the object and the field.
@@ -197,6 +197,9 @@ Material material(const tinygltf::Material& m, const std::string& what) {
   out.attenuationColor = volume.vec3("attenuationColor", glm::vec3(1.0f), 0.0, 1.0);
   out.attenuationDistance = float(volume.number("attenuationDistance", std::numeric_limits<double>::infinity(), 1e-6,
                                                 std::numeric_limits<double>::infinity()));
+  const Fields specular(extension(m.extensions, "KHR_materials_specular"), what + ".KHR_materials_specular");
+  out.specular = float(specular.number("specularFactor", 1.0, 0.0, 1.0));
+  out.specularColor = specular.vec3("specularColorFactor", glm::vec3(1.0f), 0.0, 1e3);
   out.dispersion = float(Fields(extension(m.extensions, "KHR_materials_dispersion"), what + ".KHR_materials_dispersion")
                              .number("dispersion", 0.0, 0.0, 10.0));
   return out;
@@ -251,7 +254,6 @@ Camera framingCamera(glm::vec3 lo, glm::vec3 hi) {
 
 std::vector<Light> fileLights(const GltfFile& f) {
   std::vector<Light> lights;
-  bool spotWarned = false;
   for (const GltfFile::Placed& placed : f.lights) {
     const tinygltf::Light& l = f.model.lights[size_t(placed.index)];
     const std::string what = f.name + ": KHR_lights_punctual.lights[" + std::to_string(placed.index) + "]";
@@ -267,12 +269,16 @@ std::vector<Light> fileLights(const GltfFile& f) {
       if (!(glm::length(d) > 1e-6f)) throw Error(what + ": its node's transform is degenerate");
       light.direction = glm::normalize(d);
     } else if (l.type == "point" || l.type == "spot") {
-      if (l.type == "spot" && !spotWarned) {
-        std::cerr << "warning: " << f.name << ": spot lights are shaded as point lights (no cone yet)\n";
-        spotWarned = true;
-      }
-      light.type = Light::Type::Point;
+      light.type = l.type == "spot" ? Light::Type::Spot : Light::Type::Point;
       light.position = transformPoint(placed.world, glm::vec3(0.0f));
+      if (l.type == "spot") {
+        const glm::vec3 d = transformDirection(placed.world, glm::vec3(0, 0, -1));  // along its node's -Z
+        if (!(glm::length(d) > 1e-6f)) throw Error(what + ": its node's transform is degenerate");
+        light.direction = glm::normalize(d);
+        const Fields cone(nullptr, what + ".spot");
+        light.outerConeAngle = float(cone.checked("outerConeAngle", l.spot.outerConeAngle, 1e-4, M_PI / 2));
+        light.innerConeAngle = float(cone.checked("innerConeAngle", l.spot.innerConeAngle, 0.0, light.outerConeAngle));
+      }
     } else {
       throw Error(what + ".type: unknown light type '" + l.type + "' (known: directional, point, spot)");
     }
@@ -317,6 +323,11 @@ void appendFileObjects(Scene& s, const GltfFile& f, const Object& placement) {
         transmission + ".transmissionTexture", images, s);
     mat.thicknessTexture = textureRef(f, extensionTexture(extension(gm.extensions, "KHR_materials_volume"), "thicknessTexture", volume),
                                       volume + ".thicknessTexture", images, s);
+    const std::string specular = what + ".KHR_materials_specular";
+    const tinygltf::Value* specularExt = extension(gm.extensions, "KHR_materials_specular");
+    mat.specularTexture = textureRef(f, extensionTexture(specularExt, "specularTexture", specular), specular + ".specularTexture", images, s);
+    mat.specularColorTexture =
+        textureRef(f, extensionTexture(specularExt, "specularColorTexture", specular), specular + ".specularColorTexture", images, s);
   }
   // Every primitive has the texture coordinates its material's texture reads.
   for (const GltfFile::Primitive& p : f.primitives) {

@@ -54,18 +54,27 @@ struct Material {
   // thicknessTexture (G). normalTexture (tangent space, its xy scaled by normalScale) bends the
   // shading normal; occlusionTexture (R) darkens indirect light: 1 + strength (R - 1).
   TextureRef baseColorTexture, emissiveTexture, metallicRoughnessTexture, normalTexture, occlusionTexture,
-      transmissionTexture, thicknessTexture;
+      transmissionTexture, thicknessTexture, specularTexture, specularColorTexture;
   float normalScale = 1.0f, occlusionStrength = 1.0f;
-  static constexpr size_t kTextureSlots = 7;
+  // KHR_materials_specular: a dielectric's F0 becomes min(F0(ior) specularColor, 1) and its whole
+  // Fresnel term is scaled by `specular` (specularTexture's A and specularColorTexture's rgb
+  // multiply them). Metals are not affected.
+  float specular = 1.0f;
+  glm::vec3 specularColor{1.0f};
+  static constexpr size_t kTextureSlots = 9;
   // In PRISM_TEXTURE_* order; kSrgb: read as sRGB colour; kNames: glTF's names, for messages.
   std::array<const TextureRef*, kTextureSlots> textures() const {
     return {&baseColorTexture, &emissiveTexture, &metallicRoughnessTexture, &normalTexture, &occlusionTexture,
-            &transmissionTexture, &thicknessTexture};
+            &transmissionTexture, &thicknessTexture, &specularTexture, &specularColorTexture};
   }
-  static constexpr std::array<bool, kTextureSlots> kSrgb{true, true, false, false, false, false, false};
-  static constexpr std::array<const char*, kTextureSlots> kNames{"baseColorTexture", "emissiveTexture", "metallicRoughnessTexture",
-                                                                 "normalTexture",    "occlusionTexture", "transmissionTexture",
-                                                                 "thicknessTexture"};
+  std::array<TextureRef*, kTextureSlots> textures() {
+    return {&baseColorTexture, &emissiveTexture, &metallicRoughnessTexture, &normalTexture, &occlusionTexture,
+            &transmissionTexture, &thicknessTexture, &specularTexture, &specularColorTexture};
+  }
+  static constexpr std::array<bool, kTextureSlots> kSrgb{true, true, false, false, false, false, false, false, true};
+  static constexpr std::array<const char*, kTextureSlots> kNames{
+      "baseColorTexture",    "emissiveTexture",  "metallicRoughnessTexture", "normalTexture",       "occlusionTexture",
+      "transmissionTexture", "thicknessTexture", "specularTexture",          "specularColorTexture"};
   // glTF's alphaMode: OPAQUE ignores alpha; MASK covers where alpha >= alphaCutoff; BLEND covers
   // alpha of what lies behind ("over"). alpha = baseColorFactor's a times the texture's and COLOR_0's.
   enum class AlphaMode : uint32_t { Opaque = 0, Mask = 1, Blend = 2 };  // = PRISM_ALPHA_*
@@ -118,10 +127,12 @@ struct Object {
 };
 
 struct Light {
-  enum class Type { Directional, Point };
+  enum class Type { Directional, Point, Spot };
   Type type = Type::Directional;
-  glm::vec3 direction{0.0f, -1.0f, 0.0f};  // directional: the way the light travels
-  glm::vec3 position{0.0f};                // point
+  glm::vec3 direction{0.0f, -1.0f, 0.0f};  // directional: the way the light travels; spot: the way it points
+  glm::vec3 position{0.0f};                // point, spot
+  // Spot: full inside the inner cone, none outside the outer (radians from `direction`; glTF's).
+  float innerConeAngle = 0.0f, outerConeAngle = 0.785398163f;
   glm::vec3 color{1.0f};
   float intensity = 1.0f;
 };

@@ -441,11 +441,16 @@ std::vector<Light> parseLights(const json& ls, const std::string& name) {
     if (type == "directional") {
       light.type = Light::Type::Directional;
       light.direction = glm::normalize(nonZero(l, "direction", light.direction));
-    } else if (type == "point") {
-      light.type = Light::Type::Point;
+    } else if (type == "point" || type == "spot") {
+      light.type = type == "spot" ? Light::Type::Spot : Light::Type::Point;
       light.position = l.vec3("position", light.position);
+      if (type == "spot") {  // cone angles in degrees from its direction, as glTF's (in radians)
+        light.direction = glm::normalize(nonZero(l, "direction", light.direction));
+        light.outerConeAngle = glm::radians(l.number("outerConeAngle", 45.0f, 0.01f, 90.0f));
+        light.innerConeAngle = glm::radians(l.number("innerConeAngle", 0.0f, 0.0f, glm::degrees(light.outerConeAngle)));
+      }
     } else {
-      l.fail("unknown light type '" + type + "' (known: directional, point)", "type");
+      l.fail("unknown light type '" + type + "' (known: directional, point, spot)", "type");
     }
     light.color = l.vec3("color", light.color, 0.0f, 1e6f);
     light.intensity = l.number("intensity", light.intensity, 0.0f, 1e9f);

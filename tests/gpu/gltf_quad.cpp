@@ -150,6 +150,14 @@ fs::path writeQuad(const std::string& name, const QuadSpec& spec) {
     m.extensions["KHR_materials_volume"] = tinygltf::Value(o);
     use("KHR_materials_volume");
   }
+  if (spec.specular) {
+    tinygltf::Value::Object o;
+    o["specularFactor"] = number(*spec.specular);
+    o["specularColorFactor"] =
+        tinygltf::Value(tinygltf::Value::Array{number(spec.specularColor.r), number(spec.specularColor.g), number(spec.specularColor.b)});
+    m.extensions["KHR_materials_specular"] = tinygltf::Value(o);
+    use("KHR_materials_specular");
+  }
   model.materials.push_back(m);
 
   tinygltf::Primitive p;

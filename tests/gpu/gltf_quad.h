@@ -54,6 +54,8 @@ struct QuadSpec {
   bool behindCamera = false;  // the camera looks at the quad's back (from -Z)
   std::optional<glm::vec4> vertexColor;  // COLOR_0 (float VEC4), the same at every corner
   std::optional<float> orthographicYmag;  // an orthographic camera of this half height instead
+  std::optional<float> specular;            // KHR_materials_specular's factor (written with the colour)
+  glm::vec3 specularColor{1.0f};
 };
 fs::path writeQuad(const std::string& name, const QuadSpec& spec);
 

@@ -214,3 +214,44 @@ TEST_F(GpuTest, OrthographicCameraSeesParallelRays) {
     }
   }
 }
+
+TEST_F(GpuTest, SpecularFactorZeroLeavesLambertAlone) {
+  // KHR_materials_specular's factor 0 takes the dielectric's specular lobe away, and with it the
+  // Fresnel share of the diffuse: a rough (0.5) dielectric of base colour (0.8, 0.6, 0.4) under a
+  // white sky of radiance 1 then shows exactly its base colour (Lambert: E / pi = 1), within 1 %, in
+  // the shading pass and the reference; without the extension it shows more than that (its lobe).
+  QuadSpec q;
+  q.baseColor = glm::vec4(0.8f, 0.6f, 0.4f, 1.0f);
+  q.roughness = 0.5f;
+  const prism::Scene plain = loadQuad(writeQuad("specular_default.gltf", q));
+  q.specular = 0.0f;
+  const prism::Scene none = loadQuad(writeQuad("specular_zero.gltf", q));
+  for (bool reference : {false, true}) {
+    SCOPED_TRACE(reference ? "reference renderer" : "shading pass");
+    const glm::vec3 got = meanRgb(renderQuad(*ctx, none, reference), 26, 38, 26, 38);
+    const glm::vec3 with = meanRgb(renderQuad(*ctx, plain, reference), 26, 38, 26, 38);
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(got[c], q.baseColor[c], 0.01f * q.baseColor[c]) << "channel " << c;
+    // Without it: F x 1 + (1 - F) x base, 0.04 + 0.96 x 0.4 on blue, 6 % above its base colour.
+    EXPECT_GT(with.b, 1.03f * q.baseColor.b) << "the lobe is there without the extension";
+  }
+}
+
+TEST_F(GpuTest, SpecularColorTintsTheReflectionAtItsF0) {
+  // A black smooth dielectric (IOR 1.5, F0 0.04) with specularColorFactor (1, 0.5, 0.25), seen
+  // straight on under a white sky: all it shows is its reflection, F0 x the colour = (0.04, 0.02,
+  // 0.01) at normal incidence (the extension's min(F0 x colour, 1)), within 2 %, in the shading
+  // pass and the reference.
+  QuadSpec q;
+  q.baseColor = glm::vec4(0.0f, 0.0f, 0.0f, 1.0f);
+  q.roughness = 0.0f;
+  q.ior = 1.5f;
+  q.specular = 1.0f;
+  q.specularColor = glm::vec3(1.0f, 0.5f, 0.25f);
+  const prism::Scene s = loadQuad(writeQuad("specular_color.gltf", q));
+  const glm::vec3 want = 0.04f * q.specularColor;
+  for (bool reference : {false, true}) {
+    SCOPED_TRACE(reference ? "reference renderer" : "shading pass");
+    const glm::vec3 got = meanRgb(renderQuad(*ctx, s, reference), 30, 34, 30, 34);
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(got[c], want[c], 0.02f * want[c]) << "channel " << c;
+  }
+}

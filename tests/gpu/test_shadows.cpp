@@ -2,6 +2,7 @@
 // against computed expectations: a box above a white floor, lit by one directional light at 45
 // degrees under a black sky, seen from straight above. Where the box hides the light, an opaque
 // box leaves nothing; a clear glass box lets through what Fresnel leaves at its two faces, tinted.
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -140,5 +141,55 @@ TEST_F(GpuTest, ProbeRenderSeesTheShadows) {
   for (int c = 0; c < 3; ++c) {
     EXPECT_LT(shadowed[c], 0.01f * lit[c]) << "channel " << c;
     EXPECT_NEAR(throughGlass[c], pass[c] * lit[c], 0.03f * pass[c] * lit[c]) << "channel " << c;
+  }
+}
+
+TEST_F(GpuTest, SpotLightConeFollowsKhrLightsPunctual) {
+  // A spot 2 above a white floor pointing straight down, inner cone 20 degrees, outer 30, against
+  // a point light at the same place under a black sky: directly below (angle < 10 degrees) they
+  // agree; on the ring at 25 degrees the spot gives t^2 of the point's, t = (cos 25 - cos 30) /
+  // (cos 20 - cos 30) (the extension's smooth falloff, within 3 %); beyond 35 degrees nothing.
+  auto scene = [](const std::string& light) {
+    return prism::parseScene(R"({
+      "camera": {"position": [0, 6, 0], "target": [0, 0, 0], "up": [0, 0, -1], "fovY": 40},
+      "environment": {"color": [0, 0, 0]},
+      "materials": {"floor": {"baseColor": [0.8, 0.8, 0.8], "roughness": 1.0}},
+      "objects": [{"type": "plane", "size": [8, 8], "material": "floor", "hero": true}],
+      "lights": [)" + light + R"(],
+      "probe": {"position": [0, 3, 0], "size": 16}})",
+                             "spot.json", PRISM_TEST_DATA);
+  };
+  const prism::Scene spot = scene(R"({"type": "spot", "position": [0, 2, 0], "direction": [0, -1, 0], "intensity": 10,
+                                       "innerConeAngle": 20, "outerConeAngle": 30})");
+  const prism::Scene point = scene(R"({"type": "point", "position": [0, 2, 0], "intensity": 10})");
+  // Per pixel of the 64 x 64 view from above: the floor point's angle a from the spot's axis
+  // (tan a = distance / 2) gives the falloff t(a)^2 the spot must show against the point light.
+  const float pixelsPerUnit = 32.0f / (6.0f * std::tan(glm::radians(20.0f)));
+  const float cosInner = std::cos(glm::radians(20.0f)), cosOuter = std::cos(glm::radians(30.0f));
+  for (bool reference : {false, true}) {
+    SCOPED_TRACE(reference ? "reference renderer" : "shading pass");
+    const prism::ImageData s = render(*ctx, spot, reference, true), p = render(*ctx, point, reference, true);
+    int inside = 0, ramp = 0, outside = 0;
+    for (uint32_t y = 0; y < 64; ++y)
+      for (uint32_t x = 0; x < 64; ++x) {
+        const float wx = (float(x) + 0.5f - 32.0f) / pixelsPerUnit, wz = (float(y) + 0.5f - 32.0f) / pixelsPerUnit;
+        const float a = glm::degrees(std::atan(std::sqrt(wx * wx + wz * wz) / 2.0f));
+        const float got = s.at(x, y, 0), lit = p.at(x, y, 0);
+        const float t = std::clamp((std::cos(glm::radians(a)) - cosOuter) / (cosInner - cosOuter), 0.0f, 1.0f);
+        if (a < 18.0f) {
+          EXPECT_NEAR(got, lit, 0.01f * lit) << "pixel (" << x << ", " << y << ") at " << a << " degrees";
+          ++inside;
+        } else if (a > 21.0f && a < 29.0f) {
+          EXPECT_NEAR(got, t * t * lit, 0.03f * t * t * lit + 1e-4f) << "pixel (" << x << ", " << y << ") at " << a << " degrees";
+          ++ramp;
+        } else if (a > 31.0f && std::abs(wx) < 3.5f && std::abs(wz) < 3.5f) {
+          EXPECT_LT(got, 1e-4f) << "pixel (" << x << ", " << y << ") at " << a << " degrees";
+          EXPECT_GT(lit, 0.01f);
+          ++outside;
+        }
+      }
+    EXPECT_GT(inside, 50);
+    EXPECT_GT(ramp, 50);
+    EXPECT_GT(outside, 50);
   }
 }

@@ -199,15 +199,23 @@ TEST(GltfScene, HierarchyCameraLightsProbeAndHero) {
   sun.intensity = 3.0;
   bulb.type = "point";
   bulb.intensity = 20.0;
-  b.model.lights = {sun, bulb};
-  tinygltf::Node sunNode, bulbNode;
+  tinygltf::Light lamp;  // a spot under the same downward node: it points down (its node's -Z)
+  lamp.type = "spot";
+  lamp.spot.innerConeAngle = 0.2;
+  lamp.spot.outerConeAngle = 0.6;
+  b.model.lights = {sun, bulb, lamp};
+  tinygltf::Node sunNode, bulbNode, lampNode;
   const glm::quat down = glm::angleAxis(float(-M_PI / 2), glm::vec3(1, 0, 0));
   sunNode.rotation = {down.x, down.y, down.z, down.w};
   sunNode.extensions["KHR_lights_punctual"] = object({{"light", tinygltf::Value(0)}});
   bulbNode.translation = {5, 6, 7};
   bulbNode.extensions["KHR_lights_punctual"] = object({{"light", tinygltf::Value(1)}});
+  lampNode.rotation = sunNode.rotation;
+  lampNode.translation = {1, 2, 3};
+  lampNode.extensions["KHR_lights_punctual"] = object({{"light", tinygltf::Value(2)}});
   b.addNode(sunNode);
   b.addNode(bulbNode);
+  b.addNode(lampNode);
   b.model.extensionsUsed = {"KHR_lights_punctual"};
   const fs::path file = b.write("hierarchy.gltf");
   const prism::Scene s = prism::loadGltfScene(file, {kEnv, {}});
@@ -221,7 +229,12 @@ TEST(GltfScene, HierarchyCameraLightsProbeAndHero) {
   EXPECT_NEAR(s.camera.fovY, 0.5 * 180.0 / M_PI, 1e-4);
   EXPECT_LT(glm::length(s.camera.position - glm::vec3(0, 1, 10)), 1e-5f);
   EXPECT_LT(glm::length(glm::normalize(s.camera.target - s.camera.position) - glm::vec3(-1, 0, 0)), 1e-5f);
-  ASSERT_EQ(s.lights.size(), 2u);
+  ASSERT_EQ(s.lights.size(), 3u);
+  EXPECT_EQ(s.lights[2].type, prism::Light::Type::Spot);
+  EXPECT_LT(glm::length(s.lights[2].position - glm::vec3(1, 2, 3)), 1e-5f);
+  EXPECT_LT(glm::length(s.lights[2].direction - glm::vec3(0, -1, 0)), 1e-5f);
+  EXPECT_FLOAT_EQ(s.lights[2].innerConeAngle, 0.2f);
+  EXPECT_FLOAT_EQ(s.lights[2].outerConeAngle, 0.6f);
   EXPECT_EQ(s.lights[0].type, prism::Light::Type::Directional);
   EXPECT_LT(glm::length(s.lights[0].direction - glm::vec3(0, -1, 0)), 1e-5f);
   EXPECT_EQ(s.lights[0].color, glm::vec3(1.0f, 0.9f, 0.8f));
@@ -416,4 +429,23 @@ TEST(GltfScene, FileTangentsAreKeptAndAMirroringNodeTurnsThemAndTheWinding) {
       EXPECT_EQ(r.t[c].w, flipped ? -1.0f : 1.0f) << "triangle " << t;
     }
   }
+}
+
+TEST(GltfScene, SpecularExtensionIsRead) {
+  // KHR_materials_specular's factors land on the material (and out of range is an error naming it).
+  Builder b;
+  tinygltf::Material m;
+  m.extensions["KHR_materials_specular"] =
+      object({{"specularFactor", tinygltf::Value(0.25)}, {"specularColorFactor", array3(1.0, 0.5, 2.0)}});
+  b.model.materials = {m};
+  b.model.extensionsUsed = {"KHR_materials_specular"};
+  tinygltf::Node n;
+  n.mesh = b.addQuad(0);
+  b.addNode(n);
+  const prism::Scene s = prism::loadGltfScene(b.write("specular.gltf"), {kEnv, {}});
+  EXPECT_FLOAT_EQ(s.materials[0].specular, 0.25f);
+  EXPECT_EQ(s.materials[0].specularColor, glm::vec3(1.0f, 0.5f, 2.0f));  // the colour may exceed 1 (F0 is clamped)
+  b.model.materials[0].extensions["KHR_materials_specular"] = object({{"specularFactor", tinygltf::Value(1.5)}});
+  const std::string e = loadError(b.write("specular_bad.gltf"));
+  EXPECT_NE(e.find("materials[0].KHR_materials_specular.specularFactor"), std::string::npos) << e;
 }
