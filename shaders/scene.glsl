@@ -173,8 +173,10 @@ vec3 specularF0(GpuMaterial m) {
 // ((ior - 1) / (ior + 1))^2 becomes min(F0 specularColor, 1) per channel, the curve above F0
 // remapped onto [F0', 1] (so grazing still reflects everything), all of it times the specular
 // factor. F itself when the material leaves both at 1.
+layout(constant_id = 5) const uint kSpecularScene = 0u;
+const bool kSpecularExtension = kSpecularScene != 0u;
 vec3 specularFresnel(GpuMaterial m, float F) {
-  if (m.specular == vec4(1.0)) return vec3(F);
+  if (!kSpecularExtension || m.specular == vec4(1.0)) return vec3(F);
   float f = (m.params.z - 1.0) / (m.params.z + 1.0), f0 = f * f;
   vec3 tinted = min(vec3(f0) * m.specular.rgb, vec3(1.0));
   return m.specular.a * (tinted + (1.0 - tinted) * saturate((F - f0) / max(1.0 - f0, 1e-6)));
@@ -183,7 +185,7 @@ vec3 specularFresnel(GpuMaterial m, float F) {
 // Schlick's Fresnel of material m at cosine `cosTheta`: a metal's from its base colour, a
 // dielectric's from its IOR with KHR_materials_specular applied, mixed by metallic.
 vec3 surfaceFresnel(GpuMaterial m, float cosTheta) {
-  if (m.specular == vec4(1.0)) return fresnelSchlick(specularF0(m), cosTheta);
+  if (!kSpecularExtension || m.specular == vec4(1.0)) return fresnelSchlick(specularF0(m), cosTheta);
   float f = (m.params.z - 1.0) / (m.params.z + 1.0);
   vec3 dielectric = specularFresnel(m, fresnelSchlick(vec3(f * f), cosTheta).x);
   return mix(dielectric, fresnelSchlick(m.baseColor.rgb, cosTheta), m.params.x);

@@ -9,6 +9,11 @@ layout(std430, binding = PRISM_BIND_OBJECTS) readonly buffer ObjectBlock { GpuOb
 layout(std430, binding = PRISM_BIND_VERTICES) readonly buffer VertexBlock { GpuVertex vertices[]; };
 layout(std430, binding = PRISM_BIND_TRIANGLES) readonly buffer TriangleBlock { GpuTriangle triangles[]; };
 layout(push_constant) uniform PushBlock { DrawPush pc; };
+// The fragment shader's variant (its specialization constant 0): without PRISM_VARIANT_TEXTURED
+// the tangent and the vertex colour are constants, which the driver folds away instead of
+// interpolating them (a CPU rasterizer pays for every varying).
+layout(constant_id = 0) const uint kVariant = 0u;
+const bool kSurfaceData = (kVariant & PRISM_VARIANT_TEXTURED) != 0u;
 
 layout(location = 0) out vec3 worldPos;
 layout(location = 1) out vec3 worldNormal;
@@ -29,10 +34,11 @@ void main() {
   vec4 world = pc.model * vec4(p, 1.0);
   worldPos = world.xyz;
   texCoord = v.uv;
-  vertexColor = v.color;
+  vertexColor = kSurfaceData ? v.color : vec4(1.0);
   // Normal matrix: inverse transpose of the model's upper 3x3 (non-uniform scale safe).
   worldNormal = transpose(inverse(mat3(pc.model))) * v.normal.xyz;
   // Tangents go as vectors; a mirroring model matrix turns the frame's handedness.
-  worldTangent = vec4(mat3(pc.model) * v.tangent.xyz, determinant(mat3(pc.model)) < 0.0 ? -v.tangent.w : v.tangent.w);
+  worldTangent = kSurfaceData ? vec4(mat3(pc.model) * v.tangent.xyz, determinant(mat3(pc.model)) < 0.0 ? -v.tangent.w : v.tangent.w)
+                              : vec4(0.0);
   gl_Position = frame.viewProj * world;
 }

@@ -105,6 +105,7 @@ using uint = std::uint32_t;
 // texture or some object has vertex colours (else the texture coordinates, colours and the lookups
 // are left out). Constant 3: 1 when some material is not opaque (glTF alphaMode MASK or BLEND: a
 // ray goes on through what it does not cover). Constant 4: 1 when direct lights cast shadows.
+// Constant 5: 1 when some material has KHR_materials_specular (else its arithmetic is left out).
 
 // GpuMaterial.volume.w: the coverage mode (glTF's alphaMode).
 #define PRISM_ALPHA_OPAQUE 0u
@@ -141,6 +142,7 @@ using uint = std::uint32_t;
 #define PRISM_VARIANT_BLEND 2048u          // glTF alphaMode BLEND: drawn after the sky, premultiplied "over"
 #define PRISM_VARIANT_DOUBLE_SIDED 4096u   // glTF doubleSided: no culling, back faces shaded with the frame turned
 #define PRISM_VARIANT_SHADOWS 8192u        // direct lights cast shadows (shadow rays through the whole scene)
+#define PRISM_VARIANT_SPECULAR 16384u      // the material has KHR_materials_specular (specialization constant 5)
 #define PRISM_CORRECTION_NONE 0u
 #define PRISM_CORRECTION_BOX 1u
 #define PRISM_CORRECTION_MARCH 2u

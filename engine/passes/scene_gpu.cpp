@@ -68,7 +68,10 @@ uint32_t shapeMask(const Scene& scene, bool skipHero) {
 }
 
 TraceFeatures traceFeatures(const Scene& scene, bool skipHero, bool shadows) {
-  return {shapeMask(scene, skipHero), sceneReadsSurfaceData(scene), sceneHasCoverage(scene), shadows && !scene.lights.empty()};
+  bool specular = false;
+  for (const Material& m : scene.materials) specular = specular || m.hasSpecular();
+  return {shapeMask(scene, skipHero), sceneReadsSurfaceData(scene), sceneHasCoverage(scene), shadows && !scene.lights.empty(),
+          specular};
 }
 
 SceneGpu::SceneGpu(const Context& ctx, CommandRunner& runner, const Scene& scene)

@@ -61,6 +61,7 @@ uint32_t ShadePass::variant(const Object& o, const Material& m, const ShadingOpt
   if (m.alphaMode == Material::AlphaMode::Blend) v |= PRISM_VARIANT_BLEND;
   if (m.doubleSided) v |= PRISM_VARIANT_DOUBLE_SIDED;
   if (options.shadows) v |= PRISM_VARIANT_SHADOWS;
+  if (m.hasSpecular()) v |= PRISM_VARIANT_SPECULAR;
   return v;
 }
 
@@ -89,7 +90,8 @@ void ShadePass::prepare(const Scene& scene, const ShadingOptions& options) {
                         blend,
                         {v, (1u << gpuShapeType(o.type)) | (shadows ? features.shapes : 0u),
                          ((v & PRISM_VARIANT_TEXTURED) || (shadows && features.surfaceData && features.coverage)) ? 1u : 0u,
-                         shadows && features.coverage ? 1u : 0u, shadows ? 1u : 0u}};
+                         shadows && features.coverage ? 1u : 0u, shadows ? 1u : 0u,
+                         (v & PRISM_VARIANT_SPECULAR) || (shadows && features.specular) ? 1u : 0u}};
     variants_.emplace(key, createGraphicsProgram(ctx_, vertex_, fragment_, state, sizeof(gpu::DrawPush)));
   }
 }

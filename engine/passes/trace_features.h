@@ -1,6 +1,6 @@
 // What a ray-tracing pipeline meets (shaders/shared.h, its specialization constants): the shapes
 // (constant 1), per-point surface data (2: textures or vertex colours), coverage (3: materials
-// that are not opaque), shadows (4: direct lights cast them). Code for what a scene lacks is left
+// that are not opaque), shadows (4: direct lights cast them), KHR_materials_specular (5). Code for what a scene lacks is left
 // out of the pipeline.
 #pragma once
 #include <cstdint>
@@ -15,8 +15,9 @@ struct TraceFeatures {
   bool surfaceData = false;
   bool coverage = false;
   bool shadows = false;
+  bool specular = false;  // KHR_materials_specular (5)
   std::vector<uint32_t> constants() const {
-    return {0u, shapes, surfaceData ? 1u : 0u, coverage ? 1u : 0u, shadows ? 1u : 0u};
+    return {0u, shapes, surfaceData ? 1u : 0u, coverage ? 1u : 0u, shadows ? 1u : 0u, specular ? 1u : 0u};
   }
 };
 

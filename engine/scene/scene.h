@@ -81,6 +81,10 @@ struct Material {
   AlphaMode alphaMode = AlphaMode::Opaque;
   float alpha = 1.0f, alphaCutoff = 0.5f;
   bool doubleSided = false;  // the raster draws its back faces too (rays always see both sides)
+  // Whether KHR_materials_specular changes anything (a factor or colour other than 1, or a texture).
+  bool hasSpecular() const {
+    return specular != 1.0f || specularColor != glm::vec3(1.0f) || specularTexture.image >= 0 || specularColorTexture.image >= 0;
+  }
   // The texture coordinate set whose tangents the normal texture needs (-1: none).
   int tangentSet() const { return normalTexture.image >= 0 ? int(normalTexture.texCoord) : -1; }
 };

@@ -110,7 +110,9 @@ Program createGraphicsProgram(const Context& ctx, const Shader& vertex, const Sh
   stages[1].stage = VK_SHADER_STAGE_FRAGMENT_BIT;
   stages[1].module = fragment.module;
   stages[1].pName = "main";
+  // Both stages see the constants (a stage's entries for ids it does not declare are ignored).
   Specialization specialization(state.fragmentConstants);
+  stages[0].pSpecializationInfo = specialization.get();
   stages[1].pSpecializationInfo = specialization.get();
 
   VkPipelineVertexInputStateCreateInfo vertexInput{VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO};

@@ -41,7 +41,8 @@ struct GraphicsState {
   VkCompareOp depthCompare = VK_COMPARE_OP_GREATER_OR_EQUAL;  // reversed-Z: 1 near, 0 far
   VkCullModeFlags cull = VK_CULL_MODE_BACK_BIT;
   bool blendOver = false;  // premultiplied "over": colour = src + (1 - src alpha) dst (alpha alike)
-  // Specialization constants of the fragment shader: constant_id i takes fragmentConstants[i].
+  // Specialization constants of the fragment shader (and of the vertex shader, where it declares
+  // the same ids): constant_id i takes fragmentConstants[i].
   std::vector<uint32_t> fragmentConstants;
 };
 

@@ -8,6 +8,9 @@
 
 #include "gpu/gltf_quad.h"
 #include "gpu/gpu_test.h"
+#include "io/image_compare.h"
+#include "io/paths.h"
+#include "passes/reference_pass.h"
 
 using prism::test::GpuTest;
 using namespace prism::test;
@@ -180,3 +183,60 @@ TEST_F(GpuTest, MetallicRoughnessTextureScalesItsFactors) {
   }
 }
 
+
+TEST_F(GpuTest, ShadingPassAgreesWithTheReferenceOnTheTexturedSample) {
+  // The Khronos Box Textured sample as shipped (assets/models), seen by its own camera at 96 x 96,
+  // under a uniform sky (radiance 0.5) and a directional light: the shading pass (probe, split
+  // sum, SH irradiance, the texture's LOD from pixel derivatives) against the reference renderer
+  // (traced, gathered with 64 rays per lobe, the texture's LOD from ray cones), on the box's own
+  // pixels. (A uniform sky: under an HDR with small bright sources 64 rays per lobe are not a
+  // converged reference, issue 15.) The two renderers' material models still differ on a rough
+  // dielectric (issue 15's furnace), so the same box without its texture is measured too.
+  // Measured 2026-12-17: textured 0.038, factor-only 0.011; the 0.027 the texture adds lies on the
+  // logo's edges (the diff image is lines along them), where the two renderers filter the texture
+  // differently: the raster's LOD from pixel derivatives, the reference's from a ray cone (one
+  // isotropic width). Scaling the cone by 0.5 or 2 makes it worse (0.044, 0.074), so the cone's
+  // width is right and the rest is the filters' shapes. Bounds: the texture adds at most 0.035 and
+  // the whole stays within 0.05 (a texture shifted by a quarter of its width adds far more).
+  const fs::path box = prism::assetDirectory() / "models" / "BoxTextured" / "BoxTextured.glb";
+  prism::Scene textured = prism::loadGltfScene(box, {fs::path(PRISM_TEST_DATA) / "tiny_latlong.exr", {}});
+  textured.environment.file.clear();
+  textured.environment.color = glm::vec3(0.5f);
+  prism::Light sun;
+  sun.direction = glm::normalize(glm::vec3(-0.3f, -1.0f, -0.5f));
+  sun.intensity = 2.0f;
+  textured.lights = {sun};
+  prism::Scene plain = textured;
+  for (prism::Material& m : plain.materials)
+    for (prism::TextureRef* t : m.textures()) t->image = -1;
+  ASSERT_TRUE(prism::sceneHasTextures(textured));
+  ASSERT_FALSE(prism::sceneHasTextures(plain));
+  // The shading pass of `s` against the reference of `ref` (by default the same scene).
+  auto error = [&](const prism::Scene& s, const prism::Scene* ref = nullptr) {
+    prism::ImageData display[2], hdr[2];
+    for (int reference = 0; reference < 2; ++reference) {
+      prism::RenderSettings rs;
+      rs.width = rs.height = 96;
+      rs.reference = reference == 1;
+      rs.referenceSamples = 64;
+      prism::Renderer r(*ctx, reference == 1 && ref ? *ref : s, rs);
+      r.renderFrame(0.0, prism::TimingClock::Fenced);
+      hdr[reference] = r.readHdr();
+      display[reference] = r.readDisplay();
+    }
+    const std::vector<uint8_t> mask = prism::ReferencePass::objectMask(hdr[1], 0);
+    size_t covered = 0;
+    for (uint8_t m : mask) covered += m;
+    EXPECT_GT(covered, 96u * 96u / 10u) << "the box covers a tenth of the image at least";
+    return prism::compareImages(display[0], display[1], 0.0, mask).rmse;
+  };
+  prism::Scene shifted = textured;  // the texture a quarter of its width off, in the reference only
+  shifted.materials[0].baseColorTexture.transformS.z += 0.25f;
+  const double withTexture = error(textured), without = error(plain), misplaced = error(textured, &shifted);
+  std::printf("BoxTextured, shading pass against the reference, display RMSE on the box: textured %.4f, factor-only %.4f, "
+              "texture a quarter off %.4f\n",
+              withTexture, without, misplaced);
+  EXPECT_LT(withTexture, without + 0.035);
+  EXPECT_LT(withTexture, 0.05);
+  EXPECT_GT(misplaced, withTexture + 0.035) << "the bounds would not see a misplaced texture";
+}
