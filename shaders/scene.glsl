@@ -41,10 +41,45 @@ vec4 sampleTexture(GpuTexture t, bool colour, vec4 texCoord, vec4 dx, vec4 dy) {
   mat2 linear = mat2(t.transformS.x, t.transformT.x, t.transformS.y, t.transformT.y);
   vec2 uv = linear * (second ? texCoord.zw : texCoord.xy) + vec2(t.transformS.z, t.transformT.z);
   vec2 gx = linear * (second ? dx.zw : dx.xy), gy = linear * (second ? dy.zw : dy.xy);
-  float halfTexel = 0.5 / float(colour ? textureSize(colourTextures, 0).x : textureSize(dataTextures, 0).x);
+  float size = float(colour ? textureSize(colourTextures, 0).x : textureSize(dataTextures, 0).x);
+  float halfTexel = 0.5 / size;
   uv = vec2(wrapTexCoord(uv.x, t.info.z & 3u, halfTexel), wrapTexCoord(uv.y, (t.info.z >> 2u) & 3u, halfTexel));
-  vec3 at = vec3(uv, float(t.info.x - 1u));
-  return colour ? textureGrad(colourTextures, at, gx, gy) : textureGrad(dataTextures, at, gx, gy);
+  float layer = float(t.info.x - 1u);
+  bool magNearest = (t.info.z & 16u) != 0u;
+  uint minFilter = (t.info.z >> 5u) & 7u;
+  if (!magNearest && minFilter == PRISM_MIN_TRILINEAR)  // the sampler's own filtering
+    return colour ? textureGrad(colourTextures, vec3(uv, layer), gx, gy) : textureGrad(dataTextures, vec3(uv, layer), gx, gy);
+  // glTF's other filters on the trilinear sampler: the LOD from the gradients (the larger axis, as
+  // the sampler's), then nearest texels (the texel centre's coordinates) or bilinear at one or two
+  // mips as the filter says.
+  float lod = log2(max(max(length(gx), length(gy)) * size, 1e-30));
+  bool nearest;
+  float lo, hi, blend = 0.0;
+  float maxLod = float(colour ? textureQueryLevels(colourTextures) : textureQueryLevels(dataTextures)) - 1.0;
+  if (lod <= 0.0) {
+    nearest = magNearest;
+    lo = hi = 0.0;
+  } else {
+    nearest = minFilter == PRISM_MIN_NEAREST || minFilter == PRISM_MIN_NEAREST_MIP_NEAREST || minFilter == PRISM_MIN_NEAREST_MIP_LINEAR;
+    lod = min(lod, maxLod);
+    if (minFilter == PRISM_MIN_NEAREST || minFilter == PRISM_MIN_LINEAR) lo = hi = 0.0;
+    else if (minFilter == PRISM_MIN_NEAREST_MIP_NEAREST || minFilter == PRISM_MIN_LINEAR_MIP_NEAREST) lo = hi = floor(lod + 0.5);
+    else {
+      lo = floor(lod);
+      hi = min(lo + 1.0, maxLod);
+      blend = lod - lo;
+    }
+  }
+  vec4 result = vec4(0.0);
+  for (int k = 0; k < 2; ++k) {
+    float level = k == 0 ? lo : hi;
+    float w = k == 0 ? 1.0 - blend : blend;
+    if (w == 0.0) continue;
+    float n = max(size / exp2(level), 1.0);
+    vec2 at = nearest ? (floor(fract(uv) * n) + 0.5) / n : uv;  // (the sampler repeats: fract keeps the texel)
+    result += w * (colour ? textureLod(colourTextures, vec3(at, layer), level) : textureLod(dataTextures, vec3(at, layer), level));
+  }
+  return result;
 }
 
 // The material with its textures applied at a surface point, each multiplying its factor: the

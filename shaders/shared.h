@@ -116,6 +116,14 @@ using uint = std::uint32_t;
 #define PRISM_WRAP_REPEAT 0u
 #define PRISM_WRAP_CLAMP 1u
 #define PRISM_WRAP_MIRROR 2u
+// Texture minification filters (GpuTexture.info.z bits 5-7), glTF's: trilinear (LINEAR_MIPMAP_LINEAR,
+// the default), without mips, from the nearest mip, nearest texels between two mips.
+#define PRISM_MIN_TRILINEAR 0u
+#define PRISM_MIN_NEAREST 1u
+#define PRISM_MIN_LINEAR 2u
+#define PRISM_MIN_NEAREST_MIP_NEAREST 3u
+#define PRISM_MIN_LINEAR_MIP_NEAREST 4u
+#define PRISM_MIN_NEAREST_MIP_LINEAR 5u
 
 // Surfaces a ray looks through (glTF alphaMode MASK or BLEND) before it takes what lies beyond as
 // the environment.
@@ -180,7 +188,8 @@ using uint = std::uint32_t;
 
 // One texture of a material.
 struct GpuTexture {
-  uvec4 info;        // x layer + 1 in its array (0: none), y its TEXCOORD set, z its wrap modes (PRISM_WRAP_*: S | T << 2),
+  uvec4 info;        // x layer + 1 in its array (0: none), y its TEXCOORD set, z its sampler: wrap modes (PRISM_WRAP_*:
+                     // S | T << 2), bit 4 magnification nearest, bits 5-7 the minification filter (PRISM_MIN_*),
                      // w the bits of a float: the normal texture's scale, the occlusion's strength (else 1)
   vec4 transformS;   // its coordinates' affine map (KHR_texture_transform): s' = dot(xyz, (s, t, 1)), w unused
   vec4 transformT;   // t' = dot(xyz, (s, t, 1)), w unused

@@ -135,7 +135,8 @@ void SceneGpu::update(const Scene& scene, double time, const glm::mat4& view, co
       const float param = k == PRISM_TEXTURE_NORMAL ? m.normalScale : k == PRISM_TEXTURE_OCCLUSION ? m.occlusionStrength : 1.0f;
       static_cast<gpu::GpuMaterialTextures*>(materialTextures_.mapped)[i].textures[k] = {
           glm::uvec4(t.image >= 0 ? textures_.layer(t.image, Material::kSrgb[k]) + 1u : 0u, t.texCoord,
-                     uint32_t(t.wrapS) | uint32_t(t.wrapT) << 2, std::bit_cast<uint32_t>(param)),
+                     uint32_t(t.wrapS) | uint32_t(t.wrapT) << 2 | (t.magNearest ? 1u : 0u) << 4 | uint32_t(t.minFilter) << 5,
+                     std::bit_cast<uint32_t>(param)),
           glm::vec4(t.transformS, 0.0f), glm::vec4(t.transformT, 0.0f)};
     }
   }

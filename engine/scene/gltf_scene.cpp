@@ -155,6 +155,15 @@ TextureRef textureRef(const GltfFile& f, const Info& info, const std::string& wh
     const std::string which = f.name + ": samplers[" + std::to_string(t.sampler) + "]";
     r.wrapS = wrapMode(sampler.wrapS, which + ".wrapS");
     r.wrapT = wrapMode(sampler.wrapT, which + ".wrapT");
+    r.magNearest = sampler.magFilter == TINYGLTF_TEXTURE_FILTER_NEAREST;
+    switch (sampler.minFilter) {
+      case TINYGLTF_TEXTURE_FILTER_NEAREST: r.minFilter = TextureRef::MinFilter::Nearest; break;
+      case TINYGLTF_TEXTURE_FILTER_LINEAR: r.minFilter = TextureRef::MinFilter::Linear; break;
+      case TINYGLTF_TEXTURE_FILTER_NEAREST_MIPMAP_NEAREST: r.minFilter = TextureRef::MinFilter::NearestMipNearest; break;
+      case TINYGLTF_TEXTURE_FILTER_LINEAR_MIPMAP_NEAREST: r.minFilter = TextureRef::MinFilter::LinearMipNearest; break;
+      case TINYGLTF_TEXTURE_FILTER_NEAREST_MIPMAP_LINEAR: r.minFilter = TextureRef::MinFilter::NearestMipLinear; break;
+      default: r.minFilter = TextureRef::MinFilter::Trilinear;  // LINEAR_MIPMAP_LINEAR, or unset
+    }
   }
   return r;
 }

@@ -23,6 +23,13 @@ struct TextureRef {
   int image = -1;         // into Scene::images; -1: none
   uint32_t texCoord = 0;  // TEXCOORD_n, 0 or 1
   Wrap wrapS = Wrap::Repeat, wrapT = Wrap::Repeat;
+  // glTF's sampler filters (= PRISM_FILTER_*): magnification nearest or linear; minification
+  // without mips (nearest, linear), from the nearest mip (nearest, linear) or between two mips
+  // (nearest, linear: trilinear, the default where the file says nothing).
+  enum class MinFilter : uint32_t { Trilinear = 0, Nearest = 1, Linear = 2, NearestMipNearest = 3, LinearMipNearest = 4,
+                                    NearestMipLinear = 5 };
+  bool magNearest = false;
+  MinFilter minFilter = MinFilter::Trilinear;
   // KHR_texture_transform: (s', t') = rows * (s, t, 1), glTF's T * R * S (identity without it).
   glm::vec3 transformS{1.0f, 0.0f, 0.0f}, transformT{0.0f, 1.0f, 0.0f};
 };

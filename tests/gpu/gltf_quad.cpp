@@ -42,8 +42,8 @@ tinygltf::Value textureValue(int index) {
 fs::path writeQuad(const std::string& name, const QuadSpec& spec) {
   tinygltf::Model model;
   const float positions[] = {-1, -1, 0, 1, -1, 0, 1, 1, 0, -1, 1, 0};
-  const float u = spec.uScale;
-  const float uvs[] = {0, 1, u, 1, u, 0, 0, 0};
+  const float u = spec.uScale, v = spec.vScale;
+  const float uvs[] = {0, v, u, v, u, 0, 0, 0};
   const uint16_t indices[] = {0, 1, 2, 0, 2, 3};
   tinygltf::Buffer buffer;
   buffer.data.resize(sizeof positions + sizeof uvs + sizeof indices);
@@ -96,6 +96,8 @@ fs::path writeQuad(const std::string& name, const QuadSpec& spec) {
   tinygltf::Sampler sampler;
   sampler.wrapS = spec.wrapS;
   sampler.wrapT = TINYGLTF_TEXTURE_WRAP_REPEAT;
+  sampler.magFilter = spec.magFilter;
+  sampler.minFilter = spec.minFilter;
   model.samplers.push_back(sampler);
   std::array<int, size_t(Slot::Count)> texture{};
   for (size_t k = 0; k < texture.size(); ++k) {

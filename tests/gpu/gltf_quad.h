@@ -32,15 +32,16 @@ float srgbToLinear(float v);
 glm::vec3 srgbToLinear(glm::vec3 v);
 
 // The quad [-1, 1]^2 in z = 0 facing +Z, with texture coordinates u = (x + 1) / 2 * uScale and
-// v = (1 - y) / 2 (glTF: v down), so its tangent is +X and its bitangent +Y, its material as given.
+// v = (1 - y) / 2 * vScale (glTF: v down), so its tangent is +X and its bitangent +Y, its material as given.
 enum class Slot { BaseColor, Emissive, MetallicRoughness, Normal, Occlusion, Transmission, Thickness, Count };
 struct QuadSpec {
   glm::vec4 baseColor{1.0f};
   float metallic = 0.0f, roughness = 1.0f;
   glm::vec3 emissive{0.0f};
   std::array<fs::path, size_t(Slot::Count)> textures;  // an image per slot, or empty
-  float uScale = 1.0f;
+  float uScale = 1.0f, vScale = 1.0f;
   int wrapS = TINYGLTF_TEXTURE_WRAP_REPEAT;
+  int magFilter = -1, minFilter = -1;  // the sampler's (-1: not written)
   glm::vec2 offset{0.0f};  // KHR_texture_transform on the base colour texture
   float normalScale = 1.0f, occlusionStrength = 1.0f;
   std::optional<float> ior, transmission;  // KHR_materials_ior, _transmission

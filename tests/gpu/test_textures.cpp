@@ -103,6 +103,64 @@ TEST_F(GpuTest, TextureWrapModesPlaceTexelsAsGltfSays) {
   EXPECT_TRUE(isLeft(mirror[0]) && !isLeft(mirror[1]) && !isLeft(mirror[2]) && isLeft(mirror[3]));
 }
 
+TEST_F(GpuTest, NearestMagnificationKeepsTexelsWhole) {
+  // The 8 x 8 two-colour texture on the quad (a texel is 6.4 pixels): with the sampler's
+  // magFilter NEAREST the column just left of the middle (pixel 30, u = 0.471, texel 3 of 8) shows
+  // the left colour whole and the one just right (pixel 33, u = 0.529) the right one, as the
+  // untextured quads of those colours do (1 % + 1e-4); with LINEAR (the default) pixel 30 is a
+  // blend a quarter of the way to the right colour. Shading pass and reference.
+  const fs::path texture = writeTexture();
+  QuadSpec nearest = quad(glm::vec3(1.0f), texture), linear = nearest;
+  nearest.magFilter = TINYGLTF_TEXTURE_FILTER_NEAREST;
+  const prism::Scene sharp = load(writeQuad("nearest.gltf", nearest)), smooth = load(writeQuad("linear.gltf", linear));
+  const prism::Scene plainLeft = load(writeQuad("nearest_left.gltf", quad(srgbToLinear(kLeft))));
+  const prism::Scene plainRight = load(writeQuad("nearest_right.gltf", quad(srgbToLinear(kRight))));
+  for (bool reference : {false, true}) {
+    SCOPED_TRACE(reference ? "reference renderer" : "shading pass");
+    const prism::ImageData a = render(*ctx, sharp, reference), b = render(*ctx, smooth, reference);
+    const glm::vec3 left = mean(render(*ctx, plainLeft, reference), 30, 31, 26, 38),
+                    right = mean(render(*ctx, plainRight, reference), 33, 34, 26, 38);
+    const glm::vec3 justLeft = mean(a, 30, 31, 26, 38), justRight = mean(a, 33, 34, 26, 38), blended = mean(b, 30, 31, 26, 38);
+    for (int c = 0; c < 3; ++c) {
+      EXPECT_NEAR(justLeft[c], left[c], 0.01f * left[c] + 1e-4f) << "channel " << c;
+      EXPECT_NEAR(justRight[c], right[c], 0.01f * right[c] + 1e-4f) << "channel " << c;
+    }
+    EXPECT_GT(std::abs(blended.g - left.g), 0.1f * std::abs(right.g - left.g)) << "linear filtering blends there";
+  }
+}
+
+TEST_F(GpuTest, NearestMinificationSamplesOneTexelUnmipped) {
+  // The two-colour texture repeated 16 times each way across the quad (128 texels over 51 pixels:
+  // about 2.5 texels a pixel; both ways, as the reference's ray cones are isotropic, their width
+  // the geometric mean of the two axes' rates). minFilter NEAREST reads one texel of the full-size image per pixel, so every
+  // pixel is one of the two colours whole (aliased, as asked); the default trilinear filter blends
+  // mips, so pixels fall between them. Counted along the middle row, shading pass and reference:
+  // with NEAREST no pixel is more than 2 % (of the colours' distance) from one of them; with
+  // trilinear most are.
+  const fs::path texture = writeTexture();
+  QuadSpec nearest = quad(glm::vec3(1.0f), texture), trilinear = nearest;
+  nearest.uScale = trilinear.uScale = nearest.vScale = trilinear.vScale = 16.0f;
+  nearest.minFilter = TINYGLTF_TEXTURE_FILTER_NEAREST;
+  const prism::Scene aliased = load(writeQuad("min_nearest.gltf", nearest)), filtered = load(writeQuad("min_trilinear.gltf", trilinear));
+  const prism::Scene plainLeft = load(writeQuad("min_left.gltf", quad(srgbToLinear(kLeft))));
+  const prism::Scene plainRight = load(writeQuad("min_right.gltf", quad(srgbToLinear(kRight))));
+  for (bool reference : {false, true}) {
+    SCOPED_TRACE(reference ? "reference renderer" : "shading pass");
+    // The two colours as the quad shows them (lit: its Fresnel share added), at the same pixels.
+    const prism::ImageData left = render(*ctx, plainLeft, reference), right = render(*ctx, plainRight, reference);
+    auto inBetween = [&](const prism::ImageData& img) {
+      int n = 0;
+      for (uint32_t x = 10; x < 54; ++x) {
+        const float l = left.at(x, 32, 1), r = right.at(x, 32, 1), f = (img.at(x, 32, 1) - l) / (r - l);
+        n += f > 0.02f && f < 0.98f;
+      }
+      return n;
+    };
+    EXPECT_EQ(inBetween(render(*ctx, aliased, reference)), 0);
+    EXPECT_GT(inBetween(render(*ctx, filtered, reference)), 22);
+  }
+}
+
 TEST_F(GpuTest, UndecodableTextureIsAClearError) {
   const fs::path kDir = quadDir();
   {  // PNG's signature, then nothing a decoder can use
