@@ -11,12 +11,13 @@ endif()
 set(engine ${PROJECT_SOURCE_DIR}/engine)
 add_library(prism_fuzz_core STATIC
   ${engine}/base/atomic_file.cpp ${engine}/base/host_image.cpp ${engine}/base/strings.cpp
-  ${engine}/scene/scene_file.cpp ${engine}/scene/animation.cpp ${engine}/scene/mesh.cpp ${engine}/scene/shapes.cpp
-  ${engine}/scene/obj_loader.cpp ${engine}/scene/gltf_loader.cpp ${engine}/scene/gltf_scene.cpp ${engine}/scene/bvh.cpp
-  ${engine}/io/image_io.cpp ${engine}/io/cube_sampling.cpp ${engine}/io/cube_exr.cpp ${engine}/io/exr_header.cpp
-  ${engine}/io/environment_io.cpp
+  ${engine}/scene/scene_file.cpp ${engine}/scene/animation.cpp ${engine}/scene/mesh.cpp ${engine}/scene/tangents.cpp
+  ${engine}/scene/shapes.cpp ${engine}/scene/obj_loader.cpp ${engine}/scene/gltf_loader.cpp ${engine}/scene/gltf_scene.cpp
+  ${engine}/scene/bvh.cpp ${engine}/io/image_io.cpp ${engine}/io/paths.cpp ${engine}/io/cube_sampling.cpp
+  ${engine}/io/cube_exr.cpp ${engine}/io/exr_header.cpp ${engine}/io/environment_io.cpp
   targets.cpp)
 target_include_directories(prism_fuzz_core PUBLIC ${engine} ${PROJECT_SOURCE_DIR}/shaders ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(prism_fuzz_core PRIVATE PRISM_ASSET_DIR="${PRISM_ASSET_DIR}")  # (io/paths.cpp)
 target_compile_definitions(prism_fuzz_core PUBLIC GLM_FORCE_DEPTH_ZERO_TO_ONE GLM_FORCE_RADIANS GLM_ENABLE_EXPERIMENTAL)
 target_compile_options(prism_fuzz_core PUBLIC -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
                                               -fno-omit-frame-pointer -g)

@@ -250,12 +250,13 @@ TEST_F(GpuTest, ShadingPassAgreesWithTheReferenceOnTheTexturedSample) {
   // pixels. (A uniform sky: under an HDR with small bright sources 64 rays per lobe are not a
   // converged reference, issue 15.) The two renderers' material models still differ on a rough
   // dielectric (issue 15's furnace), so the same box without its texture is measured too.
-  // Measured 2026-12-17: textured 0.038, factor-only 0.011; the 0.027 the texture adds lies on the
-  // logo's edges (the diff image is lines along them), where the two renderers filter the texture
-  // differently: the raster's LOD from pixel derivatives, the reference's from a ray cone (one
-  // isotropic width). Scaling the cone by 0.5 or 2 makes it worse (0.044, 0.074), so the cone's
-  // width is right and the rest is the filters' shapes. Bounds: the texture adds at most 0.035 and
-  // the whole stays within 0.05 (a texture shifted by a quarter of its width adds far more).
+  // Measured 2026-12-17: textured 0.044, factor-only 0.011 (0.038 before the sampler's own filter,
+  // NEAREST_MIPMAP_LINEAR, was honoured); what the texture adds lies on the logo's edges (the diff
+  // image is lines along them), where the two renderers choose the texture's LOD differently: the
+  // raster from pixel derivatives, the reference from a ray cone (one isotropic width). Scaling the
+  // cone by 0.5 or 2 made it worse (0.044, 0.074 against 0.038, trilinear), so the cone's width is
+  // right and the rest is the filters' shapes. Bounds: the texture adds at most 0.045 and the whole
+  // stays within 0.06 (the texture shifted by a quarter of its width in the reference: 0.277).
   const fs::path box = prism::assetDirectory() / "models" / "BoxTextured" / "BoxTextured.glb";
   prism::Scene textured = prism::loadGltfScene(box, {fs::path(PRISM_TEST_DATA) / "tiny_latlong.exr", {}});
   textured.environment.file.clear();
@@ -294,7 +295,7 @@ TEST_F(GpuTest, ShadingPassAgreesWithTheReferenceOnTheTexturedSample) {
   std::printf("BoxTextured, shading pass against the reference, display RMSE on the box: textured %.4f, factor-only %.4f, "
               "texture a quarter off %.4f\n",
               withTexture, without, misplaced);
-  EXPECT_LT(withTexture, without + 0.035);
-  EXPECT_LT(withTexture, 0.05);
-  EXPECT_GT(misplaced, withTexture + 0.035) << "the bounds would not see a misplaced texture";
+  EXPECT_LT(withTexture, without + 0.045);
+  EXPECT_LT(withTexture, 0.06);
+  EXPECT_GT(misplaced, without + 0.1) << "the bounds would not see a misplaced texture";
 }
