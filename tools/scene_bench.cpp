@@ -27,13 +27,6 @@ struct Setting {
   bool factorOnly = false;
 };
 
-// The scene without its textures and vertex colours: the same geometry and factors.
-Scene factorOnly(Scene s) {
-  for (Material& m : s.materials)
-    for (TextureRef* t : m.textures()) t->image = -1;
-  for (Object& o : s.objects) o.vertexColors = false;
-  return s;
-}
 
 std::vector<Setting> settingsFor(bool quick) {
   std::vector<Setting> s;

@@ -142,6 +142,12 @@ Renderer::ProbeWork Renderer::planProbe(double time) {
   return w;
 }
 
+void Renderer::setShading(const ShadingOptions& shading) {
+  if (shading.shadows != settings_.shading.shadows)
+    throw Error("shadows cannot be turned on or off in a running renderer (its ray tracers are specialized on them): make a new one");
+  settings_.shading = shading;
+}
+
 FrameTiming Renderer::renderFrame(double time, TimingClock clock) {
   using Clock = std::chrono::steady_clock;
   auto ms = [](Clock::duration d) { return std::chrono::duration<double, std::milli>(d).count(); };

@@ -62,7 +62,7 @@ struct RenderSettings {
   uint32_t brightTexels = kBrightAuto;
   uint32_t levels = 0;    // prefiltered levels; 0: the scene's probe.levels (whose 0 is the whole chain)
   bool everything = false;  // run every pass and level whatever the scene needs (for comparison)
-  ShadingOptions shading;   // can also be changed between frames (setShading)
+  ShadingOptions shading;   // can also be changed between frames (setShading), but for shadows
   // Render the reference instead (ReferencePass: ray traced, no probe), then tone map it.
   bool reference = false;
   uint32_t referenceSamples = 128;  // rays per lobe where a reference path is gathered
@@ -75,7 +75,9 @@ class Renderer {
   FrameTiming renderFrame(double time, TimingClock clock);
 
   // Takes effect from the next frame (a shading variant not used before is compiled then).
-  void setShading(const ShadingOptions& shading) { settings_.shading = shading; }
+  // Shadows are fixed when the renderer is made (the probe render's and the reference's pipelines
+  // are specialized on them): a change of `shadows` here throws prism::Error; make a new renderer.
+  void setShading(const ShadingOptions& shading);
   const RenderSettings& settings() const { return settings_; }
   // The tone-mapped RGBA8 image (sRGB-encoded values) of the last frame, in TonemapPass::kLdrReadyState
   // (a presenter copies it out and must leave it in that state).

@@ -1,6 +1,7 @@
 #include "passes/shade_pass.h"
 
 #include <algorithm>
+#include <optional>
 
 #include "passes/scene_gpu.h"
 
@@ -71,13 +72,16 @@ uint64_t variantKey(uint32_t variant, const Object& o) { return uint64_t(variant
 }  // namespace
 
 void ShadePass::prepare(const Scene& scene, const ShadingOptions& options) {
-  // Shadow rays meet every shape of the scene, and read what the blockers cover.
+  // Shadow rays meet every shape of the scene, and read what the blockers cover (the scene's
+  // features, worked out only when a pipeline is to be made: prepare runs every frame).
   const bool shadows = options.shadows && !scene.lights.empty();
-  const TraceFeatures features = traceFeatures(scene, false, shadows);
+  std::optional<TraceFeatures> sceneFeatures;
   for (const Object& o : scene.objects) {
     uint32_t v = variant(o, scene.materials.at(o.material), options);
     uint64_t key = variantKey(v, o);
     if (variants_.count(key)) continue;
+    if (!sceneFeatures) sceneFeatures = traceFeatures(scene, false, shadows);
+    const TraceFeatures& features = *sceneFeatures;
     // Blended objects test depth against what is opaque but write none (they are drawn after it,
     // far to near); double-sided ones are not culled.
     const bool blend = (v & PRISM_VARIANT_BLEND) != 0;
@@ -133,15 +137,20 @@ void ShadePass::record(VkCommandBuffer cmd, const Scene& scene, double time, std
   // triangles and the same objectTransform the probe's ray tracing uses, with its variant. Opaque
   // (and masked) objects first, then the sky, then blended ones from far to near (by their bounds'
   // centres: glTF's BLEND is "over" what lies behind, and the order is per object, not per pixel).
-  std::vector<uint32_t> opaque, blended;
+  std::vector<uint32_t>& opaque = opaque_;
+  std::vector<uint32_t>& blended = blended_;
+  std::vector<float>& distance = distance_;
+  opaque.clear();
+  blended.clear();
+  distance.assign(scene.objects.size(), 0.0f);
   for (uint32_t i = 0; i < uint32_t(scene.objects.size()); ++i)
     (scene.materials.at(scene.objects[i].material).alphaMode == Material::AlphaMode::Blend ? blended : opaque).push_back(i);
-  std::vector<float> distance(scene.objects.size(), 0.0f);
   for (uint32_t i : blended) {
     const auto b = objectBounds(scene, scene.objects[i], time);
     distance[i] = glm::length(0.5f * (b[0] + b[1]) - scene.camera.position);
   }
-  std::stable_sort(blended.begin(), blended.end(), [&](uint32_t a, uint32_t b) { return distance[a] > distance[b]; });
+  std::sort(blended.begin(), blended.end(),  // (ties by index: the same order every frame)
+            [&](uint32_t a, uint32_t b) { return distance[a] != distance[b] ? distance[a] > distance[b] : a < b; });
   const Program* bound = nullptr;
   auto draw = [&](uint32_t i) {
     const Object& o = scene.objects[i];

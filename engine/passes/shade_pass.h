@@ -2,6 +2,7 @@
 // dynamic rendering into an HDR target, shaded with the frame's probe.
 #pragma once
 #include <map>
+#include <vector>
 
 #include "passes/hdr_target.h"
 #include "scene/scene.h"
@@ -73,6 +74,8 @@ class ShadePass {
   Program sky_;
   Shader vertex_, fragment_;
   std::map<uint64_t, Program> variants_;  // by variant and shape
+  std::vector<uint32_t> opaque_, blended_;  // record()'s draw order, kept between frames (no per-frame allocation)
+  std::vector<float> distance_;
 };
 
 }  // namespace prism

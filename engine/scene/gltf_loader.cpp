@@ -77,6 +77,58 @@ uint32_t readIndex(const AccessorBytes& a, size_t size, size_t i) {
   return v;
 }
 
+// A vertex attribute of POSITION's count, dense, read as floats: float components, or (where
+// glTF allows them) normalized unsigned bytes or shorts, mapped to [0, 1].
+struct Attribute {
+  AccessorBytes bytes;
+  int componentType = TINYGLTF_COMPONENT_TYPE_FLOAT;
+  int components = 0;
+  std::string name;  // "<primitive>: KEY", for messages
+
+  // Element v; the components the attribute lacks keep `fill`'s. Non-finite floats are an error.
+  glm::vec4 read(uint32_t v, glm::vec4 fill = glm::vec4(0.0f)) const {
+    const unsigned char* p = bytes.data + size_t(v) * bytes.stride;
+    for (int c = 0; c < components; ++c) {
+      if (componentType == TINYGLTF_COMPONENT_TYPE_FLOAT) {
+        std::memcpy(&fill[c], p + 4 * c, 4);
+        if (!std::isfinite(fill[c])) throw Error(name + " of vertex " + std::to_string(v) + " is not finite");
+      } else if (componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT) {
+        uint16_t x;
+        std::memcpy(&x, p + 2 * c, 2);
+        fill[c] = float(x) / 65535.0f;
+      } else {
+        fill[c] = float(p[c]) / 255.0f;
+      }
+    }
+    return fill;
+  }
+};
+
+// The primitive's attribute `key`, if it has one: of one of `types` (TINYGLTF_TYPE_VEC2 ..), float
+// or, with `normalizedIntegers`, normalized unsigned byte or short; else an error saying it must be
+// `described`.
+std::optional<Attribute> attribute(const tinygltf::Model& model, const tinygltf::Primitive& prim, const std::string& key,
+                                   size_t count, std::initializer_list<int> types, bool normalizedIntegers,
+                                   const std::string& what, const char* described) {
+  auto it = prim.attributes.find(key);
+  if (it == prim.attributes.end()) return std::nullopt;
+  Attribute a;
+  a.name = what + ": " + key;
+  const tinygltf::Accessor& acc = element(model.accessors, it->second, a.name, "accessor", "accessors");
+  const size_t component = acc.componentType == TINYGLTF_COMPONENT_TYPE_FLOAT            ? 4
+                           : acc.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT ? 2
+                           : acc.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE  ? 1
+                                                                                         : 0;
+  const bool typed = std::find(types.begin(), types.end(), acc.type) != types.end();
+  if (component == 0 || !typed || acc.count != count || acc.sparse.isSparse || acc.bufferView < 0 ||
+      (component != 4 && !(normalizedIntegers && acc.normalized)))
+    throw Error(a.name + " must be " + described);
+  a.componentType = acc.componentType;
+  a.components = acc.type == TINYGLTF_TYPE_VEC2 ? 2 : acc.type == TINYGLTF_TYPE_VEC3 ? 3 : 4;
+  a.bytes = accessorBytes(model, acc, component * size_t(a.components), a.name);
+  return a;
+}
+
 bool finite(const glm::mat4& m) {
   for (int c = 0; c < 4; ++c)
     for (int r = 0; r < 4; ++r)
@@ -123,95 +175,23 @@ void gltfPrimitive(GltfWalk& w, const glm::mat4& world, const glm::mat3& normalM
       pa.bufferView < 0)
     throw Error(what + ": POSITION must be a dense float VEC3 accessor");
   const AccessorBytes positions = accessorBytes(model, pa, 12, what + ": POSITION");
-  std::optional<AccessorBytes> normals;
-  if (auto nit = prim.attributes.find("NORMAL"); nit != prim.attributes.end()) {
-    const tinygltf::Accessor& na = element(model.accessors, nit->second, what + ": NORMAL", "accessor", "accessors");
-    if (na.componentType != TINYGLTF_COMPONENT_TYPE_FLOAT || na.type != TINYGLTF_TYPE_VEC3 || na.count != pa.count ||
-        na.sparse.isSparse || na.bufferView < 0)
-      throw Error(what + ": NORMAL must be a dense float VEC3 accessor of POSITION's count");
-    normals = accessorBytes(model, na, 12, what + ": NORMAL");
-  }
-  std::optional<AccessorBytes> tangents;
-  if (auto tit = prim.attributes.find("TANGENT"); tit != prim.attributes.end()) {
-    const tinygltf::Accessor& ta = element(model.accessors, tit->second, what + ": TANGENT", "accessor", "accessors");
-    if (ta.componentType != TINYGLTF_COMPONENT_TYPE_FLOAT || ta.type != TINYGLTF_TYPE_VEC4 || ta.count != pa.count ||
-        ta.sparse.isSparse || ta.bufferView < 0)
-      throw Error(what + ": TANGENT must be a dense float VEC4 accessor of POSITION's count");
-    tangents = accessorBytes(model, ta, 16, what + ": TANGENT");
-  }
+  const char* kFloat3 = "a dense float VEC3 accessor of POSITION's count";
+  const char* kFloat4 = "a dense float VEC4 accessor of POSITION's count";
+  const std::optional<Attribute> normals = attribute(model, prim, "NORMAL", pa.count, {TINYGLTF_TYPE_VEC3}, false, what, kFloat3);
+  const std::optional<Attribute> tangents = attribute(model, prim, "TANGENT", pa.count, {TINYGLTF_TYPE_VEC4}, false, what, kFloat4);
   // A mirroring transform turns the winding (glTF: the triangles are then clockwise) and the
   // tangent frames' handedness.
   const bool mirrored = glm::determinant(glm::mat3(world)) < 0.0f;
-  // TEXCOORD_0 and _1: float, or normalized unsigned byte or short VEC2 (glTF's three kinds).
-  struct TexCoords {
-    AccessorBytes bytes;
-    int componentType = 0;
-  };
-  std::optional<TexCoords> texCoords[2];
-  for (int set = 0; set < 2; ++set) {
-    const std::string key = "TEXCOORD_" + std::to_string(set);
-    auto tit = prim.attributes.find(key);
-    if (tit == prim.attributes.end()) continue;
-    const tinygltf::Accessor& ta = element(model.accessors, tit->second, what + ": " + key, "accessor", "accessors");
-    const size_t size = ta.componentType == TINYGLTF_COMPONENT_TYPE_FLOAT            ? 8
-                        : ta.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT ? 4
-                        : ta.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE  ? 2
-                                                                                     : 0;
-    if (size == 0 || ta.type != TINYGLTF_TYPE_VEC2 || ta.count != pa.count || ta.sparse.isSparse || ta.bufferView < 0 ||
-        (size != 8 && !ta.normalized))
-      throw Error(what + ": " + key + " must be a dense VEC2 accessor of POSITION's count (float, or normalized unsigned byte or short)");
-    texCoords[set] = TexCoords{accessorBytes(model, ta, size, what + ": " + key), ta.componentType};
-  }
-  // COLOR_0: VEC3 or VEC4, float or normalized unsigned byte or short (linear; alpha 1 for VEC3).
-  std::optional<TexCoords> colors;
-  int colorComponents = 0;
-  if (auto cit = prim.attributes.find("COLOR_0"); cit != prim.attributes.end()) {
-    const tinygltf::Accessor& ca = element(model.accessors, cit->second, what + ": COLOR_0", "accessor", "accessors");
-    const size_t component = ca.componentType == TINYGLTF_COMPONENT_TYPE_FLOAT            ? 4
-                             : ca.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT ? 2
-                             : ca.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE  ? 1
-                                                                                          : 0;
-    colorComponents = ca.type == TINYGLTF_TYPE_VEC3 ? 3 : ca.type == TINYGLTF_TYPE_VEC4 ? 4 : 0;
-    if (component == 0 || colorComponents == 0 || ca.count != pa.count || ca.sparse.isSparse || ca.bufferView < 0 ||
-        (component != 4 && !ca.normalized))
-      throw Error(what + ": COLOR_0 must be a dense VEC3 or VEC4 accessor of POSITION's count (float, or normalized unsigned byte or short)");
-    colors = TexCoords{accessorBytes(model, ca, component * size_t(colorComponents), what + ": COLOR_0"), ca.componentType};
-  }
-  auto color = [&](uint32_t v) {
-    const unsigned char* p = colors->bytes.data + v * colors->bytes.stride;
-    glm::vec4 out(1.0f);
-    for (int c = 0; c < colorComponents; ++c) {
-      if (colors->componentType == TINYGLTF_COMPONENT_TYPE_FLOAT) {
-        std::memcpy(&out[c], p + 4 * c, 4);
-        if (!std::isfinite(out[c])) throw Error(what + ": COLOR_0 of vertex " + std::to_string(v) + " is not finite");
-        out[c] = std::clamp(out[c], 0.0f, 1.0f);
-      } else if (colors->componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT) {
-        uint16_t x;
-        std::memcpy(&x, p + 2 * c, 2);
-        out[c] = float(x) / 65535.0f;
-      } else {
-        out[c] = float(p[c]) / 255.0f;
-      }
-    }
-    return out;
-  };
-  auto texCoord = [&](int set, uint32_t v) {
-    const TexCoords& t = *texCoords[set];
-    const unsigned char* p = t.bytes.data + v * t.bytes.stride;
-    glm::vec2 out;
-    if (t.componentType == TINYGLTF_COMPONENT_TYPE_FLOAT) {
-      std::memcpy(&out, p, 8);
-      if (!std::isfinite(out.x) || !std::isfinite(out.y))
-        throw Error(what + ": TEXCOORD_" + std::to_string(set) + " of vertex " + std::to_string(v) + " is not finite");
-    } else if (t.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT) {
-      uint16_t s[2];
-      std::memcpy(s, p, 4);
-      out = glm::vec2(s[0], s[1]) / 65535.0f;
-    } else {
-      out = glm::vec2(p[0], p[1]) / 255.0f;
-    }
-    return out;
-  };
+  // TEXCOORD_0 and _1 (VEC2) and COLOR_0 (VEC3 or VEC4, linear; alpha 1 for VEC3): float, or
+  // normalized unsigned byte or short (glTF's three kinds).
+  const std::optional<Attribute> texCoords[2] = {
+      attribute(model, prim, "TEXCOORD_0", pa.count, {TINYGLTF_TYPE_VEC2}, true, what,
+                "a dense VEC2 accessor of POSITION's count (float, or normalized unsigned byte or short)"),
+      attribute(model, prim, "TEXCOORD_1", pa.count, {TINYGLTF_TYPE_VEC2}, true, what,
+                "a dense VEC2 accessor of POSITION's count (float, or normalized unsigned byte or short)")};
+  const std::optional<Attribute> colors =
+      attribute(model, prim, "COLOR_0", pa.count, {TINYGLTF_TYPE_VEC3, TINYGLTF_TYPE_VEC4}, true, what,
+                "a dense VEC3 or VEC4 accessor of POSITION's count (float, or normalized unsigned byte or short)");
   std::vector<uint32_t> indices;
   if (prim.indices >= 0) {
     const tinygltf::Accessor& ia = element(model.accessors, prim.indices, what + ": indices", "accessor", "accessors");
@@ -240,17 +220,14 @@ void gltfPrimitive(GltfWalk& w, const glm::mat4& world, const glm::mat3& normalM
       r.p[c] = glm::vec3(world * glm::vec4(p, 1.0f));
       if (!(glm::all(glm::lessThanEqual(glm::abs(r.p[c]), glm::vec3(kMaxCoordinate)))))
         throw Error(what + ": vertex " + std::to_string(v) + " is out of range (at most 1e15 in magnitude, after the node transforms)");
-      if (normals) r.n[c] = normalMatrix * readVec3(*normals, v);
+      if (normals) r.n[c] = normalMatrix * glm::vec3(normals->read(v));
       if (tangents) {
-        float q[4];
-        std::memcpy(q, tangents->data + v * tangents->stride, 16);
-        if (!std::isfinite(q[0]) || !std::isfinite(q[1]) || !std::isfinite(q[2]) || !std::isfinite(q[3]))
-          throw Error(what + ": TANGENT of vertex " + std::to_string(v) + " is not finite");
-        r.t[c] = glm::vec4(glm::mat3(world) * glm::vec3(q[0], q[1], q[2]), (q[3] < 0.0f) != mirrored ? -1.0f : 1.0f);
+        const glm::vec4 q = tangents->read(v);
+        r.t[c] = glm::vec4(glm::mat3(world) * glm::vec3(q), (q.w < 0.0f) != mirrored ? -1.0f : 1.0f);
       }
-      if (colors) r.color[c] = color(v);
-      if (texCoords[0]) r.uv[c] = glm::vec4(texCoord(0, v), r.uv[c].z, r.uv[c].w);
-      if (texCoords[1]) r.uv[c] = glm::vec4(r.uv[c].x, r.uv[c].y, texCoord(1, v));
+      if (colors) r.color[c] = glm::clamp(colors->read(v, glm::vec4(1.0f)), 0.0f, 1.0f);
+      if (texCoords[0]) r.uv[c] = glm::vec4(glm::vec2(texCoords[0]->read(v)), r.uv[c].z, r.uv[c].w);
+      if (texCoords[1]) r.uv[c] = glm::vec4(r.uv[c].x, r.uv[c].y, glm::vec2(texCoords[1]->read(v)));
     }
     w.file.triangles.push_back(r);
     w.file.triangleMaterial.push_back(prim.material);

@@ -449,6 +449,13 @@ bool sceneReadsSurfaceData(const Scene& scene) {
   return false;
 }
 
+Scene factorOnly(Scene s) {
+  for (Material& m : s.materials)
+    for (TextureRef* t : m.textures()) t->image = -1;
+  for (Object& o : s.objects) o.vertexColors = false;
+  return s;
+}
+
 bool sceneHasCoverage(const Scene& scene) {
   for (const Material& m : scene.materials)
     if (m.alphaMode != Material::AlphaMode::Opaque) return true;

@@ -8,6 +8,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include <glm/glm.hpp>
@@ -75,8 +76,10 @@ struct Material {
             &transmissionTexture, &thicknessTexture, &specularTexture, &specularColorTexture};
   }
   std::array<TextureRef*, kTextureSlots> textures() {
-    return {&baseColorTexture, &emissiveTexture, &metallicRoughnessTexture, &normalTexture, &occlusionTexture,
-            &transmissionTexture, &thicknessTexture, &specularTexture, &specularColorTexture};
+    std::array<TextureRef*, kTextureSlots> out;
+    const auto slots = std::as_const(*this).textures();  // (one list of the slots)
+    for (size_t k = 0; k < kTextureSlots; ++k) out[k] = const_cast<TextureRef*>(slots[k]);
+    return out;
   }
   static constexpr std::array<bool, kTextureSlots> kSrgb{true, true, false, false, false, false, false, false, true};
   static constexpr std::array<const char*, kTextureSlots> kNames{
@@ -205,6 +208,9 @@ bool sceneHasTextures(const Scene& scene);
 bool sceneReadsSurfaceData(const Scene& scene);
 // Whether some material is not opaque (alphaMode MASK or BLEND: constant 3).
 bool sceneHasCoverage(const Scene& scene);
+// The scene without its textures and vertex colours: the same geometry and factors (what the
+// surface data costs, and what it changes, is measured against it).
+Scene factorOnly(Scene scene);
 
 // Throws prism::Error "<file>: <field path>: <what is wrong>".
 Scene loadScene(const std::filesystem::path& file);

@@ -2,8 +2,13 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
+
+#include "cube_map.h"
+#include "passes/probe_pass.h"
+#include "vk/transfer.h"
 
 namespace prism::test {
 
@@ -218,6 +223,32 @@ ImageData renderQuad(const Context& ctx, const Scene& scene, bool reference) {
   Renderer r(ctx, scene, s);
   r.renderFrame(0.0, TimingClock::Fenced);
   return r.readHdr();
+}
+
+ImageData renderProbeFace(const Context& ctx, CommandRunner& runner, const Scene& scene, uint32_t face) {
+  RenderSettings settings;
+  settings.width = settings.height = 16;
+  Renderer renderer(ctx, scene, settings);
+  renderer.renderFrame(0.0, TimingClock::Fenced);
+  return readbackImage(ctx, runner, renderer.probe().cube(), ProbePass::kReadyState, 0, face);
+}
+
+glm::vec3 meanOverPlane(const ImageData& image, uint32_t face, glm::vec3 origin, int axis, const std::function<bool(glm::vec3)>& inside,
+                        int atLeast) {
+  const uint32_t n = image.width;
+  glm::vec3 sum(0.0f);
+  int count = 0;
+  for (uint32_t j = 0; j < n; ++j)
+    for (uint32_t i = 0; i < n; ++i) {
+      const glm::vec3 d = glm::normalize(gpu::cubeDirection(face, (glm::vec2(i, j) + 0.5f) / float(n)));
+      if (!(-origin[axis] / d[axis] > 0.0f)) continue;  // the plane is behind this texel's ray
+      const glm::vec3 p = origin + d * (-origin[axis] / d[axis]);
+      if (!inside(p)) continue;
+      sum += glm::vec3(image.at(i, j, 0), image.at(i, j, 1), image.at(i, j, 2));
+      ++count;
+    }
+  EXPECT_GE(count, atLeast) << "texels of face " << face << " that see the region";
+  return sum / float(std::max(count, 1));
 }
 
 glm::vec3 meanRgb(const ImageData& img, uint32_t x0, uint32_t x1, uint32_t y0, uint32_t y1) {

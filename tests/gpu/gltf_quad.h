@@ -6,6 +6,7 @@
 
 #include <array>
 #include <filesystem>
+#include <functional>
 #include <optional>
 #include <string>
 
@@ -14,6 +15,7 @@
 #include "frame/renderer.h"
 #include "io/image_io.h"
 #include "scene/scene.h"
+#include "vk/commands.h"
 #include "vk/context.h"
 
 namespace prism::test {
@@ -67,6 +69,15 @@ Scene loadQuad(const fs::path& file, glm::vec3 sky = glm::vec3(1.0f), const std:
 // One frame at 64 x 64: the shading pass or the reference renderer (16 rays per lobe: the same
 // sample pattern in every render compared, so noise cancels). Linear radiance.
 ImageData renderQuad(const Context& ctx, const Scene& scene, bool reference);
+
+// One frame of `scene` (at 16 x 16: only the probe is read) and its probe's level-0 face `face`.
+ImageData renderProbeFace(const Context& ctx, CommandRunner& runner, const Scene& scene, uint32_t face);
+
+// The mean rgb of the texels of probe face `face` (size x size, `image`) whose ray from `origin`
+// meets the plane where coordinate `axis` (0 x, 1 y, 2 z) is 0 at a point `inside` accepts; fails
+// the test when fewer than `atLeast` do.
+glm::vec3 meanOverPlane(const ImageData& image, uint32_t face, glm::vec3 origin, int axis, const std::function<bool(glm::vec3)>& inside,
+                        int atLeast);
 
 // The mean rgb over a box of pixels [x0, x1) x [y0, y1).
 glm::vec3 meanRgb(const ImageData& img, uint32_t x0, uint32_t x1, uint32_t y0, uint32_t y1);

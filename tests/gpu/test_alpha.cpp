@@ -3,11 +3,8 @@
 // themselves (gltf_quad.h).
 #include <cmath>
 
-#include "cube_map.h"
 #include "gpu/gltf_quad.h"
 #include "gpu/gpu_test.h"
-#include "passes/probe_pass.h"
-#include "vk/transfer.h"
 
 using prism::test::GpuTest;
 using namespace prism::test;
@@ -30,24 +27,8 @@ glm::vec3 probeSees(const prism::Context& ctx, prism::CommandRunner& runner, con
   prism::Scene s = prism::loadGltfScene(file, {fs::path(PRISM_TEST_DATA) / "tiny_latlong.exr", glm::vec3(0, 0, 2)});
   s.environment.file.clear();
   s.environment.color = kSky;
-  prism::RenderSettings settings;
-  settings.width = settings.height = 16;
-  prism::Renderer renderer(ctx, s, settings);
-  renderer.renderFrame(0.0, prism::TimingClock::Fenced);
-  const uint32_t n = renderer.probeSize();
-  const prism::ImageData face = prism::readbackImage(ctx, runner, renderer.probe().cube(), prism::ProbePass::kReadyState, 0, 5);
-  glm::vec3 sum(0.0f);
-  int count = 0;
-  for (uint32_t j = 0; j < n; ++j)
-    for (uint32_t i = 0; i < n; ++i) {
-      const glm::vec3 d = glm::normalize(prism::gpu::cubeDirection(5, (glm::vec2(i, j) + 0.5f) / float(n)));
-      const glm::vec3 p = glm::vec3(0, 0, 2) + d * (2.0f / -d.z);
-      if (p.x < x0 || p.x > x1 || std::abs(p.y) > 0.4f) continue;
-      sum += glm::vec3(face.at(i, j, 0), face.at(i, j, 1), face.at(i, j, 2));
-      ++count;
-    }
-  EXPECT_GT(count, 20);
-  return sum / float(std::max(count, 1));
+  return meanOverPlane(renderProbeFace(ctx, runner, s, 5), 5, glm::vec3(0, 0, 2), 2,
+                       [&](glm::vec3 p) { return p.x >= x0 && p.x <= x1 && std::abs(p.y) <= 0.4f; }, 21);
 }
 
 void expectNear(glm::vec3 got, glm::vec3 want, float relative, const char* what) {

@@ -9,8 +9,6 @@
 #include "cube_map.h"
 #include "gpu/gltf_quad.h"
 #include "gpu/gpu_test.h"
-#include "passes/probe_pass.h"
-#include "vk/transfer.h"
 
 using prism::test::GpuTest;
 using namespace prism::test;
@@ -82,12 +80,8 @@ TEST_F(GpuTest, NormalTextureTiltsAMirrorsReflectionByItsAngle) {
   probeScene.environment.file.clear();
   probeScene.environment.faces = sky;
   ASSERT_FALSE(probeScene.objects[0].hero);  // the probe is outside the quad's bounds: the quad is in its view
-  prism::RenderSettings settings;
-  settings.width = settings.height = 16;
-  prism::Renderer renderer(*ctx, probeScene, settings);
-  renderer.renderFrame(0.0, prism::TimingClock::Fenced);
-  const uint32_t size = renderer.probeSize();
-  const prism::ImageData face = prism::readbackImage(*ctx, *runner, renderer.probe().cube(), prism::ProbePass::kReadyState, 0, 5);
+  const prism::ImageData face = renderProbeFace(*ctx, *runner, probeScene, 5);
+  const uint32_t size = face.width;
   const glm::vec3 got = decodedDirection(meanRgb(face, size / 2 - 1, size / 2 + 1, size / 2 - 1, size / 2 + 1));
   EXPECT_LT(angleBetween(got, expected), 0.75f) << "probe render: (" << got.x << ", " << got.y << ", " << got.z << ")";
 }

@@ -6,13 +6,11 @@
 #include <cmath>
 #include <string>
 
-#include "cube_map.h"
+#include "gpu/gltf_quad.h"
 #include "gpu/gpu_test.h"
 #include "frame/renderer.h"
 #include "optics.h"
-#include "passes/probe_pass.h"
 #include "scene/scene.h"
-#include "vk/transfer.h"
 
 using prism::test::GpuTest;
 
@@ -115,24 +113,8 @@ TEST_F(GpuTest, ProbeRenderSeesTheShadows) {
   // [1, 1.8]) under 1 % of the lit part (x in [-1.8, -1]) behind an opaque box, and 0.902 x the
   // tint of it behind the glass one (within 3 %: the two parts are seen from different angles).
   auto probeFloor = [&](const prism::Scene& scene, float x0, float x1) {
-    prism::RenderSettings settings;
-    settings.width = settings.height = 16;
-    prism::Renderer renderer(*ctx, scene, settings);
-    renderer.renderFrame(0.0, prism::TimingClock::Fenced);
-    const uint32_t n = renderer.probeSize();
-    const prism::ImageData face = prism::readbackImage(*ctx, *runner, renderer.probe().cube(), prism::ProbePass::kReadyState, 0, 3);
-    glm::vec3 sum(0.0f);
-    int count = 0;
-    for (uint32_t j = 0; j < n; ++j)
-      for (uint32_t i = 0; i < n; ++i) {
-        const glm::vec3 d = glm::normalize(prism::gpu::cubeDirection(3, (glm::vec2(i, j) + 0.5f) / float(n)));
-        const glm::vec3 p = glm::vec3(0, 3, 0) + d * (3.0f / -d.y);
-        if (p.x < x0 || p.x > x1 || std::abs(p.z) > 0.3f) continue;
-        sum += glm::vec3(face.at(i, j, 0), face.at(i, j, 1), face.at(i, j, 2));
-        ++count;
-      }
-    EXPECT_GT(count, 10);
-    return sum / float(std::max(count, 1));
+    return prism::test::meanOverPlane(prism::test::renderProbeFace(*ctx, *runner, scene, 3), 3, glm::vec3(0, 3, 0), 1,
+                                      [&](glm::vec3 p) { return p.x >= x0 && p.x <= x1 && std::abs(p.z) <= 0.3f; }, 11);
   };
   const prism::Scene opaque = shadowScene("black", false), glass = shadowScene("glass", false);
   const glm::vec3 lit = probeFloor(opaque, -1.8f, -1.0f), shadowed = probeFloor(opaque, 1.0f, 1.8f);

@@ -265,9 +265,7 @@ TEST_F(GpuTest, ShadingPassAgreesWithTheReferenceOnTheTexturedSample) {
   sun.direction = glm::normalize(glm::vec3(-0.3f, -1.0f, -0.5f));
   sun.intensity = 2.0f;
   textured.lights = {sun};
-  prism::Scene plain = textured;
-  for (prism::Material& m : plain.materials)
-    for (prism::TextureRef* t : m.textures()) t->image = -1;
+  const prism::Scene plain = prism::factorOnly(textured);
   ASSERT_TRUE(prism::sceneHasTextures(textured));
   ASSERT_FALSE(prism::sceneHasTextures(plain));
   // The shading pass of `s` against the reference of `ref` (by default the same scene).
