@@ -228,9 +228,39 @@ vec3 surfaceFresnel(GpuMaterial m, float cosTheta) {
 
 vec3 absorption(GpuMaterial m);
 
-// Whether direct lights cast shadows (shared.h: specialization constant 4).
-layout(constant_id = 4) const uint kShadowsOn = 0u;
-const bool kShadows = kShadowsOn != 0u;
+// How direct lights cast shadows (shared.h: specialization constant 4, PRISM_SHADOWS_*): not at
+// all, by shadow rays (lightThrough) or from the lights' shadow maps (shade_map.frag only).
+layout(constant_id = 4) const uint kShadowsOn = PRISM_SHADOWS_OFF;
+const bool kShadows = kShadowsOn == PRISM_SHADOWS_RAYS;
+
+#ifdef PRISM_SHADOW_MAPS
+layout(binding = PRISM_BIND_SHADOW_MAP) uniform sampler2DArrayShadow shadowMaps;  // compare: lit where ref <= stored
+layout(std430, binding = PRISM_BIND_SHADOW_VIEWS) readonly buffer ShadowViewBlock { GpuShadowView shadowViews[]; };
+
+// What of a light reaches p (normal N) by its shadow map: the light's views start at `firstView`
+// (a point light's cube, or a wide spot's, picks the face by the major axis of p - the light);
+// `toLight` is the light's position minus p (a directional light: unused). The point is moved off
+// its surface along N by 1.5 texels (normal offset: covers the half-texel misplacement of the map's
+// samples and the bilinear comparison's footprint at any slope, without a depth bias to tune); one
+// bilinear comparison (2x2 texels), as hard as the punctual light's true shadow. Outside the view
+// (and in front of its near plane) nothing casts: lit; beyond its far plane: behind every caster.
+float shadowMapVisibility(uint firstView, vec3 p, vec3 N, vec3 toLight) {
+  uint view = firstView;
+  if (shadowViews[firstView].info.z > 1.5) {
+    vec3 d = -toLight, a = abs(d);
+    uint axis = a.x >= a.y && a.x >= a.z ? 0u : a.y >= a.z ? 1u : 2u;
+    view += 2u * axis + (d[axis] < 0.0 ? 1u : 0u);
+  }
+  GpuShadowView v = shadowViews[view];
+  float texel = v.info.y > 0.5 ? v.info.x * length(toLight) : v.info.x;
+  vec4 c = v.viewProj * vec4(p + N * (1.5 * texel), 1.0);
+  if (c.w <= 0.0) return 1.0;
+  vec3 ndc = c.xyz / c.w;
+  vec2 uv = ndc.xy * 0.5 + 0.5;
+  if (ndc.z < 0.0 || any(lessThan(uv, vec2(0.0))) || any(greaterThan(uv, vec2(1.0)))) return 1.0;
+  return texture(shadowMaps, vec4(uv, float(view), min(ndc.z, 1.0 - 1e-7)));
+}
+#endif
 
 // What of a light's radiance reaches p from direction L (unit) over the distance maxT: all of it
 // without shadows; else what the surfaces in between let through, up to PRISM_COVERAGE_LAYERS of
@@ -270,8 +300,12 @@ vec3 directLighting(GpuMaterial m, vec3 p, vec3 N, vec3 V, bool skipHero) {
   float a = max(m.params.y * m.params.y, 1e-3);
   vec3 diffuseColor = m.baseColor.rgb * (1.0 - m.params.x) * (1.0 - m.params.w);
   float NdotV = max(dot(N, V), 1e-4);
+  uint firstView = 0u;  // the light's first shadow view (PRISM_SHADOWS_MAP)
   for (uint i = 0u; i < frame.counts.y; ++i) {
     GpuLight light = lights[i];
+#ifdef PRISM_SHADOW_MAPS
+    uint lightViews = kShadowsOn == PRISM_SHADOWS_MAP ? uint(shadowViews[firstView].info.z) : 0u;
+#endif
     vec3 L;
     vec3 radiance = light.color.rgb;
     float distance = kNoHit;
@@ -291,8 +325,15 @@ vec3 directLighting(GpuMaterial m, vec3 p, vec3 N, vec3 V, bool skipHero) {
       }
     }
     float NdotL = dot(N, L);
+#ifdef PRISM_SHADOW_MAPS
+    uint view = firstView;
+    firstView += lightViews;
+    if (NdotL <= 0.0) continue;
+    if (kShadowsOn == PRISM_SHADOWS_MAP) radiance *= shadowMapVisibility(view, p, N, light.position.xyz - p);
+#else
     if (NdotL <= 0.0) continue;
     radiance *= lightThrough(p, L, distance, skipHero);
+#endif
     vec3 H = normalize(L + V);
     float NdotH = saturate(dot(N, H));
     vec3 F = surfaceFresnel(m, dot(V, H));

@@ -80,6 +80,8 @@ using uint = std::uint32_t;
 #define PRISM_BIND_SOURCE_VIEW 24  // a second view of a compute pass's source: all mips, or one level as layers
 #define PRISM_BIND_MIRROR 25     // the prefiltered cube's mirror level, written by bright_split.comp (storage image)
 #define PRISM_BIND_BRIGHT_COUNTS 26  // bright_split.comp's per-group counts per candidate, then each group's first entry (storage buffer)
+#define PRISM_BIND_SHADOW_MAP 27     // the lights' shadow maps: one D32 2D array, a layer per view (comparison sampler)
+#define PRISM_BIND_SHADOW_VIEWS 28   // GpuShadowView[], one per layer of the shadow maps (storage buffer)
 
 // Prefilter methods (PrefilterPush.method).
 #define PRISM_PREFILTER_MIRROR 0u      // level 0: one fetch per texel, no filtering
@@ -151,6 +153,12 @@ using uint = std::uint32_t;
 #define PRISM_VARIANT_DOUBLE_SIDED 4096u   // glTF doubleSided: no culling, back faces shaded with the frame turned
 #define PRISM_VARIANT_SHADOWS 8192u        // direct lights cast shadows (shadow rays through the whole scene)
 #define PRISM_VARIANT_SPECULAR 16384u      // the material has KHR_materials_specular (specialization constant 5)
+#define PRISM_VARIANT_SHADOW_MAP 32768u    // shadows looked up in the lights' shadow maps (shade_map.frag) instead of traced
+// Specialization constant 4 (kShadowsOn, scene.glsl): how direct lights are shadowed.
+#define PRISM_SHADOWS_OFF 0u
+#define PRISM_SHADOWS_RAYS 1u  // shadow rays through the scene (lightThrough)
+#define PRISM_SHADOWS_MAP 2u   // the lights' shadow maps (shadowMapVisibility; shade_map.frag only)
+#define PRISM_SPOT_SINGLE_VIEW_COS 0.5  // a spot whose outer cone is within 60 degrees has one shadow view, a wider one six
 #define PRISM_CORRECTION_NONE 0u
 #define PRISM_CORRECTION_BOX 1u
 #define PRISM_CORRECTION_MARCH 2u
@@ -282,6 +290,22 @@ struct DrawPush {
   uint object;       // object index
 };
 
+// One view of a light into its layer of the shadow maps: a directional light has one (orthographic),
+// a spot one (perspective) or, wider than PRISM_SPOT_SINGLE_VIEW_COS allows, six like a point light
+// (a cube: +x, -x, +y, -y, +z, -z by the major axis of the direction from the light).
+struct GpuShadowView {
+  mat4 viewProj;  // world to the view's clip space (depth 0 near .. 1 far, standard)
+  vec4 info;      // x a texel's width in world units (perspective: per unit of distance), y 1 perspective / 0 orthographic,
+                  // z how many views the light has (1 or 6), w unused
+};
+
+struct ShadowPush {
+  mat4 model;        // object to world
+  uint view;         // GpuShadowView index (= the layer rendered)
+  uint firstVertex;  // the shape's first vertex
+  uint pad0, pad1;
+};
+
 struct SpherePush {
   uint size;   // sphere-map size at this level
   uint level;
@@ -368,6 +392,8 @@ static_assert(sizeof(BrightHeader) == 32 && offsetof(BrightHeader, params) == 16
 static_assert(sizeof(BrightPush) == 24 && offsetof(BrightPush, writeMirror) == 12 && offsetof(BrightPush, groups) == 20);
 static_assert(sizeof(GpuTap) == 32 && offsetof(GpuTap, weight) == 16);
 static_assert(sizeof(GpuSH) == 144);
+static_assert(sizeof(GpuShadowView) == 80 && offsetof(GpuShadowView, info) == 64);
+static_assert(sizeof(ShadowPush) == 80 && offsetof(ShadowPush, view) == 64 && offsetof(ShadowPush, firstVertex) == 68);
 static_assert(sizeof(ShPush) == 8 && sizeof(LutPush) == 8 && sizeof(ClockPush) == 8);
 static_assert(sizeof(GpuTexture) == 48 && offsetof(GpuTexture, transformS) == 16 && offsetof(GpuTexture, transformT) == 32);
 static_assert(sizeof(GpuMaterialTextures) == 48 * PRISM_MATERIAL_TEXTURES);

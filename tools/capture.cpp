@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <iomanip>
 #include <sstream>
 
 #include "base/atomic_file.h"
@@ -49,6 +50,7 @@ CaptureReport runCapture(const CaptureOptions& options) {
   std::vector<FrameTiming> frames;
   {
     Renderer renderer(ctx, scene, options.render);
+    report.shadows = describeShadows(scene, options.render, renderer);
     for (uint32_t i = 0; i < options.frames; ++i) {
       try {
         frames.push_back(renderer.renderFrame(i * options.timeStep, report.clock));
@@ -122,6 +124,7 @@ std::string formatReport(const CaptureReport& r) {
     << ")\n";
   s << "clock: " << clockName(r.clock) << "\n";
   if (!r.clockCheck.empty()) s << "clock check: " << r.clockCheck << "\n";
+  if (!r.shadows.empty()) s << "shadows: " << r.shadows << "\n";
   std::snprintf(line, sizeof line, "  %-14s %10s %14s\n", "pass", "ms", "ms(timestamps)");
   s << line;
   double total = 0.0;
@@ -147,8 +150,25 @@ std::string formatReport(const CaptureReport& r) {
   return s.str();
 }
 
+std::string describeShadows(const Scene& scene, const RenderSettings& requested, const Renderer& renderer) {
+  const ShadingOptions& used = renderer.settings().shading;
+  if (scene.lights.empty()) return "none (no direct lights)";
+  if (!used.shadows) return "off";
+  const bool automatic = requested.shading.shadowTechnique == ShadingOptions::ShadowTechnique::Auto;
+  std::ostringstream s;
+  if (used.shadowTechnique == ShadingOptions::ShadowTechnique::Map) {
+    s << "shadow maps in the shading pass (" << used.shadowMapSize << "x" << used.shadowMapSize << " texels a view, "
+      << std::fixed << std::setprecision(1) << double(renderer.shadowMapBytes()) / (1024.0 * 1024.0) << " MiB)"
+      << (automatic ? ", chosen as every object is opaque" : "");
+  } else {
+    s << "shadow rays" << (automatic ? ", chosen as some object is glass, BLEND or MASK (a depth map cannot hold it)" : "");
+  }
+  s << "; shadow rays in the probe render";
+  return s.str();
+}
+
 ShadingOptions parseShadingOptions(const std::string& fresnel, const std::string& mode, const std::string& correction,
-                                   const std::string& lookup, bool dispersion, bool shadows) {
+                                   const std::string& lookup, bool dispersion, bool shadows, const std::string& shadowTechnique) {
   ShadingOptions o;
   auto pick = [](const std::string& value, const char* option, std::initializer_list<const char*> names) {
     uint32_t i = 0;
@@ -166,6 +186,7 @@ ShadingOptions parseShadingOptions(const std::string& fresnel, const std::string
   o.lookup = ShadingOptions::Lookup(pick(lookup, "--lookup", {"cube", "spheremap"}));
   o.dispersion = dispersion;
   o.shadows = shadows;
+  o.shadowTechnique = ShadingOptions::ShadowTechnique(pick(shadowTechnique, "--shadows", {"auto", "rays", "map"}));
   return o;
 }
 

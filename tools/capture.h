@@ -31,6 +31,7 @@ struct CaptureReport {
   std::string device;
   TimingClock clock = TimingClock::Timestamps;
   std::string clockCheck;  // what checkClocks measured (why this clock)
+  std::string shadows;     // how the shading pass shadowed direct lights (describeShadows)
   uint32_t frames = 0, timedFrames = 0;
   std::vector<PassTiming> medianPasses;  // median over the timed frames (the first is warm-up)
   double medianCpuFrameMs = 0.0;
@@ -40,6 +41,9 @@ struct CaptureReport {
   double referenceMs = 0.0;                    // the reference render's time (second frame, fenced)
 };
 
+// How a renderer's shading pass shadows the scene's lights, in words (with Auto, why).
+std::string describeShadows(const Scene& scene, const RenderSettings& requested, const Renderer& renderer);
+
 // Throws prism::Error with a message for the user; writes nothing on failure.
 CaptureReport runCapture(const CaptureOptions& options);
 std::string formatReport(const CaptureReport& report);
@@ -48,6 +52,7 @@ std::string formatReport(const CaptureReport& report);
 // none|box|march, --lookup cube|spheremap), dispersion and shadows on or off; throws prism::Error
 // naming the option.
 ShadingOptions parseShadingOptions(const std::string& fresnel, const std::string& mode, const std::string& correction,
-                                   const std::string& lookup, bool dispersion, bool shadows = true);
+                                   const std::string& lookup, bool dispersion, bool shadows = true,
+                                   const std::string& shadowTechnique = "auto");
 
 }  // namespace prism

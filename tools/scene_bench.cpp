@@ -46,6 +46,9 @@ std::vector<Setting> settingsFor(bool quick) {
   add("sphere map", [](Setting& x) { x.shading.lookup = ShadingOptions::Lookup::SphereMap; });
   add("no bright split", [](Setting& x) { x.brightTexels = 0; });
   add("no shadows", [](Setting& x) { x.shading.shadows = false; });
+  // The shading pass's two shadow techniques, whichever the default (auto) picks for the scene.
+  add("shadow rays", [](Setting& x) { x.shading.shadowTechnique = ShadingOptions::ShadowTechnique::Rays; });
+  add("shadow maps", [](Setting& x) { x.shading.shadowTechnique = ShadingOptions::ShadowTechnique::Map; });
   add("factor only", [](Setting& x) { x.factorOnly = true; });  // (scenes with textures or vertex colours)
   add("time sliced 2/frame", [](Setting& x) {
     x.update = ProbeSettings::Update::TimeSliced;
@@ -136,7 +139,7 @@ std::vector<SceneBenchRow> runSceneBench(const SceneBenchOptions& options) {
       row.probeSize = r.probeSize();
       row.width = w;
       row.height = h;
-      row.shading = s.shading;
+      row.shading = r.settings().shading;  // (the shadow technique resolved)
       row.everything = s.everything;
       for (size_t p = 0; p < frames[0].passes.size(); ++p) {
         std::vector<double> ms;
@@ -198,14 +201,14 @@ void writeSceneBench(const std::filesystem::path& dir, const std::vector<SceneBe
   std::error_code ec;
   if (!std::filesystem::is_directory(dir, ec)) throw Error(dir.string() + ": no such directory");
   std::ostringstream csv;  // written whole or not at all, below
-  csv << "scene,setting,probe_size,width,height,fresnel,correction,lookup,dispersion,shadows,factor_only,everything,probe_update_ms,"
+  csv << "scene,setting,probe_size,width,height,fresnel,correction,lookup,dispersion,shadows,shadow_technique,factor_only,everything,probe_update_ms,"
          "shade_ms,frame_ms,cpu_frame_ms,probe_mib,texture_mib,image_rmse,image_ssim,image_linear_relative_rmse,hero_rmse,hero_pixels,"
          "reference_ms\n";
   nlohmann::json j = nlohmann::json::array();
   for (const SceneBenchRow& r : rows) {
     csv << r.scene << "," << r.setting << "," << r.probeSize << "," << r.width << "," << r.height << ","
         << name(r.shading.fresnel) << "," << name(r.shading.correction) << "," << name(r.shading.lookup) << ","
-        << r.shading.dispersion << "," << r.shading.shadows << "," << r.factorOnly << "," << r.everything << "," << r.probeUpdateMs << "," << r.shadeMs << "," << r.frameMs
+        << r.shading.dispersion << "," << r.shading.shadows << "," << name(r.shading.shadowTechnique) << "," << r.factorOnly << "," << r.everything << "," << r.probeUpdateMs << "," << r.shadeMs << "," << r.frameMs
         << "," << r.cpuFrameMs << "," << r.probeMiB << "," << r.textureMiB << "," << r.image.rmse << "," << r.image.ssim << ","
         << r.imageLinear.relativeRmse << "," << r.hero.rmse << "," << r.hero.pixels << "," << r.referenceMs
         << "\n";
@@ -213,7 +216,7 @@ void writeSceneBench(const std::filesystem::path& dir, const std::vector<SceneBe
     for (const PassTiming& p : r.passes) passes[p.name] = p.skipped ? nlohmann::json(nullptr) : nlohmann::json(p.ms);
     j.push_back({{"scene", r.scene}, {"setting", r.setting}, {"probeSize", r.probeSize}, {"width", r.width},
                  {"height", r.height}, {"fresnel", name(r.shading.fresnel)}, {"correction", name(r.shading.correction)},
-                 {"lookup", name(r.shading.lookup)}, {"dispersion", r.shading.dispersion}, {"shadows", r.shading.shadows}, {"factorOnly", r.factorOnly}, {"everything", r.everything},
+                 {"lookup", name(r.shading.lookup)}, {"dispersion", r.shading.dispersion}, {"shadows", r.shading.shadows}, {"shadowTechnique", name(r.shading.shadowTechnique)}, {"factorOnly", r.factorOnly}, {"everything", r.everything},
                  {"passesMs", passes}, {"probeUpdateMs", r.probeUpdateMs}, {"shadeMs", r.shadeMs}, {"frameMs", r.frameMs},
                  {"cpuFrameMs", r.cpuFrameMs}, {"probeMiB", r.probeMiB}, {"textureMiB", r.textureMiB},
                  {"image", {{"displayRmse", r.image.rmse}, {"ssim", r.image.ssim}, {"maxAbs", r.image.maxAbs}}},

@@ -14,6 +14,7 @@ const char* const kKeyHelp =
     "  S           lookup: cube / sphere map\n"
     "  D           dispersion on / off\n"
     "  H           shadows of direct lights on / off\n"
+    "  G           shadows in the shading pass: auto / shadow rays / shadow maps\n"
     "  M           hero material preset: water 1.33 / glass 1.52 / sapphire 1.77 / diamond 2.42\n"
     "  [ / ]       IOR - / +\n"
     "  , / .       roughness - / +\n"
@@ -72,6 +73,7 @@ KeyAction applyKey(const KeyPress& key, ShadingOptions& s, Material* material, u
     case GLFW_KEY_S: s.lookup = cycle(s.lookup, 2); return KeyAction::Shading;
     case GLFW_KEY_D: s.dispersion = !s.dispersion; return KeyAction::Shading;
     case GLFW_KEY_H: s.shadows = !s.shadows; return KeyAction::Shadows;
+    case GLFW_KEY_G: s.shadowTechnique = cycle(s.shadowTechnique, 3); return KeyAction::Shadows;
     case GLFW_KEY_P: return KeyAction::ProbeSize;
     case GLFW_KEY_R: return KeyAction::ReloadShaders;
     case GLFW_KEY_M:
@@ -100,7 +102,7 @@ std::string shadingLabel(const ShadingOptions& s) {
                                                                  : "marched";
   const char* lookup = s.lookup == O::Lookup::Cube ? "cube" : "sphere map";
   return std::string(mode) + ", " + fresnel + ", " + correction + ", " + lookup + ", " +
-         (s.dispersion ? "dispersion" : "no dispersion") + ", " + (s.shadows ? "shadows" : "no shadows");
+         (s.dispersion ? "dispersion" : "no dispersion") + ", " + (s.shadows ? std::string("shadows (") + name(s.shadowTechnique) + ")" : std::string("no shadows"));
 }
 
 std::string materialLabel(const Material& m) {

@@ -169,7 +169,7 @@ void Viewer::handleInput() {
         break;
       case KeyAction::Shadows:
         // The probe render's and the reference's pipelines are specialized on shadows: a new renderer.
-        rebuildRenderer(settings_, settings_.shading.shadows ? "shadows on" : "shadows off");
+        rebuildRenderer(settings_, !settings_.shading.shadows ? "shadows off" : std::string("shadows on, ") + name(settings_.shading.shadowTechnique));
         std::printf("shading: %s\n", shadingLabel(settings_.shading).c_str());
         break;
       case KeyAction::Material:
@@ -242,6 +242,11 @@ bool Viewer::rebuildRenderer(const RenderSettings& settings, const std::string& 
 // material edit that needs other levels (or irradiance), a new renderer plans again.
 void Viewer::rebuildIfPlanChanged() {
   const FramePlan& current = renderer_->plan();
+  // A material that turns glass (or opaque) changes what `auto` shadows with.
+  if (resolveShadowTechnique(scene_, settings_.shading) != renderer_->settings().shading.shadowTechnique) {
+    rebuildRenderer(settings_, "the materials need other shadows");
+    return;
+  }
   if (current.levels.empty()) return;  // it runs everything
   if (!samePlan(current, framePlan(scene_, uint32_t(current.levels.size()))))
     rebuildRenderer(settings_, "the material needs other probe levels");

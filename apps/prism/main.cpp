@@ -71,7 +71,7 @@ int main(int argc, char** argv) {
   cap->add_option("--levels", capture.render.levels, "prefiltered levels (default: the whole chain)")
       ->check(CLI::Range(1u, 16u));
 
-  std::string fresnel = "exact", mode = "mix", correction = "none", lookup = "cube";
+  std::string fresnel = "exact", mode = "mix", correction = "none", lookup = "cube", shadowTechnique = "auto";
   bool noDispersion = false, noShadows = false;
   cap->add_option("--fresnel", fresnel, "Fresnel: exact (default) or schlick")->check(CLI::IsMember({"exact", "schlick"}));
   cap->add_option("--mode", mode, "mix (Fresnel-mixed, default), reflection or refraction alone")
@@ -81,7 +81,14 @@ int main(int argc, char** argv) {
   cap->add_option("--lookup", lookup, "probe lookups in the cube (default) or a sphere map made from it")
       ->check(CLI::IsMember({"cube", "spheremap"}));
   cap->add_flag("--no-dispersion", noDispersion, "one IOR for all channels even where a material has dispersion");
-  cap->add_flag("--no-shadows", noShadows, "direct lights cast no shadows (they do by default, shadow rays through the scene)");
+  cap->add_flag("--no-shadows", noShadows, "direct lights cast no shadows (they do by default)");
+  cap->add_option("--shadows", shadowTechnique,
+                  "how the shading pass finds shadows: auto (default: the lights' shadow maps where every object is opaque, "
+                  "else shadow rays), rays (through the scene) or map; the probe render and the reference trace rays")
+      ->check(CLI::IsMember({"auto", "rays", "map"}));
+  cap->add_option("--shadow-map-size", capture.render.shading.shadowMapSize,
+                  "shadow maps: texels per side of each view of a light (default 1024)")
+      ->check(CLI::Range(16u, 16384u));
   cap->add_flag("--reference", capture.render.reference, "render the reference instead (ray traced, no probe)");
   cap->add_flag("--compare-reference", capture.compareReference,
                 "also render the reference and print the capture's image error against it");
@@ -146,7 +153,9 @@ int main(int argc, char** argv) {
       if (clock == "fenced") capture.clock = prism::TimingClock::Fenced;
       if (clock == "timestamps") capture.clock = prism::TimingClock::Timestamps;
       capture.render.method = prism::parseMethod(captureMethod);
-      capture.render.shading = prism::parseShadingOptions(fresnel, mode, correction, lookup, !noDispersion, !noShadows);
+      const uint32_t mapSize = capture.render.shading.shadowMapSize;
+      capture.render.shading = prism::parseShadingOptions(fresnel, mode, correction, lookup, !noDispersion, !noShadows, shadowTechnique);
+      capture.render.shading.shadowMapSize = mapSize;
       prism::CaptureReport report = prism::runCapture(capture);
       std::printf("wrote %s (%ux%u)\n%s", capture.out.c_str(), capture.render.width, capture.render.height,
                   prism::formatReport(report).c_str());

@@ -20,7 +20,11 @@ TimingClock defaultClock(const Context& ctx) {
 Renderer::Renderer(const Context& ctx, const Scene& scene, const RenderSettings& settings)
     : ctx_(ctx),
       scene_(scene),
-      settings_(settings),
+      settings_([&] {
+        RenderSettings s = settings;
+        s.shading.shadowTechnique = resolveShadowTechnique(scene, s.shading);
+        return s;
+      }()),
       probeSize_(scene.probe.autoSize ? std::min(autoProbeSize(scene, settings.width, settings.height),
                                                  ctx.limits().maxImageDimensionCube)
                                       : scene.probe.size),
@@ -37,6 +41,10 @@ Renderer::Renderer(const Context& ctx, const Scene& scene, const RenderSettings&
       brdf_(ctx, runner_),
       sphereMap_(ctx, runner_, probeSize_, chainLength(scene, settings, probeSize_)),
       shade_(ctx, settings.width, settings.height),
+      shadowMaps_(!settings_.reference && settings_.shading.shadows && !scene.lights.empty() &&
+                          settings_.shading.shadowTechnique == ShadingOptions::ShadowTechnique::Map
+                      ? std::make_optional<ShadowMapPass>(ctx, scene, settings_.shading.shadowMapSize)
+                      : std::nullopt),
       reference_(settings.reference ? std::make_optional<ReferencePass>(ctx, settings.width, settings.height, settings.referenceSamples,
                                                                       traceFeatures(scene, false, settings.shading.shadows)) : std::nullopt),
       tonemap_(ctx, settings.width, settings.height),
@@ -56,8 +64,15 @@ Renderer::Step Renderer::shadeStep() {
             ProbeLighting lighting{prefilter_.cube().view, prefilter_.sampler(), prefilter_.levels(),
                                    irradiance_.buffer(), brdf_.image().view, brdf_.sampler(),
                                    probe_.cube().view, sphereMap_.image().view, sphereMap_.sampler()};
-            shade_.record(cmd, scene_, time_, sceneGpu_.binds(), lighting, settings_.shading);
+            const std::array<Bind, 2> maps = shadowMaps_ ? shadowMaps_->binds() : std::array<Bind, 2>{};
+            shade_.record(cmd, scene_, time_, sceneGpu_.binds(), lighting, settings_.shading,
+                          shadowMaps_ ? std::span<const Bind>(maps) : std::span<const Bind>{});
           }};
+}
+
+Renderer::Step Renderer::shadowMapStep() {
+  return {"shadow maps", VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
+          [this](VkCommandBuffer cmd) { shadowMaps_->record(cmd, scene_, time_, sceneGpu_.binds()); }};
 }
 
 Renderer::Step Renderer::tonemapStep() {
@@ -76,6 +91,7 @@ std::vector<Renderer::Step> Renderer::makeSteps() {
     return steps;
   }
   if (!plan_.probe) {
+    if (shadowMaps_) steps.push_back(shadowMapStep());
     steps.push_back(shadeStep());
     steps.push_back(tonemapStep());
     return steps;
@@ -107,6 +123,7 @@ std::vector<Renderer::Step> Renderer::makeSteps() {
               }};
   sphere.enabled = [](const RenderSettings& s) { return s.shading.lookup == ShadingOptions::Lookup::SphereMap; };
   steps.push_back(sphere);
+  if (shadowMaps_) steps.push_back(shadowMapStep());
   steps.push_back(shadeStep());
   steps.push_back(tonemapStep());
   return steps;
@@ -142,9 +159,13 @@ Renderer::ProbeWork Renderer::planProbe(double time) {
   return w;
 }
 
-void Renderer::setShading(const ShadingOptions& shading) {
+void Renderer::setShading(const ShadingOptions& options) {
+  ShadingOptions shading = options;
+  shading.shadowTechnique = resolveShadowTechnique(scene_, options);
   if (shading.shadows != settings_.shading.shadows)
     throw Error("shadows cannot be turned on or off in a running renderer (its ray tracers are specialized on them): make a new one");
+  if (shading.shadowTechnique != settings_.shading.shadowTechnique || shading.shadowMapSize != settings_.shading.shadowMapSize)
+    throw Error("the shadow technique and the shadow map size are fixed in a running renderer (its shadow maps are made for them): make a new one");
   settings_.shading = shading;
 }
 
@@ -166,6 +187,7 @@ FrameTiming Renderer::renderFrame(double time, TimingClock clock) {
   sceneGpu_.update(scene_, time, view, proj, cam.position, probe_.faceSize(), prefilter_.levels(), publishedTime_);
   // The probe's own view of the scene: rewritten when a cycle (or a whole update) starts.
   if (work_.render && (work_.firstFace == 0 || work_.faceCount == 6)) sceneGpu_.updateProbeState(scene_, work_.captureTime);
+  if (shadowMaps_) shadowMaps_->update(scene_, time);  // where the lights' views lie this frame
   shade_.prepare(scene_, settings_.shading);  // new pipeline variants only when the options changed
 
   FrameTiming timing;

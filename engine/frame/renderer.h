@@ -17,6 +17,7 @@
 #include "passes/reference_pass.h"
 #include "passes/scene_gpu.h"
 #include "passes/shade_pass.h"
+#include "passes/shadow_map_pass.h"
 #include "passes/sphere_map_pass.h"
 #include "passes/tonemap_pass.h"
 #include "vk/commands.h"
@@ -76,7 +77,8 @@ class Renderer {
 
   // Takes effect from the next frame (a shading variant not used before is compiled then).
   // Shadows are fixed when the renderer is made (the probe render's and the reference's pipelines
-  // are specialized on them): a change of `shadows` here throws prism::Error; make a new renderer.
+  // are specialized on them, the shadow maps made for them): a change of `shadows`, of the shadow
+  // technique or of the map size here throws prism::Error; make a new renderer.
   void setShading(const ShadingOptions& shading);
   const RenderSettings& settings() const { return settings_; }
   // The tone-mapped RGBA8 image (sRGB-encoded values) of the last frame, in TonemapPass::kLdrReadyState
@@ -87,6 +89,7 @@ class Renderer {
   ImageData readHdr();      // linear radiance
   const ProbePass& probe() const { return probe_; }
   uint64_t textureBytes() const { return sceneGpu_.textures().bytes(); }  // the materials' textures, all mips
+  uint64_t shadowMapBytes() const { return shadowMaps_ ? shadowMaps_->bytes() : 0; }  // 0 without shadow maps
   const PrefilterPass& prefilter() const { return prefilter_; }
   const IrradiancePass& irradiance() const { return irradiance_; }
   const FramePlan& plan() const { return plan_; }
@@ -116,6 +119,7 @@ class Renderer {
   ProbeWork planProbe(double time);
   bool runs(const Step& step) const;
   Step shadeStep();
+  Step shadowMapStep();
   Step tonemapStep();
   static uint32_t chainLength(const Scene& scene, const RenderSettings& settings, uint32_t probeSize);
 
@@ -134,6 +138,7 @@ class Renderer {
   BrdfTable brdf_;
   SphereMapPass sphereMap_;
   ShadePass shade_;
+  std::optional<ShadowMapPass> shadowMaps_;  // when the shading pass's shadows come from maps
   std::optional<ReferencePass> reference_;
   TonemapPass tonemap_;
   std::vector<Step> steps_;

@@ -20,6 +20,9 @@ const char* name(ShadingOptions::Correction v) {
   return v == ShadingOptions::Correction::None ? "none" : v == ShadingOptions::Correction::Box ? "box" : "march";
 }
 const char* name(ShadingOptions::Lookup v) { return v == ShadingOptions::Lookup::Cube ? "cube" : "spheremap"; }
+const char* name(ShadingOptions::ShadowTechnique v) {
+  return v == ShadingOptions::ShadowTechnique::Auto ? "auto" : v == ShadingOptions::ShadowTechnique::Rays ? "rays" : "map";
+}
 // The objects' triangles are the scene's (SceneGpu uploads them): nothing to upload here.
 ShadePass::ShadePass(const Context& ctx, uint32_t width, uint32_t height)
     : ctx_(ctx),
@@ -29,7 +32,8 @@ ShadePass::ShadePass(const Context& ctx, uint32_t width, uint32_t height)
                                  // depth: the depth test culls the pixels under objects before shading.
                                  {{kHdrFormat}, kDepthFormat, true, false, VK_COMPARE_OP_GREATER_OR_EQUAL, VK_CULL_MODE_NONE}, 0)),
       vertex_(loadShader(ctx, "shade.vert")),
-      fragment_(loadShader(ctx, "shade.frag")) {
+      fragment_(loadShader(ctx, "shade.frag")),
+      fragmentMap_(loadShader(ctx, "shade_map.frag")) {
   ImageDesc hd;
   hd.format = kHdrFormat;
   hd.width = width;
@@ -62,6 +66,7 @@ uint32_t ShadePass::variant(const Object& o, const Material& m, const ShadingOpt
   if (m.alphaMode == Material::AlphaMode::Blend) v |= PRISM_VARIANT_BLEND;
   if (m.doubleSided) v |= PRISM_VARIANT_DOUBLE_SIDED;
   if (options.shadows) v |= PRISM_VARIANT_SHADOWS;
+  if (options.shadows && options.shadowTechnique == ShadingOptions::ShadowTechnique::Map) v |= PRISM_VARIANT_SHADOW_MAP;
   if (m.hasSpecular()) v |= PRISM_VARIANT_SPECULAR;
   return v;
 }
@@ -74,7 +79,11 @@ uint64_t variantKey(uint32_t variant, const Object& o) { return uint64_t(variant
 void ShadePass::prepare(const Scene& scene, const ShadingOptions& options) {
   // Shadow rays meet every shape of the scene, and read what the blockers cover (the scene's
   // features, worked out only when a pipeline is to be made: prepare runs every frame).
-  const bool shadows = options.shadows && !scene.lights.empty();
+  // Shadow maps need none of that: the maps are rendered apart (ShadowMapPass).
+  const bool map = options.shadowTechnique == ShadingOptions::ShadowTechnique::Map;
+  const bool lit = options.shadows && !scene.lights.empty();
+  const bool shadows = lit && !map;
+  const uint32_t shadowConstant = !lit ? PRISM_SHADOWS_OFF : map ? PRISM_SHADOWS_MAP : PRISM_SHADOWS_RAYS;
   std::optional<TraceFeatures> sceneFeatures;
   for (const Object& o : scene.objects) {
     uint32_t v = variant(o, scene.materials.at(o.material), options);
@@ -94,14 +103,17 @@ void ShadePass::prepare(const Scene& scene, const ShadingOptions& options) {
                         blend,
                         {v, (1u << gpuShapeType(o.type)) | (shadows ? features.shapes : 0u),
                          ((v & PRISM_VARIANT_TEXTURED) || (shadows && features.surfaceData && features.coverage)) ? 1u : 0u,
-                         shadows && features.coverage ? 1u : 0u, shadows ? 1u : 0u,
+                         shadows && features.coverage ? 1u : 0u, shadowConstant,
                          (v & PRISM_VARIANT_SPECULAR) || (shadows && features.specular) ? 1u : 0u}};
-    variants_.emplace(key, createGraphicsProgram(ctx_, vertex_, fragment_, state, sizeof(gpu::DrawPush)));
+    variants_.emplace(key, createGraphicsProgram(ctx_, vertex_, (v & PRISM_VARIANT_SHADOW_MAP) ? fragmentMap_ : fragment_, state,
+                                                 sizeof(gpu::DrawPush)));
   }
 }
 
 void ShadePass::record(VkCommandBuffer cmd, const Scene& scene, double time, std::span<const Bind> sceneBinds,
-                       const ProbeLighting& probe, const ShadingOptions& options) {
+                       const ProbeLighting& probe, const ShadingOptions& options, std::span<const Bind> shadowMaps) {
+  binds_.assign(sceneBinds.begin(), sceneBinds.end());  // (keeps its capacity: no per-frame allocation)
+  binds_.insert(binds_.end(), shadowMaps.begin(), shadowMaps.end());
   // Last frame the tone mapper read the HDR target and the depth was written: both are cleared now.
   ImageState hdrBefore{kHdrReadyState.stage, VK_ACCESS_2_NONE, VK_IMAGE_LAYOUT_UNDEFINED};
   ImageState depthBefore{state::depthAttachment.stage, state::depthAttachment.access, VK_IMAGE_LAYOUT_UNDEFINED};
@@ -165,7 +177,7 @@ void ShadePass::record(VkCommandBuffer cmd, const Scene& scene, double time, std
                    Bind::sampled(PRISM_BIND_BRDF_LUT, probe.brdfLut, probe.lutSampler),
                    Bind::sampled(PRISM_BIND_PROBE_DISTANCE, probe.radiance, nearest_),
                    Bind::sampled(PRISM_BIND_SPHERE_MAP, probe.sphereMap, probe.sphereSampler)},
-                  sceneBinds);
+                  binds_);
     }
     pushConstants(cmd, *bound,
                   gpu::DrawPush{objectTransform(o, time), o.material, o.hero ? 1u : 0u, g.firstVertex, i});

@@ -28,12 +28,21 @@ struct ShadingOptions {
   Correction correction = Correction::None;
   Lookup lookup = Lookup::Cube;
   bool dispersion = true;  // per-channel IOR for materials with dispersion > 0
-  bool shadows = true;     // direct lights cast shadows (shadow rays through the scene)
+  bool shadows = true;     // direct lights cast shadows
+  // How the shading pass finds them (the probe render and the reference always trace rays):
+  // shadow rays through the scene, the lights' shadow maps (ShadowMapPass), or Auto, the measured
+  // choice (docs/BENCHMARKS.md): maps where every object is opaque (shadowMapsSuffice), rays where
+  // glass, BLEND or MASK need what a depth map cannot hold. The Renderer resolves Auto (the
+  // shading pass itself takes Auto as rays). Fixed for a renderer's life, as `shadows` is.
+  enum class ShadowTechnique : uint32_t { Auto = 0, Rays = 1, Map = 2 };
+  ShadowTechnique shadowTechnique = ShadowTechnique::Auto;
+  uint32_t shadowMapSize = 1024;  // texels per side of each view of a light (maps)
 };
 const char* name(ShadingOptions::Fresnel v);
 const char* name(ShadingOptions::Mode v);
 const char* name(ShadingOptions::Correction v);
 const char* name(ShadingOptions::Lookup v);
+const char* name(ShadingOptions::ShadowTechnique v);
 
 
 // What the shading pass reads of the frame's probe.
@@ -57,8 +66,9 @@ class ShadePass {
   // the first use of a variant pays its compilation, outside any recorded pass).
   void prepare(const Scene& scene, const ShadingOptions& options);
   // Leaves the HDR target in `kHdrReadyState` for the tone mapper. prepare() must have seen `options`.
+  // `shadowMaps`: ShadowMapPass::binds(), where options ask for shadow maps (else empty).
   void record(VkCommandBuffer cmd, const Scene& scene, double time, std::span<const Bind> sceneBinds,
-              const ProbeLighting& probe, const ShadingOptions& options);
+              const ProbeLighting& probe, const ShadingOptions& options, std::span<const Bind> shadowMaps = {});
   // The shade.frag variant (PRISM_VARIANT_* bits) object `o` is drawn with.
   static uint32_t variant(const Object& o, const Material& m, const ShadingOptions& options);
   size_t variantCount() const { return variants_.size(); }
@@ -72,10 +82,11 @@ class ShadePass {
   Image hdr_, depth_;
   UniqueSampler nearest_;  // the distance channel: no blending across depth edges
   Program sky_;
-  Shader vertex_, fragment_;
+  Shader vertex_, fragment_, fragmentMap_;  // shade.frag, shade_map.frag (with the shadow maps)
   std::map<uint64_t, Program> variants_;  // by variant and shape
   std::vector<uint32_t> opaque_, blended_;  // record()'s draw order, kept between frames (no per-frame allocation)
   std::vector<float> distance_;
+  std::vector<Bind> binds_;  // the scene's and the shadow maps' bindings
 };
 
 }  // namespace prism

@@ -44,12 +44,12 @@ uint32_t mipCount(uint32_t size) { return size ? uint32_t(std::bit_width(size)) 
 
 namespace {
 UniqueImageView makeView(VkDevice dev, VkImage image, VkImageViewType type, VkFormat format, VkImageAspectFlags aspect,
-                         uint32_t baseMip, uint32_t mips, uint32_t layers) {
+                         uint32_t baseMip, uint32_t mips, uint32_t layers, uint32_t baseLayer = 0) {
   VkImageViewCreateInfo vci{VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO};
   vci.image = image;
   vci.viewType = type;
   vci.format = format;
-  vci.subresourceRange = {aspect, baseMip, mips, 0, layers};
+  vci.subresourceRange = {aspect, baseMip, mips, baseLayer, layers};
   VkImageView view;
   VK_CHECK(vkCreateImageView(dev, &vci, nullptr, &view));
   return UniqueImageView(dev, view);
@@ -107,6 +107,14 @@ Image createImage(const Context& ctx, const ImageDesc& desc) {
   return img;
 }
 
+UniqueImageView createImageView(const Context& ctx, const Image& image, VkImageViewType type, uint32_t mip,
+                                uint32_t baseLayer, uint32_t layers) {
+  if (mip >= image.desc.mipLevels || baseLayer + layers > image.layers())
+    throw Error("image view outside its image (mip " + std::to_string(mip) + ", layers " + std::to_string(baseLayer) + ".." +
+                std::to_string(baseLayer + layers) + ")");
+  return makeView(ctx.device(), image.image, type, image.desc.format, image.desc.aspect, mip, 1, layers, baseLayer);
+}
+
 UniqueSampler createSampler(const Context& ctx, const SamplerDesc& desc) {
   VkSamplerCreateInfo sci{VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO};
   sci.magFilter = desc.filter;
@@ -116,6 +124,8 @@ UniqueSampler createSampler(const Context& ctx, const SamplerDesc& desc) {
   sci.addressModeV = desc.addressV;
   sci.addressModeW = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE;
   sci.maxLod = VK_LOD_CLAMP_NONE;
+  sci.compareEnable = desc.compare ? VK_TRUE : VK_FALSE;
+  sci.compareOp = VK_COMPARE_OP_LESS_OR_EQUAL;
   VkSampler s;
   VK_CHECK(vkCreateSampler(ctx.device(), &sci, nullptr, &s));
   return UniqueSampler(ctx.device(), s);

@@ -39,6 +39,10 @@ struct Image {
 };
 
 Image createImage(const Context& ctx, const ImageDesc& desc);
+// A further view of `image`: `layers` layers from `baseLayer` of mip `mip` (e.g. one layer of an
+// array as a 2D attachment).
+UniqueImageView createImageView(const Context& ctx, const Image& image, VkImageViewType type, uint32_t mip,
+                                uint32_t baseLayer, uint32_t layers);
 
 uint32_t mipCount(uint32_t size);
 
@@ -47,6 +51,7 @@ struct SamplerDesc {
   VkSamplerMipmapMode mipmap = VK_SAMPLER_MIPMAP_MODE_LINEAR;
   VkSamplerAddressMode addressU = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE;
   VkSamplerAddressMode addressV = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE;
+  bool compare = false;  // a depth comparison sampler: 1 where the reference <= the stored depth (LESS_OR_EQUAL)
 };
 
 UniqueSampler createSampler(const Context& ctx, const SamplerDesc& desc);

@@ -169,7 +169,7 @@ case $case_name in
   inner-keys)
     need xdotool
     start_view -- --validate "${small[@]}"
-    key 1 2 3 f c s d h m bracketright bracketleft period comma
+    key 1 2 3 f c s d h h g m bracketright bracketleft period comma
     wait_for "$work/stdout" "ior 1.33, roughness 0.05" 60  # the last material line but one (period)
     key p
     wait_for "$work/stdout" "probe 256" 60
@@ -182,6 +182,9 @@ case $case_name in
     # After 3 f c s d h: every option changed, in the one line the last of them printed.
     grep -qF 'shading: Fresnel mix, Schlick, box corrected, sphere map, no dispersion, no shadows' "$work/stdout" ||
       fail "3, F, C, S, D, H did not give mix, Schlick, box, sphere map, no dispersion, no shadows: $(grep 'shading:' "$work/stdout" | tail -n 1)"
+    # H again (shadows back on), then G: from auto to shadow rays.
+    grep -qF 'shading: Fresnel mix, Schlick, box corrected, sphere map, no dispersion, shadows (rays)' "$work/stdout" ||
+      fail "H G did not give shadows by shadow rays: $(grep 'shading:' "$work/stdout" | tail -n 1)"
     # M (water), ] and [ (IOR up and back), . and , (roughness up and back), in that order.
     grep '^material ' "$work/stdout" | sed 's/^material [^:]*: //' >"$work/materials"
     printf '%s\n' 'ior 1.33, roughness 0.00' 'ior 1.34, roughness 0.00' 'ior 1.33, roughness 0.00' \

@@ -36,6 +36,12 @@ TEST(ViewControls, ModeKeysAndCycles) {
   EXPECT_TRUE(s.shadows);
   EXPECT_EQ(applyKey(press(GLFW_KEY_H), s, nullptr, preset), KeyAction::Shadows);
   EXPECT_FALSE(s.shadows);
+  using T = ShadingOptions::ShadowTechnique;
+  EXPECT_EQ(s.shadowTechnique, T::Auto);
+  for (T next : {T::Rays, T::Map, T::Auto}) {
+    EXPECT_EQ(applyKey(press(GLFW_KEY_G), s, nullptr, preset), KeyAction::Shadows);
+    EXPECT_EQ(s.shadowTechnique, next);
+  }
   EXPECT_EQ(applyKey(press(GLFW_KEY_ESCAPE), s, nullptr, preset), KeyAction::Quit);
   EXPECT_EQ(applyKey(press(GLFW_KEY_Q), s, nullptr, preset), KeyAction::Quit);
   EXPECT_EQ(applyKey(press(GLFW_KEY_P), s, nullptr, preset), KeyAction::ProbeSize);

@@ -1,0 +1,79 @@
+// Shades objects with the frame's probe, in world space (probe_shading.glsl): reflection
+// R = reflect(I, N) and refraction through both interfaces read the prefiltered probe at the level
+// of the material's roughness; Fresnel (exact or Schlick) mixes them; split-sum specular (Karis
+// 2013) with the BRDF table for rough lobes and metals; diffuse from the irradiance SH; direct lights.
+// Spheres are shaded on the analytic sphere (the raster's polygon only finds the pixel). One
+// pipeline per variant (probe_shading.glsl's kVariant). The body of shade.frag and shade_map.frag
+// (the same with the lights' shadow maps bound: PRISM_SHADOW_MAPS).
+#include "probe_shading.glsl"
+
+layout(std430, binding = PRISM_BIND_SH) readonly buffer ShBlock { GpuSH sh; };
+layout(binding = PRISM_BIND_BRDF_LUT) uniform sampler2D brdfLut;
+layout(push_constant) uniform PushBlock { DrawPush pc; };
+
+layout(location = 0) in vec3 worldPos;
+layout(location = 1) in vec3 worldNormal;
+layout(location = 2) in vec4 texCoord;
+layout(location = 3) in vec4 worldTangent;
+layout(location = 4) in vec4 vertexColor;
+layout(location = 0) out vec4 color;
+
+// The pixel's radiance c, out: with BLEND premultiplied by the material's alpha ("over", the
+// pipeline's blend), else opaque.
+float gAlpha = 1.0;
+void writeColor(vec3 c) {
+  color = kBlend ? vec4(toHalfRange(c) * gAlpha, gAlpha) : vec4(toHalfRange(c), 1.0);
+}
+
+void main() {
+  uint obj = pc.object;
+  vec4 dx = dFdx(texCoord), dy = dFdy(texCoord);
+  GpuMaterial m = texturedMaterial(materials[pc.material], pc.material, texCoord, dx, dy, vertexColor);
+  if (kAlphaMask && m.baseColor.a < m.attenuation.a) discard;  // glTF MASK: below the cutoff
+  gAlpha = clamp(m.baseColor.a, 0.0, 1.0);
+  vec3 P = worldPos;
+  // A double-sided material's back face: the frame (N and the tangent's) turned, as glTF says.
+  bool back = kDoubleSided && !gl_FrontFacing;
+  vec3 N = mappedNormal(pc.material, texCoord, dx, dy, normalize(worldNormal), worldTangent);
+  if (back) N = -N;
+  ViewRay ray = viewRay(worldPos);
+  vec3 I = ray.dir;
+  if (kAnalyticSphere) {
+    // The analytic sphere along this pixel's ray.
+    vec4 s = objects[obj].params;
+    vec3 oc = ray.origin - s.xyz;
+    float b = dot(oc, I);
+    float disc = b * b - (dot(oc, oc) - s.w * s.w);
+    if (disc < 0.0) discard;  // the enlarged polygon's margin (shade.vert)
+    P = ray.origin + (-b - sqrt(disc)) * I;
+    N = normalize(P - s.xyz);
+  }
+  vec3 V = -I;
+  N = facingNormal(N, V);  // bent back where interpolation makes it face away (optics.h)
+  float NdotV = clamp(dot(N, V), 1e-4, 1.0);
+
+  float roughness = m.params.y, metallic = m.params.x, transmission = m.params.w;
+  float lod = roughness * float(frame.counts.z - 1u);
+  vec3 R = reflectDir(I, N);
+  vec3 reflected = probeRadiance(P, R, lod);
+  if (kMode == PRISM_MODE_REFLECTION) {
+    writeColor(reflected);
+    return;
+  }
+  if (kMode == PRISM_MODE_REFRACTION) {
+    writeColor(kTransmission ? transmitted(obj, m, P, N, I, lod) : vec3(0.0));
+    return;
+  }
+  // Specular weight: the GGX lobe's directional albedo (split sum); a dielectric's Fresnel at N.V
+  // (exact or Schlick) scales the lobe's energy, a metal's follows the table's Schlick fit.
+  vec2 ab = textureLod(brdfLut, vec2(NdotV, roughness), 0.0).rg;
+  vec3 F = specularFresnel(m, dielectricFresnel(NdotV, 1.0 / m.params.z));  // (KHR_materials_specular)
+  vec3 specularWeight = mix(F * (ab.x + ab.y), m.baseColor.rgb * ab.x + ab.y, metallic);
+  vec3 through = kTransmission ? transmitted(obj, m, P, N, I, lod) : vec3(0.0);
+  vec3 diffuseColor = m.baseColor.rgb * (1.0 - metallic) * (1.0 - transmission);
+  vec3 diffuse = diffuseColor * max(evalIrradianceSH(sh, N), vec3(0.0)) / float(PRISM_PI);
+  float occlusion = m.emissive.a;  // of indirect light (an occlusion texture)
+  vec3 c = directLighting(m, P, N, V, false) + occlusion * specularWeight * reflected +
+           (1.0 - specularWeight) * ((1.0 - metallic) * transmission * through + occlusion * diffuse) + m.emissive.rgb;
+  writeColor(c);
+}

@@ -1,0 +1,3 @@
+#version 460
+// The shadow maps write depth only.
+void main() {}
