@@ -64,6 +64,18 @@ PRISM_FN uvec3 cubeTexel(vec3 d, uint n) {
   return uvec3(face, uint(ij.x), uint(ij.y));
 }
 
+// Where texel (i, j) of an n x n face lies, as cubeDirection's (s, t): its centre, (i + 0.5) / n
+// (PRISM_GRID_CENTRES: Vulkan's texels, what a sampler reads), or OpenEXR's cube layout, whose edge
+// pixels lie on the cube's edges, i / (n - 1) (PRISM_GRID_EDGES: Imf::CubeMap::direction; the face's
+// centre for n = 1). The edge grid's positions are symmetric under the flips and the transposition
+// that take a Vulkan face to OpenEXR's, so the same n x n positions serve both layouts.
+#define PRISM_GRID_CENTRES 0u
+#define PRISM_GRID_EDGES 1u
+PRISM_FN vec2 gridST(uvec2 texel, uint n, uint grid) {
+  if (grid == PRISM_GRID_EDGES) return n > 1u ? vec2(texel) / float(n - 1u) : vec2(0.5f);
+  return (vec2(texel) + vec2(0.5f)) / float(n);
+}
+
 // The (unnormalized) direction through point (s, t) in [0, 1] of face `face`: the inverse of
 // cubeFaceST. For texel (i, j) of an N x N face use st = (vec2(i, j) + 0.5) / N.
 PRISM_FN vec3 cubeDirection(uint face, vec2 st) {

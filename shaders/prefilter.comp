@@ -121,7 +121,7 @@ void main() {
     // Small levels: few texels, many samples each. One group per texel, the samples and the
     // bright entries split over its lanes and summed in a fixed tree (deterministic), so the level
     // is not latency-bound.
-    vec3 R = normalize(cubeDirection(face, (vec2(texel) + 0.5) / float(n)));
+    vec3 R = normalize(cubeDirection(face, gridST(texel, n, pc.grid)));
     uint lane = gl_LocalInvocationIndex;
     partial[lane] = importanceSum(R, lane, kLanes, pc.count);
     partialBright[lane] = brightSum(R, lane, kLanes);
@@ -139,7 +139,7 @@ void main() {
   }
   // No early return for texels past the edge: the bright list is shared by the subgroup's lanes.
   const bool inside = texel.x < n && texel.y < n;
-  vec3 R = normalize(cubeDirection(face, (vec2(min(texel, uvec2(n - 1u))) + 0.5) / float(n)));
+  vec3 R = normalize(cubeDirection(face, gridST(min(texel, uvec2(n - 1u)), n, pc.grid)));
   float sourceSize = float(pc.sourceSize);
   float maxLod = float(pc.sourceLevels) - 1.0;
   vec3 sum = vec3(0.0);

@@ -333,6 +333,7 @@ struct PrefilterPush {
   float inverseLobeWeight;  // 1 / W, W the lobe's weight integral (0: no bright list)
   uint mirrorFetch;   // 1 = mirror level by texelFetch of the same-size source level
   float lodBias;      // per-sample LOD bias (levels; sampleLod in ggx.h)
+  uint grid;          // where the texels' directions lie: PRISM_GRID_CENTRES or PRISM_GRID_EDGES (cube_map.h, gridST)
 };
 
 // The bright/residual split of a prefilter source (bright_split.comp): every texel whose largest
@@ -385,7 +386,7 @@ struct LutPush {
 };
 
 #ifdef __cplusplus
-static_assert(sizeof(PrefilterPush) == 44 && offsetof(PrefilterPush, roughness) == 16 && offsetof(PrefilterPush, perGroup) == 28 &&
+static_assert(sizeof(PrefilterPush) == 48 && offsetof(PrefilterPush, grid) == 44 && offsetof(PrefilterPush, roughness) == 16 && offsetof(PrefilterPush, perGroup) == 28 &&
               offsetof(PrefilterPush, inverseLobeWeight) == 32 && offsetof(PrefilterPush, lodBias) == 40);
 static_assert(sizeof(GpuBright) == 32 && offsetof(GpuBright, radiance) == 16);
 static_assert(sizeof(BrightHeader) == 32 && offsetof(BrightHeader, params) == 16);

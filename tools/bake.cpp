@@ -30,8 +30,11 @@ BakeReport runBake(const BakeOptions& options) {
   Environment env;
   env.file = options.env;
   EnvironmentMap source = loadEnvironment(ctx, runner, env);
-  PrefilterPass prefilter(ctx, runner, {options.size, options.levels, options.method, options.samples, options.sampleGrowth, {}, {}});
-  IrradiancePass irradiance(ctx);
+  // The file's pixels lie on OpenEXR's grid (edge pixels on the cube's edges): each is computed at
+  // its own direction, nothing is resampled on the way into the file.
+  PrefilterPass prefilter(ctx, runner,
+                          {options.size, options.levels, options.method, options.samples, options.sampleGrowth, {}, {}, PRISM_GRID_EDGES});
+  IrradiancePass irradiance(ctx, IrradiancePass::kFinest);  // the file's attribute: from the finest level
   const uint32_t srcSize = source.cube.desc.width;
   const FilterPlan plan = filterPlan(options.brightTexels, prefilter, srcSize);
   std::optional<BrightSplitPass> split;
@@ -39,11 +42,13 @@ BakeReport runBake(const BakeOptions& options) {
 
   BakeReport report;
   report.device = ctx.deviceName();
+  report.warmUp = options.warmUp;
   report.sourceSize = source.cube.desc.width;
   report.roughness = prefilter.roughnessPerLevel();
   report.nonFiniteTexels = source.nonFinite;
   using Clock = std::chrono::steady_clock;
-  for (int run = 0; run < 2; ++run) {  // run 0 warms up pipelines; run 1 is timed and kept
+  // One run, timed as a user pays for it (first touches included); with warmUp, a first untimed run.
+  for (int run = options.warmUp ? 0 : 1; run < 2; ++run) {
     report.passes.clear();
     auto timed = [&](const std::string& name, auto&& record) {
       VkCommandBuffer cmd = runner.begin();
@@ -76,7 +81,8 @@ std::string formatBakeReport(const BakeReport& r) {
   s << "device: " << r.device << "\n";
   s << "source cube: " << r.sourceSize << " texels per face";
   if (r.nonFiniteTexels) s << " (" << r.nonFiniteTexels << " non-finite texels set to 0)";
-  s << "\nclock: fenced host clock (one submit-and-wait per pass), after one warm-up run\n";
+  s << "\nclock: fenced host clock (one submit-and-wait per pass), " << (r.warmUp ? "after one warm-up run" : "the only run")
+    << "\n";
   std::snprintf(line, sizeof line, "  %-22s %10s %10s\n", "pass", "roughness", "ms");
   s << line;
   for (const auto& pass : r.passes) {

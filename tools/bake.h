@@ -21,12 +21,14 @@ struct BakeOptions {
   uint32_t brightTexels = PRISM_BRIGHT_CAPACITY;
   bool validate = false;
   std::string device;
+  bool warmUp = false;  // run the whole filter once untimed first (times without first-touch costs; twice the work)
 };
 
 struct BakeReport {
   std::string device;
   uint32_t sourceSize = 0;  // face size of the source radiance cube the levels were filtered from
-  std::vector<PassTiming> passes;  // fenced host clock, one run after a warm-up
+  std::vector<PassTiming> passes;  // fenced host clock: the one run (or, with warmUp, the second)
+  bool warmUp = false;
   std::vector<float> roughness;
   size_t nonFiniteTexels = 0;
 };

@@ -13,6 +13,7 @@
 #include "frame/probe_file.h"
 #include "frame/profile.h"
 #include "io/paths.h"
+#include "tools/bake.h"
 #include "vk/check.h"
 
 namespace prism {
@@ -51,6 +52,8 @@ CaptureReport runCapture(const CaptureOptions& options) {
   {
     Renderer renderer(ctx, scene, options.render);
     report.shadows = describeShadows(scene, options.render, renderer);
+    if (!options.dumpProbe.empty() && !renderer.plan().probe)
+      throw Error(options.dumpProbe.string() + ": --dump-probe: the scene renders no probe (it has no objects)");
     for (uint32_t i = 0; i < options.frames; ++i) {
       try {
         frames.push_back(renderer.renderFrame(i * options.timeStep, report.clock));
@@ -80,17 +83,21 @@ CaptureReport runCapture(const CaptureOptions& options) {
       if (!options.referenceOut.empty())
         referenceImage = dropAlpha(outputFormat(options.referenceOut) == ImageFormat::Png ? refDisplay : refHdr);
     }
-    CubeMips probe;
-    CubeExrMeta probeMeta;
+    // The file: the last probe filtered again at OpenEXR's own pixel directions (filterForFile),
+    // with bake's offline sampling (a file is read long after the frame that made it).
+    ProbeFile probe;
     if (!options.dumpProbe.empty()) {
       CommandRunner runner(ctx);
-      probe = renderer.prefilter().read(runner);
-      probeMeta = prefilterMeta(renderer.prefilter(), renderer.irradiance());
+      const BakeOptions offline;
+      PrefilterSettings file = renderer.prefilter().settings();
+      file.samples = offline.samples;
+      file.sampleGrowth = offline.sampleGrowth;
+      probe = filterForFile(ctx, runner, renderer.probe().cube(), renderer.probe().sampler(), file, offline.brightTexels);
     }
     ctx.checkValidation("prism capture");  // never write the output of a run with validation errors
     writeImage(options.out, image);
     if (!referenceImage.pixels.empty()) writeImage(options.referenceOut, referenceImage);
-    if (!options.dumpProbe.empty()) writeCubeExr(options.dumpProbe, probe, probeMeta, true);
+    if (!options.dumpProbe.empty()) writeCubeExr(options.dumpProbe, probe.mips, probe.meta, true);
     if (!options.profile.empty()) writeTrace(options.profile, frames, ctx.deviceName());
   }
   ctx.checkValidation("prism capture");

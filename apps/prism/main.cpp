@@ -112,6 +112,7 @@ int main(int argc, char** argv) {
                   "(size^2 / 128, 128..1024; default 1024)");
   bk->add_option("--out", bake.out, "output OpenEXR cube map (.exr)")->required();
   bk->add_flag("--validate", bake.validate, "enable Vulkan validation and synchronization validation");
+  bk->add_flag("--warm-up", bake.warmUp, "filter once untimed before the timed run (timings without first-touch costs; twice the work)");
   bk->add_option("--device", bake.device, "Vulkan device (see capture --help)");
 
   prism::FitKernelOptions fit;

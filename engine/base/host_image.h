@@ -48,6 +48,9 @@ void forEachCubeTexel(uint32_t n, F&& f) {
 // A mip-mapped cube: levels[0] is size N, levels[l] size max(1, N >> l).
 struct CubeMips {
   std::vector<CubeImage> levels;
+  // Where each level's texels lie (shaders/cube_map.h, gridST): PRISM_GRID_CENTRES (0, Vulkan's
+  // texels) or PRISM_GRID_EDGES (1, OpenEXR's pixel positions, written to a file without resampling).
+  uint32_t grid = 0;
 };
 
 // The next level of a cube's mip chain (size N/2, N even): each texel the solid-angle weighted mean

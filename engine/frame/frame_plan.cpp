@@ -61,7 +61,9 @@ FilterPlan filterPlan(uint32_t brightTexels, const PrefilterPass& prefilter, uin
   FilterPlan plan;
   for (uint32_t level = 1; level < prefilter.levels(); ++level) plan.split = plan.split || prefilter.computes(level);
   plan.split = plan.split && brightTexels != 0;
-  plan.mirrorInSplit = plan.split && sourceSize == prefilter.settings().size && prefilter.computes(0);
+  // (The split writes the mirror level at texel centres only.)
+  plan.mirrorInSplit = plan.split && sourceSize == prefilter.settings().size && prefilter.computes(0) &&
+                       prefilter.settings().grid == PRISM_GRID_CENTRES;
   return plan;
 }
 

@@ -1,5 +1,9 @@
 #include "frame/probe_file.h"
 
+#include <optional>
+
+#include "frame/frame_plan.h"
+
 namespace prism {
 
 CubeExrMeta prefilterMeta(const PrefilterPass& prefilter, const IrradiancePass& irradiance) {
@@ -10,9 +14,21 @@ CubeExrMeta prefilterMeta(const PrefilterPass& prefilter, const IrradiancePass& 
   return meta;
 }
 
-void writeProbeFile(const std::filesystem::path& path, CommandRunner& runner, const PrefilterPass& prefilter,
-                    const IrradiancePass& irradiance) {
-  writeCubeExr(path, prefilter.read(runner), prefilterMeta(prefilter, irradiance), true);
+ProbeFile filterForFile(const Context& ctx, CommandRunner& runner, const Image& source, VkSampler sampler,
+                        const PrefilterSettings& settings, uint32_t brightTexels) {
+  PrefilterSettings s = settings;
+  s.grid = PRISM_GRID_EDGES;
+  s.computedLevels.clear();  // every level: a file has no frame plan
+  PrefilterPass prefilter(ctx, runner, s);
+  const FilterPlan plan = filterPlan(brightTexels, prefilter, source.desc.width);
+  std::optional<BrightSplitPass> split;
+  if (plan.split) split.emplace(ctx, brightTexels);
+  IrradiancePass irradiance(ctx, IrradiancePass::kFinest);
+  VkCommandBuffer cmd = runner.begin();
+  recordFilter(cmd, plan, split ? &*split : nullptr, prefilter, source, sampler);
+  irradiance.record(cmd, source, sampler);
+  runner.submitAndWait();
+  return {prefilter.read(runner), prefilterMeta(prefilter, irradiance)};
 }
 
 }  // namespace prism

@@ -12,9 +12,17 @@ namespace prism {
 // The file's header attributes: roughness per level, irradiance as 27 floats.
 CubeExrMeta prefilterMeta(const PrefilterPass& prefilter, const IrradiancePass& irradiance);
 
-// Reads every level back and writes the file (half float; atomic). The last recordings of both
-// passes must have finished.
-void writeProbeFile(const std::filesystem::path& path, CommandRunner& runner, const PrefilterPass& prefilter,
-                    const IrradiancePass& irradiance);
+struct ProbeFile {
+  CubeMips mips;  // on PRISM_GRID_EDGES: OpenEXR's own pixel directions
+  CubeExrMeta meta;
+};
+
+// A radiance cube (`source`, with its mips, shader-readable by compute; `sampler` filters it)
+// prefiltered for a file: every level computed at OpenEXR's pixel directions (PRISM_GRID_EDGES,
+// so nothing is resampled on the way into the file), with `settings` (its grid and computed levels
+// overridden) and the bright split of `brightTexels` as the frame uses them, and the irradiance SH
+// from the source's finest level. Records, submits and waits.
+ProbeFile filterForFile(const Context& ctx, CommandRunner& runner, const Image& source, VkSampler sampler,
+                        const PrefilterSettings& settings, uint32_t brightTexels);
 
 }  // namespace prism

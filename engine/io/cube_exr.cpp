@@ -70,8 +70,21 @@ V2i facePixel(Imf::CubeMapFace face, const Box2i& dw, int x, int y) {
   return V2i(int(std::lround(p.x)), int(std::lround(p.y)));
 }
 
-// Vulkan cube -> OpenEXR level: each pixel is sampleCube along OpenEXR's own direction for it.
-Plane toExrLayout(const CubeImage& cube) {
+// The texel of a cube on the edge grid (PRISM_GRID_EDGES) that lies exactly at OpenEXR's direction d
+// for one of its pixels: d's face and its position there, (n - 1) s, rounded (exact up to float
+// rounding: the edge grid's positions are OpenEXR's, face by face). A direction on a cube edge
+// belongs to two faces, which hold the same integral there.
+glm::vec4 edgeGridTexel(const CubeImage& cube, glm::vec3 d) {
+  const uint32_t n = cube.size, face = gpu::cubeFace(d);
+  const glm::vec2 st = gpu::cubeFaceST(d, face) * float(n > 1 ? n - 1 : 0);
+  const uint32_t i = uint32_t(std::clamp(std::lround(st.x), 0l, long(n) - 1)), j = uint32_t(std::clamp(std::lround(st.y), 0l, long(n) - 1));
+  const float* px = &cube.faces[face].pixels[(size_t(j) * n + i) * 4];
+  return glm::vec4(px[0], px[1], px[2], px[3]);
+}
+
+// Vulkan cube -> OpenEXR level: each pixel along OpenEXR's own direction for it, the texel computed
+// there (a cube on the edge grid) or else sampleCube of the texel centres around it.
+Plane toExrLayout(const CubeImage& cube, bool edgeGrid) {
   const int n = int(cube.size);
   Plane p = makePlane(n, 6 * n);
   const Box2i dw = planeWindow(p);
@@ -80,7 +93,7 @@ Plane toExrLayout(const CubeImage& cube) {
       for (int x = 0; x < n; ++x) {
         auto face = Imf::CubeMapFace(f);
         V3f d = Imf::CubeMap::direction(face, dw, V2f(float(x), float(y)));
-        glm::vec4 v = sampleCube(cube, glm::vec3(d.x, d.y, d.z));
+        glm::vec4 v = edgeGrid ? edgeGridTexel(cube, glm::vec3(d.x, d.y, d.z)) : sampleCube(cube, glm::vec3(d.x, d.y, d.z));
         V2i q = facePixel(face, dw, x, y);
         float* out = p.at(q.x, q.y);
         for (int c = 0; c < 4; ++c) out[c] = v[c];
@@ -208,7 +221,9 @@ void writeCubeExr(const fs::path& path, const CubeMips& mips, const CubeExrMeta&
     Plane plane;
     for (int l = 0; l < out.numLevels(); ++l) {
       // Beyond the cubes (1 x 3, 1 x 1) the level is a box of the one above.
-      plane = size_t(l) < cubes.size() ? toExrLayout(cubes[l]) : boxDown(plane);
+      // The caller's levels on their grid; the chain made here below them at texel centres.
+      plane = size_t(l) < cubes.size() ? toExrLayout(cubes[l], mips.grid == PRISM_GRID_EDGES && size_t(l) < mips.levels.size())
+                                       : boxDown(plane);
       const Box2i dw = out.dataWindowForLevel(l);
       if (dw.max.x - dw.min.x + 1 != plane.w || dw.max.y - dw.min.y + 1 != plane.h)
         throw Error(path.string() + ": cannot write cube EXR: level " + std::to_string(l) + " size mismatch");  // cannot happen for N a power of two

@@ -7,8 +7,9 @@
 
 namespace prism {
 
-IrradiancePass::IrradiancePass(const Context& ctx)
+IrradiancePass::IrradiancePass(const Context& ctx, uint32_t maxFace)
     : ctx_(ctx),
+      maxFace_(maxFace),
       sh_(createBuffer(ctx, sizeof(gpu::GpuSH), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, MemoryUse::Readback)),
       program_(createComputeProgram(ctx, loadShader(ctx, "sh_project.comp"), sizeof(gpu::ShPush), {PRISM_SH_GROUP, 1, 1})) {
   std::memset(sh_.mapped, 0, sizeof(gpu::GpuSH));  // zero irradiance until (unless) it is computed
@@ -16,9 +17,9 @@ IrradiancePass::IrradiancePass(const Context& ctx)
 
 void IrradiancePass::record(VkCommandBuffer cmd, const Image& image, VkSampler sampler) {
   const uint32_t sourceSize = image.desc.width, sourceLevels = image.desc.mipLevels;
-  // Band-2 SH needs little resolution: project the first mip of at most 32 x 32 texels per face.
+  // The first mip of at most maxFace_ texels a side.
   uint32_t mip = 0;
-  while ((sourceSize >> mip) > 32 && mip + 1 < sourceLevels) ++mip;
+  while ((sourceSize >> mip) > maxFace_ && mip + 1 < sourceLevels) ++mip;
   pipelineBarrier(cmd,
                   {bufferBarrier(sh_.buffer, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT | VK_PIPELINE_STAGE_2_HOST_BIT,
                                  VK_ACCESS_2_NONE, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,

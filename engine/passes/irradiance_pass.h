@@ -10,15 +10,21 @@ namespace prism {
 
 class IrradiancePass {
  public:
-  explicit IrradiancePass(const Context& ctx);
+  // Projects the first mip of at most `maxFace` texels a side: band-2 SH needs little resolution
+  // (32, each frame), but a sun's position in a coarse texel moves the first bands by a few per
+  // cent of their value, so a file's attribute (bake) projects the finest level.
+  explicit IrradiancePass(const Context& ctx, uint32_t maxFace = kFrameFace);
+  static constexpr uint32_t kFrameFace = 32, kFinest = 1u << 16;
   // `source`: a cube with its mips in a shader-read state visible to compute. Leaves the SH buffer
   // readable by fragment shaders and the host.
   void record(VkCommandBuffer cmd, const Image& source, VkSampler sampler);
   VkBuffer buffer() const { return sh_.buffer; }
+  uint32_t maxFace() const { return maxFace_; }
   gpu::GpuSH read() const;  // host copy of the last computed coefficients (after a wait); zero before
 
  private:
   const Context& ctx_;
+  uint32_t maxFace_;
   Buffer sh_;
   Program program_;
 };

@@ -98,6 +98,7 @@ std::vector<float> PrefilterPass::roughnessPerLevel() const {
 
 CubeMips PrefilterPass::read(CommandRunner& runner) const {
   CubeMips mips;
+  mips.grid = settings_.grid;
   for (uint32_t level = 0; level < levels(); ++level) mips.levels.push_back(readbackCube(ctx_, runner, cube_, kReadyState, level));
   return mips;
 }
@@ -120,7 +121,7 @@ void PrefilterPass::recordLevels(VkCommandBuffer cmd, const Image& source, VkSam
     // (texelFetch of that level as layers: one tap, not a filtered cube lookup).
     uint32_t same = 0;
     while (same + 1 < sourceLevels && (sourceSize >> same) > n) ++same;
-    const bool fetch = level == 0 && (sourceSize >> same) == n;
+    const bool fetch = level == 0 && (sourceSize >> same) == n && settings_.grid == PRISM_GRID_CENTRES;
     bindProgram(ctx_, cmd, program_,
                 {Bind::sampled(PRISM_BIND_SOURCE, residual ? split->residual->view.get() : source.view.get(), sampler),
                  Bind::sampled(PRISM_BIND_SOURCE_VIEW, source.mipViews.at(same), sampler_),
@@ -148,6 +149,7 @@ void PrefilterPass::recordLevels(VkCommandBuffer cmd, const Image& source, VkSam
     push.inverseLobeWeight = residual ? float(inverseLobeWeight_[level]) : 0.0f;
     push.mirrorFetch = fetch ? 1u : 0u;
     push.lodBias = residual ? kSplitLodBias : kLodBias;
+    push.grid = settings_.grid;
     pushConstants(cmd, program_, push);
     if (perGroup) vkCmdDispatch(cmd, n, n, 6);
     else vkCmdDispatch(cmd, groupCount(n, PRISM_PREFILTER_GROUP), groupCount(n, PRISM_PREFILTER_GROUP), 6);

@@ -11,6 +11,7 @@
 
 #include "base/host_image.h"
 #include "passes/bright_split_pass.h"
+#include "cube_map.h"
 #include "shared.h"
 #include "vk/barriers.h"
 #include "vk/commands.h"
@@ -36,6 +37,10 @@ struct PrefilterSettings {
   // Levels that will be computed (empty: all). The others are made sampleable once, with
   // undefined contents, and must never be sampled: the frame plan leaves them out.
   std::vector<bool> computedLevels;
+  // Where the texels' directions lie: Vulkan's texel centres (PRISM_GRID_CENTRES, for sampling),
+  // or OpenEXR's cube pixel positions (PRISM_GRID_EDGES, for a file: bake, --dump-probe), whose
+  // edge pixels lie on the cube's edges, so that the file holds each pixel's own integral.
+  uint32_t grid = PRISM_GRID_CENTRES;
 };
 
 // Perceptual roughness of level `level` out of `levels`: level / (levels - 1) (0 for one level).
