@@ -175,6 +175,46 @@ TEST(CubeExr, OrientationMatchesOpenExrCubeMapDirection) {
   }
 }
 
+// A cube computed on OpenEXR's grid (PRISM_GRID_EDGES: texel (i, j) at gridST, edge pixels on the
+// cube's edges) goes into the file without resampling: every pixel of every level, read raw, holds
+// exactly (to float rounding) the direction OpenEXR gives that pixel, at sizes 1 to 16, where a
+// texel-centre cube holds it only to within 0.05-0.2 texel angles (the test above).
+TEST(CubeExr, EdgeGridCubeIsWrittenPixelForPixel) {
+  TempDir dir;
+  const uint32_t n = 16;
+  prism::CubeMips mips;
+  mips.grid = PRISM_GRID_EDGES;
+  for (uint32_t s = n; s >= 1; s /= 2) {
+    prism::CubeImage cube = prism::makeCube(s);
+    for (uint32_t f = 0; f < 6; ++f)
+      for (uint32_t j = 0; j < s; ++j)
+        for (uint32_t i = 0; i < s; ++i) {
+          const vec3 d = glm::normalize(prism::gpu::cubeDirection(f, prism::gpu::gridST(glm::uvec2(i, j), s, PRISM_GRID_EDGES)));
+          for (uint32_t c = 0; c < 3; ++c) cube.faces[f].at(i, j, c) = d[c];
+          cube.faces[f].at(i, j, 3) = 1.0f;
+        }
+    mips.levels.push_back(cube);
+  }
+  fs::path file = dir.path / "edges.exr";
+  prism::writeCubeExr(file, mips, {}, /*half=*/false);
+  for (int level = 0; (n >> level) >= 1; ++level) {
+    const int s = int(n >> level);
+    RawLevel raw = readRaw(file, level);
+    ASSERT_EQ(raw.w, s);
+    const Imath::Box2i dw(Imath::V2i(0, 0), Imath::V2i(raw.w - 1, raw.h - 1));
+    for (int f = 0; f < 6; ++f)
+      for (int y = 0; y < s; ++y)
+        for (int x = 0; x < s; ++x) {
+          auto face = Imf::CubeMapFace(f);
+          Imath::V2f p = Imf::CubeMap::pixelPosition(face, dw, Imath::V2f(float(x), float(y)));
+          Imath::V3f d = Imf::CubeMap::direction(face, dw, Imath::V2f(float(x), float(y)));
+          const vec3 want = glm::normalize(vec3(d.x, d.y, d.z));
+          const vec3 got = raw.at(int(std::lround(p.x)), int(std::lround(p.y)));
+          EXPECT_LT(glm::length(got - want), 1e-5f) << "level " << level << " face " << f << " at " << x << "," << y;
+        }
+  }
+}
+
 TEST(CubeExr, FileIsATiledMipmappedCubeEnvmap) {
   TempDir dir;
   for (bool half : {true, false}) {
