@@ -237,28 +237,30 @@ const bool kShadows = kShadowsOn == PRISM_SHADOWS_RAYS;
 layout(binding = PRISM_BIND_SHADOW_MAP) uniform sampler2DArrayShadow shadowMaps;  // compare: lit where ref <= stored
 layout(std430, binding = PRISM_BIND_SHADOW_VIEWS) readonly buffer ShadowViewBlock { GpuShadowView shadowViews[]; };
 
-// What of a light reaches p (normal N) by its shadow map: the light's views start at `firstView`
-// (a point light's cube, or a wide spot's, picks the face by the major axis of p - the light);
+// What of a light reaches p (normal N) by its shadow map: the light's views start at `firstView`;
 // `toLight` is the light's position minus p (a directional light: unused). The point is moved off
 // its surface along N by 1.5 texels (normal offset: covers the half-texel misplacement of the map's
-// samples and the bilinear comparison's footprint at any slope, without a depth bias to tune); one
-// bilinear comparison (2x2 texels), as hard as the punctual light's true shadow. Outside the view
-// (and in front of its near plane) nothing casts: lit; beyond its far plane: behind every caster.
+// samples and the bilinear comparison's footprint at any slope, without a depth bias to tune); a
+// point light's cube (or a wide spot's) picks the face by the major axis of the moved point from
+// the light, so the lookup stays inside that face's widened view. One bilinear comparison (2x2
+// texels, zero gradients: one level), as hard as the punctual light's true shadow. Outside the
+// view (and in front of its near plane) nothing casts: lit; beyond its far plane: behind every caster.
 float shadowMapVisibility(uint firstView, vec3 p, vec3 N, vec3 toLight) {
+  GpuShadowView first = shadowViews[firstView];
+  float texel = first.info.y > 0.5 ? first.info.x * length(toLight) : first.info.x;  // (every face of a cube alike)
+  vec3 q = p + N * (1.5 * texel);
   uint view = firstView;
-  if (shadowViews[firstView].info.z > 1.5) {
-    vec3 d = -toLight, a = abs(d);
+  if (first.info.z > 1.5) {
+    vec3 d = q - (p + toLight), a = abs(d);
     uint axis = a.x >= a.y && a.x >= a.z ? 0u : a.y >= a.z ? 1u : 2u;
     view += 2u * axis + (d[axis] < 0.0 ? 1u : 0u);
   }
-  GpuShadowView v = shadowViews[view];
-  float texel = v.info.y > 0.5 ? v.info.x * length(toLight) : v.info.x;
-  vec4 c = v.viewProj * vec4(p + N * (1.5 * texel), 1.0);
+  vec4 c = shadowViews[view].viewProj * vec4(q, 1.0);
   if (c.w <= 0.0) return 1.0;
   vec3 ndc = c.xyz / c.w;
   vec2 uv = ndc.xy * 0.5 + 0.5;
   if (ndc.z < 0.0 || any(lessThan(uv, vec2(0.0))) || any(greaterThan(uv, vec2(1.0)))) return 1.0;
-  return texture(shadowMaps, vec4(uv, float(view), min(ndc.z, 1.0 - 1e-7)));
+  return textureGrad(shadowMaps, vec4(uv, float(view), min(ndc.z, 1.0 - 1e-7)), vec2(0.0), vec2(0.0));
 }
 #endif
 

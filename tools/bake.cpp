@@ -34,7 +34,7 @@ BakeReport runBake(const BakeOptions& options) {
   // its own direction, nothing is resampled on the way into the file.
   PrefilterPass prefilter(ctx, runner,
                           {options.size, options.levels, options.method, options.samples, options.sampleGrowth, {}, {}, PRISM_GRID_EDGES});
-  IrradiancePass irradiance(ctx, IrradiancePass::kFinest);  // the file's attribute: from the finest level
+  IrradiancePass irradiance(ctx, IrradiancePass::kFileFace);  // the file's attribute: from a fine level
   const uint32_t srcSize = source.cube.desc.width;
   const FilterPlan plan = filterPlan(options.brightTexels, prefilter, srcSize);
   std::optional<BrightSplitPass> split;

@@ -52,8 +52,9 @@ CaptureReport runCapture(const CaptureOptions& options) {
   {
     Renderer renderer(ctx, scene, options.render);
     report.shadows = describeShadows(scene, options.render, renderer);
-    if (!options.dumpProbe.empty() && !renderer.plan().probe)
-      throw Error(options.dumpProbe.string() + ": --dump-probe: the scene renders no probe (it has no objects)");
+    if (!options.dumpProbe.empty() && (!renderer.plan().probe || options.render.reference))
+      throw Error(options.dumpProbe.string() + ": --dump-probe: " +
+                  (options.render.reference ? "the reference renders no probe" : "the scene renders no probe (it has no objects)"));
     for (uint32_t i = 0; i < options.frames; ++i) {
       try {
         frames.push_back(renderer.renderFrame(i * options.timeStep, report.clock));
@@ -83,8 +84,10 @@ CaptureReport runCapture(const CaptureOptions& options) {
       if (!options.referenceOut.empty())
         referenceImage = dropAlpha(outputFormat(options.referenceOut) == ImageFormat::Png ? refDisplay : refHdr);
     }
-    // The file: the last probe filtered again at OpenEXR's own pixel directions (filterForFile),
-    // with bake's offline sampling (a file is read long after the frame that made it).
+    // The file: the last frame's probe radiance filtered again at OpenEXR's own pixel directions
+    // (filterForFile), with bake's offline sampling (a file is read long after the frame). A
+    // time-sliced probe's radiance cube mixes two cycles between updates: the probe is rendered
+    // whole at the last frame's time for it.
     ProbeFile probe;
     if (!options.dumpProbe.empty()) {
       CommandRunner runner(ctx);
@@ -92,7 +95,15 @@ CaptureReport runCapture(const CaptureOptions& options) {
       PrefilterSettings file = renderer.prefilter().settings();
       file.samples = offline.samples;
       file.sampleGrowth = offline.sampleGrowth;
-      probe = filterForFile(ctx, runner, renderer.probe().cube(), renderer.probe().sampler(), file, offline.brightTexels);
+      if (scene.probe.update == ProbeSettings::Update::TimeSliced) {
+        Scene whole = scene;
+        whole.probe.update = ProbeSettings::Update::EveryFrame;
+        Renderer once(ctx, whole, options.render);
+        once.renderFrame((options.frames - 1) * options.timeStep, TimingClock::Fenced);
+        probe = filterForFile(ctx, runner, once.probe().cube(), once.probe().sampler(), file, offline.brightTexels);
+      } else {
+        probe = filterForFile(ctx, runner, renderer.probe().cube(), renderer.probe().sampler(), file, offline.brightTexels);
+      }
     }
     ctx.checkValidation("prism capture");  // never write the output of a run with validation errors
     writeImage(options.out, image);
@@ -161,6 +172,7 @@ std::string describeShadows(const Scene& scene, const RenderSettings& requested,
   const ShadingOptions& used = renderer.settings().shading;
   if (scene.lights.empty()) return "none (no direct lights)";
   if (!used.shadows) return "off";
+  if (requested.reference) return "shadow rays (the reference renderer)";
   const bool automatic = requested.shading.shadowTechnique == ShadingOptions::ShadowTechnique::Auto;
   std::ostringstream s;
   if (used.shadowTechnique == ShadingOptions::ShadowTechnique::Map) {

@@ -158,7 +158,6 @@ void Viewer::handleInput() {
     camera_.zoom(in.scroll);
     cameraMoved_ = true;
   }
-  bool materialChanged = false;
   for (const KeyPress& key : in.keys) {
     switch (applyKey(key, settings_.shading, material_, nextPreset_)) {
       case KeyAction::None: break;
@@ -173,8 +172,10 @@ void Viewer::handleInput() {
         std::printf("shading: %s\n", shadingLabel(settings_.shading).c_str());
         break;
       case KeyAction::Material:
-        materialChanged = true;
         std::printf("material %s\n", materialLabel(*material_).c_str());
+        // At once, not after the batch: a later key's setShading must meet a renderer made for
+        // these materials (what `auto` shadows with follows them).
+        rebuildIfPlanChanged();
         break;
       case KeyAction::ProbeSize: cycleProbeSize(); break;
       case KeyAction::ReloadShaders:
@@ -185,7 +186,6 @@ void Viewer::handleInput() {
     }
   }
   std::fflush(stdout);
-  if (materialChanged) rebuildIfPlanChanged();
   if (in.resized) recreateSwapchain();
 }
 

@@ -58,7 +58,7 @@ int main(int argc, char** argv) {
   cap->add_flag("--everything", capture.render.everything,
                 "run every pass and prefilter level, not only what the scene's materials need (for comparison)");
   cap->add_option("--profile", capture.profile, "write per-frame, per-pass timings as a Chrome trace (.json, for Perfetto)");
-  cap->add_option("--dump-probe", capture.dumpProbe, "also write the last frame's prefiltered probe (OpenEXR cube, .exr)");
+  cap->add_option("--dump-probe", capture.dumpProbe, "also write the last frame's probe, prefiltered for the file: at OpenEXR's own pixel directions, with bake's sampling (OpenEXR cube, .exr)");
   cap->add_option("--method", captureMethod, "prefilter method: importance or kernel (default importance)")
       ->check(CLI::IsMember({"importance", "kernel"}));
   cap->add_option("--samples", capture.render.samples, "importance samples per texel at level 1 (default 48)")
@@ -87,8 +87,9 @@ int main(int argc, char** argv) {
                   "else shadow rays), rays (through the scene) or map; the probe render and the reference trace rays")
       ->check(CLI::IsMember({"auto", "rays", "map"}));
   cap->add_option("--shadow-map-size", capture.render.shading.shadowMapSize,
-                  "shadow maps: texels per side of each view of a light (default 1024)")
-      ->check(CLI::Range(16u, 16384u));
+                  "shadow maps: texels per side of each view of a light (default 0: from the image, the smallest power of two "
+                  "at least half its larger side, 256..4096; 1024 at 1280x720)")
+      ->check(CLI::Range(0u, 8192u));
   cap->add_flag("--reference", capture.render.reference, "render the reference instead (ray traced, no probe)");
   cap->add_flag("--compare-reference", capture.compareReference,
                 "also render the reference and print the capture's image error against it");

@@ -23,7 +23,7 @@ ProbeFile filterForFile(const Context& ctx, CommandRunner& runner, const Image& 
   const FilterPlan plan = filterPlan(brightTexels, prefilter, source.desc.width);
   std::optional<BrightSplitPass> split;
   if (plan.split) split.emplace(ctx, brightTexels);
-  IrradiancePass irradiance(ctx, IrradiancePass::kFinest);
+  IrradiancePass irradiance(ctx, IrradiancePass::kFileFace);
   VkCommandBuffer cmd = runner.begin();
   recordFilter(cmd, plan, split ? &*split : nullptr, prefilter, source, sampler);
   irradiance.record(cmd, source, sampler);

@@ -21,7 +21,7 @@ struct ProbeFile {
 // prefiltered for a file: every level computed at OpenEXR's pixel directions (PRISM_GRID_EDGES,
 // so nothing is resampled on the way into the file), with `settings` (its grid and computed levels
 // overridden) and the bright split of `brightTexels` as the frame uses them, and the irradiance SH
-// from the source's finest level. Records, submits and waits.
+// from a fine level of the source (IrradiancePass::kFileFace). Records, submits and waits.
 ProbeFile filterForFile(const Context& ctx, CommandRunner& runner, const Image& source, VkSampler sampler,
                         const PrefilterSettings& settings, uint32_t brightTexels);
 

@@ -12,9 +12,10 @@ class IrradiancePass {
  public:
   // Projects the first mip of at most `maxFace` texels a side: band-2 SH needs little resolution
   // (32, each frame), but a sun's position in a coarse texel moves the first bands by a few per
-  // cent of their value, so a file's attribute (bake) projects the finest level.
+  // cent of their value, so a file's attribute (bake) projects a fine level (256: texels of 0.35
+  // degrees; one workgroup sums them all, so not finer).
   explicit IrradiancePass(const Context& ctx, uint32_t maxFace = kFrameFace);
-  static constexpr uint32_t kFrameFace = 32, kFinest = 1u << 16;
+  static constexpr uint32_t kFrameFace = 32, kFileFace = 256;
   // `source`: a cube with its mips in a shader-read state visible to compute. Leaves the SH buffer
   // readable by fragment shaders and the host.
   void record(VkCommandBuffer cmd, const Image& source, VkSampler sampler);

@@ -36,7 +36,8 @@ struct ShadingOptions {
   // shading pass itself takes Auto as rays). Fixed for a renderer's life, as `shadows` is.
   enum class ShadowTechnique : uint32_t { Auto = 0, Rays = 1, Map = 2 };
   ShadowTechnique shadowTechnique = ShadowTechnique::Auto;
-  uint32_t shadowMapSize = 1024;  // texels per side of each view of a light (maps)
+  // Texels per side of each view of a light (maps); 0: autoShadowMapSize of the image (the Renderer resolves it).
+  uint32_t shadowMapSize = 0;
 };
 const char* name(ShadingOptions::Fresnel v);
 const char* name(ShadingOptions::Mode v);

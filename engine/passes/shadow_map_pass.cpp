@@ -28,6 +28,13 @@ ShadingOptions::ShadowTechnique resolveShadowTechnique(const Scene& scene, const
   return shadowMapsSuffice(scene) ? T::Map : T::Rays;
 }
 
+uint32_t autoShadowMapSize(uint32_t width, uint32_t height, uint32_t limit) {
+  const uint32_t half = std::max(width, height) / 2;
+  uint32_t size = 256;
+  while (size < half && size < 4096) size *= 2;
+  return std::min(size, limit);
+}
+
 namespace {
 
 using Box = std::array<glm::vec3, 2>;
@@ -87,9 +94,9 @@ std::vector<gpu::GpuShadowView> shadowViews(const Scene& scene, double time, uin
     glm::vec3 e = b[1] - b[0];
     extent.push_back(std::max(e.x, std::max(e.y, e.z)));
   }
-  std::vector<float> sorted = extent;
-  std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
-  const float median = sorted[sorted.size() / 2];
+  std::vector<float> sorted = extent;  // the lower median: of a sphere on a ground, the sphere's
+  std::nth_element(sorted.begin(), sorted.begin() + (sorted.size() - 1) / 2, sorted.end());
+  const float median = sorted[(sorted.size() - 1) / 2];
   std::vector<Box> fit;
   for (size_t i = 0; i < all.size(); ++i)
     if (extent[i] <= 8.0f * median) fit.push_back(all[i]);
@@ -100,10 +107,15 @@ std::vector<gpu::GpuShadowView> shadowViews(const Scene& scene, double time, uin
       views.push_back(directionalView(l.direction, fit, all, size));
       continue;
     }
-    float zFar = 0.0f;
-    for (const Box& b : all) forCorners(b, [&](glm::vec3 c) { zFar = std::max(zFar, glm::length(c - l.position)); });
+    // Depth from just before the nearest caster's bounds (a standard-Z map's precision is set by the
+    // near plane; 1/10 000 of the far one where the light is inside a caster's bounds) to past the farthest.
+    float zFar = 0.0f, nearest = std::numeric_limits<float>::max();
+    for (const Box& b : all) {
+      forCorners(b, [&](glm::vec3 c) { zFar = std::max(zFar, glm::length(c - l.position)); });
+      nearest = std::min(nearest, glm::length(glm::max(glm::max(b[0] - l.position, l.position - b[1]), glm::vec3(0.0f))));
+    }
     zFar = zFar * 1.01f + 1e-3f;
-    const float zNear = std::max(zFar * 1e-4f, 1e-4f);
+    const float zNear = std::clamp(0.9f * nearest, std::max(zFar * 1e-4f, 1e-4f), 0.5f * zFar);
     const float margin = 1.0f + 4.0f / float(size);  // two texels each side
     if (l.type == Light::Type::Spot && std::cos(l.outerConeAngle) >= PRISM_SPOT_SINGLE_VIEW_COS) {
       glm::vec3 forward = glm::normalize(l.direction);
@@ -131,18 +143,20 @@ ShadowMapPass::ShadowMapPass(const Context& ctx, const Scene& scene, uint32_t si
         return createImage(ctx, d);  // (checks the size against the device's limit, naming it)
       }()),
       views_(createBuffer(ctx, sizeof(gpu::GpuShadowView) * viewCount_, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, MemoryUse::Upload)),
-      compare_(createSampler(ctx, [] {
+      compare_(createSampler(ctx, [&] {
         SamplerDesc s;
         s.mipmap = VK_SAMPLER_MIPMAP_MODE_NEAREST;
         s.compare = true;
+        // Bilinear comparison where the device filters the format (optional for depth formats).
+        VkFormatProperties props;
+        vkGetPhysicalDeviceFormatProperties(ctx.physicalDevice(), kFormat, &props);
+        if (!(props.optimalTilingFeatures & VK_FORMAT_FEATURE_SAMPLED_IMAGE_FILTER_LINEAR_BIT)) s.filter = VK_FILTER_NEAREST;
         return s;
       }())),
       program_(createGraphicsProgram(ctx, loadShader(ctx, "shadow.vert"), loadShader(ctx, "shadow.frag"),
                                      // Standard depth (0 near), both faces: open meshes cast too.
                                      {{}, kFormat, true, true, VK_COMPARE_OP_LESS, VK_CULL_MODE_NONE}, sizeof(gpu::ShadowPush))) {
   for (uint32_t v = 0; v < viewCount_; ++v) layerViews_.push_back(createImageView(ctx, maps_, VK_IMAGE_VIEW_TYPE_2D, 0, v, 1));
-  for (uint32_t i = 0; i < uint32_t(scene.objects.size()); ++i)
-    if (castsShadowMap(scene, scene.objects[i])) casters_.push_back(i);
   update(scene, 0.0);
 }
 
@@ -173,8 +187,8 @@ void ShadowMapPass::record(VkCommandBuffer cmd, const Scene& scene, double time,
     vkCmdSetViewport(cmd, 0, 1, &viewport);
     vkCmdSetScissor(cmd, 0, 1, &scissor);
     bindProgram(ctx_, cmd, program_, {Bind::buf(PRISM_BIND_SHADOW_VIEWS, views_.buffer)}, sceneBinds);
-    for (uint32_t i : casters_) {
-      const Object& o = scene.objects[i];
+    for (const Object& o : scene.objects) {
+      if (!castsShadowMap(scene, o)) continue;  // (per frame: a material may change between frames)
       pushConstants(cmd, program_, gpu::ShadowPush{objectTransform(o, time), v, o.geometry.firstVertex, 0u, 0u});
       vkCmdDraw(cmd, 3 * o.geometry.triangleCount, 1, 3 * o.geometry.firstTriangle, 0);
     }

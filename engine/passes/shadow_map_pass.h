@@ -25,6 +25,10 @@ bool shadowMapsSuffice(const Scene& scene);
 // `options`' shadow technique with Auto resolved for `scene` (maps where they suffice, else rays;
 // rays, which then trace nothing, for a scene without lights).
 ShadingOptions::ShadowTechnique resolveShadowTechnique(const Scene& scene, const ShadingOptions& options);
+// The shadow maps' size for an image of width x height: the smallest power of two at least half its
+// larger side, 256..4096 (1024 at 1280 x 720: measured, docs/BENCHMARKS.md, within 0.06-0.3 % of the
+// rays' pixels there; a map's pass costs its texels, so a small image gets a small map), at most `limit`.
+uint32_t autoShadowMapSize(uint32_t width, uint32_t height, uint32_t limit);
 
 // The views of the scene's lights at `time`, in the lights' order, for maps of size x size texels
 // (the first view of a light says how many it has, GpuShadowView.info.z):
@@ -33,8 +37,8 @@ ShadingOptions::ShadowTechnique resolveShadowTechnique(const Scene& scene, const
 //   of the others reaches but do not widen it), its depth over every caster;
 // - spot within 60 degrees: one perspective view of the outer cone; wider spots and point lights:
 //   six 90-degree views (a cube, faces by the major axis), each widened by two texels so the
-//   bilinear comparison at a face's edge stays inside it. Depth from 1/10 000 of the farthest
-//   caster's distance to just past it.
+//   bilinear comparison at a face's edge stays inside it. Depth from just before the nearest
+//   caster's bounds (at least 1/10 000 of the farthest caster's distance) to just past the farthest.
 std::vector<gpu::GpuShadowView> shadowViews(const Scene& scene, double time, uint32_t size);
 
 class ShadowMapPass {
@@ -44,7 +48,7 @@ class ShadowMapPass {
 
   // Writes the lights' views at `time` (host-visible: call between frames, as SceneGpu::update).
   void update(const Scene& scene, double time);
-  // Renders every caster into every view, then leaves the maps in kReadyState.
+  // Renders every caster (castsShadowMap, asked each frame) into every view, then leaves the maps in kReadyState.
   void record(VkCommandBuffer cmd, const Scene& scene, double time, std::span<const Bind> sceneBinds);
   // What shade_map.frag reads: the maps (comparison sampler) and the views.
   std::array<Bind, 2> binds() const;
@@ -64,7 +68,6 @@ class ShadowMapPass {
   Buffer views_;                             // GpuShadowView[viewCount_], host-visible
   UniqueSampler compare_;
   Program program_;
-  std::vector<uint32_t> casters_;
 };
 
 }  // namespace prism

@@ -157,8 +157,11 @@ case $case_name in
     [ ! -e "$work/x.png" ] && [ ! -e "$work/x.exr" ] || fail "an output was written"
     ;;
   help)
-    "$prism" --help | grep -q capture || fail "--help does not list capture"
-    "$prism" capture --help | grep -q -- '--frames' || fail "capture --help lacks --frames"
+    # (Read whole first: grep -q stops at its match, and the help still being written would then
+    # die of SIGPIPE, which pipefail reports as a failure.)
+    top=$("$prism" --help); capture_help=$("$prism" capture --help)
+    grep -q capture <<<"$top" || fail "--help does not list capture"
+    grep -q -- '--frames' <<<"$capture_help" || fail "capture --help lacks --frames"
     set +e; "$prism" >/dev/null 2>&1; rc=$?; set -e
     [ $rc -ne 0 ] || fail "no subcommand should be an error"
     ;;

@@ -38,12 +38,16 @@ prism::Scene boxScene(const std::string& light, const std::string& boxMaterial =
                            "shadow_maps.json", PRISM_TEST_DATA);
 }
 
+// Maps of 256 texels by default: two texels of the 8-unit floor per pixel, so that the normal
+// offset (1.5 texels) moves a shadow's edge by under a pixel and a misplacement of a pixel (two
+// texels) shows in the pixels compared.
 prism::ImageData render(const prism::Context& ctx, const prism::Scene& scene, bool shadows, Technique technique,
-                        Technique* used = nullptr) {
+                        Technique* used = nullptr, uint32_t mapSize = 256) {
   prism::RenderSettings s;
   s.width = s.height = kSize;
   s.shading.shadows = shadows;
   s.shading.shadowTechnique = technique;
+  s.shading.shadowMapSize = mapSize;
   prism::Renderer r(ctx, scene, s);
   r.renderFrame(0.0, prism::TimingClock::Fenced);
   if (used) *used = r.settings().shading.shadowTechnique;
@@ -58,6 +62,10 @@ TEST_F(GpuTest, ShadowMapsMatchShadowRaysAwayFromTheShadowsEdges) {
       R"({"type": "point", "position": [-1.0, 2.8, -0.6], "intensity": 20})",
       R"({"type": "spot", "position": [-1.2, 3.0, 0.2], "direction": [0.4, -1, 0], "intensity": 20, "outerConeAngle": 45})",
       R"({"type": "spot", "position": [-1.2, 3.0, 0.2], "direction": [0.4, -1, 0], "intensity": 20, "outerConeAngle": 85})",
+      // Two lights, the first (one view) lighting nothing on the floor (from below): the point
+      // light's six views must follow it in the list.
+      R"({"type": "directional", "direction": [0.3, 1, 0.2], "intensity": 3},
+         {"type": "point", "position": [1.1, 2.6, 0.7], "intensity": 20})",
   };
   for (const char* light : lights) {
     SCOPED_TRACE(light);

@@ -38,12 +38,16 @@ prism::Scene shadowScene(const std::string& box, bool floorIsHero = true) {
   return prism::parseScene(json, "shadows.json", PRISM_TEST_DATA);
 }
 
-prism::ImageData render(const prism::Context& ctx, const prism::Scene& scene, bool reference, bool shadows) {
+using Technique = prism::ShadingOptions::ShadowTechnique;
+
+prism::ImageData render(const prism::Context& ctx, const prism::Scene& scene, bool reference, bool shadows,
+                        Technique technique = Technique::Rays) {
   prism::RenderSettings s;
   s.width = s.height = 64;
   s.reference = reference;
   s.referenceSamples = 16;
   s.shading.shadows = shadows;
+  s.shading.shadowTechnique = technique;
   prism::Renderer r(ctx, scene, s);
   r.renderFrame(0.0, prism::TimingClock::Fenced);
   return r.readHdr();
@@ -78,11 +82,13 @@ glm::vec3 glassPass() {
 TEST_F(GpuTest, OpaqueBoxShadowsTheFloor) {
   // The shadowed floor (x in [1, 1.8]) keeps under 1 % of what it gets with shadows off, where it
   // matches the unshadowed floor on the other side (x in [-1.8, -1], within 3 %: the view differs),
-  // in the shading pass and the reference.
+  // in the shading pass (by shadow rays and by shadow maps) and the reference.
   const prism::Scene s = shadowScene("black");
-  for (bool reference : {false, true}) {
-    SCOPED_TRACE(reference ? "reference renderer" : "shading pass");
-    const prism::ImageData on = render(*ctx, s, reference, true), off = render(*ctx, s, reference, false);
+  for (int run = 0; run < 3; ++run) {
+    const bool reference = run == 2;
+    const Technique technique = run == 1 ? Technique::Map : Technique::Rays;
+    SCOPED_TRACE(reference ? "reference renderer" : run == 1 ? "shading pass, shadow maps" : "shading pass, shadow rays");
+    const prism::ImageData on = render(*ctx, s, reference, true, technique), off = render(*ctx, s, reference, false);
     const glm::vec3 shadowed = floorMean(on, 1.0f, 1.8f), unshadowed = floorMean(off, 1.0f, 1.8f),
                     lit = floorMean(on, -1.8f, -1.0f);
     ASSERT_GT(unshadowed.r, 0.1f);
@@ -148,9 +154,12 @@ TEST_F(GpuTest, SpotLightConeFollowsKhrLightsPunctual) {
   // (tan a = distance / 2) gives the falloff t(a)^2 the spot must show against the point light.
   const float pixelsPerUnit = 32.0f / (6.0f * std::tan(glm::radians(20.0f)));
   const float cosInner = std::cos(glm::radians(20.0f)), cosOuter = std::cos(glm::radians(30.0f));
-  for (bool reference : {false, true}) {
-    SCOPED_TRACE(reference ? "reference renderer" : "shading pass");
-    const prism::ImageData s = render(*ctx, spot, reference, true), p = render(*ctx, point, reference, true);
+  // (With shadow maps too: the floor casts into them, and must not shadow itself.)
+  for (int run = 0; run < 3; ++run) {
+    const bool reference = run == 2;
+    const Technique technique = run == 1 ? Technique::Map : Technique::Rays;
+    SCOPED_TRACE(reference ? "reference renderer" : run == 1 ? "shading pass, shadow maps" : "shading pass, shadow rays");
+    const prism::ImageData s = render(*ctx, spot, reference, true, technique), p = render(*ctx, point, reference, true, technique);
     int inside = 0, ramp = 0, outside = 0;
     for (uint32_t y = 0; y < 64; ++y)
       for (uint32_t x = 0; x < 64; ++x) {
