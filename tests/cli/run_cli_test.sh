@@ -23,7 +23,8 @@ case $case_name in
     ;;
   capture_exr)
     "$prism" capture --validate --frames 2 "${small[@]}" --out "$work/frame.exr" >/dev/null
-    oiiotool --info -v "$work/frame.exr" | grep -q 'half' || fail "EXR is not half float"
+    info=$(oiiotool --info -v "$work/frame.exr")  # (whole: grep -q on a pipe can end it early, see help)
+    grep -q 'half' <<<"$info" || fail "EXR is not half float"
     # HDR: the sun-lit scene has radiance above 1 somewhere
     # ("Stats Max: R G B (half)": the largest of the three channels, as a number)
     max=$(oiiotool "$work/frame.exr" --printstats | awk '/Stats Max:/ { m = $3; if ($4 > m) m = $4; if ($5 > m) m = $5; print m + 0; exit }')
@@ -84,8 +85,9 @@ case $case_name in
     ;;
   dump_probe)
     "$prism" capture --validate --frames 2 "${small[@]}" --out "$work/frame.png" --dump-probe "$work/probe.exr" >/dev/null
-    oiiotool --info -v "$work/probe.exr" | grep -q 'textureformat: "CubeFace Environment"' || fail "probe dump is not a cube map"
-    oiiotool --info -v "$work/probe.exr" | grep -q '128 x  768' || fail "probe dump is not 128 x 768"
+    info=$(oiiotool --info -v "$work/probe.exr")
+    grep -q 'textureformat: "CubeFace Environment"' <<<"$info" || fail "probe dump is not a cube map"
+    grep -q '128 x  768' <<<"$info" || fail "probe dump is not 128 x 768"
     ;;
   golden_*)
     # A demo scene against its committed golden image (re-bless: scripts/bless.sh). Tolerance: a
