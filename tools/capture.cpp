@@ -95,15 +95,16 @@ CaptureReport runCapture(const CaptureOptions& options) {
       PrefilterSettings file = renderer.prefilter().settings();
       file.samples = offline.samples;
       file.sampleGrowth = offline.sampleGrowth;
+      std::optional<Scene> whole;  // (the renderer keeps a reference to its scene)
+      std::optional<Renderer> once;
       if (scene.probe.update == ProbeSettings::Update::TimeSliced) {
-        Scene whole = scene;
-        whole.probe.update = ProbeSettings::Update::EveryFrame;
-        Renderer once(ctx, whole, options.render);
-        once.renderFrame((options.frames - 1) * options.timeStep, TimingClock::Fenced);
-        probe = filterForFile(ctx, runner, once.probe().cube(), once.probe().sampler(), file, offline.brightTexels);
-      } else {
-        probe = filterForFile(ctx, runner, renderer.probe().cube(), renderer.probe().sampler(), file, offline.brightTexels);
+        whole = scene;
+        whole->probe.update = ProbeSettings::Update::EveryFrame;
+        once.emplace(ctx, *whole, options.render);
+        once->renderFrame((options.frames - 1) * options.timeStep, TimingClock::Fenced);
       }
+      const ProbePass& source = once ? once->probe() : renderer.probe();
+      probe = filterForFile(ctx, runner, source.cube(), source.sampler(), file, offline.brightTexels);
     }
     ctx.checkValidation("prism capture");  // never write the output of a run with validation errors
     writeImage(options.out, image);

@@ -22,9 +22,7 @@ Renderer::Renderer(const Context& ctx, const Scene& scene, const RenderSettings&
       scene_(scene),
       settings_([&] {
         RenderSettings s = settings;
-        s.shading.shadowTechnique = resolveShadowTechnique(scene, s.shading);
-        if (s.shading.shadowMapSize == 0)
-          s.shading.shadowMapSize = autoShadowMapSize(s.width, s.height, ctx.limits().maxImageDimension2D);
+        s.shading = resolveShadows(scene, s.shading, s.width, s.height, ctx.limits().maxImageDimension2D);
         return s;
       }()),
       probeSize_(scene.probe.autoSize ? std::min(autoProbeSize(scene, settings.width, settings.height),
@@ -162,10 +160,8 @@ Renderer::ProbeWork Renderer::planProbe(double time) {
 }
 
 void Renderer::setShading(const ShadingOptions& options) {
-  ShadingOptions shading = options;
-  shading.shadowTechnique = resolveShadowTechnique(scene_, options);
-  if (shading.shadowMapSize == 0)
-    shading.shadowMapSize = autoShadowMapSize(settings_.width, settings_.height, ctx_.limits().maxImageDimension2D);
+  const ShadingOptions shading =
+      resolveShadows(scene_, options, settings_.width, settings_.height, ctx_.limits().maxImageDimension2D);
   if (shading.shadows != settings_.shading.shadows)
     throw Error("shadows cannot be turned on or off in a running renderer (its ray tracers are specialized on them): make a new one");
   if (shading.shadowTechnique != settings_.shading.shadowTechnique || shading.shadowMapSize != settings_.shading.shadowMapSize)

@@ -35,9 +35,15 @@ uint32_t autoShadowMapSize(uint32_t width, uint32_t height, uint32_t limit) {
   return std::min(size, limit);
 }
 
+ShadingOptions resolveShadows(const Scene& scene, ShadingOptions options, uint32_t width, uint32_t height, uint32_t limit) {
+  options.shadowTechnique = resolveShadowTechnique(scene, options);
+  if (options.shadowMapSize == 0) options.shadowMapSize = autoShadowMapSize(width, height, limit);
+  return options;
+}
+
 namespace {
 
-using Box = std::array<glm::vec3, 2>;
+using Box = ShadowViewScratch::Box;
 
 void forCorners(const Box& b, auto&& f) {
   for (int i = 0; i < 8; ++i) f(glm::vec3(i & 1 ? b[1].x : b[0].x, i & 2 ? b[1].y : b[0].y, i & 4 ? b[1].z : b[0].z));
@@ -84,24 +90,31 @@ gpu::GpuShadowView perspectiveView(glm::vec3 pos, glm::vec3 forward, glm::vec3 u
 }  // namespace
 
 std::vector<gpu::GpuShadowView> shadowViews(const Scene& scene, double time, uint32_t size) {
-  std::vector<Box> all;
+  ShadowViewScratch scratch;
+  shadowViews(scene, time, size, scratch);
+  return scratch.views;
+}
+
+void shadowViews(const Scene& scene, double time, uint32_t size, ShadowViewScratch& scratch) {
+  auto& [all, extent, sorted, fit, views] = scratch;  // (cleared, keeping their capacity)
+  all.clear();
+  extent.clear();
+  fit.clear();
+  views.clear();
   for (const Object& o : scene.objects)
     if (castsShadowMap(scene, o)) all.push_back(objectBounds(scene, o, time));
   if (all.empty()) all.push_back({glm::vec3(-1.0f), glm::vec3(1.0f)});  // nothing casts: any view will do
   // The footprint: casters up to 8 times the median caster's extent (a ground does not widen it).
-  std::vector<float> extent;
   for (const Box& b : all) {
     glm::vec3 e = b[1] - b[0];
     extent.push_back(std::max(e.x, std::max(e.y, e.z)));
   }
-  std::vector<float> sorted = extent;  // the lower median: of a sphere on a ground, the sphere's
+  sorted.assign(extent.begin(), extent.end());  // the lower median: of a sphere on a ground, the sphere's
   std::nth_element(sorted.begin(), sorted.begin() + (sorted.size() - 1) / 2, sorted.end());
   const float median = sorted[(sorted.size() - 1) / 2];
-  std::vector<Box> fit;
   for (size_t i = 0; i < all.size(); ++i)
     if (extent[i] <= 8.0f * median) fit.push_back(all[i]);
 
-  std::vector<gpu::GpuShadowView> views;
   for (const Light& l : scene.lights) {
     if (l.type == Light::Type::Directional) {
       views.push_back(directionalView(l.direction, fit, all, size));
@@ -126,7 +139,6 @@ std::vector<gpu::GpuShadowView> shadowViews(const Scene& scene, double time, uin
     const glm::vec3 axes[6] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
     for (const glm::vec3& a : axes) views.push_back(perspectiveView(l.position, a, upFor(a), margin, zNear, zFar, size, 6));
   }
-  return views;
 }
 
 ShadowMapPass::ShadowMapPass(const Context& ctx, const Scene& scene, uint32_t size)
@@ -161,7 +173,8 @@ ShadowMapPass::ShadowMapPass(const Context& ctx, const Scene& scene, uint32_t si
 }
 
 void ShadowMapPass::update(const Scene& scene, double time) {
-  std::vector<gpu::GpuShadowView> views = shadowViews(scene, time, size_);
+  shadowViews(scene, time, size_, scratch_);  // (no allocation after the first frame)
+  std::vector<gpu::GpuShadowView>& views = scratch_.views;
   views.resize(viewCount_, gpu::GpuShadowView{glm::mat4(1.0f), glm::vec4(1.0f, 0.0f, 1.0f, 0.0f)});
   std::copy(views.begin(), views.end(), static_cast<gpu::GpuShadowView*>(views_.mapped));
 }

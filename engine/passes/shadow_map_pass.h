@@ -29,6 +29,9 @@ ShadingOptions::ShadowTechnique resolveShadowTechnique(const Scene& scene, const
 // larger side, 256..4096 (1024 at 1280 x 720: measured, docs/BENCHMARKS.md, within 0.06-0.3 % of the
 // rays' pixels there; a map's pass costs its texels, so a small image gets a small map), at most `limit`.
 uint32_t autoShadowMapSize(uint32_t width, uint32_t height, uint32_t limit);
+// `options` as a renderer of width x height runs them: the technique resolved (Auto) and the map
+// size (0) derived.
+ShadingOptions resolveShadows(const Scene& scene, ShadingOptions options, uint32_t width, uint32_t height, uint32_t limit);
 
 // The views of the scene's lights at `time`, in the lights' order, for maps of size x size texels
 // (the first view of a light says how many it has, GpuShadowView.info.z):
@@ -40,6 +43,15 @@ uint32_t autoShadowMapSize(uint32_t width, uint32_t height, uint32_t limit);
 //   bilinear comparison at a face's edge stays inside it. Depth from just before the nearest
 //   caster's bounds (at least 1/10 000 of the farthest caster's distance) to just past the farthest.
 std::vector<gpu::GpuShadowView> shadowViews(const Scene& scene, double time, uint32_t size);
+// The same into `scratch.views`, reusing the scratch's storage (per frame: no allocation once sized).
+struct ShadowViewScratch {
+  using Box = std::array<glm::vec3, 2>;  // world bounds {min, max}
+  std::vector<Box> all;  // every caster's bounds
+  std::vector<float> extent, sorted;
+  std::vector<Box> fit;  // the directional footprint's
+  std::vector<gpu::GpuShadowView> views;
+};
+void shadowViews(const Scene& scene, double time, uint32_t size, ShadowViewScratch& scratch);
 
 class ShadowMapPass {
  public:
@@ -67,6 +79,7 @@ class ShadowMapPass {
   std::vector<UniqueImageView> layerViews_;  // one per view: the depth attachment it is rendered into
   Buffer views_;                             // GpuShadowView[viewCount_], host-visible
   UniqueSampler compare_;
+  ShadowViewScratch scratch_;
   Program program_;
 };
 

@@ -106,6 +106,21 @@ RawLevel readRaw(const fs::path& path, int level) {
   return raw;
 }
 
+// Every face pixel (f, x, y) of a level read raw, with where it lies in the image
+// (CubeMap::pixelPosition) and OpenEXR's own unit direction for it (CubeMap::direction).
+void forEachFilePixel(const RawLevel& raw, const std::function<void(int f, int x, int y, int px, int py, vec3 dir)>& fn) {
+  const int s = raw.w;
+  const Imath::Box2i dw(Imath::V2i(0, 0), Imath::V2i(raw.w - 1, raw.h - 1));
+  for (int f = 0; f < 6; ++f)
+    for (int y = 0; y < s; ++y)
+      for (int x = 0; x < s; ++x) {
+        auto face = Imf::CubeMapFace(f);
+        Imath::V2f p = Imf::CubeMap::pixelPosition(face, dw, Imath::V2f(float(x), float(y)));
+        Imath::V3f d = Imf::CubeMap::direction(face, dw, Imath::V2f(float(x), float(y)));
+        fn(f, x, y, int(std::lround(p.x)), int(std::lround(p.y)), glm::normalize(vec3(d.x, d.y, d.z)));
+      }
+}
+
 void expectErrorMentioning(const std::function<void()>& fn, const std::string& a, const std::string& b) {
   try {
     fn();
@@ -150,25 +165,18 @@ TEST(CubeExr, OrientationMatchesOpenExrCubeMapDirection) {
     RawLevel raw = readRaw(file, level);
     ASSERT_EQ(raw.w, s);
     ASSERT_EQ(raw.h, 6 * s);
-    const Imath::Box2i dw(Imath::V2i(0, 0), Imath::V2i(raw.w - 1, raw.h - 1));
     const float theta = float(PRISM_PI / 2) / float(s);
     std::vector<int> seen(size_t(raw.w) * raw.h, 0);
     float worstInside = 0.0f, worstBorder = 0.0f;
-    for (int f = 0; f < 6; ++f)
-      for (int y = 0; y < s; ++y)
-        for (int x = 0; x < s; ++x) {
-          auto face = Imf::CubeMapFace(f);
-          Imath::V2f p = Imf::CubeMap::pixelPosition(face, dw, Imath::V2f(float(x), float(y)));
-          Imath::V3f d = Imf::CubeMap::direction(face, dw, Imath::V2f(float(x), float(y)));
-          int px = int(std::lround(p.x)), py = int(std::lround(p.y));
-          ASSERT_TRUE(px >= 0 && px < raw.w && py >= 0 && py < raw.h);
-          ++seen[size_t(py) * raw.w + px];
-          float a = angleBetween(raw.at(px, py), glm::normalize(vec3(d.x, d.y, d.z)));
-          const bool border = x == 0 || y == 0 || x == s - 1 || y == s - 1;
-          (border ? worstBorder : worstInside) = std::max(border ? worstBorder : worstInside, a);
-          const float tol = (border ? 0.2f : 0.05f) * theta;
-          EXPECT_LT(a, tol) << "level " << level << " face " << f << " at " << x << "," << y;
-        }
+    forEachFilePixel(raw, [&](int f, int x, int y, int px, int py, vec3 dir) {
+      ASSERT_TRUE(px >= 0 && px < raw.w && py >= 0 && py < raw.h);
+      ++seen[size_t(py) * raw.w + px];
+      float a = angleBetween(raw.at(px, py), dir);
+      const bool border = x == 0 || y == 0 || x == s - 1 || y == s - 1;
+      (border ? worstBorder : worstInside) = std::max(border ? worstBorder : worstInside, a);
+      const float tol = (border ? 0.2f : 0.05f) * theta;
+      EXPECT_LT(a, tol) << "level " << level << " face " << f << " at " << x << "," << y;
+    });
     for (int k : seen) ASSERT_EQ(k, 1);  // every pixel belongs to exactly one face position
     RecordProperty("worst_inside_theta_level" + std::to_string(level), std::to_string(worstInside / theta));
     RecordProperty("worst_border_theta_level" + std::to_string(level), std::to_string(worstBorder / theta));
@@ -201,17 +209,9 @@ TEST(CubeExr, EdgeGridCubeIsWrittenPixelForPixel) {
     const int s = int(n >> level);
     RawLevel raw = readRaw(file, level);
     ASSERT_EQ(raw.w, s);
-    const Imath::Box2i dw(Imath::V2i(0, 0), Imath::V2i(raw.w - 1, raw.h - 1));
-    for (int f = 0; f < 6; ++f)
-      for (int y = 0; y < s; ++y)
-        for (int x = 0; x < s; ++x) {
-          auto face = Imf::CubeMapFace(f);
-          Imath::V2f p = Imf::CubeMap::pixelPosition(face, dw, Imath::V2f(float(x), float(y)));
-          Imath::V3f d = Imf::CubeMap::direction(face, dw, Imath::V2f(float(x), float(y)));
-          const vec3 want = glm::normalize(vec3(d.x, d.y, d.z));
-          const vec3 got = raw.at(int(std::lround(p.x)), int(std::lround(p.y)));
-          EXPECT_LT(glm::length(got - want), 1e-5f) << "level " << level << " face " << f << " at " << x << "," << y;
-        }
+    forEachFilePixel(raw, [&](int f, int x, int y, int px, int py, vec3 want) {
+      EXPECT_LT(glm::length(raw.at(px, py) - want), 1e-5f) << "level " << level << " face " << f << " at " << x << "," << y;
+    });
   }
 }
 
