@@ -1,14 +1,20 @@
 #version 460
 #extension GL_GOOGLE_include_directive : require
-// The split-sum BRDF table (Karis 2013): for (N.V, roughness) at texel centres, the scale and bias
-// applied to F0 in the specular integral of GGX with height-correlated Smith visibility.
-// Computed once at start-up.
+// The split-sum BRDF table (Karis 2013): for N.V at texel centres and roughness y / (n - 1) (rows
+// on 0 and 1, so that no lookup extrapolates: surfaceModel reads row r (n - 1)), the scale A and
+// bias B applied to F0 in the specular integral of GGX with height-correlated Smith visibility
+// (E = A + B: the single-scattering lobe's directional albedo), and in the third channel the
+// lobe's average albedo over the hemisphere, E_avg = 2 Int E(mu) mu dmu (the row's midpoint sum),
+// which multiple-scattering compensation needs (Kulla & Conty 2017). One workgroup per roughness
+// row (PRISM_LUT_GROUP = the table's size). Computed once, when the scene is uploaded.
 #include "ggx.h"
 #include "shared.h"
 
-layout(local_size_x = PRISM_LUT_GROUP, local_size_y = PRISM_LUT_GROUP) in;
-layout(binding = PRISM_BIND_TARGET, rg32f) uniform writeonly image2D lut;
+layout(local_size_x = PRISM_LUT_GROUP, local_size_y = 1) in;
+layout(binding = PRISM_BIND_TARGET, rgba32f) uniform writeonly image2D lut;
 layout(push_constant) uniform PushBlock { LutPush pc; };
+
+shared float rowAlbedo[PRISM_LUT_GROUP];
 
 float visibility(float NdotV, float NdotL, float a) {
   float a2 = a * a;
@@ -18,11 +24,10 @@ float visibility(float NdotV, float NdotL, float a) {
 }
 
 void main() {
-  uvec2 p = gl_GlobalInvocationID.xy;
-  uint n = pc.size;
-  if (p.x >= n || p.y >= n) return;
+  uvec2 p = uvec2(gl_LocalInvocationID.x, gl_WorkGroupID.y);
+  uint n = pc.size;  // == PRISM_LUT_GROUP (BrdfTable)
   float NdotV = (float(p.x) + 0.5) / float(n);
-  float roughness = (float(p.y) + 0.5) / float(n);
+  float roughness = float(p.y) / float(n - 1u);
   float a = roughness * roughness;
   vec3 V = vec3(sqrt(1.0 - NdotV * NdotV), 0.0, NdotV);
   float scale = 0.0, bias = 0.0;
@@ -38,5 +43,12 @@ void main() {
     scale += (1.0 - fc) * g;
     bias += fc * g;
   }
-  imageStore(lut, ivec2(p), vec4(scale / float(count), bias / float(count), 0.0, 0.0));
+  scale /= float(count);
+  bias /= float(count);
+  rowAlbedo[p.x] = (scale + bias) * NdotV;
+  barrier();
+  // A fixed-order sum (deterministic): 2 sum E(mu_i) mu_i / n.
+  float average = 0.0;
+  for (uint i = 0u; i < n; ++i) average += rowAlbedo[i];
+  imageStore(lut, ivec2(p), vec4(scale, bias, 2.0 * average / float(n), 0.0));
 }

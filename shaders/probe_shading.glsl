@@ -13,6 +13,7 @@
 layout(constant_id = 0) const uint kVariant = 0u;
 const bool kTransmission = (kVariant & PRISM_VARIANT_TRANSMISSION) != 0u;
 const bool kDispersion = (kVariant & PRISM_VARIANT_DISPERSION) != 0u;
+const bool kInteriorDispersion = kDispersion;  // (interior.glsl)
 const bool kAnalyticSphere = (kVariant & PRISM_VARIANT_SPHERE) != 0u;
 const bool kSchlick = (kVariant & PRISM_VARIANT_SCHLICK) != 0u;
 const bool kSphereMap = (kVariant & PRISM_VARIANT_SPHERE_MAP) != 0u;
@@ -97,51 +98,8 @@ float dielectricFresnel(float cosI, float eta) {
   return kSchlick ? fresnelSchlickDielectric(cosI, eta) : fresnelDielectric(cosI, eta);
 }
 
-// Radiance carried out of object `obj` by light that entered at p along the refracted direction d
-// (inside), for one IOR: the ray is traced inside the object; at each exit the transmitted part
-// leaves through the probe and the rest reflects back in (PRISM_INTERIOR_BOUNCES exits). Open meshes
-// and planes (no exit found) fall back to KHR_materials_volume's thickness: a slab with parallel faces.
-vec3 transmittedThrough(uint obj, GpuMaterial m, vec3 p, vec3 d, vec3 I, vec3 N, float ior, float lod) {
-  vec3 sigma = absorption(m);
-  vec3 sum = vec3(0.0), w = vec3(1.0);
-  for (int k = 0; k < PRISM_INTERIOR_BOUNCES; ++k) {
-    SurfaceHit h;
-    float t = traceObject(obj, p, d, h);
-    if (t >= kNoHit) {
-      // No way out found: a slab of the material's thickness (object scale) with faces parallel to
-      // the surface at p (normal N), crossed along d, leaving along I.
-      float thickness = m.volume.x * length(mat3(objects[obj].worldFromObject)[0]);
-      float cosT = max(abs(dot(d, N)), 1e-3);
-      return sum + w * exp(-sigma * thickness / cosT) * probeRadiance(p + thickness * d, k == 0 ? I : d, lod);
-    }
-    w *= exp(-sigma * t);
-    float cosI = -dot(d, h.normal);  // h.normal faces the ray (inward)
-    float F = dielectricFresnel(cosI, ior);
-    if (F < 1.0) sum += w * (1.0 - F) * probeRadiance(h.position, refractDir(d, h.normal, ior), lod);
-    w *= F;
-    if (max(w.r, max(w.g, w.b)) < 1e-4) break;
-    d = reflectDir(d, h.normal);
-    p = h.position;
-    N = h.normal;
-  }
-  return sum;
-}
-
-// Everything transmitted into object `obj` at p (normal N facing the viewer, incident I), tinted
-// by the base colour (KHR_materials_transmission); one path per channel with dispersion.
-vec3 transmitted(uint obj, GpuMaterial m, vec3 p, vec3 N, vec3 I, float lod) {
-  bool disperse = kDispersion && m.volume.z > 0.0;
-  vec3 iors = disperse ? channelIors(m) : vec3(m.params.z);
-  vec3 result;
-  for (int c = 0; c < (disperse ? 3 : 1); ++c) {
-    float ior = iors[c];
-    vec3 T = refractDir(I, N, 1.0 / ior);
-    if (dot(T, T) == 0.0) { result[c] = 0.0; continue; }  // total internal reflection (ior < 1)
-    vec3 L = transmittedThrough(obj, m, p, T, I, N, ior, lod);
-    if (!disperse) return m.baseColor.rgb * L;
-    result[c] = L[c];
-  }
-  return m.baseColor.rgb * result;
-}
+// The interior walk (interior.glsl) leaves through the probe.
+vec3 exitRadiance(vec3 p, vec3 d, float lod) { return probeRadiance(p, d, lod); }
+#include "interior.glsl"
 
 #endif

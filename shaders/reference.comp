@@ -9,8 +9,11 @@
 // sampling, the same deterministic points in every pixel, each ray traced through the scene; a
 // ray that escapes reads the environment at its sample's footprint, one that hits a surface takes
 // that surface's local shading, shadeProbeHit). Direct lights cast shadows as in the shading pass
-// (lightThrough, when on). Limits, by design: rough refraction is a thin slab (the environment straight through,
-// blurred), and light that bounces more than once off rough surfaces is shaded locally.
+// (lightThrough, when on). Every surface is shaded with the one material model of scene.glsl
+// (surfaceModel: multiple scattering compensated, the base taking what the lobe leaves), the
+// shading pass's. Limits, by design: rough refraction follows the smooth path through the object
+// (interior.glsl, as the shading pass) with its exits' light blurred by the roughness, and light
+// that bounces more than once off rough surfaces is shaded locally.
 // Misses see the distant environment at its finest level (the primary ray at the pixel's footprint,
 // as the sky pass). Alpha holds 1 + the index of the object the primary ray hit (0: none), so that
 // errors can be measured on one object's pixels.
@@ -52,40 +55,69 @@ vec3 incoming(vec3 p, vec3 L, float lod) {
   return radianceAlong(p, L, false, gConeAngle, lod, distance);
 }
 
-// Light leaving a rough or diffuse surface towards V, by Monte Carlo over its two lobes.
-vec3 gather(GpuMaterial m, vec3 p, vec3 N, vec3 V) {
+// A rough transparent surface's refraction: the shading pass's interior walk (interior.glsl), its
+// exits into the traced scene at the roughness's blur.
+vec3 exitRadiance(vec3 p, vec3 d, float lod) { return incoming(p, d, lod); }
+float dielectricFresnel(float cosI, float eta) { return fresnelDielectric(cosI, eta); }
+const bool kInteriorDispersion = true;
+#include "interior.glsl"
+layout(constant_id = 6) const uint kTransmissionScene = 0u;  // some material transmits (TraceFeatures)
+
+// Light leaving a rough or diffuse surface towards V, by Monte Carlo over its two lobes. The
+// specular lobe's samples average the incoming light weighted by the lobe (F Vis cos / pdf, the
+// Fresnel and compensation included), and that average is scaled by the lobe's albedo from the
+// material model (a ratio estimator): the lobe's energy is the model's, exactly, at every pixel,
+// and the samples only say where the light comes from (consistent: it converges to the lobe's
+// integral as the rays grow).
+vec3 gather(uint obj, GpuMaterial m, vec3 p, vec3 N, vec3 V) {
   const uint n = pc.raysPerLobe;
   float a = max(m.params.y * m.params.y, 1e-3);
   float NdotV = max(dot(N, V), 1e-4);
   vec3 diffuseColor = m.baseColor.rgb * (1.0 - m.params.x) * (1.0 - m.params.w);
   float envSize = float(textureSize(envMap, 0).x);
   mat3 basis = basisAround(N);
-  vec3 spec = vec3(0.0), diff = vec3(0.0);
-  for (uint i = 0u; i < n; ++i) {
+  SurfaceModel s = surfaceModel(m, NdotV, viewFresnel(m, NdotV));  // (scene.glsl: the model the shading pass renders)
+  vec3 spec = vec3(0.0), specWeight = vec3(0.0), diff = vec3(0.0);
+  const bool diffuse = max(diffuseColor.r, max(diffuseColor.g, diffuseColor.b)) > 0.0;
+  // Sample i of each lobe, specular (even j) then diffuse (odd j): one traced lookup in the loop
+  // (incoming() is the whole scene's shading, inlined once).
+  for (uint j = 0u; j < 2u * n; ++j) {
+    const uint i = j >> 1u;
+    const bool specular = (j & 1u) == 0u;
+    if (!specular && !diffuse) continue;
     vec2 xi = hammersley(i, n);
-    // Specular: L about a GGX half vector; BRDF cos / pdf = F Vis 4 (V.H) (N.L) / (N.H).
-    vec3 H = basis * sampleGgxHalfVector(xi, a);
-    vec3 L = reflect(-V, H);
-    float NdotL = dot(N, L), NdotH = max(dot(N, H), 1e-4), VdotH = max(dot(V, H), 1e-4);
-    if (NdotL > 0.0) {
-      float pdf = ggxD(NdotH, a) * NdotH / (4.0 * VdotH);
-      vec3 w = surfaceFresnel(m, VdotH) * smithVisibility(NdotV, NdotL, a) * 4.0 * VdotH * NdotL / NdotH;
-      spec += w * incoming(p, L, sampleLod(pdf, n, envSize));
-    }
-    // Diffuse: cosine-weighted, BRDF cos / pdf = the diffuse colour.
-    if (max(diffuseColor.r, max(diffuseColor.g, diffuseColor.b)) > 0.0) {
+    vec3 L, w = vec3(1.0);
+    float pdf;
+    if (specular) {
+      // Specular: L about a GGX half vector; BRDF cos / pdf = F Vis 4 (V.H) (N.L) / (N.H), F the
+      // lobe's Fresnel with its multiple-scattering compensation.
+      vec3 H = basis * sampleGgxHalfVector(xi, a);
+      L = reflect(-V, H);
+      float NdotL = dot(N, L), NdotH = max(dot(N, H), 1e-4), VdotH = max(dot(V, H), 1e-4);
+      if (NdotL <= 0.0) continue;
+      pdf = ggxD(NdotH, a) * NdotH / (4.0 * VdotH);
+      w = lobeFresnel(m, s, VdotH) * smithVisibility(NdotV, NdotL, a) * 4.0 * VdotH * NdotL / NdotH;
+    } else {
+      // Diffuse: cosine-weighted, BRDF cos / pdf = the diffuse colour.
       float r = sqrt(xi.y), phi = float(2.0 * PRISM_PI) * xi.x;
-      vec3 Ld = basis * vec3(r * cos(phi), r * sin(phi), sqrt(max(0.0, 1.0 - xi.y)));
-      float pdf = max(dot(N, Ld), 1e-4) / float(PRISM_PI);
-      diff += incoming(p, Ld, sampleLod(pdf, n, envSize));
+      L = basis * vec3(r * cos(phi), r * sin(phi), sqrt(max(0.0, 1.0 - xi.y)));
+      pdf = max(dot(N, L), 1e-4) / float(PRISM_PI);
+    }
+    const vec3 c = incoming(p, L, sampleLod(pdf, n, envSize));
+    if (specular) {
+      spec += w * c;
+      specWeight += w;
+    } else {
+      diff += c;
     }
   }
-  vec3 F = surfaceFresnel(m, NdotV);
-  vec3 through = (1.0 - m.params.x) * m.params.w * m.baseColor.rgb *
-                 environment(-V, mix(0.0, float(textureQueryLevels(envMap) - 1), m.params.y));
+  const float through = (1.0 - m.params.x) * m.params.w;
+  const vec3 transmission = kTransmissionScene != 0u && through > 0.0 ? through * transmitted(obj, m, p, N, -V, mix(0.0, float(textureQueryLevels(envMap) - 1), m.params.y))
+                                          : vec3(0.0);
   float occlusion = m.emissive.a;  // an occlusion texture darkens indirect light, gathered or not (glTF)
-  return directLighting(m, p, N, V, false) + m.emissive.rgb + occlusion * spec / float(n) +
-         (1.0 - F) * (occlusion * diffuseColor * diff / float(n) + through);
+  const vec3 specular = mix(vec3(0.0), s.specular * spec / max(specWeight, vec3(1e-20)), greaterThan(specWeight, vec3(0.0)));
+  return directLighting(m, s, p, N, V, false) + m.emissive.rgb + occlusion * specular +
+         s.base * (occlusion * diffuseColor * diff / float(n) + transmission);
 }
 
 vec3 channelMask(int channel) { return channel < 0 ? vec3(1.0) : vec3(equal(ivec3(channel), ivec3(0, 1, 2))); }
@@ -133,8 +165,17 @@ void main() {
     bool smooth_ = roughness == 0.0;
     if (!smooth_ || r.depth + 1u >= PRISM_REFERENCE_DEPTH) {
       // A rough or diffuse end of the path: gathered near the camera, shaded locally deeper.
-      if (r.medium < 0)
-        sum += r.weight * (r.depth < PRISM_REFERENCE_GATHER_DEPTH ? gather(m, h.position, N, V) : shadeProbeHit(m, h.position, N, V, 0.0, false));
+      if (r.medium < 0) {
+        sum += r.weight * (r.depth < PRISM_REFERENCE_GATHER_DEPTH ? gather(h.object, m, h.position, N, V) : shadeProbeHit(m, h.position, N, V, 0.0, false));
+      } else {
+        // A path that ends inside a medium leaves through the surface it reached, refracted (unbent
+        // under total internal reflection), as the shading pass's interior walk ends: no light is
+        // lost at the end of the walk.
+        // (Pushed at the depth limit: what it meets is shaded locally, as incoming() does.)
+        vec3 T = refractDir(r.dir, N, channelIor(m, r.channel));
+        if (sp < uint(PRISM_REFERENCE_STACK))
+          stack[sp++] = PathRay(h.position, dot(T, T) > 0.0 ? T : r.dir, r.weight, max(r.depth + 1u, uint(PRISM_REFERENCE_DEPTH)), -1, r.channel);
+      }
       continue;
     }
     // Inside the object the ray travels from n = ior into air, outside from air into n.
@@ -144,8 +185,9 @@ void main() {
     vec3 f0 = m.baseColor.rgb;
     vec3 Fm = f0 + (1.0 - f0) * pow(1.0 - NdotV, 5.0);  // metals: Schlick with the base colour as F0
     // KHR_materials_specular on the surface seen from outside (inside, the plain interface).
-    vec3 F = mix(h.frontFace ? specularFresnel(m, Fd) : vec3(Fd), Fm, metallic);
-    if (r.medium < 0) sum += r.weight * (directLighting(m, h.position, N, V, false) + m.emissive.rgb);
+    const vec3 Fdielectric = h.frontFace ? specularFresnel(m, Fd) : vec3(Fd);
+    vec3 F = mix(Fdielectric, Fm, metallic);
+    if (r.medium < 0) sum += r.weight * (directLighting(m, surfaceModel(m, NdotV, Fdielectric), h.position, N, V, false) + m.emissive.rgb);
     // The rest of the surface: the diffuse part shaded locally (only seen from outside).
     vec3 diffuseColor = m.baseColor.rgb * (1.0 - metallic) * (1.0 - transmission);
     if (r.medium < 0 && max(diffuseColor.r, max(diffuseColor.g, diffuseColor.b)) > 0.0)

@@ -217,13 +217,66 @@ vec3 specularFresnel(GpuMaterial m, float F) {
   return m.specular.a * (tinted + (1.0 - tinted) * saturate((F - f0) / max(1.0 - f0, 1e-6)));
 }
 
-// Schlick's Fresnel of material m at cosine `cosTheta`: a metal's from its base colour, a
-// dielectric's from its IOR with KHR_materials_specular applied, mixed by metallic.
-vec3 surfaceFresnel(GpuMaterial m, float cosTheta) {
-  if (!kSpecularExtension || m.specular == vec4(1.0)) return fresnelSchlick(specularF0(m), cosTheta);
-  float f = (m.params.z - 1.0) / (m.params.z + 1.0);
-  vec3 dielectric = specularFresnel(m, fresnelSchlick(vec3(f * f), cosTheta).x);
-  return mix(dielectric, fresnelSchlick(m.baseColor.rgb, cosTheta), m.params.x);
+// The material model, one for every renderer of it (the shading pass, the probe render, the
+// reference): a GGX specular lobe (height-correlated Smith) over a base that is diffuse, transmits
+// or, for a metal, is absent. Its Fresnel: a dielectric's at n.v (exact, or Schlick's where the
+// shading pass is asked for it; KHR_materials_specular applied), which the whole lobe carries (so
+// the smooth limit is the exact interface), and a metal's Schlick curve from its base colour at
+// v.h, mixed by metallic. Single scattering loses the light that bounces more than once between
+// the microfacets (60 % of a white metal's at roughness 1); Kulla & Conty (2017) give that energy
+// back, E_ms(mu) = (1 - E(mu)) F_ms with F_ms = F_avg^2 E_avg / (1 - F_avg (1 - E_avg)) and
+// F_avg = F0 + (1 - F0) / 21 per channel (a coloured metal grows more saturated, as its multiple
+// bounces do), spread in the single-scattering lobe's own shape (Filament's and Turquin's choice):
+// the lobe is multiplied by 1 + E_ms / E_ss. The base receives what the lobe leaves, 1 - its
+// albedo towards V, so that a white material that neither absorbs nor emits returns exactly the
+// light it receives (the white furnace). E = A + B and E_avg come from the split-sum table.
+layout(binding = PRISM_BIND_BRDF_LUT) uniform sampler2D brdfLut;  // (A, B, E_avg) by (n.v, roughness): BrdfTable
+
+struct SurfaceModel {
+  vec3 fresnel;       // the dielectric's Fresnel at n.v (KHR_materials_specular applied), times its compensation
+  vec3 metal;         // the metal's compensation
+  vec3 specular;      // the lobe's directional albedo towards V, multiple scattering included
+  vec3 base;          // 1 - the dielectric lobe's albedo: the share left to its base (diffuse, transmission)
+};
+
+// The dielectric Fresnel the renderers use unless told otherwise: exact, at n.v.
+vec3 viewFresnel(GpuMaterial m, float NdotV) { return specularFresnel(m, fresnelDielectric(NdotV, 1.0 / m.params.z)); }
+
+// Kulla & Conty's energy of the light that leaves after more than one bounce, for a single-
+// scattering albedo E, its hemispherical average Eavg, and F0.
+vec3 multipleScattering(float E, float Eavg, vec3 f0) {
+  const vec3 Favg = f0 + (1.0 - f0) / 21.0;
+  return max(1.0 - E, 0.0) * Favg * Favg * Eavg / (1.0 - Favg * (1.0 - Eavg));
+}
+
+// 1 + E_ms / E_ss, or 1 where the lobe reflects nothing.
+vec3 compensation(vec3 single, vec3 multiple) {
+  return mix(vec3(1.0), 1.0 + multiple / max(single, vec3(1e-8)), greaterThan(single, vec3(1e-8)));
+}
+
+// Material m seen from V at n.v = NdotV; `dielectricF`: the dielectric's Fresnel there. glTF's
+// metallic mixes two materials, each of which conserves energy on its own: a dielectric lobe over
+// its base, and a metal.
+SurfaceModel surfaceModel(GpuMaterial m, float NdotV, vec3 dielectricF) {
+  SurfaceModel s;
+  const float rows = float(textureSize(brdfLut, 0).y);  // row y holds roughness y / (rows - 1)
+  const vec3 lut = textureLod(brdfLut, vec2(NdotV, (m.params.y * (rows - 1.0) + 0.5) / rows), 0.0).rgb;
+  const float E = lut.x + lut.y, Eavg = max(lut.z, 1e-4);
+  const float f = (m.params.z - 1.0) / (m.params.z + 1.0);
+  const vec3 dielectric = dielectricF * E, metal = m.baseColor.rgb * lut.x + lut.y;
+  const vec3 dielectricMs = multipleScattering(E, Eavg, specularFresnel(m, f * f)), metalMs = multipleScattering(E, Eavg, m.baseColor.rgb);
+  s.fresnel = dielectricF * compensation(dielectric, dielectricMs);
+  s.metal = compensation(metal, metalMs);
+  s.specular = mix(dielectric + dielectricMs, metal + metalMs, m.params.x);
+  s.base = max(1.0 - dielectric - dielectricMs, vec3(0.0));
+  return s;
+}
+
+// The lobe's Fresnel for one direction of light (half vector h): what a Monte Carlo sample of the
+// lobe or a direct light is weighted by, compensation included. Its integral over the lobe is
+// s.specular.
+vec3 lobeFresnel(GpuMaterial m, SurfaceModel s, float VdotH) {
+  return mix(s.fresnel, fresnelSchlick(m.baseColor.rgb, VdotH) * s.metal, m.params.x);
 }
 
 vec3 absorption(GpuMaterial m);
@@ -296,8 +349,8 @@ vec3 lightThrough(vec3 p, vec3 L, float maxT, bool skipHero) {
 }
 
 // Direct lighting from the scene's lights at point p with normal N seen from V (all world space),
-// shadowed (lightThrough; skipHero: as the probe sees the scene).
-vec3 directLighting(GpuMaterial m, vec3 p, vec3 N, vec3 V, bool skipHero) {
+// shadowed (lightThrough; skipHero: as the probe sees the scene), through the material model s.
+vec3 directLighting(GpuMaterial m, SurfaceModel s, vec3 p, vec3 N, vec3 V, bool skipHero) {
   vec3 sum = vec3(0.0);
   float a = max(m.params.y * m.params.y, 1e-3);
   vec3 diffuseColor = m.baseColor.rgb * (1.0 - m.params.x) * (1.0 - m.params.w);
@@ -338,9 +391,8 @@ vec3 directLighting(GpuMaterial m, vec3 p, vec3 N, vec3 V, bool skipHero) {
 #endif
     vec3 H = normalize(L + V);
     float NdotH = saturate(dot(N, H));
-    vec3 F = surfaceFresnel(m, dot(V, H));
-    vec3 spec = F * ggxD(NdotH, a) * smithVisibility(NdotV, NdotL, a);
-    vec3 diff = (1.0 - F) * diffuseColor / float(PRISM_PI);
+    vec3 spec = lobeFresnel(m, s, dot(V, H)) * ggxD(NdotH, a) * smithVisibility(NdotV, NdotL, a);
+    vec3 diff = s.base * diffuseColor / float(PRISM_PI);
     sum += (diff + spec) * radiance * NdotL;
   }
   return sum;
@@ -357,12 +409,12 @@ vec3 evalIrradianceSH(GpuSH s, vec3 n) {
 // Radiance leaving a surface hit by a probe ray: direct light, diffuse from the distant
 // environment's irradiance SH (the shading pass uses the probe's own SH the same way), a one-bounce
 // reflection of the environment (blurred with roughness along its mip chain), transmission as a
-// thin slab (the environment behind, same blur), and emission.
-// `footprintLod`: the finest environment level the lookups may use (the probe texel's footprint,
+// thin slab (the environment behind, same blur), and emission, weighted by the material model
+// (surfaceModel) as the shading pass weights them. `footprintLod`: the finest environment level the lookups may use (the probe texel's footprint,
 // or a Monte Carlo sample's).
 vec3 shadeProbeHit(GpuMaterial m, vec3 p, vec3 N, vec3 V, float footprintLod, bool skipHero) {
   float NdotV = max(dot(N, V), 1e-4);
-  vec3 F = surfaceFresnel(m, NdotV);
+  SurfaceModel s = surfaceModel(m, NdotV, viewFresnel(m, NdotV));
   vec3 diffuseColor = m.baseColor.rgb * (1.0 - m.params.x) * (1.0 - m.params.w);
   float maxLod = float(textureQueryLevels(envMap) - 1);
   float lod = mix(min(footprintLod, maxLod), maxLod, saturate(m.params.y));
@@ -371,7 +423,8 @@ vec3 shadeProbeHit(GpuMaterial m, vec3 p, vec3 N, vec3 V, float footprintLod, bo
   // Transmission as a thin slab: the environment straight through, tinted, blurred like the lobe.
   vec3 through = (1.0 - m.params.x) * m.params.w * m.baseColor.rgb * environment(-V, lod);
   float occlusion = m.emissive.a;  // of indirect light (an occlusion texture)
-  return directLighting(m, p, N, V, skipHero) + (1.0 - F) * (occlusion * diffuse + through) + occlusion * F * spec + m.emissive.rgb;
+  return directLighting(m, s, p, N, V, skipHero) + s.base * (occlusion * diffuse + through) + occlusion * s.specular * spec +
+         m.emissive.rgb;
 }
 
 // Radiance arriving at `origin` along `dir` (unit): the surfaces hit shaded locally (shadeProbeHit,

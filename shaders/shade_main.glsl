@@ -1,14 +1,14 @@
 // Shades objects with the frame's probe, in world space (probe_shading.glsl): reflection
 // R = reflect(I, N) and refraction through both interfaces read the prefiltered probe at the level
 // of the material's roughness; Fresnel (exact or Schlick) mixes them; split-sum specular (Karis
-// 2013) with the BRDF table for rough lobes and metals; diffuse from the irradiance SH; direct lights.
+// 2013) with the BRDF table, multiple scattering compensated (scene.glsl's material model);
+// diffuse from the irradiance SH; direct lights.
 // Spheres are shaded on the analytic sphere (the raster's polygon only finds the pixel). One
 // pipeline per variant (probe_shading.glsl's kVariant). The body of shade.frag and shade_map.frag
 // (the same with the lights' shadow maps bound: PRISM_SHADOW_MAPS).
 #include "probe_shading.glsl"
 
 layout(std430, binding = PRISM_BIND_SH) readonly buffer ShBlock { GpuSH sh; };
-layout(binding = PRISM_BIND_BRDF_LUT) uniform sampler2D brdfLut;
 layout(push_constant) uniform PushBlock { DrawPush pc; };
 
 layout(location = 0) in vec3 worldPos;
@@ -64,16 +64,14 @@ void main() {
     writeColor(kTransmission ? transmitted(obj, m, P, N, I, lod) : vec3(0.0));
     return;
   }
-  // Specular weight: the GGX lobe's directional albedo (split sum); a dielectric's Fresnel at N.V
-  // (exact or Schlick) scales the lobe's energy, a metal's follows the table's Schlick fit.
-  vec2 ab = textureLod(brdfLut, vec2(NdotV, roughness), 0.0).rg;
-  vec3 F = specularFresnel(m, dielectricFresnel(NdotV, 1.0 / m.params.z));  // (KHR_materials_specular)
-  vec3 specularWeight = mix(F * (ab.x + ab.y), m.baseColor.rgb * ab.x + ab.y, metallic);
+  // The material model (scene.glsl's surfaceModel): the lobe's albedo towards V, multiple
+  // scattering included, weights the prefiltered reflection; the base takes what it leaves.
+  SurfaceModel s = surfaceModel(m, NdotV, specularFresnel(m, dielectricFresnel(NdotV, 1.0 / m.params.z)));
   vec3 through = kTransmission ? transmitted(obj, m, P, N, I, lod) : vec3(0.0);
   vec3 diffuseColor = m.baseColor.rgb * (1.0 - metallic) * (1.0 - transmission);
   vec3 diffuse = diffuseColor * max(evalIrradianceSH(sh, N), vec3(0.0)) / float(PRISM_PI);
   float occlusion = m.emissive.a;  // of indirect light (an occlusion texture)
-  vec3 c = directLighting(m, P, N, V, false) + occlusion * specularWeight * reflected +
-           (1.0 - specularWeight) * ((1.0 - metallic) * transmission * through + occlusion * diffuse) + m.emissive.rgb;
+  vec3 c = directLighting(m, s, P, N, V, false) + occlusion * s.specular * reflected +
+           s.base * ((1.0 - metallic) * transmission * through + occlusion * diffuse) + m.emissive.rgb;
   writeColor(c);
 }

@@ -35,7 +35,7 @@ using uint = std::uint32_t;
 #define PRISM_BRIGHT_SELECT 1u
 #define PRISM_BRIGHT_WRITE 2u
 #define PRISM_SH_GROUP 256
-#define PRISM_LUT_GROUP 8
+#define PRISM_LUT_GROUP 64  // the BRDF table's size: one workgroup per row
 #define PRISM_SPHERE_GROUP 8
 #define PRISM_REFERENCE_GROUP 8
 

@@ -38,7 +38,6 @@ Renderer::Renderer(const Context& ctx, const Scene& scene, const RenderSettings&
       filter_(filterPlan(settings.brightTexels, prefilter_, probeSize_)),
       split_(filter_.split ? std::make_optional<BrightSplitPass>(ctx, settings.brightTexels) : std::nullopt),
       irradiance_(ctx),
-      brdf_(ctx, runner_),
       sphereMap_(ctx, runner_, probeSize_, chainLength(scene, settings, probeSize_)),
       shade_(ctx, settings.width, settings.height),
       shadowMaps_(!settings_.reference && settings_.shading.shadows && !scene.lights.empty() &&
@@ -62,7 +61,7 @@ uint32_t Renderer::chainLength(const Scene& scene, const RenderSettings& setting
 Renderer::Step Renderer::shadeStep() {
   return {"shade", VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, [this](VkCommandBuffer cmd) {
             ProbeLighting lighting{prefilter_.cube().view, prefilter_.sampler(), prefilter_.levels(),
-                                   irradiance_.buffer(), brdf_.image().view, brdf_.sampler(),
+                                   irradiance_.buffer(),
                                    probe_.cube().view, sphereMap_.image().view, sphereMap_.sampler()};
             const std::array<Bind, 2> maps = shadowMaps_ ? shadowMaps_->binds() : std::array<Bind, 2>{};
             shade_.record(cmd, scene_, time_, sceneGpu_.binds(), lighting, settings_.shading,

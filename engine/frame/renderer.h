@@ -9,7 +9,6 @@
 
 #include "base/host_image.h"
 #include "frame/frame_plan.h"
-#include "passes/brdf_table.h"
 #include "passes/bright_split_pass.h"
 #include "passes/irradiance_pass.h"
 #include "passes/prefilter_pass.h"
@@ -135,7 +134,6 @@ class Renderer {
   FilterPlan filter_;
   std::optional<BrightSplitPass> split_;  // when filter_.split
   IrradiancePass irradiance_;
-  BrdfTable brdf_;
   SphereMapPass sphereMap_;
   ShadePass shade_;
   std::optional<ShadowMapPass> shadowMaps_;  // when the shading pass's shadows come from maps

@@ -68,10 +68,13 @@ uint32_t shapeMask(const Scene& scene, bool skipHero) {
 }
 
 TraceFeatures traceFeatures(const Scene& scene, bool skipHero, bool shadows) {
-  bool specular = false;
-  for (const Material& m : scene.materials) specular = specular || m.hasSpecular();
+  bool specular = false, transmission = false;
+  for (const Material& m : scene.materials) {
+    specular = specular || m.hasSpecular();
+    transmission = transmission || m.transmission > 0.0f;
+  }
   return {shapeMask(scene, skipHero), sceneReadsSurfaceData(scene), sceneHasCoverage(scene), shadows && !scene.lights.empty(),
-          specular};
+          specular, transmission};
 }
 
 SceneGpu::SceneGpu(const Context& ctx, CommandRunner& runner, const Scene& scene)
@@ -87,7 +90,8 @@ SceneGpu::SceneGpu(const Context& ctx, CommandRunner& runner, const Scene& scene
       triangles_(uploadStorage(ctx, runner, scene.geometry.triangles)),
       nodes_(uploadStorage(ctx, runner, scene.geometry.nodes)),
       env_(loadEnvironment(ctx, runner, scene.environment)),
-      textures_(ctx, runner, scene) {
+      textures_(ctx, runner, scene),
+      brdf_(ctx, runner) {
   auto* lights = static_cast<gpu::GpuLight*>(lights_.mapped);
   for (size_t i = 0; i < scene.lights.size(); ++i) {
     const Light& l = scene.lights[i];
@@ -104,7 +108,8 @@ SceneGpu::SceneGpu(const Context& ctx, CommandRunner& runner, const Scene& scene
             Bind::sampled(PRISM_BIND_ENV, env_.cube.view, env_.sampler),
             Bind::buf(PRISM_BIND_VERTICES, vertices_.buffer), Bind::buf(PRISM_BIND_TRIANGLES, triangles_.buffer),
             Bind::buf(PRISM_BIND_BVH, nodes_.buffer), textures_.bind(true), textures_.bind(false),
-            Bind::buf(PRISM_BIND_MATERIAL_TEXTURES, materialTextures_.buffer)};
+            Bind::buf(PRISM_BIND_MATERIAL_TEXTURES, materialTextures_.buffer),
+            Bind::sampled(PRISM_BIND_BRDF_LUT, brdf_.image().view, brdf_.sampler())};
   probeBinds_ = binds_;
   probeBinds_[1] = Bind::buf(PRISM_BIND_FRAME, probeFrame_.buffer);
   probeBinds_[2] = Bind::buf(PRISM_BIND_OBJECTS, probeObjects_.buffer);

@@ -5,6 +5,7 @@
 #include <array>
 
 #include "io/image_io.h"
+#include "passes/brdf_table.h"
 #include "passes/environment.h"
 #include "passes/material_textures.h"
 #include "passes/trace_features.h"
@@ -38,7 +39,7 @@ class SceneGpu {
   std::span<const Bind> probeBinds() const { return probeBinds_; }
 
   // The bindings every scene-reading shader uses (frame, objects, materials, lights, environment,
-  // vertices, triangles, BVH nodes).
+  // vertices, triangles, BVH nodes, the textures, the BRDF table of the material model).
   std::span<const Bind> binds() const { return binds_; }
   const gpu::FrameUniforms& uniforms() const { return uniforms_; }
   const MaterialTextures& textures() const { return textures_; }
@@ -48,8 +49,9 @@ class SceneGpu {
   Buffer frame_, objects_, materials_, materialTextures_, lights_, envSH_, probeFrame_, probeObjects_, vertices_, triangles_, nodes_;
   EnvironmentMap env_;
   MaterialTextures textures_;
+  BrdfTable brdf_;
   gpu::FrameUniforms uniforms_{};
-  std::array<Bind, 12> binds_, probeBinds_;
+  std::array<Bind, 13> binds_, probeBinds_;
 };
 
 }  // namespace prism

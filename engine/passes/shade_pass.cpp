@@ -174,7 +174,6 @@ void ShadePass::record(VkCommandBuffer cmd, const Scene& scene, double time, std
       bindProgram(ctx_, cmd, *bound,
                   {Bind::sampled(PRISM_BIND_PROBE, probe.prefiltered, probe.sampler),
                    Bind::buf(PRISM_BIND_SH, probe.irradianceSH),
-                   Bind::sampled(PRISM_BIND_BRDF_LUT, probe.brdfLut, probe.lutSampler),
                    Bind::sampled(PRISM_BIND_PROBE_DISTANCE, probe.radiance, nearest_),
                    Bind::sampled(PRISM_BIND_SPHERE_MAP, probe.sphereMap, probe.sphereSampler)},
                   binds_);

@@ -52,8 +52,6 @@ struct ProbeLighting {
   VkSampler sampler;
   uint32_t levels;
   VkBuffer irradianceSH;  // GpuSH
-  VkImageView brdfLut;
-  VkSampler lutSampler;
   VkImageView radiance;   // the probe's radiance cube (alpha: hit distance), for the distance march
   VkImageView sphereMap;  // SphereMapPass's map (read only when the options ask for it)
   VkSampler sphereSampler;

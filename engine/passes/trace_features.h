@@ -1,7 +1,8 @@
 // What a ray-tracing pipeline meets (shaders/shared.h, its specialization constants): the shapes
 // (constant 1), per-point surface data (2: textures or vertex colours), coverage (3: materials
-// that are not opaque), shadows (4: direct lights cast them), KHR_materials_specular (5). Code for what a scene lacks is left
-// out of the pipeline.
+// that are not opaque), shadows (4: direct lights cast them), KHR_materials_specular (5),
+// transmission (6: the reference's walk through rough transparent objects). Code for what a scene
+// lacks is left out of the pipeline (and out of the driver's compile).
 #pragma once
 #include <cstdint>
 #include <vector>
@@ -16,8 +17,9 @@ struct TraceFeatures {
   bool coverage = false;
   bool shadows = false;
   bool specular = false;  // KHR_materials_specular (5)
+  bool transmission = false;  // a material transmits (6)
   std::vector<uint32_t> constants() const {
-    return {0u, shapes, surfaceData ? 1u : 0u, coverage ? 1u : 0u, shadows ? 1u : 0u, specular ? 1u : 0u};
+    return {0u, shapes, surfaceData ? 1u : 0u, coverage ? 1u : 0u, shadows ? 1u : 0u, specular ? 1u : 0u, transmission ? 1u : 0u};
   }
 };
 

@@ -402,6 +402,7 @@ TEST_F(GpuTest, BrdfLutMatchesQuadrature) {
   // Vis the height-correlated Smith visibility. Tolerance 0.012 absolute (measured 0.007: the
   // importance estimate's noise); scale + bias <= 1 everywhere (energy). The quadrature cannot
   // resolve a lobe this narrow at grazing (roughness 0.13 at N.V 0.04), so that corner is skipped.
+  // Rows hold roughness y / (n - 1), 0 and 1 included.
   prism::BrdfTable table(*ctx, *runner);
   prism::ImageData lut = prism::readbackImage(*ctx, *runner, table.image(), prism::BrdfTable::kReadyState);
   const uint32_t n = prism::BrdfTable::kSize;
@@ -440,12 +441,22 @@ TEST_F(GpuTest, BrdfLutMatchesQuadrature) {
   for (uint32_t y : {8u, 24u, 40u, 63u})
     for (uint32_t x : {2u, 16u, 40u, 63u}) {
       if (x == 2u && y == 8u) continue;
-      auto [scale, bias] = quadrature((x + 0.5) / n, (y + 0.5) / n);
+      const double roughness = double(y) / (n - 1);  // rows on 0 and 1
+      auto [scale, bias] = quadrature((x + 0.5) / n, roughness);
       worst = std::max({worst, std::abs(lut.at(x, y, 0) - scale), std::abs(lut.at(x, y, 1) - bias)});
-      EXPECT_NEAR(lut.at(x, y, 0), scale, 0.012) << "N.V " << (x + 0.5) / n << " roughness " << (y + 0.5) / n;
-      EXPECT_NEAR(lut.at(x, y, 1), bias, 0.012) << "N.V " << (x + 0.5) / n << " roughness " << (y + 0.5) / n;
+      EXPECT_NEAR(lut.at(x, y, 0), scale, 0.012) << "N.V " << (x + 0.5) / n << " roughness " << roughness;
+      EXPECT_NEAR(lut.at(x, y, 1), bias, 0.012) << "N.V " << (x + 0.5) / n << " roughness " << roughness;
     }
   std::printf("  BRDF table against quadrature: largest difference %.5f\n", worst);
+  // The third channel: the row's average albedo 2 Int E(mu) mu dmu (its midpoint sum), the same in
+  // every texel of the row; the mirror row (roughness 0) loses nothing: exactly 1.
+  for (uint32_t y = 0; y < n; ++y) {
+    double average = 0.0;
+    for (uint32_t x = 0; x < n; ++x) average += 2.0 * (lut.at(x, y, 0) + lut.at(x, y, 1)) * (x + 0.5) / n / n;
+    for (uint32_t x = 0; x < n; ++x) ASSERT_NEAR(lut.at(x, y, 2), average, 1e-5) << x << "," << y;
+  }
+  EXPECT_NEAR(lut.at(0, 0, 2), 1.0, 1e-5);
+  EXPECT_LT(lut.at(0, n - 1, 2), 0.5) << "roughness 1 loses more than half (single scattering)";
 }
 
 TEST_F(GpuTest, MirrorLevelWrittenByTheSplitIsTheMirrorPass) {

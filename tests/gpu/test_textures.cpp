@@ -248,15 +248,17 @@ TEST_F(GpuTest, ShadingPassAgreesWithTheReferenceOnTheTexturedSample) {
   // sum, SH irradiance, the texture's LOD from pixel derivatives) against the reference renderer
   // (traced, gathered with 64 rays per lobe, the texture's LOD from ray cones), on the box's own
   // pixels. (A uniform sky: under an HDR with small bright sources 64 rays per lobe are not a
-  // converged reference, issue 15.) The two renderers' material models still differ on a rough
-  // dielectric (issue 15's furnace), so the same box without its texture is measured too.
-  // Measured 2026-12-17: textured 0.044, factor-only 0.011 (0.038 before the sampler's own filter,
-  // NEAREST_MIPMAP_LINEAR, was honoured); what the texture adds lies on the logo's edges (the diff
+  // converged reference, issue 15.) The same box without its texture is measured too: the two
+  // renderers share one material model (scene.glsl's surfaceModel), so without the texture they
+  // agree (factor-only 0.011 before the model was shared: the reference's rough dielectric lost
+  // energy at the rim; 0.0000 since). Measured 2026-12-17: textured 0.030 (0.044 before the shared
+  // model, 0.038 before the sampler's own filter, NEAREST_MIPMAP_LINEAR, was honoured); what the
+  // texture adds lies on the logo's edges (the diff
   // image is lines along them), where the two renderers choose the texture's LOD differently: the
   // raster from pixel derivatives, the reference from a ray cone (one isotropic width). Scaling the
   // cone by 0.5 or 2 made it worse (0.044, 0.074 against 0.038, trilinear), so the cone's width is
   // right and the rest is the filters' shapes. Bounds: the texture adds at most 0.045 and the whole
-  // stays within 0.06 (the texture shifted by a quarter of its width in the reference: 0.277).
+  // stays within 0.06 (the texture shifted by a quarter of its width in the reference: 0.271).
   const fs::path box = prism::assetDirectory() / "models" / "BoxTextured" / "BoxTextured.glb";
   prism::Scene textured = prism::loadGltfScene(box, {fs::path(PRISM_TEST_DATA) / "tiny_latlong.exr", {}});
   textured.environment.file.clear();
@@ -293,6 +295,7 @@ TEST_F(GpuTest, ShadingPassAgreesWithTheReferenceOnTheTexturedSample) {
   std::printf("BoxTextured, shading pass against the reference, display RMSE on the box: textured %.4f, factor-only %.4f, "
               "texture a quarter off %.4f\n",
               withTexture, without, misplaced);
+  EXPECT_LT(without, 0.005) << "one material model: the untextured box alike in both renderers";
   EXPECT_LT(withTexture, without + 0.045);
   EXPECT_LT(withTexture, 0.06);
   EXPECT_GT(misplaced, without + 0.1) << "the bounds would not see a misplaced texture";
