@@ -27,7 +27,7 @@ prism_layer(io
   DEPS prism::base PRIVATE_DEPS OpenImageIO::OpenImageIO OpenEXR::OpenEXR)
 target_compile_definitions(prism_io PRIVATE PRISM_ASSET_DIR="${PRISM_ASSET_DIR}")
 prism_layer(scene
-  SOURCES scene/scene_file.cpp scene/animation.cpp scene/mesh.cpp scene/tangents.cpp scene/shapes.cpp scene/obj_loader.cpp
+  SOURCES scene/scene_file.cpp scene/animation.cpp scene/containment.cpp scene/mesh.cpp scene/tangents.cpp scene/shapes.cpp scene/obj_loader.cpp
           scene/gltf_loader.cpp scene/gltf_scene.cpp scene/bvh.cpp
   DEPS prism::base PRIVATE_DEPS nlohmann_json::nlohmann_json tinyobjloader::tinyobjloader TinyGLTF::TinyGLTF)
 prism_layer(reference

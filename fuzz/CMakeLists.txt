@@ -11,7 +11,7 @@ endif()
 set(engine ${PROJECT_SOURCE_DIR}/engine)
 add_library(prism_fuzz_core STATIC
   ${engine}/base/atomic_file.cpp ${engine}/base/host_image.cpp ${engine}/base/strings.cpp
-  ${engine}/scene/scene_file.cpp ${engine}/scene/animation.cpp ${engine}/scene/mesh.cpp ${engine}/scene/tangents.cpp
+  ${engine}/scene/scene_file.cpp ${engine}/scene/animation.cpp ${engine}/scene/containment.cpp ${engine}/scene/mesh.cpp ${engine}/scene/tangents.cpp
   ${engine}/scene/shapes.cpp ${engine}/scene/obj_loader.cpp ${engine}/scene/gltf_loader.cpp ${engine}/scene/gltf_scene.cpp
   ${engine}/scene/bvh.cpp ${engine}/io/image_io.cpp ${engine}/io/paths.cpp ${engine}/io/cube_sampling.cpp
   ${engine}/io/cube_exr.cpp ${engine}/io/exr_header.cpp ${engine}/io/environment_io.cpp

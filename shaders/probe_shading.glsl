@@ -22,6 +22,7 @@ const uint kMode = (kVariant >> PRISM_VARIANT_MODE_SHIFT) & 3u;
 const bool kAlphaMask = (kVariant & PRISM_VARIANT_ALPHA_MASK) != 0u;
 const bool kBlend = (kVariant & PRISM_VARIANT_BLEND) != 0u;
 const bool kDoubleSided = (kVariant & PRISM_VARIANT_DOUBLE_SIDED) != 0u;
+const bool kInside = (kVariant & PRISM_VARIANT_INSIDE) != 0u;
 
 layout(binding = PRISM_BIND_PROBE) uniform samplerCube probe;  // prefiltered: level l = roughness l/(levels-1)
 layout(binding = PRISM_BIND_PROBE_DISTANCE) uniform samplerCube probeDistance;  // alpha: hit distance from the probe
@@ -89,8 +90,8 @@ vec3 probeRadiance(vec3 p, vec3 d, float lod) {
   vec3 dir = d;
   if (kCorrection == PRISM_CORRECTION_BOX) dir = boxCorrected(p, d);
   else if (kCorrection == PRISM_CORRECTION_MARCH) dir = marchCorrected(p, d);
-  if (kSphereMap) return textureLod(sphereMap, sphereMapCoord(normalize(dir)), lod).rgb;
-  return textureLod(probe, dir, lod).rgb;
+  if (kSphereMap) return gOutside * textureLod(sphereMap, sphereMapCoord(normalize(dir)), lod).rgb;
+  return gOutside * textureLod(probe, dir, lod).rgb;
 }
 
 // The dielectric Fresnel reflectance the options ask for (exact, or Schlick's approximation).

@@ -139,7 +139,12 @@ void main() {
   // (An orthographic camera's rays start on its near plane, each pixel's own.)
   vec4 nearPoint = frame.invViewProj * vec4(2.0 * centre / vec2(pc.width, pc.height) - 1.0, 1.0, 1.0);
   vec3 origin = frame.eye.w != 0.0 ? frame.eye.xyz : nearPoint.xyz / nearPoint.w;
-  stack[sp++] = PathRay(origin, dir, vec3(1.0), 0u, -1, -1);
+  // A camera inside a closed object (SceneGpu: frame.counts.w): inside a transparent one the ray
+  // starts in its medium; inside an opaque one no light from outside reaches it.
+  const int inside = int(frame.counts.w) - 1;
+  const bool insideTransparent = inside >= 0 && (1.0 - materials[objects[inside].info.y].params.x) * materials[objects[inside].info.y].params.w > 0.0;
+  if (inside >= 0 && !insideTransparent) gOutside = 0.0;
+  stack[sp++] = PathRay(origin, dir, vec3(1.0), 0u, insideTransparent ? inside : -1, -1);
   vec3 sum = vec3(0.0);
   float primary = 0.0;  // alpha: 1 + the object the primary ray hits, 0 for the sky
   while (sp > 0u) {
@@ -191,7 +196,7 @@ void main() {
     // The rest of the surface: the diffuse part shaded locally (only seen from outside).
     vec3 diffuseColor = m.baseColor.rgb * (1.0 - metallic) * (1.0 - transmission);
     if (r.medium < 0 && max(diffuseColor.r, max(diffuseColor.g, diffuseColor.b)) > 0.0)
-      sum += r.weight * (1.0 - F) * m.emissive.a * diffuseColor * max(evalIrradianceSH(envSH, N), vec3(0.0)) / float(PRISM_PI);
+      sum += r.weight * (1.0 - F) * m.emissive.a * diffuseColor * gOutside * max(evalIrradianceSH(envSH, N), vec3(0.0)) / float(PRISM_PI);
     vec3 wr = r.weight * F * (r.medium < 0 ? m.emissive.a : 1.0);  // (occlusion, as the shading pass's reflection)
     int mediumAfterReflection = r.medium;
     if (max(wr.r, max(wr.g, wr.b)) > 1e-4 && sp < uint(PRISM_REFERENCE_STACK))

@@ -174,8 +174,12 @@ ViewRay viewRay(vec3 p) {
 
 // Radiance of the distant environment seen along d (world space), averaged over a footprint of
 // `lod` levels of its mip chain (0: its finest texels).
+// 0 where the distant environment cannot be seen: the reference's camera inside a closed opaque
+// object (reference.comp); 1 everywhere else.
+float gOutside = 1.0;
+
 vec3 environment(vec3 d, float lod) {
-  return frame.env.x * textureLod(envMap, d, lod).rgb;
+  return gOutside * frame.env.x * textureLod(envMap, d, lod).rgb;
 }
 
 // The LOD at which one environment texel covers one texel of a cube of face size n (area filter:
@@ -419,7 +423,7 @@ vec3 shadeProbeHit(GpuMaterial m, vec3 p, vec3 N, vec3 V, float footprintLod, bo
   float maxLod = float(textureQueryLevels(envMap) - 1);
   float lod = mix(min(footprintLod, maxLod), maxLod, saturate(m.params.y));
   vec3 spec = environment(reflect(-V, N), lod);
-  vec3 diffuse = diffuseColor * max(evalIrradianceSH(envSH, N), vec3(0.0)) / float(PRISM_PI);
+  vec3 diffuse = gOutside * diffuseColor * max(evalIrradianceSH(envSH, N), vec3(0.0)) / float(PRISM_PI);
   // Transmission as a thin slab: the environment straight through, tinted, blurred like the lobe.
   vec3 through = (1.0 - m.params.x) * m.params.w * m.baseColor.rgb * environment(-V, lod);
   float occlusion = m.emissive.a;  // of indirect light (an occlusion texture)

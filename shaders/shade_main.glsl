@@ -25,15 +25,50 @@ void writeColor(vec3 c) {
   color = kBlend ? vec4(toHalfRange(c) * gAlpha, gAlpha) : vec4(toHalfRange(c), 1.0);
 }
 
+// The inner surface of the object the camera is inside, at P (N facing the camera, incident I,
+// the camera at `eye`). A transparent object: the light from outside refracted in (the exact
+// Fresnel from inside, total internal reflection) and what the inner surface reflects, walked
+// inside the object (interior.glsl), attenuated over the way from the camera, one path per channel
+// with dispersion; the light is not tinted (KHR_materials_transmission tints on entry, and the
+// camera's light leaves). An opaque object lets no light from outside in: only the lights inside
+// and its emission. As the reference does (reference.comp, a camera inside).
+vec3 seenFromInside(uint obj, GpuMaterial m, vec3 P, vec3 N, vec3 I, float NdotV, float lod, vec3 eye) {
+  const vec3 opaque = directLighting(m, surfaceModel(m, NdotV, viewFresnel(m, NdotV)), P, N, -I, false) + m.emissive.rgb;
+  const float through = (1.0 - m.params.x) * m.params.w;
+  if (!kTransmission || through <= 0.0) return opaque;
+  const bool disperse = kDispersion && m.volume.z > 0.0;
+  const vec3 iors = disperse ? channelIors(m) : vec3(m.params.z);
+  vec3 result = vec3(0.0);
+  for (int c = 0; c < (disperse ? 3 : 1); ++c) {
+    const float ior = iors[c];
+    const float F = dielectricFresnel(NdotV, ior);  // from inside into air: eta = ior
+    vec3 L = F * transmittedThrough(obj, m, P, reflectDir(I, N), I, N, ior, lod);
+    if (F < 1.0) L += (1.0 - F) * probeRadiance(P, refractDir(I, N, ior), lod);
+    if (!disperse) {
+      result = L;
+      break;
+    }
+    result[c] = L[c];
+  }
+  return through * exp(-absorption(m) * length(P - eye)) * result + (1.0 - through) * opaque;
+}
+
 void main() {
   uint obj = pc.object;
+  // Inside a closed opaque object nothing from outside is seen: neither the probe nor its irradiance.
+  const uint enclosure = frame.counts.w;
+  if (enclosure > 0u) {
+    const GpuMaterial e = materials[objects[enclosure - 1u].info.y];
+    if ((1.0 - e.params.x) * e.params.w <= 0.0) gOutside = 0.0;
+  }
   vec4 dx = dFdx(texCoord), dy = dFdy(texCoord);
   GpuMaterial m = texturedMaterial(materials[pc.material], pc.material, texCoord, dx, dy, vertexColor);
   if (kAlphaMask && m.baseColor.a < m.attenuation.a) discard;  // glTF MASK: below the cutoff
   gAlpha = clamp(m.baseColor.a, 0.0, 1.0);
   vec3 P = worldPos;
-  // A double-sided material's back face: the frame (N and the tangent's) turned, as glTF says.
-  bool back = kDoubleSided && !gl_FrontFacing;
+  // A double-sided material's back face: the frame (N and the tangent's) turned, as glTF says; so
+  // is the inner face of the object the camera is inside.
+  bool back = (kDoubleSided || kInside) && !gl_FrontFacing;
   vec3 N = mappedNormal(pc.material, texCoord, dx, dy, normalize(worldNormal), worldTangent);
   if (back) N = -N;
   ViewRay ray = viewRay(worldPos);
@@ -45,8 +80,8 @@ void main() {
     float b = dot(oc, I);
     float disc = b * b - (dot(oc, oc) - s.w * s.w);
     if (disc < 0.0) discard;  // the enlarged polygon's margin (shade.vert)
-    P = ray.origin + (-b - sqrt(disc)) * I;
-    N = normalize(P - s.xyz);
+    P = ray.origin + (kInside ? -b + sqrt(disc) : -b - sqrt(disc)) * I;  // from inside: the far root
+    N = kInside ? normalize(s.xyz - P) : normalize(P - s.xyz);
   }
   vec3 V = -I;
   N = facingNormal(N, V);  // bent back where interpolation makes it face away (optics.h)
@@ -54,6 +89,10 @@ void main() {
 
   float roughness = m.params.y, metallic = m.params.x, transmission = m.params.w;
   float lod = roughness * float(frame.counts.z - 1u);
+  if (kInside) {
+    writeColor(seenFromInside(obj, m, P, N, I, NdotV, lod, ray.origin));
+    return;
+  }
   vec3 R = reflectDir(I, N);
   vec3 reflected = probeRadiance(P, R, lod);
   if (kMode == PRISM_MODE_REFLECTION) {
@@ -69,7 +108,7 @@ void main() {
   SurfaceModel s = surfaceModel(m, NdotV, specularFresnel(m, dielectricFresnel(NdotV, 1.0 / m.params.z)));
   vec3 through = kTransmission ? transmitted(obj, m, P, N, I, lod) : vec3(0.0);
   vec3 diffuseColor = m.baseColor.rgb * (1.0 - metallic) * (1.0 - transmission);
-  vec3 diffuse = diffuseColor * max(evalIrradianceSH(sh, N), vec3(0.0)) / float(PRISM_PI);
+  vec3 diffuse = gOutside * diffuseColor * max(evalIrradianceSH(sh, N), vec3(0.0)) / float(PRISM_PI);
   float occlusion = m.emissive.a;  // of indirect light (an occlusion texture)
   vec3 c = directLighting(m, s, P, N, V, false) + occlusion * s.specular * reflected +
            s.base * ((1.0 - metallic) * transmission * through + occlusion * diffuse) + m.emissive.rgb;

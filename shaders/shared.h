@@ -154,6 +154,7 @@ using uint = std::uint32_t;
 #define PRISM_VARIANT_SHADOWS 8192u        // direct lights cast shadows (shadow rays through the whole scene)
 #define PRISM_VARIANT_SPECULAR 16384u      // the material has KHR_materials_specular (specialization constant 5)
 #define PRISM_VARIANT_SHADOW_MAP 32768u    // shadows looked up in the lights' shadow maps (shade_map.frag) instead of traced
+#define PRISM_VARIANT_INSIDE 65536u        // the camera is inside this closed object: its inner faces drawn, seen from inside
 // Specialization constant 4 (kShadowsOn, scene.glsl): how direct lights are shadowed.
 #define PRISM_SHADOWS_OFF 0u
 #define PRISM_SHADOWS_RAYS 1u  // shadow rays through the scene (lightThrough)
@@ -255,7 +256,7 @@ struct FrameUniforms {
   mat4 invViewProj;
   vec4 eye;        // xyz world camera position, w 1 perspective, 0 orthographic (viewRay in scene.glsl)
   vec4 probe;      // xyz world probe position, w probe face size
-  uvec4 counts;    // x objects, y lights, z probe mip levels, w unused
+  uvec4 counts;    // x objects, y lights, z probe mip levels, w 1 + the closed object the camera is inside (0: none)
   vec4 env;        // x environment intensity, y time (s), zw unused
   mat4 view;       // world to view (the sphere map's frame)
   vec4 boxMin;     // the probe's proxy box for box projection (world), w: 1 = valid

@@ -64,7 +64,7 @@ Renderer::Step Renderer::shadeStep() {
                                    irradiance_.buffer(),
                                    probe_.cube().view, sphereMap_.image().view, sphereMap_.sampler()};
             const std::array<Bind, 2> maps = shadowMaps_ ? shadowMaps_->binds() : std::array<Bind, 2>{};
-            shade_.record(cmd, scene_, time_, sceneGpu_.binds(), lighting, settings_.shading,
+            shade_.record(cmd, scene_, time_, sceneGpu_.binds(), lighting, settings_.shading, inside_,
                           shadowMaps_ ? std::span<const Bind>(maps) : std::span<const Bind>{});
           }};
 }
@@ -183,11 +183,12 @@ FrameTiming Renderer::renderFrame(double time, TimingClock clock) {
                                     : glm::perspectiveRH_ZO(glm::radians(cam.fovY), aspect, 1000.0f, 0.05f);
   proj[1][1] *= -1.0f;
   work_ = planProbe(time);
-  sceneGpu_.update(scene_, time, view, proj, cam.position, probe_.faceSize(), prefilter_.levels(), publishedTime_);
+  const int inside = inside_ = containingObject(scene_, cam.position, time);  // a camera inside glass, water, a mirror
+  sceneGpu_.update(scene_, time, view, proj, cam.position, probe_.faceSize(), prefilter_.levels(), publishedTime_, inside);
   // The probe's own view of the scene: rewritten when a cycle (or a whole update) starts.
   if (work_.render && (work_.firstFace == 0 || work_.faceCount == 6)) sceneGpu_.updateProbeState(scene_, work_.captureTime);
   if (shadowMaps_) shadowMaps_->update(scene_, time);  // where the lights' views lie this frame
-  shade_.prepare(scene_, settings_.shading);  // new pipeline variants only when the options changed
+  shade_.prepare(scene_, settings_.shading, inside);  // new pipeline variants only when the options changed
 
   FrameTiming timing;
   timing.clock = clock;

@@ -142,6 +142,7 @@ class Renderer {
   std::vector<Step> steps_;
   TimestampQueries queries_;
   double time_ = 0.0;
+  int inside_ = -1;  // the closed object the camera is inside this frame (containingObject), -1 none
   std::vector<double> wall_, wallStart_;  // per-pass host times of the frame being timed
   std::vector<uint64_t> ticks_;           // its timestamp read-back
   std::vector<float> probeInputs_, lastProbeInputs_;

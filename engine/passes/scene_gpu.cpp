@@ -121,11 +121,12 @@ void SceneGpu::updateProbeState(const Scene& scene, double time) {
   gpu::FrameUniforms u = uniforms_;
   u.probe = glm::vec4(probePosition(scene, time), u.probe.w);
   u.env.y = float(time);
+  u.counts.w = 0u;  // (the probe is never inside what it sees: the hero is left out of it)
   std::memcpy(probeFrame_.mapped, &u, sizeof(u));
 }
 
 void SceneGpu::update(const Scene& scene, double time, const glm::mat4& view, const glm::mat4& proj,
-                      const glm::vec3& eye, uint32_t probeSize, uint32_t probeLevels, double probeTime) {
+                      const glm::vec3& eye, uint32_t probeSize, uint32_t probeLevels, double probeTime, int inside) {
   // Materials are rewritten each frame too (an interactive viewer edits them; a few hundred bytes).
   auto* mats = static_cast<gpu::GpuMaterial*>(materials_.mapped);
   for (size_t i = 0; i < scene.materials.size(); ++i) {
@@ -173,7 +174,7 @@ void SceneGpu::update(const Scene& scene, double time, const glm::mat4& view, co
   u.boxMin = glm::vec4(box ? lo : glm::vec3(0.0f), box ? 1.0f : 0.0f);
   u.boxMax = glm::vec4(box ? hi : glm::vec3(0.0f), glm::length(allHi - allLo));
   u.eye = glm::vec4(eye, scene.camera.orthographic ? 0.0f : 1.0f);
-  u.counts = glm::uvec4(uint32_t(scene.objects.size()), uint32_t(scene.lights.size()), probeLevels, 0u);
+  u.counts = glm::uvec4(uint32_t(scene.objects.size()), uint32_t(scene.lights.size()), probeLevels, uint32_t(inside + 1));
   u.env = glm::vec4(scene.environment.intensity, float(time), 0.0f, 0.0f);
   std::memcpy(frame_.mapped, &u, sizeof(u));
 }

@@ -49,7 +49,7 @@ ShadePass::ShadePass(const Context& ctx, uint32_t width, uint32_t height)
   depth_ = createImage(ctx, dd);
 }
 
-uint32_t ShadePass::variant(const Object& o, const Material& m, const ShadingOptions& options) {
+uint32_t ShadePass::variant(const Object& o, const Material& m, const ShadingOptions& options, bool inside) {
   uint32_t v = 0;
   bool refracts = m.transmission > 0.0f || options.mode == ShadingOptions::Mode::Refraction;
   if (refracts && options.mode != ShadingOptions::Mode::Reflection) v |= PRISM_VARIANT_TRANSMISSION;
@@ -68,6 +68,7 @@ uint32_t ShadePass::variant(const Object& o, const Material& m, const ShadingOpt
   if (options.shadows) v |= PRISM_VARIANT_SHADOWS;
   if (options.shadows && options.shadowTechnique == ShadingOptions::ShadowTechnique::Map) v |= PRISM_VARIANT_SHADOW_MAP;
   if (m.hasSpecular()) v |= PRISM_VARIANT_SPECULAR;
+  if (inside) v |= PRISM_VARIANT_INSIDE;
   return v;
 }
 
@@ -76,7 +77,7 @@ namespace {
 uint64_t variantKey(uint32_t variant, const Object& o) { return uint64_t(variant) << 8 | gpuShapeType(o.type); }
 }  // namespace
 
-void ShadePass::prepare(const Scene& scene, const ShadingOptions& options) {
+void ShadePass::prepare(const Scene& scene, const ShadingOptions& options, int inside) {
   // Shadow rays meet every shape of the scene, and read what the blockers cover (the scene's
   // features, worked out only when a pipeline is to be made: prepare runs every frame).
   // Shadow maps need none of that: the maps are rendered apart (ShadowMapPass).
@@ -85,21 +86,26 @@ void ShadePass::prepare(const Scene& scene, const ShadingOptions& options) {
   const bool shadows = lit && !map;
   const uint32_t shadowConstant = !lit ? PRISM_SHADOWS_OFF : map ? PRISM_SHADOWS_MAP : PRISM_SHADOWS_RAYS;
   std::optional<TraceFeatures> sceneFeatures;
-  for (const Object& o : scene.objects) {
-    uint32_t v = variant(o, scene.materials.at(o.material), options);
+  for (size_t i = 0; i < scene.objects.size(); ++i) {
+    const Object& o = scene.objects[i];
+    uint32_t v = variant(o, scene.materials.at(o.material), options, int(i) == inside);
     uint64_t key = variantKey(v, o);
     if (variants_.count(key)) continue;
     if (!sceneFeatures) sceneFeatures = traceFeatures(scene, false, shadows);
     const TraceFeatures& features = *sceneFeatures;
     // Blended objects test depth against what is opaque but write none (they are drawn after it,
-    // far to near); double-sided ones are not culled.
+    // far to near); double-sided ones are not culled; the one the camera is inside shows its inner
+    // faces (its outer ones cull).
+    const VkCullModeFlags cull = (v & PRISM_VARIANT_INSIDE)        ? VK_CULL_MODE_FRONT_BIT
+                                 : (v & PRISM_VARIANT_DOUBLE_SIDED) ? VK_CULL_MODE_NONE
+                                                                    : VK_CULL_MODE_BACK_BIT;
     const bool blend = (v & PRISM_VARIANT_BLEND) != 0;
     GraphicsState state{{kHdrFormat},
                         kDepthFormat,
                         true,
                         !blend,
                         VK_COMPARE_OP_GREATER,
-                        VkCullModeFlags((v & PRISM_VARIANT_DOUBLE_SIDED) ? VK_CULL_MODE_NONE : VK_CULL_MODE_BACK_BIT),
+                        cull,
                         blend,
                         {v, (1u << gpuShapeType(o.type)) | (shadows ? features.shapes : 0u),
                          ((v & PRISM_VARIANT_TEXTURED) || (shadows && features.surfaceData && features.coverage)) ? 1u : 0u,
@@ -111,7 +117,7 @@ void ShadePass::prepare(const Scene& scene, const ShadingOptions& options) {
 }
 
 void ShadePass::record(VkCommandBuffer cmd, const Scene& scene, double time, std::span<const Bind> sceneBinds,
-                       const ProbeLighting& probe, const ShadingOptions& options, std::span<const Bind> shadowMaps) {
+                       const ProbeLighting& probe, const ShadingOptions& options, int inside, std::span<const Bind> shadowMaps) {
   binds_.assign(sceneBinds.begin(), sceneBinds.end());  // (keeps its capacity: no per-frame allocation)
   binds_.insert(binds_.end(), shadowMaps.begin(), shadowMaps.end());
   // Last frame the tone mapper read the HDR target and the depth was written: both are cleared now.
@@ -167,7 +173,7 @@ void ShadePass::record(VkCommandBuffer cmd, const Scene& scene, double time, std
   auto draw = [&](uint32_t i) {
     const Object& o = scene.objects[i];
     const GeometryRange& g = o.geometry;
-    auto it = variants_.find(variantKey(variant(o, scene.materials.at(o.material), options), o));
+    auto it = variants_.find(variantKey(variant(o, scene.materials.at(o.material), options, int(i) == inside), o));
     if (it == variants_.end()) throw Error("shading pass: variant not prepared (call prepare)");
     if (bound != &it->second) {
       bound = &it->second;

@@ -63,13 +63,14 @@ class ShadePass {
 
   // Creates the pipeline variants the scene's objects need under `options` (each variant once;
   // the first use of a variant pays its compilation, outside any recorded pass).
-  void prepare(const Scene& scene, const ShadingOptions& options);
+  // `inside`: the object the camera is inside (containingObject; -1 none), drawn from inside.
+  void prepare(const Scene& scene, const ShadingOptions& options, int inside = -1);
   // Leaves the HDR target in `kHdrReadyState` for the tone mapper. prepare() must have seen `options`.
   // `shadowMaps`: ShadowMapPass::binds(), where options ask for shadow maps (else empty).
   void record(VkCommandBuffer cmd, const Scene& scene, double time, std::span<const Bind> sceneBinds,
-              const ProbeLighting& probe, const ShadingOptions& options, std::span<const Bind> shadowMaps = {});
-  // The shade.frag variant (PRISM_VARIANT_* bits) object `o` is drawn with.
-  static uint32_t variant(const Object& o, const Material& m, const ShadingOptions& options);
+              const ProbeLighting& probe, const ShadingOptions& options, int inside = -1, std::span<const Bind> shadowMaps = {});
+  // The shade.frag variant (PRISM_VARIANT_* bits) object `o` is drawn with (`inside`: seen from inside).
+  static uint32_t variant(const Object& o, const Material& m, const ShadingOptions& options, bool inside = false);
   size_t variantCount() const { return variants_.size(); }
 
   const Image& hdr() const { return hdr_; }

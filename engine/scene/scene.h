@@ -253,4 +253,8 @@ glm::vec3 probePosition(const Scene& scene, double time);
 // bounds through objectTransform).
 std::array<glm::vec3, 2> objectBounds(const Scene& scene, const Object& object, double time);
 
+// The innermost closed object (a sphere, box, torus or closed mesh; planes never) that contains
+// `point` at `time`, by the smallest bounds; -1 for none. A camera there sees the object's inside.
+int containingObject(const Scene& scene, const glm::vec3& point, double time);
+
 }  // namespace prism
