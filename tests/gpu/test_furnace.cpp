@@ -24,17 +24,19 @@ constexpr uint32_t kSize = 64;
 constexpr uint32_t kReferenceRays = 128;
 
 // A sphere of radius 1 at the origin (the hero: its own probe sees only the furnace), seen from
-// (0, 0, 3.5) with 40 degrees of view: it fills the middle of the image.
-prism::Scene furnace(const prism::Material& m) {
+// (0, 0, 3.5) with 40 degrees of view: it fills the middle of the image. The sphere's material is
+// the one under test (set before each frame); "features", on no object, has every feature the tracers'
+// pipelines specialize on (transmission, KHR_materials_specular), so that one renderer serves
+// every material of a test (the scene's materials are rewritten each frame, as prism-view edits them).
+prism::Scene furnace() {
   prism::Scene s = prism::parseScene(R"({"camera": {"position": [0, 0, 3.5], "target": [0, 0, 0], "fovY": 40},
       "environment": {"color": [1, 1, 1]},
-      "materials": {"m": {}},
+      "materials": {"m": {}, "features": {"roughness": 0.5, "transmission": 1, "dispersion": 1}},
       "objects": [{"type": "sphere", "radius": 1, "material": "m", "hero": true}],
       "probe": {"size": 32}})",
                                      "furnace", ".");
-  const std::string name = s.materials[0].name;
-  s.materials[0] = m;
-  s.materials[0].name = name;
+  for (prism::Material& m : s.materials)
+    if (m.name == "features") m.specular = 0.5f;  // KHR_materials_specular (glTF only)
   return s;
 }
 
@@ -88,45 +90,61 @@ struct Furnace {
   Stats reference() const { return sphereStats(hdr[1], mask); }
 };
 
+// The four renderers of a furnace test, made once: the shading pass and the reference of the
+// furnace; and for the probe render, the same sphere not the hero, 3 in front of the probe (face
+// -Z), which sees it, with the reference from the probe's place through that face (90 degrees,
+// the probe's texels): the same directions (the sphere is centred on the face, so the face's
+// orientation does not change the mean).
+struct Rig {
+  const prism::Context& ctx;
+  prism::CommandRunner& runner;
+  prism::Scene hero = furnace(), probe = probeScene();
+  prism::Renderer shading{ctx, hero, settings(kSize, false)}, reference{ctx, hero, settings(kSize, true)};
+  prism::Renderer probeShading{ctx, probe, settings(32, false)}, probeReference{ctx, probe, settings(32, true)};
+
+  Rig(const prism::Context& c, prism::CommandRunner& r) : ctx(c), runner(r) {}
+  static prism::Scene probeScene() {
+    prism::Scene s = furnace();
+    s.objects[0].hero = false;
+    s.objects[0].center = glm::vec3(0.0f, 0.0f, -3.0f);
+    s.probe.position = glm::vec3(0.0f);
+    s.camera.position = glm::vec3(0.0f);
+    s.camera.target = glm::vec3(0.0f, 0.0f, -1.0f);
+    s.camera.fovY = 90.0f;
+    return s;
+  }
+  static prism::RenderSettings settings(uint32_t size, bool reference) {
+    prism::RenderSettings rs;
+    rs.width = rs.height = size;
+    rs.reference = reference;
+    rs.referenceSamples = kReferenceRays;
+    rs.everything = true;  // every level and pass, whatever the material
+    return rs;
+  }
+};
+
 // `probeReference`: also render the reference through the probe's face (for the probe render's
 // comparison where the answer is not 1).
-Furnace runFurnace(const prism::Context& ctx, prism::CommandRunner& runner, const prism::Material& m, bool probeReference = false) {
+Furnace runFurnace(Rig& rig, const prism::Material& m, bool probeReference = false) {
   Furnace f;
-  const prism::Scene scene = furnace(m);  // (the renderer keeps a reference)
-  for (int reference = 0; reference < 2; ++reference) {
-    prism::RenderSettings rs;
-    rs.width = rs.height = kSize;
-    rs.reference = reference == 1;
-    rs.referenceSamples = kReferenceRays;
-    prism::Renderer r(ctx, scene, rs);
-    r.renderFrame(0.0, prism::TimingClock::Fenced);
-    f.hdr[reference] = r.readHdr();
+  for (prism::Scene* s : {&rig.hero, &rig.probe}) {
+    prism::Material& sphere = s->materials.at(s->objects[0].material);
+    const std::string name = sphere.name;
+    sphere = m;
+    sphere.name = name;
   }
+  rig.shading.renderFrame(0.0, prism::TimingClock::Fenced);
+  f.hdr[0] = rig.shading.readHdr();
+  rig.reference.renderFrame(0.0, prism::TimingClock::Fenced);
+  f.hdr[1] = rig.reference.readHdr();
   f.mask = prism::ReferencePass::objectMask(f.hdr[1], 0);
-  // The probe render: the same sphere not the hero, 3 in front of the probe (face -Z), which sees
-  // it; and the reference from the probe's place through that face (90 degrees, the probe's
-  // texels): the same directions (the sphere is centred on the face, so the face's orientation
-  // does not change the mean).
-  prism::Scene s = furnace(m);
-  s.objects[0].hero = false;
-  s.objects[0].center = glm::vec3(0.0f, 0.0f, -3.0f);
-  s.probe.position = glm::vec3(0.0f);
-  s.camera.position = glm::vec3(0.0f);
-  s.camera.target = glm::vec3(0.0f, 0.0f, -1.0f);
-  s.camera.fovY = 90.0f;
-  const uint32_t probeSize = s.probe.size;
-  prism::RenderSettings rs;
-  rs.width = rs.height = probeSize;
-  prism::Renderer r(ctx, s, rs);
-  r.renderFrame(0.0, prism::TimingClock::Fenced);
-  const prism::ImageData face = prism::readbackImage(ctx, runner, r.probe().cube(), prism::ProbePass::kReadyState, 0, 5);
+  rig.probeShading.renderFrame(0.0, prism::TimingClock::Fenced);
+  const prism::ImageData face =
+      prism::readbackImage(rig.ctx, rig.runner, rig.probeShading.probe().cube(), prism::ProbePass::kReadyState, 0, 5);
   prism::ImageData seen;
   if (probeReference) {
-    rs.reference = true;
-    rs.referenceSamples = kReferenceRays;
-    prism::Renderer traced(ctx, s, rs);
-    traced.renderFrame(0.0, prism::TimingClock::Fenced);
-    seen = traced.readHdr();
+    rig.probeReference.renderFrame(0.0, prism::TimingClock::Fenced);
+    seen = rig.probeReference.readHdr();
   }
   size_t hits = 0, seenHits = 0;
   for (size_t k = 0; k < face.pixels.size() / 4; ++k) {
@@ -172,9 +190,9 @@ std::string describe(const prism::Material& m) {
 
 // Every white material that neither absorbs nor emits: within 1 % of the furnace's 1 at every
 // pixel and channel, rims included, in all three renderers.
-void expectWhiteFurnace(const prism::Context& ctx, prism::CommandRunner& runner, const prism::Material& m) {
+void expectWhiteFurnace(Rig& rig, const prism::Material& m) {
   SCOPED_TRACE(describe(m));
-  const Furnace f = runFurnace(ctx, runner, m);
+  const Furnace f = runFurnace(rig, m);
   const Stats a = f.shading(), b = f.reference();
   std::printf("%-80s shading %.4f (rim %.4f, worst %.4f)  reference %.4f (rim %.4f, worst %.4f)  probe %.4f (worst %.4f)\n",
               describe(m).c_str(), a.mean.g, a.rimMean.g, a.worst, b.mean.g, b.rimMean.g, b.worst, f.probe.g, f.probeWorst);
@@ -186,23 +204,25 @@ void expectWhiteFurnace(const prism::Context& ctx, prism::CommandRunner& runner,
 }  // namespace
 
 TEST_F(GpuTest, WhiteMetalsPassTheFurnaceAtEveryRoughness) {
+  Rig rig(*ctx, *runner);
   // Single scattering alone returned 0.99, 0.88, 0.66, 0.42 of the light at roughness 0.25 .. 1
   // (measured before the compensation, the shading pass and the reference alike).
-  for (float r : {0.0f, 0.25f, 0.5f, 0.75f, 1.0f}) expectWhiteFurnace(*ctx, *runner, material(1, r));
+  for (float r : {0.0f, 0.25f, 0.5f, 0.75f, 1.0f}) expectWhiteFurnace(rig, material(1, r));
 }
 
 TEST_F(GpuTest, WhiteDielectricsAndGlassPassTheFurnace) {
+  Rig rig(*ctx, *runner);
   // The reference returned 0.86 - 0.96 (0.66 at the rim) on rough white dielectrics, whose base
   // took 1 - F where the lobe had lost more: now both take what the lobe leaves. Glass lost 4-6 %
   // at its rim pixels where the interior walk ended (now the rest leaves unbent).
   for (float r : {0.5f, 1.0f})
     for (float ior : {1.5f, 2.42f}) {
-      expectWhiteFurnace(*ctx, *runner, material(0, r, ior));
-      expectWhiteFurnace(*ctx, *runner, material(0, r, ior, 1));
+      expectWhiteFurnace(rig, material(0, r, ior));
+      expectWhiteFurnace(rig, material(0, r, ior, 1));
     }
-  expectWhiteFurnace(*ctx, *runner, material(0, 1.0f, 1.0f));
-  expectWhiteFurnace(*ctx, *runner, material(0, 0.0f, 1.5f, 1));
-  expectWhiteFurnace(*ctx, *runner, material(0.5f, 0.6f, 1.5f, 0.5f));  // each half conserves energy
+  expectWhiteFurnace(rig, material(0, 1.0f, 1.0f));
+  expectWhiteFurnace(rig, material(0, 0.0f, 1.5f, 1));
+  expectWhiteFurnace(rig, material(0.5f, 0.6f, 1.5f, 0.5f));  // each half conserves energy
 }
 
 namespace {
@@ -211,10 +231,10 @@ namespace {
 // the sphere and over its rim within `tolerance` of each other (relative), and every pixel of the
 // shading pass within `pixelTolerance` of the reference's. `probe`: the probe render is compared
 // too (its transmission is a thin slab: not for materials that absorb inside).
-void expectRenderersAgree(const prism::Context& ctx, prism::CommandRunner& runner, const prism::Material& m,
+void expectRenderersAgree(Rig& rig, const prism::Material& m,
                           bool probe = true, double tolerance = 0.01, double pixelTolerance = 0.02) {
   SCOPED_TRACE(describe(m));
-  const Furnace f = runFurnace(ctx, runner, m, probe);
+  const Furnace f = runFurnace(rig, m, probe);
   const Stats a = f.shading(), b = f.reference();
   double worstPixel = 0.0;
   for (size_t k = 0; k < f.mask.size(); ++k)
@@ -237,34 +257,36 @@ void expectRenderersAgree(const prism::Context& ctx, prism::CommandRunner& runne
 }  // namespace
 
 TEST_F(GpuTest, RenderersAgreeInTheFurnaceOnColouredMetalsAndDielectrics) {
+  Rig rig(*ctx, *runner);
   const glm::vec3 gold(1.0f, 0.71f, 0.29f), red(0.8f, 0.2f, 0.1f), tint(0.9f, 0.6f, 0.3f);
-  expectRenderersAgree(*ctx, *runner, material(1, 0.3f, 1.5f, 0, gold));
-  expectRenderersAgree(*ctx, *runner, material(0, 0.5f, 1.5f, 0, red));
-  expectRenderersAgree(*ctx, *runner, material(0, 1.0f, 2.42f, 0, red));
-  expectRenderersAgree(*ctx, *runner, material(0.5f, 0.5f, 1.5f, 0.5f, tint));
+  expectRenderersAgree(rig, material(1, 0.3f, 1.5f, 0, gold));
+  expectRenderersAgree(rig, material(0, 0.5f, 1.5f, 0, red));
+  expectRenderersAgree(rig, material(0, 1.0f, 2.42f, 0, red));
+  expectRenderersAgree(rig, material(0.5f, 0.5f, 1.5f, 0.5f, tint));
   prism::Material specular = material(0, 0.5f, 1.5f, 0, red);  // KHR_materials_specular
   specular.specular = 0.5f;
   specular.specularColor = glm::vec3(1.0f, 0.5f, 0.2f);
-  expectRenderersAgree(*ctx, *runner, specular);
+  expectRenderersAgree(rig, specular);
   prism::Material emissive = material(0, 0.7f, 1.5f, 0, red);
   emissive.emissive = glm::vec3(0.3f, 0.1f, 0.0f);
-  expectRenderersAgree(*ctx, *runner, emissive);
+  expectRenderersAgree(rig, emissive);
 }
 
 TEST_F(GpuTest, RenderersAgreeInTheFurnaceOnTransmission) {
+  Rig rig(*ctx, *runner);
   // Rough absorbing glass: the reference's rough refraction was a thin slab that ignored the volume
   // (1.0 against the shading pass's 0.34 in red); both now walk the interior (interior.glsl). The
   // probe render keeps a thin slab (no absorption), so it is compared on clear materials only.
-  expectRenderersAgree(*ctx, *runner, material(0, 0.4f, 1.5f, 1, glm::vec3(0.9f, 0.6f, 0.3f)));
+  expectRenderersAgree(rig, material(0, 0.4f, 1.5f, 1, glm::vec3(0.9f, 0.6f, 0.3f)));
   prism::Material dispersive = material(0, 0.0f, 1.6f, 1, glm::vec3(1.0f));
   dispersive.dispersion = 2.0f;
-  expectRenderersAgree(*ctx, *runner, dispersive);
+  expectRenderersAgree(rig, dispersive);
   prism::Material absorbing = material(0, 0.0f, 1.5f, 1, glm::vec3(1.0f));
   absorbing.attenuationColor = glm::vec3(0.5f, 0.8f, 0.9f);
   absorbing.attenuationDistance = 1.0f;
-  expectRenderersAgree(*ctx, *runner, absorbing, false);
+  expectRenderersAgree(rig, absorbing, false);
   absorbing.roughness = 0.5f;
-  expectRenderersAgree(*ctx, *runner, absorbing, false);
+  expectRenderersAgree(rig, absorbing, false);
 }
 
 namespace {
@@ -302,7 +324,8 @@ TEST_F(GpuTest, CompensatedMetalsKeepTheColourOfKullaContysSeries) {
   // Single scattering alone is 39, 29 and 14 % below it (red, green, blue: measured).
   const glm::dvec3 f0(1.0, 0.71, 0.29);
   const double roughness = 0.8;
-  const prism::Scene scene = furnace(material(1, float(roughness), 1.5f, 0, glm::vec3(f0)));
+  prism::Scene scene = furnace();
+  scene.materials.at(scene.objects[0].material) = material(1, float(roughness), 1.5f, 0, glm::vec3(f0));
   prism::RenderSettings rs;
   rs.width = rs.height = kSize;
   prism::Renderer r(*ctx, scene, rs);
