@@ -192,7 +192,7 @@ void main() {
     // KHR_materials_specular on the surface seen from outside (inside, the plain interface).
     const vec3 Fdielectric = h.frontFace ? specularFresnel(m, Fd) : vec3(Fd);
     vec3 F = mix(Fdielectric, Fm, metallic);
-    if (r.medium < 0) sum += r.weight * (directLighting(m, surfaceModel(m, NdotV, Fdielectric), h.position, N, V, false) + m.emissive.rgb);
+    if (r.medium < 0) sum += r.weight * (directLighting(m, surfaceModel(m, NdotV, Fd), h.position, N, V, false) + m.emissive.rgb);
     // The rest of the surface: the diffuse part shaded locally (only seen from outside).
     vec3 diffuseColor = m.baseColor.rgb * (1.0 - metallic) * (1.0 - transmission);
     if (r.medium < 0 && max(diffuseColor.r, max(diffuseColor.g, diffuseColor.b)) > 0.0)

@@ -237,14 +237,17 @@ vec3 specularFresnel(GpuMaterial m, float F) {
 layout(binding = PRISM_BIND_BRDF_LUT) uniform sampler2D brdfLut;  // (A, B, E_avg) by (n.v, roughness): BrdfTable
 
 struct SurfaceModel {
-  vec3 fresnel;       // the dielectric's Fresnel at n.v (KHR_materials_specular applied), times its compensation
+  float f0;           // the dielectric's ((ior - 1) / (ior + 1))^2
+  float ratio;        // its Fresnel at n.v over Schlick's there (exact: 1 where Schlick is asked for)
+  vec3 offset, scale; // KHR_materials_specular, affine on the Fresnel F: offset + scale F (0 and 1 without it)
+  vec3 dielectric;    // the dielectric's compensation
   vec3 metal;         // the metal's compensation
   vec3 specular;      // the lobe's directional albedo towards V, multiple scattering included
   vec3 base;          // 1 - the dielectric lobe's albedo: the share left to its base (diffuse, transmission)
 };
 
 // The dielectric Fresnel the renderers use unless told otherwise: exact, at n.v.
-vec3 viewFresnel(GpuMaterial m, float NdotV) { return specularFresnel(m, fresnelDielectric(NdotV, 1.0 / m.params.z)); }
+float viewFresnel(GpuMaterial m, float NdotV) { return fresnelDielectric(NdotV, 1.0 / m.params.z); }
 
 // Kulla & Conty's energy of the light that leaves after more than one bounce, for a single-
 // scattering albedo E, its hemispherical average Eavg, and F0.
@@ -258,18 +261,25 @@ vec3 compensation(vec3 single, vec3 multiple) {
   return mix(vec3(1.0), 1.0 + multiple / max(single, vec3(1e-8)), greaterThan(single, vec3(1e-8)));
 }
 
-// Material m seen from V at n.v = NdotV; `dielectricF`: the dielectric's Fresnel there. glTF's
-// metallic mixes two materials, each of which conserves energy on its own: a dielectric lobe over
-// its base, and a metal.
-SurfaceModel surfaceModel(GpuMaterial m, float NdotV, vec3 dielectricF) {
+// Material m seen from V at n.v = NdotV; `dielectricF`: the dielectric's Fresnel there (exact, or
+// Schlick's where the shading pass is asked for it). glTF's metallic mixes two materials, each of
+// which conserves energy on its own: a dielectric lobe over its base, and a metal. Both lobes
+// weight each microfacet by its Fresnel at v.h, Schlick's curve (which the split-sum table
+// integrates: f0 A + B); the dielectric's curve is scaled by its Fresnel at n.v over Schlick's
+// there, so that a smooth surface reflects its exact Fresnel.
+SurfaceModel surfaceModel(GpuMaterial m, float NdotV, float dielectricF) {
   SurfaceModel s;
   const float rows = float(textureSize(brdfLut, 0).y);  // row y holds roughness y / (rows - 1)
   const vec3 lut = textureLod(brdfLut, vec2(NdotV, (m.params.y * (rows - 1.0) + 0.5) / rows), 0.0).rgb;
   const float E = lut.x + lut.y, Eavg = max(lut.z, 1e-4);
   const float f = (m.params.z - 1.0) / (m.params.z + 1.0);
-  const vec3 dielectric = dielectricF * E, metal = m.baseColor.rgb * lut.x + lut.y;
-  const vec3 dielectricMs = multipleScattering(E, Eavg, specularFresnel(m, f * f)), metalMs = multipleScattering(E, Eavg, m.baseColor.rgb);
-  s.fresnel = dielectricF * compensation(dielectric, dielectricMs);
+  s.f0 = f * f;
+  s.ratio = dielectricF / max(fresnelSchlick(vec3(s.f0), NdotV).x, 1e-8);
+  s.scale = (specularFresnel(m, 1.0) - specularFresnel(m, s.f0)) / max(1.0 - s.f0, 1e-6);
+  s.offset = specularFresnel(m, 1.0) - s.scale;
+  const vec3 dielectric = s.offset * E + s.scale * s.ratio * (s.f0 * lut.x + lut.y), metal = m.baseColor.rgb * lut.x + lut.y;
+  const vec3 dielectricMs = multipleScattering(E, Eavg, specularFresnel(m, s.f0)), metalMs = multipleScattering(E, Eavg, m.baseColor.rgb);
+  s.dielectric = compensation(dielectric, dielectricMs);
   s.metal = compensation(metal, metalMs);
   s.specular = mix(dielectric + dielectricMs, metal + metalMs, m.params.x);
   s.base = max(1.0 - dielectric - dielectricMs, vec3(0.0));
@@ -280,7 +290,8 @@ SurfaceModel surfaceModel(GpuMaterial m, float NdotV, vec3 dielectricF) {
 // lobe or a direct light is weighted by, compensation included. Its integral over the lobe is
 // s.specular.
 vec3 lobeFresnel(GpuMaterial m, SurfaceModel s, float VdotH) {
-  return mix(s.fresnel, fresnelSchlick(m.baseColor.rgb, VdotH) * s.metal, m.params.x);
+  const vec3 dielectric = (s.offset + s.scale * s.ratio * fresnelSchlick(vec3(s.f0), VdotH).x) * s.dielectric;
+  return mix(dielectric, fresnelSchlick(m.baseColor.rgb, VdotH) * s.metal, m.params.x);
 }
 
 vec3 absorption(GpuMaterial m);

@@ -105,7 +105,7 @@ void main() {
   }
   // The material model (scene.glsl's surfaceModel): the lobe's albedo towards V, multiple
   // scattering included, weights the prefiltered reflection; the base takes what it leaves.
-  SurfaceModel s = surfaceModel(m, NdotV, specularFresnel(m, dielectricFresnel(NdotV, 1.0 / m.params.z)));
+  SurfaceModel s = surfaceModel(m, NdotV, dielectricFresnel(NdotV, 1.0 / m.params.z));
   vec3 through = kTransmission ? transmitted(obj, m, P, N, I, lod) : vec3(0.0);
   vec3 diffuseColor = m.baseColor.rgb * (1.0 - metallic) * (1.0 - transmission);
   vec3 diffuse = gOutside * diffuseColor * max(evalIrradianceSH(sh, N), vec3(0.0)) / float(PRISM_PI);

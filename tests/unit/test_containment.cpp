@@ -61,3 +61,21 @@ TEST(Containment, MeshesByTheParityOfTheirCrossings) {
   EXPECT_EQ(prism::containingObject(s, {1.0f, 0.4f, 0.0f}, 0.0), -1) << "above the tube";
   for (float y : {-1e-3f, 1e-3f}) EXPECT_EQ(prism::containingObject(s, {0.1f, y, 5.2f}, 0.0), -1) << "an open mesh";
 }
+
+TEST(Containment, ARoomWhoseFacesTurnInwardsIsNotAnInside) {
+  // The same closed cube twice: faces counter-clockwise from outside (an object) and from inside
+  // (a room, as interiors are modelled): only the first is an inside to see.
+  const fs::path dir = fs::temp_directory_path() / "prism_containment";
+  fs::create_directories(dir);
+  const char* v = "v -1 -1 -1\nv 1 -1 -1\nv 1 1 -1\nv -1 1 -1\nv -1 -1 1\nv 1 -1 1\nv 1 1 1\nv -1 1 1\n";
+  const char* outward = "f 2 3 7\nf 2 7 6\nf 1 5 8\nf 1 8 4\nf 4 8 7\nf 4 7 3\nf 1 2 6\nf 1 6 5\nf 5 6 7\nf 5 7 8\nf 1 4 3\nf 1 3 2\n";
+  const char* inward = "f 2 7 3\nf 2 6 7\nf 1 8 5\nf 1 4 8\nf 4 7 8\nf 4 3 7\nf 1 6 2\nf 1 5 6\nf 5 7 6\nf 5 8 7\nf 1 3 4\nf 1 2 3\n";
+  std::ofstream(dir / "outward.obj") << v << outward;
+  std::ofstream(dir / "inward.obj") << v << inward;
+  const prism::Scene s = parse(R"(
+    {"type": "mesh", "file": "outward.obj", "material": "m"},
+    {"type": "mesh", "file": "inward.obj", "center": [5, 0, 0], "material": "m"})",
+                               dir);
+  EXPECT_EQ(prism::containingObject(s, {0.2f, 0.3f, -0.1f}, 0.0), 0);
+  EXPECT_EQ(prism::containingObject(s, {5.2f, 0.3f, -0.1f}, 0.0), -1);
+}
