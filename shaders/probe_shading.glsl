@@ -1,8 +1,8 @@
 // Shading a surface with the frame's probe (the shading pass): lookups in the prefiltered cube or
 // its sphere map, local correction of the lookup direction (box projection or a march along the
-// probe's distance channel), and Fresnel-mixed reflection and refraction through both interfaces
-// of a transparent object (traced inside the object itself), with Beer-Lambert attenuation and
-// per-channel IOR for dispersion. What runs is the pipeline's variant (PRISM_VARIANT_*, shared.h), a
+// probe's distance channel), and the refraction through both interfaces of a transparent object
+// (interior.glsl, its exits read through the probe), with Beer-Lambert attenuation and per-channel
+// IOR for dispersion. What runs is the pipeline's variant (PRISM_VARIANT_*, shared.h), a
 // specialization constant, so each pipeline holds only the code its objects need.
 #ifndef PRISM_PROBE_SHADING_GLSL
 #define PRISM_PROBE_SHADING_GLSL

@@ -19,8 +19,9 @@ using prism::test::GpuTest;
 namespace {
 
 constexpr uint32_t kSize = 64;
-// The reference's rays per lobe: its Monte Carlo error at one pixel stays below the 1 % asked of it
-// (at the default 128 a rough metal's rim pixel is up to 9 % off; the means agree at 128 too).
+// The reference's rays per lobe, its default: its lobes' energy comes from the material model (the
+// ratio estimator of reference.comp's gather), so in the furnace every pixel is within 0.1 % at
+// 128 rays (with the plain estimate a rough metal's rim pixel was up to 9 % off at 128, 2.7 % at 1024).
 constexpr uint32_t kReferenceRays = 128;
 
 // A sphere of radius 1 at the origin (the hero: its own probe sees only the furnace), seen from
