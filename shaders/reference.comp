@@ -5,10 +5,11 @@
 // reflected and refracted parts with the exact Fresnel (a ray stack, PRISM_REFERENCE_DEPTH deep),
 // through every object, the hero included (self-reflection, inter-reflection, parallax), with
 // Beer-Lambert inside media and one path per channel for dispersion. Where a path ends on a rough
-// or diffuse surface, its light is gathered by Monte Carlo (gather(): GGX and cosine importance
-// sampling, the same deterministic points in every pixel, each ray traced through the scene; a
-// ray that escapes reads the environment at its sample's footprint, one that hits a surface takes
-// that surface's local shading, shadeProbeHit). Direct lights cast shadows as in the shading pass
+// or diffuse surface, its light is gathered by Monte Carlo (gather(): GGX
+// and cosine sampling and the environment's luminance, combined by multiple importance sampling,
+// the points shifted per pixel; each ray traced through the scene; a ray that escapes reads the
+// environment at its footprint, one that hits a surface takes that surface's local shading,
+// shadeProbeHit). Direct lights cast shadows as in the shading pass
 // (lightThrough, when on). Every surface is shaded with the one material model of scene.glsl
 // (surfaceModel: multiple scattering compensated, the base taking what the lobe leaves), the
 // shading pass's. Limits, by design: rough refraction follows the smooth path through the object
@@ -50,10 +51,11 @@ float channelIor(GpuMaterial m, int channel) { return channel < 0 ? m.params.z :
 // (Akenine-Moller et al. 2019, without the growth at curved surfaces).
 float gConeAngle = 0.0;
 
-vec3 incoming(vec3 p, vec3 L, float lod) {
+vec3 incoming(vec3 p, vec3 L, float lod, float missLod) {
   float distance;
-  return radianceAlong(p, L, false, gConeAngle, lod, distance);
+  return radianceAlong(p, L, false, gConeAngle, lod, missLod, distance);
 }
+vec3 incoming(vec3 p, vec3 L, float lod) { return incoming(p, L, lod, lod); }
 
 // A rough transparent surface's refraction: the shading pass's interior walk (interior.glsl), its
 // exits into the traced scene at the roughness's blur.
@@ -63,12 +65,75 @@ const bool kInteriorDispersion = true;
 #include "interior.glsl"
 layout(constant_id = 6) const uint kTransmissionScene = 0u;  // some material transmits (TraceFeatures)
 
-// Light leaving a rough or diffuse surface towards V, by Monte Carlo over its two lobes. The
-// specular lobe's samples average the incoming light weighted by the lobe (F Vis cos / pdf, the
-// Fresnel and compensation included), and that average is scaled by the lobe's albedo from the
-// material model (a ratio estimator): the lobe's energy is the model's, exactly, at every pixel,
-// and the samples only say where the light comes from (consistent: it converges to the lobe's
-// integral as the rays grow).
+// The environment's sampling table (environment_sampler.h, GpuEnvSample): texel k drawn with
+// probability envSamples[k].pdf (its light), then a uniform point of its face square.
+layout(std430, binding = PRISM_BIND_ENV_SAMPLES) readonly buffer EnvSampleBlock { GpuEnvSample envSamples[]; };
+
+// The density (per steradian) of environmentSample's directions at d: the texel's probability over
+// its area on the face plane, (2 / n)^2, times the plane's (1 + s^2 + t^2)^(3/2) per steradian.
+float environmentPdf(vec3 d) {
+  const uint n = pc.envTableSize;
+  const uvec3 t = cubeTexel(d, n);
+  const vec3 a = abs(d);
+  const float major = max(a.x, max(a.y, a.z));
+  const float r = length(d) / major;  // |d| on the face plane at distance 1
+  return envSamples[(t.x * n + t.z) * n + t.y].pdf * 0.25 * float(n * n) * r * r * r;
+}
+
+// The first row (rowCdf), or texel of a row (cdf), whose cumulative probability is above u (the
+// last if none): binary searches whose trip count is the same in every lane (powers of two down
+// from the count's), the lanes differing only in which steps they take.
+float cumulative(uint k, bool rows) { return rows ? envSamples[k].rowCdf : envSamples[k].cdf; }
+uint firstAbove(float u, uint first, uint count, bool rows) {
+  uint below = 0u;  // entries known to be <= u
+  for (uint step = 1u << findMSB(count); step > 0u; step >>= 1u) {
+    const uint probe = below + step;
+    if (probe <= count && cumulative(first + probe - 1u, rows) <= u) below = probe;
+  }
+  return first + min(below, count - 1u);
+}
+
+// A direction drawn from the table with uniforms xi: xi.y picks the row (of all faces' rows),
+// xi.x the texel in it, each by inverting its cumulative distribution; what is left of each,
+// rescaled to [0, 1), places the point in the texel.
+vec3 environmentSample(vec2 xi) {
+  const uint n = pc.envTableSize;
+  const uint row = firstAbove(xi.y, 0u, 6u * n, true);
+  const float rowLo = row > 0u ? envSamples[row - 1u].rowCdf : 0.0, rowHi = envSamples[row].rowCdf;
+  const float v = (xi.y - rowLo) / max(rowHi - rowLo, 1e-30);
+  const uint k = firstAbove(xi.x, row * n, n, false);
+  const float lo = k > row * n ? envSamples[k - 1u].cdf : 0.0, hi = envSamples[k].cdf;
+  const float u = (xi.x - lo) / max(hi - lo, 1e-30);
+  const uint face = row / n, j = row % n, i = k - row * n;
+  return normalize(cubeDirection(face, (vec2(i, j) + clamp(vec2(u, v), vec2(0.0), vec2(0.99999994))) / float(n)));
+}
+
+// Per-pixel shifts of the sample points (Cranley-Patterson rotation), from a hash of (pixel,
+// gather, strategy, run): neighbouring pixels see independent points, so what is left of the
+// estimate's error is noise that averages out, not a pattern shared by a region.
+uint gPixel = 0u;
+uint gGathers = 0u;
+uint hashWord(uint x) {  // (Jarzynski & Olano 2020, PCG)
+  uint state = x * 747796405u + 2891336453u;
+  uint word = ((state >> ((state >> 28u) + 4u)) ^ state) * 277803737u;
+  return (word >> 22u) ^ word;
+}
+vec2 sampleShift(uint strategy) {
+  const uint h = hashWord(gPixel ^ hashWord(gGathers * 3u + strategy ^ hashWord(pc.seed)));
+  return vec2(h & 0xffffu, hashWord(h) & 0xffffu) / 65536.0;
+}
+
+const uint kHitFootprintRays = 128u;
+
+// Light leaving a rough or diffuse surface towards V, by Monte Carlo over its two lobes with three
+// strategies, n rays each: GGX half vectors, cosine, and the environment's table (where it holds
+// light and can be seen), combined by the balance heuristic: every ray, however drawn, adds
+// f c / q to its lobe's integral, q = sum of n_k pdf_k(L) over the strategies (Veach 1997). Each
+// lobe's integral is taken as the ratio of two such sums, of f c and of f, times the lobe's
+// albedo from the material model (a ratio estimator): the lobe's energy is the model's at every
+// pixel, and the rays only say where its light comes from (consistent: it converges to the lobe's
+// integral as the rays grow). f: the specular lobe's D Vis F (n.l), F the lobe's Fresnel with its
+// multiple-scattering compensation; the diffuse lobe's (n.l) / pi.
 vec3 gather(uint obj, GpuMaterial m, vec3 p, vec3 N, vec3 V) {
   const uint n = pc.raysPerLobe;
   float a = max(m.params.y * m.params.y, 1e-3);
@@ -77,54 +142,69 @@ vec3 gather(uint obj, GpuMaterial m, vec3 p, vec3 N, vec3 V) {
   float envSize = float(textureSize(envMap, 0).x);
   mat3 basis = basisAround(N);
   SurfaceModel s = surfaceModel(m, NdotV, viewFresnel(m, NdotV));  // (scene.glsl: the model the shading pass renders)
-  vec3 spec = vec3(0.0), specWeight = vec3(0.0), diff = vec3(0.0);
   const bool diffuse = max(diffuseColor.r, max(diffuseColor.g, diffuseColor.b)) > 0.0;
-  // Sample i of each lobe, specular (even j) then diffuse (odd j): one traced lookup in the loop
-  // (incoming() is the whole scene's shading, inlined once).
-  for (uint j = 0u; j < 2u * n; ++j) {
-    const uint i = j >> 1u;
-    const bool specular = (j & 1u) == 0u;
-    if (!specular && !diffuse) continue;
-    vec2 xi = hammersley(i, n);
-    vec3 L, w = vec3(1.0);
-    float pdf;
-    if (specular) {
-      // Specular: L about a GGX half vector; BRDF cos / pdf = F Vis 4 (V.H) (N.L) / (N.H), F the
-      // lobe's Fresnel with its multiple-scattering compensation.
-      vec3 H = basis * sampleGgxHalfVector(xi, a);
-      L = reflect(-V, H);
-      float NdotL = dot(N, L), NdotH = max(dot(N, H), 1e-4), VdotH = max(dot(V, H), 1e-4);
-      if (NdotL <= 0.0) continue;
-      pdf = ggxD(NdotH, a) * NdotH / (4.0 * VdotH);
-      w = lobeFresnel(m, s, VdotH) * smithVisibility(NdotV, NdotL, a) * 4.0 * VdotH * NdotL / NdotH;
-    } else {
-      // Diffuse: cosine-weighted, BRDF cos / pdf = the diffuse colour.
+  const bool fromEnvironment = pc.envTableSize != 0u && gOutside > 0.0;
+  const float nSpecular = float(n), nDiffuse = diffuse ? float(n) : 0.0, nEnvironment = fromEnvironment ? float(n) : 0.0;
+  const vec2 shift[3] = vec2[3](sampleShift(0u), sampleShift(1u), sampleShift(2u));
+  ++gGathers;
+  vec3 specSum = vec3(0.0), specNorm = vec3(0.0), diffSum = vec3(0.0);
+  float diffNorm = 0.0;
+  // Ray i of each strategy in turn: one traced lookup in the loop (incoming() is the whole
+  // scene's shading, inlined once).
+  for (uint j = 0u; j < 3u * n; ++j) {
+    const uint i = j / 3u, strategy = j - 3u * i;
+    if ((strategy == 1u && !diffuse) || (strategy == 2u && !fromEnvironment)) continue;
+    const vec2 xi = fract(hammersley(i, n) + shift[strategy]);
+    vec3 L;
+    if (strategy == 0u) {
+      L = reflect(-V, basis * sampleGgxHalfVector(xi, a));
+    } else if (strategy == 1u) {
       float r = sqrt(xi.y), phi = float(2.0 * PRISM_PI) * xi.x;
       L = basis * vec3(r * cos(phi), r * sin(phi), sqrt(max(0.0, 1.0 - xi.y)));
-      pdf = max(dot(N, L), 1e-4) / float(PRISM_PI);
-    }
-    const vec3 c = incoming(p, L, sampleLod(pdf, n, envSize));
-    if (specular) {
-      spec += w * c;
-      specWeight += w;
     } else {
-      diff += c;
+      L = environmentSample(xi);
     }
+    const float NdotL = dot(N, L);
+    if (NdotL <= 0.0) continue;
+    const vec3 H = normalize(V + L);
+    const float NdotH = max(dot(N, H), 1e-4), VdotH = max(dot(V, H), 1e-4);
+    const float D = ggxD(NdotH, a);
+    const float q = nSpecular * D * NdotH / (4.0 * VdotH) + nDiffuse * NdotL / float(PRISM_PI) +
+                    (fromEnvironment ? nEnvironment * environmentPdf(L) : 0.0);
+    const vec3 fs = D * smithVisibility(NdotV, NdotL, a) * NdotL * lobeFresnel(m, s, VdotH) / q;
+    const float fd = NdotL / (float(PRISM_PI) * q);
+    // Rays that escape read the environment's finest texels where its own strategy draws them
+    // (the light of a sun blurred into a coarser level would reach rays that did not expect it).
+    // Rays that hit a surface shade it locally with its lookups blurred to the footprint the ray
+    // would have among kHitFootprintRays rays per strategy, whatever the rays here: a sun in a
+    // glass's or a mirror's reflection is a caustic no strategy here draws, and a footprint that
+    // shrank with the rays would make it ever brighter and rarer (noise that more rays do not
+    // reduce); this way more rays converge, to the caustic blurred by that fixed footprint.
+    const float footprint = sampleLod(q * float(kHitFootprintRays) / float(n), 1u, envSize);
+    const vec3 c = incoming(p, L, footprint, fromEnvironment ? 0.0 : sampleLod(q, 1u, envSize));
+    specSum += fs * c;
+    specNorm += fs;
+    diffSum += fd * c;
+    diffNorm += fd;
   }
   const float through = (1.0 - m.params.x) * m.params.w;
   const vec3 transmission = kTransmissionScene != 0u && through > 0.0 ? through * transmitted(obj, m, p, N, -V, mix(0.0, float(textureQueryLevels(envMap) - 1), m.params.y))
                                           : vec3(0.0);
   float occlusion = m.emissive.a;  // an occlusion texture darkens indirect light, gathered or not (glTF)
-  const vec3 specular = mix(vec3(0.0), s.specular * spec / max(specWeight, vec3(1e-20)), greaterThan(specWeight, vec3(0.0)));
+  const vec3 specular = mix(vec3(0.0), s.specular * specSum / max(specNorm, vec3(1e-30)), greaterThan(specNorm, vec3(0.0)));
+  const vec3 diff = diffNorm > 0.0 ? diffSum / diffNorm : vec3(0.0);
   return directLighting(m, s, p, N, V, false) + m.emissive.rgb + occlusion * specular +
-         s.base * (occlusion * diffuseColor * diff / float(n) + transmission);
+         s.base * (occlusion * diffuseColor * diff + transmission);
 }
+
+const uint kPendingGathers = 2u;
 
 vec3 channelMask(int channel) { return channel < 0 ? vec3(1.0) : vec3(equal(ivec3(channel), ivec3(0, 1, 2))); }
 
 void main() {
   uvec2 px = gl_GlobalInvocationID.xy;
   if (px.x >= pc.width || px.y >= pc.height) return;
+  gPixel = hashWord(px.y * pc.width + px.x);
   vec2 centre = vec2(px) + 0.5;
   vec3 dir = pixelRay(centre);
   // The sky pass's footprint (fwidth of the ray direction) for primary misses.
@@ -147,6 +227,13 @@ void main() {
   stack[sp++] = PathRay(origin, dir, vec3(1.0), 0u, insideTransparent ? inside : -1, -1);
   vec3 sum = vec3(0.0);
   float primary = 0.0;  // alpha: 1 + the object the primary ray hits, 0 for the sky
+  // The gathers near the camera (the primary hit and what shows through its coverage), made after
+  // the paths are followed, outside their loop: every lane then runs the long gather loop in the
+  // same place (past the first kPendingGathers, the rest are shaded locally).
+  uint pending = 0u;
+  uint pendingObject[kPendingGathers];
+  GpuMaterial pendingMaterial[kPendingGathers];
+  vec3 pendingPoint[kPendingGathers], pendingNormal[kPendingGathers], pendingView[kPendingGathers], pendingWeight[kPendingGathers];
   while (sp > 0u) {
     PathRay r = stack[--sp];
     SurfaceHit h;
@@ -171,7 +258,17 @@ void main() {
     if (!smooth_ || r.depth + 1u >= PRISM_REFERENCE_DEPTH) {
       // A rough or diffuse end of the path: gathered near the camera, shaded locally deeper.
       if (r.medium < 0) {
-        sum += r.weight * (r.depth < PRISM_REFERENCE_GATHER_DEPTH ? gather(h.object, m, h.position, N, V) : shadeProbeHit(m, h.position, N, V, 0.0, false));
+        if (r.depth < PRISM_REFERENCE_GATHER_DEPTH && pending < kPendingGathers) {
+          pendingObject[pending] = h.object;
+          pendingMaterial[pending] = m;
+          pendingPoint[pending] = h.position;
+          pendingNormal[pending] = N;
+          pendingView[pending] = V;
+          pendingWeight[pending] = r.weight;
+          ++pending;
+        } else {
+          sum += r.weight * shadeProbeHit(m, h.position, N, V, 0.0, false);
+        }
       } else {
         // A path that ends inside a medium leaves through the surface it reached, refracted (unbent
         // under total internal reflection), as the shading pass's interior walk ends: no light is
@@ -225,5 +322,7 @@ void main() {
       }
     }
   }
+  for (uint k = 0u; k < kPendingGathers; ++k)
+    if (k < pending) sum += pendingWeight[k] * gather(pendingObject[k], pendingMaterial[k], pendingPoint[k], pendingNormal[k], pendingView[k]);
   imageStore(outImage, ivec2(px), vec4(toHalfRange(sum), primary));
 }

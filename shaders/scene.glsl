@@ -447,14 +447,15 @@ vec3 shadeProbeHit(GpuMaterial m, vec3 p, vec3 N, vec3 V, float footprintLod, bo
 // (coverage: up to PRISM_COVERAGE_LAYERS of them), and the environment beyond, all lookups at
 // `lod` levels or coarser. `distance`: to the first surface that covers at least half
 // (PRISM_MISS_DISTANCE: none). skipHero leaves out the probe's owner.
-vec3 radianceAlong(vec3 origin, vec3 dir, bool skipHero, float spread, float lod, out float distance) {
+// `missLod`: the environment's level where the ray escapes (lod elsewhere: the surfaces' lookups).
+vec3 radianceAlong(vec3 origin, vec3 dir, bool skipHero, float spread, float lod, float missLod, out float distance) {
   vec3 sum = vec3(0.0);
   float keep = 1.0, travelled = 0.0;
   distance = PRISM_MISS_DISTANCE;
   for (int layer = 0; layer < (kCoverage ? PRISM_COVERAGE_LAYERS : 1); ++layer) {
     SurfaceHit hit;
     float t = traceScene(origin, dir, skipHero, hit);
-    if (t >= kNoHit) return sum + keep * environment(dir, lod);
+    if (t >= kNoHit) return sum + keep * environment(dir, missLod);
     travelled += t;
     GpuMaterial m = texturedMaterialAt(materials[hit.material], hit, travelled * spread, dir);  // (bends hit.normal)
     float a = coverage(m);
@@ -464,7 +465,10 @@ vec3 radianceAlong(vec3 origin, vec3 dir, bool skipHero, float spread, float lod
     if (keep <= 1e-4) return sum;
     origin = hit.position;
   }
-  return sum + keep * environment(dir, lod);
+  return sum + keep * environment(dir, missLod);
+}
+vec3 radianceAlong(vec3 origin, vec3 dir, bool skipHero, float spread, float lod, out float distance) {
+  return radianceAlong(origin, dir, skipHero, spread, lod, lod, distance);
 }
 
 // Beer-Lambert: the absorption coefficient per channel (per world unit) of material m.

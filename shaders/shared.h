@@ -82,6 +82,7 @@ using uint = std::uint32_t;
 #define PRISM_BIND_BRIGHT_COUNTS 26  // bright_split.comp's per-group counts per candidate, then each group's first entry (storage buffer)
 #define PRISM_BIND_SHADOW_MAP 27     // the lights' shadow maps: one D32 2D array, a layer per view (comparison sampler)
 #define PRISM_BIND_SHADOW_VIEWS 28   // GpuShadowView[], one per layer of the shadow maps (storage buffer)
+#define PRISM_BIND_ENV_SAMPLES 29    // GpuEnvSample[]: the reference's table for drawing directions of the environment (storage buffer)
 
 // Prefilter methods (PrefilterPush.method).
 #define PRISM_PREFILTER_MIRROR 0u      // level 0: one fetch per texel, no filtering
@@ -173,9 +174,9 @@ using uint = std::uint32_t;
 #define PRISM_REFERENCE_DEPTH 10
 #define PRISM_REFERENCE_STACK 24
 // Where a reference path ends on a rough or diffuse surface (up to PRISM_REFERENCE_GATHER_DEPTH
-// bounces from the camera), its light is gathered with this many rays per lobe (GGX and cosine
-// importance sampling, Hammersley points, per-sample environment LOD; ReferencePush.raysPerLobe
-// rays per lobe); deeper, it is shaded locally, as the probe render shades what it sees. With depth 1 only
+// bounces from the camera), its light is gathered by Monte Carlo (ReferencePush.raysPerLobe rays
+// for each of three strategies: GGX, cosine and the environment's luminance, combined by multiple
+// importance sampling; Hammersley points shifted per pixel); deeper, it is shaded locally, as the probe render shades what it sees. With depth 1 only
 // the surfaces the camera sees directly are gathered: what a mirror or glass shows is shaded exactly
 // as in the probe, so its error against the reference is the geometry of environment mapping
 // (parallax, resolution, missing self-reflection), not a different lighting model.
@@ -314,7 +315,21 @@ struct SpherePush {
 
 struct ReferencePush {
   uint width, height;
-  uint raysPerLobe;  // where a path is gathered
+  uint raysPerLobe;   // where a path is gathered, for each of its strategies
+  uint seed;          // the run: each pixel's sample points are shifted by a hash of (pixel, seed)
+  uint envTableSize;  // face size of the environment's sampling table (GpuEnvSample); 0: none
+};
+
+// One texel of the environment's sampling table (environment_sampler.h), a face-major, row-major
+// n x n cube: drawn with probability pdf = its light over the whole's, by inverting two cumulative
+// distributions (a row of a face, then a texel of the row), then a uniform point of its square on
+// the face plane. Inverting keeps the stratification of the points: a sun holding a share p of the
+// light gets p n of n points, give or take one.
+struct GpuEnvSample {
+  float pdf;     // probability of drawing this texel
+  float cdf;     // probability of drawing a texel up to this one of its row, given the row (its last: 1)
+  float rowCdf;  // entry k < 6 n: probability of drawing a row up to row k (the last: 1); unused past
+  float unused;
 };
 
 struct TonemapPush {
@@ -418,7 +433,8 @@ static_assert(sizeof(FrameUniforms) == 288 && offsetof(FrameUniforms, invViewPro
 static_assert(sizeof(ProbePush) == 12 && offsetof(ProbePush, faceCount) == 8);
 static_assert(sizeof(MipPush) == 8);
 static_assert(sizeof(DrawPush) == 80 && offsetof(DrawPush, material) == 64 && offsetof(DrawPush, object) == 76);
-static_assert(sizeof(SpherePush) == 8 && sizeof(ReferencePush) == 12);
+static_assert(sizeof(SpherePush) == 8 && sizeof(ReferencePush) == 20);
+static_assert(sizeof(GpuEnvSample) == 16 && offsetof(GpuEnvSample, rowCdf) == 8);
 static_assert(sizeof(TonemapPush) == 12 && offsetof(TonemapPush, exposure) == 8);
 }  // namespace prism::gpu
 #endif

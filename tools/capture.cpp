@@ -70,10 +70,12 @@ CaptureReport runCapture(const CaptureOptions& options) {
       rs.reference = true;
       Renderer reference(ctx, scene, rs);
       double t = (options.frames - 1) * options.timeStep;
-      reference.renderFrame(t, TimingClock::Fenced);  // warm-up (pipeline compilation)
+      reference.renderFrame(t, TimingClock::Fenced);  // warm-up (pipeline compilation), an independent run
+      const ImageData firstHdr = reference.readHdr();
       FrameTiming ft = reference.renderFrame(t, TimingClock::Fenced);
       report.referenceMs = ft.passes.at(0).ms;
       ImageData refDisplay = reference.readDisplay(), refHdr = reference.readHdr();
+      report.referenceNoise = compareImages(firstHdr, refHdr).rmse / std::sqrt(2.0);
       ImageError e = compareImages(hdr, refHdr);
       e.ssim = compareImages(display, refDisplay).ssim;  // SSIM on what is seen
       report.errorVsReference = e;
@@ -163,6 +165,9 @@ std::string formatReport(const CaptureReport& r) {
   if (r.errorVsReference) {
     s << "error against the reference renderer (" << std::to_string(r.referenceMs) << " ms): "
       << formatImageError(*r.errorVsReference) << "\n";
+    char noise[160];
+    std::snprintf(noise, sizeof noise, "  the reference's own noise (linear RMSE of two independent runs / sqrt 2): %.4g\n", r.referenceNoise);
+    s << noise;
   }
   if (r.heroErrorVsReference)
     s << "  on the hero's " << r.heroErrorVsReference->pixels << " pixels: " << formatImageError(*r.heroErrorVsReference) << "\n";

@@ -39,6 +39,9 @@ struct CaptureReport {
   std::optional<ImageError> errorVsReference;  // with compareReference (linear RMSE; SSIM of the display images)
   std::optional<ImageError> heroErrorVsReference;  // the same on the hero's pixels (where the reference sees it)
   double referenceMs = 0.0;                    // the reference render's time (second frame, fenced)
+  // The reference's own noise: the linear RMSE between its two runs (independent seeds) over sqrt(2),
+  // the standard error of the image compared with.
+  double referenceNoise = 0.0;
 };
 
 // How a renderer's shading pass shadows the scene's lights, in words (with Auto, why).

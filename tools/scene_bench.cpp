@@ -1,6 +1,7 @@
 #include "tools/scene_bench.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -101,16 +102,29 @@ std::vector<SceneBenchRow> runSceneBench(const SceneBenchOptions& options) {
     rs.width = w;
     rs.height = h;
     rs.reference = true;
-    ImageData refHdr, refDisplay;
+    // The reference: the mean of two independent runs (their seeds differ); its noise, the
+    // standard error of that mean, is half the RMSE between them.
+    ImageData refHdr, refDisplay, firstHdr, firstDisplay;
     double referenceMs;
     {
       Renderer ref(ctx, scene, rs);
-      ref.renderFrame(time, TimingClock::Fenced);
+      ref.renderFrame(time, TimingClock::Fenced);  // (also the pipeline's first use)
+      firstHdr = ref.readHdr();
+      firstDisplay = ref.readDisplay();
       referenceMs = ref.renderFrame(time, TimingClock::Fenced).passes.at(0).ms;
       refHdr = ref.readHdr();
       refDisplay = ref.readDisplay();
     }
     std::vector<uint8_t> heroMask = ReferencePass::objectMask(refHdr, heroIndex);
+    const double referenceNoise = compareImages(firstDisplay, refDisplay).rmse / 2.0;
+    const double heroReferenceNoise = heroIndex != ~0u ? compareImages(firstDisplay, refDisplay, 0.0, heroMask).rmse / 2.0 : 0.0;
+    for (size_t k = 0; k < refHdr.pixels.size(); ++k) {
+      if (k % refHdr.channels == refHdr.channels - 1) continue;  // (alpha: the primary ray's object, the same in both)
+      refHdr.pixels[k] = 0.5f * (refHdr.pixels[k] + firstHdr.pixels[k]);
+    }
+    for (size_t k = 0; k < refDisplay.pixels.size(); ++k) refDisplay.pixels[k] = 0.5f * (refDisplay.pixels[k] + firstDisplay.pixels[k]);
+    std::fprintf(stderr, "  %-10s reference: %.0f ms, its noise (display standard error) %.4f, on the hero %.4f\n", name.c_str(),
+                 referenceMs, referenceNoise, heroReferenceNoise);
     for (const Setting& s : settingsFor(options.quick)) {
       if (s.factorOnly && !sceneReadsSurfaceData(scene)) continue;  // nothing to leave out
       Scene sc = s.factorOnly ? factorOnly(scene) : scene;
@@ -170,6 +184,8 @@ std::vector<SceneBenchRow> runSceneBench(const SceneBenchOptions& options) {
       row.imageLinear = compareImages(hdr, refHdr);
       if (heroIndex != ~0u) row.hero = compareImages(display, refDisplay, 0.0, heroMask);
       row.referenceMs = referenceMs;
+      row.referenceNoise = referenceNoise;
+      row.heroReferenceNoise = heroReferenceNoise;
       rows.push_back(row);
       std::fprintf(stderr, "  %-10s %-18s frame %7.2f ms, display RMSE %.4f, on the hero %.4f\n", name.c_str(), s.name.c_str(),
                    row.frameMs, row.image.rmse, row.hero.rmse);
@@ -182,16 +198,17 @@ std::vector<SceneBenchRow> runSceneBench(const SceneBenchOptions& options) {
 std::string formatSceneBench(const std::vector<SceneBenchRow>& rows) {
   std::ostringstream s;
   char line[256];
-  std::snprintf(line, sizeof line, "%-10s %-18s %6s %9s %9s %9s %9s %9s %7s %7s %10s %7s %10s\n", "scene", "setting", "probe",
-                "render ms", "update ms", "shade ms", "frame ms", "cpu ms", "MiB", "tex MiB", "image RMSE", "SSIM", "hero RMSE");
+  std::snprintf(line, sizeof line, "%-10s %-18s %6s %9s %9s %9s %9s %9s %7s %7s %10s %7s %10s %9s %9s\n", "scene", "setting", "probe",
+                "render ms", "update ms", "shade ms", "frame ms", "cpu ms", "MiB", "tex MiB", "image RMSE", "SSIM", "hero RMSE",
+                "ref noise", "hero noise");
   s << line;
   for (const SceneBenchRow& r : rows) {
     double render = 0.0;
     for (const PassTiming& p : r.passes)
       if (p.name == "probe render" && !p.skipped) render = p.ms;
-    std::snprintf(line, sizeof line, "%-10s %-18s %6u %9.2f %9.2f %9.2f %9.2f %9.2f %7.2f %7.2f %10.4f %7.4f %10.4f\n",
+    std::snprintf(line, sizeof line, "%-10s %-18s %6u %9.2f %9.2f %9.2f %9.2f %9.2f %7.2f %7.2f %10.4f %7.4f %10.4f %9.4f %9.4f\n",
                   r.scene.c_str(), r.setting.c_str(), r.probeSize, render, r.probeUpdateMs, r.shadeMs, r.frameMs, r.cpuFrameMs,
-                  r.probeMiB, r.textureMiB, r.image.rmse, r.image.ssim, r.hero.rmse);
+                  r.probeMiB, r.textureMiB, r.image.rmse, r.image.ssim, r.hero.rmse, r.referenceNoise, r.heroReferenceNoise);
     s << line;
   }
   return s.str();
@@ -203,7 +220,7 @@ void writeSceneBench(const std::filesystem::path& dir, const std::vector<SceneBe
   std::ostringstream csv;  // written whole or not at all, below
   csv << "scene,setting,probe_size,width,height,fresnel,correction,lookup,dispersion,shadows,shadow_technique,factor_only,everything,probe_update_ms,"
          "shade_ms,frame_ms,cpu_frame_ms,probe_mib,texture_mib,image_rmse,image_ssim,image_linear_relative_rmse,hero_rmse,hero_pixels,"
-         "reference_ms\n";
+         "reference_ms,reference_noise,hero_reference_noise\n";
   nlohmann::json j = nlohmann::json::array();
   for (const SceneBenchRow& r : rows) {
     csv << r.scene << "," << r.setting << "," << r.probeSize << "," << r.width << "," << r.height << ","
@@ -211,7 +228,7 @@ void writeSceneBench(const std::filesystem::path& dir, const std::vector<SceneBe
         << r.shading.dispersion << "," << r.shading.shadows << "," << name(r.shading.shadowTechnique) << "," << r.factorOnly << "," << r.everything << "," << r.probeUpdateMs << "," << r.shadeMs << "," << r.frameMs
         << "," << r.cpuFrameMs << "," << r.probeMiB << "," << r.textureMiB << "," << r.image.rmse << "," << r.image.ssim << ","
         << r.imageLinear.relativeRmse << "," << r.hero.rmse << "," << r.hero.pixels << "," << r.referenceMs
-        << "\n";
+        << "," << r.referenceNoise << "," << r.heroReferenceNoise << "\n";
     nlohmann::json passes = nlohmann::json::object();
     for (const PassTiming& p : r.passes) passes[p.name] = p.skipped ? nlohmann::json(nullptr) : nlohmann::json(p.ms);
     j.push_back({{"scene", r.scene}, {"setting", r.setting}, {"probeSize", r.probeSize}, {"width", r.width},
@@ -222,7 +239,8 @@ void writeSceneBench(const std::filesystem::path& dir, const std::vector<SceneBe
                  {"image", {{"displayRmse", r.image.rmse}, {"ssim", r.image.ssim}, {"maxAbs", r.image.maxAbs}}},
                  {"imageLinear", {{"rmse", r.imageLinear.rmse}, {"relativeRmse", r.imageLinear.relativeRmse}}},
                  {"hero", {{"displayRmse", r.hero.rmse}, {"pixels", r.hero.pixels}}},
-                 {"referenceMs", r.referenceMs}});
+                 {"referenceMs", r.referenceMs},
+                 {"referenceNoise", {{"displayStandardError", r.referenceNoise}, {"heroDisplayStandardError", r.heroReferenceNoise}}}});
   }
   writeTextAtomically(dir / "scene_bench.csv", "the benchmark results", csv.str());
   writeTextAtomically(dir / "scene_bench.json", "the benchmark results", j.dump(1) + "\n");

@@ -44,6 +44,10 @@ struct SceneBenchRow {
   // image and on the hero's pixels; the image's linear-radiance error too.
   ImageError image, hero, imageLinear;
   double referenceMs = 0.0;
+  // The reference's own noise: the standard error of its display image (and on the hero's pixels),
+  // the mean of two independent runs, half the display RMSE between them. An error figure above
+  // is only resolved down to about this.
+  double referenceNoise = 0.0, heroReferenceNoise = 0.0;
 };
 
 std::vector<SceneBenchRow> runSceneBench(const SceneBenchOptions& options);

@@ -94,7 +94,7 @@ int main(int argc, char** argv) {
   cap->add_flag("--compare-reference", capture.compareReference,
                 "also render the reference and print the capture's image error against it");
   cap->add_option("--reference-samples", capture.render.referenceSamples,
-                  "reference: rays per lobe where a path ends on a rough or diffuse surface (default 128)")
+                  "reference: rays per strategy (GGX, cosine, environment) where a path ends on a rough or diffuse surface (default 320)")
       ->check(CLI::Range(1u, 65536u));
   cap->add_option("--reference-out", capture.referenceOut, "with --compare-reference: write the reference image here");
 

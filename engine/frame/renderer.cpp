@@ -44,7 +44,7 @@ Renderer::Renderer(const Context& ctx, const Scene& scene, const RenderSettings&
                           settings_.shading.shadowTechnique == ShadingOptions::ShadowTechnique::Map
                       ? std::make_optional<ShadowMapPass>(ctx, scene, settings_.shading.shadowMapSize)
                       : std::nullopt),
-      reference_(settings.reference ? std::make_optional<ReferencePass>(ctx, settings.width, settings.height, settings.referenceSamples,
+      reference_(settings.reference ? std::make_optional<ReferencePass>(ctx, runner_, sceneGpu_.environment(), settings.width, settings.height, settings.referenceSamples,
                                                                       traceFeatures(scene, false, settings.shading.shadows)) : std::nullopt),
       tonemap_(ctx, settings.width, settings.height),
       steps_(makeSteps()),
@@ -85,7 +85,7 @@ std::vector<Renderer::Step> Renderer::makeSteps() {
   constexpr VkPipelineStageFlags2 compute = VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT;
   std::vector<Step> steps;
   if (reference_) {
-    steps.push_back({"reference", compute, [this](VkCommandBuffer cmd) { reference_->record(cmd, sceneGpu_.binds()); }});
+    steps.push_back({"reference", compute, [this](VkCommandBuffer cmd) { reference_->record(cmd, sceneGpu_.binds(), referenceRuns_++); }});
     steps.push_back(tonemapStep());
     return steps;
   }

@@ -65,7 +65,10 @@ struct RenderSettings {
   ShadingOptions shading;   // can also be changed between frames (setShading), but for shadows
   // Render the reference instead (ReferencePass: ray traced, no probe), then tone map it.
   bool reference = false;
-  uint32_t referenceSamples = 128;  // rays per lobe where a reference path is gathered
+  // Rays per strategy where a reference path is gathered (three: GGX, cosine, the environment):
+  // at the default the dynamic demo's display RMSE against eight more runs is 0.004
+  // (tests/gpu/test_reference_sampling.cpp).
+  uint32_t referenceSamples = 320;
 };
 
 class Renderer {
@@ -143,6 +146,7 @@ class Renderer {
   TimestampQueries queries_;
   double time_ = 0.0;
   int inside_ = -1;  // the closed object the camera is inside this frame (containingObject), -1 none
+  uint32_t referenceRuns_ = 0;  // the reference's seed: each frame an independent run
   std::vector<double> wall_, wallStart_;  // per-pass host times of the frame being timed
   std::vector<uint64_t> ticks_;           // its timestamp read-back
   std::vector<float> probeInputs_, lastProbeInputs_;

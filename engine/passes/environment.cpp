@@ -48,18 +48,17 @@ EnvironmentMap uploadEnvironment(const Context& ctx, CommandRunner& runner, cons
   desc.width = desc.height = n;
   desc.mipLevels = mipCount(n);
   desc.cube = true;
-  desc.usage = VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT;
+  desc.usage = VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT |
+               VK_IMAGE_USAGE_TRANSFER_SRC_BIT;  // (read back for the reference's sampling table)
   e.cube = createImage(ctx, desc);
   std::vector<float> texels;
   texels.reserve(size_t(n) * n * 24);
   for (const ImageData& face : cube.faces) texels.insert(texels.end(), face.pixels.begin(), face.pixels.end());
   uploadImage(ctx, runner, e.cube, std::as_bytes(std::span(texels)), state::computeWrite);
 
-  constexpr ImageState ready{VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
-                             VK_ACCESS_2_SHADER_SAMPLED_READ_BIT, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
   MipChain mips(ctx);
   VkCommandBuffer cmd = runner.begin();
-  mips.record(cmd, e.cube, ready);
+  mips.record(cmd, e.cube, EnvironmentMap::kReadyState);
   runner.submitAndWait();
   e.sampler = createSampler(ctx, {});
   return e;

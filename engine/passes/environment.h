@@ -6,12 +6,16 @@
 
 #include "io/cube_sampling.h"
 #include "scene/scene.h"
+#include "vk/barriers.h"
 #include "vk/commands.h"
 #include "vk/resources.h"
 
 namespace prism {
 
 struct EnvironmentMap {
+  // Where the cube is after loading: sampled by compute and fragment shaders.
+  static constexpr ImageState kReadyState{VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
+                                          VK_ACCESS_2_SHADER_SAMPLED_READ_BIT, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
   Image cube;
   UniqueSampler sampler;
   std::array<glm::vec3, 9> irradianceSH{};  // E(n) as SH (shaders/shared.h GpuSH), before intensity

@@ -17,26 +17,9 @@ template <class T>
 VkDeviceSize arrayBytes(size_t n) {
   return VkDeviceSize(sizeof(T) * std::max<size_t>(n, 1));  // never a zero-sized buffer
 }
-
-// A device-local storage buffer holding `items`, read by the probe render and the shading pass.
 template <class T>
 Buffer uploadStorage(const Context& ctx, CommandRunner& runner, const std::vector<T>& items) {
-  const VkDeviceSize size = arrayBytes<T>(items.size());
-  Buffer staging = createBuffer(ctx, size, VK_BUFFER_USAGE_TRANSFER_SRC_BIT, MemoryUse::Upload);
-  std::memset(staging.mapped, 0, size);
-  if (!items.empty()) std::memcpy(staging.mapped, items.data(), items.size() * sizeof(T));  // data() may be null
-  Buffer b = createBuffer(ctx, size, kStorage | VK_BUFFER_USAGE_TRANSFER_DST_BIT, MemoryUse::Device);
-  VkCommandBuffer cmd = runner.begin();
-  VkBufferCopy region{0, 0, size};
-  vkCmdCopyBuffer(cmd, staging.buffer, b.buffer, 1, &region);
-  pipelineBarrier(cmd,
-                  {bufferBarrier(b.buffer, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
-                                 VK_PIPELINE_STAGE_2_VERTEX_SHADER_BIT | VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT |
-                                     VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
-                                 VK_ACCESS_2_SHADER_STORAGE_READ_BIT)},
-                  {});
-  runner.submitAndWait();
-  return b;
+  return uploadStorageBuffer(ctx, runner, std::as_bytes(std::span(items)), arrayBytes<T>(items.size()));
 }
 
 // An object as the shaders see it at `time` (objectTransform, shared with the rasterizer).

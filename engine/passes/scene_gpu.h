@@ -44,6 +44,7 @@ class SceneGpu {
   std::span<const Bind> binds() const { return binds_; }
   const gpu::FrameUniforms& uniforms() const { return uniforms_; }
   const MaterialTextures& textures() const { return textures_; }
+  const EnvironmentMap& environment() const { return env_; }
 
  private:
   // (In the constructor's initialization order.)

@@ -139,4 +139,23 @@ CubeImage readbackCube(const Context& ctx, CommandRunner& runner, const Image& c
   return out;
 }
 
+Buffer uploadStorageBuffer(const Context& ctx, CommandRunner& runner, std::span<const std::byte> bytes, VkDeviceSize size) {
+  if (size < bytes.size() || size == 0) throw Error("uploadStorageBuffer: a buffer of " + std::to_string(size) + " bytes cannot hold " + std::to_string(bytes.size()));
+  Buffer staging = createBuffer(ctx, size, VK_BUFFER_USAGE_TRANSFER_SRC_BIT, MemoryUse::Upload);
+  std::memset(staging.mapped, 0, size);
+  if (!bytes.empty()) std::memcpy(staging.mapped, bytes.data(), bytes.size());  // data() may be null
+  Buffer b = createBuffer(ctx, size, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT, MemoryUse::Device);
+  VkCommandBuffer cmd = runner.begin();
+  VkBufferCopy region{0, 0, size};
+  vkCmdCopyBuffer(cmd, staging.buffer, b.buffer, 1, &region);
+  pipelineBarrier(cmd,
+                  {bufferBarrier(b.buffer, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                                 VK_PIPELINE_STAGE_2_VERTEX_SHADER_BIT | VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT |
+                                     VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                                 VK_ACCESS_2_SHADER_STORAGE_READ_BIT)},
+                  {});
+  runner.submitAndWait();
+  return b;
+}
+
 }  // namespace prism

@@ -33,4 +33,8 @@ std::vector<std::byte> readbackBuffer(const Context& ctx, CommandRunner& runner,
 
 uint32_t bytesPerTexel(VkFormat format);
 
+// A device-local storage buffer of `size` bytes (>= bytes.size(); zero-filled past `bytes`) holding
+// `bytes`, ready for vertex, fragment and compute shaders' reads once this returns.
+Buffer uploadStorageBuffer(const Context& ctx, CommandRunner& runner, std::span<const std::byte> bytes, VkDeviceSize size);
+
 }  // namespace prism
