@@ -199,8 +199,6 @@ std::string formatPrefilterBench(const std::vector<PrefilterBenchRow>& rows) {
   // One line per (environment, setting): total time, worst level error, worst energy error,
   // then the per-level errors.
   std::ostringstream s;
-  s << "(errors against the CPU reference: every source texel summed with its exact solid angle in double\n"
-       " precision, no sampling: the reference has no noise of its own)\n";
   char line[256];
   std::snprintf(line, sizeof line, "%-24s %7s %-16s %7s %6s %6s %6s %9s %10s %9s %9s  %s\n", "environment", "size", "method", "samples",
                 "growth", "bright", "listed", "total ms", "worst RMSE", "worst E", "E vs ref", "relative RMSE per level (level 0 = mirror)");
@@ -229,6 +227,8 @@ std::string formatPrefilterBench(const std::vector<PrefilterBenchRow>& rows) {
     s << line;
     i = j;
   }
+  s << "(errors against the CPU reference: every source texel summed with its exact solid angle in double\n"
+       " precision, no sampling, so the reference has no noise of its own)\n";
   return s.str();
 }
 

@@ -123,7 +123,8 @@ case $case_name in
     sed -n 2p "$work/table" | grep -q 'importance  *1024 ' || fail "the baseline is not the first row"
     grep -q 'importance+split  *48  *2  *128' "$work/table" || fail "no row for the default setting (48 x 2 + auto)"
     "$prism" bench --part prefilter --runs 1 --settings importance:16x2+auto --source-size 16 --output-size 8 >"$work/custom"
-    [ "$(grep -c . "$work/custom")" -eq 7 ] || fail "a custom sweep has the baseline and its one setting per environment"
+    # the header, the baseline and the one setting per environment, the note on the reference (2 lines)
+    [ "$(grep -c . "$work/custom")" -eq 9 ] || fail "a custom sweep has the baseline and its one setting per environment"
     expect_error "bench setting 'importance:12q'" bench --part prefilter --settings importance:12q
     ;;
   gltf_scene)
