@@ -229,7 +229,9 @@ void main() {
   float primary = 0.0;  // alpha: 1 + the object the primary ray hits, 0 for the sky
   // The gathers near the camera (the primary hit and what shows through its coverage), made after
   // the paths are followed, outside their loop: every lane then runs the long gather loop in the
-  // same place (past the first kPendingGathers, the rest are shaded locally).
+  // same place (past the first kPendingGathers, the rest are shaded locally). Called inside the
+  // path loop, lavapipe (Mesa 22.3.6) darkened pixels that gather nothing beside pixels that
+  // gathered >= ~900 rays per strategy (docs/BENCHMARKS.md).
   uint pending = 0u;
   uint pendingObject[kPendingGathers];
   GpuMaterial pendingMaterial[kPendingGathers];

@@ -81,7 +81,9 @@ CaptureReport runCapture(const CaptureOptions& options) {
       report.errorVsReference = e;
       for (uint32_t i = 0; i < scene.objects.size(); ++i) {
         if (!scene.objects[i].hero) continue;
-        report.heroErrorVsReference = compareImages(hdr, refHdr, 0.0, ReferencePass::objectMask(refHdr, i));
+        const std::vector<uint8_t> mask = ReferencePass::objectMask(refHdr, i);
+        report.heroErrorVsReference = compareImages(hdr, refHdr, 0.0, mask);
+        report.heroReferenceNoise = compareImages(firstHdr, refHdr, 0.0, mask).rmse / std::sqrt(2.0);
       }
       if (!options.referenceOut.empty())
         referenceImage = dropAlpha(outputFormat(options.referenceOut) == ImageFormat::Png ? refDisplay : refHdr);
@@ -169,8 +171,12 @@ std::string formatReport(const CaptureReport& r) {
     std::snprintf(noise, sizeof noise, "  the reference's own noise (linear RMSE of two independent runs / sqrt 2): %.4g\n", r.referenceNoise);
     s << noise;
   }
-  if (r.heroErrorVsReference)
+  if (r.heroErrorVsReference) {
     s << "  on the hero's " << r.heroErrorVsReference->pixels << " pixels: " << formatImageError(*r.heroErrorVsReference) << "\n";
+    char noise[120];
+    std::snprintf(noise, sizeof noise, "  the reference's own noise there: %.4g\n", r.heroReferenceNoise);
+    s << noise;
+  }
   return s.str();
 }
 

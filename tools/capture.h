@@ -41,7 +41,7 @@ struct CaptureReport {
   double referenceMs = 0.0;                    // the reference render's time (second frame, fenced)
   // The reference's own noise: the linear RMSE between its two runs (independent seeds) over sqrt(2),
   // the standard error of the image compared with.
-  double referenceNoise = 0.0;
+  double referenceNoise = 0.0, heroReferenceNoise = 0.0;  // (the hero's: on its pixels)
 };
 
 // How a renderer's shading pass shadows the scene's lights, in words (with Auto, why).
