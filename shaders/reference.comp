@@ -119,7 +119,7 @@ uint hashWord(uint x) {  // (Jarzynski & Olano 2020, PCG)
   return (word >> 22u) ^ word;
 }
 vec2 sampleShift(uint strategy) {
-  const uint h = hashWord(gPixel ^ hashWord(gGathers * 3u + strategy ^ hashWord(pc.seed)));
+  const uint h = hashWord(gPixel ^ hashWord((gGathers * 3u + strategy) ^ hashWord(pc.seed)));
   return vec2(h & 0xffffu, hashWord(h) & 0xffffu) / 65536.0;
 }
 

@@ -21,7 +21,8 @@ using prism::test::GpuTest;
 namespace {
 
 // A lat-long of a dim sky (0.05) with a sun of 20 000 and 2.5 degrees of radius at 40 degrees
-// of elevation: 0.26 % of the sky's solid angle... of the light, 97 %.
+// of elevation: 0.048 % of the sky's solid angle, 99.5 % of its light (99.8 % of the irradiance
+// on an upward plane).
 prism::ImageData sunnySky() {
   prism::ImageData img;
   img.width = 512;
