@@ -4,7 +4,10 @@
 //   vec3 exitRadiance(vec3 p, vec3 d, float lod): radiance arriving at p (on the surface, leaving
 //     the object) from direction d, blurred like a lobe of `lod` prefiltered levels;
 //   float dielectricFresnel(float cosI, float eta): the dielectric Fresnel it uses;
-//   const bool kInteriorDispersion: whether dispersive materials get one path per channel.
+//   const bool kInteriorDispersion: whether dispersive materials get one path per channel;
+//   const bool kFirstExitApart: true: the first exit's exitRadiance is called once, after the
+//     walk, and the later exits' light comes from vec3 laterExitRadiance(vec3 p, vec3 d, float lod)
+//     (a costly first lookup then runs once, not masked in every step of the walk).
 #ifndef PRISM_INTERIOR_GLSL
 #define PRISM_INTERIOR_GLSL
 
@@ -22,6 +25,7 @@
 vec3 transmittedThrough(uint obj, GpuMaterial m, vec3 p, vec3 d, vec3 I, vec3 N, float ior, float lod) {
   vec3 sigma = absorption(m);
   vec3 sum = vec3(0.0), w = vec3(1.0);
+  vec3 firstAt = p, firstDir = d, firstShare = vec3(0.0);  // (kFirstExitApart)
   for (int k = 0; k < PRISM_INTERIOR_BOUNCES; ++k) {
     SurfaceHit h;
     float t = traceObject(obj, p, d, h);
@@ -44,14 +48,22 @@ vec3 transmittedThrough(uint obj, GpuMaterial m, vec3 p, vec3 d, vec3 I, vec3 N,
       dir = F < 1.0 ? refractDir(d, h.normal, ior) : d;
       share = last ? w : w * (1.0 - F);
     }
-    if (max(share.r, max(share.g, share.b)) > 0.0) sum += share * exitRadiance(at, dir, lod);
-    if (last) return sum;
+    if (max(share.r, max(share.g, share.b)) > 0.0) {
+      if (!kFirstExitApart) sum += share * exitRadiance(at, dir, lod);
+      else if (k == 0) {
+        firstAt = at;
+        firstDir = dir;
+        firstShare = share;
+      } else sum += share * laterExitRadiance(at, dir, lod);
+    }
+    if (last) break;
     w *= F;
     if (max(w.r, max(w.g, w.b)) < 1e-4) break;
     d = reflectDir(d, h.normal);
     p = h.position;
     N = h.normal;
   }
+  if (kFirstExitApart && max(firstShare.r, max(firstShare.g, firstShare.b)) > 0.0) sum += firstShare * exitRadiance(firstAt, firstDir, lod);
   return sum;
 }
 

@@ -1,6 +1,6 @@
 // Shading a surface with the frame's probe (the shading pass): lookups in the prefiltered cube or
-// its sphere map, local correction of the lookup direction (box projection or a march along the
-// probe's distance channel), and the refraction through both interfaces of a transparent object
+// its sphere map, local correction of the lookup direction (box projection, a march along the
+// probe's distance channel, or a trace of the scene), and the refraction through both interfaces of a transparent object
 // (interior.glsl, its exits read through the probe), with Beer-Lambert attenuation and per-channel
 // IOR for dispersion. What runs is the pipeline's variant (PRISM_VARIANT_*, shared.h), a
 // specialization constant, so each pipeline holds only the code its objects need.
@@ -84,12 +84,47 @@ vec3 marchCorrected(vec3 p, vec3 d) {
   return d;
 }
 
+// The probe's lookup direction for a lookup at p along d, found by tracing the scene itself (the
+// objects, the hero included, so a non-convex object sees itself): the direction from the probe
+// to the first surface the ray meets, or d where it meets none. `hidden` is set where the probe
+// cannot have seen that surface: its distance channel there is off by more than 5 % (something
+// nearer hides it, or it is the probe's owner, which its probe leaves out).
+vec3 tracedDirection(vec3 p, vec3 d, out bool hidden) {
+  hidden = false;
+  SurfaceHit hit;
+  if (traceScene(p, d, false, hit) >= kNoHit) return d;
+  const vec3 u = hit.position - frame.probe.xyz;
+  const float r = length(u);
+  hidden = abs(r - textureLod(probeDistance, u, 0.0).a) > 0.05 * r;
+  return u;
+}
+
+// Radiance arriving at world point p from direction d with trace correction. A sharp lookup (below
+// level 1) follows the ray into the scene and shades the surface it meets where it is, seen from p,
+// as the probe render shades its hits (scene.glsl, radianceAlong: direct light with shadows, the
+// distant environment); the probe itself holds the same surfaces seen from its centre, which
+// differ from p's view where they are glossy, at grazing angles, or hidden from the probe. A rough
+// lookup reads the probe towards the surface the ray meets (tracedDirection).
+vec3 tracedRadiance(vec3 p, vec3 d, float lod) {
+  if (lod < 1.0) {
+    float distance;
+    return radianceAlong(p, d, false, 0.0, 0.0, distance);
+  }
+  bool hidden;
+  return gOutside * textureLod(probe, tracedDirection(p, d, hidden), lod).rgb;
+}
+
 // Radiance arriving at world point p from direction d through the probe, blurred to the
 // prefiltered level `lod` (correction and lookup as the frame's options say).
 vec3 probeRadiance(vec3 p, vec3 d, float lod) {
   vec3 dir = d;
+  if (kCorrection == PRISM_CORRECTION_TRACE && !kSphereMap) return tracedRadiance(p, d, lod);
   if (kCorrection == PRISM_CORRECTION_BOX) dir = boxCorrected(p, d);
   else if (kCorrection == PRISM_CORRECTION_MARCH) dir = marchCorrected(p, d);
+  else if (kCorrection == PRISM_CORRECTION_TRACE) {
+    bool hidden;
+    dir = tracedDirection(p, d, hidden);
+  }
   if (kSphereMap) return gOutside * textureLod(sphereMap, sphereMapCoord(normalize(dir)), lod).rgb;
   return gOutside * textureLod(probe, dir, lod).rgb;
 }
@@ -99,8 +134,14 @@ float dielectricFresnel(float cosI, float eta) {
   return kSchlick ? fresnelSchlickDielectric(cosI, eta) : fresnelDielectric(cosI, eta);
 }
 
-// The interior walk (interior.glsl) leaves through the probe.
+// The interior walk (interior.glsl) leaves through the probe. With trace correction only its first
+// exit is traced (once, after the walk); the later ones carry what the inner surface reflected
+// back in, a few % of the light, and read the probe along their own direction.
 vec3 exitRadiance(vec3 p, vec3 d, float lod) { return probeRadiance(p, d, lod); }
+const bool kFirstExitApart = kCorrection == PRISM_CORRECTION_TRACE;
+vec3 laterExitRadiance(vec3 p, vec3 d, float lod) {
+  return gOutside * (kSphereMap ? textureLod(sphereMap, sphereMapCoord(d), lod).rgb : textureLod(probe, d, lod).rgb);
+}
 #include "interior.glsl"
 
 #endif

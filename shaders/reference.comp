@@ -60,6 +60,8 @@ vec3 incoming(vec3 p, vec3 L, float lod) { return incoming(p, L, lod, lod); }
 // A rough transparent surface's refraction: the shading pass's interior walk (interior.glsl), its
 // exits into the traced scene at the roughness's blur.
 vec3 exitRadiance(vec3 p, vec3 d, float lod) { return incoming(p, d, lod); }
+const bool kFirstExitApart = false;
+vec3 laterExitRadiance(vec3 p, vec3 d, float lod) { return vec3(0.0); }  // (not called: kFirstExitApart)
 float dielectricFresnel(float cosI, float eta) { return fresnelDielectric(cosI, eta); }
 const bool kInteriorDispersion = true;
 #include "interior.glsl"

@@ -146,7 +146,7 @@ using uint = std::uint32_t;
 #define PRISM_VARIANT_SPHERE 4u          // shaded on the analytic sphere
 #define PRISM_VARIANT_SCHLICK 8u         // Schlick's Fresnel (else exact)
 #define PRISM_VARIANT_SPHERE_MAP 16u     // look up the sphere map (else the cube)
-#define PRISM_VARIANT_CORRECTION_SHIFT 5u  // 2 bits: 0 none, 1 box projection, 2 distance march
+#define PRISM_VARIANT_CORRECTION_SHIFT 5u  // 2 bits: 0 none, 1 box projection, 2 distance march, 3 scene trace
 #define PRISM_VARIANT_MODE_SHIFT 7u        // 2 bits: 0 Fresnel mix, 1 reflection only, 2 refraction only
 #define PRISM_VARIANT_TEXTURED 512u        // the material samples a texture, or the object has vertex colours
 #define PRISM_VARIANT_ALPHA_MASK 1024u     // glTF alphaMode MASK: discarded below the cutoff
@@ -164,6 +164,10 @@ using uint = std::uint32_t;
 #define PRISM_CORRECTION_NONE 0u
 #define PRISM_CORRECTION_BOX 1u
 #define PRISM_CORRECTION_MARCH 2u
+#define PRISM_CORRECTION_TRACE 3u
+// Trace correction applies to materials rougher than this only through a roughness texture
+// (ShadePass::variant): wider lobes read the probe along their own directions.
+#define PRISM_TRACE_MAX_ROUGHNESS 0.5f
 #define PRISM_MODE_MIX 0u
 #define PRISM_MODE_REFLECTION 1u
 #define PRISM_MODE_REFRACTION 2u

@@ -213,7 +213,7 @@ ShadingOptions parseShadingOptions(const std::string& fresnel, const std::string
   };
   o.fresnel = ShadingOptions::Fresnel(pick(fresnel, "--fresnel", {"exact", "schlick"}));
   o.mode = ShadingOptions::Mode(pick(mode, "--mode", {"mix", "reflection", "refraction"}));
-  o.correction = ShadingOptions::Correction(pick(correction, "--correction", {"none", "box", "march"}));
+  o.correction = ShadingOptions::Correction(pick(correction, "--correction", {"none", "box", "march", "trace"}));
   o.lookup = ShadingOptions::Lookup(pick(lookup, "--lookup", {"cube", "spheremap"}));
   o.dispersion = dispersion;
   o.shadows = shadows;

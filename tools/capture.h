@@ -52,7 +52,7 @@ CaptureReport runCapture(const CaptureOptions& options);
 std::string formatReport(const CaptureReport& report);
 
 // Shading options by name (--fresnel exact|schlick, --mode mix|reflection|refraction, --correction
-// none|box|march, --lookup cube|spheremap), dispersion and shadows on or off; throws prism::Error
+// none|box|march|trace, --lookup cube|spheremap), dispersion and shadows on or off; throws prism::Error
 // naming the option.
 ShadingOptions parseShadingOptions(const std::string& fresnel, const std::string& mode, const std::string& correction,
                                    const std::string& lookup, bool dispersion, bool shadows = true,

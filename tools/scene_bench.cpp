@@ -44,6 +44,7 @@ std::vector<Setting> settingsFor(bool quick) {
   add("schlick", [](Setting& x) { x.shading.fresnel = ShadingOptions::Fresnel::Schlick; });
   add("box correction", [](Setting& x) { x.shading.correction = ShadingOptions::Correction::Box; });
   add("march correction", [](Setting& x) { x.shading.correction = ShadingOptions::Correction::March; });
+  add("trace correction", [](Setting& x) { x.shading.correction = ShadingOptions::Correction::Trace; });
   add("sphere map", [](Setting& x) { x.shading.lookup = ShadingOptions::Lookup::SphereMap; });
   add("no bright split", [](Setting& x) { x.brightTexels = 0; });
   add("no shadows", [](Setting& x) { x.shading.shadows = false; });

@@ -10,7 +10,7 @@ const char* const kKeyHelp =
     "  left drag   orbit around the camera target        wheel   zoom\n"
     "  1 / 2 / 3   reflection only / refraction only / Fresnel mix\n"
     "  F           Fresnel: exact / Schlick\n"
-    "  C           local correction: none / box / march\n"
+    "  C           local correction: none / box / march / trace\n"
     "  S           lookup: cube / sphere map\n"
     "  D           dispersion on / off\n"
     "  H           shadows of direct lights on / off\n"
@@ -69,7 +69,7 @@ KeyAction applyKey(const KeyPress& key, ShadingOptions& s, Material* material, u
     case GLFW_KEY_2: return setMode(s, O::Mode::Refraction);
     case GLFW_KEY_3: return setMode(s, O::Mode::Mix);
     case GLFW_KEY_F: s.fresnel = cycle(s.fresnel, 2); return KeyAction::Shading;
-    case GLFW_KEY_C: s.correction = cycle(s.correction, 3); return KeyAction::Shading;
+    case GLFW_KEY_C: s.correction = cycle(s.correction, 4); return KeyAction::Shading;
     case GLFW_KEY_S: s.lookup = cycle(s.lookup, 2); return KeyAction::Shading;
     case GLFW_KEY_D: s.dispersion = !s.dispersion; return KeyAction::Shading;
     case GLFW_KEY_H: s.shadows = !s.shadows; return KeyAction::Shadows;
@@ -98,8 +98,9 @@ std::string shadingLabel(const ShadingOptions& s) {
   const char* mode = s.mode == O::Mode::Mix ? "Fresnel mix" : s.mode == O::Mode::Reflection ? "reflection" : "refraction";
   const char* fresnel = s.fresnel == O::Fresnel::Exact ? "exact" : "Schlick";
   const char* correction = s.correction == O::Correction::None ? "no correction"
-                           : s.correction == O::Correction::Box ? "box corrected"
-                                                                 : "marched";
+                           : s.correction == O::Correction::Box   ? "box corrected"
+                           : s.correction == O::Correction::March ? "marched"
+                                                                   : "traced";
   const char* lookup = s.lookup == O::Lookup::Cube ? "cube" : "sphere map";
   return std::string(mode) + ", " + fresnel + ", " + correction + ", " + lookup + ", " +
          (s.dispersion ? "dispersion" : "no dispersion") + ", " + (s.shadows ? std::string("shadows (") + name(s.shadowTechnique) + ")" : std::string("no shadows"));

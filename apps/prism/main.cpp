@@ -76,8 +76,8 @@ int main(int argc, char** argv) {
   cap->add_option("--fresnel", fresnel, "Fresnel: exact (default) or schlick")->check(CLI::IsMember({"exact", "schlick"}));
   cap->add_option("--mode", mode, "mix (Fresnel-mixed, default), reflection or refraction alone")
       ->check(CLI::IsMember({"mix", "reflection", "refraction"}));
-  cap->add_option("--correction", correction, "local correction of probe lookups: none (default), box or march")
-      ->check(CLI::IsMember({"none", "box", "march"}));
+  cap->add_option("--correction", correction, "local correction of probe lookups: none (default), box, march or trace")
+      ->check(CLI::IsMember({"none", "box", "march", "trace"}));
   cap->add_option("--lookup", lookup, "probe lookups in the cube (default) or a sphere map made from it")
       ->check(CLI::IsMember({"cube", "spheremap"}));
   cap->add_flag("--no-dispersion", noDispersion, "one IOR for all channels even where a material has dispersion");

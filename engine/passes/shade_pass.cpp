@@ -17,7 +17,10 @@ const char* name(ShadingOptions::Mode v) {
   return v == ShadingOptions::Mode::Mix ? "mix" : v == ShadingOptions::Mode::Reflection ? "reflection" : "refraction";
 }
 const char* name(ShadingOptions::Correction v) {
-  return v == ShadingOptions::Correction::None ? "none" : v == ShadingOptions::Correction::Box ? "box" : "march";
+  return v == ShadingOptions::Correction::None    ? "none"
+         : v == ShadingOptions::Correction::Box   ? "box"
+         : v == ShadingOptions::Correction::March ? "march"
+                                                  : "trace";
 }
 const char* name(ShadingOptions::Lookup v) { return v == ShadingOptions::Lookup::Cube ? "cube" : "spheremap"; }
 const char* name(ShadingOptions::ShadowTechnique v) {
@@ -57,7 +60,13 @@ uint32_t ShadePass::variant(const Object& o, const Material& m, const ShadingOpt
   if (o.type == Object::Type::Sphere) v |= PRISM_VARIANT_SPHERE;
   if (options.fresnel == ShadingOptions::Fresnel::Schlick) v |= PRISM_VARIANT_SCHLICK;
   if (options.lookup == ShadingOptions::Lookup::SphereMap) v |= PRISM_VARIANT_SPHERE_MAP;
-  v |= uint32_t(options.correction) << PRISM_VARIANT_CORRECTION_SHIFT;
+  // Trace correction where the object's lobes can be narrow enough to show it (on lavapipe a
+  // pipeline pays for the traced lookup's code at every pixel, taken or not): a rougher material
+  // reads the probe along its own directions.
+  ShadingOptions::Correction correction = options.correction;
+  if (correction == ShadingOptions::Correction::Trace && m.roughness >= PRISM_TRACE_MAX_ROUGHNESS && m.metallicRoughnessTexture.image < 0)
+    correction = ShadingOptions::Correction::None;
+  v |= uint32_t(correction) << PRISM_VARIANT_CORRECTION_SHIFT;
   v |= uint32_t(options.mode) << PRISM_VARIANT_MODE_SHIFT;
   for (const TextureRef* t : m.textures())
     if (t->image >= 0) v |= PRISM_VARIANT_TEXTURED;
@@ -100,6 +109,10 @@ void ShadePass::prepare(const Scene& scene, const ShadingOptions& options, int i
                                  : (v & PRISM_VARIANT_DOUBLE_SIDED) ? VK_CULL_MODE_NONE
                                                                     : VK_CULL_MODE_BACK_BIT;
     const bool blend = (v & PRISM_VARIANT_BLEND) != 0;
+    // Trace correction meets every shape too, and shades what the probe cannot see (textures,
+    // coverage and specular as the scene has them).
+    const bool traced = options.correction == ShadingOptions::Correction::Trace;
+    const bool rays = shadows || traced;
     GraphicsState state{{kHdrFormat},
                         kDepthFormat,
                         true,
@@ -107,10 +120,10 @@ void ShadePass::prepare(const Scene& scene, const ShadingOptions& options, int i
                         VK_COMPARE_OP_GREATER,
                         cull,
                         blend,
-                        {v, (1u << gpuShapeType(o.type)) | (shadows ? features.shapes : 0u),
-                         ((v & PRISM_VARIANT_TEXTURED) || (shadows && features.surfaceData && features.coverage)) ? 1u : 0u,
-                         shadows && features.coverage ? 1u : 0u, shadowConstant,
-                         (v & PRISM_VARIANT_SPECULAR) || (shadows && features.specular) ? 1u : 0u}};
+                        {v, (1u << gpuShapeType(o.type)) | (rays ? features.shapes : 0u),
+                         ((v & PRISM_VARIANT_TEXTURED) || (rays && features.surfaceData && (traced || features.coverage))) ? 1u : 0u,
+                         rays && features.coverage ? 1u : 0u, shadowConstant,
+                         (v & PRISM_VARIANT_SPECULAR) || (rays && features.specular) ? 1u : 0u}};
     variants_.emplace(key, createGraphicsProgram(ctx_, vertex_, (v & PRISM_VARIANT_SHADOW_MAP) ? fragmentMap_ : fragment_, state,
                                                  sizeof(gpu::DrawPush)));
   }

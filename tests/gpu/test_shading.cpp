@@ -131,11 +131,11 @@ TEST_F(GpuTest, MovingTheCameraMovesReflectionsAsAWorldSpaceLookupMust) {
 
 TEST_F(GpuTest, LocalCorrectionReducesTheMirrorsErrorNearWalls) {
   // The local-reflection demo: a mirror sphere near the walls of a room, the probe at the room's
-  // center. On the mirror's pixels (where the reference sees it) box projection and the distance
-  // march both cut the error of the far-away assumption.
+  // center. On the mirror's pixels (where the reference sees it) box projection, the distance
+  // march and the scene trace all cut the error of the far-away assumption.
   prism::Scene scene = prism::loadScene(prism::assetDirectory() / "scenes" / "local.json");
-  double rmse[3];
-  for (int c = 0; c < 3; ++c) {
+  double rmse[4];
+  for (int c = 0; c < 4; ++c) {
     prism::ShadingOptions o;
     o.correction = prism::ShadingOptions::Correction(c);
     Pair p = renderBoth(*ctx, scene, 160, 90, o);
@@ -147,6 +147,11 @@ TEST_F(GpuTest, LocalCorrectionReducesTheMirrorsErrorNearWalls) {
   }
   EXPECT_LT(rmse[1], 0.9 * rmse[0]);
   EXPECT_LT(rmse[2], 0.9 * rmse[0]);
+  // Tracing the scene: issue 15's goal is at most a quarter of the uncorrected error (measured
+  // here: about a tenth); box and march stay near 40 % (a proxy box or the probe's own view can
+  // not show the walls as the mirror sees them, at grazing angles).
+  EXPECT_LT(rmse[3], 0.25 * rmse[0]);
+  EXPECT_LT(rmse[3], 0.5 * std::min(rmse[1], rmse[2]));
 }
 
 TEST_F(GpuTest, SphereMapCostsErrorAgainstTheCubeAtEqualMemory) {

@@ -23,7 +23,8 @@ TEST(ViewControls, ModeKeysAndCycles) {
   EXPECT_EQ(s.fresnel, ShadingOptions::Fresnel::Schlick);
   applyKey(press(GLFW_KEY_F), s, nullptr, preset);
   EXPECT_EQ(s.fresnel, ShadingOptions::Fresnel::Exact);
-  for (auto want : {ShadingOptions::Correction::Box, ShadingOptions::Correction::March, ShadingOptions::Correction::None}) {
+  for (auto want : {ShadingOptions::Correction::Box, ShadingOptions::Correction::March, ShadingOptions::Correction::Trace,
+                    ShadingOptions::Correction::None}) {
     applyKey(press(GLFW_KEY_C), s, nullptr, preset);
     EXPECT_EQ(s.correction, want);
   }
