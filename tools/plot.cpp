@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <fstream>
 #include <map>
@@ -10,6 +11,8 @@
 
 #include "base/atomic_file.h"
 #include "base/error.h"
+#include "passes/bright_split_pass.h"
+#include "passes/prefilter_pass.h"
 
 namespace prism {
 namespace {
@@ -18,7 +21,15 @@ struct Point {
   double x, y;
   std::string label;
 };
-using Series = std::map<std::string, std::vector<Point>>;  // curve name -> points
+
+// One panel of small multiples: its families' points (a family is one colour in every panel),
+// which of the families are curves (their points joined in x order), and the points to mark
+// (the default, the baseline) with their names.
+struct Panel {
+  std::string title;
+  std::map<std::string, std::vector<Point>> families;
+  std::vector<Point> marked;
+};
 
 // The points no other point beats on both axes, by increasing x.
 std::vector<Point> pareto(std::vector<Point> p) {
@@ -45,43 +56,86 @@ std::string gp(const std::string& s) {
   return q + "\"";
 }
 
-// One data block per curve, then one per front (keyed by `frontKey` of the curve name).
-// `connect`: the points of a curve are one method's settings in order (else separate settings).
+// Distinguishable colours (Okabe and Ito's, then darker ones), one per family across all panels.
+const char* colour(size_t k) {
+  static const char* kColours[] = {"#0072B2", "#E69F00", "#009E73", "#CC79A7", "#56B4E9", "#D55E00",
+                                   "#F0E442", "#000000", "#7F3C8D", "#11A579", "#3969AC", "#E73F74"};
+  return kColours[k % (sizeof kColours / sizeof kColours[0])];
+}
+
+// Small multiples: one panel per group, three columns, the legend in a panel of its own after the
+// last. Both axes logarithmic; each panel's Pareto front dashed, with its points labelled (the
+// other points are not, so labels do not pile up); the marked points ringed and named.
 void draw(const std::filesystem::path& png, const std::string& title, const std::string& xlabel, const std::string& ylabel,
-          const Series& curves, const std::map<std::string, std::vector<Point>>& fronts, bool connect) {
+          const std::vector<Panel>& panels, const std::vector<std::string>& curveFamilies, const std::string& marks) {
   requireOutputDirectory(png);
   const std::filesystem::path dir = png.parent_path().empty() ? std::filesystem::path(".") : png.parent_path();
   if (std::system("command -v gnuplot >/dev/null 2>&1") != 0)
     throw Error(png.string() + ": gnuplot is not installed (scripts/setup.sh installs gnuplot-nox)");
+  std::vector<std::string> families;  // every family of every panel, sorted: its colour's index
+  for (const Panel& p : panels)
+    for (const auto& [name, points] : p.families)
+      if (std::find(families.begin(), families.end(), name) == families.end()) families.push_back(name);
+  std::sort(families.begin(), families.end());
+  auto colourOf = [&](const std::string& f) { return colour(size_t(std::find(families.begin(), families.end(), f) - families.begin())); };
+  auto isCurve = [&](const std::string& f) { return std::find(curveFamilies.begin(), curveFamilies.end(), f) != curveFamilies.end(); };
+
   std::string stem = ".plot" + std::to_string(::getpid());
   const std::filesystem::path data = dir / (stem + ".dat"), script = dir / (stem + ".gp"), log = dir / (stem + ".log");
   std::ofstream d(data);
-  std::ostringstream plot;
+  std::ostringstream plots;
   int block = 0;
-  plot << "plot ";
-  for (const auto& [name, points] : curves) {
-    std::vector<Point> sorted = points;
-    std::sort(sorted.begin(), sorted.end(), [](const Point& a, const Point& b) { return a.x < b.x; });
-    for (const Point& p : sorted) d << p.x << " " << p.y << " \"" << p.label << "\"\n";
+  auto writeBlock = [&](const std::vector<Point>& points) {
+    for (const Point& p : points) d << p.x << " " << p.y << " " << gp(p.label) << "\n";
     d << "\n\n";
-    plot << (block ? ", " : "") << gp(data.string()) << " index " << block << " using 1:2 with " << (connect ? "linespoints lw 2" : "points") << " pt 7 ps 1.2 title "
-         << gp(name) << ", '' index " << block << " using 1:2:3 with labels offset 0.8,0.6 font ',8' left notitle";
-    ++block;
+    return block++;
+  };
+  const std::string file = gp(data.string());
+  for (const Panel& panel : panels) {
+    plots << "set title " << gp(panel.title) << "\nplot ";
+    bool first = true;
+    std::vector<Point> all;
+    for (const auto& [name, points] : panel.families) {
+      std::vector<Point> sorted = points;
+      std::sort(sorted.begin(), sorted.end(), [](const Point& a, const Point& b) { return a.x < b.x; });
+      all.insert(all.end(), sorted.begin(), sorted.end());
+      plots << (first ? "" : ", ") << file << " index " << writeBlock(sorted) << " using 1:2 with "
+            << (isCurve(name) ? "linespoints lw 1.5" : "points") << " pt 7 ps 0.9 lc rgb '" << colourOf(name) << "' notitle";
+      first = false;
+    }
+    const std::vector<Point> front = pareto(all);
+    // The front's names, each at least a tenth of a decade from the last named one on some axis.
+    std::vector<Point> named;
+    for (const Point& p : front)
+      if (named.empty() || std::abs(std::log10(p.x / named.back().x)) > 0.1 || std::abs(std::log10(p.y / named.back().y)) > 0.1)
+        named.push_back(p);
+    plots << ", " << file << " index " << writeBlock(front) << " using 1:2 with lines dt 2 lw 2 lc rgb '#444444' notitle"
+          << ", " << file << " index " << writeBlock(named) << " using 1:2:3 with labels offset 0.6,-0.7 font ',7' left tc rgb '#444444' notitle";
+    for (size_t k = 0; k < panel.marked.size(); ++k) {  // ringed; the names above left, then below right
+      const int m = writeBlock({panel.marked[k]});
+      plots << ", " << file << " index " << m << " using 1:2 with points pt 6 ps 2.4 lw 2 lc rgb '#000000' notitle"
+            << ", " << file << " index " << m << " using 1:2:3 with labels offset " << (k % 2 ? "1.0,1.1 left" : "-1.0,1.1 right")
+            << " font ',8' notitle";
+    }
+    plots << "\n";
   }
-  for (const auto& [name, points] : fronts) {
-    for (const Point& p : points) d << p.x << " " << p.y << " \"\"\n";
-    d << "\n\n";
-    plot << ", " << gp(data.string()) << " index " << block << " using 1:2 with lines dt 2 lw 3 lc rgb '#333333' title "
-         << gp("Pareto front: " + name);
-    ++block;
-  }
+  // The legend: every family's colour, the front and the marks, in a panel without axes.
+  plots << "unset title\nunset logscale\nunset grid\nunset border\nunset tics\nunset xlabel\nunset ylabel\n"
+        << "set xrange [0:1]\nset yrange [0:1]\nset key center center vertical font ',10'\nplot ";
+  for (size_t k = 0; k < families.size(); ++k)
+    plots << (k ? ", " : "") << "NaN with " << (isCurve(families[k]) ? "linespoints lw 1.5" : "points") << " pt 7 lc rgb '"
+          << colourOf(families[k]) << "' title " << gp(families[k]);
+  plots << ", NaN with lines dt 2 lw 2 lc rgb '#444444' title 'Pareto front (its points named)'"
+        << ", NaN with points pt 6 ps 2.4 lw 2 lc rgb '#000000' title " << gp("marked: " + marks) << "\n";
   d.close();
+  const int columns = panels.size() + 1 <= 6 ? 3 : 4, rows = int(panels.size() + 1 + columns - 1) / columns;
   writeAtomically(png, "the plot", [&](const std::filesystem::path& tmp) {
     std::ofstream g(script);
-    g << "set terminal pngcairo size 1400,900 font ',11' noenhanced\nset output " << gp(tmp.string()) << "\n"
-      << "set title " << gp(title) << "\nset xlabel " << gp(xlabel) << "\nset ylabel " << gp(ylabel) << "\n"
-      << "set logscale xy\nset grid\nset key outside right top\n"
-      << plot.str() << "\n";
+    g << "set terminal pngcairo size " << 560 * columns << "," << 440 * rows + 40 << " font ',10' noenhanced\n"
+      << "set output " << gp(tmp.string()) << "\n"
+      << "set multiplot layout " << rows << "," << columns << " title " << gp(title) << " font ',13'\n"
+      << "set logscale xy\nset format xy '%g'\nset grid\nset xlabel " << gp(xlabel) << "\nset ylabel " << gp(ylabel) << "\nset key off\n"
+      << plots.str() << "unset multiplot\n";
     g.close();
     std::string cmd = "gnuplot " + quoted(script.string()) + " >" + quoted(log.string()) + " 2>&1";
     int rc = std::system(cmd.c_str());
@@ -96,51 +150,74 @@ void draw(const std::filesystem::path& png, const std::string& title, const std:
 }  // namespace
 
 void plotPrefilterBench(const std::filesystem::path& png, const std::vector<PrefilterBenchRow>& rows) {
-  // One point per (environment, setting): the time for all levels against the worst level's error.
-  std::map<std::string, std::map<std::string, Point>> byEnv;  // env -> setting -> point
-  Series curves;
+  // One panel per (environment, sizes); one point per setting: the time for all levels against
+  // the worst level's error. Marked: the frame's default (PrefilterSettings, bright auto) and the
+  // internal baseline (1024 samples on every level, no split).
+  std::map<std::string, std::map<std::string, Point>> byGroup;  // group -> setting -> point
+  std::map<std::string, std::map<std::string, std::string>> familyOf, markOf;
+  const PrefilterSettings defaults;
   for (const PrefilterBenchRow& r : rows) {
     std::string setting = r.method == "kernel" ? "kernel" : std::to_string(r.samples) + "x" + std::to_string(int(r.growth));
     if (r.bright > 0) setting += "+b" + std::to_string(r.bright);
-    // Each source and output size is a group of its own (the standard sweep and the probe's size).
-    Point& p = byEnv[r.env + " " + std::to_string(r.sourceSize) + ">" + std::to_string(r.outputSize << r.level)][setting];
+    const std::string group = r.env + "  " + std::to_string(r.sourceSize) + ">" + std::to_string(r.outputSize << r.level);
+    Point& p = byGroup[group][setting];
     if (p.label.empty()) p.x += r.splitMs;  // once per setting
     p.label = setting;
     p.x += r.ms;
     if (r.level > 0) p.y = std::max(p.y, r.relativeRMSE);
+    familyOf[group][setting] = r.method == "kernel" ? "fixed kernel"
+                               : r.bright == 0     ? "importance, growth x" + std::to_string(int(r.growth))
+                                                   : "bright split + importance, growth x" + std::to_string(int(r.growth));
+    if (r.method != "kernel" && r.bright == 0 && r.samples == 1024 && r.growth == 1.0f) markOf[group][setting] = "baseline";
+    if (r.method != "kernel" && r.samples == defaults.samples && r.growth == defaults.sampleGrowth &&
+        r.bright == brightTexelsFor(kBrightAuto, r.sourceSize))
+      markOf[group][setting] = "default";
   }
-  std::map<std::string, std::vector<Point>> fronts;
-  for (const auto& [env, settings] : byEnv) {
-    std::vector<Point> all;
+  std::vector<Panel> panels;
+  std::vector<std::string> curves;
+  for (const auto& [group, settings] : byGroup) {
+    Panel panel{group, {}, {}};
     for (const auto& [setting, p] : settings) {
-      const size_t x = setting.find('x'), plus = setting.find('+');
-      std::string family = setting == "kernel" ? "fixed kernel"
-                           : plus == std::string::npos ? "importance, growth x" + setting.substr(x + 1)
-                                                       : "bright split + importance, growth x" + setting.substr(x + 1, plus - x - 1);
-      curves[env + ": " + family].push_back(p);
-      all.push_back(p);
+      const std::string& family = familyOf[group][setting];
+      panel.families[family].push_back(p);
+      if (family != "fixed kernel" && std::find(curves.begin(), curves.end(), family) == curves.end()) curves.push_back(family);
+      if (auto m = markOf[group].find(setting); m != markOf[group].end()) panel.marked.push_back({p.x, std::max(p.y, 1e-6), m->second});
     }
-    fronts[env] = pareto(all);
+    for (auto& [family, points] : panel.families)
+      for (Point& p : points) p.y = std::max(p.y, 1e-6);
+    panels.push_back(std::move(panel));
   }
   draw(png, "Prefilter: time for all levels against the worst level's relative RMSE (vs. the CPU reference)",
-       "time for all prefiltered levels (ms, fenced host clock, median)", "worst relative RMSE over levels 1..L-1", curves, fronts,
-       true);
+       "time, all prefiltered levels (ms, median)", "worst relative RMSE, levels 1..L-1", panels, curves,
+       "the default, the 1024-sample baseline");
 }
 
 void plotSceneBench(const std::filesystem::path& png, const std::vector<SceneBenchRow>& rows) {
-  Series curves;
-  std::map<std::string, std::vector<Point>> all;
+  // One panel per scene; families by what a setting changes; the probe-size sweeps are curves.
+  auto familyOf = [](const std::string& s) -> std::string {
+    for (const char* c : {"box correction", "march correction", "trace correction"})
+      if (s.rfind(c, 0) == 0) return std::string(c) + " (probe sizes)";
+    if (s == "default" || s.rfind("probe ", 0) == 0) return "no correction (probe sizes)";
+    if (s.find("shadow") != std::string::npos) return "shadows";
+    return "other settings";
+  };
+  std::map<std::string, Panel> byScene;
   for (const SceneBenchRow& r : rows) {
-    double error = r.hero.pixels ? r.hero.rmse : r.image.rmse;
-    Point p{r.frameMs, std::max(error, 1e-5), r.setting};
-    curves[r.scene].push_back(p);
-    all[r.scene].push_back(p);
+    Panel& panel = byScene[r.scene];
+    panel.title = r.scene + (r.hero.pixels ? " (error on the hero)" : " (error over the image)");
+    // (Drawn at 1e-4 at least: a tenth of a 10-bit display step.)
+    const double error = std::max(r.hero.pixels ? r.hero.rmse : r.image.rmse, 1e-4);
+    Point p{r.frameMs, error, r.setting};
+    panel.families[familyOf(r.setting)].push_back(p);
+    if (r.setting == "default") panel.marked.push_back({p.x, p.y, "default"});
+    if (r.setting == "everything on") panel.marked.push_back({p.x, p.y, "everything on"});
   }
-  std::map<std::string, std::vector<Point>> fronts;
-  for (auto& [scene, points] : all) fronts[scene] = pareto(points);
-  draw(png, "Demo scenes: frame time against image error on the hero (vs. the reference renderer)",
-       "frame time, all passes (ms, fenced host clock, median)", "RMSE of the display values (0..1) on the hero's pixels (whole image if no hero)",
-       curves, fronts, false);
+  std::vector<Panel> panels;
+  for (auto& [scene, panel] : byScene) panels.push_back(std::move(panel));
+  draw(png, "Demo scenes: frame time against the display RMSE (vs. the reference renderer)", "frame time, all passes (ms, median)",
+       "display RMSE (0..1)", panels,
+       {"no correction (probe sizes)", "box correction (probe sizes)", "march correction (probe sizes)", "trace correction (probe sizes)"},
+       "the default, everything on");
 }
 
 }  // namespace prism

@@ -45,6 +45,14 @@ std::vector<Setting> settingsFor(bool quick) {
   add("box correction", [](Setting& x) { x.shading.correction = ShadingOptions::Correction::Box; });
   add("march correction", [](Setting& x) { x.shading.correction = ShadingOptions::Correction::March; });
   add("trace correction", [](Setting& x) { x.shading.correction = ShadingOptions::Correction::Trace; });
+  // Each correction's speed against error as the probe's size changes (the plot's curves).
+  if (!quick)
+    for (auto c : {ShadingOptions::Correction::Box, ShadingOptions::Correction::March, ShadingOptions::Correction::Trace})
+      for (uint32_t size : {64u, 256u})
+        add(std::string(name(c)) + " correction " + std::to_string(size), [c, size](Setting& x) {
+          x.shading.correction = c;
+          x.probeSize = size;
+        });
   add("sphere map", [](Setting& x) { x.shading.lookup = ShadingOptions::Lookup::SphereMap; });
   add("no bright split", [](Setting& x) { x.brightTexels = 0; });
   add("no shadows", [](Setting& x) { x.shading.shadows = false; });
@@ -188,7 +196,7 @@ std::vector<SceneBenchRow> runSceneBench(const SceneBenchOptions& options) {
       row.referenceNoise = referenceNoise;
       row.heroReferenceNoise = heroReferenceNoise;
       rows.push_back(row);
-      std::fprintf(stderr, "  %-10s %-18s frame %7.2f ms, display RMSE %.4f, on the hero %.4f\n", name.c_str(), s.name.c_str(),
+      std::fprintf(stderr, "  %-10s %-21s frame %7.2f ms, display RMSE %.4f, on the hero %.4f\n", name.c_str(), s.name.c_str(),
                    row.frameMs, row.image.rmse, row.hero.rmse);
     }
   }
@@ -199,7 +207,7 @@ std::vector<SceneBenchRow> runSceneBench(const SceneBenchOptions& options) {
 std::string formatSceneBench(const std::vector<SceneBenchRow>& rows) {
   std::ostringstream s;
   char line[256];
-  std::snprintf(line, sizeof line, "%-10s %-18s %6s %9s %9s %9s %9s %9s %7s %7s %10s %7s %10s %9s %9s\n", "scene", "setting", "probe",
+  std::snprintf(line, sizeof line, "%-10s %-21s %6s %9s %9s %9s %9s %9s %7s %7s %10s %7s %10s %9s %9s\n", "scene", "setting", "probe",
                 "render ms", "update ms", "shade ms", "frame ms", "cpu ms", "MiB", "tex MiB", "image RMSE", "SSIM", "hero RMSE",
                 "ref noise", "hero noise");
   s << line;
@@ -207,7 +215,7 @@ std::string formatSceneBench(const std::vector<SceneBenchRow>& rows) {
     double render = 0.0;
     for (const PassTiming& p : r.passes)
       if (p.name == "probe render" && !p.skipped) render = p.ms;
-    std::snprintf(line, sizeof line, "%-10s %-18s %6u %9.2f %9.2f %9.2f %9.2f %9.2f %7.2f %7.2f %10.4f %7.4f %10.4f %9.4f %9.4f\n",
+    std::snprintf(line, sizeof line, "%-10s %-21s %6u %9.2f %9.2f %9.2f %9.2f %9.2f %7.2f %7.2f %10.4f %7.4f %10.4f %9.4f %9.4f\n",
                   r.scene.c_str(), r.setting.c_str(), r.probeSize, render, r.probeUpdateMs, r.shadeMs, r.frameMs, r.cpuFrameMs,
                   r.probeMiB, r.textureMiB, r.image.rmse, r.image.ssim, r.hero.rmse, r.referenceNoise, r.heroReferenceNoise);
     s << line;
