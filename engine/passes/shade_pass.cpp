@@ -111,7 +111,7 @@ void ShadePass::prepare(const Scene& scene, const ShadingOptions& options, int i
     const bool blend = (v & PRISM_VARIANT_BLEND) != 0;
     // Trace correction meets every shape too, and shades what the probe cannot see (textures,
     // coverage and specular as the scene has them).
-    const bool traced = options.correction == ShadingOptions::Correction::Trace;
+    const bool traced = ((v >> PRISM_VARIANT_CORRECTION_SHIFT) & 3u) == PRISM_CORRECTION_TRACE;
     const bool rays = shadows || traced;
     GraphicsState state{{kHdrFormat},
                         kDepthFormat,

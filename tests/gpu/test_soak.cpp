@@ -244,9 +244,11 @@ struct SoakResult {
 // in steps; a leak of a kilobyte per frame is already more over 2000 frames.
 constexpr long kRssToleranceKiB = 3 * 1024;
 
-// `inject`: the soak's own self-test. Holds on to 256 KiB per frame and one extra buffer, as a leak
+// `inject`: the soak's own self-test. Holds on to 1 MiB per frame and one extra buffer, as a leak
 // would, so the checks below must see growth. (At 64 KiB a frame, 14 MiB over the self-test's 225
-// frames, the heap the warm-up's pipeline compilations had freed took all of it in: no growth.)
+// frames, the heap the warm-up's pipeline compilations had freed took all of it in: no growth; at
+// 256 KiB, 56 MiB, it did too on 2026-12-18: the slack varies with what the warm-up compiled and
+// freed. At 1 MiB, 225 MiB, 189 MiB of it showed that day.)
 SoakResult soak(uint32_t frames, bool inject) {
   const uint32_t warmup = std::min(200u, frames / 4), sampleEvery = 50;
   SoakResult r;
@@ -271,7 +273,7 @@ SoakResult soak(uint32_t frames, bool inject) {
         renderer.renderFrame(i / 60.0, clock);
         if (i % 100 == 99) renderer.readDisplay();  // read-backs make and free staging buffers
         if (inject && i >= warmup) {
-          held.emplace_back(256 * 1024, char(1));
+          held.emplace_back(1024 * 1024, char(1));
           if (i == warmup + 10)
             heldBuffers.push_back(prism::createBuffer(ctx, 256, VK_BUFFER_USAGE_TRANSFER_SRC_BIT, prism::MemoryUse::Upload));
         }
