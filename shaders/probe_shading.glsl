@@ -86,17 +86,11 @@ vec3 marchCorrected(vec3 p, vec3 d) {
 
 // The probe's lookup direction for a lookup at p along d, found by tracing the scene itself (the
 // objects, the hero included, so a non-convex object sees itself): the direction from the probe
-// to the first surface the ray meets, or d where it meets none. `hidden` is set where the probe
-// cannot have seen that surface: its distance channel there is off by more than 5 % (something
-// nearer hides it, or it is the probe's owner, which its probe leaves out).
-vec3 tracedDirection(vec3 p, vec3 d, out bool hidden) {
-  hidden = false;
+// to the first surface the ray meets, or d where it meets none.
+vec3 tracedDirection(vec3 p, vec3 d) {
   SurfaceHit hit;
   if (traceScene(p, d, false, hit) >= kNoHit) return d;
-  const vec3 u = hit.position - frame.probe.xyz;
-  const float r = length(u);
-  hidden = abs(r - textureLod(probeDistance, u, 0.0).a) > 0.05 * r;
-  return u;
+  return hit.position - frame.probe.xyz;
 }
 
 // Radiance arriving at world point p from direction d with trace correction. A sharp lookup (below
@@ -110,8 +104,7 @@ vec3 tracedRadiance(vec3 p, vec3 d, float lod) {
     float distance;
     return radianceAlong(p, d, false, 0.0, 0.0, distance);
   }
-  bool hidden;
-  return gOutside * textureLod(probe, tracedDirection(p, d, hidden), lod).rgb;
+  return gOutside * textureLod(probe, tracedDirection(p, d), lod).rgb;
 }
 
 // Radiance arriving at world point p from direction d through the probe, blurred to the
@@ -121,10 +114,7 @@ vec3 probeRadiance(vec3 p, vec3 d, float lod) {
   if (kCorrection == PRISM_CORRECTION_TRACE && !kSphereMap) return tracedRadiance(p, d, lod);
   if (kCorrection == PRISM_CORRECTION_BOX) dir = boxCorrected(p, d);
   else if (kCorrection == PRISM_CORRECTION_MARCH) dir = marchCorrected(p, d);
-  else if (kCorrection == PRISM_CORRECTION_TRACE) {
-    bool hidden;
-    dir = tracedDirection(p, d, hidden);
-  }
+  else if (kCorrection == PRISM_CORRECTION_TRACE) dir = tracedDirection(p, d);  // (the sphere map's lookup)
   if (kSphereMap) return gOutside * textureLod(sphereMap, sphereMapCoord(normalize(dir)), lod).rgb;
   return gOutside * textureLod(probe, dir, lod).rgb;
 }

@@ -22,9 +22,8 @@ struct Point {
   std::string label;
 };
 
-// One panel of small multiples: its families' points (a family is one colour in every panel),
-// which of the families are curves (their points joined in x order), and the points to mark
-// (the default, the baseline) with their names.
+// One panel of small multiples: its families' points (a family is one colour in every panel) and
+// the points to mark (the default, the baseline) with their names.
 struct Panel {
   std::string title;
   std::map<std::string, std::vector<Point>> families;
@@ -63,9 +62,10 @@ const char* colour(size_t k) {
   return kColours[k % (sizeof kColours / sizeof kColours[0])];
 }
 
-// Small multiples: one panel per group, three columns, the legend in a panel of its own after the
-// last. Both axes logarithmic; each panel's Pareto front dashed, with its points labelled (the
-// other points are not, so labels do not pile up); the marked points ringed and named.
+// Small multiples: one panel per group, three or four columns, the legend in a panel of its own
+// after the last. Both axes logarithmic; `curveFamilies` have their points joined in x order;
+// each panel's Pareto front dashed, with its points named (the other points are not, so labels do
+// not pile up); the marked points ringed and named.
 void draw(const std::filesystem::path& png, const std::string& title, const std::string& xlabel, const std::string& ylabel,
           const std::vector<Panel>& panels, const std::vector<std::string>& curveFamilies, const std::string& marks) {
   requireOutputDirectory(png);

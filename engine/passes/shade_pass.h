@@ -19,8 +19,8 @@ struct ShadingOptions {
   enum class Mode : uint32_t { Mix = 0, Reflection = 1, Refraction = 2 };
   // Local correction of probe lookups: none (the environment is far away), box projection
   // (Lagarde 2012, against the probe's proxy box), a march along the probe's distance channel, or
-  // a trace of the scene: the probe read towards the surface the ray meets, a surface the probe
-  // cannot see shaded where it is (probe_shading.glsl, tracedRadiance).
+  // a trace of the scene: a sharp lookup shades the surface the ray meets where it is, a rough one
+  // reads the probe towards it (probe_shading.glsl, tracedRadiance).
   enum class Correction : uint32_t { None = 0, Box = 1, March = 2, Trace = 3 };
   // Where reflection and refraction are looked up: the prefiltered cube, or a sphere map made from
   // it for the current view (the lecture's classic, view dependent; the lecture: docs/CONVENTIONS.md, *Sources*).

@@ -154,6 +154,27 @@ TEST_F(GpuTest, LocalCorrectionReducesTheMirrorsErrorNearWalls) {
   EXPECT_LT(rmse[3], 0.5 * std::min(rmse[1], rmse[2]));
 }
 
+TEST_F(GpuTest, TraceCorrectionLetsTheTorusSeeItself) {
+  // The lecture's mirror torus: its probe leaves it out, so every lookup misses the torus's own
+  // inner ring; tracing the scene finds it (measured at 320 x 180 by the bench: 0.0887 -> 0.0332).
+  prism::Scene scene = prism::loadScene(prism::assetDirectory() / "scenes" / "classic.json");
+  uint32_t hero = 0;
+  while (hero < scene.objects.size() && !scene.objects[hero].hero) ++hero;
+  ASSERT_LT(hero, scene.objects.size());
+  double rmse[2];
+  for (int k = 0; k < 2; ++k) {
+    prism::ShadingOptions o;
+    o.correction = k ? prism::ShadingOptions::Correction::Trace : prism::ShadingOptions::Correction::None;
+    Pair p = renderBoth(*ctx, scene, 160, 90, o);
+    std::vector<uint8_t> mask = prism::ReferencePass::objectMask(p.refHdr, hero);
+    prism::ImageError e = prism::compareImages(p.probeDisplay, p.refDisplay, 0.0, mask);
+    ASSERT_GT(e.pixels, 100u);
+    rmse[k] = e.rmse;
+    std::printf("correction %s: torus, display %s\n", prism::name(o.correction), prism::formatImageError(e).c_str());
+  }
+  EXPECT_LT(rmse[1], 0.6 * rmse[0]);
+}
+
 TEST_F(GpuTest, SphereMapCostsErrorAgainstTheCubeAtEqualMemory) {
   // The lecture's (docs/CONVENTIONS.md, *Sources*) sphere map, made each frame from the probe for the current view, at the cube's
   // memory (s^2 = 6 n^2): finite everywhere, and measurably worse than the cube on a mirror (its
