@@ -93,30 +93,35 @@ vec3 tracedDirection(vec3 p, vec3 d) {
   return hit.position - frame.probe.xyz;
 }
 
-// Radiance arriving at world point p from direction d with trace correction. A sharp lookup (below
-// level 1) follows the ray into the scene and shades the surface it meets where it is, seen from p,
-// as the probe render shades its hits (scene.glsl, radianceAlong: direct light with shadows, the
-// distant environment); the probe itself holds the same surfaces seen from its centre, which
-// differ from p's view where they are glossy, at grazing angles, or hidden from the probe. A rough
-// lookup reads the probe towards the surface the ray meets (tracedDirection).
-vec3 tracedRadiance(vec3 p, vec3 d, float lod) {
-  if (lod < 1.0) {
-    float distance;
-    return radianceAlong(p, d, false, 0.0, 0.0, distance);
-  }
-  return gOutside * textureLod(probe, tracedDirection(p, d), lod).rgb;
+// The frame's probe (its sphere map, if the options say so) along world direction dir (any
+// length), blurred to the prefiltered level `lod`.
+vec3 probeLookup(vec3 dir, float lod) {
+  if (kSphereMap) return gOutside * textureLod(sphereMap, sphereMapCoord(normalize(dir)), lod).rgb;
+  return gOutside * textureLod(probe, dir, lod).rgb;
 }
 
 // Radiance arriving at world point p from direction d through the probe, blurred to the
-// prefiltered level `lod` (correction and lookup as the frame's options say).
+// prefiltered level `lod` (correction and lookup as the frame's options say). With trace
+// correction a sharp lookup (below level 1) follows the ray into the scene and shades the surface
+// it meets where it is, seen from p, as the probe render shades its hits (scene.glsl,
+// radianceAlong: direct light with shadows, the distant environment, which a miss reads): the
+// probe holds the same surfaces seen from its centre, which differ from p's view where they are
+// glossy, at grazing angles, or hidden from the probe. A rougher lookup reads the probe towards
+// the surface the ray meets (tracedDirection).
 vec3 probeRadiance(vec3 p, vec3 d, float lod) {
   vec3 dir = d;
-  if (kCorrection == PRISM_CORRECTION_TRACE && !kSphereMap) return tracedRadiance(p, d, lod);
-  if (kCorrection == PRISM_CORRECTION_BOX) dir = boxCorrected(p, d);
-  else if (kCorrection == PRISM_CORRECTION_MARCH) dir = marchCorrected(p, d);
-  else if (kCorrection == PRISM_CORRECTION_TRACE) dir = tracedDirection(p, d);  // (the sphere map's lookup)
-  if (kSphereMap) return gOutside * textureLod(sphereMap, sphereMapCoord(normalize(dir)), lod).rgb;
-  return gOutside * textureLod(probe, dir, lod).rgb;
+  if (kCorrection == PRISM_CORRECTION_TRACE) {
+    if (lod < 1.0) {
+      float distance;
+      return radianceAlong(p, d, false, 0.0, 0.0, distance);
+    }
+    dir = tracedDirection(p, d);
+  } else if (kCorrection == PRISM_CORRECTION_BOX) {
+    dir = boxCorrected(p, d);
+  } else if (kCorrection == PRISM_CORRECTION_MARCH) {
+    dir = marchCorrected(p, d);
+  }
+  return probeLookup(dir, lod);
 }
 
 // The dielectric Fresnel reflectance the options ask for (exact, or Schlick's approximation).
@@ -129,9 +134,7 @@ float dielectricFresnel(float cosI, float eta) {
 // back in, a few % of the light, and read the probe along their own direction.
 vec3 exitRadiance(vec3 p, vec3 d, float lod) { return probeRadiance(p, d, lod); }
 const bool kFirstExitApart = kCorrection == PRISM_CORRECTION_TRACE;
-vec3 laterExitRadiance(vec3 p, vec3 d, float lod) {
-  return gOutside * (kSphereMap ? textureLod(sphereMap, sphereMapCoord(d), lod).rgb : textureLod(probe, d, lod).rgb);
-}
+vec3 laterExitRadiance(vec3 p, vec3 d, float lod) { return probeLookup(d, lod); }
 #include "interior.glsl"
 
 #endif

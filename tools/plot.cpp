@@ -177,14 +177,13 @@ void plotPrefilterBench(const std::filesystem::path& png, const std::vector<Pref
   std::vector<std::string> curves;
   for (const auto& [group, settings] : byGroup) {
     Panel panel{group, {}, {}};
-    for (const auto& [setting, p] : settings) {
+    for (const auto& [setting, point] : settings) {
+      const Point p{point.x, std::max(point.y, 1e-6), point.label};  // (drawn at 1e-6 at least: log axes)
       const std::string& family = familyOf[group][setting];
       panel.families[family].push_back(p);
       if (family != "fixed kernel" && std::find(curves.begin(), curves.end(), family) == curves.end()) curves.push_back(family);
-      if (auto m = markOf[group].find(setting); m != markOf[group].end()) panel.marked.push_back({p.x, std::max(p.y, 1e-6), m->second});
+      if (auto m = markOf[group].find(setting); m != markOf[group].end()) panel.marked.push_back({p.x, p.y, m->second});
     }
-    for (auto& [family, points] : panel.families)
-      for (Point& p : points) p.y = std::max(p.y, 1e-6);
     panels.push_back(std::move(panel));
   }
   draw(png, "Prefilter: time for all levels against the worst level's relative RMSE (vs. the CPU reference)",

@@ -20,7 +20,7 @@ struct ShadingOptions {
   // Local correction of probe lookups: none (the environment is far away), box projection
   // (Lagarde 2012, against the probe's proxy box), a march along the probe's distance channel, or
   // a trace of the scene: a sharp lookup shades the surface the ray meets where it is, a rough one
-  // reads the probe towards it (probe_shading.glsl, tracedRadiance).
+  // reads the probe towards it (probe_shading.glsl, probeRadiance).
   enum class Correction : uint32_t { None = 0, Box = 1, March = 2, Trace = 3 };
   // Where reflection and refraction are looked up: the prefiltered cube, or a sphere map made from
   // it for the current view (the lecture's classic, view dependent; the lecture: docs/CONVENTIONS.md, *Sources*).
