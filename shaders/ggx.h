@@ -78,6 +78,24 @@ PRISM_FN float sampleLod(float pdf, uint count, float size, float bias) {
 }
 PRISM_FN float sampleLod(float pdf, uint count, float size) { return sampleLod(pdf, count, size, 1.0f); }
 
+// The prefilter's GGX weight with N = V = R (the reference's, before its solid angle and its
+// integral W) as a function of e = |R - l|^2: g(e) = (a^2 / d)^2 (n.l), n.l = 1 - e / 2,
+// d = a^2 + k e, k = (1 - a^2) / 4 (a = alpha; 0 below the horizon, e >= 2); and (y) its
+// Laplace-Beltrami operator on the unit sphere. For a zonal f(theta) = g(e), e = 2 - 2 cos(theta):
+// lap f = f'' + cot(theta) f' = 4 e (1 - e / 4) g''(e) + 4 (1 - e / 2) g'(e). The mean of f over a
+// small patch around l with spread s^2 = E|x - l|^2 is f(l) + s^2 lap f / 4 (isotropic patch).
+PRISM_FN vec2 ggxLobeWeightAndLaplacian(float e, float a2) {
+  if (e >= 2.0f) return vec2(0.0f);
+  float k = 0.25f * (1.0f - a2);
+  float id = 1.0f / (a2 + k * e);
+  float nl = 1.0f - 0.5f * e;
+  float a4id2 = a2 * a2 * id * id;
+  float g = a4id2 * nl;
+  float g1 = -a4id2 * (2.0f * k * id * nl + 0.5f);
+  float g2 = a4id2 * k * id * (6.0f * k * id * nl + 2.0f);
+  return vec2(g, 4.0f * e * (1.0f - 0.25f * e) * g2 + 4.0f * nl * g1);
+}
+
 #ifdef __cplusplus
 }  // namespace prism::gpu
 #endif

@@ -6,14 +6,17 @@
 // One level of the prefiltered probe, all six faces (z = face): the GGX lobe of the level's
 // roughness around R, with N = V = R (split sum, Karis 2013), read from the source radiance cube
 // and its box mip chain. Method (push constant): mirror (level 0), importance sampling with
-// per-sample LOD, or a fixed kernel of precomputed taps.
+// per-sample LOD, a fixed kernel of precomputed taps, or a hierarchical quadrature over the source's
+// mip pyramid with its luminance moments.
 #include "cube_map.h"
 #include "ggx.h"
 #include "shared.h"
 
 layout(local_size_x = PRISM_PREFILTER_GROUP, local_size_y = PRISM_PREFILTER_GROUP, local_size_z = 1) in;
 layout(binding = PRISM_BIND_SOURCE) uniform samplerCube source;
-layout(binding = PRISM_BIND_SOURCE_VIEW) uniform sampler2DArray sameSize;  // the source level of the output's size, as layers
+// The source level of the output's size as layers (mirror); quadrature: every level, as layers.
+layout(binding = PRISM_BIND_SOURCE_VIEW) uniform sampler2DArray sameSize;
+layout(binding = PRISM_BIND_MOMENTS) uniform sampler2DArray moments;  // quadrature: the source's (cube_moments.comp)
 layout(binding = PRISM_BIND_TARGET, rgba16f) uniform writeonly image2DArray target;
 layout(std430, binding = PRISM_BIND_KERNEL) readonly buffer KernelBlock { GpuTap taps[]; };
 layout(std430, binding = PRISM_BIND_BRIGHT) readonly buffer BrightBlock {
@@ -112,6 +115,79 @@ vec3 brightSumShared(vec3 R) {
   return sum * pc.inverseLobeWeight;
 }
 
+// The lobe by hierarchical quadrature (Barnes-Hut over the source's mip pyramid): from the six
+// faces down, a cell is refined into its four children until its angular radius r is at most
+// kappa times its distance from R (less r), or than the lobe's width where it is nearer (farther
+// than three widths, a larger kappa). A cell
+// used whole counts as its power (mean radiance x exact solid angle) at its luminance centroid c,
+// weighted by the lobe's mean over the cell's spread: w(c) + s^2 lap w(c) / 4 (ggx.h). A sun inside
+// a coarse cell is where it is; the far field costs a few cells. Divided by W, like the bright list.
+// The walk needs no stack: the cells of a face form a complete quadtree, so the next cell after
+// one that is done is its next sibling, or its parent's next sibling, and so on up to the face.
+vec3 quadratureSum(vec3 R) {
+  const float alpha = max(pc.roughness * pc.roughness, 1e-4);
+  const float a2 = alpha * alpha;
+  // The lobe's angular width: w falls to a quarter at theta = 2 alpha / sqrt(1 - alpha^2).
+  const float width = min(2.0 * alpha * inversesqrt(max(1.0 - a2, 1e-4)), 0.5);
+  const uint coarsest = pc.sourceLevels - 1u;
+  // Past three widths the lobe is a smooth tail that the second-order term follows: kappa 0.6 there
+  // (measured: docs/BENCHMARKS.md), or the level's own where that is larger.
+  const float kFar = 3.0, farKappa = max(pc.kappa, 0.6);
+  uint face = 0u, mip = coarsest, x = 0u, y = 0u;
+  vec3 sum = vec3(0.0);
+  while (face < 6u) {
+    const uint n = max(pc.sourceSize >> mip, 1u);
+    const vec3 p = cubeDirection(face, (vec2(x, y) + 0.5) / float(n));
+    const float il = inversesqrt(dot(p, p));
+    const float r = 1.5 * il / float(n);  // the cell's half side, 1 / n on the face plane, with a margin
+    const vec3 c = p * il;
+    const float gap = length(R - c) - r;
+    if (mip > 0u && r > (gap < kFar * width ? pc.kappa : farKappa) * max(gap, width)) {
+      --mip;  // its first child
+      x *= 2u;
+      y *= 2u;
+      continue;
+    }
+    const vec4 m = texelFetch(moments, ivec3(x, y, face), int(mip));
+    if (m.w > 0.0) {
+      const vec3 mean = m.xyz / m.w;
+      const float spread = max(1.0 - dot(mean, mean), 0.0);
+      const vec3 l = normalize(mean);
+      const vec3 diff = R - l;
+      const float e = dot(diff, diff);
+      // Across the horizon (n.l = 0, where w is cut and has a kink) the cell's heights n.l are
+      // taken as uniform over +-rho, rho^2 = 3 s^2 / 2 (a square's): w = (a^2/d)^2 E[max(n.l, 0)].
+      const float h = 1.0 - 0.5 * e, rho = sqrt(1.5 * spread);
+      float weight;
+      if (abs(h) < rho) {
+        const float q = a2 / (a2 + 0.25 * (1.0 - a2) * e);
+        weight = q * q * (h + rho) * (h + rho) / (4.0 * rho);
+      } else {
+        const vec2 w = ggxLobeWeightAndLaplacian(e, a2);
+        weight = max(w.x + 0.25 * spread * w.y, 0.0);
+      }
+      weight *= cubeTexelSolidAngle(x, y, n);
+      sum += texelFetch(sameSize, ivec3(x, y, face), int(mip)).rgb * weight;
+    }
+    // The next cell: up past every last child (x and y odd), then the next sibling, or the next face.
+    while (mip < coarsest && (x & y & 1u) != 0u) {
+      x >>= 1u;
+      y >>= 1u;
+      ++mip;
+    }
+    if (mip == coarsest) {
+      ++face;
+      x = y = 0u;
+    } else if ((x & 1u) == 0u) {
+      ++x;
+    } else {
+      --x;
+      ++y;
+    }
+  }
+  return sum * pc.inverseLobeWeight;
+}
+
 void main() {
   uint n = pc.size;
   bool perGroup = pc.perGroup != 0u;
@@ -150,6 +226,9 @@ void main() {
     // The source level whose texels match the output's: that texel (pc.mirrorFetch = 1), else filtered.
     sum = pc.mirrorFetch != 0u ? texelFetch(sameSize, ivec3(texel, face), 0).rgb
                              : textureLod(source, R, max(0.0, log2(sourceSize / float(n)))).rgb;
+    weight = 1.0;
+  } else if (pc.method == PRISM_PREFILTER_QUADRATURE) {
+    sum = quadratureSum(R);
     weight = 1.0;
   } else if (pc.method == PRISM_PREFILTER_IMPORTANCE) {
     vec4 s = importanceSum(R, 0u, 1u, pc.count);

@@ -83,11 +83,13 @@ using uint = std::uint32_t;
 #define PRISM_BIND_SHADOW_MAP 27     // the lights' shadow maps: one D32 2D array, a layer per view (comparison sampler)
 #define PRISM_BIND_SHADOW_VIEWS 28   // GpuShadowView[], one per layer of the shadow maps (storage buffer)
 #define PRISM_BIND_ENV_SAMPLES 29    // GpuEnvSample[]: the reference's table for drawing directions of the environment (storage buffer)
+#define PRISM_BIND_MOMENTS 30        // a cube's luminance moments (cube_moments.comp), every mip as a 2D array (combined image sampler)
 
 // Prefilter methods (PrefilterPush.method).
 #define PRISM_PREFILTER_MIRROR 0u      // level 0: one fetch per texel, no filtering
 #define PRISM_PREFILTER_IMPORTANCE 1u  // GGX importance sampling with per-sample LOD (Krivanek & Colbert)
 #define PRISM_PREFILTER_KERNEL 2u      // fixed taps per level, fitted offline (after Manson & Sloan 2016)
+#define PRISM_PREFILTER_QUADRATURE 3u  // hierarchical quadrature over the source's mips, with their luminance moments
 
 // GpuObject.info.x: the shape, in object space (docs/SCENE.md gives the object transform).
 #define PRISM_OBJECT_SPHERE 0u  // analytic unit sphere at the origin
@@ -354,6 +356,7 @@ struct PrefilterPush {
   uint mirrorFetch;   // 1 = mirror level by texelFetch of the same-size source level
   float lodBias;      // per-sample LOD bias (levels; sampleLod in ggx.h)
   uint grid;          // where the texels' directions lie: PRISM_GRID_CENTRES or PRISM_GRID_EDGES (cube_map.h, gridST)
+  float kappa;        // quadrature: a cell is used whole when its angular radius is at most kappa x its distance
 };
 
 // The bright/residual split of a prefilter source (bright_split.comp): every texel whose largest
@@ -406,7 +409,7 @@ struct LutPush {
 };
 
 #ifdef __cplusplus
-static_assert(sizeof(PrefilterPush) == 48 && offsetof(PrefilterPush, grid) == 44 && offsetof(PrefilterPush, roughness) == 16 && offsetof(PrefilterPush, perGroup) == 28 &&
+static_assert(sizeof(PrefilterPush) == 52 && offsetof(PrefilterPush, kappa) == 48 && offsetof(PrefilterPush, grid) == 44 && offsetof(PrefilterPush, roughness) == 16 && offsetof(PrefilterPush, perGroup) == 28 &&
               offsetof(PrefilterPush, inverseLobeWeight) == 32 && offsetof(PrefilterPush, lodBias) == 40);
 static_assert(sizeof(GpuBright) == 32 && offsetof(GpuBright, radiance) == 16);
 static_assert(sizeof(BrightHeader) == 32 && offsetof(BrightHeader, params) == 16);

@@ -32,13 +32,16 @@ BakeReport runBake(const BakeOptions& options) {
   EnvironmentMap source = loadEnvironment(ctx, runner, env);
   // The file's pixels lie on OpenEXR's grid (edge pixels on the cube's edges): each is computed at
   // its own direction, nothing is resampled on the way into the file.
-  PrefilterPass prefilter(ctx, runner,
-                          {options.size, options.levels, options.method, options.samples, options.sampleGrowth, {}, {}, PRISM_GRID_EDGES});
+  PrefilterSettings settings{options.size, options.levels, options.method, options.samples, options.sampleGrowth, {}, {}, PRISM_GRID_EDGES};
+  settings.kappa = options.kappa;
+  PrefilterPass prefilter(ctx, runner, settings);
   IrradiancePass irradiance(ctx, IrradiancePass::kFileFace);  // the file's attribute: from a fine level
   const uint32_t srcSize = source.cube.desc.width;
   const FilterPlan plan = filterPlan(options.brightTexels, prefilter, srcSize);
   std::optional<BrightSplitPass> split;
   if (plan.split) split.emplace(ctx, options.brightTexels);
+  std::optional<CubeMoments> moments;
+  if (plan.moments) moments.emplace(ctx, source.cube);
 
   BakeReport report;
   report.device = ctx.deviceName();
@@ -61,10 +64,11 @@ BakeReport runBake(const BakeOptions& options) {
     if (plan.split)
       timed(plan.mirrorInSplit ? "bright split + level 0" : "bright split",
             [&](VkCommandBuffer cmd) { split->record(cmd, source.cube, plan.mirrorInSplit ? &mirror : nullptr); });
+    if (plan.moments) timed("moments", [&](VkCommandBuffer cmd) { moments->record(cmd); });
     const std::optional<BrightSplit> out = split ? std::make_optional(split->output()) : std::nullopt;
     for (uint32_t level = plan.firstLevel(); level < prefilter.levels(); ++level)
       timed("prefilter " + std::to_string(level), [&](VkCommandBuffer cmd) {
-        prefilter.recordLevels(cmd, source.cube, source.sampler, level, 1, out ? &*out : nullptr);
+        prefilter.recordLevels(cmd, source.cube, source.sampler, level, 1, out ? &*out : nullptr, moments ? &*moments : nullptr);
       });
     timed("irradiance SH", [&](VkCommandBuffer cmd) { irradiance.record(cmd, source.cube, source.sampler); });
   }

@@ -14,9 +14,12 @@ struct BakeOptions {
   std::filesystem::path out;  // .exr
   uint32_t size = 128;        // face size of the prefiltered cube
   uint32_t levels = 0;        // 0: the whole chain
-  PrefilterMethod method = PrefilterMethod::Importance;
-  uint32_t samples = 256;     // offline: the accurate setting (docs/BENCHMARKS.md)
+  // Deterministic, within 1 % of the GGX integral on every level with alpha >= 0.05 for a sun and for
+  // soft boxes alike (docs/BENCHMARKS.md, "The baked file at its own pixels").
+  PrefilterMethod method = PrefilterMethod::Quadrature;
+  uint32_t samples = 256;     // importance sampling (not the default method): the accurate setting (docs/BENCHMARKS.md)
   float sampleGrowth = 4.0f;
+  float kappa = 0.3f;  // quadrature (PrefilterSettings::kappa)
   // Integrated exactly (PrefilterSettings::brightTexels; 0: off): offline, as many as the list holds.
   uint32_t brightTexels = PRISM_BRIGHT_CAPACITY;
   bool validate = false;

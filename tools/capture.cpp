@@ -97,8 +97,10 @@ CaptureReport runCapture(const CaptureOptions& options) {
       CommandRunner runner(ctx);
       const BakeOptions offline;
       PrefilterSettings file = renderer.prefilter().settings();
+      file.method = offline.method;
       file.samples = offline.samples;
       file.sampleGrowth = offline.sampleGrowth;
+      file.kappa = offline.kappa;
       std::optional<Scene> whole;  // (the renderer keeps a reference to its scene)
       std::optional<Renderer> once;
       if (scene.probe.update == ProbeSettings::Update::TimeSliced) {

@@ -99,18 +99,21 @@ int main(int argc, char** argv) {
   cap->add_option("--reference-out", capture.referenceOut, "with --compare-reference: write the reference image here");
 
   prism::BakeOptions bake;
-  std::string bakeMethod = "importance";
+  std::string bakeMethod = "quadrature";
   auto* bk = app.add_subcommand("bake", "prefilter a distant environment offline into a mip-mapped OpenEXR cube map");
   bk->add_option("--env", bake.env, "environment: lat-long .hdr/.exr or an OpenEXR cube map")->required()->check(CLI::ExistingFile);
   bk->add_option("--size", bake.size, "face size of the output (a power of two)")->required()->check(CLI::Range(1u, 16384u));
   bk->add_option("--levels", bake.levels, "prefiltered levels (default: the whole chain)")->check(CLI::Range(1u, 16u));
-  bk->add_option("--method", bakeMethod, "prefilter method: importance or kernel")->check(CLI::IsMember({"importance", "kernel"}));
-  bk->add_option("--samples", bake.samples, "importance samples per texel at level 1 (default 256)")->check(CLI::Range(1u, 65536u));
-  bk->add_option("--growth", bake.sampleGrowth, "importance samples grow by this factor per level (default 4)")
+  bk->add_option("--method", bakeMethod, "prefilter method: quadrature, importance or kernel (default: quadrature)")
+      ->check(CLI::IsMember({"importance", "kernel", "quadrature"}));
+  bk->add_option("--kappa", bake.kappa, "quadrature: largest cell radius over its distance from the lobe, at levels with alpha >= 0.05 (default 0.3)")
+      ->check(CLI::Range(0.01f, 1.0f));
+  bk->add_option("--samples", bake.samples, "importance: samples per texel at level 1 (default 256)")->check(CLI::Range(1u, 65536u));
+  bk->add_option("--growth", bake.sampleGrowth, "importance: samples grow by this factor per level (default 4)")
       ->check(prism::cli::finiteRange(1.0, 4.0));
   addBrightOption(bk, bake.brightTexels,
-                  "brightest environment texels integrated exactly, the rest sampled: a count (0: off) or auto "
-                  "(size^2 / 128, 128..1024; default 1024)");
+                  "importance: brightest environment texels integrated exactly, the rest sampled: a count (0: off) or "
+                  "auto (size^2 / 128, 128..1024; default 1024)");
   bk->add_option("--out", bake.out, "output OpenEXR cube map (.exr)")->required();
   bk->add_flag("--validate", bake.validate, "enable Vulkan validation and synchronization validation");
   bk->add_flag("--warm-up", bake.warmUp, "filter once untimed before the timed run (timings without first-touch costs; twice the work)");

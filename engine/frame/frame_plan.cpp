@@ -59,8 +59,11 @@ uint32_t autoProbeSize(const Scene& scene, uint32_t width, uint32_t height) {
 
 FilterPlan filterPlan(uint32_t brightTexels, const PrefilterPass& prefilter, uint32_t sourceSize) {
   FilterPlan plan;
-  for (uint32_t level = 1; level < prefilter.levels(); ++level) plan.split = plan.split || prefilter.computes(level);
-  plan.split = plan.split && brightTexels != 0;
+  bool filtered = false;  // some level above the mirror is computed
+  for (uint32_t level = 1; level < prefilter.levels(); ++level) filtered = filtered || prefilter.computes(level);
+  const bool quadrature = prefilter.settings().method == PrefilterMethod::Quadrature;
+  plan.moments = filtered && quadrature;
+  plan.split = filtered && !quadrature && brightTexels != 0;
   // (The split writes the mirror level at texel centres only.)
   plan.mirrorInSplit = plan.split && sourceSize == prefilter.settings().size && prefilter.computes(0) &&
                        prefilter.settings().grid == PRISM_GRID_CENTRES;
@@ -68,8 +71,10 @@ FilterPlan filterPlan(uint32_t brightTexels, const PrefilterPass& prefilter, uin
 }
 
 void recordFilter(VkCommandBuffer cmd, const FilterPlan& plan, BrightSplitPass* split, PrefilterPass& prefilter,
-                  const Image& source, VkSampler sampler) {
+                  const Image& source, VkSampler sampler, const CubeMoments* moments) {
   if (plan.split && !split) throw Error("recordFilter: the plan has a bright split but no split pass was given");
+  if (plan.moments && !moments) throw Error("recordFilter: the plan reads the source's moments but none were given");
+  if (plan.moments) moments->record(cmd);
   std::optional<BrightSplit> out;
   if (plan.split) {
     const MirrorTarget mirror = prefilter.mirrorTarget();
@@ -77,7 +82,8 @@ void recordFilter(VkCommandBuffer cmd, const FilterPlan& plan, BrightSplitPass* 
     out = split->output();
   }
   for (uint32_t level = plan.firstLevel(); level < prefilter.levels(); ++level)
-    if (prefilter.computes(level)) prefilter.recordLevels(cmd, source, sampler, level, 1, out ? &*out : nullptr);
+    if (prefilter.computes(level))
+      prefilter.recordLevels(cmd, source, sampler, level, 1, out ? &*out : nullptr, plan.moments ? moments : nullptr);
 }
 
 }  // namespace prism

@@ -36,13 +36,16 @@ struct FilterPlan {
   // The split also writes the mirror level, from the texels it reads anyway: the source has the
   // cube's face size and level 0 is computed. No prefilter dispatch computes level 0 then.
   bool mirrorInSplit = false;
+  // The source's luminance moments (CubeMoments): the quadrature method reads them, not a split.
+  bool moments = false;
   uint32_t firstLevel() const { return mirrorInSplit ? 1 : 0; }
 };
 FilterPlan filterPlan(uint32_t brightTexels, const PrefilterPass& prefilter, uint32_t sourceSize);
 
-// The whole filter into one command buffer (offline use: tests, tools): the split when planned
-// (`split` must then be given), then every computed level from plan.firstLevel().
+// The whole filter into one command buffer (offline use: tests, tools): the split or the moments
+// when planned (`split` or `moments`, of this source, must then be given), then every computed
+// level from plan.firstLevel().
 void recordFilter(VkCommandBuffer cmd, const FilterPlan& plan, BrightSplitPass* split, PrefilterPass& prefilter,
-                  const Image& source, VkSampler sampler);
+                  const Image& source, VkSampler sampler, const CubeMoments* moments = nullptr);
 
 }  // namespace prism

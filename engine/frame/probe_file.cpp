@@ -23,9 +23,11 @@ ProbeFile filterForFile(const Context& ctx, CommandRunner& runner, const Image& 
   const FilterPlan plan = filterPlan(brightTexels, prefilter, source.desc.width);
   std::optional<BrightSplitPass> split;
   if (plan.split) split.emplace(ctx, brightTexels);
+  std::optional<CubeMoments> moments;
+  if (plan.moments) moments.emplace(ctx, source);
   IrradiancePass irradiance(ctx, IrradiancePass::kFileFace);
   VkCommandBuffer cmd = runner.begin();
-  recordFilter(cmd, plan, split ? &*split : nullptr, prefilter, source, sampler);
+  recordFilter(cmd, plan, split ? &*split : nullptr, prefilter, source, sampler, moments ? &*moments : nullptr);
   irradiance.record(cmd, source, sampler);
   runner.submitAndWait();
   return {prefilter.read(runner), prefilterMeta(prefilter, irradiance)};

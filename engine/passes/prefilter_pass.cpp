@@ -12,12 +12,15 @@
 
 namespace prism {
 
-const char* methodName(PrefilterMethod m) { return m == PrefilterMethod::Kernel ? "kernel" : "importance"; }
+const char* methodName(PrefilterMethod m) {
+  return m == PrefilterMethod::Kernel ? "kernel" : m == PrefilterMethod::Quadrature ? "quadrature" : "importance";
+}
 
 PrefilterMethod parseMethod(const std::string& name) {
   if (name == "importance") return PrefilterMethod::Importance;
   if (name == "kernel") return PrefilterMethod::Kernel;
-  throw Error("unknown prefilter method '" + name + "' (known: importance, kernel)");
+  if (name == "quadrature") return PrefilterMethod::Quadrature;
+  throw Error("unknown prefilter method '" + name + "' (known: importance, kernel, quadrature)");
 }
 
 float levelRoughness(uint32_t level, uint32_t levels) { return levels <= 1 ? 0.0f : float(level) / float(levels - 1); }
@@ -39,6 +42,8 @@ PrefilterPass::PrefilterPass(const Context& ctx, CommandRunner& runner, const Pr
     throw Error("prefilter sample count must be in 1..65536");
   if (!(settings_.sampleGrowth >= 1.0f && settings_.sampleGrowth <= 16.0f))  // (NaN fails too)
     throw Error("prefilter sample growth must be a finite number in 1..16");
+  if (!(settings_.kappa > 0.0f && settings_.kappa <= 1.0f) || !(settings_.sharpKappa > 0.0f && settings_.sharpKappa <= 1.0f))
+    throw Error("prefilter quadrature kappa must be in (0, 1]");
   std::memset(emptyList_.mapped, 0, sizeof(gpu::BrightHeader) + sizeof(gpu::GpuBright));
   ImageDesc d;
   d.format = VK_FORMAT_R16G16B16A16_SFLOAT;
@@ -90,6 +95,11 @@ uint32_t PrefilterPass::samplesAtLevel(uint32_t level) const {
   return uint32_t(std::clamp(n, 1.0, 65536.0));
 }
 
+float PrefilterPass::kappaAtLevel(uint32_t level) const {
+  const float r = levelRoughness(level, levels());
+  return r * r < 0.05f ? std::max(settings_.kappa, settings_.sharpKappa) : settings_.kappa;
+}
+
 std::vector<float> PrefilterPass::roughnessPerLevel() const {
   std::vector<float> r;
   for (uint32_t l = 0; l < levels(); ++l) r.push_back(levelRoughness(l, levels()));
@@ -104,9 +114,15 @@ CubeMips PrefilterPass::read(CommandRunner& runner) const {
 }
 
 void PrefilterPass::recordLevels(VkCommandBuffer cmd, const Image& source, VkSampler sampler, uint32_t firstLevel,
-                                 uint32_t levelCount, const BrightSplit* split) {
+                                 uint32_t levelCount, const BrightSplit* split, const CubeMoments* moments) {
   if (levelCount == 0) return;
   if (firstLevel + levelCount > levels()) throw Error("PrefilterPass::recordLevels: levels out of range");
+  const bool quadrature = settings_.method == PrefilterMethod::Quadrature;
+  const bool filtered = firstLevel + levelCount > 1;  // a level above the mirror
+  if (quadrature && filtered && (!moments || moments->size() != source.desc.width || moments->levels() != source.desc.mipLevels))
+    throw Error("PrefilterPass::recordLevels: quadrature needs the source's moments");
+  if (quadrature && split) throw Error("PrefilterPass::recordLevels: quadrature reads the whole source, not a split");
+  if (quadrature && filtered && source.desc.width > 4096) throw Error("PrefilterPass: quadrature reads sources of at most 4096 texels a face");
   const uint32_t sourceSize = source.desc.width, sourceLevels = source.desc.mipLevels;
   constexpr ImageState kShaderWrite = state::computeWrite;
   // Each call leaves its levels ready to sample: last frame's reads of them finish first, their old
@@ -116,6 +132,7 @@ void PrefilterPass::recordLevels(VkCommandBuffer cmd, const Image& source, VkSam
   for (uint32_t level = firstLevel; level < firstLevel + levelCount; ++level) {
     // Above the mirror level, with the split: the residual (and the list, integrated exactly).
     const bool residual = split && level > 0;
+    const bool cells = quadrature && level > 0;
     const uint32_t n = std::max(1u, settings_.size >> level);
     // The mirror level copies the source level of its own size texel for texel where there is one
     // (texelFetch of that level as layers: one tap, not a filtered cube lookup).
@@ -124,12 +141,17 @@ void PrefilterPass::recordLevels(VkCommandBuffer cmd, const Image& source, VkSam
     const bool fetch = level == 0 && (sourceSize >> same) == n && settings_.grid == PRISM_GRID_CENTRES;
     bindProgram(ctx_, cmd, program_,
                 {Bind::sampled(PRISM_BIND_SOURCE, residual ? split->residual->view.get() : source.view.get(), sampler),
-                 Bind::sampled(PRISM_BIND_SOURCE_VIEW, source.mipViews.at(same), sampler_),
+                 cells ? Bind::sampled(PRISM_BIND_SOURCE_VIEW, moments->sourceLayers(), moments->sampler())
+                       : Bind::sampled(PRISM_BIND_SOURCE_VIEW, source.mipViews.at(same), sampler_),
+                 // (Read by quadrature only; any 2D array view where it is not.)
+                 cells ? Bind::sampled(PRISM_BIND_MOMENTS, moments->momentLayers(), moments->sampler())
+                       : Bind::sampled(PRISM_BIND_MOMENTS, source.mipViews.at(same), sampler_),
                  Bind::buf(PRISM_BIND_KERNEL, taps_.buffer), Bind::buf(PRISM_BIND_BRIGHT, residual ? split->list : emptyList_.buffer),
                  Bind::storage(PRISM_BIND_TARGET, cube_.mipViews[level])});
     const uint32_t readLevels = residual ? split->residual->desc.mipLevels : sourceLevels;
-    const uint32_t method = level == 0 ? PRISM_PREFILTER_MIRROR
+    const uint32_t method = level == 0                                    ? PRISM_PREFILTER_MIRROR
                             : settings_.method == PrefilterMethod::Kernel ? PRISM_PREFILTER_KERNEL
+                            : quadrature                                  ? PRISM_PREFILTER_QUADRATURE
                                                                           : PRISM_PREFILTER_IMPORTANCE;
     const uint32_t count = settings_.method == PrefilterMethod::Kernel ? levelTaps_[level].second : samplesAtLevel(level);
     // A group per texel when a lane per texel would leave the device idle: fewer texels than
@@ -146,7 +168,8 @@ void PrefilterPass::recordLevels(VkCommandBuffer cmd, const Image& source, VkSam
     push.sourceSize = sourceSize;
     push.sourceLevels = readLevels;
     push.perGroup = perGroup ? 1u : 0u;
-    push.inverseLobeWeight = residual ? float(inverseLobeWeight_[level]) : 0.0f;
+    push.inverseLobeWeight = residual || cells ? float(inverseLobeWeight_[level]) : 0.0f;
+    push.kappa = kappaAtLevel(level);
     push.mirrorFetch = fetch ? 1u : 0u;
     push.lodBias = residual ? kSplitLodBias : kLodBias;
     push.grid = settings_.grid;

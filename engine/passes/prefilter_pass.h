@@ -11,6 +11,7 @@
 
 #include "base/host_image.h"
 #include "passes/bright_split_pass.h"
+#include "passes/cube_moments.h"
 #include "cube_map.h"
 #include "shared.h"
 #include "vk/barriers.h"
@@ -20,9 +21,13 @@
 
 namespace prism {
 
-enum class PrefilterMethod { Importance, Kernel };
+// Importance: GGX importance sampling with per-sample LOD (with or without the bright split);
+// Kernel: fixed fitted taps; Quadrature: hierarchical quadrature over the source's mips with their
+// luminance moments (CubeMoments), deterministic, for any source (a sun, soft boxes) at a cost that
+// grows with the output's texels and the log of the source's.
+enum class PrefilterMethod { Importance, Kernel, Quadrature };
 const char* methodName(PrefilterMethod m);
-PrefilterMethod parseMethod(const std::string& name);  // "importance" | "kernel"; throws naming the value
+PrefilterMethod parseMethod(const std::string& name);  // "importance" | "kernel" | "quadrature"; throws naming the value
 
 struct PrefilterSettings {
   uint32_t size = 128;    // face size of the prefiltered cube (and its level 0)
@@ -41,6 +46,11 @@ struct PrefilterSettings {
   // or OpenEXR's cube pixel positions (PRISM_GRID_EDGES, for a file: bake, --dump-probe), whose
   // edge pixels lie on the cube's edges, so that the file holds each pixel's own integral.
   uint32_t grid = PRISM_GRID_CENTRES;
+  // Quadrature: a cell is used whole where its angular radius is at most kappa x its distance from
+  // the lobe's centre (or x the lobe's width, nearer); smaller is more accurate and slower. Levels
+  // with alpha < 0.05, whose lobes leave little weight beyond a few texels, use sharpKappa.
+  float kappa = 0.3f;
+  float sharpKappa = 0.7f;
 };
 
 // Perceptual roughness of level `level` out of `levels`: level / (levels - 1) (0 for one level).
@@ -53,9 +63,10 @@ class PrefilterPass {
   // Records levels firstLevel .. firstLevel + levelCount - 1 from `source` (a cube with its mips in
   // a shader-read state visible to compute; `sampler` filters it). With `split` (the source's
   // BrightSplit, recorded before), the levels above the mirror read its residual and integrate its
-  // list; without, the source itself. Leaves the levels in kReadyState.
+  // list; without, the source itself. Quadrature reads `moments` (the source's, recorded before)
+  // and no split. Leaves the levels in kReadyState.
   void recordLevels(VkCommandBuffer cmd, const Image& source, VkSampler sampler, uint32_t firstLevel, uint32_t levelCount,
-                    const BrightSplit* split = nullptr);
+                    const BrightSplit* split = nullptr, const CubeMoments* moments = nullptr);
 
   const Image& cube() const { return cube_; }
   VkSampler sampler() const { return sampler_; }
@@ -64,6 +75,7 @@ class PrefilterPass {
   bool computes(uint32_t level) const { return settings_.computedLevels.empty() || settings_.computedLevels.at(level); }
   std::vector<float> roughnessPerLevel() const;
   uint32_t samplesAtLevel(uint32_t level) const;  // importance samples per texel at `level`
+  float kappaAtLevel(uint32_t level) const;       // quadrature's kappa at `level`
   // Where the split writes the mirror level (BrightSplitPass::record).
   MirrorTarget mirrorTarget() const { return {&cube_, kReadyState}; }
   // Every level, read back (after its last recording has finished).

@@ -108,11 +108,11 @@ Image createImage(const Context& ctx, const ImageDesc& desc) {
 }
 
 UniqueImageView createImageView(const Context& ctx, const Image& image, VkImageViewType type, uint32_t mip,
-                                uint32_t baseLayer, uint32_t layers) {
-  if (mip >= image.desc.mipLevels || baseLayer + layers > image.layers())
+                                uint32_t baseLayer, uint32_t layers, uint32_t mips) {
+  if (mips == 0 || mip + mips > image.desc.mipLevels || baseLayer + layers > image.layers())
     throw Error("image view outside its image (mip " + std::to_string(mip) + ", layers " + std::to_string(baseLayer) + ".." +
                 std::to_string(baseLayer + layers) + ")");
-  return makeView(ctx.device(), image.image, type, image.desc.format, image.desc.aspect, mip, 1, layers, baseLayer);
+  return makeView(ctx.device(), image.image, type, image.desc.format, image.desc.aspect, mip, mips, layers, baseLayer);
 }
 
 UniqueSampler createSampler(const Context& ctx, const SamplerDesc& desc) {

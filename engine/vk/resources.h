@@ -39,10 +39,10 @@ struct Image {
 };
 
 Image createImage(const Context& ctx, const ImageDesc& desc);
-// A further view of `image`: `layers` layers from `baseLayer` of mip `mip` (e.g. one layer of an
-// array as a 2D attachment).
+// A further view of `image`: `layers` layers from `baseLayer` of `mips` mips from `mip` (e.g. one
+// layer of an array as a 2D attachment, or a cube's faces as a 2D array for texelFetch).
 UniqueImageView createImageView(const Context& ctx, const Image& image, VkImageViewType type, uint32_t mip,
-                                uint32_t baseLayer, uint32_t layers);
+                                uint32_t baseLayer, uint32_t layers, uint32_t mips = 1);
 
 uint32_t mipCount(uint32_t size);
 

@@ -1,5 +1,5 @@
 // What a user reads of a baked file, at the file's own pixels, against the source's own integral:
-// prism bake of a real HDR with a sun (rooitou_park_1k.hdr: a 69 000 sun), read with OpenEXR's
+// prism bake of real HDRs (rooitou_park_1k.hdr: a 69 000 sun; the studio; Kerner's), read with OpenEXR's
 // functions at OpenEXR's pixel directions (Imf::CubeMap::direction: edge pixels on the cube's
 // edges), each level against the brute-force GGX integral (N = V = R, alpha = roughness^2 from the
 // file's `roughness` attribute) over every pixel of the lat-long with its exact solid angle
@@ -114,11 +114,18 @@ void expectLevelsMatch(const std::vector<FileLevel>& levels, const std::vector<f
 
 }  // namespace
 
-TEST(BakeAccuracy, FileHoldsTheGgxIntegralAtItsOwnPixels) {
+// Bake's default on three real HDRs: the park's 69 000 sun, the studio's soft boxes (larger than
+// any bright list: the importance default was 4.5 % off at level 2 there), Kerner's room.
+class BakeAccuracy : public ::testing::TestWithParam<const char*> {};
+INSTANTIATE_TEST_SUITE_P(Environments, BakeAccuracy,
+                         ::testing::Values("rooitou_park_1k.hdr", "studio_small_03_1k.hdr", "kerner_latlong_1k.exr"),
+                         [](const auto& info) { return std::string(info.param).substr(0, std::string(info.param).find('_')); });
+
+TEST_P(BakeAccuracy, FileHoldsTheGgxIntegralAtItsOwnPixels) {
   const fs::path dir = fs::temp_directory_path() / ("prism_bake_accuracy_" + std::to_string(::getpid()));
   fs::create_directories(dir);
   prism::BakeOptions options;
-  options.env = prism::assetDirectory() / "env" / "rooitou_park_1k.hdr";
+  options.env = prism::assetDirectory() / "env" / GetParam();
   options.out = dir / "f.exr";
   options.size = 128;
   options.validate = true;

@@ -46,8 +46,10 @@ Result prefilter(prism::Context& ctx, prism::CommandRunner& runner, const prism:
   const prism::FilterPlan plan = prism::filterPlan(bright, pass, source.size);
   std::optional<prism::BrightSplitPass> split;
   if (plan.split) split.emplace(ctx, bright);
+  std::optional<prism::CubeMoments> moments;
+  if (plan.moments) moments.emplace(ctx, env.cube);
   VkCommandBuffer cmd = runner.begin();
-  prism::recordFilter(cmd, plan, split ? &*split : nullptr, pass, env.cube, env.sampler);
+  prism::recordFilter(cmd, plan, split ? &*split : nullptr, pass, env.cube, env.sampler, moments ? &*moments : nullptr);
   irradiance.record(cmd, env.cube, env.sampler);
   runner.submitAndWait();
   return {pass.read(runner), irradiance.read()};
@@ -125,6 +127,9 @@ TEST_F(GpuTest, PrefilterMatchesTheReferencePerLevel) {
       {"studio_small_03_1k.hdr", prism::PrefilterMethod::Importance, 64, 2.0f, 0, 0.18, 0.04},
       {"studio_small_03_1k.hdr", prism::PrefilterMethod::Importance, 256, 4.0f, 0, 0.035, 0.017},
       {"studio_small_03_1k.hdr", prism::PrefilterMethod::Kernel, 0, 1.0f, 0, 0.33, 0.16},
+      // Bake's default: the quadrature (no samples, no split; measured 0.14 / 0.10 %).
+      {"studio_small_03_1k.hdr", prism::PrefilterMethod::Quadrature, 0, 1.0f, 0, 0.003, 0.002},
+      {"rooitou_park_1k.hdr", prism::PrefilterMethod::Quadrature, 0, 1.0f, 0, 0.003, 0.002},
       {"rooitou_park_1k.hdr", prism::PrefilterMethod::Importance, 48, 2.0f, kAuto, 0.0045, 0.0015},
       {"rooitou_park_1k.hdr", prism::PrefilterMethod::Importance, 256, 4.0f, 1024, 0.002, 0.002},
       {"rooitou_park_1k.hdr", prism::PrefilterMethod::Importance, 64, 2.0f, 0, 0.33, 0.06},
