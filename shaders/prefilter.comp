@@ -14,9 +14,10 @@
 
 layout(local_size_x = PRISM_PREFILTER_GROUP, local_size_y = PRISM_PREFILTER_GROUP, local_size_z = 1) in;
 layout(binding = PRISM_BIND_SOURCE) uniform samplerCube source;
-// The source level of the output's size as layers (mirror); quadrature: every level, as layers.
+// The source level of the output's size as layers (mirror); quadrature: the source's cells' power
+// and horizon half-height, every mip as layers (CubeMoments).
 layout(binding = PRISM_BIND_SOURCE_VIEW) uniform sampler2DArray sameSize;
-layout(binding = PRISM_BIND_MOMENTS) uniform sampler2DArray moments;  // quadrature: the source's (cube_moments.comp)
+layout(binding = PRISM_BIND_MOMENTS) uniform sampler2DArray cells;  // quadrature: the cells' centroids and spreads
 layout(binding = PRISM_BIND_TARGET, rgba16f) uniform writeonly image2DArray target;
 layout(std430, binding = PRISM_BIND_KERNEL) readonly buffer KernelBlock { GpuTap taps[]; };
 layout(std430, binding = PRISM_BIND_BRIGHT) readonly buffer BrightBlock {
@@ -24,6 +25,9 @@ layout(std430, binding = PRISM_BIND_BRIGHT) readonly buffer BrightBlock {
   GpuBright bright[];
 };
 layout(push_constant) uniform PushBlock { PrefilterPush pc; };
+// The method (PRISM_PREFILTER_*; pc.method is the same): a pipeline of its own per method, so that
+// none carries another's code (lavapipe runs masked branches' code too).
+layout(constant_id = 0) const uint kMethod = PRISM_PREFILTER_IMPORTANCE;
 
 vec3 finiteHalf(vec3 c) {
   c = mix(c, vec3(0.0), isnan(c));
@@ -120,7 +124,8 @@ vec3 brightSumShared(vec3 R) {
 // kappa times its distance from R (less r), or than the lobe's width where it is nearer (farther
 // than three widths, a larger kappa). A cell
 // used whole counts as its power (mean radiance x exact solid angle) at its luminance centroid c,
-// weighted by the lobe's mean over the cell's spread: w(c) + s^2 lap w(c) / 4 (ggx.h). A sun inside
+// weighted by the lobe's mean over the cell's spread: w(c) + s^2 lap w(c) / 4 (ggx.h); the cells
+// come precomputed (CubeMoments). A sun inside
 // a coarse cell is where it is; the far field costs a few cells. Divided by W, like the bright list.
 // The walk needs no stack: the cells of a face form a complete quadtree, so the next cell after
 // one that is done is its next sibling, or its parent's next sibling, and so on up to the face.
@@ -142,33 +147,28 @@ vec3 quadratureSum(vec3 R) {
     const float r = 1.5 * il / float(n);  // the cell's half side, 1 / n on the face plane, with a margin
     const vec3 c = p * il;
     const float gap = length(R - c) - r;
-    if (mip > 0u && r > (gap < kFar * width ? pc.kappa : farKappa) * max(gap, width)) {
+    if (mip > pc.finestMip && r > (gap < kFar * width ? pc.kappa : farKappa) * max(gap, width)) {
       --mip;  // its first child
       x *= 2u;
       y *= 2u;
       continue;
     }
-    const vec4 m = texelFetch(moments, ivec3(x, y, face), int(mip));
-    if (m.w > 0.0) {
-      const vec3 mean = m.xyz / m.w;
-      const float spread = max(1.0 - dot(mean, mean), 0.0);
-      const vec3 l = normalize(mean);
-      const vec3 diff = R - l;
-      const float e = dot(diff, diff);
-      // Across the horizon (n.l = 0, where w is cut and has a kink) the cell's heights n.l are
-      // taken as uniform over +-rho, rho^2 = 3 s^2 / 2 (a square's): w = (a^2/d)^2 E[max(n.l, 0)].
-      const float h = 1.0 - 0.5 * e, rho = sqrt(1.5 * spread);
-      float weight;
-      if (abs(h) < rho) {
-        const float q = a2 / (a2 + 0.25 * (1.0 - a2) * e);
-        weight = q * q * (h + rho) * (h + rho) / (4.0 * rho);
-      } else {
-        const vec2 w = ggxLobeWeightAndLaplacian(e, a2);
-        weight = max(w.x + 0.25 * spread * w.y, 0.0);
-      }
-      weight *= cubeTexelSolidAngle(x, y, n);
-      sum += texelFetch(sameSize, ivec3(x, y, face), int(mip)).rgb * weight;
+    const vec4 cell = texelFetch(cells, ivec3(x, y, face), int(mip));  // centroid, spread
+    const vec4 power = texelFetch(sameSize, ivec3(x, y, face), int(mip));  // power, rho
+    const vec3 diff = R - cell.xyz;
+    const float e = dot(diff, diff);
+    // Across the horizon (n.l = 0, where w is cut and has a kink) the cell's heights n.l are taken
+    // as uniform over +-rho: w = (a^2/d)^2 E[max(n.l, 0)].
+    const float h = 1.0 - 0.5 * e, rho = power.w;
+    float weight;
+    if (abs(h) < rho) {
+      const float q = a2 / (a2 + 0.25 * (1.0 - a2) * e);
+      weight = q * q * (h + rho) * (h + rho) / (4.0 * rho);
+    } else {
+      const vec2 w = ggxLobeWeightAndLaplacian(e, a2);
+      weight = max(w.x + 0.25 * cell.w * w.y, 0.0);
     }
+    sum += power.rgb * weight;
     // The next cell: up past every last child (x and y odd), then the next sibling, or the next face.
     while (mip < coarsest && (x & y & 1u) != 0u) {
       x >>= 1u;
@@ -193,7 +193,7 @@ void main() {
   bool perGroup = pc.perGroup != 0u;
   uvec2 texel = perGroup ? gl_WorkGroupID.xy : gl_GlobalInvocationID.xy;
   uint face = gl_GlobalInvocationID.z;
-  if (perGroup && pc.method == PRISM_PREFILTER_IMPORTANCE) {
+  if (perGroup && kMethod == PRISM_PREFILTER_IMPORTANCE) {
     // Small levels: few texels, many samples each. One group per texel, the samples and the
     // bright entries split over its lanes and summed in a fixed tree (deterministic), so the level
     // is not latency-bound.
@@ -222,15 +222,15 @@ void main() {
   float weight = 0.0;
 
   if (!inside) {
-  } else if (pc.method == PRISM_PREFILTER_MIRROR) {
+  } else if (kMethod == PRISM_PREFILTER_MIRROR) {
     // The source level whose texels match the output's: that texel (pc.mirrorFetch = 1), else filtered.
     sum = pc.mirrorFetch != 0u ? texelFetch(sameSize, ivec3(texel, face), 0).rgb
                              : textureLod(source, R, max(0.0, log2(sourceSize / float(n)))).rgb;
     weight = 1.0;
-  } else if (pc.method == PRISM_PREFILTER_QUADRATURE) {
+  } else if (kMethod == PRISM_PREFILTER_QUADRATURE) {
     sum = quadratureSum(R);
     weight = 1.0;
-  } else if (pc.method == PRISM_PREFILTER_IMPORTANCE) {
+  } else if (kMethod == PRISM_PREFILTER_IMPORTANCE) {
     vec4 s = importanceSum(R, 0u, 1u, pc.count);
     sum = s.rgb;
     weight = s.a;
@@ -244,6 +244,7 @@ void main() {
     }
     weight = 1.0;
   }
-  vec3 b = brightSumShared(R);
+  const bool listed = kMethod == PRISM_PREFILTER_IMPORTANCE || kMethod == PRISM_PREFILTER_KERNEL;
+  const vec3 b = listed ? brightSumShared(R) : vec3(0.0);  // (a constant condition: uniform control flow)
   if (inside) imageStore(target, ivec3(texel, face), vec4(finiteHalf(sum / max(weight, 1e-20) + b), 1.0));
 }

@@ -6,6 +6,7 @@
 // 2001: A0 = pi, A1 = 2 pi / 3, A2 = pi / 4).
 #include "cube_map.h"
 #include "shared.h"
+#include "sh_basis.glsl"
 
 layout(local_size_x = PRISM_SH_GROUP) in;
 layout(binding = PRISM_BIND_SOURCE) uniform samplerCube source;
@@ -23,16 +24,7 @@ void main() {
   for (uint id = lane; id < total; id += PRISM_SH_GROUP) {
     uint face = id / (n * n), j = (id / n) % n, i = id % n;
     vec3 d = normalize(cubeDirection(face, (vec2(i, j) + 0.5) / float(n)));
-    vec3 L = textureLod(source, d, float(pc.mip)).rgb * cubeTexelSolidAngle(i, j, n);
-    c[0] += L * 0.282095;
-    c[1] += L * 0.488603 * d.y;
-    c[2] += L * 0.488603 * d.z;
-    c[3] += L * 0.488603 * d.x;
-    c[4] += L * 1.092548 * d.x * d.y;
-    c[5] += L * 1.092548 * d.y * d.z;
-    c[6] += L * 0.315392 * (3.0 * d.z * d.z - 1.0);
-    c[7] += L * 1.092548 * d.x * d.z;
-    c[8] += L * 0.546274 * (d.x * d.x - d.y * d.y);
+    addSH9(c, textureLod(source, d, float(pc.mip)).rgb * cubeTexelSolidAngle(i, j, n), d);
   }
   for (int k = 0; k < 9; ++k) partial[lane][k] = c[k];
   barrier();
@@ -41,8 +33,5 @@ void main() {
       for (int k = 0; k < 9; ++k) partial[lane][k] += partial[lane + stride][k];
     barrier();
   }
-  if (lane < 9u) {
-    float band = lane == 0u ? float(PRISM_PI) : lane < 4u ? float(2.0 * PRISM_PI / 3.0) : float(PRISM_PI / 4.0);
-    sh.coeffs[lane] = vec4(partial[0][lane] * band, 0.0);
-  }
+  if (lane < 9u) sh.coeffs[lane] = vec4(partial[0][lane] * cosineBand(lane), 0.0);
 }

@@ -41,7 +41,7 @@ BakeReport runBake(const BakeOptions& options) {
   std::optional<BrightSplitPass> split;
   if (plan.split) split.emplace(ctx, options.brightTexels);
   std::optional<CubeMoments> moments;
-  if (plan.moments) moments.emplace(ctx, source.cube);
+  if (plan.moments) moments.emplace(ctx, source.cube, prefilter.quadratureFinestMip(srcSize));
 
   BakeReport report;
   report.device = ctx.deviceName();
@@ -64,13 +64,16 @@ BakeReport runBake(const BakeOptions& options) {
     if (plan.split)
       timed(plan.mirrorInSplit ? "bright split + level 0" : "bright split",
             [&](VkCommandBuffer cmd) { split->record(cmd, source.cube, plan.mirrorInSplit ? &mirror : nullptr); });
-    if (plan.moments) timed("moments", [&](VkCommandBuffer cmd) { moments->record(cmd); });
+    if (plan.moments) timed("cells", [&](VkCommandBuffer cmd) { moments->record(cmd); });
     const std::optional<BrightSplit> out = split ? std::make_optional(split->output()) : std::nullopt;
     for (uint32_t level = plan.firstLevel(); level < prefilter.levels(); ++level)
       timed("prefilter " + std::to_string(level), [&](VkCommandBuffer cmd) {
         prefilter.recordLevels(cmd, source.cube, source.sampler, level, 1, out ? &*out : nullptr, moments ? &*moments : nullptr);
       });
-    timed("irradiance SH", [&](VkCommandBuffer cmd) { irradiance.record(cmd, source.cube, source.sampler); });
+    timed("irradiance SH", [&](VkCommandBuffer cmd) {
+      if (moments) irradiance.record(cmd, *moments);  // from the cells, at their centroids
+      else irradiance.record(cmd, source.cube, source.sampler);
+    });
   }
   CubeMips mips = prefilter.read(runner);
   CubeExrMeta meta = prefilterMeta(prefilter, irradiance);

@@ -24,11 +24,12 @@ ProbeFile filterForFile(const Context& ctx, CommandRunner& runner, const Image& 
   std::optional<BrightSplitPass> split;
   if (plan.split) split.emplace(ctx, brightTexels);
   std::optional<CubeMoments> moments;
-  if (plan.moments) moments.emplace(ctx, source);
+  if (plan.moments) moments.emplace(ctx, source, prefilter.quadratureFinestMip(source.desc.width));
   IrradiancePass irradiance(ctx, IrradiancePass::kFileFace);
   VkCommandBuffer cmd = runner.begin();
   recordFilter(cmd, plan, split ? &*split : nullptr, prefilter, source, sampler, moments ? &*moments : nullptr);
-  irradiance.record(cmd, source, sampler);
+  if (moments) irradiance.record(cmd, *moments);
+  else irradiance.record(cmd, source, sampler);
   runner.submitAndWait();
   return {prefilter.read(runner), prefilterMeta(prefilter, irradiance)};
 }

@@ -1,7 +1,8 @@
-// A cube's luminance moments over every cell of its mip pyramid (cube_moments.comp for level 0,
-// MipChain for the rest): per cell, the luminance-weighted mean direction m, whose normalization is
-// where the cell's light lies and 1 - |m|^2 how far it spreads about it. What the quadrature
-// prefilter (PrefilterMethod::Quadrature) reads beside the source's own mips, so that a sun inside a
+// The quadrature prefilter's cells: for every texel of every mip of a cube (a cell), its power
+// (mean radiance x solid angle), its luminance centroid and its spread about it, from the cube's
+// luminance moments (cube_moments.comp for level 0, MipChain's solid-angle weighted means for the
+// rest: the luminance-weighted mean direction m, whose normalization is the centroid and 1 - |m|^2
+// the spread) and cube_cells.comp. What PrefilterMethod::Quadrature reads, so that a sun inside a
 // coarse cell is integrated where it is, not at the cell's centre.
 #pragma once
 #include "passes/mip_chain.h"
@@ -13,17 +14,19 @@ namespace prism {
 
 class CubeMoments {
  public:
-  // For `source`: a cube with its mips, sampled (rgba, any float format).
-  CubeMoments(const Context& ctx, const Image& source);
-  // Computes the moments of the source's current contents (its level 0 in a shader-read state
-  // visible to compute); leaves them in kReadyState.
+  // For `source`: a cube with its mips, sampled (rgba, any float format). Cells are made for mips
+  // firstMip and coarser (the moments themselves start at level 0).
+  CubeMoments(const Context& ctx, const Image& source, uint32_t firstMip = 0);
+  // Computes the cells of the source's current contents (every mip in a shader-read state visible
+  // to compute); leaves them in kReadyState.
   void record(VkCommandBuffer cmd) const;
 
-  VkImageView sourceLayers() const { return sourceLayers_.get(); }  // the source, every mip, as a 2D array
-  VkImageView momentLayers() const { return momentLayers_.get(); }  // the moments, every mip, as a 2D array
-  VkSampler sampler() const { return sampler_.get(); }              // nearest: the views are read by texelFetch
-  uint32_t size() const { return moments_.desc.width; }
-  uint32_t levels() const { return moments_.desc.mipLevels; }
+  VkImageView cellLayers() const { return cellLayers_.get(); }    // centroid (xyz), spread (w); every mip, as a 2D array
+  VkImageView powerLayers() const { return powerLayers_.get(); }  // power (rgb), horizon half-height (w); likewise
+  VkSampler sampler() const { return sampler_.get(); }            // nearest: the views are read by texelFetch
+  uint32_t size() const { return cells_.desc.width; }
+  uint32_t levels() const { return cells_.desc.mipLevels; }
+  uint32_t firstMip() const { return firstMip_; }
 
   static constexpr ImageState kReadyState{VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_SAMPLED_READ_BIT,
                                          VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
@@ -31,10 +34,11 @@ class CubeMoments {
  private:
   const Context& ctx_;
   const Image& source_;
-  Image moments_;
-  UniqueImageView sourceLayers_, momentLayers_;
+  uint32_t firstMip_;
+  Image cells_, power_;
+  UniqueImageView sourceLayers_, cellLayers_, powerLayers_;
   UniqueSampler sampler_;
-  Program program_;
+  Program moments_, cellsProgram_;
   MipChain mips_;
 };
 

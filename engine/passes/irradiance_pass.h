@@ -1,6 +1,7 @@
 // Diffuse irradiance of a radiance cube as 9 RGB spherical-harmonic coefficients (sh_project.comp,
 // one workgroup, a fixed-order reduction), in a buffer the shading pass and the host read.
 #pragma once
+#include "passes/cube_moments.h"
 #include "shared.h"
 #include "vk/commands.h"
 #include "vk/pipeline.h"
@@ -19,6 +20,11 @@ class IrradiancePass {
   // `source`: a cube with its mips in a shader-read state visible to compute. Leaves the SH buffer
   // readable by fragment shaders and the host.
   void record(VkCommandBuffer cmd, const Image& source, VkSampler sampler);
+  // The same from a cube's quadrature cells (recorded before): their power at their centroids, the
+  // basis averaged over their spreads (sh_cells.comp), from the first mip of at most kCellsFace
+  // texels a side (or the cells' first): a sun in a coarse cell projects from where it is.
+  void record(VkCommandBuffer cmd, const CubeMoments& cells);
+  static constexpr uint32_t kCellsFace = 32;
   VkBuffer buffer() const { return sh_.buffer; }
   uint32_t maxFace() const { return maxFace_; }
   gpu::GpuSH read() const;  // host copy of the last computed coefficients (after a wait); zero before
@@ -27,7 +33,7 @@ class IrradiancePass {
   const Context& ctx_;
   uint32_t maxFace_;
   Buffer sh_;
-  Program program_;
+  Program program_, cellsProgram_;
 };
 
 }  // namespace prism

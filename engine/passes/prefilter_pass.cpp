@@ -23,6 +23,14 @@ PrefilterMethod parseMethod(const std::string& name) {
   throw Error("unknown prefilter method '" + name + "' (known: importance, kernel, quadrature)");
 }
 
+namespace {
+uint32_t methodConstant(PrefilterMethod m) {
+  return m == PrefilterMethod::Kernel       ? PRISM_PREFILTER_KERNEL
+         : m == PrefilterMethod::Quadrature ? PRISM_PREFILTER_QUADRATURE
+                                            : PRISM_PREFILTER_IMPORTANCE;
+}
+}  // namespace
+
 float levelRoughness(uint32_t level, uint32_t levels) { return levels <= 1 ? 0.0f : float(level) / float(levels - 1); }
 
 PrefilterPass::PrefilterPass(const Context& ctx, CommandRunner& runner, const PrefilterSettings& settings)
@@ -30,8 +38,10 @@ PrefilterPass::PrefilterPass(const Context& ctx, CommandRunner& runner, const Pr
       settings_(settings),
       emptyList_(createBuffer(ctx, sizeof(gpu::BrightHeader) + sizeof(gpu::GpuBright), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
                               MemoryUse::Upload)),
+      mirrorProgram_(createComputeProgram(ctx, loadShader(ctx, "prefilter.comp"), sizeof(gpu::PrefilterPush),
+                                          {PRISM_PREFILTER_GROUP, PRISM_PREFILTER_GROUP, 1}, {PRISM_PREFILTER_MIRROR})),
       program_(createComputeProgram(ctx, loadShader(ctx, "prefilter.comp"), sizeof(gpu::PrefilterPush),
-                                    {PRISM_PREFILTER_GROUP, PRISM_PREFILTER_GROUP, 1})) {
+                                    {PRISM_PREFILTER_GROUP, PRISM_PREFILTER_GROUP, 1}, {methodConstant(settings.method)})) {
   if (settings_.levels == 0) settings_.levels = mipCount(settings_.size);
   if (!settings_.computedLevels.empty() && settings_.computedLevels.size() != settings_.levels)
     throw Error("PrefilterSettings::computedLevels must have one entry per level");
@@ -100,6 +110,24 @@ float PrefilterPass::kappaAtLevel(uint32_t level) const {
   return r * r < 0.05f ? std::max(settings_.kappa, settings_.sharpKappa) : settings_.kappa;
 }
 
+uint32_t PrefilterPass::quadratureFinestMip(uint32_t sourceSize) const {
+  // prefilter.comp refines a cell of face size n (radius at most 1.5 / n) only where 1.5 / n >
+  // kappa x width, width = min(2 alpha / sqrt(1 - alpha^2), 0.5): its children, a mip finer, are
+  // the finest it reads.
+  uint32_t finest = mipCount(sourceSize) - 1;
+  for (uint32_t level = 1; level < levels(); ++level) {
+    if (!computes(level)) continue;
+    const float r = levelRoughness(level, levels());
+    const float alpha = std::max(r * r, 1e-4f), a2 = alpha * alpha;
+    const float width = std::min(2.0f * alpha / std::sqrt(std::max(1.0f - a2, 1e-4f)), 0.5f);
+    const double limit = 1.5 / (double(kappaAtLevel(level)) * double(width));
+    uint32_t m = 0;  // the finest mip whose cells can be refined
+    while (m + 1 < mipCount(sourceSize) && double(sourceSize >> m) >= limit) ++m;
+    finest = std::min(finest, m > 0 ? m - 1 : 0u);
+  }
+  return finest;
+}
+
 std::vector<float> PrefilterPass::roughnessPerLevel() const {
   std::vector<float> r;
   for (uint32_t l = 0; l < levels(); ++l) r.push_back(levelRoughness(l, levels()));
@@ -121,6 +149,8 @@ void PrefilterPass::recordLevels(VkCommandBuffer cmd, const Image& source, VkSam
   const bool filtered = firstLevel + levelCount > 1;  // a level above the mirror
   if (quadrature && filtered && (!moments || moments->size() != source.desc.width || moments->levels() != source.desc.mipLevels))
     throw Error("PrefilterPass::recordLevels: quadrature needs the source's moments");
+  if (quadrature && filtered && moments->firstMip() > quadratureFinestMip(source.desc.width))
+    throw Error("PrefilterPass::recordLevels: the moments' cells start coarser than the quadrature reads");
   if (quadrature && split) throw Error("PrefilterPass::recordLevels: quadrature reads the whole source, not a split");
   if (quadrature && filtered && source.desc.width > 4096) throw Error("PrefilterPass: quadrature reads sources of at most 4096 texels a face");
   const uint32_t sourceSize = source.desc.width, sourceLevels = source.desc.mipLevels;
@@ -139,20 +169,18 @@ void PrefilterPass::recordLevels(VkCommandBuffer cmd, const Image& source, VkSam
     uint32_t same = 0;
     while (same + 1 < sourceLevels && (sourceSize >> same) > n) ++same;
     const bool fetch = level == 0 && (sourceSize >> same) == n && settings_.grid == PRISM_GRID_CENTRES;
-    bindProgram(ctx_, cmd, program_,
+    const Program& program = level == 0 ? mirrorProgram_ : program_;
+    bindProgram(ctx_, cmd, program,
                 {Bind::sampled(PRISM_BIND_SOURCE, residual ? split->residual->view.get() : source.view.get(), sampler),
-                 cells ? Bind::sampled(PRISM_BIND_SOURCE_VIEW, moments->sourceLayers(), moments->sampler())
+                 cells ? Bind::sampled(PRISM_BIND_SOURCE_VIEW, moments->powerLayers(), moments->sampler())
                        : Bind::sampled(PRISM_BIND_SOURCE_VIEW, source.mipViews.at(same), sampler_),
                  // (Read by quadrature only; any 2D array view where it is not.)
-                 cells ? Bind::sampled(PRISM_BIND_MOMENTS, moments->momentLayers(), moments->sampler())
+                 cells ? Bind::sampled(PRISM_BIND_MOMENTS, moments->cellLayers(), moments->sampler())
                        : Bind::sampled(PRISM_BIND_MOMENTS, source.mipViews.at(same), sampler_),
                  Bind::buf(PRISM_BIND_KERNEL, taps_.buffer), Bind::buf(PRISM_BIND_BRIGHT, residual ? split->list : emptyList_.buffer),
                  Bind::storage(PRISM_BIND_TARGET, cube_.mipViews[level])});
     const uint32_t readLevels = residual ? split->residual->desc.mipLevels : sourceLevels;
-    const uint32_t method = level == 0                                    ? PRISM_PREFILTER_MIRROR
-                            : settings_.method == PrefilterMethod::Kernel ? PRISM_PREFILTER_KERNEL
-                            : quadrature                                  ? PRISM_PREFILTER_QUADRATURE
-                                                                          : PRISM_PREFILTER_IMPORTANCE;
+    const uint32_t method = level == 0 ? PRISM_PREFILTER_MIRROR : methodConstant(settings_.method);
     const uint32_t count = settings_.method == PrefilterMethod::Kernel ? levelTaps_[level].second : samplesAtLevel(level);
     // A group per texel when a lane per texel would leave the device idle: fewer texels than
     // lanes x 8 and enough samples to split (the same sums, in another order; measured on lavapipe,
@@ -170,10 +198,11 @@ void PrefilterPass::recordLevels(VkCommandBuffer cmd, const Image& source, VkSam
     push.perGroup = perGroup ? 1u : 0u;
     push.inverseLobeWeight = residual || cells ? float(inverseLobeWeight_[level]) : 0.0f;
     push.kappa = kappaAtLevel(level);
+    push.finestMip = cells ? moments->firstMip() : 0u;
     push.mirrorFetch = fetch ? 1u : 0u;
     push.lodBias = residual ? kSplitLodBias : kLodBias;
     push.grid = settings_.grid;
-    pushConstants(cmd, program_, push);
+    pushConstants(cmd, program, push);
     if (perGroup) vkCmdDispatch(cmd, n, n, 6);
     else vkCmdDispatch(cmd, groupCount(n, PRISM_PREFILTER_GROUP), groupCount(n, PRISM_PREFILTER_GROUP), 6);
   }

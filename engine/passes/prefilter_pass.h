@@ -76,6 +76,9 @@ class PrefilterPass {
   std::vector<float> roughnessPerLevel() const;
   uint32_t samplesAtLevel(uint32_t level) const;  // importance samples per texel at `level`
   float kappaAtLevel(uint32_t level) const;       // quadrature's kappa at `level`
+  // Quadrature: the finest mip of a source of `sourceSize` whose cells any computed level reads
+  // (CubeMoments' firstMip; a finer one is never reached).
+  uint32_t quadratureFinestMip(uint32_t sourceSize) const;
   // Where the split writes the mirror level (BrightSplitPass::record).
   MirrorTarget mirrorTarget() const { return {&cube_, kReadyState}; }
   // Every level, read back (after its last recording has finished).
@@ -95,7 +98,7 @@ class PrefilterPass {
   Buffer taps_;
   std::vector<std::pair<uint32_t, uint32_t>> levelTaps_;  // (first tap, count) per level
   Buffer emptyList_;  // bound in place of a bright list when there is none (a header of zeros)
-  Program program_;
+  Program mirrorProgram_, program_;  // level 0's, and the method's (a specialization each)
   std::vector<double> inverseLobeWeight_;  // 1 / ggxLobeWeightIntegral per level (0 at level 0)
 };
 
