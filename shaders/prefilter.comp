@@ -135,24 +135,26 @@ vec3 quadratureSum(vec3 R) {
   // The lobe's angular width: w falls to a quarter at theta = 2 alpha / sqrt(1 - alpha^2).
   const float width = min(2.0 * alpha * inversesqrt(max(1.0 - a2, 1e-4)), 0.5);
   const uint coarsest = pc.sourceLevels - 1u;
-  // Past three widths the lobe is a smooth tail that the second-order term follows: kappa 0.6 there
-  // (measured: docs/BENCHMARKS.md), or the level's own where that is larger.
-  const float kFar = 3.0, farKappa = max(pc.kappa, 0.6);
+  // Past three widths the lobe is a smooth tail that the second-order term follows: a larger kappa
+  // there (pc.farKappa; measured: docs/BENCHMARKS.md).
+  const float kFar = 3.0, farKappa = pc.farKappa;
   uint face = 0u, mip = coarsest, x = 0u, y = 0u;
   vec3 sum = vec3(0.0);
   while (face < 6u) {
     const uint n = max(pc.sourceSize >> mip, 1u);
     const vec3 p = cubeDirection(face, (vec2(x, y) + 0.5) / float(n));
     const float il = inversesqrt(dot(p, p));
-    const float r = 1.5 * il / float(n);  // the cell's half side, 1 / n on the face plane, with a margin
+    const float r = 1.05 * il * sqrt(1.0 + il * il) / float(n);  // the cell's half diagonal as seen (tangential 1 / n |p|, radial 1 / n |p|^2), with a margin
     const vec3 c = p * il;
     const float gap = length(R - c) - r;
-    if (mip > pc.finestMip && r > (gap < kFar * width ? pc.kappa : farKappa) * max(gap, width)) {
+    const bool below = dot(R, c) < -r;  // wholly below the horizon: w = 0 there
+    if (!below && mip > pc.finestMip && r > (gap < kFar * width ? pc.kappa : farKappa) * max(gap, width)) {
       --mip;  // its first child
       x *= 2u;
       y *= 2u;
       continue;
     }
+    if (!below) {
     const vec4 cell = texelFetch(cells, ivec3(x, y, face), int(mip));  // centroid, spread
     const vec4 power = texelFetch(sameSize, ivec3(x, y, face), int(mip));  // power, rho
     const vec3 diff = R - cell.xyz;
@@ -169,6 +171,7 @@ vec3 quadratureSum(vec3 R) {
       weight = max(w.x + 0.25 * cell.w * w.y, 0.0);
     }
     sum += power.rgb * weight;
+    }
     // The next cell: up past every last child (x and y odd), then the next sibling, or the next face.
     while (mip < coarsest && (x & y & 1u) != 0u) {
       x >>= 1u;

@@ -358,6 +358,7 @@ struct PrefilterPush {
   uint grid;          // where the texels' directions lie: PRISM_GRID_CENTRES or PRISM_GRID_EDGES (cube_map.h, gridST)
   float kappa;        // quadrature: a cell is used whole when its angular radius is at most kappa x its distance
   uint finestMip;     // quadrature: the finest mip of the source whose cells exist (CubeMoments)
+  float farKappa;     // quadrature: kappa for cells farther than three lobe widths
 };
 
 // The bright/residual split of a prefilter source (bright_split.comp): every texel whose largest
@@ -410,7 +411,7 @@ struct LutPush {
 };
 
 #ifdef __cplusplus
-static_assert(sizeof(PrefilterPush) == 56 && offsetof(PrefilterPush, finestMip) == 52 && offsetof(PrefilterPush, kappa) == 48 && offsetof(PrefilterPush, grid) == 44 && offsetof(PrefilterPush, roughness) == 16 && offsetof(PrefilterPush, perGroup) == 28 &&
+static_assert(sizeof(PrefilterPush) == 60 && offsetof(PrefilterPush, farKappa) == 56 && offsetof(PrefilterPush, finestMip) == 52 && offsetof(PrefilterPush, kappa) == 48 && offsetof(PrefilterPush, grid) == 44 && offsetof(PrefilterPush, roughness) == 16 && offsetof(PrefilterPush, perGroup) == 28 &&
               offsetof(PrefilterPush, inverseLobeWeight) == 32 && offsetof(PrefilterPush, lodBias) == 40);
 static_assert(sizeof(GpuBright) == 32 && offsetof(GpuBright, radiance) == 16);
 static_assert(sizeof(BrightHeader) == 32 && offsetof(BrightHeader, params) == 16);

@@ -32,12 +32,13 @@ struct Setting {
   uint32_t bright = 0;  // texels integrated exactly (the bright split); 0: off
 };
 
-// "importance:64x2+64", "importance:1024", "kernel" (see BenchOptions::settings).
+// "importance:64x2+64", "importance:1024", "kernel", "quadrature" (see BenchOptions::settings).
 Setting parseSetting(const std::string& text) {
   const auto colon = text.find(':');
   Setting s{parseMethod(text.substr(0, colon)), 1024, 1.0f, 0};
-  if (s.method == PrefilterMethod::Kernel) {
-    if (colon != std::string::npos) throw Error("bench setting '" + text + "': the kernel method takes no parameters");
+  if (s.method == PrefilterMethod::Kernel || s.method == PrefilterMethod::Quadrature) {
+    if (colon != std::string::npos)
+      throw Error("bench setting '" + text + "': the " + methodName(s.method) + " method takes no parameters");
     s.samples = 0;
     return s;
   }
@@ -90,6 +91,7 @@ void runSweep(Context& ctx, CommandRunner& runner, uint32_t sourceSize, uint32_t
       PrefilterPass prefilter;
       FilterPlan plan;
       std::optional<BrightSplitPass> split;
+      std::optional<CubeMoments> moments;  // quadrature's cells (timed as the split is: once per source)
     };
     std::vector<std::unique_ptr<Passes>> passes;
     for (const Setting& s : settings) {
@@ -97,6 +99,7 @@ void runSweep(Context& ctx, CommandRunner& runner, uint32_t sourceSize, uint32_t
           PrefilterPass(ctx, runner, PrefilterSettings{outputSize, 0, s.method, std::max(1u, s.samples), s.growth, {}, {}}), {}, {}});
       p->plan = filterPlan(s.bright, p->prefilter, sourceSize);
       if (p->plan.split) p->split.emplace(ctx, s.bright);
+      if (p->plan.moments) p->moments.emplace(ctx, gpuSource.cube, p->prefilter.quadratureFinestMip(sourceSize));
       passes.push_back(std::move(p));
     }
     std::vector<std::vector<std::vector<double>>> levelTimes(settings.size(), std::vector<std::vector<double>>(levels));
@@ -112,10 +115,19 @@ void runSweep(Context& ctx, CommandRunner& runner, uint32_t sourceSize, uint32_t
           runner.submitAndWait();
           if (run > 0) splitTimesOf[k].push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
         }
+        if (p.moments) {
+          VkCommandBuffer cmd = runner.begin();
+          p.moments->record(cmd);
+          auto t0 = std::chrono::steady_clock::now();
+          runner.submitAndWait();
+          if (run > 0) splitTimesOf[k].push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+        }
         const std::optional<BrightSplit> split = p.split ? std::make_optional(p.split->output()) : std::nullopt;
         for (uint32_t l = 0; l < levels; ++l) {
           VkCommandBuffer cmd = runner.begin();
-          if (l >= p.plan.firstLevel()) p.prefilter.recordLevels(cmd, gpuSource.cube, gpuSource.sampler, l, 1, split ? &*split : nullptr);
+          if (l >= p.plan.firstLevel())
+            p.prefilter.recordLevels(cmd, gpuSource.cube, gpuSource.sampler, l, 1, split ? &*split : nullptr,
+                                     p.moments ? &*p.moments : nullptr);
           auto t0 = std::chrono::steady_clock::now();
           runner.submitAndWait();
           if (run > 0) levelTimes[k][l].push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
@@ -137,7 +149,7 @@ void runSweep(Context& ctx, CommandRunner& runner, uint32_t sourceSize, uint32_t
         row.bright = s.bright > 0 ? brightTexelsFor(s.bright, sourceSize) : 0;
         row.splitMs = splitTimes.empty() ? 0.0 : median(splitTimes);
         row.brightListed = listed;
-        row.samples = s.method == PrefilterMethod::Kernel ? 32 : s.samples;
+        row.samples = s.method == PrefilterMethod::Kernel ? 32 : s.method == PrefilterMethod::Quadrature ? 0 : s.samples;
         row.growth = s.growth;
         row.sourceSize = sourceSize;
         row.outputSize = outputSize >> l;
@@ -177,10 +189,12 @@ std::vector<PrefilterBenchRow> runPrefilterBench(const BenchOptions& options) {
       {PrefilterMethod::Importance, 16, 2.0f, kAuto}, {PrefilterMethod::Importance, 32, 2.0f, kAuto},
       {PrefilterMethod::Importance, 48, 2.0f, kAuto}, {PrefilterMethod::Importance, 64, 2.0f, 64},
       {PrefilterMethod::Importance, 64, 2.0f, 256},   {PrefilterMethod::Importance, 64, 4.0f, 256},
-      {PrefilterMethod::Importance, 256, 4.0f, 1024}};
+      {PrefilterMethod::Importance, 256, 4.0f, 1024},
+      // The quadrature over the source's cells (bake's default): deterministic, no samples.
+      {PrefilterMethod::Quadrature, 0, 1.0f}};
   // At the dynamic probe's size (128 per face, 8 levels): the bright areas cover 4x the texels.
-  std::vector<Setting> probeSettings = {baseline, settings[3], settings[7], settings[10], settings[11], settings[14]};
-  if (options.quick) settings = {settings[0], settings[3], settings[5], settings[6], settings[10], settings[14]};
+  std::vector<Setting> probeSettings = {baseline, settings[3], settings[7], settings[10], settings[11], settings[14], settings[15]};
+  if (options.quick) settings = {settings[0], settings[3], settings[5], settings[6], settings[10], settings[14], settings[15]};
   const bool custom = !options.settings.empty() || options.sourceSize || options.outputSize;
   if (!options.settings.empty()) {
     settings = {baseline};

@@ -157,7 +157,8 @@ void plotPrefilterBench(const std::filesystem::path& png, const std::vector<Pref
   std::map<std::string, std::map<std::string, std::string>> familyOf, markOf;
   const PrefilterSettings defaults;
   for (const PrefilterBenchRow& r : rows) {
-    std::string setting = r.method == "kernel" ? "kernel" : std::to_string(r.samples) + "x" + std::to_string(int(r.growth));
+    const bool single = r.method == "kernel" || r.method == "quadrature";  // one setting: a point, not a curve
+    std::string setting = single ? r.method : std::to_string(r.samples) + "x" + std::to_string(int(r.growth));
     if (r.bright > 0) setting += "+b" + std::to_string(r.bright);
     const std::string group = r.env + "  " + std::to_string(r.sourceSize) + ">" + std::to_string(r.outputSize << r.level);
     Point& p = byGroup[group][setting];
@@ -165,11 +166,12 @@ void plotPrefilterBench(const std::filesystem::path& png, const std::vector<Pref
     p.label = setting;
     p.x += r.ms;
     if (r.level > 0) p.y = std::max(p.y, r.relativeRMSE);
-    familyOf[group][setting] = r.method == "kernel" ? "fixed kernel"
-                               : r.bright == 0     ? "importance, growth x" + std::to_string(int(r.growth))
+    familyOf[group][setting] = r.method == "kernel"       ? "fixed kernel"
+                               : r.method == "quadrature" ? "quadrature (bake)"
+                               : r.bright == 0            ? "importance, growth x" + std::to_string(int(r.growth))
                                                    : "bright split + importance, growth x" + std::to_string(int(r.growth));
-    if (r.method != "kernel" && r.bright == 0 && r.samples == 1024 && r.growth == 1.0f) markOf[group][setting] = "baseline";
-    if (r.method != "kernel" && r.samples == defaults.samples && r.growth == defaults.sampleGrowth &&
+    if (!single && r.bright == 0 && r.samples == 1024 && r.growth == 1.0f) markOf[group][setting] = "baseline";
+    if (!single && r.samples == defaults.samples && r.growth == defaults.sampleGrowth &&
         r.bright == brightTexelsFor(kBrightAuto, r.sourceSize))
       markOf[group][setting] = "default";
   }
@@ -181,7 +183,8 @@ void plotPrefilterBench(const std::filesystem::path& png, const std::vector<Pref
       const Point p{point.x, std::max(point.y, 1e-6), point.label};  // (drawn at 1e-6 at least: log axes)
       const std::string& family = familyOf[group][setting];
       panel.families[family].push_back(p);
-      if (family != "fixed kernel" && std::find(curves.begin(), curves.end(), family) == curves.end()) curves.push_back(family);
+      if (family != "fixed kernel" && family != "quadrature (bake)" && std::find(curves.begin(), curves.end(), family) == curves.end())
+        curves.push_back(family);
       if (auto m = markOf[group].find(setting); m != markOf[group].end()) panel.marked.push_back({p.x, p.y, m->second});
     }
     panels.push_back(std::move(panel));

@@ -41,15 +41,17 @@ void CubeMoments::record(VkCommandBuffer cmd) const {
   const ImageState previous{kReadyState.stage, VK_ACCESS_2_NONE, VK_IMAGE_LAYOUT_UNDEFINED};
   pipelineBarrier(cmd, {}, {imageBarrier(cells_.image, previous, state::computeWrite), imageBarrier(power_.image, previous, state::computeWrite)});
   const uint32_t n = cells_.desc.width, levels = cells_.desc.mipLevels;
+  // The moments at the first mip the cells need, from level 0; MipChain's means above it; then
+  // every such mip's cells in place (each texel reads and writes only itself).
+  const uint32_t first = std::max(1u, n >> firstMip_);
   bindProgram(ctx_, cmd, moments_,
               {Bind::sampled(PRISM_BIND_SOURCE, source_.mipViews.at(0), sampler_.get()),
-               Bind::storage(PRISM_BIND_TARGET, cells_.mipViews[0])});
-  pushConstants(cmd, moments_, gpu::MipPush{n, 0});
-  vkCmdDispatch(cmd, groupCount(n, PRISM_MIP_GROUP), groupCount(n, PRISM_MIP_GROUP), 6);
-  // The moments' means, then every mip's cells in place (each texel reads and writes only itself).
+               Bind::storage(PRISM_BIND_TARGET, cells_.mipViews[firstMip_])});
+  pushConstants(cmd, moments_, gpu::MipPush{first, firstMip_});
+  vkCmdDispatch(cmd, groupCount(first, PRISM_MIP_GROUP), groupCount(first, PRISM_MIP_GROUP), 6);
   constexpr ImageState readWrite{VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
                                  VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, VK_IMAGE_LAYOUT_GENERAL};
-  mips_.record(cmd, cells_, readWrite);
+  mips_.record(cmd, cells_, readWrite, firstMip_);
   for (uint32_t mip = firstMip_; mip < levels; ++mip) {
     const uint32_t m = std::max(1u, n >> mip);
     bindProgram(ctx_, cmd, cellsProgram_,

@@ -10,9 +10,9 @@ namespace prism {
 class MipChain {
  public:
   explicit MipChain(const Context& ctx);
-  // Expects level 0 written by compute (state::computeWrite) and every other level in GENERAL;
-  // leaves the whole image in `after`.
-  void record(VkCommandBuffer cmd, const Image& cube, ImageState after) const;
+  // Expects level `from` written by compute (state::computeWrite) and every other level in GENERAL;
+  // builds the levels coarser than `from` and leaves the whole image in `after`.
+  void record(VkCommandBuffer cmd, const Image& cube, ImageState after, uint32_t from = 0) const;
 
  private:
   const Context& ctx_;

@@ -52,8 +52,8 @@ PrefilterPass::PrefilterPass(const Context& ctx, CommandRunner& runner, const Pr
     throw Error("prefilter sample count must be in 1..65536");
   if (!(settings_.sampleGrowth >= 1.0f && settings_.sampleGrowth <= 16.0f))  // (NaN fails too)
     throw Error("prefilter sample growth must be a finite number in 1..16");
-  if (!(settings_.kappa > 0.0f && settings_.kappa <= 1.0f) || !(settings_.sharpKappa > 0.0f && settings_.sharpKappa <= 1.0f))
-    throw Error("prefilter quadrature kappa must be in (0, 1]");
+  for (float k : {settings_.kappa, settings_.sharpKappa, settings_.farKappa, settings_.sharpFarKappa})
+    if (!(k > 0.0f && k <= 1.0f)) throw Error("prefilter quadrature kappa must be in (0, 1]");
   std::memset(emptyList_.mapped, 0, sizeof(gpu::BrightHeader) + sizeof(gpu::GpuBright));
   ImageDesc d;
   d.format = VK_FORMAT_R16G16B16A16_SFLOAT;
@@ -108,6 +108,11 @@ uint32_t PrefilterPass::samplesAtLevel(uint32_t level) const {
 float PrefilterPass::kappaAtLevel(uint32_t level) const {
   const float r = levelRoughness(level, levels());
   return r * r < 0.05f ? std::max(settings_.kappa, settings_.sharpKappa) : settings_.kappa;
+}
+
+float PrefilterPass::farKappaAtLevel(uint32_t level) const {
+  const float r = levelRoughness(level, levels());
+  return std::max(kappaAtLevel(level), r * r < 0.05f ? settings_.sharpFarKappa : settings_.farKappa);
 }
 
 uint32_t PrefilterPass::quadratureFinestMip(uint32_t sourceSize) const {
@@ -199,6 +204,7 @@ void PrefilterPass::recordLevels(VkCommandBuffer cmd, const Image& source, VkSam
     push.inverseLobeWeight = residual || cells ? float(inverseLobeWeight_[level]) : 0.0f;
     push.kappa = kappaAtLevel(level);
     push.finestMip = cells ? moments->firstMip() : 0u;
+    push.farKappa = farKappaAtLevel(level);
     push.mirrorFetch = fetch ? 1u : 0u;
     push.lodBias = residual ? kSplitLodBias : kLodBias;
     push.grid = settings_.grid;

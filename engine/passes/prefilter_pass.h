@@ -47,10 +47,11 @@ struct PrefilterSettings {
   // edge pixels lie on the cube's edges, so that the file holds each pixel's own integral.
   uint32_t grid = PRISM_GRID_CENTRES;
   // Quadrature: a cell is used whole where its angular radius is at most kappa x its distance from
-  // the lobe's centre (or x the lobe's width, nearer); smaller is more accurate and slower. Levels
-  // with alpha < 0.05, whose lobes leave little weight beyond a few texels, use sharpKappa.
-  float kappa = 0.3f;
-  float sharpKappa = 0.7f;
+  // the lobe's centre (or x the lobe's width, nearer), farKappa x beyond three widths (the tail,
+  // smooth); smaller is more accurate and slower. Levels with alpha < 0.05, whose lobes leave
+  // little weight beyond a few texels, use the sharp pair (measured: docs/BENCHMARKS.md).
+  float kappa = 0.3f, farKappa = 0.6f;
+  float sharpKappa = 0.8f, sharpFarKappa = 0.9f;
 };
 
 // Perceptual roughness of level `level` out of `levels`: level / (levels - 1) (0 for one level).
@@ -76,6 +77,7 @@ class PrefilterPass {
   std::vector<float> roughnessPerLevel() const;
   uint32_t samplesAtLevel(uint32_t level) const;  // importance samples per texel at `level`
   float kappaAtLevel(uint32_t level) const;       // quadrature's kappa at `level`
+  float farKappaAtLevel(uint32_t level) const;    // and beyond three lobe widths
   // Quadrature: the finest mip of a source of `sourceSize` whose cells any computed level reads
   // (CubeMoments' firstMip; a finer one is never reached).
   uint32_t quadratureFinestMip(uint32_t sourceSize) const;

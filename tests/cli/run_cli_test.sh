@@ -115,13 +115,14 @@ case $case_name in
     for f in prefilter_bench.csv prefilter_bench.json prefilter_speed_vs_error.png; do [ -s "$work/$f" ] || fail "no $f"; done
     oiiotool --info "$work/prefilter_speed_vs_error.png" | grep -q 'png' || fail "the picture is not a PNG"
     head -1 "$work/prefilter_bench.csv" | grep -q '^env,method,samples,growth,bright,bright_listed,split_ms,' || fail "CSV header"
-    # 2 environments x 6 settings x 5 levels (16 per face), one header line
-    [ "$(wc -l <"$work/prefilter_bench.csv")" -eq 61 ] || fail "expected 60 CSV rows, got $(($(wc -l <"$work/prefilter_bench.csv") - 1))"
+    # 2 environments x 7 settings x 5 levels (16 per face), one header line
+    [ "$(wc -l <"$work/prefilter_bench.csv")" -eq 71 ] || fail "expected 70 CSV rows, got $(($(wc -l <"$work/prefilter_bench.csv") - 1))"
     # column 12 the time, 13 the relative RMSE, 14 and 15 the energy errors
     awk -F, 'NR > 1 && !($12 > 0 && $13 >= 0 && $13 < 10 && $14 > -1 && $14 < 1 && $15 > -1 && $15 < 1) { bad = 1 } END { exit bad }' \
         "$work/prefilter_bench.csv" || fail "a time or an error that is not finite"
     sed -n 2p "$work/table" | grep -q 'importance  *1024 ' || fail "the baseline is not the first row"
     grep -q 'importance+split  *48  *2  *128' "$work/table" || fail "no row for the default setting (48 x 2 + auto)"
+    grep -q 'quadrature  *0  *1  *0' "$work/table" || fail "no row for bake's quadrature"
     "$prism" bench --part prefilter --runs 1 --settings importance:16x2+auto --source-size 16 --output-size 8 >"$work/custom"
     # the header, the baseline and the one setting per environment, the note on the reference (2 lines)
     [ "$(grep -c . "$work/custom")" -eq 9 ] || fail "a custom sweep has the baseline and its one setting per environment"
