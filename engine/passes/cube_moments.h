@@ -1,9 +1,10 @@
-// The quadrature prefilter's cells: for every texel of every mip of a cube (a cell), its power
-// (mean radiance x solid angle), its luminance centroid and its spread about it, from the cube's
-// luminance moments (cube_moments.comp for level 0, MipChain's solid-angle weighted means for the
-// rest: the luminance-weighted mean direction m, whose normalization is the centroid and 1 - |m|^2
-// the spread) and cube_cells.comp. What PrefilterMethod::Quadrature reads, so that a sun inside a
-// coarse cell is integrated where it is, not at the cell's centre.
+// The quadrature prefilter's cells: for every texel of the mips from firstMip up of a cube (a
+// cell), its power (mean radiance x solid angle), its luminance centroid and its spread about it,
+// from the cube's luminance moments (cube_moments.comp at firstMip, straight from level 0;
+// MipChain's solid-angle weighted means above: the luminance-weighted mean direction m, whose
+// normalization is the centroid and 1 - |m|^2 the spread) and cube_cells.comp. What
+// PrefilterMethod::Quadrature reads, so that a sun inside a coarse cell is integrated where it is,
+// not at the cell's centre.
 #pragma once
 #include "passes/mip_chain.h"
 #include "vk/barriers.h"
