@@ -157,7 +157,6 @@ void PrefilterPass::recordLevels(VkCommandBuffer cmd, const Image& source, VkSam
   if (quadrature && filtered && moments->firstMip() > quadratureFinestMip(source.desc.width))
     throw Error("PrefilterPass::recordLevels: the moments' cells start coarser than the quadrature reads");
   if (quadrature && split) throw Error("PrefilterPass::recordLevels: quadrature reads the whole source, not a split");
-  if (quadrature && filtered && source.desc.width > 4096) throw Error("PrefilterPass: quadrature reads sources of at most 4096 texels a face");
   const uint32_t sourceSize = source.desc.width, sourceLevels = source.desc.mipLevels;
   constexpr ImageState kShaderWrite = state::computeWrite;
   // Each call leaves its levels ready to sample: last frame's reads of them finish first, their old
