@@ -89,6 +89,11 @@ PRISM_FN vec3 cubeDirection(uint face, vec2 st) {
   return vec3(-sc, -tc, -1.0);
 }
 
+// The angular radius of a texel of an n x n face whose centre lies at p on the face plane, from
+// il = 1 / |p|: half its diagonal as seen (tangential extent 1 / (n |p|), radial 1 / (n |p|^2)),
+// with 5 % to spare; at most 1.05 sqrt(2) / n (il = 1, the face's centre).
+PRISM_FN float cubeTexelRadius(float il, uint n) { return 1.05f * il * sqrt(1.0f + il * il) / float(n); }
+
 // Exact solid angle of texel (i, j) of an n x n face: with the texel's corners (x0, y0), (x1, y1)
 // on the face plane at distance 1 and f(x, y) = atan(x y, sqrt(x^2 + y^2 + 1)),
 // omega = f(x0, y0) - f(x0, y1) - f(x1, y0) + f(x1, y1). The six faces sum to 4 pi.

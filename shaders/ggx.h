@@ -96,6 +96,28 @@ PRISM_FN vec2 ggxLobeWeightAndLaplacian(float e, float a2) {
   return vec2(g, 4.0f * e * (1.0f - 0.25f * e) * g2 + 4.0f * nl * g1);
 }
 
+// The lobe's width for the quadrature's near field: at the chord |R - l| = 2 alpha / sqrt(1 - alpha^2)
+// the weight's (a^2 / d)^2 is a quarter of its peak; at most 0.5 (rough lobes: the near field,
+// three widths, is then 1.5).
+PRISM_FN float ggxLobeWidth(float alpha) {
+  return min(2.0f * alpha * inversesqrt(max(1.0f - alpha * alpha, 1e-4f)), 0.5f);
+}
+
+// The weight of a quadrature cell (prefilter.comp) whose light has its centroid at e = |R - c|^2,
+// spread s2 = E|x - c|^2 about it and, across a horizon, half-height rho: w + s2 lap w / 4 (an
+// isotropic patch), clamped at 0; where the cell straddles the horizon (|n.l| < rho), w is cut at
+// n.l = 0 and has a kink no Taylor term sees, so its heights are taken as uniform over +-rho:
+// (a^2/d)^2 E[max(n.l, 0)] = (a^2/d)^2 (n.l + rho)^2 / (4 rho).
+PRISM_FN float ggxCellWeight(float e, float a2, float s2, float rho) {
+  const float h = 1.0f - 0.5f * e;
+  if (abs(h) < rho) {
+    const float q = a2 / (a2 + 0.25f * (1.0f - a2) * e);
+    return q * q * (h + rho) * (h + rho) / (4.0f * rho);
+  }
+  const vec2 w = ggxLobeWeightAndLaplacian(e, a2);
+  return max(w.x + 0.25f * s2 * w.y, 0.0f);
+}
+
 #ifdef __cplusplus
 }  // namespace prism::gpu
 #endif

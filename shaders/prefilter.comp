@@ -5,7 +5,7 @@
 #extension GL_KHR_shader_subgroup_shuffle : require
 // One level of the prefiltered probe, all six faces (z = face): the GGX lobe of the level's
 // roughness around R, with N = V = R (split sum, Karis 2013), read from the source radiance cube
-// and its box mip chain. Method (push constant): mirror (level 0), importance sampling with
+// and its box mip chain. Method (specialization constant): mirror (level 0), importance sampling with
 // per-sample LOD, a fixed kernel of precomputed taps, or a hierarchical quadrature over the source's
 // mip pyramid with its luminance moments.
 #include "cube_map.h"
@@ -25,7 +25,7 @@ layout(std430, binding = PRISM_BIND_BRIGHT) readonly buffer BrightBlock {
   GpuBright bright[];
 };
 layout(push_constant) uniform PushBlock { PrefilterPush pc; };
-// The method (PRISM_PREFILTER_*; pc.method is the same): a pipeline of its own per method, so that
+// The method (PRISM_PREFILTER_*): a pipeline of its own per method, so that
 // none carries another's code (lavapipe runs masked branches' code too).
 layout(constant_id = 0) const uint kMethod = PRISM_PREFILTER_IMPORTANCE;
 
@@ -122,18 +122,17 @@ vec3 brightSumShared(vec3 R) {
 // The lobe by hierarchical quadrature (Barnes-Hut over the source's mip pyramid): from the six
 // faces down, a cell is refined into its four children until its angular radius r is at most
 // kappa times its distance from R (less r), or than the lobe's width where it is nearer (farther
-// than three widths, a larger kappa). A cell
-// used whole counts as its power (mean radiance x exact solid angle) at its luminance centroid c,
-// weighted by the lobe's mean over the cell's spread: w(c) + s^2 lap w(c) / 4 (ggx.h); the cells
-// come precomputed (CubeMoments). A sun inside
-// a coarse cell is where it is; the far field costs a few cells. Divided by W, like the bright list.
+// than three widths, a larger kappa). A cell used whole counts as its power (mean radiance x exact
+// solid angle) at its luminance centroid c, weighted by the lobe's mean over the cell's spread
+// (ggxCellWeight, ggx.h); the cells come precomputed (CubeMoments). A sun inside a coarse cell is
+// where it is; the far field costs a few cells; cells wholly below the horizon are skipped.
+// Divided by W, like the bright list.
 // The walk needs no stack: the cells of a face form a complete quadtree, so the next cell after
 // one that is done is its next sibling, or its parent's next sibling, and so on up to the face.
 vec3 quadratureSum(vec3 R) {
   const float alpha = max(pc.roughness * pc.roughness, 1e-4);
   const float a2 = alpha * alpha;
-  // The lobe's angular width: w falls to a quarter at theta = 2 alpha / sqrt(1 - alpha^2).
-  const float width = min(2.0 * alpha * inversesqrt(max(1.0 - a2, 1e-4)), 0.5);
+  const float width = ggxLobeWidth(alpha);
   const uint coarsest = pc.sourceLevels - 1u;
   // Past three widths the lobe is a smooth tail that the second-order term follows: a larger kappa
   // there (pc.farKappa; measured: docs/BENCHMARKS.md).
@@ -144,7 +143,7 @@ vec3 quadratureSum(vec3 R) {
     const uint n = max(pc.sourceSize >> mip, 1u);
     const vec3 p = cubeDirection(face, (vec2(x, y) + 0.5) / float(n));
     const float il = inversesqrt(dot(p, p));
-    const float r = 1.05 * il * sqrt(1.0 + il * il) / float(n);  // the cell's half diagonal as seen (tangential 1 / n |p|, radial 1 / n |p|^2), with a margin
+    const float r = cubeTexelRadius(il, n);
     const vec3 c = p * il;
     const float gap = length(R - c) - r;
     const bool below = dot(R, c) < -r;  // wholly below the horizon: w = 0 there
@@ -155,22 +154,10 @@ vec3 quadratureSum(vec3 R) {
       continue;
     }
     if (!below) {
-    const vec4 cell = texelFetch(cells, ivec3(x, y, face), int(mip));  // centroid, spread
-    const vec4 power = texelFetch(sameSize, ivec3(x, y, face), int(mip));  // power, rho
-    const vec3 diff = R - cell.xyz;
-    const float e = dot(diff, diff);
-    // Across the horizon (n.l = 0, where w is cut and has a kink) the cell's heights n.l are taken
-    // as uniform over +-rho: w = (a^2/d)^2 E[max(n.l, 0)].
-    const float h = 1.0 - 0.5 * e, rho = power.w;
-    float weight;
-    if (abs(h) < rho) {
-      const float q = a2 / (a2 + 0.25 * (1.0 - a2) * e);
-      weight = q * q * (h + rho) * (h + rho) / (4.0 * rho);
-    } else {
-      const vec2 w = ggxLobeWeightAndLaplacian(e, a2);
-      weight = max(w.x + 0.25 * cell.w * w.y, 0.0);
-    }
-    sum += power.rgb * weight;
+      const vec4 cell = texelFetch(cells, ivec3(x, y, face), int(mip));     // centroid, spread
+      const vec4 power = texelFetch(sameSize, ivec3(x, y, face), int(mip));  // power, rho
+      const vec3 diff = R - cell.xyz;
+      sum += power.rgb * ggxCellWeight(dot(diff, diff), a2, cell.w, power.w);
     }
     // The next cell: up past every last child (x and y odd), then the next sibling, or the next face.
     while (mip < coarsest && (x & y & 1u) != 0u) {

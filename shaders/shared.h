@@ -85,7 +85,7 @@ using uint = std::uint32_t;
 #define PRISM_BIND_ENV_SAMPLES 29    // GpuEnvSample[]: the reference's table for drawing directions of the environment (storage buffer)
 #define PRISM_BIND_MOMENTS 30        // a cube's luminance moments, then its quadrature cells' centroids and spreads (CubeMoments; a storage image of one mip, or every mip as a 2D array)
 
-// Prefilter methods (PrefilterPush.method).
+// Prefilter methods (prefilter.comp's specialization constant 0).
 #define PRISM_PREFILTER_MIRROR 0u      // level 0: one fetch per texel, no filtering
 #define PRISM_PREFILTER_IMPORTANCE 1u  // GGX importance sampling with per-sample LOD (Krivanek & Colbert)
 #define PRISM_PREFILTER_KERNEL 2u      // fixed taps per level, fitted offline (after Manson & Sloan 2016)
@@ -345,7 +345,6 @@ struct TonemapPush {
 
 struct PrefilterPush {
   uint size;          // destination face size
-  uint method;        // PRISM_PREFILTER_*
   uint count;         // importance samples or taps
   uint firstTap;      // kernel: the level's first tap
   float roughness;    // perceptual
@@ -411,8 +410,9 @@ struct LutPush {
 };
 
 #ifdef __cplusplus
-static_assert(sizeof(PrefilterPush) == 60 && offsetof(PrefilterPush, farKappa) == 56 && offsetof(PrefilterPush, finestMip) == 52 && offsetof(PrefilterPush, kappa) == 48 && offsetof(PrefilterPush, grid) == 44 && offsetof(PrefilterPush, roughness) == 16 && offsetof(PrefilterPush, perGroup) == 28 &&
-              offsetof(PrefilterPush, inverseLobeWeight) == 32 && offsetof(PrefilterPush, lodBias) == 40);
+static_assert(sizeof(PrefilterPush) == 56 && offsetof(PrefilterPush, farKappa) == 52 && offsetof(PrefilterPush, finestMip) == 48 &&
+              offsetof(PrefilterPush, kappa) == 44 && offsetof(PrefilterPush, grid) == 40 && offsetof(PrefilterPush, roughness) == 12 &&
+              offsetof(PrefilterPush, perGroup) == 24 && offsetof(PrefilterPush, inverseLobeWeight) == 28 && offsetof(PrefilterPush, lodBias) == 36);
 static_assert(sizeof(GpuBright) == 32 && offsetof(GpuBright, radiance) == 16);
 static_assert(sizeof(BrightHeader) == 32 && offsetof(BrightHeader, params) == 16);
 static_assert(sizeof(BrightPush) == 24 && offsetof(BrightPush, writeMirror) == 12 && offsetof(BrightPush, groups) == 20);

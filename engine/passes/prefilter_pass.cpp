@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstring>
 
+#include "ggx.h"
 #include "io/paths.h"
 #include "reference/kernel_fit.h"
 #include "reference/prefilter_reference.h"
@@ -116,18 +117,16 @@ float PrefilterPass::farKappaAtLevel(uint32_t level) const {
 }
 
 uint32_t PrefilterPass::quadratureFinestMip(uint32_t sourceSize) const {
-  // prefilter.comp refines a cell of face size n (radius at most 1.5 / n) only where 1.5 / n >
-  // kappa x width, width = min(2 alpha / sqrt(1 - alpha^2), 0.5): its children, a mip finer, are
-  // the finest it reads.
+  // prefilter.comp refines a cell of face size n (radius at most cubeTexelRadius(1, n)) only where
+  // that radius exceeds kappa x ggxLobeWidth(alpha): its children, a mip finer, are the finest it
+  // reads.
   uint32_t finest = mipCount(sourceSize) - 1;
   for (uint32_t level = 1; level < levels(); ++level) {
     if (!computes(level)) continue;
     const float r = levelRoughness(level, levels());
-    const float alpha = std::max(r * r, 1e-4f), a2 = alpha * alpha;
-    const float width = std::min(2.0f * alpha / std::sqrt(std::max(1.0f - a2, 1e-4f)), 0.5f);
-    const double limit = 1.5 / (double(kappaAtLevel(level)) * double(width));
+    const float limit = kappaAtLevel(level) * gpu::ggxLobeWidth(std::max(r * r, 1e-4f));
     uint32_t m = 0;  // the finest mip whose cells can be refined
-    while (m + 1 < mipCount(sourceSize) && double(sourceSize >> m) >= limit) ++m;
+    while (m + 1 < mipCount(sourceSize) && gpu::cubeTexelRadius(1.0f, sourceSize >> m) <= limit) ++m;
     finest = std::min(finest, m > 0 ? m - 1 : 0u);
   }
   return finest;
@@ -193,7 +192,6 @@ void PrefilterPass::recordLevels(VkCommandBuffer cmd, const Image& source, VkSam
     const bool perGroup = method == PRISM_PREFILTER_IMPORTANCE && 6 * n * n < 8 * lanes && count >= 4 * lanes;
     gpu::PrefilterPush push{};
     push.size = n;
-    push.method = method;
     push.count = count;
     push.firstTap = levelTaps_[level].first;
     push.roughness = levelRoughness(level, levels());

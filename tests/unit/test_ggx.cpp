@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
 
 #include "ggx.h"
 
@@ -59,4 +60,35 @@ TEST(Ggx, LaplacianGivesTheMeanOverASmallCap) {
       EXPECT_LT(std::abs(corrected - mean), 0.2 * std::abs(double(w.x) - mean) + 1e-5 * scale)
           << "alpha " << alpha << " theta " << theta << ": w " << w.x << " corrected " << corrected << " mean " << mean;
     }
+}
+
+TEST(Ggx, CellWeightAveragesTheHorizonsKink) {
+  // A cap of radius rho_c across the horizon (n.l = 0), spread s^2 = rho_c^2 / 2: the cell weight
+  // (heights uniform over +-rho, rho^2 = 3 s^2 / 2, the variance of the cap's heights) against the
+  // cap's mean, where the weight at the cap's centre is 0 below the horizon (100 % off). Measured:
+  // within 3 % at alpha 1, 9 % at 0.7, 21 % at 0.3 (the ramp takes (a^2/d)^2 as constant across
+  // the cell, and at alpha 0.3 it is not): at most 25 % of the mean, and nearer than the centre's
+  // weight in the middle of the band.
+  const double rhoCap = 0.2;
+  const float s2 = float(rhoCap * rhoCap / 2.0), rho = std::sqrt(1.5f * s2);
+  for (double alpha : {0.3, 0.7, 1.0})
+    for (double h : {-0.08, -0.03, 0.0, 0.03, 0.08, 0.15}) {
+      const double theta = std::acos(h), a2 = alpha * alpha, e = 2.0 - 2.0 * h;
+      const double mean = capMean(theta, rhoCap, a2), centre = weight(h, a2);
+      const double cell = ggxCellWeight(float(e), float(a2), s2, rho);
+      const std::string what = "alpha " + std::to_string(alpha) + " n.l " + std::to_string(h) + ": cell " +
+                               std::to_string(cell) + " centre " + std::to_string(centre) + " mean " + std::to_string(mean);
+      EXPECT_LT(std::abs(cell - mean), 0.25 * mean) << what;
+      if (std::abs(h) <= 0.5 * rho) EXPECT_LT(std::abs(cell - mean), 0.6 * std::abs(centre - mean)) << what;
+    }
+}
+
+TEST(Ggx, LobeWidthIsWhereTheWeightFallsToAQuarter) {
+  // At the chord |R - l| = ggxLobeWidth(alpha) (uncapped), (a^2/d)^2 is a quarter of its peak: the
+  // weight is a quarter of it times n.l = 1 - width^2 / 2.
+  for (double alpha : {0.02, 0.05, 0.1, 0.2}) {
+    const double a2 = alpha * alpha, width = ggxLobeWidth(float(alpha)), nl = 1.0 - 0.5 * width * width;
+    EXPECT_NEAR(weight(nl, a2) / weight(1.0, a2), 0.25 * nl, 1e-5) << alpha;
+  }
+  EXPECT_FLOAT_EQ(ggxLobeWidth(0.9f), 0.5f);  // rough lobes: capped
 }
