@@ -129,7 +129,14 @@ vec3 brightSumShared(vec3 R) {
 // Divided by W, like the bright list.
 // The walk needs no stack: the cells of a face form a complete quadtree, so the next cell after
 // one that is done is its next sibling, or its parent's next sibling, and so on up to the face.
-vec3 quadratureSum(vec3 R) {
+// A lane filters a block of kBlock x kBlock neighbouring texels in one walk (specialization
+// constant 1; quadrature only): the cells are refined as the nearest of the block's texels needs
+// (the distance taken from the block's bounding cone), so every texel gets at least its own cells,
+// and each cell is fetched once for all of them.
+layout(constant_id = 1) const uint kBlock = 1u;
+const uint kBlockTexels = kBlock * kBlock;
+
+void quadratureSum(vec3 R[kBlockTexels], out vec3 sum[kBlockTexels]) {
   const float alpha = max(pc.roughness * pc.roughness, 1e-4);
   const float a2 = alpha * alpha;
   const float width = ggxLobeWidth(alpha);
@@ -137,16 +144,24 @@ vec3 quadratureSum(vec3 R) {
   // Past three widths the lobe is a smooth tail that the second-order term follows: a larger kappa
   // there (pc.farKappa; measured: docs/BENCHMARKS.md).
   const float kFar = 3.0, farKappa = pc.farKappa;
+  // The block's cone: its centre and the largest chord from it to a texel's R.
+  vec3 centre = vec3(0.0);
+  for (uint i = 0u; i < kBlockTexels; ++i) {
+    centre += R[i];
+    sum[i] = vec3(0.0);
+  }
+  centre = normalize(centre);
+  float spread = 0.0;
+  for (uint i = 0u; i < kBlockTexels; ++i) spread = max(spread, length(R[i] - centre));
   uint face = 0u, mip = coarsest, x = 0u, y = 0u;
-  vec3 sum = vec3(0.0);
   while (face < 6u) {
     const uint n = max(pc.sourceSize >> mip, 1u);
     const vec3 p = cubeDirection(face, (vec2(x, y) + 0.5) / float(n));
     const float il = inversesqrt(dot(p, p));
     const float r = cubeTexelRadius(il, n);
     const vec3 c = p * il;
-    const float gap = length(R - c) - r;
-    const bool below = dot(R, c) < -r;  // wholly below the horizon: w = 0 there
+    const float gap = length(centre - c) - r - spread;       // to the block's nearest texel, at least
+    const bool below = dot(centre, c) < -r - spread;         // wholly below every texel's horizon
     if (!below && mip > pc.finestMip && r > (gap < kFar * width ? pc.kappa : farKappa) * max(gap, width)) {
       --mip;  // its first child
       x *= 2u;
@@ -156,8 +171,10 @@ vec3 quadratureSum(vec3 R) {
     if (!below) {
       const vec4 cell = texelFetch(cells, ivec3(x, y, face), int(mip));     // centroid, spread
       const vec4 power = texelFetch(sameSize, ivec3(x, y, face), int(mip));  // power, rho
-      const vec3 diff = R - cell.xyz;
-      sum += power.rgb * ggxCellWeight(dot(diff, diff), a2, cell.w, power.w);
+      for (uint i = 0u; i < kBlockTexels; ++i) {
+        const vec3 diff = R[i] - cell.xyz;
+        sum[i] += power.rgb * ggxCellWeight(dot(diff, diff), a2, cell.w, power.w);
+      }
     }
     // The next cell: up past every last child (x and y odd), then the next sibling, or the next face.
     while (mip < coarsest && (x & y & 1u) != 0u) {
@@ -175,10 +192,31 @@ vec3 quadratureSum(vec3 R) {
       ++y;
     }
   }
-  return sum * pc.inverseLobeWeight;
+  for (uint i = 0u; i < kBlockTexels; ++i) sum[i] *= pc.inverseLobeWeight;
+}
+
+// The quadrature's main: this lane's block of texels (those past the face's edge are not written).
+void quadratureMain() {
+  const uint n = pc.size, face = gl_GlobalInvocationID.z;
+  const uvec2 base = gl_GlobalInvocationID.xy * kBlock;
+  if (base.x >= n || base.y >= n) return;
+  vec3 R[kBlockTexels], sum[kBlockTexels];
+  for (uint i = 0u; i < kBlockTexels; ++i) {
+    const uvec2 texel = min(base + uvec2(i % kBlock, i / kBlock), uvec2(n - 1u));
+    R[i] = normalize(cubeDirection(face, gridST(texel, n, pc.grid)));
+  }
+  quadratureSum(R, sum);
+  for (uint i = 0u; i < kBlockTexels; ++i) {
+    const uvec2 texel = base + uvec2(i % kBlock, i / kBlock);
+    if (texel.x < n && texel.y < n) imageStore(target, ivec3(texel, face), vec4(finiteHalf(sum[i]), 1.0));
+  }
 }
 
 void main() {
+  if (kMethod == PRISM_PREFILTER_QUADRATURE) {
+    quadratureMain();
+    return;
+  }
   uint n = pc.size;
   bool perGroup = pc.perGroup != 0u;
   uvec2 texel = perGroup ? gl_WorkGroupID.xy : gl_GlobalInvocationID.xy;
@@ -216,9 +254,6 @@ void main() {
     // The source level whose texels match the output's: that texel (pc.mirrorFetch = 1), else filtered.
     sum = pc.mirrorFetch != 0u ? texelFetch(sameSize, ivec3(texel, face), 0).rgb
                              : textureLod(source, R, max(0.0, log2(sourceSize / float(n)))).rgb;
-    weight = 1.0;
-  } else if (kMethod == PRISM_PREFILTER_QUADRATURE) {
-    sum = quadratureSum(R);
     weight = 1.0;
   } else if (kMethod == PRISM_PREFILTER_IMPORTANCE) {
     vec4 s = importanceSum(R, 0u, 1u, pc.count);

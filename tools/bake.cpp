@@ -100,6 +100,10 @@ std::string formatBakeReport(const BakeReport& r) {
       std::snprintf(line, sizeof line, "  %-22s %10s %10.3f\n", pass.name.c_str(), "", pass.ms);
     s << line;
   }
+  double total = 0.0;
+  for (const auto& pass : r.passes) total += pass.ms;
+  std::snprintf(line, sizeof line, "  %-22s %10s %10.3f\n", "filtering, total", "", total);
+  s << line;
   return s.str();
 }
 

@@ -42,7 +42,11 @@ PrefilterPass::PrefilterPass(const Context& ctx, CommandRunner& runner, const Pr
       mirrorProgram_(createComputeProgram(ctx, loadShader(ctx, "prefilter.comp"), sizeof(gpu::PrefilterPush),
                                           {PRISM_PREFILTER_GROUP, PRISM_PREFILTER_GROUP, 1}, {PRISM_PREFILTER_MIRROR})),
       program_(createComputeProgram(ctx, loadShader(ctx, "prefilter.comp"), sizeof(gpu::PrefilterPush),
-                                    {PRISM_PREFILTER_GROUP, PRISM_PREFILTER_GROUP, 1}, {methodConstant(settings.method)})) {
+                                    {PRISM_PREFILTER_GROUP, PRISM_PREFILTER_GROUP, 1}, {methodConstant(settings.method), 1u})) {
+  if (settings.method == PrefilterMethod::Quadrature)
+    for (uint32_t block : {2u, 4u})
+      blockPrograms_.push_back(createComputeProgram(ctx, loadShader(ctx, "prefilter.comp"), sizeof(gpu::PrefilterPush),
+                                                    {PRISM_PREFILTER_GROUP, PRISM_PREFILTER_GROUP, 1}, {PRISM_PREFILTER_QUADRATURE, block}));
   if (settings_.levels == 0) settings_.levels = mipCount(settings_.size);
   if (!settings_.computedLevels.empty() && settings_.computedLevels.size() != settings_.levels)
     throw Error("PrefilterSettings::computedLevels must have one entry per level");
@@ -116,6 +120,13 @@ float PrefilterPass::farKappaAtLevel(uint32_t level) const {
   return std::max(kappaAtLevel(level), r * r < 0.05f ? settings_.sharpFarKappa : settings_.farKappa);
 }
 
+uint32_t PrefilterPass::quadratureBlock(uint32_t level) const {
+  const uint32_t n = std::max(1u, settings_.size >> level);
+  // Larger blocks share more of the walk but leave fewer lanes: 4 x 4 from 32 texels a side, 2 x 2
+  // from 8 (measured on lavapipe at 128: docs/BENCHMARKS.md); a block of 8 x 8 spills.
+  return n >= 32u ? 4u : n >= 8u ? 2u : 1u;
+}
+
 uint32_t PrefilterPass::quadratureFinestMip(uint32_t sourceSize) const {
   // prefilter.comp refines a cell of face size n (radius at most cubeTexelRadius(1, n)) only where
   // that radius exceeds kappa x ggxLobeWidth(alpha): its children, a mip finer, are the finest it
@@ -172,7 +183,8 @@ void PrefilterPass::recordLevels(VkCommandBuffer cmd, const Image& source, VkSam
     uint32_t same = 0;
     while (same + 1 < sourceLevels && (sourceSize >> same) > n) ++same;
     const bool fetch = level == 0 && (sourceSize >> same) == n && settings_.grid == PRISM_GRID_CENTRES;
-    const Program& program = level == 0 ? mirrorProgram_ : program_;
+    const uint32_t block = cells ? quadratureBlock(level) : 1u;
+    const Program& program = level == 0 ? mirrorProgram_ : block == 2u ? blockPrograms_.at(0) : block == 4u ? blockPrograms_.at(1) : program_;
     bindProgram(ctx_, cmd, program,
                 {Bind::sampled(PRISM_BIND_SOURCE, residual ? split->residual->view.get() : source.view.get(), sampler),
                  cells ? Bind::sampled(PRISM_BIND_SOURCE_VIEW, moments->powerLayers(), moments->sampler())
@@ -207,7 +219,10 @@ void PrefilterPass::recordLevels(VkCommandBuffer cmd, const Image& source, VkSam
     push.grid = settings_.grid;
     pushConstants(cmd, program, push);
     if (perGroup) vkCmdDispatch(cmd, n, n, 6);
-    else vkCmdDispatch(cmd, groupCount(n, PRISM_PREFILTER_GROUP), groupCount(n, PRISM_PREFILTER_GROUP), 6);
+    else {
+      const uint32_t lanesPerSide = groupCount(n, block);
+      vkCmdDispatch(cmd, groupCount(lanesPerSide, PRISM_PREFILTER_GROUP), groupCount(lanesPerSide, PRISM_PREFILTER_GROUP), 6);
+    }
   }
   pipelineBarrier(cmd, {}, {imageBarrier(cube_.image, kShaderWrite, kReadyState, {firstLevel, levelCount})});
 }

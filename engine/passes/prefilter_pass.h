@@ -78,6 +78,8 @@ class PrefilterPass {
   uint32_t samplesAtLevel(uint32_t level) const;  // importance samples per texel at `level`
   float kappaAtLevel(uint32_t level) const;       // quadrature's kappa at `level`
   float farKappaAtLevel(uint32_t level) const;    // and beyond three lobe widths
+  // Quadrature: the side of the block of texels a lane filters at `level` (1, 2 or 4; prefilter.comp's kBlock).
+  uint32_t quadratureBlock(uint32_t level) const;
   // Quadrature: the finest mip of a source of `sourceSize` whose cells any computed level reads
   // (CubeMoments' firstMip; a finer one is never reached).
   uint32_t quadratureFinestMip(uint32_t sourceSize) const;
@@ -101,6 +103,7 @@ class PrefilterPass {
   std::vector<std::pair<uint32_t, uint32_t>> levelTaps_;  // (first tap, count) per level
   Buffer emptyList_;  // bound in place of a bright list when there is none (a header of zeros)
   Program mirrorProgram_, program_;  // level 0's, and the method's (a specialization each)
+  std::vector<Program> blockPrograms_;  // quadrature: blocks of 2 x 2 and 4 x 4 texels a lane
   std::vector<double> inverseLobeWeight_;  // 1 / ggxLobeWeightIntegral per level (0 at level 0)
 };
 
