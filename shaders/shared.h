@@ -41,6 +41,7 @@ using uint = std::uint32_t;
 
 // Descriptor bindings (set 0, push descriptors).
 #define PRISM_BIND_FRAME 0       // FrameUniforms (uniform buffer)
+#define PRISM_BIND_TLAS 1        // GpuBvhNode[]: the top level over the objects' world boxes (storage buffer, rewritten each frame; ObjectBvh)
 #define PRISM_BIND_MATERIALS 2   // GpuMaterial[] (storage buffer)
 #define PRISM_BIND_LIGHTS 3      // GpuLight[] (storage buffer)
 #define PRISM_BIND_ENV 4         // distant environment, a cube with mips (combined image sampler)
@@ -58,6 +59,7 @@ using uint = std::uint32_t;
 #define PRISM_BIND_TEXTURES 16        // materials' colour textures (base colour, emissive): one sRGB 2D array, a layer each
 #define PRISM_BIND_LINEAR_TEXTURES 17 // materials' data textures (metallic-roughness, normal, occlusion, transmission, thickness): one linear 2D array, a layer each
 #define PRISM_BIND_MATERIAL_TEXTURES 18  // GpuMaterialTextures[], one per material (storage buffer; read only where textures are)
+#define PRISM_BIND_TLAS_OBJECTS 19       // uint[]: the object indices the top level's leaves hold (storage buffer, with PRISM_BIND_TLAS)
 
 // The textures a material can sample (GpuMaterialTextures.textures[i]); base colour, emissive and
 // specular colour read the sRGB array, the others the linear one.

@@ -12,6 +12,9 @@ layout(std430, binding = PRISM_BIND_OBJECTS) readonly buffer ObjectBlock { GpuOb
 layout(std430, binding = PRISM_BIND_VERTICES) readonly buffer VertexBlock { GpuVertex vertices[]; };
 layout(std430, binding = PRISM_BIND_TRIANGLES) readonly buffer TriangleBlock { GpuTriangle triangles[]; };
 layout(std430, binding = PRISM_BIND_BVH) readonly buffer BvhBlock { GpuBvhNode bvhNodes[]; };
+// The top level over the objects (scene/bvh.h, ObjectBvh): leaves hold ranges of tlasObjects.
+layout(std430, binding = PRISM_BIND_TLAS) readonly buffer TlasBlock { GpuBvhNode tlasNodes[]; };
+layout(std430, binding = PRISM_BIND_TLAS_OBJECTS) readonly buffer TlasObjectBlock { uint tlasObjects[]; };
 
 // The shapes this pipeline intersects (shared.h: specialization constant 1).
 layout(constant_id = 1) const uint kShapes = PRISM_SHAPES_ALL;
@@ -215,21 +218,53 @@ SurfaceHit surfaceHit(uint i, Candidate c, vec3 origin, vec3 dir, vec3 d) {
 }
 
 // The nearest hit along origin + t * dir (dir unit), t > kRayTMin; skipHero leaves out the probe's
-// owner. Returns t (kNoHit when nothing is hit) and, on a hit, the surface in `hit`.
+// owner. Returns t (kNoHit when nothing is hit) and, on a hit, the surface in `hit`. Through the
+// top level (nearer child first, as hitMesh; as bvh.cpp's traceObjectBvh): of equal distances the
+// lowest object index wins, as in a loop over the objects in order.
 float traceScene(vec3 origin, vec3 dir, bool skipHero, out SurfaceHit hit) {
   hit = SurfaceHit(vec3(0.0), vec3(0.0, 1.0, 0.0), 0u, 0u, true, vec4(0.0), vec2(0.0), vec4(0.0), vec4(1.0));
   Candidate best = kMiss;
-  uint bestObject = 0u;
+  uint bestObject = 0xffffffffu;
   vec3 bestD = dir;
-  for (uint i = 0u; i < frame.counts.x; ++i) {
-    if (skipHero && objects[i].info.z != 0u) continue;
-    vec3 d;
-    Candidate c = hitObject(i, origin, dir, best.t, d);
-    if (c.t < best.t) {
-      best = c;
-      bestObject = i;
-      bestD = d;
+  const vec3 inv = 1.0 / dir;
+  if (frame.counts.x == 0u || nodeEntry(tlasNodes[0], origin, inv, kNoHit) >= kNoHit) return kNoHit;
+  uint stack[PRISM_BVH_STACK];
+  float stackT[PRISM_BVH_STACK];
+  uint sp = 0u, node = 0u;
+  while (true) {
+    GpuBvhNode n = tlasNodes[node];
+    if (n.info.y != 0u) {
+      for (uint k = 0u; k < n.info.y; ++k) {
+        const uint i = tlasObjects[n.info.x + k];
+        if (skipHero && objects[i].info.z != 0u) continue;
+        const bool earlier = i < bestObject;  // then a hit at the same distance wins
+        vec3 d;
+        Candidate c = hitObject(i, origin, dir, earlier ? uintBitsToFloat(floatBitsToUint(best.t) + 1u) : best.t, d);
+        if (c.t < best.t || (earlier && c.t == best.t && c.t < kNoHit)) {
+          best = c;
+          bestObject = i;
+          bestD = d;
+        }
+      }
+    } else {
+      uint left = n.info.x;
+      float tl = nodeEntry(tlasNodes[left], origin, inv, best.t);
+      float tr = nodeEntry(tlasNodes[left + 1u], origin, inv, best.t);
+      bool leftFirst = tl <= tr;
+      float tFar = leftFirst ? tr : tl;
+      if (tFar < kNoHit) {
+        stack[sp] = leftFirst ? left + 1u : left;
+        stackT[sp] = tFar;
+        ++sp;
+      }
+      if (min(tl, tr) < kNoHit) {
+        node = leftFirst ? left : left + 1u;
+        continue;
+      }
     }
+    while (sp > 0u && stackT[sp - 1u] > best.t) --sp;
+    if (sp == 0u) break;
+    node = stack[--sp];
   }
   if (best.t < kNoHit) hit = surfaceHit(bestObject, best, origin, dir, bestD);
   return best.t;

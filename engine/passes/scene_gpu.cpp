@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "io/image_io.h"
+#include "scene/bvh.h"
 #include "vk/check.h"
 #include "vk/transfer.h"
 
@@ -34,6 +35,16 @@ gpu::GpuObject gpuObject(const Object& o, double time) {
   // Spheres are traced analytically in world space (their scale is uniform).
   g.params = glm::vec4(glm::vec3(model[3]), glm::length(glm::vec3(model[0])));
   return g;
+}
+// The top level over the objects' world boxes at `time` into the mapped buffers (2n - 1 nodes and
+// n indices at most: leaves of one object).
+void writeTlas(const Scene& scene, double time, const Buffer& nodes, const Buffer& objects) {
+  std::vector<std::array<glm::vec3, 2>> boxes;
+  boxes.reserve(scene.objects.size());
+  for (const Object& o : scene.objects) boxes.push_back(objectBounds(scene, o, time));
+  const ObjectBvh bvh = buildObjectBvh(boxes);
+  std::memcpy(nodes.mapped, bvh.nodes.data(), bvh.nodes.size() * sizeof(gpu::GpuBvhNode));
+  std::memcpy(objects.mapped, bvh.objects.data(), bvh.objects.size() * sizeof(uint32_t));
 }
 }  // namespace
 
@@ -72,6 +83,10 @@ SceneGpu::SceneGpu(const Context& ctx, CommandRunner& runner, const Scene& scene
       vertices_(uploadStorage(ctx, runner, scene.geometry.vertices)),
       triangles_(uploadStorage(ctx, runner, scene.geometry.triangles)),
       nodes_(uploadStorage(ctx, runner, scene.geometry.nodes)),
+      tlas_(createBuffer(ctx, arrayBytes<gpu::GpuBvhNode>(2 * scene.objects.size()), kStorage, MemoryUse::Upload)),
+      tlasObjects_(createBuffer(ctx, arrayBytes<uint32_t>(scene.objects.size()), kStorage, MemoryUse::Upload)),
+      probeTlas_(createBuffer(ctx, arrayBytes<gpu::GpuBvhNode>(2 * scene.objects.size()), kStorage, MemoryUse::Upload)),
+      probeTlasObjects_(createBuffer(ctx, arrayBytes<uint32_t>(scene.objects.size()), kStorage, MemoryUse::Upload)),
       env_(loadEnvironment(ctx, runner, scene.environment)),
       textures_(ctx, runner, scene),
       brdf_(ctx, runner) {
@@ -92,15 +107,19 @@ SceneGpu::SceneGpu(const Context& ctx, CommandRunner& runner, const Scene& scene
             Bind::buf(PRISM_BIND_VERTICES, vertices_.buffer), Bind::buf(PRISM_BIND_TRIANGLES, triangles_.buffer),
             Bind::buf(PRISM_BIND_BVH, nodes_.buffer), textures_.bind(true), textures_.bind(false),
             Bind::buf(PRISM_BIND_MATERIAL_TEXTURES, materialTextures_.buffer),
-            Bind::sampled(PRISM_BIND_BRDF_LUT, brdf_.image().view, brdf_.sampler())};
+            Bind::sampled(PRISM_BIND_BRDF_LUT, brdf_.image().view, brdf_.sampler()),
+            Bind::buf(PRISM_BIND_TLAS, tlas_.buffer), Bind::buf(PRISM_BIND_TLAS_OBJECTS, tlasObjects_.buffer)};
   probeBinds_ = binds_;
   probeBinds_[1] = Bind::buf(PRISM_BIND_FRAME, probeFrame_.buffer);
   probeBinds_[2] = Bind::buf(PRISM_BIND_OBJECTS, probeObjects_.buffer);
+  probeBinds_[13] = Bind::buf(PRISM_BIND_TLAS, probeTlas_.buffer);
+  probeBinds_[14] = Bind::buf(PRISM_BIND_TLAS_OBJECTS, probeTlasObjects_.buffer);
 }
 
 void SceneGpu::updateProbeState(const Scene& scene, double time) {
   auto* objects = static_cast<gpu::GpuObject*>(probeObjects_.mapped);
   for (size_t i = 0; i < scene.objects.size(); ++i) objects[i] = gpuObject(scene.objects[i], time);
+  writeTlas(scene, time, probeTlas_, probeTlasObjects_);
   gpu::FrameUniforms u = uniforms_;
   u.probe = glm::vec4(probePosition(scene, time), u.probe.w);
   u.env.y = float(time);
@@ -131,6 +150,7 @@ void SceneGpu::update(const Scene& scene, double time, const glm::mat4& view, co
   }
   auto* objects = static_cast<gpu::GpuObject*>(objects_.mapped);
   for (size_t i = 0; i < scene.objects.size(); ++i) objects[i] = gpuObject(scene.objects[i], time);
+  writeTlas(scene, time, tlas_, tlasObjects_);
   gpu::FrameUniforms& u = uniforms_;
   u.viewProj = proj * view;
   u.invViewProj = glm::inverse(u.viewProj);

@@ -49,11 +49,13 @@ class SceneGpu {
  private:
   // (In the constructor's initialization order.)
   Buffer frame_, objects_, materials_, materialTextures_, lights_, envSH_, probeFrame_, probeObjects_, vertices_, triangles_, nodes_;
+  // The top level over the objects (ObjectBvh) at the frame's time and at the probe's: nodes, object indices.
+  Buffer tlas_, tlasObjects_, probeTlas_, probeTlasObjects_;
   EnvironmentMap env_;
   MaterialTextures textures_;
   BrdfTable brdf_;
   gpu::FrameUniforms uniforms_{};
-  std::array<Bind, 13> binds_, probeBinds_;
+  std::array<Bind, 15> binds_, probeBinds_;
 };
 
 }  // namespace prism

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <limits>
 
 namespace prism {
@@ -9,7 +10,7 @@ namespace {
 
 constexpr float kNoHit = 3.0e38f;  // as trace.glsl
 constexpr uint32_t kBins = 16;
-constexpr uint32_t kMaxLeaf = 8;  // larger leaves are split even when SAH would keep them
+constexpr uint32_t kMaxLeaf = 8;  // larger leaves of triangles are split even when SAH would keep them
 constexpr uint32_t kMaxDepth = PRISM_BVH_STACK - 1;
 constexpr float kTraversalCost = 1.0f;  // relative to one triangle test
 
@@ -31,17 +32,15 @@ struct Split {
 
 class Builder {
  public:
-  explicit Builder(const Mesh& mesh) {
-    uint32_t n = mesh.triangleCount();
-    for (uint32_t t = 0; t < n; ++t) {
-      Aabb b;
-      for (int k = 0; k < 3; ++k) b.grow(glm::vec3(mesh.vertices[mesh.indices[3 * t + k]].position));
-      bounds_.push_back(b);
-      centroids_.push_back(0.5f * (b.lo + b.hi));
+  // Over primitives with these bounds; leaves of at most maxLeaf primitives unless SAH splits them
+  // anyway (or the depth limit stops it).
+  Builder(std::vector<Aabb> bounds, uint32_t maxLeaf) : bounds_(std::move(bounds)), maxLeaf_(maxLeaf) {
+    for (uint32_t t = 0; t < uint32_t(bounds_.size()); ++t) {
+      centroids_.push_back(0.5f * (bounds_[t].lo + bounds_[t].hi));
       order_.push_back(t);
-      all_.grow(b);
+      all_.grow(bounds_[t]);
     }
-    // Bounds grow by a few ulps of the mesh's size: a ray hitting a triangle on a box face is
+    // Bounds grow by a few ulps of the whole's size: a ray hitting a primitive on a box face is
     // never rejected by the box test's rounding.
     glm::vec3 e = all_.hi - all_.lo;
     pad_ = 1e-6f * std::max({e.x, e.y, e.z, 1e-30f});
@@ -77,7 +76,7 @@ class Builder {
   uint32_t splitPoint(uint32_t first, uint32_t count, const Aabb& b, const Aabb& cb) {
     Split s = bestSplit(first, count, b, cb);
     bool worthIt = s.axis >= 0 && s.cost < float(count);
-    if (!worthIt && count <= kMaxLeaf) return first;
+    if (!worthIt && count <= maxLeaf_) return first;
     auto* begin = order_.data() + first;
     auto* end = begin + count;
     if (s.axis >= 0) {
@@ -134,6 +133,7 @@ class Builder {
   std::vector<glm::vec3> centroids_;
   std::vector<uint32_t> order_;
   std::vector<gpu::GpuBvhNode> nodes_;
+  uint32_t maxLeaf_ = kMaxLeaf;
   Aabb all_;
   float pad_ = 0.0f;
 };
@@ -169,7 +169,13 @@ uint32_t depthOf(std::span<const gpu::GpuBvhNode> nodes, uint32_t node) {
 }  // namespace
 
 std::vector<gpu::GpuBvhNode> buildBvh(Mesh& mesh) {
-  Builder builder(mesh);
+  std::vector<Aabb> bounds;
+  for (uint32_t t = 0; t < mesh.triangleCount(); ++t) {
+    Aabb b;
+    for (int k = 0; k < 3; ++k) b.grow(glm::vec3(mesh.vertices[mesh.indices[3 * t + k]].position));
+    bounds.push_back(b);
+  }
+  Builder builder(std::move(bounds), kMaxLeaf);
   std::vector<gpu::GpuBvhNode> nodes = builder.build();
   std::vector<uint32_t> indices;
   indices.reserve(mesh.indices.size());
@@ -177,6 +183,61 @@ std::vector<gpu::GpuBvhNode> buildBvh(Mesh& mesh) {
     indices.insert(indices.end(), mesh.indices.begin() + 3 * t, mesh.indices.begin() + 3 * t + 3);
   mesh.indices = std::move(indices);
   return nodes;
+}
+
+ObjectBvh buildObjectBvh(std::span<const std::array<glm::vec3, 2>> boxes) {
+  std::vector<Aabb> bounds;
+  for (const auto& b : boxes) {
+    // A few ulps of the box's own size more (a plane's box is flat): the shaders' box test, in
+    // world space, never rejects a hit found in object space.
+    const glm::vec3 e = b[1] - b[0];
+    const float pad = 1e-5f * std::max({e.x, e.y, e.z, 1e-30f}) + 1e-30f;
+    bounds.push_back({b[0] - pad, b[1] + pad});
+  }
+  Builder builder(std::move(bounds), 1);
+  ObjectBvh bvh;
+  bvh.nodes = builder.build();
+  bvh.objects = builder.order();
+  return bvh;
+}
+
+std::optional<uint32_t> traceObjectBvh(const ObjectBvh& bvh, glm::vec3 o, glm::vec3 d,
+                                       const std::function<float(uint32_t object, float tMax)>& hit) {
+  std::optional<uint32_t> nearest;
+  if (bvh.nodes.empty()) return nearest;
+  const glm::vec3 inv = 1.0f / d;
+  float best = kNoHit;
+  uint32_t bestObject = 0;
+  if (nodeEntry(bvh.nodes[0], o, inv, best) >= kNoHit) return nearest;
+  std::array<uint32_t, PRISM_BVH_STACK> stack;
+  std::array<float, PRISM_BVH_STACK> stackT;
+  uint32_t sp = 0, node = 0;
+  while (true) {
+    const gpu::GpuBvhNode& n = bvh.nodes[node];
+    if (n.info.y != 0) {
+      for (uint32_t k = 0; k < n.info.y; ++k) {
+        const uint32_t object = bvh.objects[n.info.x + k];
+        // As a loop over the objects in order would: of equal distances the lowest index.
+        const bool earlier = !nearest || object < bestObject;
+        const float t = hit(object, earlier ? std::nextafter(best, kNoHit) : best);
+        if (t < best || (earlier && t == best && t < kNoHit)) best = t, bestObject = object, nearest = object;
+      }
+    } else {
+      uint32_t left = n.info.x;
+      float tl = nodeEntry(bvh.nodes[left], o, inv, best), tr = nodeEntry(bvh.nodes[left + 1], o, inv, best);
+      bool leftFirst = tl <= tr;
+      float tFar = leftFirst ? tr : tl;
+      if (tFar < kNoHit) stack[sp] = leftFirst ? left + 1 : left, stackT[sp++] = tFar;
+      if (std::min(tl, tr) < kNoHit) {
+        node = leftFirst ? left : left + 1;
+        continue;
+      }
+    }
+    while (sp > 0 && stackT[sp - 1] > best) --sp;
+    if (sp == 0) break;
+    node = stack[--sp];
+  }
+  return nearest;
 }
 
 BvhStats bvhStats(std::span<const gpu::GpuBvhNode> nodes) {

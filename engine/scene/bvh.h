@@ -1,7 +1,9 @@
 // A binary BVH over a mesh's triangles (binned SAH), flattened into GpuBvhNode for the shaders'
 // stack traversal (shaders/trace.glsl), and the CPU traversal that mirrors it (tests, tools).
 #pragma once
+#include <array>
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <span>
 #include <vector>
@@ -14,6 +16,21 @@ namespace prism {
 // are contiguous. Node 0 is the root; indices in the nodes are relative (shaders/shared.h). The
 // depth stays below PRISM_BVH_STACK.
 std::vector<gpu::GpuBvhNode> buildBvh(Mesh& mesh);
+
+// The scene's top level: a BVH over the objects' world boxes (binned SAH, leaves of one object
+// unless the depth limit stops the split), rebuilt whenever they move. A leaf's info.x / info.y
+// are its first entry in `objects` and its count; `objects` holds object indices.
+struct ObjectBvh {
+  std::vector<gpu::GpuBvhNode> nodes;
+  std::vector<uint32_t> objects;
+};
+ObjectBvh buildObjectBvh(std::span<const std::array<glm::vec3, 2>> boxes);
+
+// The nearest object along origin + t dir through the top level, as trace.glsl traverses it:
+// hit(object, tMax) returns the object's nearest t below tMax (else 3e38). Of equal distances the
+// lowest index wins, as in a loop over the objects in order.
+std::optional<uint32_t> traceObjectBvh(const ObjectBvh& bvh, glm::vec3 origin, glm::vec3 dir,
+                                       const std::function<float(uint32_t object, float tMax)>& hit);
 
 struct BvhStats {
   uint32_t nodes = 0, leaves = 0, depth = 0, maxLeafSize = 0;

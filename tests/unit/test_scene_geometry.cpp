@@ -589,3 +589,70 @@ TEST(SceneGeometryGltf, AMeshObjectWithoutAMaterialKeepsTheFilesOwn) {
     EXPECT_NE(std::string(e.what()).find("objects[0].material: is required"), std::string::npos) << e.what();
   }
 }
+
+TEST(ObjectBvh, FindsWhatALoopOverTheObjectsFinds) {
+  // Spheres of random sizes, some of them twice (the same sphere under two indices: ties, which the
+  // lowest index wins, as trace.glsl's loop did), and flat squares (a plane's box has no height).
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+  struct Shape {
+    glm::vec3 centre;
+    float radius;
+    bool square;  // the square |x - cx|, |z - cz| <= radius in y = cy
+  };
+  std::vector<Shape> shapes;
+  for (int i = 0; i < 300; ++i) {
+    Shape s{glm::vec3(8.0f * u(rng), 8.0f * u(rng), 8.0f * u(rng)), 0.1f + 0.6f * (u(rng) + 1.0f), i % 7 == 3};
+    shapes.push_back(s);
+    if (i % 11 == 0) shapes.push_back(s);
+  }
+  std::vector<std::array<glm::vec3, 2>> boxes;
+  for (const Shape& s : shapes) {
+    const glm::vec3 e = s.square ? glm::vec3(s.radius, 0.0f, s.radius) : glm::vec3(s.radius);
+    boxes.push_back({s.centre - e, s.centre + e});
+  }
+  const prism::ObjectBvh bvh = prism::buildObjectBvh(boxes);
+  ASSERT_EQ(bvh.nodes.size(), 2 * shapes.size() - 1);  // leaves of one object
+  std::vector<uint32_t> seen = bvh.objects;
+  std::sort(seen.begin(), seen.end());
+  for (uint32_t i = 0; i < seen.size(); ++i) ASSERT_EQ(seen[i], i);
+  EXPECT_LT(prism::bvhStats(bvh.nodes).depth, uint32_t(PRISM_BVH_STACK));
+
+  auto hitShape = [&](uint32_t i, glm::vec3 o, glm::vec3 d, float tMax) {
+    const Shape& s = shapes[i];
+    float t = 3.0e38f;
+    if (s.square) {
+      if (d.y != 0.0f) {
+        const float q = (s.centre.y - o.y) / d.y;
+        const glm::vec3 p = o + q * d;
+        if (std::abs(p.x - s.centre.x) <= s.radius && std::abs(p.z - s.centre.z) <= s.radius) t = q;
+      }
+    } else {
+      const glm::vec3 oc = o - s.centre;
+      const float b = glm::dot(oc, d), disc = b * b - (glm::dot(oc, oc) - s.radius * s.radius);
+      if (disc >= 0.0f) t = -b - std::sqrt(disc) > 1e-4f ? -b - std::sqrt(disc) : -b + std::sqrt(disc);
+    }
+    return t > 1e-4f && t < tMax ? t : 3.0e38f;
+  };
+  int hits = 0, ties = 0;
+  for (int r = 0; r < 4000; ++r) {
+    const glm::vec3 o(12.0f * u(rng), 12.0f * u(rng), 12.0f * u(rng));
+    // Half the rays aim at a shape's centre (many hits, the duplicates' ties among them).
+    glm::vec3 d = r % 2 ? glm::vec3(u(rng), u(rng), u(rng)) : shapes[uint32_t(r / 2) % shapes.size()].centre - o;
+    d = glm::normalize(d);
+    float best = 3.0e38f;
+    std::optional<uint32_t> loop;
+    for (uint32_t i = 0; i < shapes.size(); ++i) {
+      const float t = hitShape(i, o, d, best);
+      if (t < best) best = t, loop = i;
+    }
+    const auto found = prism::traceObjectBvh(bvh, o, d, [&](uint32_t i, float tMax) { return hitShape(i, o, d, tMax); });
+    ASSERT_EQ(found.has_value(), loop.has_value()) << "ray " << r;
+    if (!loop) continue;
+    ++hits;
+    EXPECT_EQ(*found, *loop) << "ray " << r;
+    if (*loop + 1 < shapes.size() && shapes[*loop + 1].centre == shapes[*loop].centre) ++ties;
+  }
+  EXPECT_GT(hits, 2000);
+  EXPECT_GT(ties, 20);  // the lowest-index rule was exercised
+}
