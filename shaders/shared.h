@@ -138,6 +138,9 @@ using uint = std::uint32_t;
 
 // Deepest BVH the shaders' traversal stack holds (the builder never goes deeper).
 #define PRISM_BVH_STACK 64
+// Scenes of at most this many objects are traced by testing every object in order: their top level
+// costs more than it saves (measured on lavapipe: docs/BENCHMARKS.md, "Cost against scene size").
+#define PRISM_FLAT_OBJECTS 8
 
 // Rays start this far (world units) from their origin: no self-hits at t = 0.
 #define PRISM_RAY_TMIN 1e-4

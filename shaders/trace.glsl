@@ -26,6 +26,10 @@ const bool kMeshes = (kShapes & (1u << PRISM_OBJECT_MESH)) != 0u;
 // the hits' texture coordinates are never computed.
 layout(constant_id = 2) const uint kTexturedScene = 0u;
 const bool kTextured = kTexturedScene != 0u;
+// Whether rays walk the top level over the objects (specialization constant 7: more than
+// PRISM_FLAT_OBJECTS of them), or test every object in order.
+layout(constant_id = 7) const uint kTopLevelScene = 0u;
+const bool kTopLevel = kTopLevelScene != 0u;
 
 const float kNoHit = 3.0e38;
 const float kRayTMin = PRISM_RAY_TMIN;
@@ -219,52 +223,41 @@ SurfaceHit surfaceHit(uint i, Candidate c, vec3 origin, vec3 dir, vec3 d) {
 
 // The nearest hit along origin + t * dir (dir unit), t > kRayTMin; skipHero leaves out the probe's
 // owner. Returns t (kNoHit when nothing is hit) and, on a hit, the surface in `hit`. Through the
-// top level (nearer child first, as hitMesh; as bvh.cpp's traceObjectBvh): of equal distances the
-// lowest object index wins, as in a loop over the objects in order.
+// top level, stackless (depth-first order, each node's info.z past its subtree; as bvh.cpp's
+// traceObjectBvh): of equal distances the lowest object index wins, as in a loop over the objects.
 float traceScene(vec3 origin, vec3 dir, bool skipHero, out SurfaceHit hit) {
   hit = SurfaceHit(vec3(0.0), vec3(0.0, 1.0, 0.0), 0u, 0u, true, vec4(0.0), vec2(0.0), vec4(0.0), vec4(1.0));
   Candidate best = kMiss;
   uint bestObject = 0xffffffffu;
   vec3 bestD = dir;
   const vec3 inv = 1.0 / dir;
-  if (frame.counts.x == 0u || nodeEntry(tlasNodes[0], origin, inv, kNoHit) >= kNoHit) return kNoHit;
-  uint stack[PRISM_BVH_STACK];
-  float stackT[PRISM_BVH_STACK];
-  uint sp = 0u, node = 0u;
-  while (true) {
-    GpuBvhNode n = tlasNodes[node];
-    if (n.info.y != 0u) {
-      for (uint k = 0u; k < n.info.y; ++k) {
-        const uint i = tlasObjects[n.info.x + k];
-        if (skipHero && objects[i].info.z != 0u) continue;
-        const bool earlier = i < bestObject;  // then a hit at the same distance wins
-        vec3 d;
-        Candidate c = hitObject(i, origin, dir, earlier ? uintBitsToFloat(floatBitsToUint(best.t) + 1u) : best.t, d);
-        if (c.t < best.t || (earlier && c.t == best.t && c.t < kNoHit)) {
-          best = c;
-          bestObject = i;
-          bestD = d;
-        }
-      }
-    } else {
-      uint left = n.info.x;
-      float tl = nodeEntry(tlasNodes[left], origin, inv, best.t);
-      float tr = nodeEntry(tlasNodes[left + 1u], origin, inv, best.t);
-      bool leftFirst = tl <= tr;
-      float tFar = leftFirst ? tr : tl;
-      if (tFar < kNoHit) {
-        stack[sp] = leftFirst ? left + 1u : left;
-        stackT[sp] = tFar;
-        ++sp;
-      }
-      if (min(tl, tr) < kNoHit) {
-        node = leftFirst ? left : left + 1u;
+  // A small scene is one leaf of every object in order (kTopLevel).
+  const bool walk = kTopLevel;
+  const uint end = frame.counts.x == 0u ? 0u : walk ? tlasNodes[0].info.z : 1u;
+  for (uint node = 0u; node < end;) {
+    uint first = 0u, count = frame.counts.x;
+    if (walk) {
+      GpuBvhNode n = tlasNodes[node];
+      if (nodeEntry(n, origin, inv, best.t) >= kNoHit) {
+        node = n.info.z;  // past its subtree
         continue;
       }
+      first = n.info.x;
+      count = n.info.y;
     }
-    while (sp > 0u && stackT[sp - 1u] > best.t) --sp;
-    if (sp == 0u) break;
-    node = stack[--sp];
+    for (uint k = 0u; k < count; ++k) {
+      const uint i = walk ? tlasObjects[first + k] : k;
+      if (skipHero && objects[i].info.z != 0u) continue;
+      const bool earlier = i < bestObject;  // then a hit at the same distance wins
+      vec3 d;
+      Candidate c = hitObject(i, origin, dir, earlier ? uintBitsToFloat(floatBitsToUint(best.t) + 1u) : best.t, d);
+      if (c.t < best.t || (earlier && c.t == best.t && c.t < kNoHit)) {
+        best = c;
+        bestObject = i;
+        bestD = d;
+      }
+    }
+    ++node;  // its first child, or (a leaf) what follows it
   }
   if (best.t < kNoHit) hit = surfaceHit(bestObject, best, origin, dir, bestD);
   return best.t;

@@ -4,16 +4,17 @@
 #include "base/error.h"
 #include "io/paths.h"
 #include "tools/bench.h"
+#include "tools/object_bench.h"
 #include "tools/plot.h"
 #include "tools/scene_bench.h"
 
 namespace prism {
 
 void runBench(const BenchOptions& options, const std::string& part) {
-  if (part != "prefilter" && part != "scenes" && part != "all")
-    throw Error("bench part '" + part + "' is none of prefilter, scenes, all");
+  if (part != "prefilter" && part != "scenes" && part != "objects" && part != "all")
+    throw Error("bench part '" + part + "' is none of prefilter, scenes, objects, all");
   if (!options.outDir.empty()) requireDirectory(options.outDir);
-  if (part != "scenes") {
+  if (part == "prefilter" || part == "all") {
     auto rows = runPrefilterBench(options);
     std::printf("%s", formatPrefilterBench(rows).c_str());
     std::fflush(stdout);
@@ -22,7 +23,7 @@ void runBench(const BenchOptions& options, const std::string& part) {
       plotPrefilterBench(options.outDir / "prefilter_speed_vs_error.png", rows);
     }
   }
-  if (part != "prefilter") {
+  if (part == "scenes" || part == "all") {
     SceneBenchOptions so;
     so.quick = options.quick;
     so.device = options.device;
@@ -36,6 +37,17 @@ void runBench(const BenchOptions& options, const std::string& part) {
       writeSceneBench(options.outDir, rows);
       plotSceneBench(options.outDir / "scene_speed_vs_error.png", rows);
     }
+  }
+  if (part == "objects" || part == "all") {
+    ObjectBenchOptions oo;
+    oo.quick = options.quick;
+    oo.device = options.device;
+    oo.runs = options.runs;
+    oo.outDir = options.outDir;
+    auto rows = runObjectBench(oo);
+    std::printf("%s", formatObjectBench(rows).c_str());
+    std::fflush(stdout);
+    if (!options.outDir.empty()) writeObjectBench(options.outDir, rows);
   }
 }
 

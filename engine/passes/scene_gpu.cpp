@@ -39,6 +39,7 @@ gpu::GpuObject gpuObject(const Object& o, double time) {
 // The top level over the objects' world boxes at `time` into the mapped buffers (2n - 1 nodes and
 // n indices at most: leaves of one object).
 void writeTlas(const Scene& scene, double time, const Buffer& nodes, const Buffer& objects) {
+  if (!walksTopLevel(scene)) return;
   std::vector<std::array<glm::vec3, 2>> boxes;
   boxes.reserve(scene.objects.size());
   for (const Object& o : scene.objects) boxes.push_back(objectBounds(scene, o, time));
@@ -54,6 +55,8 @@ uint32_t gpuShapeType(Object::Type type) {
   return kTypes[size_t(type)];
 }
 
+bool walksTopLevel(const Scene& scene) { return scene.objects.size() > PRISM_FLAT_OBJECTS; }
+
 uint32_t shapeMask(const Scene& scene, bool skipHero) {
   uint32_t mask = 0;
   for (const Object& o : scene.objects)
@@ -68,7 +71,7 @@ TraceFeatures traceFeatures(const Scene& scene, bool skipHero, bool shadows) {
     transmission = transmission || m.transmission > 0.0f;
   }
   return {shapeMask(scene, skipHero), sceneReadsSurfaceData(scene), sceneHasCoverage(scene), shadows && !scene.lights.empty(),
-          specular, transmission};
+          specular, transmission, walksTopLevel(scene)};
 }
 
 SceneGpu::SceneGpu(const Context& ctx, CommandRunner& runner, const Scene& scene)

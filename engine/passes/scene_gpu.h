@@ -21,6 +21,9 @@ namespace prism {
 uint32_t gpuShapeType(Object::Type type);
 // The shapes present (bit 1 << PRISM_OBJECT_* each): the trace shaders' specialization constant 1.
 uint32_t shapeMask(const Scene& scene, bool skipHero);
+// Whether rays walk the top level over the objects (ObjectBvh): more than PRISM_FLAT_OBJECTS of
+// them; else each is tested in order (TraceFeatures::topLevel).
+bool walksTopLevel(const Scene& scene);
 // The features a tracer of the scene meets (skipHero: the probe's, which leaves the hero out);
 // shadows only where there are lights to cast them.
 TraceFeatures traceFeatures(const Scene& scene, bool skipHero, bool shadows);

@@ -123,7 +123,7 @@ void ShadePass::prepare(const Scene& scene, const ShadingOptions& options, int i
                         {v, (1u << gpuShapeType(o.type)) | (rays ? features.shapes : 0u),
                          ((v & PRISM_VARIANT_TEXTURED) || (rays && features.surfaceData && (traced || features.coverage))) ? 1u : 0u,
                          rays && features.coverage ? 1u : 0u, shadowConstant,
-                         (v & PRISM_VARIANT_SPECULAR) || (rays && features.specular) ? 1u : 0u}};
+                         (v & PRISM_VARIANT_SPECULAR) || (rays && features.specular) ? 1u : 0u, 0u, features.topLevel ? 1u : 0u}};
     variants_.emplace(key, createGraphicsProgram(ctx_, vertex_, (v & PRISM_VARIANT_SHADOW_MAP) ? fragmentMap_ : fragment_, state,
                                                  sizeof(gpu::DrawPush)));
   }

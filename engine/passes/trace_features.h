@@ -1,7 +1,8 @@
 // What a ray-tracing pipeline meets (shaders/shared.h, its specialization constants): the shapes
 // (constant 1), per-point surface data (2: textures or vertex colours), coverage (3: materials
 // that are not opaque), shadows (4: direct lights cast them), KHR_materials_specular (5),
-// transmission (6: the reference's walk through rough transparent objects). Code for what a scene
+// transmission (6: the reference's walk through rough transparent objects), the top level over
+// the objects (7: walked, or every object tested in order). Code for what a scene
 // lacks is left out of the pipeline (and out of the driver's compile).
 #pragma once
 #include <cstdint>
@@ -18,8 +19,10 @@ struct TraceFeatures {
   bool shadows = false;
   bool specular = false;  // KHR_materials_specular (5)
   bool transmission = false;  // a material transmits (6)
+  bool topLevel = false;      // rays walk the top level over the objects (7; walksTopLevel)
   std::vector<uint32_t> constants() const {
-    return {0u, shapes, surfaceData ? 1u : 0u, coverage ? 1u : 0u, shadows ? 1u : 0u, specular ? 1u : 0u, transmission ? 1u : 0u};
+    return {0u, shapes, surfaceData ? 1u : 0u, coverage ? 1u : 0u, shadows ? 1u : 0u, specular ? 1u : 0u, transmission ? 1u : 0u,
+            topLevel ? 1u : 0u};
   }
 };
 

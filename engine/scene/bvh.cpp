@@ -185,6 +185,21 @@ std::vector<gpu::GpuBvhNode> buildBvh(Mesh& mesh) {
   return nodes;
 }
 
+namespace {
+// Node `node` of `nodes` and its subtree into `out` in depth-first order (left first), each node's
+// info.z the index after its subtree; leaves keep their object range, inner nodes info.x = 0.
+void emitDepthFirst(const std::vector<gpu::GpuBvhNode>& nodes, uint32_t node, std::vector<gpu::GpuBvhNode>& out) {
+  const uint32_t at = uint32_t(out.size());
+  out.push_back(nodes[node]);
+  if (nodes[node].info.y == 0) {
+    out[at].info.x = 0;
+    emitDepthFirst(nodes, nodes[node].info.x, out);
+    emitDepthFirst(nodes, nodes[node].info.x + 1, out);
+  }
+  out[at].info.z = uint32_t(out.size());
+}
+}  // namespace
+
 ObjectBvh buildObjectBvh(std::span<const std::array<glm::vec3, 2>> boxes) {
   std::vector<Aabb> bounds;
   for (const auto& b : boxes) {
@@ -195,8 +210,9 @@ ObjectBvh buildObjectBvh(std::span<const std::array<glm::vec3, 2>> boxes) {
     bounds.push_back({b[0] - pad, b[1] + pad});
   }
   Builder builder(std::move(bounds), 1);
+  const std::vector<gpu::GpuBvhNode> nodes = builder.build();
   ObjectBvh bvh;
-  bvh.nodes = builder.build();
+  if (!nodes.empty()) emitDepthFirst(nodes, 0, bvh.nodes);
   bvh.objects = builder.order();
   return bvh;
 }
@@ -208,34 +224,21 @@ std::optional<uint32_t> traceObjectBvh(const ObjectBvh& bvh, glm::vec3 o, glm::v
   const glm::vec3 inv = 1.0f / d;
   float best = kNoHit;
   uint32_t bestObject = 0;
-  if (nodeEntry(bvh.nodes[0], o, inv, best) >= kNoHit) return nearest;
-  std::array<uint32_t, PRISM_BVH_STACK> stack;
-  std::array<float, PRISM_BVH_STACK> stackT;
-  uint32_t sp = 0, node = 0;
-  while (true) {
+  const uint32_t end = bvh.nodes[0].info.z;
+  for (uint32_t node = 0; node < end;) {
     const gpu::GpuBvhNode& n = bvh.nodes[node];
-    if (n.info.y != 0) {
-      for (uint32_t k = 0; k < n.info.y; ++k) {
-        const uint32_t object = bvh.objects[n.info.x + k];
-        // As a loop over the objects in order would: of equal distances the lowest index.
-        const bool earlier = !nearest || object < bestObject;
-        const float t = hit(object, earlier ? std::nextafter(best, kNoHit) : best);
-        if (t < best || (earlier && t == best && t < kNoHit)) best = t, bestObject = object, nearest = object;
-      }
-    } else {
-      uint32_t left = n.info.x;
-      float tl = nodeEntry(bvh.nodes[left], o, inv, best), tr = nodeEntry(bvh.nodes[left + 1], o, inv, best);
-      bool leftFirst = tl <= tr;
-      float tFar = leftFirst ? tr : tl;
-      if (tFar < kNoHit) stack[sp] = leftFirst ? left + 1 : left, stackT[sp++] = tFar;
-      if (std::min(tl, tr) < kNoHit) {
-        node = leftFirst ? left : left + 1;
-        continue;
-      }
+    if (nodeEntry(n, o, inv, best) >= kNoHit) {
+      node = n.info.z;  // past its subtree
+      continue;
     }
-    while (sp > 0 && stackT[sp - 1] > best) --sp;
-    if (sp == 0) break;
-    node = stack[--sp];
+    for (uint32_t k = 0; k < n.info.y; ++k) {
+      const uint32_t object = bvh.objects[n.info.x + k];
+      // As a loop over the objects in order would: of equal distances the lowest index.
+      const bool earlier = !nearest || object < bestObject;
+      const float t = hit(object, earlier ? std::nextafter(best, kNoHit) : best);
+      if (t < best || (earlier && t == best && t < kNoHit)) best = t, bestObject = object, nearest = object;
+    }
+    ++node;  // its first child, or (a leaf) what follows it
   }
   return nearest;
 }

@@ -18,15 +18,18 @@ namespace prism {
 std::vector<gpu::GpuBvhNode> buildBvh(Mesh& mesh);
 
 // The scene's top level: a BVH over the objects' world boxes (binned SAH, leaves of one object
-// unless the depth limit stops the split), rebuilt whenever they move. A leaf's info.x / info.y
-// are its first entry in `objects` and its count; `objects` holds object indices.
+// unless the depth limit stops the split), rebuilt whenever they move. Its nodes are in
+// depth-first order (a node's first child follows it) and info.z is the index past the node's
+// subtree, so the shaders walk it without a stack (a stack array in a fragment shader is lowered
+// by lavapipe to code that made the shading pass 600x slower). A leaf's info.x / info.y are its
+// first entry in `objects` and its count; `objects` holds object indices.
 struct ObjectBvh {
   std::vector<gpu::GpuBvhNode> nodes;
   std::vector<uint32_t> objects;
 };
 ObjectBvh buildObjectBvh(std::span<const std::array<glm::vec3, 2>> boxes);
 
-// The nearest object along origin + t dir through the top level, as trace.glsl traverses it:
+// The nearest object along origin + t dir through the top level, as trace.glsl walks it:
 // hit(object, tMax) returns the object's nearest t below tMax (else 3e38). Of equal distances the
 // lowest index wins, as in a loop over the objects in order.
 std::optional<uint32_t> traceObjectBvh(const ObjectBvh& bvh, glm::vec3 origin, glm::vec3 dir,

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <functional>
 #include <iostream>
+#include <random>
 
 #include <glm/gtc/matrix_transform.hpp>
 
@@ -350,4 +351,52 @@ TEST_F(GpuTest, SpinningBoxChangesOnlyTheTexelsThatSeeIt) {
       "material": "lamp", "animation": {"spin": {"axis": [0, 1, 0], "period": 4}}})"),
                 R"(, "probe": {"size": 24, "position": [0, 0, 0]})");
   expectOnlyTheMoverChanges(*ctx, *runner, scene, 0.0, 1.0);
+}
+
+TEST_F(GpuTest, ProbeSeesEachOfManyObjectsThroughTheTopLevel) {
+  // 48 spheres and boxes around the probe (more than PRISM_FLAT_OBJECTS: rays walk the top level
+  // over the objects): every texel sees the nearest of them at its distance, or the sky, as a test
+  // of every object in turn finds (texels at some object's outline left out).
+  static_assert(48 > PRISM_FLAT_OBJECTS);
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+  std::string objects;
+  std::vector<Shape> shapes;
+  for (int k = 0; k < 48; ++k) {
+    glm::vec3 c;
+    do c = 7.0f * glm::vec3(u(rng), u(rng), u(rng));
+    while (glm::length(c) < 2.5f || glm::length(c) > 7.0f);
+    const float r = 0.35f + 0.25f * u(rng);
+    char buf[256];
+    if (k % 2) {
+      std::snprintf(buf, sizeof buf, R"(%s{"type": "sphere", "center": [%.4f, %.4f, %.4f], "radius": %.4f, "material": "lamp"})",
+                    objects.empty() ? "" : ", ", c.x, c.y, c.z, r);
+      shapes.push_back([=](glm::vec3 d, float margin) {
+        auto t = [&](float radius) {  // the near root from the origin (outside every sphere)
+          const float b = glm::dot(c, d), disc = b * b - (glm::dot(c, c) - radius * radius);
+          return disc < 0.0f || b - std::sqrt(disc) <= 0.0f ? -1.0f : b - std::sqrt(disc);
+        };
+        return Expected{t(r * (1.0f - margin)) > 0.0f, t(r * (1.0f + margin)) < 0.0f, t(r)};
+      });
+    } else {
+      const glm::vec3 h(r, 0.7f * r, 1.2f * r);
+      std::snprintf(buf, sizeof buf, R"(%s{"type": "box", "center": [%.4f, %.4f, %.4f], "halfExtents": [%.4f, %.4f, %.4f], "material": "lamp"})",
+                    objects.empty() ? "" : ", ", c.x, c.y, c.z, h.x, h.y, h.z);
+      shapes.push_back(worldBox(c - h, c + h));
+    }
+    objects += buf;
+  }
+  prism::Scene scene = sceneWith(objects, R"(, "probe": {"size": 32, "position": [0, 0, 0]})");
+  prism::Renderer renderer(*ctx, scene, {16, 16});
+  renderer.renderFrame(0.0, prism::TimingClock::Timestamps);
+  auto nearest = [&](glm::vec3 d, float margin) {
+    Expected all{false, true, 3.0e38f};
+    for (const Shape& s : shapes) {
+      const Expected e = s(d, margin);
+      if (!e.hit && !e.clear) return Expected{false, false, 0.0f};  // at an outline: either may be right
+      if (e.hit) all = Expected{true, false, std::min(all.t, e.t)};
+    }
+    return all;
+  };
+  EXPECT_GT(expectProbeSees(probeFaces(*ctx, *runner, renderer), nearest), 500);
 }

@@ -613,10 +613,15 @@ TEST(ObjectBvh, FindsWhatALoopOverTheObjectsFinds) {
   }
   const prism::ObjectBvh bvh = prism::buildObjectBvh(boxes);
   ASSERT_EQ(bvh.nodes.size(), 2 * shapes.size() - 1);  // leaves of one object
+  EXPECT_EQ(bvh.nodes[0].info.z, bvh.nodes.size());   // the root's subtree is all of it
   std::vector<uint32_t> seen = bvh.objects;
   std::sort(seen.begin(), seen.end());
   for (uint32_t i = 0; i < seen.size(); ++i) ASSERT_EQ(seen[i], i);
-  EXPECT_LT(prism::bvhStats(bvh.nodes).depth, uint32_t(PRISM_BVH_STACK));
+  for (uint32_t k = 0; k < bvh.nodes.size(); ++k) {  // depth-first: a leaf's skip is the next node, a subtree nests
+    const auto& n = bvh.nodes[k];
+    if (n.info.y != 0) ASSERT_EQ(n.info.z, k + 1) << k;
+    else ASSERT_TRUE(n.info.z > k + 2 && bvh.nodes[k + 1].info.z < n.info.z) << k;
+  }
 
   auto hitShape = [&](uint32_t i, glm::vec3 o, glm::vec3 d, float tMax) {
     const Shape& s = shapes[i];

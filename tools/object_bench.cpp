@@ -1,0 +1,132 @@
+#include "tools/object_bench.h"
+
+#include <algorithm>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+#include <random>
+#include <sstream>
+#include <unistd.h>
+
+#include "base/atomic_file.h"
+#include "base/error.h"
+#include "base/stats.h"
+#include "frame/renderer.h"
+#include "io/paths.h"
+#include "scene/scene.h"
+#include "vk/check.h"
+
+namespace prism {
+
+std::string objectScene(uint32_t objects, const std::filesystem::path& env) {
+  using nlohmann::json;
+  json scene;
+  scene["camera"] = {{"position", {0.0, 2.0, 11.0}}, {"target", {0.0, 0.0, 0.0}}, {"fovY", 45}, {"exposure", 0.8}};
+  scene["environment"] = {{"file", env.string()}, {"intensity", 1.0}};
+  scene["materials"] = {
+      {"glass", {{"baseColor", {1.0, 1.0, 1.0}}, {"roughness", 0.0}, {"ior", 1.52}, {"transmission", 1.0}}},
+      {"red", {{"baseColor", {0.8, 0.08, 0.05}}, {"roughness", 0.4}}},
+      {"gold", {{"baseColor", {1.0, 0.78, 0.34}}, {"metallic", 1.0}, {"roughness", 0.3}}},
+      {"blue", {{"baseColor", {0.1, 0.25, 0.85}}, {"roughness", 0.2}}},
+      {"mirror", {{"baseColor", {0.95, 0.95, 0.95}}, {"metallic", 1.0}, {"roughness", 0.0}}},
+      {"white", {{"baseColor", {0.8, 0.8, 0.8}}, {"roughness", 0.7}}}};
+  const char* kMaterials[] = {"red", "gold", "blue", "mirror", "white"};
+  json list = json::array();
+  list.push_back({{"type", "sphere"}, {"center", {0.0, 0.0, 0.0}}, {"radius", 1.0}, {"material", "glass"}, {"hero", true}});
+  // The others in a shell 2 to 7 from the hero (every scene's first k the same: one seed).
+  std::mt19937 rng(2026);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (uint32_t i = 1; i < objects; ++i) {
+    const double z = 2.0 * u(rng) - 1.0, phi = 2.0 * 3.14159265358979 * u(rng), r = 2.0 + 5.0 * std::cbrt(u(rng));
+    const double s = std::sqrt(1.0 - z * z);
+    const std::vector<double> c{r * s * std::cos(phi), 0.6 * r * z, r * s * std::sin(phi)};
+    const double size = 0.15 + 0.3 * u(rng);
+    const char* material = kMaterials[i % 5];
+    if (i % 2) list.push_back({{"type", "sphere"}, {"center", c}, {"radius", size}, {"material", material}});
+    else list.push_back({{"type", "box"}, {"center", c}, {"halfExtents", {size, 0.8 * size, 0.6 * size}}, {"material", material}});
+  }
+  scene["objects"] = list;
+  scene["lights"] = json::array({{{"type", "directional"}, {"direction", {-0.4, -1.0, -0.3}}, {"color", {1.0, 0.95, 0.9}}, {"intensity", 1.0}}});
+  scene["probe"] = {{"size", 128}};
+  return scene.dump(1) + "\n";
+}
+
+std::vector<ObjectBenchRow> runObjectBench(const ObjectBenchOptions& options) {
+  ContextOptions co;
+  co.device = options.device;
+  Context ctx(co);
+  std::filesystem::path dir = options.outDir;
+  const bool temporary = dir.empty();
+  if (temporary) {
+    dir = std::filesystem::temp_directory_path() / ("prism_object_bench_" + std::to_string(::getpid()));
+    std::filesystem::create_directories(dir);
+  }
+  const std::filesystem::path env = assetDirectory() / "env" / "rooitou_park_1k.hdr";
+  const uint32_t w = options.quick ? 320 : 640, h = options.quick ? 180 : 360;
+  const double time = 1.0;
+  std::vector<ObjectBenchRow> rows;
+  for (uint32_t n : options.quick ? std::vector<uint32_t>{1, 8, 32} : std::vector<uint32_t>{1, 8, 32, 128}) {
+    const std::filesystem::path file = dir / ("objects_" + std::to_string(n) + ".json");
+    writeTextAtomically(file, "the bench's scene", objectScene(n, env));
+    const Scene scene = loadScene(file);
+    RenderSettings settings;
+    settings.width = w;
+    settings.height = h;
+    Renderer r(ctx, scene, settings);
+    std::vector<double> render, shade, frame;
+    for (uint32_t i = 0; i <= options.runs; ++i) {
+      FrameTiming t = r.renderFrame(time, TimingClock::Fenced);
+      if (i == 0) continue;  // pipeline compilation and first touches
+      double all = 0.0;
+      for (const PassTiming& p : t.passes) {
+        if (p.skipped) continue;
+        all += p.ms;
+        if (p.name == "probe render") render.push_back(p.ms);
+        if (p.name == "shade") shade.push_back(p.ms);
+      }
+      frame.push_back(all);
+    }
+    ObjectBenchRow row{n, w, h, r.probeSize(), median(render), median(shade), median(frame)};
+    rows.push_back(row);
+    std::fprintf(stderr, "  %3u objects: probe render %7.2f ms, shade %7.2f ms, frame %7.2f ms\n", n, row.probeRenderMs,
+                 row.shadeMs, row.frameMs);
+  }
+  if (temporary) std::filesystem::remove_all(dir);
+  ctx.checkValidation("prism bench");
+  return rows;
+}
+
+std::string formatObjectBench(const std::vector<ObjectBenchRow>& rows) {
+  std::ostringstream s;
+  char line[200];
+  std::snprintf(line, sizeof line, "%8s %9s %6s %16s %9s %9s %18s %12s\n", "objects", "image", "probe", "probe render ms", "shade ms",
+                "frame ms", "render / 8 objects", "shade / 8");
+  s << line;
+  const ObjectBenchRow* eight = nullptr;
+  for (const ObjectBenchRow& r : rows)
+    if (r.objects == 8) eight = &r;
+  for (const ObjectBenchRow& r : rows) {
+    const std::string image = std::to_string(r.width) + "x" + std::to_string(r.height);
+    std::snprintf(line, sizeof line, "%8u %9s %6u %16.2f %9.2f %9.2f %18.2f %12.2f\n", r.objects, image.c_str(), r.probeSize,
+                  r.probeRenderMs, r.shadeMs, r.frameMs, eight ? r.probeRenderMs / eight->probeRenderMs : 0.0,
+                  eight ? r.shadeMs / eight->shadeMs : 0.0);
+    s << line;
+  }
+  return s.str();
+}
+
+void writeObjectBench(const std::filesystem::path& dir, const std::vector<ObjectBenchRow>& rows) {
+  requireDirectory(dir);
+  std::ostringstream csv;
+  csv << "objects,width,height,probe_size,probe_render_ms,shade_ms,frame_ms\n";
+  nlohmann::json j = nlohmann::json::array();
+  for (const ObjectBenchRow& r : rows) {
+    csv << r.objects << "," << r.width << "," << r.height << "," << r.probeSize << "," << r.probeRenderMs << "," << r.shadeMs << ","
+        << r.frameMs << "\n";
+    j.push_back({{"objects", r.objects}, {"width", r.width}, {"height", r.height}, {"probeSize", r.probeSize},
+                 {"probeRenderMs", r.probeRenderMs}, {"shadeMs", r.shadeMs}, {"frameMs", r.frameMs}});
+  }
+  writeTextAtomically(dir / "object_bench.csv", "the benchmark results", csv.str());
+  writeTextAtomically(dir / "object_bench.json", "the benchmark results", j.dump(1) + "\n");
+}
+
+}  // namespace prism
