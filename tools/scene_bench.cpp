@@ -25,6 +25,7 @@ struct Setting {
   ShadingOptions shading;
   bool everything = false;
   uint32_t brightTexels = RenderSettings{}.brightTexels;
+  PrefilterMethod method = RenderSettings{}.method;
   bool factorOnly = false;
 };
 
@@ -55,6 +56,7 @@ std::vector<Setting> settingsFor(bool quick) {
         });
   add("sphere map", [](Setting& x) { x.shading.lookup = ShadingOptions::Lookup::SphereMap; });
   add("no bright split", [](Setting& x) { x.brightTexels = 0; });
+  add("quadrature prefilter", [](Setting& x) { x.method = PrefilterMethod::Quadrature; });
   add("no shadows", [](Setting& x) { x.shading.shadows = false; });
   // The shading pass's two shadow techniques, whichever the default (auto) picks for the scene.
   add("shadow rays", [](Setting& x) { x.shading.shadowTechnique = ShadingOptions::ShadowTechnique::Rays; });
@@ -148,6 +150,7 @@ std::vector<SceneBenchRow> runSceneBench(const SceneBenchOptions& options) {
       settings.shading = s.shading;
       settings.everything = s.everything;
       settings.brightTexels = s.brightTexels;
+      settings.method = s.method;
       Renderer r(ctx, sc, settings);
       std::vector<FrameTiming> frames;
       // A time-sliced probe is timed over whole cycles (6 / k frames each).

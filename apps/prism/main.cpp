@@ -59,8 +59,8 @@ int main(int argc, char** argv) {
                 "run every pass and prefilter level, not only what the scene's materials need (for comparison)");
   cap->add_option("--profile", capture.profile, "write per-frame, per-pass timings as a Chrome trace (.json, for Perfetto)");
   cap->add_option("--dump-probe", capture.dumpProbe, "also write the last frame's probe, prefiltered for the file: at OpenEXR's own pixel directions, with bake's sampling (OpenEXR cube, .exr)");
-  cap->add_option("--method", captureMethod, "prefilter method: importance or kernel (default importance)")
-      ->check(CLI::IsMember({"importance", "kernel"}));
+  cap->add_option("--method", captureMethod, "prefilter method: importance, kernel or quadrature (default importance)")
+      ->check(CLI::IsMember({"importance", "kernel", "quadrature"}));
   cap->add_option("--samples", capture.render.samples, "importance samples per texel at level 1 (default 48)")
       ->check(CLI::Range(1u, 65536u));
   cap->add_option("--growth", capture.render.sampleGrowth, "importance samples grow by this factor per level (default 2)")

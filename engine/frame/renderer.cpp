@@ -37,6 +37,8 @@ Renderer::Renderer(const Context& ctx, const Scene& scene, const RenderSettings&
                   {}, plan_.levels}),
       filter_(filterPlan(settings.brightTexels, prefilter_, probeSize_)),
       split_(filter_.split ? std::make_optional<BrightSplitPass>(ctx, settings.brightTexels) : std::nullopt),
+      moments_(filter_.moments ? std::make_optional<CubeMoments>(ctx, probe_.cube(), prefilter_.quadratureFinestMip(probeSize_))
+                               : std::nullopt),
       irradiance_(ctx),
       sphereMap_(ctx, runner_, probeSize_, chainLength(scene, settings, probeSize_)),
       shade_(ctx, settings.width, settings.height),
@@ -106,15 +108,19 @@ std::vector<Renderer::Step> Renderer::makeSteps() {
                        const MirrorTarget mirror = prefilter_.mirrorTarget();
                        split_->record(cmd, probe_.cube(), filter_.mirrorInSplit ? &mirror : nullptr);
                      }, G::Filter});
+  if (moments_)  // the quadrature method: the probe's cells for every filtered level and the SH
+    steps.push_back({"cells", compute, [this](VkCommandBuffer cmd) { moments_->record(cmd); }, G::Filter});
   for (uint32_t level = filter_.firstLevel(); level < prefilter_.levels(); ++level)
     if (prefilter_.computes(level))
       steps.push_back({"prefilter " + std::to_string(level), compute, [this, level](VkCommandBuffer cmd) {
                          const std::optional<BrightSplit> split = split_ ? std::make_optional(split_->output()) : std::nullopt;
-                         prefilter_.recordLevels(cmd, probe_.cube(), probe_.sampler(), level, 1, split ? &*split : nullptr);
+                         prefilter_.recordLevels(cmd, probe_.cube(), probe_.sampler(), level, 1, split ? &*split : nullptr,
+                                                 moments_ ? &*moments_ : nullptr);
                        }, G::Filter});
   if (plan_.irradiance)
     steps.push_back({"irradiance SH", compute, [this](VkCommandBuffer cmd) {
-                       irradiance_.record(cmd, probe_.cube(), probe_.sampler());
+                       if (moments_) irradiance_.record(cmd, *moments_);
+                       else irradiance_.record(cmd, probe_.cube(), probe_.sampler());
                      }, G::Filter});
   // The sphere map is made for the current view, from the prefiltered probe, when it is looked up.
   Step sphere{"sphere map", compute, [this](VkCommandBuffer cmd) {

@@ -136,6 +136,7 @@ class Renderer {
   PrefilterPass prefilter_;
   FilterPlan filter_;
   std::optional<BrightSplitPass> split_;  // when filter_.split
+  std::optional<CubeMoments> moments_;    // when filter_.moments (the quadrature method): the probe's cells
   IrradiancePass irradiance_;
   SphereMapPass sphereMap_;
   ShadePass shade_;

@@ -486,3 +486,34 @@ TEST_F(GpuTest, MirrorLevelWrittenByTheSplitIsTheMirrorPass) {
     ASSERT_EQ(std::memcmp(bySplit.faces[f].pixels.data(), byPass.faces[f].pixels.data(), bySplit.faces[f].pixels.size() * 4), 0)
         << "face " << f;
 }
+
+TEST_F(GpuTest, FrameFiltersItsProbeByQuadratureWhenAsked) {
+  // capture --method quadrature: the frame makes its probe's cells each update and filters every
+  // level from them (no bright split), the SH from the same cells. The dynamic demo (a 69 000 sun
+  // in the probe) at a 32-texel probe, every level computed: levels 2..5 against the CPU reference
+  // over the probe's own radiance (level 0, what the frame rendered), within 1 %; the SH's DC term
+  // within 1 % of the radiance's exact projection.
+  prism::Scene scene = prism::loadScene(prism::assetDirectory() / "scenes" / "dynamic.json");
+  scene.probe.size = 32;
+  prism::RenderSettings settings;
+  settings.width = 32;
+  settings.height = 18;
+  settings.method = prism::PrefilterMethod::Quadrature;
+  settings.everything = true;
+  prism::Renderer renderer(*ctx, scene, settings);
+  const prism::FrameTiming t = renderer.renderFrame(0.0, prism::TimingClock::Fenced);
+  ASSERT_TRUE(std::any_of(t.passes.begin(), t.passes.end(), [](const prism::PassTiming& p) { return p.name == "cells"; }));
+  ASSERT_FALSE(std::any_of(t.passes.begin(), t.passes.end(), [](const prism::PassTiming& p) { return p.name == "bright split"; }));
+  const prism::CubeImage radiance = prism::readbackCube(*ctx, *runner, renderer.probe().cube(), prism::ProbePass::kReadyState, 0);
+  const ref::Environment env = ref::fromCube(radiance);
+  const prism::CubeMips got = renderer.prefilter().read(*runner);
+  ASSERT_EQ(got.levels.size(), 6u);
+  for (uint32_t l = 2; l < 6; ++l) {
+    const double err = ref::relativeRMSE(got.levels[l], ref::prefilterCube(env, 32 >> l, ref::levelRoughness(l, 6)));
+    EXPECT_LT(err, 0.01) << "level " << l;
+    std::printf("  level %u: relative RMSE %.4f %%\n", l, 100.0 * err);
+  }
+  const prism::gpu::GpuSH sh = renderer.irradiance().read();
+  const ref::SH9 want = ref::irradianceSH9(ref::projectRadianceSH9(env));
+  for (int c = 0; c < 3; ++c) EXPECT_NEAR(sh.coeffs[0][c], want[0][c], 0.01 * want[0][c]) << "channel " << c;
+}
