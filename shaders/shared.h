@@ -273,6 +273,8 @@ struct FrameUniforms {
   mat4 view;       // world to view (the sphere map's frame)
   vec4 boxMin;     // the probe's proxy box for box projection (world), w: 1 = valid
   vec4 boxMax;     // xyz, w: scene extent (world units) for the distance march
+  uvec4 shapeEnds; // without the top level: the objects by shape in the top level's index list,
+                   // spheres [0, x), boxes [x, y), planes [y, z), meshes [z, w) (traceScene)
 };
 
 struct GpuVertex {
@@ -439,11 +441,11 @@ static_assert(sizeof(GpuBvhNode) == 48 && offsetof(GpuBvhNode, boundsMax) == 16 
 static_assert(sizeof(GpuLight) == 48 && offsetof(GpuLight, color) == 16 && offsetof(GpuLight, spot) == 32);
 static_assert(sizeof(GpuVertex) == 80 && offsetof(GpuVertex, normal) == 16 && offsetof(GpuVertex, uv) == 32 &&
               offsetof(GpuVertex, tangent) == 48 && offsetof(GpuVertex, color) == 64);
-static_assert(sizeof(FrameUniforms) == 288 && offsetof(FrameUniforms, invViewProj) == 64 &&
+static_assert(sizeof(FrameUniforms) == 304 && offsetof(FrameUniforms, invViewProj) == 64 &&
               offsetof(FrameUniforms, eye) == 128 && offsetof(FrameUniforms, probe) == 144 &&
               offsetof(FrameUniforms, counts) == 160 && offsetof(FrameUniforms, env) == 176 &&
               offsetof(FrameUniforms, view) == 192 && offsetof(FrameUniforms, boxMin) == 256 &&
-              offsetof(FrameUniforms, boxMax) == 272);
+              offsetof(FrameUniforms, boxMax) == 272 && offsetof(FrameUniforms, shapeEnds) == 288);
 static_assert(sizeof(ProbePush) == 12 && offsetof(ProbePush, faceCount) == 8);
 static_assert(sizeof(MipPush) == 8);
 static_assert(sizeof(DrawPush) == 80 && offsetof(DrawPush, material) == 64 && offsetof(DrawPush, object) == 76);

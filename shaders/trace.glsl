@@ -58,45 +58,54 @@ struct Candidate {
   vec4 color;
 };
 
-const Candidate kMiss = Candidate(kNoHit, vec3(0.0, 1.0, 0.0), vec3(0.0, 1.0, 0.0), vec4(0.0), vec2(0.0), vec4(0.0), vec4(1.0));
+
+// A hit as the walks keep it: its distance (kNoHit: none) and, on a mesh, the triangle and its
+// barycentrics. The surface (normals, texture coordinates) is made once, for the nearest hit
+// (candidateAt): keeping a whole Candidate per object tested costs llvmpipe a select per field.
+struct RayHit {
+  float t;
+  uint triangle;
+  vec2 uv;
+};
+
+const RayHit kNoRayHit = RayHit(kNoHit, 0u, vec2(0.0));
 
 // World-space sphere (xyz center, w radius); dir is unit. The near root unless it is behind.
-Candidate hitSphere(vec3 origin, vec3 dir, vec4 sphere, float tMax) {
+float hitSphere(vec3 origin, vec3 dir, vec4 sphere, float tMax) {
   vec3 oc = origin - sphere.xyz;
   float b = dot(oc, dir);
   float disc = b * b - (dot(oc, oc) - sphere.w * sphere.w);
-  if (disc < 0.0) return kMiss;
+  if (disc < 0.0) return kNoHit;
   float s = sqrt(disc);
   float t = -b - s > kRayTMin ? -b - s : -b + s;
-  if (t <= kRayTMin || t >= tMax) return kMiss;
-  vec3 n = oc + t * dir;
-  return Candidate(t, n, n, vec4(0.0), vec2(0.0), vec4(0.0), vec4(1.0));
+  return t <= kRayTMin || t >= tMax ? kNoHit : t;
 }
 
 // The cube [-1, 1]^3 by slabs; from inside, the exit face.
-Candidate hitBox(vec3 o, vec3 d, float tMax) {
+float hitBox(vec3 o, vec3 d, float tMax) {
   vec3 inv = 1.0 / d;
   vec3 t0 = (-1.0 - o) * inv, t1 = (1.0 - o) * inv;
   vec3 lo = min(t0, t1), hi = max(t0, t1);
   float tNear = max(max(lo.x, lo.y), lo.z), tFar = min(min(hi.x, hi.y), hi.z);
-  if (tNear > tFar) return kMiss;
+  if (tNear > tFar) return kNoHit;
   float t = tNear > kRayTMin ? tNear : tFar;
-  if (t <= kRayTMin || t >= tMax) return kMiss;
-  // The face is the axis on which the hit point is farthest out.
-  vec3 p = o + t * d, a = abs(p);
-  vec3 n = a.x >= a.y && a.x >= a.z ? vec3(sign(p.x), 0.0, 0.0)
-         : a.y >= a.z               ? vec3(0.0, sign(p.y), 0.0)
-                                    : vec3(0.0, 0.0, sign(p.z));
-  return Candidate(t, n, n, vec4(0.0), vec2(0.0), vec4(0.0), vec4(1.0));
+  return t <= kRayTMin || t >= tMax ? kNoHit : t;
+}
+
+// The box's face at p (object space): the axis on which the point is farthest out.
+vec3 boxNormal(vec3 p) {
+  vec3 a = abs(p);
+  return a.x >= a.y && a.x >= a.z ? vec3(sign(p.x), 0.0, 0.0)
+       : a.y >= a.z               ? vec3(0.0, sign(p.y), 0.0)
+                                  : vec3(0.0, 0.0, sign(p.z));
 }
 
 // The square [-1, 1]^2 in y = 0.
-Candidate hitPlane(vec3 o, vec3 d, float tMax) {
-  if (d.y == 0.0) return kMiss;
+float hitPlane(vec3 o, vec3 d, float tMax) {
+  if (d.y == 0.0) return kNoHit;
   float t = -o.y / d.y;
   vec3 p = o + t * d;
-  if (t <= kRayTMin || t >= tMax || abs(p.x) > 1.0 || abs(p.z) > 1.0) return kMiss;
-  return Candidate(t, vec3(0.0, 1.0, 0.0), vec3(0.0, 1.0, 0.0), vec4(0.0), vec2(0.0), vec4(0.0), vec4(1.0));
+  return t <= kRayTMin || t >= tMax || abs(p.x) > 1.0 || abs(p.z) > 1.0 ? kNoHit : t;
 }
 
 // Entry distance into a BVH node's box within (kRayTMin, tMax), else kNoHit (as bvh.cpp).
@@ -154,10 +163,10 @@ Candidate meshCandidate(uvec4 geometry, uint triangle, float t, vec2 uv) {
 
 // Stack traversal, nearer child first; the farther one is pushed with its entry distance and
 // skipped when popped behind the best hit. Node and triangle indices are relative to the mesh's.
-Candidate hitMesh(vec3 o, vec3 d, uvec4 geometry, float tMax) {
+RayHit hitMesh(vec3 o, vec3 d, uvec4 geometry, float tMax) {
   vec3 inv = 1.0 / d;
   float best = tMax;
-  if (nodeEntry(bvhNodes[geometry.x], o, inv, best) >= kNoHit) return kMiss;
+  if (nodeEntry(bvhNodes[geometry.x], o, inv, best) >= kNoHit) return kNoRayHit;
   uint stack[PRISM_BVH_STACK];
   float stackT[PRISM_BVH_STACK];
   uint sp = 0u, node = 0u, bestTriangle = 0xffffffffu;
@@ -187,23 +196,43 @@ Candidate hitMesh(vec3 o, vec3 d, uvec4 geometry, float tMax) {
     if (sp == 0u) break;
     node = stack[--sp];
   }
-  return bestTriangle == 0xffffffffu ? kMiss : meshCandidate(geometry, bestTriangle, best, bestUV);
+  return bestTriangle == 0xffffffffu ? kNoRayHit : RayHit(best, bestTriangle, bestUV);
 }
 
-// Object i's nearest hit along origin + t * dir (world, dir unit) before tMax, in the space it was
-// found in; `d` is the ray direction in that space (for the front-face test).
-Candidate hitObject(uint i, vec3 origin, vec3 dir, float tMax, out vec3 d) {
-  uvec4 info = objects[i].info;
-  d = dir;
-  if (kSpheres && info.x == PRISM_OBJECT_SPHERE) return hitSphere(origin, dir, objects[i].params, tMax);
-  if (kShapes == (1u << PRISM_OBJECT_SPHERE)) return kMiss;
+// The world ray origin + t * dir in object i's space (t stays a world distance: d is not renormalized).
+void toObjectSpace(uint i, vec3 origin, vec3 dir, out vec3 o, out vec3 d) {
   mat4 toObject = objects[i].objectFromWorld;
-  vec3 o = (toObject * vec4(origin, 1.0)).xyz;
+  o = (toObject * vec4(origin, 1.0)).xyz;
   d = mat3(toObject) * dir;
-  if (kBoxes && info.x == PRISM_OBJECT_BOX) return hitBox(o, d, tMax);
-  if (kPlanes && info.x == PRISM_OBJECT_PLANE) return hitPlane(o, d, tMax);
-  if (kMeshes && info.x == PRISM_OBJECT_MESH) return hitMesh(o, d, objects[i].geometry, tMax);
-  return kMiss;
+}
+
+// Object i's nearest hit along origin + t * dir (world, dir unit) before tMax.
+RayHit hitObject(uint i, vec3 origin, vec3 dir, float tMax) {
+  uint type = objects[i].info.x;
+  if (kSpheres && type == PRISM_OBJECT_SPHERE) return RayHit(hitSphere(origin, dir, objects[i].params, tMax), 0u, vec2(0.0));
+  if (kShapes == (1u << PRISM_OBJECT_SPHERE)) return kNoRayHit;
+  vec3 o, d;
+  toObjectSpace(i, origin, dir, o, d);
+  if (kBoxes && type == PRISM_OBJECT_BOX) return RayHit(hitBox(o, d, tMax), 0u, vec2(0.0));
+  if (kPlanes && type == PRISM_OBJECT_PLANE) return RayHit(hitPlane(o, d, tMax), 0u, vec2(0.0));
+  if (kMeshes && type == PRISM_OBJECT_MESH) return hitMesh(o, d, objects[i].geometry, tMax);
+  return kNoRayHit;
+}
+
+// Object i's surface at its hit h (h.t < kNoHit), in the space it was found in; `d` is the ray
+// direction in that space (for the front-face test).
+Candidate candidateAt(uint i, vec3 origin, vec3 dir, RayHit h, out vec3 d) {
+  uint type = objects[i].info.x;
+  d = dir;
+  if (type == PRISM_OBJECT_SPHERE) {
+    vec3 n = (origin - objects[i].params.xyz) + h.t * dir;
+    return Candidate(h.t, n, n, vec4(0.0), vec2(0.0), vec4(0.0), vec4(1.0));
+  }
+  vec3 o;
+  toObjectSpace(i, origin, dir, o, d);
+  if (kMeshes && type == PRISM_OBJECT_MESH) return meshCandidate(objects[i].geometry, h.triangle, h.t, h.uv);
+  vec3 n = type == PRISM_OBJECT_BOX ? boxNormal(o + h.t * d) : vec3(0.0, 1.0, 0.0);
+  return Candidate(h.t, n, n, vec4(0.0), vec2(0.0), vec4(0.0), vec4(1.0));
 }
 
 // The world-space surface of object i at a candidate hit (normal turned to the ray's side).
@@ -221,55 +250,98 @@ SurfaceHit surfaceHit(uint i, Candidate c, vec3 origin, vec3 dir, vec3 d) {
   return SurfaceHit(origin + c.t * dir, front ? n : -n, o.info.y, i, front, c.texCoord, c.uvPerUnit / max(scale, 1e-30), tangent, c.color);
 }
 
+// Keeps object i's hit c when it is nearer than best, or as near and i is lower (the tie rule).
+void keepNearer(uint i, RayHit c, inout RayHit best, inout uint bestObject) {
+  if (c.t < best.t || (i < bestObject && c.t == best.t && c.t < kNoHit)) {
+    best = c;
+    bestObject = i;
+  }
+}
+
+// The farthest distance object i may be hit at to win against best: at best's own distance when
+// i is lower (of equal distances the lowest object index wins, as in a loop over the objects).
+float tMaxFor(uint i, RayHit best, uint bestObject) {
+  return i < bestObject ? uintBitsToFloat(floatBitsToUint(best.t) + 1u) : best.t;
+}
+
 // The nearest hit along origin + t * dir (dir unit), t > kRayTMin; skipHero leaves out the probe's
-// owner. Returns t (kNoHit when nothing is hit) and, on a hit, the surface in `hit`. Through the
-// top level, stackless (depth-first order, each node's info.z past its subtree; as bvh.cpp's
-// traceObjectBvh): of equal distances the lowest object index wins, as in a loop over the objects.
+// owner. Returns t (kNoHit when nothing is hit) and, on a hit, the surface in `hit`. With the top
+// level, stackless (depth-first order, each node's info.z past its subtree; as bvh.cpp's
+// traceObjectBvh). Without it, a loop a shape over the objects listed by shape
+// (frame.shapeEnds): llvmpipe runs every branch of a loop's body whatever the lanes take, so a
+// loop over all objects would pay each object the tests of every shape. Either way of equal
+// distances the lowest object index wins.
 float traceScene(vec3 origin, vec3 dir, bool skipHero, out SurfaceHit hit) {
   hit = SurfaceHit(vec3(0.0), vec3(0.0, 1.0, 0.0), 0u, 0u, true, vec4(0.0), vec2(0.0), vec4(0.0), vec4(1.0));
-  Candidate best = kMiss;
+  RayHit best = kNoRayHit;
   uint bestObject = 0xffffffffu;
-  vec3 bestD = dir;
-  const vec3 inv = 1.0 / dir;
-  // A small scene is one leaf of every object in order (kTopLevel).
-  const bool walk = kTopLevel;
-  const uint end = frame.counts.x == 0u ? 0u : walk ? tlasNodes[0].info.z : 1u;
-  for (uint node = 0u; node < end;) {
-    uint first = 0u, count = frame.counts.x;
-    if (walk) {
+  if (kTopLevel) {
+    const vec3 inv = 1.0 / dir;
+    const uint end = frame.counts.x == 0u ? 0u : tlasNodes[0].info.z;
+    for (uint node = 0u; node < end;) {
       GpuBvhNode n = tlasNodes[node];
       if (nodeEntry(n, origin, inv, best.t) >= kNoHit) {
         node = n.info.z;  // past its subtree
         continue;
       }
-      first = n.info.x;
-      count = n.info.y;
-    }
-    for (uint k = 0u; k < count; ++k) {
-      const uint i = walk ? tlasObjects[first + k] : k;
-      if (skipHero && objects[i].info.z != 0u) continue;
-      const bool earlier = i < bestObject;  // then a hit at the same distance wins
-      vec3 d;
-      Candidate c = hitObject(i, origin, dir, earlier ? uintBitsToFloat(floatBitsToUint(best.t) + 1u) : best.t, d);
-      if (c.t < best.t || (earlier && c.t == best.t && c.t < kNoHit)) {
-        best = c;
-        bestObject = i;
-        bestD = d;
+      for (uint k = 0u; k < n.info.y; ++k) {
+        const uint i = tlasObjects[n.info.x + k];
+        if (skipHero && objects[i].info.z != 0u) continue;
+        keepNearer(i, hitObject(i, origin, dir, tMaxFor(i, best, bestObject)), best, bestObject);
       }
+      ++node;  // its first child, or (a leaf) what follows it
     }
-    ++node;  // its first child, or (a leaf) what follows it
+  } else {
+    const uvec4 ends = frame.shapeEnds;
+    if (kSpheres)
+      for (uint k = 0u; k < ends.x; ++k) {
+        const uint i = tlasObjects[k];
+        if (skipHero && objects[i].info.z != 0u) continue;
+        keepNearer(i, RayHit(hitSphere(origin, dir, objects[i].params, tMaxFor(i, best, bestObject)), 0u, vec2(0.0)), best, bestObject);
+      }
+    if (kBoxes)
+      for (uint k = ends.x; k < ends.y; ++k) {
+        const uint i = tlasObjects[k];
+        if (skipHero && objects[i].info.z != 0u) continue;
+        vec3 o, d;
+        toObjectSpace(i, origin, dir, o, d);
+        keepNearer(i, RayHit(hitBox(o, d, tMaxFor(i, best, bestObject)), 0u, vec2(0.0)), best, bestObject);
+      }
+    if (kPlanes)
+      for (uint k = ends.y; k < ends.z; ++k) {
+        const uint i = tlasObjects[k];
+        if (skipHero && objects[i].info.z != 0u) continue;
+        vec3 o, d;
+        toObjectSpace(i, origin, dir, o, d);
+        keepNearer(i, RayHit(hitPlane(o, d, tMaxFor(i, best, bestObject)), 0u, vec2(0.0)), best, bestObject);
+      }
+    if (kMeshes)
+      for (uint k = ends.z; k < ends.w; ++k) {
+        const uint i = tlasObjects[k];
+        if (skipHero && objects[i].info.z != 0u) continue;
+        vec3 o, d;
+        toObjectSpace(i, origin, dir, o, d);
+        keepNearer(i, hitMesh(o, d, objects[i].geometry, tMaxFor(i, best, bestObject)), best, bestObject);
+      }
   }
-  if (best.t < kNoHit) hit = surfaceHit(bestObject, best, origin, dir, bestD);
+  if (best.t < kNoHit) {
+    vec3 d;
+    Candidate c = candidateAt(bestObject, origin, dir, best, d);
+    hit = surfaceHit(bestObject, c, origin, dir, d);
+  }
   return best.t;
 }
 
 // The nearest hit of object i alone (a ray inside a transparent object finding its way out).
 float traceObject(uint i, vec3 origin, vec3 dir, out SurfaceHit hit) {
   hit = SurfaceHit(vec3(0.0), vec3(0.0, 1.0, 0.0), 0u, i, true, vec4(0.0), vec2(0.0), vec4(0.0), vec4(1.0));
-  vec3 d;
-  Candidate c = hitObject(i, origin, dir, kNoHit, d);
-  if (c.t < kNoHit) hit = surfaceHit(i, c, origin, dir, d);
-  return c.t;
+  RayHit h = hitObject(i, origin, dir, kNoHit);
+  if (h.t < kNoHit) {
+    vec3 d;
+    Candidate c = candidateAt(i, origin, dir, h, d);
+    hit = surfaceHit(i, c, origin, dir, d);
+  }
+  return h.t;
 }
 
 #endif

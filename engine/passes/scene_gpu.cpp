@@ -47,6 +47,20 @@ void writeTlas(const Scene& scene, double time, const Buffer& nodes, const Buffe
   std::memcpy(nodes.mapped, bvh.nodes.data(), bvh.nodes.size() * sizeof(gpu::GpuBvhNode));
   std::memcpy(objects.mapped, bvh.objects.data(), bvh.objects.size() * sizeof(uint32_t));
 }
+// Without a top level, the objects by shape (stable: by index within a shape) into the mapped index
+// list, and each shape's end in it (FrameUniforms::shapeEnds): one loop a shape, with no code of
+// the other shapes in it.
+glm::uvec4 writeObjectsByShape(const Scene& scene, const Buffer& objects) {
+  auto* list = static_cast<uint32_t*>(objects.mapped);
+  glm::uvec4 ends(0u);
+  uint32_t n = 0;
+  for (uint32_t type = PRISM_OBJECT_SPHERE; type <= PRISM_OBJECT_MESH; ++type) {
+    for (uint32_t i = 0; i < scene.objects.size(); ++i)
+      if (gpuShapeType(scene.objects[i].type) == type) list[n++] = i;
+    ends[type] = n;
+  }
+  return ends;
+}
 }  // namespace
 
 uint32_t gpuShapeType(Object::Type type) {
@@ -112,6 +126,10 @@ SceneGpu::SceneGpu(const Context& ctx, CommandRunner& runner, const Scene& scene
             Bind::buf(PRISM_BIND_MATERIAL_TEXTURES, materialTextures_.buffer),
             Bind::sampled(PRISM_BIND_BRDF_LUT, brdf_.image().view, brdf_.sampler()),
             Bind::buf(PRISM_BIND_TLAS, tlas_.buffer), Bind::buf(PRISM_BIND_TLAS_OBJECTS, tlasObjects_.buffer)};
+  if (!walksTopLevel(scene)) {
+    uniforms_.shapeEnds = writeObjectsByShape(scene, tlasObjects_);
+    writeObjectsByShape(scene, probeTlasObjects_);
+  }
   probeBinds_ = binds_;
   probeBinds_[1] = Bind::buf(PRISM_BIND_FRAME, probeFrame_.buffer);
   probeBinds_[2] = Bind::buf(PRISM_BIND_OBJECTS, probeObjects_.buffer);

@@ -353,16 +353,16 @@ TEST_F(GpuTest, SpinningBoxChangesOnlyTheTexelsThatSeeIt) {
   expectOnlyTheMoverChanges(*ctx, *runner, scene, 0.0, 1.0);
 }
 
-TEST_F(GpuTest, ProbeSeesEachOfManyObjectsThroughTheTopLevel) {
-  // 48 spheres and boxes around the probe (more than PRISM_FLAT_OBJECTS: rays walk the top level
-  // over the objects): every texel sees the nearest of them at its distance, or the sky, as a test
-  // of every object in turn finds (texels at some object's outline left out).
-  static_assert(48 > PRISM_FLAT_OBJECTS);
+namespace {
+// `count` spheres and boxes around the probe, in alternating order: every texel sees the nearest of
+// them at its distance, or the sky, as a test of every object in turn finds (texels at some
+// object's outline left out), on a probe of probeSize². Returns the texels hit.
+int probeSeesTheNearestOf(const prism::Context& ctx, prism::CommandRunner& runner, int count, int probeSize) {
   std::mt19937 rng(11);
   std::uniform_real_distribution<float> u(-1.0f, 1.0f);
   std::string objects;
   std::vector<Shape> shapes;
-  for (int k = 0; k < 48; ++k) {
+  for (int k = 0; k < count; ++k) {
     glm::vec3 c;
     do c = 7.0f * glm::vec3(u(rng), u(rng), u(rng));
     while (glm::length(c) < 2.5f || glm::length(c) > 7.0f);
@@ -386,8 +386,8 @@ TEST_F(GpuTest, ProbeSeesEachOfManyObjectsThroughTheTopLevel) {
     }
     objects += buf;
   }
-  prism::Scene scene = sceneWith(objects, R"(, "probe": {"size": 32, "position": [0, 0, 0]})");
-  prism::Renderer renderer(*ctx, scene, {16, 16});
+  prism::Scene scene = sceneWith(objects, R"(, "probe": {"size": )" + std::to_string(probeSize) + R"(, "position": [0, 0, 0]})");
+  prism::Renderer renderer(ctx, scene, {16, 16});
   renderer.renderFrame(0.0, prism::TimingClock::Timestamps);
   auto nearest = [&](glm::vec3 d, float margin) {
     Expected all{false, true, 3.0e38f};
@@ -398,5 +398,18 @@ TEST_F(GpuTest, ProbeSeesEachOfManyObjectsThroughTheTopLevel) {
     }
     return all;
   };
-  EXPECT_GT(expectProbeSees(probeFaces(*ctx, *runner, renderer), nearest), 500);
+  return expectProbeSees(probeFaces(ctx, runner, renderer), nearest);
+}
+}  // namespace
+
+TEST_F(GpuTest, ProbeSeesEachOfManyObjectsThroughTheTopLevel) {
+  static_assert(48 > PRISM_FLAT_OBJECTS);  // rays walk the top level over the objects
+  EXPECT_GT(probeSeesTheNearestOf(*ctx, *runner, 48, 32), 500);
+}
+
+TEST_F(GpuTest, ProbeSeesEachOfAFewObjectsByShape) {
+  // At most PRISM_FLAT_OBJECTS: a loop a shape over the objects listed by shape (the list is not
+  // the objects' order: spheres are the odd ones).
+  static_assert(8 <= PRISM_FLAT_OBJECTS);
+  EXPECT_GT(probeSeesTheNearestOf(*ctx, *runner, 8, 64), 80);
 }
