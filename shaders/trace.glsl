@@ -235,19 +235,26 @@ Candidate candidateAt(uint i, vec3 origin, vec3 dir, RayHit h, out vec3 d) {
   return Candidate(h.t, n, n, vec4(0.0), vec2(0.0), vec4(0.0), vec4(1.0));
 }
 
-// The world-space surface of object i at a candidate hit (normal turned to the ray's side).
+// The world-space surface of object i at a candidate hit (normal turned to the ray's side). Only
+// what the hit needs is read of the object (a divergent index: every field is a gather), the
+// texture frame only where a material samples a texture (kTextured).
 SurfaceHit surfaceHit(uint i, Candidate c, vec3 origin, vec3 dir, vec3 d) {
-  GpuObject o = objects[i];
+  const uvec4 info = objects[i].info;
+  const bool sphere = info.x == PRISM_OBJECT_SPHERE;
   // dot(geometric, d) has the same sign in object and world space (normals go by the inverse transpose).
   bool front = dot(c.geometric, d) <= 0.0;
-  vec3 n = o.info.x == PRISM_OBJECT_SPHERE ? c.normal : transpose(mat3(o.objectFromWorld)) * c.normal;
-  n = normalize(n);
-  // Object-space lengths to world ones: the transform's mean scale.
-  float det = o.info.x == PRISM_OBJECT_SPHERE ? 1.0 : determinant(mat3(o.worldFromObject));
-  float scale = pow(abs(det), 1.0 / 3.0);
-  // Tangents go as vectors; a mirroring transform turns the frame's handedness.
-  vec4 tangent = vec4(mat3(o.worldFromObject) * c.tangent.xyz, det < 0.0 ? -c.tangent.w : c.tangent.w);
-  return SurfaceHit(origin + c.t * dir, front ? n : -n, o.info.y, i, front, c.texCoord, c.uvPerUnit / max(scale, 1e-30), tangent, c.color);
+  vec3 n = normalize(sphere ? c.normal : transpose(mat3(objects[i].objectFromWorld)) * c.normal);
+  vec2 uvPerWorld = vec2(0.0);
+  vec4 tangent = vec4(0.0);
+  if (kTextured && !sphere) {
+    mat3 toWorld = mat3(objects[i].worldFromObject);
+    // Object-space lengths to world ones: the transform's mean scale.
+    float det = determinant(toWorld);
+    uvPerWorld = c.uvPerUnit / max(pow(abs(det), 1.0 / 3.0), 1e-30);
+    // Tangents go as vectors; a mirroring transform turns the frame's handedness.
+    tangent = vec4(toWorld * c.tangent.xyz, det < 0.0 ? -c.tangent.w : c.tangent.w);
+  }
+  return SurfaceHit(origin + c.t * dir, front ? n : -n, info.y, i, front, c.texCoord, uvPerWorld, tangent, c.color);
 }
 
 // Keeps object i's hit c when it is nearer than best, or as near and i is lower (the tie rule).
