@@ -411,6 +411,20 @@ struct ClockPush {
   uint lanes;
 };
 
+// The device's floors (floor.comp, tools/floor_bench): what a pass over a cube's texels pays at
+// least, per texel, for its work (specialization constant 0).
+#define PRISM_FLOOR_STORE 0u   // store a constant
+#define PRISM_FLOOR_SAMPLE 1u  // one trilinear cube sample along the texel's direction, stored
+#define PRISM_FLOOR_RAYS 2u    // one ray from the cube's centre against `spheres` spheres, the nearest distance stored
+#define PRISM_FLOOR_GROUP 8    // workgroup: 8 x 8 texels of one face
+
+struct FloorPush {
+  uint size;     // face size (texels); 0: the dispatch does nothing (its own cost)
+  uint spheres;  // PRISM_FLOOR_RAYS: how many of the sphere buffer's
+  float lod;     // PRISM_FLOOR_SAMPLE: the level sampled
+  uint unused;
+};
+
 struct LutPush {
   uint size;     // table size
   uint samples;
@@ -428,6 +442,7 @@ static_assert(sizeof(GpuSH) == 144);
 static_assert(sizeof(GpuShadowView) == 80 && offsetof(GpuShadowView, info) == 64);
 static_assert(sizeof(ShadowPush) == 80 && offsetof(ShadowPush, view) == 64 && offsetof(ShadowPush, firstVertex) == 68);
 static_assert(sizeof(ShPush) == 8 && sizeof(LutPush) == 8 && sizeof(ClockPush) == 8);
+static_assert(sizeof(FloorPush) == 16 && offsetof(FloorPush, lod) == 8);
 static_assert(sizeof(GpuTexture) == 48 && offsetof(GpuTexture, transformS) == 16 && offsetof(GpuTexture, transformT) == 32);
 static_assert(sizeof(GpuMaterialTextures) == 48 * PRISM_MATERIAL_TEXTURES);
 static_assert(sizeof(GpuMaterial) == 96 && offsetof(GpuMaterial, params) == 16 &&

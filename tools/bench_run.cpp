@@ -4,6 +4,7 @@
 #include "base/error.h"
 #include "io/paths.h"
 #include "tools/bench.h"
+#include "tools/floor_bench.h"
 #include "tools/object_bench.h"
 #include "tools/plot.h"
 #include "tools/scene_bench.h"
@@ -11,8 +12,8 @@
 namespace prism {
 
 void runBench(const BenchOptions& options, const std::string& part) {
-  if (part != "prefilter" && part != "scenes" && part != "objects" && part != "all")
-    throw Error("bench part '" + part + "' is none of prefilter, scenes, objects, all");
+  if (part != "prefilter" && part != "scenes" && part != "objects" && part != "floors" && part != "all")
+    throw Error("bench part '" + part + "' is none of prefilter, scenes, objects, floors, all");
   if (!options.outDir.empty()) requireDirectory(options.outDir);
   if (part == "prefilter" || part == "all") {
     auto rows = runPrefilterBench(options);
@@ -48,6 +49,16 @@ void runBench(const BenchOptions& options, const std::string& part) {
     std::printf("%s", formatObjectBench(rows).c_str());
     std::fflush(stdout);
     if (!options.outDir.empty()) writeObjectBench(options.outDir, rows);
+  }
+  if (part == "floors" || part == "all") {
+    FloorBenchOptions fo;
+    fo.quick = options.quick;
+    fo.device = options.device;
+    fo.runs = options.runs;
+    const FloorBench bench = runFloorBench(fo);
+    std::printf("%s", formatFloorBench(bench).c_str());
+    std::fflush(stdout);
+    if (!options.outDir.empty()) writeFloorBench(options.outDir, bench);
   }
 }
 

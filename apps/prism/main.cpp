@@ -148,8 +148,8 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingFile);
   bn->add_option("--env", bench.env, "scene sweep: the environment of glTF scenes (default: the studio HDR)")->check(CLI::ExistingFile);
   std::string benchPart = "all";
-  bn->add_option("--part", benchPart, "prefilter, scenes, objects (cost against the scene's object count) or all (default)")
-      ->check(CLI::IsMember({"prefilter", "scenes", "objects", "all"}));
+  bn->add_option("--part", benchPart, "prefilter, scenes, objects (cost against the scene's object count), floors (each pass against this device's floor) or all (default)")
+      ->check(CLI::IsMember({"prefilter", "scenes", "objects", "floors", "all"}));
 
   CLI11_PARSE(app, argc, argv);
 

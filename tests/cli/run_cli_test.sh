@@ -137,6 +137,18 @@ case $case_name in
     grep -q '^ *32  *320x180  *128 ' "$work/objects" || fail "no row for 32 objects"
     "$prism" capture --scene "$work/objects_32.json" --width 32 --height 18 --validate --out "$work/objects_32.png" >/dev/null ||
         fail "the object sweep's scene does not render"
+    # The floors: each floor measured, each pass of the demo's frame next to a positive floor (its
+    # Vulkan use is checked under validation by GpuTest.FloorsAreMeasuredOverEveryTexel).
+    "$prism" bench --quick --part floors --runs 1 --out-dir "$work" >"$work/floors"
+    for f in floor_bench.csv floor_bench.json; do [ -s "$work/$f" ] || fail "no $f"; done
+    for w in 'submit and wait' 'dispatch' 'texel store' 'cube sample' 'ray against 5 spheres' 'fragment: the sky alone'; do
+      grep -q "^floor,\"$w" "$work/floor_bench.csv" || fail "no floor '$w'"
+    done
+    for p in 'probe render' 'probe mips' 'prefilter 1' 'shade' 'tonemap'; do
+      grep -q "^pass,\"$p\"" "$work/floor_bench.csv" || fail "no row for the pass '$p'"
+    done
+    awk -F, '($1 == "pass" && !($5 > 0 && $7 > 0)) || ($1 == "floor" && !($5 > 0 && $6 >= 0)) { bad = 1 } END { exit bad }' \
+        "$work/floor_bench.csv" || fail "a floor or a pass time that is not positive"
     ;;
   gltf_scene)
     # The shipped glTF sample models as scenes (their own materials, cameras; the default studio

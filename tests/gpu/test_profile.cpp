@@ -7,6 +7,7 @@
 
 #include "tools/capture.h"
 #include "frame/clock_check.h"
+#include "tools/floor_bench.h"
 #include "gpu/gpu_test.h"
 
 namespace fs = std::filesystem;
@@ -79,4 +80,20 @@ TEST_F(GpuTest, ClockCheckMeasuresAComputeDispatchAfterARenderPass) {
   // is keyed by the device, not by the Context's address (which a new context may reuse).
   prism::Context other(prism::ContextOptions{});
   EXPECT_EQ(&prism::checkClocks(other), &c);
+}
+
+TEST_F(GpuTest, FloorsAreMeasuredOverEveryTexel) {
+  // The bench's floors (tools/floor_bench) under validation and synchronization validation (the
+  // layouts of the cube written and of the cube sampled, the descriptors each kind of work binds).
+  // What each costs is the bench's to report; here, that every floor is there, over its count.
+  const uint32_t n = 16;
+  const auto rows = prism::measureComputeFloors(*ctx, n, 2, {1u, 5u});
+  ASSERT_EQ(rows.size(), 6u);
+  const char* kinds[] = {"submit", "dispatch", "texel store", "cube sample", "ray against 1 sphere", "ray against 5 spheres"};
+  for (size_t i = 0; i < rows.size(); ++i) {
+    EXPECT_EQ(rows[i].work.rfind(kinds[i], 0), 0u) << rows[i].work;
+    EXPECT_GT(rows[i].ms, 0.0) << rows[i].work;
+    EXPECT_GE(rows[i].nsPerItem, 0.0) << rows[i].work;
+    if (i >= 2) EXPECT_EQ(rows[i].count, 6u * n * n) << rows[i].work;
+  }
 }
