@@ -3,9 +3,10 @@
 // of the material's roughness; Fresnel (exact or Schlick) mixes them; split-sum specular (Karis
 // 2013) with the BRDF table, multiple scattering compensated (scene.glsl's material model);
 // diffuse from the irradiance SH; direct lights.
-// Spheres are shaded on the analytic sphere (the raster's polygon only finds the pixel). One
-// pipeline per variant (probe_shading.glsl's kVariant). The body of shade.frag and shade_map.frag
-// (the same with the lights' shadow maps bound: PRISM_SHADOW_MAPS).
+// Spheres are shaded on the analytic sphere (the raster's circumscribed polygon only finds the
+// pixel; its depth decides what hides what). One pipeline per variant (probe_shading.glsl's
+// kVariant). The body of shade.frag and shade_map.frag (the same with the lights' shadow maps
+// bound: PRISM_SHADOW_MAPS).
 #include "probe_shading.glsl"
 
 layout(std430, binding = PRISM_BIND_SH) readonly buffer ShBlock { GpuSH sh; };
@@ -61,27 +62,30 @@ void main() {
     const GpuMaterial e = materials[objects[enclosure - 1u].info.y];
     if ((1.0 - e.params.x) * e.params.w <= 0.0) gOutside = 0.0;
   }
-  vec4 dx = dFdx(texCoord), dy = dFdy(texCoord);
-  GpuMaterial m = texturedMaterial(materials[pc.material], pc.material, texCoord, dx, dy, vertexColor);
-  if (kAlphaMask && m.baseColor.a < m.attenuation.a) discard;  // glTF MASK: below the cutoff
-  gAlpha = clamp(m.baseColor.a, 0.0, 1.0);
+  vec4 dx = dFdx(texCoord), dy = dFdy(texCoord);  // (before any lane of the quad discards)
   vec3 P = worldPos;
-  // A double-sided material's back face: the frame (N and the tangent's) turned, as glTF says; so
-  // is the inner face of the object the camera is inside.
-  bool back = (kDoubleSided || kInside) && !gl_FrontFacing;
-  vec3 N = mappedNormal(pc.material, texCoord, dx, dy, normalize(worldNormal), worldTangent);
-  if (back) N = -N;
   ViewRay ray = viewRay(worldPos);
   vec3 I = ray.dir;
   if (kAnalyticSphere) {
-    // The analytic sphere along this pixel's ray.
+    // The analytic sphere along this pixel's ray, first: the polygon's margin costs no shading.
     vec4 s = objects[obj].params;
     vec3 oc = ray.origin - s.xyz;
     float b = dot(oc, I);
     float disc = b * b - (dot(oc, oc) - s.w * s.w);
     if (disc < 0.0) discard;  // the enlarged polygon's margin (shade.vert)
     P = ray.origin + (kInside ? -b + sqrt(disc) : -b - sqrt(disc)) * I;  // from inside: the far root
-    N = kInside ? normalize(s.xyz - P) : normalize(P - s.xyz);
+  }
+  GpuMaterial m = texturedMaterial(materials[pc.material], pc.material, texCoord, dx, dy, vertexColor);
+  if (kAlphaMask && m.baseColor.a < m.attenuation.a) discard;  // glTF MASK: below the cutoff
+  gAlpha = clamp(m.baseColor.a, 0.0, 1.0);
+  // A double-sided material's back face: the frame (N and the tangent's) turned, as glTF says; so
+  // is the inner face of the object the camera is inside.
+  bool back = (kDoubleSided || kInside) && !gl_FrontFacing;
+  vec3 N = mappedNormal(pc.material, texCoord, dx, dy, normalize(worldNormal), worldTangent);
+  if (back) N = -N;
+  if (kAnalyticSphere) {
+    vec3 c = objects[obj].params.xyz;
+    N = kInside ? normalize(c - P) : normalize(P - c);
   }
   vec3 V = -I;
   N = facingNormal(N, V);  // bent back where interpolation makes it face away (optics.h)

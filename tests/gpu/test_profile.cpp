@@ -94,6 +94,8 @@ TEST_F(GpuTest, FloorsAreMeasuredOverEveryTexel) {
     EXPECT_EQ(rows[i].work.rfind(kinds[i], 0), 0u) << rows[i].work;
     EXPECT_GT(rows[i].ms, 0.0) << rows[i].work;
     EXPECT_GE(rows[i].nsPerItem, 0.0) << rows[i].work;
-    if (i >= 2) EXPECT_EQ(rows[i].count, 6u * n * n) << rows[i].work;
+    if (i >= 2) {
+      EXPECT_EQ(rows[i].count, 6u * n * n) << rows[i].work;
+    }
   }
 }
