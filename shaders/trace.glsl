@@ -206,9 +206,9 @@ void toObjectSpace(uint i, vec3 origin, vec3 dir, out vec3 o, out vec3 d) {
   d = mat3(toObject) * dir;
 }
 
-// Object i's nearest hit along origin + t * dir (world, dir unit) before tMax.
-RayHit hitObject(uint i, vec3 origin, vec3 dir, float tMax) {
-  uint type = objects[i].info.x;
+// Object i's nearest hit along origin + t * dir (world, dir unit) before tMax, as a shape of
+// `type` (its own; where the caller passes a constant, the other shapes' code folds away).
+RayHit hitShape(uint i, uint type, vec3 origin, vec3 dir, float tMax) {
   if (kSpheres && type == PRISM_OBJECT_SPHERE) return RayHit(hitSphere(origin, dir, objects[i].params, tMax), 0u, vec2(0.0));
   if (kShapes == (1u << PRISM_OBJECT_SPHERE)) return kNoRayHit;
   vec3 o, d;
@@ -218,6 +218,8 @@ RayHit hitObject(uint i, vec3 origin, vec3 dir, float tMax) {
   if (kMeshes && type == PRISM_OBJECT_MESH) return hitMesh(o, d, objects[i].geometry, tMax);
   return kNoRayHit;
 }
+
+RayHit hitObject(uint i, vec3 origin, vec3 dir, float tMax) { return hitShape(i, objects[i].info.x, origin, dir, tMax); }
 
 // Object i's surface at its hit h (h.t < kNoHit), in the space it was found in; `d` is the ray
 // direction in that space (for the front-face test).
@@ -271,6 +273,16 @@ float tMaxFor(uint i, RayHit best, uint bestObject) {
   return i < bestObject ? uintBitsToFloat(floatBitsToUint(best.t) + 1u) : best.t;
 }
 
+// The objects of the analytic shape `type` (a constant) listed from `first` to `end` in the
+// index list, each tested with that shape's code alone.
+void nearestOfShape(uint type, uint first, uint end, vec3 origin, vec3 dir, bool skipHero, inout RayHit best, inout uint bestObject) {
+  for (uint k = first; k < end; ++k) {
+    const uint i = tlasObjects[k];
+    if (skipHero && objects[i].info.z != 0u) continue;
+    keepNearer(i, hitShape(i, type, origin, dir, tMaxFor(i, best, bestObject)), best, bestObject);
+  }
+}
+
 // The nearest hit along origin + t * dir (dir unit), t > kRayTMin; skipHero leaves out the probe's
 // owner. Returns t (kNoHit when nothing is hit) and, on a hit, the surface in `hit`. With the top
 // level, stackless (depth-first order, each node's info.z past its subtree; as bvh.cpp's
@@ -300,35 +312,16 @@ float traceScene(vec3 origin, vec3 dir, bool skipHero, out SurfaceHit hit) {
     }
   } else {
     const uvec4 ends = frame.shapeEnds;
-    if (kSpheres)
-      for (uint k = 0u; k < ends.x; ++k) {
-        const uint i = tlasObjects[k];
-        if (skipHero && objects[i].info.z != 0u) continue;
-        keepNearer(i, RayHit(hitSphere(origin, dir, objects[i].params, tMaxFor(i, best, bestObject)), 0u, vec2(0.0)), best, bestObject);
-      }
-    if (kBoxes)
-      for (uint k = ends.x; k < ends.y; ++k) {
-        const uint i = tlasObjects[k];
-        if (skipHero && objects[i].info.z != 0u) continue;
-        vec3 o, d;
-        toObjectSpace(i, origin, dir, o, d);
-        keepNearer(i, RayHit(hitBox(o, d, tMaxFor(i, best, bestObject)), 0u, vec2(0.0)), best, bestObject);
-      }
-    if (kPlanes)
-      for (uint k = ends.y; k < ends.z; ++k) {
-        const uint i = tlasObjects[k];
-        if (skipHero && objects[i].info.z != 0u) continue;
-        vec3 o, d;
-        toObjectSpace(i, origin, dir, o, d);
-        keepNearer(i, RayHit(hitPlane(o, d, tMaxFor(i, best, bestObject)), 0u, vec2(0.0)), best, bestObject);
-      }
+    if (kSpheres) nearestOfShape(PRISM_OBJECT_SPHERE, 0u, ends.x, origin, dir, skipHero, best, bestObject);
+    if (kBoxes) nearestOfShape(PRISM_OBJECT_BOX, ends.x, ends.y, origin, dir, skipHero, best, bestObject);
+    if (kPlanes) nearestOfShape(PRISM_OBJECT_PLANE, ends.y, ends.z, origin, dir, skipHero, best, bestObject);
+    // Meshes through hitObject, whose type is not a constant: with hitMesh inlined for a constant
+    // shape, llvmpipe's shading pass of a scene with meshes and shadow rays went 5 -> 340 ms.
     if (kMeshes)
       for (uint k = ends.z; k < ends.w; ++k) {
         const uint i = tlasObjects[k];
         if (skipHero && objects[i].info.z != 0u) continue;
-        vec3 o, d;
-        toObjectSpace(i, origin, dir, o, d);
-        keepNearer(i, hitMesh(o, d, objects[i].geometry, tMaxFor(i, best, bestObject)), best, bestObject);
+        keepNearer(i, hitObject(i, origin, dir, tMaxFor(i, best, bestObject)), best, bestObject);
       }
   }
   if (best.t < kNoHit) {

@@ -250,7 +250,10 @@ constexpr long kRssToleranceKiB = 3 * 1024;
 // 256 KiB, 56 MiB, it did too on 2026-12-18: the slack varies with what the warm-up compiled and
 // freed. At 1 MiB, 225 MiB, 189 MiB of it showed that day.)
 SoakResult soak(uint32_t frames, bool inject) {
-  const uint32_t warmup = std::min(200u, frames / 4), sampleEvery = 50;
+  // The warm-up takes in one-time growth: on 2026-12-18 resident memory rose by about 4 MiB once,
+  // near frame 200 (before or after it from run to run), and never again (4 000 frames ended at
+  // the same 794.5 MiB either way); 500 frames of warm-up hold it.
+  const uint32_t warmup = std::min(500u, frames / 4), sampleEvery = 50;
   SoakResult r;
   const Census beforeContext = census();
   {

@@ -68,7 +68,8 @@ TEST(SpirvReflect, EveryComputeShaderHasItsHeaderSize) {
                {"brdf_lut.comp", PRISM_LUT_GROUP, sizeof(prism::gpu::LutPush)},
                {"sphere_map.comp", PRISM_SPHERE_GROUP, sizeof(prism::gpu::SpherePush)},
                {"reference.comp", PRISM_REFERENCE_GROUP, sizeof(prism::gpu::ReferencePush)},
-               {"clock_probe.comp", PRISM_TEST_GROUP, sizeof(prism::gpu::ClockPush)}};
+               {"clock_probe.comp", PRISM_TEST_GROUP, sizeof(prism::gpu::ClockPush)},
+               {"floor.comp", PRISM_FLOOR_GROUP, sizeof(prism::gpu::FloorPush)}};
   // Every compute shader the engine builds has a case here.
   size_t built = 0;
   for (const auto& entry : std::filesystem::directory_iterator(PRISM_SHADER_DIR))
