@@ -58,7 +58,6 @@ struct Candidate {
   vec4 color;
 };
 
-
 // A hit as the walks keep it: its distance (kNoHit: none) and, on a mesh, the triangle and its
 // barycentrics. The surface (normals, texture coordinates) is made once, for the nearest hit
 // (candidateAt): keeping a whole Candidate per object tested costs llvmpipe a select per field.
@@ -273,13 +272,16 @@ float tMaxFor(uint i, RayHit best, uint bestObject) {
   return i < bestObject ? uintBitsToFloat(floatBitsToUint(best.t) + 1u) : best.t;
 }
 
-// The objects of the analytic shape `type` (a constant) listed from `first` to `end` in the
-// index list, each tested with that shape's code alone.
+// The objects of shape `type` (a constant) listed from `first` to `end` in the index list, each
+// tested with that shape's code alone. Meshes are tested as hitObject does, by their type read at
+// run time: with hitMesh inlined for a constant shape, llvmpipe's shading pass of a scene with
+// meshes and shadow rays went 5 -> 340 ms.
 void nearestOfShape(uint type, uint first, uint end, vec3 origin, vec3 dir, bool skipHero, inout RayHit best, inout uint bestObject) {
   for (uint k = first; k < end; ++k) {
     const uint i = tlasObjects[k];
     if (skipHero && objects[i].info.z != 0u) continue;
-    keepNearer(i, hitShape(i, type, origin, dir, tMaxFor(i, best, bestObject)), best, bestObject);
+    const uint shape = type == PRISM_OBJECT_MESH ? objects[i].info.x : type;
+    keepNearer(i, hitShape(i, shape, origin, dir, tMaxFor(i, best, bestObject)), best, bestObject);
   }
 }
 
@@ -315,14 +317,7 @@ float traceScene(vec3 origin, vec3 dir, bool skipHero, out SurfaceHit hit) {
     if (kSpheres) nearestOfShape(PRISM_OBJECT_SPHERE, 0u, ends.x, origin, dir, skipHero, best, bestObject);
     if (kBoxes) nearestOfShape(PRISM_OBJECT_BOX, ends.x, ends.y, origin, dir, skipHero, best, bestObject);
     if (kPlanes) nearestOfShape(PRISM_OBJECT_PLANE, ends.y, ends.z, origin, dir, skipHero, best, bestObject);
-    // Meshes through hitObject, whose type is not a constant: with hitMesh inlined for a constant
-    // shape, llvmpipe's shading pass of a scene with meshes and shadow rays went 5 -> 340 ms.
-    if (kMeshes)
-      for (uint k = ends.z; k < ends.w; ++k) {
-        const uint i = tlasObjects[k];
-        if (skipHero && objects[i].info.z != 0u) continue;
-        keepNearer(i, hitObject(i, origin, dir, tMaxFor(i, best, bestObject)), best, bestObject);
-      }
+    if (kMeshes) nearestOfShape(PRISM_OBJECT_MESH, ends.z, ends.w, origin, dir, skipHero, best, bestObject);
   }
   if (best.t < kNoHit) {
     vec3 d;

@@ -10,55 +10,61 @@
 #include "tools/scene_bench.h"
 
 namespace prism {
+namespace {
+
+// A part's options with what every part shares (--quick, --device, --runs).
+template <class PartOptions>
+PartOptions partOptions(const BenchOptions& options) {
+  PartOptions o;
+  o.quick = options.quick;
+  o.device = options.device;
+  o.runs = options.runs;
+  return o;
+}
+
+// A part's table, printed as soon as the part is done.
+void printTable(const std::string& table) {
+  std::printf("%s", table.c_str());
+  std::fflush(stdout);
+}
+
+}  // namespace
 
 void runBench(const BenchOptions& options, const std::string& part) {
   if (part != "prefilter" && part != "scenes" && part != "objects" && part != "floors" && part != "all")
     throw Error("bench part '" + part + "' is none of prefilter, scenes, objects, floors, all");
-  if (!options.outDir.empty()) requireDirectory(options.outDir);
+  const bool write = !options.outDir.empty();
+  if (write) requireDirectory(options.outDir);
   if (part == "prefilter" || part == "all") {
     auto rows = runPrefilterBench(options);
-    std::printf("%s", formatPrefilterBench(rows).c_str());
-    std::fflush(stdout);
-    if (!options.outDir.empty()) {
+    printTable(formatPrefilterBench(rows));
+    if (write) {
       writePrefilterBench(options.outDir, rows);
       plotPrefilterBench(options.outDir / "prefilter_speed_vs_error.png", rows);
     }
   }
   if (part == "scenes" || part == "all") {
-    SceneBenchOptions so;
-    so.quick = options.quick;
-    so.device = options.device;
-    so.runs = options.runs;
+    auto so = partOptions<SceneBenchOptions>(options);
     so.files = options.sceneFiles;
     so.env = options.env;
     auto rows = runSceneBench(so);
-    std::printf("%s", formatSceneBench(rows).c_str());
-    std::fflush(stdout);
-    if (!options.outDir.empty()) {
+    printTable(formatSceneBench(rows));
+    if (write) {
       writeSceneBench(options.outDir, rows);
       plotSceneBench(options.outDir / "scene_speed_vs_error.png", rows);
     }
   }
   if (part == "objects" || part == "all") {
-    ObjectBenchOptions oo;
-    oo.quick = options.quick;
-    oo.device = options.device;
-    oo.runs = options.runs;
+    auto oo = partOptions<ObjectBenchOptions>(options);
     oo.outDir = options.outDir;
     auto rows = runObjectBench(oo);
-    std::printf("%s", formatObjectBench(rows).c_str());
-    std::fflush(stdout);
-    if (!options.outDir.empty()) writeObjectBench(options.outDir, rows);
+    printTable(formatObjectBench(rows));
+    if (write) writeObjectBench(options.outDir, rows);
   }
   if (part == "floors" || part == "all") {
-    FloorBenchOptions fo;
-    fo.quick = options.quick;
-    fo.device = options.device;
-    fo.runs = options.runs;
-    const FloorBench bench = runFloorBench(fo);
-    std::printf("%s", formatFloorBench(bench).c_str());
-    std::fflush(stdout);
-    if (!options.outDir.empty()) writeFloorBench(options.outDir, bench);
+    const FloorBench bench = runFloorBench(partOptions<FloorBenchOptions>(options));
+    printTable(formatFloorBench(bench));
+    if (write) writeFloorBench(options.outDir, bench);
   }
 }
 

@@ -123,17 +123,7 @@ CaptureReport runCapture(const CaptureOptions& options) {
   // The first frame pays pipeline JIT and first-touch costs: leave it out when there are more.
   size_t first = frames.size() > 1 ? 1 : 0;
   report.timedFrames = uint32_t(frames.size() - first);
-  for (size_t p = 0; p < frames[0].passes.size(); ++p) {
-    std::vector<double> ms, gpu;
-    for (size_t f = first; f < frames.size(); ++f) {
-      if (frames[f].passes[p].skipped) continue;  // medians over the frames the pass ran in
-      ms.push_back(frames[f].passes[p].ms);
-      gpu.push_back(frames[f].passes[p].gpuMs);
-    }
-    PassTiming t{frames[0].passes[p].name, median(ms), median(gpu)};
-    t.runs = uint32_t(ms.size());
-    report.medianPasses.push_back(t);
-  }
+  report.medianPasses = medianPasses(frames, first);  // over the frames each pass ran in
   std::vector<double> cpu;
   for (size_t f = first; f < frames.size(); ++f) cpu.push_back(frames[f].cpuFrameMs);
   report.medianCpuFrameMs = median(cpu);

@@ -10,6 +10,7 @@
 #include "base/atomic_file.h"
 #include "base/error.h"
 #include "base/stats.h"
+#include "frame/profile.h"
 #include "frame/renderer.h"
 #include "io/paths.h"
 #include "scene/scene.h"
@@ -41,15 +42,11 @@ double medianMs(CommandRunner& runner, uint32_t runs, Record record) {
 
 // Median pass times of `renderer` over `runs` frames at `time` (after a warm-up frame), by name.
 std::map<std::string, double> passTimes(Renderer& renderer, uint32_t runs, double time) {
-  std::map<std::string, std::vector<double>> all;
-  for (uint32_t i = 0; i <= runs; ++i) {
-    const FrameTiming t = renderer.renderFrame(time, TimingClock::Fenced);
-    if (i == 0) continue;
-    for (const PassTiming& p : t.passes)
-      if (!p.skipped) all[p.name].push_back(p.ms);
-  }
+  std::vector<FrameTiming> frames;
+  for (uint32_t i = 0; i <= runs; ++i) frames.push_back(renderer.renderFrame(time, TimingClock::Fenced));
   std::map<std::string, double> medians;
-  for (auto& [name, ms] : all) medians[name] = median(ms);
+  for (const PassTiming& p : medianPasses(frames, 1))
+    if (p.runs > 0) medians[p.name] = p.ms;
   return medians;
 }
 

@@ -10,6 +10,7 @@
 #include "base/atomic_file.h"
 #include "base/error.h"
 #include "base/stats.h"
+#include "frame/profile.h"
 #include "frame/renderer.h"
 #include "io/paths.h"
 #include "scene/scene.h"
@@ -72,20 +73,20 @@ std::vector<ObjectBenchRow> runObjectBench(const ObjectBenchOptions& options) {
     settings.width = w;
     settings.height = h;
     Renderer r(ctx, scene, settings);
-    std::vector<double> render, shade, frame;
+    std::vector<FrameTiming> frames;
+    std::vector<double> frame;
     for (uint32_t i = 0; i <= options.runs; ++i) {
-      FrameTiming t = r.renderFrame(time, TimingClock::Fenced);
+      frames.push_back(r.renderFrame(time, TimingClock::Fenced));
       if (i == 0) continue;  // pipeline compilation and first touches
       double all = 0.0;
-      for (const PassTiming& p : t.passes) {
-        if (p.skipped) continue;
-        all += p.ms;
-        if (p.name == "probe render") render.push_back(p.ms);
-        if (p.name == "shade") shade.push_back(p.ms);
-      }
+      for (const PassTiming& p : frames.back().passes) all += p.skipped ? 0.0 : p.ms;
       frame.push_back(all);
     }
-    ObjectBenchRow row{n, w, h, r.probeSize(), median(render), median(shade), median(frame)};
+    ObjectBenchRow row{n, w, h, r.probeSize(), 0.0, 0.0, median(frame)};
+    for (const PassTiming& p : medianPasses(frames, 1)) {
+      if (p.name == "probe render") row.probeRenderMs = p.ms;
+      if (p.name == "shade") row.shadeMs = p.ms;
+    }
     rows.push_back(row);
     std::fprintf(stderr, "  %3u objects: probe render %7.2f ms, shade %7.2f ms, frame %7.2f ms\n", n, row.probeRenderMs,
                  row.shadeMs, row.frameMs);

@@ -5,8 +5,26 @@
 
 #include "base/atomic_file.h"
 #include "base/error.h"
+#include "base/stats.h"
 
 namespace prism {
+
+std::vector<PassTiming> medianPasses(const std::vector<FrameTiming>& frames, size_t first) {
+  std::vector<PassTiming> out;
+  if (frames.empty()) return out;
+  for (size_t p = 0; p < frames[0].passes.size(); ++p) {
+    std::vector<double> ms, gpu;
+    for (size_t f = first; f < frames.size(); ++f) {
+      if (frames[f].passes[p].skipped) continue;
+      ms.push_back(frames[f].passes[p].ms);
+      gpu.push_back(frames[f].passes[p].gpuMs);
+    }
+    PassTiming t{frames[0].passes[p].name, median(ms), median(gpu)};
+    t.runs = uint32_t(ms.size());
+    out.push_back(t);
+  }
+  return out;
+}
 
 std::string traceJson(const std::vector<FrameTiming>& frames, const std::string& device) {
   using json = nlohmann::ordered_json;

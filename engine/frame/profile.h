@@ -10,6 +10,10 @@
 
 namespace prism {
 
+// Each pass's median time over frames[first..] (ms and gpuMs), counting only the frames it ran in
+// (`runs`: how many), in the first frame's pass order.
+std::vector<PassTiming> medianPasses(const std::vector<FrameTiming>& frames, size_t first);
+
 std::string traceJson(const std::vector<FrameTiming>& frames, const std::string& device);
 // Atomic: a temporary file in the same directory, renamed when complete.
 void writeTrace(const std::filesystem::path& path, const std::vector<FrameTiming>& frames, const std::string& device);

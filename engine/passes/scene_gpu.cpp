@@ -126,15 +126,15 @@ SceneGpu::SceneGpu(const Context& ctx, CommandRunner& runner, const Scene& scene
             Bind::buf(PRISM_BIND_MATERIAL_TEXTURES, materialTextures_.buffer),
             Bind::sampled(PRISM_BIND_BRDF_LUT, brdf_.image().view, brdf_.sampler()),
             Bind::buf(PRISM_BIND_TLAS, tlas_.buffer), Bind::buf(PRISM_BIND_TLAS_OBJECTS, tlasObjects_.buffer)};
-  if (!walksTopLevel(scene)) {
-    uniforms_.shapeEnds = writeObjectsByShape(scene, tlasObjects_);
-    writeObjectsByShape(scene, probeTlasObjects_);
-  }
   probeBinds_ = binds_;
   probeBinds_[1] = Bind::buf(PRISM_BIND_FRAME, probeFrame_.buffer);
   probeBinds_[2] = Bind::buf(PRISM_BIND_OBJECTS, probeObjects_.buffer);
-  probeBinds_[13] = Bind::buf(PRISM_BIND_TLAS, probeTlas_.buffer);
-  probeBinds_[14] = Bind::buf(PRISM_BIND_TLAS_OBJECTS, probeTlasObjects_.buffer);
+  if (walksTopLevel(scene)) {  // the probe's own top level, at the probe's time
+    probeBinds_[13] = Bind::buf(PRISM_BIND_TLAS, probeTlas_.buffer);
+    probeBinds_[14] = Bind::buf(PRISM_BIND_TLAS_OBJECTS, probeTlasObjects_.buffer);
+  } else {  // one list by shape, written once, for the frame and the probe
+    uniforms_.shapeEnds = writeObjectsByShape(scene, tlasObjects_);
+  }
 }
 
 void SceneGpu::updateProbeState(const Scene& scene, double time) {
