@@ -8,6 +8,7 @@
 #include "tools/object_bench.h"
 #include "tools/plot.h"
 #include "tools/scene_bench.h"
+#include "tools/slicing_bench.h"
 
 namespace prism {
 namespace {
@@ -31,8 +32,9 @@ void printTable(const std::string& table) {
 }  // namespace
 
 void runBench(const BenchOptions& options, const std::string& part) {
-  if (part != "prefilter" && part != "scenes" && part != "objects" && part != "floors" && part != "all")
-    throw Error("bench part '" + part + "' is none of prefilter, scenes, objects, floors, all");
+  if (part != "prefilter" && part != "scenes" && part != "objects" && part != "floors" && part != "slicing" &&
+      part != "all")
+    throw Error("bench part '" + part + "' is none of prefilter, scenes, objects, floors, slicing, all");
   const bool write = !options.outDir.empty();
   if (write) requireDirectory(options.outDir);
   if (part == "prefilter" || part == "all") {
@@ -65,6 +67,13 @@ void runBench(const BenchOptions& options, const std::string& part) {
     const FloorBench bench = runFloorBench(partOptions<FloorBenchOptions>(options));
     printTable(formatFloorBench(bench));
     if (write) writeFloorBench(options.outDir, bench);
+  }
+  if (part == "slicing" || part == "all") {
+    auto so = partOptions<SlicingBenchOptions>(options);
+    if (!options.sceneFiles.empty()) so.scene = options.sceneFiles.front();
+    const auto rows = runSlicingBench(so);
+    printTable(formatSlicingBench(rows));
+    if (write) writeSlicingBench(options.outDir, rows);
   }
 }
 
