@@ -172,6 +172,14 @@ ViewRay viewRay(vec3 p) {
   return ViewRay(p - forward * dot(p - frame.eye.xyz, forward), forward);
 }
 
+// The camera's ray through the centre of the pixel at framebuffer position `fragCoord` (xy): the
+// same whatever polygon covers the pixel (an analytic sphere's drawn tessellation, SphereLod).
+ViewRay fragmentRay(vec2 fragCoord) {
+  vec4 ndc = vec4(fragCoord * frame.env.zw - 1.0, 0.5, 1.0);
+  vec4 p = frame.invViewProj * ndc;
+  return viewRay(p.xyz / p.w);
+}
+
 // Radiance of the distant environment seen along d (world space), averaged over a footprint of
 // `lod` levels of its mip chain (0: its finest texels).
 // 0 where the distant environment cannot be seen: the reference's camera inside a closed opaque

@@ -67,7 +67,10 @@ void main() {
   ViewRay ray = viewRay(worldPos);
   vec3 I = ray.dir;
   if (kAnalyticSphere) {
-    // The analytic sphere along this pixel's ray, first: the polygon's margin costs no shading.
+    // The analytic sphere along the ray through the pixel's centre, first: the polygon's margin
+    // costs no shading, and which polygon covers the pixel changes nothing.
+    ray = fragmentRay(gl_FragCoord.xy);
+    I = ray.dir;
     vec4 s = objects[obj].params;
     vec3 oc = ray.origin - s.xyz;
     float b = dot(oc, I);

@@ -102,8 +102,14 @@ using uint = std::uint32_t;
 // The tessellation spheres are rasterized with. The raster draws it enlarged to contain the
 // analytic sphere (its faces' planes lie at least cos(a) from the center, a the angular radius of
 // one face); the fragment shader then shades the analytic sphere and discards what misses it.
+// The finest (an object's own range, what the shadow maps draw), then PRISM_SPHERE_LODS - 1
+// coarser ones, each with half the segments and rings of the one before: the shading pass draws
+// the coarsest whose polygon lies at most PRISM_SPHERE_LOD_PIXELS in front of the sphere on the
+// screen (its depth decides what hides what; SphereLod, sphereLodFor).
 #define PRISM_SPHERE_SEGMENTS 96
 #define PRISM_SPHERE_RINGS 48
+#define PRISM_SPHERE_LODS 3
+#define PRISM_SPHERE_LOD_PIXELS 1.0
 
 // Specialization constant 1 of every shader that traces rays (trace.glsl): the shapes there are to
 // intersect, bit (1 << PRISM_OBJECT_*) each; code for the others is left out of the pipeline.
@@ -269,7 +275,7 @@ struct FrameUniforms {
   vec4 eye;        // xyz world camera position, w 1 perspective, 0 orthographic (viewRay in scene.glsl)
   vec4 probe;      // xyz world probe position, w probe face size
   uvec4 counts;    // x objects, y lights, z probe mip levels, w 1 + the closed object the camera is inside (0: none)
-  vec4 env;        // x environment intensity, y time (s), zw unused
+  vec4 env;        // x environment intensity, y time (s), zw 2 / the image's width and height (a pixel's NDC size)
   mat4 view;       // world to view (the sphere map's frame)
   vec4 boxMin;     // the probe's proxy box for box projection (world), w: 1 = valid
   vec4 boxMax;     // xyz, w: scene extent (world units) for the distance march
@@ -300,7 +306,7 @@ struct MipPush {
 struct DrawPush {
   mat4 model;        // object to world
   uint material;     // material index
-  uint sampleProbe;  // 1 = sample the probe (the hero)
+  uint sphereSegments;  // a sphere: the segments of the polygon drawn (its rings half as many); else 0
   uint firstVertex;  // the shape's first vertex
   uint object;       // object index
 };

@@ -15,7 +15,8 @@ set_tests_properties(unit.layering PROPERTIES LABELS unit)
 add_executable(prism_unit_tests
   unit/test_cube_map.cpp unit/test_ggx.cpp unit/test_scene.cpp unit/test_image_io.cpp unit/test_spirv_reflect.cpp unit/test_mesh.cpp
   unit/test_cube_image.cpp unit/test_cube_exr.cpp unit/test_reference.cpp unit/test_environment_io.cpp unit/test_kernel_fit.cpp unit/test_optics.cpp unit/test_scene_geometry.cpp
-  unit/test_gltf_scene.cpp unit/test_tangents.cpp unit/test_containment.cpp unit/test_environment_sampler.cpp)
+  unit/test_gltf_scene.cpp unit/test_tangents.cpp unit/test_containment.cpp unit/test_environment_sampler.cpp
+  unit/test_sphere_lod.cpp)
 target_link_libraries(prism_unit_tests PRIVATE prism::tools TinyGLTF::TinyGLTF GTest::gtest_main)
 target_compile_definitions(prism_unit_tests PRIVATE PRISM_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
                                                     PRISM_SHADER_DIR="${PRISM_SHADER_DIR}")
@@ -27,7 +28,8 @@ add_executable(prism_gpu_tests
   gpu/gpu_test.cpp gpu/test_context.cpp gpu/test_compute.cpp gpu/test_graphics.cpp gpu/test_cube_sampling.cpp gpu/test_geometry.cpp
   gpu/test_prefilter.cpp gpu/test_bake.cpp gpu/test_profile.cpp gpu/test_shading.cpp gpu/test_update_policy.cpp gpu/test_numerics.cpp
   gpu/test_textures.cpp gpu/gltf_quad.cpp gpu/test_material_maps.cpp gpu/test_alpha.cpp gpu/test_shadows.cpp
-  gpu/test_shadow_maps.cpp gpu/test_bake_accuracy.cpp gpu/test_furnace.cpp gpu/test_inside.cpp gpu/test_reference_sampling.cpp)
+  gpu/test_shadow_maps.cpp gpu/test_bake_accuracy.cpp gpu/test_furnace.cpp gpu/test_inside.cpp gpu/test_reference_sampling.cpp
+  gpu/test_sphere_lod.cpp)
 target_link_libraries(prism_gpu_tests PRIVATE prism::tools GTest::gtest OpenEXR::OpenEXR nlohmann_json::nlohmann_json TinyGLTF::TinyGLTF)
 target_include_directories(prism_gpu_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(prism_gpu_tests PRIVATE PRISM_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"

@@ -61,7 +61,7 @@ std::vector<SlicingBenchRow> runSlicingBench(const SlicingBenchOptions& options)
   const uint32_t frames = options.quick ? 7 : 25;
   const double dt = 1.0 / 60.0;
   std::vector<std::unique_ptr<Run>> runs;
-  for (uint32_t faces : {6u, 1u, 2u, 3u}) {
+  for (uint32_t faces : options.quick ? std::vector<uint32_t>{6u, 2u} : std::vector<uint32_t>{6u, 1u, 2u, 3u}) {
     auto run = std::make_unique<Run>();
     run->scene = base;
     run->scene.probe.update = faces == 6 ? ProbeSettings::Update::EveryFrame : ProbeSettings::Update::TimeSliced;

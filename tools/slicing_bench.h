@@ -19,7 +19,7 @@ constexpr double kSlicingTolerance = 1.0 / 255.0;
 struct SlicingBenchOptions {
   std::string device;
   uint32_t runs = 5;   // (unused: every frame of the sequence is timed)
-  bool quick = false;  // 320x180, 6 frames (else 1280x720, 24), past the first
+  bool quick = false;  // 320x180, 6 frames, every frame and 2 faces a frame only (else 1280x720, 24 frames, 1, 2, 3 faces)
   std::filesystem::path scene;  // empty: the dynamic demo
 };
 

@@ -190,7 +190,7 @@ FrameTiming Renderer::renderFrame(double time, TimingClock clock) {
   proj[1][1] *= -1.0f;
   work_ = planProbe(time);
   const int inside = inside_ = containingObject(scene_, cam.position, time);  // a camera inside glass, water, a mirror
-  sceneGpu_.update(scene_, time, view, proj, cam.position, probe_.faceSize(), prefilter_.levels(), publishedTime_, inside);
+  sceneGpu_.update(scene_, time, view, proj, cam.position, glm::vec2(settings_.width, settings_.height), probe_.faceSize(), prefilter_.levels(), publishedTime_, inside);
   // The probe's own view of the scene: rewritten when a cycle (or a whole update) starts.
   if (work_.render && (work_.firstFace == 0 || work_.faceCount == 6)) sceneGpu_.updateProbeState(scene_, work_.captureTime);
   if (shadowMaps_) shadowMaps_->update(scene_, time);  // where the lights' views lie this frame

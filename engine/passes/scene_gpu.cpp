@@ -149,7 +149,7 @@ void SceneGpu::updateProbeState(const Scene& scene, double time) {
 }
 
 void SceneGpu::update(const Scene& scene, double time, const glm::mat4& view, const glm::mat4& proj,
-                      const glm::vec3& eye, uint32_t probeSize, uint32_t probeLevels, double probeTime, int inside) {
+                      const glm::vec3& eye, glm::vec2 image, uint32_t probeSize, uint32_t probeLevels, double probeTime, int inside) {
   // Materials are rewritten each frame too (an interactive viewer edits them; a few hundred bytes).
   auto* mats = static_cast<gpu::GpuMaterial*>(materials_.mapped);
   for (size_t i = 0; i < scene.materials.size(); ++i) {
@@ -199,7 +199,7 @@ void SceneGpu::update(const Scene& scene, double time, const glm::mat4& view, co
   u.boxMax = glm::vec4(box ? hi : glm::vec3(0.0f), glm::length(allHi - allLo));
   u.eye = glm::vec4(eye, scene.camera.orthographic ? 0.0f : 1.0f);
   u.counts = glm::uvec4(uint32_t(scene.objects.size()), uint32_t(scene.lights.size()), probeLevels, uint32_t(inside + 1));
-  u.env = glm::vec4(scene.environment.intensity, float(time), 0.0f, 0.0f);
+  u.env = glm::vec4(scene.environment.intensity, float(time), 2.0f / glm::max(image, glm::vec2(1.0f)));
   std::memcpy(frame_.mapped, &u, sizeof(u));
 }
 

@@ -32,11 +32,11 @@ class SceneGpu {
  public:
   SceneGpu(const Context& ctx, CommandRunner& runner, const Scene& scene);
 
-  // Writes the state of the scene at `time` (objects animated) with the given camera matrices;
-  // `probeTime` is when the probe being shaded with was captured (where it stood).
+  // Writes the state of the scene at `time` (objects animated) with the given camera matrices and
+  // image size (pixels); `probeTime` is when the probe being shaded with was captured (where it stood).
   // `inside`: the closed object the camera is in (containingObject), -1 for none.
   void update(const Scene& scene, double time, const glm::mat4& view, const glm::mat4& proj, const glm::vec3& eye,
-              uint32_t probeSize, uint32_t probeLevels, double probeTime, int inside = -1);
+              glm::vec2 image, uint32_t probeSize, uint32_t probeLevels, double probeTime, int inside = -1);
   // The scene as the probe render sees it, at `time` (a time-sliced probe renders all faces of a
   // cycle at its first frame's time): probeBinds() read it. Call after update().
   void updateProbeState(const Scene& scene, double time);

@@ -1,6 +1,7 @@
 #include "passes/shade_pass.h"
 
 #include <algorithm>
+#include <cmath>
 #include <optional>
 
 #include "passes/scene_gpu.h"
@@ -11,6 +12,23 @@
 #include "vk/commands.h"
 
 namespace prism {
+
+SphereLod sphereLodFor(const Scene& scene, const Object& o, double time, uint32_t height, bool finest) {
+  const std::vector<SphereLod>& lods = scene.geometry.sphereLods;
+  if (lods.empty()) return {PRISM_SPHERE_SEGMENTS, o.geometry};
+  const glm::mat4 model = objectTransform(o, time);
+  const float radius = glm::length(glm::vec3(model[0]));
+  const Camera& camera = scene.camera;
+  const float nearest = glm::length(glm::vec3(model[3]) - camera.position) - radius;  // along the view ray
+  if (finest || !(nearest > 0.0f)) return lods.front();
+  const float pixelsPerUnit = camera.orthographic ? 0.5f * float(height) / camera.ymag
+                                                  : 0.5f * float(height) / (nearest * std::tan(glm::radians(0.5f * camera.fovY)));
+  for (size_t k = lods.size(); k-- > 1;) {
+    const double a = std::sqrt(2.0) * M_PI / double(lods[k].segments);  // a face's angular radius (shade.vert)
+    if (double(radius) * (1.0 / std::cos(a) - 1.0) * double(pixelsPerUnit) <= PRISM_SPHERE_LOD_PIXELS) return lods[k];
+  }
+  return lods.front();
+}
 
 const char* name(ShadingOptions::Fresnel v) { return v == ShadingOptions::Fresnel::Exact ? "exact" : "schlick"; }
 const char* name(ShadingOptions::Mode v) {
@@ -185,9 +203,11 @@ void ShadePass::record(VkCommandBuffer cmd, const Scene& scene, double time, std
   const Program* bound = nullptr;
   auto draw = [&](uint32_t i) {
     const Object& o = scene.objects[i];
-    const GeometryRange& g = o.geometry;
-    auto it = variants_.find(variantKey(variant(o, scene.materials.at(o.material), options, int(i) == inside), o));
+    const uint32_t v = variant(o, scene.materials.at(o.material), options, int(i) == inside);
+    auto it = variants_.find(variantKey(v, o));
     if (it == variants_.end()) throw Error("shading pass: variant not prepared (call prepare)");
+    const bool sphere = o.type == Object::Type::Sphere;
+    const SphereLod lod = sphere ? sphereLodFor(scene, o, time, h, (v & PRISM_VARIANT_TEXTURED) != 0u) : SphereLod{0u, o.geometry};
     if (bound != &it->second) {
       bound = &it->second;
       bindProgram(ctx_, cmd, *bound,
@@ -198,8 +218,8 @@ void ShadePass::record(VkCommandBuffer cmd, const Scene& scene, double time, std
                   binds_);
     }
     pushConstants(cmd, *bound,
-                  gpu::DrawPush{objectTransform(o, time), o.material, o.hero ? 1u : 0u, g.firstVertex, i});
-    vkCmdDraw(cmd, 3 * g.triangleCount, 1, 3 * g.firstTriangle, 0);
+                  gpu::DrawPush{objectTransform(o, time), o.material, lod.segments, lod.range.firstVertex, i});
+    vkCmdDraw(cmd, 3 * lod.range.triangleCount, 1, 3 * lod.range.firstTriangle, 0);
   };
   for (uint32_t i : opaque) draw(i);
   // The sky: every pixel no opaque object covers (the depth is still the cleared far plane there).

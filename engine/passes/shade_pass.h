@@ -59,6 +59,14 @@ struct ProbeLighting {
   VkSampler sphereSampler;
 };
 
+// The tessellation the shading pass draws sphere `o` with at `time`, seen by the scene's camera in
+// an image `height` pixels high: the coarsest of scene.geometry.sphereLods whose circumscribed
+// polygon lies at most PRISM_SPHERE_LOD_PIXELS in front of the sphere on the screen (by
+// r (1/cos a - 1), at the sphere's point nearest the camera), the finest with the camera inside it
+// or with `finest` (textured materials: their texture coordinates are the polygon's). Without
+// LODs (a scene not made by the loader), the object's own range at PRISM_SPHERE_SEGMENTS.
+SphereLod sphereLodFor(const Scene& scene, const Object& o, double time, uint32_t height, bool finest = false);
+
 class ShadePass {
  public:
   ShadePass(const Context& ctx, uint32_t width, uint32_t height);

@@ -65,12 +65,21 @@ struct GeometryRange {
   uint32_t firstNode = 0, firstTriangle = 0, firstVertex = 0, triangleCount = 0;
 };
 
+// One tessellation of the generated sphere (a UV sphere of `segments` and segments / 2 rings).
+struct SphereLod {
+  uint32_t segments = 0;
+  GeometryRange range;
+};
+
 // Every shape's vertices, triangles and BVH nodes, concatenated; each shape's own indices stay
 // relative to its range (shaders/shared.h).
 struct SceneGeometry {
   std::vector<gpu::GpuVertex> vertices;
   std::vector<gpu::GpuTriangle> triangles;
   std::vector<gpu::GpuBvhNode> nodes;
+  // The generated sphere's tessellations, finest first (PRISM_SPHERE_LODS; the first is every
+  // sphere object's own range): empty without spheres.
+  std::vector<SphereLod> sphereLods;
 
   // `bvh` is the mesh's (buildBvh); the analytic shapes are traced without one.
   GeometryRange append(const Mesh& mesh, std::span<const gpu::GpuBvhNode> bvh = {});

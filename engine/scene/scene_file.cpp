@@ -232,11 +232,13 @@ class Shapes {
 
   GeometryRange analytic(Object::Type type) {
     std::optional<GeometryRange>& slot = analytic_[size_t(type)];
-    if (!slot) {
-      slot = g_.append(type == Object::Type::Sphere ? makeUvSphere(PRISM_SPHERE_SEGMENTS, PRISM_SPHERE_RINGS)
-                       : type == Object::Type::Box  ? makeBox()
-                                                    : makeQuad());
+    if (!slot && type == Object::Type::Sphere) {
+      static_assert(PRISM_SPHERE_RINGS * 2 == PRISM_SPHERE_SEGMENTS && (PRISM_SPHERE_SEGMENTS >> (PRISM_SPHERE_LODS - 1)) >= 8);
+      for (uint32_t lod = 0, segments = PRISM_SPHERE_SEGMENTS; lod < PRISM_SPHERE_LODS; ++lod, segments /= 2)
+        g_.sphereLods.push_back({segments, g_.append(makeUvSphere(segments, segments / 2))});
+      slot = g_.sphereLods.front().range;
     }
+    if (!slot) slot = g_.append(type == Object::Type::Box ? makeBox() : makeQuad());
     return *slot;
   }
 

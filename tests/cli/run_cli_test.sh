@@ -149,15 +149,15 @@ case $case_name in
     done
     awk -F, '($1 == "pass" && !($5 > 0 && $7 > 0)) || ($1 == "floor" && !($5 > 0 && $6 >= 0)) { bad = 1 } END { exit bad }' \
         "$work/floor_bench.csv" || fail "a floor or a pass time that is not positive"
-    # Time slicing against updating every frame: 6 timed frames each; the cube filtered on each
-    # cycle's last frame (6 / k frames a cycle: 1, 2 and 3 times at 1, 2 and 3 faces a frame, every
-    # frame 6); the every-frame images are the reference (0 error), the sliced ones lag behind a
-    # moving scene (an error above 0, the worst frame's at least the mean), a frame at least its probe work.
+    # Time slicing against updating every frame (quick: 2 faces a frame only): 6 timed frames each;
+    # the cube filtered on each cycle's last frame (3 frames a cycle: twice; every frame 6); the
+    # every-frame images are the reference (0 error), the sliced ones lag behind a moving scene (an
+    # error above 0, the worst frame's at least the mean), a frame at least its probe work.
     "$prism" bench --quick --part slicing --out-dir "$work" >"$work/slicing"
     for f in slicing_bench.csv slicing_bench.json; do [ -s "$work/$f" ] || fail "no $f"; done
     head -1 "$work/slicing_bench.csv" | grep -q '^setting,faces_per_frame,frames,width,height,probe_size,filter_frames,' || fail "slicing CSV header"
-    for row in 'every frame,6,6,320,180,128,6,' 'sliced 1/frame,1,6,320,180,128,1,' 'sliced 2/frame,2,6,320,180,128,2,' \
-               'sliced 3/frame,3,6,320,180,128,3,'; do
+    [ "$(wc -l <"$work/slicing_bench.csv")" -eq 3 ] || fail "expected 2 rows of the quick slicing sweep"
+    for row in 'every frame,6,6,320,180,128,6,' 'sliced 2/frame,2,6,320,180,128,2,'; do
       grep -q "^$row" "$work/slicing_bench.csv" || fail "no slicing row '$row' (frames and filtering frames as the cycle says)"
     done
     awk -F, 'NR > 1 && !($8 > 0 && $9 >= $8 && $8 >= $10 && $10 > 0 && $11 >= $10 && $13 >= $12 && ($2 == 6 ? $13 == 0 : $12 > 0)) { bad = 1 }

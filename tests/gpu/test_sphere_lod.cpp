@@ -1,0 +1,49 @@
+// The shading pass draws each sphere at the tessellation its size on the screen asks for
+// (sphereLodFor); the sphere is shaded analytically along the ray through each pixel's centre, so
+// the tessellation drawn changes no pixel where spheres do not meet: the image is the one the
+// finest tessellation gives, to the bit.
+#include <cstring>
+
+#include "frame/renderer.h"
+#include "gpu/gpu_test.h"
+#include "io/paths.h"
+#include "passes/shade_pass.h"
+#include "scene/scene.h"
+
+using prism::test::GpuTest;
+
+TEST_F(GpuTest, ASpheresTessellationChangesNoPixelOfIt) {
+  const prism::Scene scene = prism::parseScene(R"({"camera": {"position": [0, 0.6, 6], "target": [0, 0, 0], "fovY": 40},
+      "environment": {"file": ")" + (prism::assetDirectory() / "env" / "studio_small_03_1k.hdr").string() + R"("},
+      "materials": {"mirror": {"baseColor": [1, 1, 1], "metallic": 1, "roughness": 0},
+                    "glass": {"baseColor": [1, 1, 1], "roughness": 0, "ior": 1.52, "transmission": 1},
+                    "red": {"baseColor": [0.8, 0.1, 0.05], "roughness": 0.4}},
+      "objects": [{"type": "sphere", "radius": 1, "material": "glass", "hero": true},
+                  {"type": "sphere", "center": [2.2, 0.2, 0.5], "radius": 0.5, "material": "mirror"},
+                  {"type": "sphere", "center": [-2.5, 0, -8], "radius": 0.7, "material": "red"},
+                  {"type": "box", "center": [0, -1.6, 0], "halfExtents": [6, 0.5, 6], "material": "red"}],
+      "lights": [{"type": "directional", "direction": [-0.4, -1, -0.3], "intensity": 1}],
+      "probe": {"size": 32}})",
+                                               "test", ".");
+  const uint32_t w = 320, h = 180;
+  // The spheres are drawn coarser than the finest here (else this would compare nothing).
+  uint32_t coarser = 0;
+  for (const prism::Object& o : scene.objects)
+    if (o.type == prism::Object::Type::Sphere) coarser += prism::sphereLodFor(scene, o, 0.0, h).segments < PRISM_SPHERE_SEGMENTS;
+  ASSERT_EQ(coarser, 3u);
+  prism::Scene finest = scene;
+  finest.geometry.sphereLods.clear();  // every sphere at its own range: the finest
+  prism::RenderSettings s;
+  s.width = w;
+  s.height = h;
+  prism::ImageData images[2];
+  for (int k = 0; k < 2; ++k) {
+    prism::Renderer r(*ctx, k == 0 ? scene : finest, s);
+    r.renderFrame(0.0, prism::TimingClock::Fenced);
+    images[k] = r.readHdr();
+  }
+  ASSERT_EQ(images[0].pixels.size(), images[1].pixels.size());
+  size_t differ = 0;
+  for (size_t i = 0; i < images[0].pixels.size(); ++i) differ += images[0].pixels[i] != images[1].pixels[i];
+  EXPECT_EQ(differ, 0u) << "of " << images[0].pixels.size() << " channel values";
+}

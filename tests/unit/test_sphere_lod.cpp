@@ -1,0 +1,86 @@
+// The sphere's tessellations (SceneGeometry::sphereLods) and the one the shading pass draws
+// (sphereLodFor): the coarsest whose circumscribed polygon lies at most PRISM_SPHERE_LOD_PIXELS in
+// front of the analytic sphere on the screen, its offset measured on the generated mesh itself.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "passes/shade_pass.h"
+#include "scene/scene.h"
+
+namespace {
+
+prism::Scene sphereAt(float distance, float radius) {
+  return prism::parseScene(R"({"camera": {"position": [0, 0, )" + std::to_string(distance) + R"(], "target": [0, 0, 0], "fovY": 40},
+      "environment": {"color": [0.2, 0.3, 0.5]},
+      "materials": {"red": {"baseColor": [0.9, 0.1, 0.1]}},
+      "objects": [{"type": "sphere", "radius": )" + std::to_string(radius) + R"(, "material": "red"},
+                  {"type": "box", "center": [3, 0, 0], "material": "red"}]})",
+                           "test", ".");
+}
+
+// How far in front of the sphere (radius r) the polygon of `lod` lies, in pixels at the sphere's
+// point nearest the camera (distance d from its centre; fovY 40, h pixels high): the farthest of
+// its vertices, pushed out as shade.vert circumscribes (1 / cos a, a a face's angular radius).
+double offsetPixels(const prism::Scene& s, const prism::SphereLod& lod, double r, double d, uint32_t h) {
+  const double a = std::sqrt(2.0) * M_PI / lod.segments;
+  double farthest = 0.0;
+  const uint32_t vertices = (lod.segments / 2 + 1) * (lod.segments + 1);  // a UV sphere's
+  for (uint32_t v = 0; v < vertices; ++v) {
+    const glm::vec3 p = s.geometry.vertices.at(lod.range.firstVertex + v).position;
+    farthest = std::max(farthest, double(glm::length(p)) / std::cos(a));
+  }
+  return r * (farthest - 1.0) * 0.5 * h / ((d - r) * std::tan(20.0 * M_PI / 180.0));
+}
+
+}  // namespace
+
+TEST(SphereLod, TheLoaderMakesEachTessellationOnceFinestFirst) {
+  const prism::Scene s = sphereAt(6.0f, 1.0f);
+  const auto& lods = s.geometry.sphereLods;
+  ASSERT_EQ(lods.size(), size_t(PRISM_SPHERE_LODS));
+  EXPECT_EQ(lods[0].segments, uint32_t(PRISM_SPHERE_SEGMENTS));
+  EXPECT_EQ(lods[0].range.firstTriangle, s.objects[0].geometry.firstTriangle);  // the object's own range: the finest
+  EXPECT_EQ(lods[0].range.triangleCount, s.objects[0].geometry.triangleCount);
+  for (size_t k = 0; k < lods.size(); ++k) {
+    const uint32_t n = lods[k].segments;
+    if (k > 0) EXPECT_EQ(n, lods[k - 1].segments / 2);
+    EXPECT_EQ(lods[k].range.triangleCount, 2 * n * (n / 2 - 1));  // a UV sphere of n segments, n / 2 rings
+  }
+}
+
+TEST(SphereLod, TheCoarsestWithinAPixelIsDrawn) {
+  const uint32_t h = 720;
+  std::vector<uint32_t> chosen;
+  for (float d : {1.5f, 3.0f, 6.0f, 12.0f, 25.0f, 50.0f, 100.0f}) {
+    const prism::Scene s = sphereAt(d, 1.0f);
+    const prism::SphereLod lod = prism::sphereLodFor(s, s.objects[0], 0.0, h);
+    chosen.push_back(lod.segments);
+    const auto& lods = s.geometry.sphereLods;
+    const size_t k = size_t(std::find_if(lods.begin(), lods.end(), [&](const auto& l) { return l.segments == lod.segments; }) - lods.begin());
+    ASSERT_LT(k, lods.size());
+    EXPECT_EQ(lod.range.firstTriangle, lods[k].range.firstTriangle);
+    // Within the bound (or the finest, which may exceed it close up), and the next coarser is not.
+    if (k > 0) EXPECT_LE(offsetPixels(s, lod, 1.0, d, h), PRISM_SPHERE_LOD_PIXELS) << "at distance " << d;
+    if (k + 1 < lods.size()) EXPECT_GT(offsetPixels(s, lods[k + 1], 1.0, d, h), PRISM_SPHERE_LOD_PIXELS) << "at distance " << d;
+  }
+  EXPECT_EQ(chosen.front(), uint32_t(PRISM_SPHERE_SEGMENTS));  // close: the finest
+  EXPECT_EQ(chosen.back(), uint32_t(PRISM_SPHERE_SEGMENTS >> (PRISM_SPHERE_LODS - 1)));  // far: the coarsest
+  EXPECT_TRUE(std::is_sorted(chosen.rbegin(), chosen.rend()));  // never finer farther away
+}
+
+TEST(SphereLod, InsideOrTexturedOrWithoutLodsTheFinest) {
+  const prism::Scene inside = sphereAt(0.5f, 1.0f);  // the camera inside the sphere
+  EXPECT_EQ(prism::sphereLodFor(inside, inside.objects[0], 0.0, 720).segments, uint32_t(PRISM_SPHERE_SEGMENTS));
+  const prism::Scene far = sphereAt(100.0f, 1.0f);
+  EXPECT_EQ(prism::sphereLodFor(far, far.objects[0], 0.0, 720, true).segments, uint32_t(PRISM_SPHERE_SEGMENTS));
+  prism::Scene bare = far;
+  bare.geometry.sphereLods.clear();  // a scene not made by the loader
+  const prism::SphereLod lod = prism::sphereLodFor(bare, bare.objects[0], 0.0, 720);
+  EXPECT_EQ(lod.segments, uint32_t(PRISM_SPHERE_SEGMENTS));
+  EXPECT_EQ(lod.range.firstTriangle, bare.objects[0].geometry.firstTriangle);
+  // A smaller image needs a coarser polygon no sooner than a larger one.
+  const prism::Scene mid = sphereAt(12.0f, 1.0f);
+  EXPECT_LE(prism::sphereLodFor(mid, mid.objects[0], 0.0, 180).segments, prism::sphereLodFor(mid, mid.objects[0], 0.0, 1440).segments);
+}
