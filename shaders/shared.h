@@ -108,7 +108,7 @@ using uint = std::uint32_t;
 // screen (its depth decides what hides what; SphereLod, sphereLodFor).
 #define PRISM_SPHERE_SEGMENTS 96
 #define PRISM_SPHERE_RINGS 48
-#define PRISM_SPHERE_LODS 3
+#define PRISM_SPHERE_LODS 4
 #define PRISM_SPHERE_LOD_PIXELS 1.0
 
 // Specialization constant 1 of every shader that traces rays (trace.glsl): the shapes there are to
