@@ -69,11 +69,16 @@ struct RayHit {
 
 const RayHit kNoRayHit = RayHit(kNoHit, 0u, vec2(0.0));
 
-// World-space sphere (xyz center, w radius); dir is unit. The near root unless it is behind.
+// World-space sphere (xyz center, w radius); dir is unit. The near root unless it is behind. A
+// ray leaving from the surface (within rounding: 1e-4 of r^2) outwards meets nothing: without this
+// its origin, rounded to just inside, found a root just past kRayTMin where the ray grazes the
+// sphere (a shadow ray at the terminator shadowed its own sphere).
 float hitSphere(vec3 origin, vec3 dir, vec4 sphere, float tMax) {
   vec3 oc = origin - sphere.xyz;
   float b = dot(oc, dir);
-  float disc = b * b - (dot(oc, oc) - sphere.w * sphere.w);
+  float c = dot(oc, oc) - sphere.w * sphere.w;
+  if (b >= 0.0 && c >= -1e-4 * sphere.w * sphere.w) return kNoHit;
+  float disc = b * b - c;
   if (disc < 0.0) return kNoHit;
   float s = sqrt(disc);
   float t = -b - s > kRayTMin ? -b - s : -b + s;

@@ -194,7 +194,7 @@ FrameTiming Renderer::renderFrame(double time, TimingClock clock) {
   // The probe's own view of the scene: rewritten when a cycle (or a whole update) starts.
   if (work_.render && (work_.firstFace == 0 || work_.faceCount == 6)) sceneGpu_.updateProbeState(scene_, work_.captureTime);
   if (shadowMaps_) shadowMaps_->update(scene_, time);  // where the lights' views lie this frame
-  shade_.prepare(scene_, settings_.shading, inside);  // new pipeline variants only when the options changed
+  shade_.prepare(scene_, settings_.shading, inside, time);  // new pipeline variants only when the options changed
 
   FrameTiming timing;
   timing.clock = clock;

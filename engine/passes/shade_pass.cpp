@@ -70,7 +70,57 @@ ShadePass::ShadePass(const Context& ctx, uint32_t width, uint32_t height)
   depth_ = createImage(ctx, dd);
 }
 
-uint32_t ShadePass::variant(const Object& o, const Material& m, const ShadingOptions& options, bool inside) {
+void shadowReceivers(const Scene& scene, double time, std::vector<uint8_t>& receives, std::vector<glm::vec4>& balls) {
+  const size_t n = scene.objects.size();
+  receives.assign(n, 0);
+  balls.resize(n);
+  for (size_t i = 0; i < n; ++i) {
+    const Object& o = scene.objects[i];
+    if (o.type == Object::Type::Sphere) {  // exact
+      const glm::mat4 model = objectTransform(o, time);
+      balls[i] = glm::vec4(glm::vec3(model[3]), glm::length(glm::vec3(model[0])));
+      continue;
+    }
+    const auto b = objectBounds(scene, o, time);
+    balls[i] = glm::vec4(0.5f * (b[0] + b[1]), 0.5f * glm::length(b[1] - b[0]));
+  }
+  // The distance from p to the points a + t d, t in [0, tMax].
+  auto distance = [](glm::vec3 p, glm::vec3 a, glm::vec3 d, float tMax) {
+    const float t = std::clamp(glm::dot(p - a, d) / std::max(glm::dot(d, d), 1e-30f), 0.0f, tMax);
+    return glm::length(p - (a + t * d));
+  };
+  for (size_t i = 0; i < n; ++i) {
+    const Object::Type type = scene.objects[i].type;
+    const bool selfShadows = type == Object::Type::Mesh || type == Object::Type::Torus;
+    for (size_t j = 0; j < n && !receives[i]; ++j) {
+      if (j == i) {
+        receives[i] = selfShadows;
+        continue;
+      }
+      const float reach = (balls[i].w + balls[j].w) * 1.001f + 1e-5f;  // (a margin for rounding)
+      const glm::vec3 ci(balls[i]), cj(balls[j]);
+      for (const Light& l : scene.lights) {
+        const bool directional = l.type == Light::Type::Directional;
+        bool near;
+        if (directional && type == Object::Type::Sphere) {
+          // A sphere's lit half (N . L > 0: the others trace no shadow ray) swept towards the light:
+          // the half-cylinder of its radius from the plane through its centre.
+          const glm::vec3 L = -glm::normalize(l.direction);
+          const float s = glm::dot(cj - ci, L), radial = std::max(glm::length(cj - ci - s * L) - balls[i].w, 0.0f);
+          near = (s >= 0.0f ? radial : std::sqrt(s * s + radial * radial)) < balls[j].w * 1.001f + 1e-5f;
+        } else {
+          near = (directional ? distance(cj, ci, -glm::normalize(l.direction), 3e38f) : distance(cj, ci, l.position - ci, 1.0f)) < reach;
+        }
+        if (near) {
+          receives[i] = 1;
+          break;
+        }
+      }
+    }
+  }
+}
+
+uint32_t ShadePass::variant(const Object& o, const Material& m, const ShadingOptions& options, bool inside, bool shadowed) {
   uint32_t v = 0;
   bool refracts = m.transmission > 0.0f || options.mode == ShadingOptions::Mode::Refraction;
   if (refracts && options.mode != ShadingOptions::Mode::Reflection) v |= PRISM_VARIANT_TRANSMISSION;
@@ -92,8 +142,9 @@ uint32_t ShadePass::variant(const Object& o, const Material& m, const ShadingOpt
   if (m.alphaMode == Material::AlphaMode::Mask) v |= PRISM_VARIANT_ALPHA_MASK;
   if (m.alphaMode == Material::AlphaMode::Blend) v |= PRISM_VARIANT_BLEND;
   if (m.doubleSided) v |= PRISM_VARIANT_DOUBLE_SIDED;
-  if (options.shadows) v |= PRISM_VARIANT_SHADOWS;
-  if (options.shadows && options.shadowTechnique == ShadingOptions::ShadowTechnique::Map) v |= PRISM_VARIANT_SHADOW_MAP;
+  const bool map = options.shadowTechnique == ShadingOptions::ShadowTechnique::Map;
+  if (options.shadows && (shadowed || map)) v |= PRISM_VARIANT_SHADOWS;  // (the maps' lookup is cheap: not culled)
+  if (options.shadows && map) v |= PRISM_VARIANT_SHADOW_MAP;
   if (m.hasSpecular()) v |= PRISM_VARIANT_SPECULAR;
   if (inside) v |= PRISM_VARIANT_INSIDE;
   return v;
@@ -104,21 +155,29 @@ namespace {
 uint64_t variantKey(uint32_t variant, const Object& o) { return uint64_t(variant) << 8 | gpuShapeType(o.type); }
 }  // namespace
 
-void ShadePass::prepare(const Scene& scene, const ShadingOptions& options, int inside) {
+void ShadePass::findReceivers(const Scene& scene, const ShadingOptions& options, double time) {
+  const bool rays = options.shadows && !scene.lights.empty() && options.shadowTechnique != ShadingOptions::ShadowTechnique::Map;
+  if (rays && options.cullShadowRays) shadowReceivers(scene, time, receives_, balls_);
+  else receives_.assign(scene.objects.size(), 1);
+}
+
+void ShadePass::prepare(const Scene& scene, const ShadingOptions& options, int inside, double time) {
   // Shadow rays meet every shape of the scene, and read what the blockers cover (the scene's
   // features, worked out only when a pipeline is to be made: prepare runs every frame).
   // Shadow maps need none of that: the maps are rendered apart (ShadowMapPass).
   const bool map = options.shadowTechnique == ShadingOptions::ShadowTechnique::Map;
   const bool lit = options.shadows && !scene.lights.empty();
   const bool shadows = lit && !map;
-  const uint32_t shadowConstant = !lit ? PRISM_SHADOWS_OFF : map ? PRISM_SHADOWS_MAP : PRISM_SHADOWS_RAYS;
+  findReceivers(scene, options, time);
   std::optional<TraceFeatures> sceneFeatures;
   for (size_t i = 0; i < scene.objects.size(); ++i) {
     const Object& o = scene.objects[i];
-    uint32_t v = variant(o, scene.materials.at(o.material), options, int(i) == inside);
+    uint32_t v = variant(o, scene.materials.at(o.material), options, int(i) == inside, receives_[i] != 0);
+    const bool shadowed = lit && (v & PRISM_VARIANT_SHADOWS) != 0;  // (lit: some light to cast them)
+    const uint32_t shadowConstant = !shadowed ? PRISM_SHADOWS_OFF : map ? PRISM_SHADOWS_MAP : PRISM_SHADOWS_RAYS;
     uint64_t key = variantKey(v, o);
     if (variants_.count(key)) continue;
-    if (!sceneFeatures) sceneFeatures = traceFeatures(scene, false, shadows);
+    if (!sceneFeatures) sceneFeatures = traceFeatures(scene, false, shadows);  // (the scene's: shared by its variants)
     const TraceFeatures& features = *sceneFeatures;
     // Blended objects test depth against what is opaque but write none (they are drawn after it,
     // far to near); double-sided ones are not culled; the one the camera is inside shows its inner
@@ -130,7 +189,7 @@ void ShadePass::prepare(const Scene& scene, const ShadingOptions& options, int i
     // Trace correction meets every shape too, and shades what the probe cannot see (textures,
     // coverage and specular as the scene has them).
     const bool traced = ((v >> PRISM_VARIANT_CORRECTION_SHIFT) & 3u) == PRISM_CORRECTION_TRACE;
-    const bool rays = shadows || traced;
+    const bool rays = (shadows && shadowed) || traced;
     GraphicsState state{{kHdrFormat},
                         kDepthFormat,
                         true,
@@ -150,6 +209,7 @@ void ShadePass::prepare(const Scene& scene, const ShadingOptions& options, int i
 void ShadePass::record(VkCommandBuffer cmd, const Scene& scene, double time, std::span<const Bind> sceneBinds,
                        const ProbeLighting& probe, const ShadingOptions& options, int inside, std::span<const Bind> shadowMaps) {
   binds_.assign(sceneBinds.begin(), sceneBinds.end());  // (keeps its capacity: no per-frame allocation)
+  findReceivers(scene, options, time);  // (as prepare found them at this time)
   binds_.insert(binds_.end(), shadowMaps.begin(), shadowMaps.end());
   // Last frame the tone mapper read the HDR target and the depth was written: both are cleared now.
   ImageState hdrBefore{kHdrReadyState.stage, VK_ACCESS_2_NONE, VK_IMAGE_LAYOUT_UNDEFINED};
@@ -203,7 +263,7 @@ void ShadePass::record(VkCommandBuffer cmd, const Scene& scene, double time, std
   const Program* bound = nullptr;
   auto draw = [&](uint32_t i) {
     const Object& o = scene.objects[i];
-    const uint32_t v = variant(o, scene.materials.at(o.material), options, int(i) == inside);
+    const uint32_t v = variant(o, scene.materials.at(o.material), options, int(i) == inside, receives_.at(i) != 0);
     auto it = variants_.find(variantKey(v, o));
     if (it == variants_.end()) throw Error("shading pass: variant not prepared (call prepare)");
     const bool sphere = o.type == Object::Type::Sphere;

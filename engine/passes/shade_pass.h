@@ -40,6 +40,10 @@ struct ShadingOptions {
   ShadowTechnique shadowTechnique = ShadowTechnique::Auto;
   // Texels per side of each view of a light (maps); 0: autoShadowMapSize of the image (the Renderer resolves it).
   uint32_t shadowMapSize = 0;
+  // Shadow rays: traced only from objects that some object can shadow this frame (shadowReceivers;
+  // the others are drawn by a variant without them: llvmpipe runs a branch not taken). false:
+  // from every object (for comparison: the same image).
+  bool cullShadowRays = true;
 };
 const char* name(ShadingOptions::Fresnel v);
 const char* name(ShadingOptions::Mode v);
@@ -67,6 +71,15 @@ struct ProbeLighting {
 // LODs (a scene not made by the loader), the object's own range at PRISM_SPHERE_SEGMENTS.
 SphereLod sphereLodFor(const Scene& scene, const Object& o, double time, uint32_t height, bool finest = false);
 
+// Which objects can receive a shadow at `time` (one flag per object, in the scene's order): those
+// with another object's bounds within reach of the rays from their own bounds to some light (the
+// bounds' spheres, a sphere's own: the rays from a receiver's sphere to a directional light sweep
+// the sphere's radius around a half-line, to a point or spot light around a segment; from an
+// analytic sphere's lit half to a directional light, a half-cylinder); a mesh (or torus) can
+// shadow itself, the convex shapes cannot. Conservative: never false where a shadow ray could hit.
+// `balls`: scratch (each object's bounding sphere), kept by a caller that asks every frame.
+void shadowReceivers(const Scene& scene, double time, std::vector<uint8_t>& receives, std::vector<glm::vec4>& balls);
+
 class ShadePass {
  public:
   ShadePass(const Context& ctx, uint32_t width, uint32_t height);
@@ -74,13 +87,15 @@ class ShadePass {
   // Creates the pipeline variants the scene's objects need under `options` (each variant once;
   // the first use of a variant pays its compilation, outside any recorded pass).
   // `inside`: the object the camera is inside (containingObject; -1 none), drawn from inside.
-  void prepare(const Scene& scene, const ShadingOptions& options, int inside = -1);
+  // `time`: the frame's (which objects receive shadows, shadowReceivers).
+  void prepare(const Scene& scene, const ShadingOptions& options, int inside = -1, double time = 0.0);
   // Leaves the HDR target in `kHdrReadyState` for the tone mapper. prepare() must have seen `options`.
   // `shadowMaps`: ShadowMapPass::binds(), where options ask for shadow maps (else empty).
   void record(VkCommandBuffer cmd, const Scene& scene, double time, std::span<const Bind> sceneBinds,
               const ProbeLighting& probe, const ShadingOptions& options, int inside = -1, std::span<const Bind> shadowMaps = {});
-  // The shade.frag variant (PRISM_VARIANT_* bits) object `o` is drawn with (`inside`: seen from inside).
-  static uint32_t variant(const Object& o, const Material& m, const ShadingOptions& options, bool inside = false);
+  // The shade.frag variant (PRISM_VARIANT_* bits) object `o` is drawn with (`inside`: seen from
+  // inside; `shadowed`: some object can shadow it, else shadow rays are left out).
+  static uint32_t variant(const Object& o, const Material& m, const ShadingOptions& options, bool inside = false, bool shadowed = true);
   size_t variantCount() const { return variants_.size(); }
 
   const Image& hdr() const { return hdr_; }
@@ -96,6 +111,9 @@ class ShadePass {
   std::map<uint64_t, Program> variants_;  // by variant and shape
   std::vector<uint32_t> opaque_, blended_;  // record()'s draw order, kept between frames (no per-frame allocation)
   std::vector<float> distance_;
+  std::vector<uint8_t> receives_;  // shadowReceivers of the frame being prepared and recorded
+  std::vector<glm::vec4> balls_;   // (its scratch)
+  void findReceivers(const Scene& scene, const ShadingOptions& options, double time);
   std::vector<Bind> binds_;  // the scene's and the shadow maps' bindings
 };
 

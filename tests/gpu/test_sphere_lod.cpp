@@ -47,3 +47,42 @@ TEST_F(GpuTest, ASpheresTessellationChangesNoPixelOfIt) {
   for (size_t i = 0; i < images[0].pixels.size(); ++i) differ += images[0].pixels[i] != images[1].pixels[i];
   EXPECT_EQ(differ, 0u) << "of " << images[0].pixels.size() << " channel values";
 }
+
+// Shadow rays only from objects something can shadow (ShadingOptions::cullShadowRays,
+// shadowReceivers): the image is the one every object's rays give, to the bit, with objects of
+// both kinds in view under a sun (skipped: the glass sphere, a box and a sphere with nothing
+// between them and the light; tracing: the box under the glass, tinted, and the ground,
+// everything's; a mesh's own shadow: ShadowReceivers.TellsTheGroundFromWhatRestsOnIt).
+TEST_F(GpuTest, ShadowRaysLeftOutWhereNothingCanCastChangeNoPixel) {
+  const prism::Scene scene = prism::parseScene(R"({"camera": {"position": [0, 3, 7], "target": [0, 0, 0], "fovY": 45},
+      "environment": {"color": [0.3, 0.35, 0.4]},
+      "materials": {"glass": {"baseColor": [0.9, 1, 0.9], "roughness": 0, "ior": 1.5, "transmission": 1},
+                    "red": {"baseColor": [0.8, 0.1, 0.05], "roughness": 0.5},
+                    "grey": {"baseColor": [0.5, 0.5, 0.5], "roughness": 0.8}},
+      "objects": [{"type": "sphere", "center": [-1.5, 1.2, 0], "radius": 0.5, "material": "glass", "hero": true},
+                  {"type": "box", "center": [-1.5, 0, 0], "halfExtents": [0.6, 0.3, 0.6], "material": "red"},
+                  {"type": "box", "center": [2.5, 0.5, 1.5], "halfExtents": [0.3, 0.3, 0.3], "material": "red"},
+                  {"type": "sphere", "center": [2.0, 2.2, -1.0], "radius": 0.4, "material": "red"},
+                  {"type": "sphere", "center": [0, -50.3, 0], "radius": 50, "material": "grey"}],
+      "lights": [{"type": "directional", "direction": [-0.3, -1, -0.2], "intensity": 2}],
+      "probe": {"size": 16}})",
+                                               "test", ".");
+  std::vector<uint8_t> receives;
+  std::vector<glm::vec4> balls;
+  prism::shadowReceivers(scene, 0.0, receives, balls);
+  EXPECT_EQ(std::vector<uint8_t>(receives.begin(), receives.end()), (std::vector<uint8_t>{0, 1, 0, 0, 1}));
+  prism::RenderSettings s;
+  s.width = 160;
+  s.height = 90;
+  s.shading.shadowTechnique = prism::ShadingOptions::ShadowTechnique::Rays;
+  prism::ImageData images[2];
+  for (int k = 0; k < 2; ++k) {
+    s.shading.cullShadowRays = k == 0;
+    prism::Renderer r(*ctx, scene, s);
+    r.renderFrame(0.0, prism::TimingClock::Fenced);
+    images[k] = r.readHdr();
+  }
+  size_t differ = 0;
+  for (size_t i = 0; i < images[0].pixels.size(); ++i) differ += images[0].pixels[i] != images[1].pixels[i];
+  EXPECT_EQ(differ, 0u) << "of " << images[0].pixels.size() << " channel values";
+}

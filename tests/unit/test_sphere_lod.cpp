@@ -1,10 +1,12 @@
 // The sphere's tessellations (SceneGeometry::sphereLods) and the one the shading pass draws
 // (sphereLodFor): the coarsest whose circumscribed polygon lies at most PRISM_SPHERE_LOD_PIXELS in
 // front of the analytic sphere on the screen, its offset measured on the generated mesh itself.
+// And which objects trace shadow rays at all (shadowReceivers).
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
+#include <random>
 
 #include "passes/shade_pass.h"
 #include "scene/scene.h"
@@ -83,4 +85,74 @@ TEST(SphereLod, InsideOrTexturedOrWithoutLodsTheFinest) {
   // A smaller image needs a coarser polygon no sooner than a larger one.
   const prism::Scene mid = sphereAt(12.0f, 1.0f);
   EXPECT_LE(prism::sphereLodFor(mid, mid.objects[0], 0.0, 180).segments, prism::sphereLodFor(mid, mid.objects[0], 0.0, 1440).segments);
+}
+
+// Which objects can receive a shadow (shadowReceivers): conservative, checked by brute force on
+// random spheres under random suns, and on the cases it must tell apart.
+TEST(ShadowReceivers, NoSkippedSphereHasAShadowRayThatHitsAnything) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+  size_t skipped = 0, receiving = 0;
+  for (int scene = 0; scene < 40; ++scene) {
+    std::string objects;
+    for (int k = 0; k < 12; ++k)
+      objects += std::string(k ? ", " : "") + R"({"type": "sphere", "center": [)" + std::to_string(4 * u(rng)) + ", " +
+                 std::to_string(4 * u(rng)) + ", " + std::to_string(4 * u(rng)) + R"(], "radius": )" +
+                 std::to_string(0.2f + 0.6f * (u(rng) + 1.0f)) + R"(, "material": "m"})";
+    const glm::vec3 dir = glm::normalize(glm::vec3(u(rng), -1.0f - u(rng), u(rng)));
+    const prism::Scene s = prism::parseScene(R"({"environment": {"color": [1, 1, 1]}, "materials": {"m": {}},
+        "objects": [)" + objects + R"(], "lights": [{"type": "directional", "direction": [)" + std::to_string(dir.x) + ", " +
+                                                 std::to_string(dir.y) + ", " + std::to_string(dir.z) + "]}]}",
+                                             "test", ".");
+    std::vector<uint8_t> receives;
+    std::vector<glm::vec4> balls;
+    prism::shadowReceivers(s, 0.0, receives, balls);
+    const glm::vec3 L = -glm::normalize(s.lights[0].direction);
+    for (size_t i = 0; i < s.objects.size(); ++i) {
+      (receives[i] ? receiving : skipped) += 1;
+      if (receives[i]) continue;
+      // Shadow rays from the lit half of sphere i towards the light: none meets another sphere.
+      const glm::vec3 c = s.objects[i].center;
+      const float r = s.objects[i].radius;
+      for (int k = 0; k < 400; ++k) {
+        glm::vec3 n = glm::normalize(glm::vec3(u(rng), u(rng), u(rng)));
+        if (glm::dot(n, L) < 0.0f) n = -n;
+        const glm::vec3 p = c + r * n;
+        for (size_t j = 0; j < s.objects.size(); ++j) {
+          if (j == i) continue;
+          const glm::vec3 oc = p - s.objects[j].center;
+          const float b = glm::dot(oc, L), q = glm::dot(oc, oc) - s.objects[j].radius * s.objects[j].radius;
+          const bool hit = b * b - q >= 0.0f && (-b + std::sqrt(std::max(b * b - q, 0.0f))) > 0.0f;
+          ASSERT_FALSE(hit) << "scene " << scene << ": sphere " << i << " skipped, but its shadow ray meets sphere " << j;
+        }
+      }
+    }
+  }
+  EXPECT_GT(skipped, 40u);   // (both kinds occur: the test tests something)
+  EXPECT_GT(receiving, 40u);
+}
+
+TEST(ShadowReceivers, TellsTheGroundFromWhatRestsOnIt) {
+  const prism::Scene s = prism::parseScene(R"({"environment": {"color": [1, 1, 1]}, "materials": {"m": {}},
+      "objects": [{"type": "sphere", "center": [0, 0, 0], "radius": 1, "material": "m"},
+                  {"type": "sphere", "center": [0, -101, 0], "radius": 100, "material": "m"},
+                  {"type": "box", "center": [3, 0, 0], "halfExtents": [0.5, 0.5, 0.5], "material": "m"},
+                  {"type": "sphere", "center": [3, 3, 0], "radius": 0.5, "material": "m"},
+                  {"type": "torus", "center": [-4, 0, 0], "majorRadius": 0.5, "minorRadius": 0.2, "material": "m"}],
+      "lights": [{"type": "directional", "direction": [-0.4, -1, -0.3]}]})",
+                                           "test", ".");
+  std::vector<uint8_t> receives;
+  std::vector<glm::vec4> balls;
+  prism::shadowReceivers(s, 0.0, receives, balls);
+  EXPECT_FALSE(receives[0]) << "a sphere resting on the ground, nothing above it";
+  EXPECT_TRUE(receives[1]) << "the ground, under everything";
+  EXPECT_TRUE(receives[2]) << "the box, under the small sphere";
+  EXPECT_FALSE(receives[3]) << "the small sphere, above the box";
+  EXPECT_TRUE(receives[4]) << "a torus can shadow itself";
+  prism::Scene lit = s;
+  lit.lights = {prism::Light{prism::Light::Type::Point, {}, glm::vec3(0, 5, 0)}};  // a point light above the first sphere
+  lit.objects.push_back(lit.objects[3]);
+  lit.objects.back().center = glm::vec3(0, 3, 0);  // between it and the light
+  prism::shadowReceivers(lit, 0.0, receives, balls);
+  EXPECT_TRUE(receives[0]) << "a sphere under another, towards a point light";
 }
