@@ -11,6 +11,7 @@
 #include "base/error.h"
 #include "base/stats.h"
 #include "frame/renderer.h"
+#include "io/image_compare.h"
 #include "io/paths.h"
 #include "tools/scene_input.h"
 #include "vk/check.h"
@@ -32,20 +33,6 @@ struct Run {
   std::vector<double> frame, probe;
   std::vector<double> rmse;
 };
-
-// Display RMSE over the RGB channels, and the largest difference of a channel.
-std::pair<double, double> displayDifference(const ImageData& a, const ImageData& b) {
-  if (a.width != b.width || a.height != b.height || a.channels != b.channels) throw Error("slicing bench: images of different sizes");
-  double sum = 0.0, worst = 0.0;
-  const size_t pixels = size_t(a.width) * a.height;
-  for (size_t p = 0; p < pixels; ++p)
-    for (uint32_t c = 0; c < 3; ++c) {
-      const double d = double(a.pixels[p * a.channels + c]) - double(b.pixels[p * b.channels + c]);
-      sum += d * d;
-      worst = std::max(worst, std::abs(d));
-    }
-  return {std::sqrt(sum / double(3 * pixels)), worst};
-}
 
 }  // namespace
 
@@ -83,9 +70,9 @@ std::vector<SlicingBenchRow> runSlicingBench(const SlicingBenchOptions& options)
       ImageData image = run->renderer->readDisplay();
       if (run->row.facesPerFrame == 6) reference = std::move(image);
       else {
-        const auto [rmse, worst] = displayDifference(image, reference);
-        run->rmse.push_back(rmse);
-        run->row.worstPixel = std::max(run->row.worstPixel, worst);
+        const ImageError e = compareImages(image, reference);  // (display values: RMSE and largest difference)
+        run->rmse.push_back(e.rmse);
+        run->row.worstPixel = std::max(run->row.worstPixel, e.maxAbs);
       }
       if (f == 0) continue;  // pipeline compilation and first touches: not timed
       double all = 0.0, probe = 0.0;
