@@ -165,7 +165,7 @@ using uint = std::uint32_t;
 #define PRISM_VARIANT_ALPHA_MASK 1024u     // glTF alphaMode MASK: discarded below the cutoff
 #define PRISM_VARIANT_BLEND 2048u          // glTF alphaMode BLEND: drawn after the sky, premultiplied "over"
 #define PRISM_VARIANT_DOUBLE_SIDED 4096u   // glTF doubleSided: no culling, back faces shaded with the frame turned
-#define PRISM_VARIANT_SHADOWS 8192u        // direct lights cast shadows (shadow rays through the whole scene)
+#define PRISM_VARIANT_SHADOWS 8192u        // direct lights cast shadows on it (rays through the whole scene; without maps, left out where nothing can: shadowReceivers)
 #define PRISM_VARIANT_SPECULAR 16384u      // the material has KHR_materials_specular (specialization constant 5)
 #define PRISM_VARIANT_SHADOW_MAP 32768u    // shadows looked up in the lights' shadow maps (shade_map.frag) instead of traced
 #define PRISM_VARIANT_INSIDE 65536u        // the camera is inside this closed object: its inner faces drawn, seen from inside

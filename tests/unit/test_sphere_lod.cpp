@@ -47,7 +47,9 @@ TEST(SphereLod, TheLoaderMakesEachTessellationOnceFinestFirst) {
   EXPECT_EQ(lods[0].range.triangleCount, s.objects[0].geometry.triangleCount);
   for (size_t k = 0; k < lods.size(); ++k) {
     const uint32_t n = lods[k].segments;
-    if (k > 0) EXPECT_EQ(n, lods[k - 1].segments / 2);
+    if (k > 0) {
+      EXPECT_EQ(n, lods[k - 1].segments / 2);
+    }
     EXPECT_EQ(lods[k].range.triangleCount, 2 * n * (n / 2 - 1));  // a UV sphere of n segments, n / 2 rings
   }
 }
@@ -64,8 +66,12 @@ TEST(SphereLod, TheCoarsestWithinAPixelIsDrawn) {
     ASSERT_LT(k, lods.size());
     EXPECT_EQ(lod.range.firstTriangle, lods[k].range.firstTriangle);
     // Within the bound (or the finest, which may exceed it close up), and the next coarser is not.
-    if (k > 0) EXPECT_LE(offsetPixels(s, lod, 1.0, d, h), PRISM_SPHERE_LOD_PIXELS) << "at distance " << d;
-    if (k + 1 < lods.size()) EXPECT_GT(offsetPixels(s, lods[k + 1], 1.0, d, h), PRISM_SPHERE_LOD_PIXELS) << "at distance " << d;
+    if (k > 0) {
+      EXPECT_LE(offsetPixels(s, lod, 1.0, d, h), PRISM_SPHERE_LOD_PIXELS) << "at distance " << d;
+    }
+    if (k + 1 < lods.size()) {
+      EXPECT_GT(offsetPixels(s, lods[k + 1], 1.0, d, h), PRISM_SPHERE_LOD_PIXELS) << "at distance " << d;
+    }
   }
   EXPECT_EQ(chosen.front(), uint32_t(PRISM_SPHERE_SEGMENTS));  // close: the finest
   EXPECT_EQ(chosen.back(), uint32_t(PRISM_SPHERE_SEGMENTS >> (PRISM_SPHERE_LODS - 1)));  // far: the coarsest
