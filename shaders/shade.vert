@@ -28,8 +28,7 @@ void main() {
   if (objects[pc.object].info.x == PRISM_OBJECT_SPHERE) {
     // Circumscribe the analytic sphere: no rim pixel of it is left uncovered by the polygon (of
     // pc.sphereSegments segments and half as many rings: the tessellation drawn, SphereLod).
-    const float pi = 3.14159265;
-    float a = length(vec2(pi / float(pc.sphereSegments), pi / float(pc.sphereSegments)));
+    float a = PRISM_SPHERE_FACE_ANGLE(pc.sphereSegments);
     p /= cos(a);
   }
   vec4 world = pc.model * vec4(p, 1.0);

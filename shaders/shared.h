@@ -110,6 +110,9 @@ using uint = std::uint32_t;
 #define PRISM_SPHERE_RINGS 48
 #define PRISM_SPHERE_LODS 4
 #define PRISM_SPHERE_LOD_PIXELS 1.0
+// The angular radius a of one face of a UV sphere of `segments` segments and segments / 2 rings
+// (the circumscribed polygon's vertices lie at 1 / cos(a)): shade.vert and sphereLodFor.
+#define PRISM_SPHERE_FACE_ANGLE(segments) (1.4142135623730951 * 3.14159265358979323846 / float(segments))
 
 // Specialization constant 1 of every shader that traces rays (trace.glsl): the shapes there are to
 // intersect, bit (1 << PRISM_OBJECT_*) each; code for the others is left out of the pipeline.

@@ -24,7 +24,7 @@ SphereLod sphereLodFor(const Scene& scene, const Object& o, double time, uint32_
   const float pixelsPerUnit = camera.orthographic ? 0.5f * float(height) / camera.ymag
                                                   : 0.5f * float(height) / (nearest * std::tan(glm::radians(0.5f * camera.fovY)));
   for (size_t k = lods.size(); k-- > 1;) {
-    const double a = std::sqrt(2.0) * M_PI / double(lods[k].segments);  // a face's angular radius (shade.vert)
+    const double a = PRISM_SPHERE_FACE_ANGLE(lods[k].segments);  // (as shade.vert circumscribes)
     if (double(radius) * (1.0 / std::cos(a) - 1.0) * double(pixelsPerUnit) <= PRISM_SPHERE_LOD_PIXELS) return lods[k];
   }
   return lods.front();
