@@ -7,12 +7,65 @@
 //   const bool kInteriorDispersion: whether dispersive materials get one path per channel;
 //   const bool kFirstExitApart: true: the first exit's exitRadiance is called once, after the
 //     walk, and the later exits' light comes from vec3 laterExitRadiance(vec3 p, vec3 d, float lod)
-//     (a costly first lookup then runs once, not masked in every step of the walk).
+//     (a costly first lookup then runs once, not masked in every step of the walk);
+//   const bool kInteriorSphere: the object walked is an analytic sphere (the shading pass's sphere
+//     variant): the walk in closed form (sphereWalk), not by traceObject, which runs every shape's
+//     test and surface at every exit (llvmpipe runs the branches a lane does not take).
 #ifndef PRISM_INTERIOR_GLSL
 #define PRISM_INTERIOR_GLSL
 
 #include "optics.h"
 #include "scene.glsl"
+
+// The walk inside an analytic sphere, in closed form (kInteriorSphere): every chord of a sphere
+// meets the surface at the angle it entered at (theta, from the inward normal), so each is
+// 2 r cos(theta) long and every inner hit has the same Fresnel F and the same attenuation; the
+// k-th hit's normal is the entry's turned in the plane of incidence by k (pi - 2 theta) about the
+// centre, and light leaves it at the outer angle asin(ior sin(theta)) (Snell; never totally
+// reflected: the angle is the one it entered at). The same exits, weights and directions as the
+// general walk below (PRISM_INTERIOR_BOUNCES exits, the last taking what is left) without its
+// per-exit intersection, refraction, Fresnel and Beer-Lambert terms, and without its early end
+// where less than 1e-4 is left: at this cost per exit ending early saves nothing (measured), and
+// on llvmpipe a lane that has left the loop changed the cube lookups of those still in it by a
+// rounding step (GpuTest.ASpheresTessellationChangesNoPixelOfIt saw it). p lies on the sphere,
+// d (unit) points into it.
+vec3 sphereWalk(uint obj, GpuMaterial m, vec3 p, vec3 d, float ior, float lod) {
+  const vec4 sphere = objects[obj].params;
+  const vec3 n0 = normalize(p - sphere.xyz);  // outward at p
+  const float cosT = clamp(-dot(d, n0), 0.0, 1.0);
+  vec3 u = d + cosT * n0;  // d along the surface: the plane of incidence is (n0, u)
+  const float sinT = length(u);
+  const vec3 other = abs(n0.x) < 0.9 ? vec3(1.0, 0.0, 0.0) : vec3(0.0, 1.0, 0.0);
+  u = sinT > 1e-7 ? u / sinT : normalize(cross(n0, other));  // head on: any (no turn but by pi)
+  const float sinI = min(ior * sinT, 1.0), cosI = sqrt(max(1.0 - sinI * sinI, 0.0));
+  const float F = dielectricFresnel(cosT, ior);  // from inside, at every inner hit
+  const vec3 chord = exp(-absorption(m) * (2.0 * sphere.w * cosT));
+  // The turn from one hit to the next, phi = pi - 2 theta.
+  const float cosPhi = sinT * sinT - cosT * cosT, sinPhi = 2.0 * sinT * cosT;
+  float c = 1.0, s = 0.0;  // cos and sin of k phi
+  vec3 sum = vec3(0.0), w = vec3(1.0);
+  vec3 firstAt = p, firstDir = d, firstShare = vec3(0.0);  // (kFirstExitApart)
+  for (int k = 0; k < PRISM_INTERIOR_BOUNCES; ++k) {
+    const float c1 = c * cosPhi - s * sinPhi;
+    s = s * cosPhi + c * sinPhi;
+    c = c1;
+    w *= chord;
+    const vec3 normal = c * n0 + s * u, along = c * u - s * n0;  // the hit's outward normal, its tangent
+    const vec3 at = sphere.xyz + sphere.w * normal, dir = cosI * normal + sinI * along;
+    const bool last = k + 1 == PRISM_INTERIOR_BOUNCES;
+    const vec3 share = last ? w : w * (1.0 - F);
+    if (!kFirstExitApart) sum += share * exitRadiance(at, dir, lod);
+    else if (k == 0) {
+      firstAt = at;
+      firstDir = dir;
+      firstShare = share;
+    } else sum += share * laterExitRadiance(at, dir, lod);
+    if (last) break;
+    w *= F;
+  }
+  if (kFirstExitApart) sum += firstShare * exitRadiance(firstAt, firstDir, lod);
+  return sum;
+}
 
 // Radiance carried out of object `obj` by light that entered at p along the refracted direction d
 // (inside), for one IOR: the ray is traced inside the object; at each exit the transmitted part
@@ -23,6 +76,7 @@
 // exit found) fall back to KHR_materials_volume's thickness: a slab with parallel faces. One
 // exitRadiance call (the reference's traces the scene: inlined once).
 vec3 transmittedThrough(uint obj, GpuMaterial m, vec3 p, vec3 d, vec3 I, vec3 N, float ior, float lod) {
+  if (kInteriorSphere) return sphereWalk(obj, m, p, d, ior, lod);
   vec3 sigma = absorption(m);
   vec3 sum = vec3(0.0), w = vec3(1.0);
   vec3 firstAt = p, firstDir = d, firstShare = vec3(0.0);  // (kFirstExitApart)

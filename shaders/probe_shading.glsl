@@ -15,6 +15,7 @@ const bool kTransmission = (kVariant & PRISM_VARIANT_TRANSMISSION) != 0u;
 const bool kDispersion = (kVariant & PRISM_VARIANT_DISPERSION) != 0u;
 const bool kInteriorDispersion = kDispersion;  // (interior.glsl)
 const bool kAnalyticSphere = (kVariant & PRISM_VARIANT_SPHERE) != 0u;
+const bool kInteriorSphere = kAnalyticSphere;  // (interior.glsl)
 const bool kSchlick = (kVariant & PRISM_VARIANT_SCHLICK) != 0u;
 const bool kSphereMap = (kVariant & PRISM_VARIANT_SPHERE_MAP) != 0u;
 const uint kCorrection = (kVariant >> PRISM_VARIANT_CORRECTION_SHIFT) & 3u;

@@ -64,6 +64,7 @@ const bool kFirstExitApart = false;
 vec3 laterExitRadiance(vec3 p, vec3 d, float lod) { return vec3(0.0); }  // (not called: kFirstExitApart)
 float dielectricFresnel(float cosI, float eta) { return fresnelDielectric(cosI, eta); }
 const bool kInteriorDispersion = true;
+const bool kInteriorSphere = false;  // any object: traceObject
 #include "interior.glsl"
 layout(constant_id = 6) const uint kTransmissionScene = 0u;  // some material transmits (TraceFeatures)
 
