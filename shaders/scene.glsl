@@ -15,7 +15,7 @@ layout(std430, binding = PRISM_BIND_MATERIALS) readonly buffer MaterialBlock { G
 layout(std430, binding = PRISM_BIND_LIGHTS) readonly buffer LightBlock { GpuLight lights[]; };
 layout(binding = PRISM_BIND_ENV) uniform samplerCube envMap;  // RGBA32F with solid-angle weighted mips
 // Irradiance of the distant environment (intensity applied), computed on the host at load.
-layout(std430, binding = PRISM_BIND_ENV_SH) readonly buffer EnvShBlock { GpuSH envSH; };
+layout(std140, binding = PRISM_BIND_ENV_SH) uniform EnvShBlock { GpuSH envSH; };  // (uniform: read once for all lanes, shade_main.glsl)
 // The materials' textures, a layer each: colour (sRGB) and data (linear) arrays, trilinear, repeat
 // (the other wrap modes in wrapTexCoord).
 layout(binding = PRISM_BIND_TEXTURES) uniform sampler2DArray colourTextures;

@@ -9,7 +9,9 @@
 // bound: PRISM_SHADOW_MAPS).
 #include "probe_shading.glsl"
 
-layout(std430, binding = PRISM_BIND_SH) readonly buffer ShBlock { GpuSH sh; };
+// A uniform buffer, not a storage buffer: llvmpipe loads a storage buffer lane by lane in a fragment
+// shader (its lanes may be inactive) and a uniform block's constant offsets once for all lanes.
+layout(std140, binding = PRISM_BIND_SH) uniform ShBlock { GpuSH sh; };
 layout(push_constant) uniform PushBlock { DrawPush pc; };
 
 layout(location = 0) in vec3 worldPos;

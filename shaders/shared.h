@@ -52,7 +52,7 @@ using uint = std::uint32_t;
 #define PRISM_BIND_OBJECTS 9     // GpuObject[] (storage buffer, rewritten each frame)
 #define PRISM_BIND_BVH 10        // GpuBvhNode[] of every mesh (storage buffer)
 #define PRISM_BIND_TRIANGLES 11  // GpuTriangle[] of every shape (storage buffer)
-#define PRISM_BIND_ENV_SH 12     // GpuSH irradiance of the distant environment (storage buffer)
+#define PRISM_BIND_ENV_SH 12     // GpuSH irradiance of the distant environment (uniform buffer)
 #define PRISM_BIND_PROBE_DISTANCE 13  // the probe's radiance cube, alpha = hit distance (nearest sampler)
 #define PRISM_BIND_SPHERE_MAP 14      // the sphere map made from the prefiltered probe (combined image sampler)
 #define PRISM_BIND_REFERENCE 15       // the reference renderer's output (storage image)
@@ -76,7 +76,7 @@ using uint = std::uint32_t;
 
 // Prefilter bindings (their own programs, so they may reuse numbers freely).
 #define PRISM_BIND_KERNEL 20     // GpuTap[] fixed-kernel taps (storage buffer)
-#define PRISM_BIND_SH 21         // GpuSH irradiance coefficients (storage buffer)
+#define PRISM_BIND_SH 21         // GpuSH irradiance coefficients (written as a storage buffer, read by the shading pass as a uniform one)
 #define PRISM_BIND_BRDF_LUT 22   // split-sum BRDF table (combined image sampler)
 #define PRISM_BIND_BRIGHT 23     // BrightList: the source's brightest texels, integrated exactly (storage buffer)
 #define PRISM_BIND_SOURCE_VIEW 24  // a second view of a compute pass's source: all mips, or one level as layers

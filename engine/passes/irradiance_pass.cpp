@@ -10,7 +10,9 @@ namespace prism {
 IrradiancePass::IrradiancePass(const Context& ctx, uint32_t maxFace)
     : ctx_(ctx),
       maxFace_(maxFace),
-      sh_(createBuffer(ctx, sizeof(gpu::GpuSH), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, MemoryUse::Readback)),
+      // Written as a storage buffer, read by the shading pass as a uniform one (shade_main.glsl).
+      sh_(createBuffer(ctx, sizeof(gpu::GpuSH), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT,
+                       MemoryUse::Readback)),
       program_(createComputeProgram(ctx, loadShader(ctx, "sh_project.comp"), sizeof(gpu::ShPush), {PRISM_SH_GROUP, 1, 1})),
       cellsProgram_(createComputeProgram(ctx, loadShader(ctx, "sh_cells.comp"), sizeof(gpu::ShPush), {PRISM_SH_GROUP, 1, 1})) {
   std::memset(sh_.mapped, 0, sizeof(gpu::GpuSH));  // zero irradiance until (unless) it is computed
@@ -27,7 +29,7 @@ void afterWrite(VkCommandBuffer cmd, VkBuffer sh) {
   pipelineBarrier(cmd,
                   {bufferBarrier(sh, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
                                  VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT | VK_PIPELINE_STAGE_2_HOST_BIT,
-                                 VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_HOST_READ_BIT)},
+                                 VK_ACCESS_2_UNIFORM_READ_BIT | VK_ACCESS_2_HOST_READ_BIT)},
                   {});
 }
 }  // namespace

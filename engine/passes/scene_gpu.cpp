@@ -94,7 +94,7 @@ SceneGpu::SceneGpu(const Context& ctx, CommandRunner& runner, const Scene& scene
       materials_(createBuffer(ctx, arrayBytes<gpu::GpuMaterial>(scene.materials.size()), kStorage, MemoryUse::Upload)),
       materialTextures_(createBuffer(ctx, arrayBytes<gpu::GpuMaterialTextures>(scene.materials.size()), kStorage, MemoryUse::Upload)),
       lights_(createBuffer(ctx, arrayBytes<gpu::GpuLight>(scene.lights.size()), kStorage, MemoryUse::Upload)),
-      envSH_(createBuffer(ctx, sizeof(gpu::GpuSH), kStorage, MemoryUse::Upload)),
+      envSH_(createBuffer(ctx, sizeof(gpu::GpuSH), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, MemoryUse::Upload)),
       probeFrame_(createBuffer(ctx, sizeof(gpu::FrameUniforms), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, MemoryUse::Upload)),
       probeObjects_(createBuffer(ctx, arrayBytes<gpu::GpuObject>(scene.objects.size()), kStorage, MemoryUse::Upload)),
       vertices_(uploadStorage(ctx, runner, scene.geometry.vertices)),
