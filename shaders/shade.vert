@@ -5,7 +5,6 @@
 #include "shared.h"
 
 layout(std140, binding = PRISM_BIND_FRAME) uniform FrameBlock { FrameUniforms frame; };
-layout(std430, binding = PRISM_BIND_OBJECTS) readonly buffer ObjectBlock { GpuObject objects[]; };
 layout(std430, binding = PRISM_BIND_VERTICES) readonly buffer VertexBlock { GpuVertex vertices[]; };
 layout(std430, binding = PRISM_BIND_TRIANGLES) readonly buffer TriangleBlock { GpuTriangle triangles[]; };
 layout(push_constant) uniform PushBlock { DrawPush pc; };
@@ -25,7 +24,7 @@ void main() {
   uint index = triangles[gl_VertexIndex / 3].v[gl_VertexIndex % 3];
   GpuVertex v = vertices[pc.firstVertex + index];
   vec3 p = v.position.xyz;
-  if (objects[pc.object].info.x == PRISM_OBJECT_SPHERE) {
+  if (pc.sphereSegments != 0u) {  // a sphere (DrawPush)
     // Circumscribe the analytic sphere: no rim pixel of it is left uncovered by the polygon (of
     // pc.sphereSegments segments and half as many rings: the tessellation drawn, SphereLod).
     float a = PRISM_SPHERE_FACE_ANGLE(pc.sphereSegments);

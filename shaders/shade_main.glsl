@@ -6,7 +6,8 @@
 // Spheres are shaded on the analytic sphere (the raster's circumscribed polygon only finds the
 // pixel; its depth decides what hides what). One pipeline per variant (probe_shading.glsl's
 // kVariant). The body of shade.frag and shade_map.frag (the same with the lights' shadow maps
-// bound: PRISM_SHADOW_MAPS).
+// bound: PRISM_SHADOW_MAPS), each also with the objects as a uniform block (PRISM_UNIFORM_OBJECTS,
+// trace.glsl): shade_uniform.frag and shade_map_uniform.frag.
 #include "probe_shading.glsl"
 
 // A uniform buffer, not a storage buffer: llvmpipe loads a storage buffer lane by lane in a fragment

@@ -49,7 +49,7 @@ using uint = std::uint32_t;
 #define PRISM_BIND_TARGET 6      // a storage image written by a compute pass
 #define PRISM_BIND_SOURCE 7      // an image read by a compute pass
 #define PRISM_BIND_VERTICES 8    // GpuVertex[] of every shape, object space (storage buffer)
-#define PRISM_BIND_OBJECTS 9     // GpuObject[] (storage buffer, rewritten each frame)
+#define PRISM_BIND_OBJECTS 9     // GpuObject[] (storage buffer, rewritten each frame; the shading pass reads it as a uniform one where it fits)
 #define PRISM_BIND_BVH 10        // GpuBvhNode[] of every mesh (storage buffer)
 #define PRISM_BIND_TRIANGLES 11  // GpuTriangle[] of every shape (storage buffer)
 #define PRISM_BIND_ENV_SH 12     // GpuSH irradiance of the distant environment (uniform buffer)

@@ -90,7 +90,9 @@ TraceFeatures traceFeatures(const Scene& scene, bool skipHero, bool shadows) {
 
 SceneGpu::SceneGpu(const Context& ctx, CommandRunner& runner, const Scene& scene)
     : frame_(createBuffer(ctx, sizeof(gpu::FrameUniforms), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, MemoryUse::Upload)),
-      objects_(createBuffer(ctx, arrayBytes<gpu::GpuObject>(scene.objects.size()), kStorage, MemoryUse::Upload)),
+      // Also a uniform buffer: the shading pass reads it as one where it fits (ShadePass::uniformObjects).
+      objects_(createBuffer(ctx, arrayBytes<gpu::GpuObject>(scene.objects.size()), kStorage | VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT,
+                            MemoryUse::Upload)),
       materials_(createBuffer(ctx, arrayBytes<gpu::GpuMaterial>(scene.materials.size()), kStorage, MemoryUse::Upload)),
       materialTextures_(createBuffer(ctx, arrayBytes<gpu::GpuMaterialTextures>(scene.materials.size()), kStorage, MemoryUse::Upload)),
       lights_(createBuffer(ctx, arrayBytes<gpu::GpuLight>(scene.lights.size()), kStorage, MemoryUse::Upload)),

@@ -54,7 +54,9 @@ ShadePass::ShadePass(const Context& ctx, uint32_t width, uint32_t height)
                                  {{kHdrFormat}, kDepthFormat, true, false, VK_COMPARE_OP_GREATER_OR_EQUAL, VK_CULL_MODE_NONE}, 0)),
       vertex_(loadShader(ctx, "shade.vert")),
       fragment_(loadShader(ctx, "shade.frag")),
-      fragmentMap_(loadShader(ctx, "shade_map.frag")) {
+      fragmentMap_(loadShader(ctx, "shade_map.frag")),
+      fragmentUniform_(loadShader(ctx, "shade_uniform.frag")),
+      fragmentMapUniform_(loadShader(ctx, "shade_map_uniform.frag")) {
   ImageDesc hd;
   hd.format = kHdrFormat;
   hd.width = width;
@@ -161,6 +163,10 @@ void ShadePass::findReceivers(const Scene& scene, const ShadingOptions& options,
   else receives_.assign(scene.objects.size(), 1);
 }
 
+bool ShadePass::uniformObjects(const Context& ctx, size_t objectCount) {
+  return objectCount > 0 && objectCount * sizeof(gpu::GpuObject) <= ctx.limits().maxUniformBufferRange;
+}
+
 void ShadePass::prepare(const Scene& scene, const ShadingOptions& options, int inside, double time) {
   // Shadow rays meet every shape of the scene, and read what the blockers cover (the scene's
   // features, worked out only when a pipeline is to be made: prepare runs every frame).
@@ -169,6 +175,13 @@ void ShadePass::prepare(const Scene& scene, const ShadingOptions& options, int i
   const bool lit = options.shadows && !scene.lights.empty();
   const bool shadows = lit && !map;
   findReceivers(scene, options, time);
+  // The variants are made for the scene's object count (the uniform block's size): a scene of
+  // another count (a renderer keeps its scene's) makes them anew.
+  if (scene.objects.size() != objectCount_) {
+    variants_.clear();
+    objectCount_ = scene.objects.size();
+  }
+  const bool uniform = options.uniformObjects && uniformObjects(ctx_, objectCount_);
   std::optional<TraceFeatures> sceneFeatures;
   for (size_t i = 0; i < scene.objects.size(); ++i) {
     const Object& o = scene.objects[i];
@@ -200,9 +213,11 @@ void ShadePass::prepare(const Scene& scene, const ShadingOptions& options, int i
                         {v, (1u << gpuShapeType(o.type)) | (rays ? features.shapes : 0u),
                          ((v & PRISM_VARIANT_TEXTURED) || (rays && features.surfaceData && (traced || features.coverage))) ? 1u : 0u,
                          rays && features.coverage ? 1u : 0u, shadowConstant,
-                         (v & PRISM_VARIANT_SPECULAR) || (rays && features.specular) ? 1u : 0u, 0u, features.topLevel ? 1u : 0u}};
-    variants_.emplace(key, createGraphicsProgram(ctx_, vertex_, (v & PRISM_VARIANT_SHADOW_MAP) ? fragmentMap_ : fragment_, state,
-                                                 sizeof(gpu::DrawPush)));
+                         (v & PRISM_VARIANT_SPECULAR) || (rays && features.specular) ? 1u : 0u, 0u, features.topLevel ? 1u : 0u,
+                         uniform ? uint32_t(objectCount_) : 1u}};
+    const bool maps = (v & PRISM_VARIANT_SHADOW_MAP) != 0;
+    const Shader& fragment = uniform ? (maps ? fragmentMapUniform_ : fragmentUniform_) : (maps ? fragmentMap_ : fragment_);
+    variants_.emplace(key, createGraphicsProgram(ctx_, vertex_, fragment, state, sizeof(gpu::DrawPush)));
   }
 }
 

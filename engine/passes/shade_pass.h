@@ -44,6 +44,10 @@ struct ShadingOptions {
   // the others are drawn by a variant without them: llvmpipe runs a branch not taken). false:
   // from every object (for comparison: the same image).
   bool cullShadowRays = true;
+  // The fragment shaders read the objects as a uniform block where they fit the device's
+  // maxUniformBufferRange (ShadePass::uniformObjects). false: as a storage buffer, for comparison
+  // (the same image, within llvmpipe's rounding). Fixed for a renderer's life.
+  bool uniformObjects = true;
 };
 const char* name(ShadingOptions::Fresnel v);
 const char* name(ShadingOptions::Mode v);
@@ -97,6 +101,10 @@ class ShadePass {
   // inside; `shadowed`: some object can shadow it, else shadow rays are left out).
   static uint32_t variant(const Object& o, const Material& m, const ShadingOptions& options, bool inside = false, bool shadowed = true);
   size_t variantCount() const { return variants_.size(); }
+  // Whether the fragment shaders read the scene's `objectCount` objects as a uniform block
+  // (shade_uniform.frag, shade_map_uniform.frag: llvmpipe reads a storage buffer lane by lane in a
+  // fragment shader), as they do where the objects fit the device's maxUniformBufferRange.
+  static bool uniformObjects(const Context& ctx, size_t objectCount);
 
   const Image& hdr() const { return hdr_; }
   static constexpr VkFormat kHdrFormat = VK_FORMAT_R16G16B16A16_SFLOAT;
@@ -108,6 +116,8 @@ class ShadePass {
   UniqueSampler nearest_;  // the distance channel: no blending across depth edges
   Program sky_;
   Shader vertex_, fragment_, fragmentMap_;  // shade.frag, shade_map.frag (with the shadow maps)
+  Shader fragmentUniform_, fragmentMapUniform_;  // the same with the objects a uniform block (uniformObjects)
+  size_t objectCount_ = 0;  // of the scene the variants were made for (their uniform block's size)
   std::map<uint64_t, Program> variants_;  // by variant and shape
   std::vector<uint32_t> opaque_, blended_;  // record()'s draw order, kept between frames (no per-frame allocation)
   std::vector<float> distance_;

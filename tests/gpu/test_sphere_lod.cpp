@@ -1,7 +1,9 @@
-// The shading pass draws each sphere at the tessellation its size on the screen asks for
+// Shading-pass speed-ups that must change no pixel. The shading pass draws each sphere at the tessellation its size on the screen asks for
 // (sphereLodFor); the sphere is shaded analytically along the ray through each pixel's centre, so
 // the tessellation drawn changes no pixel where spheres do not meet: the image is the one the
 // finest tessellation gives, to the bit.
+#include <algorithm>
+#include <cmath>
 #include <cstring>
 
 #include "frame/renderer.h"
@@ -85,4 +87,50 @@ TEST_F(GpuTest, ShadowRaysLeftOutWhereNothingCanCastChangeNoPixel) {
   size_t differ = 0;
   for (size_t i = 0; i < images[0].pixels.size(); ++i) differ += images[0].pixels[i] != images[1].pixels[i];
   EXPECT_EQ(differ, 0u) << "of " << images[0].pixels.size() << " channel values";
+}
+
+// The shading pass's fragment shaders read the objects as a uniform block where they fit
+// (ShadePass::uniformObjects: llvmpipe reads a storage buffer lane by lane): the image is the one
+// the storage buffer gives, within llvmpipe's rounding (a cube lookup's last bit can change with
+// what its neighbouring lanes do), in a scene whose shadow rays, glass walk and analytic spheres
+// read every field of the objects: a rotated box, spheres, a glass hero, a ground, shadow rays.
+TEST_F(GpuTest, ObjectsReadAsAUniformBlockShadeAsFromTheStorageBuffer) {
+  const prism::Scene scene = prism::parseScene(R"({"camera": {"position": [0, 2.5, 6], "target": [0, 0, 0], "fovY": 45},
+      "environment": {"file": ")" + (prism::assetDirectory() / "env" / "studio_small_03_1k.hdr").string() + R"("},
+      "materials": {"glass": {"baseColor": [0.9, 1, 0.9], "roughness": 0, "ior": 1.5, "transmission": 1},
+                    "red": {"baseColor": [0.8, 0.1, 0.05], "roughness": 0.5},
+                    "gold": {"baseColor": [1, 0.8, 0.3], "metallic": 1, "roughness": 0.3},
+                    "grey": {"baseColor": [0.5, 0.5, 0.5], "roughness": 0.8}},
+      "objects": [{"type": "sphere", "center": [0, 0.6, 0], "radius": 0.6, "material": "glass", "hero": true},
+                  {"type": "box", "center": [1.6, 0.3, 0.4], "halfExtents": [0.5, 0.3, 0.4], "material": "red",
+                   "rotation": [10, 35, 5]},
+                  {"type": "sphere", "center": [-1.5, 1.4, -0.5], "radius": 0.4, "material": "gold"},
+                  {"type": "sphere", "center": [0, -50, 0], "radius": 50, "material": "grey"}],
+      "lights": [{"type": "directional", "direction": [-0.3, -1, -0.4], "intensity": 2}],
+      "probe": {"size": 16}})",
+                                               "test", ".");
+  ASSERT_TRUE(prism::ShadePass::uniformObjects(*ctx, scene.objects.size()));
+  EXPECT_FALSE(prism::ShadePass::uniformObjects(*ctx, 0));
+  EXPECT_FALSE(prism::ShadePass::uniformObjects(*ctx, ctx->limits().maxUniformBufferRange / sizeof(prism::gpu::GpuObject) + 1));
+  prism::RenderSettings s;
+  s.width = 160;
+  s.height = 90;
+  s.shading.shadowTechnique = prism::ShadingOptions::ShadowTechnique::Rays;
+  prism::ImageData images[2];
+  for (int k = 0; k < 2; ++k) {
+    s.shading.uniformObjects = k == 0;
+    prism::Renderer r(*ctx, scene, s);
+    r.renderFrame(0.0, prism::TimingClock::Fenced);
+    images[k] = r.readHdr();
+  }
+  ASSERT_EQ(images[0].pixels.size(), images[1].pixels.size());
+  size_t differ = 0;
+  float worst = 0.0f;
+  for (size_t i = 0; i < images[0].pixels.size(); ++i) {
+    const float a = images[0].pixels[i], b = images[1].pixels[i];
+    differ += a != b;
+    worst = std::max(worst, std::abs(a - b) / std::max(std::abs(b), 1e-3f));
+  }
+  EXPECT_LE(worst, 1.0f / 512.0f) << "two of fp16's steps at most";
+  EXPECT_LE(differ, images[0].pixels.size() / 1000) << "of " << images[0].pixels.size() << " channel values";
 }
