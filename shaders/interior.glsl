@@ -17,6 +17,28 @@
 #include "optics.h"
 #include "scene.glsl"
 
+// What a walk's exits have let out so far; with kFirstExitApart the first exit is kept for after
+// the walk (total).
+struct Exits {
+  vec3 sum, firstAt, firstDir, firstShare;
+};
+
+// Exit k lets `share` of the light out at `at`, along `dir`.
+void leave(inout Exits e, int k, vec3 share, vec3 at, vec3 dir, float lod) {
+  if (!kFirstExitApart) e.sum += share * exitRadiance(at, dir, lod);
+  else if (k == 0) {
+    e.firstAt = at;
+    e.firstDir = dir;
+    e.firstShare = share;
+  } else e.sum += share * laterExitRadiance(at, dir, lod);
+}
+
+vec3 total(Exits e, float lod) {
+  if (kFirstExitApart && max(e.firstShare.r, max(e.firstShare.g, e.firstShare.b)) > 0.0)
+    e.sum += e.firstShare * exitRadiance(e.firstAt, e.firstDir, lod);
+  return e.sum;
+}
+
 // The walk inside an analytic sphere, in closed form (kInteriorSphere): every chord of a sphere
 // meets the surface at the angle it entered at (theta, from the inward normal), so each is
 // 2 r cos(theta) long and every inner hit has the same Fresnel F and the same attenuation; the
@@ -43,8 +65,8 @@ vec3 sphereWalk(uint obj, GpuMaterial m, vec3 p, vec3 d, float ior, float lod) {
   // The turn from one hit to the next, phi = pi - 2 theta.
   const float cosPhi = sinT * sinT - cosT * cosT, sinPhi = 2.0 * sinT * cosT;
   float c = 1.0, s = 0.0;  // cos and sin of k phi
-  vec3 sum = vec3(0.0), w = vec3(1.0);
-  vec3 firstAt = p, firstDir = d, firstShare = vec3(0.0);  // (kFirstExitApart)
+  vec3 w = vec3(1.0);
+  Exits exits = Exits(vec3(0.0), p, d, vec3(0.0));
   for (int k = 0; k < PRISM_INTERIOR_BOUNCES; ++k) {
     const float c1 = c * cosPhi - s * sinPhi;
     s = s * cosPhi + c * sinPhi;
@@ -53,18 +75,11 @@ vec3 sphereWalk(uint obj, GpuMaterial m, vec3 p, vec3 d, float ior, float lod) {
     const vec3 normal = c * n0 + s * u, along = c * u - s * n0;  // the hit's outward normal, its tangent
     const vec3 at = sphere.xyz + sphere.w * normal, dir = cosI * normal + sinI * along;
     const bool last = k + 1 == PRISM_INTERIOR_BOUNCES;
-    const vec3 share = last ? w : w * (1.0 - F);
-    if (!kFirstExitApart) sum += share * exitRadiance(at, dir, lod);
-    else if (k == 0) {
-      firstAt = at;
-      firstDir = dir;
-      firstShare = share;
-    } else sum += share * laterExitRadiance(at, dir, lod);
+    leave(exits, k, last ? w : w * (1.0 - F), at, dir, lod);
     if (last) break;
     w *= F;
   }
-  if (kFirstExitApart) sum += firstShare * exitRadiance(firstAt, firstDir, lod);
-  return sum;
+  return total(exits, lod);
 }
 
 // Radiance carried out of object `obj` by light that entered at p along the refracted direction d
@@ -78,8 +93,8 @@ vec3 sphereWalk(uint obj, GpuMaterial m, vec3 p, vec3 d, float ior, float lod) {
 vec3 transmittedThrough(uint obj, GpuMaterial m, vec3 p, vec3 d, vec3 I, vec3 N, float ior, float lod) {
   if (kInteriorSphere) return sphereWalk(obj, m, p, d, ior, lod);
   vec3 sigma = absorption(m);
-  vec3 sum = vec3(0.0), w = vec3(1.0);
-  vec3 firstAt = p, firstDir = d, firstShare = vec3(0.0);  // (kFirstExitApart)
+  vec3 w = vec3(1.0);
+  Exits exits = Exits(vec3(0.0), p, d, vec3(0.0));
   for (int k = 0; k < PRISM_INTERIOR_BOUNCES; ++k) {
     SurfaceHit h;
     float t = traceObject(obj, p, d, h);
@@ -102,14 +117,7 @@ vec3 transmittedThrough(uint obj, GpuMaterial m, vec3 p, vec3 d, vec3 I, vec3 N,
       dir = F < 1.0 ? refractDir(d, h.normal, ior) : d;
       share = last ? w : w * (1.0 - F);
     }
-    if (max(share.r, max(share.g, share.b)) > 0.0) {
-      if (!kFirstExitApart) sum += share * exitRadiance(at, dir, lod);
-      else if (k == 0) {
-        firstAt = at;
-        firstDir = dir;
-        firstShare = share;
-      } else sum += share * laterExitRadiance(at, dir, lod);
-    }
+    if (max(share.r, max(share.g, share.b)) > 0.0) leave(exits, k, share, at, dir, lod);
     if (last) break;
     w *= F;
     if (max(w.r, max(w.g, w.b)) < 1e-4) break;
@@ -117,8 +125,7 @@ vec3 transmittedThrough(uint obj, GpuMaterial m, vec3 p, vec3 d, vec3 I, vec3 N,
     p = h.position;
     N = h.normal;
   }
-  if (kFirstExitApart && max(firstShare.r, max(firstShare.g, firstShare.b)) > 0.0) sum += firstShare * exitRadiance(firstAt, firstDir, lod);
-  return sum;
+  return total(exits, lod);
 }
 
 // Everything transmitted into object `obj` at p (normal N facing the viewer, incident I), tinted

@@ -3,6 +3,7 @@
 // the tessellation drawn changes no pixel where spheres do not meet: the image is the one the
 // finest tessellation gives, to the bit.
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstring>
 
@@ -13,6 +14,21 @@
 #include "scene/scene.h"
 
 using prism::test::GpuTest;
+
+namespace {
+// The HDR images of `scene` rendered by two renderers, the settings of the k-th set by set(s, k).
+template <class Set>
+std::array<prism::ImageData, 2> renderTwice(const prism::Context& ctx, const prism::Scene& scene, prism::RenderSettings s, Set set) {
+  std::array<prism::ImageData, 2> images;
+  for (int k = 0; k < 2; ++k) {
+    set(s, k);
+    prism::Renderer r(ctx, scene, s);
+    r.renderFrame(0.0, prism::TimingClock::Fenced);
+    images[k] = r.readHdr();
+  }
+  return images;
+}
+}  // namespace
 
 TEST_F(GpuTest, ASpheresTessellationChangesNoPixelOfIt) {
   const prism::Scene scene = prism::parseScene(R"({"camera": {"position": [0, 0.6, 6], "target": [0, 0, 0], "fovY": 40},
@@ -77,13 +93,7 @@ TEST_F(GpuTest, ShadowRaysLeftOutWhereNothingCanCastChangeNoPixel) {
   s.width = 160;
   s.height = 90;
   s.shading.shadowTechnique = prism::ShadingOptions::ShadowTechnique::Rays;
-  prism::ImageData images[2];
-  for (int k = 0; k < 2; ++k) {
-    s.shading.cullShadowRays = k == 0;
-    prism::Renderer r(*ctx, scene, s);
-    r.renderFrame(0.0, prism::TimingClock::Fenced);
-    images[k] = r.readHdr();
-  }
+  const auto images = renderTwice(*ctx, scene, s, [](prism::RenderSettings& s, int k) { s.shading.cullShadowRays = k == 0; });
   size_t differ = 0;
   for (size_t i = 0; i < images[0].pixels.size(); ++i) differ += images[0].pixels[i] != images[1].pixels[i];
   EXPECT_EQ(differ, 0u) << "of " << images[0].pixels.size() << " channel values";
@@ -116,13 +126,7 @@ TEST_F(GpuTest, ObjectsReadAsAUniformBlockShadeAsFromTheStorageBuffer) {
   s.width = 160;
   s.height = 90;
   s.shading.shadowTechnique = prism::ShadingOptions::ShadowTechnique::Rays;
-  prism::ImageData images[2];
-  for (int k = 0; k < 2; ++k) {
-    s.shading.uniformObjects = k == 0;
-    prism::Renderer r(*ctx, scene, s);
-    r.renderFrame(0.0, prism::TimingClock::Fenced);
-    images[k] = r.readHdr();
-  }
+  const auto images = renderTwice(*ctx, scene, s, [](prism::RenderSettings& s, int k) { s.shading.uniformObjects = k == 0; });
   ASSERT_EQ(images[0].pixels.size(), images[1].pixels.size());
   size_t differ = 0;
   float worst = 0.0f;
