@@ -9,7 +9,8 @@
 #include "shared.h"
 
 // The objects: a storage buffer, or, where the includer defines PRISM_UNIFORM_OBJECTS (the shading
-// pass's fragment shaders, for scenes whose objects fit maxUniformBufferRange), the same buffer
+// pass's fragment shaders and the probe render, for scenes whose objects fit maxUniformBufferRange:
+// objectsFitUniformBlock), the same buffer
 // as a uniform block of exactly the scene's count (specialization constant 8): llvmpipe loads a
 // storage buffer lane by lane in a fragment shader, whose lanes may be inactive, and a uniform
 // block's element at an index all lanes share once for all (measured: docs/BENCHMARKS.md).

@@ -1,5 +1,6 @@
 #include "passes/probe_pass.h"
 
+#include "passes/scene_gpu.h"
 #include "shared.h"
 #include "vk/barriers.h"
 #include "vk/check.h"
@@ -8,7 +9,10 @@ namespace prism {
 
 ProbePass::ProbePass(const Context& ctx, uint32_t faceSize, uint32_t levels, const TraceFeatures& features)
     : ctx_(ctx),
-      render_(createComputeProgram(ctx, loadShader(ctx, "probe_render.comp"), sizeof(gpu::ProbePush),
+      render_(createComputeProgram(ctx,
+                                   loadShader(ctx, objectsFitUniformBlock(ctx, features.objectCount) ? "probe_render_uniform.comp"
+                                                                                                      : "probe_render.comp"),
+                                   sizeof(gpu::ProbePush),
                                    {PRISM_PROBE_GROUP, PRISM_PROBE_GROUP, 1}, features.constants())),
       mips_(ctx) {
   if (faceSize > ctx.limits().maxImageDimensionCube)

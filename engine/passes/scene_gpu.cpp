@@ -85,12 +85,16 @@ TraceFeatures traceFeatures(const Scene& scene, bool skipHero, bool shadows) {
     transmission = transmission || m.transmission > 0.0f;
   }
   return {shapeMask(scene, skipHero), sceneReadsSurfaceData(scene), sceneHasCoverage(scene), shadows && !scene.lights.empty(),
-          specular, transmission, walksTopLevel(scene)};
+          specular, transmission, walksTopLevel(scene), uint32_t(scene.objects.size())};
+}
+
+bool objectsFitUniformBlock(const Context& ctx, size_t objectCount) {
+  return objectCount > 0 && objectCount * sizeof(gpu::GpuObject) <= ctx.limits().maxUniformBufferRange;
 }
 
 SceneGpu::SceneGpu(const Context& ctx, CommandRunner& runner, const Scene& scene)
     : frame_(createBuffer(ctx, sizeof(gpu::FrameUniforms), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, MemoryUse::Upload)),
-      // Also a uniform buffer: the shading pass reads it as one where it fits (ShadePass::uniformObjects).
+      // Also uniform buffers (with the probe's below): the shading pass and the probe render read them as one where they fit (objectsFitUniformBlock).
       objects_(createBuffer(ctx, arrayBytes<gpu::GpuObject>(scene.objects.size()), kStorage | VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT,
                             MemoryUse::Upload)),
       materials_(createBuffer(ctx, arrayBytes<gpu::GpuMaterial>(scene.materials.size()), kStorage, MemoryUse::Upload)),
@@ -98,7 +102,8 @@ SceneGpu::SceneGpu(const Context& ctx, CommandRunner& runner, const Scene& scene
       lights_(createBuffer(ctx, arrayBytes<gpu::GpuLight>(scene.lights.size()), kStorage, MemoryUse::Upload)),
       envSH_(createBuffer(ctx, sizeof(gpu::GpuSH), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, MemoryUse::Upload)),
       probeFrame_(createBuffer(ctx, sizeof(gpu::FrameUniforms), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, MemoryUse::Upload)),
-      probeObjects_(createBuffer(ctx, arrayBytes<gpu::GpuObject>(scene.objects.size()), kStorage, MemoryUse::Upload)),
+      probeObjects_(createBuffer(ctx, arrayBytes<gpu::GpuObject>(scene.objects.size()), kStorage | VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT,
+                                 MemoryUse::Upload)),
       vertices_(uploadStorage(ctx, runner, scene.geometry.vertices)),
       triangles_(uploadStorage(ctx, runner, scene.geometry.triangles)),
       nodes_(uploadStorage(ctx, runner, scene.geometry.nodes)),

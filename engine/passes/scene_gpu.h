@@ -28,6 +28,13 @@ bool walksTopLevel(const Scene& scene);
 // shadows only where there are lights to cast them.
 TraceFeatures traceFeatures(const Scene& scene, bool skipHero, bool shadows);
 
+// Whether `objectCount` objects fit one uniform block on this device (maxUniformBufferRange): the
+// shading pass and the probe render then read them as one (shade_uniform.frag,
+// probe_render_uniform.comp; trace.glsl's PRISM_UNIFORM_OBJECTS), as llvmpipe reads a storage
+// buffer lane by lane where lanes may be inactive and a uniform block's element at an index the
+// lanes share once for all (measured: docs/BENCHMARKS.md).
+bool objectsFitUniformBlock(const Context& ctx, size_t objectCount);
+
 class SceneGpu {
  public:
   SceneGpu(const Context& ctx, CommandRunner& runner, const Scene& scene);

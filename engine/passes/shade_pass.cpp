@@ -163,10 +163,6 @@ void ShadePass::findReceivers(const Scene& scene, const ShadingOptions& options,
   else receives_.assign(scene.objects.size(), 1);
 }
 
-bool ShadePass::uniformObjects(const Context& ctx, size_t objectCount) {
-  return objectCount > 0 && objectCount * sizeof(gpu::GpuObject) <= ctx.limits().maxUniformBufferRange;
-}
-
 void ShadePass::prepare(const Scene& scene, const ShadingOptions& options, int inside, double time) {
   // Shadow rays meet every shape of the scene, and read what the blockers cover (the scene's
   // features, worked out only when a pipeline is to be made: prepare runs every frame).
@@ -181,7 +177,7 @@ void ShadePass::prepare(const Scene& scene, const ShadingOptions& options, int i
     variants_.clear();
     objectCount_ = scene.objects.size();
   }
-  const bool uniform = options.uniformObjects && uniformObjects(ctx_, objectCount_);
+  const bool uniform = options.uniformObjects && objectsFitUniformBlock(ctx_, objectCount_);
   std::optional<TraceFeatures> sceneFeatures;
   for (size_t i = 0; i < scene.objects.size(); ++i) {
     const Object& o = scene.objects[i];

@@ -45,7 +45,7 @@ struct ShadingOptions {
   // from every object (for comparison: the same image).
   bool cullShadowRays = true;
   // The fragment shaders read the objects as a uniform block where they fit the device's
-  // maxUniformBufferRange (ShadePass::uniformObjects). false: as a storage buffer, for comparison
+  // maxUniformBufferRange (objectsFitUniformBlock, scene_gpu.h). false: as a storage buffer, for comparison
   // (the same image, within llvmpipe's rounding). Fixed for a renderer's life.
   bool uniformObjects = true;
 };
@@ -101,10 +101,6 @@ class ShadePass {
   // inside; `shadowed`: some object can shadow it, else shadow rays are left out).
   static uint32_t variant(const Object& o, const Material& m, const ShadingOptions& options, bool inside = false, bool shadowed = true);
   size_t variantCount() const { return variants_.size(); }
-  // Whether the fragment shaders read the scene's `objectCount` objects as a uniform block
-  // (shade_uniform.frag, shade_map_uniform.frag: llvmpipe reads a storage buffer lane by lane in a
-  // fragment shader), as they do where the objects fit the device's maxUniformBufferRange.
-  static bool uniformObjects(const Context& ctx, size_t objectCount);
 
   const Image& hdr() const { return hdr_; }
   static constexpr VkFormat kHdrFormat = VK_FORMAT_R16G16B16A16_SFLOAT;

@@ -20,9 +20,10 @@ struct TraceFeatures {
   bool specular = false;  // KHR_materials_specular (5)
   bool transmission = false;  // a material transmits (6)
   bool topLevel = false;      // rays walk the top level over the objects (7; walksTopLevel)
+  uint32_t objectCount = 0;   // the scene's objects (8: the size of their uniform block, where a shader reads one)
   std::vector<uint32_t> constants() const {
     return {0u, shapes, surfaceData ? 1u : 0u, coverage ? 1u : 0u, shadows ? 1u : 0u, specular ? 1u : 0u, transmission ? 1u : 0u,
-            topLevel ? 1u : 0u};
+            topLevel ? 1u : 0u, objectCount > 0 ? objectCount : 1u};
   }
 };
 

@@ -10,6 +10,7 @@
 #include "frame/renderer.h"
 #include "gpu/gpu_test.h"
 #include "io/paths.h"
+#include "passes/scene_gpu.h"
 #include "passes/shade_pass.h"
 #include "scene/scene.h"
 
@@ -100,7 +101,7 @@ TEST_F(GpuTest, ShadowRaysLeftOutWhereNothingCanCastChangeNoPixel) {
 }
 
 // The shading pass's fragment shaders read the objects as a uniform block where they fit
-// (ShadePass::uniformObjects: llvmpipe reads a storage buffer lane by lane): the image is the one
+// (objectsFitUniformBlock: llvmpipe reads a storage buffer lane by lane): the image is the one
 // the storage buffer gives, within llvmpipe's rounding (a cube lookup's last bit can change with
 // what its neighbouring lanes do), in a scene whose shadow rays, glass walk and analytic spheres
 // read every field of the objects: a rotated box, spheres, a glass hero, a ground, shadow rays.
@@ -119,9 +120,9 @@ TEST_F(GpuTest, ObjectsReadAsAUniformBlockShadeAsFromTheStorageBuffer) {
       "lights": [{"type": "directional", "direction": [-0.3, -1, -0.4], "intensity": 2}],
       "probe": {"size": 16}})",
                                                "test", ".");
-  ASSERT_TRUE(prism::ShadePass::uniformObjects(*ctx, scene.objects.size()));
-  EXPECT_FALSE(prism::ShadePass::uniformObjects(*ctx, 0));
-  EXPECT_FALSE(prism::ShadePass::uniformObjects(*ctx, ctx->limits().maxUniformBufferRange / sizeof(prism::gpu::GpuObject) + 1));
+  ASSERT_TRUE(prism::objectsFitUniformBlock(*ctx, scene.objects.size()));
+  EXPECT_FALSE(prism::objectsFitUniformBlock(*ctx, 0));
+  EXPECT_FALSE(prism::objectsFitUniformBlock(*ctx, ctx->limits().maxUniformBufferRange / sizeof(prism::gpu::GpuObject) + 1));
   prism::RenderSettings s;
   s.width = 160;
   s.height = 90;

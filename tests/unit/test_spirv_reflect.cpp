@@ -59,6 +59,7 @@ TEST(SpirvReflect, EveryComputeShaderHasItsHeaderSize) {
   } cases[] = {{"mip_downsample.comp", PRISM_MIP_GROUP, sizeof(prism::gpu::MipPush)},
                {"tonemap.comp", PRISM_TONEMAP_GROUP, sizeof(prism::gpu::TonemapPush)},
                {"probe_render.comp", PRISM_PROBE_GROUP, sizeof(prism::gpu::ProbePush)},
+               {"probe_render_uniform.comp", PRISM_PROBE_GROUP, sizeof(prism::gpu::ProbePush)},
                {"prefilter.comp", PRISM_PREFILTER_GROUP, sizeof(prism::gpu::PrefilterPush)},
                {"cube_moments.comp", PRISM_MIP_GROUP, sizeof(prism::gpu::MipPush)},
                {"cube_cells.comp", PRISM_MIP_GROUP, sizeof(prism::gpu::MipPush)},
