@@ -9,11 +9,11 @@
 #include "shared.h"
 
 // The objects: a storage buffer, or, where the includer defines PRISM_UNIFORM_OBJECTS (the shading
-// pass's fragment shaders and the probe render, for scenes whose objects fit maxUniformBufferRange:
-// objectsFitUniformBlock), the same buffer
-// as a uniform block of exactly the scene's count (specialization constant 8): llvmpipe loads a
-// storage buffer lane by lane in a fragment shader, whose lanes may be inactive, and a uniform
-// block's element at an index all lanes share once for all (measured: docs/BENCHMARKS.md).
+// pass's fragment shaders and the probe render, for scenes whose objects fit the device's
+// maxUniformBufferRange: objectsFitUniformBlock), the same buffer as a uniform block of exactly the
+// scene's count (specialization constant 8): llvmpipe loads a storage buffer lane by lane where
+// lanes may be inactive, and a uniform block's element at an index all lanes share once for all
+// (measured: docs/BENCHMARKS.md).
 #ifdef PRISM_UNIFORM_OBJECTS
 layout(constant_id = 8) const uint kObjectCount = 1u;
 layout(std140, binding = PRISM_BIND_OBJECTS) uniform ObjectBlock { GpuObject objects[kObjectCount]; };

@@ -94,7 +94,8 @@ bool objectsFitUniformBlock(const Context& ctx, size_t objectCount) {
 
 SceneGpu::SceneGpu(const Context& ctx, CommandRunner& runner, const Scene& scene)
     : frame_(createBuffer(ctx, sizeof(gpu::FrameUniforms), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, MemoryUse::Upload)),
-      // Also uniform buffers (with the probe's below): the shading pass and the probe render read them as one where they fit (objectsFitUniformBlock).
+      // Also uniform buffers (and the probe's, below): the shading pass and the probe render read
+      // them as one where they fit (objectsFitUniformBlock).
       objects_(createBuffer(ctx, arrayBytes<gpu::GpuObject>(scene.objects.size()), kStorage | VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT,
                             MemoryUse::Upload)),
       materials_(createBuffer(ctx, arrayBytes<gpu::GpuMaterial>(scene.materials.size()), kStorage, MemoryUse::Upload)),

@@ -10,14 +10,18 @@
 //
 // PRISM_SOAK_FRAMES overrides the frame count (default 2000).
 #include <dlfcn.h>
+#include <sys/mman.h>
 #include <gtest/gtest.h>
 
 #include <atomic>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <map>
+#include <memory>
 #include <mutex>
+#include <stdexcept>
 #include <string>
 
 #include "fault/next_symbol.h"
@@ -244,11 +248,28 @@ struct SoakResult {
 // in steps; a leak of a kilobyte per frame is already more over 2000 frames.
 constexpr long kRssToleranceKiB = 3 * 1024;
 
-// `inject`: the soak's own self-test. Holds on to 1 MiB per frame and one extra buffer, as a leak
-// would, so the checks below must see growth. (At 64 KiB a frame, 14 MiB over the self-test's 225
-// frames, the heap the warm-up's pipeline compilations had freed took all of it in: no growth; at
-// 256 KiB, 56 MiB, it did too on 2026-12-18: the slack varies with what the warm-up compiled and
-// freed. At 1 MiB, 225 MiB, 189 MiB of it showed that day.)
+// A leak's memory for the self-test: pages mapped apart from malloc and written, so each is new
+// resident memory. (Through malloc the heap the warm-up's pipeline compilations had freed took it
+// in: at 64 KiB a frame no growth showed, at 1 MiB 189 of 225 MiB on 2026-12-18 and 3 of 225 MiB on
+// 2026-12-22, after more pipelines were compiled in the warm-up.)
+class MappedBlock {
+ public:
+  explicit MappedBlock(size_t bytes)
+      : bytes_(bytes), data_(::mmap(nullptr, bytes, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0)) {
+    if (data_ == MAP_FAILED) throw std::runtime_error("soak: mmap failed");
+    std::memset(data_, 1, bytes_);
+  }
+  ~MappedBlock() { ::munmap(data_, bytes_); }
+  MappedBlock(const MappedBlock&) = delete;
+  MappedBlock& operator=(const MappedBlock&) = delete;
+
+ private:
+  size_t bytes_;
+  void* data_;
+};
+
+// `inject`: the soak's own self-test. Holds on to 1 MiB per frame (MappedBlock) and one extra
+// buffer, as a leak would, so the checks below must see growth.
 SoakResult soak(uint32_t frames, bool inject) {
   // The warm-up takes in one-time growth: on 2026-12-18 resident memory rose by about 4 MiB once,
   // near frame 200 (before or after it from run to run), and never again (4 000 frames ended at
@@ -263,7 +284,7 @@ SoakResult soak(uint32_t frames, bool inject) {
     prism::Context ctx(options);
     prism::Scene scene = prism::parseScene(kSoakScene, "soak.json", PRISM_TEST_DATA);
     const Census beforeRenderer = census();
-    std::vector<std::vector<char>> held;
+    std::vector<std::unique_ptr<MappedBlock>> held;
     std::vector<prism::Buffer> heldBuffers;
     {
       prism::RenderSettings settings;
@@ -276,7 +297,7 @@ SoakResult soak(uint32_t frames, bool inject) {
         renderer.renderFrame(i / 60.0, clock);
         if (i % 100 == 99) renderer.readDisplay();  // read-backs make and free staging buffers
         if (inject && i >= warmup) {
-          held.emplace_back(1024 * 1024, char(1));
+          held.push_back(std::make_unique<MappedBlock>(size_t(1024) * 1024));
           if (i == warmup + 10)
             heldBuffers.push_back(prism::createBuffer(ctx, 256, VK_BUFFER_USAGE_TRANSFER_SRC_BIT, prism::MemoryUse::Upload));
         }
