@@ -39,5 +39,9 @@ void main() {
   // Tangents go as vectors; a mirroring model matrix turns the frame's handedness.
   worldTangent = kSurfaceData ? vec4(mat3(pc.model) * v.tangent.xyz, determinant(mat3(pc.model)) < 0.0 ? -v.tangent.w : v.tangent.w)
                               : vec4(0.0);
+  // The same in every variant (nothing of it depends on kVariant): an object split by its shadow
+  // rects is drawn twice, and the second draw's depth test (greater) fails where the first drew
+  // (ShadePass::record). (`invariant gl_Position` would say so, but spirv-val warns of it on
+  // glslang's gl_PerVertex block.)
   gl_Position = frame.viewProj * world;
 }

@@ -183,11 +183,7 @@ FrameTiming Renderer::renderFrame(double time, TimingClock clock) {
 
   const Camera& cam = scene_.camera;
   float aspect = float(settings_.width) / float(settings_.height);
-  glm::mat4 view = glm::lookAt(cam.position, cam.target, cam.up);
-  // Reversed-Z (near -> 1, far -> 0) and Vulkan's downward y.
-  glm::mat4 proj = cam.orthographic ? glm::orthoRH_ZO(-cam.ymag * aspect, cam.ymag * aspect, -cam.ymag, cam.ymag, cam.zfar, cam.znear)
-                                    : glm::perspectiveRH_ZO(glm::radians(cam.fovY), aspect, 1000.0f, 0.05f);
-  proj[1][1] *= -1.0f;
+  const glm::mat4 view = cameraView(cam), proj = cameraProjection(cam, aspect);  // (reversed-Z, Vulkan's y down)
   work_ = planProbe(time);
   const int inside = inside_ = containingObject(scene_, cam.position, time);  // a camera inside glass, water, a mirror
   sceneGpu_.update(scene_, time, view, proj, cam.position, glm::vec2(settings_.width, settings_.height), probe_.faceSize(), prefilter_.levels(), publishedTime_, inside);

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <numbers>
 #include <optional>
 
 #include "passes/scene_gpu.h"
@@ -76,16 +78,7 @@ void shadowReceivers(const Scene& scene, double time, std::vector<uint8_t>& rece
   const size_t n = scene.objects.size();
   receives.assign(n, 0);
   balls.resize(n);
-  for (size_t i = 0; i < n; ++i) {
-    const Object& o = scene.objects[i];
-    if (o.type == Object::Type::Sphere) {  // exact
-      const glm::mat4 model = objectTransform(o, time);
-      balls[i] = glm::vec4(glm::vec3(model[3]), glm::length(glm::vec3(model[0])));
-      continue;
-    }
-    const auto b = objectBounds(scene, o, time);
-    balls[i] = glm::vec4(0.5f * (b[0] + b[1]), 0.5f * glm::length(b[1] - b[0]));
-  }
+  for (size_t i = 0; i < n; ++i) balls[i] = objectBall(scene, scene.objects[i], time);
   // The distance from p to the points a + t d, t in [0, tMax].
   auto distance = [](glm::vec3 p, glm::vec3 a, glm::vec3 d, float tMax) {
     const float t = std::clamp(glm::dot(p - a, d) / std::max(glm::dot(d, d), 1e-30f), 0.0f, tMax);
@@ -122,6 +115,170 @@ void shadowReceivers(const Scene& scene, double time, std::vector<uint8_t>& rece
   }
 }
 
+namespace {
+// The pixel rect (within w x h) holding the projections of `points` (and so of their convex
+// hull), a pixel of margin; false where one lies behind the camera.
+bool projectedRect(const glm::mat4& viewProj, std::span<const glm::vec3> points, uint32_t w, uint32_t h, VkRect2D& rect) {
+  glm::vec2 lo(std::numeric_limits<float>::infinity()), hi(-std::numeric_limits<float>::infinity());
+  for (const glm::vec3& p : points) {
+    const glm::vec4 clip = viewProj * glm::vec4(p, 1.0f);
+    if (!(clip.w > 1e-6f)) return false;
+    lo = glm::min(lo, glm::vec2(clip) / clip.w);
+    hi = glm::max(hi, glm::vec2(clip) / clip.w);
+  }
+  // NDC to pixels: x right, y down (the projection's y is flipped), both from -1.
+  auto pixel = [](float ndc, uint32_t size, float offset) {
+    return std::clamp(std::floor((ndc * 0.5f + 0.5f) * float(size)) + offset, 0.0f, float(size));
+  };
+  const float x0 = pixel(lo.x, w, -1.0f), x1 = pixel(hi.x, w, 2.0f), y0 = pixel(lo.y, h, -1.0f), y1 = pixel(hi.y, h, 2.0f);
+  rect = {{int32_t(x0), int32_t(y0)}, {uint32_t(std::max(x1 - x0, 0.0f)), uint32_t(std::max(y1 - y0, 0.0f))}};
+  return true;
+}
+
+// Where the lines c + w + s d (d unit, w across d, |w| <= r) first meet the sphere (C, R), as
+// [s lo, s hi]: through a polygon of kSides sides circumscribing the disk of the w (the lines
+// meeting a sphere make a disk across d, so the polygon's do where its corners' do, and the entry
+// is convex in w: its largest at a corner, its least where the polygon comes nearest the
+// sphere's axis). false where a corner's line misses the sphere (grazing). `corners` gets the
+// polygon's offsets.
+constexpr int kSides = 16;
+bool sphereEntries(glm::dvec3 c, double r, glm::dvec3 d, glm::dvec3 C, double R, double& sLo, double& sHi,
+                   std::array<glm::dvec3, kSides>& corners) {
+  const glm::dvec3 e1 = glm::normalize(std::abs(d.x) < 0.9 ? glm::cross(d, glm::dvec3(1, 0, 0)) : glm::cross(d, glm::dvec3(0, 1, 0)));
+  const glm::dvec3 e2 = glm::cross(d, e1);
+  const double rho = r / std::cos(std::numbers::pi / kSides);
+  // The entry of the line through c + w: s = (C - c - w) . d - sqrt(R^2 - |across|^2).
+  auto entry = [&](glm::dvec3 w, bool& hits) {
+    const glm::dvec3 q = c + w - C;
+    const double b = glm::dot(q, d), across = glm::dot(q, q) - b * b;
+    hits = across <= R * R;
+    return -b - std::sqrt(std::max(R * R - across, 0.0));
+  };
+  sHi = -std::numeric_limits<double>::infinity();
+  for (int k = 0; k < kSides; ++k) {
+    const double a = 2.0 * std::numbers::pi * k / kSides;
+    corners[k] = rho * (std::cos(a) * e1 + std::sin(a) * e2);
+    bool hits;
+    sHi = std::max(sHi, entry(corners[k], hits));
+    if (!hits) return false;
+  }
+  // Nearest the sphere's axis: C's offset across d, kept within the circumscribed disk.
+  glm::dvec3 toAxis = (C - c) - glm::dot(C - c, d) * d;
+  const double n = glm::length(toAxis);
+  if (n > rho) toAxis *= rho / n;
+  bool hits;
+  sLo = entry(toAxis, hits);
+  return true;
+}
+
+// The rect both rects hold (empty where they do not meet).
+VkRect2D overlap(const VkRect2D& a, const VkRect2D& b) {
+  const int32_t x0 = std::max(a.offset.x, b.offset.x), y0 = std::max(a.offset.y, b.offset.y);
+  const int32_t x1 = std::min(a.offset.x + int32_t(a.extent.width), b.offset.x + int32_t(b.extent.width));
+  const int32_t y1 = std::min(a.offset.y + int32_t(a.extent.height), b.offset.y + int32_t(b.extent.height));
+  return VkRect2D{{x0, y0}, {uint32_t(std::max(x1 - x0, 0)), uint32_t(std::max(y1 - y0, 0))}};
+}
+
+// Merges rects until at most `most` are left: the pair whose union adds the least area first
+// (above 16 rects, all into one).
+void mergeRects(std::vector<VkRect2D>& rects, size_t most) {
+  auto unite = [](const VkRect2D& a, const VkRect2D& b) {
+    const int32_t x0 = std::min(a.offset.x, b.offset.x), y0 = std::min(a.offset.y, b.offset.y);
+    const int32_t x1 = std::max(a.offset.x + int32_t(a.extent.width), b.offset.x + int32_t(b.extent.width));
+    const int32_t y1 = std::max(a.offset.y + int32_t(a.extent.height), b.offset.y + int32_t(b.extent.height));
+    return VkRect2D{{x0, y0}, {uint32_t(x1 - x0), uint32_t(y1 - y0)}};
+  };
+  auto area = [](const VkRect2D& r) { return double(r.extent.width) * double(r.extent.height); };
+  if (rects.size() > 16) {
+    for (size_t k = 1; k < rects.size(); ++k) rects[0] = unite(rects[0], rects[k]);
+    rects.resize(1);
+  }
+  while (rects.size() > most) {
+    size_t a = 0, b = 1;
+    double best = std::numeric_limits<double>::infinity();
+    for (size_t i = 0; i < rects.size(); ++i)
+      for (size_t j = i + 1; j < rects.size(); ++j) {
+        const double added = area(unite(rects[i], rects[j])) - area(rects[i]) - area(rects[j]);
+        if (added < best) best = added, a = i, b = j;
+      }
+    rects[a] = unite(rects[a], rects[b]);
+    rects.erase(rects.begin() + std::ptrdiff_t(b));
+  }
+}
+}  // namespace
+
+bool shadowRects(const Scene& scene, uint32_t receiver, const glm::mat4& viewProj, uint32_t w, uint32_t h,
+                 std::span<const glm::vec4> balls, std::vector<VkRect2D>& rects) {
+  rects.clear();
+  const bool sphere = scene.objects.at(receiver).type == Object::Type::Sphere;
+  const glm::dvec3 C(balls[receiver]);
+  const double R = balls[receiver].w;
+  // The receiver's own rect (its ball's box projected; the whole image where it reaches behind
+  // the camera): the rects are kept within it.
+  std::array<glm::vec3, 8> box;
+  for (int k = 0; k < 8; ++k) box[k] = glm::vec3(C + R * glm::dvec3((k & 1) ? 1 : -1, (k & 2) ? 1 : -1, (k & 4) ? 1 : -1));
+  VkRect2D own;
+  if (!projectedRect(viewProj, box, w, h, own)) own = {{0, 0}, {w, h}};
+  for (const Light& l : scene.lights) {
+    if (l.type != Light::Type::Directional) return false;
+    const glm::dvec3 d = glm::normalize(glm::dvec3(l.direction));  // the way the light travels
+    for (size_t j = 0; j < balls.size(); ++j) {
+      if (j == receiver) continue;
+      // A shadow ray from p passes within r of the caster's centre c only if p lies in the ball
+      // swept from c along d: p = c + s d + w (w across d, |w| <= r, s >= -r), and p on the
+      // receiver keeps the axis point c + s d within r of its bounds. On a sphere, p's ray to the
+      // light leaves it at once (p is lit: N . L > 0, else no ray is traced), so the axis has not
+      // yet entered the sphere shrunk by r: s only up to that entry.
+      const double r = double(balls[j].w) * 1.001 + 1e-4;  // (shadowReceivers' margin, and more)
+      const glm::dvec3 c(balls[j]);
+      const glm::dvec3 oc = c - C;
+      const double b = glm::dot(oc, d), cc = glm::dot(oc, oc);
+      const double outer = b * b - (cc - (R + r) * (R + r));
+      if (outer < 0.0) continue;  // the swept ball misses the receiver's
+      const double sLo = std::max(-b - std::sqrt(outer), -r);
+      double sHi = -b + std::sqrt(outer);
+      const double inner = b * b - (cc - (R - r) * (R - r));
+      if (sphere && R > r && inner > 0.0) sHi = -b - std::sqrt(inner);
+      if (sLo > sHi) continue;
+      // On a sphere, tighter: the lines' entries into it (sphereEntries), a prism's corners.
+      std::array<glm::dvec3, kSides> corners;
+      double eLo, eHi;
+      std::array<glm::vec3, 2 * kSides> points;
+      VkRect2D rect;
+      if (sphere && sphereEntries(c, r, d, C, R, eLo, eHi, corners)) {
+        eLo = std::max(eLo, -r);
+        if (eLo > eHi) continue;
+        size_t count = 0;
+        for (const glm::dvec3& w : corners) {
+          points[count++] = glm::vec3(c + w + eLo * d);
+          points[count++] = glm::vec3(c + w + eHi * d);
+        }
+        if (!projectedRect(viewProj, std::span(points.data(), count), w, h, rect)) return false;
+      } else {
+        // The capsule's end balls' boxes, and the capsule's box clipped to the receiver ball's
+        // (p lies on the receiver): both rects hold the region, so does their overlap.
+        const glm::dvec3 a = c + sLo * d, e = c + sHi * d;
+        for (int k = 0; k < 16; ++k) points[k] = glm::vec3(((k & 8) ? e : a) + r * glm::dvec3((k & 1) ? 1 : -1, (k & 2) ? 1 : -1, (k & 4) ? 1 : -1));
+        VkRect2D ends, clipped;
+        const bool endsSeen = projectedRect(viewProj, std::span(points.data(), 16), w, h, ends);
+        const glm::dvec3 lo = glm::max(glm::min(a, e) - r, C - R), hi = glm::min(glm::max(a, e) + r, C + R);
+        if (glm::any(glm::greaterThan(lo, hi))) continue;
+        for (int k = 0; k < 8; ++k) points[k] = glm::vec3((k & 1) ? hi.x : lo.x, (k & 2) ? hi.y : lo.y, (k & 4) ? hi.z : lo.z);
+        const bool clippedSeen = projectedRect(viewProj, std::span(points.data(), 8), w, h, clipped);
+        if (!endsSeen && !clippedSeen) return false;
+        rect = !endsSeen ? clipped : !clippedSeen ? ends : overlap(ends, clipped);
+      }
+      rect = overlap(rect, own);
+      if (rect.extent.width > 0 && rect.extent.height > 0) rects.push_back(rect);
+    }
+  }
+  mergeRects(rects, kMaxShadowRects);
+  // Rects that cover most of the receiver leave out too little to pay for a second draw.
+  double area = 0.0;
+  for (const VkRect2D& r : rects) area += double(r.extent.width) * double(r.extent.height);
+  return area <= kShadowRectsMostOfOwn * double(own.extent.width) * double(own.extent.height);
+}
+
 uint32_t ShadePass::variant(const Object& o, const Material& m, const ShadingOptions& options, bool inside, bool shadowed) {
   uint32_t v = 0;
   bool refracts = m.transmission > 0.0f || options.mode == ShadingOptions::Mode::Refraction;
@@ -155,12 +312,34 @@ uint32_t ShadePass::variant(const Object& o, const Material& m, const ShadingOpt
 namespace {
 // A pipeline per (variant, the object's own shape): paths inside an object trace only its shape.
 uint64_t variantKey(uint32_t variant, const Object& o) { return uint64_t(variant) << 8 | gpuShapeType(o.type); }
+// Blended objects test depth against what is opaque but write none (they are drawn after it,
+// far to near); double-sided ones are not culled; the one the camera is inside shows its inner
+// faces (its outer ones cull).
+VkCullModeFlags cullFor(uint32_t variant) {
+  return (variant & PRISM_VARIANT_INSIDE)         ? VK_CULL_MODE_FRONT_BIT
+         : (variant & PRISM_VARIANT_DOUBLE_SIDED) ? VK_CULL_MODE_NONE
+                                                  : VK_CULL_MODE_BACK_BIT;
+}
 }  // namespace
 
+bool ShadePass::splits(const Scene& scene, const ShadingOptions& options, uint32_t object, int inside) const {
+  const Object& o = scene.objects[object];
+  // The convex shapes cannot shadow themselves; a blended object writes no depth to keep its two
+  // draws apart.
+  const bool convex = o.type == Object::Type::Sphere || o.type == Object::Type::Box || o.type == Object::Type::Plane;
+  const bool blend = scene.materials.at(o.material).alphaMode == Material::AlphaMode::Blend;
+  const bool rays = options.shadows && !scene.lights.empty() && options.shadowTechnique != ShadingOptions::ShadowTechnique::Map;
+  return options.splitShadowRays && rays && convex && !blend && int(object) != inside && receives_.at(object) != 0;
+}
 void ShadePass::findReceivers(const Scene& scene, const ShadingOptions& options, double time) {
   const bool rays = options.shadows && !scene.lights.empty() && options.shadowTechnique != ShadingOptions::ShadowTechnique::Map;
-  if (rays && options.cullShadowRays) shadowReceivers(scene, time, receives_, balls_);
-  else receives_.assign(scene.objects.size(), 1);
+  if (rays && options.cullShadowRays) {
+    shadowReceivers(scene, time, receives_, balls_);
+    return;
+  }
+  receives_.assign(scene.objects.size(), 1);
+  balls_.resize(scene.objects.size());  // (splits' rects)
+  for (size_t i = 0; i < scene.objects.size(); ++i) balls_[i] = objectBall(scene, scene.objects[i], time);
 }
 
 void ShadePass::prepare(const Scene& scene, const ShadingOptions& options, int inside, double time) {
@@ -179,21 +358,14 @@ void ShadePass::prepare(const Scene& scene, const ShadingOptions& options, int i
   }
   const bool uniform = options.uniformObjects && objectsFitUniformBlock(ctx_, objectCount_);
   std::optional<TraceFeatures> sceneFeatures;
-  for (size_t i = 0; i < scene.objects.size(); ++i) {
-    const Object& o = scene.objects[i];
-    uint32_t v = variant(o, scene.materials.at(o.material), options, int(i) == inside, receives_[i] != 0);
+  // The pipeline of variant v for object o (each once).
+  auto make = [&](const Object& o, uint32_t v) {
+    const uint64_t key = variantKey(v, o);
+    if (variants_.count(key)) return;
     const bool shadowed = lit && (v & PRISM_VARIANT_SHADOWS) != 0;  // (lit: some light to cast them)
     const uint32_t shadowConstant = !shadowed ? PRISM_SHADOWS_OFF : map ? PRISM_SHADOWS_MAP : PRISM_SHADOWS_RAYS;
-    uint64_t key = variantKey(v, o);
-    if (variants_.count(key)) continue;
     if (!sceneFeatures) sceneFeatures = traceFeatures(scene, false, shadows);  // (the scene's: shared by its variants)
     const TraceFeatures& features = *sceneFeatures;
-    // Blended objects test depth against what is opaque but write none (they are drawn after it,
-    // far to near); double-sided ones are not culled; the one the camera is inside shows its inner
-    // faces (its outer ones cull).
-    const VkCullModeFlags cull = (v & PRISM_VARIANT_INSIDE)        ? VK_CULL_MODE_FRONT_BIT
-                                 : (v & PRISM_VARIANT_DOUBLE_SIDED) ? VK_CULL_MODE_NONE
-                                                                    : VK_CULL_MODE_BACK_BIT;
     const bool blend = (v & PRISM_VARIANT_BLEND) != 0;
     // Trace correction meets every shape too, and shades what the probe cannot see (textures,
     // coverage and specular as the scene has them).
@@ -204,7 +376,7 @@ void ShadePass::prepare(const Scene& scene, const ShadingOptions& options, int i
                         true,
                         !blend,
                         VK_COMPARE_OP_GREATER,
-                        cull,
+                        cullFor(v),
                         blend,
                         {v, (1u << gpuShapeType(o.type)) | (rays ? features.shapes : 0u),
                          ((v & PRISM_VARIANT_TEXTURED) || (rays && features.surfaceData && (traced || features.coverage))) ? 1u : 0u,
@@ -214,6 +386,14 @@ void ShadePass::prepare(const Scene& scene, const ShadingOptions& options, int i
     const bool maps = (v & PRISM_VARIANT_SHADOW_MAP) != 0;
     const Shader& fragment = uniform ? (maps ? fragmentMapUniform_ : fragmentUniform_) : (maps ? fragmentMap_ : fragment_);
     variants_.emplace(key, createGraphicsProgram(ctx_, vertex_, fragment, state, sizeof(gpu::DrawPush)));
+  };
+  for (uint32_t i = 0; i < uint32_t(scene.objects.size()); ++i) {
+    const Object& o = scene.objects[i];
+    const Material& m = scene.materials.at(o.material);
+    const uint32_t v = variant(o, m, options, int(i) == inside, receives_[i] != 0);
+    make(o, v);
+    // A split object is drawn by the variant without shadow rays outside its shadow rects (splits).
+    if (splits(scene, options, i, inside)) make(o, variant(o, m, options, false, false));
   }
 }
 
@@ -230,6 +410,7 @@ void ShadePass::record(VkCommandBuffer cmd, const Scene& scene, double time, std
                    imageBarrier(depth_.image, depthBefore, state::depthAttachment, {}, VK_IMAGE_ASPECT_DEPTH_BIT)});
 
   const uint32_t w = hdr_.desc.width, h = hdr_.desc.height;
+  const glm::mat4 viewProj = viewProjection(scene.camera, float(w) / float(h));
   VkRenderingAttachmentInfo color{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
   color.imageView = hdr_.view;
   color.imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
@@ -272,15 +453,9 @@ void ShadePass::record(VkCommandBuffer cmd, const Scene& scene, double time, std
   std::sort(blended.begin(), blended.end(),  // (ties by index: the same order every frame)
             [&](uint32_t a, uint32_t b) { return distance[a] != distance[b] ? distance[a] > distance[b] : a < b; });
   const Program* bound = nullptr;
-  auto draw = [&](uint32_t i) {
-    const Object& o = scene.objects[i];
-    const uint32_t v = variant(o, scene.materials.at(o.material), options, int(i) == inside, receives_.at(i) != 0);
-    auto it = variants_.find(variantKey(v, o));
-    if (it == variants_.end()) throw Error("shading pass: variant not prepared (call prepare)");
-    const bool sphere = o.type == Object::Type::Sphere;
-    const SphereLod lod = sphere ? sphereLodFor(scene, o, time, h, (v & PRISM_VARIANT_TEXTURED) != 0u) : SphereLod{0u, o.geometry};
-    if (bound != &it->second) {
-      bound = &it->second;
+  auto drawWith = [&](const Program& program, const Object& o, uint32_t i, const SphereLod& lod) {
+    if (bound != &program) {
+      bound = &program;
       bindProgram(ctx_, cmd, *bound,
                   {Bind::sampled(PRISM_BIND_PROBE, probe.prefiltered, probe.sampler),
                    Bind::buf(PRISM_BIND_SH, probe.irradianceSH),
@@ -291,6 +466,33 @@ void ShadePass::record(VkCommandBuffer cmd, const Scene& scene, double time, std
     pushConstants(cmd, *bound,
                   gpu::DrawPush{objectTransform(o, time), o.material, lod.segments, lod.range.firstVertex, i});
     vkCmdDraw(cmd, 3 * lod.range.triangleCount, 1, 3 * lod.range.firstTriangle, 0);
+  };
+  auto program = [&](uint64_t key) -> const Program& {
+    auto it = variants_.find(key);
+    if (it == variants_.end()) throw Error("shading pass: variant not prepared (call prepare)");
+    return it->second;
+  };
+  splitDraws_ = 0;
+  auto draw = [&](uint32_t i) {
+    const Object& o = scene.objects[i];
+    const Material& m = scene.materials.at(o.material);
+    const uint32_t v = variant(o, m, options, int(i) == inside, receives_.at(i) != 0);
+    const bool sphere = o.type == Object::Type::Sphere;
+    const SphereLod lod = sphere ? sphereLodFor(scene, o, time, h, (v & PRISM_VARIANT_TEXTURED) != 0u) : SphereLod{0u, o.geometry};
+    if (!splits(scene, options, i, inside) || !shadowRects(scene, i, viewProj, w, h, balls_, rects_)) {
+      drawWith(program(variantKey(v, o)), o, i, lod);
+      return;
+    }
+    // With shadow rays inside the rects, then without them over the whole image: the second draw
+    // meets the first's depth where it drew (the same polygon: shade.vert's position is invariant)
+    // and the depth test (greater) leaves those pixels before they are shaded.
+    for (const VkRect2D& r : rects_) {
+      vkCmdSetScissor(cmd, 0, 1, &r);
+      drawWith(program(variantKey(v, o)), o, i, lod);
+    }
+    vkCmdSetScissor(cmd, 0, 1, &scissor);
+    drawWith(program(variantKey(variant(o, m, options, false, false), o)), o, i, lod);
+    ++splitDraws_;
   };
   for (uint32_t i : opaque) draw(i);
   // The sky: every pixel no opaque object covers (the depth is still the cleared far plane there).

@@ -44,6 +44,12 @@ struct ShadingOptions {
   // the others are drawn by a variant without them: llvmpipe runs a branch not taken). false:
   // from every object (for comparison: the same image).
   bool cullShadowRays = true;
+  // Shadow rays: an object that can be shadowed (and cannot shadow itself: a sphere, box or
+  // plane; not blended) is drawn with them only inside the screen rects its shadows can fall in
+  // (shadowRects), and by the variant without them everywhere else: llvmpipe runs every branch of
+  // a shader whatever its lanes take, and its early depth test keeps the second draw off the
+  // pixels the first drew. false: with shadow rays at every pixel (for comparison: the same image).
+  bool splitShadowRays = true;
   // The fragment shaders read the objects as a uniform block where they fit the device's
   // maxUniformBufferRange (objectsFitUniformBlock, scene_gpu.h). false: as a storage buffer, for comparison
   // (the same image, within llvmpipe's rounding). Fixed for a renderer's life.
@@ -84,6 +90,20 @@ SphereLod sphereLodFor(const Scene& scene, const Object& o, double time, uint32_
 // `balls`: scratch (each object's bounding sphere), kept by a caller that asks every frame.
 void shadowReceivers(const Scene& scene, double time, std::vector<uint8_t>& receives, std::vector<glm::vec4>& balls);
 
+// At most this many shadow rects an object (shadowRects), and at most this part of the object's
+// own rect (its bounding sphere's on the screen) they may cover for its draw to be split.
+constexpr size_t kMaxShadowRects = 4;
+constexpr double kShadowRectsMostOfOwn = 0.6;
+// The pixel rects (within the w x h image seen through viewProj) outside of which no shadow ray
+// from object `receiver` can pass near another object's bounding sphere (`balls`, as
+// shadowReceivers makes them): for each light and other object, the projection of the capsule its
+// ball sweeps away from the light through the receiver's bounds (on a sphere, only as far as its
+// lit side), within the receiver's own rect; merged down to kMaxShadowRects. Conservative. false
+// where a light is not directional, a capsule reaches behind the camera (no bound), or the rects
+// cover more than kShadowRectsMostOfOwn of the receiver's own rect: rays everywhere.
+bool shadowRects(const Scene& scene, uint32_t receiver, const glm::mat4& viewProj, uint32_t w, uint32_t h,
+                 std::span<const glm::vec4> balls, std::vector<VkRect2D>& rects);
+
 class ShadePass {
  public:
   ShadePass(const Context& ctx, uint32_t width, uint32_t height);
@@ -101,6 +121,8 @@ class ShadePass {
   // inside; `shadowed`: some object can shadow it, else shadow rays are left out).
   static uint32_t variant(const Object& o, const Material& m, const ShadingOptions& options, bool inside = false, bool shadowed = true);
   size_t variantCount() const { return variants_.size(); }
+  // How many objects the last record() drew split by their shadow rects (splitShadowRays).
+  size_t splitDraws() const { return splitDraws_; }
 
   const Image& hdr() const { return hdr_; }
   static constexpr VkFormat kHdrFormat = VK_FORMAT_R16G16B16A16_SFLOAT;
@@ -115,6 +137,9 @@ class ShadePass {
   Shader fragmentUniform_, fragmentMapUniform_;  // the same with the objects a uniform block (uniformObjects)
   size_t objectCount_ = 0;  // of the scene the variants were made for (their uniform block's size)
   std::map<uint64_t, Program> variants_;  // by variant and shape
+  size_t splitDraws_ = 0;
+  std::vector<VkRect2D> rects_;  // shadowRects' of the object being drawn
+  bool splits(const Scene& scene, const ShadingOptions& options, uint32_t object, int inside) const;
   std::vector<uint32_t> opaque_, blended_;  // record()'s draw order, kept between frames (no per-frame allocation)
   std::vector<float> distance_;
   std::vector<uint8_t> receives_;  // shadowReceivers of the frame being prepared and recorded

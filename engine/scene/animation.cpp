@@ -88,4 +88,22 @@ std::array<glm::vec3, 2> objectBounds(const Scene& scene, const Object& object, 
   return {wlo, whi};
 }
 
+glm::mat4 cameraView(const Camera& cam) { return glm::lookAt(cam.position, cam.target, cam.up); }
+
+glm::mat4 cameraProjection(const Camera& cam, float aspect) {
+  glm::mat4 proj = cam.orthographic ? glm::orthoRH_ZO(-cam.ymag * aspect, cam.ymag * aspect, -cam.ymag, cam.ymag, cam.zfar, cam.znear)
+                                    : glm::perspectiveRH_ZO(glm::radians(cam.fovY), aspect, 1000.0f, 0.05f);
+  proj[1][1] *= -1.0f;
+  return proj;
+}
+
+glm::vec4 objectBall(const Scene& scene, const Object& object, double time) {
+  if (object.type == Object::Type::Sphere) {  // exact
+    const glm::mat4 model = objectTransform(object, time);
+    return glm::vec4(glm::vec3(model[3]), glm::length(glm::vec3(model[0])));
+  }
+  const auto b = objectBounds(scene, object, time);
+  return glm::vec4(0.5f * (b[0] + b[1]), 0.5f * glm::length(b[1] - b[0]));
+}
+
 }  // namespace prism

@@ -248,10 +248,18 @@ glm::vec3 objectCenter(const Object& object, double time);
 // size. The probe's ray tracing and the rasterizer both place objects with it.
 glm::mat4 objectTransform(const Object& object, double time);
 glm::vec3 probePosition(const Scene& scene, double time);
+// The camera's world to view space, and view to clip space for an image of the given aspect
+// (width / height): reversed-Z (near 1, far 0), Vulkan's y down. The frame draws with their
+// product (viewProjection).
+glm::mat4 cameraView(const Camera& camera);
+glm::mat4 cameraProjection(const Camera& camera, float aspect);
+inline glm::mat4 viewProjection(const Camera& camera, float aspect) { return cameraProjection(camera, aspect) * cameraView(camera); }
 
 // World-space axis-aligned bounds {min, max} of an object at `time` (its shape's object-space
 // bounds through objectTransform).
 std::array<glm::vec3, 2> objectBounds(const Scene& scene, const Object& object, double time);
+// A sphere holding the object at `time` (xyz centre, w radius): a sphere's own, the others' bounds'.
+glm::vec4 objectBall(const Scene& scene, const Object& object, double time);
 
 // The innermost closed object (a sphere, box, torus or closed mesh; planes never) that contains
 // `point` at `time`, by the smallest bounds; -1 for none. A camera there sees the object's inside.

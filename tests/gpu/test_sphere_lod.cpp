@@ -100,6 +100,48 @@ TEST_F(GpuTest, ShadowRaysLeftOutWhereNothingCanCastChangeNoPixel) {
   EXPECT_EQ(differ, 0u) << "of " << images[0].pixels.size() << " channel values";
 }
 
+// A shadowed sphere or box is drawn with shadow rays inside its shadow rects and by the variant
+// without them over the rest (splitShadowRays): the image is the one a single draw with shadow
+// rays everywhere gives, to the bit (the second draw's depth test leaves what the first drew, and
+// no shadow falls outside the rects), with glass, a rotated box and a sphere ground receiving.
+TEST_F(GpuTest, ShadowRectsSplitADrawAndChangeNoPixel) {
+  const prism::Scene scene = prism::parseScene(R"({"camera": {"position": [0, 2.5, 6], "target": [0, 0, 0], "fovY": 45},
+      "environment": {"file": ")" + (prism::assetDirectory() / "env" / "studio_small_03_1k.hdr").string() + R"("},
+      "materials": {"glass": {"baseColor": [0.9, 1, 0.9], "roughness": 0, "ior": 1.5, "transmission": 1},
+                    "red": {"baseColor": [0.8, 0.1, 0.05], "roughness": 0.5},
+                    "grey": {"baseColor": [0.5, 0.5, 0.5], "roughness": 0.8}},
+      "objects": [{"type": "sphere", "center": [0, 0.6, 0], "radius": 0.6, "material": "glass", "hero": true},
+                  {"type": "box", "center": [1.6, 0.3, 0.4], "halfExtents": [0.5, 0.3, 0.4], "material": "red", "rotation": [10, 35, 5]},
+                  {"type": "sphere", "center": [0.5, 2.4, 0.8], "radius": 0.3, "material": "red"},
+                  {"type": "box", "center": [-3.5, 0.5, -3], "halfExtents": [0.3, 0.3, 0.3], "material": "grey"},
+                  {"type": "sphere", "center": [0, -50, 0], "radius": 50, "material": "grey"}],
+      "lights": [{"type": "directional", "direction": [-0.3, -1, -0.4], "intensity": 2}],
+      "probe": {"size": 16}})",
+                                               "test", ".");
+  const uint32_t w = 240, h = 135;
+  // The ground (a sphere) is split, by rects that leave out most of the image; the glass hero,
+  // shadowed by the sphere above it, is drawn either way.
+  std::vector<uint8_t> receives;
+  std::vector<glm::vec4> balls;
+  prism::shadowReceivers(scene, 0.0, receives, balls);
+  ASSERT_TRUE(receives[0] && receives[4]);
+  std::vector<VkRect2D> rects;
+  ASSERT_TRUE(prism::shadowRects(scene, 4, prism::viewProjection(scene.camera, float(w) / h), w, h, balls, rects));
+  double area = 0.0;
+  for (const VkRect2D& r : rects) area += double(r.extent.width) * r.extent.height;
+  EXPECT_GT(area, 0.0);
+  EXPECT_LT(area, 0.5 * w * h);
+  prism::RenderSettings s;
+  s.width = w;
+  s.height = h;
+  s.shading.shadowTechnique = prism::ShadingOptions::ShadowTechnique::Rays;
+  const auto images = renderTwice(*ctx, scene, s, [](prism::RenderSettings& s, int k) { s.shading.splitShadowRays = k == 0; });
+  ASSERT_EQ(images[0].pixels.size(), images[1].pixels.size());
+  size_t differ = 0;
+  for (size_t i = 0; i < images[0].pixels.size(); ++i) differ += images[0].pixels[i] != images[1].pixels[i];
+  EXPECT_EQ(differ, 0u) << "of " << images[0].pixels.size() << " channel values";
+}
+
 // The shading pass's fragment shaders read the objects as a uniform block where they fit
 // (objectsFitUniformBlock: llvmpipe reads a storage buffer lane by lane): the image is the one
 // the storage buffer gives, within llvmpipe's rounding (a cube lookup's last bit can change with

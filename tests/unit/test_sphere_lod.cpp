@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <random>
 
 #include "passes/shade_pass.h"
@@ -161,4 +162,140 @@ TEST(ShadowReceivers, TellsTheGroundFromWhatRestsOnIt) {
   lit.objects.back().center = glm::vec3(0, 3, 0);  // between it and the light
   prism::shadowReceivers(lit, 0.0, receives, balls);
   EXPECT_TRUE(receives[0]) << "a sphere under another, towards a point light";
+}
+
+namespace {
+// Where sphere `receiver` is split by its shadow rects: every pixel of it (every one its ray meets,
+// hidden or not), seen through the pixel's centre as the shading pass sees it, lit by light 0 (a
+// sun), whose ray to the light passes through another object's bounding sphere, lies in one of
+// them. Returns how many such pixels there were (0 where it is not split), the rects' area in `area`.
+size_t expectRectsHold(const prism::Scene& scene, uint32_t receiver, uint32_t w, uint32_t h, double& area) {
+  std::vector<uint8_t> receives;
+  std::vector<glm::vec4> balls;
+  prism::shadowReceivers(scene, 0.0, receives, balls);
+  if (!receives[receiver]) return 0;
+  const glm::mat4 viewProj = prism::viewProjection(scene.camera, float(w) / float(h));
+  std::vector<VkRect2D> rects;
+  if (!prism::shadowRects(scene, receiver, viewProj, w, h, balls, rects)) return 0;  // (drawn with rays everywhere)
+  EXPECT_LE(rects.size(), prism::kMaxShadowRects);
+  area = 0.0;
+  for (const VkRect2D& r : rects) area += double(r.extent.width) * r.extent.height;
+  const glm::dmat4 inv = glm::inverse(glm::dmat4(viewProj));
+  const glm::dvec3 eye(scene.camera.position), C(balls[receiver]), L = -glm::normalize(glm::dvec3(scene.lights[0].direction));
+  const double R = balls[receiver].w;
+  size_t needed = 0;
+  for (uint32_t y = 0; y < h; ++y)
+    for (uint32_t x = 0; x < w; ++x) {
+      const glm::dvec4 q = inv * glm::dvec4((x + 0.5) / w * 2.0 - 1.0, (y + 0.5) / h * 2.0 - 1.0, 0.5, 1.0);
+      const glm::dvec3 dir = glm::normalize(glm::dvec3(q) / q.w - eye), oc = eye - C;
+      const double b = glm::dot(oc, dir), disc = b * b - (glm::dot(oc, oc) - R * R);
+      if (disc < 0.0) continue;
+      const glm::dvec3 P = eye + (-b - std::sqrt(disc)) * dir;
+      if (glm::dot(P - C, L) <= 0.0) continue;  // unlit: no shadow ray
+      bool near = false;
+      for (size_t j = 0; j < balls.size(); ++j) {
+        if (j == receiver) continue;
+        const glm::dvec3 c(balls[j]);
+        const double t = std::max(glm::dot(c - P, L), 0.0);
+        near = near || glm::length(c - (P + t * L)) <= balls[j].w;
+      }
+      if (!near) continue;
+      ++needed;
+      bool inside = false;
+      for (const VkRect2D& r : rects)
+        inside = inside || (int32_t(x) >= r.offset.x && x < r.offset.x + r.extent.width && int32_t(y) >= r.offset.y &&
+                            y < r.offset.y + r.extent.height);
+      EXPECT_TRUE(inside) << "object " << receiver << ": pixel " << x << ", " << y;
+      if (!inside) return needed;
+    }
+  return needed;
+}
+}  // namespace
+
+// The shading pass draws a shadowed sphere or box with shadow rays only inside its shadow rects
+// (shadowRects): they hold every pixel of a ground sphere whose shadow ray can meet something,
+// under several suns, with casters up in the air, resting on the ground and sunk into it, and they
+// leave out most of the image (else they would split nothing).
+TEST(ShadowRects, HoldEveryPixelOfAGroundWhoseShadowRayCanMeetSomething) {
+  const uint32_t w = 320, h = 180;
+  const char* lights[] = {"[-0.3, -1, -0.4]", "[0.8, -0.5, 0.1]", "[0, -1, 0]", "[-0.2, -0.25, -1]"};
+  size_t tested = 0;
+  for (const char* light : lights) {
+    const prism::Scene scene = prism::parseScene(R"({"camera": {"position": [0, 2.5, 7], "target": [0, 0, 0], "fovY": 45},
+        "environment": {"color": [0.2, 0.3, 0.5]},
+        "materials": {"red": {"baseColor": [0.9, 0.1, 0.1]}},
+        "objects": [{"type": "sphere", "center": [0, -50, 0], "radius": 50, "material": "red"},
+                    {"type": "sphere", "center": [0, 0.6, 0], "radius": 0.6, "material": "red"},
+                    {"type": "sphere", "center": [-2, 1.5, 1], "radius": 0.3, "material": "red"},
+                    {"type": "sphere", "center": [2, 0, 2], "radius": 0.4, "material": "red"},
+                    {"type": "box", "center": [1.5, 0.8, -1.5], "halfExtents": [0.6, 0.2, 0.3], "rotation": [20, 40, 0], "material": "red"}],
+        "lights": [{"type": "directional", "direction": )" + std::string(light) + R"(, "intensity": 1}]})",
+                                                 "test", ".");
+    double area = 0.0;
+    const size_t needed = expectRectsHold(scene, 0, w, h, area);
+    EXPECT_GT(needed, 100u) << light;
+    EXPECT_LT(area, 0.5 * w * h) << light;
+    tested += needed;
+  }
+  EXPECT_GT(tested, 1000u);
+}
+
+// And of every sphere of random crowds of spheres and boxes, each sphere a receiver of the others.
+TEST(ShadowRects, HoldEveryPixelOfEverySphereInARandomCrowd) {
+  const uint32_t w = 240, h = 135;
+  std::mt19937 rng(14);
+  std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+  size_t tested = 0, split = 0;
+  for (int trial = 0; trial < 6; ++trial) {
+    std::string objects;
+    for (int k = 0; k < 24; ++k) {
+      const std::string at = "[" + std::to_string(4.0f * u(rng)) + ", " + std::to_string(1.0f + u(rng)) + ", " + std::to_string(3.0f * u(rng)) + "]";
+      objects += (k % 4 == 3 ? R"({"type": "box", "halfExtents": [0.3, 0.2, 0.4], "rotation": [30, 20, 10], "center": )"
+                             : R"({"type": "sphere", "radius": )" + std::to_string(0.45f + 0.35f * u(rng)) + R"(, "center": )") +
+                 at + R"(, "material": "red"}, )";
+    }
+    const std::string light = "[" + std::to_string(u(rng)) + ", -1, " + std::to_string(u(rng)) + "]";
+    const prism::Scene scene = prism::parseScene(R"({"camera": {"position": [0, 3, 11], "target": [0, 0, 0], "fovY": 45},
+        "environment": {"color": [0.2, 0.3, 0.5]},
+        "materials": {"red": {"baseColor": [0.9, 0.1, 0.1]}},
+        "objects": [)" + objects + R"({"type": "sphere", "center": [0, -50, 0], "radius": 50, "material": "red"}],
+        "lights": [{"type": "directional", "direction": )" + light + R"(, "intensity": 1}]})",
+                                                 "test", ".");
+    for (uint32_t i = 0; i < scene.objects.size(); ++i) {
+      if (scene.objects[i].type != prism::Object::Type::Sphere) continue;
+      double area = 0.0;
+      const size_t needed = expectRectsHold(scene, i, w, h, area);
+      tested += needed;
+      split += needed > 0;
+      if (HasFailure()) return;
+    }
+  }
+  EXPECT_GT(tested, 2000u);
+  EXPECT_GE(split, 6u);  // (the ground of each, at least: a crowd's spheres are mostly covered by their rects, drawn once)
+  std::printf("%zu pixels of %zu split spheres checked\n", tested, split);
+}
+
+// Where a light is not directional, or a caster's capsule reaches behind the camera, there is no
+// bound: shadowRects says so, and the object is drawn with shadow rays everywhere.
+TEST(ShadowRects, NoBoundForAPointLightOrBehindTheCamera) {
+  auto scene = [](const std::string& light, const std::string& camera) {
+    return prism::parseScene(R"({"camera": )" + camera + R"(,
+        "environment": {"color": [0.2, 0.3, 0.5]},
+        "materials": {"red": {"baseColor": [0.9, 0.1, 0.1]}},
+        "objects": [{"type": "sphere", "center": [0, -50, 0], "radius": 50, "material": "red"},
+                    {"type": "sphere", "center": [0, 1, 0], "radius": 0.5, "material": "red"}],
+        "lights": [)" + light + R"(]})",
+                             "test", ".");
+  };
+  const std::string front = R"({"position": [0, 2, 6], "target": [0, 0, 0], "fovY": 45})";
+  const std::string above = R"({"position": [0, 0.5, 0], "target": [0, 0.5, 5], "fovY": 45})";  // the caster behind it
+  std::vector<VkRect2D> rects;
+  for (const auto& [s, bounded] : {std::pair{scene(R"({"type": "directional", "direction": [0, -1, 0]})", front), true},
+                                   std::pair{scene(R"({"type": "point", "position": [0, 4, 0]})", front), false},
+                                   std::pair{scene(R"({"type": "directional", "direction": [0, -1, 0]})", above), false}}) {
+    std::vector<uint8_t> receives;
+    std::vector<glm::vec4> balls;
+    prism::shadowReceivers(s, 0.0, receives, balls);
+    EXPECT_EQ(prism::shadowRects(s, 0, prism::viewProjection(s.camera, 16.0f / 9.0f), 160, 90, balls, rects), bounded);
+  }
 }
