@@ -171,6 +171,11 @@ bool sphereEntries(glm::dvec3 c, double r, glm::dvec3 d, glm::dvec3 C, double R,
   return true;
 }
 
+// Corner k (0..7) of the cube of half-side r around c.
+glm::vec3 cubeCorner(glm::dvec3 c, double r, int k) {
+  return glm::vec3(c + r * glm::dvec3((k & 1) ? 1 : -1, (k & 2) ? 1 : -1, (k & 4) ? 1 : -1));
+}
+
 // The rect both rects hold (empty where they do not meet).
 VkRect2D overlap(const VkRect2D& a, const VkRect2D& b) {
   const int32_t x0 = std::max(a.offset.x, b.offset.x), y0 = std::max(a.offset.y, b.offset.y);
@@ -179,16 +184,19 @@ VkRect2D overlap(const VkRect2D& a, const VkRect2D& b) {
   return VkRect2D{{x0, y0}, {uint32_t(std::max(x1 - x0, 0)), uint32_t(std::max(y1 - y0, 0))}};
 }
 
+// The smallest rect holding both.
+VkRect2D unite(const VkRect2D& a, const VkRect2D& b) {
+  const int32_t x0 = std::min(a.offset.x, b.offset.x), y0 = std::min(a.offset.y, b.offset.y);
+  const int32_t x1 = std::max(a.offset.x + int32_t(a.extent.width), b.offset.x + int32_t(b.extent.width));
+  const int32_t y1 = std::max(a.offset.y + int32_t(a.extent.height), b.offset.y + int32_t(b.extent.height));
+  return VkRect2D{{x0, y0}, {uint32_t(x1 - x0), uint32_t(y1 - y0)}};
+}
+
+double area(const VkRect2D& r) { return double(r.extent.width) * double(r.extent.height); }
+
 // Merges rects until at most `most` are left: the pair whose union adds the least area first
 // (above 16 rects, all into one).
 void mergeRects(std::vector<VkRect2D>& rects, size_t most) {
-  auto unite = [](const VkRect2D& a, const VkRect2D& b) {
-    const int32_t x0 = std::min(a.offset.x, b.offset.x), y0 = std::min(a.offset.y, b.offset.y);
-    const int32_t x1 = std::max(a.offset.x + int32_t(a.extent.width), b.offset.x + int32_t(b.extent.width));
-    const int32_t y1 = std::max(a.offset.y + int32_t(a.extent.height), b.offset.y + int32_t(b.extent.height));
-    return VkRect2D{{x0, y0}, {uint32_t(x1 - x0), uint32_t(y1 - y0)}};
-  };
-  auto area = [](const VkRect2D& r) { return double(r.extent.width) * double(r.extent.height); };
   if (rects.size() > 16) {
     for (size_t k = 1; k < rects.size(); ++k) rects[0] = unite(rects[0], rects[k]);
     rects.resize(1);
@@ -216,7 +224,7 @@ bool shadowRects(const Scene& scene, uint32_t receiver, const glm::mat4& viewPro
   // The receiver's own rect (its ball's box projected; the whole image where it reaches behind
   // the camera): the rects are kept within it.
   std::array<glm::vec3, 8> box;
-  for (int k = 0; k < 8; ++k) box[k] = glm::vec3(C + R * glm::dvec3((k & 1) ? 1 : -1, (k & 2) ? 1 : -1, (k & 4) ? 1 : -1));
+  for (int k = 0; k < 8; ++k) box[k] = cubeCorner(C, R, k);
   VkRect2D own;
   if (!projectedRect(viewProj, box, w, h, own)) own = {{0, 0}, {w, h}};
   for (const Light& l : scene.lights) {
@@ -258,7 +266,7 @@ bool shadowRects(const Scene& scene, uint32_t receiver, const glm::mat4& viewPro
         // The capsule's end balls' boxes, and the capsule's box clipped to the receiver ball's
         // (p lies on the receiver): both rects hold the region, so does their overlap.
         const glm::dvec3 a = c + sLo * d, e = c + sHi * d;
-        for (int k = 0; k < 16; ++k) points[k] = glm::vec3(((k & 8) ? e : a) + r * glm::dvec3((k & 1) ? 1 : -1, (k & 2) ? 1 : -1, (k & 4) ? 1 : -1));
+        for (int k = 0; k < 16; ++k) points[k] = cubeCorner((k & 8) ? e : a, r, k);
         VkRect2D ends, clipped;
         const bool endsSeen = projectedRect(viewProj, std::span(points.data(), 16), w, h, ends);
         const glm::dvec3 lo = glm::max(glm::min(a, e) - r, C - R), hi = glm::min(glm::max(a, e) + r, C + R);
@@ -274,9 +282,9 @@ bool shadowRects(const Scene& scene, uint32_t receiver, const glm::mat4& viewPro
   }
   mergeRects(rects, kMaxShadowRects);
   // Rects that cover most of the receiver leave out too little to pay for a second draw.
-  double area = 0.0;
-  for (const VkRect2D& r : rects) area += double(r.extent.width) * double(r.extent.height);
-  return area <= kShadowRectsMostOfOwn * double(own.extent.width) * double(own.extent.height);
+  double covered = 0.0;
+  for (const VkRect2D& r : rects) covered += area(r);
+  return covered <= kShadowRectsMostOfOwn * area(own);
 }
 
 uint32_t ShadePass::variant(const Object& o, const Material& m, const ShadingOptions& options, bool inside, bool shadowed) {
@@ -322,18 +330,23 @@ VkCullModeFlags cullFor(uint32_t variant) {
 }
 }  // namespace
 
+namespace {
+// Whether the shading pass traces shadow rays: shadows on, some light, not the maps.
+bool tracesShadowRays(const Scene& scene, const ShadingOptions& options) {
+  return options.shadows && !scene.lights.empty() && options.shadowTechnique != ShadingOptions::ShadowTechnique::Map;
+}
+}  // namespace
+
 bool ShadePass::splits(const Scene& scene, const ShadingOptions& options, uint32_t object, int inside) const {
   const Object& o = scene.objects[object];
   // The convex shapes cannot shadow themselves; a blended object writes no depth to keep its two
   // draws apart.
   const bool convex = o.type == Object::Type::Sphere || o.type == Object::Type::Box || o.type == Object::Type::Plane;
   const bool blend = scene.materials.at(o.material).alphaMode == Material::AlphaMode::Blend;
-  const bool rays = options.shadows && !scene.lights.empty() && options.shadowTechnique != ShadingOptions::ShadowTechnique::Map;
-  return options.splitShadowRays && rays && convex && !blend && int(object) != inside && receives_.at(object) != 0;
+  return options.splitShadowRays && tracesShadowRays(scene, options) && convex && !blend && int(object) != inside && receives_.at(object) != 0;
 }
 void ShadePass::findReceivers(const Scene& scene, const ShadingOptions& options, double time) {
-  const bool rays = options.shadows && !scene.lights.empty() && options.shadowTechnique != ShadingOptions::ShadowTechnique::Map;
-  if (rays && options.cullShadowRays) {
+  if (tracesShadowRays(scene, options) && options.cullShadowRays) {
     shadowReceivers(scene, time, receives_, balls_);
     return;
   }
@@ -472,7 +485,6 @@ void ShadePass::record(VkCommandBuffer cmd, const Scene& scene, double time, std
     if (it == variants_.end()) throw Error("shading pass: variant not prepared (call prepare)");
     return it->second;
   };
-  splitDraws_ = 0;
   auto draw = [&](uint32_t i) {
     const Object& o = scene.objects[i];
     const Material& m = scene.materials.at(o.material);
@@ -484,15 +496,14 @@ void ShadePass::record(VkCommandBuffer cmd, const Scene& scene, double time, std
       return;
     }
     // With shadow rays inside the rects, then without them over the whole image: the second draw
-    // meets the first's depth where it drew (the same polygon: shade.vert's position is invariant)
-    // and the depth test (greater) leaves those pixels before they are shaded.
+    // meets the first's depth where it drew (the same polygon through the same vertex code,
+    // shade.vert) and the depth test (greater) leaves those pixels before they are shaded.
     for (const VkRect2D& r : rects_) {
       vkCmdSetScissor(cmd, 0, 1, &r);
       drawWith(program(variantKey(v, o)), o, i, lod);
     }
     vkCmdSetScissor(cmd, 0, 1, &scissor);
     drawWith(program(variantKey(variant(o, m, options, false, false), o)), o, i, lod);
-    ++splitDraws_;
   };
   for (uint32_t i : opaque) draw(i);
   // The sky: every pixel no opaque object covers (the depth is still the cleared far plane there).

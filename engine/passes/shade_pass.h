@@ -121,8 +121,6 @@ class ShadePass {
   // inside; `shadowed`: some object can shadow it, else shadow rays are left out).
   static uint32_t variant(const Object& o, const Material& m, const ShadingOptions& options, bool inside = false, bool shadowed = true);
   size_t variantCount() const { return variants_.size(); }
-  // How many objects the last record() drew split by their shadow rects (splitShadowRays).
-  size_t splitDraws() const { return splitDraws_; }
 
   const Image& hdr() const { return hdr_; }
   static constexpr VkFormat kHdrFormat = VK_FORMAT_R16G16B16A16_SFLOAT;
@@ -137,7 +135,6 @@ class ShadePass {
   Shader fragmentUniform_, fragmentMapUniform_;  // the same with the objects a uniform block (uniformObjects)
   size_t objectCount_ = 0;  // of the scene the variants were made for (their uniform block's size)
   std::map<uint64_t, Program> variants_;  // by variant and shape
-  size_t splitDraws_ = 0;
   std::vector<VkRect2D> rects_;  // shadowRects' of the object being drawn
   bool splits(const Scene& scene, const ShadingOptions& options, uint32_t object, int inside) const;
   std::vector<uint32_t> opaque_, blended_;  // record()'s draw order, kept between frames (no per-frame allocation)

@@ -29,6 +29,13 @@ std::array<prism::ImageData, 2> renderTwice(const prism::Context& ctx, const pri
   }
   return images;
 }
+// How many channel values of the two images differ at all.
+size_t valuesApart(const std::array<prism::ImageData, 2>& images) {
+  EXPECT_EQ(images[0].pixels.size(), images[1].pixels.size());
+  size_t differ = 0;
+  for (size_t i = 0; i < std::min(images[0].pixels.size(), images[1].pixels.size()); ++i) differ += images[0].pixels[i] != images[1].pixels[i];
+  return differ;
+}
 }  // namespace
 
 TEST_F(GpuTest, ASpheresTessellationChangesNoPixelOfIt) {
@@ -55,16 +62,13 @@ TEST_F(GpuTest, ASpheresTessellationChangesNoPixelOfIt) {
   prism::RenderSettings s;
   s.width = w;
   s.height = h;
-  prism::ImageData images[2];
+  std::array<prism::ImageData, 2> images;
   for (int k = 0; k < 2; ++k) {
     prism::Renderer r(*ctx, k == 0 ? scene : finest, s);
     r.renderFrame(0.0, prism::TimingClock::Fenced);
     images[k] = r.readHdr();
   }
-  ASSERT_EQ(images[0].pixels.size(), images[1].pixels.size());
-  size_t differ = 0;
-  for (size_t i = 0; i < images[0].pixels.size(); ++i) differ += images[0].pixels[i] != images[1].pixels[i];
-  EXPECT_EQ(differ, 0u) << "of " << images[0].pixels.size() << " channel values";
+  EXPECT_EQ(valuesApart(images), 0u) << "of " << images[0].pixels.size() << " channel values";
 }
 
 // Shadow rays only from objects something can shadow (ShadingOptions::cullShadowRays,
@@ -95,9 +99,7 @@ TEST_F(GpuTest, ShadowRaysLeftOutWhereNothingCanCastChangeNoPixel) {
   s.height = 90;
   s.shading.shadowTechnique = prism::ShadingOptions::ShadowTechnique::Rays;
   const auto images = renderTwice(*ctx, scene, s, [](prism::RenderSettings& s, int k) { s.shading.cullShadowRays = k == 0; });
-  size_t differ = 0;
-  for (size_t i = 0; i < images[0].pixels.size(); ++i) differ += images[0].pixels[i] != images[1].pixels[i];
-  EXPECT_EQ(differ, 0u) << "of " << images[0].pixels.size() << " channel values";
+  EXPECT_EQ(valuesApart(images), 0u) << "of " << images[0].pixels.size() << " channel values";
 }
 
 // A shadowed sphere or box is drawn with shadow rays inside its shadow rects and by the variant
@@ -136,10 +138,7 @@ TEST_F(GpuTest, ShadowRectsSplitADrawAndChangeNoPixel) {
   s.height = h;
   s.shading.shadowTechnique = prism::ShadingOptions::ShadowTechnique::Rays;
   const auto images = renderTwice(*ctx, scene, s, [](prism::RenderSettings& s, int k) { s.shading.splitShadowRays = k == 0; });
-  ASSERT_EQ(images[0].pixels.size(), images[1].pixels.size());
-  size_t differ = 0;
-  for (size_t i = 0; i < images[0].pixels.size(); ++i) differ += images[0].pixels[i] != images[1].pixels[i];
-  EXPECT_EQ(differ, 0u) << "of " << images[0].pixels.size() << " channel values";
+  EXPECT_EQ(valuesApart(images), 0u) << "of " << images[0].pixels.size() << " channel values";
 }
 
 // The shading pass's fragment shaders read the objects as a uniform block where they fit
