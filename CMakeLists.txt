@@ -19,6 +19,8 @@ option(PRISM_FUZZ "Build the libFuzzer targets in fuzz/ (needs clang)" OFF)
 
 find_package(Vulkan REQUIRED)
 find_package(glm REQUIRED)
+# SPIRV-Tools (Debian: spirv-tools): specialization constants applied before the driver (engine/vk/specialize.h)
+find_package(SPIRV-Tools-opt REQUIRED)
 find_package(OpenImageIO REQUIRED)
 # Debian 12's OpenImageIO config lists /usr/include/opencv4 (from an optional dependency that is
 # not installed): keep only the include directories that exist.

@@ -18,8 +18,8 @@ endfunction()
 
 prism_layer(base SOURCES base/atomic_file.cpp base/host_image.cpp base/strings.cpp DEPS glm::glm)
 prism_layer(vk
-  SOURCES vk/check.cpp vk/context.cpp vk/resources.cpp vk/shader.cpp vk/pipeline.cpp vk/commands.cpp vk/transfer.cpp
-  DEPS prism::base Vulkan::Vulkan)
+  SOURCES vk/check.cpp vk/context.cpp vk/resources.cpp vk/shader.cpp vk/specialize.cpp vk/pipeline.cpp vk/commands.cpp vk/transfer.cpp
+  DEPS prism::base Vulkan::Vulkan PRIVATE_DEPS SPIRV-Tools-opt)
 target_compile_definitions(prism_vk PRIVATE PRISM_SHADER_DIR="${PRISM_SHADER_DIR}")
 prism_layer(io
   SOURCES io/image_io.cpp io/image_compare.cpp io/paths.cpp io/cube_sampling.cpp io/cube_exr.cpp io/exr_header.cpp

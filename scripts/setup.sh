@@ -9,6 +9,8 @@ packages=(
   cmake g++ make pkg-config
   # Vulkan: loader, headers, lavapipe (CPU device), validation layers, shader compiler
   libvulkan-dev mesa-vulkan-drivers vulkan-validationlayers glslang-tools
+  # SPIR-V optimizer library (specialization constants applied before the driver)
+  spirv-tools
   # windowing (prism-view only), math; a virtual X display, window automation and a small window
   # manager (jwm: minimizing is the window manager's business) for its tests
   libglfw3-dev libglm-dev xvfb xauth xdotool jwm

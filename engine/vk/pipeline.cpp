@@ -1,8 +1,10 @@
 #include "vk/pipeline.h"
 
 #include <algorithm>
+#include <atomic>
 
 #include "vk/check.h"
+#include "vk/specialize.h"
 
 namespace prism {
 namespace {
@@ -65,7 +67,48 @@ struct Specialization {
   }
   const VkSpecializationInfo* get() const { return entries.empty() ? nullptr : &info; }
 };
+
+std::atomic<bool>& beforeDriver() {
+  static std::atomic<bool> on{true};
+  return on;
+}
+
+// A stage's module and specialization for `constants`. A shader that declares constant ids is
+// specialized by SPIRV-Tools into a module of its own (no VkSpecializationInfo; the module may be
+// destroyed once the pipeline exists), unless specialization is left to the driver.
+class StageCode {
+ public:
+  StageCode(const Context& ctx, const Shader& shader, const std::vector<uint32_t>& constants) : driver_(constants) {
+    module_ = shader.module;
+    if (shader.info.specIds.empty()) return;
+    if (!specializesBeforeDriver()) {
+      info_ = driver_.get();
+      return;
+    }
+    const std::vector<uint32_t> words = specializeSpirv(shader.words, constants, shader.name);
+    VkShaderModuleCreateInfo smci{VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO};
+    smci.codeSize = words.size() * sizeof(uint32_t);
+    smci.pCode = words.data();
+    VkShaderModule m;
+    VK_CHECK(vkCreateShaderModule(ctx.device(), &smci, nullptr, &m));
+    owned_ = UniqueShaderModule(ctx.device(), m);
+    module_ = m;
+  }
+  StageCode(const StageCode&) = delete;
+  StageCode& operator=(const StageCode&) = delete;
+  VkShaderModule module() const { return module_; }
+  const VkSpecializationInfo* specialization() const { return info_; }
+
+ private:
+  Specialization driver_;
+  UniqueShaderModule owned_;
+  VkShaderModule module_ = VK_NULL_HANDLE;
+  const VkSpecializationInfo* info_ = nullptr;
+};
 }  // namespace
+
+void setSpecializeBeforeDriver(bool on) { beforeDriver() = on; }
+bool specializesBeforeDriver() { return beforeDriver(); }
 
 Program createComputeProgram(const Context& ctx, const Shader& shader, uint32_t pushSize,
                              std::array<uint32_t, 3> localSize, const std::vector<uint32_t>& constants) {
@@ -81,10 +124,10 @@ Program createComputeProgram(const Context& ctx, const Shader& shader, uint32_t 
   VkComputePipelineCreateInfo cpci{VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO};
   cpci.stage = {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO};
   cpci.stage.stage = VK_SHADER_STAGE_COMPUTE_BIT;
-  cpci.stage.module = shader.module;
+  const StageCode code(ctx, shader, constants);
+  cpci.stage.module = code.module();
   cpci.stage.pName = "main";
-  Specialization specialization(constants);
-  cpci.stage.pSpecializationInfo = specialization.get();
+  cpci.stage.pSpecializationInfo = code.specialization();
   cpci.layout = p.layout;
   VkPipeline pipe;
   VK_CHECK(vkCreateComputePipelines(ctx.device(), VK_NULL_HANDLE, 1, &cpci, nullptr, &pipe));
@@ -104,16 +147,16 @@ Program createGraphicsProgram(const Context& ctx, const Shader& vertex, const Sh
 
   VkPipelineShaderStageCreateInfo stages[2] = {{VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO},
                                                {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO}};
-  stages[0].stage = VK_SHADER_STAGE_VERTEX_BIT;
-  stages[0].module = vertex.module;
-  stages[0].pName = "main";
-  stages[1].stage = VK_SHADER_STAGE_FRAGMENT_BIT;
-  stages[1].module = fragment.module;
-  stages[1].pName = "main";
   // Both stages see the constants (a stage's entries for ids it does not declare are ignored).
-  Specialization specialization(state.fragmentConstants);
-  stages[0].pSpecializationInfo = specialization.get();
-  stages[1].pSpecializationInfo = specialization.get();
+  const StageCode vertexCode(ctx, vertex, state.fragmentConstants), fragmentCode(ctx, fragment, state.fragmentConstants);
+  stages[0].stage = VK_SHADER_STAGE_VERTEX_BIT;
+  stages[0].module = vertexCode.module();
+  stages[0].pName = "main";
+  stages[0].pSpecializationInfo = vertexCode.specialization();
+  stages[1].stage = VK_SHADER_STAGE_FRAGMENT_BIT;
+  stages[1].module = fragmentCode.module();
+  stages[1].pName = "main";
+  stages[1].pSpecializationInfo = fragmentCode.specialization();
 
   VkPipelineVertexInputStateCreateInfo vertexInput{VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO};
   VkPipelineInputAssemblyStateCreateInfo assembly{VK_STRUCTURE_TYPE_PIPELINE_INPUT_ASSEMBLY_STATE_CREATE_INFO};

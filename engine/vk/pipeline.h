@@ -26,6 +26,12 @@ struct Program {
   std::string name;
 };
 
+// Where specialization constants are applied: by SPIRV-Tools before the driver sees the module
+// (the default: vk/specialize.h says why), or by the driver through VkSpecializationInfo. For
+// comparisons (tests, the bench); set it while no pipeline is being created.
+void setSpecializeBeforeDriver(bool on);
+bool specializesBeforeDriver();
+
 // `pushSize` is sizeof the C++ push struct and `localSize` the workgroup size the C++ side divides
 // dispatches by: both are checked against the SPIR-V (a mismatch throws, naming the shader).
 // `constants`: specialization constants, constant_id i takes constants[i] (ids a shader does not

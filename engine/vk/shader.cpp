@@ -19,7 +19,7 @@ enum : uint32_t {
   OpTypeRuntimeArray = 29, OpTypeStruct = 30, OpTypePointer = 32, OpConstant = 43, OpSpecConstant = 50, OpVariable = 59, OpExecutionModeId = 331,
   OpDecorate = 71, OpMemberDecorate = 72,
 };
-enum : uint32_t { DecBlock = 2, DecBufferBlock = 3, DecArrayStride = 6, DecBinding = 33, DecSet = 34, DecOffset = 35 };
+enum : uint32_t { DecSpecId = 1, DecBlock = 2, DecBufferBlock = 3, DecArrayStride = 6, DecBinding = 33, DecSet = 34, DecOffset = 35 };
 enum : uint32_t { ScUniformConstant = 0, ScUniform = 2, ScPushConstant = 9, ScStorageBuffer = 12 };
 enum : uint32_t { ModeLocalSize = 17, ModeLocalSizeId = 38 };
 
@@ -73,6 +73,7 @@ ShaderInfo reflectSpirv(std::span<const uint32_t> w, const std::string& name) {
         break;
       case OpDecorate: {
         Id& t = id(a[0]);
+        if (a[1] == DecSpecId) info.specIds.push_back(a[2]);
         if (a[1] == DecBinding) t.binding = a[2];
         if (a[1] == DecSet) t.set = a[2];
         if (a[1] == DecBlock) t.block = true;
@@ -191,6 +192,7 @@ Shader createShader(const Context& ctx, const std::string& name, std::span<const
   VkShaderModule m;
   VK_CHECK(vkCreateShaderModule(ctx.device(), &smci, nullptr, &m));
   s.module = UniqueShaderModule(ctx.device(), m);
+  s.words.assign(words.begin(), words.end());
   return s;
 }
 

@@ -23,6 +23,7 @@ struct ShaderInfo {
   VkShaderStageFlagBits stage = VK_SHADER_STAGE_ALL;
   uint32_t localSize[3] = {0, 0, 0};  // compute only
   uint32_t pushConstantSize = 0;      // 0: no push-constant block
+  std::vector<uint32_t> specIds;      // the constant_ids the module declares
   std::vector<ShaderBinding> bindings;
 };
 
@@ -33,6 +34,7 @@ struct Shader {
   std::string name;
   UniqueShaderModule module;
   ShaderInfo info;
+  std::vector<uint32_t> words;  // the SPIR-V, for specialization (vk/specialize.h)
 };
 
 // The directory holding compiled shaders: the one set by setShaderDirectory, else

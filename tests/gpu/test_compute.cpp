@@ -58,3 +58,53 @@ TEST_F(GpuTest, GpuTimestampsAdvance) {
   EXPECT_GE(t[1], t[0]);
   EXPECT_GT(t[0], 0u);
 }
+
+namespace {
+
+// test_spec.comp's seven values under `constants` (constant_id i takes constants[i]).
+std::vector<uint32_t> specValues(const prism::Context& ctx, prism::CommandRunner& runner, const std::vector<uint32_t>& constants) {
+  prism::Program program = prism::createComputeProgram(ctx, prism::test::loadTestShader(ctx, "test_spec.comp"), sizeof(glm::uvec4),
+                                                       {1, 1, 1}, constants);
+  prism::Buffer out = prism::createBuffer(ctx, 8 * 4, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, prism::MemoryUse::Readback);
+  std::memset(out.mapped, 0, out.size);
+  VkCommandBuffer cmd = runner.begin();
+  prism::bindProgram(ctx, cmd, program, {prism::Bind::buf(PRISM_BIND_TARGET, out.buffer)});
+  prism::pushConstants(cmd, program, glm::uvec4(100u, 0u, 0u, 0u));
+  vkCmdDispatch(cmd, 1, 1, 1);
+  prism::pipelineBarrier(cmd,
+                         {prism::bufferBarrier(out.buffer, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                                               VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, VK_PIPELINE_STAGE_2_HOST_BIT,
+                                               VK_ACCESS_2_HOST_READ_BIT)},
+                         {});
+  runner.submitAndWait();
+  const auto* v = static_cast<const uint32_t*>(out.mapped);
+  return {v, v + 7};
+}
+
+uint32_t bits(float f) {
+  uint32_t u;
+  std::memcpy(&u, &f, 4);
+  return u;
+}
+
+}  // namespace
+
+TEST_F(GpuTest, SpecializationConstantsTakeTheirValuesBeforeTheDriverAsThroughIt) {
+  // Defaults (no constants), some given, all given (a float, a negative int, a bool, an array's
+  // size): the values the shader computes, specialized by SPIRV-Tools and by the driver alike.
+  struct Case {
+    std::vector<uint32_t> constants;
+    std::vector<uint32_t> expected;
+  };
+  const Case cases[] = {
+      {{}, {7u, uint32_t(-3), bits(0.75f), 22u, 2u, 101u, 0xF00Du}},
+      {{5u}, {5u, uint32_t(-3), bits(0.75f), 16u, 2u, 101u, 0xF00Du}},
+      {{9u, uint32_t(-40), bits(1.5f), 1u, 5u}, {9u, uint32_t(-40), bits(4.5f), 28u, 5u, 116u, 0xB001u}},
+  };
+  const bool before = prism::specializesBeforeDriver();
+  for (bool beforeDriver : {true, false}) {
+    prism::setSpecializeBeforeDriver(beforeDriver);
+    for (const Case& c : cases) EXPECT_EQ(specValues(*ctx, *runner, c.constants), c.expected) << "before the driver: " << beforeDriver;
+  }
+  prism::setSpecializeBeforeDriver(before);
+}

@@ -3,6 +3,8 @@
 #include <cmath>
 
 #include "frame/renderer.h"
+#include "io/paths.h"
+#include "vk/pipeline.h"
 #include "vk/transfer.h"
 #include "gpu/gpu_test.h"
 #include "scene/scene.h"
@@ -122,6 +124,23 @@ TEST_F(GpuTest, FramesAreDeterministic) {
   };
   prism::ImageData a = render(), b = render();
   EXPECT_EQ(a.pixels, b.pixels);
+}
+
+TEST_F(GpuTest, SpecializingBeforeTheDriverChangesNoValueOfTheDemo) {
+  // Every pipeline of the demo's frame (its probe passes, its shading variants: glass with
+  // shadow rays, the split ground, the sky) with its constants applied by SPIRV-Tools, and by
+  // the driver: the HDR image is the same, bit for bit.
+  const prism::Scene scene = prism::loadScene(prism::assetDirectory() / "scenes" / "dynamic.json");
+  auto render = [&](bool beforeDriver) {
+    prism::setSpecializeBeforeDriver(beforeDriver);
+    prism::Renderer renderer(*ctx, scene, {64, 36});
+    for (int i = 0; i < 2; ++i) renderer.renderFrame(i / 60.0, prism::TimingClock::Fenced);
+    prism::setSpecializeBeforeDriver(true);
+    return renderer.readHdr();
+  };
+  const prism::ImageData before = render(true), driver = render(false);
+  ASSERT_EQ(before.pixels.size(), driver.pixels.size());
+  EXPECT_EQ(before.pixels, driver.pixels);
 }
 
 TEST_F(GpuTest, OnChangeProbeIsUpdatedOnlyWhenWhatItSeesMoves) {

@@ -7,6 +7,7 @@
 #include "shared.h"
 #include "vk/check.h"
 #include "vk/shader.h"
+#include "vk/specialize.h"
 
 namespace {
 
@@ -88,4 +89,45 @@ TEST(SpirvReflect, RejectsGarbage) {
   EXPECT_THROW(prism::reflectSpirv(junk, "junk"), prism::Error);
   std::vector<uint32_t> truncated = {0x07230203u, 0x10000, 0, 10, 0, (9u << 16) | 15u};
   EXPECT_THROW(prism::reflectSpirv(truncated, "truncated"), prism::Error);
+}
+
+namespace {
+
+std::vector<uint32_t> readWords(const std::string& name) {
+  std::ifstream f(std::filesystem::path(PRISM_SHADER_DIR) / (name + ".spv"), std::ios::binary | std::ios::ate);
+  std::vector<uint32_t> words(size_t(f.tellg()) / 4);
+  f.seekg(0);
+  f.read(reinterpret_cast<char*>(words.data()), std::streamsize(words.size() * 4));
+  return words;
+}
+
+}  // namespace
+
+TEST(SpirvSpecialize, FreezesTheConstantsAndDropsTheCodeTheyMakeDead) {
+  // The shading uber-shader as the plainest variant (an opaque sphere, no shadows, one shape):
+  // no constant id is left to the driver, most of the module is gone (the ray tracing, the
+  // textures, the glass), and what the pipeline layout is made from still reads the same.
+  const std::vector<uint32_t> words = readWords("shade.frag");
+  const prism::ShaderInfo info = prism::reflectSpirv(words, "shade.frag");
+  ASSERT_FALSE(info.specIds.empty());
+  const std::vector<uint32_t> constants = {0u, 1u << PRISM_OBJECT_SPHERE, 0u, 0u, PRISM_SHADOWS_OFF, 0u, 0u, 0u, 1u};
+  const std::vector<uint32_t> out = prism::specializeSpirv(words, constants, "shade.frag");
+  const prism::ShaderInfo specialized = prism::reflectSpirv(out, "shade.frag");
+  EXPECT_TRUE(specialized.specIds.empty());
+  EXPECT_LT(out.size() * 3, words.size()) << "specialized " << out.size() << " words of " << words.size();
+  EXPECT_EQ(specialized.stage, info.stage);
+  EXPECT_EQ(specialized.pushConstantSize, info.pushConstantSize);
+  for (const auto& b : specialized.bindings) EXPECT_EQ(typeOf(info, b.binding), b.type) << b.binding;
+  // A constant id the module does not declare is ignored, as Vulkan ignores it.
+  EXPECT_NO_THROW(prism::specializeSpirv(readWords("tonemap.comp"), constants, "tonemap.comp"));
+}
+
+TEST(SpirvSpecialize, RefusesWhatIsNotSpirvNamingTheShader) {
+  const std::vector<uint32_t> junk = {0x07230203u, 0x00010600u, 0u, 0xffffffffu, 0u, 0xdeadbeefu};
+  try {
+    prism::specializeSpirv(junk, std::vector<uint32_t>{1u}, "junk.comp");
+    FAIL() << "no error";
+  } catch (const prism::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("junk.comp"), std::string::npos) << e.what();
+  }
 }
