@@ -11,8 +11,22 @@
 
 layout(std140, binding = PRISM_BIND_FRAME) uniform FrameBlock { FrameUniforms frame; };
 #include "trace.glsl"  // the objects and ray intersection (uses `frame`)
+// The materials and the lights: storage buffers, or, with PRISM_UNIFORM_OBJECTS (as the objects,
+// trace.glsl), uniform blocks of exactly the scene's counts (specialization constants 10 and 9):
+// a material read at an index all lanes share (the draw's own) is loaded once for all lanes, and
+// the loop over a known count of lights reads each light at a constant offset, once.
+#ifdef PRISM_UNIFORM_OBJECTS
+layout(constant_id = 9) const uint kLightCount = 0u;
+layout(constant_id = 10) const uint kMaterialCount = 1u;
+layout(std140, binding = PRISM_BIND_MATERIALS) uniform MaterialBlock { GpuMaterial materials[kMaterialCount]; };
+const uint kLightSlots = kLightCount + (kLightCount == 0u ? 1u : 0u);  // (an array has at least one)
+layout(std140, binding = PRISM_BIND_LIGHTS) uniform LightBlock { GpuLight lights[kLightSlots]; };
+uint lightCount() { return kLightCount; }
+#else
 layout(std430, binding = PRISM_BIND_MATERIALS) readonly buffer MaterialBlock { GpuMaterial materials[]; };
 layout(std430, binding = PRISM_BIND_LIGHTS) readonly buffer LightBlock { GpuLight lights[]; };
+uint lightCount() { return frame.counts.y; }
+#endif
 layout(binding = PRISM_BIND_ENV) uniform samplerCube envMap;  // RGBA32F with solid-angle weighted mips
 // Irradiance of the distant environment (intensity applied), computed on the host at load.
 layout(std140, binding = PRISM_BIND_ENV_SH) uniform EnvShBlock { GpuSH envSH; };  // (uniform: read once for all lanes, shade_main.glsl)
@@ -379,7 +393,7 @@ vec3 directLighting(GpuMaterial m, SurfaceModel s, vec3 p, vec3 N, vec3 V, bool 
   vec3 diffuseColor = m.baseColor.rgb * (1.0 - m.params.x) * (1.0 - m.params.w);
   float NdotV = max(dot(N, V), 1e-4);
   uint firstView = 0u;  // the light's first shadow view (PRISM_SHADOWS_MAP)
-  for (uint i = 0u; i < frame.counts.y; ++i) {
+  for (uint i = 0u; i < lightCount(); ++i) {
     GpuLight light = lights[i];
 #ifdef PRISM_SHADOW_MAPS
     uint lightViews = kShadowsOn == PRISM_SHADOWS_MAP ? uint(shadowViews[firstView].info.z) : 0u;

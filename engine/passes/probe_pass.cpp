@@ -10,7 +10,7 @@ namespace prism {
 ProbePass::ProbePass(const Context& ctx, uint32_t faceSize, uint32_t levels, const TraceFeatures& features)
     : ctx_(ctx),
       render_(createComputeProgram(ctx,
-                                   loadShader(ctx, objectsFitUniformBlock(ctx, features.objectCount) ? "probe_render_uniform.comp"
+                                   loadShader(ctx, sceneFitsUniformBlocks(ctx, features) ? "probe_render_uniform.comp"
                                                                                                       : "probe_render.comp"),
                                    sizeof(gpu::ProbePush),
                                    {PRISM_PROBE_GROUP, PRISM_PROBE_GROUP, 1}, features.constants())),

@@ -85,22 +85,28 @@ TraceFeatures traceFeatures(const Scene& scene, bool skipHero, bool shadows) {
     transmission = transmission || m.transmission > 0.0f;
   }
   return {shapeMask(scene, skipHero), sceneReadsSurfaceData(scene), sceneHasCoverage(scene), shadows && !scene.lights.empty(),
-          specular, transmission, walksTopLevel(scene), uint32_t(scene.objects.size())};
+          specular, transmission, walksTopLevel(scene), uint32_t(scene.objects.size()), uint32_t(scene.lights.size()),
+          uint32_t(scene.materials.size())};
 }
 
-bool objectsFitUniformBlock(const Context& ctx, size_t objectCount) {
-  return objectCount > 0 && objectCount * sizeof(gpu::GpuObject) <= ctx.limits().maxUniformBufferRange;
+bool sceneFitsUniformBlocks(const Context& ctx, const TraceFeatures& features) {
+  const uint64_t range = ctx.limits().maxUniformBufferRange;
+  return features.objectCount > 0 && features.objectCount * sizeof(gpu::GpuObject) <= range &&
+         uint64_t(std::max(features.lightCount, 1u)) * sizeof(gpu::GpuLight) <= range &&
+         uint64_t(std::max(features.materialCount, 1u)) * sizeof(gpu::GpuMaterial) <= range;
 }
 
 SceneGpu::SceneGpu(const Context& ctx, CommandRunner& runner, const Scene& scene)
     : frame_(createBuffer(ctx, sizeof(gpu::FrameUniforms), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, MemoryUse::Upload)),
       // Also uniform buffers (and the probe's, below): the shading pass and the probe render read
-      // them as one where they fit (objectsFitUniformBlock).
+      // them as one where they fit (sceneFitsUniformBlocks), as they read the materials and lights.
       objects_(createBuffer(ctx, arrayBytes<gpu::GpuObject>(scene.objects.size()), kStorage | VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT,
                             MemoryUse::Upload)),
-      materials_(createBuffer(ctx, arrayBytes<gpu::GpuMaterial>(scene.materials.size()), kStorage, MemoryUse::Upload)),
+      materials_(createBuffer(ctx, arrayBytes<gpu::GpuMaterial>(scene.materials.size()), kStorage | VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT,
+                              MemoryUse::Upload)),
       materialTextures_(createBuffer(ctx, arrayBytes<gpu::GpuMaterialTextures>(scene.materials.size()), kStorage, MemoryUse::Upload)),
-      lights_(createBuffer(ctx, arrayBytes<gpu::GpuLight>(scene.lights.size()), kStorage, MemoryUse::Upload)),
+      lights_(createBuffer(ctx, arrayBytes<gpu::GpuLight>(scene.lights.size()), kStorage | VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT,
+                           MemoryUse::Upload)),
       envSH_(createBuffer(ctx, sizeof(gpu::GpuSH), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, MemoryUse::Upload)),
       probeFrame_(createBuffer(ctx, sizeof(gpu::FrameUniforms), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, MemoryUse::Upload)),
       probeObjects_(createBuffer(ctx, arrayBytes<gpu::GpuObject>(scene.objects.size()), kStorage | VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT,

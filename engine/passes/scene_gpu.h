@@ -28,12 +28,13 @@ bool walksTopLevel(const Scene& scene);
 // shadows only where there are lights to cast them.
 TraceFeatures traceFeatures(const Scene& scene, bool skipHero, bool shadows);
 
-// Whether `objectCount` objects fit one uniform block on this device (maxUniformBufferRange): the
-// shading pass and the probe render then read them as one (shade_uniform.frag,
-// probe_render_uniform.comp; trace.glsl's PRISM_UNIFORM_OBJECTS), as llvmpipe reads a storage
-// buffer lane by lane where lanes may be inactive and a uniform block's element at an index the
-// lanes share once for all (measured: docs/BENCHMARKS.md).
-bool objectsFitUniformBlock(const Context& ctx, size_t objectCount);
+// Whether the scene's objects, lights and materials (their counts in `features`) each fit one
+// uniform block on this device (maxUniformBufferRange; a scene needs at least one object): the
+// shading pass and the probe render then read them as such (shade_uniform.frag,
+// probe_render_uniform.comp; PRISM_UNIFORM_OBJECTS in trace.glsl and scene.glsl), as llvmpipe
+// reads a storage buffer lane by lane where lanes may be inactive and a uniform block's element
+// at an index the lanes share, or at a constant one, once for all (measured: docs/BENCHMARKS.md).
+bool sceneFitsUniformBlocks(const Context& ctx, const TraceFeatures& features);
 
 class SceneGpu {
  public:

@@ -369,7 +369,6 @@ void ShadePass::prepare(const Scene& scene, const ShadingOptions& options, int i
     variants_.clear();
     objectCount_ = scene.objects.size();
   }
-  const bool uniform = options.uniformObjects && objectsFitUniformBlock(ctx_, objectCount_);
   std::optional<TraceFeatures> sceneFeatures;
   // The pipeline of variant v for object o (each once).
   auto make = [&](const Object& o, uint32_t v) {
@@ -379,6 +378,7 @@ void ShadePass::prepare(const Scene& scene, const ShadingOptions& options, int i
     const uint32_t shadowConstant = !shadowed ? PRISM_SHADOWS_OFF : map ? PRISM_SHADOWS_MAP : PRISM_SHADOWS_RAYS;
     if (!sceneFeatures) sceneFeatures = traceFeatures(scene, false, shadows);  // (the scene's: shared by its variants)
     const TraceFeatures& features = *sceneFeatures;
+    const bool uniform = options.uniformObjects && sceneFitsUniformBlocks(ctx_, features);
     const bool blend = (v & PRISM_VARIANT_BLEND) != 0;
     // Trace correction meets every shape too, and shades what the probe cannot see (textures,
     // coverage and specular as the scene has them).
@@ -395,7 +395,7 @@ void ShadePass::prepare(const Scene& scene, const ShadingOptions& options, int i
                          ((v & PRISM_VARIANT_TEXTURED) || (rays && features.surfaceData && (traced || features.coverage))) ? 1u : 0u,
                          rays && features.coverage ? 1u : 0u, shadowConstant,
                          (v & PRISM_VARIANT_SPECULAR) || (rays && features.specular) ? 1u : 0u, 0u, features.topLevel ? 1u : 0u,
-                         uniform ? uint32_t(objectCount_) : 1u}};
+                         uniform ? uint32_t(objectCount_) : 1u, features.lightCount, std::max(features.materialCount, 1u)}};
     const bool maps = (v & PRISM_VARIANT_SHADOW_MAP) != 0;
     const Shader& fragment = uniform ? (maps ? fragmentMapUniform_ : fragmentUniform_) : (maps ? fragmentMap_ : fragment_);
     variants_.emplace(key, createGraphicsProgram(ctx_, vertex_, fragment, state, sizeof(gpu::DrawPush)));

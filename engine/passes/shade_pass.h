@@ -50,8 +50,8 @@ struct ShadingOptions {
   // a shader whatever its lanes take, and its early depth test keeps the second draw off the
   // pixels the first drew. false: with shadow rays at every pixel (for comparison: the same image).
   bool splitShadowRays = true;
-  // The fragment shaders read the objects as a uniform block where they fit the device's
-  // maxUniformBufferRange (objectsFitUniformBlock, scene_gpu.h). false: as a storage buffer, for comparison
+  // The fragment shaders read the objects, lights and materials as uniform blocks where they fit the device's
+  // maxUniformBufferRange (sceneFitsUniformBlocks, scene_gpu.h). false: as storage buffers, for comparison
   // (the same image, within llvmpipe's rounding). Fixed for a renderer's life.
   bool uniformObjects = true;
 };

@@ -2,9 +2,11 @@
 // (constant 1), per-point surface data (2: textures or vertex colours), coverage (3: materials
 // that are not opaque), shadows (4: direct lights cast them), KHR_materials_specular (5),
 // transmission (6: the reference's walk through rough transparent objects), the top level over
-// the objects (7: walked, or every object tested in order). Code for what a scene
+// the objects (7: walked, or every object tested in order); the counts of objects, lights and
+// materials (8, 9, 10: the sizes of their uniform blocks, where a shader reads them as such). Code for what a scene
 // lacks is left out of the pipeline (and out of the driver's compile).
 #pragma once
+#include <algorithm>
 #include <cstdint>
 #include <vector>
 
@@ -21,9 +23,11 @@ struct TraceFeatures {
   bool transmission = false;  // a material transmits (6)
   bool topLevel = false;      // rays walk the top level over the objects (7; walksTopLevel)
   uint32_t objectCount = 0;   // the scene's objects (8: the size of their uniform block, where a shader reads one)
+  uint32_t lightCount = 0;    // its lights (9: the uniform build's loop bound)
+  uint32_t materialCount = 0; // its materials (10)
   std::vector<uint32_t> constants() const {
     return {0u, shapes, surfaceData ? 1u : 0u, coverage ? 1u : 0u, shadows ? 1u : 0u, specular ? 1u : 0u, transmission ? 1u : 0u,
-            topLevel ? 1u : 0u, objectCount > 0 ? objectCount : 1u};
+            topLevel ? 1u : 0u, std::max(objectCount, 1u), lightCount, std::max(materialCount, 1u)};
   }
 };
 

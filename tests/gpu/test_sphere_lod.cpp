@@ -142,11 +142,12 @@ TEST_F(GpuTest, ShadowRectsSplitADrawAndChangeNoPixel) {
 }
 
 // The shading pass's fragment shaders read the objects as a uniform block where they fit
-// (objectsFitUniformBlock: llvmpipe reads a storage buffer lane by lane): the image is the one
+// (sceneFitsUniformBlocks: llvmpipe reads a storage buffer lane by lane), and so the lights and
+// materials: the image is the one
 // the storage buffer gives, within llvmpipe's rounding (a cube lookup's last bit can change with
 // what its neighbouring lanes do), in a scene whose shadow rays, glass walk and analytic spheres
 // read every field of the objects: a rotated box, spheres, a glass hero, a ground, shadow rays.
-TEST_F(GpuTest, ObjectsReadAsAUniformBlockShadeAsFromTheStorageBuffer) {
+TEST_F(GpuTest, ObjectsLightsAndMaterialsReadAsUniformBlocksShadeAsFromStorageBuffers) {
   const prism::Scene scene = prism::parseScene(R"({"camera": {"position": [0, 2.5, 6], "target": [0, 0, 0], "fovY": 45},
       "environment": {"file": ")" + (prism::assetDirectory() / "env" / "studio_small_03_1k.hdr").string() + R"("},
       "materials": {"glass": {"baseColor": [0.9, 1, 0.9], "roughness": 0, "ior": 1.5, "transmission": 1},
@@ -158,12 +159,24 @@ TEST_F(GpuTest, ObjectsReadAsAUniformBlockShadeAsFromTheStorageBuffer) {
                    "rotation": [10, 35, 5]},
                   {"type": "sphere", "center": [-1.5, 1.4, -0.5], "radius": 0.4, "material": "gold"},
                   {"type": "sphere", "center": [0, -50, 0], "radius": 50, "material": "grey"}],
-      "lights": [{"type": "directional", "direction": [-0.3, -1, -0.4], "intensity": 2}],
+      "lights": [{"type": "directional", "direction": [-0.3, -1, -0.4], "intensity": 2},
+                 {"type": "point", "position": [1.5, 2.5, 1.5], "intensity": 6},
+                 {"type": "spot", "position": [-1, 3, 1], "direction": [0.3, -1, -0.2], "intensity": 8, "outerConeAngle": 40}],
       "probe": {"size": 16}})",
                                                "test", ".");
-  ASSERT_TRUE(prism::objectsFitUniformBlock(*ctx, scene.objects.size()));
-  EXPECT_FALSE(prism::objectsFitUniformBlock(*ctx, 0));
-  EXPECT_FALSE(prism::objectsFitUniformBlock(*ctx, ctx->limits().maxUniformBufferRange / sizeof(prism::gpu::GpuObject) + 1));
+  const prism::TraceFeatures features = prism::traceFeatures(scene, false, true);
+  EXPECT_EQ(features.lightCount, 3u);
+  EXPECT_EQ(features.materialCount, 4u);
+  ASSERT_TRUE(prism::sceneFitsUniformBlocks(*ctx, features));
+  const uint32_t range = ctx->limits().maxUniformBufferRange;
+  for (int tooMany = 0; tooMany < 4; ++tooMany) {  // no object, or one more than the range holds of each
+    prism::TraceFeatures f = features;
+    if (tooMany == 0) f.objectCount = 0;
+    if (tooMany == 1) f.objectCount = uint32_t(range / sizeof(prism::gpu::GpuObject) + 1);
+    if (tooMany == 2) f.lightCount = uint32_t(range / sizeof(prism::gpu::GpuLight) + 1);
+    if (tooMany == 3) f.materialCount = uint32_t(range / sizeof(prism::gpu::GpuMaterial) + 1);
+    EXPECT_FALSE(prism::sceneFitsUniformBlocks(*ctx, f)) << tooMany;
+  }
   prism::RenderSettings s;
   s.width = 160;
   s.height = 90;
