@@ -9,6 +9,7 @@
 #include "tools/plot.h"
 #include "tools/scene_bench.h"
 #include "tools/slicing_bench.h"
+#include "tools/startup_bench.h"
 
 namespace prism {
 namespace {
@@ -33,8 +34,8 @@ void printTable(const std::string& table) {
 
 void runBench(const BenchOptions& options, const std::string& part) {
   if (part != "prefilter" && part != "scenes" && part != "objects" && part != "floors" && part != "slicing" &&
-      part != "all")
-    throw Error("bench part '" + part + "' is none of prefilter, scenes, objects, floors, slicing, all");
+      part != "startup" && part != "all")
+    throw Error("bench part '" + part + "' is none of prefilter, scenes, objects, floors, slicing, startup, all");
   const bool write = !options.outDir.empty();
   if (write) requireDirectory(options.outDir);
   if (part == "prefilter" || part == "all") {
@@ -74,6 +75,13 @@ void runBench(const BenchOptions& options, const std::string& part) {
     const auto rows = runSlicingBench(so);
     printTable(formatSlicingBench(rows));
     if (write) writeSlicingBench(options.outDir, rows);
+  }
+  if (part == "startup" || part == "all") {
+    auto so = partOptions<StartupBenchOptions>(options);
+    so.scenes = options.sceneFiles;
+    const auto rows = runStartupBench(so);
+    printTable(formatStartupBench(rows));
+    if (write) writeStartupBench(options.outDir, rows);
   }
 }
 

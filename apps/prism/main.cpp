@@ -144,13 +144,14 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({16u, 32u, 64u, 128u, 256u}));
   bn->add_option("--output-size", bench.outputSize, "prefilter sweep: output face size (default 32, --quick 16)")
       ->check(CLI::IsMember({4u, 8u, 16u, 32u, 64u, 128u, 256u}));
-  bn->add_option("--scene", bench.sceneFiles, "scene sweep: these scene files (JSON, .gltf, .glb) instead of the demo scenes; slicing: the first instead of the dynamic demo")
+  bn->add_option("--scene", bench.sceneFiles, "scene sweep: these scene files (JSON, .gltf, .glb) instead of the demo scenes; slicing: the first instead of the dynamic demo; startup: these instead of the demo and the materials scene")
       ->check(CLI::ExistingFile);
   bn->add_option("--env", bench.env, "scene sweep: the environment of glTF scenes (default: the studio HDR)")->check(CLI::ExistingFile);
   std::string benchPart = "all";
   bn->add_option("--part", benchPart, "prefilter, scenes, objects (cost against the scene's object count), floors (each pass against this device's floor), "
-                 "slicing (a time-sliced probe against updating it every frame: time and image) or all (default)")
-      ->check(CLI::IsMember({"prefilter", "scenes", "objects", "floors", "slicing", "all"}));
+                 "slicing (a time-sliced probe against updating it every frame: time and image), startup (a renderer's pipelines and first "
+                 "frame, specialized before the driver and by it) or all (default)")
+      ->check(CLI::IsMember({"prefilter", "scenes", "objects", "floors", "slicing", "startup", "all"}));
 
   CLI11_PARSE(app, argc, argv);
 

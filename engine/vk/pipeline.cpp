@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <atomic>
+#include <chrono>
+#include <mutex>
 
 #include "vk/check.h"
 #include "vk/specialize.h"
@@ -68,6 +70,19 @@ struct Specialization {
   const VkSpecializationInfo* get() const { return entries.empty() ? nullptr : &info; }
 };
 
+using Clock = std::chrono::steady_clock;
+double msSince(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
+
+std::mutex statsMutex;
+PipelineCreationStats stats;
+
+void addStats(double specializeMs, double createMs) {
+  std::lock_guard lock(statsMutex);
+  ++stats.pipelines;
+  stats.specializeMs += specializeMs;
+  stats.createMs += createMs;
+}
+
 std::atomic<bool>& beforeDriver() {
   static std::atomic<bool> on{true};
   return on;
@@ -85,6 +100,7 @@ class StageCode {
       info_ = driver_.get();
       return;
     }
+    const Clock::time_point start = Clock::now();
     const std::vector<uint32_t> words = specializeSpirv(shader.words, constants, shader.name);
     VkShaderModuleCreateInfo smci{VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO};
     smci.codeSize = words.size() * sizeof(uint32_t);
@@ -93,22 +109,30 @@ class StageCode {
     VK_CHECK(vkCreateShaderModule(ctx.device(), &smci, nullptr, &m));
     owned_ = UniqueShaderModule(ctx.device(), m);
     module_ = m;
+    specializeMs_ = msSince(start);
   }
   StageCode(const StageCode&) = delete;
   StageCode& operator=(const StageCode&) = delete;
   VkShaderModule module() const { return module_; }
   const VkSpecializationInfo* specialization() const { return info_; }
+  double specializeMs() const { return specializeMs_; }
 
  private:
   Specialization driver_;
   UniqueShaderModule owned_;
   VkShaderModule module_ = VK_NULL_HANDLE;
   const VkSpecializationInfo* info_ = nullptr;
+  double specializeMs_ = 0.0;
 };
 }  // namespace
 
 void setSpecializeBeforeDriver(bool on) { beforeDriver() = on; }
 bool specializesBeforeDriver() { return beforeDriver(); }
+
+PipelineCreationStats pipelineCreationStats() {
+  std::lock_guard lock(statsMutex);
+  return stats;
+}
 
 Program createComputeProgram(const Context& ctx, const Shader& shader, uint32_t pushSize,
                              std::array<uint32_t, 3> localSize, const std::vector<uint32_t>& constants) {
@@ -130,7 +154,9 @@ Program createComputeProgram(const Context& ctx, const Shader& shader, uint32_t 
   cpci.stage.pSpecializationInfo = code.specialization();
   cpci.layout = p.layout;
   VkPipeline pipe;
+  const Clock::time_point start = Clock::now();
   VK_CHECK(vkCreateComputePipelines(ctx.device(), VK_NULL_HANDLE, 1, &cpci, nullptr, &pipe));
+  addStats(code.specializeMs(), msSince(start));
   p.pipeline = UniquePipeline(ctx.device(), pipe);
   p.bindPoint = VK_PIPELINE_BIND_POINT_COMPUTE;
   return p;
@@ -209,7 +235,9 @@ Program createGraphicsProgram(const Context& ctx, const Shader& vertex, const Sh
   gpci.pDynamicState = &dynamic;
   gpci.layout = p.layout;
   VkPipeline pipe;
+  const Clock::time_point start = Clock::now();
   VK_CHECK(vkCreateGraphicsPipelines(ctx.device(), VK_NULL_HANDLE, 1, &gpci, nullptr, &pipe));
+  addStats(vertexCode.specializeMs() + fragmentCode.specializeMs(), msSince(start));
   p.pipeline = UniquePipeline(ctx.device(), pipe);
   p.bindPoint = VK_PIPELINE_BIND_POINT_GRAPHICS;
   return p;

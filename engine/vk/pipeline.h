@@ -32,6 +32,15 @@ struct Program {
 void setSpecializeBeforeDriver(bool on);
 bool specializesBeforeDriver();
 
+// What creating pipelines has cost this process so far (every context, both kinds; host clock):
+// the SPIRV-Tools specialization and the driver's vkCreate*Pipelines. For the bench's startup part.
+struct PipelineCreationStats {
+  uint64_t pipelines = 0;
+  double specializeMs = 0.0;
+  double createMs = 0.0;
+};
+PipelineCreationStats pipelineCreationStats();
+
 // `pushSize` is sizeof the C++ push struct and `localSize` the workgroup size the C++ side divides
 // dispatches by: both are checked against the SPIR-V (a mismatch throws, naming the shader).
 // `constants`: specialization constants, constant_id i takes constants[i] (ids a shader does not

@@ -163,6 +163,16 @@ case $case_name in
     awk -F, 'NR > 1 && !($8 > 0 && $9 >= $8 && $8 >= $10 && $10 > 0 && $11 >= $10 && $13 >= $12 && ($2 == 6 ? $13 == 0 : $12 > 0)) { bad = 1 }
              END { exit bad }' "$work/slicing_bench.csv" || fail "a slicing time or error out of order"
     grep -q '^sliced 2/frame .*\(yes\|no\)$' "$work/slicing" || fail "the slicing table does not say whether the tolerance holds"
+    # Startup (quick: the demo at 160x90, the default path): its pipelines counted (the demo makes
+    # more than ten), their times positive, the first frame longer than their creation and a later frame.
+    "$prism" bench --quick --part startup --runs 1 --out-dir "$work" >"$work/startup"
+    for f in startup_bench.csv startup_bench.json; do [ -s "$work/$f" ] || fail "no $f"; done
+    head -1 "$work/startup_bench.csv" | grep -q '^scene,specialization,width,height,runs,pipelines,specialize_ms,create_ms,first_frame_ms,later_frame_ms$' ||
+      fail "startup CSV header"
+    [ "$(wc -l <"$work/startup_bench.csv")" -eq 2 ] || fail "expected 1 row of the quick startup part"
+    grep -q '^dynamic.json,SPIRV-Tools,160,90,1,' "$work/startup_bench.csv" || fail "no startup row for the demo"
+    awk -F, 'NR > 1 && !($6 > 10 && $7 > 0 && $8 > 0 && $9 > $8 && $9 > $10 && $10 > 0) { bad = 1 } END { exit bad }' \
+        "$work/startup_bench.csv" || fail "a startup count or time out of order"
     ;;
   gltf_scene)
     # The shipped glTF sample models as scenes (their own materials, cameras; the default studio
