@@ -16,6 +16,7 @@
 #include "io/environment_io.h"
 #include "io/paths.h"
 #include "passes/environment.h"
+#include "frame/renderer.h"
 #include "passes/prefilter_pass.h"
 #include "reference/kernel_fit.h"
 #include "reference/prefilter_reference.h"
@@ -30,9 +31,11 @@ struct Setting {
   uint32_t samples;
   float growth;
   uint32_t bright = 0;  // texels integrated exactly (the bright split); 0: off
+  uint32_t first = 0;   // level 1's own sample count (PrefilterSettings::firstLevelSamples); 0: samples
 };
 
-// "importance:64x2+64", "importance:1024", "kernel", "quadrature" (see BenchOptions::settings).
+// "importance:64x2+64", "importance:24/48x2+auto", "importance:1024", "kernel", "quadrature" (see
+// BenchOptions::settings).
 Setting parseSetting(const std::string& text) {
   const auto colon = text.find(':');
   Setting s{parseMethod(text.substr(0, colon)), 1024, 1.0f, 0};
@@ -42,8 +45,9 @@ Setting parseSetting(const std::string& text) {
     s.samples = 0;
     return s;
   }
-  if (colon == std::string::npos) throw Error("bench setting '" + text + "': expected importance:SAMPLES[xGROWTH][+BRIGHT]");
-  unsigned samples = 0, bright = 0;
+  const std::string form = "importance:[FIRST/]SAMPLES[xGROWTH][+BRIGHT]";
+  if (colon == std::string::npos) throw Error("bench setting '" + text + "': expected " + form);
+  unsigned samples = 0, bright = 0, first = 0;
   float growth = 1.0f;
   char x = 0, plus = 0;
   int used = 0;
@@ -51,12 +55,18 @@ Setting parseSetting(const std::string& text) {
   const char* c = rest.c_str();
   bool ok = std::sscanf(c, "%u%n", &samples, &used) == 1;
   c += used;
+  if (ok && *c == '/') {
+    first = samples;
+    ok = std::sscanf(c + 1, "%u%n", &samples, &used) == 1, c += 1 + used;
+  }
   if (ok && *c == 'x') ok = std::sscanf(c, "%c%f%n", &x, &growth, &used) == 2, c += used;
   if (ok && std::string(c) == "+auto") bright = kBrightAuto, c += 5;
   if (ok && *c == '+') ok = std::sscanf(c, "%c%u%n", &plus, &bright, &used) == 2, c += used;
-  if (!ok || *c != 0 || samples < 1 || samples > 65536 || !(growth >= 1.0f && growth <= 16.0f) || (bright > PRISM_BRIGHT_CAPACITY && bright != kBrightAuto))
-    throw Error("bench setting '" + text + "': expected importance:SAMPLES[xGROWTH][+BRIGHT] with 1 <= SAMPLES <= 65536, 1 <= GROWTH <= 16, BRIGHT auto or at most " +
+  if (!ok || *c != 0 || samples < 1 || samples > 65536 || first > 65536 || !(growth >= 1.0f && growth <= 16.0f) ||
+      (bright > PRISM_BRIGHT_CAPACITY && bright != kBrightAuto))
+    throw Error("bench setting '" + text + "': expected " + form + " with 1 <= SAMPLES <= 65536, FIRST at most 65536, 1 <= GROWTH <= 16, BRIGHT auto or at most " +
                 std::to_string(PRISM_BRIGHT_CAPACITY));
+  s.first = first;
   s.samples = samples;
   s.growth = growth;
   s.bright = bright;
@@ -95,8 +105,9 @@ void runSweep(Context& ctx, CommandRunner& runner, uint32_t sourceSize, uint32_t
     };
     std::vector<std::unique_ptr<Passes>> passes;
     for (const Setting& s : settings) {
-      std::unique_ptr<Passes> p(new Passes{
-          PrefilterPass(ctx, runner, PrefilterSettings{outputSize, 0, s.method, std::max(1u, s.samples), s.growth, {}, {}}), {}, {}});
+      PrefilterSettings ps{outputSize, 0, s.method, std::max(1u, s.samples), s.growth, {}, {}};
+      ps.firstLevelSamples = s.first;
+      std::unique_ptr<Passes> p(new Passes{PrefilterPass(ctx, runner, ps), {}, {}});
       p->plan = filterPlan(s.bright, p->prefilter, sourceSize);
       if (p->plan.split) p->split.emplace(ctx, s.bright);
       if (p->plan.moments) p->moments.emplace(ctx, gpuSource.cube, p->prefilter.quadratureFinestMip(sourceSize));
@@ -151,6 +162,7 @@ void runSweep(Context& ctx, CommandRunner& runner, uint32_t sourceSize, uint32_t
         row.brightListed = listed;
         row.samples = s.method == PrefilterMethod::Kernel ? 32 : s.method == PrefilterMethod::Quadrature ? 0 : s.samples;
         row.growth = s.growth;
+        row.firstSamples = s.method == PrefilterMethod::Importance ? s.first : 0;
         row.sourceSize = sourceSize;
         row.outputSize = outputSize >> l;
         row.level = l;
@@ -191,10 +203,13 @@ std::vector<PrefilterBenchRow> runPrefilterBench(const BenchOptions& options) {
       {PrefilterMethod::Importance, 64, 2.0f, 256},   {PrefilterMethod::Importance, 64, 4.0f, 256},
       {PrefilterMethod::Importance, 256, 4.0f, 1024},
       // The quadrature over the source's cells (bake's default): deterministic, no samples.
-      {PrefilterMethod::Quadrature, 0, 1.0f}};
+      {PrefilterMethod::Quadrature, 0, 1.0f},
+      // The default since 2026-12-23: 48 x 2 + auto with 24 samples at level 1 (48 x 2 + auto
+      // above is the one before).
+      {PrefilterMethod::Importance, RenderSettings{}.samples, RenderSettings{}.sampleGrowth, kAuto, RenderSettings{}.firstLevelSamples}};
   // At the dynamic probe's size (128 per face, 8 levels): the bright areas cover 4x the texels.
-  std::vector<Setting> probeSettings = {baseline, settings[3], settings[7], settings[10], settings[11], settings[14], settings[15]};
-  if (options.quick) settings = {settings[0], settings[3], settings[5], settings[6], settings[10], settings[14], settings[15]};
+  std::vector<Setting> probeSettings = {baseline, settings[3], settings[7], settings[10], settings[16], settings[11], settings[14], settings[15]};
+  if (options.quick) settings = {settings[0], settings[3], settings[5], settings[6], settings[10], settings[16], settings[14], settings[15]};
   const bool custom = !options.settings.empty() || options.sourceSize || options.outputSize;
   if (!options.settings.empty()) {
     settings = {baseline};
@@ -222,7 +237,8 @@ std::string formatPrefilterBench(const std::vector<PrefilterBenchRow>& rows) {
     double total = rows[i].splitMs, worst = 0.0, worstE = 0.0, worstER = 0.0;  // the split runs once per source
     std::string levels;
     for (; j < rows.size() && rows[j].env == rows[i].env && rows[j].sourceSize == rows[i].sourceSize && rows[j].method == rows[i].method &&
-           rows[j].samples == rows[i].samples && rows[j].growth == rows[i].growth && rows[j].bright == rows[i].bright;
+           rows[j].samples == rows[i].samples && rows[j].growth == rows[i].growth && rows[j].bright == rows[i].bright &&
+           rows[j].firstSamples == rows[i].firstSamples;
          ++j) {
       total += rows[j].ms;
       if (rows[j].level > 0) {
@@ -235,8 +251,9 @@ std::string formatPrefilterBench(const std::vector<PrefilterBenchRow>& rows) {
       levels += e;
     }
     const std::string size = std::to_string(rows[i].sourceSize) + ">" + std::to_string(rows[i].outputSize << rows[i].level);
-    std::snprintf(line, sizeof line, "%-24s %7s %-16s %7u %6.3g %6u %6u %9.2f %10.4f %9.4f %9.4f %s\n", rows[i].env.c_str(),
-                  size.c_str(), rows[i].method.c_str(), rows[i].samples, rows[i].growth, rows[i].bright, rows[i].brightListed, total, worst, worstE, worstER,
+    const std::string samples = (rows[i].firstSamples ? std::to_string(rows[i].firstSamples) + "/" : "") + std::to_string(rows[i].samples);
+    std::snprintf(line, sizeof line, "%-24s %7s %-16s %7s %6.3g %6u %6u %9.2f %10.4f %9.4f %9.4f %s\n", rows[i].env.c_str(),
+                  size.c_str(), rows[i].method.c_str(), samples.c_str(), rows[i].growth, rows[i].bright, rows[i].brightListed, total, worst, worstE, worstER,
                   levels.c_str());
     s << line;
     i = j;
@@ -250,18 +267,20 @@ void writePrefilterBench(const std::filesystem::path& dir, const std::vector<Pre
   std::error_code ec;
   if (!std::filesystem::is_directory(dir, ec)) throw Error(dir.string() + ": no such directory");
   std::ostringstream csv;  // written whole or not at all, below
-  csv << "env,method,samples,growth,bright,bright_listed,split_ms,source_size,output_size,level,roughness,ms,relative_rmse,energy_error,energy_error_vs_reference\n";
+  csv << "env,method,samples,growth,bright,bright_listed,split_ms,source_size,output_size,level,roughness,ms,relative_rmse,energy_error,"
+         "energy_error_vs_reference,first_level_samples\n";
   nlohmann::json j = nlohmann::json::array();
   for (const auto& r : rows) {
     csv << r.env << "," << r.method << "," << r.samples << "," << r.growth << "," << r.bright << "," << r.brightListed << "," << r.splitMs << ","
         << r.sourceSize << "," << r.outputSize
         << "," << r.level << "," << r.roughness << "," << r.ms << "," << r.relativeRMSE << "," << r.energyError << ","
-        << r.energyErrorVsReference << "\n";
+        << r.energyErrorVsReference << "," << r.firstSamples << "\n";
     j.push_back({{"env", r.env}, {"method", r.method}, {"samples", r.samples}, {"growth", r.growth},
                  {"bright", r.bright}, {"brightListed", r.brightListed}, {"splitMs", r.splitMs},
                  {"sourceSize", r.sourceSize}, {"outputSize", r.outputSize}, {"level", r.level},
                  {"roughness", r.roughness}, {"ms", r.ms}, {"relativeRMSE", r.relativeRMSE},
-                 {"energyError", r.energyError}, {"energyErrorVsReference", r.energyErrorVsReference}});
+                 {"energyError", r.energyError}, {"energyErrorVsReference", r.energyErrorVsReference},
+                 {"firstLevelSamples", r.firstSamples}});
   }
   writeTextAtomically(dir / "prefilter_bench.csv", "the benchmark results", csv.str());
   writeTextAtomically(dir / "prefilter_bench.json", "the benchmark results", j.dump(1) + "\n");

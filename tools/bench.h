@@ -14,8 +14,9 @@ struct BenchOptions {
   std::filesystem::path outDir;   // bench.csv and bench.json are written here (empty: not written)
   std::string device;
   uint32_t runs = 5;              // timed runs per setting (median reported)
-  // Prefilter settings to sweep instead of the built-in list, each "importance:S[xG][+B]" (S samples
-  // at level 1, growth G per level, B bright texels) or "kernel"; the baseline always runs first.
+  // Prefilter settings to sweep instead of the built-in list, each "importance:[F/]S[xG][+B]" (S
+  // samples at level 1, growth G per level, B bright texels; F: level 1's own count instead) or
+  // "kernel"; the baseline always runs first.
   std::vector<std::string> settings;
   // Face sizes of the prefilter sweep's source and output (0: 64 and 32, --quick 32 and 16).
   uint32_t sourceSize = 0, outputSize = 0;
@@ -27,7 +28,8 @@ struct BenchOptions {
 
 struct PrefilterBenchRow {
   std::string env, method;
-  uint32_t samples = 0;  // importance samples at level 1 (kernel: taps)
+  uint32_t samples = 0;  // importance samples (kernel: taps): level l >= 2 takes samples x growth^(l-1)
+  uint32_t firstSamples = 0;  // level 1's own count (0: samples)
   float growth = 1.0f;
   uint32_t bright = 0;   // texels integrated exactly by the bright split (0: off)
   double splitMs = 0.0;  // median time of the split, or of quadrature's cells (once per source, not per level)

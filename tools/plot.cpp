@@ -12,6 +12,7 @@
 #include "base/atomic_file.h"
 #include "base/error.h"
 #include "passes/bright_split_pass.h"
+#include "frame/renderer.h"
 #include "passes/prefilter_pass.h"
 
 namespace prism {
@@ -155,10 +156,12 @@ void plotPrefilterBench(const std::filesystem::path& png, const std::vector<Pref
   // internal baseline (1024 samples on every level, no split).
   std::map<std::string, std::map<std::string, Point>> byGroup;  // group -> setting -> point
   std::map<std::string, std::map<std::string, std::string>> familyOf, markOf;
-  const PrefilterSettings defaults;
+  const RenderSettings defaults;
   for (const PrefilterBenchRow& r : rows) {
     const bool single = r.method == "kernel" || r.method == "quadrature";  // one setting: a point, not a curve
-    std::string setting = single ? r.method : std::to_string(r.samples) + "x" + std::to_string(int(r.growth));
+    std::string setting = single ? r.method
+                                 : (r.firstSamples ? std::to_string(r.firstSamples) + "/" : "") + std::to_string(r.samples) + "x" +
+                                       std::to_string(int(r.growth));
     if (r.bright > 0) setting += "+b" + std::to_string(r.bright);
     const std::string group = r.env + "  " + std::to_string(r.sourceSize) + ">" + std::to_string(r.outputSize << r.level);
     Point& p = byGroup[group][setting];
@@ -171,8 +174,8 @@ void plotPrefilterBench(const std::filesystem::path& png, const std::vector<Pref
                                : r.bright == 0            ? "importance, growth x" + std::to_string(int(r.growth))
                                                    : "bright split + importance, growth x" + std::to_string(int(r.growth));
     if (!single && r.bright == 0 && r.samples == 1024 && r.growth == 1.0f) markOf[group][setting] = "baseline";
-    if (!single && r.samples == defaults.samples && r.growth == defaults.sampleGrowth &&
-        r.bright == brightTexelsFor(kBrightAuto, r.sourceSize))
+    if (!single && r.samples == defaults.samples && r.growth == defaults.sampleGrowth && r.firstSamples == defaults.firstLevelSamples &&
+        r.bright == brightTexelsFor(defaults.brightTexels, r.sourceSize))
       markOf[group][setting] = "default";
   }
   std::vector<Panel> panels;

@@ -61,8 +61,10 @@ int main(int argc, char** argv) {
   cap->add_option("--dump-probe", capture.dumpProbe, "also write the last frame's probe, prefiltered for the file: at OpenEXR's own pixel directions, with bake's sampling (OpenEXR cube, .exr)");
   cap->add_option("--method", captureMethod, "prefilter method: importance, kernel or quadrature (default importance)")
       ->check(CLI::IsMember({"importance", "kernel", "quadrature"}));
-  cap->add_option("--samples", capture.render.samples, "importance samples per texel at level 1 (default 48)")
+  cap->add_option("--samples", capture.render.samples, "importance samples per texel: level l >= 2 takes samples x growth^(l-1) (default 48)")
       ->check(CLI::Range(1u, 65536u));
+  cap->add_option("--first-samples", capture.render.firstLevelSamples, "importance samples per texel at level 1 (0: --samples; default 24)")
+      ->check(CLI::Range(0u, 65536u));
   cap->add_option("--growth", capture.render.sampleGrowth, "importance samples grow by this factor per level (default 2)")
       ->check(prism::cli::finiteRange(1.0, 4.0));
   addBrightOption(cap, capture.render.brightTexels,
@@ -138,7 +140,7 @@ int main(int argc, char** argv) {
   bn->add_option("--device", bench.device, "Vulkan device (see capture --help)");
   bn->add_option("--settings", bench.settings,
                  "prefilter settings to sweep instead of the built-in list (the baseline still runs first): "
-                 "importance:SAMPLES[xGROWTH][+BRIGHT] or kernel, e.g. importance:64x2+64")
+                 "importance:[FIRST/]SAMPLES[xGROWTH][+BRIGHT] (FIRST: level 1's own count) or kernel, e.g. importance:64x2+64, importance:24/48x2+auto")
       ->delimiter(',');
   bn->add_option("--source-size", bench.sourceSize, "prefilter sweep: source face size (default 64, --quick 32)")
       ->check(CLI::IsMember({16u, 32u, 64u, 128u, 256u}));

@@ -32,9 +32,12 @@ Renderer::Renderer(const Context& ctx, const Scene& scene, const RenderSettings&
       sceneGpu_(ctx, runner_, scene),
       probe_(ctx, probeSize_, mipCount(probeSize_), traceFeatures(scene, true, settings.shading.shadows)),
       plan_(settings.everything ? FramePlan{} : framePlan(scene, chainLength(scene, settings, probeSize_))),
-      prefilter_(ctx, runner_,
-                 {probeSize_, chainLength(scene, settings, probeSize_), settings.method, settings.samples, settings.sampleGrowth,
-                  {}, plan_.levels}),
+      prefilter_(ctx, runner_, [&] {
+        PrefilterSettings p{probeSize_, chainLength(scene, settings, probeSize_), settings.method, settings.samples, settings.sampleGrowth,
+                            {}, plan_.levels};
+        p.firstLevelSamples = settings.firstLevelSamples;
+        return p;
+      }()),
       filter_(filterPlan(settings.brightTexels, prefilter_, probeSize_)),
       split_(filter_.split ? std::make_optional<BrightSplitPass>(ctx, settings.brightTexels) : std::nullopt),
       moments_(filter_.moments ? std::make_optional<CubeMoments>(ctx, probe_.cube(), prefilter_.quadratureFinestMip(probeSize_))

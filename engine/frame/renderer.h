@@ -58,6 +58,11 @@ struct RenderSettings {
   PrefilterMethod method = PrefilterMethod::Importance;
   uint32_t samples = PrefilterSettings{}.samples;  // importance samples per texel at level 1
   float sampleGrowth = PrefilterSettings{}.sampleGrowth;  // per level
+  // Level 1's own count (PrefilterSettings::firstLevelSamples; 0: samples). Level 1 is the sharpest
+  // filtered level: its lobe leaves little noise, and it has the most texels, so it costs the
+  // most; 24 samples keep it under the rougher levels' error (docs/BENCHMARKS.md, "The first
+  // level's own sample count").
+  uint32_t firstLevelSamples = 24;
   // Integrated exactly, the rest sampled (PrefilterSettings: 0 off, kBrightAuto scaled with the probe)
   uint32_t brightTexels = kBrightAuto;
   uint32_t levels = 0;    // prefiltered levels; 0: the scene's probe.levels (whose 0 is the whole chain)

@@ -55,6 +55,7 @@ PrefilterPass::PrefilterPass(const Context& ctx, CommandRunner& runner, const Pr
                 std::to_string(mipCount(settings_.size)) + " for size " + std::to_string(settings_.size));
   if (settings_.method == PrefilterMethod::Importance && (settings_.samples == 0 || settings_.samples > 65536))
     throw Error("prefilter sample count must be in 1..65536");
+  if (settings_.firstLevelSamples > 65536) throw Error("prefilter first-level sample count must be in 0..65536");
   if (!(settings_.sampleGrowth >= 1.0f && settings_.sampleGrowth <= 16.0f))  // (NaN fails too)
     throw Error("prefilter sample growth must be a finite number in 1..16");
   for (float k : {settings_.kappa, settings_.sharpKappa, settings_.farKappa, settings_.sharpFarKappa})
@@ -106,6 +107,7 @@ PrefilterPass::PrefilterPass(const Context& ctx, CommandRunner& runner, const Pr
 
 uint32_t PrefilterPass::samplesAtLevel(uint32_t level) const {
   if (level == 0) return 1;
+  if (level == 1 && settings_.firstLevelSamples > 0) return settings_.firstLevelSamples;
   double n = double(settings_.samples) * std::pow(double(settings_.sampleGrowth), double(level - 1));
   return uint32_t(std::clamp(n, 1.0, 65536.0));
 }

@@ -52,6 +52,9 @@ struct PrefilterSettings {
   // little weight beyond a few texels, use the sharp pair (measured: docs/BENCHMARKS.md).
   float kappa = 0.3f, farKappa = 0.6f;
   float sharpKappa = 0.8f, sharpFarKappa = 0.9f;
+  // Level 1's own importance sample count (0: the rule above, `samples`; the frame's default is 24,
+  // RenderSettings). Levels 2 and on keep samples * growth^(l-1).
+  uint32_t firstLevelSamples = 0;
 };
 
 // Perceptual roughness of level `level` out of `levels`: level / (levels - 1) (0 for one level).

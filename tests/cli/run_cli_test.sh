@@ -115,18 +115,23 @@ case $case_name in
     for f in prefilter_bench.csv prefilter_bench.json prefilter_speed_vs_error.png; do [ -s "$work/$f" ] || fail "no $f"; done
     oiiotool --info "$work/prefilter_speed_vs_error.png" | grep -q 'png' || fail "the picture is not a PNG"
     head -1 "$work/prefilter_bench.csv" | grep -q '^env,method,samples,growth,bright,bright_listed,split_ms,' || fail "CSV header"
-    # 2 environments x 7 settings x 5 levels (16 per face), one header line
-    [ "$(wc -l <"$work/prefilter_bench.csv")" -eq 71 ] || fail "expected 70 CSV rows, got $(($(wc -l <"$work/prefilter_bench.csv") - 1))"
+    # 2 environments x 8 settings x 5 levels (16 per face), one header line
+    [ "$(wc -l <"$work/prefilter_bench.csv")" -eq 81 ] || fail "expected 80 CSV rows, got $(($(wc -l <"$work/prefilter_bench.csv") - 1))"
     # column 12 the time, 13 the relative RMSE, 14 and 15 the energy errors
     awk -F, 'NR > 1 && !($12 > 0 && $13 >= 0 && $13 < 10 && $14 > -1 && $14 < 1 && $15 > -1 && $15 < 1) { bad = 1 } END { exit bad }' \
         "$work/prefilter_bench.csv" || fail "a time or an error that is not finite"
     sed -n 2p "$work/table" | grep -q 'importance  *1024 ' || fail "the baseline is not the first row"
-    grep -q 'importance+split  *48  *2  *128' "$work/table" || fail "no row for the default setting (48 x 2 + auto)"
+    grep -q 'importance+split  *48  *2  *128' "$work/table" || fail "no row for the previous default setting (48 x 2 + auto)"
+    grep -q 'importance+split  *24/48  *2  *128' "$work/table" || fail "no row for the default setting (24 at level 1, 48 x 2 + auto)"
+    # the first level's own count: its rows carry it in the CSV's last column, level 1 faster than 48's
+    awk -F, 'NR > 1 && $2 == "importance+split" && $3 == 48 && $16 == 24 { n++ } END { exit n != 10 }' "$work/prefilter_bench.csv" ||
+      fail "the default's rows do not say 24 samples at level 1"
     grep -q 'quadrature  *0  *1  *0' "$work/table" || fail "no row for bake's quadrature"
     "$prism" bench --part prefilter --runs 1 --settings importance:16x2+auto --source-size 16 --output-size 8 >"$work/custom"
     # the header, the baseline and the one setting per environment, the note on the reference (2 lines)
     [ "$(grep -c . "$work/custom")" -eq 9 ] || fail "a custom sweep has the baseline and its one setting per environment"
     expect_error "bench setting 'importance:12q'" bench --part prefilter --settings importance:12q
+    expect_error "bench setting 'importance:24/'" bench --part prefilter --settings importance:24/
     # The object sweep: a row per scene size with finite times, the scenes it measured written
     # beside its CSV and JSON (a capture of the largest runs, validation-clean).
     "$prism" bench --quick --part objects --runs 1 --out-dir "$work" >"$work/objects"

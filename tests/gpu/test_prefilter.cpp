@@ -39,9 +39,12 @@ struct Result {
 };
 
 Result prefilter(prism::Context& ctx, prism::CommandRunner& runner, const prism::CubeImage& source, uint32_t size,
-                 prism::PrefilterMethod method, uint32_t samples, float growth = 2.0f, uint32_t bright = 64) {
+                 prism::PrefilterMethod method, uint32_t samples, float growth = 2.0f, uint32_t bright = 64,
+                 uint32_t firstLevelSamples = 0) {
   prism::EnvironmentMap env = prism::uploadEnvironment(ctx, runner, source);
-  prism::PrefilterPass pass(ctx, runner, {size, 0, method, samples, growth, {}, {}});
+  prism::PrefilterSettings settings{size, 0, method, samples, growth, {}, {}};
+  settings.firstLevelSamples = firstLevelSamples;
+  prism::PrefilterPass pass(ctx, runner, settings);
   prism::IrradiancePass irradiance(ctx);
   const prism::FilterPlan plan = prism::filterPlan(bright, pass, source.size);
   std::optional<prism::BrightSplitPass> split;
@@ -270,7 +273,8 @@ TEST_F(GpuTest, DefaultPrefilterMeetsOnePercentAtTheDynamicProbesSize) {
   // would take longer than the rest of this file); measured 0.69-0.89 %, tolerance 1.2 %.
   prism::CubeImage source = reducedEnvironment("studio_small_03_1k.hdr", 128);
   const prism::RenderSettings defaults;
-  Result r = prefilter(*ctx, *runner, source, 128, defaults.method, defaults.samples, defaults.sampleGrowth, defaults.brightTexels);
+  Result r = prefilter(*ctx, *runner, source, 128, defaults.method, defaults.samples, defaults.sampleGrowth, defaults.brightTexels,
+                       defaults.firstLevelSamples);
   ASSERT_EQ(r.levels.levels.size(), 8u);
   ref::Environment env = ref::fromCube(source);
   double worst = 0.0;
@@ -281,6 +285,29 @@ TEST_F(GpuTest, DefaultPrefilterMeetsOnePercentAtTheDynamicProbesSize) {
     worst = std::max(worst, err);
   }
   std::printf("  studio at 128 per face, default setting: worst relative RMSE over levels 2-7 %.4f\n", worst);
+}
+
+TEST_F(GpuTest, DefaultFirstLevelMeetsOnePercentOnEveryEnvironment) {
+  // The renderer's default level 1 (RenderSettings::firstLevelSamples: 24 samples, not the 48 the
+  // rule gives) on all three environments, the sun's included, at the bench's first size (64 per
+  // face in, 32 out): every level against the CPU reference, level 1 with its fewer samples under
+  // 1 % like the rest (measured 0.1-0.7 %; the rule's 48 samples 0.1-0.4 %), and level 1 cheaper
+  // in samples than the rule would make it.
+  const prism::RenderSettings defaults;
+  ASSERT_GT(defaults.firstLevelSamples, 0u);
+  ASSERT_LT(defaults.firstLevelSamples, defaults.samples);
+  for (const char* name : {"studio_small_03_1k.hdr", "rooitou_park_1k.hdr", "kerner_latlong_1k.exr"}) {
+    prism::CubeImage source = reducedEnvironment(name, 64);
+    Result r = prefilter(*ctx, *runner, source, 32, defaults.method, defaults.samples, defaults.sampleGrowth, defaults.brightTexels,
+                         defaults.firstLevelSamples);
+    ref::Environment env = ref::fromCube(source);
+    const uint32_t levels = uint32_t(r.levels.levels.size());
+    for (uint32_t l = 1; l < levels; ++l) {
+      const double err = ref::relativeRMSE(r.levels.levels[l], ref::prefilterCube(env, 32 >> l, ref::levelRoughness(l, levels)));
+      EXPECT_LT(err, 0.01) << name << " level " << l;
+      if (l == 1) std::printf("  %s, level 1 at %u samples: relative RMSE %.4f\n", name, defaults.firstLevelSamples, err);
+    }
+  }
 }
 
 TEST(BrightSplit, AutoTexelCountGrowsWithTheFaceArea) {
