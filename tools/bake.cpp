@@ -34,7 +34,6 @@ BakeReport runBake(const BakeOptions& options) {
   // its own direction, nothing is resampled on the way into the file.
   PrefilterSettings settings{options.size, options.levels, options.method, options.samples, options.sampleGrowth, {}, {}, PRISM_GRID_EDGES};
   settings.kappa = options.kappa;
-  settings.firstLevelSamples = options.firstLevelSamples;
   PrefilterPass prefilter(ctx, runner, settings);
   IrradiancePass irradiance(ctx, IrradiancePass::kFileFace);  // the file's attribute: from a fine level
   const uint32_t srcSize = source.cube.desc.width;

@@ -19,7 +19,6 @@ struct BakeOptions {
   PrefilterMethod method = PrefilterMethod::Quadrature;
   uint32_t samples = 256;     // importance sampling (not the default method): the accurate setting (docs/BENCHMARKS.md)
   float sampleGrowth = 4.0f;
-  uint32_t firstLevelSamples = 0;  // level 1 too by the rule (PrefilterSettings::firstLevelSamples)
   float kappa = 0.3f;  // quadrature (PrefilterSettings::kappa)
   // Integrated exactly (PrefilterSettings::brightTexels; 0: off): offline, as many as the list holds.
   uint32_t brightTexels = PRISM_BRIGHT_CAPACITY;

@@ -100,7 +100,7 @@ CaptureReport runCapture(const CaptureOptions& options) {
       file.method = offline.method;
       file.samples = offline.samples;
       file.sampleGrowth = offline.sampleGrowth;
-      file.firstLevelSamples = offline.firstLevelSamples;
+      file.firstLevelSamples = 0;  // level 1 by bake's rule too, not the frame's own count
       file.kappa = offline.kappa;
       std::optional<Scene> whole;  // (the renderer keeps a reference to its scene)
       std::optional<Renderer> once;

@@ -363,11 +363,13 @@ void ShadePass::prepare(const Scene& scene, const ShadingOptions& options, int i
   const bool lit = options.shadows && !scene.lights.empty();
   const bool shadows = lit && !map;
   findReceivers(scene, options, time);
-  // The variants are made for the scene's object count (the uniform block's size): a scene of
-  // another count (a renderer keeps its scene's) makes them anew.
-  if (scene.objects.size() != objectCount_) {
+  // The variants are made for the scene's counts of objects, lights and materials (their uniform
+  // blocks' sizes, the light loop's bound): a scene of other counts (a renderer keeps its scene's)
+  // makes them anew.
+  const std::array<size_t, 3> counts{scene.objects.size(), scene.lights.size(), scene.materials.size()};
+  if (counts != madeFor_) {
     variants_.clear();
-    objectCount_ = scene.objects.size();
+    madeFor_ = counts;
   }
   std::optional<TraceFeatures> sceneFeatures;
   // The pipeline of variant v for object o (each once).
@@ -395,7 +397,7 @@ void ShadePass::prepare(const Scene& scene, const ShadingOptions& options, int i
                          ((v & PRISM_VARIANT_TEXTURED) || (rays && features.surfaceData && (traced || features.coverage))) ? 1u : 0u,
                          rays && features.coverage ? 1u : 0u, shadowConstant,
                          (v & PRISM_VARIANT_SPECULAR) || (rays && features.specular) ? 1u : 0u, 0u, features.topLevel ? 1u : 0u,
-                         uniform ? uint32_t(objectCount_) : 1u, features.lightCount, std::max(features.materialCount, 1u)}};
+                         uniform ? features.objectCount : 1u, features.lightCount, std::max(features.materialCount, 1u)}};
     const bool maps = (v & PRISM_VARIANT_SHADOW_MAP) != 0;
     const Shader& fragment = uniform ? (maps ? fragmentMapUniform_ : fragmentUniform_) : (maps ? fragmentMap_ : fragment_);
     variants_.emplace(key, createGraphicsProgram(ctx_, vertex_, fragment, state, sizeof(gpu::DrawPush)));

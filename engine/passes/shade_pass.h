@@ -1,6 +1,7 @@
 // The graphics pass: the environment behind everything, then the objects rasterized with
 // dynamic rendering into an HDR target, shaded with the frame's probe.
 #pragma once
+#include <array>
 #include <map>
 #include <vector>
 
@@ -133,7 +134,7 @@ class ShadePass {
   Program sky_;
   Shader vertex_, fragment_, fragmentMap_;  // shade.frag, shade_map.frag (with the shadow maps)
   Shader fragmentUniform_, fragmentMapUniform_;  // the same with the objects a uniform block (uniformObjects)
-  size_t objectCount_ = 0;  // of the scene the variants were made for (their uniform block's size)
+  std::array<size_t, 3> madeFor_{};  // the objects, lights and materials of the scene the variants were made for
   std::map<uint64_t, Program> variants_;  // by variant and shape
   std::vector<VkRect2D> rects_;  // shadowRects' of the object being drawn
   bool splits(const Scene& scene, const ShadingOptions& options, uint32_t object, int inside) const;

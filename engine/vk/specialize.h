@@ -4,7 +4,7 @@
 //
 // Why: lavapipe (Mesa 22.3) inlines and optimizes the whole module before the constants remove
 // anything, so every variant of the shading pass's uber-shader cost ~5 s to create; the module
-// specialized here takes a few milliseconds (docs/BENCHMARKS.md, "Pipeline creation"). On a GPU
+// specialized here takes a few milliseconds (docs/BENCHMARKS.md, "Pipelines specialized before the driver"). On a GPU
 // the driver gets the smaller module too. The values are the same either way (Vulkan's
 // specialization is substitution; the passes here change no arithmetic).
 #pragma once
