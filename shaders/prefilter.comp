@@ -28,6 +28,13 @@ layout(push_constant) uniform PushBlock { PrefilterPush pc; };
 // The method (PRISM_PREFILTER_*): a pipeline of its own per method, so that
 // none carries another's code (lavapipe runs masked branches' code too).
 layout(constant_id = 0) const uint kMethod = PRISM_PREFILTER_IMPORTANCE;
+// Importance, a lane per texel: the level's samples as a table made once (PrefilterPass), their
+// count a constant (0: each sample made where it is taken). Every lane takes the same sample at the
+// same step, so each is read once from a uniform block at a known place for all lanes, where
+// making it costs a sample's arithmetic per lane (hammersley, sampleGgx, sampleLod).
+layout(constant_id = 2) const uint kTableSamples = 0u;
+const uint kTableSize = kTableSamples > 0u ? kTableSamples : 1u;
+layout(std140, binding = PRISM_BIND_SAMPLE_TABLE) uniform SampleTableBlock { vec4 sampleTable[kTableSize]; };
 
 vec3 finiteHalf(vec3 c) {
   c = mix(c, vec3(0.0), isnan(c));
@@ -55,6 +62,17 @@ vec4 importanceSum(vec3 R, uint first, uint stride, uint count) {
     float pdf = hD.w * 0.25;
     float lod = min(sampleLod(pdf, count, float(pc.sourceSize), pc.lodBias), maxLod);
     sum += vec4(textureLod(source, frame * l, lod).rgb * NdotL, NdotL);
+  }
+  return sum;
+}
+
+// The same from the level's table: (sum of L n.l, sum of n.l) over the samples above the horizon.
+vec4 tableSum(vec3 R) {
+  mat3 frame = basisAround(R);
+  vec4 sum = vec4(0.0);
+  for (uint i = 0u; i < kTableSamples; ++i) {
+    const vec4 s = sampleTable[i];
+    sum += vec4(textureLod(source, frame * s.xyz, s.w).rgb * s.z, s.z);
   }
   return sum;
 }
@@ -256,7 +274,7 @@ void main() {
                              : textureLod(source, R, max(0.0, log2(sourceSize / float(n)))).rgb;
     weight = 1.0;
   } else if (kMethod == PRISM_PREFILTER_IMPORTANCE) {
-    vec4 s = importanceSum(R, 0u, 1u, pc.count);
+    vec4 s = kTableSamples > 0u ? tableSum(R) : importanceSum(R, 0u, 1u, pc.count);
     sum = s.rgb;
     weight = s.a;
   } else {

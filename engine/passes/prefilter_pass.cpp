@@ -96,6 +96,21 @@ PrefilterPass::PrefilterPass(const Context& ctx, CommandRunner& runner, const Pr
   taps_ = createBuffer(ctx, taps.size() * sizeof(gpu::GpuTap), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, MemoryUse::Upload);
   std::memcpy(taps_.mapped, taps.data(), taps.size() * sizeof(gpu::GpuTap));
 
+  // Importance samples as tables where a lane filters a texel (the others make theirs as they go).
+  emptyTable_ = createBuffer(ctx, sizeof(glm::vec4), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, MemoryUse::Upload);
+  std::memset(emptyTable_.mapped, 0, sizeof(glm::vec4));
+  tableSamples_.assign(settings_.levels, 0u);
+  for (uint32_t level = 1; level < settings_.levels; ++level) {
+    if (!settings_.sampleTables || settings_.method != PrefilterMethod::Importance || perGroup(level) || !computes(level)) continue;
+    const uint32_t n = uint32_t(sampleTable(level, settings_.size, mipCount(settings_.size), kLodBias).size());
+    if (n == 0 || uint64_t(n) * sizeof(glm::vec4) > ctx.limits().maxUniformBufferRange) continue;
+    tableSamples_[level] = n;
+    if (!tablePrograms_.count(n))
+      tablePrograms_.emplace(n, createComputeProgram(ctx, loadShader(ctx, "prefilter.comp"), sizeof(gpu::PrefilterPush),
+                                                     {PRISM_PREFILTER_GROUP, PRISM_PREFILTER_GROUP, 1},
+                                                     {PRISM_PREFILTER_IMPORTANCE, 1u, n}));
+  }
+
   // Levels never computed still need the layout the shading pass's descriptor names.
   if (!settings_.computedLevels.empty()) {
     VkCommandBuffer cmd = runner.begin();
@@ -110,6 +125,35 @@ uint32_t PrefilterPass::samplesAtLevel(uint32_t level) const {
   if (level == 1 && settings_.firstLevelSamples > 0) return settings_.firstLevelSamples;
   double n = double(settings_.samples) * std::pow(double(settings_.sampleGrowth), double(level - 1));
   return uint32_t(std::clamp(n, 1.0, 65536.0));
+}
+
+bool PrefilterPass::perGroup(uint32_t level) const {
+  // A group per texel when a lane per texel would leave the device idle: fewer texels than a
+  // group has lanes (3 x 3 a face and below) and enough samples to split (the same sums, in
+  // another order). With the sample tables a lane per texel is the faster down to 4 x 4 a face
+  // (measured on lavapipe: docs/BENCHMARKS.md, "Importance samples from a table").
+  constexpr uint32_t lanes = PRISM_PREFILTER_GROUP * PRISM_PREFILTER_GROUP;
+  const uint32_t n = std::max(1u, settings_.size >> level);
+  return settings_.method == PrefilterMethod::Importance && level > 0 && 6 * n * n < lanes && samplesAtLevel(level) >= 4 * lanes;
+}
+
+std::vector<glm::vec4> PrefilterPass::sampleTable(uint32_t level, uint32_t sourceSize, uint32_t sourceLevels, float bias) const {
+  // As importanceSum (prefilter.comp) makes them, in the same float arithmetic (ggx.h is shared).
+  const uint32_t count = samplesAtLevel(level);
+  const float r = levelRoughness(level, levels());
+  const float a = std::max(r * r, 1e-4f);
+  const float maxLod = float(sourceLevels) - 1.0f;
+  std::vector<glm::vec4> table;
+  table.reserve(count);
+  for (uint32_t i = 0; i < count; ++i) {
+    const glm::vec4 hD = gpu::sampleGgx(gpu::hammersley(i, count), a);
+    const glm::vec3 h(hD);
+    const glm::vec3 l = 2.0f * h.z * h - glm::vec3(0.0f, 0.0f, 1.0f);
+    if (l.z <= 0.0f) continue;
+    const float pdf = hD.w * 0.25f;
+    table.emplace_back(l, std::min(gpu::sampleLod(pdf, count, float(sourceSize), bias), maxLod));
+  }
+  return table;
 }
 
 float PrefilterPass::kappaAtLevel(uint32_t level) const {
@@ -186,7 +230,27 @@ void PrefilterPass::recordLevels(VkCommandBuffer cmd, const Image& source, VkSam
     while (same + 1 < sourceLevels && (sourceSize >> same) > n) ++same;
     const bool fetch = level == 0 && (sourceSize >> same) == n && settings_.grid == PRISM_GRID_CENTRES;
     const uint32_t block = cells ? quadratureBlock(level) : 1u;
-    const Program& program = level == 0 ? mirrorProgram_ : block == 2u ? blockPrograms_.at(0) : block == 4u ? blockPrograms_.at(1) : program_;
+    const uint32_t tableLength = level > 0 ? tableSamples_.at(level) : 0u;
+    const Program& program = level == 0       ? mirrorProgram_
+                             : block == 2u    ? blockPrograms_.at(0)
+                             : block == 4u    ? blockPrograms_.at(1)
+                             : tableLength > 0 ? tablePrograms_.at(tableLength)
+                                               : program_;
+    const uint32_t readLevels = residual ? split->residual->desc.mipLevels : sourceLevels;
+    VkBuffer table = emptyTable_.buffer;
+    if (tableLength > 0) {
+      const float bias = residual ? kSplitLodBias : kLodBias;
+      const auto key = std::make_tuple(level, sourceSize, readLevels, bias);
+      auto it = tables_.find(key);
+      if (it == tables_.end()) {  // (once per source size: kept for the pass's life, as a frame in flight may read it)
+        const std::vector<glm::vec4> samples = sampleTable(level, sourceSize, readLevels, bias);
+        if (samples.size() != tableLength) throw Error("PrefilterPass: a sample table's length changed with its source");
+        Buffer b = createBuffer(ctx_, samples.size() * sizeof(glm::vec4), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, MemoryUse::Upload);
+        std::memcpy(b.mapped, samples.data(), samples.size() * sizeof(glm::vec4));
+        it = tables_.emplace(key, std::move(b)).first;
+      }
+      table = it->second.buffer;
+    }
     bindProgram(ctx_, cmd, program,
                 {Bind::sampled(PRISM_BIND_SOURCE, residual ? split->residual->view.get() : source.view.get(), sampler),
                  cells ? Bind::sampled(PRISM_BIND_SOURCE_VIEW, moments->powerLayers(), moments->sampler())
@@ -195,15 +259,10 @@ void PrefilterPass::recordLevels(VkCommandBuffer cmd, const Image& source, VkSam
                  cells ? Bind::sampled(PRISM_BIND_MOMENTS, moments->cellLayers(), moments->sampler())
                        : Bind::sampled(PRISM_BIND_MOMENTS, source.mipViews.at(same), sampler_),
                  Bind::buf(PRISM_BIND_KERNEL, taps_.buffer), Bind::buf(PRISM_BIND_BRIGHT, residual ? split->list : emptyList_.buffer),
-                 Bind::storage(PRISM_BIND_TARGET, cube_.mipViews[level])});
-    const uint32_t readLevels = residual ? split->residual->desc.mipLevels : sourceLevels;
+                 Bind::storage(PRISM_BIND_TARGET, cube_.mipViews[level]), Bind::buf(PRISM_BIND_SAMPLE_TABLE, table)});
     const uint32_t method = level == 0 ? PRISM_PREFILTER_MIRROR : methodConstant(settings_.method);
     const uint32_t count = settings_.method == PrefilterMethod::Kernel ? levelTaps_[level].second : samplesAtLevel(level);
-    // A group per texel when a lane per texel would leave the device idle: fewer texels than
-    // lanes x 8 and enough samples to split (the same sums, in another order; measured on lavapipe,
-    // docs/BENCHMARKS.md).
-    constexpr uint32_t lanes = PRISM_PREFILTER_GROUP * PRISM_PREFILTER_GROUP;
-    const bool perGroup = method == PRISM_PREFILTER_IMPORTANCE && 6 * n * n < 8 * lanes && count >= 4 * lanes;
+    const bool perGroup = level > 0 && this->perGroup(level);
     gpu::PrefilterPush push{};
     push.size = n;
     push.count = count;

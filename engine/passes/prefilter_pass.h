@@ -5,7 +5,9 @@
 // exactly. The irradiance (IrradiancePass) and the BRDF table (BrdfTable) are passes of their own.
 #pragma once
 #include <filesystem>
+#include <map>
 #include <string>
+#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -55,6 +57,10 @@ struct PrefilterSettings {
   // Level 1's own importance sample count (0: the rule above, `samples`; the frame's default is 24,
   // RenderSettings). Levels 2 and on keep samples * growth^(l-1).
   uint32_t firstLevelSamples = 0;
+  // Importance sampling where a lane filters a texel: each level's samples made once into a table
+  // (PrefilterPass::sampleTable) that every lane reads at the same place; false: every lane makes
+  // each sample as it takes it (for comparison: the same samples, to float rounding).
+  bool sampleTables = true;
 };
 
 // Perceptual roughness of level `level` out of `levels`: level / (levels - 1) (0 for one level).
@@ -79,6 +85,14 @@ class PrefilterPass {
   bool computes(uint32_t level) const { return settings_.computedLevels.empty() || settings_.computedLevels.at(level); }
   std::vector<float> roughnessPerLevel() const;
   uint32_t samplesAtLevel(uint32_t level) const;  // importance samples per texel at `level`
+  // Importance, a lane per texel: the length of `level`'s sample table (its samples above the
+  // horizon, made once: prefilter.comp's tableSum), 0 where the level makes its samples as it
+  // takes them (a group per texel, another method, a table over the device's uniform range).
+  uint32_t tableSamplesAtLevel(uint32_t level) const { return tableSamples_.at(level); }
+  // The table of `level` for a source of `sourceSize` per face and `sourceLevels` mips at LOD bias
+  // `bias`: per sample above the horizon (in the order taken), its direction in the frame around R
+  // (z: n.l) and its LOD, as prefilter.comp's importanceSum makes them.
+  std::vector<glm::vec4> sampleTable(uint32_t level, uint32_t sourceSize, uint32_t sourceLevels, float bias) const;
   float kappaAtLevel(uint32_t level) const;       // quadrature's kappa at `level`
   float farKappaAtLevel(uint32_t level) const;    // and beyond three lobe widths
   // Quadrature: the side of the block of texels a lane filters at `level` (1, 2 or 4; prefilter.comp's kBlock).
@@ -108,6 +122,12 @@ class PrefilterPass {
   Program mirrorProgram_, program_;  // level 0's, and the method's (a specialization each)
   std::vector<Program> blockPrograms_;  // quadrature: blocks of 2 x 2 and 4 x 4 texels a lane
   std::vector<double> inverseLobeWeight_;  // 1 / ggxLobeWeightIntegral per level (0 at level 0)
+  // Importance sampling: a group per texel at `level` (fewer texels than lanes x 8, enough samples to split).
+  bool perGroup(uint32_t level) const;
+  std::vector<uint32_t> tableSamples_;          // per level (tableSamplesAtLevel)
+  std::map<uint32_t, Program> tablePrograms_;   // by table length
+  Buffer emptyTable_;                            // bound where a level reads no table
+  std::map<std::tuple<uint32_t, uint32_t, uint32_t, float>, Buffer> tables_;  // by (level, source size, source mips, bias)
 };
 
 }  // namespace prism

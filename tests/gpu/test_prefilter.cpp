@@ -40,10 +40,11 @@ struct Result {
 
 Result prefilter(prism::Context& ctx, prism::CommandRunner& runner, const prism::CubeImage& source, uint32_t size,
                  prism::PrefilterMethod method, uint32_t samples, float growth = 2.0f, uint32_t bright = 64,
-                 uint32_t firstLevelSamples = 0) {
+                 uint32_t firstLevelSamples = 0, bool sampleTables = true) {
   prism::EnvironmentMap env = prism::uploadEnvironment(ctx, runner, source);
   prism::PrefilterSettings settings{size, 0, method, samples, growth, {}, {}};
   settings.firstLevelSamples = firstLevelSamples;
+  settings.sampleTables = sampleTables;
   prism::PrefilterPass pass(ctx, runner, settings);
   prism::IrradiancePass irradiance(ctx);
   const prism::FilterPlan plan = prism::filterPlan(bright, pass, source.size);
@@ -308,6 +309,48 @@ TEST_F(GpuTest, DefaultFirstLevelMeetsOnePercentOnEveryEnvironment) {
       if (l == 1) std::printf("  %s, level 1 at %u samples: relative RMSE %.4f\n", name, defaults.firstLevelSamples, err);
     }
   }
+}
+
+TEST_F(GpuTest, SampleTablesTakeTheSamplesEachLaneWouldMake) {
+  // The renderer's default setting at 64 > 64 (7 levels) on the sun and on the studio, with and
+  // without the bright split, its samples from the levels' tables and made by every lane: the
+  // same samples (ggx.h's arithmetic on the host and on the device), so every texel of every level
+  // agrees to float rounding (a sample's direction and LOD differ by a few ulps: measured below
+  // 1e-5 relative); levels 1-4 read tables, and levels 5-6 (a group per texel) none.
+  const prism::RenderSettings defaults;
+  for (const char* name : {"rooitou_park_1k.hdr", "studio_small_03_1k.hdr"})
+    for (uint32_t bright : {prism::kBrightAuto, 0u}) {
+      SCOPED_TRACE(std::string(name) + (bright ? " with the split" : " without it"));
+      prism::CubeImage source = reducedEnvironment(name, 64);
+      {
+        prism::PrefilterPass pass(*ctx, *runner, prism::PrefilterSettings{64});
+        for (uint32_t l = 1; l <= 4; ++l) EXPECT_GT(pass.tableSamplesAtLevel(l), 0u) << "level " << l;
+        for (uint32_t l = 5; l < pass.levels(); ++l) EXPECT_EQ(pass.tableSamplesAtLevel(l), 0u) << "level " << l;
+        // The table holds the samples above the horizon, each with its n.l and a LOD in the source's range.
+        const std::vector<glm::vec4> t = pass.sampleTable(2, 64, 7, prism::PrefilterPass::kSplitLodBias);
+        EXPECT_EQ(t.size(), pass.tableSamplesAtLevel(2));
+        EXPECT_LE(t.size(), pass.samplesAtLevel(2));
+        for (const glm::vec4& s : t) {
+          EXPECT_GT(s.z, 0.0f);
+          EXPECT_NEAR(glm::length(glm::vec3(s)), 1.0f, 1e-5f);
+          EXPECT_GE(s.w, 0.0f);
+          EXPECT_LE(s.w, 6.0f);
+        }
+      }
+      Result tables = prefilter(*ctx, *runner, source, 64, defaults.method, defaults.samples, defaults.sampleGrowth, bright,
+                                defaults.firstLevelSamples, true);
+      Result lanes = prefilter(*ctx, *runner, source, 64, defaults.method, defaults.samples, defaults.sampleGrowth, bright,
+                               defaults.firstLevelSamples, false);
+      ASSERT_EQ(tables.levels.levels.size(), lanes.levels.levels.size());
+      double worst = 0.0;
+      for (size_t l = 0; l < tables.levels.levels.size(); ++l) {
+        const double err = ref::relativeRMSE(tables.levels.levels[l], lanes.levels.levels[l]);
+        EXPECT_LT(err, 1e-4) << "level " << l;
+        worst = std::max(worst, err);
+      }
+      std::printf("  %s%s: tables against samples made per lane, worst relative RMSE %.2e\n", name,
+                  bright ? " (split)" : "", worst);
+    }
 }
 
 TEST(BrightSplit, AutoTexelCountGrowsWithTheFaceArea) {
