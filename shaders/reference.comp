@@ -66,7 +66,7 @@ float dielectricFresnel(float cosI, float eta) { return fresnelDielectric(cosI, 
 const bool kInteriorDispersion = true;
 const bool kInteriorSphere = false;  // any object: traceObject
 #include "interior.glsl"
-layout(constant_id = 6) const uint kTransmissionScene = 0u;  // some material transmits (TraceFeatures)
+// (kTransmissionScene, constant 6: some material transmits; scene.glsl)
 
 // The environment's sampling table (environment_sampler.h, GpuEnvSample): texel k drawn with
 // probability envSamples[k].pdf (its light), then a uniform point of its face square.

@@ -449,6 +449,11 @@ vec3 evalIrradianceSH(GpuSH s, vec3 n) {
 // thin slab (the environment behind, same blur), and emission, weighted by the material model
 // (surfaceModel) as the shading pass weights them. `footprintLod`: the finest environment level the lookups may use (the probe texel's footprint,
 // or a Monte Carlo sample's).
+// Whether some material the pipeline's rays can meet transmits (TraceFeatures, constant 6):
+// without one a hit's transmission (shadeProbeHit's lookup straight through) is left out of the
+// code (llvmpipe would run the lookup at every hit, taken or not).
+layout(constant_id = 6) const uint kTransmissionScene = 0u;
+
 vec3 shadeProbeHit(GpuMaterial m, vec3 p, vec3 N, vec3 V, float footprintLod, bool skipHero) {
   float NdotV = max(dot(N, V), 1e-4);
   SurfaceModel s = surfaceModel(m, NdotV, viewFresnel(m, NdotV));
@@ -458,7 +463,7 @@ vec3 shadeProbeHit(GpuMaterial m, vec3 p, vec3 N, vec3 V, float footprintLod, bo
   vec3 spec = environment(reflect(-V, N), lod);
   vec3 diffuse = gOutside * diffuseColor * max(evalIrradianceSH(envSH, N), vec3(0.0)) / float(PRISM_PI);
   // Transmission as a thin slab: the environment straight through, tinted, blurred like the lobe.
-  vec3 through = (1.0 - m.params.x) * m.params.w * m.baseColor.rgb * environment(-V, lod);
+  vec3 through = kTransmissionScene != 0u ? (1.0 - m.params.x) * m.params.w * m.baseColor.rgb * environment(-V, lod) : vec3(0.0);
   float occlusion = m.emissive.a;  // of indirect light (an occlusion texture)
   return directLighting(m, s, p, N, V, skipHero) + s.base * (occlusion * diffuse + through) + occlusion * s.specular * spec +
          m.emissive.rgb;

@@ -80,9 +80,20 @@ uint32_t shapeMask(const Scene& scene, bool skipHero) {
 
 TraceFeatures traceFeatures(const Scene& scene, bool skipHero, bool shadows) {
   bool specular = false, transmission = false;
-  for (const Material& m : scene.materials) {
+  // Every material counts, on an object or not (a viewer edits them, and may give one to an
+  // object), but for the probe's rays one that only the hero wears (they never meet the hero).
+  std::vector<uint8_t> heroOnly(scene.materials.size(), skipHero ? 1 : 0);
+  for (const Object& o : scene.objects)
+    if (!o.hero) heroOnly.at(o.material) = 0;
+  if (skipHero) {
+    std::vector<uint8_t> worn(scene.materials.size(), 0);
+    for (const Object& o : scene.objects) worn.at(o.material) = 1;
+    for (size_t i = 0; i < worn.size(); ++i) heroOnly[i] = heroOnly[i] && worn[i];
+  }
+  for (size_t i = 0; i < scene.materials.size(); ++i) {
+    const Material& m = scene.materials[i];
     specular = specular || m.hasSpecular();
-    transmission = transmission || m.transmission > 0.0f;
+    transmission = transmission || (m.transmission > 0.0f && !heroOnly[i]);
   }
   return {shapeMask(scene, skipHero), sceneReadsSurfaceData(scene), sceneHasCoverage(scene), shadows && !scene.lights.empty(),
           specular, transmission, walksTopLevel(scene), uint32_t(scene.objects.size()), uint32_t(scene.lights.size()),

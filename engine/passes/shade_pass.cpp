@@ -396,7 +396,9 @@ void ShadePass::prepare(const Scene& scene, const ShadingOptions& options, int i
                         {v, (1u << gpuShapeType(o.type)) | (rays ? features.shapes : 0u),
                          ((v & PRISM_VARIANT_TEXTURED) || (rays && features.surfaceData && (traced || features.coverage))) ? 1u : 0u,
                          rays && features.coverage ? 1u : 0u, shadowConstant,
-                         (v & PRISM_VARIANT_SPECULAR) || (rays && features.specular) ? 1u : 0u, 0u, features.topLevel ? 1u : 0u,
+                         (v & PRISM_VARIANT_SPECULAR) || (rays && features.specular) ? 1u : 0u,
+                         rays && features.transmission ? 1u : 0u,  // (what traced lookups meet: scene.glsl's shadeProbeHit)
+                         features.topLevel ? 1u : 0u,
                          uniform ? features.objectCount : 1u, features.lightCount, std::max(features.materialCount, 1u)}};
     const bool maps = (v & PRISM_VARIANT_SHADOW_MAP) != 0;
     const Shader& fragment = uniform ? (maps ? fragmentMapUniform_ : fragmentUniform_) : (maps ? fragmentMap_ : fragment_);

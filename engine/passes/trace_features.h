@@ -1,7 +1,8 @@
 // What a ray-tracing pipeline meets (shaders/shared.h, its specialization constants): the shapes
 // (constant 1), per-point surface data (2: textures or vertex colours), coverage (3: materials
 // that are not opaque), shadows (4: direct lights cast them), KHR_materials_specular (5),
-// transmission (6: the reference's walk through rough transparent objects), the top level over
+// transmission (6: a material the rays can meet transmits: the reference's walk through rough
+// transparent objects, a traced hit's thin-slab transmission), the top level over
 // the objects (7: walked, or every object tested in order); the counts of objects, lights and
 // materials (8, 9, 10: the sizes of their uniform blocks, where a shader reads them as such). Code for what a scene
 // lacks is left out of the pipeline (and out of the driver's compile).
@@ -20,7 +21,7 @@ struct TraceFeatures {
   bool coverage = false;
   bool shadows = false;
   bool specular = false;  // KHR_materials_specular (5)
-  bool transmission = false;  // a material transmits (6)
+  bool transmission = false;  // a material of what the rays meet transmits (6; the probe's leave out the hero)
   bool topLevel = false;      // rays walk the top level over the objects (7; walksTopLevel)
   uint32_t objectCount = 0;   // the scene's objects (8: the size of their uniform block, where a shader reads one)
   uint32_t lightCount = 0;    // its lights (9: the uniform build's loop bound)

@@ -147,6 +147,34 @@ TEST_F(GpuTest, ShadowRectsSplitADrawAndChangeNoPixel) {
 // the storage buffer gives, within llvmpipe's rounding (a cube lookup's last bit can change with
 // what its neighbouring lanes do), in a scene whose shadow rays, glass walk and analytic spheres
 // read every field of the objects: a rotated box, spheres, a glass hero, a ground, shadow rays.
+TEST(TraceFeatures, TransmissionIsOfWhatTheRaysMeet) {
+  // Constant 6 (a material the rays can meet transmits) leaves a traced hit's transmission out of
+  // the code where it is off: the probe leaves its hero out, so glass that only the hero wears
+  // turns it off in the probe's rays but not in the camera's; a glass object beside it turns it
+  // on in both; so does a glass material no object wears (a viewer may give it to one).
+  auto scene = [](bool glassBeside) {
+    return prism::parseScene(std::string(R"({"camera": {"position": [0, 1, 5], "target": [0, 0, 0]},
+        "environment": {"color": [1, 1, 1]},
+        "materials": {"glass": {"roughness": 0, "ior": 1.5, "transmission": 1},
+                      "grey": {"baseColor": [0.5, 0.5, 0.5], "roughness": 0.8}},
+        "objects": [{"type": "sphere", "center": [0, 0, 0], "radius": 1, "material": "glass", "hero": true},
+                    {"type": "sphere", "center": [2, 0, 0], "radius": 0.5, "material": ")") +
+                                 (glassBeside ? "glass" : "grey") + R"("}]})",
+                             "test", ".");
+  };
+  EXPECT_FALSE(prism::traceFeatures(scene(false), true, true).transmission);
+  EXPECT_TRUE(prism::traceFeatures(scene(false), false, true).transmission);
+  EXPECT_TRUE(prism::traceFeatures(scene(true), true, true).transmission);
+  EXPECT_TRUE(prism::traceFeatures(scene(true), false, true).transmission);
+  prism::Scene unworn = scene(false);
+  unworn.objects[0].material = unworn.objects[1].material;  // grey: the glass on no object
+  EXPECT_TRUE(prism::traceFeatures(unworn, true, true).transmission);
+  EXPECT_TRUE(prism::traceFeatures(unworn, false, true).transmission);
+  for (prism::Material& m : unworn.materials) m.transmission = 0.0f;
+  EXPECT_FALSE(prism::traceFeatures(unworn, true, true).transmission);
+  EXPECT_FALSE(prism::traceFeatures(unworn, false, true).transmission);
+}
+
 TEST_F(GpuTest, ObjectsLightsAndMaterialsReadAsUniformBlocksShadeAsFromStorageBuffers) {
   const prism::Scene scene = prism::parseScene(R"({"camera": {"position": [0, 2.5, 6], "target": [0, 0, 0], "fovY": 45},
       "environment": {"file": ")" + (prism::assetDirectory() / "env" / "studio_small_03_1k.hdr").string() + R"("},
