@@ -101,9 +101,9 @@ PrefilterPass::PrefilterPass(const Context& ctx, CommandRunner& runner, const Pr
   std::memset(emptyTable_.mapped, 0, sizeof(glm::vec4));
   tableSamples_.assign(settings_.levels, 0u);
   for (uint32_t level = 1; level < settings_.levels; ++level) {
-    if (!settings_.sampleTables || settings_.method != PrefilterMethod::Importance || perGroup(level) || !computes(level)) continue;
+    if (!tableFits(level) || perGroup(level) || !computes(level)) continue;
     const uint32_t n = uint32_t(sampleTable(level, settings_.size, mipCount(settings_.size), kLodBias).size());
-    if (n == 0 || uint64_t(n) * sizeof(glm::vec4) > ctx.limits().maxUniformBufferRange) continue;
+    if (n == 0) continue;
     tableSamples_[level] = n;
     if (!tablePrograms_.count(n))
       tablePrograms_.emplace(n, createComputeProgram(ctx, loadShader(ctx, "prefilter.comp"), sizeof(gpu::PrefilterPush),
@@ -132,9 +132,18 @@ bool PrefilterPass::perGroup(uint32_t level) const {
   // group has lanes (3 x 3 a face and below) and enough samples to split (the same sums, in
   // another order). With the sample tables a lane per texel is the faster down to 4 x 4 a face
   // (measured on lavapipe: docs/BENCHMARKS.md, "Importance samples from a table").
+  // Without a table (tables off, or one over the device's uniform range) the old bound holds:
+  // fewer texels than 8 x the group's lanes.
   constexpr uint32_t lanes = PRISM_PREFILTER_GROUP * PRISM_PREFILTER_GROUP;
   const uint32_t n = std::max(1u, settings_.size >> level);
-  return settings_.method == PrefilterMethod::Importance && level > 0 && 6 * n * n < lanes && samplesAtLevel(level) >= 4 * lanes;
+  if (settings_.method != PrefilterMethod::Importance || level == 0 || samplesAtLevel(level) < 4 * lanes) return false;
+  return 6 * n * n < (tableFits(level) ? lanes : 8 * lanes);
+}
+
+bool PrefilterPass::tableFits(uint32_t level) const {
+  // (At most every sample of the level is above the horizon.)
+  return settings_.sampleTables && settings_.method == PrefilterMethod::Importance && level > 0 &&
+         uint64_t(samplesAtLevel(level)) * sizeof(glm::vec4) <= ctx_.limits().maxUniformBufferRange;
 }
 
 std::vector<glm::vec4> PrefilterPass::sampleTable(uint32_t level, uint32_t sourceSize, uint32_t sourceLevels, float bias) const {

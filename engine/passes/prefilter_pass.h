@@ -124,6 +124,7 @@ class PrefilterPass {
   std::vector<double> inverseLobeWeight_;  // 1 / ggxLobeWeightIntegral per level (0 at level 0)
   // Importance sampling: a group per texel at `level` (fewer texels than lanes x 8, enough samples to split).
   bool perGroup(uint32_t level) const;
+  bool tableFits(uint32_t level) const;  // tables on, importance, and the level's samples within maxUniformBufferRange
   std::vector<uint32_t> tableSamples_;          // per level (tableSamplesAtLevel)
   std::map<uint32_t, Program> tablePrograms_;   // by table length
   Buffer emptyTable_;                            // bound where a level reads no table
