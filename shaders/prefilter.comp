@@ -45,23 +45,34 @@ const uint kLanes = PRISM_PREFILTER_GROUP * PRISM_PREFILTER_GROUP;
 shared vec4 partial[kLanes];
 shared vec3 partialBright[kLanes];
 
-// Importance samples first, first + stride, ... of `count` around R: (sum of L n.l, sum of n.l).
+// Importance sample i of `count` around R (its frame), added to `sum`.
+void addImportanceSample(uint i, uint count, mat3 frame, float a, float maxLod, inout vec4 sum) {
+  vec4 hD = sampleGgx(hammersley(i, count), a);
+  vec3 h = hD.xyz;
+  // With N = V = R in the local frame (z), l = reflect(-z, h) = 2 (z.h) h - z.
+  vec3 l = 2.0 * h.z * h - vec3(0.0, 0.0, 1.0);
+  float NdotL = l.z;
+  if (NdotL <= 0.0) return;
+  // pdf(l) = D(h) (n.h) / (4 (v.h)) = D(h) / 4 for n = v.
+  float pdf = hD.w * 0.25;
+  float lod = min(sampleLod(pdf, count, float(pc.sourceSize), pc.lodBias), maxLod);
+  sum += vec4(textureLod(source, frame * l, lod).rgb * NdotL, NdotL);
+}
+
+// Importance samples first, first + stride, ... of `count` around R: (sum of L n.l, sum of n.l),
+// in order. Four a step: llvmpipe ends an invocation's loops after 65 535 iterations in all, and
+// what follows then runs for no lane (a level of 65 000-65 536 samples a lane lost part or all of
+// its bright share: docs/BENCHMARKS.md); counts are at most 65 536 (PrefilterPass), 16 384 steps.
 vec4 importanceSum(vec3 R, uint first, uint stride, uint count) {
   float a = max(pc.roughness * pc.roughness, 1e-4);
   float maxLod = float(pc.sourceLevels) - 1.0;
   mat3 frame = basisAround(R);
   vec4 sum = vec4(0.0);
-  for (uint i = first; i < count; i += stride) {
-    vec4 hD = sampleGgx(hammersley(i, count), a);
-    vec3 h = hD.xyz;
-    // With N = V = R in the local frame (z), l = reflect(-z, h) = 2 (z.h) h - z.
-    vec3 l = 2.0 * h.z * h - vec3(0.0, 0.0, 1.0);
-    float NdotL = l.z;
-    if (NdotL <= 0.0) continue;
-    // pdf(l) = D(h) (n.h) / (4 (v.h)) = D(h) / 4 for n = v.
-    float pdf = hD.w * 0.25;
-    float lod = min(sampleLod(pdf, count, float(pc.sourceSize), pc.lodBias), maxLod);
-    sum += vec4(textureLod(source, frame * l, lod).rgb * NdotL, NdotL);
+  for (uint i = first; i < count; i += 4u * stride) {
+    addImportanceSample(i, count, frame, a, maxLod, sum);
+    if (i + stride < count) addImportanceSample(i + stride, count, frame, a, maxLod, sum);
+    if (i + 2u * stride < count) addImportanceSample(i + 2u * stride, count, frame, a, maxLod, sum);
+    if (i + 3u * stride < count) addImportanceSample(i + 3u * stride, count, frame, a, maxLod, sum);
   }
   return sum;
 }

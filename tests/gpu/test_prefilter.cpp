@@ -353,6 +353,22 @@ TEST_F(GpuTest, SampleTablesTakeTheSamplesEachLaneWouldMake) {
     }
 }
 
+TEST_F(GpuTest, MostSamplesALaneTakesKeepTheBrightShare) {
+  // The largest count a level may take (65 536), a lane per texel (level 1 at 64 > 32: 16 x 16 a
+  // face, too many samples for a table), with the bright split: llvmpipe ends an invocation's loops
+  // after 65 535 iterations in all, after which the bright list's sum ran for no lane and the level
+  // lost the sun (98 % off, 0.3 % at 65 000 samples); the loop takes four samples a step. Against
+  // the CPU reference: measured 0.04 %, tolerance 0.5 %.
+  prism::CubeImage source = reducedEnvironment("rooitou_park_1k.hdr", 64);
+  Result r = prefilter(*ctx, *runner, source, 32, prism::PrefilterMethod::Importance, 65536, 1.0f, 1024);
+  ASSERT_GE(r.levels.levels.size(), 2u);
+  ref::Environment env = ref::fromCube(source);
+  const uint32_t levels = uint32_t(r.levels.levels.size());
+  const double err = ref::relativeRMSE(r.levels.levels[1], ref::prefilterCube(env, 16, ref::levelRoughness(1, levels)));
+  std::printf("  65 536 samples a lane with the split, level 1: relative RMSE %.4f\n", err);
+  EXPECT_LT(err, 0.005);
+}
+
 TEST(BrightSplit, AutoTexelCountGrowsWithTheFaceArea) {
   // size^2 / 128, at least 128, at most the list's capacity.
   EXPECT_EQ(prism::autoBrightTexels(16), 128u);
