@@ -78,6 +78,19 @@ PRISM_FN float sampleLod(float pdf, uint count, float size, float bias) {
 }
 PRISM_FN float sampleLod(float pdf, uint count, float size) { return sampleLod(pdf, count, size, 1.0f); }
 
+// The prefilter's importance sample i of `count` for GGX `a` with N = V = R, in the frame whose z
+// is R: xyz the direction l = reflect(-z, h) = 2 (z.h) h - z (so z is n.l; at most 0: below the
+// horizon, not taken), w its LOD in a source of faces of `size` texels at LOD bias `bias`, at most
+// `maxLod` (pdf(l) = D(h) (n.h) / (4 (v.h)) = D(h) / 4 for n = v). prefilter.comp takes the samples
+// so, and PrefilterPass makes its sample tables from it.
+PRISM_FN vec4 prefilterSample(uint i, uint count, float a, float size, float bias, float maxLod) {
+  vec4 hD = sampleGgx(hammersley(i, count), a);
+  vec3 h = vec3(hD);
+  vec3 l = 2.0f * h.z * h - vec3(0.0f, 0.0f, 1.0f);
+  float pdf = hD.w * 0.25f;
+  return vec4(l, min(sampleLod(pdf, count, size, bias), maxLod));
+}
+
 // The prefilter's GGX weight with N = V = R (the reference's, before its solid angle and its
 // integral W) as a function of e = |R - l|^2: g(e) = (a^2 / d)^2 (n.l), n.l = 1 - e / 2,
 // d = a^2 + k e, k = (1 - a^2) / 4 (a = alpha; 0 below the horizon, e >= 2); and (y) its

@@ -45,18 +45,11 @@ const uint kLanes = PRISM_PREFILTER_GROUP * PRISM_PREFILTER_GROUP;
 shared vec4 partial[kLanes];
 shared vec3 partialBright[kLanes];
 
-// Importance sample i of `count` around R (its frame), added to `sum`.
+// Importance sample i of `count` around R (its frame; ggx.h's prefilterSample), added to `sum`.
 void addImportanceSample(uint i, uint count, mat3 frame, float a, float maxLod, inout vec4 sum) {
-  vec4 hD = sampleGgx(hammersley(i, count), a);
-  vec3 h = hD.xyz;
-  // With N = V = R in the local frame (z), l = reflect(-z, h) = 2 (z.h) h - z.
-  vec3 l = 2.0 * h.z * h - vec3(0.0, 0.0, 1.0);
-  float NdotL = l.z;
-  if (NdotL <= 0.0) return;
-  // pdf(l) = D(h) (n.h) / (4 (v.h)) = D(h) / 4 for n = v.
-  float pdf = hD.w * 0.25;
-  float lod = min(sampleLod(pdf, count, float(pc.sourceSize), pc.lodBias), maxLod);
-  sum += vec4(textureLod(source, frame * l, lod).rgb * NdotL, NdotL);
+  const vec4 s = prefilterSample(i, count, a, float(pc.sourceSize), pc.lodBias, maxLod);
+  if (s.z <= 0.0) return;
+  sum += vec4(textureLod(source, frame * s.xyz, s.w).rgb * s.z, s.z);
 }
 
 // Importance samples first, first + stride, ... of `count` around R: (sum of L n.l, sum of n.l),

@@ -85,8 +85,8 @@ using uint = std::uint32_t;
 #define PRISM_BIND_SHADOW_MAP 27     // the lights' shadow maps: one D32 2D array, a layer per view (comparison sampler)
 #define PRISM_BIND_SHADOW_VIEWS 28   // GpuShadowView[], one per layer of the shadow maps (storage buffer)
 #define PRISM_BIND_ENV_SAMPLES 29    // GpuEnvSample[]: the reference's table for drawing directions of the environment (storage buffer)
-#define PRISM_BIND_SAMPLE_TABLE 31    // prefilter.comp: a level's importance samples, made once (vec4[]: the local direction, its n.l in z; w the LOD) (uniform buffer)
 #define PRISM_BIND_MOMENTS 30        // a cube's luminance moments, then its quadrature cells' centroids and spreads (CubeMoments; a storage image of one mip, or every mip as a 2D array)
+#define PRISM_BIND_SAMPLE_TABLE 31   // prefilter.comp: a level's importance samples, made once (vec4[]: the local direction, its n.l in z; w the LOD) (uniform buffer)
 
 // Prefilter methods (prefilter.comp's specialization constant 0).
 #define PRISM_PREFILTER_MIRROR 0u      // level 0: one fetch per texel, no filtering

@@ -147,20 +147,15 @@ bool PrefilterPass::tableFits(uint32_t level) const {
 }
 
 std::vector<glm::vec4> PrefilterPass::sampleTable(uint32_t level, uint32_t sourceSize, uint32_t sourceLevels, float bias) const {
-  // As importanceSum (prefilter.comp) makes them, in the same float arithmetic (ggx.h is shared).
+  // As importanceSum (prefilter.comp) takes them: ggx.h's prefilterSample, shared.
   const uint32_t count = samplesAtLevel(level);
   const float r = levelRoughness(level, levels());
   const float a = std::max(r * r, 1e-4f);
-  const float maxLod = float(sourceLevels) - 1.0f;
   std::vector<glm::vec4> table;
   table.reserve(count);
   for (uint32_t i = 0; i < count; ++i) {
-    const glm::vec4 hD = gpu::sampleGgx(gpu::hammersley(i, count), a);
-    const glm::vec3 h(hD);
-    const glm::vec3 l = 2.0f * h.z * h - glm::vec3(0.0f, 0.0f, 1.0f);
-    if (l.z <= 0.0f) continue;
-    const float pdf = hD.w * 0.25f;
-    table.emplace_back(l, std::min(gpu::sampleLod(pdf, count, float(sourceSize), bias), maxLod));
+    const glm::vec4 s = gpu::prefilterSample(i, count, a, float(sourceSize), bias, float(sourceLevels) - 1.0f);
+    if (s.z > 0.0f) table.push_back(s);
   }
   return table;
 }
@@ -271,7 +266,7 @@ void PrefilterPass::recordLevels(VkCommandBuffer cmd, const Image& source, VkSam
                  Bind::storage(PRISM_BIND_TARGET, cube_.mipViews[level]), Bind::buf(PRISM_BIND_SAMPLE_TABLE, table)});
     const uint32_t method = level == 0 ? PRISM_PREFILTER_MIRROR : methodConstant(settings_.method);
     const uint32_t count = settings_.method == PrefilterMethod::Kernel ? levelTaps_[level].second : samplesAtLevel(level);
-    const bool perGroup = level > 0 && this->perGroup(level);
+    const bool perGroup = this->perGroup(level);
     gpu::PrefilterPush push{};
     push.size = n;
     push.count = count;

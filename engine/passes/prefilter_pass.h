@@ -122,7 +122,8 @@ class PrefilterPass {
   Program mirrorProgram_, program_;  // level 0's, and the method's (a specialization each)
   std::vector<Program> blockPrograms_;  // quadrature: blocks of 2 x 2 and 4 x 4 texels a lane
   std::vector<double> inverseLobeWeight_;  // 1 / ggxLobeWeightIntegral per level (0 at level 0)
-  // Importance sampling: a group per texel at `level` (fewer texels than lanes x 8, enough samples to split).
+  // Importance sampling: a group per texel at `level` (few texels, enough samples to split; the
+  // bound is lower where the level has a table).
   bool perGroup(uint32_t level) const;
   bool tableFits(uint32_t level) const;  // tables on, importance, and the level's samples within maxUniformBufferRange
   std::vector<uint32_t> tableSamples_;          // per level (tableSamplesAtLevel)

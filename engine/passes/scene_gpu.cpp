@@ -82,18 +82,13 @@ TraceFeatures traceFeatures(const Scene& scene, bool skipHero, bool shadows) {
   bool specular = false, transmission = false;
   // Every material counts, on an object or not (a viewer edits them, and may give one to an
   // object), but for the probe's rays one that only the hero wears (they never meet the hero).
-  std::vector<uint8_t> heroOnly(scene.materials.size(), skipHero ? 1 : 0);
-  for (const Object& o : scene.objects)
-    if (!o.hero) heroOnly.at(o.material) = 0;
-  if (skipHero) {
-    std::vector<uint8_t> worn(scene.materials.size(), 0);
-    for (const Object& o : scene.objects) worn.at(o.material) = 1;
-    for (size_t i = 0; i < worn.size(); ++i) heroOnly[i] = heroOnly[i] && worn[i];
-  }
+  std::vector<uint8_t> byHero(scene.materials.size(), 0), byOther(scene.materials.size(), 0);
+  for (const Object& o : scene.objects) (o.hero ? byHero : byOther).at(o.material) = 1;
   for (size_t i = 0; i < scene.materials.size(); ++i) {
     const Material& m = scene.materials[i];
     specular = specular || m.hasSpecular();
-    transmission = transmission || (m.transmission > 0.0f && !heroOnly[i]);
+    const bool unmet = skipHero && byHero[i] && !byOther[i];
+    transmission = transmission || (m.transmission > 0.0f && !unmet);
   }
   return {shapeMask(scene, skipHero), sceneReadsSurfaceData(scene), sceneHasCoverage(scene), shadows && !scene.lights.empty(),
           specular, transmission, walksTopLevel(scene), uint32_t(scene.objects.size()), uint32_t(scene.lights.size()),
