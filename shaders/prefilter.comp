@@ -107,6 +107,14 @@ vec3 brightSum(vec3 R, uint first, uint stride) {
   return sum * pc.inverseLobeWeight;
 }
 
+// The device's usual subgroup size (PrefilterPass, from Context::subgroupSize; 0: none). Where a
+// subgroup is full and of this size, brightSumShared goes through each run in a loop of this
+// constant length, so every shuffle reads a lane known when the shader is compiled: llvmpipe then
+// unrolls it into one extract a lane, where a lane chosen at run time costs a search over the
+// lanes (level 1 of a 256^2 probe, 512 entries: 56 -> 40 ms). Entries past the list's end read as
+// a solid angle of 0: their terms are exactly 0.
+layout(constant_id = 3) const uint kSubgroupLanes = 0u;
+
 // The same for lanes that each have their own R (every lane of the group calls it, in uniform
 // control flow): each active lane of the subgroup loads one entry of a run, then all lanes go
 // through the run by shuffles from the lane that loaded it, so an entry is read from memory once
@@ -121,6 +129,16 @@ vec3 brightSumShared(vec3 R) {
   const uvec4 present = subgroupBallot(true);
   const uint lanes = subgroupBallotBitCount(present), rank = subgroupBallotExclusiveBitCount(present);
   const bool full = lanes == gl_SubgroupSize;  // then lane i has rank i
+  if (full && kSubgroupLanes > 0u && gl_SubgroupSize == kSubgroupLanes) {
+    for (uint first = 0u; first < count; first += kSubgroupLanes) {
+      const uint mine = first + rank;
+      const vec4 myDir = mine < count ? bright[mine].dirSolidAngle : vec4(0.0, 0.0, 1.0, 0.0);
+      const vec4 myRadiance = mine < count ? bright[mine].radiance : vec4(0.0);
+      for (uint i = 0u; i < kSubgroupLanes; ++i)
+        sum += brightTerm(R, subgroupShuffle(myDir, i), subgroupShuffle(myRadiance, i).rgb, a2, k);
+    }
+    return sum * pc.inverseLobeWeight;
+  }
   for (uint first = 0u; first < count; first += lanes) {
     const uint mine = first + rank;
     const vec4 myDir = mine < count ? bright[mine].dirSolidAngle : vec4(0.0, 0.0, 1.0, 0.0);

@@ -42,7 +42,8 @@ PrefilterPass::PrefilterPass(const Context& ctx, CommandRunner& runner, const Pr
       mirrorProgram_(createComputeProgram(ctx, loadShader(ctx, "prefilter.comp"), sizeof(gpu::PrefilterPush),
                                           {PRISM_PREFILTER_GROUP, PRISM_PREFILTER_GROUP, 1}, {PRISM_PREFILTER_MIRROR})),
       program_(createComputeProgram(ctx, loadShader(ctx, "prefilter.comp"), sizeof(gpu::PrefilterPush),
-                                    {PRISM_PREFILTER_GROUP, PRISM_PREFILTER_GROUP, 1}, {methodConstant(settings.method), 1u})) {
+                                    {PRISM_PREFILTER_GROUP, PRISM_PREFILTER_GROUP, 1},
+                                    {methodConstant(settings.method), 1u, 0u, settings.subgroupRuns ? ctx.subgroupSize() : 0u})) {
   if (settings.method == PrefilterMethod::Quadrature)
     for (uint32_t block : {2u, 4u})
       blockPrograms_.push_back(createComputeProgram(ctx, loadShader(ctx, "prefilter.comp"), sizeof(gpu::PrefilterPush),
@@ -108,7 +109,7 @@ PrefilterPass::PrefilterPass(const Context& ctx, CommandRunner& runner, const Pr
     if (!tablePrograms_.count(n))
       tablePrograms_.emplace(n, createComputeProgram(ctx, loadShader(ctx, "prefilter.comp"), sizeof(gpu::PrefilterPush),
                                                      {PRISM_PREFILTER_GROUP, PRISM_PREFILTER_GROUP, 1},
-                                                     {PRISM_PREFILTER_IMPORTANCE, 1u, n}));
+                                                     {PRISM_PREFILTER_IMPORTANCE, 1u, n, settings.subgroupRuns ? ctx.subgroupSize() : 0u}));
   }
 
   // Levels never computed still need the layout the shading pass's descriptor names.
@@ -264,7 +265,6 @@ void PrefilterPass::recordLevels(VkCommandBuffer cmd, const Image& source, VkSam
                        : Bind::sampled(PRISM_BIND_MOMENTS, source.mipViews.at(same), sampler_),
                  Bind::buf(PRISM_BIND_KERNEL, taps_.buffer), Bind::buf(PRISM_BIND_BRIGHT, residual ? split->list : emptyList_.buffer),
                  Bind::storage(PRISM_BIND_TARGET, cube_.mipViews[level]), Bind::buf(PRISM_BIND_SAMPLE_TABLE, table)});
-    const uint32_t method = level == 0 ? PRISM_PREFILTER_MIRROR : methodConstant(settings_.method);
     const uint32_t count = settings_.method == PrefilterMethod::Kernel ? levelTaps_[level].second : samplesAtLevel(level);
     const bool perGroup = this->perGroup(level);
     gpu::PrefilterPush push{};

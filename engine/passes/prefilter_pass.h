@@ -61,6 +61,10 @@ struct PrefilterSettings {
   // (PrefilterPass::sampleTable) that every lane reads at the same place; false: every lane makes
   // each sample as it takes it (for comparison: the same samples, to float rounding).
   bool sampleTables = true;
+  // Where a subgroup is full and of the device's usual size (Context::subgroupSize), its lanes go
+  // through the bright list in runs of that constant length (prefilter.comp, kSubgroupLanes);
+  // false: runs of a length found at run time (for comparison: the same terms in the same order).
+  bool subgroupRuns = true;
 };
 
 // Perceptual roughness of level `level` out of `levels`: level / (levels - 1) (0 for one level).

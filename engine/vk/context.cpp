@@ -175,6 +175,10 @@ Context::Context(const ContextOptions& options) : validation_(options.validation
     }
     if (!physical_) throw Error("no usable Vulkan device matches '" + want + "' (PRISM_DEVICE / --device); devices:" + report);
     vkGetPhysicalDeviceProperties(physical_, &properties_);
+    VkPhysicalDeviceSubgroupProperties subgroup{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_SUBGROUP_PROPERTIES};
+    VkPhysicalDeviceProperties2 props2{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_PROPERTIES_2, &subgroup};
+    vkGetPhysicalDeviceProperties2(physical_, &props2);
+    subgroupSize_ = subgroup.subgroupSize;
     vkGetPhysicalDeviceMemoryProperties(physical_, &memory_);
 
     float priority = 1.0f;

@@ -35,6 +35,9 @@ class Context {
   uint32_t queueFamily() const { return queueFamily_; }
   const VkPhysicalDeviceProperties& properties() const { return properties_; }
   const VkPhysicalDeviceLimits& limits() const { return properties_.limits; }
+  // The device's default subgroup size (VkPhysicalDeviceSubgroupProperties): what a compute
+  // shader's subgroups usually hold, not a promise (SPIR-V 1.6 lets it vary per pipeline).
+  uint32_t subgroupSize() const { return subgroupSize_; }
   bool isCpuDevice() const { return properties_.deviceType == VK_PHYSICAL_DEVICE_TYPE_CPU; }
   std::string deviceName() const { return properties_.deviceName; }
   uint32_t memoryType(uint32_t typeBits, VkMemoryPropertyFlags flags) const;
@@ -62,6 +65,7 @@ class Context {
   VkQueue queue_ = VK_NULL_HANDLE;
   uint32_t queueFamily_ = 0;
   VkPhysicalDeviceProperties properties_{};
+  uint32_t subgroupSize_ = 0;
   VkPhysicalDeviceMemoryProperties memory_{};
   bool validation_ = false;
   std::atomic<uint32_t> errorCount_{0};

@@ -40,11 +40,12 @@ struct Result {
 
 Result prefilter(prism::Context& ctx, prism::CommandRunner& runner, const prism::CubeImage& source, uint32_t size,
                  prism::PrefilterMethod method, uint32_t samples, float growth = 2.0f, uint32_t bright = 64,
-                 uint32_t firstLevelSamples = 0, bool sampleTables = true) {
+                 uint32_t firstLevelSamples = 0, bool sampleTables = true, bool subgroupRuns = true) {
   prism::EnvironmentMap env = prism::uploadEnvironment(ctx, runner, source);
   prism::PrefilterSettings settings{size, 0, method, samples, growth, {}, {}};
   settings.firstLevelSamples = firstLevelSamples;
   settings.sampleTables = sampleTables;
+  settings.subgroupRuns = subgroupRuns;
   prism::PrefilterPass pass(ctx, runner, settings);
   prism::IrradiancePass irradiance(ctx);
   const prism::FilterPlan plan = prism::filterPlan(bright, pass, source.size);
@@ -350,6 +351,34 @@ TEST_F(GpuTest, SampleTablesTakeTheSamplesEachLaneWouldMake) {
       }
       std::printf("  %s%s: tables against samples made per lane, worst relative RMSE %.2e\n", name,
                   bright ? " (split)" : "", worst);
+    }
+}
+
+TEST_F(GpuTest, BrightRunsOfTheSubgroupsSizeChangeNoValue) {
+  // The bright list gone through in runs of the device's subgroup size (a constant loop, its
+  // entries past the list's end of solid angle 0) and in runs of a length found at run time: the
+  // same terms added in the same order, so every level is the same to the bit. The renderer's
+  // default at 64 > 64 with the split (auto: 32 entries) and with 1000 entries (not a multiple of
+  // the subgroup's size: the last run is partial), on the sun and on the studio.
+  ASSERT_GT(ctx->subgroupSize(), 0u);
+  const prism::RenderSettings defaults;
+  for (const char* name : {"rooitou_park_1k.hdr", "studio_small_03_1k.hdr"})
+    for (uint32_t bright : {prism::kBrightAuto, 1000u}) {
+      SCOPED_TRACE(std::string(name) + ", " + std::to_string(bright) + " bright texels");
+      prism::CubeImage source = reducedEnvironment(name, 64);
+      Result runs = prefilter(*ctx, *runner, source, 64, defaults.method, defaults.samples, defaults.sampleGrowth, bright,
+                              defaults.firstLevelSamples, true, true);
+      Result found = prefilter(*ctx, *runner, source, 64, defaults.method, defaults.samples, defaults.sampleGrowth, bright,
+                               defaults.firstLevelSamples, true, false);
+      ASSERT_EQ(runs.levels.levels.size(), found.levels.levels.size());
+      for (size_t l = 1; l < runs.levels.levels.size(); ++l) {
+        const prism::CubeImage& a = runs.levels.levels[l];
+        const prism::CubeImage& b = found.levels.levels[l];
+        size_t differ = 0;
+        for (uint32_t f = 0; f < 6; ++f)
+          for (size_t i = 0; i < a.faces[f].pixels.size(); ++i) differ += a.faces[f].pixels[i] != b.faces[f].pixels[i];
+        EXPECT_EQ(differ, 0u) << "level " << l;
+      }
     }
 }
 
