@@ -135,13 +135,20 @@ void main() {
     return;
   }
 
-  // PRISM_BRIGHT_WRITE
+  // PRISM_BRIGHT_WRITE: the residual and the mirror level of every texel, and which of the lane's
+  // texels are listed (bit j: texel first + j); then the entries, in texel order, in a loop over
+  // those bits alone (llvmpipe would make an entry for every texel, masked, in the texels' loop).
   const int c = int(header.info.z);
   const float T = header.params.x, base = header.params.z;
-  uint mine = 0u;
-  if (c < PRISM_BRIGHT_LEVELS)
-    for (uint t = first; t < last; ++t) mine += binOf(largest(sourceTexel(texelAt(t, n)).rgb), base) >= c ? 1u : 0u;
-  offsets[lane] = mine;
+  uint listed = 0u;
+  for (uint t = first; t < last; ++t) {
+    const ivec3 p = texelAt(t, n);
+    const vec4 v = sourceTexel(p);
+    if (c < PRISM_BRIGHT_LEVELS && binOf(largest(v.rgb), base) >= c) listed |= 1u << (t - first);
+    imageStore(residual, p, vec4(min(v.rgb, vec3(T)), 1.0));
+    if (pc.writeMirror != 0u) imageStore(mirror, p, vec4(clamp(v.rgb, vec3(0.0), vec3(PRISM_HALF_MAX)), 1.0));
+  }
+  offsets[lane] = bitCount(listed);
   barrier();
   if (lane == 0u) {  // exclusive prefix, in lane order, from the group's first entry
     uint running = counts[groups * PRISM_BRIGHT_LEVELS + group];
@@ -153,15 +160,12 @@ void main() {
   }
   barrier();
   uint at = offsets[lane];
-  for (uint t = first; t < last; ++t) {
-    ivec3 p = texelAt(t, n);
-    vec4 v = sourceTexel(p);
-    if (c < PRISM_BRIGHT_LEVELS && binOf(largest(v.rgb), base) >= c && at < allowed) {
-      vec3 d = normalize(cubeDirection(uint(p.z), (vec2(p.xy) + 0.5) / float(n)));
-      entries[at] = GpuBright(vec4(d, cubeTexelSolidAngle(uint(p.x), uint(p.y), n)), vec4(max(v.rgb - vec3(T), vec3(0.0)), 0.0));
-      ++at;
-    }
-    imageStore(residual, p, vec4(min(v.rgb, vec3(T)), 1.0));
-    if (pc.writeMirror != 0u) imageStore(mirror, p, vec4(clamp(v.rgb, vec3(0.0), vec3(PRISM_HALF_MAX)), 1.0));
+  while (listed != 0u && at < allowed) {
+    const uint t = first + uint(findLSB(listed));
+    listed &= listed - 1u;
+    const ivec3 p = texelAt(t, n);
+    const vec3 d = normalize(cubeDirection(uint(p.z), (vec2(p.xy) + 0.5) / float(n)));
+    entries[at] = GpuBright(vec4(d, cubeTexelSolidAngle(uint(p.x), uint(p.y), n)), vec4(max(sourceTexel(p).rgb - vec3(T), vec3(0.0)), 0.0));
+    ++at;
   }
 }
