@@ -5,7 +5,7 @@
 // reflected and refracted parts with the exact Fresnel (a ray stack, PRISM_REFERENCE_DEPTH deep),
 // through every object, the hero included (self-reflection, inter-reflection, parallax), with
 // Beer-Lambert inside media and one path per channel for dispersion. Where a path ends on a rough
-// or diffuse surface, its light is gathered by Monte Carlo (gather(): GGX
+// or diffuse surface, its light is gathered by Monte Carlo (gatherSums: GGX
 // and cosine sampling and the environment's luminance, combined by multiple importance sampling,
 // the points shifted per pixel; each ray traced through the scene; a ray that escapes reads the
 // environment at its footprint, one that hits a surface takes that surface's local shading,
@@ -18,12 +18,18 @@
 // Misses see the distant environment at its finest level (the primary ray at the pixel's footprint,
 // as the sky pass). Alpha holds 1 + the index of the object the primary ray hit (0: none), so that
 // errors can be measured on one object's pixels.
+#include "loop_budget.glsl"
 #include "optics.h"
 #include "scene.glsl"
 
 layout(local_size_x = PRISM_REFERENCE_GROUP, local_size_y = PRISM_REFERENCE_GROUP, local_size_z = 1) in;
 layout(binding = PRISM_BIND_REFERENCE, rgba16f) uniform writeonly image2D outImage;
 layout(push_constant) uniform PushBlock { ReferencePush pc; };
+// The sums one slice of the frame's gather rays leaves to the next (ReferencePass's slices).
+layout(std430, binding = PRISM_BIND_REFERENCE_SUMS) buffer SumsBlock {
+  ReferenceSumsHeader sumsHeader;
+  GpuGatherSums carried[];
+};
 
 struct PathRay {
   vec3 origin;
@@ -137,7 +143,12 @@ const uint kHitFootprintRays = 128u;
 // pixel, and the rays only say where its light comes from (consistent: it converges to the lobe's
 // integral as the rays grow). f: the specular lobe's D Vis F (n.l), F the lobe's Fresnel with its
 // multiple-scattering compensation; the diffuse lobe's (n.l) / pi.
-vec3 gather(uint obj, GpuMaterial m, vec3 p, vec3 N, vec3 V) {
+// In slices (ReferencePass: each dispatch a share of the rays, so that no invocation runs out of
+// the device's loop budget, loop_budget.glsl): gatherSums adds this dispatch's rays of each
+// strategy (i in pc.rayFirst .. pc.rayFirst + pc.rayCount - 1, of n) to `sums` (the earlier
+// slices'; zero in the first), ray i of a strategy the same ray whichever slice takes it; the last
+// slice's gatherFinish takes the ratios.
+void gatherSums(GpuMaterial m, vec3 p, vec3 N, vec3 V, inout GpuGatherSums sums) {
   const uint n = pc.raysPerLobe;
   float a = max(m.params.y * m.params.y, 1e-3);
   float NdotV = max(dot(N, V), 1e-4);
@@ -154,7 +165,8 @@ vec3 gather(uint obj, GpuMaterial m, vec3 p, vec3 N, vec3 V) {
   float diffNorm = 0.0;
   // Ray i of each strategy in turn: one traced lookup in the loop (incoming() is the whole
   // scene's shading, inlined once).
-  for (uint j = 0u; j < 3u * n; ++j) {
+  const uint end = min(pc.rayFirst + pc.rayCount, n);
+  for (uint j = 3u * pc.rayFirst; j < 3u * end; ++j) {
     const uint i = j / 3u, strategy = j - 3u * i;
     if ((strategy == 1u && !diffuse) || (strategy == 2u && !fromEnvironment)) continue;
     const vec2 xi = fract(hammersley(i, n) + shift[strategy]);
@@ -190,6 +202,19 @@ vec3 gather(uint obj, GpuMaterial m, vec3 p, vec3 N, vec3 V) {
     diffSum += fd * c;
     diffNorm += fd;
   }
+  sums.specular += vec4(specSum, diffNorm);
+  sums.specularNorm.rgb += specNorm;
+  sums.diffuse.rgb += diffSum;
+}
+
+// The light leaving the surface towards V, once every slice's rays are in `sums`: the lobes' ratios
+// weighted by the material model, with direct light, emission and the rough refraction.
+vec3 gatherFinish(uint obj, GpuMaterial m, vec3 p, vec3 N, vec3 V, GpuGatherSums sums) {
+  float NdotV = max(dot(N, V), 1e-4);
+  vec3 diffuseColor = m.baseColor.rgb * (1.0 - m.params.x) * (1.0 - m.params.w);
+  SurfaceModel s = surfaceModel(m, NdotV, viewFresnel(m, NdotV));
+  const vec3 specSum = sums.specular.rgb, specNorm = sums.specularNorm.rgb, diffSum = sums.diffuse.rgb;
+  const float diffNorm = sums.specular.w;
   const float through = (1.0 - m.params.x) * m.params.w;
   const vec3 transmission = kTransmissionScene != 0u && through > 0.0 ? through * transmitted(obj, m, p, N, -V, mix(0.0, float(textureQueryLevels(envMap) - 1), m.params.y))
                                           : vec3(0.0);
@@ -200,7 +225,7 @@ vec3 gather(uint obj, GpuMaterial m, vec3 p, vec3 N, vec3 V) {
          s.base * (occlusion * diffuseColor * diff + transmission);
 }
 
-const uint kPendingGathers = 2u;
+const uint kPendingGathers = PRISM_REFERENCE_GATHERS;
 
 vec3 channelMask(int channel) { return channel < 0 ? vec3(1.0) : vec3(equal(ivec3(channel), ivec3(0, 1, 2))); }
 
@@ -327,7 +352,27 @@ void main() {
       }
     }
   }
-  for (uint k = 0u; k < kPendingGathers; ++k)
-    if (k < pending) sum += pendingWeight[k] * gather(pendingObject[k], pendingMaterial[k], pendingPoint[k], pendingNormal[k], pendingView[k]);
-  imageStore(outImage, ivec2(px), vec4(toHalfRange(sum), primary));
+  // This slice's rays of the pending gathers, added to the earlier slices' sums; the last slice
+  // ends them and writes the pixel.
+  const bool firstSlice = pc.rayFirst == 0u, lastSlice = pc.rayFirst + pc.rayCount >= pc.raysPerLobe;
+  const uint at = (px.y * pc.width + px.x) * kPendingGathers;
+  for (uint k = 0u; k < kPendingGathers; ++k) {
+    if (k >= pending) continue;
+    GpuGatherSums sums = GpuGatherSums(vec4(0.0), vec4(0.0), vec4(0.0));
+    if (!firstSlice) {  // (member by member: the buffer's block and a local struct are not one type in SPIR-V)
+      sums.specular = carried[at + k].specular;
+      sums.specularNorm = carried[at + k].specularNorm;
+      sums.diffuse = carried[at + k].diffuse;
+    }
+    gatherSums(pendingMaterial[k], pendingPoint[k], pendingNormal[k], pendingView[k], sums);
+    if (lastSlice) {
+      sum += pendingWeight[k] * gatherFinish(pendingObject[k], pendingMaterial[k], pendingPoint[k], pendingNormal[k], pendingView[k], sums);
+    } else {
+      carried[at + k].specular = sums.specular;
+      carried[at + k].specularNorm = sums.specularNorm;
+      carried[at + k].diffuse = sums.diffuse;
+    }
+  }
+  if (lastSlice) imageStore(outImage, ivec2(px), vec4(toHalfRange(sum), primary));
+  if (loopBudgetSpent(pc.two)) atomicAdd(sumsHeader.info.x, 1u);
 }

@@ -3,7 +3,7 @@ include(GoogleTest)
 # Test kernels (tests/shaders), compiled like the engine's shaders into a directory of their own.
 set(PRISM_TEST_SHADER_DIR ${CMAKE_CURRENT_BINARY_DIR}/shaders)
 add_custom_target(prism_test_shaders ALL)
-foreach(shader test_fill.comp test_spec.comp test_cube_lookup.comp test_cube_dirs.comp test_cube_write.comp test_cube_sample.comp test_numerics.comp)
+foreach(shader test_fill.comp test_spec.comp test_loop_budget.comp test_cube_lookup.comp test_cube_dirs.comp test_cube_write.comp test_cube_sample.comp test_numerics.comp)
   prism_add_shader(TARGET prism_test_shaders SOURCE shaders/${shader} OUTPUT_DIR ${PRISM_TEST_SHADER_DIR})
 endforeach()
 

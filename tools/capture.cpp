@@ -63,6 +63,7 @@ CaptureReport runCapture(const CaptureOptions& options) {
       }
     }
     ImageData display = renderer.readDisplay(), hdr = renderer.readHdr();
+    report.referenceSlices = renderer.referenceSlices();
     ImageData image = dropAlpha(format == ImageFormat::Png ? display : hdr);
     ImageData referenceImage;
     if (options.compareReference) {
@@ -74,6 +75,7 @@ CaptureReport runCapture(const CaptureOptions& options) {
       const ImageData firstHdr = reference.readHdr();
       FrameTiming ft = reference.renderFrame(t, TimingClock::Fenced);
       report.referenceMs = ft.passes.at(0).ms;
+      report.referenceSlices = reference.referenceSlices();
       ImageData refDisplay = reference.readDisplay(), refHdr = reference.readHdr();
       report.referenceNoise = compareImages(firstHdr, refHdr).rmse / std::sqrt(2.0);
       ImageError e = compareImages(hdr, refHdr);
@@ -157,6 +159,9 @@ std::string formatReport(const CaptureReport& r) {
   s << line;
   std::snprintf(line, sizeof line, "  %-14s %10.3f\n", "cpu frame", r.medianCpuFrameMs);
   s << line;
+  if (r.referenceSlices > 1)
+    s << "reference: its gather rays in " << r.referenceSlices
+      << " dispatches (in one, some shader invocation ran out of the device's loop budget: docs/BENCHMARKS.md)\n";
   if (r.errorVsReference) {
     s << "error against the reference renderer (" << std::to_string(r.referenceMs) << " ms): "
       << formatImageError(*r.errorVsReference) << "\n";

@@ -42,6 +42,8 @@ struct CaptureReport {
   // The reference's own noise: the linear RMSE between its two runs (independent seeds) over sqrt(2),
   // the standard error of the image compared with.
   double referenceNoise = 0.0, heroReferenceNoise = 0.0;  // (the hero's: on its pixels)
+  // The reference's dispatches for its gather rays (Renderer::referenceSlices; 0: no reference).
+  uint32_t referenceSlices = 0;
 };
 
 // How a renderer's shading pass shadows the scene's lights, in words (with Auto, why).

@@ -50,7 +50,7 @@ Renderer::Renderer(const Context& ctx, const Scene& scene, const RenderSettings&
                       ? std::make_optional<ShadowMapPass>(ctx, scene, settings_.shading.shadowMapSize)
                       : std::nullopt),
       reference_(settings.reference ? std::make_optional<ReferencePass>(ctx, runner_, sceneGpu_.environment(), settings.width, settings.height, settings.referenceSamples,
-                                                                      traceFeatures(scene, false, settings.shading.shadows)) : std::nullopt),
+                                                                      traceFeatures(scene, false, settings.shading.shadows), settings.referenceSlices) : std::nullopt),
       tonemap_(ctx, settings.width, settings.height),
       steps_(makeSteps()),
       queries_(ctx, uint32_t(2 * steps_.size())),
@@ -197,19 +197,22 @@ FrameTiming Renderer::renderFrame(double time, TimingClock clock) {
 
   FrameTiming timing;
   timing.clock = clock;
-  queries_.reset();
   const uint32_t n = uint32_t(steps_.size());
   std::vector<double>& wall = wall_;  // per-pass scratch, sized once with the steps
   std::vector<double>& wallStart = wallStart_;
-  if (clock == TimingClock::Timestamps) {
-    VkCommandBuffer cmd = runner_.begin();
-    for (uint32_t i = 0; i < n; ++i) {
-      queries_.write(cmd, VK_PIPELINE_STAGE_2_TOP_OF_PIPE_BIT, 2 * i);
-      if (runs(steps_[i])) steps_[i].record(cmd);
-      queries_.write(cmd, steps_[i].stage, 2 * i + 1);
+  // Every step recorded and run: one submission (timestamps), or one each (the fenced clock).
+  auto submitSteps = [&] {
+    queries_.reset();
+    if (clock == TimingClock::Timestamps) {
+      VkCommandBuffer cmd = runner_.begin();
+      for (uint32_t i = 0; i < n; ++i) {
+        queries_.write(cmd, VK_PIPELINE_STAGE_2_TOP_OF_PIPE_BIT, 2 * i);
+        if (runs(steps_[i])) steps_[i].record(cmd);
+        queries_.write(cmd, steps_[i].stage, 2 * i + 1);
+      }
+      runner_.submitAndWait();
+      return;
     }
-    runner_.submitAndWait();
-  } else {
     for (uint32_t i = 0; i < n; ++i) {
       VkCommandBuffer cmd = runner_.begin();
       queries_.write(cmd, VK_PIPELINE_STAGE_2_TOP_OF_PIPE_BIT, 2 * i);
@@ -220,6 +223,15 @@ FrameTiming Renderer::renderFrame(double time, TimingClock clock) {
       wall[i] = ms(Clock::now() - t0);
       wallStart[i] = sinceEpoch(t0);
     }
+  };
+  submitSteps();
+  // A reference frame whose loops ran out of the device's budget has wrong pixels: the same run
+  // again, its gathers in more slices (kept for the frames after; moreSlices throws past one ray
+  // of each strategy a slice).
+  while (reference_ && reference_->budgetSpent(runner_)) {
+    reference_->moreSlices();
+    --referenceRuns_;
+    submitSteps();
   }
   queries_.read(ticks_);
   const std::vector<uint64_t>& ticks = ticks_;

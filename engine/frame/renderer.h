@@ -74,6 +74,9 @@ struct RenderSettings {
   // at the default the dynamic demo's display RMSE against eight more runs is 0.004
   // (tests/gpu/test_reference_sampling.cpp).
   uint32_t referenceSamples = 320;
+  // The reference's dispatches for its gather rays, to start with (each a share of every
+  // strategy's rays; it takes more where one runs out of the device's loop budget: ReferencePass).
+  uint32_t referenceSlices = 1;
 };
 
 class Renderer {
@@ -94,6 +97,9 @@ class Renderer {
 
   ImageData readDisplay();  // tone-mapped, sRGB-encoded RGBA8 as float
   ImageData readHdr();      // linear radiance
+  // Rendering the reference: the dispatches its gather rays took (ReferencePass::slices; more than
+  // one where a single one ran out of the device's loop budget); 0 otherwise.
+  uint32_t referenceSlices() const { return reference_ ? reference_->slices() : 0u; }
   const ProbePass& probe() const { return probe_; }
   uint64_t textureBytes() const { return sceneGpu_.textures().bytes(); }  // the materials' textures, all mips
   uint64_t shadowMapBytes() const { return shadowMaps_ ? shadowMaps_->bytes() : 0; }  // 0 without shadow maps

@@ -1,6 +1,7 @@
 #include "passes/reference_pass.h"
 
 #include <algorithm>
+#include <cstring>
 
 #include "passes/environment_sampler.h"
 #include "shared.h"
@@ -15,11 +16,12 @@ constexpr uint32_t kTableFaceSize = 256;
 }  // namespace
 
 ReferencePass::ReferencePass(const Context& ctx, CommandRunner& runner, const EnvironmentMap& env, uint32_t width,
-                             uint32_t height, uint32_t samples, const TraceFeatures& features)
+                             uint32_t height, uint32_t samples, const TraceFeatures& features, uint32_t slices)
     : ctx_(ctx),
       program_(createComputeProgram(ctx, loadShader(ctx, "reference.comp"), sizeof(gpu::ReferencePush),
                                     {PRISM_REFERENCE_GROUP, PRISM_REFERENCE_GROUP, 1}, features.constants())),
-      samples_(std::max(1u, samples)) {
+      samples_(std::max(1u, samples)),
+      slices_(std::clamp(slices, 1u, samples_)) {
   uint32_t level = 0;
   while ((env.cube.desc.width >> level) > kTableFaceSize) ++level;
   const CubeImage cube = readbackCube(ctx, runner, env.cube, EnvironmentMap::kReadyState, level);
@@ -33,6 +35,35 @@ ReferencePass::ReferencePass(const Context& ctx, CommandRunner& runner, const En
   d.height = height;
   d.usage = VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
   hdr_ = createImage(ctx, d);
+  sizeSums();
+}
+
+void ReferencePass::moreSlices() {
+  if (slices_ >= samples_)
+    throw Error("reference: a pixel's paths with one gather ray of each strategy run out of the device's loop budget (" +
+                ctx_.deviceName() + " ends a shader invocation's loops after 65 535 iterations in all); the scene is too deep for the reference here");
+  slices_ = std::min(samples_, 2 * slices_);
+  sizeSums();
+}
+
+void ReferencePass::sizeSums() {
+  const VkDeviceSize pixels = VkDeviceSize(hdr_.desc.width) * hdr_.desc.height;
+  const VkDeviceSize bytes = sizeof(gpu::ReferenceSumsHeader) + (slices_ > 1 ? pixels * PRISM_REFERENCE_GATHERS * sizeof(gpu::GpuGatherSums) : 0);
+  if (bytes > ctx_.limits().maxStorageBufferRange)
+    throw Error("reference: " + std::to_string(hdr_.desc.width) + "x" + std::to_string(hdr_.desc.height) +
+                " needs its gathers in slices, whose sums (" + std::to_string(bytes >> 20) + " MiB) exceed the device's largest storage buffer (" +
+                std::to_string(ctx_.limits().maxStorageBufferRange >> 20) + " MiB): render it smaller");
+  if (!sums_.buffer || sums_.size < bytes)
+    sums_ = createBuffer(ctx_, bytes, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT,
+                         MemoryUse::Device);
+}
+
+bool ReferencePass::budgetSpent(CommandRunner& runner) const {
+  const std::vector<std::byte> bytes = readbackBuffer(ctx_, runner, sums_.buffer, sizeof(gpu::ReferenceSumsHeader),
+                                                      VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
+  gpu::ReferenceSumsHeader h;
+  std::memcpy(&h, bytes.data(), sizeof h);
+  return h.info.x > 0;
 }
 
 std::vector<uint8_t> ReferencePass::objectMask(const ImageData& referenceHdr, uint32_t object) {
@@ -43,13 +74,26 @@ std::vector<uint8_t> ReferencePass::objectMask(const ImageData& referenceHdr, ui
 }
 
 void ReferencePass::record(VkCommandBuffer cmd, std::span<const Bind> scene, uint32_t seed) {
+  constexpr VkPipelineStageFlags2 cs = VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, copy = VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT;
+  constexpr VkAccessFlags2 read = VK_ACCESS_2_SHADER_STORAGE_READ_BIT, write = VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT;
   ImageState before{kHdrReadyState.stage, VK_ACCESS_2_NONE, VK_IMAGE_LAYOUT_UNDEFINED};
-  pipelineBarrier(cmd, {}, {imageBarrier(hdr_.image, before, state::computeWrite)});
-  bindProgram(ctx_, cmd, program_, {Bind::storage(PRISM_BIND_REFERENCE, hdr_.view), Bind::buf(PRISM_BIND_ENV_SAMPLES, envTable_.buffer)},
+  // The header's count starts at 0 (last frame's reads of the sums, compute and the host's copy, done).
+  pipelineBarrier(cmd, {bufferBarrier(sums_.buffer, cs | copy, write, copy, VK_ACCESS_2_TRANSFER_WRITE_BIT)},
+                  {imageBarrier(hdr_.image, before, state::computeWrite)});
+  vkCmdFillBuffer(cmd, sums_.buffer, 0, sizeof(gpu::ReferenceSumsHeader), 0u);
+  pipelineBarrier(cmd, {bufferBarrier(sums_.buffer, copy, VK_ACCESS_2_TRANSFER_WRITE_BIT, cs, read | write)}, {});
+  bindProgram(ctx_, cmd, program_,
+              {Bind::storage(PRISM_BIND_REFERENCE, hdr_.view), Bind::buf(PRISM_BIND_ENV_SAMPLES, envTable_.buffer),
+               Bind::buf(PRISM_BIND_REFERENCE_SUMS, sums_.buffer)},
               scene);
-  uint32_t w = hdr_.desc.width, h = hdr_.desc.height;
-  pushConstants(cmd, program_, gpu::ReferencePush{w, h, samples_, seed, envTableSize_});
-  vkCmdDispatch(cmd, groupCount(w, PRISM_REFERENCE_GROUP), groupCount(h, PRISM_REFERENCE_GROUP), 1);
+  const uint32_t w = hdr_.desc.width, h = hdr_.desc.height;
+  const uint32_t perSlice = (samples_ + slices_ - 1) / slices_;
+  for (uint32_t first = 0; first < samples_; first += perSlice) {
+    if (first > 0)  // the slice before wrote the sums this one adds to
+      pipelineBarrier(cmd, {bufferBarrier(sums_.buffer, cs, read | write, cs, read | write)}, {});
+    pushConstants(cmd, program_, gpu::ReferencePush{w, h, samples_, seed, envTableSize_, first, perSlice, 2u});
+    vkCmdDispatch(cmd, groupCount(w, PRISM_REFERENCE_GROUP), groupCount(h, PRISM_REFERENCE_GROUP), 1);
+  }
   pipelineBarrier(cmd, {}, {imageBarrier(hdr_.image, state::computeWrite, kHdrReadyState)});
 }
 

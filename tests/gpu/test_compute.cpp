@@ -108,3 +108,50 @@ TEST_F(GpuTest, SpecializationConstantsTakeTheirValuesBeforeTheDriverAsThroughIt
   }
   prism::setSpecializeBeforeDriver(before);
 }
+
+namespace {
+
+// test_loop_budget.comp's eight lanes: (first loop's count, second loop's count, the check's flag) each.
+std::vector<uint32_t> loopBudget(const prism::Context& ctx, prism::CommandRunner& runner, uint32_t first, uint32_t second) {
+  prism::Program program =
+      prism::createComputeProgram(ctx, prism::test::loadTestShader(ctx, "test_loop_budget.comp"), sizeof(glm::uvec4), {8, 1, 1});
+  prism::Buffer out = prism::createBuffer(ctx, 24 * 4, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, prism::MemoryUse::Readback);
+  std::memset(out.mapped, 0, out.size);
+  VkCommandBuffer cmd = runner.begin();
+  prism::bindProgram(ctx, cmd, program, {prism::Bind::buf(0, out.buffer)});
+  prism::pushConstants(cmd, program, glm::uvec4(first, second, 2u, 0u));
+  vkCmdDispatch(cmd, 1, 1, 1);
+  prism::pipelineBarrier(cmd,
+                         {prism::bufferBarrier(out.buffer, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                                               VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, VK_PIPELINE_STAGE_2_HOST_BIT,
+                                               VK_ACCESS_2_HOST_READ_BIT)},
+                         {});
+  runner.submitAndWait();
+  const auto* v = static_cast<const uint32_t*>(out.mapped);
+  return {v, v + 24};
+}
+
+}  // namespace
+
+TEST_F(GpuTest, ALoopBudgetCheckSeesTheBudgetSpent) {
+  // Within the budget every loop runs to its end and the check (loop_budget.glsl) sees nothing. On
+  // lavapipe one lane's 70 000 iterations spend the budget of its whole SIMD block: the loop that
+  // follows ends after one iteration in every lane, and the check sees it. (A device without such a
+  // budget runs every loop to its end and the check stays quiet: asserted there too.)
+  const std::vector<uint32_t> within = loopBudget(*ctx, *runner, 60000, 100);
+  for (uint32_t lane = 0; lane < 8; ++lane) {
+    EXPECT_EQ(within[3 * lane], lane == 0 ? 60000u : 0u) << "lane " << lane;
+    EXPECT_EQ(within[3 * lane + 1], 100u) << "lane " << lane;
+    EXPECT_EQ(within[3 * lane + 2], 0u) << "lane " << lane;
+  }
+  const std::vector<uint32_t> past = loopBudget(*ctx, *runner, 70000, 100);
+  const bool budget = past[0] < 70000u;
+  if (ctx->isCpuDevice()) {
+    EXPECT_TRUE(budget) << "lavapipe ran 70 000 iterations of one loop: the budget this check is for is gone";
+    EXPECT_EQ(past[0], 65535u);
+  }
+  for (uint32_t lane = 0; lane < 8; ++lane) {
+    EXPECT_EQ(past[3 * lane + 1], budget ? 1u : 100u) << "lane " << lane;
+    EXPECT_EQ(past[3 * lane + 2], budget ? 1u : 0u) << "lane " << lane;
+  }
+}

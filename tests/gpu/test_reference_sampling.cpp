@@ -120,3 +120,59 @@ TEST_F(GpuTest, ReferenceDefaultIsConvergedOnTheDemo) {
   EXPECT_NEAR(error, sigma * std::sqrt(1.125), 0.3 * error);
   EXPECT_GT(sigma, 0.0);  // the runs are independent: their points differ
 }
+
+namespace {
+
+// The reference of `scene` at w x h, its gather rays in `slices` dispatches to start with.
+prism::ImageData referenceHdr(const prism::Context& ctx, const prism::Scene& scene, uint32_t w, uint32_t h, uint32_t samples,
+                              uint32_t slices, uint32_t* slicesTaken) {
+  prism::RenderSettings s;
+  s.width = w;
+  s.height = h;
+  s.reference = true;
+  s.referenceSamples = samples;
+  s.referenceSlices = slices;
+  prism::Renderer r(ctx, scene, s);
+  r.renderFrame(0.5, prism::TimingClock::Fenced);
+  *slicesTaken = r.referenceSlices();
+  return r.readHdr();
+}
+
+}  // namespace
+
+TEST_F(GpuTest, ReferenceInSlicesIsTheReferenceInOne) {
+  // The dynamic demo (within the loop budget in one dispatch) with its gather rays in one dispatch
+  // and in five (64 rays: slices of 13, the last of 12): the same rays, summed in another order, so
+  // the same image to float rounding (fp16 output: at most a step of 2^-10 relative, measured 0).
+  const prism::Scene scene = prism::loadScene(prism::assetDirectory() / "scenes" / "dynamic.json");
+  uint32_t one = 0, five = 0;
+  const prism::ImageData a = referenceHdr(*ctx, scene, 64, 36, 64, 1, &one);
+  const prism::ImageData b = referenceHdr(*ctx, scene, 64, 36, 64, 5, &five);
+  EXPECT_EQ(one, 1u);
+  EXPECT_EQ(five, 5u);
+  double worst = 0.0;
+  for (size_t i = 0; i < a.pixels.size(); ++i)
+    worst = std::max(worst, std::abs(double(a.pixels[i]) - b.pixels[i]) / std::max(1e-3, std::abs(double(a.pixels[i]))));
+  std::printf("  one dispatch against five: largest relative difference %.2e\n", worst);
+  EXPECT_LT(worst, 2e-3);
+}
+
+TEST_F(GpuTest, ReferenceOfMeshesTakesTheSlicesTheLoopBudgetNeeds) {
+  // The meshes scene (Spot and the teapot: every gather ray walks their BVHs) at the default 320
+  // rays: in one dispatch lavapipe's loop budget ran out in 14 % of the pixels (their gathers then
+  // cut short, their rays' walks after one node), silently wrong. The renderer finds it
+  // (loop_budget.glsl) and takes more slices until no invocation runs out; the image is then that
+  // of twice the slices, to float rounding.
+  const prism::Scene scene = prism::loadScene(prism::assetDirectory() / "scenes" / "meshes.json");
+  uint32_t found = 0, twice = 0;
+  const prism::ImageData a = referenceHdr(*ctx, scene, 48, 27, 320, 1, &found);
+  std::printf("  the meshes' reference took its gather rays in %u dispatches\n", found);
+  if (ctx->isCpuDevice()) EXPECT_GT(found, 1u);
+  const prism::ImageData b = referenceHdr(*ctx, scene, 48, 27, 320, 2 * found, &twice);
+  EXPECT_EQ(twice, 2 * found);
+  double worst = 0.0;
+  for (size_t i = 0; i < a.pixels.size(); ++i)
+    worst = std::max(worst, std::abs(double(a.pixels[i]) - b.pixels[i]) / std::max(1e-3, std::abs(double(a.pixels[i]))));
+  std::printf("  against twice the slices: largest relative difference %.2e\n", worst);
+  EXPECT_LT(worst, 2e-3);
+}
