@@ -26,7 +26,7 @@ gtest_discover_tests(prism_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 6
 # Tests on the Vulkan device (lavapipe), with validation and synchronization validation.
 add_executable(prism_gpu_tests
   gpu/gpu_test.cpp gpu/test_context.cpp gpu/test_compute.cpp gpu/test_graphics.cpp gpu/test_cube_sampling.cpp gpu/test_geometry.cpp
-  gpu/test_prefilter.cpp gpu/test_bake.cpp gpu/test_profile.cpp gpu/test_shading.cpp gpu/test_update_policy.cpp gpu/test_numerics.cpp
+  gpu/test_prefilter.cpp gpu/test_prefilter_sampling.cpp gpu/prefilter_test_util.cpp gpu/test_bake.cpp gpu/test_profile.cpp gpu/test_shading.cpp gpu/test_update_policy.cpp gpu/test_numerics.cpp
   gpu/test_textures.cpp gpu/gltf_quad.cpp gpu/test_material_maps.cpp gpu/test_alpha.cpp gpu/test_shadows.cpp
   gpu/test_shadow_maps.cpp gpu/test_bake_accuracy.cpp gpu/test_furnace.cpp gpu/test_inside.cpp gpu/test_reference_sampling.cpp
   gpu/test_sphere_lod.cpp)

@@ -61,15 +61,17 @@ TEST_F(GpuTest, GpuTimestampsAdvance) {
 
 namespace {
 
-// test_spec.comp's seven values under `constants` (constant_id i takes constants[i]).
-std::vector<uint32_t> specValues(const prism::Context& ctx, prism::CommandRunner& runner, const std::vector<uint32_t>& constants) {
-  prism::Program program = prism::createComputeProgram(ctx, prism::test::loadTestShader(ctx, "test_spec.comp"), sizeof(glm::uvec4),
-                                                       {1, 1, 1}, constants);
-  prism::Buffer out = prism::createBuffer(ctx, 8 * 4, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, prism::MemoryUse::Readback);
+// One workgroup of test kernel `name` (its local size `localSize`, specialization `constants`,
+// push constants `push`): the first `words` uints of its output buffer at `binding`.
+std::vector<uint32_t> runKernel(const prism::Context& ctx, prism::CommandRunner& runner, const char* name, uint32_t localSize,
+                                const std::vector<uint32_t>& constants, uint32_t binding, glm::uvec4 push, uint32_t words) {
+  prism::Program program =
+      prism::createComputeProgram(ctx, prism::test::loadTestShader(ctx, name), sizeof(glm::uvec4), {localSize, 1, 1}, constants);
+  prism::Buffer out = prism::createBuffer(ctx, words * 4, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, prism::MemoryUse::Readback);
   std::memset(out.mapped, 0, out.size);
   VkCommandBuffer cmd = runner.begin();
-  prism::bindProgram(ctx, cmd, program, {prism::Bind::buf(PRISM_BIND_TARGET, out.buffer)});
-  prism::pushConstants(cmd, program, glm::uvec4(100u, 0u, 0u, 0u));
+  prism::bindProgram(ctx, cmd, program, {prism::Bind::buf(binding, out.buffer)});
+  prism::pushConstants(cmd, program, push);
   vkCmdDispatch(cmd, 1, 1, 1);
   prism::pipelineBarrier(cmd,
                          {prism::bufferBarrier(out.buffer, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
@@ -78,7 +80,12 @@ std::vector<uint32_t> specValues(const prism::Context& ctx, prism::CommandRunner
                          {});
   runner.submitAndWait();
   const auto* v = static_cast<const uint32_t*>(out.mapped);
-  return {v, v + 7};
+  return {v, v + words};
+}
+
+// test_spec.comp's seven values under `constants` (constant_id i takes constants[i]).
+std::vector<uint32_t> specValues(const prism::Context& ctx, prism::CommandRunner& runner, const std::vector<uint32_t>& constants) {
+  return runKernel(ctx, runner, "test_spec.comp", 1, constants, PRISM_BIND_TARGET, glm::uvec4(100u, 0u, 0u, 0u), 7);
 }
 
 uint32_t bits(float f) {
@@ -113,22 +120,7 @@ namespace {
 
 // test_loop_budget.comp's eight lanes: (first loop's count, second loop's count, the check's flag) each.
 std::vector<uint32_t> loopBudget(const prism::Context& ctx, prism::CommandRunner& runner, uint32_t first, uint32_t second) {
-  prism::Program program =
-      prism::createComputeProgram(ctx, prism::test::loadTestShader(ctx, "test_loop_budget.comp"), sizeof(glm::uvec4), {8, 1, 1});
-  prism::Buffer out = prism::createBuffer(ctx, 24 * 4, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, prism::MemoryUse::Readback);
-  std::memset(out.mapped, 0, out.size);
-  VkCommandBuffer cmd = runner.begin();
-  prism::bindProgram(ctx, cmd, program, {prism::Bind::buf(0, out.buffer)});
-  prism::pushConstants(cmd, program, glm::uvec4(first, second, 2u, 0u));
-  vkCmdDispatch(cmd, 1, 1, 1);
-  prism::pipelineBarrier(cmd,
-                         {prism::bufferBarrier(out.buffer, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
-                                               VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, VK_PIPELINE_STAGE_2_HOST_BIT,
-                                               VK_ACCESS_2_HOST_READ_BIT)},
-                         {});
-  runner.submitAndWait();
-  const auto* v = static_cast<const uint32_t*>(out.mapped);
-  return {v, v + 24};
+  return runKernel(ctx, runner, "test_loop_budget.comp", 8, {}, 0, glm::uvec4(first, second, 2u, 0u), 24);
 }
 
 }  // namespace
