@@ -10,6 +10,7 @@
 // mip pyramid with its luminance moments.
 #include "cube_map.h"
 #include "ggx.h"
+#include "loop_budget.glsl"
 #include "shared.h"
 
 layout(local_size_x = PRISM_PREFILTER_GROUP, local_size_y = PRISM_PREFILTER_GROUP, local_size_z = 1) in;
@@ -25,6 +26,9 @@ layout(std430, binding = PRISM_BIND_BRIGHT) readonly buffer BrightBlock {
   GpuBright bright[];
 };
 layout(push_constant) uniform PushBlock { PrefilterPush pc; };
+// The invocations whose loops ran out of the device's budget (the quadrature's walk at a small
+// kappa can): PrefilterPass::invocationsOutOfBudget, which bake and capture refuse.
+layout(std430, binding = PRISM_BIND_LOOP_BUDGET) buffer BudgetBlock { uvec4 outOfBudget; };
 // The method (PRISM_PREFILTER_*): a pipeline of its own per method, so that
 // none carries another's code (lavapipe runs masked branches' code too).
 layout(constant_id = 0) const uint kMethod = PRISM_PREFILTER_IMPORTANCE;
@@ -252,7 +256,7 @@ void quadratureMain() {
   }
 }
 
-void main() {
+void filterMain() {
   if (kMethod == PRISM_PREFILTER_QUADRATURE) {
     quadratureMain();
     return;
@@ -312,4 +316,9 @@ void main() {
   const bool listed = kMethod == PRISM_PREFILTER_IMPORTANCE || kMethod == PRISM_PREFILTER_KERNEL;
   const vec3 b = listed ? brightSumShared(R) : vec3(0.0);  // (a constant condition: uniform control flow)
   if (inside) imageStore(target, ivec3(texel, face), vec4(finiteHalf(sum / max(weight, 1e-20) + b), 1.0));
+}
+
+void main() {
+  filterMain();
+  if (loopBudgetSpent(pc.two)) atomicAdd(outOfBudget.x, 1u);
 }

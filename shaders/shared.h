@@ -88,6 +88,7 @@ using uint = std::uint32_t;
 #define PRISM_BIND_MOMENTS 30        // a cube's luminance moments, then its quadrature cells' centroids and spreads (CubeMoments; a storage image of one mip, or every mip as a 2D array)
 #define PRISM_BIND_SAMPLE_TABLE 31   // prefilter.comp: a level's importance samples, made once (vec4[]: the local direction, its n.l in z; w the LOD) (uniform buffer)
 #define PRISM_BIND_REFERENCE_SUMS 32  // reference.comp: the sums its slices carry (ReferenceSumsHeader, then GpuGatherSums[]) (storage buffer)
+#define PRISM_BIND_LOOP_BUDGET 33  // uvec4, x: the pass's invocations whose loops ran out of the device's budget (loop_budget.glsl) (storage buffer)
 
 // Prefilter methods (prefilter.comp's specialization constant 0).
 #define PRISM_PREFILTER_MIRROR 0u      // level 0: one fetch per texel, no filtering
@@ -392,6 +393,7 @@ struct PrefilterPush {
   float kappa;        // quadrature: a cell is used whole when its angular radius is at most kappa x its distance
   uint finestMip;     // quadrature: the finest mip of the source whose cells exist (CubeMoments)
   float farKappa;     // quadrature: kappa for cells farther than three lobe widths
+  uint two;           // 2: the trip count of loop_budget.glsl's check, given at run time
 };
 
 // The bright/residual split of a prefilter source (bright_split.comp): every texel whose largest
@@ -458,7 +460,7 @@ struct LutPush {
 };
 
 #ifdef __cplusplus
-static_assert(sizeof(PrefilterPush) == 56 && offsetof(PrefilterPush, farKappa) == 52 && offsetof(PrefilterPush, finestMip) == 48 &&
+static_assert(sizeof(PrefilterPush) == 60 && offsetof(PrefilterPush, two) == 56 && offsetof(PrefilterPush, farKappa) == 52 && offsetof(PrefilterPush, finestMip) == 48 &&
               offsetof(PrefilterPush, kappa) == 44 && offsetof(PrefilterPush, grid) == 40 && offsetof(PrefilterPush, roughness) == 12 &&
               offsetof(PrefilterPush, perGroup) == 24 && offsetof(PrefilterPush, inverseLobeWeight) == 28 && offsetof(PrefilterPush, lodBias) == 36);
 static_assert(sizeof(GpuBright) == 32 && offsetof(GpuBright, radiance) == 16);

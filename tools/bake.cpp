@@ -1,8 +1,8 @@
 #include "tools/bake.h"
 
 #include <chrono>
-#include <optional>
 #include <cstdio>
+#include <optional>
 #include <sstream>
 
 #include "base/atomic_file.h"
@@ -74,6 +74,15 @@ BakeReport runBake(const BakeOptions& options) {
       if (moments) irradiance.record(cmd, *moments);  // from the cells, at their centroids
       else irradiance.record(cmd, source.cube, source.sampler);
     });
+  }
+  // Never a file with texels the device left wrong (shaders/loop_budget.glsl).
+  if (const uint32_t spent = prefilter.invocationsOutOfBudget(runner); spent > 0) {
+    char kappa[32];
+    std::snprintf(kappa, sizeof kappa, "%g", options.kappa);
+    throw Error("bake: " + std::to_string(spent) + " invocations of the prefilter ran out of the device's loop budget (" + ctx.deviceName() +
+                " ends an invocation's loops after 65 535 iterations in all), which would leave their texels wrong; " +
+                (options.method == PrefilterMethod::Quadrature ? std::string("raise --kappa (") + kappa + " here; the default 0.3 stays within it)"
+                                                               : std::string("take fewer samples")));
   }
   CubeMips mips = prefilter.read(runner);
   CubeExrMeta meta = prefilterMeta(prefilter, irradiance);

@@ -64,6 +64,7 @@ CaptureReport runCapture(const CaptureOptions& options) {
     }
     ImageData display = renderer.readDisplay(), hdr = renderer.readHdr();
     report.referenceSlices = renderer.referenceSlices();
+    renderer.checkLoopBudgets();  // (writes nothing where a pass left pixels wrong)
     ImageData image = dropAlpha(format == ImageFormat::Png ? display : hdr);
     ImageData referenceImage;
     if (options.compareReference) {

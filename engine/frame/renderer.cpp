@@ -259,6 +259,13 @@ void Renderer::probeInputs(double time, std::vector<float>& v) const {
   }
 }
 
+void Renderer::checkLoopBudgets() {
+  if (reference_) return;
+  if (const uint32_t spent = prefilter_.invocationsOutOfBudget(runner_); spent > 0)
+    throw Error("the prefilter: " + std::to_string(spent) + " invocations ran out of the device's loop budget (" + ctx_.deviceName() +
+                " ends an invocation's loops after 65 535 iterations in all), leaving their texels wrong: take fewer samples or a larger kappa");
+}
+
 ImageData Renderer::readDisplay() { return readbackImage(ctx_, runner_, tonemap_.ldr(), TonemapPass::kLdrReadyState); }
 
 ImageData Renderer::readHdr() {

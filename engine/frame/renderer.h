@@ -100,6 +100,10 @@ class Renderer {
   // Rendering the reference: the dispatches its gather rays took (ReferencePass::slices; more than
   // one where a single one ran out of the device's loop budget); 0 otherwise.
   uint32_t referenceSlices() const { return reference_ ? reference_->slices() : 0u; }
+  // After the frames: prism::Error where the prefilter's invocations ran out of the device's loop
+  // budget in some frame (PrefilterPass::invocationsOutOfBudget: their texels are wrong). The
+  // reference renders such a frame again in more slices instead.
+  void checkLoopBudgets();
   const ProbePass& probe() const { return probe_; }
   uint64_t textureBytes() const { return sceneGpu_.textures().bytes(); }  // the materials' textures, all mips
   uint64_t shadowMapBytes() const { return shadowMaps_ ? shadowMaps_->bytes() : 0; }  // 0 without shadow maps

@@ -108,6 +108,10 @@ class PrefilterPass {
   MirrorTarget mirrorTarget() const { return {&cube_, kReadyState}; }
   // Every level, read back (after its last recording has finished).
   CubeMips read(CommandRunner& runner) const;
+  // The invocations, over every level recorded so far, whose loops ran out of the device's loop
+  // budget (shaders/loop_budget.glsl: lavapipe ends an invocation's loops after 65 535 iterations
+  // in all), leaving their texels wrong: the quadrature's walk at a small kappa can. 0 where none.
+  uint32_t invocationsOutOfBudget(CommandRunner& runner) const;
 
   static constexpr ImageState kReadyState{VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT | VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
                                          VK_ACCESS_2_SHADER_SAMPLED_READ_BIT, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
@@ -132,6 +136,7 @@ class PrefilterPass {
   bool tableFits(uint32_t level) const;  // tables on, importance, and the level's samples within maxUniformBufferRange
   std::vector<uint32_t> tableSamples_;          // per level (tableSamplesAtLevel)
   std::map<uint32_t, Program> tablePrograms_;   // by table length
+  Buffer budget_;  // uvec4: x the invocations out of the loop budget (prefilter.comp), zero at creation
   Buffer emptyTable_;                            // bound where a level reads no table
   std::map<std::tuple<uint32_t, uint32_t, uint32_t, float>, Buffer> tables_;  // by (level, source size, source mips, bias)
 };

@@ -81,6 +81,12 @@ case $case_name in
     printf 'junk' >"$work/junk.hdr"
     expect_error "junk.hdr" bake --env "$work/junk.hdr" --size 8 --out "$work/x.exr"
     expect_error "no kernels for a chain of 13 levels" bake --env "$data/tiny_latlong.exr" --size 4096 --method kernel --out "$work/x.exr"
+    # The quadrature at the smallest kappa runs out of lavapipe's loop budget (shaders/loop_budget.glsl):
+    # refused, not written with wrong texels. (A device without that budget bakes it.)
+    root=$(cd "$(dirname "$0")/../.." && pwd)
+    if grep -q llvmpipe <<<"$("$prism" bake --env "$data/tiny_latlong.exr" --size 8 --out "$work/probe.exr")"; then
+      expect_error "raise --kappa" bake --env "$root/assets/env/rooitou_park_1k.hdr" --size 64 --kappa 0.01 --out "$work/x.exr"
+    fi
     [ ! -e "$work/x.exr" ] || fail "an output was written"
     ;;
   dump_probe)

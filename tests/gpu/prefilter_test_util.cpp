@@ -23,11 +23,16 @@ CubeImage reducedEnvironment(const char* name, uint32_t size) {
 PrefilterResult prefilter(Context& ctx, CommandRunner& runner, const CubeImage& source, uint32_t size, PrefilterMethod method,
                           uint32_t samples, float growth, uint32_t bright, uint32_t firstLevelSamples, bool sampleTables,
                           bool subgroupRuns) {
-  prism::EnvironmentMap env = prism::uploadEnvironment(ctx, runner, source);
   prism::PrefilterSettings settings{size, 0, method, samples, growth, {}, {}};
   settings.firstLevelSamples = firstLevelSamples;
   settings.sampleTables = sampleTables;
   settings.subgroupRuns = subgroupRuns;
+  return prefilterWith(ctx, runner, source, settings, bright);
+}
+
+PrefilterResult prefilterWith(Context& ctx, CommandRunner& runner, const CubeImage& source, const PrefilterSettings& settings,
+                              uint32_t bright) {
+  prism::EnvironmentMap env = prism::uploadEnvironment(ctx, runner, source);
   prism::PrefilterPass pass(ctx, runner, settings);
   prism::IrradiancePass irradiance(ctx);
   const prism::FilterPlan plan = prism::filterPlan(bright, pass, source.size);
@@ -39,7 +44,7 @@ PrefilterResult prefilter(Context& ctx, CommandRunner& runner, const CubeImage& 
   prism::recordFilter(cmd, plan, split ? &*split : nullptr, pass, env.cube, env.sampler, moments ? &*moments : nullptr);
   irradiance.record(cmd, env.cube, env.sampler);
   runner.submitAndWait();
-  return {pass.read(runner), irradiance.read()};
+  return {pass.read(runner), irradiance.read(), pass.invocationsOutOfBudget(runner)};
 }
 
 }  // namespace prism::test

@@ -15,7 +15,12 @@ CubeImage reducedEnvironment(const char* name, uint32_t size);
 struct PrefilterResult {
   CubeMips levels;
   gpu::GpuSH sh;
+  uint32_t outOfBudget = 0;  // the prefilter's invocations that ran out of the loop budget (PrefilterPass)
 };
+
+// `source` prefiltered with `settings`, the bright split where `bright` asks for one (filterPlan).
+PrefilterResult prefilterWith(Context& ctx, CommandRunner& runner, const CubeImage& source, const PrefilterSettings& settings,
+                              uint32_t bright);
 
 // `source` prefiltered to `size` per face by the method and settings given, with the frame's bright
 // split where `bright` asks for one (filterPlan), and its irradiance SH.

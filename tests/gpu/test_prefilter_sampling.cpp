@@ -149,3 +149,17 @@ TEST_F(GpuTest, MostSamplesALaneTakesKeepTheBrightShare) {
   std::printf("  65 536 samples a lane with the split, level 1: relative RMSE %.4f\n", err);
   EXPECT_LT(err, 0.005);
 }
+
+TEST_F(GpuTest, AQuadratureWalkPastTheLoopBudgetIsCounted) {
+  // The quadrature's walk at the smallest kappa bake takes (0.01) refines the lobe into so many
+  // cells that lavapipe's loop budget runs out (shaders/loop_budget.glsl): the pass counts those
+  // invocations (bake and capture then refuse), where at the default kappa it counts none.
+  prism::CubeImage source = reducedEnvironment("rooitou_park_1k.hdr", 256);
+  prism::PrefilterSettings settings{64, 0, prism::PrefilterMethod::Quadrature};
+  const Result usual = prism::test::prefilterWith(*ctx, *runner, source, settings, 0);
+  EXPECT_EQ(usual.outOfBudget, 0u);
+  settings.kappa = settings.farKappa = 0.01f;
+  const Result fine = prism::test::prefilterWith(*ctx, *runner, source, settings, 0);
+  std::printf("  kappa 0.01: %u invocations out of the loop budget\n", fine.outOfBudget);
+  if (ctx->isCpuDevice()) EXPECT_GT(fine.outOfBudget, 0u);
+}
