@@ -21,7 +21,7 @@ ReferencePass::ReferencePass(const Context& ctx, CommandRunner& runner, const En
       program_(createComputeProgram(ctx, loadShader(ctx, "reference.comp"), sizeof(gpu::ReferencePush),
                                     {PRISM_REFERENCE_GROUP, PRISM_REFERENCE_GROUP, 1}, features.constants())),
       samples_(std::max(1u, samples)),
-      slices_(std::clamp(slices, 1u, samples_)) {
+      slices_(0) {
   uint32_t level = 0;
   while ((env.cube.desc.width >> level) > kTableFaceSize) ++level;
   const CubeImage cube = readbackCube(ctx, runner, env.cube, EnvironmentMap::kReadyState, level);
@@ -35,18 +35,20 @@ ReferencePass::ReferencePass(const Context& ctx, CommandRunner& runner, const En
   d.height = height;
   d.usage = VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
   hdr_ = createImage(ctx, d);
-  sizeSums();
+  useSlices(slices);
 }
 
 void ReferencePass::moreSlices() {
   if (slices_ >= samples_)
     throw Error("reference: a pixel's paths with one gather ray of each strategy run out of the device's loop budget (" +
                 ctx_.deviceName() + " ends a shader invocation's loops after 65 535 iterations in all); the scene is too deep for the reference here");
-  slices_ = std::min(samples_, 2 * slices_);
-  sizeSums();
+  useSlices(2 * slices_);
 }
 
-void ReferencePass::sizeSums() {
+void ReferencePass::useSlices(uint32_t slices) {
+  // As record() divides the rays: equal shares of perSlice, the last one shorter.
+  const uint32_t wish = std::clamp(slices, 1u, samples_), perSlice = (samples_ + wish - 1) / wish;
+  slices_ = (samples_ + perSlice - 1) / perSlice;
   const VkDeviceSize pixels = VkDeviceSize(hdr_.desc.width) * hdr_.desc.height;
   const VkDeviceSize bytes = sizeof(gpu::ReferenceSumsHeader) + (slices_ > 1 ? pixels * PRISM_REFERENCE_GATHERS * sizeof(gpu::GpuGatherSums) : 0);
   if (bytes > ctx_.limits().maxStorageBufferRange)

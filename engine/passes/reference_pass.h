@@ -32,8 +32,8 @@ class ReferencePass {
   // (shaders/loop_budget.glsl; lavapipe's 65 535 iterations an invocation), which leaves its pixels
   // wrong. Then moreSlices() and render the frame again.
   bool budgetSpent(CommandRunner& runner) const;
-  // Twice the slices (at most one ray of each strategy a slice; prism::Error past that, naming the
-  // device's limit). Kept for the pass's later frames.
+  // About twice the slices (at most one ray of each strategy a slice; prism::Error past that,
+  // naming the device's limit). Kept for the pass's later frames.
   void moreSlices();
   uint32_t slices() const { return slices_; }
   // Face size of the environment's sampling table (0: the environment holds no light).
@@ -44,7 +44,9 @@ class ReferencePass {
   static std::vector<uint8_t> objectMask(const ImageData& referenceHdr, uint32_t object);
 
  private:
-  void sizeSums();  // the sums' buffer for slices_ (a header alone for one slice)
+  // slices_ from a wish (1..samples: the dispatches record() makes of it) and the sums' buffer
+  // for them (a header alone for one slice).
+  void useSlices(uint32_t slices);
 
   const Context& ctx_;
   Image hdr_;
