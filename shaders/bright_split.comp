@@ -40,6 +40,9 @@ shared uint offsets[PRISM_BRIGHT_GROUP];
 shared uint chosen;
 
 const uint kPerGroup = PRISM_BRIGHT_GROUP * PRISM_BRIGHT_TEXELS_PER_LANE;
+#if PRISM_BRIGHT_TEXELS_PER_LANE > 32
+#error "the write phase marks a lane's listed texels in the bits of one uint"
+#endif
 
 float largest(vec3 c) { return max(c.r, max(c.g, c.b)); }
 
