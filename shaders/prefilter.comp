@@ -27,7 +27,7 @@ layout(std430, binding = PRISM_BIND_BRIGHT) readonly buffer BrightBlock {
 };
 layout(push_constant) uniform PushBlock { PrefilterPush pc; };
 // The invocations whose loops ran out of the device's budget (the quadrature's walk at a small
-// kappa can): PrefilterPass::invocationsOutOfBudget, which bake and capture refuse.
+// kappa can; LoopBudgetCount): PrefilterPass::invocationsOutOfBudget, which bake and capture refuse.
 layout(std430, binding = PRISM_BIND_LOOP_BUDGET) buffer BudgetBlock { uvec4 outOfBudget; };
 // The method (PRISM_PREFILTER_*): a pipeline of its own per method, so that
 // none carries another's code (lavapipe runs masked branches' code too).

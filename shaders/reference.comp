@@ -26,10 +26,9 @@ layout(local_size_x = PRISM_REFERENCE_GROUP, local_size_y = PRISM_REFERENCE_GROU
 layout(binding = PRISM_BIND_REFERENCE, rgba16f) uniform writeonly image2D outImage;
 layout(push_constant) uniform PushBlock { ReferencePush pc; };
 // The sums one slice of the frame's gather rays leaves to the next (ReferencePass's slices).
-layout(std430, binding = PRISM_BIND_REFERENCE_SUMS) buffer SumsBlock {
-  ReferenceSumsHeader sumsHeader;
-  GpuGatherSums carried[];
-};
+layout(std430, binding = PRISM_BIND_REFERENCE_SUMS) buffer SumsBlock { GpuGatherSums carried[]; };
+// The invocations whose loops ran out of the device's budget (LoopBudgetCount).
+layout(std430, binding = PRISM_BIND_LOOP_BUDGET) buffer BudgetBlock { uvec4 outOfBudget; };
 
 struct PathRay {
   vec3 origin;
@@ -374,5 +373,5 @@ void main() {
     }
   }
   if (lastSlice) imageStore(outImage, ivec2(px), vec4(toHalfRange(sum), primary));
-  if (loopBudgetSpent(pc.two)) atomicAdd(sumsHeader.info.x, 1u);
+  if (loopBudgetSpent(pc.two)) atomicAdd(outOfBudget.x, 1u);
 }

@@ -87,8 +87,8 @@ using uint = std::uint32_t;
 #define PRISM_BIND_ENV_SAMPLES 29    // GpuEnvSample[]: the reference's table for drawing directions of the environment (storage buffer)
 #define PRISM_BIND_MOMENTS 30        // a cube's luminance moments, then its quadrature cells' centroids and spreads (CubeMoments; a storage image of one mip, or every mip as a 2D array)
 #define PRISM_BIND_SAMPLE_TABLE 31   // prefilter.comp: a level's importance samples, made once (vec4[]: the local direction, its n.l in z; w the LOD) (uniform buffer)
-#define PRISM_BIND_REFERENCE_SUMS 32  // reference.comp: the sums its slices carry (ReferenceSumsHeader, then GpuGatherSums[]) (storage buffer)
-#define PRISM_BIND_LOOP_BUDGET 33  // uvec4, x: the pass's invocations whose loops ran out of the device's budget (loop_budget.glsl) (storage buffer)
+#define PRISM_BIND_REFERENCE_SUMS 32  // reference.comp: the sums its slices carry (GpuGatherSums[]) (storage buffer)
+#define PRISM_BIND_LOOP_BUDGET 33  // uvec4, x: the pass's invocations whose loops ran out of the device's budget (loop_budget.glsl; LoopBudgetCount) (storage buffer)
 
 // Prefilter methods (prefilter.comp's specialization constant 0).
 #define PRISM_PREFILTER_MIRROR 0u      // level 0: one fetch per texel, no filtering
@@ -350,11 +350,8 @@ struct ReferencePush {
   uint two;           // 2: the trip count of loop_budget.glsl's check, given at run time
 };
 
-// What the slices of a reference frame carry from one dispatch to the next (reference.comp): a
-// header, then per pixel (row-major) and pending gather the Monte Carlo sums of its rays so far.
-struct ReferenceSumsHeader {
-  uvec4 info;  // x: invocations whose loops ran out of the device's budget (loop_budget.glsl); yzw unused
-};
+// What the slices of a reference frame carry from one dispatch to the next (reference.comp): per
+// pixel (row-major) and pending gather, the Monte Carlo sums of its rays so far.
 struct GpuGatherSums {
   vec4 specular;      // rgb: sum of f c over the specular lobe's rays; w: sum of the diffuse lobe's f
   vec4 specularNorm;  // rgb: sum of the specular lobe's f; w unused
@@ -494,7 +491,7 @@ static_assert(sizeof(ProbePush) == 12 && offsetof(ProbePush, faceCount) == 8);
 static_assert(sizeof(MipPush) == 8);
 static_assert(sizeof(DrawPush) == 80 && offsetof(DrawPush, material) == 64 && offsetof(DrawPush, object) == 76);
 static_assert(sizeof(SpherePush) == 8 && sizeof(ReferencePush) == 32 && offsetof(ReferencePush, two) == 28);
-static_assert(sizeof(ReferenceSumsHeader) == 16 && sizeof(GpuGatherSums) == 48 && offsetof(GpuGatherSums, diffuse) == 32);
+static_assert(sizeof(GpuGatherSums) == 48 && offsetof(GpuGatherSums, diffuse) == 32);
 static_assert(sizeof(GpuEnvSample) == 16 && offsetof(GpuEnvSample, rowCdf) == 8);
 static_assert(sizeof(TonemapPush) == 12 && offsetof(TonemapPush, exposure) == 8);
 }  // namespace prism::gpu

@@ -43,7 +43,8 @@ PrefilterPass::PrefilterPass(const Context& ctx, CommandRunner& runner, const Pr
                                           {PRISM_PREFILTER_GROUP, PRISM_PREFILTER_GROUP, 1}, {PRISM_PREFILTER_MIRROR})),
       program_(createComputeProgram(ctx, loadShader(ctx, "prefilter.comp"), sizeof(gpu::PrefilterPush),
                                     {PRISM_PREFILTER_GROUP, PRISM_PREFILTER_GROUP, 1},
-                                    {methodConstant(settings.method), 1u, 0u, settings.subgroupRuns ? ctx.subgroupSize() : 0u})) {
+                                    {methodConstant(settings.method), 1u, 0u, settings.subgroupRuns ? ctx.subgroupSize() : 0u})),
+      budget_(ctx) {
   if (settings.method == PrefilterMethod::Quadrature)
     for (uint32_t block : {2u, 4u})
       blockPrograms_.push_back(createComputeProgram(ctx, loadShader(ctx, "prefilter.comp"), sizeof(gpu::PrefilterPush),
@@ -98,8 +99,6 @@ PrefilterPass::PrefilterPass(const Context& ctx, CommandRunner& runner, const Pr
   std::memcpy(taps_.mapped, taps.data(), taps.size() * sizeof(gpu::GpuTap));
 
   // Importance samples as tables where a lane filters a texel (the others make theirs as they go).
-  budget_ = createBuffer(ctx, sizeof(glm::uvec4), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT, MemoryUse::Upload);
-  std::memset(budget_.mapped, 0, sizeof(glm::uvec4));
   emptyTable_ = createBuffer(ctx, sizeof(glm::vec4), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, MemoryUse::Upload);
   std::memset(emptyTable_.mapped, 0, sizeof(glm::vec4));
   tableSamples_.assign(settings_.levels, 0u);
@@ -202,13 +201,7 @@ std::vector<float> PrefilterPass::roughnessPerLevel() const {
   return r;
 }
 
-uint32_t PrefilterPass::invocationsOutOfBudget(CommandRunner& runner) const {
-  const std::vector<std::byte> bytes = readbackBuffer(ctx_, runner, budget_.buffer, sizeof(glm::uvec4), VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
-                                                      VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
-  glm::uvec4 v;
-  std::memcpy(&v, bytes.data(), sizeof v);
-  return v.x;
-}
+uint32_t PrefilterPass::invocationsOutOfBudget(CommandRunner& runner) const { return budget_.read(runner); }
 
 CubeMips PrefilterPass::read(CommandRunner& runner) const {
   CubeMips mips;
@@ -233,10 +226,8 @@ void PrefilterPass::recordLevels(VkCommandBuffer cmd, const Image& source, VkSam
   // Each call leaves its levels ready to sample: last frame's reads of them finish first, their old
   // contents are discarded, and they are handed back to the readers at the end.
   const ImageState previous{kReadyState.stage, VK_ACCESS_2_NONE, VK_IMAGE_LAYOUT_UNDEFINED};
-  // The budget's count: every dispatch adds to it (atomics), after the one before.
-  constexpr VkPipelineStageFlags2 cs = VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT;
-  constexpr VkAccessFlags2 counted = VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT;
-  const VkBufferMemoryBarrier2 budget = bufferBarrier(budget_.buffer, cs, counted, cs, counted);
+  // The budget's count: every dispatch adds to it, after the one before.
+  const VkBufferMemoryBarrier2 budget = budget_.between();
   pipelineBarrier(cmd, {budget}, {imageBarrier(cube_.image, previous, kShaderWrite, {firstLevel, levelCount})});
   for (uint32_t level = firstLevel; level < firstLevel + levelCount; ++level) {
     if (level > firstLevel) pipelineBarrier(cmd, {budget}, {});
@@ -280,7 +271,7 @@ void PrefilterPass::recordLevels(VkCommandBuffer cmd, const Image& source, VkSam
                        : Bind::sampled(PRISM_BIND_MOMENTS, source.mipViews.at(same), sampler_),
                  Bind::buf(PRISM_BIND_KERNEL, taps_.buffer), Bind::buf(PRISM_BIND_BRIGHT, residual ? split->list : emptyList_.buffer),
                  Bind::storage(PRISM_BIND_TARGET, cube_.mipViews[level]), Bind::buf(PRISM_BIND_SAMPLE_TABLE, table),
-                 Bind::buf(PRISM_BIND_LOOP_BUDGET, budget_.buffer)});
+                 budget_.bind()});
     const uint32_t count = settings_.method == PrefilterMethod::Kernel ? levelTaps_[level].second : samplesAtLevel(level);
     const bool perGroup = this->perGroup(level);
     gpu::PrefilterPush push{};

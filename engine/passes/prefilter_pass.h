@@ -14,6 +14,7 @@
 #include "base/host_image.h"
 #include "passes/bright_split_pass.h"
 #include "passes/cube_moments.h"
+#include "passes/loop_budget.h"
 #include "cube_map.h"
 #include "shared.h"
 #include "vk/barriers.h"
@@ -136,7 +137,7 @@ class PrefilterPass {
   bool tableFits(uint32_t level) const;  // tables on, importance, and the level's samples within maxUniformBufferRange
   std::vector<uint32_t> tableSamples_;          // per level (tableSamplesAtLevel)
   std::map<uint32_t, Program> tablePrograms_;   // by table length
-  Buffer budget_;  // uvec4: x the invocations out of the loop budget (prefilter.comp), zero at creation
+  LoopBudgetCount budget_;  // over every level recorded (never reset: the pass's whole life)
   Buffer emptyTable_;                            // bound where a level reads no table
   std::map<std::tuple<uint32_t, uint32_t, uint32_t, float>, Buffer> tables_;  // by (level, source size, source mips, bias)
 };

@@ -1,7 +1,6 @@
 #include "passes/reference_pass.h"
 
 #include <algorithm>
-#include <cstring>
 
 #include "passes/environment_sampler.h"
 #include "shared.h"
@@ -21,7 +20,8 @@ ReferencePass::ReferencePass(const Context& ctx, CommandRunner& runner, const En
       program_(createComputeProgram(ctx, loadShader(ctx, "reference.comp"), sizeof(gpu::ReferencePush),
                                     {PRISM_REFERENCE_GROUP, PRISM_REFERENCE_GROUP, 1}, features.constants())),
       samples_(std::max(1u, samples)),
-      slices_(0) {
+      slices_(0),
+      budget_(ctx) {
   uint32_t level = 0;
   while ((env.cube.desc.width >> level) > kTableFaceSize) ++level;
   const CubeImage cube = readbackCube(ctx, runner, env.cube, EnvironmentMap::kReadyState, level);
@@ -50,23 +50,16 @@ void ReferencePass::useSlices(uint32_t slices) {
   const uint32_t wish = std::clamp(slices, 1u, samples_), perSlice = (samples_ + wish - 1) / wish;
   slices_ = (samples_ + perSlice - 1) / perSlice;
   const VkDeviceSize pixels = VkDeviceSize(hdr_.desc.width) * hdr_.desc.height;
-  const VkDeviceSize bytes = sizeof(gpu::ReferenceSumsHeader) + (slices_ > 1 ? pixels * PRISM_REFERENCE_GATHERS * sizeof(gpu::GpuGatherSums) : 0);
+  const VkDeviceSize bytes = (slices_ > 1 ? pixels * PRISM_REFERENCE_GATHERS : 1) * sizeof(gpu::GpuGatherSums);
   if (bytes > ctx_.limits().maxStorageBufferRange)
     throw Error("reference: " + std::to_string(hdr_.desc.width) + "x" + std::to_string(hdr_.desc.height) +
                 " needs its gathers in slices, whose sums (" + std::to_string(bytes >> 20) + " MiB) exceed the device's largest storage buffer (" +
                 std::to_string(ctx_.limits().maxStorageBufferRange >> 20) + " MiB): render it smaller");
   if (!sums_.buffer || sums_.size < bytes)
-    sums_ = createBuffer(ctx_, bytes, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT,
-                         MemoryUse::Device);
+    sums_ = createBuffer(ctx_, bytes, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, MemoryUse::Device);
 }
 
-bool ReferencePass::budgetSpent(CommandRunner& runner) const {
-  const std::vector<std::byte> bytes = readbackBuffer(ctx_, runner, sums_.buffer, sizeof(gpu::ReferenceSumsHeader),
-                                                      VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
-  gpu::ReferenceSumsHeader h;
-  std::memcpy(&h, bytes.data(), sizeof h);
-  return h.info.x > 0;
-}
+bool ReferencePass::budgetSpent(CommandRunner& runner) const { return budget_.read(runner) > 0; }
 
 std::vector<uint8_t> ReferencePass::objectMask(const ImageData& referenceHdr, uint32_t object) {
   std::vector<uint8_t> mask(size_t(referenceHdr.width) * referenceHdr.height);
@@ -76,23 +69,21 @@ std::vector<uint8_t> ReferencePass::objectMask(const ImageData& referenceHdr, ui
 }
 
 void ReferencePass::record(VkCommandBuffer cmd, std::span<const Bind> scene, uint32_t seed) {
-  constexpr VkPipelineStageFlags2 cs = VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, copy = VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT;
+  constexpr VkPipelineStageFlags2 cs = VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT;
   constexpr VkAccessFlags2 read = VK_ACCESS_2_SHADER_STORAGE_READ_BIT, write = VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT;
   ImageState before{kHdrReadyState.stage, VK_ACCESS_2_NONE, VK_IMAGE_LAYOUT_UNDEFINED};
-  // The header's count starts at 0 (last frame's reads of the sums, compute and the host's copy, done).
-  pipelineBarrier(cmd, {bufferBarrier(sums_.buffer, cs | copy, write, copy, VK_ACCESS_2_TRANSFER_WRITE_BIT)},
-                  {imageBarrier(hdr_.image, before, state::computeWrite)});
-  vkCmdFillBuffer(cmd, sums_.buffer, 0, sizeof(gpu::ReferenceSumsHeader), 0u);
-  pipelineBarrier(cmd, {bufferBarrier(sums_.buffer, copy, VK_ACCESS_2_TRANSFER_WRITE_BIT, cs, read | write)}, {});
+  budget_.recordReset(cmd);  // this frame's count (renderFrame renders it again where it is not 0)
+  // Last frame's slices done with the sums before this frame's first writes them.
+  pipelineBarrier(cmd, {bufferBarrier(sums_.buffer, cs, read | write, cs, read | write)}, {imageBarrier(hdr_.image, before, state::computeWrite)});
   bindProgram(ctx_, cmd, program_,
               {Bind::storage(PRISM_BIND_REFERENCE, hdr_.view), Bind::buf(PRISM_BIND_ENV_SAMPLES, envTable_.buffer),
-               Bind::buf(PRISM_BIND_REFERENCE_SUMS, sums_.buffer)},
+               Bind::buf(PRISM_BIND_REFERENCE_SUMS, sums_.buffer), budget_.bind()},
               scene);
   const uint32_t w = hdr_.desc.width, h = hdr_.desc.height;
   const uint32_t perSlice = (samples_ + slices_ - 1) / slices_;
   for (uint32_t first = 0; first < samples_; first += perSlice) {
     if (first > 0)  // the slice before wrote the sums this one adds to
-      pipelineBarrier(cmd, {bufferBarrier(sums_.buffer, cs, read | write, cs, read | write)}, {});
+      pipelineBarrier(cmd, {bufferBarrier(sums_.buffer, cs, read | write, cs, read | write), budget_.between()}, {});
     pushConstants(cmd, program_, gpu::ReferencePush{w, h, samples_, seed, envTableSize_, first, perSlice, 2u});
     vkCmdDispatch(cmd, groupCount(w, PRISM_REFERENCE_GROUP), groupCount(h, PRISM_REFERENCE_GROUP), 1);
   }

@@ -7,6 +7,7 @@
 #include "io/image_io.h"
 #include "passes/environment.h"
 #include "passes/hdr_target.h"
+#include "passes/loop_budget.h"
 #include "passes/trace_features.h"
 #include "vk/barriers.h"
 #include "vk/pipeline.h"
@@ -45,7 +46,7 @@ class ReferencePass {
 
  private:
   // slices_ from a wish (1..samples: the dispatches record() makes of it) and the sums' buffer
-  // for them (a header alone for one slice).
+  // for them.
   void useSlices(uint32_t slices);
 
   const Context& ctx_;
@@ -53,7 +54,8 @@ class ReferencePass {
   Program program_;
   uint32_t samples_;
   uint32_t slices_ = 1;
-  Buffer sums_;  // ReferenceSumsHeader, then (with more than one slice) GpuGatherSums per pixel and gather
+  Buffer sums_;  // GpuGatherSums per pixel and gather (with one slice, a stand-in of one)
+  LoopBudgetCount budget_;  // the frame's (reset by each record)
   Buffer envTable_;
   uint32_t envTableSize_ = 0;
 };
