@@ -24,6 +24,7 @@ const bool kAlphaMask = (kVariant & PRISM_VARIANT_ALPHA_MASK) != 0u;
 const bool kBlend = (kVariant & PRISM_VARIANT_BLEND) != 0u;
 const bool kDoubleSided = (kVariant & PRISM_VARIANT_DOUBLE_SIDED) != 0u;
 const bool kInside = (kVariant & PRISM_VARIANT_INSIDE) != 0u;
+const bool kDisplay = (kVariant & PRISM_VARIANT_DISPLAY) != 0u;
 
 layout(binding = PRISM_BIND_PROBE) uniform samplerCube probe;  // prefiltered: level l = roughness l/(levels-1)
 layout(binding = PRISM_BIND_PROBE_DISTANCE) uniform samplerCube probeDistance;  // alpha: hit distance from the probe

@@ -5,6 +5,7 @@
 #define PRISM_SCENE_GLSL
 
 #include "shared.h"
+#include "display.glsl"
 #include "cube_map.h"
 #include "ggx.h"
 #include "optics.h"
@@ -524,6 +525,19 @@ vec3 finiteRadiance(vec3 c) {
 vec3 toHalfRange(vec3 c) {
   c = mix(c, vec3(0.0), isnan(c));
   return clamp(c, vec3(0.0), vec3(PRISM_HALF_MAX));
+}
+
+// What the shading pass writes for radiance c (sky.frag, shade_main.glsl): the HDR target's value,
+// or with the tone map fused into the pass (`display`: an RGBA8 target, ShadePass::Target::Display)
+// the display value the tone-mapping pass makes of that HDR value. c is first cut to fp16's 10
+// mantissa bits, as lavapipe's RGBA16F target rounds it (toward zero; packHalf2x16 rounds
+// otherwise there): there both ways give the same image to the bit. A device whose target rounds
+// to nearest differs from it by one 8-bit step at a few pixels (display.glsl's curve moves less
+// than a step for fp16's 2^-11).
+vec3 shadedOutput(vec3 c, bool display) {
+  c = toHalfRange(c);
+  if (!display) return c;
+  return displayEncode(uintBitsToFloat(floatBitsToUint(c) & 0xFFFFE000u), frame.display.x);
 }
 
 #endif

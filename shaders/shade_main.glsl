@@ -23,10 +23,10 @@ layout(location = 4) in vec4 vertexColor;
 layout(location = 0) out vec4 color;
 
 // The pixel's radiance c, out: with BLEND premultiplied by the material's alpha ("over", the
-// pipeline's blend), else opaque.
+// pipeline's blend: HDR only), else opaque, as HDR radiance or, the tone map fused, its display value.
 float gAlpha = 1.0;
 void writeColor(vec3 c) {
-  color = kBlend ? vec4(toHalfRange(c) * gAlpha, gAlpha) : vec4(toHalfRange(c), 1.0);
+  color = kBlend ? vec4(toHalfRange(c) * gAlpha, gAlpha) : vec4(shadedOutput(c, kDisplay), 1.0);
 }
 
 // The inner surface of the object the camera is inside, at P (N facing the camera, incident I,

@@ -175,6 +175,7 @@ using uint = std::uint32_t;
 #define PRISM_VARIANT_SPECULAR 16384u      // the material has KHR_materials_specular (specialization constant 5)
 #define PRISM_VARIANT_SHADOW_MAP 32768u    // shadows looked up in the lights' shadow maps (shade_map.frag) instead of traced
 #define PRISM_VARIANT_INSIDE 65536u        // the camera is inside this closed object: its inner faces drawn, seen from inside
+#define PRISM_VARIANT_DISPLAY 131072u      // the tone map fused: writes the display value (display.glsl) into an RGBA8 target
 // Specialization constant 4 (kShadowsOn, scene.glsl): how direct lights are shadowed.
 #define PRISM_SHADOWS_OFF 0u
 #define PRISM_SHADOWS_RAYS 1u  // shadow rays through the scene (lightThrough)
@@ -289,6 +290,7 @@ struct FrameUniforms {
   vec4 boxMax;     // xyz, w: scene extent (world units) for the distance march
   uvec4 shapeEnds; // without the top level: the objects by shape in the top level's index list,
                    // spheres [0, x), boxes [x, y), planes [y, z), meshes [z, w) (traceScene)
+  vec4 display;    // x the camera's exposure (the tone map fused into the shading pass); yzw unused
 };
 
 struct GpuVertex {
@@ -482,11 +484,12 @@ static_assert(sizeof(GpuBvhNode) == 48 && offsetof(GpuBvhNode, boundsMax) == 16 
 static_assert(sizeof(GpuLight) == 48 && offsetof(GpuLight, color) == 16 && offsetof(GpuLight, spot) == 32);
 static_assert(sizeof(GpuVertex) == 80 && offsetof(GpuVertex, normal) == 16 && offsetof(GpuVertex, uv) == 32 &&
               offsetof(GpuVertex, tangent) == 48 && offsetof(GpuVertex, color) == 64);
-static_assert(sizeof(FrameUniforms) == 304 && offsetof(FrameUniforms, invViewProj) == 64 &&
+static_assert(sizeof(FrameUniforms) == 320 && offsetof(FrameUniforms, invViewProj) == 64 &&
               offsetof(FrameUniforms, eye) == 128 && offsetof(FrameUniforms, probe) == 144 &&
               offsetof(FrameUniforms, counts) == 160 && offsetof(FrameUniforms, env) == 176 &&
               offsetof(FrameUniforms, view) == 192 && offsetof(FrameUniforms, boxMin) == 256 &&
-              offsetof(FrameUniforms, boxMax) == 272 && offsetof(FrameUniforms, shapeEnds) == 288);
+              offsetof(FrameUniforms, boxMax) == 272 && offsetof(FrameUniforms, shapeEnds) == 288 &&
+              offsetof(FrameUniforms, display) == 304);
 static_assert(sizeof(ProbePush) == 12 && offsetof(ProbePush, faceCount) == 8);
 static_assert(sizeof(MipPush) == 8);
 static_assert(sizeof(DrawPush) == 80 && offsetof(DrawPush, material) == 64 && offsetof(DrawPush, object) == 76);

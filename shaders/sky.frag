@@ -3,6 +3,8 @@
 // The distant environment behind everything, looked up along the world-space view ray.
 #include "scene.glsl"
 
+layout(constant_id = 0) const bool kSkyDisplay = false;  // the tone map fused (PRISM_VARIANT_DISPLAY's sky)
+
 layout(location = 0) in vec2 ndc;
 layout(location = 0) out vec4 color;
 
@@ -14,5 +16,5 @@ void main() {
   float pixelAngle = length(fwidth(dir));
   float texelAngle = float(PRISM_PI) / (2.0 * float(textureSize(envMap, 0).x));
   float lod = max(0.0, log2(pixelAngle / texelAngle));
-  color = vec4(toHalfRange(environment(dir, lod)), 1.0);
+  color = vec4(shadedOutput(environment(dir, lod), kSkyDisplay), 1.0);
 }

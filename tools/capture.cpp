@@ -50,8 +50,11 @@ CaptureReport runCapture(const CaptureOptions& options) {
   report.frames = options.frames;
   std::vector<FrameTiming> frames;
   {
-    Renderer renderer(ctx, scene, options.render);
+    RenderSettings settings = options.render;
+    settings.fuseTonemap = options.fuseTonemap && format == ImageFormat::Png && !options.compareReference;
+    Renderer renderer(ctx, scene, settings);
     report.shadows = describeShadows(scene, options.render, renderer);
+    report.tonemap = describeTonemap(scene, options, renderer);
     if (!options.dumpProbe.empty() && (!renderer.plan().probe || options.render.reference))
       throw Error(options.dumpProbe.string() + ": --dump-probe: " +
                   (options.render.reference ? "the reference renders no probe" : "the scene renders no probe (it has no objects)"));
@@ -62,13 +65,13 @@ CaptureReport runCapture(const CaptureOptions& options) {
         throw Error("frame " + std::to_string(i) + " of " + std::to_string(options.frames) + ": " + e.what());
       }
     }
-    ImageData display = renderer.readDisplay(), hdr = renderer.readHdr();
+    ImageData display = renderer.readDisplay(), hdr = renderer.fusedTonemap() ? ImageData{} : renderer.readHdr();
     report.referenceSlices = renderer.referenceSlices();
     renderer.checkLoopBudgets();  // (writes nothing where a pass left pixels wrong)
     ImageData image = dropAlpha(format == ImageFormat::Png ? display : hdr);
     ImageData referenceImage;
     if (options.compareReference) {
-      RenderSettings rs = options.render;
+      RenderSettings rs = settings;
       rs.reference = true;
       Renderer reference(ctx, scene, rs);
       double t = (options.frames - 1) * options.timeStep;
@@ -144,6 +147,7 @@ std::string formatReport(const CaptureReport& r) {
   s << "clock: " << clockName(r.clock) << "\n";
   if (!r.clockCheck.empty()) s << "clock check: " << r.clockCheck << "\n";
   if (!r.shadows.empty()) s << "shadows: " << r.shadows << "\n";
+  if (!r.tonemap.empty()) s << "tone map: " << r.tonemap << "\n";
   std::snprintf(line, sizeof line, "  %-14s %10s %14s\n", "pass", "ms", "ms(timestamps)");
   s << line;
   double total = 0.0;
@@ -177,6 +181,20 @@ std::string formatReport(const CaptureReport& r) {
     s << noise;
   }
   return s.str();
+}
+
+std::string describeTonemap(const Scene& scene, const CaptureOptions& options, const Renderer& renderer) {
+  if (renderer.fusedTonemap()) return "fused into the shading pass (the display image only: a PNG output)";
+  std::string why = !options.fuseTonemap                          ? "--tonemap pass"
+                    : options.render.reference                    ? "the reference renderer"
+                    : outputFormat(options.out) != ImageFormat::Png ? "an HDR output"
+                    : options.compareReference                    ? "--compare-reference compares HDR radiance"
+                                                                  : "";
+  if (why.empty())
+    for (const Object& o : scene.objects)
+      if (scene.materials.at(o.material).alphaMode == Material::AlphaMode::Blend)
+        why = "material \"" + scene.materials.at(o.material).name + "\" is BLEND, blended in HDR radiance";
+  return "its own pass" + (why.empty() ? std::string() : " (" + why + ")");
 }
 
 std::string describeShadows(const Scene& scene, const RenderSettings& requested, const Renderer& renderer) {

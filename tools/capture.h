@@ -25,6 +25,10 @@ struct CaptureOptions {
   // of the capture against it; `referenceOut` optionally keeps the reference image.
   bool compareReference = false;
   std::filesystem::path referenceOut;
+  // The tone map fused into the shading pass where the capture reads nothing but the display image:
+  // a PNG output, no --compare-reference (it compares HDR), no BLEND material (fusesTonemap).
+  // false: the tone-mapping pass, always (--tonemap pass). Sets render.fuseTonemap.
+  bool fuseTonemap = true;
 };
 
 struct CaptureReport {
@@ -32,6 +36,7 @@ struct CaptureReport {
   TimingClock clock = TimingClock::Timestamps;
   std::string clockCheck;  // what checkClocks measured (why this clock)
   std::string shadows;     // how the shading pass shadowed direct lights (describeShadows)
+  std::string tonemap;     // where the tone map ran, and why (describeTonemap)
   uint32_t frames = 0, timedFrames = 0;
   std::vector<PassTiming> medianPasses;  // median over the timed frames (the first is warm-up)
   double medianCpuFrameMs = 0.0;
@@ -46,6 +51,8 @@ struct CaptureReport {
   uint32_t referenceSlices = 0;
 };
 
+// Where the capture's tone map runs, in words: fused into the shading pass, or its own pass and why.
+std::string describeTonemap(const Scene& scene, const CaptureOptions& options, const Renderer& renderer);
 // How a renderer's shading pass shadows the scene's lights, in words (with Auto, why).
 std::string describeShadows(const Scene& scene, const RenderSettings& requested, const Renderer& renderer);
 

@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cstdio>
 #include <map>
+#include <span>
 #include <nlohmann/json.hpp>
 #include <random>
 #include <sstream>
@@ -41,13 +42,21 @@ double medianMs(CommandRunner& runner, uint32_t runs, Record record) {
 }
 
 // Median pass times of `renderer` over `runs` frames at `time` (after a warm-up frame), by name.
-std::map<std::string, double> passTimes(Renderer& renderer, uint32_t runs, double time) {
-  std::vector<FrameTiming> frames;
-  for (uint32_t i = 0; i <= runs; ++i) frames.push_back(renderer.renderFrame(time, TimingClock::Fenced));
-  std::map<std::string, double> medians;
-  for (const PassTiming& p : medianPasses(frames, 1))
-    if (p.runs > 0) medians[p.name] = p.ms;
+// Each renderer's pass medians over `runs` frames after a warm-up, the renderers taking turns frame
+// by frame (the host's load falls on all alike).
+std::vector<std::map<std::string, double>> passTimes(std::span<Renderer* const> renderers, uint32_t runs, double time) {
+  std::vector<std::vector<FrameTiming>> frames(renderers.size());
+  for (uint32_t i = 0; i <= runs; ++i)
+    for (size_t k = 0; k < renderers.size(); ++k) frames[k].push_back(renderers[k]->renderFrame(time, TimingClock::Fenced));
+  std::vector<std::map<std::string, double>> medians(renderers.size());
+  for (size_t k = 0; k < renderers.size(); ++k)
+    for (const PassTiming& p : medianPasses(frames[k], 1))
+      if (p.runs > 0) medians[k][p.name] = p.ms;
   return medians;
+}
+std::map<std::string, double> passTimes(Renderer& renderer, uint32_t runs, double time) {
+  Renderer* const one[] = {&renderer};
+  return passTimes(one, runs, time).front();
 }
 
 struct Floors {
@@ -148,13 +157,20 @@ FloorBench runFloorBench(const FloorBenchOptions& options) {
   settings.width = bench.width = options.quick ? 320 : 1280;
   settings.height = bench.height = options.quick ? 180 : 720;
   const double time = 1.0;
-  std::map<std::string, double> passes, empty;
+  std::map<std::string, double> passes, fused, empty;
   uint32_t levels = 0;
   {
-    Renderer r(ctx, demo, settings);
+    // The frame as `--tonemap pass` and an EXR capture run it, and as a PNG capture does, the tone
+    // map fused into the shading pass.
+    RenderSettings fusing = settings;
+    fusing.fuseTonemap = true;
+    Renderer r(ctx, demo, settings), rf(ctx, demo, fusing);
     bench.probeSize = r.probeSize();
     levels = mipCount(bench.probeSize);
-    passes = passTimes(r, options.runs, time);
+    Renderer* const both[] = {&r, &rf};
+    const auto times = passTimes(both, options.runs, time);
+    passes = times[0];
+    fused = times[1];
   }
   {
     Scene sky = demo;  // nothing in it: the shading pass draws the sky alone
@@ -199,6 +215,15 @@ FloorBench runFloorBench(const FloorBenchOptions& options) {
     }
     bench.passes.push_back(row);
   }
+  // The frame both ways: its passes summed.
+  auto sum = [](const std::map<std::string, double>& m) {
+    double total = 0.0;
+    for (const auto& [name, ms] : m) total += ms;
+    return total;
+  };
+  bench.passes.push_back({"shade (tone map fused)", fused["shade"], "the sky alone (a cube sample a pixel)", empty["shade"]});
+  bench.frames = {{"the tone map in its own pass (an EXR capture or --tonemap pass)", sum(passes)},
+                  {"the tone map fused into the shading pass (a PNG capture)", sum(fused)}};
   ctx.checkValidation("prism bench");
   return bench;
 }
@@ -214,12 +239,18 @@ std::string formatFloorBench(const FloorBench& b) {
     s << line;
   }
   s << "(per item: above the submit and the dispatch; a dispatch: above the submit)\n";
-  std::snprintf(line, sizeof line, "\n%-16s %9s %10s %7s  %s  (the dynamic demo, %ux%u, probe %u²)\n", "pass", "ms", "floor ms",
+  std::snprintf(line, sizeof line, "\n%-22s %9s %10s %7s  %s  (the dynamic demo, %ux%u, probe %u²)\n", "pass", "ms", "floor ms",
                 "x floor", "the floor's work", b.width, b.height, b.probeSize);
   s << line;
   for (const PassFloorRow& r : b.passes) {
-    std::snprintf(line, sizeof line, "%-16s %9.3f %10.3f %7.1f  %s\n", r.pass.c_str(), r.ms, r.floorMs, r.floorMs > 0.0 ? r.ms / r.floorMs : 0.0,
-                  r.floor.c_str());
+    if (r.floorMs > 0.0)
+      std::snprintf(line, sizeof line, "%-22s %9.3f %10.3f %7.1f  %s\n", r.pass.c_str(), r.ms, r.floorMs, r.ms / r.floorMs, r.floor.c_str());
+    else
+      std::snprintf(line, sizeof line, "%-22s %9.3f %10s %7s  %s\n", r.pass.c_str(), r.ms, "", "", r.floor.c_str());
+    s << line;
+  }
+  for (const auto& [how, ms] : b.frames) {
+    std::snprintf(line, sizeof line, "%-22s %9.3f  %s\n", "frame", ms, ("its passes summed: " + how).c_str());
     s << line;
   }
   return s.str();
@@ -238,7 +269,13 @@ void writeFloorBench(const std::filesystem::path& dir, const FloorBench& b) {
     csv << "pass,\"" << r.pass << "\",,," << r.ms << ",," << r.floorMs << ",\"" << r.floor << "\"\n";
     passes.push_back({{"pass", r.pass}, {"ms", r.ms}, {"floorMs", r.floorMs}, {"floorWork", r.floor}});
   }
-  const nlohmann::json j = {{"width", b.width}, {"height", b.height}, {"probeSize", b.probeSize}, {"floors", floors}, {"passes", passes}};
+  nlohmann::json frames = nlohmann::json::array();
+  for (const auto& [how, ms] : b.frames) {
+    csv << "frame,\"" << how << "\",,," << ms << ",,,\"its passes summed\"\n";
+    frames.push_back({{"frame", how}, {"ms", ms}});
+  }
+  const nlohmann::json j = {{"width", b.width}, {"height", b.height}, {"probeSize", b.probeSize},
+                            {"floors", floors}, {"passes", passes}, {"frames", frames}};
   writeTextAtomically(dir / "floor_bench.csv", "the benchmark results", csv.str());
   writeTextAtomically(dir / "floor_bench.json", "the benchmark results", j.dump(1) + "\n");
 }

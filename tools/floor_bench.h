@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "vk/context.h"
@@ -41,6 +42,8 @@ struct FloorBench {
   uint32_t width = 0, height = 0, probeSize = 0;
   std::vector<FloorRow> floors;
   std::vector<PassFloorRow> passes;
+  // The demo's frame (its passes summed), by how the tone map runs: {how, ms}.
+  std::vector<std::pair<std::string, double>> frames;
 };
 
 FloorBench runFloorBench(const FloorBenchOptions& options);

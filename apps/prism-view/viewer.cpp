@@ -78,6 +78,7 @@ Viewer::Viewer(const ViewerOptions& options)
   presenter_ = std::make_unique<Presenter>(ctx_, surface_.get(), window_.framebufferSize());
   settings_.width = presenter_->swapchain().extent().width;
   settings_.height = presenter_->swapchain().extent().height;
+  settings_.fuseTonemap = true;  // the window shows the display image only
   renderer_ = std::make_unique<Renderer>(ctx_, scene_, settings_);
 }
 
@@ -192,7 +193,7 @@ void Viewer::handleInput() {
 void Viewer::present(ImageData* capture) {
   constexpr int kAttempts = 3;
   for (int attempt = 0; attempt < kAttempts; ++attempt) {
-    const Swapchain::Status status = presenter_->present(renderer_->display(), TonemapPass::kLdrReadyState, capture);
+    const Swapchain::Status status = presenter_->present(renderer_->display(), renderer_->displayState(), capture);
     if (status == Swapchain::Status::Ok) return;
     std::printf("prism-view: swapchain %s at frame %u: recreating it\n",
                 status == Swapchain::Status::Suboptimal ? "suboptimal" : "out of date", frameIndex_);

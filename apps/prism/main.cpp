@@ -92,6 +92,11 @@ int main(int argc, char** argv) {
                   "shadow maps: texels per side of each view of a light (default 0: from the image, the smallest power of two "
                   "at least half its larger side, 256..4096; 1024 at 1280x720)")
       ->check(CLI::Range(0u, 8192u));
+  std::string tonemap = "fused";
+  cap->add_option("--tonemap", tonemap,
+                  "fused (default: the tone map runs in the shading pass where only the display image is read: a PNG output, "
+                  "no --compare-reference, no BLEND material) or pass (its own pass, always)")
+      ->check(CLI::IsMember({"fused", "pass"}));
   cap->add_flag("--reference", capture.render.reference, "render the reference instead (ray traced, no probe)");
   cap->add_flag("--compare-reference", capture.compareReference,
                 "also render the reference and print the capture's image error against it");
@@ -166,6 +171,7 @@ int main(int argc, char** argv) {
       const uint32_t mapSize = capture.render.shading.shadowMapSize;
       capture.render.shading = prism::parseShadingOptions(fresnel, mode, correction, lookup, !noDispersion, !noShadows, shadowTechnique);
       capture.render.shading.shadowMapSize = mapSize;
+      capture.fuseTonemap = tonemap == "fused";
       prism::CaptureReport report = prism::runCapture(capture);
       std::printf("wrote %s (%ux%u)\n%s", capture.out.c_str(), capture.render.width, capture.render.height,
                   prism::formatReport(report).c_str());

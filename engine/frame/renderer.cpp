@@ -44,14 +44,14 @@ Renderer::Renderer(const Context& ctx, const Scene& scene, const RenderSettings&
                                : std::nullopt),
       irradiance_(ctx),
       sphereMap_(ctx, runner_, probeSize_, chainLength(scene, settings, probeSize_)),
-      shade_(ctx, settings.width, settings.height),
+      shade_(ctx, settings.width, settings.height, fusesTonemap(scene, settings) ? ShadePass::Target::Display : ShadePass::Target::Hdr),
       shadowMaps_(!settings_.reference && settings_.shading.shadows && !scene.lights.empty() &&
                           settings_.shading.shadowTechnique == ShadingOptions::ShadowTechnique::Map
                       ? std::make_optional<ShadowMapPass>(ctx, scene, settings_.shading.shadowMapSize)
                       : std::nullopt),
       reference_(settings.reference ? std::make_optional<ReferencePass>(ctx, runner_, sceneGpu_.environment(), settings.width, settings.height, settings.referenceSamples,
                                                                       traceFeatures(scene, false, settings.shading.shadows), settings.referenceSlices) : std::nullopt),
-      tonemap_(ctx, settings.width, settings.height),
+      tonemap_(fusesTonemap(scene, settings) ? std::nullopt : std::make_optional<TonemapPass>(ctx, settings.width, settings.height)),
       steps_(makeSteps()),
       queries_(ctx, uint32_t(2 * steps_.size())),
       wall_(steps_.size()),
@@ -79,10 +79,17 @@ Renderer::Step Renderer::shadowMapStep() {
           [this](VkCommandBuffer cmd) { shadowMaps_->record(cmd, scene_, time_, sceneGpu_.binds()); }};
 }
 
+bool fusesTonemap(const Scene& scene, const RenderSettings& settings) {
+  if (!settings.fuseTonemap || settings.reference) return false;
+  for (const Object& o : scene.objects)
+    if (scene.materials.at(o.material).alphaMode == Material::AlphaMode::Blend) return false;
+  return true;
+}
+
 Renderer::Step Renderer::tonemapStep() {
   return {"tonemap", VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
           [this](VkCommandBuffer cmd) {
-            tonemap_.record(cmd, reference_ ? reference_->hdr().view : shade_.hdr().view, scene_.camera.exposure);
+            tonemap_->record(cmd, reference_ ? reference_->hdr().view : shade_.hdr().view, scene_.camera.exposure);
           }};
 }
 
@@ -97,7 +104,7 @@ std::vector<Renderer::Step> Renderer::makeSteps() {
   if (!plan_.probe) {
     if (shadowMaps_) steps.push_back(shadowMapStep());
     steps.push_back(shadeStep());
-    steps.push_back(tonemapStep());
+    if (tonemap_) steps.push_back(tonemapStep());
     return steps;
   }
   using G = Step::Group;
@@ -133,7 +140,7 @@ std::vector<Renderer::Step> Renderer::makeSteps() {
   steps.push_back(sphere);
   if (shadowMaps_) steps.push_back(shadowMapStep());
   steps.push_back(shadeStep());
-  steps.push_back(tonemapStep());
+  if (tonemap_) steps.push_back(tonemapStep());  // (else fused into the shading pass)
   return steps;
 }
 
@@ -266,10 +273,11 @@ void Renderer::checkLoopBudgets() {
                 " ends an invocation's loops after 65 535 iterations in all), leaving their texels wrong: take fewer samples or a larger kappa");
 }
 
-ImageData Renderer::readDisplay() { return readbackImage(ctx_, runner_, tonemap_.ldr(), TonemapPass::kLdrReadyState); }
+ImageData Renderer::readDisplay() { return readbackImage(ctx_, runner_, display(), displayState()); }
 
 ImageData Renderer::readHdr() {
   if (reference_) return readbackImage(ctx_, runner_, reference_->hdr(), kHdrReadyState);
+  if (!tonemap_) throw Error("the renderer fuses the tone map into the shading pass (RenderSettings::fuseTonemap): it has no HDR image to read");
   return readbackImage(ctx_, runner_, shade_.hdr(), kHdrReadyState);
 }
 

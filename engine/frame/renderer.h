@@ -77,7 +77,15 @@ struct RenderSettings {
   // The reference's dispatches for its gather rays, to start with (each a share of every
   // strategy's rays; it takes more where one runs out of the device's loop budget: ReferencePass).
   uint32_t referenceSlices = 1;
+  // The tone map fused into the shading pass (ShadePass::Target::Display), where the scene allows it
+  // (fusesTonemap): the frame writes its display image only, with one pass less; readHdr() then
+  // throws. For a caller that reads nothing but the display image (a PNG capture, a window).
+  bool fuseTonemap = false;
 };
+
+// Whether a renderer of `settings` fuses the tone map into the shading pass: asked for, not the
+// reference, and nothing in the scene blended (BLEND is "over" in linear radiance: the HDR target).
+bool fusesTonemap(const Scene& scene, const RenderSettings& settings);
 
 class Renderer {
  public:
@@ -91,12 +99,15 @@ class Renderer {
   // technique or of the map size here throws prism::Error; make a new renderer.
   void setShading(const ShadingOptions& shading);
   const RenderSettings& settings() const { return settings_; }
-  // The tone-mapped RGBA8 image (sRGB-encoded values) of the last frame, in TonemapPass::kLdrReadyState
-  // (a presenter copies it out and must leave it in that state).
-  const Image& display() const { return tonemap_.ldr(); }
+  // The tone-mapped RGBA8 image (sRGB-encoded values) of the last frame, in displayState() (a
+  // presenter copies it out and must leave it in that state): the tone-mapping pass's, or the
+  // shading pass's where the tone map is fused into it.
+  const Image& display() const { return tonemap_ ? tonemap_->ldr() : shade_.hdr(); }
+  ImageState displayState() const { return tonemap_ ? TonemapPass::kLdrReadyState : shade_.readyState(); }
+  bool fusedTonemap() const { return !tonemap_; }
 
   ImageData readDisplay();  // tone-mapped, sRGB-encoded RGBA8 as float
-  ImageData readHdr();      // linear radiance
+  ImageData readHdr();      // linear radiance (prism::Error where the tone map is fused: there is none)
   // Rendering the reference: the dispatches its gather rays took (ReferencePass::slices; more than
   // one where a single one ran out of the device's loop budget); 0 otherwise.
   uint32_t referenceSlices() const { return reference_ ? reference_->slices() : 0u; }
@@ -157,7 +168,7 @@ class Renderer {
   ShadePass shade_;
   std::optional<ShadowMapPass> shadowMaps_;  // when the shading pass's shadows come from maps
   std::optional<ReferencePass> reference_;
-  TonemapPass tonemap_;
+  std::optional<TonemapPass> tonemap_;  // unless the tone map is fused into the shading pass
   std::vector<Step> steps_;
   TimestampQueries queries_;
   double time_ = 0.0;

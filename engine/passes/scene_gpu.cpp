@@ -220,6 +220,7 @@ void SceneGpu::update(const Scene& scene, double time, const glm::mat4& view, co
   u.eye = glm::vec4(eye, scene.camera.orthographic ? 0.0f : 1.0f);
   u.counts = glm::uvec4(uint32_t(scene.objects.size()), uint32_t(scene.lights.size()), probeLevels, uint32_t(inside + 1));
   u.env = glm::vec4(scene.environment.intensity, float(time), 2.0f / glm::max(image, glm::vec2(1.0f)));
+  u.display = glm::vec4(scene.camera.exposure, 0.0f, 0.0f, 0.0f);
   std::memcpy(frame_.mapped, &u, sizeof(u));
 }
 

@@ -47,20 +47,24 @@ const char* name(ShadingOptions::ShadowTechnique v) {
   return v == ShadingOptions::ShadowTechnique::Auto ? "auto" : v == ShadingOptions::ShadowTechnique::Rays ? "rays" : "map";
 }
 // The objects' triangles are the scene's (SceneGpu uploads them): nothing to upload here.
-ShadePass::ShadePass(const Context& ctx, uint32_t width, uint32_t height)
+ShadePass::ShadePass(const Context& ctx, uint32_t width, uint32_t height, Target target)
     : ctx_(ctx),
+      target_(target),
       nearest_(createSampler(ctx, {VK_FILTER_NEAREST, VK_SAMPLER_MIPMAP_MODE_NEAREST})),
       sky_(createGraphicsProgram(ctx, loadShader(ctx, "sky.vert"), loadShader(ctx, "sky.frag"),
                                  // Drawn last at the far plane (reversed-Z: 0), only where no object wrote
                                  // depth: the depth test culls the pixels under objects before shading.
-                                 {{kHdrFormat}, kDepthFormat, true, false, VK_COMPARE_OP_GREATER_OR_EQUAL, VK_CULL_MODE_NONE}, 0)),
+                                 {{target == Target::Hdr ? kHdrFormat : kDisplayFormat}, kDepthFormat, true, false,
+                                  VK_COMPARE_OP_GREATER_OR_EQUAL, VK_CULL_MODE_NONE, false,
+                                  {target == Target::Display ? 1u : 0u}},  // (sky.frag's kSkyDisplay)
+                                 0)),
       vertex_(loadShader(ctx, "shade.vert")),
       fragment_(loadShader(ctx, "shade.frag")),
       fragmentMap_(loadShader(ctx, "shade_map.frag")),
       fragmentUniform_(loadShader(ctx, "shade_uniform.frag")),
       fragmentMapUniform_(loadShader(ctx, "shade_map_uniform.frag")) {
   ImageDesc hd;
-  hd.format = kHdrFormat;
+  hd.format = target == Target::Hdr ? kHdrFormat : kDisplayFormat;
   hd.width = width;
   hd.height = height;
   hd.usage = VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
@@ -386,7 +390,9 @@ void ShadePass::prepare(const Scene& scene, const ShadingOptions& options, int i
     // coverage and specular as the scene has them).
     const bool traced = ((v >> PRISM_VARIANT_CORRECTION_SHIFT) & 3u) == PRISM_CORRECTION_TRACE;
     const bool rays = (shadows && shadowed) || traced;
-    GraphicsState state{{kHdrFormat},
+    if (blend && target_ == Target::Display)
+      throw Error("shading pass: a BLEND material (\"" + scene.materials.at(o.material).name + "\") needs the HDR target (it blends radiance): the tone map cannot be fused");
+    GraphicsState state{{hdr_.desc.format},
                         kDepthFormat,
                         true,
                         !blend,
@@ -407,10 +413,10 @@ void ShadePass::prepare(const Scene& scene, const ShadingOptions& options, int i
   for (uint32_t i = 0; i < uint32_t(scene.objects.size()); ++i) {
     const Object& o = scene.objects[i];
     const Material& m = scene.materials.at(o.material);
-    const uint32_t v = variant(o, m, options, int(i) == inside, receives_[i] != 0);
+    const uint32_t v = variantOf(o, m, options, int(i) == inside, receives_[i] != 0);
     make(o, v);
     // A split object is drawn by the variant without shadow rays outside its shadow rects (splits).
-    if (splits(scene, options, i, inside)) make(o, variant(o, m, options, false, false));
+    if (splits(scene, options, i, inside)) make(o, variantOf(o, m, options, false, false));
   }
 }
 
@@ -419,8 +425,9 @@ void ShadePass::record(VkCommandBuffer cmd, const Scene& scene, double time, std
   binds_.assign(sceneBinds.begin(), sceneBinds.end());  // (keeps its capacity: no per-frame allocation)
   findReceivers(scene, options, time);  // (as prepare found them at this time)
   binds_.insert(binds_.end(), shadowMaps.begin(), shadowMaps.end());
-  // Last frame the tone mapper read the HDR target and the depth was written: both are cleared now.
-  ImageState hdrBefore{kHdrReadyState.stage, VK_ACCESS_2_NONE, VK_IMAGE_LAYOUT_UNDEFINED};
+  // Last frame the tone mapper (or a reader of the display image) read the target and the depth
+  // was written: both are cleared now.
+  ImageState hdrBefore{readyState().stage, VK_ACCESS_2_NONE, VK_IMAGE_LAYOUT_UNDEFINED};
   ImageState depthBefore{state::depthAttachment.stage, state::depthAttachment.access, VK_IMAGE_LAYOUT_UNDEFINED};
   pipelineBarrier(cmd, {},
                   {imageBarrier(hdr_.image, hdrBefore, state::colorAttachment),
@@ -492,7 +499,7 @@ void ShadePass::record(VkCommandBuffer cmd, const Scene& scene, double time, std
   auto draw = [&](uint32_t i) {
     const Object& o = scene.objects[i];
     const Material& m = scene.materials.at(o.material);
-    const uint32_t v = variant(o, m, options, int(i) == inside, receives_.at(i) != 0);
+    const uint32_t v = variantOf(o, m, options, int(i) == inside, receives_.at(i) != 0);
     const bool sphere = o.type == Object::Type::Sphere;
     const SphereLod lod = sphere ? sphereLodFor(scene, o, time, h, (v & PRISM_VARIANT_TEXTURED) != 0u) : SphereLod{0u, o.geometry};
     if (!splits(scene, options, i, inside) || !shadowRects(scene, i, viewProj, w, h, balls_, rects_)) {
@@ -507,7 +514,7 @@ void ShadePass::record(VkCommandBuffer cmd, const Scene& scene, double time, std
       drawWith(program(variantKey(v, o)), o, i, lod);
     }
     vkCmdSetScissor(cmd, 0, 1, &scissor);
-    drawWith(program(variantKey(variant(o, m, options, false, false), o)), o, i, lod);
+    drawWith(program(variantKey(variantOf(o, m, options, false, false), o)), o, i, lod);
   };
   for (uint32_t i : opaque) draw(i);
   // The sky: every pixel no opaque object covers (the depth is still the cleared far plane there).
@@ -516,7 +523,7 @@ void ShadePass::record(VkCommandBuffer cmd, const Scene& scene, double time, std
   bound = nullptr;
   for (uint32_t i : blended) draw(i);
   vkCmdEndRendering(cmd);
-  pipelineBarrier(cmd, {}, {imageBarrier(hdr_.image, state::colorAttachment, kHdrReadyState)});
+  pipelineBarrier(cmd, {}, {imageBarrier(hdr_.image, state::colorAttachment, readyState())});
 }
 
 }  // namespace prism

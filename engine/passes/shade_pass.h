@@ -7,6 +7,7 @@
 
 #include "passes/hdr_target.h"
 #include "scene/scene.h"
+#include "shared.h"
 #include "vk/barriers.h"
 #include "vk/pipeline.h"
 #include "vk/resources.h"
@@ -107,7 +108,13 @@ bool shadowRects(const Scene& scene, uint32_t receiver, const glm::mat4& viewPro
 
 class ShadePass {
  public:
-  ShadePass(const Context& ctx, uint32_t width, uint32_t height);
+  // What the pass writes: HDR radiance (an RGBA16F target, for the tone-mapping pass and HDR
+  // read-backs), or the display image itself, the tone map fused into the pass (an RGBA8 target
+  // holding TonemapPass's sRGB-encoded values at the camera's exposure: the same image without its
+  // pass, display.glsl). Display draws nothing blended (BLEND is "over" in linear radiance): a
+  // scene with a BLEND object is refused (prism::Error at prepare).
+  enum class Target { Hdr, Display };
+  ShadePass(const Context& ctx, uint32_t width, uint32_t height, Target target = Target::Hdr);
 
   // Creates the pipeline variants the scene's objects need under `options` (each variant once;
   // the first use of a variant pays its compilation, outside any recorded pass).
@@ -123,12 +130,19 @@ class ShadePass {
   static uint32_t variant(const Object& o, const Material& m, const ShadingOptions& options, bool inside = false, bool shadowed = true);
   size_t variantCount() const { return variants_.size(); }
 
+  // The target (HDR radiance or the display image, by `target()`), left by record() in readyState().
   const Image& hdr() const { return hdr_; }
+  Target target() const { return target_; }
+  ImageState readyState() const { return target_ == Target::Hdr ? kHdrReadyState : kDisplayReadyState; }
   static constexpr VkFormat kHdrFormat = VK_FORMAT_R16G16B16A16_SFLOAT;
+  static constexpr VkFormat kDisplayFormat = VK_FORMAT_R8G8B8A8_UNORM;  // sRGB-encoded values, as TonemapPass's
   static constexpr VkFormat kDepthFormat = VK_FORMAT_D32_SFLOAT;
+  static constexpr ImageState kDisplayReadyState{VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
+                                                VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, VK_IMAGE_LAYOUT_GENERAL};
 
  private:
   const Context& ctx_;
+  Target target_;
   Image hdr_, depth_;
   UniqueSampler nearest_;  // the distance channel: no blending across depth edges
   Program sky_;
@@ -138,6 +152,10 @@ class ShadePass {
   std::map<uint64_t, Program> variants_;  // by variant and shape
   std::vector<VkRect2D> rects_;  // shadowRects' of the object being drawn
   bool splits(const Scene& scene, const ShadingOptions& options, uint32_t object, int inside) const;
+  // variant() with the target's bit (PRISM_VARIANT_DISPLAY).
+  uint32_t variantOf(const Object& o, const Material& m, const ShadingOptions& options, bool inside, bool shadowed) const {
+    return variant(o, m, options, inside, shadowed) | (target_ == Target::Display ? PRISM_VARIANT_DISPLAY : 0u);
+  }
   std::vector<uint32_t> opaque_, blended_;  // record()'s draw order, kept between frames (no per-frame allocation)
   std::vector<float> distance_;
   std::vector<uint8_t> receives_;  // shadowReceivers of the frame being prepared and recorded

@@ -20,9 +20,16 @@ case $case_name in
     "$prism" capture --validate --frames 3 "${small[@]}" --out "$work/frame.png" | tee "$work/log"
     oiiotool --info "$work/frame.png" | grep -q '160 x   90, 3 channel, uint8 png' || fail "not a 160x90 PNG"
     grep -q 'probe render' "$work/log" && grep -q 'shade' "$work/log" && grep -q 'cpu frame' "$work/log" || fail "no timings printed"
+    # A PNG needs the display image only: the tone map runs in the shading pass, no pass of its own.
+    grep -q '^tone map: fused into the shading pass' "$work/log" || fail "the tone map was not fused"
+    ! grep -q '^  tonemap ' "$work/log" || fail "a tone-mapping pass ran as well"
+    "$prism" capture --frames 3 "${small[@]}" --tonemap pass --out "$work/pass.png" >"$work/pass.log"
+    grep -q '^tone map: its own pass (--tonemap pass)' "$work/pass.log" && grep -q '^  tonemap ' "$work/pass.log" ||
+      fail "--tonemap pass did not run the pass"
     ;;
   capture_exr)
-    "$prism" capture --validate --frames 2 "${small[@]}" --out "$work/frame.exr" >/dev/null
+    "$prism" capture --validate --frames 2 "${small[@]}" --out "$work/frame.exr" >"$work/log"
+    grep -q '^tone map: its own pass (an HDR output)' "$work/log" || fail "an EXR capture fused the tone map"
     info=$(oiiotool --info -v "$work/frame.exr")  # (whole: grep -q on a pipe can end it early, see help)
     grep -q 'half' <<<"$info" || fail "EXR is not half float"
     # HDR: the sun-lit scene has radiance above 1 somewhere
@@ -160,6 +167,9 @@ case $case_name in
     done
     awk -F, '($1 == "pass" && !($5 > 0 && $7 > 0)) || ($1 == "floor" && !($5 > 0 && $6 >= 0)) { bad = 1 } END { exit bad }' \
         "$work/floor_bench.csv" || fail "a floor or a pass time that is not positive"
+    # The frame both ways the tone map runs, each a positive time.
+    [ "$(awk -F, '$1 == "frame" && $5 > 0' "$work/floor_bench.csv" | wc -l)" -eq 2 ] || fail "not the frame's two rows"
+    grep -q '^pass,"shade (tone map fused)"' "$work/floor_bench.csv" || fail "no row for the fused shading pass"
     # Time slicing against updating every frame (quick: 2 faces a frame only): 6 timed frames each;
     # the cube filtered on each cycle's last frame (3 frames a cycle: twice; every frame 6); the
     # every-frame images are the reference (0 error), the sliced ones lag behind a moving scene (an

@@ -55,8 +55,8 @@ TEST(Profile, CaptureWritesAChromeTraceOfEveryFrameAndPass) {
     EXPECT_EQ(frames, 4);
     EXPECT_EQ(probeRenders, 1) << "onChange: a static scene renders its probe once";
     // A mirror needs level 0 only and no irradiance: probe render, mips and level 0 once, then
-    // shade and tone mapping every frame.
-    EXPECT_EQ(passes, 3 + 4 * 2);
+    // the shading pass every frame, the tone map fused into it (a PNG capture).
+    EXPECT_EQ(passes, 3 + 4 * 1);
   }
   fs::remove_all(dir);
 }
