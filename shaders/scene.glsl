@@ -367,7 +367,11 @@ vec3 lightThrough(vec3 p, vec3 L, float maxT, bool skipHero) {
   vec3 pass = vec3(1.0);
   for (int layer = 0; layer < PRISM_COVERAGE_LAYERS; ++layer) {
     SurfaceHit h;
+#ifdef PRISM_DRAW_CASTERS
+    float t = traceCasters(p, L, skipHero, h);  // (the shading pass: its draw's casters)
+#else
     float t = traceScene(p, L, skipHero, h);
+#endif
     if (t >= maxT) return pass;
     GpuMaterial m = texturedMaterialAt(materials[h.material], h, 0.0, L);
     float a = coverage(m);

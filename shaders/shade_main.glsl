@@ -8,12 +8,14 @@
 // kVariant). The body of shade.frag and shade_map.frag (the same with the lights' shadow maps
 // bound: PRISM_SHADOW_MAPS), each also with the objects as a uniform block (PRISM_UNIFORM_OBJECTS,
 // trace.glsl): shade_uniform.frag and shade_map_uniform.frag.
+#include "shared.h"
+layout(push_constant) uniform PushBlock { DrawPush pc; };
+#define PRISM_DRAW_CASTERS 1  // shadow rays test the draw's casters (trace.glsl's traceCasters)
 #include "probe_shading.glsl"
 
 // A uniform buffer, not a storage buffer: llvmpipe loads a storage buffer lane by lane in a fragment
 // shader (its lanes may be inactive) and a uniform block's constant offsets once for all lanes.
 layout(std140, binding = PRISM_BIND_SH) uniform ShBlock { GpuSH sh; };
-layout(push_constant) uniform PushBlock { DrawPush pc; };
 
 layout(location = 0) in vec3 worldPos;
 layout(location = 1) in vec3 worldNormal;

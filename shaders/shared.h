@@ -319,6 +319,12 @@ struct DrawPush {
   uint sphereSegments;  // a sphere: the segments of the polygon drawn (its rings half as many); else 0
   uint firstVertex;  // the shape's first vertex
   uint object;       // object index
+  // Without the top level: the spheres, boxes and planes this draw's shadow rays test (drawCasters:
+  // those whose shadow can fall where it draws), by shape as FrameUniforms::shapeEnds lists them, a
+  // 4-bit index each (PRISM_FLAT_OBJECTS <= 8), and each shape's end in that list, 8 bits a shape
+  // (spheres, boxes, planes from the low byte; the rays test every mesh).
+  uint casterList;
+  uint casterEnds;
 };
 
 // One view of a light into its layer of the shadow maps: a directional light has one (orthographic),
@@ -492,7 +498,9 @@ static_assert(sizeof(FrameUniforms) == 320 && offsetof(FrameUniforms, invViewPro
               offsetof(FrameUniforms, display) == 304);
 static_assert(sizeof(ProbePush) == 12 && offsetof(ProbePush, faceCount) == 8);
 static_assert(sizeof(MipPush) == 8);
-static_assert(sizeof(DrawPush) == 80 && offsetof(DrawPush, material) == 64 && offsetof(DrawPush, object) == 76);
+static_assert(sizeof(DrawPush) == 88 && offsetof(DrawPush, material) == 64 && offsetof(DrawPush, object) == 76 &&
+              offsetof(DrawPush, casterEnds) == 84);
+static_assert(PRISM_FLAT_OBJECTS <= 8, "DrawPush.casterList holds 8 indices of 4 bits");
 static_assert(sizeof(SpherePush) == 8 && sizeof(ReferencePush) == 32 && offsetof(ReferencePush, two) == 28);
 static_assert(sizeof(GpuGatherSums) == 48 && offsetof(GpuGatherSums, diffuse) == 32);
 static_assert(sizeof(GpuEnvSample) == 16 && offsetof(GpuEnvSample, rowCdf) == 8);

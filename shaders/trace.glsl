@@ -343,6 +343,40 @@ float traceScene(vec3 origin, vec3 dir, bool skipHero, out SurfaceHit hit) {
   return best.t;
 }
 
+#ifdef PRISM_DRAW_CASTERS
+// The shading pass's shadow rays without the top level: traceScene over the draw's casters alone
+// (DrawPush.casterList, `pc` declared by shade_main.glsl), one loop a shape as there. An object left
+// out is one no shadow ray of the draw can meet (ShadePass: conservative), so the nearest hit is
+// traceScene's.
+void nearestOfCasters(uint type, uint first, uint end, vec3 origin, vec3 dir, bool skipHero, inout RayHit best, inout uint bestObject) {
+  for (uint k = first; k < end; ++k) {
+    const uint i = (pc.casterList >> (4u * k)) & 15u;
+    if (skipHero && objects[i].info.z != 0u) continue;
+    const uint shape = type == PRISM_OBJECT_MESH ? objects[i].info.x : type;
+    keepNearer(i, hitShape(i, shape, origin, dir, tMaxFor(i, best, bestObject)), best, bestObject);
+  }
+}
+float traceCasters(vec3 origin, vec3 dir, bool skipHero, out SurfaceHit hit) {
+  if (kTopLevel) return traceScene(origin, dir, skipHero, hit);
+  hit = SurfaceHit(vec3(0.0), vec3(0.0, 1.0, 0.0), 0u, 0u, true, vec4(0.0), vec2(0.0), vec4(0.0), vec4(1.0));
+  RayHit best = kNoRayHit;
+  uint bestObject = 0xffffffffu;
+  const uvec4 ends = (uvec4(pc.casterEnds) >> uvec4(0u, 8u, 16u, 24u)) & 255u;
+  if (kSpheres) nearestOfCasters(PRISM_OBJECT_SPHERE, 0u, ends.x, origin, dir, skipHero, best, bestObject);
+  if (kBoxes) nearestOfCasters(PRISM_OBJECT_BOX, ends.x, ends.y, origin, dir, skipHero, best, bestObject);
+  if (kPlanes) nearestOfCasters(PRISM_OBJECT_PLANE, ends.y, ends.z, origin, dir, skipHero, best, bestObject);
+  // Meshes as traceScene finds them, all of the scene's: with their list and its end from the push
+  // constants too, llvmpipe compiled the BVH walk into code that shaded the meshes demo 6x slower.
+  if (kMeshes) nearestOfShape(PRISM_OBJECT_MESH, frame.shapeEnds.z, frame.shapeEnds.w, origin, dir, skipHero, best, bestObject);
+  if (best.t < kNoHit) {
+    vec3 d;
+    Candidate c = candidateAt(bestObject, origin, dir, best, d);
+    hit = surfaceHit(bestObject, c, origin, dir, d);
+  }
+  return best.t;
+}
+#endif
+
 // The nearest hit of object i alone (a ray inside a transparent object finding its way out).
 float traceObject(uint i, vec3 origin, vec3 dir, out SurfaceHit hit) {
   hit = SurfaceHit(vec3(0.0), vec3(0.0, 1.0, 0.0), 0u, i, true, vec4(0.0), vec2(0.0), vec4(0.0), vec4(1.0));

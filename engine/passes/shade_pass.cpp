@@ -78,9 +78,12 @@ ShadePass::ShadePass(const Context& ctx, uint32_t width, uint32_t height, Target
   depth_ = createImage(ctx, dd);
 }
 
-void shadowReceivers(const Scene& scene, double time, std::vector<uint8_t>& receives, std::vector<glm::vec4>& balls) {
+void shadowReceivers(const Scene& scene, double time, std::vector<uint8_t>& receives, std::vector<glm::vec4>& balls,
+                     std::vector<uint32_t>* casters) {
   const size_t n = scene.objects.size();
   receives.assign(n, 0);
+  const bool masks = casters && n <= 32;  // (else every bit: the search stops at the first caster)
+  if (casters) casters->assign(n, masks ? 0u : ~0u);
   balls.resize(n);
   for (size_t i = 0; i < n; ++i) balls[i] = objectBall(scene, scene.objects[i], time);
   // The distance from p to the points a + t d, t in [0, tMax].
@@ -91,9 +94,12 @@ void shadowReceivers(const Scene& scene, double time, std::vector<uint8_t>& rece
   for (size_t i = 0; i < n; ++i) {
     const Object::Type type = scene.objects[i].type;
     const bool selfShadows = type == Object::Type::Mesh || type == Object::Type::Torus;
-    for (size_t j = 0; j < n && !receives[i]; ++j) {
+    for (size_t j = 0; j < n && (masks || !receives[i]); ++j) {
       if (j == i) {
-        receives[i] = selfShadows;
+        if (selfShadows) {
+          receives[i] = 1;
+          if (masks) (*casters)[i] |= 1u << j;
+        }
         continue;
       }
       const float reach = (balls[i].w + balls[j].w) * 1.001f + 1e-5f;  // (a margin for rounding)
@@ -112,6 +118,7 @@ void shadowReceivers(const Scene& scene, double time, std::vector<uint8_t>& rece
         }
         if (near) {
           receives[i] = 1;
+          if (masks) (*casters)[i] |= 1u << j;
           break;
         }
       }
@@ -219,9 +226,25 @@ void mergeRects(std::vector<VkRect2D>& rects, size_t most) {
 }
 }  // namespace
 
+DrawCasters drawCasters(const Scene& scene, uint32_t mask) {
+  DrawCasters c;
+  if (walksTopLevel(scene)) return c;
+  uint32_t n = 0;
+  for (uint32_t type = PRISM_OBJECT_SPHERE; type <= PRISM_OBJECT_PLANE; ++type) {  // (meshes: every one, traceCasters)
+    for (uint32_t i = 0; i < uint32_t(scene.objects.size()); ++i)
+      if (gpuShapeType(scene.objects[i].type) == type && (mask >> i & 1u)) c.list |= i << (4u * n++);
+    c.ends |= n << (8u * type);
+  }
+  return c;
+}
+
 bool shadowRects(const Scene& scene, uint32_t receiver, const glm::mat4& viewProj, uint32_t w, uint32_t h,
-                 std::span<const glm::vec4> balls, std::vector<VkRect2D>& rects) {
+                 std::span<const glm::vec4> balls, std::vector<VkRect2D>& rects, std::vector<uint32_t>* rectCasters) {
   rects.clear();
+  // Each (light, caster)'s rect before merging, for rectCasters (every caster where they overflow).
+  std::array<std::pair<VkRect2D, uint32_t>, 32> own_{};
+  size_t owned = 0;
+  bool ownFull = false;
   const bool sphere = scene.objects.at(receiver).type == Object::Type::Sphere;
   const glm::dvec3 C(balls[receiver]);
   const double R = balls[receiver].w;
@@ -281,10 +304,24 @@ bool shadowRects(const Scene& scene, uint32_t receiver, const glm::mat4& viewPro
         rect = !endsSeen ? clipped : !clippedSeen ? ends : overlap(ends, clipped);
       }
       rect = overlap(rect, own);
-      if (rect.extent.width > 0 && rect.extent.height > 0) rects.push_back(rect);
+      if (rect.extent.width > 0 && rect.extent.height > 0) {
+        rects.push_back(rect);
+        if (owned < own_.size() && j < 32)
+          own_[owned++] = {rect, uint32_t(j)};
+        else
+          ownFull = true;
+      }
     }
   }
   mergeRects(rects, kMaxShadowRects);
+  if (rectCasters) {
+    rectCasters->assign(rects.size(), balls.size() <= 32 && !ownFull ? 0u : ~0u);
+    for (size_t k = 0; k < rects.size(); ++k)
+      for (size_t q = 0; q < owned; ++q) {
+        const VkRect2D o = overlap(rects[k], own_[q].first);
+        if (o.extent.width > 0 && o.extent.height > 0) (*rectCasters)[k] |= 1u << own_[q].second;
+      }
+  }
   // Rects that cover most of the receiver leave out too little to pay for a second draw.
   double covered = 0.0;
   for (const VkRect2D& r : rects) covered += area(r);
@@ -351,10 +388,11 @@ bool ShadePass::splits(const Scene& scene, const ShadingOptions& options, uint32
 }
 void ShadePass::findReceivers(const Scene& scene, const ShadingOptions& options, double time) {
   if (tracesShadowRays(scene, options) && options.cullShadowRays) {
-    shadowReceivers(scene, time, receives_, balls_);
+    shadowReceivers(scene, time, receives_, balls_, &casters_);
     return;
   }
   receives_.assign(scene.objects.size(), 1);
+  casters_.assign(scene.objects.size(), ~0u);  // (every object: as traceScene)
   balls_.resize(scene.objects.size());  // (splits' rects)
   for (size_t i = 0; i < scene.objects.size(); ++i) balls_[i] = objectBall(scene, scene.objects[i], time);
 }
@@ -477,7 +515,7 @@ void ShadePass::record(VkCommandBuffer cmd, const Scene& scene, double time, std
   std::sort(blended.begin(), blended.end(),  // (ties by index: the same order every frame)
             [&](uint32_t a, uint32_t b) { return distance[a] != distance[b] ? distance[a] > distance[b] : a < b; });
   const Program* bound = nullptr;
-  auto drawWith = [&](const Program& program, const Object& o, uint32_t i, const SphereLod& lod) {
+  auto drawWith = [&](const Program& program, const Object& o, uint32_t i, const SphereLod& lod, const DrawCasters& casters) {
     if (bound != &program) {
       bound = &program;
       bindProgram(ctx_, cmd, *bound,
@@ -488,7 +526,7 @@ void ShadePass::record(VkCommandBuffer cmd, const Scene& scene, double time, std
                   binds_);
     }
     pushConstants(cmd, *bound,
-                  gpu::DrawPush{objectTransform(o, time), o.material, lod.segments, lod.range.firstVertex, i});
+                  gpu::DrawPush{objectTransform(o, time), o.material, lod.segments, lod.range.firstVertex, i, casters.list, casters.ends});
     vkCmdDraw(cmd, 3 * lod.range.triangleCount, 1, 3 * lod.range.firstTriangle, 0);
   };
   auto program = [&](uint64_t key) -> const Program& {
@@ -502,19 +540,22 @@ void ShadePass::record(VkCommandBuffer cmd, const Scene& scene, double time, std
     const uint32_t v = variantOf(o, m, options, int(i) == inside, receives_.at(i) != 0);
     const bool sphere = o.type == Object::Type::Sphere;
     const SphereLod lod = sphere ? sphereLodFor(scene, o, time, h, (v & PRISM_VARIANT_TEXTURED) != 0u) : SphereLod{0u, o.geometry};
-    if (!splits(scene, options, i, inside) || !shadowRects(scene, i, viewProj, w, h, balls_, rects_)) {
-      drawWith(program(variantKey(v, o)), o, i, lod);
+    // Its shadow rays test only the objects that can shadow it (casters_), in each shadow rect only
+    // those whose shadow can fall there (rectCasters_).
+    if (!splits(scene, options, i, inside) || !shadowRects(scene, i, viewProj, w, h, balls_, rects_, &rectCasters_)) {
+      // (Seen from inside, a convex object's far side lies between its inner surface and a light.)
+      drawWith(program(variantKey(v, o)), o, i, lod, drawCasters(scene, int(i) == inside || !options.cullShadowCasters ? ~0u : casters_.at(i)));
       return;
     }
     // With shadow rays inside the rects, then without them over the whole image: the second draw
     // meets the first's depth where it drew (the same polygon through the same vertex code,
     // shade.vert) and the depth test (greater) leaves those pixels before they are shaded.
-    for (const VkRect2D& r : rects_) {
-      vkCmdSetScissor(cmd, 0, 1, &r);
-      drawWith(program(variantKey(v, o)), o, i, lod);
+    for (size_t k = 0; k < rects_.size(); ++k) {
+      vkCmdSetScissor(cmd, 0, 1, &rects_[k]);
+      drawWith(program(variantKey(v, o)), o, i, lod, drawCasters(scene, options.cullShadowCasters ? rectCasters_[k] & casters_.at(i) : ~0u));
     }
     vkCmdSetScissor(cmd, 0, 1, &scissor);
-    drawWith(program(variantKey(variantOf(o, m, options, false, false), o)), o, i, lod);
+    drawWith(program(variantKey(variantOf(o, m, options, false, false), o)), o, i, lod, DrawCasters{});
   };
   for (uint32_t i : opaque) draw(i);
   // The sky: every pixel no opaque object covers (the depth is still the cleared far plane there).

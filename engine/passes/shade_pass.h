@@ -52,6 +52,10 @@ struct ShadingOptions {
   // a shader whatever its lanes take, and its early depth test keeps the second draw off the
   // pixels the first drew. false: with shadow rays at every pixel (for comparison: the same image).
   bool splitShadowRays = true;
+  // Shadow rays (without the top level): a draw's rays test only the spheres, boxes and planes whose
+  // shadow can fall where it draws (shadowReceivers' casters, shadowRects' per rect; drawCasters),
+  // not every object. false: every object (for comparison: the same image).
+  bool cullShadowCasters = true;
   // The fragment shaders read the objects, lights and materials as uniform blocks where they fit the device's
   // maxUniformBufferRange (sceneFitsUniformBlocks, scene_gpu.h). false: as storage buffers, for comparison
   // (the same image, within llvmpipe's rounding). Fixed for a renderer's life.
@@ -90,7 +94,21 @@ SphereLod sphereLodFor(const Scene& scene, const Object& o, double time, uint32_
 // analytic sphere's lit half to a directional light, a half-cylinder); a mesh (or torus) can
 // shadow itself, the convex shapes cannot. Conservative: never false where a shadow ray could hit.
 // `balls`: scratch (each object's bounding sphere), kept by a caller that asks every frame.
-void shadowReceivers(const Scene& scene, double time, std::vector<uint8_t>& receives, std::vector<glm::vec4>& balls);
+// `casters` (optional): for each object, which objects (bit j: object j) its shadow rays can meet
+// (itself where it can shadow itself), by the same test; every bit where the scene has over 32 objects.
+void shadowReceivers(const Scene& scene, double time, std::vector<uint8_t>& receives, std::vector<glm::vec4>& balls,
+                     std::vector<uint32_t>* casters = nullptr);
+
+// A draw's shadow casters as the shading pass's shadow rays read them without the top level
+// (DrawPush.casterList, casterEnds; trace.glsl's traceCasters): the spheres, boxes and planes of
+// `mask` (bit j: object j) by shape in FrameUniforms::shapeEnds' order, 4 bits an index, and each
+// shape's end, 8 bits a shape (the meshes are not listed: the rays test all of the scene's). A
+// scene that walks the top level (over PRISM_FLAT_OBJECTS objects) gets zeros: its rays walk the
+// top level over every object.
+struct DrawCasters {
+  uint32_t list = 0, ends = 0;
+};
+DrawCasters drawCasters(const Scene& scene, uint32_t mask);
 
 // At most this many shadow rects an object (shadowRects), and at most this part of the object's
 // own rect (its bounding sphere's on the screen) they may cover for its draw to be split.
@@ -103,8 +121,11 @@ constexpr double kShadowRectsMostOfOwn = 0.6;
 // lit side), within the receiver's own rect; merged down to kMaxShadowRects. Conservative. false
 // where a light is not directional, a capsule reaches behind the camera (no bound), or the rects
 // cover more than kShadowRectsMostOfOwn of the receiver's own rect: rays everywhere.
+// `rectCasters` (optional): for each rect, the objects (bit j: object j, of at most 32) whose shadow
+// can fall in it: those whose capsule's own rect meets it (a pixel of two overlapping rects is drawn
+// by the first alone, and sees the casters of both).
 bool shadowRects(const Scene& scene, uint32_t receiver, const glm::mat4& viewProj, uint32_t w, uint32_t h,
-                 std::span<const glm::vec4> balls, std::vector<VkRect2D>& rects);
+                 std::span<const glm::vec4> balls, std::vector<VkRect2D>& rects, std::vector<uint32_t>* rectCasters = nullptr);
 
 class ShadePass {
  public:
@@ -151,6 +172,7 @@ class ShadePass {
   std::array<size_t, 3> madeFor_{};  // the objects, lights and materials of the scene the variants were made for
   std::map<uint64_t, Program> variants_;  // by variant and shape
   std::vector<VkRect2D> rects_;  // shadowRects' of the object being drawn
+  std::vector<uint32_t> rectCasters_;  // (and each one's casters)
   bool splits(const Scene& scene, const ShadingOptions& options, uint32_t object, int inside) const;
   // variant() with the target's bit (PRISM_VARIANT_DISPLAY).
   uint32_t variantOf(const Object& o, const Material& m, const ShadingOptions& options, bool inside, bool shadowed) const {
@@ -159,6 +181,7 @@ class ShadePass {
   std::vector<uint32_t> opaque_, blended_;  // record()'s draw order, kept between frames (no per-frame allocation)
   std::vector<float> distance_;
   std::vector<uint8_t> receives_;  // shadowReceivers of the frame being prepared and recorded
+  std::vector<uint32_t> casters_;  // (and each object's casters)
   std::vector<glm::vec4> balls_;   // (its scratch)
   void findReceivers(const Scene& scene, const ShadingOptions& options, double time);
   std::vector<Bind> binds_;  // the scene's and the shadow maps' bindings

@@ -4,6 +4,7 @@
 // finest tessellation gives, to the bit.
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
 #include <cstring>
 
@@ -139,6 +140,63 @@ TEST_F(GpuTest, ShadowRectsSplitADrawAndChangeNoPixel) {
   s.shading.shadowTechnique = prism::ShadingOptions::ShadowTechnique::Rays;
   const auto images = renderTwice(*ctx, scene, s, [](prism::RenderSettings& s, int k) { s.shading.splitShadowRays = k == 0; });
   EXPECT_EQ(valuesApart(images), 0u) << "of " << images[0].pixels.size() << " channel values";
+}
+
+// A draw's shadow rays test only the spheres, boxes and planes whose shadow can fall where it draws
+// (cullShadowCasters, drawCasters: an object's casters, and in each shadow rect those whose capsule's
+// rect meets it): the image is the one rays through every object give, to the bit, with the draws
+// split into shadow rects and not. The scenes: the demo at t = 1 s (its ground's rects each hold
+// fewer than all of its casters: checked) and three casters (glass, a rotated box, a sphere) whose
+// shadows overlap on a plane ground and on a sphere ground.
+TEST_F(GpuTest, ShadowRaysTestingTheirDrawsCastersAloneChangeNoPixel) {
+  const prism::Scene demo = prism::loadScene(prism::assetDirectory() / "scenes" / "dynamic.json");
+  auto stack = [](const std::string& ground) {
+    return prism::parseScene(R"({"camera": {"position": [0, 2.5, 6], "target": [0, 0, 0], "fovY": 45},
+      "environment": {"file": ")" + (prism::assetDirectory() / "env" / "studio_small_03_1k.hdr").string() + R"("},
+      "materials": {"glass": {"baseColor": [0.9, 1, 0.9], "roughness": 0, "ior": 1.5, "transmission": 1},
+                    "red": {"baseColor": [0.8, 0.1, 0.05], "roughness": 0.5},
+                    "grey": {"baseColor": [0.5, 0.5, 0.5], "roughness": 0.8}},
+      "objects": [{"type": "sphere", "center": [0, 1.6, 0], "radius": 0.5, "material": "glass", "hero": true},
+                  {"type": "box", "center": [0.4, 0.6, 0.3], "halfExtents": [0.5, 0.2, 0.4], "material": "red", "rotation": [10, 35, 5]},
+                  {"type": "sphere", "center": [-0.6, 0.4, -0.2], "radius": 0.35, "material": "red"},
+                  )" + ground + R"(],
+      "lights": [{"type": "directional", "direction": [-0.3, -1, -0.4], "intensity": 2}],
+      "probe": {"size": 16}})",
+                             "test", ".");
+  };
+  const std::vector<std::pair<std::string, prism::Scene>> scenes = {
+      {"demo", demo},
+      {"stack on a plane", stack(R"({"type": "plane", "center": [0, 0, 0], "size": [8, 8], "material": "grey"})")},
+      {"stack on a sphere", stack(R"({"type": "sphere", "center": [0, -50, 0], "radius": 50, "material": "grey"})")}};
+  const uint32_t w = 240, h = 135;
+  {
+    // The demo's ground (object 5) is split, and no rect of it lists every caster of the ground.
+    std::vector<uint8_t> receives;
+    std::vector<glm::vec4> balls;
+    std::vector<uint32_t> casters, rectCasters;
+    prism::shadowReceivers(demo, 1.0, receives, balls, &casters);
+    std::vector<VkRect2D> rects;
+    ASSERT_TRUE(prism::shadowRects(demo, 5, prism::viewProjection(demo.camera, float(w) / h), w, h, balls, rects, &rectCasters));
+    ASSERT_EQ(rectCasters.size(), rects.size());
+    for (uint32_t c : rectCasters) EXPECT_LT(std::popcount(c & casters[5]), std::popcount(casters[5])) << std::hex << c;
+  }
+  for (const auto& [name, scene] : scenes)
+    for (bool split : {true, false}) {
+      SCOPED_TRACE(name + (split ? ", split" : ", one draw"));
+      prism::RenderSettings s;
+      s.width = w;
+      s.height = h;
+      s.shading.shadowTechnique = prism::ShadingOptions::ShadowTechnique::Rays;
+      s.shading.splitShadowRays = split;
+      std::array<prism::ImageData, 2> images;
+      for (int k = 0; k < 2; ++k) {
+        s.shading.cullShadowCasters = k == 0;
+        prism::Renderer r(*ctx, scene, s);
+        r.renderFrame(1.0, prism::TimingClock::Fenced);
+        images[k] = r.readHdr();
+      }
+      EXPECT_EQ(valuesApart(images), 0u) << "of " << images[0].pixels.size() << " channel values";
+    }
 }
 
 // The shading pass's fragment shaders read the objects as a uniform block where they fit

@@ -11,6 +11,7 @@
 
 #include "passes/shade_pass.h"
 #include "scene/scene.h"
+#include "shared.h"
 
 namespace {
 
@@ -150,7 +151,11 @@ TEST(ShadowReceivers, TellsTheGroundFromWhatRestsOnIt) {
                                            "test", ".");
   std::vector<uint8_t> receives;
   std::vector<glm::vec4> balls;
-  prism::shadowReceivers(s, 0.0, receives, balls);
+  std::vector<uint32_t> casters;
+  prism::shadowReceivers(s, 0.0, receives, balls, &casters);
+  // Each object's casters: what its shadow rays can meet by the bounding spheres' test (a torus
+  // itself too, and the ground, whose ball reaches past its own).
+  EXPECT_EQ(casters, (std::vector<uint32_t>{0u, 0b11101u, 0b01000u, 0u, 0b10010u}));
   EXPECT_FALSE(receives[0]) << "a sphere resting on the ground, nothing above it";
   EXPECT_TRUE(receives[1]) << "the ground, under everything";
   EXPECT_TRUE(receives[2]) << "the box, under the small sphere";
@@ -162,6 +167,27 @@ TEST(ShadowReceivers, TellsTheGroundFromWhatRestsOnIt) {
   lit.objects.back().center = glm::vec3(0, 3, 0);  // between it and the light
   prism::shadowReceivers(lit, 0.0, receives, balls);
   EXPECT_TRUE(receives[0]) << "a sphere under another, towards a point light";
+}
+
+// A draw's casters as the shader reads them (DrawPush.casterList, casterEnds): the spheres, boxes
+// and planes of the mask, by shape and by index within a shape, 4 bits an index; each shape's end,
+// 8 bits a shape (meshes not listed: the rays test all of them). A scene over PRISM_FLAT_OBJECTS
+// objects walks the top level: nothing listed.
+TEST(DrawCasters, ListTheMasksShapesInTheScenesOrder) {
+  const prism::Scene s = prism::parseScene(R"({"environment": {"color": [1, 1, 1]}, "materials": {"m": {}},
+      "objects": [{"type": "box", "material": "m"}, {"type": "sphere", "material": "m"}, {"type": "plane", "material": "m"},
+                  {"type": "torus", "material": "m"}, {"type": "sphere", "material": "m"}, {"type": "box", "material": "m"}]})",
+                                           "test", ".");
+  const prism::DrawCasters c = prism::drawCasters(s, 0b110111u);  // all but the torus
+  EXPECT_EQ(c.list, 1u | 4u << 4 | 0u << 8 | 5u << 12 | 2u << 16);
+  EXPECT_EQ(c.ends, 2u | 4u << 8 | 5u << 16);
+  const prism::DrawCasters some = prism::drawCasters(s, 0b010010u);  // the spheres alone
+  EXPECT_EQ(some.list, 1u | 4u << 4);
+  EXPECT_EQ(some.ends, 2u | 2u << 8 | 2u << 16);
+  prism::Scene crowd = s;
+  while (crowd.objects.size() <= PRISM_FLAT_OBJECTS) crowd.objects.push_back(s.objects[1]);
+  EXPECT_EQ(prism::drawCasters(crowd, ~0u).list, 0u);
+  EXPECT_EQ(prism::drawCasters(crowd, ~0u).ends, 0u);
 }
 
 namespace {
