@@ -11,18 +11,66 @@ layout(local_size_x = PRISM_PROBE_GROUP, local_size_y = PRISM_PROBE_GROUP, local
 layout(binding = PRISM_BIND_TARGET, rgba32f) uniform writeonly image2DArray probeOut;
 layout(push_constant) uniform PushBlock { ProbePush pc; };
 
-void main() {
-  uint n = pc.faceSize;
-  uvec2 texel = gl_GlobalInvocationID.xy;
-  uint face = pc.firstFace + gl_GlobalInvocationID.z;
-  if (texel.x >= n || texel.y >= n || gl_GlobalInvocationID.z >= pc.faceCount) return;
+// What runs (PRISM_PROBE_*, ProbePass::Phases). llvmpipe runs all of a shader's code for every
+// SIMD block of lanes, whatever the lanes take: a block of texels whose rays all miss paid for the
+// shading of a hit (direct light and its shadow ray, SH, the environment) as much as one that hit
+// (docs/BENCHMARKS.md). So the rays go first alone, the misses are written there, and only the rows
+// with a hit are shaded, in a second dispatch: the same rows of texels in the same lanes, so the
+// same values.
+layout(constant_id = 0) const uint kProbePhase = PRISM_PROBE_ONE_PASS;
+// The rows with a hit, written by PRISM_PROBE_TRACE, read by PRISM_PROBE_SHADE_ROWS: the head is
+// the second dispatch's VkDispatchIndirectCommand (x: its groups, PRISM_PROBE_GROUP rows each),
+// then the count of rows; `rows` holds first the list, each row its group's x and y (11 bits each),
+// face (3) and row (3), then a flag per row of the cube (zeroed before: the first hit of a row lists it).
+layout(std430, binding = PRISM_BIND_PROBE_ROWS) buffer ProbeRowBlock {
+  uint groupsX, groupsY, groupsZ, rowCount;
+  uint rows[];
+} hitRows;
 
+// The texel's radiance and hit distance, stored.
+void renderTexel(uvec2 texel, uint face, uint n) {
   vec3 dir = normalize(cubeDirection(face, (vec2(texel) + 0.5) / float(n)));
   // The texel's ray cone: 2 / n face-plane units wide at distance 1.
   float distance;
   vec3 radiance = radianceAlong(frame.probe.xyz, dir, true, 2.0 / float(n), environmentLod(float(n)), distance);
   // alpha carries the hit distance (for local correction); misses store PRISM_MISS_DISTANCE.
   imageStore(probeOut, ivec3(texel, face), vec4(finiteRadiance(radiance), min(distance, PRISM_MISS_DISTANCE)));
+}
+
+void main() {
+  uint n = pc.faceSize;
+  if (kProbePhase == PRISM_PROBE_SHADE_ROWS) {
+    // Row `k` of the list, a lane a texel of it (the group's y is the row within the dispatch's group).
+    const uint k = gl_WorkGroupID.x * PRISM_PROBE_GROUP + gl_LocalInvocationID.y;
+    if (k >= hitRows.rowCount) return;
+    const uint r = hitRows.rows[k];
+    const uvec2 texel = uvec2(r & 2047u, (r >> 11) & 2047u) * PRISM_PROBE_GROUP + uvec2(gl_LocalInvocationID.x, r >> 25);
+    if (texel.x < n && texel.y < n) renderTexel(texel, (r >> 22) & 7u, n);
+    return;
+  }
+  uvec2 texel = gl_GlobalInvocationID.xy;
+  uint face = pc.firstFace + gl_GlobalInvocationID.z;
+  const bool inside = texel.x < n && texel.y < n && gl_GlobalInvocationID.z < pc.faceCount;
+  if (kProbePhase == PRISM_PROBE_ONE_PASS) {
+    if (inside) renderTexel(texel, face, n);
+    return;
+  }
+  // PRISM_PROBE_TRACE: the ray alone; a miss is what radianceAlong gives it, the environment.
+  if (!inside) return;
+  vec3 dir = normalize(cubeDirection(face, (vec2(texel) + 0.5) / float(n)));
+  uint object;
+  if (nearestHit(frame.probe.xyz, dir, true, object).t >= kNoHit) {
+    imageStore(probeOut, ivec3(texel, face), vec4(finiteRadiance(environment(dir, environmentLod(float(n)))), PRISM_MISS_DISTANCE));
+    return;
+  }
+  const uvec3 groups = uvec3((n + PRISM_PROBE_GROUP - 1u) / PRISM_PROBE_GROUP, (n + PRISM_PROBE_GROUP - 1u) / PRISM_PROBE_GROUP, 6u);
+  const uint rowsInCube = groups.x * groups.y * groups.z * PRISM_PROBE_GROUP;
+  const uint row = ((face * groups.y + gl_WorkGroupID.y) * groups.x + gl_WorkGroupID.x) * PRISM_PROBE_GROUP + gl_LocalInvocationID.y;
+  if (atomicOr(hitRows.rows[rowsInCube + row], 1u) == 0u) {
+    const uint k = atomicAdd(hitRows.rowCount, 1u);
+    if (k % PRISM_PROBE_GROUP == 0u) atomicAdd(hitRows.groupsX, 1u);
+    hitRows.rows[k] = gl_WorkGroupID.x | gl_WorkGroupID.y << 11 | face << 22 | gl_LocalInvocationID.y << 25;
+  }
 }
 
 #endif

@@ -19,6 +19,12 @@ using uint = std::uint32_t;
 // Workgroup sizes (compute shaders use them in layout(local_size_x = ...); the C++ side checks them
 // against the SPIR-V it loads and divides dispatches by them).
 #define PRISM_PROBE_GROUP 8
+// The probe render's phases (probe_render.glsl's specialization constant 0): all in one dispatch;
+// or first the rays alone, each miss written, each row of a group's texels (PRISM_PROBE_GROUP of
+// them) with a hit listed, then those rows shaded, a row of a group each (an indirect dispatch).
+#define PRISM_PROBE_ONE_PASS 0u
+#define PRISM_PROBE_TRACE 1u
+#define PRISM_PROBE_SHADE_ROWS 2u
 #define PRISM_MIP_GROUP 8
 #define PRISM_TONEMAP_GROUP 8
 #define PRISM_TEST_GROUP 64
@@ -89,6 +95,7 @@ using uint = std::uint32_t;
 #define PRISM_BIND_SAMPLE_TABLE 31   // prefilter.comp: a level's importance samples, made once (vec4[]: the local direction, its n.l in z; w the LOD) (uniform buffer)
 #define PRISM_BIND_REFERENCE_SUMS 32  // reference.comp: the sums its slices carry (GpuGatherSums[]) (storage buffer)
 #define PRISM_BIND_LOOP_BUDGET 33  // uvec4, x: the pass's invocations whose loops ran out of the device's budget (loop_budget.glsl; LoopBudgetCount) (storage buffer)
+#define PRISM_BIND_PROBE_ROWS 34   // ProbeRows: the probe render's rows of texels whose rays hit something (storage buffer; its head the second dispatch's indirect arguments)
 
 // Prefilter methods (prefilter.comp's specialization constant 0).
 #define PRISM_PREFILTER_MIRROR 0u      // level 0: one fetch per texel, no filtering

@@ -302,16 +302,14 @@ void nearestOfShape(uint type, uint first, uint end, vec3 origin, vec3 dir, bool
 }
 
 // The nearest hit along origin + t * dir (dir unit), t > kRayTMin; skipHero leaves out the probe's
-// owner. Returns t (kNoHit when nothing is hit) and, on a hit, the surface in `hit`. With the top
-// level, stackless (depth-first order, each node's info.z past its subtree; as bvh.cpp's
+// owner: its distance (kNoHit when nothing is hit) and object. With the top level, stackless (depth-first order, each node's info.z past its subtree; as bvh.cpp's
 // traceObjectBvh). Without it, a loop a shape over the objects listed by shape
 // (frame.shapeEnds): llvmpipe runs every branch of a loop's body whatever the lanes take, so a
 // loop over all objects would pay each object the tests of every shape. Either way of equal
 // distances the lowest object index wins.
-float traceScene(vec3 origin, vec3 dir, bool skipHero, out SurfaceHit hit) {
-  hit = SurfaceHit(vec3(0.0), vec3(0.0, 1.0, 0.0), 0u, 0u, true, vec4(0.0), vec2(0.0), vec4(0.0), vec4(1.0));
+RayHit nearestHit(vec3 origin, vec3 dir, bool skipHero, out uint bestObject) {
   RayHit best = kNoRayHit;
-  uint bestObject = 0xffffffffu;
+  bestObject = 0xffffffffu;
   if (kTopLevel) {
     const vec3 inv = 1.0 / dir;
     const uint end = frame.counts.x == 0u ? 0u : tlasNodes[0].info.z;
@@ -335,6 +333,14 @@ float traceScene(vec3 origin, vec3 dir, bool skipHero, out SurfaceHit hit) {
     if (kPlanes) nearestOfShape(PRISM_OBJECT_PLANE, ends.y, ends.z, origin, dir, skipHero, best, bestObject);
     if (kMeshes) nearestOfShape(PRISM_OBJECT_MESH, ends.z, ends.w, origin, dir, skipHero, best, bestObject);
   }
+  return best;
+}
+
+// nearestHit's t, and on a hit its surface in `hit`.
+float traceScene(vec3 origin, vec3 dir, bool skipHero, out SurfaceHit hit) {
+  hit = SurfaceHit(vec3(0.0), vec3(0.0, 1.0, 0.0), 0u, 0u, true, vec4(0.0), vec2(0.0), vec4(0.0), vec4(1.0));
+  uint bestObject;
+  const RayHit best = nearestHit(origin, dir, skipHero, bestObject);
   if (best.t < kNoHit) {
     vec3 d;
     Candidate c = candidateAt(bestObject, origin, dir, best, d);

@@ -4,17 +4,36 @@
 #include "shared.h"
 #include "vk/barriers.h"
 #include "vk/check.h"
+#include "vk/transfer.h"
+
+#include <cstring>
 
 namespace prism {
 
-ProbePass::ProbePass(const Context& ctx, uint32_t faceSize, uint32_t levels, const TraceFeatures& features)
-    : ctx_(ctx),
-      render_(createComputeProgram(ctx,
-                                   loadShader(ctx, sceneFitsUniformBlocks(ctx, features) ? "probe_render_uniform.comp"
-                                                                                                      : "probe_render.comp"),
-                                   sizeof(gpu::ProbePush),
-                                   {PRISM_PROBE_GROUP, PRISM_PROBE_GROUP, 1}, features.constants())),
-      mips_(ctx) {
+namespace {
+Program probeProgram(const Context& ctx, const Shader& shader, const TraceFeatures& features, uint32_t phase) {
+  std::vector<uint32_t> constants = features.constants();
+  constants[0] = phase;  // (probe_render.glsl's kProbePhase)
+  return createComputeProgram(ctx, shader, sizeof(gpu::ProbePush), {PRISM_PROBE_GROUP, PRISM_PROBE_GROUP, 1}, constants);
+}
+// Rows of PRISM_PROBE_GROUP texels in the six faces of an n² cube.
+uint64_t rowCount(uint32_t n) {
+  const uint64_t groups = (n + PRISM_PROBE_GROUP - 1) / PRISM_PROBE_GROUP;
+  return 6u * groups * groups * PRISM_PROBE_GROUP;
+}
+}  // namespace
+
+ProbePass::ProbePass(const Context& ctx, uint32_t faceSize, uint32_t levels, const TraceFeatures& features, Phases phases)
+    : ctx_(ctx), phases_(phases), mips_(ctx) {
+  const Shader shader = loadShader(ctx, sceneFitsUniformBlocks(ctx, features) ? "probe_render_uniform.comp" : "probe_render.comp");
+  const bool split = phases == Phases::TraceThenShadeHits;
+  render_ = probeProgram(ctx, shader, features, split ? PRISM_PROBE_TRACE : PRISM_PROBE_ONE_PASS);
+  if (split) shadeRows_ = probeProgram(ctx, shader, features, PRISM_PROBE_SHADE_ROWS);
+  // (the head, the list, a flag a row; with OnePass only bound: the shader declares it)
+  rows_ = createBuffer(ctx, split ? 16 + 8 * rowCount(faceSize) : 32,
+                       VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT |
+                           VK_BUFFER_USAGE_TRANSFER_SRC_BIT,
+                       MemoryUse::Device);
   if (faceSize > ctx.limits().maxImageDimensionCube)
     throw Error("probe size " + std::to_string(faceSize) + " exceeds the device's maxImageDimensionCube (" +
                 std::to_string(ctx.limits().maxImageDimensionCube) + ")");
@@ -35,10 +54,40 @@ void ProbePass::recordRender(VkCommandBuffer cmd, std::span<const Bind> scene) {
   // discarded (UNDEFINED), all levels are rewritten this frame.
   ImageState previous{kReadyState.stage, VK_ACCESS_2_NONE, VK_IMAGE_LAYOUT_UNDEFINED};
   pipelineBarrier(cmd, {}, {imageBarrier(cube_.image, previous, state::computeWrite)});
-  bindProgram(ctx_, cmd, render_, {Bind::storage(PRISM_BIND_TARGET, cube_.mipViews[0])}, scene);
-  uint32_t n = faceSize();
-  pushConstants(cmd, render_, gpu::ProbePush{n, 0u, 6u});
-  vkCmdDispatch(cmd, groupCount(n, PRISM_PROBE_GROUP), groupCount(n, PRISM_PROBE_GROUP), 6);
+  dispatch(cmd, scene, 0, 6);
+}
+
+void ProbePass::dispatch(VkCommandBuffer cmd, std::span<const Bind> scene, uint32_t firstFace, uint32_t faceCount) {
+  const uint32_t n = faceSize();
+  const gpu::ProbePush push{n, firstFace, faceCount};
+  const Bind target = Bind::storage(PRISM_BIND_TARGET, cube_.mipViews[0]), rows = Bind::buf(PRISM_BIND_PROBE_ROWS, rows_.buffer);
+  if (phases_ == Phases::OnePass) {
+    bindProgram(ctx_, cmd, render_, {target, rows}, scene);
+    pushConstants(cmd, render_, push);
+    vkCmdDispatch(cmd, groupCount(n, PRISM_PROBE_GROUP), groupCount(n, PRISM_PROBE_GROUP), faceCount);
+    return;
+  }
+  constexpr VkPipelineStageFlags2 compute = VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT;
+  constexpr VkAccessFlags2 readWrite = VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT;
+  // The list starts empty, its second dispatch at no group (y = z = 1); the last render's rows were
+  // read by its second dispatch (shader and indirect reads).
+  pipelineBarrier(cmd, {bufferBarrier(rows_.buffer, compute | VK_PIPELINE_STAGE_2_DRAW_INDIRECT_BIT, VK_ACCESS_2_NONE,
+                                      VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT)}, {});
+  const uint32_t head[4] = {0u, 1u, 1u, 0u};
+  vkCmdUpdateBuffer(cmd, rows_.buffer, 0, sizeof head, head);
+  vkCmdFillBuffer(cmd, rows_.buffer, 16 + 4 * rowCount(n), 4 * rowCount(n), 0u);  // no row listed yet
+  pipelineBarrier(cmd, {bufferBarrier(rows_.buffer, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT, compute, readWrite)}, {});
+  bindProgram(ctx_, cmd, render_, {target, rows}, scene);
+  pushConstants(cmd, render_, push);
+  vkCmdDispatch(cmd, groupCount(n, PRISM_PROBE_GROUP), groupCount(n, PRISM_PROBE_GROUP), faceCount);
+  // The rows' texels are written again by the second dispatch (their misses too: the same values).
+  pipelineBarrier(cmd,
+                  {bufferBarrier(rows_.buffer, compute, readWrite, compute | VK_PIPELINE_STAGE_2_DRAW_INDIRECT_BIT,
+                                 VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_INDIRECT_COMMAND_READ_BIT)},
+                  {imageBarrier(cube_.image, state::computeWrite, state::computeWrite, {0, 1})});
+  bindProgram(ctx_, cmd, shadeRows_, {target, rows}, scene);
+  pushConstants(cmd, shadeRows_, push);
+  vkCmdDispatchIndirect(cmd, rows_.buffer, 0);
 }
 
 void ProbePass::recordSlice(VkCommandBuffer cmd, std::span<const Bind> scene, uint32_t firstFace, uint32_t faceCount,
@@ -47,10 +96,7 @@ void ProbePass::recordSlice(VkCommandBuffer cmd, std::span<const Bind> scene, ui
   // Level 0 goes to the storage layout whole (its view is bound whole) and keeps its texels: the
   // other faces hold older slices of this cycle or the previous cycle's.
   pipelineBarrier(cmd, {}, {imageBarrier(cube_.image, kReadyState, state::computeWrite, {0, 1})});
-  bindProgram(ctx_, cmd, render_, {Bind::storage(PRISM_BIND_TARGET, cube_.mipViews[0])}, scene);
-  uint32_t n = faceSize();
-  pushConstants(cmd, render_, gpu::ProbePush{n, firstFace, faceCount});
-  vkCmdDispatch(cmd, groupCount(n, PRISM_PROBE_GROUP), groupCount(n, PRISM_PROBE_GROUP), faceCount);
+  dispatch(cmd, scene, firstFace, faceCount);
   if (!complete) {
     pipelineBarrier(cmd, {}, {imageBarrier(cube_.image, state::computeWrite, kReadyState, {0, 1})});
     return;
@@ -58,6 +104,15 @@ void ProbePass::recordSlice(VkCommandBuffer cmd, std::span<const Bind> scene, ui
   // The cycle is complete: the other levels (rebuilt from level 0 by recordMips) are discarded.
   ImageState discard{kReadyState.stage, VK_ACCESS_2_NONE, VK_IMAGE_LAYOUT_UNDEFINED};
   if (levels() > 1) pipelineBarrier(cmd, {}, {imageBarrier(cube_.image, discard, state::computeWrite, {1, levels() - 1})});
+}
+
+uint32_t ProbePass::shadedRows(CommandRunner& runner) const {
+  if (phases_ == Phases::OnePass) return 0;
+  const std::vector<std::byte> head = readbackBuffer(ctx_, runner, rows_.buffer, 16, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                                                     VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
+  uint32_t rows = 0;
+  std::memcpy(&rows, head.data() + 12, sizeof rows);
+  return rows;
 }
 
 void ProbePass::recordMips(VkCommandBuffer cmd) { mips_.record(cmd, cube_, kReadyState); }

@@ -6,6 +6,7 @@
 #include "shared.h"
 #include "passes/trace_features.h"
 #include "vk/barriers.h"
+#include "vk/commands.h"
 #include "vk/pipeline.h"
 #include "vk/resources.h"
 
@@ -15,7 +16,12 @@ class ProbePass {
  public:
   // `shapes`: what the probe's rays may hit (shapeMask of the scene without the hero).
   // `shapes`, `textured`: the trace shaders' specialization constants 1 and 2 (shared.h).
-  ProbePass(const Context& ctx, uint32_t faceSize, uint32_t levels, const TraceFeatures& features = {});
+  // How the render runs (probe_render.glsl): the rays first, then only the rows of texels with a
+  // hit shaded (llvmpipe pays a hit's shading in every SIMD block of lanes, hit or not), or
+  // everything in one dispatch (for comparison: the same image).
+  enum class Phases { TraceThenShadeHits, OnePass };
+  ProbePass(const Context& ctx, uint32_t faceSize, uint32_t levels, const TraceFeatures& features = {},
+            Phases phases = Phases::TraceThenShadeHits);
 
   // Renders all six faces, discarding the cube's previous contents.
   void recordRender(VkCommandBuffer cmd, std::span<const Bind> scene);
@@ -25,6 +31,9 @@ class ProbePass {
   void recordSlice(VkCommandBuffer cmd, std::span<const Bind> scene, uint32_t firstFace, uint32_t faceCount, bool complete);
   void recordMips(VkCommandBuffer cmd);
 
+  // The rows of texels the last render's second dispatch shaded (with TraceThenShadeHits; a
+  // read-back, for tests and reports). 0 with OnePass.
+  uint32_t shadedRows(CommandRunner& runner) const;
   const Image& cube() const { return cube_; }
   VkSampler sampler() const { return sampler_; }
   uint32_t faceSize() const { return cube_.desc.width; }
@@ -37,8 +46,13 @@ class ProbePass {
   const Context& ctx_;
   Image cube_;
   UniqueSampler sampler_;
-  Program render_;
+  Phases phases_;
+  Program render_;     // OnePass: everything; else the rays alone (PRISM_PROBE_TRACE)
+  Program shadeRows_;  // the rows with a hit (PRISM_PROBE_SHADE_ROWS), with TraceThenShadeHits
+  Buffer rows_;        // their list (ProbeRowBlock), with TraceThenShadeHits
   MipChain mips_;
+  // The render's dispatches over faces [firstFace, firstFace + faceCount), level 0 in the storage layout.
+  void dispatch(VkCommandBuffer cmd, std::span<const Bind> scene, uint32_t firstFace, uint32_t faceCount);
 };
 
 }  // namespace prism
