@@ -81,9 +81,9 @@ struct RenderSettings {
   // (fusesTonemap): the frame writes its display image only, with one pass less; readHdr() then
   // throws. For a caller that reads nothing but the display image (a PNG capture, a window).
   bool fuseTonemap = false;
-  // The probe render's rays first, then only its rows of texels with a hit shaded (ProbePass::Phases;
-  // OnePass: everything in one dispatch, for comparison: the same image).
-  ProbePass::Phases probePhases = ProbePass::Phases::TraceThenShadeHits;
+  // The probe render's rays first, then only its rows of texels with a hit shaded, or everything in
+  // one dispatch (ProbePass::Phases; the same image; Auto: as measured).
+  ProbePass::Phases probePhases = ProbePass::Phases::Auto;
 };
 
 // Whether a renderer of `settings` fuses the tone map into the shading pass: asked for, not the

@@ -24,9 +24,11 @@ uint64_t rowCount(uint32_t n) {
 }  // namespace
 
 ProbePass::ProbePass(const Context& ctx, uint32_t faceSize, uint32_t levels, const TraceFeatures& features, Phases phases)
-    : ctx_(ctx), phases_(phases), mips_(ctx) {
+    : ctx_(ctx),
+      phases_(phases != Phases::Auto ? phases : features.topLevel ? Phases::OnePass : Phases::TraceThenShadeHits),
+      mips_(ctx) {
   const Shader shader = loadShader(ctx, sceneFitsUniformBlocks(ctx, features) ? "probe_render_uniform.comp" : "probe_render.comp");
-  const bool split = phases == Phases::TraceThenShadeHits;
+  const bool split = phases_ == Phases::TraceThenShadeHits;
   render_ = probeProgram(ctx, shader, features, split ? PRISM_PROBE_TRACE : PRISM_PROBE_ONE_PASS);
   if (split) shadeRows_ = probeProgram(ctx, shader, features, PRISM_PROBE_SHADE_ROWS);
   // (the head, the list, a flag a row; with OnePass only bound: the shader declares it)

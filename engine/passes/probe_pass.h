@@ -18,10 +18,13 @@ class ProbePass {
   // `shapes`, `textured`: the trace shaders' specialization constants 1 and 2 (shared.h).
   // How the render runs (probe_render.glsl): the rays first, then only the rows of texels with a
   // hit shaded (llvmpipe pays a hit's shading in every SIMD block of lanes, hit or not), or
-  // everything in one dispatch (for comparison: the same image).
-  enum class Phases { TraceThenShadeHits, OnePass };
+  // everything in one dispatch (the same image). Auto, as measured (docs/BENCHMARKS.md): two
+  // phases where the rays test the objects in turn, one where they walk the top level (there the
+  // second dispatch's walk again costs more than the misses' shading saves, at 128 objects).
+  enum class Phases { Auto, TraceThenShadeHits, OnePass };
   ProbePass(const Context& ctx, uint32_t faceSize, uint32_t levels, const TraceFeatures& features = {},
-            Phases phases = Phases::TraceThenShadeHits);
+            Phases phases = Phases::Auto);
+  Phases phases() const { return phases_; }  // (Auto resolved)
 
   // Renders all six faces, discarding the cube's previous contents.
   void recordRender(VkCommandBuffer cmd, std::span<const Bind> scene);

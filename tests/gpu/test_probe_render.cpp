@@ -2,6 +2,8 @@
 // misses written, then only the rows of texels with a hit shaded) against one: every texel of the
 // probe the same to the bit, radiance and distance, on the shipped scenes, a time-sliced one and
 // a probe that sees nothing but the environment.
+#include <algorithm>
+#include <cmath>
 #include <string>
 
 #include "frame/renderer.h"
@@ -40,9 +42,28 @@ TEST_F(GpuTest, ProbeRaysFirstThenItsHitsGiveTheOnePassProbe) {
   sliced.probe.update = prism::ProbeSettings::Update::TimeSliced;
   sliced.probe.facesPerFrame = 2;
   scenes.emplace_back("dynamic, time-sliced", sliced);
+  // Twelve spheres round the hero: the rays walk the top level (Auto renders it in one pass).
+  std::string spheres;
+  for (int k = 0; k < 12; ++k)
+    spheres += R"(, {"type": "sphere", "radius": 0.3, "material": "red", "center": [)" + std::to_string(2.5 * std::cos(k * 0.52)) + ", " +
+               std::to_string(0.4 * (k % 3) - 0.4) + ", " + std::to_string(2.5 * std::sin(k * 0.52)) + "]}";
+  scenes.emplace_back("twelve spheres", prism::parseScene(R"({"camera": {"position": [0, 1, 6], "target": [0, 0, 0]},
+      "environment": {"file": ")" + (prism::assetDirectory() / "env" / "studio_small_03_1k.hdr").string() + R"("},
+      "materials": {"glass": {"roughness": 0, "ior": 1.5, "transmission": 1}, "red": {"baseColor": [0.8, 0.1, 0.1], "roughness": 0.4}},
+      "objects": [{"type": "sphere", "radius": 1, "material": "glass", "hero": true})" + spheres + R"(],
+      "lights": [{"type": "directional", "direction": [-0.3, -1, -0.2]}], "probe": {"size": 32}})",
+                                                          "test", "."));
   prism::Scene empty = scenes.front().second;  // the hero alone: the probe sees the environment only
   empty.objects.resize(1);
   scenes.emplace_back("the hero alone", empty);
+  // Auto: two phases where the rays test the objects in turn, one where they walk the top level.
+  for (const auto& [name, phases] : {std::pair{"dynamic", prism::ProbePass::Phases::TraceThenShadeHits},
+                                     std::pair{"twelve spheres", prism::ProbePass::Phases::OnePass}}) {
+    const auto it = std::find_if(scenes.begin(), scenes.end(), [&](const auto& s) { return s.first == name; });
+    ASSERT_NE(it, scenes.end());
+    prism::Renderer r(*ctx, it->second, {64, 36});
+    EXPECT_EQ(r.probe().phases(), phases) << name;
+  }
   for (const auto& [name, scene] : scenes) {
     SCOPED_TRACE(name);
     uint32_t rows = 0;
