@@ -336,17 +336,23 @@ RayHit nearestHit(vec3 origin, vec3 dir, bool skipHero, out uint bestObject) {
   return best;
 }
 
+// The distance of hit h of object i along the ray, and its surface in `hit` (where h is none, a
+// placeholder whose object is `noHitObject`).
+float surfaceOf(uint i, RayHit h, uint noHitObject, vec3 origin, vec3 dir, out SurfaceHit hit) {
+  hit = SurfaceHit(vec3(0.0), vec3(0.0, 1.0, 0.0), 0u, noHitObject, true, vec4(0.0), vec2(0.0), vec4(0.0), vec4(1.0));
+  if (h.t < kNoHit) {
+    vec3 d;
+    Candidate c = candidateAt(i, origin, dir, h, d);
+    hit = surfaceHit(i, c, origin, dir, d);
+  }
+  return h.t;
+}
+
 // nearestHit's t, and on a hit its surface in `hit`.
 float traceScene(vec3 origin, vec3 dir, bool skipHero, out SurfaceHit hit) {
-  hit = SurfaceHit(vec3(0.0), vec3(0.0, 1.0, 0.0), 0u, 0u, true, vec4(0.0), vec2(0.0), vec4(0.0), vec4(1.0));
   uint bestObject;
   const RayHit best = nearestHit(origin, dir, skipHero, bestObject);
-  if (best.t < kNoHit) {
-    vec3 d;
-    Candidate c = candidateAt(bestObject, origin, dir, best, d);
-    hit = surfaceHit(bestObject, c, origin, dir, d);
-  }
-  return best.t;
+  return surfaceOf(bestObject, best, 0u, origin, dir, hit);
 }
 
 #ifdef PRISM_DRAW_CASTERS
@@ -364,7 +370,6 @@ void nearestOfCasters(uint type, uint first, uint end, vec3 origin, vec3 dir, bo
 }
 float traceCasters(vec3 origin, vec3 dir, bool skipHero, out SurfaceHit hit) {
   if (kTopLevel) return traceScene(origin, dir, skipHero, hit);
-  hit = SurfaceHit(vec3(0.0), vec3(0.0, 1.0, 0.0), 0u, 0u, true, vec4(0.0), vec2(0.0), vec4(0.0), vec4(1.0));
   RayHit best = kNoRayHit;
   uint bestObject = 0xffffffffu;
   const uvec4 ends = (uvec4(pc.casterEnds) >> uvec4(0u, 8u, 16u, 24u)) & 255u;
@@ -374,25 +379,13 @@ float traceCasters(vec3 origin, vec3 dir, bool skipHero, out SurfaceHit hit) {
   // Meshes as traceScene finds them, all of the scene's: with their list and its end from the push
   // constants too, llvmpipe compiled the BVH walk into code that shaded the meshes demo 6x slower.
   if (kMeshes) nearestOfShape(PRISM_OBJECT_MESH, frame.shapeEnds.z, frame.shapeEnds.w, origin, dir, skipHero, best, bestObject);
-  if (best.t < kNoHit) {
-    vec3 d;
-    Candidate c = candidateAt(bestObject, origin, dir, best, d);
-    hit = surfaceHit(bestObject, c, origin, dir, d);
-  }
-  return best.t;
+  return surfaceOf(bestObject, best, 0u, origin, dir, hit);
 }
 #endif
 
 // The nearest hit of object i alone (a ray inside a transparent object finding its way out).
 float traceObject(uint i, vec3 origin, vec3 dir, out SurfaceHit hit) {
-  hit = SurfaceHit(vec3(0.0), vec3(0.0, 1.0, 0.0), 0u, i, true, vec4(0.0), vec2(0.0), vec4(0.0), vec4(1.0));
-  RayHit h = hitObject(i, origin, dir, kNoHit);
-  if (h.t < kNoHit) {
-    vec3 d;
-    Candidate c = candidateAt(i, origin, dir, h, d);
-    hit = surfaceHit(i, c, origin, dir, d);
-  }
-  return h.t;
+  return surfaceOf(i, hitObject(i, origin, dir, kNoHit), i, origin, dir, hit);
 }
 
 #endif
