@@ -190,10 +190,8 @@ std::string describeTonemap(const Scene& scene, const CaptureOptions& options, c
                     : outputFormat(options.out) != ImageFormat::Png ? "an HDR output"
                     : options.compareReference                    ? "--compare-reference compares HDR radiance"
                                                                   : "";
-  if (why.empty())
-    for (const Object& o : scene.objects)
-      if (scene.materials.at(o.material).alphaMode == Material::AlphaMode::Blend)
-        why = "material \"" + scene.materials.at(o.material).name + "\" is BLEND, blended in HDR radiance";
+  if (const int blended = firstBlendedObject(scene); why.empty() && blended >= 0)
+    why = "material \"" + scene.materials.at(scene.objects[blended].material).name + "\" is BLEND, blended in HDR radiance";
   return "its own pass" + (why.empty() ? std::string() : " (" + why + ")");
 }
 

@@ -51,7 +51,8 @@ Renderer::Renderer(const Context& ctx, const Scene& scene, const RenderSettings&
                       : std::nullopt),
       reference_(settings.reference ? std::make_optional<ReferencePass>(ctx, runner_, sceneGpu_.environment(), settings.width, settings.height, settings.referenceSamples,
                                                                       traceFeatures(scene, false, settings.shading.shadows), settings.referenceSlices) : std::nullopt),
-      tonemap_(fusesTonemap(scene, settings) ? std::nullopt : std::make_optional<TonemapPass>(ctx, settings.width, settings.height)),
+      tonemap_(shade_.target() == ShadePass::Target::Display ? std::nullopt
+                                                              : std::make_optional<TonemapPass>(ctx, settings.width, settings.height)),
       steps_(makeSteps()),
       queries_(ctx, uint32_t(2 * steps_.size())),
       wall_(steps_.size()),
@@ -79,17 +80,20 @@ Renderer::Step Renderer::shadowMapStep() {
           [this](VkCommandBuffer cmd) { shadowMaps_->record(cmd, scene_, time_, sceneGpu_.binds()); }};
 }
 
+int firstBlendedObject(const Scene& scene) {
+  for (size_t i = 0; i < scene.objects.size(); ++i)
+    if (scene.materials.at(scene.objects[i].material).alphaMode == Material::AlphaMode::Blend) return int(i);
+  return -1;
+}
+
 bool fusesTonemap(const Scene& scene, const RenderSettings& settings) {
-  if (!settings.fuseTonemap || settings.reference) return false;
-  for (const Object& o : scene.objects)
-    if (scene.materials.at(o.material).alphaMode == Material::AlphaMode::Blend) return false;
-  return true;
+  return settings.fuseTonemap && !settings.reference && firstBlendedObject(scene) < 0;
 }
 
 Renderer::Step Renderer::tonemapStep() {
   return {"tonemap", VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
           [this](VkCommandBuffer cmd) {
-            tonemap_->record(cmd, reference_ ? reference_->hdr().view : shade_.hdr().view, scene_.camera.exposure);
+            tonemap_->record(cmd, reference_ ? reference_->hdr().view : shade_.output().view, scene_.camera.exposure);
           }};
 }
 
@@ -278,7 +282,7 @@ ImageData Renderer::readDisplay() { return readbackImage(ctx_, runner_, display(
 ImageData Renderer::readHdr() {
   if (reference_) return readbackImage(ctx_, runner_, reference_->hdr(), kHdrReadyState);
   if (!tonemap_) throw Error("the renderer fuses the tone map into the shading pass (RenderSettings::fuseTonemap): it has no HDR image to read");
-  return readbackImage(ctx_, runner_, shade_.hdr(), kHdrReadyState);
+  return readbackImage(ctx_, runner_, shade_.output(), kHdrReadyState);
 }
 
 }  // namespace prism

@@ -86,8 +86,11 @@ struct RenderSettings {
   ProbePass::Phases probePhases = ProbePass::Phases::Auto;
 };
 
+// The first object whose material is BLEND (-1: none): "over" in linear radiance, which needs the
+// HDR target, so the tone map cannot be fused into the shading pass.
+int firstBlendedObject(const Scene& scene);
 // Whether a renderer of `settings` fuses the tone map into the shading pass: asked for, not the
-// reference, and nothing in the scene blended (BLEND is "over" in linear radiance: the HDR target).
+// reference, and nothing in the scene blended (firstBlendedObject).
 bool fusesTonemap(const Scene& scene, const RenderSettings& settings);
 
 class Renderer {
@@ -105,7 +108,7 @@ class Renderer {
   // The tone-mapped RGBA8 image (sRGB-encoded values) of the last frame, in displayState() (a
   // presenter copies it out and must leave it in that state): the tone-mapping pass's, or the
   // shading pass's where the tone map is fused into it.
-  const Image& display() const { return tonemap_ ? tonemap_->ldr() : shade_.hdr(); }
+  const Image& display() const { return tonemap_ ? tonemap_->ldr() : shade_.output(); }
   ImageState displayState() const { return tonemap_ ? TonemapPass::kLdrReadyState : shade_.readyState(); }
   bool fusedTonemap() const { return !tonemap_; }
 

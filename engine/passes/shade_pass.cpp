@@ -54,7 +54,7 @@ ShadePass::ShadePass(const Context& ctx, uint32_t width, uint32_t height, Target
       sky_(createGraphicsProgram(ctx, loadShader(ctx, "sky.vert"), loadShader(ctx, "sky.frag"),
                                  // Drawn last at the far plane (reversed-Z: 0), only where no object wrote
                                  // depth: the depth test culls the pixels under objects before shading.
-                                 {{target == Target::Hdr ? kHdrFormat : kDisplayFormat}, kDepthFormat, true, false,
+                                 {{formatOf(target)}, kDepthFormat, true, false,
                                   VK_COMPARE_OP_GREATER_OR_EQUAL, VK_CULL_MODE_NONE, false,
                                   {target == Target::Display ? 1u : 0u}},  // (sky.frag's kSkyDisplay)
                                  0)),
@@ -64,11 +64,11 @@ ShadePass::ShadePass(const Context& ctx, uint32_t width, uint32_t height, Target
       fragmentUniform_(loadShader(ctx, "shade_uniform.frag")),
       fragmentMapUniform_(loadShader(ctx, "shade_map_uniform.frag")) {
   ImageDesc hd;
-  hd.format = target == Target::Hdr ? kHdrFormat : kDisplayFormat;
+  hd.format = formatOf(target);
   hd.width = width;
   hd.height = height;
   hd.usage = VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
-  hdr_ = createImage(ctx, hd);
+  output_ = createImage(ctx, hd);
   ImageDesc dd;
   dd.format = kDepthFormat;
   dd.width = width;
@@ -430,7 +430,7 @@ void ShadePass::prepare(const Scene& scene, const ShadingOptions& options, int i
     const bool rays = (shadows && shadowed) || traced;
     if (blend && target_ == Target::Display)
       throw Error("shading pass: a BLEND material (\"" + scene.materials.at(o.material).name + "\") needs the HDR target (it blends radiance): the tone map cannot be fused");
-    GraphicsState state{{hdr_.desc.format},
+    GraphicsState state{{output_.desc.format},
                         kDepthFormat,
                         true,
                         !blend,
@@ -465,16 +465,16 @@ void ShadePass::record(VkCommandBuffer cmd, const Scene& scene, double time, std
   binds_.insert(binds_.end(), shadowMaps.begin(), shadowMaps.end());
   // Last frame the tone mapper (or a reader of the display image) read the target and the depth
   // was written: both are cleared now.
-  ImageState hdrBefore{readyState().stage, VK_ACCESS_2_NONE, VK_IMAGE_LAYOUT_UNDEFINED};
+  ImageState targetBefore{readyState().stage, VK_ACCESS_2_NONE, VK_IMAGE_LAYOUT_UNDEFINED};
   ImageState depthBefore{state::depthAttachment.stage, state::depthAttachment.access, VK_IMAGE_LAYOUT_UNDEFINED};
   pipelineBarrier(cmd, {},
-                  {imageBarrier(hdr_.image, hdrBefore, state::colorAttachment),
+                  {imageBarrier(output_.image, targetBefore, state::colorAttachment),
                    imageBarrier(depth_.image, depthBefore, state::depthAttachment, {}, VK_IMAGE_ASPECT_DEPTH_BIT)});
 
-  const uint32_t w = hdr_.desc.width, h = hdr_.desc.height;
+  const uint32_t w = output_.desc.width, h = output_.desc.height;
   const glm::mat4 viewProj = viewProjection(scene.camera, float(w) / float(h));
   VkRenderingAttachmentInfo color{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
-  color.imageView = hdr_.view;
+  color.imageView = output_.view;
   color.imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
   color.loadOp = VK_ATTACHMENT_LOAD_OP_DONT_CARE;  // the objects and then the sky cover every pixel
   color.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
@@ -564,7 +564,7 @@ void ShadePass::record(VkCommandBuffer cmd, const Scene& scene, double time, std
   bound = nullptr;
   for (uint32_t i : blended) draw(i);
   vkCmdEndRendering(cmd);
-  pipelineBarrier(cmd, {}, {imageBarrier(hdr_.image, state::colorAttachment, readyState())});
+  pipelineBarrier(cmd, {}, {imageBarrier(output_.image, state::colorAttachment, readyState())});
 }
 
 }  // namespace prism

@@ -152,11 +152,12 @@ class ShadePass {
   size_t variantCount() const { return variants_.size(); }
 
   // The target (HDR radiance or the display image, by `target()`), left by record() in readyState().
-  const Image& hdr() const { return hdr_; }
+  const Image& output() const { return output_; }
   Target target() const { return target_; }
   ImageState readyState() const { return target_ == Target::Hdr ? kHdrReadyState : kDisplayReadyState; }
   static constexpr VkFormat kHdrFormat = VK_FORMAT_R16G16B16A16_SFLOAT;
   static constexpr VkFormat kDisplayFormat = VK_FORMAT_R8G8B8A8_UNORM;  // sRGB-encoded values, as TonemapPass's
+  static constexpr VkFormat formatOf(Target t) { return t == Target::Hdr ? kHdrFormat : kDisplayFormat; }
   static constexpr VkFormat kDepthFormat = VK_FORMAT_D32_SFLOAT;
   static constexpr ImageState kDisplayReadyState{VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
                                                 VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, VK_IMAGE_LAYOUT_GENERAL};
@@ -164,7 +165,7 @@ class ShadePass {
  private:
   const Context& ctx_;
   Target target_;
-  Image hdr_, depth_;
+  Image output_, depth_;
   UniqueSampler nearest_;  // the distance channel: no blending across depth edges
   Program sky_;
   Shader vertex_, fragment_, fragmentMap_;  // shade.frag, shade_map.frag (with the shadow maps)

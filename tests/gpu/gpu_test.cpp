@@ -1,5 +1,7 @@
 #include "gpu/gpu_test.h"
 
+#include "io/paths.h"
+
 namespace prism::test {
 
 void GpuTest::SetUp() {
@@ -24,6 +26,13 @@ void GpuTest::TearDown() {
                                               for (const auto& m : ctx->validationMessages()) all += m + "\n";
                                               return all;
                                             }();
+}
+
+std::vector<std::pair<std::string, Scene>> shippedScenes() {
+  std::vector<std::pair<std::string, Scene>> scenes;
+  for (const char* name : {"dynamic", "classic", "local", "materials", "meshes", "textured"})
+    scenes.emplace_back(name, loadScene(assetDirectory() / "scenes" / (std::string(name) + ".json")));
+  return scenes;
 }
 
 }  // namespace prism::test

@@ -4,12 +4,19 @@
 #include <gtest/gtest.h>
 
 #include <memory>
+#include <string>
+#include <utility>
+#include <vector>
 
+#include "scene/scene.h"
 #include "vk/commands.h"
 #include "vk/context.h"
 #include "vk/shader.h"
 
 namespace prism::test {
+
+// The shipped demo scenes (assets/scenes/*.json), by name, the default demo ("dynamic") first.
+std::vector<std::pair<std::string, Scene>> shippedScenes();
 
 // A test kernel of tests/shaders (built into PRISM_TEST_SHADER_DIR), e.g. "test_fill.comp".
 Shader loadTestShader(const Context& ctx, const std::string& name);

@@ -35,9 +35,7 @@ std::vector<prism::ImageData> probeAfter(const prism::Context& ctx, prism::Comma
 }  // namespace
 
 TEST_F(GpuTest, ProbeRaysFirstThenItsHitsGiveTheOnePassProbe) {
-  std::vector<std::pair<std::string, prism::Scene>> scenes;
-  for (const char* name : {"dynamic", "classic", "local", "materials", "meshes", "textured"})
-    scenes.emplace_back(name, prism::loadScene(prism::assetDirectory() / "scenes" / (std::string(name) + ".json")));
+  std::vector<std::pair<std::string, prism::Scene>> scenes = prism::test::shippedScenes();
   prism::Scene sliced = scenes.front().second;
   sliced.probe.update = prism::ProbeSettings::Update::TimeSliced;
   sliced.probe.facesPerFrame = 2;

@@ -57,9 +57,7 @@ TEST_F(GpuTest, FusedToneMapWritesTheToneMappingPassesImage) {
   // rounds toward zero as the fused pass does, the same to the bit. The scenes: every shipped
   // one (glass, meshes, textures and MASK, a point light), the demo at exposure 3.7 (a fused pass
   // that ignored the camera's exposure fails), and with the camera inside the glass hero.
-  std::vector<std::pair<std::string, prism::Scene>> scenes;
-  for (const char* name : {"dynamic", "classic", "local", "materials", "meshes", "textured"})
-    scenes.emplace_back(name, prism::loadScene(prism::assetDirectory() / "scenes" / (std::string(name) + ".json")));
+  std::vector<std::pair<std::string, prism::Scene>> scenes = prism::test::shippedScenes();
   prism::Scene bright = scenes.front().second;
   bright.camera.exposure = 3.7f;
   scenes.emplace_back("dynamic at exposure 3.7", bright);
