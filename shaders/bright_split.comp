@@ -6,15 +6,19 @@
 // threshold T: the noise of a sample hitting a 69 000 sun is gone, the sun's light is not.
 //
 // Three dispatches of this shader (pc.phase), over G groups of 256 lanes; group g owns the
-// texels [g 4096, (g + 1) 4096) in face-major, then row order, and its lane k a contiguous run of
-// 16 of them, so every count and the order of the list are fixed: the same source gives the same
-// bits, whatever the device runs in parallel.
+// texels [g 4096, (g + 1) 4096) in face-major, then block, then row order (blocks of b x b texels,
+// b = pc.block: 1, 2 or 4, in row order; b = 1 is plain row order), and its lane k a contiguous
+// run of 16 of them (whole blocks), so every count and the order of the list are fixed: the same
+// source gives the same bits, whatever the device runs in parallel. A block is an entry of the
+// list where any of its texels is above T; the candidates count blocks (a block's bin is its
+// brightest texel's).
 //  COUNT  (G groups): M = the largest channel of the source's mean radiance (the mean of its six
-//         1 x 1 top-mip texels), base = 4 M; each texel's candidate bin k (t_k < v <= t_k+1, v its
-//         largest channel, t_k = base 2^(k >> 2) (1 + (k & 3) / 4)), counted per group;
-//  SELECT (1 group): T = t_c for the smallest c that leaves at most `allowed` texels in bins >= c
+//         1 x 1 top-mip texels), base = 4 M; each block's candidate bin k (t_k < v <= t_k+1, v the
+//         largest channel of its brightest texel, t_k = base 2^(k >> 2) (1 + (k & 3) / 4)),
+//         counted per group;
+//  SELECT (1 group): T = t_c for the smallest c that leaves at most `allowed` blocks in bins >= c
 //         (none: no split), and each group's first entry, an exclusive prefix in group order;
-//  WRITE  (G groups): an exclusive prefix of the lanes' counts, then the entries in texel order,
+//  WRITE  (G groups): an exclusive prefix of the lanes' counts, then the entries in scan order,
 //         and the residual min(L, T) (and the mirror level) for every texel.
 #include "cube_map.h"
 #include "shared.h"
@@ -53,7 +57,34 @@ vec4 sourceTexel(ivec3 p) {
   return mix(v, vec4(0.0), isnan(v));
 }
 
-ivec3 texelAt(uint t, uint n) { return ivec3(int(t % n), int((t / n) % n), int(t / (n * n))); }
+// Texel t of the scan order: face, then block of b x b (row order), then texel in the block (row
+// order); b is 1, 2 or 4. A cursor walks a lane's run a texel at a time (integer division is
+// scalar on llvmpipe: it is done once per run, not per texel).
+struct Cursor {
+  uint face, bx, by, w;  // the face, the block's column and row, the texel in the block
+};
+
+Cursor cursorAt(uint t, uint n, uint b) {
+  const uint r = t % (n * n), blk = r / (b * b), perRow = n / b;
+  return Cursor(t / (n * n), blk % perRow, blk / perRow, r % (b * b));
+}
+
+uint sideShift(uint b) { return b == 4u ? 2u : b == 2u ? 1u : 0u; }  // log2 b
+
+ivec3 texelOf(Cursor c, uint b) {
+  const uint shift = sideShift(b);
+  return ivec3(int(c.bx * b + (c.w & (b - 1u))), int(c.by * b + (c.w >> shift)), int(c.face));
+}
+
+void advance(inout Cursor c, uint perRow, uint b) {
+  if (++c.w < b * b) return;
+  c.w = 0u;
+  if (++c.bx < perRow) return;
+  c.bx = 0u;
+  if (++c.by < perRow) return;
+  c.by = 0u;
+  ++c.face;
+}
 
 // The largest channel of the mean radiance, from the top mip (1 x 1 per face: each face's box average).
 float meanRadiance() {
@@ -79,7 +110,8 @@ int binOf(float v, float base) {
 float candidate(int k, float base) { return base * exp2(float(k >> 2)) * (1.0 + 0.25 * float(k & 3)); }
 
 void main() {
-  const uint n = pc.sourceSize, allowed = pc.allowed, groups = pc.groups;
+  const uint n = pc.sourceSize, allowed = pc.allowed, groups = pc.groups, b = pc.block, bb = b * b;
+  const uint perRow = n >> sideShift(b);  // blocks a face side
   const uint total = 6u * n * n;
   const uint lane = gl_LocalInvocationIndex, group = gl_WorkGroupID.x;
   const uint first = min(total, group * kPerGroup + lane * PRISM_BRIGHT_TEXELS_PER_LANE);
@@ -89,9 +121,14 @@ void main() {
     const float base = 4.0 * meanRadiance();
     if (lane < PRISM_BRIGHT_LEVELS) binCounts[lane] = 0u;
     barrier();
+    int brightest = -1;  // the block's bin so far
+    Cursor at = cursorAt(first, n, b);
     for (uint t = first; t < last; ++t) {
-      int k = binOf(largest(sourceTexel(texelAt(t, n)).rgb), base);
-      if (k >= 0) atomicAdd(binCounts[k], 1u);  // integer sums: the order does not matter
+      brightest = max(brightest, binOf(largest(sourceTexel(texelOf(at, b)).rgb), base));
+      advance(at, perRow, b);
+      if (at.w != 0u) continue;  // the block's last texel: count it
+      if (brightest >= 0) atomicAdd(binCounts[brightest], 1u);  // integer sums: the order does not matter
+      brightest = -1;
     }
     barrier();
     if (lane < PRISM_BRIGHT_LEVELS) counts[group * PRISM_BRIGHT_LEVELS + lane] = binCounts[lane];
@@ -139,15 +176,18 @@ void main() {
   }
 
   // PRISM_BRIGHT_WRITE: the residual and the mirror level of every texel, and which of the lane's
-  // texels are listed (bit j: texel first + j); then the entries, in texel order, in a loop over
-  // those bits alone (llvmpipe would make an entry for every texel, masked, in the texels' loop).
+  // blocks are listed (bit j: the block of texels first + j b^2 ...); then the entries, in scan
+  // order, in a loop over those bits alone (llvmpipe would make an entry for every texel, masked,
+  // in the texels' loop).
   const int c = int(header.info.z);
   const float T = header.params.x, base = header.params.z;
   uint listed = 0u;
+  Cursor cursor = cursorAt(first, n, b);
   for (uint t = first; t < last; ++t) {
-    const ivec3 p = texelAt(t, n);
+    const ivec3 p = texelOf(cursor, b);
+    advance(cursor, perRow, b);
     const vec4 v = sourceTexel(p);
-    if (c < PRISM_BRIGHT_LEVELS && binOf(largest(v.rgb), base) >= c) listed |= 1u << (t - first);
+    if (c < PRISM_BRIGHT_LEVELS && binOf(largest(v.rgb), base) >= c) listed |= 1u << ((t - first) >> (2u * sideShift(b)));
     imageStore(residual, p, vec4(min(v.rgb, vec3(T)), 1.0));
     if (pc.writeMirror != 0u) imageStore(mirror, p, vec4(clamp(v.rgb, vec3(0.0), vec3(PRISM_HALF_MAX)), 1.0));
   }
@@ -164,11 +204,37 @@ void main() {
   barrier();
   uint at = offsets[lane];
   while (listed != 0u && at < allowed) {
-    const uint t = first + uint(findLSB(listed));
+    const uint t0 = first + uint(findLSB(listed)) * bb;
     listed &= listed - 1u;
-    const ivec3 p = texelAt(t, n);
-    const vec3 d = normalize(cubeDirection(uint(p.z), (vec2(p.xy) + 0.5) / float(n)));
-    entries[at] = GpuBright(vec4(d, cubeTexelSolidAngle(uint(p.x), uint(p.y), n)), vec4(max(sourceTexel(p).rgb - vec3(T), vec3(0.0)), 0.0));
+    if (b == 1u) {  // the texel, as a point of its solid angle
+      const ivec3 p = texelOf(cursorAt(t0, n, 1u), 1u);
+      const vec3 d = normalize(cubeDirection(uint(p.z), (vec2(p.xy) + 0.5) / float(n)));
+      entries[at] = GpuBright(vec4(d, cubeTexelSolidAngle(uint(p.x), uint(p.y), n)), vec4(max(sourceTexel(p).rgb - vec3(T), vec3(0.0)), 0.0));
+    } else {  // the block: its power above T, at its centroid (weights: each texel's largest channel of it)
+      vec3 power = vec3(0.0), middle = vec3(0.0);
+      float omega = 0.0, weight = 0.0;
+      const Cursor block = cursorAt(t0, n, b);
+      Cursor cur = block;
+      for (uint t = t0; t < t0 + bb; ++t, ++cur.w) {
+        const ivec3 p = texelOf(cur, b);
+        const float w = cubeTexelSolidAngle(uint(p.x), uint(p.y), n);
+        const vec3 excess = max(sourceTexel(p).rgb - vec3(T), vec3(0.0)) * w;
+        power += excess;
+        omega += w;
+        weight += largest(excess);
+        middle += largest(excess) * normalize(cubeDirection(uint(p.z), (vec2(p.xy) + 0.5) / float(n)));
+      }
+      const vec3 mid = normalize(middle);
+      float spread = 0.0;  // E|l - mid|^2 over the block's power
+      cur = block;
+      for (uint t = t0; t < t0 + bb; ++t, ++cur.w) {
+        const ivec3 p = texelOf(cur, b);
+        const float w = cubeTexelSolidAngle(uint(p.x), uint(p.y), n);
+        const vec3 diff = normalize(cubeDirection(uint(p.z), (vec2(p.xy) + 0.5) / float(n))) - mid;
+        spread += largest(max(sourceTexel(p).rgb - vec3(T), vec3(0.0)) * w) * dot(diff, diff);
+      }
+      entries[at] = GpuBright(vec4(mid, omega), vec4(power / omega, spread / weight));
+    }
     ++at;
   }
 }

@@ -85,13 +85,30 @@ vec4 tableSum(vec3 R) {
   return sum;
 }
 
-// One entry's term of the bright texels' share (brightSum, below): max(L - T, 0) w(l), e = |R - l|^2.
-vec3 brightTerm(vec3 R, vec4 dirSolidAngle, vec3 L, float a2, float k) {
+// The list's entries are blocks of texels with their spread (BrightPush.block > 1; specialization
+// constant 4, PrefilterPass from the split's BrightSplit::block): each weighed as the quadrature
+// weighs a cell, the lobe's mean over the block's spread, w + s^2 lap(w) / 4 (ggx.h's
+// ggxCellWeight with no horizon band: a block is far smaller than the hemisphere); false: points.
+layout(constant_id = 4) const bool kBrightSpread = false;
+
+// One entry's term of the bright texels' share (brightSum, below): max(L - T, 0) w(l), e = |R - l|^2
+// (L.w: the entry's spread s^2, with kBrightSpread).
+vec3 brightTerm(vec3 R, vec4 dirSolidAngle, vec4 L, float a2, float k) {
   const vec3 diff = R - dirSolidAngle.xyz;
   const float e = dot(diff, diff);
   const float nl = 1.0 - 0.5 * e;
+  if (kBrightSpread) {
+    // ggxLobeWeightAndLaplacian without its branch (nl <= 0 is e >= 2): with q = a^2 / d and
+    // c = k / d, g = q^2 n.l, g' = -q^2 (2 c n.l + 1/2), g'' = q^2 c (6 c n.l + 2), and
+    // lap g = 4 e (1 - e / 4) g'' + 4 n.l g'.
+    const float id = 1.0 / (a2 + k * e);
+    const float q2 = a2 * a2 * id * id, c = k * id;
+    const float lap = 4.0 * q2 * (e * (1.0 - 0.25 * e) * c * (6.0 * c * nl + 2.0) - nl * (2.0 * c * nl + 0.5));
+    const float w = max(q2 * nl + 0.25 * L.w * lap, 0.0);
+    return (nl > 0.0 ? w * dirSolidAngle.w : 0.0) * L.rgb;
+  }
   const float q = a2 / (a2 + k * e);
-  return (nl > 0.0 ? q * q * nl * dirSolidAngle.w : 0.0) * L;
+  return (nl > 0.0 ? q * q * nl * dirSolidAngle.w : 0.0) * L.rgb;
 }
 
 // The bright texels' share, exactly: sum of max(L - T, 0) w(l) over the list, with the reference's
@@ -107,7 +124,7 @@ vec3 brightSum(vec3 R, uint first, uint stride) {
   float a2 = alpha * alpha, k = 0.25 * (1.0 - a2);
   vec3 sum = vec3(0.0);
   uint count = brightHeader.info.x;
-  for (uint i = first; i < count; i += stride) sum += brightTerm(R, bright[i].dirSolidAngle, bright[i].radiance.rgb, a2, k);
+  for (uint i = first; i < count; i += stride) sum += brightTerm(R, bright[i].dirSolidAngle, bright[i].radiance, a2, k);
   return sum * pc.inverseLobeWeight;
 }
 
@@ -139,7 +156,7 @@ vec3 brightSumShared(vec3 R) {
       const vec4 myDir = mine < count ? bright[mine].dirSolidAngle : vec4(0.0, 0.0, 1.0, 0.0);
       const vec4 myRadiance = mine < count ? bright[mine].radiance : vec4(0.0);
       for (uint i = 0u; i < kSubgroupLanes; ++i)
-        sum += brightTerm(R, subgroupShuffle(myDir, i), subgroupShuffle(myRadiance, i).rgb, a2, k);
+        sum += brightTerm(R, subgroupShuffle(myDir, i), subgroupShuffle(myRadiance, i), a2, k);
     }
     return sum * pc.inverseLobeWeight;
   }
@@ -150,13 +167,13 @@ vec3 brightSumShared(vec3 R) {
     const uint m = min(lanes, count - first);
     if (full) {
       for (uint i = 0u; i < m; ++i)
-        sum += brightTerm(R, subgroupShuffle(myDir, i), subgroupShuffle(myRadiance, i).rgb, a2, k);
+        sum += brightTerm(R, subgroupShuffle(myDir, i), subgroupShuffle(myRadiance, i), a2, k);
     } else {
       uvec4 left = present;  // the lanes whose entries are still to be used
       for (uint i = 0u; i < m; ++i) {
         const uint from = subgroupBallotFindLSB(left);
         left[from >> 5u] &= ~(1u << (from & 31u));
-        sum += brightTerm(R, subgroupShuffle(myDir, from), subgroupShuffle(myRadiance, from).rgb, a2, k);
+        sum += brightTerm(R, subgroupShuffle(myDir, from), subgroupShuffle(myRadiance, from), a2, k);
       }
     }
   }

@@ -411,10 +411,12 @@ struct PrefilterPush {
 // The bright/residual split of a prefilter source (bright_split.comp): every texel whose largest
 // channel exceeds the threshold T contributes max(L - T, 0) here, as a point of its exact solid
 // angle, and min(L, T) to the residual cube the samples read. T is the smallest candidate that
-// leaves at most the requested number of entries.
+// leaves at most the requested number of entries. With blocks (BrightPush.block > 1) an entry is a
+// block of b x b texels with any texel above T: the block's power above T at its centroid, with
+// its spread, which the prefilter weighs as the quadrature weighs a cell (ggxCellWeight).
 struct GpuBright {
   vec4 dirSolidAngle;  // xyz unit direction of the texel centre, w its solid angle
-  vec4 radiance;       // rgb max(L - T, 0), w unused
+  vec4 radiance;       // rgb max(L - T, 0) (a block: its power over its solid angle), w the spread s^2 (0: one texel)
 };
 struct BrightHeader {
   uvec4 info;    // x entry count, y entries allowed, z candidate chosen (PRISM_BRIGHT_LEVELS: none), w texels scanned
@@ -427,6 +429,7 @@ struct BrightPush {
   uint writeMirror;   // 1 = also write the prefiltered mirror level (same size as the source)
   uint phase;         // PRISM_BRIGHT_COUNT / SELECT / WRITE
   uint groups;        // workgroups of the count and write phases
+  uint block;         // an entry's texels per side: 1, 2 or 4 (BrightSplitPass: a block's texels above T as one entry)
 };
 
 // One fixed-kernel tap in the frame of R (z = R): direction, LOD relative to the source's
@@ -477,7 +480,8 @@ static_assert(sizeof(PrefilterPush) == 60 && offsetof(PrefilterPush, two) == 56 
               offsetof(PrefilterPush, perGroup) == 24 && offsetof(PrefilterPush, inverseLobeWeight) == 28 && offsetof(PrefilterPush, lodBias) == 36);
 static_assert(sizeof(GpuBright) == 32 && offsetof(GpuBright, radiance) == 16);
 static_assert(sizeof(BrightHeader) == 32 && offsetof(BrightHeader, params) == 16);
-static_assert(sizeof(BrightPush) == 24 && offsetof(BrightPush, writeMirror) == 12 && offsetof(BrightPush, groups) == 20);
+static_assert(sizeof(BrightPush) == 28 && offsetof(BrightPush, writeMirror) == 12 && offsetof(BrightPush, groups) == 20 &&
+              offsetof(BrightPush, block) == 24);
 static_assert(sizeof(GpuTap) == 32 && offsetof(GpuTap, weight) == 16);
 static_assert(sizeof(GpuSH) == 144);
 static_assert(sizeof(GpuShadowView) == 80 && offsetof(GpuShadowView, info) == 64);

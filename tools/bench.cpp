@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <map>
 #include <memory>
@@ -32,6 +33,7 @@ struct Setting {
   float growth;
   uint32_t bright = 0;  // texels integrated exactly (the bright split); 0: off
   uint32_t first = 0;   // level 1's own sample count (PrefilterSettings::firstLevelSamples); 0: samples
+  uint32_t block = kBrightBlockAuto;  // the list's blocks (BrightSplitPass): 1, 2, 4 or auto, the frame's
 };
 
 // "importance:64x2+64", "importance:24/48x2+auto", "importance:1024", "kernel", "quadrature" (see
@@ -45,7 +47,7 @@ Setting parseSetting(const std::string& text) {
     s.samples = 0;
     return s;
   }
-  const std::string form = "importance:[FIRST/]SAMPLES[xGROWTH][+BRIGHT]";
+  const std::string form = "importance:[FIRST/]SAMPLES[xGROWTH][+BRIGHT[@BLOCK]]";
   if (colon == std::string::npos) throw Error("bench setting '" + text + "': expected " + form);
   unsigned samples = 0, bright = 0, first = 0;
   float growth = 1.0f;
@@ -60,12 +62,15 @@ Setting parseSetting(const std::string& text) {
     ok = std::sscanf(c + 1, "%u%n", &samples, &used) == 1, c += 1 + used;
   }
   if (ok && *c == 'x') ok = std::sscanf(c, "%c%f%n", &x, &growth, &used) == 2, c += used;
-  if (ok && std::string(c) == "+auto") bright = kBrightAuto, c += 5;
+  if (ok && std::strncmp(c, "+auto", 5) == 0) bright = kBrightAuto, c += 5;
   if (ok && *c == '+') ok = std::sscanf(c, "%c%u%n", &plus, &bright, &used) == 2, c += used;
+  unsigned block = kBrightBlockAuto;
+  if (ok && bright > 0 && *c == '@') ok = std::sscanf(c + 1, "%u%n", &block, &used) == 1, c += 1 + used;
   if (!ok || *c != 0 || samples < 1 || samples > 65536 || first > 65536 || !(growth >= 1.0f && growth <= 16.0f) ||
-      (bright > PRISM_BRIGHT_CAPACITY && bright != kBrightAuto))
+      (bright > PRISM_BRIGHT_CAPACITY && bright != kBrightAuto) || (block != kBrightBlockAuto && block != 1 && block != 2 && block != 4))
     throw Error("bench setting '" + text + "': expected " + form + " with 1 <= SAMPLES <= 65536, FIRST at most 65536, 1 <= GROWTH <= 16, BRIGHT auto or at most " +
-                std::to_string(PRISM_BRIGHT_CAPACITY));
+                std::to_string(PRISM_BRIGHT_CAPACITY) + ", BLOCK 1, 2 or 4 (default: the frame's, from the source's size)");
+  s.block = block;
   s.first = first;
   s.samples = samples;
   s.growth = growth;
@@ -109,7 +114,7 @@ void runSweep(Context& ctx, CommandRunner& runner, uint32_t sourceSize, uint32_t
       ps.firstLevelSamples = s.first;
       std::unique_ptr<Passes> p(new Passes{PrefilterPass(ctx, runner, ps), {}, {}});
       p->plan = filterPlan(s.bright, p->prefilter, sourceSize);
-      if (p->plan.split) p->split.emplace(ctx, s.bright);
+      if (p->plan.split) p->split.emplace(ctx, s.bright, s.block);
       if (p->plan.moments) p->moments.emplace(ctx, gpuSource.cube, p->prefilter.quadratureFinestMip(sourceSize));
       passes.push_back(std::move(p));
     }
@@ -157,7 +162,8 @@ void runSweep(Context& ctx, CommandRunner& runner, uint32_t sourceSize, uint32_t
         PrefilterBenchRow row;
         row.env = name;
         row.method = std::string(methodName(s.method)) + (s.bright > 0 ? "+split" : "");
-        row.bright = s.bright > 0 ? brightTexelsFor(s.bright, sourceSize) : 0;
+        row.brightBlock = s.bright > 0 ? brightBlockFor(s.block, sourceSize) : 1;
+        row.bright = s.bright > 0 ? brightTexelsFor(s.bright, sourceSize, row.brightBlock) : 0;
         row.splitMs = splitTimes.empty() ? 0.0 : median(splitTimes);
         row.brightListed = listed;
         row.samples = s.method == PrefilterMethod::Kernel ? 32 : s.method == PrefilterMethod::Quadrature ? 0 : s.samples;
@@ -238,7 +244,7 @@ std::string formatPrefilterBench(const std::vector<PrefilterBenchRow>& rows) {
     std::string levels;
     for (; j < rows.size() && rows[j].env == rows[i].env && rows[j].sourceSize == rows[i].sourceSize && rows[j].method == rows[i].method &&
            rows[j].samples == rows[i].samples && rows[j].growth == rows[i].growth && rows[j].bright == rows[i].bright &&
-           rows[j].firstSamples == rows[i].firstSamples;
+           rows[j].firstSamples == rows[i].firstSamples && rows[j].brightBlock == rows[i].brightBlock;
          ++j) {
       total += rows[j].ms;
       if (rows[j].level > 0) {
@@ -252,9 +258,11 @@ std::string formatPrefilterBench(const std::vector<PrefilterBenchRow>& rows) {
     }
     const std::string size = std::to_string(rows[i].sourceSize) + ">" + std::to_string(rows[i].outputSize << rows[i].level);
     const std::string samples = (rows[i].firstSamples ? std::to_string(rows[i].firstSamples) + "/" : "") + std::to_string(rows[i].samples);
-    std::snprintf(line, sizeof line, "%-24s %7s %-16s %7s %6.3g %6u %6u %9.2f %10.4f %9.4f %9.4f %s\n", rows[i].env.c_str(),
-                  size.c_str(), rows[i].method.c_str(), samples.c_str(), rows[i].growth, rows[i].bright, rows[i].brightListed, total, worst, worstE, worstER,
-                  levels.c_str());
+    // (A list of blocks: its entries and their side, "128@2".)
+    const std::string bright = std::to_string(rows[i].bright) + (rows[i].brightBlock > 1 ? "@" + std::to_string(rows[i].brightBlock) : "");
+    std::snprintf(line, sizeof line, "%-24s %7s %-16s %7s %6.3g %6s %6u %9.2f %10.4f %9.4f %9.4f %s\n", rows[i].env.c_str(),
+                  size.c_str(), rows[i].method.c_str(), samples.c_str(), rows[i].growth, bright.c_str(), rows[i].brightListed, total, worst, worstE,
+                  worstER, levels.c_str());
     s << line;
     i = j;
   }
@@ -268,19 +276,19 @@ void writePrefilterBench(const std::filesystem::path& dir, const std::vector<Pre
   if (!std::filesystem::is_directory(dir, ec)) throw Error(dir.string() + ": no such directory");
   std::ostringstream csv;  // written whole or not at all, below
   csv << "env,method,samples,growth,bright,bright_listed,split_ms,source_size,output_size,level,roughness,ms,relative_rmse,energy_error,"
-         "energy_error_vs_reference,first_level_samples\n";
+         "energy_error_vs_reference,first_level_samples,bright_block\n";
   nlohmann::json j = nlohmann::json::array();
   for (const auto& r : rows) {
     csv << r.env << "," << r.method << "," << r.samples << "," << r.growth << "," << r.bright << "," << r.brightListed << "," << r.splitMs << ","
         << r.sourceSize << "," << r.outputSize
         << "," << r.level << "," << r.roughness << "," << r.ms << "," << r.relativeRMSE << "," << r.energyError << ","
-        << r.energyErrorVsReference << "," << r.firstSamples << "\n";
+        << r.energyErrorVsReference << "," << r.firstSamples << "," << r.brightBlock << "\n";
     j.push_back({{"env", r.env}, {"method", r.method}, {"samples", r.samples}, {"growth", r.growth},
                  {"bright", r.bright}, {"brightListed", r.brightListed}, {"splitMs", r.splitMs},
                  {"sourceSize", r.sourceSize}, {"outputSize", r.outputSize}, {"level", r.level},
                  {"roughness", r.roughness}, {"ms", r.ms}, {"relativeRMSE", r.relativeRMSE},
                  {"energyError", r.energyError}, {"energyErrorVsReference", r.energyErrorVsReference},
-                 {"firstLevelSamples", r.firstSamples}});
+                 {"firstLevelSamples", r.firstSamples}, {"brightBlock", r.brightBlock}});
   }
   writeTextAtomically(dir / "prefilter_bench.csv", "the benchmark results", csv.str());
   writeTextAtomically(dir / "prefilter_bench.json", "the benchmark results", j.dump(1) + "\n");

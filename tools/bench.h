@@ -33,7 +33,8 @@ struct PrefilterBenchRow {
   float growth = 1.0f;
   uint32_t bright = 0;   // texels integrated exactly by the bright split (0: off)
   double splitMs = 0.0;  // median time of the split, or of quadrature's cells (once per source, not per level)
-  uint32_t brightListed = 0;  // texels the split listed (at most `bright`)
+  uint32_t brightListed = 0;  // entries the split listed (at most `bright`)
+  uint32_t brightBlock = 1;   // an entry's texels a side (BrightSplitPass; 1: a texel an entry)
   uint32_t sourceSize = 0, outputSize = 0, level = 0;
   float roughness = 0.0f;
   double ms = 0.0;             // median time of this level

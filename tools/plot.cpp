@@ -162,7 +162,7 @@ void plotPrefilterBench(const std::filesystem::path& png, const std::vector<Pref
     std::string setting = single ? r.method
                                  : (r.firstSamples ? std::to_string(r.firstSamples) + "/" : "") + std::to_string(r.samples) + "x" +
                                        std::to_string(int(r.growth));
-    if (r.bright > 0) setting += "+b" + std::to_string(r.bright);
+    if (r.bright > 0) setting += "+b" + std::to_string(r.bright) + (r.brightBlock > 1 ? "@" + std::to_string(r.brightBlock) : "");
     const std::string group = r.env + "  " + std::to_string(r.sourceSize) + ">" + std::to_string(r.outputSize << r.level);
     Point& p = byGroup[group][setting];
     if (p.label.empty()) p.x += r.splitMs;  // once per setting
@@ -175,7 +175,8 @@ void plotPrefilterBench(const std::filesystem::path& png, const std::vector<Pref
                                                    : "bright split + importance, growth x" + std::to_string(int(r.growth));
     if (!single && r.bright == 0 && r.samples == 1024 && r.growth == 1.0f) markOf[group][setting] = "baseline";
     if (!single && r.samples == defaults.samples && r.growth == defaults.sampleGrowth && r.firstSamples == defaults.firstLevelSamples &&
-        r.bright == brightTexelsFor(defaults.brightTexels, r.sourceSize))
+        r.brightBlock == brightBlockFor(defaults.brightBlock, r.sourceSize) &&
+        r.bright == brightTexelsFor(defaults.brightTexels, r.sourceSize, r.brightBlock))
       markOf[group][setting] = "default";
   }
   std::vector<Panel> panels;

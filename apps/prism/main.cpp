@@ -69,7 +69,13 @@ int main(int argc, char** argv) {
       ->check(prism::cli::finiteRange(1.0, 4.0));
   addBrightOption(cap, capture.render.brightTexels,
                   "brightest probe texels integrated exactly by the prefilter, the rest sampled: a count (0: off) or auto "
-                  "(default: size^2 / 128 for faces of `size`, 128..1024)");
+                  "(default: m^2 / 128 for the list's faces of m = size / --bright-block, 128..1024); with blocks, a count of blocks");
+  std::string brightBlock = "auto";
+  cap->add_option("--bright-block", brightBlock,
+                  "the bright list's entries: blocks of 1, 2 or 4 texels a side, or auto (default: 1 up to a 128^2 probe, 2 at 256^2, 4 "
+                  "from 512^2, so that every filtered texel reads as many entries as at 128^2)")
+      ->check(CLI::IsMember({"auto", "1", "2", "4"}))
+      ->each([&capture](const std::string& v) { capture.render.brightBlock = v == "auto" ? prism::kBrightBlockAuto : uint32_t(std::stoul(v)); });
   cap->add_option("--levels", capture.render.levels, "prefiltered levels (default: the whole chain)")
       ->check(CLI::Range(1u, 16u));
 
@@ -145,7 +151,8 @@ int main(int argc, char** argv) {
   bn->add_option("--device", bench.device, "Vulkan device (see capture --help)");
   bn->add_option("--settings", bench.settings,
                  "prefilter settings to sweep instead of the built-in list (the baseline still runs first): "
-                 "importance:[FIRST/]SAMPLES[xGROWTH][+BRIGHT] (FIRST: level 1's own count) or kernel, e.g. importance:64x2+64, importance:24/48x2+auto")
+                 "importance:[FIRST/]SAMPLES[xGROWTH][+BRIGHT[@BLOCK]] (FIRST: level 1's own count; BLOCK: the bright list's blocks, 1, 2 "
+                 "or 4 texels a side, default the frame's) or kernel, e.g. importance:64x2+64, importance:24/48x2+auto, importance:24/48x2+512@1")
       ->delimiter(',');
   bn->add_option("--source-size", bench.sourceSize, "prefilter sweep: source face size (default 64, --quick 32)")
       ->check(CLI::IsMember({16u, 32u, 64u, 128u, 256u}));

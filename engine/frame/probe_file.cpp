@@ -15,14 +15,14 @@ CubeExrMeta prefilterMeta(const PrefilterPass& prefilter, const IrradiancePass& 
 }
 
 ProbeFile filterForFile(const Context& ctx, CommandRunner& runner, const Image& source, VkSampler sampler,
-                        const PrefilterSettings& settings, uint32_t brightTexels) {
+                        const PrefilterSettings& settings, uint32_t brightTexels, uint32_t brightBlock) {
   PrefilterSettings s = settings;
   s.grid = PRISM_GRID_EDGES;
   s.computedLevels.clear();  // every level: a file has no frame plan
   PrefilterPass prefilter(ctx, runner, s);
   const FilterPlan plan = filterPlan(brightTexels, prefilter, source.desc.width);
   std::optional<BrightSplitPass> split;
-  if (plan.split) split.emplace(ctx, brightTexels);
+  if (plan.split) split.emplace(ctx, brightTexels, brightBlock);
   std::optional<CubeMoments> moments;
   if (plan.moments) moments.emplace(ctx, source, prefilter.quadratureFinestMip(source.desc.width));
   IrradiancePass irradiance(ctx, IrradiancePass::kFileFace);

@@ -20,9 +20,9 @@ struct ProbeFile {
 // A radiance cube (`source`, with its mips, shader-readable by compute; `sampler` filters it)
 // prefiltered for a file: every level computed at OpenEXR's pixel directions (PRISM_GRID_EDGES,
 // so nothing is resampled on the way into the file), with `settings` (its grid and computed levels
-// overridden) and the bright split of `brightTexels` as the frame uses them, and the irradiance SH
+// overridden) and the bright split of `brightTexels` in blocks of `brightBlock` (bake: single texels), and the irradiance SH
 // from a fine level of the source (IrradiancePass::kFileFace). Records, submits and waits.
 ProbeFile filterForFile(const Context& ctx, CommandRunner& runner, const Image& source, VkSampler sampler,
-                        const PrefilterSettings& settings, uint32_t brightTexels);
+                        const PrefilterSettings& settings, uint32_t brightTexels, uint32_t brightBlock = 1);
 
 }  // namespace prism

@@ -39,7 +39,7 @@ Renderer::Renderer(const Context& ctx, const Scene& scene, const RenderSettings&
         return p;
       }()),
       filter_(filterPlan(settings.brightTexels, prefilter_, probeSize_)),
-      split_(filter_.split ? std::make_optional<BrightSplitPass>(ctx, settings.brightTexels) : std::nullopt),
+      split_(filter_.split ? std::make_optional<BrightSplitPass>(ctx, settings.brightTexels, settings.brightBlock) : std::nullopt),
       moments_(filter_.moments ? std::make_optional<CubeMoments>(ctx, probe_.cube(), prefilter_.quadratureFinestMip(probeSize_))
                                : std::nullopt),
       irradiance_(ctx),

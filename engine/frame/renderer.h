@@ -65,6 +65,10 @@ struct RenderSettings {
   uint32_t firstLevelSamples = 24;
   // Integrated exactly, the rest sampled (PrefilterSettings: 0 off, kBrightAuto scaled with the probe)
   uint32_t brightTexels = kBrightAuto;
+  // The list's entries: blocks of this many texels a side (BrightSplitPass; kBrightBlockAuto: 1 up
+  // to a 128^2 probe, 2 at 256^2, so that the list, which every filtered texel reads, stays the
+  // size it has at 128^2: docs/BENCHMARKS.md, "The bright list in blocks").
+  uint32_t brightBlock = kBrightBlockAuto;
   uint32_t levels = 0;    // prefiltered levels; 0: the scene's probe.levels (whose 0 is the whole chain)
   bool everything = false;  // run every pass and level whatever the scene needs (for comparison)
   ShadingOptions shading;   // can also be changed between frames (setShading), but for shadows

@@ -9,18 +9,26 @@
 
 namespace prism {
 
-uint32_t autoBrightTexels(uint32_t sourceSize) {
-  const uint64_t n = uint64_t(sourceSize) * sourceSize / 128;
-  return uint32_t(std::clamp<uint64_t>(n, 128, PRISM_BRIGHT_CAPACITY));
+uint32_t autoBrightTexels(uint32_t sourceSize, uint32_t block) {
+  const uint64_t m = sourceSize / std::max(block, 1u);
+  return uint32_t(std::clamp<uint64_t>(m * m / 128, 128, PRISM_BRIGHT_CAPACITY));
 }
 
-uint32_t brightTexelsFor(uint32_t texels, uint32_t sourceSize) {
-  return texels == kBrightAuto ? autoBrightTexels(sourceSize) : texels;
+uint32_t brightTexelsFor(uint32_t texels, uint32_t sourceSize, uint32_t block) {
+  return texels == kBrightAuto ? autoBrightTexels(sourceSize, block) : texels;
 }
 
-BrightSplitPass::BrightSplitPass(const Context& ctx, uint32_t texels)
+uint32_t brightBlockFor(uint32_t block, uint32_t sourceSize) {
+  uint32_t b = block != kBrightBlockAuto ? block : std::clamp(sourceSize / 128, 1u, 4u);
+  if (b == 3) b = 2;
+  while (b > 1 && sourceSize % b != 0) b /= 2;
+  return b;
+}
+
+BrightSplitPass::BrightSplitPass(const Context& ctx, uint32_t texels, uint32_t block)
     : ctx_(ctx),
       texels_(texels),
+      block_(block),
       program_(createComputeProgram(ctx, loadShader(ctx, "bright_split.comp"), sizeof(gpu::BrightPush), {PRISM_BRIGHT_GROUP, 1, 1})),
       list_(createBuffer(ctx, sizeof(gpu::BrightHeader) + PRISM_BRIGHT_CAPACITY * sizeof(gpu::GpuBright),
                          VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT, MemoryUse::Device)),
@@ -28,6 +36,8 @@ BrightSplitPass::BrightSplitPass(const Context& ctx, uint32_t texels)
       sampler_(createSampler(ctx, {})) {
   if (texels == 0 || (texels > PRISM_BRIGHT_CAPACITY && texels != kBrightAuto))
     throw Error("bright split: " + std::to_string(texels) + " texels is outside 1.." + std::to_string(PRISM_BRIGHT_CAPACITY));
+  if (block != kBrightBlockAuto && block != 1 && block != 2 && block != 4)
+    throw Error("bright split: blocks of " + std::to_string(block) + " texels a side (known: 1, 2, 4, auto)");
   ImageDesc sd;
   sd.format = VK_FORMAT_R16G16B16A16_SFLOAT;
   sd.width = sd.height = 1;
@@ -82,8 +92,10 @@ void BrightSplitPass::record(VkCommandBuffer cmd, const Image& source, const Mir
                Bind::storage(PRISM_BIND_TARGET, residual_.mipViews[0]), Bind::buf(PRISM_BIND_BRIGHT, list_.buffer),
                Bind::storage(PRISM_BIND_MIRROR, mirror ? mirror->cube->mipViews[0].get() : mirrorStandIn_.mipViews[0].get()),
                Bind::buf(PRISM_BIND_BRIGHT_COUNTS, counts_.buffer)});
-  gpu::BrightPush push{sourceSize, brightTexelsFor(texels_, sourceSize), source.desc.mipLevels, mirror ? 1u : 0u,
-                       PRISM_BRIGHT_COUNT, groupCount};
+  const uint32_t block = brightBlockFor(block_, sourceSize);
+  gpu::BrightPush push{sourceSize, brightTexelsFor(texels_, sourceSize, block), source.desc.mipLevels, mirror ? 1u : 0u,
+                       PRISM_BRIGHT_COUNT, groupCount, block};
+  lastBlock_ = block;
   // Count per group, select (one group), write per group; each phase reads what the one before wrote.
   pushConstants(cmd, program_, push);
   vkCmdDispatch(cmd, groupCount, 1, 1);
@@ -104,7 +116,7 @@ void BrightSplitPass::record(VkCommandBuffer cmd, const Image& source, const Mir
 
 BrightSplit BrightSplitPass::output() const {
   if (!recorded_) throw Error("BrightSplitPass: no split has been recorded yet");
-  return {list_.buffer, &residual_};
+  return {list_.buffer, &residual_, lastBlock_};
 }
 
 gpu::BrightHeader BrightSplitPass::readHeader(CommandRunner& runner) const {

@@ -242,9 +242,16 @@ void PrefilterPass::recordLevels(VkCommandBuffer cmd, const Image& source, VkSam
     const bool fetch = level == 0 && (sourceSize >> same) == n && settings_.grid == PRISM_GRID_CENTRES;
     const uint32_t block = cells ? quadratureBlock(level) : 1u;
     const uint32_t tableLength = level > 0 ? tableSamples_.at(level) : 0u;
+    const bool spread = residual && split->block > 1 && settings_.method != PrefilterMethod::Quadrature;
+    if (spread && !spreadPrograms_.count(tableLength))
+      spreadPrograms_.emplace(tableLength, createComputeProgram(ctx_, loadShader(ctx_, "prefilter.comp"), sizeof(gpu::PrefilterPush),
+                                                                {PRISM_PREFILTER_GROUP, PRISM_PREFILTER_GROUP, 1},
+                                                                {methodConstant(settings_.method), 1u, tableLength,
+                                                                 settings_.subgroupRuns ? ctx_.subgroupSize() : 0u, 1u}));
     const Program& program = level == 0       ? mirrorProgram_
                              : block == 2u    ? blockPrograms_.at(0)
                              : block == 4u    ? blockPrograms_.at(1)
+                             : spread          ? spreadPrograms_.at(tableLength)
                              : tableLength > 0 ? tablePrograms_.at(tableLength)
                                                : program_;
     const uint32_t readLevels = residual ? split->residual->desc.mipLevels : sourceLevels;

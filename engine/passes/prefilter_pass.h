@@ -137,6 +137,9 @@ class PrefilterPass {
   bool tableFits(uint32_t level) const;  // tables on, importance, and the level's samples within maxUniformBufferRange
   std::vector<uint32_t> tableSamples_;          // per level (tableSamplesAtLevel)
   std::map<uint32_t, Program> tablePrograms_;   // by table length
+  // The same (by table length; 0: program_'s) for a list of blocks with their spread (kBrightSpread),
+  // made at the first split that lists blocks.
+  std::map<uint32_t, Program> spreadPrograms_;
   LoopBudgetCount budget_;  // over every level recorded (never reset: the pass's whole life)
   Buffer emptyTable_;                            // bound where a level reads no table
   std::map<std::tuple<uint32_t, uint32_t, uint32_t, float>, Buffer> tables_;  // by (level, source size, source mips, bias)

@@ -145,6 +145,12 @@ case $case_name in
     [ "$(grep -c . "$work/custom")" -eq 9 ] || fail "a custom sweep has the baseline and its one setting per environment"
     expect_error "bench setting 'importance:12q'" bench --part prefilter --settings importance:12q
     expect_error "bench setting 'importance:24/'" bench --part prefilter --settings importance:24/
+    # The bright list in blocks: its rows say the block (the table's "128@2", the CSV's last column).
+    "$prism" bench --part prefilter --runs 1 --settings importance:16x2+auto@2 --source-size 16 --output-size 8 --out-dir "$work" >"$work/blocks"
+    grep -q 'importance+split  *16  *2  *128@2 ' "$work/blocks" || fail "no row for the list in blocks of 2"
+    awk -F, 'NR > 1 && $2 == "importance+split" && $17 != 2 { bad = 1 } END { exit bad }' "$work/prefilter_bench.csv" ||
+      fail "the CSV does not say blocks of 2"
+    expect_error "bench setting 'importance:16x2+auto@3'" bench --part prefilter --settings importance:16x2+auto@3
     # The object sweep: a row per scene size with finite times, the scenes it measured written
     # beside its CSV and JSON (a capture of the largest runs, validation-clean).
     "$prism" bench --quick --part objects --runs 1 --out-dir "$work" >"$work/objects"
@@ -224,6 +230,7 @@ case $case_name in
     expect_error "not a finite number" capture "${small[@]}" --growth nan --out "$work/x.png"
     expect_error "not a number" capture "${small[@]}" --dt 1/60 --out "$work/x.png"
     expect_error "not in range" capture "${small[@]}" --dt -1 --out "$work/x.png"
+    expect_error "--bright-block" capture "${small[@]}" --bright-block 3 --out "$work/x.png"
     expect_error "not a finite number" bake --env "$data/tiny_latlong.exr" --size 8 --growth nan --out "$work/x.exr"
     [ ! -e "$work/x.png" ] && [ ! -e "$work/x.exr" ] || fail "an output was written"
     ;;

@@ -31,13 +31,13 @@ PrefilterResult prefilter(Context& ctx, CommandRunner& runner, const CubeImage& 
 }
 
 PrefilterResult prefilterWith(Context& ctx, CommandRunner& runner, const CubeImage& source, const PrefilterSettings& settings,
-                              uint32_t bright) {
+                              uint32_t bright, uint32_t block) {
   prism::EnvironmentMap env = prism::uploadEnvironment(ctx, runner, source);
   prism::PrefilterPass pass(ctx, runner, settings);
   prism::IrradiancePass irradiance(ctx);
   const prism::FilterPlan plan = prism::filterPlan(bright, pass, source.size);
   std::optional<prism::BrightSplitPass> split;
-  if (plan.split) split.emplace(ctx, bright);
+  if (plan.split) split.emplace(ctx, bright, block);
   std::optional<prism::CubeMoments> moments;
   if (plan.moments) moments.emplace(ctx, env.cube);
   VkCommandBuffer cmd = runner.begin();

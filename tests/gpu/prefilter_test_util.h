@@ -19,8 +19,9 @@ struct PrefilterResult {
 };
 
 // `source` prefiltered with `settings`, the bright split where `bright` asks for one (filterPlan).
+// `block`: the list's blocks (BrightSplitPass).
 PrefilterResult prefilterWith(Context& ctx, CommandRunner& runner, const CubeImage& source, const PrefilterSettings& settings,
-                              uint32_t bright);
+                              uint32_t bright, uint32_t block = 1);
 
 // `source` prefiltered to `size` per face by the method and settings given, with the frame's bright
 // split where `bright` asks for one (filterPlan), and its irradiance SH.

@@ -471,3 +471,125 @@ TEST_F(GpuTest, FrameFiltersItsProbeByQuadratureWhenAsked) {
   const ref::SH9 want = ref::irradianceSH9(ref::projectRadianceSH9(env));
   for (int c = 0; c < 3; ++c) EXPECT_NEAR(sh.coeffs[0][c], want[0][c], 0.01 * want[0][c]) << "channel " << c;
 }
+
+namespace {
+
+// The split of `envName` at `size` per face into at most `allowed` blocks of `block` x `block`
+// texels: a block is listed where any of its texels is above T, T the smallest candidate that
+// leaves at most `allowed` such blocks; each entry holds its block's power above T (per channel:
+// the sum of max(L - T, 0) times each texel's solid angle), the block's solid angle, the
+// power-weighted centroid of its texels' directions (weights: the largest channel of each texel's
+// power) and their spread about it; the entries come in scan order (face, block row, block column);
+// the residual is min(L, T) texel for texel.
+void checkBrightBlocks(prism::Context& ctx, prism::CommandRunner& runner, const char* envName, uint32_t size, uint32_t allowed,
+                       uint32_t block) {
+  SCOPED_TRACE(std::string(envName) + " at " + std::to_string(size) + ", " + std::to_string(allowed) + " blocks of " +
+               std::to_string(block));
+  prism::CubeImage source = reducedEnvironment(envName, size);
+  prism::EnvironmentMap env = prism::uploadEnvironment(ctx, runner, source);
+  prism::BrightSplitPass pass(ctx, allowed, block);
+  VkCommandBuffer cmd = runner.begin();
+  pass.record(cmd, env.cube);
+  runner.submitAndWait();
+  ASSERT_EQ(pass.output().block, block);
+  const prism::gpu::BrightHeader h = pass.readHeader(runner);
+  const uint32_t count = h.info.x;
+  const float T = h.params.x;
+  std::printf("  split of %s at %u in blocks of %u: %u entries of %u above T = %.2f\n", envName, size, block, count, allowed, T);
+  ASSERT_GT(count, 0u);
+  ASSERT_LE(count, allowed);
+  ASSERT_LT(h.info.z, uint32_t(PRISM_BRIGHT_LEVELS));
+  auto largest = [&](uint32_t f, uint32_t i, uint32_t j) {
+    return std::max({source.faces[f].at(i, j, 0), source.faces[f].at(i, j, 1), source.faces[f].at(i, j, 2)});
+  };
+  auto brightest = [&](uint32_t f, uint32_t bx, uint32_t by) {
+    float m = 0.0f;
+    for (uint32_t y = 0; y < block; ++y)
+      for (uint32_t x = 0; x < block; ++x) m = std::max(m, largest(f, bx * block + x, by * block + y));
+    return m;
+  };
+  const uint32_t perRow = size / block;
+  if (h.info.z > 0) {  // the candidate below T would have listed more than `allowed` blocks
+    const double lower = splitCandidate(h.info.z - 1, 4.0 * h.params.y);
+    uint32_t aboveLower = 0;
+    for (uint32_t f = 0; f < 6; ++f)
+      for (uint32_t by = 0; by < perRow; ++by)
+        for (uint32_t bx = 0; bx < perRow; ++bx) aboveLower += brightest(f, bx, by) > lower ? 1u : 0u;
+    EXPECT_GT(aboveLower, allowed);
+  }
+  const std::vector<prism::gpu::GpuBright> entries = pass.readEntries(runner);
+  ASSERT_EQ(entries.size(), count);
+  uint32_t k = 0;
+  for (uint32_t f = 0; f < 6; ++f)
+    for (uint32_t by = 0; by < perRow; ++by)
+      for (uint32_t bx = 0; bx < perRow; ++bx) {
+        if (!(brightest(f, bx, by) > T)) continue;
+        ASSERT_LT(k, count) << "more blocks above T than entries";
+        const prism::gpu::GpuBright& e = entries[k++];
+        glm::dvec3 power(0.0), centre(0.0);
+        double omega = 0.0, weight = 0.0;
+        std::vector<std::pair<glm::dvec3, double>> points;
+        for (uint32_t y = 0; y < block; ++y)
+          for (uint32_t x = 0; x < block; ++x) {
+            const uint32_t i = bx * block + x, j = by * block + y;
+            const double w = prism::gpu::cubeTexelSolidAngle(i, j, size);
+            glm::dvec3 excess;
+            for (int c = 0; c < 3; ++c) excess[c] = std::max(double(source.faces[f].at(i, j, c)) - double(T), 0.0) * w;
+            const glm::dvec3 d = glm::normalize(glm::dvec3(prism::gpu::cubeDirection(f, (glm::vec2(i, j) + 0.5f) / float(size))));
+            const double m = std::max({excess.r, excess.g, excess.b});
+            power += excess;
+            omega += w;
+            weight += m;
+            centre += m * d;
+            points.push_back({d, m});
+          }
+        centre = glm::normalize(centre);
+        double spread = 0.0;
+        for (const auto& [d, m] : points) spread += m * glm::dot(d - centre, d - centre);
+        spread /= weight;
+        const std::string where = "entry " + std::to_string(k - 1) + ": face " + std::to_string(f) + " block " + std::to_string(bx) +
+                                  "," + std::to_string(by);
+        EXPECT_NEAR(e.dirSolidAngle.w, omega, 2e-4 * omega) << where;
+        // (the solid angles: float atan on the device, 2e-4 as above)
+        for (int c = 0; c < 3; ++c) EXPECT_NEAR(double(e.radiance[c]) * e.dirSolidAngle.w, power[c], 3e-4 * power[c] + 1e-12) << where;
+        EXPECT_LT(glm::length(glm::dvec3(glm::vec3(e.dirSolidAngle)) - centre), 2e-6) << where;
+        // (a texel is 1 / size across: the spread is of that order squared, where float leaves ~1e-7)
+        EXPECT_NEAR(e.radiance.w, spread, 2e-3 * spread + 1e-9) << where;
+      }
+  EXPECT_EQ(k, count) << "the list holds exactly the blocks above the threshold";
+  prism::CubeImage residual = prism::readbackCube(ctx, runner, pass.residual(), prism::BrightSplitPass::kResidualReadyState, 0);
+  for (uint32_t f = 0; f < 6; ++f)
+    for (size_t p = 0; p < residual.faces[f].pixels.size(); ++p)
+      if (p % 4 != 3) {
+        ASSERT_EQ(residual.faces[f].pixels[p], std::min(source.faces[f].pixels[p], T)) << "face " << f << " value " << p;
+      }
+}
+
+}  // namespace
+
+TEST_F(GpuTest, BrightSplitInBlocksListsEachBlocksPowerAboveTheThreshold) {
+  // The sun (a few blocks), the soft boxes and Kerner's sky (many, in many groups), blocks of 2 and 4.
+  checkBrightBlocks(*ctx, *runner, "rooitou_park_1k.hdr", 64, 32, 2);
+  checkBrightBlocks(*ctx, *runner, "studio_small_03_1k.hdr", 64, 128, 2);
+  checkBrightBlocks(*ctx, *runner, "kerner_latlong_1k.exr", 64, 64, 4);
+  EXPECT_THROW(prism::BrightSplitPass(*ctx, 64, 3), prism::Error);
+}
+
+TEST(BrightSplit, BlocksComeFromTheSourcesSize) {
+  // auto: the list at 128 texels a side at most; a block that does not divide the face is halved.
+  EXPECT_EQ(prism::brightBlockFor(prism::kBrightBlockAuto, 64), 1u);
+  EXPECT_EQ(prism::brightBlockFor(prism::kBrightBlockAuto, 128), 1u);
+  EXPECT_EQ(prism::brightBlockFor(prism::kBrightBlockAuto, 255), 1u);
+  EXPECT_EQ(prism::brightBlockFor(prism::kBrightBlockAuto, 256), 2u);
+  EXPECT_EQ(prism::brightBlockFor(prism::kBrightBlockAuto, 384), 2u);
+  EXPECT_EQ(prism::brightBlockFor(prism::kBrightBlockAuto, 512), 4u);
+  EXPECT_EQ(prism::brightBlockFor(prism::kBrightBlockAuto, 2048), 4u);
+  EXPECT_EQ(prism::brightBlockFor(prism::kBrightBlockAuto, 258), 2u);
+  EXPECT_EQ(prism::brightBlockFor(4, 130), 2u);
+  EXPECT_EQ(prism::brightBlockFor(2, 64), 2u);
+  // The auto count is the list's own face area over 128: 128 at 256 in blocks of 2, as at 128.
+  EXPECT_EQ(prism::autoBrightTexels(256, 2), 128u);
+  EXPECT_EQ(prism::autoBrightTexels(512, 4), 128u);
+  EXPECT_EQ(prism::autoBrightTexels(512, 2), 512u);
+  EXPECT_EQ(prism::brightTexelsFor(prism::kBrightAuto, 256, 2), 128u);
+}

@@ -1,7 +1,8 @@
 // How the prefilter's importance sampling runs on the device, against the CPU reference or against
 // its other ways: the renderer's default within 1 % on every level, the levels' sample tables
 // against samples each lane makes, the bright list in runs of the subgroup's size against runs of a
-// length found at run time, and the most samples a lane may take (the device's loop budget).
+// length found at run time, the most samples a lane may take (the device's loop budget), and the
+// bright list in blocks against the CPU reference.
 #include <algorithm>
 #include <cstdio>
 #include <string>
@@ -162,4 +163,28 @@ TEST_F(GpuTest, AQuadratureWalkPastTheLoopBudgetIsCounted) {
   const Result fine = prism::test::prefilterWith(*ctx, *runner, source, settings, 0);
   std::printf("  kappa 0.01: %u invocations out of the loop budget\n", fine.outOfBudget);
   if (ctx->isCpuDevice()) EXPECT_GT(fine.outOfBudget, 0u);
+}
+
+TEST_F(GpuTest, BrightListInBlocksKeepsEveryLevelWithinOnePercent) {
+  // The list in blocks of 2 x 2 texels, each weighed with its spread (kBrightSpread), as the frame
+  // lists a 256^2 probe, here on a 128^2 source: its blocks are then twice as wide against the same
+  // lobes (level 1: alpha = 0.02), a harder case than the frame's, whose level 1 reference would
+  // take minutes. The renderer's default samples; every level against the CPU reference, level 1
+  // included. Measured 0.40 / 0.93 % at level 1 (studio / the sun), the rest under 0.6 %; points at
+  // the blocks' centroids instead (the spread left out) reach 2.3 % there, a lobe widened by the
+  // spread (a^2 + s^2 / 2) 1.4 %.
+  const prism::RenderSettings defaults;
+  for (const char* name : {"rooitou_park_1k.hdr", "studio_small_03_1k.hdr"}) {
+    prism::CubeImage source = reducedEnvironment(name, 128);
+    prism::PrefilterSettings settings{128, 0, defaults.method, defaults.samples, defaults.sampleGrowth, {}, {}};
+    settings.firstLevelSamples = defaults.firstLevelSamples;
+    Result r = prism::test::prefilterWith(*ctx, *runner, source, settings, defaults.brightTexels, 2);
+    ASSERT_EQ(r.levels.levels.size(), 8u);
+    ref::Environment env = ref::fromCube(source);
+    for (uint32_t l = 1; l < 8; ++l) {
+      const double err = ref::relativeRMSE(r.levels.levels[l], ref::prefilterCube(env, 128 >> l, ref::levelRoughness(l, 8)));
+      EXPECT_LT(err, 0.012) << name << " level " << l;
+      if (l == 1) std::printf("  %s at 128 per face, the list in blocks of 2: level 1 relative RMSE %.4f\n", name, err);
+    }
+  }
 }
