@@ -25,7 +25,7 @@
 
 layout(local_size_x = PRISM_BRIGHT_GROUP) in;
 layout(binding = PRISM_BIND_SOURCE) uniform sampler2DArray source;  // level 0 of the source, as layers
-layout(binding = PRISM_BIND_SOURCE_VIEW) uniform samplerCube sourceCube;  // the same source, all mips
+layout(binding = PRISM_BIND_SOURCE_VIEW) uniform sampler2DArray sourceTop;  // the source's top mip (1 x 1 a face), as layers
 layout(binding = PRISM_BIND_TARGET, rgba32f) uniform writeonly image2DArray residual;
 // The prefiltered cube's mirror level, written here when it has the source's size (pc.writeMirror = 1):
 // the texel itself, clamped to the fp16 range, so that no pass of its own reads the source again.
@@ -88,10 +88,9 @@ void advance(inout Cursor c, uint perRow, uint b) {
 
 // The largest channel of the mean radiance, from the top mip (1 x 1 per face: each face's box average).
 float meanRadiance() {
-  const float top = float(pc.sourceLevels) - 1.0;
-  vec3 sum = textureLod(sourceCube, vec3(1, 0, 0), top).rgb + textureLod(sourceCube, vec3(-1, 0, 0), top).rgb +
-             textureLod(sourceCube, vec3(0, 1, 0), top).rgb + textureLod(sourceCube, vec3(0, -1, 0), top).rgb +
-             textureLod(sourceCube, vec3(0, 0, 1), top).rgb + textureLod(sourceCube, vec3(0, 0, -1), top).rgb;
+  // (Fetched: six cube lookups a lane cost 0.7 ms of a 256^2 split on llvmpipe.)
+  vec3 sum = vec3(0.0);
+  for (int f = 0; f < 6; ++f) sum += texelFetch(sourceTop, ivec3(0, 0, f), 0).rgb;
   return largest(sum / 6.0);
 }
 

@@ -87,8 +87,11 @@ void BrightSplitPass::record(VkCommandBuffer cmd, const Image& source, const Mir
   } else {
     pipelineBarrier(cmd, {list, counts}, {imageBarrier(residual_.image, discard, kShaderWrite)});
   }
+  if (source.desc.mipLevels == 0 || std::max(1u, sourceSize >> (source.desc.mipLevels - 1)) != 1)
+    throw Error("BrightSplitPass: the source needs its mips down to 1 x 1 a face (the mean radiance is read there)");
   bindProgram(ctx_, cmd, program_,
-              {Bind::sampled(PRISM_BIND_SOURCE, source.mipViews.at(0), sampler_), Bind::sampled(PRISM_BIND_SOURCE_VIEW, source.view, sampler_),
+              {Bind::sampled(PRISM_BIND_SOURCE, source.mipViews.at(0), sampler_),
+               Bind::sampled(PRISM_BIND_SOURCE_VIEW, source.mipViews.at(source.desc.mipLevels - 1), sampler_),
                Bind::storage(PRISM_BIND_TARGET, residual_.mipViews[0]), Bind::buf(PRISM_BIND_BRIGHT, list_.buffer),
                Bind::storage(PRISM_BIND_MIRROR, mirror ? mirror->cube->mipViews[0].get() : mirrorStandIn_.mipViews[0].get()),
                Bind::buf(PRISM_BIND_BRIGHT_COUNTS, counts_.buffer)});
