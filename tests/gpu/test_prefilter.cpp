@@ -148,6 +148,17 @@ namespace {
 // The split's candidate thresholds (shared.h): t_k = 4 mean 2^(k >> 2) (1 + (k & 3) / 4).
 double splitCandidate(uint32_t k, double base) { return base * std::ldexp(1.0 + 0.25 * (k & 3u), int(k >> 2)); }
 
+// The split's residual, level 0 read back: min(L, T) of every texel.
+void expectResidualClampedAt(prism::Context& ctx, prism::CommandRunner& runner, const prism::BrightSplitPass& pass,
+                             const prism::CubeImage& source, float T) {
+  prism::CubeImage residual = prism::readbackCube(ctx, runner, pass.residual(), prism::BrightSplitPass::kResidualReadyState, 0);
+  for (uint32_t f = 0; f < 6; ++f)
+    for (size_t p = 0; p < residual.faces[f].pixels.size(); ++p)
+      if (p % 4 != 3) {
+        ASSERT_EQ(residual.faces[f].pixels[p], std::min(source.faces[f].pixels[p], T)) << "face " << f << " value " << p;
+      }
+}
+
 void checkBrightSplit(prism::Context& ctx, prism::CommandRunner& runner, const char* envName, uint32_t size, uint32_t allowed) {
   // The split of `envName` at `size` per face into at most `allowed` texels: the threshold is the
   // smallest candidate that leaves at most `allowed` texels above it; the list is exactly those
@@ -211,13 +222,7 @@ void checkBrightSplit(prism::Context& ctx, prism::CommandRunner& runner, const c
         for (int c = 0; c < 3; ++c) EXPECT_EQ(e.radiance[c], std::max(source.faces[f].at(i, j, c) - T, 0.0f));
       }
   EXPECT_EQ(k, count) << "the list holds exactly the texels above the threshold";
-  // The residual's level 0, read back: min(L, T) of every texel.
-  prism::CubeImage residual = prism::readbackCube(ctx, runner, pass.residual(), prism::BrightSplitPass::kResidualReadyState, 0);
-  for (uint32_t f = 0; f < 6; ++f)
-    for (size_t p = 0; p < residual.faces[f].pixels.size(); ++p)
-      if (p % 4 != 3) {
-        ASSERT_EQ(residual.faces[f].pixels[p], std::min(source.faces[f].pixels[p], T)) << "face " << f << " value " << p;
-      }
+  expectResidualClampedAt(ctx, runner, pass, source, T);
   // Deterministic: the same list (its order included) and threshold.
   const prism::gpu::BrightHeader again = split();
   EXPECT_EQ(again.info, h.info);
@@ -557,12 +562,7 @@ void checkBrightBlocks(prism::Context& ctx, prism::CommandRunner& runner, const 
         EXPECT_NEAR(e.radiance.w, spread, 2e-3 * spread + 1e-9) << where;
       }
   EXPECT_EQ(k, count) << "the list holds exactly the blocks above the threshold";
-  prism::CubeImage residual = prism::readbackCube(ctx, runner, pass.residual(), prism::BrightSplitPass::kResidualReadyState, 0);
-  for (uint32_t f = 0; f < 6; ++f)
-    for (size_t p = 0; p < residual.faces[f].pixels.size(); ++p)
-      if (p % 4 != 3) {
-        ASSERT_EQ(residual.faces[f].pixels[p], std::min(source.faces[f].pixels[p], T)) << "face " << f << " value " << p;
-      }
+  expectResidualClampedAt(ctx, runner, pass, source, T);
 }
 
 }  // namespace
