@@ -34,7 +34,7 @@ layout(std430, binding = PRISM_BIND_BRIGHT) buffer BrightBlock {
   BrightHeader header;
   GpuBright entries[];
 };
-// counts[g * PRISM_BRIGHT_LEVELS + k]: group g's texels in bin k; then counts[G * LEVELS + g]:
+// counts[g * PRISM_BRIGHT_LEVELS + k]: group g's blocks in bin k; then counts[G * LEVELS + g]:
 // group g's first entry.
 layout(std430, binding = PRISM_BIND_BRIGHT_COUNTS) buffer CountBlock { uint counts[]; };
 layout(push_constant) uniform PushBlock { BrightPush pc; };
@@ -223,7 +223,9 @@ void main() {
         weight += largest(excess);
         middle += largest(excess) * normalize(cubeDirection(uint(p.z), (vec2(p.xy) + 0.5) / float(n)));
       }
-      const vec3 mid = normalize(middle);
+      // (A texel listed right at T has no excess: a block of such texels alone sits at its centre.)
+      const vec3 mid = weight > 0.0 ? normalize(middle)
+                                    : normalize(cubeDirection(block.face, (vec2(block.bx, block.by) + 0.5) / float(perRow)));
       float spread = 0.0;  // E|l - mid|^2 over the block's power
       cur = block;
       for (uint t = t0; t < t0 + bb; ++t, ++cur.w) {
@@ -232,7 +234,7 @@ void main() {
         const vec3 diff = normalize(cubeDirection(uint(p.z), (vec2(p.xy) + 0.5) / float(n))) - mid;
         spread += largest(max(sourceTexel(p).rgb - vec3(T), vec3(0.0)) * w) * dot(diff, diff);
       }
-      entries[at] = GpuBright(vec4(mid, omega), vec4(power / omega, spread / weight));
+      entries[at] = GpuBright(vec4(mid, omega), vec4(power / omega, weight > 0.0 ? spread / weight : 0.0));
     }
     ++at;
   }

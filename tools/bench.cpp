@@ -63,11 +63,15 @@ Setting parseSetting(const std::string& text) {
   }
   if (ok && *c == 'x') ok = std::sscanf(c, "%c%f%n", &x, &growth, &used) == 2, c += used;
   if (ok && std::strncmp(c, "+auto", 5) == 0) bright = kBrightAuto, c += 5;
-  if (ok && *c == '+') ok = std::sscanf(c, "%c%u%n", &plus, &bright, &used) == 2, c += used;
+  else if (ok && *c == '+') ok = std::sscanf(c, "%c%u%n", &plus, &bright, &used) == 2, c += used;
   unsigned block = kBrightBlockAuto;
-  if (ok && bright > 0 && *c == '@') ok = std::sscanf(c + 1, "%u%n", &block, &used) == 1, c += 1 + used;
+  bool blockOk = true;
+  if (ok && bright > 0 && *c == '@') {
+    ok = std::sscanf(c + 1, "%u%n", &block, &used) == 1, c += 1 + used;
+    blockOk = block == 1 || block == 2 || block == 4;
+  }
   if (!ok || *c != 0 || samples < 1 || samples > 65536 || first > 65536 || !(growth >= 1.0f && growth <= 16.0f) ||
-      (bright > PRISM_BRIGHT_CAPACITY && bright != kBrightAuto) || (block != kBrightBlockAuto && block != 1 && block != 2 && block != 4))
+      (bright > PRISM_BRIGHT_CAPACITY && bright != kBrightAuto) || !blockOk)
     throw Error("bench setting '" + text + "': expected " + form + " with 1 <= SAMPLES <= 65536, FIRST at most 65536, 1 <= GROWTH <= 16, BRIGHT auto or at most " +
                 std::to_string(PRISM_BRIGHT_CAPACITY) + ", BLOCK 1, 2 or 4 (default: the frame's, from the source's size)");
   s.block = block;

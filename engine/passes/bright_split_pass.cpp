@@ -57,6 +57,8 @@ void BrightSplitPass::record(VkCommandBuffer cmd, const Image& source, const Mir
   constexpr VkAccessFlags2 read = VK_ACCESS_2_SHADER_STORAGE_READ_BIT, write = VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT;
   if (mirror && mirror->cube->desc.width != sourceSize)
     throw Error("BrightSplitPass: the mirror level must have the source's face size");
+  if (source.desc.mipLevels == 0 || std::max(1u, sourceSize >> (source.desc.mipLevels - 1)) != 1)
+    throw Error("BrightSplitPass: the source needs its mips down to 1 x 1 a face (the mean radiance is read there)");
   if (!residual_.image) {
     ImageDesc d;
     d.format = VK_FORMAT_R32G32B32A32_SFLOAT;
@@ -87,8 +89,6 @@ void BrightSplitPass::record(VkCommandBuffer cmd, const Image& source, const Mir
   } else {
     pipelineBarrier(cmd, {list, counts}, {imageBarrier(residual_.image, discard, kShaderWrite)});
   }
-  if (source.desc.mipLevels == 0 || std::max(1u, sourceSize >> (source.desc.mipLevels - 1)) != 1)
-    throw Error("BrightSplitPass: the source needs its mips down to 1 x 1 a face (the mean radiance is read there)");
   bindProgram(ctx_, cmd, program_,
               {Bind::sampled(PRISM_BIND_SOURCE, source.mipViews.at(0), sampler_),
                Bind::sampled(PRISM_BIND_SOURCE_VIEW, source.mipViews.at(source.desc.mipLevels - 1), sampler_),

@@ -151,6 +151,8 @@ case $case_name in
     awk -F, 'NR > 1 && $2 == "importance+split" && $17 != 2 { bad = 1 } END { exit bad }' "$work/prefilter_bench.csv" ||
       fail "the CSV does not say blocks of 2"
     expect_error "bench setting 'importance:16x2+auto@3'" bench --part prefilter --settings importance:16x2+auto@3
+    expect_error "bench setting 'importance:16x2+auto@0'" bench --part prefilter --settings importance:16x2+auto@0
+    expect_error "bench setting 'importance:16+auto+64'" bench --part prefilter --settings importance:16+auto+64
     # The object sweep: a row per scene size with finite times, the scenes it measured written
     # beside its CSV and JSON (a capture of the largest runs, validation-clean).
     "$prism" bench --quick --part objects --runs 1 --out-dir "$work" >"$work/objects"

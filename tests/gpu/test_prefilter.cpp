@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstring>
 #include <optional>
+#include <tuple>
 
 #include "cube_map.h"
 #include "gpu/gpu_test.h"
@@ -486,11 +487,10 @@ namespace {
 // power-weighted centroid of its texels' directions (weights: the largest channel of each texel's
 // power) and their spread about it; the entries come in scan order (face, block row, block column);
 // the residual is min(L, T) texel for texel.
-void checkBrightBlocks(prism::Context& ctx, prism::CommandRunner& runner, const char* envName, uint32_t size, uint32_t allowed,
-                       uint32_t block) {
-  SCOPED_TRACE(std::string(envName) + " at " + std::to_string(size) + ", " + std::to_string(allowed) + " blocks of " +
-               std::to_string(block));
-  prism::CubeImage source = reducedEnvironment(envName, size);
+void checkBrightBlocks(prism::Context& ctx, prism::CommandRunner& runner, const std::string& envName, const prism::CubeImage& source,
+                       uint32_t allowed, uint32_t block) {
+  const uint32_t size = source.size;
+  SCOPED_TRACE(envName + " at " + std::to_string(size) + ", " + std::to_string(allowed) + " blocks of " + std::to_string(block));
   prism::EnvironmentMap env = prism::uploadEnvironment(ctx, runner, source);
   prism::BrightSplitPass pass(ctx, allowed, block);
   VkCommandBuffer cmd = runner.begin();
@@ -500,7 +500,7 @@ void checkBrightBlocks(prism::Context& ctx, prism::CommandRunner& runner, const 
   const prism::gpu::BrightHeader h = pass.readHeader(runner);
   const uint32_t count = h.info.x;
   const float T = h.params.x;
-  std::printf("  split of %s at %u in blocks of %u: %u entries of %u above T = %.2f\n", envName, size, block, count, allowed, T);
+  std::printf("  split of %s at %u in blocks of %u: %u entries of %u above T = %.2f\n", envName.c_str(), size, block, count, allowed, T);
   ASSERT_GT(count, 0u);
   ASSERT_LE(count, allowed);
   ASSERT_LT(h.info.z, uint32_t(PRISM_BRIGHT_LEVELS));
@@ -554,10 +554,11 @@ void checkBrightBlocks(prism::Context& ctx, prism::CommandRunner& runner, const 
         spread /= weight;
         const std::string where = "entry " + std::to_string(k - 1) + ": face " + std::to_string(f) + " block " + std::to_string(bx) +
                                   "," + std::to_string(by);
-        EXPECT_NEAR(e.dirSolidAngle.w, omega, 2e-4 * omega) << where;
-        // (the solid angles: float atan on the device, 2e-4 as above)
-        for (int c = 0; c < 3; ++c) EXPECT_NEAR(double(e.radiance[c]) * e.dirSolidAngle.w, power[c], 3e-4 * power[c] + 1e-12) << where;
-        EXPECT_LT(glm::length(glm::dvec3(glm::vec3(e.dirSolidAngle)) - centre), 2e-6) << where;
+        // (The solid angles: differences of float atan on the device, as above, 2.4e-4 off at worst
+        // in the corner blocks of a face of 34.)
+        EXPECT_NEAR(e.dirSolidAngle.w, omega, 5e-4 * omega) << where;
+        for (int c = 0; c < 3; ++c) EXPECT_NEAR(double(e.radiance[c]) * e.dirSolidAngle.w, power[c], 5e-4 * power[c] + 1e-12) << where;
+        EXPECT_LT(glm::length(glm::dvec3(glm::vec3(e.dirSolidAngle)) - centre), 5e-6) << where;
         // (a texel is 1 / size across: the spread is of that order squared, where float leaves ~1e-7)
         EXPECT_NEAR(e.radiance.w, spread, 2e-3 * spread + 1e-9) << where;
       }
@@ -569,9 +570,21 @@ void checkBrightBlocks(prism::Context& ctx, prism::CommandRunner& runner, const 
 
 TEST_F(GpuTest, BrightSplitInBlocksListsEachBlocksPowerAboveTheThreshold) {
   // The sun (a few blocks), the soft boxes and Kerner's sky (many, in many groups), blocks of 2 and 4.
-  checkBrightBlocks(*ctx, *runner, "rooitou_park_1k.hdr", 64, 32, 2);
-  checkBrightBlocks(*ctx, *runner, "studio_small_03_1k.hdr", 64, 128, 2);
-  checkBrightBlocks(*ctx, *runner, "kerner_latlong_1k.exr", 64, 64, 4);
+  for (const auto& [name, allowed, block] : {std::tuple<const char*, uint32_t, uint32_t>{"rooitou_park_1k.hdr", 32, 2},
+                                             {"studio_small_03_1k.hdr", 128, 2},
+                                             {"kerner_latlong_1k.exr", 64, 4}})
+    checkBrightBlocks(*ctx, *runner, name, reducedEnvironment(name, 64), allowed, block);
+  // A face of 34 (17 blocks of 2 a side): a lane's run of 16 texels and a group's 4096 cross from
+  // one face into the next; bright texels on every face, at its edges and corners too.
+  prism::CubeImage edges = prism::makeCube(34);
+  for (uint32_t f = 0; f < 6; ++f)
+    for (uint32_t j = 0; j < 34; ++j)
+      for (uint32_t i = 0; i < 34; ++i) {
+        const bool bright = (i * 7 + j * 13 + f * 5) % 23 == 0 || i == 33 || j == 0;
+        for (int c = 0; c < 3; ++c) edges.faces[f].at(i, j, c) = bright ? 40.0f + float((i + j + c + f) % 9) : 0.5f + 0.01f * float(c);
+        edges.faces[f].at(i, j, 3) = 1.0f;
+      }
+  checkBrightBlocks(*ctx, *runner, "a face of 34", edges, 1024, 2);
   EXPECT_THROW(prism::BrightSplitPass(*ctx, 64, 3), prism::Error);
 }
 
