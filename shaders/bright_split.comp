@@ -226,7 +226,10 @@ void main() {
       // (A texel listed right at T has no excess: a block of such texels alone sits at its centre.)
       const vec3 mid = weight > 0.0 ? normalize(middle)
                                     : normalize(cubeDirection(block.face, (vec2(block.bx, block.by) + 0.5) / float(perRow)));
-      float spread = 0.0;  // E|l - mid|^2 over the block's power
+      // E|l - mid|^2 over the block's power, of the texels' centres: the reference takes a texel as a
+      // point at its centre, as the single-texel list does (with each texel's own area's spread
+      // added, w / 6, the sun's level 1 in blocks of 2 at 128^2 came out 1.6 % off instead of 0.9).
+      float spread = 0.0;
       cur = block;
       for (uint t = t0; t < t0 + bb; ++t, ++cur.w) {
         const ivec3 p = texelOf(cur, b);
