@@ -212,16 +212,20 @@ void main() {
     } else {  // the block: its power above T, at its centroid (weights: each texel's largest channel of it)
       vec3 power = vec3(0.0), middle = vec3(0.0);
       float omega = 0.0, weight = 0.0;
+      vec3 dirs[PRISM_BRIGHT_TEXELS_PER_LANE];
+      float weights[PRISM_BRIGHT_TEXELS_PER_LANE];
       const Cursor block = cursorAt(t0, n, b);
       Cursor cur = block;
-      for (uint t = t0; t < t0 + bb; ++t, ++cur.w) {
+      for (uint k = 0u; k < bb; ++k, ++cur.w) {
         const ivec3 p = texelOf(cur, b);
         const float w = cubeTexelSolidAngle(uint(p.x), uint(p.y), n);
         const vec3 excess = max(sourceTexel(p).rgb - vec3(T), vec3(0.0)) * w;
+        dirs[k] = normalize(cubeDirection(uint(p.z), (vec2(p.xy) + 0.5) / float(n)));
+        weights[k] = largest(excess);
         power += excess;
         omega += w;
-        weight += largest(excess);
-        middle += largest(excess) * normalize(cubeDirection(uint(p.z), (vec2(p.xy) + 0.5) / float(n)));
+        weight += weights[k];
+        middle += weights[k] * dirs[k];
       }
       // (A texel listed right at T has no excess: a block of such texels alone sits at its centre.)
       const vec3 mid = weight > 0.0 ? normalize(middle)
@@ -230,13 +234,7 @@ void main() {
       // point at its centre, as the single-texel list does (with each texel's own area's spread
       // added, w / 6, the sun's level 1 in blocks of 2 at 128^2 came out 1.6 % off instead of 0.9).
       float spread = 0.0;
-      cur = block;
-      for (uint t = t0; t < t0 + bb; ++t, ++cur.w) {
-        const ivec3 p = texelOf(cur, b);
-        const float w = cubeTexelSolidAngle(uint(p.x), uint(p.y), n);
-        const vec3 diff = normalize(cubeDirection(uint(p.z), (vec2(p.xy) + 0.5) / float(n))) - mid;
-        spread += largest(max(sourceTexel(p).rgb - vec3(T), vec3(0.0)) * w) * dot(diff, diff);
-      }
+      for (uint k = 0u; k < bb; ++k) spread += weights[k] * dot(dirs[k] - mid, dirs[k] - mid);
       entries[at] = GpuBright(vec4(mid, omega), vec4(power / omega, weight > 0.0 ? spread / weight : 0.0));
     }
     ++at;

@@ -116,6 +116,14 @@ PRISM_FN float ggxLobeWidth(float alpha) {
   return min(2.0f * alpha * inversesqrt(max(1.0f - alpha * alpha, 1e-4f)), 0.5f);
 }
 
+// The lobe's mean over a small isotropic patch of light with spread s2 = E|x - c|^2 about its
+// centroid at e = |R - c|^2: w + s2 lap w / 4, clamped at 0 (no horizon band: for a patch far
+// smaller than the hemisphere; the bright list's blocks, and ggxCellWeight below).
+PRISM_FN float ggxSpreadWeight(float e, float a2, float s2) {
+  const vec2 w = ggxLobeWeightAndLaplacian(e, a2);
+  return max(w.x + 0.25f * s2 * w.y, 0.0f);
+}
+
 // The weight of a quadrature cell (prefilter.comp) whose light has its centroid at e = |R - c|^2,
 // spread s2 = E|x - c|^2 about it and, across a horizon, half-height rho: w + s2 lap w / 4 (an
 // isotropic patch), clamped at 0; where the cell straddles the horizon (|n.l| < rho), w is cut at
@@ -127,8 +135,7 @@ PRISM_FN float ggxCellWeight(float e, float a2, float s2, float rho) {
     const float q = a2 / (a2 + 0.25f * (1.0f - a2) * e);
     return q * q * (h + rho) * (h + rho) / (4.0f * rho);
   }
-  const vec2 w = ggxLobeWeightAndLaplacian(e, a2);
-  return max(w.x + 0.25f * s2 * w.y, 0.0f);
+  return ggxSpreadWeight(e, a2, s2);
 }
 
 #ifdef __cplusplus

@@ -86,9 +86,8 @@ vec4 tableSum(vec3 R) {
 }
 
 // The list's entries are blocks of texels with their spread (BrightPush.block > 1; specialization
-// constant 4, PrefilterPass from the split's BrightSplit::block): each weighed as the quadrature
-// weighs a cell, the lobe's mean over the block's spread, w + s^2 lap(w) / 4 (ggx.h's
-// ggxCellWeight with no horizon band: a block is far smaller than the hemisphere); false: points.
+// constant 4, PrefilterPass from the split's BrightSplit::block): each weighed by the lobe's mean
+// over the block's spread (ggx.h's ggxSpreadWeight, as the quadrature weighs a cell); false: points.
 layout(constant_id = 4) const bool kBrightSpread = false;
 
 // One entry's term of the bright texels' share (brightSum, below): max(L - T, 0) w(l), e = |R - l|^2
@@ -96,17 +95,8 @@ layout(constant_id = 4) const bool kBrightSpread = false;
 vec3 brightTerm(vec3 R, vec4 dirSolidAngle, vec4 L, float a2, float k) {
   const vec3 diff = R - dirSolidAngle.xyz;
   const float e = dot(diff, diff);
+  if (kBrightSpread) return ggxSpreadWeight(e, a2, L.w) * dirSolidAngle.w * L.rgb;
   const float nl = 1.0 - 0.5 * e;
-  if (kBrightSpread) {
-    // ggxLobeWeightAndLaplacian without its branch (nl <= 0 is e >= 2): with q = a^2 / d and
-    // c = k / d, g = q^2 n.l, g' = -q^2 (2 c n.l + 1/2), g'' = q^2 c (6 c n.l + 2), and
-    // lap g = 4 e (1 - e / 4) g'' + 4 n.l g'.
-    const float id = 1.0 / (a2 + k * e);
-    const float q2 = a2 * a2 * id * id, c = k * id;
-    const float lap = 4.0 * q2 * (e * (1.0 - 0.25 * e) * c * (6.0 * c * nl + 2.0) - nl * (2.0 * c * nl + 0.5));
-    const float w = max(q2 * nl + 0.25 * L.w * lap, 0.0);
-    return (nl > 0.0 ? w * dirSolidAngle.w : 0.0) * L.rgb;
-  }
   const float q = a2 / (a2 + k * e);
   return (nl > 0.0 ? q * q * nl * dirSolidAngle.w : 0.0) * L.rgb;
 }

@@ -98,7 +98,6 @@ void BrightSplitPass::record(VkCommandBuffer cmd, const Image& source, const Mir
   const uint32_t block = brightBlockFor(block_, sourceSize);
   gpu::BrightPush push{sourceSize, brightTexelsFor(texels_, sourceSize, block), source.desc.mipLevels, mirror ? 1u : 0u,
                        PRISM_BRIGHT_COUNT, groupCount, block};
-  lastBlock_ = block;
   // Count per group, select (one group), write per group; each phase reads what the one before wrote.
   pushConstants(cmd, program_, push);
   vkCmdDispatch(cmd, groupCount, 1, 1);
@@ -119,7 +118,7 @@ void BrightSplitPass::record(VkCommandBuffer cmd, const Image& source, const Mir
 
 BrightSplit BrightSplitPass::output() const {
   if (!recorded_) throw Error("BrightSplitPass: no split has been recorded yet");
-  return {list_.buffer, &residual_, lastBlock_};
+  return {list_.buffer, &residual_, brightBlockFor(block_, residual_.desc.width)};
 }
 
 gpu::BrightHeader BrightSplitPass::readHeader(CommandRunner& runner) const {

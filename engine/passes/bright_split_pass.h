@@ -64,7 +64,6 @@ class BrightSplitPass {
   bool recorded() const { return recorded_; }
 
   uint32_t texels() const { return texels_; }
-  uint32_t block() const { return block_; }  // as given (kBrightBlockAuto: the last split's is in output())
   // Workgroups of the count and write phases for a source of this face size.
   static uint32_t groups(uint32_t sourceSize);
   // The last split's header (entry count, threshold, mean) and entries, read back (for tests and
@@ -79,8 +78,7 @@ class BrightSplitPass {
  private:
   const Context& ctx_;
   uint32_t texels_;
-  uint32_t block_;
-  uint32_t lastBlock_ = 1;  // the last split's block side
+  uint32_t block_;  // as asked (kBrightBlockAuto: brightBlockFor the source's size)
   Program program_;
   Buffer list_;
   Buffer counts_;  // per group and candidate, then each group's first entry (made at the first split)

@@ -41,9 +41,7 @@ PrefilterPass::PrefilterPass(const Context& ctx, CommandRunner& runner, const Pr
                               MemoryUse::Upload)),
       mirrorProgram_(createComputeProgram(ctx, loadShader(ctx, "prefilter.comp"), sizeof(gpu::PrefilterPush),
                                           {PRISM_PREFILTER_GROUP, PRISM_PREFILTER_GROUP, 1}, {PRISM_PREFILTER_MIRROR})),
-      program_(createComputeProgram(ctx, loadShader(ctx, "prefilter.comp"), sizeof(gpu::PrefilterPush),
-                                    {PRISM_PREFILTER_GROUP, PRISM_PREFILTER_GROUP, 1},
-                                    {methodConstant(settings.method), 1u, 0u, settings.subgroupRuns ? ctx.subgroupSize() : 0u})),
+      program_(methodProgram(0, false)),
       budget_(ctx) {
   if (settings.method == PrefilterMethod::Quadrature)
     for (uint32_t block : {2u, 4u})
@@ -108,9 +106,7 @@ PrefilterPass::PrefilterPass(const Context& ctx, CommandRunner& runner, const Pr
     if (n == 0) continue;
     tableSamples_[level] = n;
     if (!tablePrograms_.count(n))
-      tablePrograms_.emplace(n, createComputeProgram(ctx, loadShader(ctx, "prefilter.comp"), sizeof(gpu::PrefilterPush),
-                                                     {PRISM_PREFILTER_GROUP, PRISM_PREFILTER_GROUP, 1},
-                                                     {PRISM_PREFILTER_IMPORTANCE, 1u, n, settings.subgroupRuns ? ctx.subgroupSize() : 0u}));
+      tablePrograms_.emplace(n, methodProgram(n, false));
   }
 
   // Levels never computed still need the layout the shading pass's descriptor names.
@@ -120,6 +116,15 @@ PrefilterPass::PrefilterPass(const Context& ctx, CommandRunner& runner, const Pr
       if (!computes(level)) pipelineBarrier(cmd, {}, {imageBarrier(cube_.image, state::undefined, kReadyState, {level, 1})});
     runner.submitAndWait();
   }
+}
+
+Program PrefilterPass::methodProgram(uint32_t tableSamples, bool spread) const {
+  // prefilter.comp's constants: 0 the method, 1 the quadrature's block (1), 2 the sample table's
+  // length (0: none), 3 the subgroup's runs, 4 the bright list's spread (kBrightSpread).
+  return createComputeProgram(ctx_, loadShader(ctx_, "prefilter.comp"), sizeof(gpu::PrefilterPush),
+                              {PRISM_PREFILTER_GROUP, PRISM_PREFILTER_GROUP, 1},
+                              {methodConstant(settings_.method), 1u, tableSamples, settings_.subgroupRuns ? ctx_.subgroupSize() : 0u,
+                               spread ? 1u : 0u});
 }
 
 uint32_t PrefilterPass::samplesAtLevel(uint32_t level) const {
@@ -244,10 +249,7 @@ void PrefilterPass::recordLevels(VkCommandBuffer cmd, const Image& source, VkSam
     const uint32_t tableLength = level > 0 ? tableSamples_.at(level) : 0u;
     const bool spread = residual && split->block > 1 && settings_.method != PrefilterMethod::Quadrature;
     if (spread && !spreadPrograms_.count(tableLength))
-      spreadPrograms_.emplace(tableLength, createComputeProgram(ctx_, loadShader(ctx_, "prefilter.comp"), sizeof(gpu::PrefilterPush),
-                                                                {PRISM_PREFILTER_GROUP, PRISM_PREFILTER_GROUP, 1},
-                                                                {methodConstant(settings_.method), 1u, tableLength,
-                                                                 settings_.subgroupRuns ? ctx_.subgroupSize() : 0u, 1u}));
+      spreadPrograms_.emplace(tableLength, methodProgram(tableLength, true));
     const Program& program = level == 0       ? mirrorProgram_
                              : block == 2u    ? blockPrograms_.at(0)
                              : block == 4u    ? blockPrograms_.at(1)

@@ -136,6 +136,9 @@ class PrefilterPass {
   bool perGroup(uint32_t level) const;
   bool tableFits(uint32_t level) const;  // tables on, importance, and the level's samples within maxUniformBufferRange
   std::vector<uint32_t> tableSamples_;          // per level (tableSamplesAtLevel)
+  // The method's program (importance and kernel) for a sample table of this length (0: none),
+  // with or without the bright list's spread.
+  Program methodProgram(uint32_t tableSamples, bool spread) const;
   std::map<uint32_t, Program> tablePrograms_;   // by table length
   // The same (by table length; 0: program_'s) for a list of blocks with their spread (kBrightSpread),
   // made at the first split that lists blocks.
