@@ -6,6 +6,8 @@
 #include <cctype>
 #include <cmath>
 #include <cstring>
+#include <filesystem>
+#include <fstream>
 #include <optional>
 #include <string>
 
@@ -284,6 +286,31 @@ bool keepImageBytes(tinygltf::Image* image, const int, std::string*, std::string
   return true;
 }
 
+// tinygltf's file access for a glTF's external buffers and images, but for regular files only and
+// within a size a buffer can have: its own ReadWholeFile opens a directory (a URI that decodes to
+// the glTF's own folder) and sizes it as 2^63 bytes (found by fuzz_mesh).
+bool regularFileExists(const std::string& path, void*) {
+  std::error_code ec;
+  return std::filesystem::is_regular_file(path, ec);
+}
+
+bool readRegularFile(std::vector<unsigned char>* out, std::string* err, const std::string& path, void*) {
+  std::error_code ec;
+  const bool regular = std::filesystem::is_regular_file(path, ec);
+  const uintmax_t size = regular ? std::filesystem::file_size(path, ec) : 0;
+  constexpr uintmax_t kLargest = uintmax_t(1) << 31;  // (tinygltf counts a buffer's bytes in int)
+  auto fail = [&](const std::string& why) {
+    if (err) *err += "file '" + path + "' " + why + "\n";
+    return false;
+  };
+  if (!regular || ec) return fail("is not a regular file");
+  if (size > kLargest) return fail("is larger than 2 GiB");
+  std::ifstream in(path, std::ios::binary);
+  out->resize(size_t(size));
+  if (!in || !in.read(reinterpret_cast<char*>(out->data()), std::streamsize(size))) return fail("cannot be read");
+  return true;
+}
+
 // tinygltf's messages as one line.
 std::string trimmed(std::string s) {
   while (!s.empty() && std::isspace(static_cast<unsigned char>(s.back()))) s.pop_back();
@@ -304,6 +331,7 @@ GltfFile readGltfFile(const std::filesystem::path& file) {
   if (!std::filesystem::is_regular_file(file, ec)) throw Error(name + ": no such glTF file");
   tinygltf::TinyGLTF loader;
   loader.SetImageLoader(&keepImageBytes, nullptr);
+  loader.SetFsCallbacks({&regularFileExists, &tinygltf::ExpandFilePath, &readRegularFile, &tinygltf::WriteWholeFile, nullptr});
   tinygltf::Model& model = out.model;
   std::string err, warn;
   const std::string ext = lowerExtension(file);
