@@ -304,6 +304,7 @@ bool readRegularFile(std::vector<unsigned char>* out, std::string* err, const st
     return false;
   };
   if (!regular || ec) return fail("is not a regular file");
+  if (size == 0) return fail("is empty");  // (as tinygltf's own: its callers index the first byte)
   if (size > kLargest) return fail("is larger than 2 GiB");
   std::ifstream in(path, std::ios::binary);
   out->resize(size_t(size));
