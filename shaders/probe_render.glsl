@@ -5,6 +5,7 @@
 // RGBA32F: a 69 000 sun survives unclamped (fp16 stops at 65 504), and so does the distance.
 // The body of probe_render.comp and of probe_render_uniform.comp (the objects read as a uniform
 // block, trace.glsl: PRISM_UNIFORM_OBJECTS).
+#define PRISM_PROBE_TILES 1  // (trace.glsl: its rays test their tile's objects, with constant 11)
 #include "scene.glsl"
 
 layout(local_size_x = PRISM_PROBE_GROUP, local_size_y = PRISM_PROBE_GROUP, local_size_z = 1) in;
@@ -29,6 +30,7 @@ layout(std430, binding = PRISM_BIND_PROBE_ROWS) buffer ProbeRowBlock {
 
 // The texel's radiance and hit distance, stored.
 void renderTexel(uvec2 texel, uint face, uint n) {
+  gProbeTile = probeTileOf(texel, face, n);
   vec3 dir = normalize(cubeDirection(face, (vec2(texel) + 0.5) / float(n)));
   // The texel's ray cone: 2 / n face-plane units wide at distance 1.
   float distance;
@@ -59,7 +61,9 @@ void main() {
   if (!inside) return;
   vec3 dir = normalize(cubeDirection(face, (vec2(texel) + 0.5) / float(n)));
   uint object;
-  if (nearestHit(frame.probe.xyz, dir, true, object).t >= kNoHit) {
+  const RayHit hit = kProbeTiles ? nearestInTile(probeTileOf(texel, face, n), frame.probe.xyz, dir, object)
+                                 : nearestHit(frame.probe.xyz, dir, true, object);
+  if (hit.t >= kNoHit) {
     imageStore(probeOut, ivec3(texel, face), vec4(finiteRadiance(environment(dir, environmentLod(float(n)))), PRISM_MISS_DISTANCE));
     return;
   }

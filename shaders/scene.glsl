@@ -486,7 +486,7 @@ vec3 radianceAlong(vec3 origin, vec3 dir, bool skipHero, float spread, float lod
   distance = PRISM_MISS_DISTANCE;
   for (int layer = 0; layer < (kCoverage ? PRISM_COVERAGE_LAYERS : 1); ++layer) {
     SurfaceHit hit;
-    float t = traceScene(origin, dir, skipHero, hit);
+    float t = traceAlong(origin, dir, skipHero, hit);  // (the probe render: its tile's objects)
     if (t >= kNoHit) return sum + keep * environment(dir, missLod);
     travelled += t;
     GpuMaterial m = texturedMaterialAt(materials[hit.material], hit, travelled * spread, dir);  // (bends hit.normal)

@@ -96,6 +96,7 @@ using uint = std::uint32_t;
 #define PRISM_BIND_REFERENCE_SUMS 32  // reference.comp: the sums its slices carry (GpuGatherSums[]) (storage buffer)
 #define PRISM_BIND_LOOP_BUDGET 33  // uvec4, x: the pass's invocations whose loops ran out of the device's budget (loop_budget.glsl; LoopBudgetCount) (storage buffer)
 #define PRISM_BIND_PROBE_ROWS 34   // ProbeRows: the probe render's rows of texels whose rays hit something (storage buffer; its head the second dispatch's indirect arguments)
+#define PRISM_BIND_PROBE_TILES 35  // the objects each tile of the probe's faces may see (storage buffer, rewritten with the probe's state; ProbeTiles below)
 
 // Prefilter methods (prefilter.comp's specialization constant 0).
 #define PRISM_PREFILTER_MIRROR 0u      // level 0: one fetch per texel, no filtering
@@ -160,6 +161,18 @@ using uint = std::uint32_t;
 // Scenes of at most this many objects are traced by testing every object in order: their top level
 // costs more than it saves (measured on lavapipe: docs/BENCHMARKS.md, "Cost against scene size").
 #define PRISM_FLAT_OBJECTS 8
+
+// The probe's tiles (engine/passes/probe_tiles.h): every ray of the probe render leaves from the
+// probe, so an object can only be hit by the rays whose directions fall inside the cone it
+// subtends there. Each face is cut into square tiles of PRISM_PROBE_TILE_SIDE(n) texels (whole
+// workgroups: at most 32 a side), and each tile lists the objects whose bounding balls reach into
+// it; a ray tests its tile's objects alone, a loop a shape, with no walk of a tree. The buffer
+// (uint words): the four shapes' ends in the object list (as FrameUniforms::shapeEnds), that list
+// (the objects but the hero, by shape, by index within a shape), then per tile (face by face, rows
+// of tiles top to bottom, left to right) a bit per entry of the list, W = ceil(entries / 32) words.
+// For scenes of at most PRISM_PROBE_TILE_OBJECTS objects (beyond, the rays walk the top level).
+#define PRISM_PROBE_TILE_SIDE(n) (PRISM_PROBE_GROUP * (((n) + 255u) / 256u))
+#define PRISM_PROBE_TILE_OBJECTS 1024u
 
 // Rays start this far (world units) from their origin: no self-hits at t = 0.
 #define PRISM_RAY_TMIN 1e-4

@@ -336,6 +336,55 @@ RayHit nearestHit(vec3 origin, vec3 dir, bool skipHero, out uint bestObject) {
   return best;
 }
 
+#ifdef PRISM_PROBE_TILES
+// The probe render's tiles (shared.h, PRISM_BIND_PROBE_TILES; engine/passes/probe_tiles.h): a ray
+// from the probe tests only the objects its tile of the face lists (specialization constant 11;
+// without it nearestHit's top level or lists). The lists are conservative, so the nearest hit is
+// nearestHit's; the hero is never listed (the probe leaves it out). A tile is whole workgroups, so
+// every lane of a group loops over the same bits: the loops end together.
+layout(constant_id = 11) const uint kProbeTilesOn = 0u;
+const bool kProbeTiles = kProbeTilesOn != 0u;
+layout(std430, binding = PRISM_BIND_PROBE_TILES) readonly buffer ProbeTileBlock {
+  uvec4 shapeEnds;  // each shape's end in the list
+  uint words[];     // the list (object indices by shape), then each tile's bits, a bit an entry
+} probeTiles;
+
+// The tile of texel (x, y) of face `face` of the n² probe.
+uint probeTileOf(uvec2 texel, uint face, uint n) {
+  const uint side = PRISM_PROBE_TILE_SIDE(n), tiles = (n + side - 1u) / side;
+  return (face * tiles + texel.y / side) * tiles + texel.x / side;
+}
+
+// The tile's objects of shape `type` (a constant), the list's entries first .. end - 1, whose bits
+// start at words[bitsAt], each tested with that shape's code alone (meshes as nearestOfShape).
+void nearestOfShapeInTile(uint type, uint first, uint end, uint bitsAt, vec3 origin, vec3 dir, inout RayHit best, inout uint bestObject) {
+  for (uint w = first / 32u; w * 32u < end; ++w) {
+    const uint lo = max(first, w * 32u) - w * 32u, hi = min(end - w * 32u, 32u);  // (this word's share of the range)
+    uint bits = probeTiles.words[bitsAt + w] & (hi == 32u ? 0xffffffffu : (1u << hi) - 1u) & ~((1u << lo) - 1u);
+    while (bits != 0u) {
+      const uint i = probeTiles.words[w * 32u + uint(findLSB(bits))];
+      bits &= bits - 1u;
+      const uint shape = type == PRISM_OBJECT_MESH ? objects[i].info.x : type;
+      keepNearer(i, hitShape(i, shape, origin, dir, tMaxFor(i, best, bestObject)), best, bestObject);
+    }
+  }
+}
+
+// nearestHit for a ray of tile `tile` (leaving from the probe, or from a point on such a ray
+// farther along it), the hero left out.
+RayHit nearestInTile(uint tile, vec3 origin, vec3 dir, out uint bestObject) {
+  RayHit best = kNoRayHit;
+  bestObject = 0xffffffffu;
+  const uvec4 ends = probeTiles.shapeEnds;
+  const uint bitsAt = ends.w + tile * ((ends.w + 31u) / 32u);
+  if (kSpheres) nearestOfShapeInTile(PRISM_OBJECT_SPHERE, 0u, ends.x, bitsAt, origin, dir, best, bestObject);
+  if (kBoxes) nearestOfShapeInTile(PRISM_OBJECT_BOX, ends.x, ends.y, bitsAt, origin, dir, best, bestObject);
+  if (kPlanes) nearestOfShapeInTile(PRISM_OBJECT_PLANE, ends.y, ends.z, bitsAt, origin, dir, best, bestObject);
+  if (kMeshes) nearestOfShapeInTile(PRISM_OBJECT_MESH, ends.z, ends.w, bitsAt, origin, dir, best, bestObject);
+  return best;
+}
+#endif
+
 // The distance of hit h of object i along the ray, and its surface in `hit` (where h is none, a
 // placeholder whose object is `noHitObject`).
 float surfaceOf(uint i, RayHit h, uint noHitObject, vec3 origin, vec3 dir, out SurfaceHit hit) {
@@ -353,6 +402,22 @@ float traceScene(vec3 origin, vec3 dir, bool skipHero, out SurfaceHit hit) {
   uint bestObject;
   const RayHit best = nearestHit(origin, dir, skipHero, bestObject);
   return surfaceOf(bestObject, best, 0u, origin, dir, hit);
+}
+
+#ifdef PRISM_PROBE_TILES
+uint gProbeTile = 0u;  // the tile of the probe texel being rendered (probe_render.glsl sets it)
+#endif
+// traceScene for a ray along a probe texel's direction (radianceAlong's): with the probe's tiles,
+// its tile's objects alone (skipHero must then be true: the hero is in no tile).
+float traceAlong(vec3 origin, vec3 dir, bool skipHero, out SurfaceHit hit) {
+#ifdef PRISM_PROBE_TILES
+  if (kProbeTiles) {
+    uint bestObject;
+    const RayHit best = nearestInTile(gProbeTile, origin, dir, bestObject);
+    return surfaceOf(bestObject, best, 0u, origin, dir, hit);
+  }
+#endif
+  return traceScene(origin, dir, skipHero, hit);
 }
 
 #ifdef PRISM_DRAW_CASTERS

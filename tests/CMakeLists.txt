@@ -16,7 +16,7 @@ add_executable(prism_unit_tests
   unit/test_cube_map.cpp unit/test_ggx.cpp unit/test_scene.cpp unit/test_image_io.cpp unit/test_spirv_reflect.cpp unit/test_mesh.cpp
   unit/test_cube_image.cpp unit/test_cube_exr.cpp unit/test_reference.cpp unit/test_environment_io.cpp unit/test_kernel_fit.cpp unit/test_optics.cpp unit/test_scene_geometry.cpp
   unit/test_gltf_scene.cpp unit/test_tangents.cpp unit/test_containment.cpp unit/test_environment_sampler.cpp
-  unit/test_sphere_lod.cpp)
+  unit/test_sphere_lod.cpp unit/test_probe_tiles.cpp)
 target_link_libraries(prism_unit_tests PRIVATE prism::tools TinyGLTF::TinyGLTF GTest::gtest_main)
 target_compile_definitions(prism_unit_tests PRIVATE PRISM_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
                                                     PRISM_SHADER_DIR="${PRISM_SHADER_DIR}")

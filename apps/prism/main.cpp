@@ -78,6 +78,10 @@ int main(int argc, char** argv) {
       ->each([&capture](const std::string& v) { capture.render.brightBlock = v == "auto" ? prism::kBrightBlockAuto : uint32_t(std::stoul(v)); });
   cap->add_option("--levels", capture.render.levels, "prefiltered levels (default: the whole chain)")
       ->check(CLI::Range(1u, 16u));
+  bool noProbeTiles = false;
+  cap->add_flag("--no-probe-tiles", noProbeTiles,
+                "the probe's rays walk the top level over the objects (or test each) instead of their tile's objects (the same image; for comparison)")
+      ->each([&capture](const std::string&) { capture.render.probeTiles = false; });
 
   std::string fresnel = "exact", mode = "mix", correction = "none", lookup = "cube", shadowTechnique = "auto";
   bool noDispersion = false, noShadows = false;

@@ -29,8 +29,14 @@ Renderer::Renderer(const Context& ctx, const Scene& scene, const RenderSettings&
                                                  ctx.limits().maxImageDimensionCube)
                                       : scene.probe.size),
       runner_(ctx),
-      sceneGpu_(ctx, runner_, scene),
-      probe_(ctx, probeSize_, mipCount(probeSize_), traceFeatures(scene, true, settings.shading.shadows), settings.probePhases),
+      sceneGpu_(ctx, runner_, scene, probeSize_),
+      probe_(ctx, probeSize_, mipCount(probeSize_),
+             [&] {
+               TraceFeatures f = traceFeatures(scene, true, settings.shading.shadows);
+               f.probeTiles = f.probeTiles && settings.probeTiles;
+               return f;
+             }(),
+             settings.probePhases),
       plan_(settings.everything ? FramePlan{} : framePlan(scene, chainLength(scene, settings, probeSize_))),
       prefilter_(ctx, runner_, [&] {
         PrefilterSettings p{probeSize_, chainLength(scene, settings, probeSize_), settings.method, settings.samples, settings.sampleGrowth,

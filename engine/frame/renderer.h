@@ -88,6 +88,9 @@ struct RenderSettings {
   // The probe render's rays first, then only its rows of texels with a hit shaded, or everything in
   // one dispatch (ProbePass::Phases; the same image; Auto: as measured).
   ProbePass::Phases probePhases = ProbePass::Phases::Auto;
+  // The probe's rays test only the objects their tile of the face may see (probe_tiles.h; the same
+  // image), where the scene has few enough objects (probeUsesTiles); off: the top level or the list.
+  bool probeTiles = true;
 };
 
 // The first object whose material is BLEND (-1: none): "over" in linear radiance, which needs the

@@ -25,7 +25,10 @@ uint64_t rowCount(uint32_t n) {
 
 ProbePass::ProbePass(const Context& ctx, uint32_t faceSize, uint32_t levels, const TraceFeatures& features, Phases phases)
     : ctx_(ctx),
-      phases_(phases != Phases::Auto ? phases : features.topLevel ? Phases::OnePass : Phases::TraceThenShadeHits),
+      // One dispatch where the rays walk the top level (measured: its trace costs most of the shading's
+      // share, docs/BENCHMARKS.md); with the tiles' objects, or a loop, the rays first.
+      phases_(phases != Phases::Auto ? phases : features.topLevel && !features.probeTiles ? Phases::OnePass : Phases::TraceThenShadeHits),
+      tiles_(features.probeTiles),
       mips_(ctx) {
   const Shader shader = loadShader(ctx, sceneFitsUniformBlocks(ctx, features) ? "probe_render_uniform.comp" : "probe_render.comp");
   const bool split = phases_ == Phases::TraceThenShadeHits;

@@ -14,17 +14,19 @@ namespace prism {
 
 class ProbePass {
  public:
-  // `shapes`: what the probe's rays may hit (shapeMask of the scene without the hero).
-  // `shapes`, `textured`: the trace shaders' specialization constants 1 and 2 (shared.h).
+  // `features`: what the probe's rays may hit (traceFeatures of the scene without the hero), the
+  // trace shaders' specialization constants (shared.h), the probe's tiles among them.
   // How the render runs (probe_render.glsl): the rays first, then only the rows of texels with a
   // hit shaded (llvmpipe pays a hit's shading in every SIMD block of lanes, hit or not), or
   // everything in one dispatch (the same image). Auto, as measured (docs/BENCHMARKS.md): two
-  // phases where the rays test the objects in turn, one where they walk the top level (there the
-  // second dispatch's walk again costs more than the misses' shading saves, at 128 objects).
+  // phases where the rays test their tile's objects (probe_tiles.h) or the objects in turn, one
+  // where they walk the top level (there the second dispatch's walk again costs more than the
+  // misses' shading saves, at 128 objects).
   enum class Phases { Auto, TraceThenShadeHits, OnePass };
   ProbePass(const Context& ctx, uint32_t faceSize, uint32_t levels, const TraceFeatures& features = {},
             Phases phases = Phases::Auto);
   Phases phases() const { return phases_; }  // (Auto resolved)
+  bool tiles() const { return tiles_; }       // its rays test their tile's objects (TraceFeatures::probeTiles)
 
   // Renders all six faces, discarding the cube's previous contents.
   void recordRender(VkCommandBuffer cmd, std::span<const Bind> scene);
@@ -50,6 +52,7 @@ class ProbePass {
   Image cube_;
   UniqueSampler sampler_;
   Phases phases_;
+  bool tiles_;
   Program render_;     // OnePass: everything; else the rays alone (PRISM_PROBE_TRACE)
   Program shadeRows_;  // the rows with a hit (PRISM_PROBE_SHADE_ROWS), with TraceThenShadeHits
   Buffer rows_;        // their list (ProbeRowBlock), with TraceThenShadeHits

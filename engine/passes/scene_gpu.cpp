@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "io/image_io.h"
+#include "passes/probe_tiles.h"
 #include "scene/bvh.h"
 #include "vk/check.h"
 #include "vk/transfer.h"
@@ -92,7 +93,7 @@ TraceFeatures traceFeatures(const Scene& scene, bool skipHero, bool shadows) {
   }
   return {shapeMask(scene, skipHero), sceneReadsSurfaceData(scene), sceneHasCoverage(scene), shadows && !scene.lights.empty(),
           specular, transmission, walksTopLevel(scene), uint32_t(scene.objects.size()), uint32_t(scene.lights.size()),
-          uint32_t(scene.materials.size())};
+          uint32_t(scene.materials.size()), skipHero && probeUsesTiles(scene)};
 }
 
 bool sceneFitsUniformBlocks(const Context& ctx, const TraceFeatures& features) {
@@ -102,7 +103,7 @@ bool sceneFitsUniformBlocks(const Context& ctx, const TraceFeatures& features) {
          uint64_t(std::max(features.materialCount, 1u)) * sizeof(gpu::GpuMaterial) <= range;
 }
 
-SceneGpu::SceneGpu(const Context& ctx, CommandRunner& runner, const Scene& scene)
+SceneGpu::SceneGpu(const Context& ctx, CommandRunner& runner, const Scene& scene, uint32_t probeSize)
     : frame_(createBuffer(ctx, sizeof(gpu::FrameUniforms), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, MemoryUse::Upload)),
       // Also uniform buffers (and the probe's, below): the shading pass and the probe render read
       // them as one where they fit (sceneFitsUniformBlocks), as they read the materials and lights.
@@ -124,6 +125,9 @@ SceneGpu::SceneGpu(const Context& ctx, CommandRunner& runner, const Scene& scene
       tlasObjects_(createBuffer(ctx, arrayBytes<uint32_t>(scene.objects.size()), kStorage, MemoryUse::Upload)),
       probeTlas_(createBuffer(ctx, arrayBytes<gpu::GpuBvhNode>(2 * scene.objects.size()), kStorage, MemoryUse::Upload)),
       probeTlasObjects_(createBuffer(ctx, arrayBytes<uint32_t>(scene.objects.size()), kStorage, MemoryUse::Upload)),
+      probeSize_(probeSize),
+      probeTiles_(createBuffer(ctx, arrayBytes<uint32_t>(probeUsesTiles(scene) ? probeTileLayout(scene, probeSize).words() : 1),
+                               kStorage, MemoryUse::Upload)),
       env_(loadEnvironment(ctx, runner, scene.environment)),
       textures_(ctx, runner, scene),
       brdf_(ctx, runner) {
@@ -146,7 +150,8 @@ SceneGpu::SceneGpu(const Context& ctx, CommandRunner& runner, const Scene& scene
             Bind::buf(PRISM_BIND_MATERIAL_TEXTURES, materialTextures_.buffer),
             Bind::sampled(PRISM_BIND_BRDF_LUT, brdf_.image().view, brdf_.sampler()),
             Bind::buf(PRISM_BIND_TLAS, tlas_.buffer), Bind::buf(PRISM_BIND_TLAS_OBJECTS, tlasObjects_.buffer)};
-  probeBinds_ = binds_;
+  std::copy(binds_.begin(), binds_.end(), probeBinds_.begin());
+  probeBinds_[15] = Bind::buf(PRISM_BIND_PROBE_TILES, probeTiles_.buffer);
   probeBinds_[1] = Bind::buf(PRISM_BIND_FRAME, probeFrame_.buffer);
   probeBinds_[2] = Bind::buf(PRISM_BIND_OBJECTS, probeObjects_.buffer);
   if (walksTopLevel(scene)) {  // the probe's own top level, at the probe's time
@@ -163,6 +168,9 @@ void SceneGpu::updateProbeState(const Scene& scene, double time) {
   writeTlas(scene, time, probeTlas_, probeTlasObjects_);
   gpu::FrameUniforms u = uniforms_;
   u.probe = glm::vec4(probePosition(scene, time), u.probe.w);
+  if (probeUsesTiles(scene))
+    writeProbeTiles(scene, time, glm::vec3(u.probe), probeSize_,
+                    std::span(static_cast<uint32_t*>(probeTiles_.mapped), probeTileLayout(scene, probeSize_).words()));
   u.env.y = float(time);
   u.counts.w = 0u;  // (the probe is never inside what it sees: the hero is left out of it)
   std::memcpy(probeFrame_.mapped, &u, sizeof(u));

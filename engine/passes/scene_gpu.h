@@ -38,7 +38,8 @@ bool sceneFitsUniformBlocks(const Context& ctx, const TraceFeatures& features);
 
 class SceneGpu {
  public:
-  SceneGpu(const Context& ctx, CommandRunner& runner, const Scene& scene);
+  // `probeSize`: the probe's faces (texels a side), for its tiles (probe_tiles.h).
+  SceneGpu(const Context& ctx, CommandRunner& runner, const Scene& scene, uint32_t probeSize);
 
   // Writes the state of the scene at `time` (objects animated) with the given camera matrices and
   // image size (pixels); `probeTime` is when the probe being shaded with was captured (where it stood).
@@ -46,7 +47,7 @@ class SceneGpu {
   void update(const Scene& scene, double time, const glm::mat4& view, const glm::mat4& proj, const glm::vec3& eye,
               glm::vec2 image, uint32_t probeSize, uint32_t probeLevels, double probeTime, int inside = -1);
   // The scene as the probe render sees it, at `time` (a time-sliced probe renders all faces of a
-  // cycle at its first frame's time): probeBinds() read it. Call after update().
+  // cycle at its first frame's time), its tiles' objects included: probeBinds() read it. Call after update().
   void updateProbeState(const Scene& scene, double time);
   std::span<const Bind> probeBinds() const { return probeBinds_; }
 
@@ -62,11 +63,15 @@ class SceneGpu {
   Buffer frame_, objects_, materials_, materialTextures_, lights_, envSH_, probeFrame_, probeObjects_, vertices_, triangles_, nodes_;
   // The top level over the objects (ObjectBvh) at the frame's time and at the probe's: nodes, object indices.
   Buffer tlas_, tlasObjects_, probeTlas_, probeTlasObjects_;
+  // The probe's tiles' objects (probe_tiles.h), rewritten with the probe's state.
+  uint32_t probeSize_;
+  Buffer probeTiles_;
   EnvironmentMap env_;
   MaterialTextures textures_;
   BrdfTable brdf_;
   gpu::FrameUniforms uniforms_{};
-  std::array<Bind, 15> binds_, probeBinds_;
+  std::array<Bind, 15> binds_;
+  std::array<Bind, 16> probeBinds_;
 };
 
 }  // namespace prism

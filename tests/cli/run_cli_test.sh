@@ -42,6 +42,9 @@ case $case_name in
     "$prism" capture --frames 4 "${small[@]}" --out "$work/a.png" >/dev/null
     "$prism" capture --frames 4 "${small[@]}" --out "$work/b.png" >/dev/null
     idiff -fail 0 -failpercent 0 "$work/a.png" "$work/b.png" >/dev/null || fail "two identical runs differ"
+    # The probe's rays testing every object instead of their tile's (the probe's tiles are conservative).
+    "$prism" capture --frames 4 "${small[@]}" --no-probe-tiles --out "$work/untiled.png" >/dev/null
+    idiff -fail 0 -failpercent 0 "$work/a.png" "$work/untiled.png" >/dev/null || fail "--no-probe-tiles changed the image"
     "$prism" capture --frames 60 "${small[@]}" --out "$work/c.png" >/dev/null
     if idiff "$work/a.png" "$work/c.png" >/dev/null; then fail "frame 60 equals frame 4: nothing animated"; fi
     ;;

@@ -4,11 +4,14 @@
 // a probe that sees nothing but the environment.
 #include <algorithm>
 #include <cmath>
+#include <random>
 #include <string>
+#include <tuple>
 
 #include "frame/renderer.h"
 #include "gpu/gpu_test.h"
 #include "io/paths.h"
+#include "passes/probe_tiles.h"
 #include "scene/scene.h"
 #include "vk/transfer.h"
 
@@ -18,12 +21,15 @@ namespace {
 
 // The probe's level 0, all six faces, after `frames` frames of 1/60 s from t = 0.25 s.
 std::vector<prism::ImageData> probeAfter(const prism::Context& ctx, prism::CommandRunner& runner, const prism::Scene& scene,
-                                         prism::ProbePass::Phases phases, uint32_t frames, uint32_t* rows = nullptr) {
+                                         prism::ProbePass::Phases phases, uint32_t frames, uint32_t* rows = nullptr,
+                                         bool tiles = true, bool* tiled = nullptr) {
   prism::RenderSettings s;
   s.width = 64;
   s.height = 36;
   s.probePhases = phases;
+  s.probeTiles = tiles;
   prism::Renderer r(ctx, scene, s);
+  if (tiled) *tiled = r.probe().tiles();
   for (uint32_t i = 0; i < frames; ++i) r.renderFrame(0.25 + i / 60.0, prism::TimingClock::Timestamps);
   std::vector<prism::ImageData> faces;
   for (uint32_t face = 0; face < 6; ++face)
@@ -54,13 +60,17 @@ TEST_F(GpuTest, ProbeRaysFirstThenItsHitsGiveTheOnePassProbe) {
   prism::Scene empty = scenes.front().second;  // the hero alone: the probe sees the environment only
   empty.objects.resize(1);
   scenes.emplace_back("the hero alone", empty);
-  // Auto: two phases where the rays test the objects in turn, one where they walk the top level.
-  for (const auto& [name, phases] : {std::pair{"dynamic", prism::ProbePass::Phases::TraceThenShadeHits},
-                                     std::pair{"twelve spheres", prism::ProbePass::Phases::OnePass}}) {
+  // Auto: two phases where the rays test their tile's objects or the objects in turn, one where
+  // they walk the top level.
+  for (const auto& [name, tiles, phases] : {std::tuple{"dynamic", true, prism::ProbePass::Phases::TraceThenShadeHits},
+                                            std::tuple{"twelve spheres", true, prism::ProbePass::Phases::TraceThenShadeHits},
+                                            std::tuple{"twelve spheres", false, prism::ProbePass::Phases::OnePass}}) {
     const auto it = std::find_if(scenes.begin(), scenes.end(), [&](const auto& s) { return s.first == name; });
     ASSERT_NE(it, scenes.end());
-    prism::Renderer r(*ctx, it->second, {64, 36});
-    EXPECT_EQ(r.probe().phases(), phases) << name;
+    prism::RenderSettings settings{64, 36};
+    settings.probeTiles = tiles;
+    prism::Renderer r(*ctx, it->second, settings);
+    EXPECT_EQ(r.probe().phases(), phases) << name << (tiles ? "" : ", tiles off");
   }
   for (const auto& [name, scene] : scenes) {
     SCOPED_TRACE(name);
@@ -84,5 +94,81 @@ TEST_F(GpuTest, ProbeRaysFirstThenItsHitsGiveTheOnePassProbe) {
     else
       EXPECT_EQ(rows, 0u);
     EXPECT_LT(rows, uint32_t(texels / 8));
+  }
+}
+
+namespace {
+// Forty objects of every shape round the probe, near and far, some across the faces' edges and
+// corners, one around the probe itself, half of them moving, one sphere half covering (BLEND: the
+// rays go on through it), and Spot.
+prism::Scene crowdAroundTheProbe(int probeSize) {
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+  std::string objects = R"({"type": "sphere", "center": [0, 0, 0], "radius": 0.5, "material": "glass", "hero": true},
+      {"type": "sphere", "center": [0.3, 0.2, 0], "radius": 3, "material": "veil"},
+      {"type": "mesh", "file": ")" + (prism::assetDirectory() / "meshes" / "spot" / "spot_triangulated.obj").string() +
+                        R"(", "position": [0, -0.5, 2.5], "rotation": [0, 140, 0], "material": "red"})";
+  const char* shapes[] = {"sphere", "box", "plane"};
+  for (int k = 0; k < 40; ++k) {
+    glm::vec3 d(u(rng), u(rng), u(rng));
+    if (k % 6 == 0) d = glm::vec3(1.0f, 1.0f, 0.02f * u(rng));  // along an edge
+    if (k % 9 == 0) d = glm::vec3(-1.0f, 1.0f, -1.0f);          // at a corner
+    const glm::vec3 c = (0.8f + 5.0f * std::abs(u(rng))) * glm::normalize(d);
+    const float r = 0.1f + 0.4f * std::abs(u(rng));
+    char buf[320];
+    const std::string shape = shapes[k % 3];
+    std::snprintf(buf, sizeof buf, R"(, {"type": "%s", "center": [%.4f, %.4f, %.4f], %s, "material": "%s"%s})", shape.c_str(), c.x, c.y, c.z,
+                  shape == "sphere" ? ("\"radius\": " + std::to_string(r)).c_str()
+                  : shape == "box"  ? ("\"halfExtents\": [" + std::to_string(r) + ", " + std::to_string(0.6f * r) + ", " + std::to_string(1.3f * r) + "]").c_str()
+                                    : ("\"size\": [" + std::to_string(2 * r) + ", " + std::to_string(3 * r) + "], \"normal\": [0.3, 1, 0.2]").c_str(),
+                  k % 2 ? "red" : "lamp", k % 4 == 1 ? R"(, "animation": {"orbit": {"center": [0, 0, 0], "axis": [0.2, 1, 0], "period": 5}})" : "");
+    objects += buf;
+  }
+  prism::Scene scene = prism::parseScene(R"({"camera": {"position": [0, 1, 6], "target": [0, 0, 0]},
+      "environment": {"file": ")" + (prism::assetDirectory() / "env" / "studio_small_03_1k.hdr").string() + R"("},
+      "materials": {"glass": {"roughness": 0, "ior": 1.5, "transmission": 1}, "red": {"baseColor": [0.8, 0.1, 0.1], "roughness": 0.4},
+                    "lamp": {"baseColor": [0, 0, 0], "emissive": [3, 2, 1]}, "veil": {"baseColor": [0.2, 0.9, 0.3], "roughness": 0.3}},
+      "objects": [)" + objects + R"(],
+      "lights": [{"type": "directional", "direction": [-0.3, -1, -0.2]}], "probe": {"size": )" + std::to_string(probeSize) + "}}",
+                                         "test", ".");
+  for (prism::Material& m : scene.materials)
+    if (m.name == "veil") {
+      m.alphaMode = prism::Material::AlphaMode::Blend;
+      m.alpha = 0.5f;
+    }
+  return scene;
+}
+}  // namespace
+
+TEST_F(GpuTest, ProbeRaysTestingTheirTilesObjectsGiveTheProbeOfEveryObject) {
+  // The tiles list each object conservatively (engine/passes/probe_tiles.h): every texel of the
+  // probe is the same to the bit as where the rays test every object (the loop a shape) or walk the
+  // top level, radiance and distance, after frames that move objects, in either phase, on the
+  // shipped scenes and on a crowd of every shape, at sizes whose faces end inside a tile.
+  std::vector<std::pair<std::string, prism::Scene>> scenes = prism::test::shippedScenes();
+  scenes.emplace_back("crowd, 20^2", crowdAroundTheProbe(20));
+  scenes.emplace_back("crowd, 64^2", crowdAroundTheProbe(64));
+  prism::Scene sliced = crowdAroundTheProbe(32);
+  sliced.probe.update = prism::ProbeSettings::Update::TimeSliced;
+  sliced.probe.facesPerFrame = 3;
+  scenes.emplace_back("crowd, time-sliced", sliced);
+  for (const auto& [name, scene] : scenes) {
+    if (!prism::probeUsesTiles(scene)) continue;  // (the hero alone: the classic scene)
+    for (prism::ProbePass::Phases phases : {prism::ProbePass::Phases::TraceThenShadeHits, prism::ProbePass::Phases::OnePass}) {
+      SCOPED_TRACE(name + (phases == prism::ProbePass::Phases::OnePass ? ", one pass" : ", rays first"));
+      bool tiled = false, untiled = true;
+      const auto with = probeAfter(*ctx, *runner, scene, phases, 3, nullptr, true, &tiled);
+      const auto without = probeAfter(*ctx, *runner, scene, phases, 3, nullptr, false, &untiled);
+      EXPECT_TRUE(tiled);
+      EXPECT_FALSE(untiled);
+      size_t differ = 0, hits = 0;
+      for (uint32_t face = 0; face < 6; ++face) {
+        ASSERT_EQ(with[face].pixels.size(), without[face].pixels.size());
+        for (size_t i = 0; i < with[face].pixels.size(); ++i) differ += with[face].pixels[i] != without[face].pixels[i];
+        for (size_t i = 3; i < with[face].pixels.size(); i += 4) hits += with[face].pixels[i] < float(PRISM_MISS_DISTANCE);
+      }
+      EXPECT_EQ(differ, 0u);
+      EXPECT_GT(hits, 0u);
+    }
   }
 }

@@ -1,0 +1,110 @@
+// The probe's tiles (engine/passes/probe_tiles.h): every ray from the probe through a texel centre
+// that meets an object's ball lies in the texels listed for it (conservative), and the listing is
+// not much wider than what the rays meet (tight enough to be worth it).
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "cube_map.h"
+#include "passes/probe_tiles.h"
+#include "scene/scene.h"
+#include "shared.h"
+
+namespace {
+using prism::TexelRect;
+
+// Whether the ray from the origin along d (unit) meets the ball (centre c, radius r) at t > 0.
+bool meets(glm::dvec3 d, glm::dvec3 c, double r) {
+  const double b = glm::dot(c, d), cc = glm::dot(c, c) - r * r;
+  if (cc <= 0.0) return true;  // the origin inside
+  return b > 0.0 && b * b - cc >= 0.0;
+}
+
+glm::dvec3 texelRay(uint32_t face, int x, int y, uint32_t n) {
+  return glm::dvec3(glm::normalize(prism::gpu::cubeDirection(face, (glm::vec2(x, y) + 0.5f) / float(n))));
+}
+
+void expectConservative(glm::vec4 ball, glm::vec3 probe, uint32_t n, int& met) {
+  const glm::dvec3 c = glm::dvec3(glm::vec3(ball)) - glm::dvec3(probe);
+  for (uint32_t face = 0; face < 6; ++face) {
+    const TexelRect rect = prism::ballTexels(ball, probe, face, n);
+    for (int y = 0; y < int(n); ++y)
+      for (int x = 0; x < int(n); ++x) {
+        if (!meets(texelRay(face, x, y, n), c, ball.w)) continue;
+        ++met;
+        const bool inside = !rect.empty() && x >= rect.x0 && x <= rect.x1 && y >= rect.y0 && y <= rect.y1;
+        ASSERT_TRUE(inside) << "ball (" << ball.x << ", " << ball.y << ", " << ball.z << ") r " << ball.w << " face " << face
+                            << " texel " << x << ", " << y << " of " << n << " is met but not listed";
+      }
+  }
+}
+}  // namespace
+
+TEST(ProbeTiles, EveryTexelWhoseRayMeetsABallIsListed) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> u(-1.0f, 1.0f), unit(0.0f, 1.0f);
+  int met = 0;
+  for (uint32_t n : {5u, 16u, 37u}) {
+    for (int k = 0; k < 300; ++k) {
+      // Near and far, small and large, some around the probe, some across faces' edges.
+      const glm::vec3 probe(u(rng), u(rng), u(rng));
+      const float distance = k % 5 == 0 ? 0.5f * unit(rng) : 0.5f + 20.0f * unit(rng) * unit(rng);
+      glm::vec3 dir(u(rng), u(rng), u(rng));
+      if (k % 7 == 0) dir = glm::vec3(1.0f, 1.0f, u(rng) * 0.05f);  // near an edge of two faces
+      if (k % 11 == 0) dir = glm::vec3(1.0f, 1.0f, 1.0f);           // at a corner of three
+      const glm::vec3 c = probe + distance * glm::normalize(dir);
+      const float r = (k % 3 == 0 ? 0.02f : 0.3f) * (0.1f + 2.0f * unit(rng)) * std::max(distance, 0.1f);
+      expectConservative(glm::vec4(c, r), probe, n, met);
+      if (HasFatalFailure()) return;
+    }
+  }
+  EXPECT_GT(met, 100000);  // (the rays that meet a ball: the test tests something)
+}
+
+TEST(ProbeTiles, ABallFarInsideAFaceIsListedForLittleMoreThanTheTexelsItCovers) {
+  // A ball of angular radius 0.1 straight ahead on +Z, 2 units away: it covers a disk of about
+  // 0.2 n face units across; the listing is its bounding square and a texel each side.
+  const uint32_t n = 128;
+  const glm::vec4 ball(0.0f, 0.0f, 2.0f, 2.0f * std::sin(0.1f));
+  const TexelRect rect = prism::ballTexels(ball, glm::vec3(0.0f), 4, n);
+  const double half = std::tan(0.1) * 0.5 * n;  // texels from the centre to the cone's edge
+  EXPECT_NEAR(rect.x1 - rect.x0 + 1, 2.0 * half + 2.0, 2.5);
+  EXPECT_NEAR(rect.y1 - rect.y0 + 1, 2.0 * half + 2.0, 2.5);
+  for (uint32_t face : {0u, 1u, 2u, 3u, 5u}) EXPECT_TRUE(prism::ballTexels(ball, glm::vec3(0.0f), face, n).empty()) << face;
+}
+
+TEST(ProbeTiles, TheBufferListsTheObjectsByShapeWithoutTheHeroAndSetsTheirTiles) {
+  const prism::Scene scene = prism::parseScene(R"({
+    "environment": {"color": [1, 1, 1]},
+    "materials": {"m": {"baseColor": [0.5, 0.5, 0.5]}},
+    "objects": [
+      {"type": "box", "center": [0, 0, 5], "halfExtents": [0.2, 0.2, 0.2], "material": "m"},
+      {"type": "sphere", "center": [0, 0, 0], "radius": 1, "material": "m", "hero": true},
+      {"type": "sphere", "center": [5, 0, 0], "radius": 0.3, "material": "m"}
+    ],
+    "probe": {"size": 32, "position": [0, 0, 0]}})", "tiles", std::filesystem::path("/"));
+  ASSERT_TRUE(prism::probeUsesTiles(scene));
+  const prism::ProbeTileLayout l = prism::probeTileLayout(scene, 32);
+  EXPECT_EQ(l.tileSide, uint32_t(PRISM_PROBE_TILE_SIDE(32u)));
+  EXPECT_EQ(l.tilesPerSide, 4u);
+  EXPECT_EQ(l.entries, 2u);
+  EXPECT_EQ(l.wordsPerTile, 1u);
+  std::vector<uint32_t> words(l.words(), 0xdeadbeefu);
+  prism::writeProbeTiles(scene, 0.0, glm::vec3(0.0f), 32, words);
+  // Ends: spheres, boxes, planes, meshes; the list: the sphere (object 2), then the box (object 0).
+  EXPECT_EQ(words[PRISM_OBJECT_SPHERE], 1u);
+  EXPECT_EQ(words[PRISM_OBJECT_BOX], 2u);
+  EXPECT_EQ(words[PRISM_OBJECT_PLANE], 2u);
+  EXPECT_EQ(words[PRISM_OBJECT_MESH], 2u);
+  EXPECT_EQ(words[4], 2u);
+  EXPECT_EQ(words[5], 0u);
+  // The sphere straight along +X lies in the centre tiles of face 0 only; the box along +Z in face 4's.
+  auto bits = [&](uint32_t face, uint32_t tx, uint32_t ty) { return words[4 + 2 + (face * 4 + ty) * 4 + tx]; };
+  for (uint32_t face = 0; face < 6; ++face)
+    for (uint32_t ty = 0; ty < 4; ++ty)
+      for (uint32_t tx = 0; tx < 4; ++tx) {
+        const bool centre = (tx == 1 || tx == 2) && (ty == 1 || ty == 2);
+        const uint32_t expected = centre && face == 0 ? 1u : centre && face == 4 ? 2u : 0u;
+        EXPECT_EQ(bits(face, tx, ty), expected) << "face " << face << " tile " << tx << ", " << ty;
+      }
+}
