@@ -5,6 +5,15 @@
 // RGBA32F: a 69 000 sun survives unclamped (fp16 stops at 65 504), and so does the distance.
 // The body of probe_render.comp and of probe_render_uniform.comp (the objects read as a uniform
 // block, trace.glsl: PRISM_UNIFORM_OBJECTS).
+#include "shared.h"
+// What runs (PRISM_PROBE_*, ProbePass::Phases). llvmpipe runs all of a shader's code for every
+// SIMD block of lanes, whatever the lanes take: a block of texels whose rays all miss paid for the
+// shading of a hit (direct light and its shadow ray, SH, the environment) as much as one that hit
+// (docs/BENCHMARKS.md). So the rays go first alone, the misses are written there, and only the rows
+// with a hit are shaded, in a second dispatch: the same rows of texels in the same lanes, so the
+// same values.
+// (Declared before the scene: trace.glsl's traceAlong reads it.)
+layout(constant_id = 0) const uint kProbePhase = PRISM_PROBE_ONE_PASS;
 #define PRISM_PROBE_TILES 1  // (trace.glsl: its rays test their tile's objects, with constant 11)
 #include "scene.glsl"
 
@@ -12,13 +21,6 @@ layout(local_size_x = PRISM_PROBE_GROUP, local_size_y = PRISM_PROBE_GROUP, local
 layout(binding = PRISM_BIND_TARGET, rgba32f) uniform writeonly image2DArray probeOut;
 layout(push_constant) uniform PushBlock { ProbePush pc; };
 
-// What runs (PRISM_PROBE_*, ProbePass::Phases). llvmpipe runs all of a shader's code for every
-// SIMD block of lanes, whatever the lanes take: a block of texels whose rays all miss paid for the
-// shading of a hit (direct light and its shadow ray, SH, the environment) as much as one that hit
-// (docs/BENCHMARKS.md). So the rays go first alone, the misses are written there, and only the rows
-// with a hit are shaded, in a second dispatch: the same rows of texels in the same lanes, so the
-// same values.
-layout(constant_id = 0) const uint kProbePhase = PRISM_PROBE_ONE_PASS;
 // The rows with a hit, written by PRISM_PROBE_TRACE, read by PRISM_PROBE_SHADE_ROWS: the head is
 // the second dispatch's VkDispatchIndirectCommand (x: its groups, PRISM_PROBE_GROUP rows each),
 // then the count of rows; `rows` holds first the list, each row its group's x and y (11 bits each),

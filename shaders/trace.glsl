@@ -408,10 +408,13 @@ float traceScene(vec3 origin, vec3 dir, bool skipHero, out SurfaceHit hit) {
 uint gProbeTile = 0u;  // the tile of the probe texel being rendered (probe_render.glsl sets it)
 #endif
 // traceScene for a ray along a probe texel's direction (radianceAlong's): with the probe's tiles,
-// its tile's objects alone (skipHero must then be true: the hero is in no tile).
+// its tile's objects alone (skipHero must then be true: the hero is in no tile). But for the probe
+// render's second phase where its scene is small enough for a loop a shape (no top level): that
+// phase's rays are the hits' rows alone, and there the loop was faster, and the tiles' loops were
+// slower than the loop in a scene without shadows (1.7x the phase; measured, docs/BENCHMARKS.md).
 float traceAlong(vec3 origin, vec3 dir, bool skipHero, out SurfaceHit hit) {
 #ifdef PRISM_PROBE_TILES
-  if (kProbeTiles) {
+  if (kProbeTiles && (kTopLevel || kProbePhase != PRISM_PROBE_SHADE_ROWS)) {
     uint bestObject;
     const RayHit best = nearestInTile(gProbeTile, origin, dir, bestObject);
     return surfaceOf(bestObject, best, 0u, origin, dir, hit);
