@@ -67,7 +67,10 @@ std::vector<ObjectBenchRow> runObjectBench(const ObjectBenchOptions& options) {
   std::vector<ObjectBenchRow> rows;
   for (uint32_t n : options.quick ? std::vector<uint32_t>{1, 8, 32} : std::vector<uint32_t>{1, 8, 32, 128}) {
     const std::filesystem::path file = dir / ("objects_" + std::to_string(n) + ".json");
-    writeTextAtomically(file, "the bench's scene", objectScene(n, env));
+    // The environment relative to the scene's folder (a scene's paths are resolved from there), so
+    // that the scenes written into docs/bench load in any clone.
+    const std::filesystem::path relative = std::filesystem::absolute(env).lexically_relative(std::filesystem::absolute(dir));
+    writeTextAtomically(file, "the bench's scene", objectScene(n, relative.empty() ? env : relative));
     const Scene scene = loadScene(file);
     RenderSettings settings;
     settings.width = w;
