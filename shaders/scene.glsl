@@ -390,6 +390,14 @@ vec3 lightThrough(vec3 p, vec3 L, float maxT, bool skipHero) {
   return pass;
 }
 
+// The kinds of light the scene has (specialization constant 12, TraceFeatures::lightKinds): bit
+// 1 << PRISM_LIGHT_* each. The code of a kind it lacks is left out (llvmpipe would run a point
+// light's falloff and a spot's cone for a directional light too, masked).
+layout(constant_id = 12) const uint kLightKinds = 7u;
+const bool kDirectionalLights = (kLightKinds & (1u << PRISM_LIGHT_DIRECTIONAL)) != 0u;
+const bool kPositionedLights = (kLightKinds & ~(1u << PRISM_LIGHT_DIRECTIONAL)) != 0u;
+const bool kSpotLights = (kLightKinds & (1u << PRISM_LIGHT_SPOT)) != 0u;
+
 // Direct lighting from the scene's lights at point p with normal N seen from V (all world space),
 // shadowed (lightThrough; skipHero: as the probe sees the scene), through the material model s.
 vec3 directLighting(GpuMaterial m, SurfaceModel s, vec3 p, vec3 N, vec3 V, bool skipHero) {
@@ -406,7 +414,7 @@ vec3 directLighting(GpuMaterial m, SurfaceModel s, vec3 p, vec3 N, vec3 V, bool 
     vec3 L;
     vec3 radiance = light.color.rgb;
     float distance = kNoHit;
-    if (uint(light.position.w) == PRISM_LIGHT_DIRECTIONAL) {
+    if (kDirectionalLights && (!kPositionedLights || uint(light.position.w) == PRISM_LIGHT_DIRECTIONAL)) {
       L = -normalize(light.position.xyz);
     } else {
       vec3 d = light.position.xyz - p;
@@ -414,7 +422,7 @@ vec3 directLighting(GpuMaterial m, SurfaceModel s, vec3 p, vec3 N, vec3 V, bool 
       L = d * inversesqrt(d2);
       radiance /= d2;
       distance = sqrt(d2);
-      if (uint(light.position.w) == PRISM_LIGHT_SPOT) {
+      if (kSpotLights && uint(light.position.w) == PRISM_LIGHT_SPOT) {
         // KHR_lights_punctual's cone: full inside the inner angle, none outside the outer, the
         // square of a linear ramp between (in the cosine).
         float t = saturate((dot(-L, light.spot.xyz) - light.spot.w) / max(light.color.a - light.spot.w, 1e-4));

@@ -93,7 +93,14 @@ TraceFeatures traceFeatures(const Scene& scene, bool skipHero, bool shadows) {
   }
   return {shapeMask(scene, skipHero), sceneReadsSurfaceData(scene), sceneHasCoverage(scene), shadows && !scene.lights.empty(),
           specular, transmission, walksTopLevel(scene), uint32_t(scene.objects.size()), uint32_t(scene.lights.size()),
-          uint32_t(scene.materials.size()), skipHero && probeUsesTiles(scene)};
+          uint32_t(scene.materials.size()), skipHero && probeUsesTiles(scene), lightKinds(scene)};
+}
+
+uint32_t lightKinds(const Scene& scene) {
+  uint32_t kinds = 0;
+  for (const Light& l : scene.lights)
+    kinds |= 1u << (l.type == Light::Type::Directional ? PRISM_LIGHT_DIRECTIONAL : l.type == Light::Type::Spot ? PRISM_LIGHT_SPOT : PRISM_LIGHT_POINT);
+  return kinds;
 }
 
 bool sceneFitsUniformBlocks(const Context& ctx, const TraceFeatures& features) {

@@ -27,6 +27,8 @@ bool walksTopLevel(const Scene& scene);
 // The features a tracer of the scene meets (skipHero: the probe's, which leaves the hero out);
 // shadows only where there are lights to cast them.
 TraceFeatures traceFeatures(const Scene& scene, bool skipHero, bool shadows);
+// The kinds of light the scene has, bit 1 << PRISM_LIGHT_* each (TraceFeatures::lightKinds; 0: none).
+uint32_t lightKinds(const Scene& scene);
 
 // Whether the scene's objects, lights and materials (their counts in `features`) each fit one
 // uniform block on this device (maxUniformBufferRange; a scene needs at least one object): the

@@ -443,7 +443,8 @@ void ShadePass::prepare(const Scene& scene, const ShadingOptions& options, int i
                          (v & PRISM_VARIANT_SPECULAR) || (rays && features.specular) ? 1u : 0u,
                          rays && features.transmission ? 1u : 0u,  // (what traced lookups meet: scene.glsl's shadeProbeHit)
                          features.topLevel ? 1u : 0u,
-                         uniform ? features.objectCount : 1u, features.lightCount, std::max(features.materialCount, 1u)}};
+                         uniform ? features.objectCount : 1u, features.lightCount, std::max(features.materialCount, 1u),
+                         0u /* (the probe's tiles: constant 11) */, features.lightKinds}};
     const bool maps = (v & PRISM_VARIANT_SHADOW_MAP) != 0;
     const Shader& fragment = uniform ? (maps ? fragmentMapUniform_ : fragmentUniform_) : (maps ? fragmentMap_ : fragment_);
     variants_.emplace(key, createGraphicsProgram(ctx_, vertex_, fragment, state, sizeof(gpu::DrawPush)));
