@@ -355,23 +355,44 @@ float shadowMapVisibility(uint firstView, vec3 p, vec3 N, vec3 toLight) {
 }
 #endif
 
+// The kinds of light the scene has (specialization constant 12, TraceFeatures::lightKinds): bit
+// 1 << PRISM_LIGHT_* each. The code of a kind it lacks is left out (llvmpipe would run a point
+// light's falloff and a spot's cone for a directional light too, masked).
+layout(constant_id = 12) const uint kLightKinds = 7u;
+const bool kDirectionalLights = (kLightKinds & (1u << PRISM_LIGHT_DIRECTIONAL)) != 0u;
+const bool kPositionedLights = (kLightKinds & ~(1u << PRISM_LIGHT_DIRECTIONAL)) != 0u;
+const bool kSpotLights = (kLightKinds & (1u << PRISM_LIGHT_SPOT)) != 0u;
+
 // What of a light's radiance reaches p from direction L (unit) over the distance maxT: all of it
 // without shadows; else what the surfaces in between let through, up to PRISM_COVERAGE_LAYERS of
 // them: what a surface does not cover (coverage), and of what it covers, the transmitted part
 // ((1 - metallic) transmission) through each interface, 1 - F (exact dielectric Fresnel at the
 // angle on the air side, as through a slab with parallel faces, whose two crossings reflect alike),
 // tinted by the base colour on the way in, Beer-Lambert on the way out. No refraction: the shadow
-// ray keeps its direction (no caustics). skipHero leaves out the probe's owner.
-vec3 lightThrough(vec3 p, vec3 L, float maxT, bool skipHero) {
+// ray keeps its direction (no caustics). skipHero leaves out the probe's owner. `light`: its index
+// (a directional light's shadow rays test their grid cell's objects: kShadowGrids).
+vec3 lightThrough(vec3 p, vec3 L, float maxT, bool skipHero, uint light) {
   if (!kShadows) return vec3(1.0);
+  // With the grids every directional light has one (maxT: kNoHit); without positioned lights the
+  // other path is left out of the code.
+  const bool grid = kShadowGrids && (!kPositionedLights || maxT >= kNoHit);
+  const uint cell = grid ? shadowCellOf(light, p) : 0u;
+  if (grid && cell == kOffTheGrid) return vec3(1.0);
   vec3 pass = vec3(1.0);
   for (int layer = 0; layer < PRISM_COVERAGE_LAYERS; ++layer) {
     SurfaceHit h;
+    float t;
+    if (grid) {
+      uint object;
+      const RayHit nearest = nearestInShadowCell(cell, p, L, skipHero, object);
+      t = surfaceOf(object, nearest, 0u, p, L, h);
+    } else {
 #ifdef PRISM_DRAW_CASTERS
-    float t = traceCasters(p, L, skipHero, h);  // (the shading pass: its draw's casters)
+      t = traceCasters(p, L, skipHero, h);  // (the shading pass: its draw's casters)
 #else
-    float t = traceScene(p, L, skipHero, h);
+      t = traceScene(p, L, skipHero, h);
 #endif
+    }
     if (t >= maxT) return pass;
     GpuMaterial m = texturedMaterialAt(materials[h.material], h, 0.0, L);
     float a = coverage(m);
@@ -389,14 +410,6 @@ vec3 lightThrough(vec3 p, vec3 L, float maxT, bool skipHero) {
   }
   return pass;
 }
-
-// The kinds of light the scene has (specialization constant 12, TraceFeatures::lightKinds): bit
-// 1 << PRISM_LIGHT_* each. The code of a kind it lacks is left out (llvmpipe would run a point
-// light's falloff and a spot's cone for a directional light too, masked).
-layout(constant_id = 12) const uint kLightKinds = 7u;
-const bool kDirectionalLights = (kLightKinds & (1u << PRISM_LIGHT_DIRECTIONAL)) != 0u;
-const bool kPositionedLights = (kLightKinds & ~(1u << PRISM_LIGHT_DIRECTIONAL)) != 0u;
-const bool kSpotLights = (kLightKinds & (1u << PRISM_LIGHT_SPOT)) != 0u;
 
 // Direct lighting from the scene's lights at point p with normal N seen from V (all world space),
 // shadowed (lightThrough; skipHero: as the probe sees the scene), through the material model s.
@@ -437,7 +450,7 @@ vec3 directLighting(GpuMaterial m, SurfaceModel s, vec3 p, vec3 N, vec3 V, bool 
     if (kShadowsOn == PRISM_SHADOWS_MAP) radiance *= shadowMapVisibility(view, p, N, light.position.xyz - p);
 #else
     if (NdotL <= 0.0) continue;
-    radiance *= lightThrough(p, L, distance, skipHero);
+    radiance *= lightThrough(p, L, distance, skipHero, i);
 #endif
     vec3 H = normalize(L + V);
     float NdotH = saturate(dot(N, H));

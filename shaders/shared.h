@@ -97,6 +97,7 @@ using uint = std::uint32_t;
 #define PRISM_BIND_LOOP_BUDGET 33  // uvec4, x: the pass's invocations whose loops ran out of the device's budget (loop_budget.glsl; LoopBudgetCount) (storage buffer)
 #define PRISM_BIND_PROBE_ROWS 34   // ProbeRows: the probe render's rows of texels whose rays hit something (storage buffer; its head the second dispatch's indirect arguments)
 #define PRISM_BIND_PROBE_TILES 35  // the objects each tile of the probe's faces may see (storage buffer, rewritten with the probe's state; ProbeTiles below)
+#define PRISM_BIND_SHADOW_GRIDS 36  // the objects each cell of a directional light's grid may shadow (storage buffer, rewritten each frame; shadow grids below)
 
 // Prefilter methods (prefilter.comp's specialization constant 0).
 #define PRISM_PREFILTER_MIRROR 0u      // level 0: one fetch per texel, no filtering
@@ -173,6 +174,19 @@ using uint = std::uint32_t;
 // For scenes of at most PRISM_PROBE_TILE_OBJECTS objects (beyond, the rays walk the top level).
 #define PRISM_PROBE_TILE_SIDE(n) (PRISM_PROBE_GROUP * (((n) + 255u) / 256u))
 #define PRISM_PROBE_TILE_OBJECTS 1024u
+// A directional light's shadow grid (engine/passes/shadow_grids.h): its shadow rays are parallel, so
+// an object can only stop those whose line passes through its bounding ball, whose projection on a
+// plane across the light is a disk. Where the rays walk the top level (more than PRISM_FLAT_OBJECTS
+// objects, at most PRISM_PROBE_TILE_OBJECTS), each directional light gets a square grid of
+// PRISM_SHADOW_GRID cells a side on that plane, over the disks of all objects, and each cell lists
+// the disks that reach into it; a shadow ray tests its cell's objects alone, a loop a shape. The
+// buffer (uint words): the four shapes' ends in the object list, that list (every object, by shape,
+// by index within a shape), then a head per light of the scene (PRISM_SHADOW_GRID_HEAD words: the
+// plane's axes u and v, each with the grid's first coordinate on it, as float bits, then the cells
+// per world unit and 1 where the light has a grid), then per light with a grid its cells (row by
+// row along v, each a bit per entry of the list, W = ceil(entries / 32) words).
+#define PRISM_SHADOW_GRID 32u
+#define PRISM_SHADOW_GRID_HEAD 12u
 
 // Rays start this far (world units) from their origin: no self-hits at t = 0.
 #define PRISM_RAY_TMIN 1e-4

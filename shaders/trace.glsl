@@ -336,6 +336,71 @@ RayHit nearestHit(vec3 origin, vec3 dir, bool skipHero, out uint bestObject) {
   return best;
 }
 
+// A function NAME that tests the objects of shape `type` (a constant) listed in BLOCK (a buffer of
+// words: the list of objects by shape, then bits, a bit an entry of it; the probe's tiles, the
+// shadow grids), the list's entries first .. end - 1 whose bits are set in the bits at
+// words[bitsAt], each with that shape's code alone (meshes as nearestOfShape). skipHero leaves out
+// the probe's owner.
+#define PRISM_NEAREST_OF_LISTED(NAME, BLOCK)                                                                              \
+  void NAME(uint type, uint first, uint end, uint bitsAt, vec3 origin, vec3 dir, bool skipHero, inout RayHit best,         \
+            inout uint bestObject) {                                                                                      \
+    for (uint w = first / 32u; w * 32u < end; ++w) {                                                                      \
+      const uint lo = max(first, w * 32u) - w * 32u, hi = min(end - w * 32u, 32u); /* (this word's share of the range) */ \
+      uint bits = BLOCK.words[bitsAt + w] & (hi == 32u ? 0xffffffffu : (1u << hi) - 1u) & ~((1u << lo) - 1u);            \
+      while (bits != 0u) {                                                                                                \
+        const uint i = BLOCK.words[w * 32u + uint(findLSB(bits))];                                                        \
+        bits &= bits - 1u;                                                                                                \
+        if (skipHero && objects[i].info.z != 0u) continue;                                                                \
+        const uint shape = type == PRISM_OBJECT_MESH ? objects[i].info.x : type;                                          \
+        keepNearer(i, hitShape(i, shape, origin, dir, tMaxFor(i, best, bestObject)), best, bestObject);                   \
+      }                                                                                                                   \
+    }                                                                                                                     \
+  }
+
+// The nearest hit of the objects listed by NAME's list (the four shapes' ends `ends`) whose bits
+// start at bitsAt.
+#define PRISM_NEAREST_LISTED(NAME, ends, bitsAt, origin, dir, skipHero, best, bestObject)          \
+  if (kSpheres) NAME(PRISM_OBJECT_SPHERE, 0u, ends.x, bitsAt, origin, dir, skipHero, best, bestObject); \
+  if (kBoxes) NAME(PRISM_OBJECT_BOX, ends.x, ends.y, bitsAt, origin, dir, skipHero, best, bestObject);  \
+  if (kPlanes) NAME(PRISM_OBJECT_PLANE, ends.y, ends.z, bitsAt, origin, dir, skipHero, best, bestObject); \
+  if (kMeshes) NAME(PRISM_OBJECT_MESH, ends.z, ends.w, bitsAt, origin, dir, skipHero, best, bestObject)
+
+// The directional lights' shadow grids (shared.h, PRISM_BIND_SHADOW_GRIDS; engine/passes/
+// shadow_grids.h): specialization constant 13, where the rays walk the top level. The lists are
+// conservative, so a shadow ray's nearest hit is nearestHit's.
+layout(constant_id = 13) const uint kShadowGridsOn = 0u;
+const bool kShadowGrids = kShadowGridsOn != 0u;
+layout(std430, binding = PRISM_BIND_SHADOW_GRIDS) readonly buffer ShadowGridBlock {
+  uvec4 shapeEnds;  // each shape's end in the list
+  uint words[];     // the list (every object by shape), the lights' heads, the grids' cells
+} shadowGrids;
+const uint kOffTheGrid = 0xffffffffu;
+
+PRISM_NEAREST_OF_LISTED(nearestOfShapeInCell, shadowGrids)
+
+// Where the bits of the cell start that p projects to on light `light`'s grid (its shadow ray, and
+// every point farther along it, lie in that cell), or kOffTheGrid: off the grid, where no object
+// can stop it. The light has a grid (it is directional).
+uint shadowCellOf(uint light, vec3 p) {
+  const uint head = shadowGrids.shapeEnds.w + light * PRISM_SHADOW_GRID_HEAD;
+  const vec4 u = uintBitsToFloat(uvec4(shadowGrids.words[head], shadowGrids.words[head + 1u], shadowGrids.words[head + 2u], shadowGrids.words[head + 3u]));
+  const vec4 v = uintBitsToFloat(uvec4(shadowGrids.words[head + 4u], shadowGrids.words[head + 5u], shadowGrids.words[head + 6u], shadowGrids.words[head + 7u]));
+  const float scale = uintBitsToFloat(shadowGrids.words[head + 8u]);
+  const vec2 q = vec2(dot(p, u.xyz) - u.w, dot(p, v.xyz) - v.w) * scale;
+  if (!(q.x >= 0.0 && q.y >= 0.0 && q.x < float(PRISM_SHADOW_GRID) && q.y < float(PRISM_SHADOW_GRID))) return kOffTheGrid;
+  const uvec2 c = uvec2(q);
+  return shadowGrids.words[head + 10u] + (c.y * PRISM_SHADOW_GRID + c.x) * ((shadowGrids.shapeEnds.w + 31u) / 32u);
+}
+
+// nearestHit for a shadow ray whose cell's bits start at `cell` (shadowCellOf).
+RayHit nearestInShadowCell(uint cell, vec3 origin, vec3 dir, bool skipHero, out uint bestObject) {
+  RayHit best = kNoRayHit;
+  bestObject = 0xffffffffu;
+  const uvec4 ends = shadowGrids.shapeEnds;
+  PRISM_NEAREST_LISTED(nearestOfShapeInCell, ends, cell, origin, dir, skipHero, best, bestObject);
+  return best;
+}
+
 #ifdef PRISM_PROBE_TILES
 // The probe render's tiles (shared.h, PRISM_BIND_PROBE_TILES; engine/passes/probe_tiles.h): a ray
 // from the probe tests only the objects its tile of the face lists (specialization constant 11;
@@ -355,20 +420,7 @@ uint probeTileOf(uvec2 texel, uint face, uint n) {
   return (face * tiles + texel.y / side) * tiles + texel.x / side;
 }
 
-// The tile's objects of shape `type` (a constant), the list's entries first .. end - 1, whose bits
-// start at words[bitsAt], each tested with that shape's code alone (meshes as nearestOfShape).
-void nearestOfShapeInTile(uint type, uint first, uint end, uint bitsAt, vec3 origin, vec3 dir, inout RayHit best, inout uint bestObject) {
-  for (uint w = first / 32u; w * 32u < end; ++w) {
-    const uint lo = max(first, w * 32u) - w * 32u, hi = min(end - w * 32u, 32u);  // (this word's share of the range)
-    uint bits = probeTiles.words[bitsAt + w] & (hi == 32u ? 0xffffffffu : (1u << hi) - 1u) & ~((1u << lo) - 1u);
-    while (bits != 0u) {
-      const uint i = probeTiles.words[w * 32u + uint(findLSB(bits))];
-      bits &= bits - 1u;
-      const uint shape = type == PRISM_OBJECT_MESH ? objects[i].info.x : type;
-      keepNearer(i, hitShape(i, shape, origin, dir, tMaxFor(i, best, bestObject)), best, bestObject);
-    }
-  }
-}
+PRISM_NEAREST_OF_LISTED(nearestOfShapeInTile, probeTiles)
 
 // nearestHit for a ray of tile `tile` (leaving from the probe, or from a point on such a ray
 // farther along it), the hero left out.
@@ -377,10 +429,7 @@ RayHit nearestInTile(uint tile, vec3 origin, vec3 dir, out uint bestObject) {
   bestObject = 0xffffffffu;
   const uvec4 ends = probeTiles.shapeEnds;
   const uint bitsAt = ends.w + tile * ((ends.w + 31u) / 32u);
-  if (kSpheres) nearestOfShapeInTile(PRISM_OBJECT_SPHERE, 0u, ends.x, bitsAt, origin, dir, best, bestObject);
-  if (kBoxes) nearestOfShapeInTile(PRISM_OBJECT_BOX, ends.x, ends.y, bitsAt, origin, dir, best, bestObject);
-  if (kPlanes) nearestOfShapeInTile(PRISM_OBJECT_PLANE, ends.y, ends.z, bitsAt, origin, dir, best, bestObject);
-  if (kMeshes) nearestOfShapeInTile(PRISM_OBJECT_MESH, ends.z, ends.w, bitsAt, origin, dir, best, bestObject);
+  PRISM_NEAREST_LISTED(nearestOfShapeInTile, ends, bitsAt, origin, dir, false, best, bestObject);  // (the hero is in no tile)
   return best;
 }
 #endif

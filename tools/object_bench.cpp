@@ -76,10 +76,12 @@ std::vector<ObjectBenchRow> runObjectBench(const ObjectBenchOptions& options) {
     settings.width = w;
     settings.height = h;
     Renderer r(ctx, scene, settings);
-    // For comparison, the probe's rays without their tiles (the top level or the loop a shape),
-    // frame by frame in turn with the default, so that both see the same state of the host.
+    // For comparison, the probe's rays without their tiles and the shadow rays without the grids
+    // (the top level or the loop a shape), frame by frame in turn with the default, so that both
+    // see the same state of the host.
     RenderSettings untiledSettings = settings;
     untiledSettings.probeTiles = false;
+    untiledSettings.shading.shadowGrids = false;
     Renderer untiled(ctx, scene, untiledSettings);
     std::vector<FrameTiming> frames, untiledFrames;
     std::vector<double> frame;
@@ -96,11 +98,13 @@ std::vector<ObjectBenchRow> runObjectBench(const ObjectBenchOptions& options) {
       if (p.name == "probe render") row.probeRenderMs = p.ms;
       if (p.name == "shade") row.shadeMs = p.ms;
     }
-    for (const PassTiming& p : medianPasses(untiledFrames, 1))
-      if (p.name == "probe render") row.probeRenderUntiledMs = p.ms;
+    for (const PassTiming& p : medianPasses(untiledFrames, 1)) {
+      if (p.name == "probe render") row.probeRenderWalkMs = p.ms;
+      if (p.name == "shade") row.shadeWalkMs = p.ms;
+    }
     rows.push_back(row);
-    std::fprintf(stderr, "  %3u objects: probe render %7.2f ms (without its tiles %7.2f ms), shade %7.2f ms, frame %7.2f ms\n", n,
-                 row.probeRenderMs, row.probeRenderUntiledMs, row.shadeMs, row.frameMs);
+    std::fprintf(stderr, "  %3u objects: probe render %7.2f ms, shade %7.2f ms, frame %7.2f ms (walking the objects: render %7.2f, shade %7.2f ms)\n",
+                 n, row.probeRenderMs, row.shadeMs, row.frameMs, row.probeRenderWalkMs, row.shadeWalkMs);
   }
   if (temporary) std::filesystem::remove_all(dir);
   ctx.checkValidation("prism bench");
@@ -110,17 +114,17 @@ std::vector<ObjectBenchRow> runObjectBench(const ObjectBenchOptions& options) {
 std::string formatObjectBench(const std::vector<ObjectBenchRow>& rows) {
   std::ostringstream s;
   char line[200];
-  std::snprintf(line, sizeof line, "%8s %9s %6s %16s %9s %9s %18s %12s %20s\n", "objects", "image", "probe", "probe render ms", "shade ms",
-                "frame ms", "render / 8 objects", "shade / 8", "render, no tiles ms");
+  std::snprintf(line, sizeof line, "%8s %9s %6s %16s %9s %9s %18s %12s %16s %15s\n", "objects", "image", "probe", "probe render ms", "shade ms",
+                "frame ms", "render / 8 objects", "shade / 8", "render, walk ms", "shade, walk ms");
   s << line;
   const ObjectBenchRow* eight = nullptr;
   for (const ObjectBenchRow& r : rows)
     if (r.objects == 8) eight = &r;
   for (const ObjectBenchRow& r : rows) {
     const std::string image = std::to_string(r.width) + "x" + std::to_string(r.height);
-    std::snprintf(line, sizeof line, "%8u %9s %6u %16.2f %9.2f %9.2f %18.2f %12.2f %20.2f\n", r.objects, image.c_str(), r.probeSize,
+    std::snprintf(line, sizeof line, "%8u %9s %6u %16.2f %9.2f %9.2f %18.2f %12.2f %16.2f %15.2f\n", r.objects, image.c_str(), r.probeSize,
                   r.probeRenderMs, r.shadeMs, r.frameMs, eight ? r.probeRenderMs / eight->probeRenderMs : 0.0,
-                  eight ? r.shadeMs / eight->shadeMs : 0.0, r.probeRenderUntiledMs);
+                  eight ? r.shadeMs / eight->shadeMs : 0.0, r.probeRenderWalkMs, r.shadeWalkMs);
     s << line;
   }
   return s.str();
@@ -129,14 +133,14 @@ std::string formatObjectBench(const std::vector<ObjectBenchRow>& rows) {
 void writeObjectBench(const std::filesystem::path& dir, const std::vector<ObjectBenchRow>& rows) {
   requireDirectory(dir);
   std::ostringstream csv;
-  csv << "objects,width,height,probe_size,probe_render_ms,shade_ms,frame_ms,probe_render_untiled_ms\n";
+  csv << "objects,width,height,probe_size,probe_render_ms,shade_ms,frame_ms,probe_render_walk_ms,shade_walk_ms\n";
   nlohmann::json j = nlohmann::json::array();
   for (const ObjectBenchRow& r : rows) {
     csv << r.objects << "," << r.width << "," << r.height << "," << r.probeSize << "," << r.probeRenderMs << "," << r.shadeMs << ","
-        << r.frameMs << "," << r.probeRenderUntiledMs << "\n";
+        << r.frameMs << "," << r.probeRenderWalkMs << "," << r.shadeWalkMs << "\n";
     j.push_back({{"objects", r.objects}, {"width", r.width}, {"height", r.height}, {"probeSize", r.probeSize},
                  {"probeRenderMs", r.probeRenderMs}, {"shadeMs", r.shadeMs}, {"frameMs", r.frameMs},
-                 {"probeRenderUntiledMs", r.probeRenderUntiledMs}});
+                 {"probeRenderWalkMs", r.probeRenderWalkMs}, {"shadeWalkMs", r.shadeWalkMs}});
   }
   writeTextAtomically(dir / "object_bench.csv", "the benchmark results", csv.str());
   writeTextAtomically(dir / "object_bench.json", "the benchmark results", j.dump(1) + "\n");

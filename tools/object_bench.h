@@ -1,8 +1,9 @@
 // prism bench, the object part: what the frame costs as the scene grows. Scenes of 1, 8, 32 and 128
 // objects (a glass hero at the centre, the others random spheres and boxes around it, a fixed seed;
 // objectScene writes them as scene files), a 128² probe at 640×360: the probe render and the
-// shading pass, medians over timed frames (fenced host clock, after a warm-up frame); and the probe
-// render without its tiles (RenderSettings::probeTiles off), frame by frame in turn, for comparison.
+// shading pass, medians over timed frames (fenced host clock, after a warm-up frame); and both with
+// the rays walking the objects (the top level or the loop a shape: RenderSettings::probeTiles and
+// ShadingOptions::shadowGrids off), frame by frame in turn, for comparison.
 #pragma once
 #include <cstdint>
 #include <filesystem>
@@ -21,7 +22,7 @@ struct ObjectBenchOptions {
 struct ObjectBenchRow {
   uint32_t objects = 0, width = 0, height = 0, probeSize = 0;
   double probeRenderMs = 0.0, shadeMs = 0.0, frameMs = 0.0;
-  double probeRenderUntiledMs = 0.0;  // the rays walking the top level or the loop a shape
+  double probeRenderWalkMs = 0.0, shadeWalkMs = 0.0;  // the rays walking the top level or the loop a shape
 };
 
 // The scene of `objects` objects (the hero included) as a scene file's JSON, lit by `env`.

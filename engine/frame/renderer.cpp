@@ -34,6 +34,7 @@ Renderer::Renderer(const Context& ctx, const Scene& scene, const RenderSettings&
              [&] {
                TraceFeatures f = traceFeatures(scene, true, settings.shading.shadows);
                f.probeTiles = f.probeTiles && settings.probeTiles;
+               f.shadowGrids = f.shadowGrids && settings.shading.shadowGrids;
                return f;
              }(),
              settings.probePhases),
@@ -56,7 +57,12 @@ Renderer::Renderer(const Context& ctx, const Scene& scene, const RenderSettings&
                       ? std::make_optional<ShadowMapPass>(ctx, scene, settings_.shading.shadowMapSize)
                       : std::nullopt),
       reference_(settings.reference ? std::make_optional<ReferencePass>(ctx, runner_, sceneGpu_.environment(), settings.width, settings.height, settings.referenceSamples,
-                                                                      traceFeatures(scene, false, settings.shading.shadows), settings.referenceSlices) : std::nullopt),
+                                                                      [&] {
+                                                                        TraceFeatures f = traceFeatures(scene, false, settings.shading.shadows);
+                                                                        f.shadowGrids = f.shadowGrids && settings.shading.shadowGrids;
+                                                                        return f;
+                                                                      }(),
+                                                                      settings.referenceSlices) : std::nullopt),
       tonemap_(shade_.target() == ShadePass::Target::Display ? std::nullopt
                                                               : std::make_optional<TonemapPass>(ctx, settings.width, settings.height)),
       steps_(makeSteps()),

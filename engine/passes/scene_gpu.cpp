@@ -7,6 +7,7 @@
 
 #include "io/image_io.h"
 #include "passes/probe_tiles.h"
+#include "passes/shadow_grids.h"
 #include "scene/bvh.h"
 #include "vk/check.h"
 #include "vk/transfer.h"
@@ -93,7 +94,8 @@ TraceFeatures traceFeatures(const Scene& scene, bool skipHero, bool shadows) {
   }
   return {shapeMask(scene, skipHero), sceneReadsSurfaceData(scene), sceneHasCoverage(scene), shadows && !scene.lights.empty(),
           specular, transmission, walksTopLevel(scene), uint32_t(scene.objects.size()), uint32_t(scene.lights.size()),
-          uint32_t(scene.materials.size()), skipHero && probeUsesTiles(scene), lightKinds(scene)};
+          uint32_t(scene.materials.size()), skipHero && probeUsesTiles(scene), lightKinds(scene),
+          shadows && sceneUsesShadowGrids(scene)};
 }
 
 uint32_t lightKinds(const Scene& scene) {
@@ -132,6 +134,10 @@ SceneGpu::SceneGpu(const Context& ctx, CommandRunner& runner, const Scene& scene
       tlasObjects_(createBuffer(ctx, arrayBytes<uint32_t>(scene.objects.size()), kStorage, MemoryUse::Upload)),
       probeTlas_(createBuffer(ctx, arrayBytes<gpu::GpuBvhNode>(2 * scene.objects.size()), kStorage, MemoryUse::Upload)),
       probeTlasObjects_(createBuffer(ctx, arrayBytes<uint32_t>(scene.objects.size()), kStorage, MemoryUse::Upload)),
+      shadowGrids_(createBuffer(ctx, arrayBytes<uint32_t>(sceneUsesShadowGrids(scene) ? shadowGridLayout(scene).words() : 1), kStorage,
+                                MemoryUse::Upload)),
+      probeShadowGrids_(createBuffer(ctx, arrayBytes<uint32_t>(sceneUsesShadowGrids(scene) ? shadowGridLayout(scene).words() : 1), kStorage,
+                                     MemoryUse::Upload)),
       probeSize_(probeSize),
       probeTiles_(createBuffer(ctx, arrayBytes<uint32_t>(probeUsesTiles(scene) ? probeTileLayout(scene, probeSize).words() : 1),
                                kStorage, MemoryUse::Upload)),
@@ -156,9 +162,11 @@ SceneGpu::SceneGpu(const Context& ctx, CommandRunner& runner, const Scene& scene
             Bind::buf(PRISM_BIND_BVH, nodes_.buffer), textures_.bind(true), textures_.bind(false),
             Bind::buf(PRISM_BIND_MATERIAL_TEXTURES, materialTextures_.buffer),
             Bind::sampled(PRISM_BIND_BRDF_LUT, brdf_.image().view, brdf_.sampler()),
-            Bind::buf(PRISM_BIND_TLAS, tlas_.buffer), Bind::buf(PRISM_BIND_TLAS_OBJECTS, tlasObjects_.buffer)};
+            Bind::buf(PRISM_BIND_TLAS, tlas_.buffer), Bind::buf(PRISM_BIND_TLAS_OBJECTS, tlasObjects_.buffer),
+            Bind::buf(PRISM_BIND_SHADOW_GRIDS, shadowGrids_.buffer)};
   std::copy(binds_.begin(), binds_.end(), probeBinds_.begin());
-  probeBinds_[15] = Bind::buf(PRISM_BIND_PROBE_TILES, probeTiles_.buffer);
+  probeBinds_[15] = Bind::buf(PRISM_BIND_SHADOW_GRIDS, probeShadowGrids_.buffer);  // (at the probe's time)
+  probeBinds_[16] = Bind::buf(PRISM_BIND_PROBE_TILES, probeTiles_.buffer);
   probeBinds_[1] = Bind::buf(PRISM_BIND_FRAME, probeFrame_.buffer);
   probeBinds_[2] = Bind::buf(PRISM_BIND_OBJECTS, probeObjects_.buffer);
   if (walksTopLevel(scene)) {  // the probe's own top level, at the probe's time
@@ -175,6 +183,8 @@ void SceneGpu::updateProbeState(const Scene& scene, double time) {
   writeTlas(scene, time, probeTlas_, probeTlasObjects_);
   gpu::FrameUniforms u = uniforms_;
   u.probe = glm::vec4(probePosition(scene, time), u.probe.w);
+  if (sceneUsesShadowGrids(scene))
+    writeShadowGrids(scene, time, std::span(static_cast<uint32_t*>(probeShadowGrids_.mapped), shadowGridLayout(scene).words()));
   if (probeUsesTiles(scene))
     writeProbeTiles(scene, time, glm::vec3(u.probe), probeSize_,
                     std::span(static_cast<uint32_t*>(probeTiles_.mapped), probeTileLayout(scene, probeSize_).words()));
@@ -207,6 +217,8 @@ void SceneGpu::update(const Scene& scene, double time, const glm::mat4& view, co
   auto* objects = static_cast<gpu::GpuObject*>(objects_.mapped);
   for (size_t i = 0; i < scene.objects.size(); ++i) objects[i] = gpuObject(scene.objects[i], time);
   writeTlas(scene, time, tlas_, tlasObjects_);
+  if (sceneUsesShadowGrids(scene))
+    writeShadowGrids(scene, time, std::span(static_cast<uint32_t*>(shadowGrids_.mapped), shadowGridLayout(scene).words()));
   gpu::FrameUniforms& u = uniforms_;
   u.viewProj = proj * view;
   u.invViewProj = glm::inverse(u.viewProj);

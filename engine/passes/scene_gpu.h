@@ -65,6 +65,8 @@ class SceneGpu {
   Buffer frame_, objects_, materials_, materialTextures_, lights_, envSH_, probeFrame_, probeObjects_, vertices_, triangles_, nodes_;
   // The top level over the objects (ObjectBvh) at the frame's time and at the probe's: nodes, object indices.
   Buffer tlas_, tlasObjects_, probeTlas_, probeTlasObjects_;
+  // The directional lights' shadow grids (shadow_grids.h) at the frame's time and at the probe's.
+  Buffer shadowGrids_, probeShadowGrids_;
   // The probe's tiles' objects (probe_tiles.h), rewritten with the probe's state.
   uint32_t probeSize_;
   Buffer probeTiles_;
@@ -72,8 +74,8 @@ class SceneGpu {
   MaterialTextures textures_;
   BrdfTable brdf_;
   gpu::FrameUniforms uniforms_{};
-  std::array<Bind, 15> binds_;
-  std::array<Bind, 16> probeBinds_;
+  std::array<Bind, 16> binds_;
+  std::array<Bind, 17> probeBinds_;
 };
 
 }  // namespace prism

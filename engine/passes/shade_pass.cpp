@@ -444,7 +444,8 @@ void ShadePass::prepare(const Scene& scene, const ShadingOptions& options, int i
                          rays && features.transmission ? 1u : 0u,  // (what traced lookups meet: scene.glsl's shadeProbeHit)
                          features.topLevel ? 1u : 0u,
                          uniform ? features.objectCount : 1u, features.lightCount, std::max(features.materialCount, 1u),
-                         0u /* (the probe's tiles: constant 11) */, features.lightKinds}};
+                         0u /* (the probe's tiles: constant 11) */, features.lightKinds,
+                         rays && features.shadowGrids && options.shadowGrids ? 1u : 0u}};
     const bool maps = (v & PRISM_VARIANT_SHADOW_MAP) != 0;
     const Shader& fragment = uniform ? (maps ? fragmentMapUniform_ : fragmentUniform_) : (maps ? fragmentMap_ : fragment_);
     variants_.emplace(key, createGraphicsProgram(ctx_, vertex_, fragment, state, sizeof(gpu::DrawPush)));

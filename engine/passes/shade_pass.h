@@ -60,6 +60,10 @@ struct ShadingOptions {
   // maxUniformBufferRange (sceneFitsUniformBlocks, scene_gpu.h). false: as storage buffers, for comparison
   // (the same image, within llvmpipe's rounding). Fixed for a renderer's life.
   bool uniformObjects = true;
+  // Shadow rays of directional lights where the rays walk the top level: each tests the objects of
+  // its cell of the light's grid alone (shadow_grids.h), in the shading pass, the probe render and
+  // the reference. false: the top level (for comparison: the same image). Fixed for a renderer's life.
+  bool shadowGrids = true;
 };
 const char* name(ShadingOptions::Fresnel v);
 const char* name(ShadingOptions::Mode v);

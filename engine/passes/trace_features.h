@@ -6,7 +6,7 @@
 // the objects (7: walked, or every object tested in order); the counts of objects, lights and
 // materials (8, 9, 10: the sizes of their uniform blocks, where a shader reads them as such); the
 // probe render's tiles (11: its rays test their tile's objects, probe_tiles.h); the kinds of light
-// (12: bit 1 << PRISM_LIGHT_* each). Code for what a scene
+// (12: bit 1 << PRISM_LIGHT_* each); the directional lights' shadow grids (13: shadow_grids.h). Code for what a scene
 // lacks is left out of the pipeline (and out of the driver's compile).
 #pragma once
 #include <algorithm>
@@ -30,9 +30,11 @@ struct TraceFeatures {
   uint32_t materialCount = 0; // its materials (10)
   bool probeTiles = false;    // the probe's rays test their tile's objects (11; probeUsesTiles)
   uint32_t lightKinds = 7u;   // the kinds of light the scene has (12; lightKinds), all three where unknown
+  bool shadowGrids = false;   // directional lights' shadow rays test their grid cell's objects (13; sceneUsesShadowGrids)
   std::vector<uint32_t> constants() const {
     return {0u, shapes, surfaceData ? 1u : 0u, coverage ? 1u : 0u, shadows ? 1u : 0u, specular ? 1u : 0u, transmission ? 1u : 0u,
-            topLevel ? 1u : 0u, std::max(objectCount, 1u), lightCount, std::max(materialCount, 1u), probeTiles ? 1u : 0u, lightKinds};
+            topLevel ? 1u : 0u, std::max(objectCount, 1u), lightCount, std::max(materialCount, 1u), probeTiles ? 1u : 0u, lightKinds,
+            shadowGrids ? 1u : 0u};
   }
 };
 

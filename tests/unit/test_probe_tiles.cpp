@@ -7,6 +7,7 @@
 
 #include "cube_map.h"
 #include "passes/probe_tiles.h"
+#include "passes/shadow_grids.h"
 #include "scene/scene.h"
 #include "shared.h"
 
@@ -107,4 +108,50 @@ TEST(ProbeTiles, TheBufferListsTheObjectsByShapeWithoutTheHeroAndSetsTheirTiles)
         const uint32_t expected = centre && face == 0 ? 1u : centre && face == 4 ? 2u : 0u;
         EXPECT_EQ(bits(face, tx, ty), expected) << "face " << face << " tile " << tx << ", " << ty;
       }
+}
+
+// A directional light's shadow grid (engine/passes/shadow_grids.h): every shadow ray (from p towards
+// the light) that meets an object's ball finds that object in its cell's bits, or p is off the
+// grid only where no ball lies along its ray.
+TEST(ShadowGrids, EveryShadowRayThatMeetsABallFindsItInItsCell) {
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<float> u(-1.0f, 1.0f), unit(0.0f, 1.0f);
+  std::string objects;
+  for (int k = 0; k < 40; ++k) {
+    char buf[200];
+    std::snprintf(buf, sizeof buf, R"(%s{"type": "%s", "center": [%.3f, %.3f, %.3f], %s, "material": "m"})", k ? ", " : "",
+                  k % 2 ? "sphere" : "box", 5 * u(rng), 2 * u(rng), 5 * u(rng),
+                  k % 2 ? "\"radius\": 0.4" : "\"halfExtents\": [0.3, 0.5, 0.2]");
+    objects += buf;
+  }
+  const prism::Scene scene = prism::parseScene(R"({"environment": {"color": [1, 1, 1]}, "materials": {"m": {}},
+    "objects": [)" + objects + R"(],
+    "lights": [{"type": "point", "position": [0, 5, 0]}, {"type": "directional", "direction": [-0.3, -1, -0.4]},
+               {"type": "directional", "direction": [0, 0, 1]}]})", "grids", std::filesystem::path("/"));
+  ASSERT_TRUE(prism::sceneUsesShadowGrids(scene));
+  const prism::ShadowGridLayout l = prism::shadowGridLayout(scene);
+  EXPECT_EQ(l.gridded, 2u);
+  std::vector<uint32_t> words(l.words(), 0xdeadbeefu);
+  prism::writeShadowGrids(scene, 0.0, words);
+  EXPECT_EQ(prism::shadowGridCell(words, 0, glm::vec3(0.0f)), glm::ivec2(-1, -1));  // (the point light has none)
+  int met = 0;
+  for (uint32_t light : {1u, 2u}) {
+    const glm::vec3 L = -glm::normalize(scene.lights[light].direction);
+    const uint32_t* head = words.data() + 4 + l.entries + light * PRISM_SHADOW_GRID_HEAD;
+    for (int k = 0; k < 20000; ++k) {
+      const glm::vec3 p(6 * u(rng), 3 * u(rng), 6 * u(rng));
+      const glm::ivec2 cell = prism::shadowGridCell(words, light, p);
+      for (uint32_t e = 0; e < l.entries; ++e) {
+        const glm::vec4 ball = prism::objectBall(scene, scene.objects[words[4 + e]], 0.0);
+        const glm::dvec3 oc = glm::dvec3(glm::vec3(ball)) - glm::dvec3(p);
+        const double b = glm::dot(oc, glm::dvec3(L)), d2 = glm::dot(oc, oc) - b * b;
+        if (!(d2 <= double(ball.w) * ball.w && (b > 0.0 || glm::dot(oc, oc) <= double(ball.w) * ball.w))) continue;
+        ++met;
+        ASSERT_NE(cell.x, -1) << "light " << light << ": p off the grid, but its ray meets entry " << e;
+        const uint32_t bits = words[4 + head[10] + (cell.y * PRISM_SHADOW_GRID + cell.x) * l.wordsPerCell + e / 32];
+        ASSERT_TRUE(bits & (1u << (e % 32))) << "light " << light << ": entry " << e << " not in its ray's cell";
+      }
+    }
+  }
+  EXPECT_GT(met, 1000);
 }

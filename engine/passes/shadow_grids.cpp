@@ -1,0 +1,116 @@
+#include "passes/shadow_grids.h"
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+
+#include "base/error.h"
+#include "passes/scene_gpu.h"
+#include "shared.h"
+
+namespace prism {
+
+namespace {
+// Every object by shape (PRISM_OBJECT_* order), by index within a shape, and each shape's end.
+std::vector<uint32_t> objectsByShape(const Scene& scene, glm::uvec4& ends) {
+  std::vector<uint32_t> list;
+  for (uint32_t type = PRISM_OBJECT_SPHERE; type <= PRISM_OBJECT_MESH; ++type) {
+    for (uint32_t i = 0; i < scene.objects.size(); ++i)
+      if (gpuShapeType(scene.objects[i].type) == type) list.push_back(i);
+    ends[type] = uint32_t(list.size());
+  }
+  return list;
+}
+
+bool finite(glm::vec4 b) { return std::isfinite(b.x) && std::isfinite(b.y) && std::isfinite(b.z) && std::isfinite(b.w); }
+
+// Two unit axes across direction d (unit): u, v with u, v, d orthonormal.
+void axesAcross(glm::vec3 d, glm::vec3& u, glm::vec3& v) {
+  const glm::vec3 other = std::abs(d.x) < 0.9f ? glm::vec3(1.0f, 0.0f, 0.0f) : glm::vec3(0.0f, 1.0f, 0.0f);
+  u = glm::normalize(glm::cross(d, other));
+  v = glm::cross(d, u);
+}
+}  // namespace
+
+bool sceneUsesShadowGrids(const Scene& scene) {
+  if (!walksTopLevel(scene) || scene.objects.size() > PRISM_PROBE_TILE_OBJECTS) return false;
+  return std::any_of(scene.lights.begin(), scene.lights.end(), [](const Light& l) { return l.type == Light::Type::Directional; });
+}
+
+ShadowGridLayout shadowGridLayout(const Scene& scene) {
+  ShadowGridLayout l;
+  l.lights = uint32_t(scene.lights.size());
+  l.gridded = uint32_t(std::count_if(scene.lights.begin(), scene.lights.end(), [](const Light& x) { return x.type == Light::Type::Directional; }));
+  l.entries = uint32_t(scene.objects.size());
+  l.wordsPerCell = (l.entries + 31) / 32;
+  return l;
+}
+
+void writeShadowGrids(const Scene& scene, double time, std::span<uint32_t> out) {
+  const ShadowGridLayout l = shadowGridLayout(scene);
+  std::fill(out.begin(), out.begin() + std::ptrdiff_t(l.words()), 0u);
+  glm::uvec4 ends(0u);
+  const std::vector<uint32_t> list = objectsByShape(scene, ends);
+  for (int k = 0; k < 4; ++k) out[k] = ends[k];
+  std::copy(list.begin(), list.end(), out.begin() + 4);
+  std::vector<glm::vec4> balls;
+  for (uint32_t i : list) balls.push_back(objectBall(scene, scene.objects[i], time));
+  uint32_t* heads = out.data() + 4 + l.entries;
+  uint32_t* cells = heads + size_t(l.lights) * PRISM_SHADOW_GRID_HEAD;
+  const size_t cellWords = size_t(PRISM_SHADOW_GRID) * PRISM_SHADOW_GRID * l.wordsPerCell;
+  uint32_t grid = 0;
+  for (uint32_t k = 0; k < l.lights; ++k) {
+    const Light& light = scene.lights[k];
+    if (light.type != Light::Type::Directional) continue;
+    // The axes across the direction the shaders take (SceneGpu: GpuLight.position.xyz is the
+    // light's direction, which the shadow rays go against).
+    glm::vec3 u, v;
+    axesAcross(-glm::normalize(light.direction), u, v);
+    glm::vec2 lo(0.0f), hi(0.0f);
+    bool any = false;
+    for (const glm::vec4& b : balls) {
+      if (!finite(b)) continue;  // (listed in every cell, below)
+      const glm::vec2 c(glm::dot(glm::vec3(b), u), glm::dot(glm::vec3(b), v));
+      lo = any ? glm::min(lo, c - b.w) : c - b.w;
+      hi = any ? glm::max(hi, c + b.w) : c + b.w;
+      any = true;
+    }
+    const float extent = std::max(std::max(hi.x - lo.x, hi.y - lo.y), 1e-6f);
+    // A margin a little past every disk: the GPU projects the ray's origin in float, and its ray
+    // direction is the float normalization of the light's.
+    const float margin = 1e-5f * extent + 1e-6f * std::max(glm::length(lo), glm::length(hi));
+    lo -= 2.0f * margin;
+    const float scale = float(PRISM_SHADOW_GRID) / (extent + 4.0f * margin);
+    uint32_t* head = heads + size_t(k) * PRISM_SHADOW_GRID_HEAD;
+    const float words[PRISM_SHADOW_GRID_HEAD] = {u.x, u.y, u.z, lo.x, v.x, v.y, v.z, lo.y, scale, 0.0f, 0.0f, 0.0f};
+    for (uint32_t w = 0; w < PRISM_SHADOW_GRID_HEAD; ++w) head[w] = std::bit_cast<uint32_t>(words[w]);
+    uint32_t* bits = cells + grid * cellWords;
+    head[9] = 1u;                                  // this light has a grid
+    head[10] = uint32_t(bits - (out.data() + 4));  // where its cells start (a word index past the shapes' ends)
+    for (uint32_t e = 0; e < balls.size(); ++e) {
+      const glm::vec2 c(glm::dot(glm::vec3(balls[e]), u), glm::dot(glm::vec3(balls[e]), v));
+      const float r = balls[e].w * (1.0f + 1e-4f) + margin;
+      const bool everywhere = !finite(balls[e]);
+      const auto cell = [&](float x, float first, int none) {
+        return everywhere ? none : std::clamp(int(std::floor((x - first) * scale)), 0, int(PRISM_SHADOW_GRID) - 1);
+      };
+      for (int y = cell(c.y - r, lo.y, 0); y <= cell(c.y + r, lo.y, int(PRISM_SHADOW_GRID) - 1); ++y)
+        for (int x = cell(c.x - r, lo.x, 0); x <= cell(c.x + r, lo.x, int(PRISM_SHADOW_GRID) - 1); ++x)
+          bits[(size_t(y) * PRISM_SHADOW_GRID + x) * l.wordsPerCell + e / 32] |= 1u << (e % 32);
+    }
+    ++grid;
+  }
+}
+
+glm::ivec2 shadowGridCell(std::span<const uint32_t> words, uint32_t light, glm::vec3 p) {
+  const uint32_t entries = words[3];
+  const uint32_t* head = words.data() + 4 + entries + size_t(light) * PRISM_SHADOW_GRID_HEAD;
+  auto f = [&](int i) { return std::bit_cast<float>(head[i]); };
+  if (head[9] == 0u) return {-1, -1};
+  const glm::vec2 q((glm::dot(p, glm::vec3(f(0), f(1), f(2))) - f(3)) * f(8), (glm::dot(p, glm::vec3(f(4), f(5), f(6))) - f(7)) * f(8));
+  const glm::ivec2 c(glm::floor(q));
+  if (c.x < 0 || c.y < 0 || c.x >= int(PRISM_SHADOW_GRID) || c.y >= int(PRISM_SHADOW_GRID)) return {-1, -1};
+  return c;
+}
+
+}  // namespace prism
