@@ -27,9 +27,9 @@ struct ProbeTileLayout {
 };
 ProbeTileLayout probeTileLayout(const Scene& scene, uint32_t faceSize);
 
-// The bits of tile (face, tx, ty) of a ball (xyz centre, w radius; world space) seen from `probe` on
-// an n² face: the texels whose centre rays may pass through the ball, as a range of columns and of
-// rows (both inclusive; empty where first > last). Exposed for the tests.
+// Where a ball (xyz centre, w radius; world space) seen from `probe` lies on face `face` of an n²
+// cube: the texels whose centre rays may pass through it, as a range of columns and of rows (both
+// inclusive, a texel to spare each side; empty where first > last). Exposed for the tests.
 struct TexelRect {
   int x0 = 1, x1 = 0, y0 = 1, y1 = 0;
   bool empty() const { return x0 > x1 || y0 > y1; }
