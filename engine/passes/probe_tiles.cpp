@@ -11,18 +11,6 @@
 namespace prism {
 
 namespace {
-// The objects the probe sees (all but the hero), by shape (PRISM_OBJECT_* order), by index within
-// a shape, and each shape's end in that list.
-std::vector<uint32_t> seenByShape(const Scene& scene, glm::uvec4& ends) {
-  std::vector<uint32_t> list;
-  for (uint32_t type = PRISM_OBJECT_SPHERE; type <= PRISM_OBJECT_MESH; ++type) {
-    for (uint32_t i = 0; i < scene.objects.size(); ++i)
-      if (!scene.objects[i].hero && gpuShapeType(scene.objects[i].type) == type) list.push_back(i);
-    ends[type] = uint32_t(list.size());
-  }
-  return list;
-}
-
 uint32_t seenCount(const Scene& scene) {
   return uint32_t(std::count_if(scene.objects.begin(), scene.objects.end(), [](const Object& o) { return !o.hero; }));
 }
@@ -101,7 +89,7 @@ TexelRect ballTexels(glm::vec4 ball, glm::vec3 probe, uint32_t face, uint32_t fa
 void writeProbeTiles(const Scene& scene, double time, glm::vec3 probe, uint32_t faceSize, std::span<uint32_t> out) {
   const ProbeTileLayout l = probeTileLayout(scene, faceSize);
   glm::uvec4 ends(0u);
-  const std::vector<uint32_t> list = seenByShape(scene, ends);
+  const std::vector<uint32_t> list = objectsByShape(scene, true, ends);  // (the objects the probe sees)
   std::fill(out.begin(), out.begin() + std::ptrdiff_t(l.words()), 0u);
   for (int k = 0; k < 4; ++k) out[k] = ends[k];
   std::copy(list.begin(), list.end(), out.begin() + 4);

@@ -53,14 +53,9 @@ void writeTlas(const Scene& scene, double time, const Buffer& nodes, const Buffe
 // list, and each shape's end in it (FrameUniforms::shapeEnds): one loop a shape, with no code of
 // the other shapes in it.
 glm::uvec4 writeObjectsByShape(const Scene& scene, const Buffer& objects) {
-  auto* list = static_cast<uint32_t*>(objects.mapped);
   glm::uvec4 ends(0u);
-  uint32_t n = 0;
-  for (uint32_t type = PRISM_OBJECT_SPHERE; type <= PRISM_OBJECT_MESH; ++type) {
-    for (uint32_t i = 0; i < scene.objects.size(); ++i)
-      if (gpuShapeType(scene.objects[i].type) == type) list[n++] = i;
-    ends[type] = n;
-  }
+  const std::vector<uint32_t> list = objectsByShape(scene, false, ends);
+  std::memcpy(objects.mapped, list.data(), list.size() * sizeof(uint32_t));
   return ends;
 }
 }  // namespace
@@ -69,6 +64,16 @@ uint32_t gpuShapeType(Object::Type type) {
   static const uint32_t kTypes[] = {PRISM_OBJECT_SPHERE, PRISM_OBJECT_BOX, PRISM_OBJECT_PLANE, PRISM_OBJECT_MESH,
                                     PRISM_OBJECT_MESH};  // a torus is traced as its mesh
   return kTypes[size_t(type)];
+}
+
+std::vector<uint32_t> objectsByShape(const Scene& scene, bool skipHero, glm::uvec4& ends) {
+  std::vector<uint32_t> list;
+  for (uint32_t type = PRISM_OBJECT_SPHERE; type <= PRISM_OBJECT_MESH; ++type) {
+    for (uint32_t i = 0; i < scene.objects.size(); ++i)
+      if (!(skipHero && scene.objects[i].hero) && gpuShapeType(scene.objects[i].type) == type) list.push_back(i);
+    ends[type] = uint32_t(list.size());
+  }
+  return list;
 }
 
 bool walksTopLevel(const Scene& scene) { return scene.objects.size() > PRISM_FLAT_OBJECTS; }

@@ -19,6 +19,9 @@ namespace prism {
 
 // The shape type shaders trace an object as (PRISM_OBJECT_*; a torus is its mesh).
 uint32_t gpuShapeType(Object::Type type);
+// The objects by shape (PRISM_OBJECT_* order), by index within a shape (skipHero: the hero left
+// out), and each shape's end in that list (`ends`, as FrameUniforms::shapeEnds).
+std::vector<uint32_t> objectsByShape(const Scene& scene, bool skipHero, glm::uvec4& ends);
 // The shapes present (bit 1 << PRISM_OBJECT_* each): the trace shaders' specialization constant 1.
 uint32_t shapeMask(const Scene& scene, bool skipHero);
 // Whether rays walk the top level over the objects (ObjectBvh): more than PRISM_FLAT_OBJECTS of

@@ -11,17 +11,6 @@
 namespace prism {
 
 namespace {
-// Every object by shape (PRISM_OBJECT_* order), by index within a shape, and each shape's end.
-std::vector<uint32_t> objectsByShape(const Scene& scene, glm::uvec4& ends) {
-  std::vector<uint32_t> list;
-  for (uint32_t type = PRISM_OBJECT_SPHERE; type <= PRISM_OBJECT_MESH; ++type) {
-    for (uint32_t i = 0; i < scene.objects.size(); ++i)
-      if (gpuShapeType(scene.objects[i].type) == type) list.push_back(i);
-    ends[type] = uint32_t(list.size());
-  }
-  return list;
-}
-
 bool finite(glm::vec4 b) { return std::isfinite(b.x) && std::isfinite(b.y) && std::isfinite(b.z) && std::isfinite(b.w); }
 
 // Two unit axes across direction d (unit): u, v with u, v, d orthonormal.
@@ -50,7 +39,7 @@ void writeShadowGrids(const Scene& scene, double time, std::span<uint32_t> out) 
   const ShadowGridLayout l = shadowGridLayout(scene);
   std::fill(out.begin(), out.begin() + std::ptrdiff_t(l.words()), 0u);
   glm::uvec4 ends(0u);
-  const std::vector<uint32_t> list = objectsByShape(scene, ends);
+  const std::vector<uint32_t> list = objectsByShape(scene, false, ends);  // (every object: the hero casts shadows)
   for (int k = 0; k < 4; ++k) out[k] = ends[k];
   std::copy(list.begin(), list.end(), out.begin() + 4);
   std::vector<glm::vec4> balls;

@@ -35,6 +35,17 @@ std::vector<std::pair<std::string, Scene>> shippedScenes() {
   return scenes;
 }
 
+void blendMaterial(Scene& scene, const std::string& name, float alpha) {
+  bool found = false;
+  for (Material& m : scene.materials)
+    if (m.name == name) {
+      m.alphaMode = Material::AlphaMode::Blend;
+      m.alpha = alpha;
+      found = true;
+    }
+  EXPECT_TRUE(found) << "no material " << name;
+}
+
 }  // namespace prism::test
 
 int main(int argc, char** argv) {

@@ -17,6 +17,8 @@ namespace prism::test {
 
 // The shipped demo scenes (assets/scenes/*.json), by name, the default demo ("dynamic") first.
 std::vector<std::pair<std::string, Scene>> shippedScenes();
+// Material `name` of the scene made glTF BLEND with alpha `alpha` (scene files have no alpha).
+void blendMaterial(Scene& scene, const std::string& name, float alpha);
 
 // A test kernel of tests/shaders (built into PRISM_TEST_SHADER_DIR), e.g. "test_fill.comp".
 Shader loadTestShader(const Context& ctx, const std::string& name);

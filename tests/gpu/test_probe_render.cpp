@@ -131,11 +131,7 @@ prism::Scene crowdAroundTheProbe(int probeSize) {
       "objects": [)" + objects + R"(],
       "lights": [{"type": "directional", "direction": [-0.3, -1, -0.2]}], "probe": {"size": )" + std::to_string(probeSize) + "}}",
                                          "test", ".");
-  for (prism::Material& m : scene.materials)
-    if (m.name == "veil") {
-      m.alphaMode = prism::Material::AlphaMode::Blend;
-      m.alpha = 0.5f;
-    }
+  prism::test::blendMaterial(scene, "veil", 0.5f);
   return scene;
 }
 }  // namespace

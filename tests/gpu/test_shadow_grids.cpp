@@ -49,11 +49,7 @@ prism::Scene crowdOnAGround() {
                  {"type": "directional", "direction": [0.8, -0.5, 0.1], "intensity": 0.7}],
       "probe": {"size": 24}})",
                                          "test", ".");
-  for (prism::Material& m : scene.materials)
-    if (m.name == "veil") {
-      m.alphaMode = prism::Material::AlphaMode::Blend;
-      m.alpha = 0.5f;
-    }
+  prism::test::blendMaterial(scene, "veil", 0.5f);
   return scene;
 }
 
