@@ -377,7 +377,6 @@ vec3 lightThrough(vec3 p, vec3 L, float maxT, bool skipHero, uint light) {
   // other path is left out of the code.
   const bool grid = kShadowGrids && (!kPositionedLights || maxT >= kNoHit);
   const uint cell = grid ? shadowCellOf(light, p) : 0u;
-  if (grid && cell == kOffTheGrid) return vec3(1.0);
   vec3 pass = vec3(1.0);
   for (int layer = 0; layer < PRISM_COVERAGE_LAYERS; ++layer) {
     SurfaceHit h;

@@ -183,8 +183,10 @@ using uint = std::uint32_t;
 // buffer (uint words): the four shapes' ends in the object list, that list (every object, by shape,
 // by index within a shape), then a head per light of the scene (PRISM_SHADOW_GRID_HEAD words: the
 // plane's axes u and v, each with the grid's first coordinate on it, as float bits, then the cells
-// per world unit and 1 where the light has a grid), then per light with a grid its cells (row by
-// row along v, each a bit per entry of the list, W = ceil(entries / 32) words).
+// per world unit, 1 where the light has a grid, and where its cells start in the words after the
+// shapes' ends), then per light with a grid its cells (row by row along v, each a bit per entry of
+// the list, W = ceil(entries / 32) words) and one more, for points off the grid (the objects
+// without finite bounds).
 #define PRISM_SHADOW_GRID 32u
 #define PRISM_SHADOW_GRID_HEAD 12u
 

@@ -374,22 +374,22 @@ layout(std430, binding = PRISM_BIND_SHADOW_GRIDS) readonly buffer ShadowGridBloc
   uvec4 shapeEnds;  // each shape's end in the list
   uint words[];     // the list (every object by shape), the lights' heads, the grids' cells
 } shadowGrids;
-const uint kOffTheGrid = 0xffffffffu;
 
 PRISM_NEAREST_OF_LISTED(nearestOfShapeInCell, shadowGrids)
 
 // Where the bits of the cell start that p projects to on light `light`'s grid (its shadow ray, and
-// every point farther along it, lie in that cell), or kOffTheGrid: off the grid, where no object
-// can stop it. The light has a grid (it is directional).
+// every point farther along it, lie in that cell); off the grid, of the cell after the grid's (what
+// has no finite bounds: usually nothing). The light has a grid (it is directional).
 uint shadowCellOf(uint light, vec3 p) {
   const uint head = shadowGrids.shapeEnds.w + light * PRISM_SHADOW_GRID_HEAD;
   const vec4 u = uintBitsToFloat(uvec4(shadowGrids.words[head], shadowGrids.words[head + 1u], shadowGrids.words[head + 2u], shadowGrids.words[head + 3u]));
   const vec4 v = uintBitsToFloat(uvec4(shadowGrids.words[head + 4u], shadowGrids.words[head + 5u], shadowGrids.words[head + 6u], shadowGrids.words[head + 7u]));
   const float scale = uintBitsToFloat(shadowGrids.words[head + 8u]);
   const vec2 q = vec2(dot(p, u.xyz) - u.w, dot(p, v.xyz) - v.w) * scale;
-  if (!(q.x >= 0.0 && q.y >= 0.0 && q.x < float(PRISM_SHADOW_GRID) && q.y < float(PRISM_SHADOW_GRID))) return kOffTheGrid;
-  const uvec2 c = uvec2(q);
-  return shadowGrids.words[head + 10u] + (c.y * PRISM_SHADOW_GRID + c.x) * ((shadowGrids.shapeEnds.w + 31u) / 32u);
+  const bool on = q.x >= 0.0 && q.y >= 0.0 && q.x < float(PRISM_SHADOW_GRID) && q.y < float(PRISM_SHADOW_GRID);
+  const uvec2 c = on ? uvec2(q) : uvec2(0u);
+  const uint cell = on ? c.y * PRISM_SHADOW_GRID + c.x : PRISM_SHADOW_GRID * PRISM_SHADOW_GRID;
+  return shadowGrids.words[head + 10u] + cell * ((shadowGrids.shapeEnds.w + 31u) / 32u);
 }
 
 // nearestHit for a shadow ray whose cell's bits start at `cell` (shadowCellOf).

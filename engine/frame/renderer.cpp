@@ -197,6 +197,8 @@ void Renderer::setShading(const ShadingOptions& options) {
     throw Error("shadows cannot be turned on or off in a running renderer (its ray tracers are specialized on them): make a new one");
   if (shading.shadowTechnique != settings_.shading.shadowTechnique || shading.shadowMapSize != settings_.shading.shadowMapSize)
     throw Error("the shadow technique and the shadow map size are fixed in a running renderer (its shadow maps are made for them): make a new one");
+  if (shading.shadowGrids != settings_.shading.shadowGrids)
+    throw Error("the shadow grids are fixed in a running renderer (its ray tracers are specialized on them): make a new one");
   settings_.shading = shading;
 }
 

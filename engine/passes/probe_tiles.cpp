@@ -75,8 +75,10 @@ TexelRect ballTexels(glm::vec4 ball, glm::vec3 probe, uint32_t face, uint32_t fa
   const glm::dvec3 s = glm::dvec3(gpu::cubeDirection(face, glm::vec2(1.0f, 0.5f))) - m;
   const glm::dvec3 t = glm::dvec3(gpu::cubeDirection(face, glm::vec2(0.5f, 1.0f))) - m;
   const glm::dvec3 c = glm::dvec3(glm::vec3(ball)) - glm::dvec3(probe);
-  // A little wider than the ball, for the rounding of the rays' float intersection.
-  const double r = double(ball.w) * (1.0 + 1e-4) + 1e-6 * glm::length(c);
+  // Wider than the ball by what the rays' float intersection may add: hitSphere's b^2 - c loses
+  // about 1.2e-7 D^2 at a distance D, so a grazing ray may hit up to sqrt(r^2 + 1.2e-7 D^2) from
+  // the centre (here with 8x to spare), and the other shapes' boxes hold them with room.
+  const double r = std::sqrt(double(ball.w) * ball.w * (1.0 + 2e-4) + 1e-6 * glm::dot(c, c)) + 1e-6 * glm::length(c);
   double sLo, sHi, tLo, tHi;
   slopeRange(glm::dot(c, s), glm::dot(c, m), r, sLo, sHi);
   slopeRange(glm::dot(c, t), glm::dot(c, m), r, tLo, tHi);

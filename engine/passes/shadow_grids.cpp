@@ -46,7 +46,24 @@ void writeShadowGrids(const Scene& scene, double time, std::span<uint32_t> out) 
   for (uint32_t i : list) balls.push_back(objectBall(scene, scene.objects[i], time));
   uint32_t* heads = out.data() + 4 + l.entries;
   uint32_t* cells = heads + size_t(l.lights) * PRISM_SHADOW_GRID_HEAD;
-  const size_t cellWords = size_t(PRISM_SHADOW_GRID) * PRISM_SHADOW_GRID * l.wordsPerCell;
+  const size_t cellWords = (size_t(PRISM_SHADOW_GRID) * PRISM_SHADOW_GRID + 1) * l.wordsPerCell;  // (+ the cell off the grid)
+  // The scene's size: what a shadow ray's float test may add to a ball grows with the distance from
+  // its origin (on some object) to the ball.
+  glm::vec3 lo3(0.0f), hi3(0.0f);
+  bool anyFinite = false;
+  for (const glm::vec4& b : balls)
+    if (finite(b)) {
+      lo3 = anyFinite ? glm::min(lo3, glm::vec3(b) - b.w) : glm::vec3(b) - b.w;
+      hi3 = anyFinite ? glm::max(hi3, glm::vec3(b) + b.w) : glm::vec3(b) + b.w;
+      anyFinite = true;
+    }
+  const double size = glm::length(glm::dvec3(hi3) - glm::dvec3(lo3)), far = std::max(glm::length(lo3), glm::length(hi3));
+  // Each ball as the rays' float test may see it: hitSphere's b^2 - c loses about 1.2e-7 D^2 at a
+  // distance D (here with 8x to spare), the GPU projects the ray's origin in float, and its ray
+  // direction is the float normalization of the light's.
+  std::vector<float> radii(balls.size(), 0.0f);
+  for (size_t e = 0; e < balls.size(); ++e)
+    radii[e] = float(std::sqrt(double(balls[e].w) * balls[e].w * (1.0 + 2e-4) + 1e-6 * size * size) + 1e-6 * (size + far));
   uint32_t grid = 0;
   for (uint32_t k = 0; k < l.lights; ++k) {
     const Light& light = scene.lights[k];
@@ -57,19 +74,16 @@ void writeShadowGrids(const Scene& scene, double time, std::span<uint32_t> out) 
     axesAcross(-glm::normalize(light.direction), u, v);
     glm::vec2 lo(0.0f), hi(0.0f);
     bool any = false;
-    for (const glm::vec4& b : balls) {
-      if (!finite(b)) continue;  // (listed in every cell, below)
-      const glm::vec2 c(glm::dot(glm::vec3(b), u), glm::dot(glm::vec3(b), v));
-      lo = any ? glm::min(lo, c - b.w) : c - b.w;
-      hi = any ? glm::max(hi, c + b.w) : c + b.w;
+    for (size_t e = 0; e < balls.size(); ++e) {
+      if (!finite(balls[e])) continue;  // (in the cell off the grid and in every cell, below)
+      const glm::vec2 c(glm::dot(glm::vec3(balls[e]), u), glm::dot(glm::vec3(balls[e]), v));
+      lo = any ? glm::min(lo, c - radii[e]) : c - radii[e];
+      hi = any ? glm::max(hi, c + radii[e]) : c + radii[e];
       any = true;
     }
     const float extent = std::max(std::max(hi.x - lo.x, hi.y - lo.y), 1e-6f);
-    // A margin a little past every disk: the GPU projects the ray's origin in float, and its ray
-    // direction is the float normalization of the light's.
-    const float margin = 1e-5f * extent + 1e-6f * std::max(glm::length(lo), glm::length(hi));
-    lo -= 2.0f * margin;
-    const float scale = float(PRISM_SHADOW_GRID) / (extent + 4.0f * margin);
+    lo -= 1e-5f * extent;  // (every widened disk well inside)
+    const float scale = float(PRISM_SHADOW_GRID) / (1.00002f * extent);
     uint32_t* head = heads + size_t(k) * PRISM_SHADOW_GRID_HEAD;
     const float words[PRISM_SHADOW_GRID_HEAD] = {u.x, u.y, u.z, lo.x, v.x, v.y, v.z, lo.y, scale, 0.0f, 0.0f, 0.0f};
     for (uint32_t w = 0; w < PRISM_SHADOW_GRID_HEAD; ++w) head[w] = std::bit_cast<uint32_t>(words[w]);
@@ -78,8 +92,10 @@ void writeShadowGrids(const Scene& scene, double time, std::span<uint32_t> out) 
     head[10] = uint32_t(bits - (out.data() + 4));  // where its cells start (a word index past the shapes' ends)
     for (uint32_t e = 0; e < balls.size(); ++e) {
       const glm::vec2 c(glm::dot(glm::vec3(balls[e]), u), glm::dot(glm::vec3(balls[e]), v));
-      const float r = balls[e].w * (1.0f + 1e-4f) + margin;
+      const float r = radii[e];
       const bool everywhere = !finite(balls[e]);
+      // Off the grid (the cell after the grid's) only what has no finite bounds can shadow a point.
+      if (everywhere) bits[size_t(PRISM_SHADOW_GRID) * PRISM_SHADOW_GRID * l.wordsPerCell + e / 32] |= 1u << (e % 32);
       const auto cell = [&](float x, float first, int none) {
         return everywhere ? none : std::clamp(int(std::floor((x - first) * scale)), 0, int(PRISM_SHADOW_GRID) - 1);
       };

@@ -22,7 +22,7 @@ bool sceneUsesShadowGrids(const Scene& scene);
 struct ShadowGridLayout {
   uint32_t lights = 0, gridded = 0, entries = 0, wordsPerCell = 0;
   size_t words() const {
-    return 4 + entries + size_t(lights) * PRISM_SHADOW_GRID_HEAD + size_t(gridded) * PRISM_SHADOW_GRID * PRISM_SHADOW_GRID * wordsPerCell;
+    return 4 + entries + size_t(lights) * PRISM_SHADOW_GRID_HEAD + size_t(gridded) * (PRISM_SHADOW_GRID * PRISM_SHADOW_GRID + 1) * wordsPerCell;
   }
 };
 ShadowGridLayout shadowGridLayout(const Scene& scene);
@@ -31,7 +31,8 @@ ShadowGridLayout shadowGridLayout(const Scene& scene);
 void writeShadowGrids(const Scene& scene, double time, std::span<uint32_t> out);
 
 // The cell (column, row) a point projects to on light `light`'s grid, as the shaders find it from
-// the head in `words` (-1, -1: off the grid, where no object can shadow it). For the tests.
+// the head in `words` (-1, -1: off the grid, where only what has no finite bounds can shadow it:
+// the cell after the grid's). For the tests.
 glm::ivec2 shadowGridCell(std::span<const uint32_t> words, uint32_t light, glm::vec3 p);
 
 }  // namespace prism

@@ -87,3 +87,16 @@ TEST_F(GpuTest, ShadowRaysTestingTheirGridCellsObjectsChangeNoPixel) {
     for (size_t face = 0; face < probes[0].size(); ++face) EXPECT_EQ(valuesApart(probes[0][face], probes[1][face]), 0u) << "probe face " << face;
   }
 }
+
+TEST_F(GpuTest, ShadowGridsAreFixedForARenderersLife) {
+  // The tracers are specialized on them: a running renderer refuses to change them, as it refuses
+  // to turn shadows on or off, and takes the same options again.
+  prism::RenderSettings s;
+  s.width = 32;
+  s.height = 18;
+  prism::Renderer r(*ctx, crowdOnAGround(), s);
+  prism::ShadingOptions options = r.settings().shading;
+  EXPECT_NO_THROW(r.setShading(options));
+  options.shadowGrids = !options.shadowGrids;
+  EXPECT_THROW(r.setShading(options), prism::Error);
+}
