@@ -129,6 +129,9 @@ class Renderer {
   // reference renders such a frame again in more slices instead.
   void checkLoopBudgets();
   const ProbePass& probe() const { return probe_; }
+  // Whether the renderers of its frames so far traced shadow rays through the directional lights'
+  // grids (shadow_grids.h): the probe render and the shading pass, or the reference.
+  bool tracedShadowGrids() const { return reference_ ? reference_->shadowGrids() : probe_.shadowGrids() && shade_.tracesShadowGrids(); }
   uint64_t textureBytes() const { return sceneGpu_.textures().bytes(); }  // the materials' textures, all mips
   uint64_t shadowMapBytes() const { return shadowMaps_ ? shadowMaps_->bytes() : 0; }  // 0 without shadow maps
   const PrefilterPass& prefilter() const { return prefilter_; }

@@ -29,6 +29,7 @@ ProbePass::ProbePass(const Context& ctx, uint32_t faceSize, uint32_t levels, con
       // share, docs/BENCHMARKS.md); with the tiles' objects, or a loop, the rays first.
       phases_(phases != Phases::Auto ? phases : features.topLevel && !features.probeTiles ? Phases::OnePass : Phases::TraceThenShadeHits),
       tiles_(features.probeTiles),
+      grids_(features.shadowGrids),
       mips_(ctx) {
   const Shader shader = loadShader(ctx, sceneFitsUniformBlocks(ctx, features) ? "probe_render_uniform.comp" : "probe_render.comp");
   const bool split = phases_ == Phases::TraceThenShadeHits;

@@ -27,6 +27,7 @@ class ProbePass {
             Phases phases = Phases::Auto);
   Phases phases() const { return phases_; }  // (Auto resolved)
   bool tiles() const { return tiles_; }       // its rays test their tile's objects (TraceFeatures::probeTiles)
+  bool shadowGrids() const { return grids_; } // its shadow rays test their grid cell's (TraceFeatures::shadowGrids)
 
   // Renders all six faces, discarding the cube's previous contents.
   void recordRender(VkCommandBuffer cmd, std::span<const Bind> scene);
@@ -52,7 +53,7 @@ class ProbePass {
   Image cube_;
   UniqueSampler sampler_;
   Phases phases_;
-  bool tiles_;
+  bool tiles_, grids_;
   Program render_;     // OnePass: everything; else the rays alone (PRISM_PROBE_TRACE)
   Program shadeRows_;  // the rows with a hit (PRISM_PROBE_SHADE_ROWS), with TraceThenShadeHits
   Buffer rows_;        // their list (ProbeRowBlock), with TraceThenShadeHits

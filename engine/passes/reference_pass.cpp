@@ -19,6 +19,7 @@ ReferencePass::ReferencePass(const Context& ctx, CommandRunner& runner, const En
     : ctx_(ctx),
       program_(createComputeProgram(ctx, loadShader(ctx, "reference.comp"), sizeof(gpu::ReferencePush),
                                     {PRISM_REFERENCE_GROUP, PRISM_REFERENCE_GROUP, 1}, features.constants())),
+      grids_(features.shadowGrids),
       samples_(std::max(1u, samples)),
       slices_(0),
       budget_(ctx) {

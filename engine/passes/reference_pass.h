@@ -29,6 +29,7 @@ class ReferencePass {
   // The gather rays go in slices(), one dispatch each, every dispatch a share of each strategy's
   // rays (the same rays and the same image, to float rounding, however many).
   void record(VkCommandBuffer cmd, std::span<const Bind> scene, uint32_t seed);
+  bool shadowGrids() const { return grids_; }  // its shadow rays test their grid cell's objects (TraceFeatures::shadowGrids)
   // After a recorded frame ran: whether some invocation ran out of the device's loop budget
   // (shaders/loop_budget.glsl; lavapipe's 65 535 iterations an invocation), which leaves its pixels
   // wrong. Then moreSlices() and render the frame again.
@@ -52,6 +53,7 @@ class ReferencePass {
   const Context& ctx_;
   Image hdr_;
   Program program_;
+  bool grids_;
   uint32_t samples_;
   uint32_t slices_ = 1;
   Buffer sums_;  // GpuGatherSums per pixel and gather (with one slice, a stand-in of one)

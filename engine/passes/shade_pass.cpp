@@ -428,6 +428,7 @@ void ShadePass::prepare(const Scene& scene, const ShadingOptions& options, int i
     // coverage and specular as the scene has them).
     const bool traced = ((v >> PRISM_VARIANT_CORRECTION_SHIFT) & 3u) == PRISM_CORRECTION_TRACE;
     const bool rays = (shadows && shadowed) || traced;
+    const bool grids = rays && features.shadowGrids && options.shadowGrids;  // (constant 13)
     if (blend && target_ == Target::Display)
       throw Error("shading pass: a BLEND material (\"" + scene.materials.at(o.material).name + "\") needs the HDR target (it blends radiance): the tone map cannot be fused");
     GraphicsState state{{output_.desc.format},
@@ -445,7 +446,8 @@ void ShadePass::prepare(const Scene& scene, const ShadingOptions& options, int i
                          features.topLevel ? 1u : 0u,
                          uniform ? features.objectCount : 1u, features.lightCount, std::max(features.materialCount, 1u),
                          0u /* (the probe's tiles: constant 11) */, features.lightKinds,
-                         rays && features.shadowGrids && options.shadowGrids ? 1u : 0u}};
+                         grids ? 1u : 0u}};
+    tracesShadowGrids_ = tracesShadowGrids_ || grids;
     const bool maps = (v & PRISM_VARIANT_SHADOW_MAP) != 0;
     const Shader& fragment = uniform ? (maps ? fragmentMapUniform_ : fragmentUniform_) : (maps ? fragmentMap_ : fragment_);
     variants_.emplace(key, createGraphicsProgram(ctx_, vertex_, fragment, state, sizeof(gpu::DrawPush)));

@@ -146,6 +146,9 @@ class ShadePass {
   // `inside`: the object the camera is inside (containingObject; -1 none), drawn from inside.
   // `time`: the frame's (which objects receive shadows, shadowReceivers).
   void prepare(const Scene& scene, const ShadingOptions& options, int inside = -1, double time = 0.0);
+  // Whether some variant made so far traces shadow rays through the directional lights' grids
+  // (its specialization constant 13: shadow_grids.h).
+  bool tracesShadowGrids() const { return tracesShadowGrids_; }
   // Leaves the HDR target in `kHdrReadyState` for the tone mapper. prepare() must have seen `options`.
   // `shadowMaps`: ShadowMapPass::binds(), where options ask for shadow maps (else empty).
   void record(VkCommandBuffer cmd, const Scene& scene, double time, std::span<const Bind> sceneBinds,
@@ -174,6 +177,7 @@ class ShadePass {
   Program sky_;
   Shader vertex_, fragment_, fragmentMap_;  // shade.frag, shade_map.frag (with the shadow maps)
   Shader fragmentUniform_, fragmentMapUniform_;  // the same with the objects a uniform block (uniformObjects)
+  bool tracesShadowGrids_ = false;
   std::array<size_t, 3> madeFor_{};  // the objects, lights and materials of the scene the variants were made for
   std::map<uint64_t, Program> variants_;  // by variant and shape
   std::vector<VkRect2D> rects_;  // shadowRects' of the object being drawn

@@ -79,6 +79,7 @@ TEST_F(GpuTest, ShadowRaysTestingTheirGridCellsObjectsChangeNoPixel) {
       prism::Renderer r(*ctx, scene, s);
       for (double t : {0.0, 0.7}) r.renderFrame(t, prism::TimingClock::Fenced);
       images[k] = r.readHdr();
+      EXPECT_EQ(r.tracedShadowGrids(), k == 0);  // (the constant reached the pipelines, or not)
       if (!reference)
         for (uint32_t face = 0; face < 6; ++face)
           probes[k].push_back(prism::readbackImage(*ctx, *runner, r.probe().cube(), prism::ProbePass::kReadyState, 0, face));
