@@ -1,5 +1,6 @@
 #include "passes/scene_gpu.h"
 
+#include <algorithm>
 #include <bit>
 #include <cmath>
 #include <cstring>
@@ -55,7 +56,7 @@ void writeTlas(const Scene& scene, double time, const Buffer& nodes, const Buffe
 glm::uvec4 writeObjectsByShape(const Scene& scene, const Buffer& objects) {
   glm::uvec4 ends(0u);
   const std::vector<uint32_t> list = objectsByShape(scene, false, ends);
-  std::memcpy(objects.mapped, list.data(), list.size() * sizeof(uint32_t));
+  std::copy(list.begin(), list.end(), static_cast<uint32_t*>(objects.mapped));  // (a scene may have no objects)
   return ends;
 }
 }  // namespace
