@@ -17,6 +17,17 @@ TimingClock defaultClock(const Context& ctx) {
   return checkClocks(ctx).timestampsTrusted ? TimingClock::Timestamps : TimingClock::Fenced;
 }
 
+namespace {
+// What a compute tracer of the scene meets (traceFeatures; skipHero: the probe render's), with the
+// settings' ray culling (the probe's tiles, the shadow grids) where they turn it off.
+TraceFeatures tracerFeatures(const Scene& scene, bool skipHero, const RenderSettings& settings) {
+  TraceFeatures f = traceFeatures(scene, skipHero, settings.shading.shadows);
+  f.probeTiles = f.probeTiles && settings.probeTiles;
+  f.shadowGrids = f.shadowGrids && settings.shading.shadowGrids;
+  return f;
+}
+}  // namespace
+
 Renderer::Renderer(const Context& ctx, const Scene& scene, const RenderSettings& settings)
     : ctx_(ctx),
       scene_(scene),
@@ -30,14 +41,7 @@ Renderer::Renderer(const Context& ctx, const Scene& scene, const RenderSettings&
                                       : scene.probe.size),
       runner_(ctx),
       sceneGpu_(ctx, runner_, scene, probeSize_),
-      probe_(ctx, probeSize_, mipCount(probeSize_),
-             [&] {
-               TraceFeatures f = traceFeatures(scene, true, settings.shading.shadows);
-               f.probeTiles = f.probeTiles && settings.probeTiles;
-               f.shadowGrids = f.shadowGrids && settings.shading.shadowGrids;
-               return f;
-             }(),
-             settings.probePhases),
+      probe_(ctx, probeSize_, mipCount(probeSize_), tracerFeatures(scene, true, settings), settings.probePhases),
       plan_(settings.everything ? FramePlan{} : framePlan(scene, chainLength(scene, settings, probeSize_))),
       prefilter_(ctx, runner_, [&] {
         PrefilterSettings p{probeSize_, chainLength(scene, settings, probeSize_), settings.method, settings.samples, settings.sampleGrowth,
@@ -57,12 +61,7 @@ Renderer::Renderer(const Context& ctx, const Scene& scene, const RenderSettings&
                       ? std::make_optional<ShadowMapPass>(ctx, scene, settings_.shading.shadowMapSize)
                       : std::nullopt),
       reference_(settings.reference ? std::make_optional<ReferencePass>(ctx, runner_, sceneGpu_.environment(), settings.width, settings.height, settings.referenceSamples,
-                                                                      [&] {
-                                                                        TraceFeatures f = traceFeatures(scene, false, settings.shading.shadows);
-                                                                        f.shadowGrids = f.shadowGrids && settings.shading.shadowGrids;
-                                                                        return f;
-                                                                      }(),
-                                                                      settings.referenceSlices) : std::nullopt),
+                                                                      tracerFeatures(scene, false, settings), settings.referenceSlices) : std::nullopt),
       tonemap_(shade_.target() == ShadePass::Target::Display ? std::nullopt
                                                               : std::make_optional<TonemapPass>(ctx, settings.width, settings.height)),
       steps_(makeSteps()),

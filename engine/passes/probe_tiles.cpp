@@ -4,6 +4,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "base/error.h"
 #include "cube_map.h"
 #include "passes/scene_gpu.h"
 #include "shared.h"
@@ -60,13 +61,11 @@ bool probeUsesTiles(const Scene& scene) {
   return seen > 0 && seen <= PRISM_PROBE_TILE_OBJECTS;
 }
 
-ProbeTileLayout probeTileLayout(const Scene& scene, uint32_t faceSize) {
-  ProbeTileLayout l;
-  l.tileSide = PRISM_PROBE_TILE_SIDE(faceSize);
-  l.tilesPerSide = (faceSize + l.tileSide - 1) / l.tileSide;
-  l.entries = seenCount(scene);
-  l.wordsPerTile = (l.entries + 31) / 32;
-  return l;
+ProbeTiles::ProbeTiles(const Scene& scene, uint32_t faceSize) : faceSize_(faceSize), list_(objectsByShape(scene, true, ends_)) {
+  layout_.tileSide = PRISM_PROBE_TILE_SIDE(faceSize);
+  layout_.tilesPerSide = (faceSize + layout_.tileSide - 1) / layout_.tileSide;
+  layout_.entries = uint32_t(list_.size());
+  layout_.wordsPerTile = (layout_.entries + 31) / 32;
 }
 
 TexelRect ballTexels(glm::vec4 ball, glm::vec3 probe, uint32_t face, uint32_t faceSize) {
@@ -88,12 +87,13 @@ TexelRect ballTexels(glm::vec4 ball, glm::vec3 probe, uint32_t face, uint32_t fa
   return rect;
 }
 
-void writeProbeTiles(const Scene& scene, double time, glm::vec3 probe, uint32_t faceSize, std::span<uint32_t> out) {
-  const ProbeTileLayout l = probeTileLayout(scene, faceSize);
-  glm::uvec4 ends(0u);
-  const std::vector<uint32_t> list = objectsByShape(scene, true, ends);  // (the objects the probe sees)
+void ProbeTiles::write(const Scene& scene, double time, glm::vec3 probe, std::span<uint32_t> out) const {
+  const ProbeTileLayout& l = layout_;
+  const uint32_t faceSize = faceSize_;
+  const std::vector<uint32_t>& list = list_;
+  if (out.size() < l.words()) throw Error("probe tiles: the buffer holds " + std::to_string(out.size()) + " words, not " + std::to_string(l.words()));
   std::fill(out.begin(), out.begin() + std::ptrdiff_t(l.words()), 0u);
-  for (int k = 0; k < 4; ++k) out[k] = ends[k];
+  for (int k = 0; k < 4; ++k) out[k] = ends_[k];
   std::copy(list.begin(), list.end(), out.begin() + 4);
   uint32_t* tiles = out.data() + 4 + l.entries;
   for (uint32_t k = 0; k < list.size(); ++k) {

@@ -25,7 +25,6 @@ struct ProbeTileLayout {
   uint32_t tileSide = 0, tilesPerSide = 0, entries = 0, wordsPerTile = 0;
   size_t words() const { return 4 + entries + size_t(6) * tilesPerSide * tilesPerSide * wordsPerTile; }
 };
-ProbeTileLayout probeTileLayout(const Scene& scene, uint32_t faceSize);
 
 // Where a ball (xyz centre, w radius; world space) seen from `probe` lies on face `face` of an n²
 // cube: the texels whose centre rays may pass through it, as a range of columns and of rows (both
@@ -36,7 +35,20 @@ struct TexelRect {
 };
 TexelRect ballTexels(glm::vec4 ball, glm::vec3 probe, uint32_t face, uint32_t faceSize);
 
-// The buffer's words for the scene at `time`, the probe at `probe` (layout: probeTileLayout).
-void writeProbeTiles(const Scene& scene, double time, glm::vec3 probe, uint32_t faceSize, std::span<uint32_t> out);
+// The tiles of a scene's n² probe: what does not change from frame to frame (the layout, the
+// objects by shape) made once; write() fills the buffer at a time, allocating nothing.
+class ProbeTiles {
+ public:
+  ProbeTiles(const Scene& scene, uint32_t faceSize);
+  const ProbeTileLayout& layout() const { return layout_; }
+  // The buffer's words (layout().words() of them) for the scene at `time`, the probe at `probe`.
+  void write(const Scene& scene, double time, glm::vec3 probe, std::span<uint32_t> out) const;
+
+ private:
+  uint32_t faceSize_;
+  ProbeTileLayout layout_;
+  glm::uvec4 ends_{0u};         // each shape's end in list_
+  std::vector<uint32_t> list_;  // the objects the probe sees, by shape
+};
 
 }  // namespace prism

@@ -50,6 +50,9 @@ void writeTlas(const Scene& scene, double time, const Buffer& nodes, const Buffe
   std::memcpy(nodes.mapped, bvh.nodes.data(), bvh.nodes.size() * sizeof(gpu::GpuBvhNode));
   std::memcpy(objects.mapped, bvh.objects.data(), bvh.objects.size() * sizeof(uint32_t));
 }
+// A host-visible buffer's first `words` uint words.
+std::span<uint32_t> mappedWords(const Buffer& buffer, size_t words) { return {static_cast<uint32_t*>(buffer.mapped), words}; }
+
 // Without a top level, the objects by shape (stable: by index within a shape) into the mapped index
 // list, and each shape's end in it (FrameUniforms::shapeEnds): one loop a shape, with no code of
 // the other shapes in it.
@@ -140,13 +143,11 @@ SceneGpu::SceneGpu(const Context& ctx, CommandRunner& runner, const Scene& scene
       tlasObjects_(createBuffer(ctx, arrayBytes<uint32_t>(scene.objects.size()), kStorage, MemoryUse::Upload)),
       probeTlas_(createBuffer(ctx, arrayBytes<gpu::GpuBvhNode>(2 * scene.objects.size()), kStorage, MemoryUse::Upload)),
       probeTlasObjects_(createBuffer(ctx, arrayBytes<uint32_t>(scene.objects.size()), kStorage, MemoryUse::Upload)),
-      shadowGrids_(createBuffer(ctx, arrayBytes<uint32_t>(sceneUsesShadowGrids(scene) ? shadowGridLayout(scene).words() : 1), kStorage,
-                                MemoryUse::Upload)),
-      probeShadowGrids_(createBuffer(ctx, arrayBytes<uint32_t>(sceneUsesShadowGrids(scene) ? shadowGridLayout(scene).words() : 1), kStorage,
-                                     MemoryUse::Upload)),
-      probeSize_(probeSize),
-      probeTiles_(createBuffer(ctx, arrayBytes<uint32_t>(probeUsesTiles(scene) ? probeTileLayout(scene, probeSize).words() : 1),
-                               kStorage, MemoryUse::Upload)),
+      grids_(sceneUsesShadowGrids(scene) ? std::make_optional<ShadowGrids>(scene) : std::nullopt),
+      shadowGrids_(createBuffer(ctx, arrayBytes<uint32_t>(grids_ ? grids_->layout().words() : 1), kStorage, MemoryUse::Upload)),
+      probeShadowGrids_(createBuffer(ctx, arrayBytes<uint32_t>(grids_ ? grids_->layout().words() : 1), kStorage, MemoryUse::Upload)),
+      tiles_(probeUsesTiles(scene) ? std::make_optional<ProbeTiles>(scene, probeSize) : std::nullopt),
+      probeTiles_(createBuffer(ctx, arrayBytes<uint32_t>(tiles_ ? tiles_->layout().words() : 1), kStorage, MemoryUse::Upload)),
       env_(loadEnvironment(ctx, runner, scene.environment)),
       textures_(ctx, runner, scene),
       brdf_(ctx, runner) {
@@ -189,11 +190,8 @@ void SceneGpu::updateProbeState(const Scene& scene, double time) {
   writeTlas(scene, time, probeTlas_, probeTlasObjects_);
   gpu::FrameUniforms u = uniforms_;
   u.probe = glm::vec4(probePosition(scene, time), u.probe.w);
-  if (sceneUsesShadowGrids(scene))
-    writeShadowGrids(scene, time, std::span(static_cast<uint32_t*>(probeShadowGrids_.mapped), shadowGridLayout(scene).words()));
-  if (probeUsesTiles(scene))
-    writeProbeTiles(scene, time, glm::vec3(u.probe), probeSize_,
-                    std::span(static_cast<uint32_t*>(probeTiles_.mapped), probeTileLayout(scene, probeSize_).words()));
+  if (grids_) grids_->write(scene, time, mappedWords(probeShadowGrids_, grids_->layout().words()));
+  if (tiles_) tiles_->write(scene, time, glm::vec3(u.probe), mappedWords(probeTiles_, tiles_->layout().words()));
   u.env.y = float(time);
   u.counts.w = 0u;  // (the probe is never inside what it sees: the hero is left out of it)
   std::memcpy(probeFrame_.mapped, &u, sizeof(u));
@@ -223,8 +221,7 @@ void SceneGpu::update(const Scene& scene, double time, const glm::mat4& view, co
   auto* objects = static_cast<gpu::GpuObject*>(objects_.mapped);
   for (size_t i = 0; i < scene.objects.size(); ++i) objects[i] = gpuObject(scene.objects[i], time);
   writeTlas(scene, time, tlas_, tlasObjects_);
-  if (sceneUsesShadowGrids(scene))
-    writeShadowGrids(scene, time, std::span(static_cast<uint32_t*>(shadowGrids_.mapped), shadowGridLayout(scene).words()));
+  if (grids_) grids_->write(scene, time, mappedWords(shadowGrids_, grids_->layout().words()));
   gpu::FrameUniforms& u = uniforms_;
   u.viewProj = proj * view;
   u.invViewProj = glm::inverse(u.viewProj);

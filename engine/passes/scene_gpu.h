@@ -3,11 +3,14 @@
 // nodes (device-local, uploaded once) and the distant environment (a mip-mapped cube uploaded once).
 #pragma once
 #include <array>
+#include <optional>
 
 #include "io/image_io.h"
 #include "passes/brdf_table.h"
 #include "passes/environment.h"
 #include "passes/material_textures.h"
+#include "passes/probe_tiles.h"
+#include "passes/shadow_grids.h"
 #include "passes/trace_features.h"
 #include "scene/scene.h"
 #include "shared.h"
@@ -68,10 +71,12 @@ class SceneGpu {
   Buffer frame_, objects_, materials_, materialTextures_, lights_, envSH_, probeFrame_, probeObjects_, vertices_, triangles_, nodes_;
   // The top level over the objects (ObjectBvh) at the frame's time and at the probe's: nodes, object indices.
   Buffer tlas_, tlasObjects_, probeTlas_, probeTlasObjects_;
-  // The directional lights' shadow grids (shadow_grids.h) at the frame's time and at the probe's.
+  // The directional lights' shadow grids (shadow_grids.h; where the scene uses them) at the frame's
+  // time and at the probe's.
+  std::optional<ShadowGrids> grids_;
   Buffer shadowGrids_, probeShadowGrids_;
-  // The probe's tiles' objects (probe_tiles.h), rewritten with the probe's state.
-  uint32_t probeSize_;
+  // The probe's tiles' objects (probe_tiles.h; where the scene uses them), rewritten with the probe's state.
+  std::optional<ProbeTiles> tiles_;
   Buffer probeTiles_;
   EnvironmentMap env_;
   MaterialTextures textures_;

@@ -26,24 +26,24 @@ bool sceneUsesShadowGrids(const Scene& scene) {
   return std::any_of(scene.lights.begin(), scene.lights.end(), [](const Light& l) { return l.type == Light::Type::Directional; });
 }
 
-ShadowGridLayout shadowGridLayout(const Scene& scene) {
-  ShadowGridLayout l;
-  l.lights = uint32_t(scene.lights.size());
-  l.gridded = uint32_t(std::count_if(scene.lights.begin(), scene.lights.end(), [](const Light& x) { return x.type == Light::Type::Directional; }));
-  l.entries = uint32_t(scene.objects.size());
-  l.wordsPerCell = (l.entries + 31) / 32;
-  return l;
+ShadowGrids::ShadowGrids(const Scene& scene)
+    : list_(objectsByShape(scene, false, ends_)),  // (every object: the hero casts shadows)
+      balls_(list_.size()),
+      radii_(list_.size()) {
+  layout_.lights = uint32_t(scene.lights.size());
+  layout_.gridded = uint32_t(std::count_if(scene.lights.begin(), scene.lights.end(), [](const Light& x) { return x.type == Light::Type::Directional; }));
+  layout_.entries = uint32_t(list_.size());
+  layout_.wordsPerCell = (layout_.entries + 31) / 32;
 }
 
-void writeShadowGrids(const Scene& scene, double time, std::span<uint32_t> out) {
-  const ShadowGridLayout l = shadowGridLayout(scene);
+void ShadowGrids::write(const Scene& scene, double time, std::span<uint32_t> out) {
+  const ShadowGridLayout& l = layout_;
+  if (out.size() < l.words()) throw Error("shadow grids: the buffer holds " + std::to_string(out.size()) + " words, not " + std::to_string(l.words()));
   std::fill(out.begin(), out.begin() + std::ptrdiff_t(l.words()), 0u);
-  glm::uvec4 ends(0u);
-  const std::vector<uint32_t> list = objectsByShape(scene, false, ends);  // (every object: the hero casts shadows)
-  for (int k = 0; k < 4; ++k) out[k] = ends[k];
-  std::copy(list.begin(), list.end(), out.begin() + 4);
-  std::vector<glm::vec4> balls;
-  for (uint32_t i : list) balls.push_back(objectBall(scene, scene.objects[i], time));
+  for (int k = 0; k < 4; ++k) out[k] = ends_[k];
+  std::copy(list_.begin(), list_.end(), out.begin() + 4);
+  std::vector<glm::vec4>& balls = balls_;
+  for (size_t e = 0; e < list_.size(); ++e) balls[e] = objectBall(scene, scene.objects[list_[e]], time);
   uint32_t* heads = out.data() + 4 + l.entries;
   uint32_t* cells = heads + size_t(l.lights) * PRISM_SHADOW_GRID_HEAD;
   const size_t cellWords = (size_t(PRISM_SHADOW_GRID) * PRISM_SHADOW_GRID + 1) * l.wordsPerCell;  // (+ the cell off the grid)
@@ -61,7 +61,7 @@ void writeShadowGrids(const Scene& scene, double time, std::span<uint32_t> out) 
   // Each ball as the rays' float test may see it: hitSphere's b^2 - c loses about 1.2e-7 D^2 at a
   // distance D (here with 8x to spare), the GPU projects the ray's origin in float, and its ray
   // direction is the float normalization of the light's.
-  std::vector<float> radii(balls.size(), 0.0f);
+  std::vector<float>& radii = radii_;
   for (size_t e = 0; e < balls.size(); ++e)
     radii[e] = float(std::sqrt(double(balls[e].w) * balls[e].w * (1.0 + 2e-4) + 1e-6 * size * size) + 1e-6 * (size + far));
   uint32_t grid = 0;

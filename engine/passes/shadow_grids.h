@@ -7,6 +7,7 @@
 #pragma once
 #include <cstdint>
 #include <span>
+#include <vector>
 
 #include <glm/glm.hpp>
 
@@ -25,10 +26,22 @@ struct ShadowGridLayout {
     return 4 + entries + size_t(lights) * PRISM_SHADOW_GRID_HEAD + size_t(gridded) * (PRISM_SHADOW_GRID * PRISM_SHADOW_GRID + 1) * wordsPerCell;
   }
 };
-ShadowGridLayout shadowGridLayout(const Scene& scene);
+// A scene's grids: what does not change from frame to frame (the layout, the objects by shape) made
+// once; write() fills the buffer at a time, without allocating (its scratch is kept).
+class ShadowGrids {
+ public:
+  explicit ShadowGrids(const Scene& scene);
+  const ShadowGridLayout& layout() const { return layout_; }
+  // The buffer's words (layout().words() of them) for the scene at `time`.
+  void write(const Scene& scene, double time, std::span<uint32_t> out);
 
-// The buffer's words for the scene at `time` (layout: shadowGridLayout).
-void writeShadowGrids(const Scene& scene, double time, std::span<uint32_t> out);
+ private:
+  ShadowGridLayout layout_;
+  glm::uvec4 ends_{0u};         // each shape's end in list_
+  std::vector<uint32_t> list_;  // every object, by shape
+  std::vector<glm::vec4> balls_;  // (scratch: each entry's ball and its radius as the rays see it)
+  std::vector<float> radii_;
+};
 
 // The cell (column, row) a point projects to on light `light`'s grid, as the shaders find it from
 // the head in `words` (-1, -1: off the grid, where only what has no finite bounds can shadow it:

@@ -85,13 +85,14 @@ TEST(ProbeTiles, TheBufferListsTheObjectsByShapeWithoutTheHeroAndSetsTheirTiles)
     ],
     "probe": {"size": 32, "position": [0, 0, 0]}})", "tiles", std::filesystem::path("/"));
   ASSERT_TRUE(prism::probeUsesTiles(scene));
-  const prism::ProbeTileLayout l = prism::probeTileLayout(scene, 32);
+  const prism::ProbeTiles tiles(scene, 32);
+  const prism::ProbeTileLayout l = tiles.layout();
   EXPECT_EQ(l.tileSide, uint32_t(PRISM_PROBE_TILE_SIDE(32u)));
   EXPECT_EQ(l.tilesPerSide, 4u);
   EXPECT_EQ(l.entries, 2u);
   EXPECT_EQ(l.wordsPerTile, 1u);
   std::vector<uint32_t> words(l.words(), 0xdeadbeefu);
-  prism::writeProbeTiles(scene, 0.0, glm::vec3(0.0f), 32, words);
+  tiles.write(scene, 0.0, glm::vec3(0.0f), words);
   // Ends: spheres, boxes, planes, meshes; the list: the sphere (object 2), then the box (object 0).
   EXPECT_EQ(words[PRISM_OBJECT_SPHERE], 1u);
   EXPECT_EQ(words[PRISM_OBJECT_BOX], 2u);
@@ -129,10 +130,11 @@ TEST(ShadowGrids, EveryShadowRayThatMeetsABallFindsItInItsCell) {
     "lights": [{"type": "point", "position": [0, 5, 0]}, {"type": "directional", "direction": [-0.3, -1, -0.4]},
                {"type": "directional", "direction": [0, 0, 1]}]})", "grids", std::filesystem::path("/"));
   ASSERT_TRUE(prism::sceneUsesShadowGrids(scene));
-  const prism::ShadowGridLayout l = prism::shadowGridLayout(scene);
+  prism::ShadowGrids grids(scene);
+  const prism::ShadowGridLayout l = grids.layout();
   EXPECT_EQ(l.gridded, 2u);
   std::vector<uint32_t> words(l.words(), 0xdeadbeefu);
-  prism::writeShadowGrids(scene, 0.0, words);
+  grids.write(scene, 0.0, words);
   EXPECT_EQ(prism::shadowGridCell(words, 0, glm::vec3(0.0f)), glm::ivec2(-1, -1));  // (the point light has none)
   int met = 0;
   for (uint32_t light : {1u, 2u}) {
