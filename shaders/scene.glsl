@@ -363,6 +363,18 @@ const bool kDirectionalLights = (kLightKinds & (1u << PRISM_LIGHT_DIRECTIONAL)) 
 const bool kPositionedLights = (kLightKinds & ~(1u << PRISM_LIGHT_DIRECTIONAL)) != 0u;
 const bool kSpotLights = (kLightKinds & (1u << PRISM_LIGHT_SPOT)) != 0u;
 
+// Whether some material the pipeline's rays can meet transmits (TraceFeatures, constant 6):
+// without one a hit's transmission (shadeProbeHit's lookup straight through) is left out of the
+// code (llvmpipe would run the lookup at every hit, taken or not).
+layout(constant_id = 6) const uint kTransmissionScene = 0u;
+// Whether a shadow ray may meet a surface that lets light through (constant 14, PRISM_SHADOW_HITS_*):
+// by the materials, some material the rays can meet transmits (constant 6) or is not opaque (3);
+// a shading pass draw whose casters are all opaque says none (PRISM_VARIANT_OPAQUE_CASTERS).
+// Without one, a shadow ray's first hit within reach lets none of the light through, and the hit's
+// surface and material are left out of the code (llvmpipe runs them for every shadow ray, hit or not).
+layout(constant_id = 14) const uint kShadowHits = PRISM_SHADOW_HITS_BY_MATERIALS;
+const bool kSeeThroughShadows = (kShadowHits >> 1u) + (kShadowHits & 1u) * (kCoverageScene + kTransmissionScene) != 0u;  // (no ||, &&: glslang branches)
+
 // What of a light's radiance reaches p from direction L (unit) over the distance maxT: all of it
 // without shadows; else what the surfaces in between let through, up to PRISM_COVERAGE_LAYERS of
 // them: what a surface does not cover (coverage), and of what it covers, the transmitted part
@@ -379,19 +391,16 @@ vec3 lightThrough(vec3 p, vec3 L, float maxT, bool skipHero, uint light) {
   const uint cell = grid ? shadowCellOf(light, p) : 0u;
   vec3 pass = vec3(1.0);
   for (int layer = 0; layer < PRISM_COVERAGE_LAYERS; ++layer) {
-    SurfaceHit h;
-    float t;
-    if (grid) {
-      uint object;
-      const RayHit nearest = nearestInShadowCell(cell, p, L, skipHero, object);
-      t = surfaceOf(object, nearest, 0u, p, L, h);
-    } else {
+    uint object;
 #ifdef PRISM_DRAW_CASTERS
-      t = traceCasters(p, L, skipHero, h);  // (the shading pass: its draw's casters)
+    const RayHit nearest = grid ? nearestInShadowCell(cell, p, L, skipHero, object)
+                                : nearestOfDrawCasters(p, L, skipHero, object);  // (the shading pass: its draw's casters)
 #else
-      t = traceScene(p, L, skipHero, h);
+    const RayHit nearest = grid ? nearestInShadowCell(cell, p, L, skipHero, object) : nearestHit(p, L, skipHero, object);
 #endif
-    }
+    if (!kSeeThroughShadows) return nearest.t >= maxT ? pass : vec3(0.0);  // (an opaque surface: pass *= 1 - 1)
+    SurfaceHit h;
+    const float t = surfaceOf(object, nearest, 0u, p, L, h);
     if (t >= maxT) return pass;
     GpuMaterial m = texturedMaterialAt(materials[h.material], h, 0.0, L);
     float a = coverage(m);
@@ -474,10 +483,6 @@ vec3 evalIrradianceSH(GpuSH s, vec3 n) {
 // thin slab (the environment behind, same blur), and emission, weighted by the material model
 // (surfaceModel) as the shading pass weights them. `footprintLod`: the finest environment level the lookups may use (the probe texel's footprint,
 // or a Monte Carlo sample's).
-// Whether some material the pipeline's rays can meet transmits (TraceFeatures, constant 6):
-// without one a hit's transmission (shadeProbeHit's lookup straight through) is left out of the
-// code (llvmpipe would run the lookup at every hit, taken or not).
-layout(constant_id = 6) const uint kTransmissionScene = 0u;
 
 vec3 shadeProbeHit(GpuMaterial m, vec3 p, vec3 N, vec3 V, float footprintLod, bool skipHero) {
   float NdotV = max(dot(N, V), 1e-4);

@@ -10,7 +10,7 @@
 // trace.glsl): shade_uniform.frag and shade_map_uniform.frag.
 #include "shared.h"
 layout(push_constant) uniform PushBlock { DrawPush pc; };
-#define PRISM_DRAW_CASTERS 1  // shadow rays test the draw's casters (trace.glsl's traceCasters)
+#define PRISM_DRAW_CASTERS 1  // shadow rays test the draw's casters (trace.glsl's nearestOfDrawCasters)
 #include "probe_shading.glsl"
 
 // A uniform buffer, not a storage buffer: llvmpipe loads a storage buffer lane by lane in a fragment

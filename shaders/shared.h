@@ -212,6 +212,13 @@ using uint = std::uint32_t;
 #define PRISM_VARIANT_SHADOW_MAP 32768u    // shadows looked up in the lights' shadow maps (shade_map.frag) instead of traced
 #define PRISM_VARIANT_INSIDE 65536u        // the camera is inside this closed object: its inner faces drawn, seen from inside
 #define PRISM_VARIANT_DISPLAY 131072u      // the tone map fused: writes the display value (display.glsl) into an RGBA8 target
+#define PRISM_VARIANT_OPAQUE_CASTERS 262144u  // its shadow rays meet only opaque surfaces (shadowReceivers' seeThrough): the first hit stops the light (constant 14: PRISM_SHADOW_HITS_OPAQUE)
+
+// Specialization constant 14 of the shaders that trace shadow rays (scene.glsl's lightThrough):
+// what a shadow ray's hit may let through.
+#define PRISM_SHADOW_HITS_OPAQUE 0u       // nothing: the rays meet only opaque surfaces
+#define PRISM_SHADOW_HITS_BY_MATERIALS 1u // what coverage and transmission say, where some material has them (constants 3 and 6)
+#define PRISM_SHADOW_HITS_READ 2u         // the hit's surface and material read in any case (for comparison)
 // Specialization constant 4 (kShadowsOn, scene.glsl): how direct lights are shadowed.
 #define PRISM_SHADOWS_OFF 0u
 #define PRISM_SHADOWS_RAYS 1u  // shadow rays through the scene (lightThrough)

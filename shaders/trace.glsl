@@ -473,10 +473,10 @@ float traceAlong(vec3 origin, vec3 dir, bool skipHero, out SurfaceHit hit) {
 }
 
 #ifdef PRISM_DRAW_CASTERS
-// The shading pass's shadow rays without the top level: traceScene over the draw's casters alone
+// The shading pass's shadow rays without the top level: nearestHit over the draw's casters alone
 // (DrawPush.casterList, `pc` declared by shade_main.glsl), one loop a shape as there. An object left
 // out is one no shadow ray of the draw can meet (ShadePass: conservative), so the nearest hit is
-// traceScene's.
+// nearestHit's.
 void nearestOfCasters(uint type, uint first, uint end, vec3 origin, vec3 dir, bool skipHero, inout RayHit best, inout uint bestObject) {
   for (uint k = first; k < end; ++k) {
     const uint i = (pc.casterList >> (4u * k)) & 15u;
@@ -485,10 +485,10 @@ void nearestOfCasters(uint type, uint first, uint end, vec3 origin, vec3 dir, bo
     keepNearer(i, hitShape(i, shape, origin, dir, tMaxFor(i, best, bestObject)), best, bestObject);
   }
 }
-float traceCasters(vec3 origin, vec3 dir, bool skipHero, out SurfaceHit hit) {
-  if (kTopLevel) return traceScene(origin, dir, skipHero, hit);
+RayHit nearestOfDrawCasters(vec3 origin, vec3 dir, bool skipHero, out uint bestObject) {
+  if (kTopLevel) return nearestHit(origin, dir, skipHero, bestObject);
   RayHit best = kNoRayHit;
-  uint bestObject = 0xffffffffu;
+  bestObject = 0xffffffffu;
   const uvec4 ends = (uvec4(pc.casterEnds) >> uvec4(0u, 8u, 16u, 24u)) & 255u;
   if (kSpheres) nearestOfCasters(PRISM_OBJECT_SPHERE, 0u, ends.x, origin, dir, skipHero, best, bestObject);
   if (kBoxes) nearestOfCasters(PRISM_OBJECT_BOX, ends.x, ends.y, origin, dir, skipHero, best, bestObject);
@@ -496,7 +496,7 @@ float traceCasters(vec3 origin, vec3 dir, bool skipHero, out SurfaceHit hit) {
   // Meshes as traceScene finds them, all of the scene's: with their list and its end from the push
   // constants too, llvmpipe compiled the BVH walk into code that shaded the meshes demo 6x slower.
   if (kMeshes) nearestOfShape(PRISM_OBJECT_MESH, frame.shapeEnds.z, frame.shapeEnds.w, origin, dir, skipHero, best, bestObject);
-  return surfaceOf(bestObject, best, 0u, origin, dir, hit);
+  return best;
 }
 #endif
 

@@ -24,6 +24,7 @@ TraceFeatures tracerFeatures(const Scene& scene, bool skipHero, const RenderSett
   TraceFeatures f = traceFeatures(scene, skipHero, settings.shading.shadows);
   f.probeTiles = f.probeTiles && settings.probeTiles;
   f.shadowGrids = f.shadowGrids && settings.shading.shadowGrids;
+  f.shadowHits = settings.shading.opaqueShadowHits ? PRISM_SHADOW_HITS_BY_MATERIALS : PRISM_SHADOW_HITS_READ;
   return f;
 }
 }  // namespace
@@ -198,6 +199,8 @@ void Renderer::setShading(const ShadingOptions& options) {
     throw Error("the shadow technique and the shadow map size are fixed in a running renderer (its shadow maps are made for them): make a new one");
   if (shading.shadowGrids != settings_.shading.shadowGrids)
     throw Error("the shadow grids are fixed in a running renderer (its ray tracers are specialized on them): make a new one");
+  if (shading.opaqueShadowHits != settings_.shading.opaqueShadowHits)
+    throw Error("opaque shadow hits are fixed in a running renderer (its ray tracers are specialized on them): make a new one");
   settings_.shading = shading;
 }
 

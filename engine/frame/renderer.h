@@ -131,6 +131,10 @@ class Renderer {
   const ProbePass& probe() const { return probe_; }
   // Whether the renderers of its frames so far traced shadow rays through the directional lights'
   // grids (shadow_grids.h): the probe render and the shading pass, or the reference.
+  // The objects of the last frame's shading pass, and whether the probe's shadow rays, that stop at
+  // their first hit (ShadingOptions::opaqueShadowHits).
+  uint32_t opaqueCasterDraws() const { return shade_.opaqueCasterDraws(); }
+  bool probeStopsShadowRaysAtTheirFirstHit() const { return probe_.opaqueShadowHits(); }
   bool tracedShadowGrids() const { return reference_ ? reference_->shadowGrids() : probe_.shadowGrids() && shade_.tracesShadowGrids(); }
   uint64_t textureBytes() const { return sceneGpu_.textures().bytes(); }  // the materials' textures, all mips
   uint64_t shadowMapBytes() const { return shadowMaps_ ? shadowMaps_->bytes() : 0; }  // 0 without shadow maps

@@ -30,6 +30,7 @@ ProbePass::ProbePass(const Context& ctx, uint32_t faceSize, uint32_t levels, con
       phases_(phases != Phases::Auto ? phases : features.topLevel && !features.probeTiles ? Phases::OnePass : Phases::TraceThenShadeHits),
       tiles_(features.probeTiles),
       grids_(features.shadowGrids),
+      opaqueHits_(features.opaqueShadowHits()),
       mips_(ctx) {
   const Shader shader = loadShader(ctx, sceneFitsUniformBlocks(ctx, features) ? "probe_render_uniform.comp" : "probe_render.comp");
   const bool split = phases_ == Phases::TraceThenShadeHits;

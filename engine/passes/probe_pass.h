@@ -28,6 +28,7 @@ class ProbePass {
   Phases phases() const { return phases_; }  // (Auto resolved)
   bool tiles() const { return tiles_; }       // its rays test their tile's objects (TraceFeatures::probeTiles)
   bool shadowGrids() const { return grids_; } // its shadow rays test their grid cell's (TraceFeatures::shadowGrids)
+  bool opaqueShadowHits() const { return opaqueHits_; }  // its shadow rays stop at their first hit (TraceFeatures::opaqueShadowHits)
 
   // Renders all six faces, discarding the cube's previous contents.
   void recordRender(VkCommandBuffer cmd, std::span<const Bind> scene);
@@ -53,7 +54,7 @@ class ProbePass {
   Image cube_;
   UniqueSampler sampler_;
   Phases phases_;
-  bool tiles_, grids_;
+  bool tiles_, grids_, opaqueHits_;
   Program render_;     // OnePass: everything; else the rays alone (PRISM_PROBE_TRACE)
   Program shadeRows_;  // the rows with a hit (PRISM_PROBE_SHADE_ROWS), with TraceThenShadeHits
   Buffer rows_;        // their list (ProbeRowBlock), with TraceThenShadeHits

@@ -78,54 +78,6 @@ ShadePass::ShadePass(const Context& ctx, uint32_t width, uint32_t height, Target
   depth_ = createImage(ctx, dd);
 }
 
-void shadowReceivers(const Scene& scene, double time, std::vector<uint8_t>& receives, std::vector<glm::vec4>& balls,
-                     std::vector<uint32_t>* casters) {
-  const size_t n = scene.objects.size();
-  receives.assign(n, 0);
-  const bool masks = casters && n <= 32;  // (else every bit: the search stops at the first caster)
-  if (casters) casters->assign(n, masks ? 0u : ~0u);
-  balls.resize(n);
-  for (size_t i = 0; i < n; ++i) balls[i] = objectBall(scene, scene.objects[i], time);
-  // The distance from p to the points a + t d, t in [0, tMax].
-  auto distance = [](glm::vec3 p, glm::vec3 a, glm::vec3 d, float tMax) {
-    const float t = std::clamp(glm::dot(p - a, d) / std::max(glm::dot(d, d), 1e-30f), 0.0f, tMax);
-    return glm::length(p - (a + t * d));
-  };
-  for (size_t i = 0; i < n; ++i) {
-    const Object::Type type = scene.objects[i].type;
-    const bool selfShadows = type == Object::Type::Mesh || type == Object::Type::Torus;
-    for (size_t j = 0; j < n && (masks || !receives[i]); ++j) {
-      if (j == i) {
-        if (selfShadows) {
-          receives[i] = 1;
-          if (masks) (*casters)[i] |= 1u << j;
-        }
-        continue;
-      }
-      const float reach = (balls[i].w + balls[j].w) * 1.001f + 1e-5f;  // (a margin for rounding)
-      const glm::vec3 ci(balls[i]), cj(balls[j]);
-      for (const Light& l : scene.lights) {
-        const bool directional = l.type == Light::Type::Directional;
-        bool near;
-        if (directional && type == Object::Type::Sphere) {
-          // A sphere's lit half (N . L > 0: the others trace no shadow ray) swept towards the light:
-          // the half-cylinder of its radius from the plane through its centre.
-          const glm::vec3 L = -glm::normalize(l.direction);
-          const float s = glm::dot(cj - ci, L), radial = std::max(glm::length(cj - ci - s * L) - balls[i].w, 0.0f);
-          near = (s >= 0.0f ? radial : std::sqrt(s * s + radial * radial)) < balls[j].w * 1.001f + 1e-5f;
-        } else {
-          near = (directional ? distance(cj, ci, -glm::normalize(l.direction), 3e38f) : distance(cj, ci, l.position - ci, 1.0f)) < reach;
-        }
-        if (near) {
-          receives[i] = 1;
-          if (masks) (*casters)[i] |= 1u << j;
-          break;
-        }
-      }
-    }
-  }
-}
-
 namespace {
 // The pixel rect (within w x h) holding the projections of `points` (and so of their convex
 // hull), a pixel of margin; false where one lies behind the camera.
@@ -230,7 +182,7 @@ DrawCasters drawCasters(const Scene& scene, uint32_t mask) {
   DrawCasters c;
   if (walksTopLevel(scene)) return c;
   uint32_t n = 0;
-  for (uint32_t type = PRISM_OBJECT_SPHERE; type <= PRISM_OBJECT_PLANE; ++type) {  // (meshes: every one, traceCasters)
+  for (uint32_t type = PRISM_OBJECT_SPHERE; type <= PRISM_OBJECT_PLANE; ++type) {  // (meshes: every one, nearestOfDrawCasters)
     for (uint32_t i = 0; i < uint32_t(scene.objects.size()); ++i)
       if (gpuShapeType(scene.objects[i].type) == type && (mask >> i & 1u)) c.list |= i << (4u * n++);
     c.ends |= n << (8u * type);
@@ -328,7 +280,8 @@ bool shadowRects(const Scene& scene, uint32_t receiver, const glm::mat4& viewPro
   return covered <= kShadowRectsMostOfOwn * area(own);
 }
 
-uint32_t ShadePass::variant(const Object& o, const Material& m, const ShadingOptions& options, bool inside, bool shadowed) {
+uint32_t ShadePass::variant(const Object& o, const Material& m, const ShadingOptions& options, bool inside, bool shadowed,
+                            bool opaqueCasters) {
   uint32_t v = 0;
   bool refracts = m.transmission > 0.0f || options.mode == ShadingOptions::Mode::Refraction;
   if (refracts && options.mode != ShadingOptions::Mode::Reflection) v |= PRISM_VARIANT_TRANSMISSION;
@@ -353,6 +306,8 @@ uint32_t ShadePass::variant(const Object& o, const Material& m, const ShadingOpt
   const bool map = options.shadowTechnique == ShadingOptions::ShadowTechnique::Map;
   if (options.shadows && (shadowed || map)) v |= PRISM_VARIANT_SHADOWS;  // (the maps' lookup is cheap: not culled)
   if (options.shadows && map) v |= PRISM_VARIANT_SHADOW_MAP;
+  // (Seen from inside, the object's own far side can shadow it: its casters are every object's.)
+  if ((v & PRISM_VARIANT_SHADOWS) && !map && opaqueCasters && !inside) v |= PRISM_VARIANT_OPAQUE_CASTERS;
   if (m.hasSpecular()) v |= PRISM_VARIANT_SPECULAR;
   if (inside) v |= PRISM_VARIANT_INSIDE;
   return v;
@@ -378,6 +333,12 @@ bool tracesShadowRays(const Scene& scene, const ShadingOptions& options) {
 }
 }  // namespace
 
+uint32_t ShadePass::objectVariant(const Scene& scene, const ShadingOptions& options, uint32_t object, int inside) const {
+  const Object& o = scene.objects[object];
+  return variantOf(o, scene.materials.at(o.material), options, int(object) == inside, receives_.at(object) != 0,
+                   options.opaqueShadowHits && seeThrough_.at(object) == 0);
+}
+
 bool ShadePass::splits(const Scene& scene, const ShadingOptions& options, uint32_t object, int inside) const {
   const Object& o = scene.objects[object];
   // The convex shapes cannot shadow themselves; a blended object writes no depth to keep its two
@@ -388,11 +349,12 @@ bool ShadePass::splits(const Scene& scene, const ShadingOptions& options, uint32
 }
 void ShadePass::findReceivers(const Scene& scene, const ShadingOptions& options, double time) {
   if (tracesShadowRays(scene, options) && options.cullShadowRays) {
-    shadowReceivers(scene, time, receives_, balls_, &casters_);
+    shadowReceivers(scene, time, receives_, balls_, &casters_, &seeThrough_);
     return;
   }
   receives_.assign(scene.objects.size(), 1);
   casters_.assign(scene.objects.size(), ~0u);  // (every object: as traceScene)
+  seeThrough_.assign(scene.objects.size(), 1);
   balls_.resize(scene.objects.size());  // (splits' rects)
   for (size_t i = 0; i < scene.objects.size(); ++i) balls_[i] = objectBall(scene, scene.objects[i], time);
 }
@@ -446,7 +408,10 @@ void ShadePass::prepare(const Scene& scene, const ShadingOptions& options, int i
                          features.topLevel ? 1u : 0u,
                          uniform ? features.objectCount : 1u, features.lightCount, std::max(features.materialCount, 1u),
                          0u /* (the probe's tiles: constant 11) */, features.lightKinds,
-                         grids ? 1u : 0u}};
+                         grids ? 1u : 0u,
+                         (v & PRISM_VARIANT_OPAQUE_CASTERS) ? PRISM_SHADOW_HITS_OPAQUE
+                         : options.opaqueShadowHits           ? PRISM_SHADOW_HITS_BY_MATERIALS
+                                                              : PRISM_SHADOW_HITS_READ}};
     tracesShadowGrids_ = tracesShadowGrids_ || grids;
     const bool maps = (v & PRISM_VARIANT_SHADOW_MAP) != 0;
     const Shader& fragment = uniform ? (maps ? fragmentMapUniform_ : fragmentUniform_) : (maps ? fragmentMap_ : fragment_);
@@ -455,7 +420,7 @@ void ShadePass::prepare(const Scene& scene, const ShadingOptions& options, int i
   for (uint32_t i = 0; i < uint32_t(scene.objects.size()); ++i) {
     const Object& o = scene.objects[i];
     const Material& m = scene.materials.at(o.material);
-    const uint32_t v = variantOf(o, m, options, int(i) == inside, receives_[i] != 0);
+    const uint32_t v = objectVariant(scene, options, i, inside);
     make(o, v);
     // A split object is drawn by the variant without shadow rays outside its shadow rects (splits).
     if (splits(scene, options, i, inside)) make(o, variantOf(o, m, options, false, false));
@@ -466,6 +431,7 @@ void ShadePass::record(VkCommandBuffer cmd, const Scene& scene, double time, std
                        const ProbeLighting& probe, const ShadingOptions& options, int inside, std::span<const Bind> shadowMaps) {
   binds_.assign(sceneBinds.begin(), sceneBinds.end());  // (keeps its capacity: no per-frame allocation)
   findReceivers(scene, options, time);  // (as prepare found them at this time)
+  opaqueCasterDraws_ = 0;
   binds_.insert(binds_.end(), shadowMaps.begin(), shadowMaps.end());
   // Last frame the tone mapper (or a reader of the display image) read the target and the depth
   // was written: both are cleared now.
@@ -512,10 +478,20 @@ void ShadePass::record(VkCommandBuffer cmd, const Scene& scene, double time, std
   distance.assign(scene.objects.size(), 0.0f);
   for (uint32_t i = 0; i < uint32_t(scene.objects.size()); ++i)
     (scene.materials.at(scene.objects[i].material).alphaMode == Material::AlphaMode::Blend ? blended : opaque).push_back(i);
-  for (uint32_t i : blended) {
+  // Each object's distance from the camera, by its bounds' centre.
+  for (uint32_t i = 0; i < uint32_t(scene.objects.size()); ++i) {
     const auto b = objectBounds(scene, scene.objects[i], time);
     distance[i] = glm::length(0.5f * (b[0] + b[1]) - scene.camera.position);
   }
+  // The opaque ones by their pipeline, and near to far within one (ties by index): each variant
+  // bound once (lavapipe pays each bind and push of the descriptors), and the early depth test
+  // leaves more of the farther ones' pixels unshaded. What hides what is the depth test's, in any
+  // order.
+  std::vector<uint64_t>& key = drawKey_;
+  key.assign(scene.objects.size(), 0u);
+  for (uint32_t i : opaque) key[i] = variantKey(objectVariant(scene, options, i, inside), scene.objects[i]);
+  std::stable_sort(opaque.begin(), opaque.end(),
+                   [&](uint32_t a, uint32_t b) { return key[a] != key[b] ? key[a] < key[b] : distance[a] < distance[b]; });
   std::sort(blended.begin(), blended.end(),  // (ties by index: the same order every frame)
             [&](uint32_t a, uint32_t b) { return distance[a] != distance[b] ? distance[a] > distance[b] : a < b; });
   const Program* bound = nullptr;
@@ -541,7 +517,8 @@ void ShadePass::record(VkCommandBuffer cmd, const Scene& scene, double time, std
   auto draw = [&](uint32_t i) {
     const Object& o = scene.objects[i];
     const Material& m = scene.materials.at(o.material);
-    const uint32_t v = variantOf(o, m, options, int(i) == inside, receives_.at(i) != 0);
+    const uint32_t v = objectVariant(scene, options, i, inside);
+    if (v & PRISM_VARIANT_OPAQUE_CASTERS) ++opaqueCasterDraws_;
     const bool sphere = o.type == Object::Type::Sphere;
     const SphereLod lod = sphere ? sphereLodFor(scene, o, time, h, (v & PRISM_VARIANT_TEXTURED) != 0u) : SphereLod{0u, o.geometry};
     // Its shadow rays test only the objects that can shadow it (casters_), in each shadow rect only

@@ -64,6 +64,13 @@ struct ShadingOptions {
   // its cell of the light's grid alone (shadow_grids.h), in the shading pass, the probe render and
   // the reference. false: the top level (for comparison: the same image). Fixed for a renderer's life.
   bool shadowGrids = true;
+  // A shadow ray that can meet only opaque surfaces stops at its first hit, the hit's surface and
+  // material left out of the code (llvmpipe runs them for every shadow ray, hit or not): in the
+  // shading pass a draw whose shadow rays meet no surface that lets light through (shadowReceivers'
+  // seeThrough: PRISM_VARIANT_OPAQUE_CASTERS), in the probe render and the reference a scene whose
+  // rays meet no such material. false: every shadow ray makes the surface it meets (for
+  // comparison: the same image). Fixed for a renderer's life.
+  bool opaqueShadowHits = true;
 };
 const char* name(ShadingOptions::Fresnel v);
 const char* name(ShadingOptions::Mode v);
@@ -100,11 +107,17 @@ SphereLod sphereLodFor(const Scene& scene, const Object& o, double time, uint32_
 // `balls`: scratch (each object's bounding sphere), kept by a caller that asks every frame.
 // `casters` (optional): for each object, which objects (bit j: object j) its shadow rays can meet
 // (itself where it can shadow itself), by the same test; every bit where the scene has over 32 objects.
+// `seeThrough` (optional): for each object, whether its shadow rays can meet a surface that lets
+// light through (seesThrough), by the same test; else their first hit stops all of the light
+// (PRISM_VARIANT_OPAQUE_CASTERS).
 void shadowReceivers(const Scene& scene, double time, std::vector<uint8_t>& receives, std::vector<glm::vec4>& balls,
-                     std::vector<uint32_t>* casters = nullptr);
+                     std::vector<uint32_t>* casters = nullptr, std::vector<uint8_t>* seeThrough = nullptr);
+// Whether a shadow ray that meets material m may go on through it: glTF's MASK or BLEND, or
+// transmission (with metallic < 1), as the shaders' lightThrough reads them.
+bool seesThrough(const Material& m);
 
 // A draw's shadow casters as the shading pass's shadow rays read them without the top level
-// (DrawPush.casterList, casterEnds; trace.glsl's traceCasters): the spheres, boxes and planes of
+// (DrawPush.casterList, casterEnds; trace.glsl's nearestOfDrawCasters): the spheres, boxes and planes of
 // `mask` (bit j: object j) by shape in FrameUniforms::shapeEnds' order, 4 bits an index, and each
 // shape's end, 8 bits a shape (the meshes are not listed: the rays test all of the scene's). A
 // scene that walks the top level (over PRISM_FLAT_OBJECTS objects) gets zeros: its rays walk the
@@ -149,13 +162,17 @@ class ShadePass {
   // Whether some variant made so far traces shadow rays through the directional lights' grids
   // (its specialization constant 13: shadow_grids.h).
   bool tracesShadowGrids() const { return tracesShadowGrids_; }
+  // The objects of the last record() whose shadow rays stop at their first hit (PRISM_VARIANT_OPAQUE_CASTERS).
+  uint32_t opaqueCasterDraws() const { return opaqueCasterDraws_; }
   // Leaves the HDR target in `kHdrReadyState` for the tone mapper. prepare() must have seen `options`.
   // `shadowMaps`: ShadowMapPass::binds(), where options ask for shadow maps (else empty).
   void record(VkCommandBuffer cmd, const Scene& scene, double time, std::span<const Bind> sceneBinds,
               const ProbeLighting& probe, const ShadingOptions& options, int inside = -1, std::span<const Bind> shadowMaps = {});
   // The shade.frag variant (PRISM_VARIANT_* bits) object `o` is drawn with (`inside`: seen from
-  // inside; `shadowed`: some object can shadow it, else shadow rays are left out).
-  static uint32_t variant(const Object& o, const Material& m, const ShadingOptions& options, bool inside = false, bool shadowed = true);
+  // inside; `shadowed`: some object can shadow it, else shadow rays are left out; `opaqueCasters`:
+  // its shadow rays meet only opaque surfaces, shadowReceivers' seeThrough).
+  static uint32_t variant(const Object& o, const Material& m, const ShadingOptions& options, bool inside = false, bool shadowed = true,
+                          bool opaqueCasters = false);
   size_t variantCount() const { return variants_.size(); }
 
   // The target (HDR radiance or the display image, by `target()`), left by record() in readyState().
@@ -178,19 +195,25 @@ class ShadePass {
   Shader vertex_, fragment_, fragmentMap_;  // shade.frag, shade_map.frag (with the shadow maps)
   Shader fragmentUniform_, fragmentMapUniform_;  // the same with the objects a uniform block (uniformObjects)
   bool tracesShadowGrids_ = false;
+  uint32_t opaqueCasterDraws_ = 0;
   std::array<size_t, 3> madeFor_{};  // the objects, lights and materials of the scene the variants were made for
   std::map<uint64_t, Program> variants_;  // by variant and shape
   std::vector<VkRect2D> rects_;  // shadowRects' of the object being drawn
   std::vector<uint32_t> rectCasters_;  // (and each one's casters)
   bool splits(const Scene& scene, const ShadingOptions& options, uint32_t object, int inside) const;
   // variant() with the target's bit (PRISM_VARIANT_DISPLAY).
-  uint32_t variantOf(const Object& o, const Material& m, const ShadingOptions& options, bool inside, bool shadowed) const {
-    return variant(o, m, options, inside, shadowed) | (target_ == Target::Display ? PRISM_VARIANT_DISPLAY : 0u);
+  uint32_t variantOf(const Object& o, const Material& m, const ShadingOptions& options, bool inside, bool shadowed,
+                     bool opaqueCasters = false) const {
+    return variant(o, m, options, inside, shadowed, opaqueCasters) | (target_ == Target::Display ? PRISM_VARIANT_DISPLAY : 0u);
   }
+  // The variant object `object` is drawn with this frame (findReceivers' receives_ and seeThrough_).
+  uint32_t objectVariant(const Scene& scene, const ShadingOptions& options, uint32_t object, int inside) const;
   std::vector<uint32_t> opaque_, blended_;  // record()'s draw order, kept between frames (no per-frame allocation)
+  std::vector<uint64_t> drawKey_;           // (the opaque ones' pipelines, by which they are drawn)
   std::vector<float> distance_;
   std::vector<uint8_t> receives_;  // shadowReceivers of the frame being prepared and recorded
   std::vector<uint32_t> casters_;  // (and each object's casters)
+  std::vector<uint8_t> seeThrough_;  // (and whether its shadow rays can meet a surface that lets light through)
   std::vector<glm::vec4> balls_;   // (its scratch)
   void findReceivers(const Scene& scene, const ShadingOptions& options, double time);
   std::vector<Bind> binds_;  // the scene's and the shadow maps' bindings

@@ -31,10 +31,18 @@ struct TraceFeatures {
   bool probeTiles = false;    // the probe's rays test their tile's objects (11; probeUsesTiles)
   uint32_t lightKinds = 7u;   // the kinds of light the scene has (12; lightKinds), all three where unknown
   bool shadowGrids = false;   // directional lights' shadow rays test their grid cell's objects (13; sceneUsesShadowGrids)
+  // What a shadow ray's hit may let through (14, PRISM_SHADOW_HITS_*): nothing (a shading pass
+  // draw whose casters are all opaque: PRISM_VARIANT_OPAQUE_CASTERS), what the materials say
+  // (coverage and transmission: 3 and 6), or read in any case (for comparison).
+  uint32_t shadowHits = PRISM_SHADOW_HITS_BY_MATERIALS;
+  // Whether the shadow rays stop at their first hit (as scene.glsl's kSeeThroughShadows folds).
+  bool opaqueShadowHits() const {
+    return shadows && (shadowHits == PRISM_SHADOW_HITS_OPAQUE || (shadowHits == PRISM_SHADOW_HITS_BY_MATERIALS && !coverage && !transmission));
+  }
   std::vector<uint32_t> constants() const {
     return {0u, shapes, surfaceData ? 1u : 0u, coverage ? 1u : 0u, shadows ? 1u : 0u, specular ? 1u : 0u, transmission ? 1u : 0u,
             topLevel ? 1u : 0u, std::max(objectCount, 1u), lightCount, std::max(materialCount, 1u), probeTiles ? 1u : 0u, lightKinds,
-            shadowGrids ? 1u : 0u};
+            shadowGrids ? 1u : 0u, shadowHits};
   }
 };
 

@@ -3,7 +3,9 @@
 // conservative, so the shading pass, the probe render and the reference give the images that the
 // walk of the top level gives, to the bit, with glass, coverage, meshes, planes, a point light
 // beside the directional ones, and moving objects.
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <random>
 #include <string>
 
@@ -100,4 +102,70 @@ TEST_F(GpuTest, ShadowGridsAreFixedForARenderersLife) {
   EXPECT_NO_THROW(r.setShading(options));
   options.shadowGrids = !options.shadowGrids;
   EXPECT_THROW(r.setShading(options), prism::Error);
+}
+
+// Shadow rays that can meet only opaque surfaces stop at their first hit, the hit's surface and
+// material never made (ShadingOptions::opaqueShadowHits): in the shading pass the draws whose
+// casters are all opaque (PRISM_VARIANT_OPAQUE_CASTERS), in the probe render and the reference a
+// scene whose rays meet no surface that lets light through. The same image, with glass, a
+// transmitting tint and a BLEND veil that cast shadows through themselves, and a mesh: the probe
+// and the reference to the bit; the frame, whose draws change pipelines, within llvmpipe's rounding
+// of a pipeline's other code (measured: 5 of 57 600 channel values, one fp16 step; a shadow wrongly
+// cut off where it falls through the tint or the veil darkens by a fifth or more).
+TEST_F(GpuTest, ShadowRaysStoppedAtTheirFirstOpaqueHitChangeNoPixel) {
+  const prism::Scene crowd = crowdOnAGround();
+  prism::Scene opaque = crowd;  // but for the hero's glass, which the probe never meets
+  for (prism::Material& m : opaque.materials)
+    if (m.name != "glass") {
+      m.transmission = 0.0f;
+      m.alphaMode = prism::Material::AlphaMode::Opaque;
+    }
+  prism::Scene allOpaque = opaque;
+  for (prism::Material& m : allOpaque.materials) m.transmission = 0.0f;
+  struct Case {
+    const char* name;
+    const prism::Scene* scene;
+    bool reference;
+    bool probeStops;  // the probe's shadow rays stop at their first hit
+  };
+  for (const Case& c : {Case{"the crowd", &crowd, false, false}, Case{"opaque but the hero", &opaque, false, true},
+                        Case{"the reference, all opaque", &allOpaque, true, true}}) {
+    SCOPED_TRACE(c.name);
+    std::array<prism::ImageData, 2> images;
+    std::array<std::vector<prism::ImageData>, 2> probes;
+    std::array<uint32_t, 2> stopping{};
+    for (int k = 0; k < 2; ++k) {
+      prism::RenderSettings s;
+      s.width = c.reference ? 48 : 160;
+      s.height = c.reference ? 27 : 90;
+      s.reference = c.reference;
+      s.referenceSamples = 4;
+      s.shading.shadowTechnique = prism::ShadingOptions::ShadowTechnique::Rays;
+      s.shading.opaqueShadowHits = k == 0;
+      prism::Renderer r(*ctx, *c.scene, s);
+      for (double t : {0.0, 0.7}) r.renderFrame(t, prism::TimingClock::Fenced);
+      images[k] = r.readHdr();
+      stopping[k] = r.opaqueCasterDraws();
+      EXPECT_EQ(r.probeStopsShadowRaysAtTheirFirstHit(), k == 0 && c.probeStops);
+      if (!c.reference)
+        for (uint32_t face = 0; face < 6; ++face)
+          probes[k].push_back(prism::readbackImage(*ctx, *runner, r.probe().cube(), prism::ProbePass::kReadyState, 0, face));
+    }
+    if (!c.reference) {
+      // Some of the objects' shadow rays stop at their first hit (not those under the see-through ones).
+      EXPECT_GT(stopping[0], 0u);
+      EXPECT_LT(stopping[0], uint32_t(c.scene->objects.size()));
+      EXPECT_EQ(stopping[1], 0u);
+    }
+    size_t apart = 0;
+    float worst = 0.0f;
+    for (size_t i = 0; i < images[0].pixels.size(); ++i) {
+      const float a = images[0].pixels[i], b = images[1].pixels[i];
+      apart += a != b;
+      worst = std::max(worst, std::abs(a - b) / std::max(std::abs(b), 1e-3f));
+    }
+    EXPECT_LE(worst, 1.0f / 512.0f) << "the largest difference, relative (two fp16 steps)";
+    EXPECT_LE(apart, c.reference ? 0u : images[0].pixels.size() / 1000) << "of " << images[0].pixels.size() << " channel values";
+    for (size_t face = 0; face < probes[0].size(); ++face) EXPECT_EQ(valuesApart(probes[0][face], probes[1][face]), 0u) << "probe face " << face;
+  }
 }

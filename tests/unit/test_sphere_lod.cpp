@@ -169,6 +169,43 @@ TEST(ShadowReceivers, TellsTheGroundFromWhatRestsOnIt) {
   EXPECT_TRUE(receives[0]) << "a sphere under another, towards a point light";
 }
 
+TEST(ShadowReceivers, TellsWhoseShadowRaysCanMeetASurfaceThatLetsLightThrough) {
+  // Light from straight above, a box under each of: glass, an opaque sphere, a metal that
+  // "transmits" (metallic 1 lets nothing through), a MASK sphere, a BLEND box; a box under
+  // nothing; a torus of glass (it can shadow itself, through itself).
+  prism::Scene s = prism::parseScene(R"({"environment": {"color": [1, 1, 1]},
+      "materials": {"m": {}, "glass": {"transmission": 1, "ior": 1.5}, "metal": {"metallic": 1, "transmission": 1},
+                    "cutout": {}, "veil": {}},
+      "objects": [{"type": "box", "center": [0, 0, 0], "halfExtents": [0.5, 0.5, 0.5], "material": "m"},
+                  {"type": "sphere", "center": [0, 3, 0], "radius": 0.5, "material": "glass"},
+                  {"type": "box", "center": [4, 0, 0], "halfExtents": [0.5, 0.5, 0.5], "material": "m"},
+                  {"type": "sphere", "center": [4, 3, 0], "radius": 0.5, "material": "m"},
+                  {"type": "box", "center": [8, 0, 0], "halfExtents": [0.5, 0.5, 0.5], "material": "m"},
+                  {"type": "sphere", "center": [8, 3, 0], "radius": 0.5, "material": "metal"},
+                  {"type": "box", "center": [12, 0, 0], "halfExtents": [0.5, 0.5, 0.5], "material": "m"},
+                  {"type": "sphere", "center": [12, 3, 0], "radius": 0.5, "material": "cutout"},
+                  {"type": "box", "center": [16, 0, 0], "halfExtents": [0.5, 0.5, 0.5], "material": "m"},
+                  {"type": "box", "center": [16, 3, 0], "halfExtents": [0.5, 0.2, 0.5], "material": "veil"},
+                  {"type": "box", "center": [20, 0, 0], "halfExtents": [0.5, 0.5, 0.5], "material": "m"},
+                  {"type": "torus", "center": [24, 0, 0], "majorRadius": 0.5, "minorRadius": 0.2, "material": "glass"}],
+      "lights": [{"type": "directional", "direction": [0, -1, 0]}]})",
+                                     "test", ".");
+  for (prism::Material& m : s.materials) {
+    if (m.name == "cutout") m.alphaMode = prism::Material::AlphaMode::Mask;
+    if (m.name == "veil") m.alphaMode = prism::Material::AlphaMode::Blend;
+  }
+  std::vector<uint8_t> receives, seeThrough;
+  std::vector<glm::vec4> balls;
+  prism::shadowReceivers(s, 0.0, receives, balls, nullptr, &seeThrough);
+  const std::vector<uint8_t> expected{1, 0, 0, 0, 0, 0, 1, 0, 1, 0, 0, 1};
+  EXPECT_EQ(seeThrough, expected) << "under glass, under an opaque sphere, under metal, under MASK, under BLEND, the torus";
+  for (size_t i : {0u, 2u, 4u, 6u, 8u, 11u}) EXPECT_TRUE(receives[i]) << i;
+  EXPECT_FALSE(receives[10]) << "a box under nothing";
+  EXPECT_FALSE(prism::seesThrough(s.materials.at(s.objects[5].material))) << "metal";
+  EXPECT_TRUE(prism::seesThrough(s.materials.at(s.objects[1].material))) << "glass";
+}
+
+
 // A draw's casters as the shader reads them (DrawPush.casterList, casterEnds): the spheres, boxes
 // and planes of the mask, by shape and by index within a shape, 4 bits an index; each shape's end,
 // 8 bits a shape (meshes not listed: the rays test all of them). A scene over PRISM_FLAT_OBJECTS
