@@ -1,5 +1,8 @@
 #include "gpu/gpu_test.h"
 
+#include <algorithm>
+#include <cmath>
+
 #include "io/paths.h"
 
 namespace prism::test {
@@ -44,6 +47,23 @@ void blendMaterial(Scene& scene, const std::string& name, float alpha) {
       found = true;
     }
   EXPECT_TRUE(found) << "no material " << name;
+}
+
+ValuesApart valuesApart(const ImageData& a, const ImageData& b) {
+  EXPECT_EQ(a.pixels.size(), b.pixels.size());
+  ValuesApart r;
+  for (size_t i = 0; i < std::min(a.pixels.size(), b.pixels.size()); ++i) {
+    const float x = a.pixels[i], y = b.pixels[i];
+    r.count += x != y;
+    r.worstRelative = std::max(r.worstRelative, std::abs(x - y) / std::max(std::abs(y), 1e-3f));
+  }
+  return r;
+}
+
+void expectWithinRounding(const ImageData& a, const ImageData& b) {
+  const ValuesApart r = valuesApart(a, b);
+  EXPECT_LE(r.worstRelative, 1.0f / 512.0f) << "two of fp16's steps at most";
+  EXPECT_LE(r.count, a.pixels.size() / 1000) << "of " << a.pixels.size() << " channel values";
 }
 
 }  // namespace prism::test

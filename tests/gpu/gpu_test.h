@@ -8,6 +8,7 @@
 #include <utility>
 #include <vector>
 
+#include "base/host_image.h"
 #include "scene/scene.h"
 #include "vk/commands.h"
 #include "vk/context.h"
@@ -19,6 +20,16 @@ namespace prism::test {
 std::vector<std::pair<std::string, Scene>> shippedScenes();
 // Material `name` of the scene made glTF BLEND with alpha `alpha` (scene files have no alpha).
 void blendMaterial(Scene& scene, const std::string& name, float alpha);
+
+// Two images of the same size, value by value: how many differ, and the largest difference relative
+// to the second's value (at least 1e-3). Held within llvmpipe's rounding of two pipelines that
+// compute the same thing (ExpectWithinRounding: two fp16 steps, at most 0.1 % of the values).
+struct ValuesApart {
+  size_t count = 0;
+  float worstRelative = 0.0f;
+};
+ValuesApart valuesApart(const ImageData& a, const ImageData& b);
+void expectWithinRounding(const ImageData& a, const ImageData& b);
 
 // A test kernel of tests/shaders (built into PRISM_TEST_SHADER_DIR), e.g. "test_fill.comp".
 Shader loadTestShader(const Context& ctx, const std::string& name);

@@ -3,9 +3,7 @@
 // conservative, so the shading pass, the probe render and the reference give the images that the
 // walk of the top level gives, to the bit, with glass, coverage, meshes, planes, a point light
 // beside the directional ones, and moving objects.
-#include <algorithm>
 #include <array>
-#include <cmath>
 #include <random>
 #include <string>
 
@@ -55,12 +53,7 @@ prism::Scene crowdOnAGround() {
   return scene;
 }
 
-size_t valuesApart(const prism::ImageData& a, const prism::ImageData& b) {
-  EXPECT_EQ(a.pixels.size(), b.pixels.size());
-  size_t n = 0;
-  for (size_t i = 0; i < std::min(a.pixels.size(), b.pixels.size()); ++i) n += a.pixels[i] != b.pixels[i];
-  return n;
-}
+size_t valuesApart(const prism::ImageData& a, const prism::ImageData& b) { return prism::test::valuesApart(a, b).count; }
 }  // namespace
 
 TEST_F(GpuTest, ShadowRaysTestingTheirGridCellsObjectsChangeNoPixel) {
@@ -157,15 +150,10 @@ TEST_F(GpuTest, ShadowRaysStoppedAtTheirFirstOpaqueHitChangeNoPixel) {
       EXPECT_LT(stopping[0], uint32_t(c.scene->objects.size()));
       EXPECT_EQ(stopping[1], 0u);
     }
-    size_t apart = 0;
-    float worst = 0.0f;
-    for (size_t i = 0; i < images[0].pixels.size(); ++i) {
-      const float a = images[0].pixels[i], b = images[1].pixels[i];
-      apart += a != b;
-      worst = std::max(worst, std::abs(a - b) / std::max(std::abs(b), 1e-3f));
-    }
-    EXPECT_LE(worst, 1.0f / 512.0f) << "the largest difference, relative (two fp16 steps)";
-    EXPECT_LE(apart, c.reference ? 0u : images[0].pixels.size() / 1000) << "of " << images[0].pixels.size() << " channel values";
+    if (c.reference)
+      EXPECT_EQ(valuesApart(images[0], images[1]), 0u) << "of " << images[0].pixels.size() << " channel values";
+    else
+      prism::test::expectWithinRounding(images[0], images[1]);
     for (size_t face = 0; face < probes[0].size(); ++face) EXPECT_EQ(valuesApart(probes[0][face], probes[1][face]), 0u) << "probe face " << face;
   }
 }

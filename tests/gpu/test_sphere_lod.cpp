@@ -269,13 +269,5 @@ TEST_F(GpuTest, ObjectsLightsAndMaterialsReadAsUniformBlocksShadeAsFromStorageBu
   s.shading.shadowTechnique = prism::ShadingOptions::ShadowTechnique::Rays;
   const auto images = renderTwice(*ctx, scene, s, [](prism::RenderSettings& s, int k) { s.shading.uniformObjects = k == 0; });
   ASSERT_EQ(images[0].pixels.size(), images[1].pixels.size());
-  size_t differ = 0;
-  float worst = 0.0f;
-  for (size_t i = 0; i < images[0].pixels.size(); ++i) {
-    const float a = images[0].pixels[i], b = images[1].pixels[i];
-    differ += a != b;
-    worst = std::max(worst, std::abs(a - b) / std::max(std::abs(b), 1e-3f));
-  }
-  EXPECT_LE(worst, 1.0f / 512.0f) << "two of fp16's steps at most";
-  EXPECT_LE(differ, images[0].pixels.size() / 1000) << "of " << images[0].pixels.size() << " channel values";
+  prism::test::expectWithinRounding(images[0], images[1]);
 }
