@@ -248,6 +248,11 @@ void Viewer::rebuildIfPlanChanged() {
     rebuildRenderer(settings_, "the materials need other shadows");
     return;
   }
+  // (A material that turns glass: shadow rays that stopped at every hit must see through it.)
+  if (renderer_->tracersOutdatedByMaterials()) {
+    rebuildRenderer(settings_, "the materials need other ray tracers");
+    return;
+  }
   if (current.levels.empty()) return;  // it runs everything
   if (!samePlan(current, framePlan(scene_, uint32_t(current.levels.size()))))
     rebuildRenderer(settings_, "the material needs other probe levels");

@@ -20,6 +20,12 @@ TimingClock defaultClock(const Context& ctx) {
 namespace {
 // What a compute tracer of the scene meets (traceFeatures; skipHero: the probe render's), with the
 // settings' ray culling (the probe's tiles, the shadow grids) where they turn it off.
+// Coverage and transmission as the probe's rays and as the others' see the scene's materials.
+std::array<bool, 4> materialsTraced(const Scene& scene, bool shadows) {
+  const TraceFeatures probe = traceFeatures(scene, true, shadows), all = traceFeatures(scene, false, shadows);
+  return {probe.coverage, probe.transmission, all.coverage, all.transmission};
+}
+
 TraceFeatures tracerFeatures(const Scene& scene, bool skipHero, const RenderSettings& settings) {
   TraceFeatures f = traceFeatures(scene, skipHero, settings.shading.shadows);
   f.probeTiles = f.probeTiles && settings.probeTiles;
@@ -32,6 +38,7 @@ TraceFeatures tracerFeatures(const Scene& scene, bool skipHero, const RenderSett
 Renderer::Renderer(const Context& ctx, const Scene& scene, const RenderSettings& settings)
     : ctx_(ctx),
       scene_(scene),
+      tracedMaterials_(materialsTraced(scene, settings.shading.shadows)),
       settings_([&] {
         RenderSettings s = settings;
         s.shading = resolveShadows(scene, s.shading, s.width, s.height, ctx.limits().maxImageDimension2D);
@@ -189,6 +196,8 @@ Renderer::ProbeWork Renderer::planProbe(double time) {
   probeValid_ = true;
   return w;
 }
+
+bool Renderer::tracersOutdatedByMaterials() const { return materialsTraced(scene_, settings_.shading.shadows) != tracedMaterials_; }
 
 void Renderer::setShading(const ShadingOptions& options) {
   const ShadingOptions shading =

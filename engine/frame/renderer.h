@@ -2,6 +2,7 @@
 // (compute) -> bright split (compute) -> prefilter, one dispatch per level (compute) -> irradiance
 // SH (compute) -> shading (graphics) -> tone mapping (compute). Owns the passes and times them.
 #pragma once
+#include <array>
 #include <functional>
 #include <optional>
 #include <string>
@@ -129,12 +130,16 @@ class Renderer {
   // reference renders such a frame again in more slices instead.
   void checkLoopBudgets();
   const ProbePass& probe() const { return probe_; }
-  // Whether the renderers of its frames so far traced shadow rays through the directional lights'
-  // grids (shadow_grids.h): the probe render and the shading pass, or the reference.
   // The objects of the last frame's shading pass, and whether the probe's shadow rays, that stop at
   // their first hit (ShadingOptions::opaqueShadowHits).
   uint32_t opaqueCasterDraws() const { return shade_.opaqueCasterDraws(); }
   bool probeStopsShadowRaysAtTheirFirstHit() const { return probe_.opaqueShadowHits(); }
+  // Whether the scene's materials (edited since this renderer was made: a viewer's) now have
+  // coverage or transmission where its ray tracers were specialized without them, or none where
+  // they were with (TraceFeatures' constants 3 and 6): then it must be made anew.
+  bool tracersOutdatedByMaterials() const;
+  // Whether the renderers of its frames so far traced shadow rays through the directional lights'
+  // grids (shadow_grids.h): the probe render and the shading pass, or the reference.
   bool tracedShadowGrids() const { return reference_ ? reference_->shadowGrids() : probe_.shadowGrids() && shade_.tracesShadowGrids(); }
   uint64_t textureBytes() const { return sceneGpu_.textures().bytes(); }  // the materials' textures, all mips
   uint64_t shadowMapBytes() const { return shadowMaps_ ? shadowMaps_->bytes() : 0; }  // 0 without shadow maps
@@ -173,6 +178,9 @@ class Renderer {
 
   const Context& ctx_;
   const Scene& scene_;
+  // What the materials said when the tracers were made: coverage and transmission, as the probe's
+  // rays (the hero left out) and as every other's see them (tracersOutdatedByMaterials).
+  std::array<bool, 4> tracedMaterials_;
   RenderSettings settings_;
   uint32_t probeSize_;  // the scene's, or what autoProbeSize derives
   CommandRunner runner_;

@@ -306,8 +306,10 @@ uint32_t ShadePass::variant(const Object& o, const Material& m, const ShadingOpt
   const bool map = options.shadowTechnique == ShadingOptions::ShadowTechnique::Map;
   if (options.shadows && (shadowed || map)) v |= PRISM_VARIANT_SHADOWS;  // (the maps' lookup is cheap: not culled)
   if (options.shadows && map) v |= PRISM_VARIANT_SHADOW_MAP;
-  // (Seen from inside, the object's own far side can shadow it: its casters are every object's.)
-  if ((v & PRISM_VARIANT_SHADOWS) && !map && opaqueCasters && !inside) v |= PRISM_VARIANT_OPAQUE_CASTERS;
+  // (Seen from inside, the object's own far side can shadow it: its casters are every object's. A
+  // traced lookup shades what it meets anywhere in the scene, with shadow rays from there.)
+  if ((v & PRISM_VARIANT_SHADOWS) && !map && opaqueCasters && !inside && correction != ShadingOptions::Correction::Trace)
+    v |= PRISM_VARIANT_OPAQUE_CASTERS;
   if (m.hasSpecular()) v |= PRISM_VARIANT_SPECULAR;
   if (inside) v |= PRISM_VARIANT_INSIDE;
   return v;
@@ -490,8 +492,9 @@ void ShadePass::record(VkCommandBuffer cmd, const Scene& scene, double time, std
   std::vector<uint64_t>& key = drawKey_;
   key.assign(scene.objects.size(), 0u);
   for (uint32_t i : opaque) key[i] = variantKey(objectVariant(scene, options, i, inside), scene.objects[i]);
-  std::stable_sort(opaque.begin(), opaque.end(),
-                   [&](uint32_t a, uint32_t b) { return key[a] != key[b] ? key[a] < key[b] : distance[a] < distance[b]; });
+  std::sort(opaque.begin(), opaque.end(), [&](uint32_t a, uint32_t b) {  // (a total order: no allocation, as stable_sort's)
+    return key[a] != key[b] ? key[a] < key[b] : distance[a] != distance[b] ? distance[a] < distance[b] : a < b;
+  });
   std::sort(blended.begin(), blended.end(),  // (ties by index: the same order every frame)
             [&](uint32_t a, uint32_t b) { return distance[a] != distance[b] ? distance[a] > distance[b] : a < b; });
   const Program* bound = nullptr;

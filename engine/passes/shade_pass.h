@@ -113,7 +113,8 @@ SphereLod sphereLodFor(const Scene& scene, const Object& o, double time, uint32_
 void shadowReceivers(const Scene& scene, double time, std::vector<uint8_t>& receives, std::vector<glm::vec4>& balls,
                      std::vector<uint32_t>* casters = nullptr, std::vector<uint8_t>* seeThrough = nullptr);
 // Whether a shadow ray that meets material m may go on through it: glTF's MASK or BLEND, or
-// transmission (with metallic < 1), as the shaders' lightThrough reads them.
+// transmission where the metallic (its factor, or a metallic texture) can be below 1: what the
+// shaders' lightThrough may let through.
 bool seesThrough(const Material& m);
 
 // A draw's shadow casters as the shading pass's shadow rays read them without the top level

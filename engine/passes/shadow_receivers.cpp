@@ -7,7 +7,11 @@
 
 namespace prism {
 
-bool seesThrough(const Material& m) { return m.alphaMode != Material::AlphaMode::Opaque || (m.transmission > 0.0f && m.metallic < 1.0f); }
+// (A metallic texture can make the metallic below its factor's 1.)
+bool seesThrough(const Material& m) {
+  return m.alphaMode != Material::AlphaMode::Opaque ||
+         (m.transmission > 0.0f && (m.metallic < 1.0f || m.metallicRoughnessTexture.image >= 0));
+}
 
 void shadowReceivers(const Scene& scene, double time, std::vector<uint8_t>& receives, std::vector<glm::vec4>& balls,
                      std::vector<uint32_t>* casters, std::vector<uint8_t>* seeThrough) {
@@ -60,8 +64,10 @@ void shadowReceivers(const Scene& scene, double time, std::vector<uint8_t>& rece
   if (!seeThrough) return;
   for (size_t j = 0; j < n; ++j) {
     if (!seesThrough(scene.materials.at(scene.objects[j].material))) continue;
+    // (Itself too, whatever its shape: a ray that rounds to just inside a box, or that a normal map
+    // turns into its own object, meets it.)
     for (size_t i = 0; i < n; ++i)
-      if (receives[i] && canShadow(i, j)) (*seeThrough)[i] = 1;
+      if (receives[i] && (i == j || canShadow(i, j))) (*seeThrough)[i] = 1;
   }
 }
 

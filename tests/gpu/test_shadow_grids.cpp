@@ -103,8 +103,8 @@ TEST_F(GpuTest, ShadowGridsAreFixedForARenderersLife) {
 // scene whose rays meet no surface that lets light through. The same image, with glass, a
 // transmitting tint and a BLEND veil that cast shadows through themselves, and a mesh: the probe
 // and the reference to the bit; the frame, whose draws change pipelines, within llvmpipe's rounding
-// of a pipeline's other code (measured: 5 of 57 600 channel values, one fp16 step; a shadow wrongly
-// cut off where it falls through the tint or the veil darkens by a fifth or more).
+// of a pipeline's other code (measured: 5 of 57 600 channel values, one fp16 step; with the shadows
+// wrongly cut off where they fall through the tint or the veil, 2 615 values, up to 14 % apart).
 TEST_F(GpuTest, ShadowRaysStoppedAtTheirFirstOpaqueHitChangeNoPixel) {
   const prism::Scene crowd = crowdOnAGround();
   prism::Scene opaque = crowd;  // but for the hero's glass, which the probe never meets
@@ -120,9 +120,10 @@ TEST_F(GpuTest, ShadowRaysStoppedAtTheirFirstOpaqueHitChangeNoPixel) {
     const prism::Scene* scene;
     bool reference;
     bool probeStops;  // the probe's shadow rays stop at their first hit
+    bool traced;      // trace correction: a traced lookup shades what it meets anywhere (its draw's rays never stop)
   };
-  for (const Case& c : {Case{"the crowd", &crowd, false, false}, Case{"opaque but the hero", &opaque, false, true},
-                        Case{"the reference, all opaque", &allOpaque, true, true}}) {
+  for (const Case& c : {Case{"the crowd", &crowd, false, false, false}, Case{"opaque but the hero", &opaque, false, true, false},
+                        Case{"traced lookups", &opaque, false, true, true}, Case{"the reference, all opaque", &allOpaque, true, true, false}}) {
     SCOPED_TRACE(c.name);
     std::array<prism::ImageData, 2> images;
     std::array<std::vector<prism::ImageData>, 2> probes;
@@ -135,6 +136,7 @@ TEST_F(GpuTest, ShadowRaysStoppedAtTheirFirstOpaqueHitChangeNoPixel) {
       s.referenceSamples = 4;
       s.shading.shadowTechnique = prism::ShadingOptions::ShadowTechnique::Rays;
       s.shading.opaqueShadowHits = k == 0;
+      if (c.traced) s.shading.correction = prism::ShadingOptions::Correction::Trace;
       prism::Renderer r(*ctx, *c.scene, s);
       for (double t : {0.0, 0.7}) r.renderFrame(t, prism::TimingClock::Fenced);
       images[k] = r.readHdr();
@@ -145,7 +147,8 @@ TEST_F(GpuTest, ShadowRaysStoppedAtTheirFirstOpaqueHitChangeNoPixel) {
           probes[k].push_back(prism::readbackImage(*ctx, *runner, r.probe().cube(), prism::ProbePass::kReadyState, 0, face));
     }
     if (!c.reference) {
-      // Some of the objects' shadow rays stop at their first hit (not those under the see-through ones).
+      // Some of the objects' shadow rays stop at their first hit (not those under the see-through
+      // ones, nor, with traced lookups, those whose lookups trace: the rough ones do not).
       EXPECT_GT(stopping[0], 0u);
       EXPECT_LT(stopping[0], uint32_t(c.scene->objects.size()));
       EXPECT_EQ(stopping[1], 0u);
@@ -156,4 +159,25 @@ TEST_F(GpuTest, ShadowRaysStoppedAtTheirFirstOpaqueHitChangeNoPixel) {
       prism::test::expectWithinRounding(images[0], images[1]);
     for (size_t face = 0; face < probes[0].size(); ++face) EXPECT_EQ(valuesApart(probes[0][face], probes[1][face]), 0u) << "probe face " << face;
   }
+}
+
+TEST_F(GpuTest, ARendererWhoseMaterialsTurnGlassIsOutdated) {
+  // Its tracers were specialized on what the materials had (coverage, transmission: constants 3
+  // and 6, and so what stops a shadow ray); a viewer's edit that gives a material glass makes them wrong.
+  prism::Scene scene = crowdOnAGround();
+  for (prism::Material& m : scene.materials) {
+    m.transmission = 0.0f;
+    m.alphaMode = prism::Material::AlphaMode::Opaque;
+  }
+  prism::RenderSettings s;
+  s.width = 32;
+  s.height = 18;
+  prism::Renderer r(*ctx, scene, s);
+  EXPECT_FALSE(r.tracersOutdatedByMaterials());
+  scene.materials.back().transmission = 1.0f;
+  EXPECT_TRUE(r.tracersOutdatedByMaterials());
+  scene.materials.back().transmission = 0.0f;
+  EXPECT_FALSE(r.tracersOutdatedByMaterials());
+  scene.materials.front().alphaMode = prism::Material::AlphaMode::Blend;
+  EXPECT_TRUE(r.tracersOutdatedByMaterials());
 }

@@ -172,7 +172,8 @@ TEST(ShadowReceivers, TellsTheGroundFromWhatRestsOnIt) {
 TEST(ShadowReceivers, TellsWhoseShadowRaysCanMeetASurfaceThatLetsLightThrough) {
   // Light from straight above, a box under each of: glass, an opaque sphere, a metal that
   // "transmits" (metallic 1 lets nothing through), a MASK sphere, a BLEND box; a box under
-  // nothing; a torus of glass (it can shadow itself, through itself).
+  // nothing; a torus of glass (it can shadow itself, through itself); a glass box under an opaque
+  // sphere (a ray that rounds to just inside it meets it).
   prism::Scene s = prism::parseScene(R"({"environment": {"color": [1, 1, 1]},
       "materials": {"m": {}, "glass": {"transmission": 1, "ior": 1.5}, "metal": {"metallic": 1, "transmission": 1},
                     "cutout": {}, "veil": {}},
@@ -187,7 +188,9 @@ TEST(ShadowReceivers, TellsWhoseShadowRaysCanMeetASurfaceThatLetsLightThrough) {
                   {"type": "box", "center": [16, 0, 0], "halfExtents": [0.5, 0.5, 0.5], "material": "m"},
                   {"type": "box", "center": [16, 3, 0], "halfExtents": [0.5, 0.2, 0.5], "material": "veil"},
                   {"type": "box", "center": [20, 0, 0], "halfExtents": [0.5, 0.5, 0.5], "material": "m"},
-                  {"type": "torus", "center": [24, 0, 0], "majorRadius": 0.5, "minorRadius": 0.2, "material": "glass"}],
+                  {"type": "torus", "center": [24, 0, 0], "majorRadius": 0.5, "minorRadius": 0.2, "material": "glass"},
+                  {"type": "box", "center": [28, 0, 0], "halfExtents": [0.5, 0.5, 0.5], "material": "glass"},
+                  {"type": "sphere", "center": [28, 3, 0], "radius": 0.5, "material": "m"}],
       "lights": [{"type": "directional", "direction": [0, -1, 0]}]})",
                                      "test", ".");
   for (prism::Material& m : s.materials) {
@@ -197,11 +200,14 @@ TEST(ShadowReceivers, TellsWhoseShadowRaysCanMeetASurfaceThatLetsLightThrough) {
   std::vector<uint8_t> receives, seeThrough;
   std::vector<glm::vec4> balls;
   prism::shadowReceivers(s, 0.0, receives, balls, nullptr, &seeThrough);
-  const std::vector<uint8_t> expected{1, 0, 0, 0, 0, 0, 1, 0, 1, 0, 0, 1};
-  EXPECT_EQ(seeThrough, expected) << "under glass, under an opaque sphere, under metal, under MASK, under BLEND, the torus";
-  for (size_t i : {0u, 2u, 4u, 6u, 8u, 11u}) EXPECT_TRUE(receives[i]) << i;
+  const std::vector<uint8_t> expected{1, 0, 0, 0, 0, 0, 1, 0, 1, 0, 0, 1, 1, 0};
+  EXPECT_EQ(seeThrough, expected) << "under glass, under an opaque sphere, under metal, under MASK, under BLEND, the torus, the glass box";
+  for (size_t i : {0u, 2u, 4u, 6u, 8u, 11u, 12u}) EXPECT_TRUE(receives[i]) << i;
   EXPECT_FALSE(receives[10]) << "a box under nothing";
-  EXPECT_FALSE(prism::seesThrough(s.materials.at(s.objects[5].material))) << "metal";
+  prism::Material metal = s.materials.at(s.objects[5].material);
+  EXPECT_FALSE(prism::seesThrough(metal)) << "metal";
+  metal.metallicRoughnessTexture.image = 0;  // (its texture's blue channel can make it less than metal)
+  EXPECT_TRUE(prism::seesThrough(metal)) << "metal by its factor, with a metallic texture";
   EXPECT_TRUE(prism::seesThrough(s.materials.at(s.objects[1].material))) << "glass";
 }
 
