@@ -369,7 +369,8 @@ const bool kSpotLights = (kLightKinds & (1u << PRISM_LIGHT_SPOT)) != 0u;
 layout(constant_id = 6) const uint kTransmissionScene = 0u;
 // Whether a shadow ray may meet a surface that lets light through (constant 14, PRISM_SHADOW_HITS_*):
 // by the materials, some material the rays can meet transmits (constant 6) or is not opaque (3);
-// a shading pass draw whose casters are all opaque says none (PRISM_VARIANT_OPAQUE_CASTERS).
+// a shading pass draw whose shadow rays can meet nothing that lets light through says none
+// (PRISM_VARIANT_OPAQUE_CASTERS).
 // Without one, a shadow ray's first hit within reach lets none of the light through, and the hit's
 // surface and material are left out of the code (llvmpipe runs them for every shadow ray, hit or not).
 layout(constant_id = 14) const uint kShadowHits = PRISM_SHADOW_HITS_BY_MATERIALS;

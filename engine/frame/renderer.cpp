@@ -18,14 +18,15 @@ TimingClock defaultClock(const Context& ctx) {
 }
 
 namespace {
-// What a compute tracer of the scene meets (traceFeatures; skipHero: the probe render's), with the
-// settings' ray culling (the probe's tiles, the shadow grids) where they turn it off.
 // Coverage and transmission as the probe's rays and as the others' see the scene's materials.
 std::array<bool, 4> materialsTraced(const Scene& scene, bool shadows) {
   const TraceFeatures probe = traceFeatures(scene, true, shadows), all = traceFeatures(scene, false, shadows);
   return {probe.coverage, probe.transmission, all.coverage, all.transmission};
 }
 
+// What a compute tracer of the scene meets (traceFeatures; skipHero: the probe render's), with the
+// settings' ray culling (the probe's tiles, the shadow grids) where they turn it off, and what its
+// shadow rays' hits may let through (ShadingOptions::opaqueShadowHits).
 TraceFeatures tracerFeatures(const Scene& scene, bool skipHero, const RenderSettings& settings) {
   TraceFeatures f = traceFeatures(scene, skipHero, settings.shading.shadows);
   f.probeTiles = f.probeTiles && settings.probeTiles;

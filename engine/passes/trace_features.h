@@ -32,7 +32,7 @@ struct TraceFeatures {
   uint32_t lightKinds = 7u;   // the kinds of light the scene has (12; lightKinds), all three where unknown
   bool shadowGrids = false;   // directional lights' shadow rays test their grid cell's objects (13; sceneUsesShadowGrids)
   // What a shadow ray's hit may let through (14, PRISM_SHADOW_HITS_*): nothing (a shading pass
-  // draw whose casters are all opaque: PRISM_VARIANT_OPAQUE_CASTERS), what the materials say
+  // draw whose shadow rays meet nothing that lets light through: PRISM_VARIANT_OPAQUE_CASTERS), what the materials say
   // (coverage and transmission: 3 and 6), or read in any case (for comparison).
   uint32_t shadowHits = PRISM_SHADOW_HITS_BY_MATERIALS;
   // Whether the shadow rays stop at their first hit (as scene.glsl's kSeeThroughShadows folds).
