@@ -29,7 +29,7 @@ add_executable(prism_gpu_tests
   gpu/test_prefilter.cpp gpu/test_prefilter_sampling.cpp gpu/prefilter_test_util.cpp gpu/test_bake.cpp gpu/test_profile.cpp gpu/test_shading.cpp gpu/test_update_policy.cpp gpu/test_numerics.cpp
   gpu/test_textures.cpp gpu/gltf_quad.cpp gpu/test_material_maps.cpp gpu/test_alpha.cpp gpu/test_shadows.cpp
   gpu/test_shadow_maps.cpp gpu/test_bake_accuracy.cpp gpu/test_furnace.cpp gpu/test_inside.cpp gpu/test_reference_sampling.cpp
-  gpu/test_sphere_lod.cpp gpu/test_tonemap.cpp gpu/test_probe_render.cpp gpu/test_shadow_grids.cpp)
+  gpu/test_sphere_lod.cpp gpu/test_tonemap.cpp gpu/test_probe_render.cpp gpu/test_shadow_grids.cpp gpu/test_sky_cache.cpp)
 target_link_libraries(prism_gpu_tests PRIVATE prism::tools GTest::gtest OpenEXR::OpenEXR nlohmann_json::nlohmann_json TinyGLTF::TinyGLTF)
 target_include_directories(prism_gpu_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(prism_gpu_tests PRIVATE PRISM_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"

@@ -67,6 +67,7 @@ CaptureReport runCapture(const CaptureOptions& options) {
     }
     ImageData display = renderer.readDisplay(), hdr = renderer.fusedTonemap() ? ImageData{} : renderer.readHdr();
     report.referenceSlices = renderer.referenceSlices();
+    report.sky = describeSky(renderer, options.frames);
     renderer.checkLoopBudgets();  // (writes nothing where a pass left pixels wrong)
     ImageData image = dropAlpha(format == ImageFormat::Png ? display : hdr);
     ImageData referenceImage;
@@ -148,6 +149,7 @@ std::string formatReport(const CaptureReport& r) {
   if (!r.clockCheck.empty()) s << "clock check: " << r.clockCheck << "\n";
   if (!r.shadows.empty()) s << "shadows: " << r.shadows << "\n";
   if (!r.tonemap.empty()) s << "tone map: " << r.tonemap << "\n";
+  if (!r.sky.empty()) s << "sky: " << r.sky << "\n";
   std::snprintf(line, sizeof line, "  %-14s %10s %14s\n", "pass", "ms", "ms(timestamps)");
   s << line;
   double total = 0.0;
@@ -181,6 +183,15 @@ std::string formatReport(const CaptureReport& r) {
     s << noise;
   }
   return s.str();
+}
+
+std::string describeSky(const Renderer& renderer, uint32_t frames) {
+  if (renderer.settings().reference) return "";
+  const SkyCache& sky = renderer.skyCache();
+  if (!renderer.settings().shading.keepStillSky) return "drawn every frame (--sky drawn)";
+  if (sky.copies() == 0) return "drawn every frame (the camera never held still)";
+  return "copied in on " + std::to_string(sky.copies()) + " of " + std::to_string(frames) + " frames, drawn once on " +
+         std::to_string(sky.fills()) + " of them (a still camera; --sky drawn draws it every frame)";
 }
 
 std::string describeTonemap(const Scene& scene, const CaptureOptions& options, const Renderer& renderer) {

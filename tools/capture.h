@@ -37,6 +37,7 @@ struct CaptureReport {
   std::string clockCheck;  // what checkClocks measured (why this clock)
   std::string shadows;     // how the shading pass shadowed direct lights (describeShadows)
   std::string tonemap;     // where the tone map ran, and why (describeTonemap)
+  std::string sky;         // on how many frames the sky was copied in (describeSky)
   uint32_t frames = 0, timedFrames = 0;
   std::vector<PassTiming> medianPasses;  // median over the timed frames (the first is warm-up)
   double medianCpuFrameMs = 0.0;
@@ -53,6 +54,8 @@ struct CaptureReport {
 
 // Where the capture's tone map runs, in words: fused into the shading pass, or its own pass and why.
 std::string describeTonemap(const Scene& scene, const CaptureOptions& options, const Renderer& renderer);
+// Where the shading pass's sky came from over a capture's `frames` frames (ShadingOptions::keepStillSky), in words.
+std::string describeSky(const Renderer& renderer, uint32_t frames);
 // How a renderer's shading pass shadows the scene's lights, in words (with Auto, why).
 std::string describeShadows(const Scene& scene, const RenderSettings& requested, const Renderer& renderer);
 

@@ -157,25 +157,30 @@ FloorBench runFloorBench(const FloorBenchOptions& options) {
   settings.width = bench.width = options.quick ? 320 : 1280;
   settings.height = bench.height = options.quick ? 180 : 720;
   const double time = 1.0;
-  std::map<std::string, double> passes, fused, empty;
+  std::map<std::string, double> passes, fused, skyDrawn, empty;
   uint32_t levels = 0;
   {
     // The frame as `--tonemap pass` and an EXR capture run it, and as a PNG capture does, the tone
-    // map fused into the shading pass.
-    RenderSettings fusing = settings;
-    fusing.fuseTonemap = true;
-    Renderer r(ctx, demo, settings), rf(ctx, demo, fusing);
+    // map fused into the shading pass; and that again with the sky drawn every frame, as a moving
+    // camera has it (the demo's camera is still: its sky is copied in, ShadingOptions::keepStillSky).
+    RenderSettings fusing = settings, drawing = settings;
+    fusing.fuseTonemap = drawing.fuseTonemap = true;
+    drawing.shading.keepStillSky = false;
+    Renderer r(ctx, demo, settings), rf(ctx, demo, fusing), rd(ctx, demo, drawing);
     bench.probeSize = r.probeSize();
     levels = mipCount(bench.probeSize);
-    Renderer* const both[] = {&r, &rf};
-    const auto times = passTimes(both, options.runs, time);
+    Renderer* const all[] = {&r, &rf, &rd};
+    const auto times = passTimes(all, options.runs, time);
     passes = times[0];
     fused = times[1];
+    skyDrawn = times[2];
   }
   {
     Scene sky = demo;  // nothing in it: the shading pass draws the sky alone
     sky.objects.clear();
-    Renderer r(ctx, sky, settings);
+    RenderSettings drawing = settings;
+    drawing.shading.keepStillSky = false;  // (drawn, not copied in)
+    Renderer r(ctx, sky, drawing);
     empty = passTimes(r, options.runs, time);
   }
   const uint32_t n = bench.probeSize;
@@ -222,8 +227,10 @@ FloorBench runFloorBench(const FloorBenchOptions& options) {
     return total;
   };
   bench.passes.push_back({"shade (tone map fused)", fused["shade"], "the sky alone (a cube sample a pixel)", empty["shade"]});
+  bench.passes.push_back({"shade (moving camera)", skyDrawn["shade"], "the sky alone (a cube sample a pixel)", empty["shade"]});
   bench.frames = {{"the tone map in its own pass (an EXR capture or --tonemap pass)", sum(passes)},
-                  {"the tone map fused into the shading pass (a PNG capture)", sum(fused)}};
+                  {"the tone map fused into the shading pass (a PNG capture)", sum(fused)},
+                  {"fused, the sky drawn every frame (a moving camera's)", sum(skyDrawn)}};
   ctx.checkValidation("prism bench");
   return bench;
 }

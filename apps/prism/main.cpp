@@ -107,6 +107,11 @@ int main(int argc, char** argv) {
                   "fused (default: the tone map runs in the shading pass where only the display image is read: a PNG output, "
                   "no --compare-reference, no BLEND material) or pass (its own pass, always)")
       ->check(CLI::IsMember({"fused", "pass"}));
+  std::string sky = "kept";
+  cap->add_option("--sky", sky,
+                  "kept (default: a still camera's sky is drawn once and copied in at the start of each later frame, its draw "
+                  "left out) or drawn (every frame, where no opaque object is: what a moving camera costs; the same image)")
+      ->check(CLI::IsMember({"kept", "drawn"}));
   cap->add_flag("--reference", capture.render.reference, "render the reference instead (ray traced, no probe)");
   cap->add_flag("--compare-reference", capture.compareReference,
                 "also render the reference and print the capture's image error against it");
@@ -183,6 +188,7 @@ int main(int argc, char** argv) {
       capture.render.shading = prism::parseShadingOptions(fresnel, mode, correction, lookup, !noDispersion, !noShadows, shadowTechnique);
       capture.render.shading.shadowMapSize = mapSize;
       capture.fuseTonemap = tonemap == "fused";
+      capture.render.shading.keepStillSky = sky == "kept";
       prism::CaptureReport report = prism::runCapture(capture);
       std::printf("wrote %s (%ux%u)\n%s", capture.out.c_str(), capture.render.width, capture.render.height,
                   prism::formatReport(report).c_str());

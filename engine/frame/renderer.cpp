@@ -90,7 +90,7 @@ Renderer::Step Renderer::shadeStep() {
                                    irradiance_.buffer(),
                                    probe_.cube().view, sphereMap_.image().view, sphereMap_.sampler()};
             const std::array<Bind, 2> maps = shadowMaps_ ? shadowMaps_->binds() : std::array<Bind, 2>{};
-            shade_.record(cmd, scene_, time_, sceneGpu_.binds(), lighting, settings_.shading, inside_,
+            shade_.record(cmd, scene_, time_, sceneGpu_.binds(), sceneGpu_.uniforms(), lighting, settings_.shading, inside_,
                           shadowMaps_ ? std::span<const Bind>(maps) : std::span<const Bind>{});
           }};
 }

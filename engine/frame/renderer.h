@@ -133,6 +133,8 @@ class Renderer {
   // The objects of the last frame's shading pass, and whether the probe's shadow rays, that stop at
   // their first hit (ShadingOptions::opaqueShadowHits).
   uint32_t opaqueCasterDraws() const { return shade_.opaqueCasterDraws(); }
+  // The shading pass's still-camera sky (ShadingOptions::keepStillSky): the frames that filled it and started from it.
+  const SkyCache& skyCache() const { return shade_.skyCache(); }
   bool probeStopsShadowRaysAtTheirFirstHit() const { return probe_.opaqueShadowHits(); }
   // Whether the scene's materials (edited since this renderer was made: a viewer's) now have
   // coverage or transmission where its ray tracers were specialized without them, or none where

@@ -58,6 +58,7 @@ ShadePass::ShadePass(const Context& ctx, uint32_t width, uint32_t height, Target
                                   VK_COMPARE_OP_GREATER_OR_EQUAL, VK_CULL_MODE_NONE, false,
                                   {target == Target::Display ? 1u : 0u}},  // (sky.frag's kSkyDisplay)
                                  0)),
+      skyCache_(ctx, formatOf(target), width, height),
       vertex_(loadShader(ctx, "shade.vert")),
       fragment_(loadShader(ctx, "shade.frag")),
       fragmentMap_(loadShader(ctx, "shade_map.frag")),
@@ -67,7 +68,8 @@ ShadePass::ShadePass(const Context& ctx, uint32_t width, uint32_t height, Target
   hd.format = formatOf(target);
   hd.width = width;
   hd.height = height;
-  hd.usage = VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
+  hd.usage = VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT |
+             VK_IMAGE_USAGE_TRANSFER_DST_BIT;  // (the still camera's sky copied in: SkyCache)
   output_ = createImage(ctx, hd);
   ImageDesc dd;
   dd.format = kDepthFormat;
@@ -430,7 +432,7 @@ void ShadePass::prepare(const Scene& scene, const ShadingOptions& options, int i
 }
 
 void ShadePass::record(VkCommandBuffer cmd, const Scene& scene, double time, std::span<const Bind> sceneBinds,
-                       const ProbeLighting& probe, const ShadingOptions& options, int inside, std::span<const Bind> shadowMaps) {
+                       const gpu::FrameUniforms& frame, const ProbeLighting& probe, const ShadingOptions& options, int inside, std::span<const Bind> shadowMaps) {
   binds_.assign(sceneBinds.begin(), sceneBinds.end());  // (keeps its capacity: no per-frame allocation)
   findReceivers(scene, options, time);  // (as prepare found them at this time)
   opaqueCasterDraws_ = 0;
@@ -439,8 +441,17 @@ void ShadePass::record(VkCommandBuffer cmd, const Scene& scene, double time, std
   // was written: both are cleared now.
   ImageState targetBefore{readyState().stage, VK_ACCESS_2_NONE, VK_IMAGE_LAYOUT_UNDEFINED};
   ImageState depthBefore{state::depthAttachment.stage, state::depthAttachment.access, VK_IMAGE_LAYOUT_UNDEFINED};
+  // The sky: drawn after the opaque objects where none is, or (a still camera) copied in first.
+  const SkyCache::Step skyStep = skyCache_.plan(skyInputs(frame, sceneBinds), options.keepStillSky);
+  auto drawSky = [&](VkCommandBuffer c) {
+    bindProgram(ctx_, c, sky_, {}, sceneBinds);
+    vkCmdDraw(c, 3, 1, 0, 0);
+  };
+  if (skyStep == SkyCache::Step::Fill) skyCache_.fill(cmd, depth_, depthBefore, drawSky);
+  const bool skyCopied = skyStep != SkyCache::Step::Draw;
+  if (skyCopied) skyCache_.copyTo(cmd, output_, targetBefore);
   pipelineBarrier(cmd, {},
-                  {imageBarrier(output_.image, targetBefore, state::colorAttachment),
+                  {imageBarrier(output_.image, skyCopied ? state::colorAttachment : targetBefore, state::colorAttachment),
                    imageBarrier(depth_.image, depthBefore, state::depthAttachment, {}, VK_IMAGE_ASPECT_DEPTH_BIT)});
 
   const uint32_t w = output_.desc.width, h = output_.desc.height;
@@ -448,7 +459,8 @@ void ShadePass::record(VkCommandBuffer cmd, const Scene& scene, double time, std
   VkRenderingAttachmentInfo color{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
   color.imageView = output_.view;
   color.imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
-  color.loadOp = VK_ATTACHMENT_LOAD_OP_DONT_CARE;  // the objects and then the sky cover every pixel
+  // The objects and then the sky cover every pixel, or the objects draw over the sky copied in.
+  color.loadOp = skyCopied ? VK_ATTACHMENT_LOAD_OP_LOAD : VK_ATTACHMENT_LOAD_OP_DONT_CARE;
   color.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
   VkRenderingAttachmentInfo depth{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
   depth.imageView = depth_.view;
@@ -543,8 +555,7 @@ void ShadePass::record(VkCommandBuffer cmd, const Scene& scene, double time, std
   };
   for (uint32_t i : opaque) draw(i);
   // The sky: every pixel no opaque object covers (the depth is still the cleared far plane there).
-  bindProgram(ctx_, cmd, sky_, {}, sceneBinds);
-  vkCmdDraw(cmd, 3, 1, 0, 0);
+  if (!skyCopied) drawSky(cmd);
   bound = nullptr;
   for (uint32_t i : blended) draw(i);
   vkCmdEndRendering(cmd);

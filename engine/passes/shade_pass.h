@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "passes/hdr_target.h"
+#include "passes/sky_cache.h"
 #include "scene/scene.h"
 #include "shared.h"
 #include "vk/barriers.h"
@@ -71,6 +72,11 @@ struct ShadingOptions {
   // rays meet no such material. false: every shadow ray makes the surface it meets (for
   // comparison: the same image). Fixed for a renderer's life.
   bool opaqueShadowHits = true;
+  // The sky of a still camera drawn once and copied in at the start of each later frame, its draw
+  // left out (SkyCache, sky_cache.h: the camera, the environment and the exposure as the frame
+  // before's). false: the sky drawn every frame where no opaque object is (for comparison: the
+  // same image).
+  bool keepStillSky = true;
 };
 const char* name(ShadingOptions::Fresnel v);
 const char* name(ShadingOptions::Mode v);
@@ -166,9 +172,12 @@ class ShadePass {
   // The objects of the last record() whose shadow rays stop at their first hit (PRISM_VARIANT_OPAQUE_CASTERS).
   uint32_t opaqueCasterDraws() const { return opaqueCasterDraws_; }
   // Leaves the HDR target in `kHdrReadyState` for the tone mapper. prepare() must have seen `options`.
+  // `frame`: the uniforms SceneGpu wrote for this frame (what the sky is drawn from: skyInputs).
   // `shadowMaps`: ShadowMapPass::binds(), where options ask for shadow maps (else empty).
-  void record(VkCommandBuffer cmd, const Scene& scene, double time, std::span<const Bind> sceneBinds,
+  void record(VkCommandBuffer cmd, const Scene& scene, double time, std::span<const Bind> sceneBinds, const gpu::FrameUniforms& frame,
               const ProbeLighting& probe, const ShadingOptions& options, int inside = -1, std::span<const Bind> shadowMaps = {});
+  // The still camera's sky (ShadingOptions::keepStillSky): how many frames filled it and started from it.
+  const SkyCache& skyCache() const { return skyCache_; }
   // The shade.frag variant (PRISM_VARIANT_* bits) object `o` is drawn with (`inside`: seen from
   // inside; `shadowed`: some object can shadow it, else shadow rays are left out; `opaqueCasters`:
   // its shadow rays meet only opaque surfaces, shadowReceivers' seeThrough).
@@ -193,6 +202,7 @@ class ShadePass {
   Image output_, depth_;
   UniqueSampler nearest_;  // the distance channel: no blending across depth edges
   Program sky_;
+  SkyCache skyCache_;
   Shader vertex_, fragment_, fragmentMap_;  // shade.frag, shade_map.frag (with the shadow maps)
   Shader fragmentUniform_, fragmentMapUniform_;  // the same with the objects a uniform block (uniformObjects)
   bool tracesShadowGrids_ = false;
