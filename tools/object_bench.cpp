@@ -75,7 +75,14 @@ std::vector<ObjectBenchRow> runObjectBench(const ObjectBenchOptions& options) {
     RenderSettings settings;
     settings.width = w;
     settings.height = h;
+    // The sky drawn every frame, as a moving camera has it (and as the table measured it):
+    // the bench's camera is still, and a sky copied in (keepStillSky) leaves the smaller scenes'
+    // shading pass to their few objects. The default renderer, the sky kept, runs beside it.
+    settings.shading.keepStillSky = false;
     Renderer r(ctx, scene, settings);
+    RenderSettings keptSettings = settings;
+    keptSettings.shading.keepStillSky = true;
+    Renderer kept(ctx, scene, keptSettings);
     // For comparison, the probe's rays without their tiles and the shadow rays without the grids
     // (the top level or the loop a shape), frame by frame in turn with the default, so that both
     // see the same state of the host.
@@ -83,11 +90,13 @@ std::vector<ObjectBenchRow> runObjectBench(const ObjectBenchOptions& options) {
     untiledSettings.probeTiles = false;
     untiledSettings.shading.shadowGrids = false;
     Renderer untiled(ctx, scene, untiledSettings);
-    std::vector<FrameTiming> frames, untiledFrames;
+    std::vector<FrameTiming> frames, untiledFrames, keptFrames;
     std::vector<double> frame;
+    kept.renderFrame(time, TimingClock::Fenced);  // (its sky drawn; the next frame draws the sky it keeps, then untimed)
     for (uint32_t i = 0; i <= options.runs; ++i) {
       frames.push_back(r.renderFrame(time, TimingClock::Fenced));
       untiledFrames.push_back(untiled.renderFrame(time, TimingClock::Fenced));
+      keptFrames.push_back(kept.renderFrame(time, TimingClock::Fenced));
       if (i == 0) continue;  // pipeline compilation and first touches
       double all = 0.0;
       for (const PassTiming& p : frames.back().passes) all += p.skipped ? 0.0 : p.ms;
@@ -102,9 +111,13 @@ std::vector<ObjectBenchRow> runObjectBench(const ObjectBenchOptions& options) {
       if (p.name == "probe render") row.probeRenderWalkMs = p.ms;
       if (p.name == "shade") row.shadeWalkMs = p.ms;
     }
+    for (const PassTiming& p : medianPasses(keptFrames, 1))
+      if (p.name == "shade") row.shadeSkyKeptMs = p.ms;
     rows.push_back(row);
-    std::fprintf(stderr, "  %3u objects: probe render %7.2f ms, shade %7.2f ms, frame %7.2f ms (walking the objects: render %7.2f, shade %7.2f ms)\n",
-                 n, row.probeRenderMs, row.shadeMs, row.frameMs, row.probeRenderWalkMs, row.shadeWalkMs);
+    std::fprintf(stderr,
+                 "  %3u objects: probe render %7.2f ms, shade %7.2f ms (the sky kept: %7.2f), frame %7.2f ms (walking the objects: "
+                 "render %7.2f, shade %7.2f ms)\n",
+                 n, row.probeRenderMs, row.shadeMs, row.shadeSkyKeptMs, row.frameMs, row.probeRenderWalkMs, row.shadeWalkMs);
   }
   if (temporary) std::filesystem::remove_all(dir);
   ctx.checkValidation("prism bench");
@@ -114,17 +127,19 @@ std::vector<ObjectBenchRow> runObjectBench(const ObjectBenchOptions& options) {
 std::string formatObjectBench(const std::vector<ObjectBenchRow>& rows) {
   std::ostringstream s;
   char line[200];
-  std::snprintf(line, sizeof line, "%8s %9s %6s %16s %9s %9s %18s %12s %16s %15s\n", "objects", "image", "probe", "probe render ms", "shade ms",
-                "frame ms", "render / 8 objects", "shade / 8", "render, walk ms", "shade, walk ms");
+  std::snprintf(line, sizeof line, "%8s %9s %6s %16s %9s %9s %18s %12s %16s %15s %15s %15s\n", "objects", "image", "probe", "probe render ms",
+                "shade ms", "frame ms", "render / 8 objects", "shade / 8", "render, walk ms", "shade, walk ms", "shade, sky kept",
+                "sky kept / 8");
   s << line;
   const ObjectBenchRow* eight = nullptr;
   for (const ObjectBenchRow& r : rows)
     if (r.objects == 8) eight = &r;
   for (const ObjectBenchRow& r : rows) {
     const std::string image = std::to_string(r.width) + "x" + std::to_string(r.height);
-    std::snprintf(line, sizeof line, "%8u %9s %6u %16.2f %9.2f %9.2f %18.2f %12.2f %16.2f %15.2f\n", r.objects, image.c_str(), r.probeSize,
-                  r.probeRenderMs, r.shadeMs, r.frameMs, eight ? r.probeRenderMs / eight->probeRenderMs : 0.0,
-                  eight ? r.shadeMs / eight->shadeMs : 0.0, r.probeRenderWalkMs, r.shadeWalkMs);
+    std::snprintf(line, sizeof line, "%8u %9s %6u %16.2f %9.2f %9.2f %18.2f %12.2f %16.2f %15.2f %15.2f %15.2f\n", r.objects, image.c_str(),
+                  r.probeSize, r.probeRenderMs, r.shadeMs, r.frameMs, eight ? r.probeRenderMs / eight->probeRenderMs : 0.0,
+                  eight ? r.shadeMs / eight->shadeMs : 0.0, r.probeRenderWalkMs, r.shadeWalkMs, r.shadeSkyKeptMs,
+                  eight ? r.shadeSkyKeptMs / eight->shadeSkyKeptMs : 0.0);
     s << line;
   }
   return s.str();
@@ -133,14 +148,14 @@ std::string formatObjectBench(const std::vector<ObjectBenchRow>& rows) {
 void writeObjectBench(const std::filesystem::path& dir, const std::vector<ObjectBenchRow>& rows) {
   requireDirectory(dir);
   std::ostringstream csv;
-  csv << "objects,width,height,probe_size,probe_render_ms,shade_ms,frame_ms,probe_render_walk_ms,shade_walk_ms\n";
+  csv << "objects,width,height,probe_size,probe_render_ms,shade_ms,frame_ms,probe_render_walk_ms,shade_walk_ms,shade_sky_kept_ms\n";
   nlohmann::json j = nlohmann::json::array();
   for (const ObjectBenchRow& r : rows) {
     csv << r.objects << "," << r.width << "," << r.height << "," << r.probeSize << "," << r.probeRenderMs << "," << r.shadeMs << ","
-        << r.frameMs << "," << r.probeRenderWalkMs << "," << r.shadeWalkMs << "\n";
+        << r.frameMs << "," << r.probeRenderWalkMs << "," << r.shadeWalkMs << "," << r.shadeSkyKeptMs << "\n";
     j.push_back({{"objects", r.objects}, {"width", r.width}, {"height", r.height}, {"probeSize", r.probeSize},
                  {"probeRenderMs", r.probeRenderMs}, {"shadeMs", r.shadeMs}, {"frameMs", r.frameMs},
-                 {"probeRenderWalkMs", r.probeRenderWalkMs}, {"shadeWalkMs", r.shadeWalkMs}});
+                 {"probeRenderWalkMs", r.probeRenderWalkMs}, {"shadeWalkMs", r.shadeWalkMs}, {"shadeSkyKeptMs", r.shadeSkyKeptMs}});
   }
   writeTextAtomically(dir / "object_bench.csv", "the benchmark results", csv.str());
   writeTextAtomically(dir / "object_bench.json", "the benchmark results", j.dump(1) + "\n");

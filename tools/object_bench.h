@@ -23,6 +23,9 @@ struct ObjectBenchRow {
   uint32_t objects = 0, width = 0, height = 0, probeSize = 0;
   double probeRenderMs = 0.0, shadeMs = 0.0, frameMs = 0.0;
   double probeRenderWalkMs = 0.0, shadeWalkMs = 0.0;  // the rays walking the top level or the loop a shape
+  // The figures above draw the sky every frame (a moving camera's cost); this is the shading pass
+  // of the default renderer, whose still camera's sky is copied in (ShadingOptions::keepStillSky).
+  double shadeSkyKeptMs = 0.0;
 };
 
 // The scene of `objects` objects (the hero included) as a scene file's JSON, lit by `env`.

@@ -161,7 +161,7 @@ case $case_name in
     "$prism" bench --quick --part objects --runs 1 --out-dir "$work" >"$work/objects"
     for f in object_bench.csv object_bench.json objects_1.json objects_8.json objects_32.json; do [ -s "$work/$f" ] || fail "no $f"; done
     [ "$(wc -l <"$work/object_bench.csv")" -eq 4 ] || fail "expected 3 rows of the object sweep"
-    awk -F, 'NR > 1 && !($5 > 0 && $6 > 0 && $7 >= $5 + $6 && $8 > 0 && $9 > 0) { bad = 1 } END { exit bad }' "$work/object_bench.csv" ||
+    awk -F, 'NR > 1 && !($5 > 0 && $6 > 0 && $7 >= $5 + $6 && $8 > 0 && $9 > 0 && $10 > 0) { bad = 1 } END { exit bad }' "$work/object_bench.csv" ||
         fail "an object sweep time that is not positive, or a frame shorter than its passes"
     grep -q '^ *32  *320x180  *128 ' "$work/objects" || fail "no row for 32 objects"
     "$prism" capture --scene "$work/objects_32.json" --width 32 --height 18 --validate --out "$work/objects_32.png" >/dev/null ||
