@@ -449,10 +449,14 @@ void ShadePass::record(VkCommandBuffer cmd, const Scene& scene, double time, std
   };
   if (skyStep == SkyCache::Step::Fill) skyCache_.fill(cmd, depth_, depthBefore, drawSky);
   const bool skyCopied = skyStep != SkyCache::Step::Draw;
-  if (skyCopied) skyCache_.copyTo(cmd, output_, targetBefore);
-  pipelineBarrier(cmd, {},
-                  {imageBarrier(output_.image, skyCopied ? state::colorAttachment : targetBefore, state::colorAttachment),
-                   imageBarrier(depth_.image, depthBefore, state::depthAttachment, {}, VK_IMAGE_ASPECT_DEPTH_BIT)});
+  if (skyCopied) {  // (copyTo leaves the target a colour attachment that holds the sky)
+    skyCache_.copyTo(cmd, output_, targetBefore);
+    pipelineBarrier(cmd, {}, {imageBarrier(depth_.image, depthBefore, state::depthAttachment, {}, VK_IMAGE_ASPECT_DEPTH_BIT)});
+  } else {
+    pipelineBarrier(cmd, {},
+                    {imageBarrier(output_.image, targetBefore, state::colorAttachment),
+                     imageBarrier(depth_.image, depthBefore, state::depthAttachment, {}, VK_IMAGE_ASPECT_DEPTH_BIT)});
+  }
 
   const uint32_t w = output_.desc.width, h = output_.desc.height;
   const glm::mat4 viewProj = viewProjection(scene.camera, float(w) / float(h));
