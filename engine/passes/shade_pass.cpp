@@ -460,29 +460,11 @@ void ShadePass::record(VkCommandBuffer cmd, const Scene& scene, double time, std
 
   const uint32_t w = output_.desc.width, h = output_.desc.height;
   const glm::mat4 viewProj = viewProjection(scene.camera, float(w) / float(h));
-  VkRenderingAttachmentInfo color{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
-  color.imageView = output_.view;
-  color.imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
-  // The objects and then the sky cover every pixel, or the objects draw over the sky copied in.
-  color.loadOp = skyCopied ? VK_ATTACHMENT_LOAD_OP_LOAD : VK_ATTACHMENT_LOAD_OP_DONT_CARE;
-  color.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
-  VkRenderingAttachmentInfo depth{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
-  depth.imageView = depth_.view;
-  depth.imageLayout = VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL;
-  depth.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
-  depth.storeOp = VK_ATTACHMENT_STORE_OP_DONT_CARE;
-  depth.clearValue.depthStencil = {0.0f, 0};  // reversed-Z: 0 is far
-  VkRenderingInfo ri{VK_STRUCTURE_TYPE_RENDERING_INFO};
-  ri.renderArea = {{0, 0}, {w, h}};
-  ri.layerCount = 1;
-  ri.colorAttachmentCount = 1;
-  ri.pColorAttachments = &color;
-  ri.pDepthAttachment = &depth;
-  vkCmdBeginRendering(cmd, &ri);
-  VkViewport viewport{0.0f, 0.0f, float(w), float(h), 0.0f, 1.0f};
-  VkRect2D scissor{{0, 0}, {w, h}};
-  vkCmdSetViewport(cmd, 0, 1, &viewport);
-  vkCmdSetScissor(cmd, 0, 1, &scissor);
+  // The objects and then the sky cover every pixel, or the objects draw over the sky copied in;
+  // the depth cleared to the far plane (reversed-Z: 0).
+  beginColorDepthRendering(cmd, output_.view, skyCopied ? VK_ATTACHMENT_LOAD_OP_LOAD : VK_ATTACHMENT_LOAD_OP_DONT_CARE, depth_.view, 0.0f,
+                           w, h);
+  const VkRect2D scissor{{0, 0}, {w, h}};  // (the shadow rects' draws set their own, then this again)
 
   // Each object draws its shape's triangle range (shade.vert pulls the indices): the same
   // triangles and the same objectTransform the probe's ray tracing uses, with its variant. Opaque

@@ -1,6 +1,7 @@
 #include "passes/sky_cache.h"
 
 #include "vk/barriers.h"
+#include "vk/commands.h"
 
 namespace prism {
 
@@ -44,28 +45,9 @@ void SkyCache::fill(VkCommandBuffer cmd, const Image& depth, ImageState depthBef
   pipelineBarrier(cmd, {},
                   {imageBarrier(image_.image, cacheBefore, state::colorAttachment),
                    imageBarrier(depth.image, depthBefore, state::depthAttachment, {}, VK_IMAGE_ASPECT_DEPTH_BIT)});
-  VkRenderingAttachmentInfo color{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
-  color.imageView = image_.view;
-  color.imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
-  color.loadOp = VK_ATTACHMENT_LOAD_OP_DONT_CARE;  // the sky covers every pixel
-  color.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
-  VkRenderingAttachmentInfo depthInfo{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
-  depthInfo.imageView = depth.view;
-  depthInfo.imageLayout = VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL;
-  depthInfo.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
-  depthInfo.storeOp = VK_ATTACHMENT_STORE_OP_DONT_CARE;
-  depthInfo.clearValue.depthStencil = {0.0f, 0};  // reversed-Z: 0 is far, where the sky's depth test passes
-  VkRenderingInfo ri{VK_STRUCTURE_TYPE_RENDERING_INFO};
-  ri.renderArea = {{0, 0}, {desc_.width, desc_.height}};
-  ri.layerCount = 1;
-  ri.colorAttachmentCount = 1;
-  ri.pColorAttachments = &color;
-  ri.pDepthAttachment = &depthInfo;
-  vkCmdBeginRendering(cmd, &ri);
-  const VkViewport viewport{0.0f, 0.0f, float(desc_.width), float(desc_.height), 0.0f, 1.0f};
-  const VkRect2D scissor{{0, 0}, {desc_.width, desc_.height}};
-  vkCmdSetViewport(cmd, 0, 1, &viewport);
-  vkCmdSetScissor(cmd, 0, 1, &scissor);
+  // (Reversed-Z: the depth cleared to 0, the far plane, where the sky's depth test passes; it
+  // covers every pixel.)
+  beginColorDepthRendering(cmd, image_.view, VK_ATTACHMENT_LOAD_OP_DONT_CARE, depth.view, 0.0f, desc_.width, desc_.height);
   drawSky(cmd);
   vkCmdEndRendering(cmd);
   pipelineBarrier(cmd, {}, {imageBarrier(image_.image, state::colorAttachment, state::transferSrc)});

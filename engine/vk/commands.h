@@ -15,6 +15,12 @@ VkCommandBuffer allocateCommandBuffer(const Context& ctx, VkCommandPool pool);
 UniqueFence createFence(const Context& ctx, bool signaled);
 UniqueSemaphore createSemaphore(const Context& ctx);
 
+// Begins dynamic rendering over the whole width x height of one colour attachment (loaded by
+// `colorLoad`, stored) and a depth attachment cleared to `depthClear` (not stored), both in their
+// attachment-optimal layouts, and sets that area as the viewport (depth 0..1) and the scissor.
+void beginColorDepthRendering(VkCommandBuffer cmd, VkImageView color, VkAttachmentLoadOp colorLoad, VkImageView depth, float depthClear,
+                              uint32_t width, uint32_t height);
+
 // A command pool with one reusable primary command buffer and a fence: begin(), record,
 // submitAndWait(). Used for uploads, read-backs and (in fenced timing) for one pass at a time.
 class CommandRunner {
