@@ -1,6 +1,8 @@
 #version 460
 #extension GL_GOOGLE_include_directive : require
-// The distant environment behind everything, looked up along the world-space view ray.
+// The distant environment behind everything, looked up along the world-space view ray. A still
+// camera's is drawn once and copied in (SkyCache, engine/passes/sky_cache.h): whatever this shader
+// reads that can change between frames must be in SkyInputs.
 #include "scene.glsl"
 
 layout(constant_id = 0) const bool kSkyDisplay = false;  // the tone map fused (PRISM_VARIANT_DISPLAY's sky)

@@ -41,16 +41,18 @@ double medianMs(CommandRunner& runner, uint32_t runs, Record record) {
   return median(ms);
 }
 
-// Median pass times of `renderer` over `runs` frames at `time` (after a warm-up frame), by name.
-// Each renderer's pass medians over `runs` frames after a warm-up, the renderers taking turns frame
+// Median pass times of `renderer` over `runs` frames at `time` (after two untimed frames), by name.
+// Each renderer's pass medians over `runs` frames after two untimed ones, the renderers taking turns frame
 // by frame (the host's load falls on all alike).
 std::vector<std::map<std::string, double>> passTimes(std::span<Renderer* const> renderers, uint32_t runs, double time) {
   std::vector<std::vector<FrameTiming>> frames(renderers.size());
-  for (uint32_t i = 0; i <= runs; ++i)
+  // Two untimed frames: the first compiles and touches; the second, a still camera's, draws the
+  // sky that the later frames copy in (SkyCache).
+  for (uint32_t i = 0; i < runs + 2; ++i)
     for (size_t k = 0; k < renderers.size(); ++k) frames[k].push_back(renderers[k]->renderFrame(time, TimingClock::Fenced));
   std::vector<std::map<std::string, double>> medians(renderers.size());
   for (size_t k = 0; k < renderers.size(); ++k)
-    for (const PassTiming& p : medianPasses(frames[k], 1))
+    for (const PassTiming& p : medianPasses(frames[k], 2))
       if (p.runs > 0) medians[k][p.name] = p.ms;
   return medians;
 }

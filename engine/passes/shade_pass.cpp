@@ -442,7 +442,7 @@ void ShadePass::record(VkCommandBuffer cmd, const Scene& scene, double time, std
   ImageState targetBefore{readyState().stage, VK_ACCESS_2_NONE, VK_IMAGE_LAYOUT_UNDEFINED};
   ImageState depthBefore{state::depthAttachment.stage, state::depthAttachment.access, VK_IMAGE_LAYOUT_UNDEFINED};
   // The sky: drawn after the opaque objects where none is, or (a still camera) copied in first.
-  const SkyCache::Step skyStep = skyCache_.plan(skyInputs(frame, sceneBinds), options.keepStillSky);
+  const SkyCache::Step skyStep = skyCache_.plan(skyInputs(frame, sceneBinds, target_ == Target::Display), options.keepStillSky);
   auto drawSky = [&](VkCommandBuffer c) {
     bindProgram(ctx_, c, sky_, {}, sceneBinds);
     vkCmdDraw(c, 3, 1, 0, 0);

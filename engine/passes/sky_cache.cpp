@@ -1,15 +1,24 @@
 #include "passes/sky_cache.h"
 
+#include <bit>
+#include <cstring>
+
 #include "vk/barriers.h"
 #include "vk/commands.h"
 
 namespace prism {
 
-SkyInputs skyInputs(const gpu::FrameUniforms& frame, std::span<const Bind> sceneBinds) {
+bool SkyInputs::operator==(const SkyInputs& o) const {
+  return std::memcmp(&invViewProj, &o.invViewProj, sizeof invViewProj) == 0 &&
+         std::bit_cast<uint32_t>(intensity) == std::bit_cast<uint32_t>(o.intensity) &&
+         std::bit_cast<uint32_t>(exposure) == std::bit_cast<uint32_t>(o.exposure) && environment == o.environment;
+}
+
+SkyInputs skyInputs(const gpu::FrameUniforms& frame, std::span<const Bind> sceneBinds, bool display) {
   SkyInputs in;
   in.invViewProj = frame.invViewProj;
   in.intensity = frame.env.x;
-  in.exposure = frame.display.x;
+  in.exposure = display ? frame.display.x : 0.0f;  // (HDR radiance does not depend on it)
   for (const Bind& b : sceneBinds)
     if (b.binding == PRISM_BIND_ENV) in.environment = b.view;
   return in;

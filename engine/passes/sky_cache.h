@@ -22,14 +22,16 @@
 namespace prism {
 
 // What the sky is drawn from: the frame's uniforms that sky.frag reads (its inverse view-projection,
-// the environment's intensity, the exposure) and the environment's view in the scene's bindings.
+// the environment's intensity and, where the tone map is fused, the exposure) and the environment's
+// view in the scene's bindings. Equal where their bits are (a -0 is not a +0, a NaN equals itself).
 struct SkyInputs {
   glm::mat4 invViewProj{0.0f};
   float intensity = 0.0f, exposure = 0.0f;
   VkImageView environment = VK_NULL_HANDLE;
-  bool operator==(const SkyInputs&) const = default;
+  bool operator==(const SkyInputs& o) const;
 };
-SkyInputs skyInputs(const gpu::FrameUniforms& frame, std::span<const Bind> sceneBinds);
+// `display`: the shading pass writes the display image (the exposure is read), else HDR radiance.
+SkyInputs skyInputs(const gpu::FrameUniforms& frame, std::span<const Bind> sceneBinds, bool display);
 
 class SkyCache {
  public:
