@@ -1,12 +1,12 @@
 #version 460
 #extension GL_GOOGLE_include_directive : require
-// Objects: a non-indexed draw over the shape's triangles (3 vertices each, from 3 x its first
-// triangle), indices and vertices pulled from the scene's buffers, transformed to world and clip space.
+// Objects: an indexed draw over the shape's triangles (SceneGpu::indices, from 3 x its first
+// triangle, the shape's first vertex the vertex offset), its vertices pulled from the scene's
+// buffer, transformed to world and clip space.
 #include "shared.h"
 
 layout(std140, binding = PRISM_BIND_FRAME) uniform FrameBlock { FrameUniforms frame; };
 layout(std430, binding = PRISM_BIND_VERTICES) readonly buffer VertexBlock { GpuVertex vertices[]; };
-layout(std430, binding = PRISM_BIND_TRIANGLES) readonly buffer TriangleBlock { GpuTriangle triangles[]; };
 layout(push_constant) uniform PushBlock { DrawPush pc; };
 // The fragment shader's variant (its specialization constant 0): without PRISM_VARIANT_TEXTURED
 // the tangent and the vertex colour are constants, which the driver folds away instead of
@@ -21,8 +21,7 @@ layout(location = 3) out vec4 worldTangent;  // xyz world (not unit), w the bita
 layout(location = 4) out vec4 vertexColor;   // glTF COLOR_0 (1 where the shape has none)
 
 void main() {
-  uint index = triangles[gl_VertexIndex / 3].v[gl_VertexIndex % 3];
-  GpuVertex v = vertices[pc.firstVertex + index];
+  GpuVertex v = vertices[gl_VertexIndex];  // (the index plus the shape's first vertex)
   vec3 p = v.position.xyz;
   if (pc.sphereSegments != 0u) {  // a sphere (DrawPush)
     // Circumscribe the analytic sphere: no rim pixel of it is left uncovered by the polygon (of

@@ -360,7 +360,6 @@ struct DrawPush {
   mat4 model;        // object to world
   uint material;     // material index
   uint sphereSegments;  // a sphere: the segments of the polygon drawn (its rings half as many); else 0
-  uint firstVertex;  // the shape's first vertex
   uint object;       // object index
   // Without the top level: the spheres, boxes and planes this draw's shadow rays test (drawCasters:
   // those whose shadow can fall where it draws), by shape as FrameUniforms::shapeEnds lists them, a
@@ -380,10 +379,8 @@ struct GpuShadowView {
 };
 
 struct ShadowPush {
-  mat4 model;        // object to world
-  uint view;         // GpuShadowView index (= the layer rendered)
-  uint firstVertex;  // the shape's first vertex
-  uint pad0, pad1;
+  mat4 model;  // object to world
+  uint view;   // GpuShadowView index (= the layer rendered)
 };
 
 struct SpherePush {
@@ -521,7 +518,7 @@ static_assert(sizeof(BrightPush) == 28 && offsetof(BrightPush, writeMirror) == 1
 static_assert(sizeof(GpuTap) == 32 && offsetof(GpuTap, weight) == 16);
 static_assert(sizeof(GpuSH) == 144);
 static_assert(sizeof(GpuShadowView) == 80 && offsetof(GpuShadowView, info) == 64);
-static_assert(sizeof(ShadowPush) == 80 && offsetof(ShadowPush, view) == 64 && offsetof(ShadowPush, firstVertex) == 68);
+static_assert(sizeof(ShadowPush) == 68 && offsetof(ShadowPush, view) == 64);
 static_assert(sizeof(ShPush) == 8 && sizeof(LutPush) == 8 && sizeof(ClockPush) == 8);
 static_assert(sizeof(FloorPush) == 16 && offsetof(FloorPush, lod) == 8);
 static_assert(sizeof(GpuTexture) == 48 && offsetof(GpuTexture, transformS) == 16 && offsetof(GpuTexture, transformT) == 32);
@@ -545,8 +542,8 @@ static_assert(sizeof(FrameUniforms) == 320 && offsetof(FrameUniforms, invViewPro
               offsetof(FrameUniforms, display) == 304);
 static_assert(sizeof(ProbePush) == 12 && offsetof(ProbePush, faceCount) == 8);
 static_assert(sizeof(MipPush) == 8);
-static_assert(sizeof(DrawPush) == 88 && offsetof(DrawPush, material) == 64 && offsetof(DrawPush, object) == 76 &&
-              offsetof(DrawPush, casterEnds) == 84);
+static_assert(sizeof(DrawPush) == 84 && offsetof(DrawPush, material) == 64 && offsetof(DrawPush, object) == 72 &&
+              offsetof(DrawPush, casterEnds) == 80);
 static_assert(PRISM_FLAT_OBJECTS <= 8, "DrawPush.casterList holds 8 indices of 4 bits");
 static_assert(sizeof(SpherePush) == 8 && sizeof(ReferencePush) == 32 && offsetof(ReferencePush, two) == 28);
 static_assert(sizeof(GpuGatherSums) == 48 && offsetof(GpuGatherSums, diffuse) == 32);

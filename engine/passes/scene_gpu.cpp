@@ -26,6 +26,14 @@ Buffer uploadStorage(const Context& ctx, CommandRunner& runner, const std::vecto
   return uploadStorageBuffer(ctx, runner, std::as_bytes(std::span(items)), arrayBytes<T>(items.size()));
 }
 
+// The triangles' vertex indices, three a triangle (SceneGpu::indices).
+std::vector<uint32_t> triangleIndices(const std::vector<gpu::GpuTriangle>& triangles) {
+  std::vector<uint32_t> out;
+  out.reserve(3 * triangles.size());
+  for (const gpu::GpuTriangle& t : triangles) out.insert(out.end(), {t.v.x, t.v.y, t.v.z});
+  return out;
+}
+
 // An object as the shaders see it at `time` (objectTransform, shared with the rasterizer).
 gpu::GpuObject gpuObject(const Object& o, double time) {
   glm::mat4 model = objectTransform(o, time);
@@ -138,6 +146,7 @@ SceneGpu::SceneGpu(const Context& ctx, CommandRunner& runner, const Scene& scene
                                  MemoryUse::Upload)),
       vertices_(uploadStorage(ctx, runner, scene.geometry.vertices)),
       triangles_(uploadStorage(ctx, runner, scene.geometry.triangles)),
+      indices_(uploadIndexBuffer(ctx, runner, triangleIndices(scene.geometry.triangles))),
       nodes_(uploadStorage(ctx, runner, scene.geometry.nodes)),
       tlas_(createBuffer(ctx, arrayBytes<gpu::GpuBvhNode>(2 * scene.objects.size()), kStorage, MemoryUse::Upload)),
       tlasObjects_(createBuffer(ctx, arrayBytes<uint32_t>(scene.objects.size()), kStorage, MemoryUse::Upload)),

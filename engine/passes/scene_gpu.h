@@ -65,10 +65,15 @@ class SceneGpu {
   const gpu::FrameUniforms& uniforms() const { return uniforms_; }
   const MaterialTextures& textures() const { return textures_; }
   const EnvironmentMap& environment() const { return env_; }
+  // The triangles' vertex indices, three a triangle in the scene's order (relative to the shape's
+  // first vertex): the index buffer of the rasterized passes, whose draws take a shape's first
+  // vertex as their vertex offset. Indexed, the driver shades a vertex its triangles share once
+  // (llvmpipe: a small cache of the last indices) instead of once a triangle.
+  VkBuffer indices() const { return indices_.buffer; }
 
  private:
   // (In the constructor's initialization order.)
-  Buffer frame_, objects_, materials_, materialTextures_, lights_, envSH_, probeFrame_, probeObjects_, vertices_, triangles_, nodes_;
+  Buffer frame_, objects_, materials_, materialTextures_, lights_, envSH_, probeFrame_, probeObjects_, vertices_, triangles_, indices_, nodes_;
   // The top level over the objects (ObjectBvh) at the frame's time and at the probe's: nodes, object indices.
   Buffer tlas_, tlasObjects_, probeTlas_, probeTlasObjects_;
   // The directional lights' shadow grids (shadow_grids.h; where the scene uses them) at the frame's

@@ -432,7 +432,7 @@ void ShadePass::prepare(const Scene& scene, const ShadingOptions& options, int i
 }
 
 void ShadePass::record(VkCommandBuffer cmd, const Scene& scene, double time, std::span<const Bind> sceneBinds,
-                       const gpu::FrameUniforms& frame, const ProbeLighting& probe, const ShadingOptions& options, int inside, std::span<const Bind> shadowMaps) {
+                       const gpu::FrameUniforms& frame, VkBuffer indices, const ProbeLighting& probe, const ShadingOptions& options, int inside, std::span<const Bind> shadowMaps) {
   binds_.assign(sceneBinds.begin(), sceneBinds.end());  // (keeps its capacity: no per-frame allocation)
   findReceivers(scene, options, time);  // (as prepare found them at this time)
   opaqueCasterDraws_ = 0;
@@ -495,6 +495,7 @@ void ShadePass::record(VkCommandBuffer cmd, const Scene& scene, double time, std
   });
   std::sort(blended.begin(), blended.end(),  // (ties by index: the same order every frame)
             [&](uint32_t a, uint32_t b) { return distance[a] != distance[b] ? distance[a] > distance[b] : a < b; });
+  vkCmdBindIndexBuffer(cmd, indices, 0, VK_INDEX_TYPE_UINT32);  // (the objects' draws are indexed: shade.vert)
   const Program* bound = nullptr;
   auto drawWith = [&](const Program& program, const Object& o, uint32_t i, const SphereLod& lod, const DrawCasters& casters) {
     if (bound != &program) {
@@ -507,8 +508,8 @@ void ShadePass::record(VkCommandBuffer cmd, const Scene& scene, double time, std
                   binds_);
     }
     pushConstants(cmd, *bound,
-                  gpu::DrawPush{objectTransform(o, time), o.material, lod.segments, lod.range.firstVertex, i, casters.list, casters.ends});
-    vkCmdDraw(cmd, 3 * lod.range.triangleCount, 1, 3 * lod.range.firstTriangle, 0);
+                  gpu::DrawPush{objectTransform(o, time), o.material, lod.segments, i, casters.list, casters.ends});
+    vkCmdDrawIndexed(cmd, 3 * lod.range.triangleCount, 1, 3 * lod.range.firstTriangle, int32_t(lod.range.firstVertex), 0);
   };
   auto program = [&](uint64_t key) -> const Program& {
     auto it = variants_.find(key);

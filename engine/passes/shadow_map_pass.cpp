@@ -179,7 +179,7 @@ void ShadowMapPass::update(const Scene& scene, double time) {
   std::copy(views.begin(), views.end(), static_cast<gpu::GpuShadowView*>(views_.mapped));
 }
 
-void ShadowMapPass::record(VkCommandBuffer cmd, const Scene& scene, double time, std::span<const Bind> sceneBinds) {
+void ShadowMapPass::record(VkCommandBuffer cmd, const Scene& scene, double time, std::span<const Bind> sceneBinds, VkBuffer indices) {
   // Last frame the shading pass sampled the maps: they are cleared now.
   const ImageState before{kReadyState.stage, VK_ACCESS_2_NONE, VK_IMAGE_LAYOUT_UNDEFINED};
   pipelineBarrier(cmd, {}, {imageBarrier(maps_.image, before, state::depthAttachment, {}, VK_IMAGE_ASPECT_DEPTH_BIT)});
@@ -200,10 +200,11 @@ void ShadowMapPass::record(VkCommandBuffer cmd, const Scene& scene, double time,
     vkCmdSetViewport(cmd, 0, 1, &viewport);
     vkCmdSetScissor(cmd, 0, 1, &scissor);
     bindProgram(ctx_, cmd, program_, {Bind::buf(PRISM_BIND_SHADOW_VIEWS, views_.buffer)}, sceneBinds);
+    vkCmdBindIndexBuffer(cmd, indices, 0, VK_INDEX_TYPE_UINT32);
     for (const Object& o : scene.objects) {
       if (!castsShadowMap(scene, o)) continue;  // (per frame: a material may change between frames)
-      pushConstants(cmd, program_, gpu::ShadowPush{objectTransform(o, time), v, o.geometry.firstVertex, 0u, 0u});
-      vkCmdDraw(cmd, 3 * o.geometry.triangleCount, 1, 3 * o.geometry.firstTriangle, 0);
+      pushConstants(cmd, program_, gpu::ShadowPush{objectTransform(o, time), v});
+      vkCmdDrawIndexed(cmd, 3 * o.geometry.triangleCount, 1, 3 * o.geometry.firstTriangle, int32_t(o.geometry.firstVertex), 0);
     }
     vkCmdEndRendering(cmd);
   }

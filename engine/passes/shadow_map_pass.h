@@ -61,7 +61,8 @@ class ShadowMapPass {
   // Writes the lights' views at `time` (host-visible: call between frames, as SceneGpu::update).
   void update(const Scene& scene, double time);
   // Renders every caster (castsShadowMap, asked each frame) into every view, then leaves the maps in kReadyState.
-  void record(VkCommandBuffer cmd, const Scene& scene, double time, std::span<const Bind> sceneBinds);
+  // `indices`: SceneGpu::indices (the draws are indexed).
+  void record(VkCommandBuffer cmd, const Scene& scene, double time, std::span<const Bind> sceneBinds, VkBuffer indices);
   // What shade_map.frag reads: the maps (comparison sampler) and the views.
   std::array<Bind, 2> binds() const;
 

@@ -139,23 +139,30 @@ CubeImage readbackCube(const Context& ctx, CommandRunner& runner, const Image& c
   return out;
 }
 
-Buffer uploadStorageBuffer(const Context& ctx, CommandRunner& runner, std::span<const std::byte> bytes, VkDeviceSize size) {
-  if (size < bytes.size() || size == 0) throw Error("uploadStorageBuffer: a buffer of " + std::to_string(size) + " bytes cannot hold " + std::to_string(bytes.size()));
+Buffer uploadDeviceBuffer(const Context& ctx, CommandRunner& runner, std::span<const std::byte> bytes, VkDeviceSize size,
+                          VkBufferUsageFlags usage, VkPipelineStageFlags2 readerStage, VkAccessFlags2 readerAccess) {
+  if (size < bytes.size() || size == 0) throw Error("uploadDeviceBuffer: a buffer of " + std::to_string(size) + " bytes cannot hold " + std::to_string(bytes.size()));
   Buffer staging = createBuffer(ctx, size, VK_BUFFER_USAGE_TRANSFER_SRC_BIT, MemoryUse::Upload);
   std::memset(staging.mapped, 0, size);
   if (!bytes.empty()) std::memcpy(staging.mapped, bytes.data(), bytes.size());  // data() may be null
-  Buffer b = createBuffer(ctx, size, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT, MemoryUse::Device);
+  Buffer b = createBuffer(ctx, size, usage | VK_BUFFER_USAGE_TRANSFER_DST_BIT, MemoryUse::Device);
   VkCommandBuffer cmd = runner.begin();
   VkBufferCopy region{0, 0, size};
   vkCmdCopyBuffer(cmd, staging.buffer, b.buffer, 1, &region);
-  pipelineBarrier(cmd,
-                  {bufferBarrier(b.buffer, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
-                                 VK_PIPELINE_STAGE_2_VERTEX_SHADER_BIT | VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT |
-                                     VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
-                                 VK_ACCESS_2_SHADER_STORAGE_READ_BIT)},
-                  {});
+  pipelineBarrier(cmd, {bufferBarrier(b.buffer, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT, readerStage, readerAccess)}, {});
   runner.submitAndWait();
   return b;
+}
+
+Buffer uploadStorageBuffer(const Context& ctx, CommandRunner& runner, std::span<const std::byte> bytes, VkDeviceSize size) {
+  return uploadDeviceBuffer(ctx, runner, bytes, size, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
+                            VK_PIPELINE_STAGE_2_VERTEX_SHADER_BIT | VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT | VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                            VK_ACCESS_2_SHADER_STORAGE_READ_BIT);
+}
+
+Buffer uploadIndexBuffer(const Context& ctx, CommandRunner& runner, std::span<const uint32_t> indices) {
+  return uploadDeviceBuffer(ctx, runner, std::as_bytes(indices), std::max<VkDeviceSize>(indices.size_bytes(), 4), VK_BUFFER_USAGE_INDEX_BUFFER_BIT,
+                            VK_PIPELINE_STAGE_2_INDEX_INPUT_BIT, VK_ACCESS_2_INDEX_READ_BIT);
 }
 
 }  // namespace prism

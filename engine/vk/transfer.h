@@ -33,8 +33,13 @@ std::vector<std::byte> readbackBuffer(const Context& ctx, CommandRunner& runner,
 
 uint32_t bytesPerTexel(VkFormat format);
 
-// A device-local storage buffer of `size` bytes (>= bytes.size(); zero-filled past `bytes`) holding
-// `bytes`, ready for vertex, fragment and compute shaders' reads once this returns.
+// A device-local buffer of `size` bytes (>= bytes.size(); zero-filled past `bytes`) holding `bytes`,
+// of `usage`, ready for `readerStage`'s `readerAccess` once this returns.
+Buffer uploadDeviceBuffer(const Context& ctx, CommandRunner& runner, std::span<const std::byte> bytes, VkDeviceSize size,
+                          VkBufferUsageFlags usage, VkPipelineStageFlags2 readerStage, VkAccessFlags2 readerAccess);
+// A storage buffer, ready for vertex, fragment and compute shaders' reads.
 Buffer uploadStorageBuffer(const Context& ctx, CommandRunner& runner, std::span<const std::byte> bytes, VkDeviceSize size);
+// A 32-bit index buffer (at least one index's room), ready for indexed draws.
+Buffer uploadIndexBuffer(const Context& ctx, CommandRunner& runner, std::span<const uint32_t> indices);
 
 }  // namespace prism

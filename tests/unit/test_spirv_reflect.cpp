@@ -49,7 +49,7 @@ TEST(SpirvReflect, GraphicsStages) {
   EXPECT_EQ(vs.pushConstantSize, sizeof(prism::gpu::DrawPush));
   EXPECT_EQ(fs.pushConstantSize, sizeof(prism::gpu::DrawPush));
   EXPECT_EQ(typeOf(vs, PRISM_BIND_VERTICES), VK_DESCRIPTOR_TYPE_STORAGE_BUFFER);
-  EXPECT_EQ(typeOf(vs, PRISM_BIND_TRIANGLES), VK_DESCRIPTOR_TYPE_STORAGE_BUFFER);
+  EXPECT_EQ(typeOf(vs, PRISM_BIND_TRIANGLES), VK_DESCRIPTOR_TYPE_MAX_ENUM);  // (drawn indexed: the triangles are the index buffer)
   EXPECT_EQ(typeOf(fs, PRISM_BIND_PROBE), VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER);
 }
 
