@@ -90,14 +90,14 @@ Renderer::Step Renderer::shadeStep() {
                                    irradiance_.buffer(),
                                    probe_.cube().view, sphereMap_.image().view, sphereMap_.sampler()};
             const std::array<Bind, 2> maps = shadowMaps_ ? shadowMaps_->binds() : std::array<Bind, 2>{};
-            shade_.record(cmd, scene_, time_, sceneGpu_.binds(), sceneGpu_.uniforms(), sceneGpu_.indices(), lighting, settings_.shading, inside_,
+            shade_.record(cmd, scene_, time_, sceneGpu_, lighting, settings_.shading, inside_,
                           shadowMaps_ ? std::span<const Bind>(maps) : std::span<const Bind>{});
           }};
 }
 
 Renderer::Step Renderer::shadowMapStep() {
   return {"shadow maps", VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
-          [this](VkCommandBuffer cmd) { shadowMaps_->record(cmd, scene_, time_, sceneGpu_.binds(), sceneGpu_.indices()); }};
+          [this](VkCommandBuffer cmd) { shadowMaps_->record(cmd, scene_, time_, sceneGpu_); }};
 }
 
 int firstBlendedObject(const Scene& scene) {

@@ -130,8 +130,8 @@ class Renderer {
   // reference renders such a frame again in more slices instead.
   void checkLoopBudgets();
   const ProbePass& probe() const { return probe_; }
-  // The objects of the last frame's shading pass, and whether the probe's shadow rays, that stop at
-  // their first hit (ShadingOptions::opaqueShadowHits).
+  // How many of the last frame's shading-pass draws stop their shadow rays at the first hit, and
+  // whether the probe render's shadow rays do (ShadingOptions::opaqueShadowHits).
   uint32_t opaqueCasterDraws() const { return shade_.opaqueCasterDraws(); }
   // The shading pass's still-camera sky (ShadingOptions::keepStillSky): the frames that filled it and started from it.
   const SkyCache& skyCache() const { return shade_.skyCache(); }

@@ -431,8 +431,9 @@ void ShadePass::prepare(const Scene& scene, const ShadingOptions& options, int i
   }
 }
 
-void ShadePass::record(VkCommandBuffer cmd, const Scene& scene, double time, std::span<const Bind> sceneBinds,
-                       const gpu::FrameUniforms& frame, VkBuffer indices, const ProbeLighting& probe, const ShadingOptions& options, int inside, std::span<const Bind> shadowMaps) {
+void ShadePass::record(VkCommandBuffer cmd, const Scene& scene, double time, const SceneGpu& sceneGpu, const ProbeLighting& probe,
+                       const ShadingOptions& options, int inside, std::span<const Bind> shadowMaps) {
+  const std::span<const Bind> sceneBinds = sceneGpu.binds();
   binds_.assign(sceneBinds.begin(), sceneBinds.end());  // (keeps its capacity: no per-frame allocation)
   findReceivers(scene, options, time);  // (as prepare found them at this time)
   opaqueCasterDraws_ = 0;
@@ -442,7 +443,7 @@ void ShadePass::record(VkCommandBuffer cmd, const Scene& scene, double time, std
   ImageState targetBefore{readyState().stage, VK_ACCESS_2_NONE, VK_IMAGE_LAYOUT_UNDEFINED};
   ImageState depthBefore{state::depthAttachment.stage, state::depthAttachment.access, VK_IMAGE_LAYOUT_UNDEFINED};
   // The sky: drawn after the opaque objects where none is, or (a still camera) copied in first.
-  const SkyCache::Step skyStep = skyCache_.plan(skyInputs(frame, sceneBinds, target_ == Target::Display), options.keepStillSky);
+  const SkyCache::Step skyStep = skyCache_.plan(skyInputs(sceneGpu.uniforms(), sceneBinds, target_ == Target::Display), options.keepStillSky);
   auto drawSky = [&](VkCommandBuffer c) {
     bindProgram(ctx_, c, sky_, {}, sceneBinds);
     vkCmdDraw(c, 3, 1, 0, 0);
@@ -466,7 +467,7 @@ void ShadePass::record(VkCommandBuffer cmd, const Scene& scene, double time, std
                            w, h);
   const VkRect2D scissor{{0, 0}, {w, h}};  // (the shadow rects' draws set their own, then this again)
 
-  // Each object draws its shape's triangle range (shade.vert pulls the indices): the same
+  // Each object draws its shape's triangle range (indexed, SceneGpu::indices): the same
   // triangles and the same objectTransform the probe's ray tracing uses, with its variant. Opaque
   // (and masked) objects first, then the sky, then blended ones from far to near (by their bounds'
   // centres: glTF's BLEND is "over" what lies behind, and the order is per object, not per pixel).
@@ -495,7 +496,7 @@ void ShadePass::record(VkCommandBuffer cmd, const Scene& scene, double time, std
   });
   std::sort(blended.begin(), blended.end(),  // (ties by index: the same order every frame)
             [&](uint32_t a, uint32_t b) { return distance[a] != distance[b] ? distance[a] > distance[b] : a < b; });
-  vkCmdBindIndexBuffer(cmd, indices, 0, VK_INDEX_TYPE_UINT32);  // (the objects' draws are indexed: shade.vert)
+  vkCmdBindIndexBuffer(cmd, sceneGpu.indices(), 0, VK_INDEX_TYPE_UINT32);  // (the objects' draws are indexed: shade.vert)
   const Program* bound = nullptr;
   auto drawWith = [&](const Program& program, const Object& o, uint32_t i, const SphereLod& lod, const DrawCasters& casters) {
     if (bound != &program) {

@@ -15,6 +15,8 @@
 
 namespace prism {
 
+class SceneGpu;
+
 // How the shading pass uses the probe (switchable per frame: FrameUniforms.shading).
 struct ShadingOptions {
   enum class Fresnel : uint32_t { Exact = 0, Schlick = 1 };
@@ -172,11 +174,11 @@ class ShadePass {
   // The objects of the last record() whose shadow rays stop at their first hit (PRISM_VARIANT_OPAQUE_CASTERS).
   uint32_t opaqueCasterDraws() const { return opaqueCasterDraws_; }
   // Leaves the HDR target in `kHdrReadyState` for the tone mapper. prepare() must have seen `options`.
-  // `frame`: the uniforms SceneGpu wrote for this frame (what the sky is drawn from: skyInputs);
-  // `indices`: SceneGpu::indices (the objects' draws are indexed).
+  // `sceneGpu`: the scene's buffers as updated for this frame (its bindings, its uniforms, from
+  // which the sky is drawn: skyInputs, and its index buffer: the objects' draws are indexed).
   // `shadowMaps`: ShadowMapPass::binds(), where options ask for shadow maps (else empty).
-  void record(VkCommandBuffer cmd, const Scene& scene, double time, std::span<const Bind> sceneBinds, const gpu::FrameUniforms& frame,
-              VkBuffer indices, const ProbeLighting& probe, const ShadingOptions& options, int inside = -1, std::span<const Bind> shadowMaps = {});
+  void record(VkCommandBuffer cmd, const Scene& scene, double time, const SceneGpu& sceneGpu, const ProbeLighting& probe,
+              const ShadingOptions& options, int inside = -1, std::span<const Bind> shadowMaps = {});
   // The still camera's sky (ShadingOptions::keepStillSky): how many frames filled it and started from it.
   const SkyCache& skyCache() const { return skyCache_; }
   // The shade.frag variant (PRISM_VARIANT_* bits) object `o` is drawn with (`inside`: seen from

@@ -1,5 +1,7 @@
 #include "passes/shadow_map_pass.h"
 
+#include "passes/scene_gpu.h"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -179,10 +181,11 @@ void ShadowMapPass::update(const Scene& scene, double time) {
   std::copy(views.begin(), views.end(), static_cast<gpu::GpuShadowView*>(views_.mapped));
 }
 
-void ShadowMapPass::record(VkCommandBuffer cmd, const Scene& scene, double time, std::span<const Bind> sceneBinds, VkBuffer indices) {
+void ShadowMapPass::record(VkCommandBuffer cmd, const Scene& scene, double time, const SceneGpu& sceneGpu) {
   // Last frame the shading pass sampled the maps: they are cleared now.
   const ImageState before{kReadyState.stage, VK_ACCESS_2_NONE, VK_IMAGE_LAYOUT_UNDEFINED};
   pipelineBarrier(cmd, {}, {imageBarrier(maps_.image, before, state::depthAttachment, {}, VK_IMAGE_ASPECT_DEPTH_BIT)});
+  vkCmdBindIndexBuffer(cmd, sceneGpu.indices(), 0, VK_INDEX_TYPE_UINT32);  // (the draws are indexed, as the shading pass's)
   VkViewport viewport{0.0f, 0.0f, float(size_), float(size_), 0.0f, 1.0f};
   VkRect2D scissor{{0, 0}, {size_, size_}};
   for (uint32_t v = 0; v < viewCount_; ++v) {
@@ -199,8 +202,7 @@ void ShadowMapPass::record(VkCommandBuffer cmd, const Scene& scene, double time,
     vkCmdBeginRendering(cmd, &ri);
     vkCmdSetViewport(cmd, 0, 1, &viewport);
     vkCmdSetScissor(cmd, 0, 1, &scissor);
-    bindProgram(ctx_, cmd, program_, {Bind::buf(PRISM_BIND_SHADOW_VIEWS, views_.buffer)}, sceneBinds);
-    vkCmdBindIndexBuffer(cmd, indices, 0, VK_INDEX_TYPE_UINT32);
+    bindProgram(ctx_, cmd, program_, {Bind::buf(PRISM_BIND_SHADOW_VIEWS, views_.buffer)}, sceneGpu.binds());
     for (const Object& o : scene.objects) {
       if (!castsShadowMap(scene, o)) continue;  // (per frame: a material may change between frames)
       pushConstants(cmd, program_, gpu::ShadowPush{objectTransform(o, time), v});

@@ -15,6 +15,8 @@
 
 namespace prism {
 
+class SceneGpu;
+
 // Whether an object casts a shadow into the maps: opaque ones only (a map holds one depth per
 // texel, so what glass transmits and what BLEND leaves uncovered cannot pass; they cast nothing,
 // the shadow rays' tint and partial coverage are lost). MASK casts as if opaque.
@@ -61,8 +63,8 @@ class ShadowMapPass {
   // Writes the lights' views at `time` (host-visible: call between frames, as SceneGpu::update).
   void update(const Scene& scene, double time);
   // Renders every caster (castsShadowMap, asked each frame) into every view, then leaves the maps in kReadyState.
-  // `indices`: SceneGpu::indices (the draws are indexed).
-  void record(VkCommandBuffer cmd, const Scene& scene, double time, std::span<const Bind> sceneBinds, VkBuffer indices);
+  // `sceneGpu`: the scene's buffers (its bindings, and its index buffer: the draws are indexed).
+  void record(VkCommandBuffer cmd, const Scene& scene, double time, const SceneGpu& sceneGpu);
   // What shade_map.frag reads: the maps (comparison sampler) and the views.
   std::array<Bind, 2> binds() const;
 

@@ -62,7 +62,7 @@ void SkyCache::fill(VkCommandBuffer cmd, const Image& depth, ImageState depthBef
   pipelineBarrier(cmd, {}, {imageBarrier(image_.image, state::colorAttachment, state::transferSrc)});
 }
 
-void SkyCache::copyTo(VkCommandBuffer cmd, const Image& target, ImageState targetBefore) const {
+void SkyCache::copyTo(VkCommandBuffer cmd, const Image& target, ImageState targetBefore) {
   ++copies_;
   // (The cache is in state::transferSrc since its fill's barrier, this frame's or an earlier one's.)
   pipelineBarrier(cmd, {}, {imageBarrier(target.image, targetBefore, state::transferDst)});

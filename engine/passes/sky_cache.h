@@ -52,7 +52,7 @@ class SkyCache {
   void fill(VkCommandBuffer cmd, const Image& depth, ImageState depthBefore, const std::function<void(VkCommandBuffer)>& drawSky);
   // Copy (and after fill): the cached sky into `target` (from `targetBefore`, whose contents are
   // dropped), left in state::colorAttachment for a render pass that loads it.
-  void copyTo(VkCommandBuffer cmd, const Image& target, ImageState targetBefore) const;
+  void copyTo(VkCommandBuffer cmd, const Image& target, ImageState targetBefore);
 
   uint64_t fills() const { return fills_; }    // frames so far that filled the cache
   uint64_t copies() const { return copies_; }  // frames so far that started from it
@@ -64,7 +64,7 @@ class SkyCache {
   SkyInputs last_{}, cached_{};
   bool lastValid_ = false, cachedValid_ = false;
   uint64_t fills_ = 0;
-  mutable uint64_t copies_ = 0;
+  uint64_t copies_ = 0;
 };
 
 }  // namespace prism
