@@ -3,7 +3,7 @@
 #extension GL_KHR_shader_subgroup_basic : require
 #extension GL_KHR_shader_subgroup_ballot : require
 #extension GL_KHR_shader_subgroup_shuffle : require
-// One level of the prefiltered probe, all six faces (z = face): the GGX lobe of the level's
+// One level of the prefiltered probe, all six faces or a slice of them (z = face - pc.firstFace): the GGX lobe of the level's
 // roughness around R, with N = V = R (split sum, Karis 2013), read from the source radiance cube
 // and its box mip chain. Method (specialization constant): mirror (level 0), importance sampling with
 // per-sample LOD, a fixed kernel of precomputed taps, or a hierarchical quadrature over the source's
@@ -248,7 +248,7 @@ void quadratureSum(vec3 R[kBlockTexels], out vec3 sum[kBlockTexels]) {
 
 // The quadrature's main: this lane's block of texels (those past the face's edge are not written).
 void quadratureMain() {
-  const uint n = pc.size, face = gl_GlobalInvocationID.z;
+  const uint n = pc.size, face = pc.firstFace + gl_GlobalInvocationID.z;
   const uvec2 base = gl_GlobalInvocationID.xy * kBlock;
   if (base.x >= n || base.y >= n) return;
   vec3 R[kBlockTexels], sum[kBlockTexels];
@@ -271,7 +271,7 @@ void filterMain() {
   uint n = pc.size;
   bool perGroup = pc.perGroup != 0u;
   uvec2 texel = perGroup ? gl_WorkGroupID.xy : gl_GlobalInvocationID.xy;
-  uint face = gl_GlobalInvocationID.z;
+  uint face = pc.firstFace + gl_GlobalInvocationID.z;
   if (perGroup && kMethod == PRISM_PREFILTER_IMPORTANCE) {
     // Small levels: few texels, many samples each. One group per texel, the samples and the
     // bright entries split over its lanes and summed in a fixed tree (deterministic), so the level

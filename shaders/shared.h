@@ -439,6 +439,7 @@ struct PrefilterPush {
   uint finestMip;     // quadrature: the finest mip of the source whose cells exist (CubeMoments)
   float farKappa;     // quadrature: kappa for cells farther than three lobe widths
   uint two;           // 2: the trip count of loop_budget.glsl's check, given at run time
+  uint firstFace;     // the first face of the dispatch's (z = face - firstFace): a slice of the level's faces
 };
 
 // The bright/residual split of a prefilter source (bright_split.comp): every texel whose largest
@@ -508,7 +509,8 @@ struct LutPush {
 };
 
 #ifdef __cplusplus
-static_assert(sizeof(PrefilterPush) == 60 && offsetof(PrefilterPush, two) == 56 && offsetof(PrefilterPush, farKappa) == 52 && offsetof(PrefilterPush, finestMip) == 48 &&
+static_assert(sizeof(PrefilterPush) == 64 && offsetof(PrefilterPush, firstFace) == 60 && offsetof(PrefilterPush, two) == 56 &&
+              offsetof(PrefilterPush, farKappa) == 52 && offsetof(PrefilterPush, finestMip) == 48 &&
               offsetof(PrefilterPush, kappa) == 44 && offsetof(PrefilterPush, grid) == 40 && offsetof(PrefilterPush, roughness) == 12 &&
               offsetof(PrefilterPush, perGroup) == 24 && offsetof(PrefilterPush, inverseLobeWeight) == 28 && offsetof(PrefilterPush, lodBias) == 36);
 static_assert(sizeof(GpuBright) == 32 && offsetof(GpuBright, radiance) == 16);

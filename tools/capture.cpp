@@ -68,6 +68,7 @@ CaptureReport runCapture(const CaptureOptions& options) {
     ImageData display = renderer.readDisplay(), hdr = renderer.fusedTonemap() ? ImageData{} : renderer.readHdr();
     report.referenceSlices = renderer.referenceSlices();
     report.sky = describeSky(renderer, options.frames);
+    report.filter = describeFilter(renderer);
     renderer.checkLoopBudgets();  // (writes nothing where a pass left pixels wrong)
     ImageData image = dropAlpha(format == ImageFormat::Png ? display : hdr);
     ImageData referenceImage;
@@ -150,6 +151,7 @@ std::string formatReport(const CaptureReport& r) {
   if (!r.shadows.empty()) s << "shadows: " << r.shadows << "\n";
   if (!r.tonemap.empty()) s << "tone map: " << r.tonemap << "\n";
   if (!r.sky.empty()) s << "sky: " << r.sky << "\n";
+  if (!r.filter.empty()) s << "filter: " << r.filter << "\n";
   std::snprintf(line, sizeof line, "  %-14s %10s %14s\n", "pass", "ms", "ms(timestamps)");
   s << line;
   double total = 0.0;
@@ -192,6 +194,17 @@ std::string describeSky(const Renderer& renderer, uint32_t frames) {
   if (sky.copies() == 0) return "drawn every frame (the camera never held still)";
   return "copied in on " + std::to_string(sky.copies()) + " of " + std::to_string(frames) + " frames, drawn once on " +
          std::to_string(sky.fills()) + " of them (a still camera; --sky drawn draws it every frame)";
+}
+
+std::string describeFilter(const Renderer& renderer) {
+  if (renderer.settings().reference) return "";
+  const uint32_t k = renderer.filterSlices();
+  std::string sliced;
+  for (uint32_t level = 1; level < renderer.prefilter().levels(); ++level)
+    if (renderer.slicedLevel(level) && renderer.prefilter().computes(level)) sliced += (sliced.empty() ? "" : ", ") + std::to_string(level);
+  if (k == 1 || sliced.empty()) return "every level whole every frame";
+  return "levels " + sliced + " " + std::to_string(6 / k) + " of their 6 faces a frame, in turn (each face " + std::to_string(k) +
+         " frames apart; --filter-slices 1 filters them whole), the others whole every frame";
 }
 
 std::string describeTonemap(const Scene& scene, const CaptureOptions& options, const Renderer& renderer) {

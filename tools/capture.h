@@ -38,6 +38,7 @@ struct CaptureReport {
   std::string shadows;     // how the shading pass shadowed direct lights (describeShadows)
   std::string tonemap;     // where the tone map ran, and why (describeTonemap)
   std::string sky;         // on how many frames the sky was copied in (describeSky)
+  std::string filter;      // how the sharp levels are filtered (describeFilter)
   uint32_t frames = 0, timedFrames = 0;
   std::vector<PassTiming> medianPasses;  // median over the timed frames (the first is warm-up)
   double medianCpuFrameMs = 0.0;
@@ -56,6 +57,8 @@ struct CaptureReport {
 std::string describeTonemap(const Scene& scene, const CaptureOptions& options, const Renderer& renderer);
 // Where the shading pass's sky came from over a capture's `frames` frames (ShadingOptions::keepStillSky), in words.
 std::string describeSky(const Renderer& renderer, uint32_t frames);
+// How the sharp prefiltered levels are filtered: whole every frame, or a slice of their faces a frame (Renderer::filterSlices).
+std::string describeFilter(const Renderer& renderer);
 // How a renderer's shading pass shadows the scene's lights, in words (with Auto, why).
 std::string describeShadows(const Scene& scene, const RenderSettings& requested, const Renderer& renderer);
 

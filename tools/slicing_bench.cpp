@@ -48,14 +48,25 @@ std::vector<SlicingBenchRow> runSlicingBench(const SlicingBenchOptions& options)
   const uint32_t frames = options.quick ? 7 : 25;
   const double dt = 1.0 / 60.0;
   std::vector<std::unique_ptr<Run>> runs;
-  for (uint32_t faces : options.quick ? std::vector<uint32_t>{6u, 2u} : std::vector<uint32_t>{6u, 1u, 2u, 3u}) {
+  // (faces rendered a frame, frames the sharp levels' faces are filtered over): the first, every
+  // frame whole, is what the others are held to.
+  using Setting = std::pair<uint32_t, uint32_t>;
+  const std::vector<Setting> all = options.quick ? std::vector<Setting>{{6u, 1u}, {2u, 1u}, {6u, 3u}}
+                                                 : std::vector<Setting>{{6u, 1u}, {1u, 1u}, {2u, 1u}, {3u, 1u}, {6u, 2u}, {6u, 3u}, {6u, 6u}};
+  for (const auto& [faces, slices] : all) {
     auto run = std::make_unique<Run>();
     run->scene = base;
     run->scene.probe.update = faces == 6 ? ProbeSettings::Update::EveryFrame : ProbeSettings::Update::TimeSliced;
     run->scene.probe.facesPerFrame = faces;
-    run->renderer = std::make_unique<Renderer>(ctx, run->scene, settings);
-    run->row.setting = faces == 6 ? "every frame" : "sliced " + std::to_string(faces) + "/frame";
+    run->scene.probe.filterSlices = slices;
+    RenderSettings own = settings;
+    own.filterSlices = slices;
+    run->renderer = std::make_unique<Renderer>(ctx, run->scene, own);
+    run->row.setting = faces != 6 ? "sliced " + std::to_string(faces) + "/frame"
+                       : slices == 1 ? "every frame"
+                                     : "sharp levels /" + std::to_string(slices);
     run->row.facesPerFrame = faces;
+    run->row.filterSlices = slices;
     run->row.frames = frames - 1;
     run->row.width = settings.width;
     run->row.height = settings.height;
@@ -68,7 +79,7 @@ std::vector<SlicingBenchRow> runSlicingBench(const SlicingBenchOptions& options)
     for (auto& run : runs) {
       const FrameTiming t = run->renderer->renderFrame(f * dt, TimingClock::Fenced);
       ImageData image = run->renderer->readDisplay();
-      if (run->row.facesPerFrame == 6) reference = std::move(image);
+      if (run.get() == runs.front().get()) reference = std::move(image);
       else {
         const ImageError e = compareImages(image, reference);  // (display values: RMSE and largest difference)
         run->rmse.push_back(e.rmse);
@@ -114,7 +125,7 @@ std::string formatSlicingBench(const std::vector<SlicingBenchRow>& rows) {
   s << line;
   for (const SlicingBenchRow& r : rows) {
     const std::string image = std::to_string(r.width) + "x" + std::to_string(r.height);
-    const bool sliced = r.facesPerFrame != 6;
+    const bool sliced = r.facesPerFrame != 6 || r.filterSlices != 1;
     std::snprintf(line, sizeof line, "%-16s %9s %6u %7u %8u %10.2f %11.2f %10.2f %11.2f %10.5f %11.5f %11.4f %s\n", r.setting.c_str(),
                   image.c_str(), r.probeSize, r.frames, r.filterFrames, r.meanFrameMs, r.worstFrameMs, r.meanProbeMs, r.worstProbeMs,
                   r.meanRmse, r.worstRmse, r.worstPixel, !sliced ? "(reference)" : r.worstRmse <= kSlicingTolerance ? "yes" : "no");
@@ -130,17 +141,17 @@ void writeSlicingBench(const std::filesystem::path& dir, const std::vector<Slici
   requireDirectory(dir);
   std::ostringstream csv;
   csv << "setting,faces_per_frame,frames,width,height,probe_size,filter_frames,mean_frame_ms,worst_frame_ms,mean_probe_ms,"
-         "worst_probe_ms,mean_display_rmse,worst_display_rmse,worst_pixel\n";
+         "worst_probe_ms,mean_display_rmse,worst_display_rmse,worst_pixel,filter_slices\n";
   nlohmann::json j = nlohmann::json::array();
   for (const SlicingBenchRow& r : rows) {
     csv << r.setting << "," << r.facesPerFrame << "," << r.frames << "," << r.width << "," << r.height << "," << r.probeSize << ","
         << r.filterFrames << "," << r.meanFrameMs << "," << r.worstFrameMs << "," << r.meanProbeMs << "," << r.worstProbeMs << ","
-        << r.meanRmse << "," << r.worstRmse << "," << r.worstPixel << "\n";
+        << r.meanRmse << "," << r.worstRmse << "," << r.worstPixel << "," << r.filterSlices << "\n";
     j.push_back({{"setting", r.setting}, {"facesPerFrame", r.facesPerFrame}, {"frames", r.frames}, {"width", r.width},
                  {"height", r.height}, {"probeSize", r.probeSize}, {"filterFrames", r.filterFrames}, {"meanFrameMs", r.meanFrameMs},
                  {"worstFrameMs", r.worstFrameMs}, {"meanProbeMs", r.meanProbeMs}, {"worstProbeMs", r.worstProbeMs},
                  {"meanDisplayRmse", r.meanRmse}, {"worstDisplayRmse", r.worstRmse}, {"worstPixel", r.worstPixel},
-                 {"tolerance", kSlicingTolerance}});
+                 {"filterSlices", r.filterSlices}, {"tolerance", kSlicingTolerance}});
   }
   writeTextAtomically(dir / "slicing_bench.csv", "the benchmark results", csv.str());
   writeTextAtomically(dir / "slicing_bench.json", "the benchmark results", j.dump(1) + "\n");

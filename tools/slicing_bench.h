@@ -26,6 +26,7 @@ struct SlicingBenchOptions {
 struct SlicingBenchRow {
   std::string setting;           // "every frame" or "sliced K/frame"
   uint32_t facesPerFrame = 6;    // 6: every frame
+  uint32_t filterSlices = 1;     // ProbeSettings::filterSlices (1: every level whole every frame)
   uint32_t frames = 0, width = 0, height = 0, probeSize = 0;
   uint32_t filterFrames = 0;     // frames that filtered the cube (a cycle's last)
   double meanFrameMs = 0.0, worstFrameMs = 0.0;  // every pass of a frame, summed (fenced clock)

@@ -78,6 +78,11 @@ int main(int argc, char** argv) {
       ->each([&capture](const std::string& v) { capture.render.brightBlock = v == "auto" ? prism::kBrightBlockAuto : uint32_t(std::stoul(v)); });
   cap->add_option("--levels", capture.render.levels, "prefiltered levels (default: the whole chain)")
       ->check(CLI::Range(1u, 16u));
+  cap->add_option("--filter-slices", capture.render.filterSlices,
+                  "the sharp prefiltered levels (those of at least 16 texels a side but the mirror) filtered 6 / N of their faces a "
+                  "frame, in turn, where the probe is updated every frame: 1 (every level whole every frame), 2, 3 or 6 (default: the "
+                  "scene's probe.filterSlices)")
+      ->check(CLI::IsMember({1u, 2u, 3u, 6u}));
   bool noProbeTiles = false;
   cap->add_flag("--no-probe-tiles", noProbeTiles,
                 "the probe's rays walk the top level over the objects (or test each) instead of their tile's objects (the same image; for comparison)")

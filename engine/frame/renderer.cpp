@@ -42,6 +42,8 @@ Renderer::Renderer(const Context& ctx, const Scene& scene, const RenderSettings&
       tracedMaterials_(materialsTraced(scene, settings.shading.shadows)),
       settings_([&] {
         RenderSettings s = settings;
+        if (s.filterSlices > 6 || (s.filterSlices && 6 % s.filterSlices != 0))
+          throw Error("RenderSettings::filterSlices must be 0 (the scene's), 1, 2, 3 or 6, not " + std::to_string(s.filterSlices));
         s.shading = resolveShadows(scene, s.shading, s.width, s.height, ctx.limits().maxImageDimension2D);
         return s;
       }()),
@@ -149,7 +151,7 @@ std::vector<Renderer::Step> Renderer::makeSteps() {
       steps.push_back({"prefilter " + std::to_string(level), compute, [this, level](VkCommandBuffer cmd) {
                          const std::optional<BrightSplit> split = split_ ? std::make_optional(split_->output()) : std::nullopt;
                          prefilter_.recordLevels(cmd, probe_.cube(), probe_.sampler(), level, 1, split ? &*split : nullptr,
-                                                 moments_ ? &*moments_ : nullptr);
+                                                 moments_ ? &*moments_ : nullptr, slicedLevel(level) ? work_.slicedFaces : FaceRange{});
                        }, G::Filter});
   if (plan_.irradiance)
     steps.push_back({"irradiance SH", compute, [this](VkCommandBuffer cmd) {
@@ -192,10 +194,21 @@ Renderer::ProbeWork Renderer::planProbe(double time) {
   } else {
     w.render = w.filter = p.update != ProbeSettings::Update::OnChange || changed;
     w.captureTime = time;
+    // The sharp levels a slice of their faces a frame, once they have been filtered whole.
+    const uint32_t k = filterSlices();
+    if (k > 1 && probeValid_) {
+      w.slicedFaces = {filterSlice_ * (6 / k), 6 / k};
+      filterSlice_ = (filterSlice_ + 1) % k;
+    }
   }
   if (w.filter) publishedTime_ = w.captureTime;
   probeValid_ = true;
   return w;
+}
+
+uint32_t Renderer::filterSlices() const {
+  if (scene_.probe.update != ProbeSettings::Update::EveryFrame) return 1;
+  return settings_.filterSlices ? settings_.filterSlices : scene_.probe.filterSlices;
 }
 
 bool Renderer::tracersOutdatedByMaterials() const { return materialsTraced(scene_, settings_.shading.shadows) != tracedMaterials_; }

@@ -92,6 +92,9 @@ struct RenderSettings {
   // The probe's rays test only the objects their tile of the face may see (probe_tiles.h; the same
   // image), where the scene has few enough objects (probeUsesTiles); off: the top level or the list.
   bool probeTiles = true;
+  // The sharp levels' faces filtered over this many frames (ProbeSettings::filterSlices: 1, 2, 3
+  // or 6); 0: the scene's.
+  uint32_t filterSlices = 0;
 };
 
 // The first object whose material is BLEND (-1: none): "over" in linear radiance, which needs the
@@ -150,6 +153,10 @@ class Renderer {
   const FramePlan& plan() const { return plan_; }
   const FilterPlan& filter() const { return filter_; }
   uint32_t probeSize() const { return probeSize_; }
+  // Over how many frames the sharp levels' faces are filtered (RenderSettings::filterSlices, else
+  // the scene's; 1 but where the probe is updated every frame), and whether `level` is one of them.
+  uint32_t filterSlices() const;
+  bool slicedLevel(uint32_t level) const { return level >= 1 && (probeSize_ >> level) >= kSlicedLevelFace; }
 
  private:
   struct Step {
@@ -170,6 +177,7 @@ class Renderer {
     bool render = false, filter = false;
     uint32_t firstFace = 0, faceCount = 6;
     double captureTime = 0.0;  // the scene time the probe being rendered shows
+    FaceRange slicedFaces;     // the faces of the sharp levels (slicedLevel) filtered this frame
   };
   ProbeWork planProbe(double time);
   bool runs(const Step& step) const;
@@ -210,6 +218,7 @@ class Renderer {
   bool probeValid_ = false;
   ProbeWork work_;               // this frame's
   uint32_t slice_ = 0;           // TimeSliced: the next slice of the cycle
+  uint32_t filterSlice_ = 0;     // filterSlices: the sharp levels' next slice of faces
   double cycleTime_ = 0.0;       // TimeSliced: the time the cycle in progress renders
   double publishedTime_ = 0.0;   // when the probe being shaded with was captured
 };

@@ -216,9 +216,15 @@ CubeMips PrefilterPass::read(CommandRunner& runner) const {
 }
 
 void PrefilterPass::recordLevels(VkCommandBuffer cmd, const Image& source, VkSampler sampler, uint32_t firstLevel,
-                                 uint32_t levelCount, const BrightSplit* split, const CubeMoments* moments) {
+                                 uint32_t levelCount, const BrightSplit* split, const CubeMoments* moments, FaceRange faces) {
   if (levelCount == 0) return;
   if (firstLevel + levelCount > levels()) throw Error("PrefilterPass::recordLevels: levels out of range");
+  if (faces.count == 0 || faces.first + faces.count > 6) throw Error("PrefilterPass::recordLevels: faces out of range");
+  recordedWhole_.resize(levels(), false);
+  if (!faces.whole())
+    for (uint32_t level = firstLevel; level < firstLevel + levelCount; ++level)
+      if (!recordedWhole_[level])
+        throw Error("PrefilterPass::recordLevels: a slice of level " + std::to_string(level) + "'s faces before the whole level");
   const bool quadrature = settings_.method == PrefilterMethod::Quadrature;
   const bool filtered = firstLevel + levelCount > 1;  // a level above the mirror
   if (quadrature && filtered && (!moments || moments->size() != source.desc.width || moments->levels() != source.desc.mipLevels))
@@ -229,8 +235,9 @@ void PrefilterPass::recordLevels(VkCommandBuffer cmd, const Image& source, VkSam
   const uint32_t sourceSize = source.desc.width, sourceLevels = source.desc.mipLevels;
   constexpr ImageState kShaderWrite = state::computeWrite;
   // Each call leaves its levels ready to sample: last frame's reads of them finish first, their old
-  // contents are discarded, and they are handed back to the readers at the end.
-  const ImageState previous{kReadyState.stage, VK_ACCESS_2_NONE, VK_IMAGE_LAYOUT_UNDEFINED};
+  // contents are discarded (kept, where a slice of the faces is written), and they are handed back
+  // to the readers at the end.
+  const ImageState previous = faces.whole() ? ImageState{kReadyState.stage, VK_ACCESS_2_NONE, VK_IMAGE_LAYOUT_UNDEFINED} : kReadyState;
   // The budget's count: every dispatch adds to it, after the one before.
   const VkBufferMemoryBarrier2 budget = budget_.between();
   pipelineBarrier(cmd, {budget}, {imageBarrier(cube_.image, previous, kShaderWrite, {firstLevel, levelCount})});
@@ -299,12 +306,14 @@ void PrefilterPass::recordLevels(VkCommandBuffer cmd, const Image& source, VkSam
     push.lodBias = residual ? kSplitLodBias : kLodBias;
     push.grid = settings_.grid;
     push.two = 2u;
+    push.firstFace = faces.first;
     pushConstants(cmd, program, push);
-    if (perGroup) vkCmdDispatch(cmd, n, n, 6);
+    if (perGroup) vkCmdDispatch(cmd, n, n, faces.count);
     else {
       const uint32_t lanesPerSide = groupCount(n, block);
-      vkCmdDispatch(cmd, groupCount(lanesPerSide, PRISM_PREFILTER_GROUP), groupCount(lanesPerSide, PRISM_PREFILTER_GROUP), 6);
+      vkCmdDispatch(cmd, groupCount(lanesPerSide, PRISM_PREFILTER_GROUP), groupCount(lanesPerSide, PRISM_PREFILTER_GROUP), faces.count);
     }
+    if (faces.whole()) recordedWhole_[level] = true;
   }
   pipelineBarrier(cmd, {}, {imageBarrier(cube_.image, kShaderWrite, kReadyState, {firstLevel, levelCount})});
 }

@@ -71,6 +71,12 @@ struct PrefilterSettings {
 // Perceptual roughness of level `level` out of `levels`: level / (levels - 1) (0 for one level).
 float levelRoughness(uint32_t level, uint32_t levels);
 
+// Faces first .. first + count - 1 of a cube (its layers).
+struct FaceRange {
+  uint32_t first = 0, count = 6;
+  bool whole() const { return first == 0 && count == 6; }
+};
+
 class PrefilterPass {
  public:
   PrefilterPass(const Context& ctx, CommandRunner& runner, const PrefilterSettings& settings);
@@ -79,9 +85,11 @@ class PrefilterPass {
   // a shader-read state visible to compute; `sampler` filters it). With `split` (the source's
   // BrightSplit, recorded before), the levels above the mirror read its residual and integrate its
   // list; without, the source itself. Quadrature reads `moments` (the source's, recorded before)
-  // and no split. Leaves the levels in kReadyState.
+  // and no split. Leaves the levels in kReadyState. `faces`: only those faces of the levels (a
+  // slice of them; the others keep what they hold: levels recorded whole before, else
+  // prism::Error).
   void recordLevels(VkCommandBuffer cmd, const Image& source, VkSampler sampler, uint32_t firstLevel, uint32_t levelCount,
-                    const BrightSplit* split = nullptr, const CubeMoments* moments = nullptr);
+                    const BrightSplit* split = nullptr, const CubeMoments* moments = nullptr, FaceRange faces = {});
 
   const Image& cube() const { return cube_; }
   VkSampler sampler() const { return sampler_; }
@@ -136,6 +144,7 @@ class PrefilterPass {
   bool perGroup(uint32_t level) const;
   bool tableFits(uint32_t level) const;  // tables on, importance, and the level's samples within maxUniformBufferRange
   std::vector<uint32_t> tableSamples_;          // per level (tableSamplesAtLevel)
+  std::vector<bool> recordedWhole_;             // per level: recorded with all its faces (a slice may follow)
   // The method's program (importance and kernel) for a sample table of this length (0: none),
   // with or without the bright list's spread.
   Program methodProgram(uint32_t tableSamples, bool spread) const;

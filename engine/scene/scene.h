@@ -171,6 +171,9 @@ struct Environment {
   float intensity = 1.0f;
 };
 
+// ProbeSettings::filterSlices: the levels of at least this many texels a side are the sliced ones.
+constexpr uint32_t kSlicedLevelFace = 16;
+
 struct ProbeSettings {
   std::optional<glm::vec3> position;  // default: the hero's center, else the origin
   uint32_t size = 128;                // face size in texels
@@ -184,6 +187,12 @@ struct ProbeSettings {
   // until then the previous cycle's probe is shaded with.
   Update update = Update::EveryFrame;
   uint32_t facesPerFrame = 6;  // TimeSliced: 1, 2, 3 or 6
+  // EveryFrame: the sharp filtered levels (level 1 up to the last of at least kSlicedLevelFace
+  // texels a side: the costly ones) are filtered 6 / filterSlices of their faces a frame, in turn,
+  // so each of their faces follows the probe filterSlices frames apart; the probe, its mirror level,
+  // the rougher levels and the irradiance follow it every frame. 1: every level whole every frame.
+  // 1, 2, 3 or 6.
+  uint32_t filterSlices = 1;
   // The proxy box of box-projected local correction (world, min and max); default: the bounds of
   // everything the probe sees (objectBounds of every object but the hero).
   std::optional<std::array<glm::vec3, 2>> box;

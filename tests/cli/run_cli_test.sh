@@ -181,20 +181,23 @@ case $case_name in
     # The frame both ways the tone map runs, each a positive time.
     [ "$(awk -F, '$1 == "frame" && $5 > 0' "$work/floor_bench.csv" | wc -l)" -eq 2 ] || fail "not the frame's two rows"
     grep -q '^pass,"shade (tone map fused)"' "$work/floor_bench.csv" || fail "no row for the fused shading pass"
-    # Time slicing against updating every frame (quick: 2 faces a frame only): 6 timed frames each;
-    # the cube filtered on each cycle's last frame (3 frames a cycle: twice; every frame 6); the
-    # every-frame images are the reference (0 error), the sliced ones lag behind a moving scene (an
-    # error above 0, the worst frame's at least the mean), a frame at least its probe work.
+    # Time slicing against updating every frame (quick: 2 faces a frame, and the sharp levels over 3
+    # frames): 6 timed frames each; the cube filtered on each cycle's last frame (3 frames a cycle:
+    # twice; every frame 6, and so with the sharp levels sliced); the every-frame images are the
+    # reference (0 error), the sliced ones lag behind a moving scene (an error above 0, the worst
+    # frame's at least the mean), a frame at least its probe work.
     "$prism" bench --quick --part slicing --out-dir "$work" >"$work/slicing"
     for f in slicing_bench.csv slicing_bench.json; do [ -s "$work/$f" ] || fail "no $f"; done
     head -1 "$work/slicing_bench.csv" | grep -q '^setting,faces_per_frame,frames,width,height,probe_size,filter_frames,' || fail "slicing CSV header"
-    [ "$(wc -l <"$work/slicing_bench.csv")" -eq 3 ] || fail "expected 2 rows of the quick slicing sweep"
-    for row in 'every frame,6,6,320,180,128,6,' 'sliced 2/frame,2,6,320,180,128,2,'; do
+    [ "$(wc -l <"$work/slicing_bench.csv")" -eq 4 ] || fail "expected 3 rows of the quick slicing sweep"
+    for row in 'every frame,6,6,320,180,128,6,' 'sliced 2/frame,2,6,320,180,128,2,' 'sharp levels /3,6,6,320,180,128,6,'; do
       grep -q "^$row" "$work/slicing_bench.csv" || fail "no slicing row '$row' (frames and filtering frames as the cycle says)"
     done
-    awk -F, 'NR > 1 && !($8 > 0 && $9 >= $8 && $8 >= $10 && $10 > 0 && $11 >= $10 && $13 >= $12 && ($2 == 6 ? $13 == 0 : $12 > 0)) { bad = 1 }
+    awk -F, 'NR > 1 && !($8 > 0 && $9 >= $8 && $8 >= $10 && $10 > 0 && $11 >= $10 && $13 >= $12 && ($2 == 6 && $15 == 1 ? $13 == 0 : $12 > 0)) { bad = 1 }
              END { exit bad }' "$work/slicing_bench.csv" || fail "a slicing time or error out of order"
-    grep -q '^sliced 2/frame .*\(yes\|no\)$' "$work/slicing" || fail "the slicing table does not say whether the tolerance holds"
+    for row in 'sliced 2/frame' 'sharp levels /3'; do
+      grep -q "^$row .*\\(yes\\|no\\)\$" "$work/slicing" || fail "the slicing table does not say whether the tolerance holds ($row)"
+    done
     # Startup (quick: the demo at 160x90, the default path): its pipelines counted (the demo makes
     # more than ten), their times positive, the first frame longer than their creation and a later frame.
     "$prism" bench --quick --part startup --runs 1 --out-dir "$work" >"$work/startup"

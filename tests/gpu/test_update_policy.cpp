@@ -1,6 +1,12 @@
 // Probe update policies: a time-sliced probe (k faces a frame) publishes, at the end of each cycle,
 // exactly the cube a full update renders at the cycle's first frame: no seams from content that
-// moved between faces, and it is never ahead of that time.
+// moved between faces, and it is never ahead of that time. A probe whose sharp levels are filtered
+// a slice of their faces a frame (ProbeSettings::filterSlices) holds, in each face of those levels,
+// exactly what a whole filter gave at the frame that last filtered it, and everything else of the
+// frame's own.
+#include <algorithm>
+#include <array>
+
 #include "frame/renderer.h"
 #include "gpu/gpu_test.h"
 #include "scene/scene.h"
@@ -67,4 +73,54 @@ TEST_F(GpuTest, TimeSlicedProbePublishesTheCubeOfItsCyclesFirstFrame) {
   for (int f = 0; f < 6; ++f)
     for (size_t k = 0; k < later.faces[f].pixels.size(); ++k) diff += std::abs(later.faces[f].pixels[k] - got.faces[f].pixels[k]);
   EXPECT_GT(diff, 1.0);
+}
+
+TEST_F(GpuTest, SlicedSharpLevelsHoldEachFaceFromTheFrameThatFilteredIt) {
+  const prism::Scene demo = prism::test::shippedScenes().front().second;  // the dynamic demo: 128^2, a sun, four moving objects
+  prism::RenderSettings s;
+  s.width = 64;
+  s.height = 36;
+  prism::RenderSettings slicing = s, whole = s;
+  slicing.filterSlices = 3;
+  whole.filterSlices = 1;
+  prism::Renderer a(*ctx, demo, slicing), b(*ctx, demo, whole);
+  ASSERT_EQ(a.filterSlices(), 3u);
+  ASSERT_EQ(b.filterSlices(), 1u);
+  std::vector<uint32_t> sliced, others;  // the computed levels above the mirror
+  for (uint32_t level = 1; level < a.prefilter().levels(); ++level)
+    if (a.prefilter().computes(level)) (a.slicedLevel(level) ? sliced : others).push_back(level);
+  ASSERT_EQ(sliced, (std::vector<uint32_t>{1, 2, 3}));  // (levels of 64, 32 and 16 texels a side)
+  ASSERT_FALSE(others.empty());
+  const double dt = 1.0 / 30.0;
+  std::vector<prism::CubeMips> wholeAt;  // b's levels, frame by frame
+  std::array<int, 6> filteredAt{};       // the frame that last filtered each face of a's sharp levels
+  size_t lagging = 0;                    // sharp-level values of a's that are not b's of the same frame
+  for (int f = 0; f < 7; ++f) {
+    SCOPED_TRACE("frame " + std::to_string(f));
+    a.renderFrame(f * dt, prism::TimingClock::Fenced);
+    b.renderFrame(f * dt, prism::TimingClock::Fenced);
+    wholeAt.push_back(b.prefilter().read(*runner));
+    const prism::CubeMips got = a.prefilter().read(*runner);
+    // Frame 0 filters every face; then faces 0-1, 2-3, 4-5 in turn.
+    if (f == 0) filteredAt.fill(0);
+    else for (int face = 2 * ((f - 1) % 3); face < 2 * ((f - 1) % 3) + 2; ++face) filteredAt[face] = f;
+    for (uint32_t level = 0; level < a.prefilter().levels(); ++level) {
+      if (level > 0 && !a.prefilter().computes(level)) continue;
+      const bool isSliced = std::find(sliced.begin(), sliced.end(), level) != sliced.end();
+      for (int face = 0; face < 6; ++face) {
+        const std::vector<float>& want = wholeAt[isSliced ? filteredAt[face] : f].levels.at(level).faces[face].pixels;
+        const std::vector<float>& now = wholeAt[f].levels.at(level).faces[face].pixels;
+        const std::vector<float>& mine = got.levels.at(level).faces[face].pixels;
+        ASSERT_EQ(mine.size(), want.size());
+        size_t apart = 0;
+        for (size_t k = 0; k < mine.size(); ++k) {
+          apart += mine[k] != want[k] ? 1u : 0u;
+          lagging += mine[k] != now[k] ? 1u : 0u;
+        }
+        EXPECT_EQ(apart, 0u) << "level " << level << ", face " << face << " (filtered at frame " << filteredAt[face] << ")";
+      }
+    }
+  }
+  // The objects moved: the faces filtered frames ago are not this frame's (the test sees the lag).
+  EXPECT_GT(lagging, 1000u);
 }
