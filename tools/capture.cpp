@@ -69,6 +69,9 @@ CaptureReport runCapture(const CaptureOptions& options) {
     report.referenceSlices = renderer.referenceSlices();
     report.sky = describeSky(renderer, options.frames);
     report.filter = describeFilter(renderer);
+    if (!options.render.reference)
+      report.objects = std::to_string(scene.objects.size() - renderer.culledObjects()) + " of " + std::to_string(scene.objects.size()) +
+                       " drawn in the last frame (" + std::to_string(renderer.culledObjects()) + " wholly outside the view)";
     renderer.checkLoopBudgets();  // (writes nothing where a pass left pixels wrong)
     ImageData image = dropAlpha(format == ImageFormat::Png ? display : hdr);
     ImageData referenceImage;
@@ -152,6 +155,7 @@ std::string formatReport(const CaptureReport& r) {
   if (!r.tonemap.empty()) s << "tone map: " << r.tonemap << "\n";
   if (!r.sky.empty()) s << "sky: " << r.sky << "\n";
   if (!r.filter.empty()) s << "filter: " << r.filter << "\n";
+  if (!r.objects.empty()) s << "objects: " << r.objects << "\n";
   std::snprintf(line, sizeof line, "  %-14s %10s %14s\n", "pass", "ms", "ms(timestamps)");
   s << line;
   double total = 0.0;

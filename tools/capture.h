@@ -39,6 +39,7 @@ struct CaptureReport {
   std::string tonemap;     // where the tone map ran, and why (describeTonemap)
   std::string sky;         // on how many frames the sky was copied in (describeSky)
   std::string filter;      // how the sharp levels are filtered (describeFilter)
+  std::string objects;     // how many objects the last frame drew, and left out outside the view
   uint32_t frames = 0, timedFrames = 0;
   std::vector<PassTiming> medianPasses;  // median over the timed frames (the first is warm-up)
   double medianCpuFrameMs = 0.0;

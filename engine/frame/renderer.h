@@ -136,6 +136,8 @@ class Renderer {
   // How many of the last frame's shading-pass draws stop their shadow rays at the first hit, and
   // whether the probe render's shadow rays do (ShadingOptions::opaqueShadowHits).
   uint32_t opaqueCasterDraws() const { return shade_.opaqueCasterDraws(); }
+  // How many of the last frame's objects the shading pass left undrawn, outside the view.
+  uint32_t culledObjects() const { return shade_.culledObjects(); }
   // The shading pass's still-camera sky (ShadingOptions::keepStillSky): the frames that filled it and started from it.
   const SkyCache& skyCache() const { return shade_.skyCache(); }
   bool probeStopsShadowRaysAtTheirFirstHit() const { return probe_.opaqueShadowHits(); }

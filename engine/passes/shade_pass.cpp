@@ -80,6 +80,21 @@ ShadePass::ShadePass(const Context& ctx, uint32_t width, uint32_t height, Target
   depth_ = createImage(ctx, dd);
 }
 
+bool outsideView(const glm::mat4& viewProj, const std::array<glm::vec3, 2>& bounds) {
+  for (const glm::vec3& b : bounds)
+    if (!std::isfinite(b.x) || !std::isfinite(b.y) || !std::isfinite(b.z)) return false;
+  // Plane k: its distance from a clip-space point is a linear function of it (x + w, w - x, ...).
+  uint32_t outside = 0x3fu;  // the planes every corner so far is outside of
+  for (int k = 0; k < 8 && outside; ++k) {
+    const glm::vec3 p((k & 1) ? bounds[1].x : bounds[0].x, (k & 2) ? bounds[1].y : bounds[0].y, (k & 4) ? bounds[1].z : bounds[0].z);
+    const glm::dvec4 c = glm::dmat4(viewProj) * glm::dvec4(glm::dvec3(p), 1.0);
+    const std::array<double, 6> d{c.w + c.x, c.w - c.x, c.w + c.y, c.w - c.y, c.z, c.w - c.z};
+    for (int j = 0; j < 6; ++j)
+      if (!(d[j] < 0.0)) outside &= ~(1u << j);
+  }
+  return outside != 0;
+}
+
 namespace {
 // The pixel rect (within w x h) holding the projections of `points` (and so of their convex
 // hull), a pixel of margin; false where one lies behind the camera.
@@ -477,13 +492,26 @@ void ShadePass::record(VkCommandBuffer cmd, const Scene& scene, double time, con
   opaque.clear();
   blended.clear();
   distance.assign(scene.objects.size(), 0.0f);
-  for (uint32_t i = 0; i < uint32_t(scene.objects.size()); ++i)
-    (scene.materials.at(scene.objects[i].material).alphaMode == Material::AlphaMode::Blend ? blended : opaque).push_back(i);
-  // Each object's distance from the camera, by its bounds' centre.
+  culled_.assign(scene.objects.size(), 0u);
+  culledObjects_ = 0;
+  // Each object's distance from the camera, by its bounds' centre, and whether it is outside the
+  // view (a sphere's bounds widened to its circumscribed polygon, of its coarsest tessellation:
+  // a textured sphere is shaded on the polygon itself).
   for (uint32_t i = 0; i < uint32_t(scene.objects.size()); ++i) {
-    const auto b = objectBounds(scene, scene.objects[i], time);
+    const Object& o = scene.objects[i];
+    auto b = objectBounds(scene, o, time);
     distance[i] = glm::length(0.5f * (b[0] + b[1]) - scene.camera.position);
+    if (!options.cullOutsideView) continue;
+    if (o.type == Object::Type::Sphere) {
+      const uint32_t coarsest = scene.geometry.sphereLods.empty() ? PRISM_SPHERE_SEGMENTS : scene.geometry.sphereLods.back().segments;
+      const glm::vec3 c = 0.5f * (b[0] + b[1]), half = 0.5f * (b[1] - b[0]) * float(1.001 / std::cos(PRISM_SPHERE_FACE_ANGLE(coarsest)));
+      b = {c - half, c + half};
+    }
+    culled_[i] = outsideView(viewProj, b) ? 1u : 0u;
+    culledObjects_ += culled_[i];
   }
+  for (uint32_t i = 0; i < uint32_t(scene.objects.size()); ++i)
+    if (!culled_[i]) (scene.materials.at(scene.objects[i].material).alphaMode == Material::AlphaMode::Blend ? blended : opaque).push_back(i);
   // The opaque ones by their pipeline, and near to far within one (ties by index): each variant
   // bound once (lavapipe pays each bind and push of the descriptors), and the early depth test
   // leaves more of the farther ones' pixels unshaded. What hides what is the depth test's, in any

@@ -79,6 +79,9 @@ struct ShadingOptions {
   // before's). false: the sky drawn every frame where no opaque object is (for comparison: the
   // same image).
   bool keepStillSky = true;
+  // An object whose bounds lie wholly outside the camera's view volume is not drawn (its draw
+  // would make no fragment: outsideView). false: every object drawn (for comparison: the same image).
+  bool cullOutsideView = true;
 };
 const char* name(ShadingOptions::Fresnel v);
 const char* name(ShadingOptions::Mode v);
@@ -153,6 +156,12 @@ constexpr double kShadowRectsMostOfOwn = 0.6;
 bool shadowRects(const Scene& scene, uint32_t receiver, const glm::mat4& viewProj, uint32_t w, uint32_t h,
                  std::span<const glm::vec4> balls, std::vector<VkRect2D>& rects, std::vector<uint32_t>* rectCasters = nullptr);
 
+// Whether the box `bounds` (world {min, max}) lies wholly outside the view volume of `viewProj`
+// (clip space -w <= x, y <= w, 0 <= z <= w, Vulkan's): all of its corners outside one of the six
+// planes, tested in homogeneous clip space, so corners behind the camera count too. false for
+// bounds that are not finite. What is outside makes no fragment: a draw of it can be left out.
+bool outsideView(const glm::mat4& viewProj, const std::array<glm::vec3, 2>& bounds);
+
 class ShadePass {
  public:
   // What the pass writes: HDR radiance (an RGBA16F target, for the tone-mapping pass and HDR
@@ -173,6 +182,8 @@ class ShadePass {
   bool tracesShadowGrids() const { return tracesShadowGrids_; }
   // The objects of the last record() whose shadow rays stop at their first hit (PRISM_VARIANT_OPAQUE_CASTERS).
   uint32_t opaqueCasterDraws() const { return opaqueCasterDraws_; }
+  // How many of the last frame's objects were left undrawn, outside the view (cullOutsideView).
+  uint32_t culledObjects() const { return culledObjects_; }
   // Leaves the HDR target in `kHdrReadyState` for the tone mapper. prepare() must have seen `options`.
   // `sceneGpu`: the scene's buffers as updated for this frame (its bindings, its uniforms, from
   // which the sky is drawn: skyInputs, and its index buffer: the objects' draws are indexed).
@@ -210,6 +221,8 @@ class ShadePass {
   Shader fragmentUniform_, fragmentMapUniform_;  // the same with the objects a uniform block (uniformObjects)
   bool tracesShadowGrids_ = false;
   uint32_t opaqueCasterDraws_ = 0;
+  uint32_t culledObjects_ = 0;
+  std::vector<uint8_t> culled_;  // per object, this frame: outside the view
   std::array<size_t, 3> madeFor_{};  // the objects, lights and materials of the scene the variants were made for
   std::map<uint64_t, Program> variants_;  // by variant and shape
   std::vector<VkRect2D> rects_;  // shadowRects' of the object being drawn

@@ -271,3 +271,50 @@ TEST_F(GpuTest, ObjectsLightsAndMaterialsReadAsUniformBlocksShadeAsFromStorageBu
   ASSERT_EQ(images[0].pixels.size(), images[1].pixels.size());
   prism::test::expectWithinRounding(images[0], images[1]);
 }
+
+// Objects wholly outside the view are not drawn (cullOutsideView, outsideView): the image is the
+// one every draw gives, to the bit, where objects lie behind the camera, beside and above the view,
+// beyond its far plane and across its edges (drawn), and where the ones left out still cast
+// shadows into it and are seen in the probe; a BLEND sphere behind the camera (the HDR target).
+TEST_F(GpuTest, ObjectsOutsideTheViewLeftUndrawnChangeNoPixel) {
+  prism::Scene scene = prism::parseScene(R"({"camera": {"position": [0, 1, 0], "target": [0, 1, -5], "fovY": 50},
+      "environment": {"file": ")" + (prism::assetDirectory() / "env" / "rooitou_park_1k.hdr").string() + R"("},
+      "materials": {"glass": {"baseColor": [0.9, 1, 0.9], "roughness": 0, "ior": 1.5, "transmission": 1},
+                    "red": {"baseColor": [0.8, 0.1, 0.05], "roughness": 0.5},
+                    "veil": {"baseColor": [0.2, 0.4, 0.9]},
+                    "mirror": {"baseColor": [0.9, 0.9, 0.9], "metallic": 1, "roughness": 0.1},
+                    "grey": {"baseColor": [0.5, 0.5, 0.5], "roughness": 0.8}},
+      "objects": [{"type": "sphere", "center": [0, 1, -5], "radius": 1, "material": "glass", "hero": true},
+                  {"type": "box", "center": [4.4, 0.5, -5], "halfExtents": [0.6, 0.5, 0.5], "material": "red", "rotation": [0, 30, 0]},
+                  {"type": "sphere", "center": [-4.8, 1.2, -5.5], "radius": 0.7, "material": "mirror"},
+                  {"type": "sphere", "center": [0.5, 1.5, 4], "radius": 0.8, "material": "red"},
+                  {"type": "box", "center": [0, 1.2, 3], "halfExtents": [0.4, 0.4, 0.4], "material": "mirror"},
+                  {"type": "sphere", "center": [-1, 1, 2.5], "radius": 0.6, "material": "veil"},
+                  {"type": "sphere", "center": [9, 1, -4], "radius": 0.5, "material": "red"},
+                  {"type": "torus", "center": [0, 9, -3], "majorRadius": 1, "minorRadius": 0.3, "material": "mirror"},
+                  {"type": "sphere", "center": [0, 1, -2000], "radius": 5, "material": "grey"},
+                  {"type": "plane", "center": [0, 0, 0], "size": [40, 40], "material": "grey"}],
+      "lights": [{"type": "directional", "direction": [0.2, -1, -0.9], "intensity": 2}],
+      "probe": {"size": 32}})",
+                                         "test", ".");
+  prism::test::blendMaterial(scene, "veil", 0.5f);
+  prism::RenderSettings s;
+  s.width = 200;
+  s.height = 120;
+  std::array<uint32_t, 2> culled{};
+  std::array<prism::ImageData, 2> images;
+  for (int k = 0; k < 2; ++k) {
+    s.shading.cullOutsideView = k == 0;
+    prism::Renderer r(*ctx, scene, s);
+    ASSERT_FALSE(r.fusedTonemap());  // (BLEND: the HDR target)
+    r.renderFrame(0.0, prism::TimingClock::Fenced);
+    images[k] = r.readHdr();
+    culled[k] = r.culledObjects();
+  }
+  // Behind the camera: the red sphere, the mirror box and the BLEND veil; beside, above and beyond
+  // the far plane: one each. The box and the mirror sphere across the view's sides (their centres
+  // outside it: at z = -5 the sides are x = +-3.89) are drawn.
+  EXPECT_EQ(culled[0], 6u);
+  EXPECT_EQ(culled[1], 0u);
+  EXPECT_EQ(valuesApart(images), 0u) << "of " << images[0].pixels.size() << " channel values";
+}

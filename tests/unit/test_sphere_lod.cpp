@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <random>
 
 #include "passes/shade_pass.h"
@@ -367,4 +368,33 @@ TEST(ShadowRects, NoBoundForAPointLightOrBehindTheCamera) {
     prism::shadowReceivers(s, 0.0, receives, balls);
     EXPECT_EQ(prism::shadowRects(s, 0, prism::viewProjection(s.camera, 16.0f / 9.0f), 160, 90, balls, rects), bounded);
   }
+}
+
+// outsideView: a box is outside where all of its corners lie outside one plane of the view volume,
+// in homogeneous clip space (so corners behind the camera count); across a plane, around the
+// camera or unbounded, it is not.
+TEST(OutsideView, BoxesWhollyBeyondOnePlaneOfTheViewVolume) {
+  prism::Camera cam;
+  cam.position = glm::vec3(0.0f, 0.0f, 0.0f);
+  cam.target = glm::vec3(0.0f, 0.0f, -1.0f);
+  cam.fovY = 60.0f;
+  const glm::mat4 vp = prism::viewProjection(cam, 2.0f);
+  auto box = [](glm::vec3 c, float h) { return std::array<glm::vec3, 2>{c - glm::vec3(h), c + glm::vec3(h)}; };
+  EXPECT_FALSE(prism::outsideView(vp, box({0, 0, -5}, 1)));      // ahead
+  EXPECT_TRUE(prism::outsideView(vp, box({0, 0, 5}, 1)));        // behind
+  EXPECT_TRUE(prism::outsideView(vp, box({0, 0, 0.5f}, 0.2f)));  // just behind, nearer than the near plane's
+  EXPECT_FALSE(prism::outsideView(vp, box({0, 0, 0}, 0.5f)));    // around the camera
+  // The half-angles: 30 degrees up, atan(2 tan 30) = 49.1 degrees aside.
+  const float up = std::tan(30.0f * float(M_PI) / 180.0f), side = 2.0f * up;
+  EXPECT_TRUE(prism::outsideView(vp, box({0, 11 * up + 1.05f, -10}, 1)));  // (its nearest corner above the top at z = -11)
+  EXPECT_FALSE(prism::outsideView(vp, box({0, 10 * up + 0.9f, -10}, 1)));  // across the top
+  EXPECT_TRUE(prism::outsideView(vp, box({-(11 * side + 1.05f), 0, -10}, 1)));
+  EXPECT_FALSE(prism::outsideView(vp, box({-(10 * side + 0.9f), 0, -10}, 1)));
+  EXPECT_TRUE(prism::outsideView(vp, box({0, 0, -1010}, 5)));   // beyond the far plane (1000)
+  EXPECT_FALSE(prism::outsideView(vp, box({0, 0, -1000}, 5)));  // across it
+  // A box beyond two planes at once but across each (a corner of the view): outside one? No: drawn.
+  EXPECT_FALSE(prism::outsideView(vp, box({10 * side, 10 * up, -10}, 0.5f)));
+  const float inf = std::numeric_limits<float>::infinity();
+  EXPECT_FALSE(prism::outsideView(vp, {glm::vec3(-inf), glm::vec3(inf)}));
+  EXPECT_FALSE(prism::outsideView(vp, {glm::vec3(0, 0, 5), glm::vec3(NAN, 1, 6)}));
 }
