@@ -1,6 +1,7 @@
 // prism bench, the slicing part: what a time-sliced probe saves and what it costs the image. The
 // dynamic demo (or a given scene) rendered frame by frame at a fixed step with its probe updated
-// every frame and time-sliced at 1, 2 and 3 faces a frame, the same frames side by side: each
+// every frame, time-sliced at 1, 2 and 3 faces a frame, and updated every frame with its sharp
+// levels' faces filtered over 2, 3 and 6 frames (ProbeSettings::filterSlices), the same frames side by side: each
 // frame's time (mean and worst: the frame that also filters the cube is the slow one) and probe
 // work, and each frame's display image against the every-frame one (RMSE of the tone-mapped sRGB
 // values, worst pixel), whose worst frame is held to kSlicingTolerance.
@@ -19,12 +20,12 @@ constexpr double kSlicingTolerance = 1.0 / 255.0;
 struct SlicingBenchOptions {
   std::string device;
   uint32_t runs = 5;   // (unused: every frame of the sequence is timed)
-  bool quick = false;  // 320x180, 6 frames, every frame and 2 faces a frame only (else 1280x720, 24 frames, 1, 2, 3 faces)
+  bool quick = false;  // 320x180, 6 frames: every frame, 2 faces a frame and the sharp levels over 3 (else 1280x720, 24 frames, all)
   std::filesystem::path scene;  // empty: the dynamic demo
 };
 
 struct SlicingBenchRow {
-  std::string setting;           // "every frame" or "sliced K/frame"
+  std::string setting;           // "every frame", "sliced K/frame" or "sharp levels /K"
   uint32_t facesPerFrame = 6;    // 6: every frame
   uint32_t filterSlices = 1;     // ProbeSettings::filterSlices (1: every level whole every frame)
   uint32_t frames = 0, width = 0, height = 0, probeSize = 0;

@@ -197,8 +197,9 @@ Renderer::ProbeWork Renderer::planProbe(double time) {
     // The sharp levels a slice of their faces a frame, once they have been filtered whole.
     const uint32_t k = filterSlices();
     if (k > 1 && probeValid_) {
-      w.slicedFaces = {filterSlice_ * (6 / k), 6 / k};
-      filterSlice_ = (filterSlice_ + 1) % k;
+      const uint32_t slice = filterSlice_ % k;  // (k is the scene's: it may have been edited)
+      w.slicedFaces = {slice * (6 / k), 6 / k};
+      filterSlice_ = (slice + 1) % k;
     }
   }
   if (w.filter) publishedTime_ = w.captureTime;
