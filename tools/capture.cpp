@@ -201,13 +201,13 @@ std::string describeSky(const Renderer& renderer, uint32_t frames) {
 }
 
 std::string describeFilter(const Renderer& renderer) {
-  if (renderer.settings().reference) return "";
+  if (renderer.settings().reference || !renderer.plan().probe) return "";
   const uint32_t k = renderer.filterSlices();
   std::string sliced;
   for (uint32_t level = 1; level < renderer.prefilter().levels(); ++level)
     if (renderer.slicedLevel(level) && renderer.prefilter().computes(level)) sliced += (sliced.empty() ? "" : ", ") + std::to_string(level);
   if (k == 1 || sliced.empty()) return "every level whole every frame";
-  return "levels " + sliced + " " + std::to_string(6 / k) + " of their 6 faces a frame, in turn (each face " + std::to_string(k) +
+  return "levels " + sliced + ": " + std::to_string(6 / k) + " of their 6 faces a frame, in turn (each face " + std::to_string(k) +
          " frames apart; --filter-slices 1 filters them whole), the others whole every frame";
 }
 

@@ -209,7 +209,10 @@ Renderer::ProbeWork Renderer::planProbe(double time) {
 
 uint32_t Renderer::filterSlices() const {
   if (scene_.probe.update != ProbeSettings::Update::EveryFrame) return 1;
-  return settings_.filterSlices ? settings_.filterSlices : scene_.probe.filterSlices;
+  const uint32_t k = settings_.filterSlices ? settings_.filterSlices : scene_.probe.filterSlices;
+  if (k == 0 || k > 6 || 6 % k != 0)  // (the scene file's reader refuses it; a scene made or edited in code may not)
+    throw Error("probe.filterSlices must be 1, 2, 3 or 6, not " + std::to_string(k));
+  return k;
 }
 
 bool Renderer::tracersOutdatedByMaterials() const { return materialsTraced(scene_, settings_.shading.shadows) != tracedMaterials_; }

@@ -87,10 +87,17 @@ bool outsideView(const glm::mat4& viewProj, const std::array<glm::vec3, 2>& boun
   uint32_t outside = 0x3fu;  // the planes every corner so far is outside of
   for (int k = 0; k < 8 && outside; ++k) {
     const glm::vec3 p((k & 1) ? bounds[1].x : bounds[0].x, (k & 2) ? bounds[1].y : bounds[0].y, (k & 4) ? bounds[1].z : bounds[0].z);
-    const glm::dvec4 c = glm::dmat4(viewProj) * glm::dvec4(glm::dvec3(p), 1.0);
+    const glm::dmat4 m(viewProj);
+    const glm::dvec4 q(glm::dvec3(p), 1.0);
+    const glm::dvec4 c = m * q;
+    // The sizes of the terms each clip coordinate sums (a bound on what float rounding can move it
+    // by): a corner outside a plane by less than 1e-5 of its terms counts as inside.
+    glm::dvec4 size(0.0);
+    for (int col = 0; col < 4; ++col) size += glm::abs(m[col] * q[col]);
     const std::array<double, 6> d{c.w + c.x, c.w - c.x, c.w + c.y, c.w - c.y, c.z, c.w - c.z};
+    const std::array<double, 6> bound{size.w + size.x, size.w + size.x, size.w + size.y, size.w + size.y, size.z, size.w + size.z};
     for (int j = 0; j < 6; ++j)
-      if (!(d[j] < 0.0)) outside &= ~(1u << j);
+      if (!(d[j] < -1e-5 * bound[j])) outside &= ~(1u << j);
   }
   return outside != 0;
 }
@@ -495,8 +502,10 @@ void ShadePass::record(VkCommandBuffer cmd, const Scene& scene, double time, con
   culled_.assign(scene.objects.size(), 0u);
   culledObjects_ = 0;
   // Each object's distance from the camera, by its bounds' centre, and whether it is outside the
-  // view (a sphere's bounds widened to its circumscribed polygon, of its coarsest tessellation:
-  // a textured sphere is shaded on the polygon itself).
+  // view. A sphere's bounds are widened to its circumscribed polygon (of its coarsest
+  // tessellation): beside the view the polygon's margin is discarded (shade_main.glsl), but at the
+  // near and far planes the polygon's depth decides what is clipped, and it lies nearer than the
+  // sphere.
   for (uint32_t i = 0; i < uint32_t(scene.objects.size()); ++i) {
     const Object& o = scene.objects[i];
     auto b = objectBounds(scene, o, time);

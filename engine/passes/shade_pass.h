@@ -158,8 +158,9 @@ bool shadowRects(const Scene& scene, uint32_t receiver, const glm::mat4& viewPro
 
 // Whether the box `bounds` (world {min, max}) lies wholly outside the view volume of `viewProj`
 // (clip space -w <= x, y <= w, 0 <= z <= w, Vulkan's): all of its corners outside one of the six
-// planes, tested in homogeneous clip space, so corners behind the camera count too. false for
-// bounds that are not finite. What is outside makes no fragment: a draw of it can be left out.
+// planes (beyond it by more than 1e-5 of the terms its clip coordinates sum: float rounding),
+// tested in homogeneous clip space, so corners behind the camera count too. false for bounds that
+// are not finite. What is outside makes no fragment: a draw of it can be left out.
 bool outsideView(const glm::mat4& viewProj, const std::array<glm::vec3, 2>& bounds);
 
 class ShadePass {

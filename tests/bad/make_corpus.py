@@ -275,6 +275,7 @@ def main():
         "probe_size_u64.json": '{%s, "probe": {"size": 18446744073709551615}}\n' % env,
         "probe_size_device.json": '{%s, "probe": {"size": 40000}}\n' % env,
         "probe_levels.json": '{%s, "probe": {"size": 64, "levels": 8}}\n' % env,
+        "probe_filter_slices.json": '{%s, "probe": {"size": 64, "filterSlices": 4}}\n' % env,
         "radius_0.json": '{%s, "materials": {"m": {}}, "objects": [{"type": "sphere", "radius": 0, "material": "m"}]}\n' % env,
         "missing_environment.json": '{"materials": {}}\n',
         "missing_env_file.json": '{"environment": {"file": "../images/no_such.hdr"}}\n',

@@ -26,6 +26,12 @@ case $case_name in
     "$prism" capture --frames 3 "${small[@]}" --tonemap pass --out "$work/pass.png" >"$work/pass.log"
     grep -q '^tone map: its own pass (--tonemap pass)' "$work/pass.log" && grep -q '^  tonemap ' "$work/pass.log" ||
       fail "--tonemap pass did not run the pass"
+    # The demo's six objects are all in view; its sharp levels are filtered whole unless asked.
+    grep -q '^objects: 6 of 6 drawn in the last frame (0 wholly outside the view)' "$work/log" || fail "no objects line"
+    grep -q '^filter: every level whole every frame' "$work/log" || fail "the sharp levels were sliced by default"
+    "$prism" capture --validate --frames 4 "${small[@]}" --filter-slices 3 --out "$work/sliced.png" >"$work/sliced.log"
+    grep -q '^filter: levels 1, 2, 3: 2 of their 6 faces a frame' "$work/sliced.log" || fail "--filter-slices 3 did not slice levels 1-3"
+    expect_error "--filter-slices" capture "${small[@]}" --filter-slices 4 --out "$work/x.png"
     ;;
   capture_exr)
     "$prism" capture --validate --frames 2 "${small[@]}" --out "$work/frame.exr" >"$work/log"
