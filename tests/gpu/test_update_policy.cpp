@@ -3,7 +3,9 @@
 // moved between faces, and it is never ahead of that time. A probe whose sharp levels are filtered
 // a slice of their faces a frame (ProbeSettings::filterSlices) holds, in each face of those levels,
 // exactly what a whole filter gave at the frame that last filtered it, and everything else of the
-// frame's own.
+// frame's own. (lavapipe keeps an image's contents through a transition from UNDEFINED too, so on it
+// this does not tell whether the slice's barrier keeps the other faces: validation and a device
+// that discards would.)
 #include <algorithm>
 #include <array>
 
