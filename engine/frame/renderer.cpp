@@ -42,7 +42,7 @@ Renderer::Renderer(const Context& ctx, const Scene& scene, const RenderSettings&
       tracedMaterials_(materialsTraced(scene, settings.shading.shadows)),
       settings_([&] {
         RenderSettings s = settings;
-        if (s.filterSlices > 6 || (s.filterSlices && 6 % s.filterSlices != 0))
+        if (s.filterSlices != 0 && !dividesFaces(s.filterSlices))
           throw Error("RenderSettings::filterSlices must be 0 (the scene's), 1, 2, 3 or 6, not " + std::to_string(s.filterSlices));
         s.shading = resolveShadows(scene, s.shading, s.width, s.height, ctx.limits().maxImageDimension2D);
         return s;
@@ -210,7 +210,7 @@ Renderer::ProbeWork Renderer::planProbe(double time) {
 uint32_t Renderer::filterSlices() const {
   if (scene_.probe.update != ProbeSettings::Update::EveryFrame) return 1;
   const uint32_t k = settings_.filterSlices ? settings_.filterSlices : scene_.probe.filterSlices;
-  if (k == 0 || k > 6 || 6 % k != 0)  // (the scene file's reader refuses it; a scene made or edited in code may not)
+  if (!dividesFaces(k))  // (the scene file's reader refuses it; a scene made or edited in code may not)
     throw Error("probe.filterSlices must be 1, 2, 3 or 6, not " + std::to_string(k));
   return k;
 }

@@ -84,10 +84,10 @@ bool outsideView(const glm::mat4& viewProj, const std::array<glm::vec3, 2>& boun
   for (const glm::vec3& b : bounds)
     if (!std::isfinite(b.x) || !std::isfinite(b.y) || !std::isfinite(b.z)) return false;
   // Plane k: its distance from a clip-space point is a linear function of it (x + w, w - x, ...).
+  const glm::dmat4 m(viewProj);
   uint32_t outside = 0x3fu;  // the planes every corner so far is outside of
   for (int k = 0; k < 8 && outside; ++k) {
     const glm::vec3 p((k & 1) ? bounds[1].x : bounds[0].x, (k & 2) ? bounds[1].y : bounds[0].y, (k & 4) ? bounds[1].z : bounds[0].z);
-    const glm::dmat4 m(viewProj);
     const glm::dvec4 q(glm::dvec3(p), 1.0);
     const glm::dvec4 c = m * q;
     // The sizes of the terms each clip coordinate sums (a bound on what float rounding can move it

@@ -173,6 +173,8 @@ struct Environment {
 
 // ProbeSettings::filterSlices: the levels of at least this many texels a side are the sliced ones.
 constexpr uint32_t kSlicedLevelFace = 16;
+// A count of slices of a cube's faces that covers them evenly (facesPerFrame, filterSlices): 1, 2, 3 or 6.
+constexpr bool dividesFaces(uint32_t k) { return k >= 1 && k <= 6 && 6 % k == 0; }
 
 struct ProbeSettings {
   std::optional<glm::vec3> position;  // default: the hero's center, else the origin

@@ -487,9 +487,9 @@ ProbeSettings parseProbe(Reader p) {
   else if (update == "timeSliced") probe.update = ProbeSettings::Update::TimeSliced;
   else p.fail("unknown update policy '" + update + "' (known: everyFrame, onChange, timeSliced)", "update");
   probe.facesPerFrame = p.integer("facesPerFrame", 6, 1, 6);
-  if (6 % probe.facesPerFrame != 0) p.fail("must divide 6 (1, 2, 3 or 6)", "facesPerFrame");
+  if (!dividesFaces(probe.facesPerFrame)) p.fail("must divide 6 (1, 2, 3 or 6)", "facesPerFrame");
   probe.filterSlices = p.integer("filterSlices", ProbeSettings{}.filterSlices, 1, 6);
-  if (6 % probe.filterSlices != 0) p.fail("must divide 6 (1, 2, 3 or 6)", "filterSlices");
+  if (!dividesFaces(probe.filterSlices)) p.fail("must divide 6 (1, 2, 3 or 6)", "filterSlices");
   p.finish();
   return probe;
 }
