@@ -35,7 +35,7 @@ prism_layer(reference
   DEPS prism::io PRIVATE_DEPS nlohmann_json::nlohmann_json)
 prism_layer(passes
   SOURCES passes/scene_gpu.cpp passes/environment.cpp passes/mip_chain.cpp passes/probe_pass.cpp passes/probe_tiles.cpp passes/shadow_grids.cpp passes/bright_split_pass.cpp
-          passes/prefilter_pass.cpp passes/cube_moments.cpp passes/irradiance_pass.cpp passes/brdf_table.cpp passes/material_textures.cpp passes/shade_pass.cpp passes/shadow_receivers.cpp passes/sky_cache.cpp passes/shadow_map_pass.cpp
+          passes/prefilter_pass.cpp passes/cube_moments.cpp passes/irradiance_pass.cpp passes/brdf_table.cpp passes/material_textures.cpp passes/shade_pass.cpp passes/sphere_lod.cpp passes/shadow_receivers.cpp passes/sky_cache.cpp passes/shadow_map_pass.cpp
           passes/tonemap_pass.cpp passes/sphere_map_pass.cpp passes/reference_pass.cpp passes/loop_budget.cpp passes/environment_sampler.cpp
   DEPS prism::vk prism::scene prism::io prism::reference)
 add_dependencies(prism_passes prism_shaders)

@@ -125,6 +125,14 @@ using uint = std::uint32_t;
 // The angular radius a of one face of a UV sphere of `segments` segments and segments / 2 rings
 // (the circumscribed polygon's vertices lie at 1 / cos(a)): shade.vert and sphereLodFor.
 #define PRISM_SPHERE_FACE_ANGLE(segments) (1.4142135623730951 * 3.14159265358979323846 / float(segments))
+// A sphere drawn as its silhouette: an octagon facing the camera in the plane of the sphere's
+// outline (SceneGeometry::sphereSilhouette, placed by silhouettePlacement's matrix), its vertices
+// PRISM_SILHOUETTE_SCALE times the outline's radius from its centre, so that its sides
+// lie 1 % beyond the outline and it covers every pixel of the sphere. Six triangles where the
+// coarsest UV sphere has 144 (measured: docs/BENCHMARKS.md). It lies within PRISM_SILHOUETTE_SCALE
+// r of the sphere's centre, so it is drawn only where no other object's bounds come that near
+// (drawsSilhouette), where what hides what is the same.
+#define PRISM_SILHOUETTE_SCALE (1.01 / 0.92387953251128674)  // (1 + 1 %) / cos(pi / 8)
 
 // Specialization constant 1 of every shader that traces rays (trace.glsl): the shapes there are to
 // intersect, bit (1 << PRISM_OBJECT_*) each; code for the others is left out of the pipeline.
@@ -359,7 +367,7 @@ struct MipPush {
 struct DrawPush {
   mat4 model;        // object to world
   uint material;     // material index
-  uint sphereSegments;  // a sphere: the segments of the polygon drawn (its rings half as many); else 0
+  uint sphereSegments;  // a sphere's tessellation: its segments (its rings half as many); else 0 (its outline's octagon too)
   uint object;       // object index
   // Without the top level: the spheres, boxes and planes this draw's shadow rays test (drawCasters:
   // those whose shadow can fall where it draws), by shape as FrameUniforms::shapeEnds lists them, a

@@ -71,7 +71,8 @@ CaptureReport runCapture(const CaptureOptions& options) {
     report.filter = describeFilter(renderer);
     if (!options.render.reference)
       report.objects = std::to_string(scene.objects.size() - renderer.culledObjects()) + " of " + std::to_string(scene.objects.size()) +
-                       " drawn in the last frame (" + std::to_string(renderer.culledObjects()) + " wholly outside the view)";
+                       " drawn in the last frame (" + std::to_string(renderer.culledObjects()) + " wholly outside the view; " +
+                       std::to_string(renderer.silhouetteSpheres()) + " spheres as their outline)";
     renderer.checkLoopBudgets();  // (writes nothing where a pass left pixels wrong)
     ImageData image = dropAlpha(format == ImageFormat::Png ? display : hdr);
     ImageData referenceImage;

@@ -87,6 +87,10 @@ int main(int argc, char** argv) {
   cap->add_flag("--no-probe-tiles", noProbeTiles,
                 "the probe's rays walk the top level over the objects (or test each) instead of their tile's objects (the same image; for comparison)")
       ->each([&capture](const std::string&) { capture.render.probeTiles = false; });
+  bool noSphereOutlines = false;
+  cap->add_flag("--no-sphere-outlines", noSphereOutlines,
+                "every sphere drawn as a tessellation, also where nothing else comes near it and the octagon around its outline "
+                "would do (the same image; for comparison)");  // (applied with the other shading options, below)
 
   std::string fresnel = "exact", mode = "mix", correction = "none", lookup = "cube", shadowTechnique = "auto";
   bool noDispersion = false, noShadows = false;
@@ -194,6 +198,7 @@ int main(int argc, char** argv) {
       capture.render.shading.shadowMapSize = mapSize;
       capture.fuseTonemap = tonemap == "fused";
       capture.render.shading.keepStillSky = sky == "kept";
+      capture.render.shading.sphereSilhouettes = !noSphereOutlines;
       prism::CaptureReport report = prism::runCapture(capture);
       std::printf("wrote %s (%ux%u)\n%s", capture.out.c_str(), capture.render.width, capture.render.height,
                   prism::formatReport(report).c_str());

@@ -138,6 +138,8 @@ class Renderer {
   uint32_t opaqueCasterDraws() const { return shade_.opaqueCasterDraws(); }
   // How many of the last frame's objects the shading pass left undrawn, outside the view.
   uint32_t culledObjects() const { return shade_.culledObjects(); }
+  // How many of the last frame's spheres the shading pass drew as their outline's octagon.
+  uint32_t silhouetteSpheres() const { return shade_.silhouetteSpheres(); }
   // The shading pass's still-camera sky (ShadingOptions::keepStillSky): the frames that filled it and started from it.
   const SkyCache& skyCache() const { return shade_.skyCache(); }
   bool probeStopsShadowRaysAtTheirFirstHit() const { return probe_.opaqueShadowHits(); }

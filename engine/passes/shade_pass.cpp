@@ -15,23 +15,6 @@
 
 namespace prism {
 
-SphereLod sphereLodFor(const Scene& scene, const Object& o, double time, uint32_t height, bool finest) {
-  const std::vector<SphereLod>& lods = scene.geometry.sphereLods;
-  if (lods.empty()) return {PRISM_SPHERE_SEGMENTS, o.geometry};
-  const glm::mat4 model = objectTransform(o, time);
-  const float radius = glm::length(glm::vec3(model[0]));
-  const Camera& camera = scene.camera;
-  const float nearest = glm::length(glm::vec3(model[3]) - camera.position) - radius;  // along the view ray
-  if (finest || !(nearest > 0.0f)) return lods.front();
-  const float pixelsPerUnit = camera.orthographic ? 0.5f * float(height) / camera.ymag
-                                                  : 0.5f * float(height) / (nearest * std::tan(glm::radians(0.5f * camera.fovY)));
-  for (size_t k = lods.size(); k-- > 1;) {
-    const double a = PRISM_SPHERE_FACE_ANGLE(lods[k].segments);  // (as shade.vert circumscribes)
-    if (double(radius) * (1.0 / std::cos(a) - 1.0) * double(pixelsPerUnit) <= PRISM_SPHERE_LOD_PIXELS) return lods[k];
-  }
-  return lods.front();
-}
-
 const char* name(ShadingOptions::Fresnel v) { return v == ShadingOptions::Fresnel::Exact ? "exact" : "schlick"; }
 const char* name(ShadingOptions::Mode v) {
   return v == ShadingOptions::Mode::Mix ? "mix" : v == ShadingOptions::Mode::Reflection ? "reflection" : "refraction";
@@ -500,7 +483,9 @@ void ShadePass::record(VkCommandBuffer cmd, const Scene& scene, double time, con
   blended.clear();
   distance.assign(scene.objects.size(), 0.0f);
   culled_.assign(scene.objects.size(), 0u);
+  bounds_.resize(scene.objects.size());
   culledObjects_ = 0;
+  silhouetteSpheres_ = 0;
   // Each object's distance from the camera, by its bounds' centre, and whether it is outside the
   // view. A sphere's bounds are widened to its circumscribed polygon (of its coarsest
   // tessellation): beside the view the polygon's margin is discarded (shade_main.glsl), but at the
@@ -509,6 +494,7 @@ void ShadePass::record(VkCommandBuffer cmd, const Scene& scene, double time, con
   for (uint32_t i = 0; i < uint32_t(scene.objects.size()); ++i) {
     const Object& o = scene.objects[i];
     auto b = objectBounds(scene, o, time);
+    bounds_[i] = b;
     distance[i] = glm::length(0.5f * (b[0] + b[1]) - scene.camera.position);
     if (!options.cullOutsideView) continue;
     if (o.type == Object::Type::Sphere) {
@@ -535,7 +521,8 @@ void ShadePass::record(VkCommandBuffer cmd, const Scene& scene, double time, con
             [&](uint32_t a, uint32_t b) { return distance[a] != distance[b] ? distance[a] > distance[b] : a < b; });
   vkCmdBindIndexBuffer(cmd, sceneGpu.indices(), 0, VK_INDEX_TYPE_UINT32);  // (the objects' draws are indexed: shade.vert)
   const Program* bound = nullptr;
-  auto drawWith = [&](const Program& program, const Object& o, uint32_t i, const SphereLod& lod, const DrawCasters& casters) {
+  auto drawWith = [&](const Program& program, const glm::mat4& model, const Object& o, uint32_t i, const SphereLod& lod,
+                      const DrawCasters& casters) {
     if (bound != &program) {
       bound = &program;
       bindProgram(ctx_, cmd, *bound,
@@ -546,7 +533,7 @@ void ShadePass::record(VkCommandBuffer cmd, const Scene& scene, double time, con
                   binds_);
     }
     pushConstants(cmd, *bound,
-                  gpu::DrawPush{objectTransform(o, time), o.material, lod.segments, i, casters.list, casters.ends});
+                  gpu::DrawPush{model, o.material, lod.segments, i, casters.list, casters.ends});
     vkCmdDrawIndexed(cmd, 3 * lod.range.triangleCount, 1, 3 * lod.range.firstTriangle, int32_t(lod.range.firstVertex), 0);
   };
   auto program = [&](uint64_t key) -> const Program& {
@@ -560,12 +547,23 @@ void ShadePass::record(VkCommandBuffer cmd, const Scene& scene, double time, con
     const uint32_t v = objectVariant(scene, options, i, inside);
     if (v & PRISM_VARIANT_OPAQUE_CASTERS) ++opaqueCasterDraws_;
     const bool sphere = o.type == Object::Type::Sphere;
-    const SphereLod lod = sphere ? sphereLodFor(scene, o, time, h, (v & PRISM_VARIANT_TEXTURED) != 0u) : SphereLod{0u, o.geometry};
+    // (A textured sphere's coordinates are its tessellation's; a double-sided or BLEND one shows
+    // its back faces, which the octagon has not.)
+    const uint32_t tessellated = PRISM_VARIANT_TEXTURED | PRISM_VARIANT_DOUBLE_SIDED | PRISM_VARIANT_INSIDE | PRISM_VARIANT_BLEND;
+    const bool silhouette = sphere && options.sphereSilhouettes && !(v & tessellated) && drawsSilhouette(scene, i, time, bounds_);
+    silhouetteSpheres_ += silhouette;
+    // The octagon is placed by its own matrix (silhouettePlacement) and drawn as a shape that is not
+    // a sphere's tessellation (no segments: shade.vert leaves its vertices where they are).
+    const SphereLod lod = silhouette ? SphereLod{0u, scene.geometry.sphereSilhouette}
+                          : sphere   ? sphereLodFor(scene, o, time, h, (v & PRISM_VARIANT_TEXTURED) != 0u)
+                                     : SphereLod{0u, o.geometry};
+    const glm::mat4 model = silhouette ? silhouettePlacement(scene.camera, o, time) : objectTransform(o, time);
     // Its shadow rays test only the objects that can shadow it (casters_), in each shadow rect only
     // those whose shadow can fall there (rectCasters_).
     if (!splits(scene, options, i, inside) || !shadowRects(scene, i, viewProj, w, h, balls_, rects_, &rectCasters_)) {
       // (Seen from inside, a convex object's far side lies between its inner surface and a light.)
-      drawWith(program(variantKey(v, o)), o, i, lod, drawCasters(scene, int(i) == inside || !options.cullShadowCasters ? ~0u : casters_.at(i)));
+      drawWith(program(variantKey(v, o)), model, o, i, lod,
+               drawCasters(scene, int(i) == inside || !options.cullShadowCasters ? ~0u : casters_.at(i)));
       return;
     }
     // With shadow rays inside the rects, then without them over the whole image: the second draw
@@ -573,10 +571,11 @@ void ShadePass::record(VkCommandBuffer cmd, const Scene& scene, double time, con
     // shade.vert) and the depth test (greater) leaves those pixels before they are shaded.
     for (size_t k = 0; k < rects_.size(); ++k) {
       vkCmdSetScissor(cmd, 0, 1, &rects_[k]);
-      drawWith(program(variantKey(v, o)), o, i, lod, drawCasters(scene, options.cullShadowCasters ? rectCasters_[k] & casters_.at(i) : ~0u));
+      drawWith(program(variantKey(v, o)), model, o, i, lod,
+               drawCasters(scene, options.cullShadowCasters ? rectCasters_[k] & casters_.at(i) : ~0u));
     }
     vkCmdSetScissor(cmd, 0, 1, &scissor);
-    drawWith(program(variantKey(variantOf(o, m, options, false, false), o)), o, i, lod, DrawCasters{});
+    drawWith(program(variantKey(variantOf(o, m, options, false, false), o)), model, o, i, lod, DrawCasters{});
   };
   for (uint32_t i : opaque) draw(i);
   // The sky: every pixel no opaque object covers (the depth is still the cleared far plane there).

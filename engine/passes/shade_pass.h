@@ -7,6 +7,7 @@
 
 #include "passes/hdr_target.h"
 #include "passes/sky_cache.h"
+#include "passes/sphere_lod.h"
 #include "scene/scene.h"
 #include "shared.h"
 #include "vk/barriers.h"
@@ -82,6 +83,10 @@ struct ShadingOptions {
   // An object whose bounds lie wholly outside the camera's view volume is not drawn (its draw
   // would make no fragment: outsideView). false: every object drawn (for comparison: the same image).
   bool cullOutsideView = true;
+  // A sphere that nothing else comes near is drawn as the octagon around its outline instead of a
+  // tessellation (drawsSilhouette; its pixels are the same: shaded on the analytic sphere, ordered
+  // the same by the depth test). false: always a tessellation (for comparison: the same image).
+  bool sphereSilhouettes = true;
 };
 const char* name(ShadingOptions::Fresnel v);
 const char* name(ShadingOptions::Mode v);
@@ -100,14 +105,6 @@ struct ProbeLighting {
   VkImageView sphereMap;  // SphereMapPass's map (read only when the options ask for it)
   VkSampler sphereSampler;
 };
-
-// The tessellation the shading pass draws sphere `o` with at `time`, seen by the scene's camera in
-// an image `height` pixels high: the coarsest of scene.geometry.sphereLods whose circumscribed
-// polygon lies at most PRISM_SPHERE_LOD_PIXELS in front of the sphere on the screen (by
-// r (1/cos a - 1), at the sphere's point nearest the camera), the finest with the camera inside it
-// or with `finest` (textured materials: their texture coordinates are the polygon's). Without
-// LODs (a scene not made by the loader), the object's own range at PRISM_SPHERE_SEGMENTS.
-SphereLod sphereLodFor(const Scene& scene, const Object& o, double time, uint32_t height, bool finest = false);
 
 // Which objects can receive a shadow at `time` (one flag per object, in the scene's order): those
 // with another object's bounds within reach of the rays from their own bounds to some light (the
@@ -185,6 +182,8 @@ class ShadePass {
   uint32_t opaqueCasterDraws() const { return opaqueCasterDraws_; }
   // How many of the last frame's objects were left undrawn, outside the view (cullOutsideView).
   uint32_t culledObjects() const { return culledObjects_; }
+  // How many of the last frame's spheres were drawn as their outline's octagon (sphereSilhouettes).
+  uint32_t silhouetteSpheres() const { return silhouetteSpheres_; }
   // Leaves the HDR target in `kHdrReadyState` for the tone mapper. prepare() must have seen `options`.
   // `sceneGpu`: the scene's buffers as updated for this frame (its bindings, its uniforms, from
   // which the sky is drawn: skyInputs, and its index buffer: the objects' draws are indexed).
@@ -222,8 +221,9 @@ class ShadePass {
   Shader fragmentUniform_, fragmentMapUniform_;  // the same with the objects a uniform block (uniformObjects)
   bool tracesShadowGrids_ = false;
   uint32_t opaqueCasterDraws_ = 0;
-  uint32_t culledObjects_ = 0;
+  uint32_t culledObjects_ = 0, silhouetteSpheres_ = 0;
   std::vector<uint8_t> culled_;  // per object, this frame: outside the view
+  std::vector<std::array<glm::vec3, 2>> bounds_;  // per object, this frame: objectBounds
   std::array<size_t, 3> madeFor_{};  // the objects, lights and materials of the scene the variants were made for
   std::map<uint64_t, Program> variants_;  // by variant and shape
   std::vector<VkRect2D> rects_;  // shadowRects' of the object being drawn

@@ -90,9 +90,14 @@ std::array<glm::vec3, 2> objectBounds(const Scene& scene, const Object& object, 
 
 glm::mat4 cameraView(const Camera& cam) { return glm::lookAt(cam.position, cam.target, cam.up); }
 
+std::array<float, 2> cameraDepthRange(const Camera& cam) {
+  return cam.orthographic ? std::array<float, 2>{cam.znear, cam.zfar} : std::array<float, 2>{0.05f, 1000.0f};
+}
+
 glm::mat4 cameraProjection(const Camera& cam, float aspect) {
-  glm::mat4 proj = cam.orthographic ? glm::orthoRH_ZO(-cam.ymag * aspect, cam.ymag * aspect, -cam.ymag, cam.ymag, cam.zfar, cam.znear)
-                                    : glm::perspectiveRH_ZO(glm::radians(cam.fovY), aspect, 1000.0f, 0.05f);
+  const auto [zn, zf] = cameraDepthRange(cam);
+  glm::mat4 proj = cam.orthographic ? glm::orthoRH_ZO(-cam.ymag * aspect, cam.ymag * aspect, -cam.ymag, cam.ymag, zf, zn)
+                                    : glm::perspectiveRH_ZO(glm::radians(cam.fovY), aspect, zf, zn);
   proj[1][1] *= -1.0f;
   return proj;
 }

@@ -28,6 +28,9 @@ Mesh makeUvSphere(uint32_t segments, uint32_t rings);
 Mesh makeBox();
 // A torus about the y axis: ring radius 1, tube radius `tube` (< 1), smooth normals,
 // counter-clockwise seen from outside.
+// An octagon around the unit circle's centre in z = 0 (vertices on the unit circle, half a side off
+// the axes), counter-clockwise seen from +z: a sphere's silhouette (silhouettePlacement).
+Mesh makeOctagon();
 Mesh makeTorus(float tube, uint32_t ringSegments, uint32_t tubeSegments);
 // The square [-1, 1]^2 in y = 0, both sides: normal +Y seen from above, -Y from below.
 Mesh makeQuad();
@@ -80,6 +83,9 @@ struct SceneGeometry {
   // The generated sphere's tessellations, finest first (PRISM_SPHERE_LODS; the first is every
   // sphere object's own range): empty without spheres.
   std::vector<SphereLod> sphereLods;
+  // With sphereLods: the octagon a sphere is drawn as where it is drawn as its silhouette
+  // (drawsSilhouette, silhouettePlacement).
+  GeometryRange sphereSilhouette;
 
   // `bvh` is the mesh's (buildBvh); the analytic shapes are traced without one.
   GeometryRange append(const Mesh& mesh, std::span<const gpu::GpuBvhNode> bvh = {});

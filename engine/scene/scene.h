@@ -264,6 +264,9 @@ glm::vec3 probePosition(const Scene& scene, double time);
 // product (viewProjection).
 glm::mat4 cameraView(const Camera& camera);
 glm::mat4 cameraProjection(const Camera& camera, float aspect);
+// The view's near and far planes' distances along its axis: an orthographic camera's znear and
+// zfar, 0.05 and 1000 for perspective (the glTF perspective camera's own range is not used).
+std::array<float, 2> cameraDepthRange(const Camera& camera);
 inline glm::mat4 viewProjection(const Camera& camera, float aspect) { return cameraProjection(camera, aspect) * cameraView(camera); }
 
 // World-space axis-aligned bounds {min, max} of an object at `time` (its shape's object-space

@@ -236,6 +236,7 @@ class Shapes {
       static_assert(PRISM_SPHERE_RINGS * 2 == PRISM_SPHERE_SEGMENTS && (PRISM_SPHERE_SEGMENTS >> (PRISM_SPHERE_LODS - 1)) >= 8);
       for (uint32_t lod = 0, segments = PRISM_SPHERE_SEGMENTS; lod < PRISM_SPHERE_LODS; ++lod, segments /= 2)
         g_.sphereLods.push_back({segments, g_.append(makeUvSphere(segments, segments / 2))});
+      g_.sphereSilhouette = g_.append(makeOctagon());
       slot = g_.sphereLods.front().range;
     }
     if (!slot) slot = g_.append(type == Object::Type::Box ? makeBox() : makeQuad());

@@ -29,6 +29,16 @@ Mesh makeUvSphere(uint32_t segments, uint32_t rings) {
   return m;
 }
 
+Mesh makeOctagon() {
+  Mesh m;
+  for (uint32_t k = 0; k < 8; ++k) {
+    const double a = M_PI * (double(k) + 0.5) / 4.0;
+    m.vertices.push_back(makeVertex(glm::vec3(float(std::cos(a)), float(std::sin(a)), 0.0f), glm::vec3(0.0f, 0.0f, 1.0f)));
+  }
+  for (uint32_t k = 1; k + 1 < 8; ++k) m.indices.insert(m.indices.end(), {0u, k, k + 1});  // counter-clockwise seen from +z
+  return m;
+}
+
 Mesh makeTorus(float tube, uint32_t ringSegments, uint32_t tubeSegments) {
   Mesh m;
   for (uint32_t i = 0; i <= ringSegments; ++i) {

@@ -26,8 +26,11 @@ case $case_name in
     "$prism" capture --frames 3 "${small[@]}" --tonemap pass --out "$work/pass.png" >"$work/pass.log"
     grep -q '^tone map: its own pass (--tonemap pass)' "$work/pass.log" && grep -q '^  tonemap ' "$work/pass.log" ||
       fail "--tonemap pass did not run the pass"
-    # The demo's six objects are all in view; its sharp levels are filtered whole unless asked.
-    grep -q '^objects: 6 of 6 drawn in the last frame (0 wholly outside the view)' "$work/log" || fail "no objects line"
+    # The demo's six objects are all in view, its three small spheres drawn as outlines; its sharp levels are filtered whole unless asked.
+    grep -q '^objects: 6 of 6 drawn in the last frame (0 wholly outside the view; 3 spheres as their outline)' "$work/log" || fail "no objects line"
+    "$prism" capture --frames 2 "${small[@]}" --no-sphere-outlines --out "$work/tessellated.png" >"$work/tessellated.log"
+    grep -q '^objects: 6 of 6 drawn in the last frame (0 wholly outside the view; 0 spheres as their outline)' "$work/tessellated.log" ||
+      fail "--no-sphere-outlines drew an outline"
     grep -q '^filter: every level whole every frame' "$work/log" || fail "the sharp levels were sliced by default"
     "$prism" capture --validate --frames 4 "${small[@]}" --filter-slices 3 --out "$work/sliced.png" >"$work/sliced.log"
     grep -q '^filter: levels 1, 2, 3: 2 of their 6 faces a frame' "$work/sliced.log" || fail "--filter-slices 3 did not slice levels 1-3"

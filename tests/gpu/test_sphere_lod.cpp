@@ -1,6 +1,6 @@
 // Shading-pass speed-ups that must change no pixel. The shading pass draws each sphere at the tessellation its size on the screen asks for
-// (sphereLodFor); the sphere is shaded analytically along the ray through each pixel's centre, so
-// the tessellation drawn changes no pixel where spheres do not meet: the image is the one the
+// (sphereLodFor), or as its outline's octagon where nothing comes near it (drawsSilhouette); the sphere is shaded analytically along the ray through each pixel's centre, so
+// the polygon drawn changes no pixel where spheres do not meet: the image is the one the
 // finest tessellation gives, to the bit.
 #include <algorithm>
 #include <array>
@@ -70,6 +70,55 @@ TEST_F(GpuTest, ASpheresTessellationChangesNoPixelOfIt) {
     images[k] = r.readHdr();
   }
   EXPECT_EQ(valuesApart(images), 0u) << "of " << images[0].pixels.size() << " channel values";
+}
+
+// A sphere that nothing else comes near is drawn as the octagon around its outline
+// (ShadingOptions::sphereSilhouettes, drawsSilhouette): the image is the one its tessellation
+// gives, to the bit, seen in perspective and orthographic, with shadow rects splitting the draws
+// (the spheres shadow the ground), a sphere sunk into a box and a BLEND sphere (both tessellated:
+// with the box ignored, its octagon shows the box in front of it, 111 values apart).
+TEST_F(GpuTest, SpheresDrawnAsTheirOutlinesChangeNoPixel) {
+  prism::Scene scene = prism::parseScene(R"({"camera": {"position": [0.5, 1.8, 6], "target": [0, 0.2, 0], "fovY": 45},
+      "environment": {"file": ")" + (prism::assetDirectory() / "env" / "rooitou_park_1k.hdr").string() + R"("},
+      "materials": {"glass": {"baseColor": [0.9, 1, 0.9], "roughness": 0, "ior": 1.5, "transmission": 1},
+                    "mirror": {"baseColor": [0.9, 0.9, 0.9], "metallic": 1, "roughness": 0},
+                    "red": {"baseColor": [0.8, 0.1, 0.05], "roughness": 0.4},
+                    "gold": {"baseColor": [1, 0.8, 0.3], "metallic": 1, "roughness": 0.3},
+                    "veil": {"baseColor": [0.2, 0.4, 0.9]},
+                    "grey": {"baseColor": [0.5, 0.5, 0.5], "roughness": 0.8}},
+      "objects": [{"type": "sphere", "center": [0, 0.5, 0], "radius": 0.8, "material": "glass", "hero": true},
+                  {"type": "sphere", "center": [1.9, 0.7, 0.6], "radius": 0.45, "material": "mirror"},
+                  {"type": "sphere", "center": [-1.7, 1.4, -0.4], "radius": 0.35, "material": "red"},
+                  {"type": "sphere", "center": [-1.6, -0.25, 1.2], "radius": 0.4, "material": "gold"},
+                  {"type": "box", "center": [-1.6, -0.8, 1.2], "halfExtents": [0.5, 0.3, 0.5], "material": "grey"},
+                  {"type": "sphere", "center": [1.4, 1.9, -1.5], "radius": 0.3, "material": "veil"},
+                  {"type": "box", "center": [0, -1.6, 0], "halfExtents": [6, 0.3, 6], "material": "grey"}],
+      "lights": [{"type": "directional", "direction": [-0.3, -1, -0.2], "intensity": 2}],
+      "probe": {"size": 32}})",
+                                         "test", ".");
+  prism::test::blendMaterial(scene, "veil", 0.5f);
+  for (bool orthographic : {false, true}) {
+    SCOPED_TRACE(orthographic ? "orthographic" : "perspective");
+    prism::Scene seen = scene;
+    seen.camera.orthographic = orthographic;
+    seen.camera.ymag = 2.2f;
+    prism::RenderSettings s;
+    s.width = 240;
+    s.height = 135;
+    s.shading.shadowTechnique = prism::ShadingOptions::ShadowTechnique::Rays;
+    std::array<uint32_t, 2> outlines{};
+    std::array<prism::ImageData, 2> images;
+    for (int k = 0; k < 2; ++k) {
+      s.shading.sphereSilhouettes = k == 0;
+      prism::Renderer r(*ctx, seen, s);
+      r.renderFrame(0.0, prism::TimingClock::Fenced);
+      images[k] = r.readHdr();
+      outlines[k] = r.silhouetteSpheres();
+    }
+    EXPECT_EQ(outlines[0], 3u);  // the glass, the mirror and the red sphere
+    EXPECT_EQ(outlines[1], 0u);
+    EXPECT_EQ(valuesApart(images), 0u) << "of " << images[0].pixels.size() << " channel values";
+  }
 }
 
 // Shadow rays only from objects something can shadow (ShadingOptions::cullShadowRays,

@@ -104,7 +104,7 @@ TEST_F(GeometryTest, EveryObjectTypeParses) {
   EXPECT_EQ(s.objects[4].geometry.firstTriangle, mesh.geometry.firstTriangle) << "one file is loaded once";
   EXPECT_EQ(prism::probePosition(s, 0.0), glm::vec3(0));
   // Geometry: the box (12), the square (4: two-sided), the triangle, the UV sphere at each of its
-  // tessellations (the finest its object's own).
+  // tessellations (the finest its object's own) and its outline's octagon (6).
   EXPECT_EQ(box.geometry.triangleCount, 12u);
   EXPECT_EQ(plane.geometry.triangleCount, 4u);
   uint32_t total = 0;
@@ -113,6 +113,8 @@ TEST_F(GeometryTest, EveryObjectTypeParses) {
     if (firsts.insert(o.geometry.firstTriangle).second) total += o.geometry.triangleCount;
   ASSERT_EQ(s.geometry.sphereLods.size(), size_t(PRISM_SPHERE_LODS));
   for (size_t k = 1; k < s.geometry.sphereLods.size(); ++k) total += s.geometry.sphereLods[k].range.triangleCount;
+  EXPECT_EQ(s.geometry.sphereSilhouette.triangleCount, 6u);
+  total += s.geometry.sphereSilhouette.triangleCount;
   EXPECT_EQ(total, s.geometry.triangles.size());
   EXPECT_EQ(s.geometry.nodes.size(), 1u) << "the one-triangle mesh has a one-leaf BVH; analytic shapes none";
 }

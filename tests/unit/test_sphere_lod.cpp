@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <limits>
 #include <random>
+#include <vector>
 
 #include "passes/shade_pass.h"
 #include "scene/scene.h"
@@ -94,6 +95,53 @@ TEST(SphereLod, InsideOrTexturedOrWithoutLodsTheFinest) {
   // A smaller image needs a coarser polygon no sooner than a larger one.
   const prism::Scene mid = sphereAt(12.0f, 1.0f);
   EXPECT_LE(prism::sphereLodFor(mid, mid.objects[0], 0.0, 180).segments, prism::sphereLodFor(mid, mid.objects[0], 0.0, 1440).segments);
+}
+
+// Which spheres may be drawn as the octagon around their outline (drawsSilhouette): only one whose
+// ball of PRISM_SILHOUETTE_SCALE r meets no other object's bounds, with a uniform scale, wholly
+// between the near and far planes.
+TEST(SphereSilhouette, OnlyASphereNothingElseComesNear) {
+  auto bounds = [](const prism::Scene& s) {
+    std::vector<std::array<glm::vec3, 2>> b;
+    for (const prism::Object& o : s.objects) b.push_back(prism::objectBounds(s, o, 0.0));
+    return b;
+  };
+  prism::Scene s = sphereAt(10.0f, 1.0f);  // the box's bounds [2.5, 3.5] x [-0.5, 0.5]^2: 1.5 from the centre
+  EXPECT_TRUE(prism::drawsSilhouette(s, 0, 0.0, bounds(s)));
+  EXPECT_FALSE(prism::drawsSilhouette(s, 1, 0.0, bounds(s)));  // (a box)
+  const float ball = float(PRISM_SILHOUETTE_SCALE);
+  s.objects[1].center.x = 0.5f + ball - 0.01f;  // the box's near face 0.01 inside the ball
+  EXPECT_FALSE(prism::drawsSilhouette(s, 0, 0.0, bounds(s)));
+  s.objects[1].center.x = 0.5f + ball * 1.002f;  // just beyond it (and the margin for rounding)
+  EXPECT_TRUE(prism::drawsSilhouette(s, 0, 0.0, bounds(s)));
+  EXPECT_FALSE(prism::drawsSilhouette(s, 0, 0.0, {}));  // no bounds given
+  prism::Scene squashed = s;
+  squashed.objects[0].scale = glm::vec3(1.0f, 0.5f, 1.0f);
+  EXPECT_FALSE(prism::drawsSilhouette(squashed, 0, 0.0, bounds(squashed)));
+  prism::Scene scaled = s;
+  scaled.objects[0].scale = glm::vec3(0.5f);  // uniform: still a sphere
+  EXPECT_TRUE(prism::drawsSilhouette(scaled, 0, 0.0, bounds(scaled)));
+  // The camera within the ball, or the ball across the near plane or behind the camera.
+  for (float z : {1.05f, 0.05f + 0.99f * ball, -5.0f}) {
+    prism::Scene near = s;
+    near.camera.position.z = z;
+    near.camera.target = glm::vec3(0.0f, 0.0f, z < 0.0f ? -10.0f : 0.0f);  // (behind: looking away)
+    EXPECT_FALSE(prism::drawsSilhouette(near, 0, 0.0, bounds(near))) << z;
+  }
+  prism::Scene ahead = s;
+  ahead.camera.position.z = 0.06f + ball * 1.01f;  // the ball just beyond the near plane (0.05)
+  EXPECT_TRUE(prism::drawsSilhouette(ahead, 0, 0.0, bounds(ahead)));
+  // Beyond the far plane of an orthographic camera.
+  prism::Scene ortho = s;
+  ortho.camera.orthographic = true;
+  ortho.camera.zfar = 10.5f;
+  EXPECT_FALSE(prism::drawsSilhouette(ortho, 0, 0.0, bounds(ortho)));
+  ortho.camera.zfar = 12.0f;
+  EXPECT_TRUE(prism::drawsSilhouette(ortho, 0, 0.0, bounds(ortho)));
+  // Bounds that are not finite are near.
+  std::vector<std::array<glm::vec3, 2>> b = bounds(s);
+  b[1][0].x = std::numeric_limits<float>::quiet_NaN();
+  EXPECT_FALSE(prism::drawsSilhouette(s, 0, 0.0, b));
 }
 
 // Which objects can receive a shadow (shadowReceivers): conservative, checked by brute force on
