@@ -70,7 +70,7 @@ std::vector<ObjectBenchRow> runObjectBench(const ObjectBenchOptions& options) {
   // every renderer of every scene in turn: this host has slow spells of seconds, and scenes timed one
   // after another put a spell on one of them (the 128-object shading pass moved between 10 and
   // 18 ms from run to run so); in rounds each spell falls on all of them, and the ratios to 8
-  // objects are taken within a round (their median over the rounds: ObjectBenchRow::perEight).
+  // objects are taken within a round (their median over the rounds: ObjectBenchRow::renderPerEight, shadePerEight).
   struct Sweep {
     uint32_t objects = 0;
     Scene scene;
