@@ -40,7 +40,7 @@ prism_layer(passes
   DEPS prism::vk prism::scene prism::io prism::reference)
 add_dependencies(prism_passes prism_shaders)
 prism_layer(frame
-  SOURCES frame/renderer.cpp frame/frame_plan.cpp frame/clock_check.cpp frame/profile.cpp frame/probe_file.cpp
+  SOURCES frame/renderer.cpp frame/probe_history.cpp frame/frame_plan.cpp frame/clock_check.cpp frame/profile.cpp frame/probe_file.cpp
   DEPS prism::passes PRIVATE_DEPS nlohmann_json::nlohmann_json)
 
 # Everything headless, for the tools and the tests.

@@ -25,6 +25,12 @@ using uint = std::uint32_t;
 #define PRISM_PROBE_ONE_PASS 0u
 #define PRISM_PROBE_TRACE 1u
 #define PRISM_PROBE_SHADE_ROWS 2u
+#define PRISM_PROBE_CLASSIFY 3u  // instead of the rays, where only some things moved: the rows with a texel that may show them, listed (from what each holds)
+// The probe render kept where nothing it depends on moved (ProbePush.changes, ProbeChanges): at
+// most this many spheres, each bounding an object where it was at the last render and where it is
+// now; ProbePush.changes = PRISM_PROBE_ALL_CHANGED renders every texel.
+#define PRISM_PROBE_CHANGES 16u
+#define PRISM_PROBE_ALL_CHANGED 0xFFFFFFFFu
 #define PRISM_MIP_GROUP 8
 #define PRISM_TONEMAP_GROUP 8
 #define PRISM_TEST_GROUP 64
@@ -98,6 +104,7 @@ using uint = std::uint32_t;
 #define PRISM_BIND_PROBE_ROWS 34   // ProbeRows: the probe render's rows of texels whose rays hit something (storage buffer; its head the second dispatch's indirect arguments)
 #define PRISM_BIND_PROBE_TILES 35  // the objects each tile of the probe's faces may see (storage buffer, rewritten with the probe's state; ProbeTiles below)
 #define PRISM_BIND_SHADOW_GRIDS 36  // the objects each cell of a directional light's grid may shadow (storage buffer, rewritten each frame; shadow grids below)
+#define PRISM_BIND_PROBE_CHANGES 37  // ProbeChanges: the bounds of what moved in the probe's view since its last render (uniform buffer)
 
 // Prefilter methods (prefilter.comp's specialization constant 0).
 #define PRISM_PREFILTER_MIRROR 0u      // level 0: one fetch per texel, no filtering
@@ -357,6 +364,13 @@ struct ProbePush {
   uint faceSize;   // texels
   uint firstFace;  // the faces rendered: firstFace .. firstFace + faceCount - 1
   uint faceCount;
+  uint changes;    // the spheres of ProbeChanges in use, or PRISM_PROBE_ALL_CHANGED (every texel rendered)
+};
+
+// What moved in the probe's view since the texels it holds were rendered (PRISM_BIND_PROBE_CHANGES):
+// each sphere (xyz centre, w radius) bounds one object where it was then and where it is now.
+struct ProbeChanges {
+  vec4 spheres[PRISM_PROBE_CHANGES];
 };
 
 struct MipPush {
@@ -550,7 +564,8 @@ static_assert(sizeof(FrameUniforms) == 320 && offsetof(FrameUniforms, invViewPro
               offsetof(FrameUniforms, view) == 192 && offsetof(FrameUniforms, boxMin) == 256 &&
               offsetof(FrameUniforms, boxMax) == 272 && offsetof(FrameUniforms, shapeEnds) == 288 &&
               offsetof(FrameUniforms, display) == 304);
-static_assert(sizeof(ProbePush) == 12 && offsetof(ProbePush, faceCount) == 8);
+static_assert(sizeof(ProbePush) == 16 && offsetof(ProbePush, faceCount) == 8 && offsetof(ProbePush, changes) == 12);
+static_assert(sizeof(ProbeChanges) == 16 * PRISM_PROBE_CHANGES);
 static_assert(sizeof(MipPush) == 8);
 static_assert(sizeof(DrawPush) == 84 && offsetof(DrawPush, material) == 64 && offsetof(DrawPush, object) == 72 &&
               offsetof(DrawPush, casterEnds) == 80);

@@ -73,6 +73,7 @@ CaptureReport runCapture(const CaptureOptions& options) {
       report.objects = std::to_string(scene.objects.size() - renderer.culledObjects()) + " of " + std::to_string(scene.objects.size()) +
                        " drawn in the last frame (" + std::to_string(renderer.culledObjects()) + " wholly outside the view; " +
                        std::to_string(renderer.silhouetteSpheres()) + " spheres as their outline)";
+    if (!options.render.reference && renderer.plan().probe) report.probe = describeProbeRender(renderer);
     renderer.checkLoopBudgets();  // (writes nothing where a pass left pixels wrong)
     ImageData image = dropAlpha(format == ImageFormat::Png ? display : hdr);
     ImageData referenceImage;
@@ -157,6 +158,7 @@ std::string formatReport(const CaptureReport& r) {
   if (!r.sky.empty()) s << "sky: " << r.sky << "\n";
   if (!r.filter.empty()) s << "filter: " << r.filter << "\n";
   if (!r.objects.empty()) s << "objects: " << r.objects << "\n";
+  if (!r.probe.empty()) s << "probe render: " << r.probe << "\n";
   std::snprintf(line, sizeof line, "  %-14s %10s %14s\n", "pass", "ms", "ms(timestamps)");
   s << line;
   double total = 0.0;
@@ -199,6 +201,19 @@ std::string describeSky(const Renderer& renderer, uint32_t frames) {
   if (sky.copies() == 0) return "drawn every frame (the camera never held still)";
   return "copied in on " + std::to_string(sky.copies()) + " of " + std::to_string(frames) + " frames, drawn once on " +
          std::to_string(sky.fills()) + " of them (a still camera; --sky drawn draws it every frame)";
+}
+
+std::string describeProbeRender(Renderer& renderer) {
+  if (renderer.probe().phases() != ProbePass::Phases::TraceThenShadeHits)
+    return "every texel in one dispatch (the rays walk the top level)";
+  const uint32_t shaded = renderer.probeShadedRows(), rows = renderer.probe().rows();
+  const int moved = renderer.probeChangedObjects();
+  const std::string counts = "the last rendered " + std::to_string(shaded) + " of " + std::to_string(rows) + " rows of texels";
+  if (moved < 0)
+    return counts + ", every row with a hit (" +
+           (renderer.settings().probeKeepsTexels ? "the first render, or what every texel depends on changed" : "--every-probe-texel") + ")";
+  return counts + ", those that " + std::to_string(moved) + " moved object" + (moved == 1 ? "" : "s") +
+         " may change; the others kept what they held (--every-probe-texel renders every row with a hit)";
 }
 
 std::string describeFilter(const Renderer& renderer) {

@@ -40,6 +40,7 @@ struct CaptureReport {
   std::string sky;         // on how many frames the sky was copied in (describeSky)
   std::string filter;      // how the sharp levels are filtered (describeFilter)
   std::string objects;     // how many objects the last frame drew, and left out outside the view
+  std::string probe;       // what the last probe render rendered again (Renderer::probeChangedObjects, ProbePass::shadedRows)
   uint32_t frames = 0, timedFrames = 0;
   std::vector<PassTiming> medianPasses;  // median over the timed frames (the first is warm-up)
   double medianCpuFrameMs = 0.0;
@@ -60,6 +61,8 @@ std::string describeTonemap(const Scene& scene, const CaptureOptions& options, c
 std::string describeSky(const Renderer& renderer, uint32_t frames);
 // How the sharp prefiltered levels are filtered: whole every frame, or a slice of their faces a frame (Renderer::filterSlices).
 std::string describeFilter(const Renderer& renderer);
+// What the last probe render shaded: its rows with a hit, all of them or those that what moved may change.
+std::string describeProbeRender(Renderer& renderer);
 // How a renderer's shading pass shadows the scene's lights, in words (with Auto, why).
 std::string describeShadows(const Scene& scene, const RenderSettings& requested, const Renderer& renderer);
 

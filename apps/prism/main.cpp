@@ -87,6 +87,11 @@ int main(int argc, char** argv) {
   cap->add_flag("--no-probe-tiles", noProbeTiles,
                 "the probe's rays walk the top level over the objects (or test each) instead of their tile's objects (the same image; for comparison)")
       ->each([&capture](const std::string&) { capture.render.probeTiles = false; });
+  bool everyProbeTexel = false;
+  cap->add_flag("--every-probe-texel", everyProbeTexel,
+                "the probe render renders every texel every frame, also where nothing its rays meet has moved since the last "
+                "(the same cube; for comparison)")
+      ->each([&capture](const std::string&) { capture.render.probeKeepsTexels = false; });
   bool noSphereOutlines = false;
   cap->add_flag("--no-sphere-outlines", noSphereOutlines,
                 "every sphere drawn as a tessellation, also where nothing else comes near it and the octagon around its outline "

@@ -135,7 +135,7 @@ std::vector<Renderer::Step> Renderer::makeSteps() {
   }
   using G = Step::Group;
   steps.push_back({"probe render", compute, [this](VkCommandBuffer cmd) {
-                     if (work_.faceCount == 6) probe_.recordRender(cmd, sceneGpu_.probeBinds());
+                     if (work_.faceCount == 6) probe_.recordRender(cmd, sceneGpu_.probeBinds(), probeChanges_);
                      else probe_.recordSlice(cmd, sceneGpu_.probeBinds(), work_.firstFace, work_.faceCount, work_.filter);
                    }, G::Render});
   steps.push_back({"probe mips", compute, [this](VkCommandBuffer cmd) { probe_.recordMips(cmd); }, G::Filter});
@@ -246,6 +246,15 @@ FrameTiming Renderer::renderFrame(double time, TimingClock clock) {
   sceneGpu_.update(scene_, time, view, proj, cam.position, glm::vec2(settings_.width, settings_.height), probe_.faceSize(), prefilter_.levels(), publishedTime_, inside);
   // The probe's own view of the scene: rewritten when a cycle (or a whole update) starts.
   if (work_.render && (work_.firstFace == 0 || work_.faceCount == 6)) sceneGpu_.updateProbeState(scene_, work_.captureTime);
+  // What moved since the probe's last whole render (the probe render then renders only what it may
+  // change); a slice of the faces renders them whole, and the next whole render everything.
+  if (work_.render && work_.faceCount == 6) {
+    probeChanges_ = probeHistory_.changesFor(scene_, work_.captureTime, sceneGpu_);
+    if (!settings_.probeKeepsTexels || !probe_.keepsTexels()) probeChanges_.reset();
+  } else if (work_.render) {
+    probeHistory_.forget();
+    probeChanges_.reset();
+  }
   if (shadowMaps_) shadowMaps_->update(scene_, time);  // where the lights' views lie this frame
   shade_.prepare(scene_, settings_.shading, inside, time);  // new pipeline variants only when the options changed
 

@@ -10,6 +10,7 @@
 
 #include "base/host_image.h"
 #include "frame/frame_plan.h"
+#include "frame/probe_history.h"
 #include "passes/bright_split_pass.h"
 #include "passes/irradiance_pass.h"
 #include "passes/prefilter_pass.h"
@@ -92,6 +93,10 @@ struct RenderSettings {
   // The probe's rays test only the objects their tile of the face may see (probe_tiles.h; the same
   // image), where the scene has few enough objects (probeUsesTiles); off: the top level or the list.
   bool probeTiles = true;
+  // The probe render renders again only the texels whose ray or shadow rays meet something that
+  // moved since its last render (ProbeHistory; the rays-first phases: ProbePass::recordRender), the
+  // others keep what they hold (the same cube to the bit); off: every texel every frame.
+  bool probeKeepsTexels = true;
   // The sharp levels' faces filtered over this many frames (ProbeSettings::filterSlices: 1, 2, 3
   // or 6); 0: the scene's.
   uint32_t filterSlices = 0;
@@ -133,6 +138,11 @@ class Renderer {
   // reference renders such a frame again in more slices instead.
   void checkLoopBudgets();
   const ProbePass& probe() const { return probe_; }
+  // The last probe render: how many moved objects it rendered again around (ProbeHistory), or -1
+  // where it rendered every texel (the first, a slice, the probe or a material changed, the option off).
+  int probeChangedObjects() const { return probeChanges_ ? int(probeChanges_->size()) : -1; }
+  // The rows of texels the last probe render shaded (ProbePass::shadedRows: a read-back), of ProbePass::rows().
+  uint32_t probeShadedRows() { return probe_.shadedRows(runner_); }
   // How many of the last frame's shading-pass draws stop their shadow rays at the first hit, and
   // whether the probe render's shadow rays do (ShadingOptions::opaqueShadowHits).
   uint32_t opaqueCasterDraws() const { return shade_.opaqueCasterDraws(); }
@@ -219,6 +229,8 @@ class Renderer {
   std::vector<double> wall_, wallStart_;  // per-pass host times of the frame being timed
   std::vector<uint64_t> ticks_;           // its timestamp read-back
   std::vector<float> probeInputs_, lastProbeInputs_;
+  ProbeHistory probeHistory_;  // what moved since the probe's last whole render
+  std::optional<std::span<const glm::vec4>> probeChanges_;  // this frame's (nullopt: every texel)
   bool probeValid_ = false;
   ProbeWork work_;               // this frame's
   uint32_t slice_ = 0;           // TimeSliced: the next slice of the cycle

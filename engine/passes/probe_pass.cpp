@@ -11,6 +11,9 @@
 namespace prism {
 
 namespace {
+// Level 0 where the first dispatch may read what it holds (PRISM_PROBE_CLASSIFY) as well as write.
+constexpr ImageState kStorageReadWrite{VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                                       VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, VK_IMAGE_LAYOUT_GENERAL};
 Program probeProgram(const Context& ctx, const Shader& shader, const TraceFeatures& features, uint32_t phase) {
   std::vector<uint32_t> constants = features.constants();
   constants[0] = phase;  // (probe_render.glsl's kProbePhase)
@@ -36,11 +39,15 @@ ProbePass::ProbePass(const Context& ctx, uint32_t faceSize, uint32_t levels, con
   const bool split = phases_ == Phases::TraceThenShadeHits;
   render_ = probeProgram(ctx, shader, features, split ? PRISM_PROBE_TRACE : PRISM_PROBE_ONE_PASS);
   if (split) shadeRows_ = probeProgram(ctx, shader, features, PRISM_PROBE_SHADE_ROWS);
+  // Where only some things moved: the rows whose texels may show them, from what each holds.
+  if (split) classify_ = probeProgram(ctx, shader, features, PRISM_PROBE_CLASSIFY);
   // (the head, the list, a flag a row; with OnePass only bound: the shader declares it)
   rows_ = createBuffer(ctx, split ? 16 + 8 * rowCount(faceSize) : 32,
                        VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT |
                            VK_BUFFER_USAGE_TRANSFER_SRC_BIT,
                        MemoryUse::Device);
+  changes_ = createBuffer(ctx, sizeof(gpu::ProbeChanges), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, MemoryUse::Upload);
+  std::memset(changes_.mapped, 0, sizeof(gpu::ProbeChanges));
   if (faceSize > ctx.limits().maxImageDimensionCube)
     throw Error("probe size " + std::to_string(faceSize) + " exceeds the device's maxImageDimensionCube (" +
                 std::to_string(ctx.limits().maxImageDimensionCube) + ")");
@@ -56,20 +63,38 @@ ProbePass::ProbePass(const Context& ctx, uint32_t faceSize, uint32_t levels, con
   sampler_ = createSampler(ctx, {});
 }
 
-void ProbePass::recordRender(VkCommandBuffer cmd, std::span<const Bind> scene) {
-  // The previous frame's fragment reads must finish before the rewrite; the old contents are
-  // discarded (UNDEFINED), all levels are rewritten this frame.
-  ImageState previous{kReadyState.stage, VK_ACCESS_2_NONE, VK_IMAGE_LAYOUT_UNDEFINED};
-  pipelineBarrier(cmd, {}, {imageBarrier(cube_.image, previous, state::computeWrite)});
-  dispatch(cmd, scene, 0, 6);
+void ProbePass::recordRender(VkCommandBuffer cmd, std::span<const Bind> scene, std::optional<std::span<const glm::vec4>> changed) {
+  if (changed && changed->size() > PRISM_PROBE_CHANGES)
+    throw Error("ProbePass::recordRender: " + std::to_string(changed->size()) + " changed bounds, at most " +
+                std::to_string(PRISM_PROBE_CHANGES));
+  const bool keep = changed && keepsTexels();
+  if (keep) {
+    // (No render is in flight: the frame before this one has been waited for.)
+    std::memcpy(changes_.mapped, changed->data(), changed->size_bytes());
+    // Level 0 keeps its texels (its storage layout from the read one); the previous frame's
+    // fragment and compute reads finish before the rewrite. The other levels are rebuilt.
+    pipelineBarrier(cmd, {}, {imageBarrier(cube_.image, kReadyState, kStorageReadWrite, {0, 1})});
+    if (levels() > 1) {
+      const ImageState discard{kReadyState.stage, VK_ACCESS_2_NONE, VK_IMAGE_LAYOUT_UNDEFINED};
+      pipelineBarrier(cmd, {}, {imageBarrier(cube_.image, discard, state::computeWrite, {1, levels() - 1})});
+    }
+  } else {
+    // The previous frame's fragment reads must finish before the rewrite; the old contents are
+    // discarded (UNDEFINED), all levels are rewritten this frame.
+    ImageState previous{kReadyState.stage, VK_ACCESS_2_NONE, VK_IMAGE_LAYOUT_UNDEFINED};
+    pipelineBarrier(cmd, {}, {imageBarrier(cube_.image, previous, state::computeWrite)});
+  }
+  dispatch(cmd, scene, 0, 6, keep ? uint32_t(changed->size()) : PRISM_PROBE_ALL_CHANGED);
+  renderedWhole_ = true;
 }
 
-void ProbePass::dispatch(VkCommandBuffer cmd, std::span<const Bind> scene, uint32_t firstFace, uint32_t faceCount) {
+void ProbePass::dispatch(VkCommandBuffer cmd, std::span<const Bind> scene, uint32_t firstFace, uint32_t faceCount, uint32_t changes) {
   const uint32_t n = faceSize();
-  const gpu::ProbePush push{n, firstFace, faceCount};
-  const Bind target = Bind::storage(PRISM_BIND_TARGET, cube_.mipViews[0]), rows = Bind::buf(PRISM_BIND_PROBE_ROWS, rows_.buffer);
+  const gpu::ProbePush push{n, firstFace, faceCount, changes};
+  const Bind target = Bind::storage(PRISM_BIND_TARGET, cube_.mipViews[0]), rows = Bind::buf(PRISM_BIND_PROBE_ROWS, rows_.buffer),
+             moved = Bind::buf(PRISM_BIND_PROBE_CHANGES, changes_.buffer);
   if (phases_ == Phases::OnePass) {
-    bindProgram(ctx_, cmd, render_, {target, rows}, scene);
+    bindProgram(ctx_, cmd, render_, {target, rows, moved}, scene);
     pushConstants(cmd, render_, push);
     vkCmdDispatch(cmd, groupCount(n, PRISM_PROBE_GROUP), groupCount(n, PRISM_PROBE_GROUP), faceCount);
     return;
@@ -84,15 +109,20 @@ void ProbePass::dispatch(VkCommandBuffer cmd, std::span<const Bind> scene, uint3
   vkCmdUpdateBuffer(cmd, rows_.buffer, 0, sizeof head, head);
   vkCmdFillBuffer(cmd, rows_.buffer, 16 + 4 * rowCount(n), 4 * rowCount(n), 0u);  // no row listed yet
   pipelineBarrier(cmd, {bufferBarrier(rows_.buffer, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT, compute, readWrite)}, {});
-  bindProgram(ctx_, cmd, render_, {target, rows}, scene);
-  pushConstants(cmd, render_, push);
+  // Every texel's ray, its misses written and its rows with a hit listed; or, where only some
+  // things moved, the rows with a texel that may show them, from what each texel holds (its hit
+  // distance), the others kept.
+  const Program& first = changes == PRISM_PROBE_ALL_CHANGED ? render_ : classify_;
+  bindProgram(ctx_, cmd, first, {target, rows, moved}, scene);
+  pushConstants(cmd, first, push);
   vkCmdDispatch(cmd, groupCount(n, PRISM_PROBE_GROUP), groupCount(n, PRISM_PROBE_GROUP), faceCount);
-  // The rows' texels are written again by the second dispatch (their misses too: the same values).
+  // The rows' texels are written (again) by the second dispatch (their misses too: the same values),
+  // after the first's writes or reads.
   pipelineBarrier(cmd,
                   {bufferBarrier(rows_.buffer, compute, readWrite, compute | VK_PIPELINE_STAGE_2_DRAW_INDIRECT_BIT,
                                  VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_INDIRECT_COMMAND_READ_BIT)},
-                  {imageBarrier(cube_.image, state::computeWrite, state::computeWrite, {0, 1})});
-  bindProgram(ctx_, cmd, shadeRows_, {target, rows}, scene);
+                  {imageBarrier(cube_.image, kStorageReadWrite, state::computeWrite, {0, 1})});
+  bindProgram(ctx_, cmd, shadeRows_, {target, rows, moved}, scene);
   pushConstants(cmd, shadeRows_, push);
   vkCmdDispatchIndirect(cmd, rows_.buffer, 0);
 }
@@ -104,6 +134,7 @@ void ProbePass::recordSlice(VkCommandBuffer cmd, std::span<const Bind> scene, ui
   // other faces hold older slices of this cycle or the previous cycle's.
   pipelineBarrier(cmd, {}, {imageBarrier(cube_.image, kReadyState, state::computeWrite, {0, 1})});
   dispatch(cmd, scene, firstFace, faceCount);
+  renderedWhole_ = false;  // (its faces now show different times)
   if (!complete) {
     pipelineBarrier(cmd, {}, {imageBarrier(cube_.image, state::computeWrite, kReadyState, {0, 1})});
     return;
@@ -122,6 +153,7 @@ uint32_t ProbePass::shadedRows(CommandRunner& runner) const {
   return rows;
 }
 
+uint32_t ProbePass::rows() const { return uint32_t(rowCount(faceSize())); }
 void ProbePass::recordMips(VkCommandBuffer cmd) { mips_.record(cmd, cube_, kReadyState); }
 
 }  // namespace prism

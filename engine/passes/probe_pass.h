@@ -2,6 +2,11 @@
 // position, a second pass builds the mip chain one level at a time (all faces per dispatch).
 // After recordMips() the cube is ready to sample in fragment shaders.
 #pragma once
+#include <optional>
+#include <span>
+
+#include <glm/glm.hpp>
+
 #include "passes/mip_chain.h"
 #include "shared.h"
 #include "passes/trace_features.h"
@@ -30,8 +35,16 @@ class ProbePass {
   bool shadowGrids() const { return grids_; } // its shadow rays test their grid cell's (TraceFeatures::shadowGrids)
   bool opaqueShadowHits() const { return opaqueHits_; }  // its shadow rays stop at their first hit (TraceFeatures::opaqueShadowHits)
 
-  // Renders all six faces, discarding the cube's previous contents.
-  void recordRender(VkCommandBuffer cmd, std::span<const Bind> scene);
+  // Renders all six faces, discarding the cube's previous contents. With `changed` (spheres: xyz
+  // centre, w radius; at most PRISM_PROBE_CHANGES), only the texels whose ray or shadow rays meet
+  // one of them are rendered again, the others keep what they hold: for a cube last rendered whole
+  // (recordRender) from the same probe position, materials and lights, where the spheres bound
+  // every object that moved since then, both where it was and where it is (the caller's promise:
+  // ProbeHistory, frame/probe_history.h), the same cube to the bit. Only with TraceThenShadeHits;
+  // with OnePass, or before any whole render, every texel is rendered.
+  void recordRender(VkCommandBuffer cmd, std::span<const Bind> scene, std::optional<std::span<const glm::vec4>> changed = std::nullopt);
+  // Whether recordRender can keep texels (TraceThenShadeHits, and a whole render recorded before).
+  bool keepsTexels() const { return phases_ == Phases::TraceThenShadeHits && renderedWhole_; }
   // Renders faces [firstFace, firstFace + faceCount) of level 0 and keeps the others. With
   // `complete` the cube is left ready for recordMips() (this slice ends a cycle); otherwise the
   // slice's faces return to kReadyState (level 0 stays sampleable between slices).
@@ -41,6 +54,7 @@ class ProbePass {
   // The rows of texels the last render's second dispatch shaded (with TraceThenShadeHits; a
   // read-back, for tests and reports). 0 with OnePass.
   uint32_t shadedRows(CommandRunner& runner) const;
+  uint32_t rows() const;  // the cube's rows of PRISM_PROBE_GROUP texels, all six faces
   const Image& cube() const { return cube_; }
   VkSampler sampler() const { return sampler_; }
   uint32_t faceSize() const { return cube_.desc.width; }
@@ -58,9 +72,14 @@ class ProbePass {
   Program render_;     // OnePass: everything; else the rays alone (PRISM_PROBE_TRACE)
   Program shadeRows_;  // the rows with a hit (PRISM_PROBE_SHADE_ROWS), with TraceThenShadeHits
   Buffer rows_;        // their list (ProbeRowBlock), with TraceThenShadeHits
+  Buffer changes_;     // ProbeChanges: what moved since the last render (host-visible, rewritten per render)
+  Program classify_;   // the rows that may show what moved (PRISM_PROBE_CLASSIFY), with TraceThenShadeHits
+  bool renderedWhole_ = false;  // the last render of level 0 was recordRender (not a slice)
   MipChain mips_;
   // The render's dispatches over faces [firstFace, firstFace + faceCount), level 0 in the storage layout.
-  void dispatch(VkCommandBuffer cmd, std::span<const Bind> scene, uint32_t firstFace, uint32_t faceCount);
+  // `changes`: ProbePush.changes (PRISM_PROBE_ALL_CHANGED: every texel).
+  void dispatch(VkCommandBuffer cmd, std::span<const Bind> scene, uint32_t firstFace, uint32_t faceCount,
+                uint32_t changes = PRISM_PROBE_ALL_CHANGED);
 };
 
 }  // namespace prism

@@ -160,6 +160,9 @@ SceneGpu::SceneGpu(const Context& ctx, CommandRunner& runner, const Scene& scene
       env_(loadEnvironment(ctx, runner, scene.environment)),
       textures_(ctx, runner, scene),
       brdf_(ctx, runner) {
+  probeObjectData_.resize(scene.objects.size());
+  materialData_.resize(scene.materials.size());
+  materialTextureData_.resize(scene.materials.size());
   auto* lights = static_cast<gpu::GpuLight*>(lights_.mapped);
   for (size_t i = 0; i < scene.lights.size(); ++i) {
     const Light& l = scene.lights[i];
@@ -194,8 +197,8 @@ SceneGpu::SceneGpu(const Context& ctx, CommandRunner& runner, const Scene& scene
 }
 
 void SceneGpu::updateProbeState(const Scene& scene, double time) {
-  auto* objects = static_cast<gpu::GpuObject*>(probeObjects_.mapped);
-  for (size_t i = 0; i < scene.objects.size(); ++i) objects[i] = gpuObject(scene.objects[i], time);
+  for (size_t i = 0; i < scene.objects.size(); ++i) probeObjectData_[i] = gpuObject(scene.objects[i], time);
+  std::memcpy(probeObjects_.mapped, probeObjectData_.data(), probeObjectData_.size() * sizeof(gpu::GpuObject));
   writeTlas(scene, time, probeTlas_, probeTlasObjects_);
   gpu::FrameUniforms u = uniforms_;
   u.probe = glm::vec4(probePosition(scene, time), u.probe.w);
@@ -204,15 +207,15 @@ void SceneGpu::updateProbeState(const Scene& scene, double time) {
   u.env.y = float(time);
   u.counts.w = 0u;  // (the probe is never inside what it sees: the hero is left out of it)
   std::memcpy(probeFrame_.mapped, &u, sizeof(u));
+  probeUniforms_ = u;
 }
 
 void SceneGpu::update(const Scene& scene, double time, const glm::mat4& view, const glm::mat4& proj,
                       const glm::vec3& eye, glm::vec2 image, uint32_t probeSize, uint32_t probeLevels, double probeTime, int inside) {
   // Materials are rewritten each frame too (an interactive viewer edits them; a few hundred bytes).
-  auto* mats = static_cast<gpu::GpuMaterial*>(materials_.mapped);
   for (size_t i = 0; i < scene.materials.size(); ++i) {
     const Material& m = scene.materials[i];
-    mats[i] = {glm::vec4(m.baseColor, m.alpha), glm::vec4(m.metallic, m.roughness, m.ior, m.transmission),
+    materialData_[i] = {glm::vec4(m.baseColor, m.alpha), glm::vec4(m.metallic, m.roughness, m.ior, m.transmission),
                glm::vec4(m.emissive, 1.0f),
                glm::vec4(m.thickness, std::min(m.attenuationDistance, 3e38f), m.dispersion, float(uint32_t(m.alphaMode))),
                glm::vec4(m.attenuationColor, m.alphaCutoff), glm::vec4(m.specularColor, m.specular)};
@@ -220,13 +223,15 @@ void SceneGpu::update(const Scene& scene, double time, const glm::mat4& view, co
     for (size_t k = 0; k < textures.size(); ++k) {
       const TextureRef& t = *textures[k];
       const float param = k == PRISM_TEXTURE_NORMAL ? m.normalScale : k == PRISM_TEXTURE_OCCLUSION ? m.occlusionStrength : 1.0f;
-      static_cast<gpu::GpuMaterialTextures*>(materialTextures_.mapped)[i].textures[k] = {
+      materialTextureData_[i].textures[k] = {
           glm::uvec4(t.image >= 0 ? textures_.layer(t.image, Material::kSrgb[k]) + 1u : 0u, t.texCoord,
                      uint32_t(t.wrapS) | uint32_t(t.wrapT) << 2 | (t.magNearest ? 1u : 0u) << 4 | uint32_t(t.minFilter) << 5,
                      std::bit_cast<uint32_t>(param)),
           glm::vec4(t.transformS, 0.0f), glm::vec4(t.transformT, 0.0f)};
     }
   }
+  std::memcpy(materials_.mapped, materialData_.data(), materialData_.size() * sizeof(gpu::GpuMaterial));
+  std::memcpy(materialTextures_.mapped, materialTextureData_.data(), materialTextureData_.size() * sizeof(gpu::GpuMaterialTextures));
   auto* objects = static_cast<gpu::GpuObject*>(objects_.mapped);
   for (size_t i = 0; i < scene.objects.size(); ++i) objects[i] = gpuObject(scene.objects[i], time);
   writeTlas(scene, time, tlas_, tlasObjects_);

@@ -4,6 +4,7 @@
 #pragma once
 #include <array>
 #include <optional>
+#include <vector>
 
 #include "io/image_io.h"
 #include "passes/brdf_table.h"
@@ -58,6 +59,14 @@ class SceneGpu {
   // cycle at its first frame's time), its tiles' objects included: probeBinds() read it. Call after update().
   void updateProbeState(const Scene& scene, double time);
   std::span<const Bind> probeBinds() const { return probeBinds_; }
+  // What the probe render reads that a frame may rewrite (frame/probe_history.h compares them from
+  // one render to the next): the objects and uniforms updateProbeState wrote, and the materials
+  // with their textures' table that update() wrote (an interactive viewer edits them).
+  // (Host copies: the mapped buffers may be write-combined, slow to read.)
+  std::span<const gpu::GpuObject> probeObjects() const { return probeObjectData_; }
+  const gpu::FrameUniforms& probeUniforms() const { return probeUniforms_; }
+  std::span<const gpu::GpuMaterial> materials() const { return materialData_; }
+  std::span<const gpu::GpuMaterialTextures> materialTextures() const { return materialTextureData_; }
 
   // The bindings every scene-reading shader uses (frame, objects, materials, lights, environment,
   // vertices, triangles, BVH nodes, the textures, the BRDF table of the material model).
@@ -86,7 +95,10 @@ class SceneGpu {
   EnvironmentMap env_;
   MaterialTextures textures_;
   BrdfTable brdf_;
-  gpu::FrameUniforms uniforms_{};
+  gpu::FrameUniforms uniforms_{}, probeUniforms_{};
+  std::vector<gpu::GpuObject> probeObjectData_;
+  std::vector<gpu::GpuMaterial> materialData_;
+  std::vector<gpu::GpuMaterialTextures> materialTextureData_;
   std::array<Bind, 16> binds_;
   std::array<Bind, 17> probeBinds_;
 };

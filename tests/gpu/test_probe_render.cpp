@@ -19,7 +19,8 @@ using prism::test::GpuTest;
 
 namespace {
 
-// The probe's level 0, all six faces, after `frames` frames of 1/60 s from t = 0.25 s.
+// The probe's level 0, all six faces, after `frames` frames of 1/60 s from t = 0.25 s, every texel
+// rendered every frame (what the probe keeps where nothing moved: ProbeKeeps... below).
 std::vector<prism::ImageData> probeAfter(const prism::Context& ctx, prism::CommandRunner& runner, const prism::Scene& scene,
                                          prism::ProbePass::Phases phases, uint32_t frames, uint32_t* rows = nullptr,
                                          bool tiles = true, bool* tiled = nullptr) {
@@ -28,6 +29,7 @@ std::vector<prism::ImageData> probeAfter(const prism::Context& ctx, prism::Comma
   s.height = 36;
   s.probePhases = phases;
   s.probeTiles = tiles;
+  s.probeKeepsTexels = false;
   prism::Renderer r(ctx, scene, s);
   if (tiled) *tiled = r.probe().tiles();
   for (uint32_t i = 0; i < frames; ++i) r.renderFrame(0.25 + i / 60.0, prism::TimingClock::Timestamps);
@@ -165,6 +167,87 @@ TEST_F(GpuTest, ProbeRaysTestingTheirTilesObjectsGiveTheProbeOfEveryObject) {
       }
       EXPECT_EQ(differ, 0u);
       EXPECT_GT(hits, 0u);
+    }
+  }
+}
+
+namespace {
+// Six faces of level 0 of the probe of `r`, read back.
+std::vector<prism::ImageData> probeFaces(const prism::Context& ctx, prism::CommandRunner& runner, const prism::Renderer& r) {
+  std::vector<prism::ImageData> faces;
+  for (uint32_t face = 0; face < 6; ++face)
+    faces.push_back(prism::readbackImage(ctx, runner, r.probe().cube(), prism::ProbePass::kReadyState, 0, face));
+  return faces;
+}
+}  // namespace
+
+TEST_F(GpuTest, ProbeKeepsOnlyTexelsNothingThatMovedCanReachAndGivesTheWholeRendersCube) {
+  // The probe render renders again only the rows of texels whose ray or shadow rays may meet
+  // something that moved since its last render, told from each texel's hit distance then
+  // (frame/probe_history.h; RenderSettings::probeKeepsTexels): frame after frame, every texel of
+  // level 0, radiance and distance, is the same to the bit as where every texel is rendered every
+  // frame. On the dynamic demo (a directional light), the same with a point and a spot light, and
+  // a crowd with a BLEND veil (the rays go on through it: everything is rendered). The frames move
+  // the objects by a sixtieth of a second, then hold still (nothing is rendered again), then jump
+  // by 0.15 s (their bounds then and now apart), then by a second (what moved covers more than a
+  // quarter of the probe's view: everything is rendered).
+  prism::Scene dynamic = prism::test::shippedScenes().front().second;
+  prism::Scene lamps = dynamic;
+  prism::Light point;
+  point.type = prism::Light::Type::Point;
+  point.position = glm::vec3(0.5f, 2.5f, 0.8f);
+  point.intensity = 6.0f;
+  prism::Light spot = point;
+  spot.type = prism::Light::Type::Spot;
+  spot.position = glm::vec3(-2.0f, 3.0f, -1.0f);
+  spot.direction = glm::normalize(glm::vec3(0.6f, -1.0f, 0.3f));
+  spot.outerConeAngle = 0.9f;
+  lamps.lights = {point, spot};
+  struct Case {
+    std::string name;
+    prism::Scene scene;
+    bool keeps;  // some texels are kept
+  };
+  const std::vector<Case> cases = {{"dynamic", dynamic, true}, {"point and spot lights", lamps, true},
+                                   {"crowd with a veil", crowdAroundTheProbe(32), false}};
+  const std::vector<double> times = {0.25, 0.25 + 1.0 / 60, 0.25 + 2.0 / 60, 0.25 + 2.0 / 60, 0.43, 0.43 + 1.0 / 60, 1.45};
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.name);
+    ASSERT_EQ(c.scene.probe.update, prism::ProbeSettings::Update::EveryFrame);
+    prism::RenderSettings s;
+    s.width = 64;
+    s.height = 36;
+    prism::RenderSettings every = s;
+    every.probeKeepsTexels = false;
+    prism::Renderer keeping(*ctx, c.scene, s), whole(*ctx, c.scene, every);
+    ASSERT_EQ(keeping.probe().phases(), prism::ProbePass::Phases::TraceThenShadeHits);
+    uint32_t moving = 0;
+    for (const prism::Object& o : c.scene.objects) moving += !o.hero && (o.orbit || o.spin);
+    for (size_t f = 0; f < times.size(); ++f) {
+      SCOPED_TRACE("frame " + std::to_string(f));
+      keeping.renderFrame(times[f], prism::TimingClock::Timestamps);
+      whole.renderFrame(times[f], prism::TimingClock::Timestamps);
+      const auto a = probeFaces(*ctx, *runner, keeping), b = probeFaces(*ctx, *runner, whole);
+      size_t differ = 0;
+      for (uint32_t face = 0; face < 6; ++face) {
+        ASSERT_EQ(a[face].pixels.size(), b[face].pixels.size());
+        for (size_t i = 0; i < a[face].pixels.size(); ++i) differ += a[face].pixels[i] != b[face].pixels[i];
+      }
+      EXPECT_EQ(differ, 0u);
+      const uint32_t kept = keeping.probeShadedRows(), all = whole.probeShadedRows();
+      const bool jump = f + 1 == times.size();
+      if (f == 0 || jump) EXPECT_EQ(keeping.probeChangedObjects(), -1);
+      if (f == 0 || jump || !c.keeps) {  // the first render, a jump, or coverage: every row with a hit
+        EXPECT_EQ(kept, all);
+        continue;
+      }
+      const bool still = times[f] == times[f - 1];
+      EXPECT_EQ(keeping.probeChangedObjects(), still ? 0 : int(moving));
+      EXPECT_GT(all, 0u);
+      if (still)
+        EXPECT_EQ(kept, 0u);
+      else
+        EXPECT_LT(kept, all / 2);
     }
   }
 }
