@@ -41,15 +41,17 @@ double medianMs(CommandRunner& runner, uint32_t runs, Record record) {
   return median(ms);
 }
 
-// Median pass times of `renderer` over `runs` frames at `time` (after two untimed frames), by name.
-// Each renderer's pass medians over `runs` frames after two untimed ones, the renderers taking turns frame
-// by frame (the host's load falls on all alike).
+// Each renderer's pass medians over `runs` frames after two untimed ones, by name, the renderers
+// taking turns frame by frame (the host's load falls on all alike). The frames are a sixtieth of a
+// second apart, the last at `time`: the scene moves from one to the next as in a capture (a probe
+// render keeps what nothing that moved reaches: RenderSettings::probeKeepsTexels).
 std::vector<std::map<std::string, double>> passTimes(std::span<Renderer* const> renderers, uint32_t runs, double time) {
   std::vector<std::vector<FrameTiming>> frames(renderers.size());
   // Two untimed frames: the first compiles and touches; the second, a still camera's, draws the
   // sky that the later frames copy in (SkyCache).
   for (uint32_t i = 0; i < runs + 2; ++i)
-    for (size_t k = 0; k < renderers.size(); ++k) frames[k].push_back(renderers[k]->renderFrame(time, TimingClock::Fenced));
+    for (size_t k = 0; k < renderers.size(); ++k)
+      frames[k].push_back(renderers[k]->renderFrame(time - double(runs + 1 - i) / 60.0, TimingClock::Fenced));
   std::vector<std::map<std::string, double>> medians(renderers.size());
   for (size_t k = 0; k < renderers.size(); ++k)
     for (const PassTiming& p : medianPasses(frames[k], 2))
@@ -159,23 +161,27 @@ FloorBench runFloorBench(const FloorBenchOptions& options) {
   settings.width = bench.width = options.quick ? 320 : 1280;
   settings.height = bench.height = options.quick ? 180 : 720;
   const double time = 1.0;
-  std::map<std::string, double> passes, fused, skyDrawn, empty;
+  std::map<std::string, double> passes, fused, skyDrawn, everyTexel, empty;
   uint32_t levels = 0;
   {
     // The frame as `--tonemap pass` and an EXR capture run it, and as a PNG capture does, the tone
     // map fused into the shading pass; and that again with the sky drawn every frame, as a moving
     // camera has it (the demo's camera is still: its sky is copied in, ShadingOptions::keepStillSky).
-    RenderSettings fusing = settings, drawing = settings;
-    fusing.fuseTonemap = drawing.fuseTonemap = true;
+    // And fused with every texel of the probe rendered every frame (not only those that what
+    // moved may change).
+    RenderSettings fusing = settings, drawing = settings, every = settings;
+    fusing.fuseTonemap = drawing.fuseTonemap = every.fuseTonemap = true;
     drawing.shading.keepStillSky = false;
-    Renderer r(ctx, demo, settings), rf(ctx, demo, fusing), rd(ctx, demo, drawing);
+    every.probeKeepsTexels = false;
+    Renderer r(ctx, demo, settings), rf(ctx, demo, fusing), rd(ctx, demo, drawing), re(ctx, demo, every);
     bench.probeSize = r.probeSize();
     levels = mipCount(bench.probeSize);
-    Renderer* const all[] = {&r, &rf, &rd};
+    Renderer* const all[] = {&r, &rf, &rd, &re};
     const auto times = passTimes(all, options.runs, time);
     passes = times[0];
     fused = times[1];
     skyDrawn = times[2];
+    everyTexel = times[3];
   }
   {
     Scene sky = demo;  // nothing in it: the shading pass draws the sky alone
@@ -230,9 +236,13 @@ FloorBench runFloorBench(const FloorBenchOptions& options) {
   };
   bench.passes.push_back({"shade (tone map fused)", fused["shade"], "the sky alone (a cube sample a pixel)", empty["shade"]});
   bench.passes.push_back({"shade (moving camera)", skyDrawn["shade"], "the sky alone (a cube sample a pixel)", empty["shade"]});
+  bench.passes.push_back({"probe render (every texel)", everyTexel["probe render"],
+                          "a ray a texel against " + std::to_string(seen) + " spheres and a store",
+                          compute(1, cube, f.storeNs + f.rayNs.at(seen))});
   bench.frames = {{"the tone map in its own pass (an EXR capture or --tonemap pass)", sum(passes)},
                   {"the tone map fused into the shading pass (a PNG capture)", sum(fused)},
-                  {"fused, the sky drawn every frame (a moving camera's)", sum(skyDrawn)}};
+                  {"fused, the sky drawn every frame (a moving camera's)", sum(skyDrawn)},
+                  {"fused, every texel of the probe rendered every frame", sum(everyTexel)}};
   ctx.checkValidation("prism bench");
   return bench;
 }

@@ -94,6 +94,10 @@ std::vector<ObjectBenchRow> runObjectBench(const ObjectBenchOptions& options) {
     // the bench's camera is still, and a sky copied in (keepStillSky) leaves the smaller scenes'
     // shading pass to their few objects. The default renderer, the sky kept, runs beside it.
     settings.shading.keepStillSky = false;
+    // Every texel of the probe rendered every frame: the sweep measures what its rays cost against
+    // the objects' count, and its frames are at one time (a probe that keeps what nothing that
+    // moved reaches would render nothing again: RenderSettings::probeKeepsTexels).
+    settings.probeKeepsTexels = false;
     s.r = std::make_unique<Renderer>(ctx, s.scene, settings);
     RenderSettings keptSettings = settings;
     keptSettings.shading.keepStillSky = true;

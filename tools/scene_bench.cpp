@@ -155,8 +155,12 @@ std::vector<SceneBenchRow> runSceneBench(const SceneBenchOptions& options) {
       std::vector<FrameTiming> frames;
       // A time-sliced probe is timed over whole cycles (6 / k frames each).
       uint32_t frameCount = s.update == ProbeSettings::Update::TimeSliced ? 3 * (6 / s.facesPerFrame) : options.runs;
+      // The frames a sixtieth of a second apart, the last at `time` (the error's): the scene moves
+      // from one to the next as in a capture (the probe render keeps what nothing that moved
+      // reaches). A time-sliced probe's at `time` alone: every face of its cycles shows it.
       for (uint32_t i = 0; i <= frameCount; ++i) {
-        FrameTiming t = r.renderFrame(time, TimingClock::Fenced);
+        const double at = s.update == ProbeSettings::Update::TimeSliced ? time : time - double(frameCount - i) / 60.0;
+        FrameTiming t = r.renderFrame(at, TimingClock::Fenced);
         if (i > 0) frames.push_back(t);  // frame 0: pipeline compilation and first touches
       }
       SceneBenchRow row;
