@@ -204,16 +204,20 @@ std::string describeSky(const Renderer& renderer, uint32_t frames) {
 }
 
 std::string describeProbeRender(Renderer& renderer) {
+  const std::string kept = renderer.keptProbes() == 0 ? std::string()
+                           : "; on " + std::to_string(renderer.keptProbes()) +
+                                 " frames nothing it depends on had changed: neither rendered nor filtered";
   if (renderer.probe().phases() != ProbePass::Phases::TraceThenShadeHits)
-    return "every texel in one dispatch (the rays walk the top level)";
+    return "every texel in one dispatch (the rays walk the top level)" + kept;
   const uint32_t shaded = renderer.probeShadedRows(), rows = renderer.probe().rows();
   const int moved = renderer.probeChangedObjects();
-  const std::string counts = "the last rendered " + std::to_string(shaded) + " of " + std::to_string(rows) + " rows of texels";
+  const std::string counts = "its last render rendered " + std::to_string(shaded) + " of " + std::to_string(rows) + " rows of texels";
   if (moved < 0)
     return counts + ", every row with a hit (" +
-           (renderer.settings().probeKeepsTexels ? "the first render, or what every texel depends on changed" : "--every-probe-texel") + ")";
+           (renderer.settings().probeKeepsTexels ? "the first render, or what every texel depends on changed" : "--every-probe-texel") + ")" +
+           kept;
   return counts + ", those that " + std::to_string(moved) + " moved object" + (moved == 1 ? "" : "s") +
-         " may change; the others kept what they held (--every-probe-texel renders every row with a hit)";
+         " may change; the others kept what they held (--every-probe-texel renders every row with a hit)" + kept;
 }
 
 std::string describeFilter(const Renderer& renderer) {

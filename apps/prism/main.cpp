@@ -89,8 +89,8 @@ int main(int argc, char** argv) {
       ->each([&capture](const std::string&) { capture.render.probeTiles = false; });
   bool everyProbeTexel = false;
   cap->add_flag("--every-probe-texel", everyProbeTexel,
-                "the probe render renders every texel every frame, also where nothing its rays meet has moved since the last "
-                "(the same cube; for comparison)")
+                "the probe rendered and filtered every frame, every texel of it, also where nothing its rays meet has moved since "
+                "its last update (the same image; for comparison)")
       ->each([&capture](const std::string&) { capture.render.probeKeepsTexels = false; });
   bool noSphereOutlines = false;
   cap->add_flag("--no-sphere-outlines", noSphereOutlines,

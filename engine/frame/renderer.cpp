@@ -241,6 +241,7 @@ FrameTiming Renderer::renderFrame(double time, TimingClock clock) {
   const Camera& cam = scene_.camera;
   float aspect = float(settings_.width) / float(settings_.height);
   const glm::mat4 view = cameraView(cam), proj = cameraProjection(cam, aspect);  // (reversed-Z, Vulkan's y down)
+  const double published = publishedTime_;
   work_ = planProbe(time);
   const int inside = inside_ = containingObject(scene_, cam.position, time);  // a camera inside glass, water, a mirror
   sceneGpu_.update(scene_, time, view, proj, cam.position, glm::vec2(settings_.width, settings_.height), probe_.faceSize(), prefilter_.levels(), publishedTime_, inside);
@@ -251,9 +252,20 @@ FrameTiming Renderer::renderFrame(double time, TimingClock clock) {
   if (work_.render && work_.faceCount == 6) {
     probeChanges_ = probeHistory_.changesFor(scene_, work_.captureTime, sceneGpu_);
     if (!settings_.probeKeepsTexels || !probe_.keepsTexels()) probeChanges_.reset();
+    // Nothing the probe depends on changed since its last update, which filtered it whole: the
+    // probe and all that is filtered from it hold what this update would give, to the bit.
+    if (probeChanges_ && probeChanges_->empty() && work_.filter && lastUpdateWhole_ && filterSlices() == 1 && !settings_.everything) {
+      work_.render = work_.filter = false;
+      publishedTime_ = published;  // (the probe of the last update; it stood where it stands)
+      ++keptProbes_;
+    }
   } else if (work_.render) {
     probeHistory_.forget();
     probeChanges_.reset();
+  }
+  if (work_.render) {
+    lastUpdateWhole_ = work_.faceCount == 6 && work_.filter && filterSlices() == 1;
+    lastRenderMoved_ = probeChanges_ ? int(probeChanges_->size()) : -1;
   }
   if (shadowMaps_) shadowMaps_->update(scene_, time);  // where the lights' views lie this frame
   shade_.prepare(scene_, settings_.shading, inside, time);  // new pipeline variants only when the options changed

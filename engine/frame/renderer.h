@@ -95,7 +95,9 @@ struct RenderSettings {
   bool probeTiles = true;
   // The probe render renders again only the texels whose ray or shadow rays meet something that
   // moved since its last render (ProbeHistory; the rays-first phases: ProbePass::recordRender), the
-  // others keep what they hold (the same cube to the bit); off: every texel every frame.
+  // others keep what they hold (the same cube to the bit), and a frame where nothing moved neither
+  // renders nor filters the probe (where its last update filtered every level whole; not with
+  // `everything`); off: every texel every frame.
   bool probeKeepsTexels = true;
   // The sharp levels' faces filtered over this many frames (ProbeSettings::filterSlices: 1, 2, 3
   // or 6); 0: the scene's.
@@ -138,9 +140,13 @@ class Renderer {
   // reference renders such a frame again in more slices instead.
   void checkLoopBudgets();
   const ProbePass& probe() const { return probe_; }
-  // The last probe render: how many moved objects it rendered again around (ProbeHistory), or -1
-  // where it rendered every texel (the first, a slice, the probe or a material changed, the option off).
-  int probeChangedObjects() const { return probeChanges_ ? int(probeChanges_->size()) : -1; }
+  // The last probe render (of the last frame that rendered the probe): how many moved objects it
+  // rendered again around (ProbeHistory), or -1 where it rendered every texel (the first, a slice,
+  // the probe or a material changed, the option off).
+  int probeChangedObjects() const { return lastRenderMoved_; }
+  // The frames on which the probe was neither rendered nor filtered because nothing it depends on
+  // had changed since its last update (with probeKeepsTexels: ProbeHistory found nothing).
+  uint32_t keptProbes() const { return keptProbes_; }
   // The rows of texels the last probe render shaded (ProbePass::shadedRows: a read-back), of ProbePass::rows().
   uint32_t probeShadedRows() { return probe_.shadedRows(runner_); }
   // How many of the last frame's shading-pass draws stop their shadow rays at the first hit, and
@@ -231,6 +237,9 @@ class Renderer {
   std::vector<float> probeInputs_, lastProbeInputs_;
   ProbeHistory probeHistory_;  // what moved since the probe's last whole render
   std::optional<std::span<const glm::vec4>> probeChanges_;  // this frame's (nullopt: every texel)
+  bool lastUpdateWhole_ = false;  // the last probe update rendered all faces and filtered every level whole
+  uint32_t keptProbes_ = 0;       // keptProbes()
+  int lastRenderMoved_ = -1;      // probeChangedObjects()
   bool probeValid_ = false;
   ProbeWork work_;               // this frame's
   uint32_t slice_ = 0;           // TimeSliced: the next slice of the cycle

@@ -33,10 +33,10 @@ case $case_name in
       fail "--no-sphere-outlines drew an outline"
     grep -q '^filter: every level whole every frame' "$work/log" || fail "the sharp levels were sliced by default"
     # The probe render renders again only the rows that what moved (the demo's four orbiting objects) may change.
-    rendered=$(sed -n 's/^probe render: the last rendered \([0-9]*\) of 12288 rows of texels, those that 4 moved objects may change.*/\1/p' "$work/log")
+    rendered=$(sed -n 's/^probe render: its last render rendered \([0-9]*\) of 12288 rows of texels, those that 4 moved objects may change.*/\1/p' "$work/log")
     [ -n "$rendered" ] && [ "$rendered" -gt 0 ] && [ "$rendered" -lt 6144 ] || fail "the probe render kept no texels (or said nothing)"
     "$prism" capture --frames 3 "${small[@]}" --every-probe-texel --out "$work/every.png" >"$work/every.log"
-    grep -q '^probe render: the last rendered [0-9]* of 12288 rows of texels, every row with a hit (--every-probe-texel)' "$work/every.log" ||
+    grep -q '^probe render: its last render rendered [0-9]* of 12288 rows of texels, every row with a hit (--every-probe-texel)' "$work/every.log" ||
       fail "--every-probe-texel kept texels"
     idiff -fail 0 -failpercent 0 "$work/frame.png" "$work/every.png" >/dev/null || fail "--every-probe-texel changed the image"
     "$prism" capture --validate --frames 4 "${small[@]}" --filter-slices 3 --out "$work/sliced.png" >"$work/sliced.log"

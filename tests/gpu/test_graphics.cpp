@@ -145,12 +145,16 @@ TEST_F(GpuTest, SpecializingBeforeTheDriverChangesNoValueOfTheDemo) {
 
 TEST_F(GpuTest, OnChangeProbeIsUpdatedOnlyWhenWhatItSeesMoves) {
   // A static scene: after the first frame the probe passes are skipped, and the image is the one
-  // the every-frame policy gives. A moving object (not the hero) brings the updates back.
+  // the every-frame policy gives. A moving object (not the hero) brings the updates back. The
+  // every-frame policy skips them too where nothing the probe depends on changed
+  // (RenderSettings::probeKeepsTexels, frame/probe_history.h), not with the option off.
   const std::string objects = R"({"type": "sphere", "radius": 1.0, "material": "mirror", "hero": true},
       {"type": "sphere", "center": [2, 0, 0], "radius": 0.3, "material": "lamp"})";
-  auto run = [&](const std::string& objs, const char* update, std::vector<bool>* probeRan) {
+  auto run = [&](const std::string& objs, const char* update, std::vector<bool>* probeRan, bool keeps = true) {
     prism::Scene scene = sceneFrom(objs, std::string(R"(, "probe": {"size": 16, "update": ")") + update + "\"}");
-    prism::Renderer renderer(*ctx, scene, {48, 32});
+    prism::RenderSettings settings{48, 32};
+    settings.probeKeepsTexels = keeps;
+    prism::Renderer renderer(*ctx, scene, settings);
     for (int i = 0; i < 3; ++i) {
       prism::FrameTiming t = renderer.renderFrame(i / 60.0, prism::TimingClock::Timestamps);
       for (const auto& p : t.passes)
@@ -158,12 +162,15 @@ TEST_F(GpuTest, OnChangeProbeIsUpdatedOnlyWhenWhatItSeesMoves) {
     }
     return renderer.readHdr();
   };
-  std::vector<bool> ranOnChange, ranEvery, ranMoving;
+  std::vector<bool> ranOnChange, ranEvery, ranEveryTexel, ranMoving;
   prism::ImageData onChange = run(objects, "onChange", &ranOnChange);
   prism::ImageData every = run(objects, "everyFrame", &ranEvery);
+  prism::ImageData everyTexel = run(objects, "everyFrame", &ranEveryTexel, false);
   EXPECT_EQ(ranOnChange, (std::vector<bool>{true, false, false}));
-  EXPECT_EQ(ranEvery, (std::vector<bool>{true, true, true}));
-  EXPECT_EQ(onChange.pixels, every.pixels);
+  EXPECT_EQ(ranEvery, (std::vector<bool>{true, false, false}));
+  EXPECT_EQ(ranEveryTexel, (std::vector<bool>{true, true, true}));
+  EXPECT_EQ(onChange.pixels, everyTexel.pixels);
+  EXPECT_EQ(every.pixels, everyTexel.pixels);
   const std::string moving = R"({"type": "sphere", "radius": 1.0, "material": "mirror", "hero": true},
       {"type": "sphere", "center": [2, 0, 0], "radius": 0.3, "material": "lamp", "animation": {"orbit": {"period": 3}}})";
   run(moving, "onChange", &ranMoving);

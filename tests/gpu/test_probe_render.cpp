@@ -187,8 +187,9 @@ TEST_F(GpuTest, ProbeKeepsOnlyTexelsNothingThatMovedCanReachAndGivesTheWholeRend
   // (frame/probe_history.h; RenderSettings::probeKeepsTexels): frame after frame, every texel of
   // level 0, radiance and distance, is the same to the bit as where every texel is rendered every
   // frame. On the dynamic demo (a directional light), the same with a point and a spot light, and
-  // a crowd with a BLEND veil (the rays go on through it: everything is rendered). The frames move
-  // the objects by a sixtieth of a second, then hold still (nothing is rendered again), then jump
+  // a crowd with a BLEND veil (the rays go on through it: everything is rendered); and the image
+  // shaded with it. The frames move the objects by a sixtieth of a second, then hold still (the
+  // probe is neither rendered nor filtered: Renderer::keptProbes), then jump
   // by 0.15 s (their bounds then and now apart), then by a second (what moved covers more than a
   // quarter of the probe's view: everything is rendered).
   prism::Scene dynamic = prism::test::shippedScenes().front().second;
@@ -221,7 +222,7 @@ TEST_F(GpuTest, ProbeKeepsOnlyTexelsNothingThatMovedCanReachAndGivesTheWholeRend
     every.probeKeepsTexels = false;
     prism::Renderer keeping(*ctx, c.scene, s), whole(*ctx, c.scene, every);
     ASSERT_EQ(keeping.probe().phases(), prism::ProbePass::Phases::TraceThenShadeHits);
-    uint32_t moving = 0;
+    uint32_t moving = 0, keptBefore = 0;
     for (const prism::Object& o : c.scene.objects) moving += !o.hero && (o.orbit || o.spin);
     for (size_t f = 0; f < times.size(); ++f) {
       SCOPED_TRACE("frame " + std::to_string(f));
@@ -234,6 +235,12 @@ TEST_F(GpuTest, ProbeKeepsOnlyTexelsNothingThatMovedCanReachAndGivesTheWholeRend
         for (size_t i = 0; i < a[face].pixels.size(); ++i) differ += a[face].pixels[i] != b[face].pixels[i];
       }
       EXPECT_EQ(differ, 0u);
+      // And all that is filtered from it and shaded with it: the image, to the bit.
+      const prism::ImageData da = keeping.readHdr(), db = whole.readHdr();
+      ASSERT_EQ(da.pixels.size(), db.pixels.size());
+      size_t imageDiffers = 0;
+      for (size_t i = 0; i < da.pixels.size(); ++i) imageDiffers += da.pixels[i] != db.pixels[i];
+      EXPECT_EQ(imageDiffers, 0u);
       const uint32_t kept = keeping.probeShadedRows(), all = whole.probeShadedRows();
       const bool jump = f + 1 == times.size();
       if (f == 0 || jump) EXPECT_EQ(keeping.probeChangedObjects(), -1);
@@ -242,12 +249,12 @@ TEST_F(GpuTest, ProbeKeepsOnlyTexelsNothingThatMovedCanReachAndGivesTheWholeRend
         continue;
       }
       const bool still = times[f] == times[f - 1];
-      EXPECT_EQ(keeping.probeChangedObjects(), still ? 0 : int(moving));
+      EXPECT_EQ(keeping.probeChangedObjects(), int(moving));  // (a still frame: the render before it)
       EXPECT_GT(all, 0u);
-      if (still)
-        EXPECT_EQ(kept, 0u);
-      else
-        EXPECT_LT(kept, all / 2);
+      // A still frame neither renders nor filters the probe (nothing it depends on changed).
+      EXPECT_EQ(keeping.keptProbes(), still ? keptBefore + 1 : keptBefore);
+      keptBefore = keeping.keptProbes();
+      if (!still) EXPECT_LT(kept, all / 2);
     }
   }
 }
