@@ -34,6 +34,12 @@ std::vector<uint32_t> triangleIndices(const std::vector<gpu::GpuTriangle>& trian
   return out;
 }
 
+// The host copy into its mapped buffer (none where it is empty: a scene without materials).
+template <class T>
+void copyTo(const Buffer& buffer, const std::vector<T>& values) {
+  if (!values.empty()) std::memcpy(buffer.mapped, values.data(), values.size() * sizeof(T));
+}
+
 // An object as the shaders see it at `time` (objectTransform, shared with the rasterizer).
 gpu::GpuObject gpuObject(const Object& o, double time) {
   glm::mat4 model = objectTransform(o, time);
@@ -198,7 +204,7 @@ SceneGpu::SceneGpu(const Context& ctx, CommandRunner& runner, const Scene& scene
 
 void SceneGpu::updateProbeState(const Scene& scene, double time) {
   for (size_t i = 0; i < scene.objects.size(); ++i) probeObjectData_[i] = gpuObject(scene.objects[i], time);
-  std::memcpy(probeObjects_.mapped, probeObjectData_.data(), probeObjectData_.size() * sizeof(gpu::GpuObject));
+  copyTo(probeObjects_, probeObjectData_);
   writeTlas(scene, time, probeTlas_, probeTlasObjects_);
   gpu::FrameUniforms u = uniforms_;
   u.probe = glm::vec4(probePosition(scene, time), u.probe.w);
@@ -230,8 +236,8 @@ void SceneGpu::update(const Scene& scene, double time, const glm::mat4& view, co
           glm::vec4(t.transformS, 0.0f), glm::vec4(t.transformT, 0.0f)};
     }
   }
-  std::memcpy(materials_.mapped, materialData_.data(), materialData_.size() * sizeof(gpu::GpuMaterial));
-  std::memcpy(materialTextures_.mapped, materialTextureData_.data(), materialTextureData_.size() * sizeof(gpu::GpuMaterialTextures));
+  copyTo(materials_, materialData_);
+  copyTo(materialTextures_, materialTextureData_);
   auto* objects = static_cast<gpu::GpuObject*>(objects_.mapped);
   for (size_t i = 0; i < scene.objects.size(); ++i) objects[i] = gpuObject(scene.objects[i], time);
   writeTlas(scene, time, tlas_, tlasObjects_);
