@@ -1,6 +1,5 @@
 #include "frame/probe_history.h"
 
-#include <algorithm>
 #include <cmath>
 #include <cstring>
 

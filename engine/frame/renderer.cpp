@@ -251,10 +251,12 @@ FrameTiming Renderer::renderFrame(double time, TimingClock clock) {
   // change); a slice of the faces renders them whole, and the next whole render everything.
   if (work_.render && work_.faceCount == 6) {
     probeChanges_ = probeHistory_.changesFor(scene_, work_.captureTime, sceneGpu_);
+    const bool unchanged = settings_.probeKeepsTexels && probeChanges_ && probeChanges_->empty();
     if (!settings_.probeKeepsTexels || !probe_.keepsTexels()) probeChanges_.reset();
     // Nothing the probe depends on changed since its last update, which filtered it whole: the
-    // probe and all that is filtered from it hold what this update would give, to the bit.
-    if (probeChanges_ && probeChanges_->empty() && work_.filter && lastUpdateWhole_ && filterSlices() == 1 && !settings_.everything) {
+    // probe and all that is filtered from it hold what this update would give, to the bit (in
+    // either of the probe render's phases: nothing is rendered).
+    if (unchanged && work_.filter && lastUpdateWhole_ && filterSlices() == 1 && !settings_.everything) {
       work_.render = work_.filter = false;
       publishedTime_ = published;  // (the probe of the last update; it stood where it stands)
       ++keptProbes_;
